@@ -1,0 +1,22 @@
+//! The ECS components a scene is made of. Each type's doc states its units.
+
+mod animation;
+mod camera;
+mod light;
+mod markers;
+mod mesh;
+mod transform;
+mod visibility;
+
+pub use animation::Spin;
+pub use camera::{Camera, CameraFilm, Fov, Projection, Tonemap};
+pub use light::{DirectionalLight, PointLight, SpotLight};
+pub use markers::{NoFrustumCulling, NotShadowCaster};
+pub use mesh::{Mesh3d, MeshMaterial, WorldAabb};
+pub use transform::{GlobalTransform, Transform, TransformError};
+pub use visibility::VisibleEntities;
+
+/// Entity names, as written in the scene file.
+pub use bevy_ecs::name::Name;
+/// The parent/child relationship (bevy_ecs's): a child's `Transform` is relative to its parent.
+pub use bevy_ecs::hierarchy::{ChildOf, Children};

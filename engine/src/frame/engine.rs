@@ -1,0 +1,160 @@
+use std::path::Path;
+
+use bevy_ecs::entity::Entity;
+use bevy_ecs::prelude::IntoScheduleConfigs;
+use bevy_ecs::schedule::{Schedule, ScheduleLabel, SingleThreadedExecutor};
+use bevy_ecs::system::{Res, ScheduleSystem};
+use bevy_ecs::world::World;
+
+use super::{FramePlan, FrameReport, FrameSet, PassDecision, PassInfo, SceneFeatures, Seed, SimulationClock};
+use crate::backend::CpuBackend;
+use crate::components::{Camera, CameraFilm, Name};
+use crate::image::Film;
+use crate::scene::{SceneError, SceneSettings, ValidScene, load_scene_file, spawn};
+
+/// A feature's wiring: `build` adds its passes and resources and nothing else.
+pub trait Plugin {
+    fn build(&self, engine: &mut Engine);
+}
+
+#[derive(ScheduleLabel, Debug, Clone, PartialEq, Eq, Hash)]
+struct FrameSchedule;
+
+/// The World plus the per-frame Schedule whose stages are `FrameSet`.
+///
+/// ```ignore
+/// let mut engine = candela_systems::engine_for_scene_file("scenes/cornell_box.ron".as_ref())?;
+/// engine.run_frames(3);
+/// let film = engine.frame(engine.cameras()[0]).unwrap();
+/// ```
+pub struct Engine {
+    world: World,
+    schedule: Schedule,
+}
+
+impl std::fmt::Debug for Engine {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Engine").field("entities", &self.world.entities().len()).finish_non_exhaustive()
+    }
+}
+
+impl Default for Engine {
+    fn default() -> Self {
+        Engine::new()
+    }
+}
+
+impl Engine {
+    /// An empty world and a schedule with the eight stages chained in order. Systems run on one
+    /// thread in a fixed order (passes parallelise inside, on the CPU backend's pool), so frames
+    /// are reproducible.
+    pub fn new() -> Engine {
+        let mut world = World::new();
+        world.init_resource::<SceneFeatures>();
+        world.init_resource::<FramePlan>();
+        world.init_resource::<FrameReport>();
+        world.init_resource::<SimulationClock>();
+        world.init_resource::<SceneSettings>();
+        world.init_resource::<Seed>();
+        world.insert_resource(CpuBackend::new(0).expect("the default rayon pool builds"));
+        let mut schedule = Schedule::new(FrameSchedule);
+        schedule.set_executor(SingleThreadedExecutor::new());
+        use FrameSet::*;
+        schedule.configure_sets((Simulate, Propagate, Prepare, Cull, Shadow, Draw, Post, Output).chain());
+        Engine { world, schedule }
+    }
+
+    pub fn add_plugin(&mut self, plugin: impl Plugin) -> &mut Engine {
+        plugin.build(self);
+        self
+    }
+
+    /// Registers a pass: its systems go into its stage and run only when the plan says so.
+    pub fn add_pass<M>(&mut self, info: PassInfo, systems: impl IntoScheduleConfigs<ScheduleSystem, M>) -> &mut Engine {
+        let name = info.name;
+        self.schedule.add_systems(systems.in_set(info.stage).run_if(move |plan: Res<FramePlan>| plan.runs(name)));
+        let mut plan = self.world.resource_mut::<FramePlan>();
+        plan.passes.push((info, PassDecision::Runs));
+        let order = |i: &PassInfo| FrameSet::ALL.iter().position(|s| *s == i.stage);
+        plan.passes.sort_by_key(|(i, _)| order(i));
+        self
+    }
+
+    /// Loads, validates and spawns a RON scene. On error the world is unchanged.
+    pub fn load_scene_file(&mut self, path: &Path) -> Result<Vec<Entity>, SceneError> {
+        let scene = load_scene_file(path)?;
+        self.spawn_scene(&scene)
+    }
+
+    pub fn spawn_scene(&mut self, scene: &ValidScene) -> Result<Vec<Entity>, SceneError> {
+        let entities = spawn(&mut self.world, scene)?;
+        self.refresh_plan();
+        Ok(entities)
+    }
+
+    /// Uses a pool of `threads` threads (0: one per core) for every parallel pass.
+    pub fn set_threads(&mut self, threads: usize) -> Result<(), rayon::ThreadPoolBuildError> {
+        self.world.insert_resource(CpuBackend::new(threads)?);
+        Ok(())
+    }
+
+    /// Re-detects the scene's features and re-decides the plan.
+    pub fn refresh_plan(&mut self) -> &FramePlan {
+        let features = SceneFeatures::detect(&mut self.world);
+        self.world.insert_resource(features);
+        self.world.resource_scope(|world, mut plan: bevy_ecs::world::Mut<FramePlan>| plan.refresh(world));
+        self.world.resource::<FramePlan>()
+    }
+
+    pub fn plan(&self) -> &FramePlan {
+        self.world.resource::<FramePlan>()
+    }
+
+    /// Runs one frame through every stage and returns its report.
+    pub fn run_frame(&mut self) -> FrameReport {
+        self.refresh_plan();
+        let index = self.world.resource::<SimulationClock>().frame;
+        *self.world.resource_mut::<FrameReport>() = FrameReport { index, passes: Vec::new() };
+        self.schedule.run(&mut self.world);
+        self.world.resource_scope(|world, mut report: bevy_ecs::world::Mut<FrameReport>| {
+            let plan = world.resource::<FramePlan>();
+            for (info, decision) in &plan.passes {
+                if let PassDecision::Skipped(reason) = decision {
+                    report.skipped(info.name, reason);
+                }
+            }
+            let order = |name: &str| plan.passes.iter().position(|(i, _)| i.name == name);
+            report.passes.sort_by_key(|r| order(&r.name));
+        });
+        self.world.resource_mut::<SimulationClock>().frame += 1;
+        self.world.resource::<FrameReport>().clone()
+    }
+
+    pub fn run_frames(&mut self, n: usize) -> Vec<FrameReport> {
+        (0..n).map(|_| self.run_frame()).collect()
+    }
+
+    /// Camera entities in spawn order.
+    pub fn cameras(&mut self) -> Vec<Entity> {
+        let mut cameras: Vec<Entity> = self.world.query::<(Entity, &Camera)>().iter(&self.world).map(|(e, _)| e).collect();
+        cameras.sort();
+        cameras
+    }
+
+    pub fn entity_by_name(&mut self, name: &str) -> Option<Entity> {
+        self.world.query::<(Entity, &Name)>().iter(&self.world).find(|(_, n)| n.as_str() == name).map(|(e, _)| e)
+    }
+
+    /// The latest film of a camera.
+    pub fn frame(&self, camera: Entity) -> Option<&Film> {
+        self.world.get::<CameraFilm>(camera).map(|f| &f.0)
+    }
+
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    pub fn world_mut(&mut self) -> &mut World {
+        &mut self.world
+    }
+}

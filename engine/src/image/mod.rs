@@ -1,0 +1,10 @@
+//! The linear film and its output: EXR as plain linear radiance, PNG after exposure, tonemap and
+//! the sRGB transfer curve.
+
+mod film;
+mod output;
+mod tonemap;
+
+pub use film::Film;
+pub use output::{ImageWriteError, write_exr, write_image, write_png};
+pub use tonemap::{display_rgb, srgb_encode};

@@ -1,0 +1,66 @@
+use std::path::{Path, PathBuf};
+
+use crate::components::Tonemap;
+
+use super::{Film, display_rgb, srgb_encode};
+
+#[derive(Debug, thiserror::Error)]
+pub enum ImageWriteError {
+    #[error("{path}: {message}")]
+    Write { path: PathBuf, message: String },
+    #[error("{path}: unknown image extension (expected .png or .exr)")]
+    UnknownFormat { path: PathBuf },
+}
+
+/// Writes the film as PNG or EXR, chosen by the file extension.
+pub fn write_image(film: &Film, path: &Path, exposure: f32, tonemap: Tonemap) -> Result<(), ImageWriteError> {
+    match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+        Some("png") => write_png(film, path, exposure, tonemap),
+        Some("exr") => write_exr(film, path),
+        _ => Err(ImageWriteError::UnknownFormat { path: path.to_owned() }),
+    }
+}
+
+/// Linear radiance, 32-bit float RGB.
+pub fn write_exr(film: &Film, path: &Path) -> Result<(), ImageWriteError> {
+    let data: Vec<f32> = film.pixels().iter().flat_map(|p| p.to_array()).collect();
+    let image = ::image::Rgb32FImage::from_raw(film.width(), film.height(), data).expect("buffer matches size");
+    save(::image::DynamicImage::ImageRgb32F(image), path)
+}
+
+/// Exposure → tonemap → sRGB, 8 bits per channel.
+pub fn write_png(film: &Film, path: &Path, exposure: f32, tonemap: Tonemap) -> Result<(), ImageWriteError> {
+    let data: Vec<u8> = film
+        .pixels()
+        .iter()
+        .flat_map(|&p| display_rgb(p, exposure, tonemap).to_array())
+        .map(|c| (srgb_encode(c) * 255.0 + 0.5) as u8)
+        .collect();
+    let image = ::image::RgbImage::from_raw(film.width(), film.height(), data).expect("buffer matches size");
+    save(::image::DynamicImage::ImageRgb8(image), path)
+}
+
+fn save(image: ::image::DynamicImage, path: &Path) -> Result<(), ImageWriteError> {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| ImageWriteError::Write { path: path.to_owned(), message: e.to_string() })?;
+    }
+    image.save(path).map_err(|e| ImageWriteError::Write { path: path.to_owned(), message: e.to_string() })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec3;
+
+    #[test]
+    fn exr_round_trips_linear_values_exactly() {
+        let mut film = Film::new(3, 2);
+        film.pixels_mut()[4] = Vec3::new(18.387, 0.001, 123.5);
+        let path = std::env::temp_dir().join(format!("candela-film-{}.exr", std::process::id()));
+        write_exr(&film, &path).unwrap();
+        let back = ::image::open(&path).unwrap().into_rgb32f();
+        assert_eq!(back.get_pixel(1, 1).0, [18.387, 0.001, 123.5]);
+        assert!(matches!(write_image(&film, Path::new("x.bmp"), 0.0, Tonemap::Aces), Err(ImageWriteError::UnknownFormat { .. })));
+    }
+}

@@ -1,0 +1,84 @@
+use glam::Vec3;
+
+/// A delta light in world space.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PunctualLight {
+    /// Radiant intensity `intensity` (W·sr⁻¹) in every direction.
+    Point { position: Vec3, intensity: Vec3 },
+    /// Radiant intensity on the axis `direction` (unit, the way it shines), full inside
+    /// `cos_inner`, zero outside `cos_outer`, smoothstep in between (as pbrt-v4).
+    Spot { position: Vec3, direction: Vec3, intensity: Vec3, cos_inner: f32, cos_outer: f32 },
+    /// Irradiance `irradiance` (W·m⁻²) on a surface facing the light; `direction` is the unit
+    /// direction the light travels.
+    Directional { direction: Vec3, irradiance: Vec3 },
+}
+
+/// Light arriving at a point from a delta light.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Incident {
+    /// Unit direction from the point towards the light.
+    pub wi: Vec3,
+    /// Irradiance on a surface perpendicular to `wi` (W·m⁻²): I/r² for point and spot lights.
+    pub irradiance: Vec3,
+    /// Distance to the light (∞ for directional lights), for shadow tests.
+    pub distance: f32,
+}
+
+impl PunctualLight {
+    /// `None` where the light sends nothing (outside a spot cone, at the light's own position).
+    pub fn incident(&self, p: Vec3) -> Option<Incident> {
+        match *self {
+            PunctualLight::Point { position, intensity } => {
+                let (wi, distance) = towards(position, p)?;
+                Some(Incident { wi, irradiance: intensity / (distance * distance), distance })
+            }
+            PunctualLight::Spot { position, direction, intensity, cos_inner, cos_outer } => {
+                let (wi, distance) = towards(position, p)?;
+                let falloff = smoothstep(cos_outer, cos_inner, (-wi).dot(direction));
+                (falloff > 0.0)
+                    .then(|| Incident { wi, irradiance: intensity * falloff / (distance * distance), distance })
+            }
+            PunctualLight::Directional { direction, irradiance } => {
+                Some(Incident { wi: -direction, irradiance, distance: f32::INFINITY })
+            }
+        }
+    }
+}
+
+fn towards(light: Vec3, p: Vec3) -> Option<(Vec3, f32)> {
+    let d = light - p;
+    let distance = d.length();
+    (distance > 0.0).then(|| (d / distance, distance))
+}
+
+fn smoothstep(edge0: f32, edge1: f32, x: f32) -> f32 {
+    if edge1 <= edge0 {
+        return if x >= edge1 { 1.0 } else { 0.0 };
+    }
+    let t = ((x - edge0) / (edge1 - edge0)).clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn point_light_falls_off_as_inverse_square_and_spot_cone_cuts_off() {
+        let point = PunctualLight::Point { position: Vec3::new(0.0, 2.0, 0.0), intensity: Vec3::splat(8.0) };
+        let inc = point.incident(Vec3::ZERO).unwrap();
+        assert_eq!(inc.wi, Vec3::Y);
+        assert_eq!(inc.irradiance, Vec3::splat(2.0));
+        let spot = PunctualLight::Spot {
+            position: Vec3::ZERO,
+            direction: Vec3::NEG_Y,
+            intensity: Vec3::ONE,
+            cos_inner: 20f32.to_radians().cos(),
+            cos_outer: 30f32.to_radians().cos(),
+        };
+        assert_eq!(spot.incident(Vec3::new(0.0, -1.0, 0.0)).unwrap().irradiance, Vec3::ONE);
+        assert!(spot.incident(Vec3::new(1.0, -1.0, 0.0)).is_none(), "45° is outside the 30° cone");
+        let half = spot.incident(Vec3::new(25f32.to_radians().tan(), -1.0, 0.0)).unwrap();
+        assert!(half.irradiance.x > 0.0 && half.irradiance.x < 1.0);
+    }
+}

@@ -1,0 +1,9 @@
+//! Geometric helpers, thin over `glam`.
+
+mod aabb;
+mod frustum;
+mod projection;
+
+pub use aabb::Aabb;
+pub use frustum::Frustum;
+pub use projection::{orthographic_reversed_z, perspective_reversed_z};

@@ -1,0 +1,9 @@
+//! Triangle meshes: the data, the built-in primitives and the file loaders.
+
+mod load;
+mod primitives;
+mod triangle_mesh;
+
+pub use load::{MeshLoadError, load_mesh_file};
+pub use primitives::{cube, quad, sphere};
+pub use triangle_mesh::{Mesh, MeshError};

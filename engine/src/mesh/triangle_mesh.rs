@@ -1,0 +1,119 @@
+use glam::{Vec2, Vec3};
+
+use crate::math::Aabb;
+
+/// An indexed triangle mesh in its local frame. Front faces wind counter-clockwise seen from the
+/// side their normal points to. Invariants (checked by `Mesh::new`): one normal and one uv per
+/// position, every index in range, every position finite.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mesh {
+    positions: Vec<Vec3>,
+    normals: Vec<Vec3>,
+    uvs: Vec<Vec2>,
+    triangles: Vec<[u32; 3]>,
+    aabb: Aabb,
+}
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MeshError {
+    #[error("{what} has {got} entries but there are {positions} positions")]
+    LengthMismatch { what: &'static str, got: usize, positions: usize },
+    #[error("triangle {triangle} refers to vertex {index} but there are {positions} vertices")]
+    IndexOutOfRange { triangle: usize, index: u32, positions: usize },
+    #[error("vertex {0} has a non-finite coordinate")]
+    NonFinite(usize),
+    #[error("the mesh has no triangles")]
+    Empty,
+}
+
+impl Mesh {
+    /// Builds a mesh. Missing normals (`None`) are computed as area-weighted smooth normals;
+    /// missing uvs are zero.
+    pub fn new(
+        positions: Vec<Vec3>,
+        normals: Option<Vec<Vec3>>,
+        uvs: Option<Vec<Vec2>>,
+        triangles: Vec<[u32; 3]>,
+    ) -> Result<Mesh, MeshError> {
+        let n = positions.len();
+        if triangles.is_empty() {
+            return Err(MeshError::Empty);
+        }
+        if let Some(bad) = positions.iter().position(|p| !p.is_finite()) {
+            return Err(MeshError::NonFinite(bad));
+        }
+        for (t, tri) in triangles.iter().enumerate() {
+            if let Some(&index) = tri.iter().find(|&&i| i as usize >= n) {
+                return Err(MeshError::IndexOutOfRange { triangle: t, index, positions: n });
+            }
+        }
+        let normals = match normals {
+            Some(normals) if normals.len() != n => {
+                return Err(MeshError::LengthMismatch { what: "normals", got: normals.len(), positions: n });
+            }
+            Some(normals) => normals.into_iter().map(|v| v.normalize_or_zero()).collect(),
+            None => smooth_normals(&positions, &triangles),
+        };
+        let uvs = match uvs {
+            Some(uvs) if uvs.len() != n => {
+                return Err(MeshError::LengthMismatch { what: "uvs", got: uvs.len(), positions: n });
+            }
+            Some(uvs) => uvs,
+            None => vec![Vec2::ZERO; n],
+        };
+        let aabb = Aabb::from_points(positions.iter().copied());
+        Ok(Mesh { positions, normals, uvs, triangles, aabb })
+    }
+
+    pub fn positions(&self) -> &[Vec3] {
+        &self.positions
+    }
+    pub fn normals(&self) -> &[Vec3] {
+        &self.normals
+    }
+    pub fn uvs(&self) -> &[Vec2] {
+        &self.uvs
+    }
+    pub fn triangles(&self) -> &[[u32; 3]] {
+        &self.triangles
+    }
+    /// Local-space bounds.
+    pub fn aabb(&self) -> Aabb {
+        self.aabb
+    }
+}
+
+/// Area-weighted vertex normals: the unnormalised face cross product is twice the area times
+/// the unit normal, so summing it weights each face by its area.
+fn smooth_normals(positions: &[Vec3], triangles: &[[u32; 3]]) -> Vec<Vec3> {
+    let mut normals = vec![Vec3::ZERO; positions.len()];
+    for &[a, b, c] in triangles {
+        let (pa, pb, pc) = (positions[a as usize], positions[b as usize], positions[c as usize]);
+        let face = (pb - pa).cross(pc - pa);
+        for i in [a, b, c] {
+            normals[i as usize] += face;
+        }
+    }
+    normals.into_iter().map(|n| n.normalize_or_zero()).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn invalid_meshes_are_refused_with_reasons() {
+        let p = vec![Vec3::ZERO, Vec3::X, Vec3::Y];
+        assert_eq!(Mesh::new(p.clone(), None, None, vec![]), Err(MeshError::Empty));
+        assert!(matches!(
+            Mesh::new(p.clone(), None, None, vec![[0, 1, 3]]),
+            Err(MeshError::IndexOutOfRange { index: 3, .. })
+        ));
+        assert!(matches!(
+            Mesh::new(p.clone(), Some(vec![Vec3::Z]), None, vec![[0, 1, 2]]),
+            Err(MeshError::LengthMismatch { what: "normals", .. })
+        ));
+        let m = Mesh::new(p, None, None, vec![[0, 1, 2]]).unwrap();
+        assert_eq!(m.normals()[0], Vec3::Z, "counter-clockwise in xy faces +z");
+    }
+}

@@ -1,0 +1,286 @@
+//! The RON scene format as serde types. `scenes/README.md` documents it with a full example;
+//! every default is stated on its field. Parsing enables RON's `implicit_some`, so optional
+//! fields are written without `Some(…)`.
+
+use std::collections::BTreeMap;
+use std::fmt;
+
+use serde::Deserialize;
+use serde::de::{self, Deserializer, SeqAccess, Visitor};
+
+use crate::components::Tonemap;
+use crate::material::ShadingFrequency;
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneDesc {
+    /// Scene-wide settings; all have defaults.
+    #[serde(default)]
+    pub settings: SettingsDesc,
+    /// Materials by name, referenced by entities' `material` field.
+    #[serde(default)]
+    pub materials: BTreeMap<String, MaterialDesc>,
+    pub entities: Vec<EntityDesc>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SettingsDesc {
+    /// Seconds of simulated time per frame. Default 1/60.
+    pub time_step: f32,
+    /// Ambient radiance (the notes' I_a), W·sr⁻¹·m⁻². Default 0: off, as a traced reference
+    /// has no such term.
+    pub ambient: Rgb,
+}
+
+impl Default for SettingsDesc {
+    fn default() -> Self {
+        SettingsDesc { time_step: 1.0 / 60.0, ambient: Rgb([0.0; 3]) }
+    }
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EntityDesc {
+    /// Unique, non-empty; how errors, parents and `candela info` refer to the entity.
+    pub name: String,
+    /// Name of the parent entity; the transform is then relative to it. Default: none.
+    #[serde(default)]
+    pub parent: Option<String>,
+    /// Default: identity.
+    #[serde(default)]
+    pub transform: TransformDesc,
+    #[serde(default)]
+    pub camera: Option<CameraDesc>,
+    #[serde(default)]
+    pub light: Option<LightDesc>,
+    #[serde(default)]
+    pub mesh: Option<MeshDesc>,
+    /// Name of a material in `materials`; required with `mesh`.
+    #[serde(default)]
+    pub material: Option<String>,
+    /// Constant spin about a local axis. Default: none.
+    #[serde(default)]
+    pub spin: Option<SpinDesc>,
+    /// Default true; false adds `NotShadowCaster`.
+    #[serde(default = "yes")]
+    pub casts_shadows: bool,
+    /// Default true; false adds `NoFrustumCulling`.
+    #[serde(default = "yes")]
+    pub frustum_culling: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum TransformDesc {
+    #[default]
+    Identity,
+    /// Scale, then rotate, then translate.
+    Trs {
+        #[serde(default)]
+        translation: Option<V3>,
+        #[serde(default)]
+        rotation: Option<RotationDesc>,
+        /// A number (uniform) or (x, y, z). Default 1. Must be positive.
+        #[serde(default)]
+        scale: Option<Rgb>,
+    },
+    /// A 4×4 matrix written row by row, e.g. Mitsuba's `to_world`. Must be translate·rotate·scale.
+    Matrix([[f32; 4]; 4]),
+    /// A camera-style placement: −Z points from `eye` to `target`. `up` defaults to (0, 1, 0).
+    LookAt {
+        eye: V3,
+        target: V3,
+        #[serde(default)]
+        up: Option<V3>,
+    },
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum RotationDesc {
+    /// Degrees about X, then Y, then Z (fixed axes): R = Rz·Ry·Rx.
+    Euler(V3),
+    AxisAngle { axis: V3, degrees: f32 },
+    /// (x, y, z, w), normalised on load.
+    Quaternion([f32; 4]),
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CameraDesc {
+    pub projection: ProjectionDesc,
+    pub width: u32,
+    pub height: u32,
+    /// Stops of exposure for PNG output. Default 0.
+    #[serde(default)]
+    pub exposure: f32,
+    /// Default `Aces`.
+    #[serde(default)]
+    pub tonemap: Tonemap,
+    /// Raster samples per pixel: 1, 2, 4, 8 or 16. Default 1.
+    #[serde(default = "one")]
+    pub msaa: u32,
+}
+
+fn one() -> u32 {
+    1
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum ProjectionDesc {
+    /// `fov` in degrees, in (0, 180); near > 0; far > near.
+    Perspective { fov: FovDesc, near: f32, far: f32 },
+    /// Full height of the view box in metres; the width follows the aspect ratio.
+    Orthographic { height: f32, near: f32, far: f32 },
+}
+
+#[derive(Debug, Clone, Copy, Deserialize)]
+pub enum FovDesc {
+    Vertical(f32),
+    Horizontal(f32),
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum LightDesc {
+    /// Radiant intensity, W·sr⁻¹.
+    Point {
+        intensity: Rgb,
+        #[serde(default)]
+        shadows: bool,
+    },
+    /// Radiant intensity on the axis (local −Z); cone half-angles in degrees, inner ≤ outer < 90.
+    Spot {
+        intensity: Rgb,
+        inner_angle: f32,
+        outer_angle: f32,
+        #[serde(default)]
+        shadows: bool,
+    },
+    /// Irradiance, W·m⁻², shining along local −Z.
+    Directional {
+        irradiance: Rgb,
+        #[serde(default)]
+        shadows: bool,
+    },
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum MeshDesc {
+    /// [−1, 1]² in z = 0, normal +z.
+    Quad,
+    /// [−1, 1]³.
+    Cube,
+    /// A tessellated sphere: radius > 0, subdivisions 0…8 (default 4: 64×32 facets).
+    Sphere {
+        radius: f32,
+        #[serde(default = "four")]
+        subdivisions: u32,
+    },
+    /// A `.ply` or `.obj` file, relative to the scene file.
+    File(String),
+}
+
+fn four() -> u32 {
+    4
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum MaterialDesc {
+    Diffuse {
+        albedo: Rgb,
+        #[serde(default)]
+        two_sided: bool,
+        #[serde(default)]
+        shading: ShadingFrequency,
+    },
+    BlinnPhong {
+        diffuse: Rgb,
+        specular: Rgb,
+        shininess: f32,
+        #[serde(default)]
+        two_sided: bool,
+        #[serde(default)]
+        shading: ShadingFrequency,
+    },
+    /// Emits `radiance` (W·sr⁻¹·m⁻²) from its front side (both with `two_sided`), and reflects
+    /// like `surface` (default: nothing).
+    Emissive {
+        radiance: Rgb,
+        #[serde(default)]
+        surface: Option<Box<MaterialDesc>>,
+        #[serde(default)]
+        two_sided: bool,
+    },
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpinDesc {
+    /// Local axis; normalised on load.
+    pub axis: V3,
+    pub degrees_per_second: f32,
+}
+
+/// A 3-vector written `(x, y, z)` or `[x, y, z]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct V3(pub [f32; 3]);
+
+/// A colour (or a scale) written `(r, g, b)`, `[r, g, b]`, or one number for all three.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rgb(pub [f32; 3]);
+
+struct TripleVisitor {
+    allow_scalar: bool,
+}
+
+impl<'de> Visitor<'de> for TripleVisitor {
+    type Value = [f32; 3];
+
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        if self.allow_scalar { f.write_str("a number or a triple (r, g, b)") } else { f.write_str("a triple (x, y, z)") }
+    }
+
+    fn visit_f64<E: de::Error>(self, v: f64) -> Result<Self::Value, E> {
+        if self.allow_scalar { Ok([v as f32; 3]) } else { Err(E::invalid_type(de::Unexpected::Float(v), &self)) }
+    }
+
+    fn visit_i64<E: de::Error>(self, v: i64) -> Result<Self::Value, E> {
+        self.visit_f64(v as f64)
+    }
+
+    fn visit_u64<E: de::Error>(self, v: u64) -> Result<Self::Value, E> {
+        self.visit_f64(v as f64)
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Self::Value, A::Error> {
+        let mut out = [0.0; 3];
+        for (i, slot) in out.iter_mut().enumerate() {
+            *slot = seq.next_element()?.ok_or_else(|| de::Error::invalid_length(i, &self))?;
+        }
+        if seq.next_element::<f32>()?.is_some() {
+            return Err(de::Error::invalid_length(4, &self));
+        }
+        Ok(out)
+    }
+}
+
+impl<'de> Deserialize<'de> for V3 {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(TripleVisitor { allow_scalar: false }).map(V3)
+    }
+}
+
+impl<'de> Deserialize<'de> for Rgb {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(TripleVisitor { allow_scalar: true }).map(Rgb)
+    }
+}

@@ -1,0 +1,114 @@
+//! Checked scene → entities. Meshes are loaded first, so a failing file leaves the world
+//! untouched.
+
+use std::collections::HashMap;
+
+use bevy_ecs::entity::Entity;
+use bevy_ecs::resource::Resource;
+use bevy_ecs::world::World;
+use glam::Vec3;
+
+use super::SceneError;
+use super::validate::{MeshSource, ValidLight, ValidScene};
+use crate::assets::{Assets, Handle};
+use crate::components::{ChildOf, Mesh3d, MeshMaterial, Name, NoFrustumCulling, NotShadowCaster};
+use crate::material::Material;
+use crate::mesh::{self, Mesh};
+
+/// Scene-wide settings from the file.
+#[derive(Resource, Clone, Debug, PartialEq)]
+pub struct SceneSettings {
+    /// Seconds of simulated time per frame.
+    pub time_step: f32,
+    /// Ambient radiance, W·sr⁻¹·m⁻².
+    pub ambient: Vec3,
+}
+
+impl Default for SceneSettings {
+    fn default() -> Self {
+        SceneSettings { time_step: 1.0 / 60.0, ambient: Vec3::ZERO }
+    }
+}
+
+/// Spawns the scene's entities into `world` and returns them in file order.
+pub fn spawn(world: &mut World, scene: &ValidScene) -> Result<Vec<Entity>, SceneError> {
+    let mut loaded: HashMap<&MeshSource, Mesh> = HashMap::new();
+    for e in &scene.entities {
+        let Some(source) = &e.mesh else { continue };
+        if loaded.contains_key(source) {
+            continue;
+        }
+        let mesh = match source {
+            MeshSource::Quad => mesh::quad(),
+            MeshSource::Cube => mesh::cube(),
+            MeshSource::Sphere { radius_bits, subdivisions } => mesh::sphere(f32::from_bits(*radius_bits), *subdivisions),
+            MeshSource::File(path) => mesh::load_mesh_file(path).map_err(|err| {
+                SceneError::invalid(&scene.path, format!("entity '{}'", e.name), "mesh", err.to_string())
+            })?,
+        };
+        loaded.insert(source, mesh);
+    }
+
+    world.init_resource::<Assets<Mesh>>();
+    world.init_resource::<Assets<Material>>();
+    let mut mesh_handles: HashMap<&MeshSource, Handle<Mesh>> = HashMap::new();
+    {
+        let mut meshes = world.resource_mut::<Assets<Mesh>>();
+        // Insert in file order so handles do not depend on hash order.
+        for e in &scene.entities {
+            if let Some(source) = &e.mesh
+                && !mesh_handles.contains_key(source)
+            {
+                let mesh = loaded.remove(source).expect("loaded above");
+                mesh_handles.insert(source, meshes.add(mesh));
+            }
+        }
+    }
+    let material_handles: Vec<Handle<Material>> = {
+        let mut materials = world.resource_mut::<Assets<Material>>();
+        scene.materials.iter().map(|(_, m)| materials.add(*m)).collect()
+    };
+    world.insert_resource(SceneSettings { time_step: scene.time_step, ambient: scene.ambient });
+
+    let mut entities = Vec::with_capacity(scene.entities.len());
+    for e in &scene.entities {
+        let mut entity = world.spawn((Name::new(e.name.clone()), e.transform));
+        if let Some(camera) = &e.camera {
+            entity.insert(camera.clone());
+        }
+        match e.light {
+            Some(ValidLight::Point(l)) => {
+                entity.insert(l);
+            }
+            Some(ValidLight::Spot(l)) => {
+                entity.insert(l);
+            }
+            Some(ValidLight::Directional(l)) => {
+                entity.insert(l);
+            }
+            None => {}
+        }
+        if let Some(source) = &e.mesh {
+            entity.insert(Mesh3d(mesh_handles[source]));
+        }
+        if let Some(m) = e.material {
+            entity.insert(MeshMaterial(material_handles[m]));
+        }
+        if let Some(spin) = e.spin {
+            entity.insert(spin);
+        }
+        if !e.casts_shadows {
+            entity.insert(NotShadowCaster);
+        }
+        if !e.frustum_culling {
+            entity.insert(NoFrustumCulling);
+        }
+        entities.push(entity.id());
+    }
+    for (i, e) in scene.entities.iter().enumerate() {
+        if let Some(p) = e.parent {
+            world.entity_mut(entities[i]).insert(ChildOf(entities[p]));
+        }
+    }
+    Ok(entities)
+}
