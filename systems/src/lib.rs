@@ -1,1 +1,48 @@
+//! # candela-systems
+//!
+//! One module and plugin per pass — `simulate` (animate), `propagate` (transform), `cull`,
+//! `shadow`, `raster`, `output` — and `DefaultPlugins`, which wires them all into an `Engine`.
+//! The `candela` CLI lives in `src/bin/candela.rs`.
 
+pub mod animate;
+pub mod bench;
+pub mod cull;
+pub mod output;
+pub mod raster;
+pub mod shadow;
+pub mod transform;
+
+use std::path::Path;
+
+use candela_engine::scene::SceneError;
+use candela_engine::{Engine, Plugin};
+
+/// Every pass this build has, in stage order.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct DefaultPlugins;
+
+impl Plugin for DefaultPlugins {
+    fn build(&self, engine: &mut Engine) {
+        engine
+            .add_plugin(animate::AnimatePlugin)
+            .add_plugin(transform::TransformPlugin)
+            .add_plugin(cull::CullPlugin)
+            .add_plugin(shadow::ShadowPlugin)
+            .add_plugin(raster::RasterPlugin)
+            .add_plugin(output::OutputPlugin);
+    }
+}
+
+/// A fully wired engine with no scene.
+pub fn default_engine() -> Engine {
+    let mut engine = Engine::new();
+    engine.add_plugin(DefaultPlugins);
+    engine
+}
+
+/// A fully wired engine with the scene file spawned.
+pub fn engine_for_scene_file(path: &Path) -> Result<Engine, SceneError> {
+    let mut engine = default_engine();
+    engine.load_scene_file(path)?;
+    Ok(engine)
+}

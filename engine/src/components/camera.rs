@@ -23,9 +23,17 @@ pub struct Camera {
 /// How the view volume is shaped. Lengths in metres, angles in radians.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Projection {
-    Perspective { fov: Fov, near: f32, far: f32 },
+    Perspective {
+        fov: Fov,
+        near: f32,
+        far: f32,
+    },
     /// `height` is the full height of the view box; its width follows the aspect ratio.
-    Orthographic { height: f32, near: f32, far: f32 },
+    Orthographic {
+        height: f32,
+        near: f32,
+        far: f32,
+    },
 }
 
 /// A perspective field of view, the full angle across one image axis.
@@ -53,10 +61,14 @@ impl Camera {
     /// Vertical field of view in radians (perspective cameras only).
     pub fn fov_y(&self) -> Option<f32> {
         match self.projection {
-            Projection::Perspective { fov: Fov::Vertical(v), .. } => Some(v),
-            Projection::Perspective { fov: Fov::Horizontal(h), .. } => {
-                Some(2.0 * ((0.5 * h).tan() / self.aspect()).atan())
-            }
+            Projection::Perspective {
+                fov: Fov::Vertical(v),
+                ..
+            } => Some(v),
+            Projection::Perspective {
+                fov: Fov::Horizontal(h),
+                ..
+            } => Some(2.0 * ((0.5 * h).tan() / self.aspect()).atan()),
             Projection::Orthographic { .. } => None,
         }
     }

@@ -16,7 +16,7 @@ pub use mesh::{Mesh3d, MeshMaterial, WorldAabb};
 pub use transform::{GlobalTransform, Transform, TransformError};
 pub use visibility::VisibleEntities;
 
-/// Entity names, as written in the scene file.
-pub use bevy_ecs::name::Name;
 /// The parent/child relationship (bevy_ecs's): a child's `Transform` is relative to its parent.
 pub use bevy_ecs::hierarchy::{ChildOf, Children};
+/// Entity names, as written in the scene file.
+pub use bevy_ecs::name::Name;

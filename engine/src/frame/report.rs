@@ -30,7 +30,13 @@ impl FrameReport {
         let record = match self.passes.iter_mut().find(|p| p.name == name) {
             Some(r) => r,
             None => {
-                self.passes.push(PassRecord { name: name.into(), ran: true, ms: Some(0.0), counts: BTreeMap::new(), reason: None });
+                self.passes.push(PassRecord {
+                    name: name.into(),
+                    ran: true,
+                    ms: Some(0.0),
+                    counts: BTreeMap::new(),
+                    reason: None,
+                });
                 self.passes.last_mut().expect("just pushed")
             }
         };
@@ -41,7 +47,13 @@ impl FrameReport {
     }
 
     pub(crate) fn skipped(&mut self, name: &str, reason: &str) {
-        self.passes.push(PassRecord { name: name.into(), ran: false, ms: None, counts: BTreeMap::new(), reason: Some(reason.into()) });
+        self.passes.push(PassRecord {
+            name: name.into(),
+            ran: false,
+            ms: None,
+            counts: BTreeMap::new(),
+            reason: Some(reason.into()),
+        });
     }
 
     pub fn pass(&self, name: &str) -> Option<&PassRecord> {

@@ -28,7 +28,9 @@ impl BlinnPhong {
 
     /// The specular term alone; wo and wi must be above the surface.
     pub fn specular_lobe(&self, n: Vec3, wo: Vec3, wi: Vec3) -> Vec3 {
-        let Some(h) = (wo + wi).try_normalize() else { return Vec3::ZERO };
+        let Some(h) = (wo + wi).try_normalize() else {
+            return Vec3::ZERO;
+        };
         let normalisation = (self.shininess + 8.0) / (8.0 * std::f32::consts::PI);
         self.specular * normalisation * n.dot(h).max(0.0).powf(self.shininess)
     }
@@ -40,7 +42,11 @@ mod tests {
 
     #[test]
     fn highlight_peaks_at_the_mirror_direction_and_is_symmetric() {
-        let b = BlinnPhong { diffuse: Vec3::ZERO, specular: Vec3::ONE, shininess: 32.0 };
+        let b = BlinnPhong {
+            diffuse: Vec3::ZERO,
+            specular: Vec3::ONE,
+            shininess: 32.0,
+        };
         let n = Vec3::Z;
         let wo = Vec3::new(0.5, 0.0, 1.0).normalize();
         let mirror = Vec3::new(-0.5, 0.0, 1.0).normalize();

@@ -12,7 +12,7 @@ use crate::components::Tonemap;
 use crate::material::ShadingFrequency;
 
 #[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, rename = "Scene")]
 pub struct SceneDesc {
     /// Scene-wide settings; all have defaults.
     #[serde(default)]
@@ -35,7 +35,10 @@ pub struct SettingsDesc {
 
 impl Default for SettingsDesc {
     fn default() -> Self {
-        SettingsDesc { time_step: 1.0 / 60.0, ambient: Rgb([0.0; 3]) }
+        SettingsDesc {
+            time_step: 1.0 / 60.0,
+            ambient: Rgb([0.0; 3]),
+        }
     }
 }
 
@@ -90,7 +93,7 @@ pub enum TransformDesc {
         scale: Option<Rgb>,
     },
     /// A 4×4 matrix written row by row, e.g. Mitsuba's `to_world`. Must be translate·rotate·scale.
-    Matrix([[f32; 4]; 4]),
+    Matrix(Vec<Floats<4>>),
     /// A camera-style placement: −Z points from `eye` to `target`. `up` defaults to (0, 1, 0).
     LookAt {
         eye: V3,
@@ -105,9 +108,12 @@ pub enum TransformDesc {
 pub enum RotationDesc {
     /// Degrees about X, then Y, then Z (fixed axes): R = Rz·Ry·Rx.
     Euler(V3),
-    AxisAngle { axis: V3, degrees: f32 },
+    AxisAngle {
+        axis: V3,
+        degrees: f32,
+    },
     /// (x, y, z, w), normalised on load.
-    Quaternion([f32; 4]),
+    Quaternion(Floats<4>),
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -238,19 +244,32 @@ pub struct V3(pub [f32; 3]);
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Rgb(pub [f32; 3]);
 
-struct TripleVisitor {
+/// N numbers written `(a, b, …)` or `[a, b, …]` (RON reads fixed arrays only as tuples).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Floats<const N: usize>(pub [f32; N]);
+
+struct FloatsVisitor<const N: usize> {
+    /// Whether one number may stand for all N.
     allow_scalar: bool,
 }
 
-impl<'de> Visitor<'de> for TripleVisitor {
-    type Value = [f32; 3];
+impl<'de, const N: usize> Visitor<'de> for FloatsVisitor<N> {
+    type Value = [f32; N];
 
     fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        if self.allow_scalar { f.write_str("a number or a triple (r, g, b)") } else { f.write_str("a triple (x, y, z)") }
+        if self.allow_scalar {
+            write!(f, "a number or {N} numbers in parentheses")
+        } else {
+            write!(f, "{N} numbers in parentheses")
+        }
     }
 
     fn visit_f64<E: de::Error>(self, v: f64) -> Result<Self::Value, E> {
-        if self.allow_scalar { Ok([v as f32; 3]) } else { Err(E::invalid_type(de::Unexpected::Float(v), &self)) }
+        if self.allow_scalar {
+            Ok([v as f32; N])
+        } else {
+            Err(E::invalid_type(de::Unexpected::Float(v), &self))
+        }
     }
 
     fn visit_i64<E: de::Error>(self, v: i64) -> Result<Self::Value, E> {
@@ -262,25 +281,40 @@ impl<'de> Visitor<'de> for TripleVisitor {
     }
 
     fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Self::Value, A::Error> {
-        let mut out = [0.0; 3];
+        let mut out = [0.0; N];
         for (i, slot) in out.iter_mut().enumerate() {
-            *slot = seq.next_element()?.ok_or_else(|| de::Error::invalid_length(i, &self))?;
+            *slot = seq
+                .next_element()?
+                .ok_or_else(|| de::Error::invalid_length(i, &self))?;
         }
         if seq.next_element::<f32>()?.is_some() {
-            return Err(de::Error::invalid_length(4, &self));
+            return Err(de::Error::invalid_length(N + 1, &self));
         }
         Ok(out)
     }
 }
 
+impl<'de, const N: usize> Deserialize<'de> for Floats<N> {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(FloatsVisitor::<N> {
+            allow_scalar: false,
+        })
+        .map(Floats)
+    }
+}
+
 impl<'de> Deserialize<'de> for V3 {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        d.deserialize_any(TripleVisitor { allow_scalar: false }).map(V3)
+        d.deserialize_any(FloatsVisitor::<3> {
+            allow_scalar: false,
+        })
+        .map(V3)
     }
 }
 
 impl<'de> Deserialize<'de> for Rgb {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        d.deserialize_any(TripleVisitor { allow_scalar: true }).map(Rgb)
+        d.deserialize_any(FloatsVisitor::<3> { allow_scalar: true })
+            .map(Rgb)
     }
 }

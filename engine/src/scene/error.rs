@@ -5,14 +5,37 @@ use std::path::PathBuf;
 /// and column, semantic errors the entity (or material) and field.
 #[derive(Debug, Clone, PartialEq)]
 pub enum SceneError {
-    Io { path: PathBuf, message: String },
-    Parse { path: PathBuf, line: usize, col: usize, message: String },
-    Invalid { path: PathBuf, location: String, field: String, message: String },
+    Io {
+        path: PathBuf,
+        message: String,
+    },
+    Parse {
+        path: PathBuf,
+        line: usize,
+        col: usize,
+        message: String,
+    },
+    Invalid {
+        path: PathBuf,
+        location: String,
+        field: String,
+        message: String,
+    },
 }
 
 impl SceneError {
-    pub(crate) fn invalid(path: &std::path::Path, location: String, field: &str, message: impl Into<String>) -> SceneError {
-        SceneError::Invalid { path: path.to_owned(), location, field: field.to_owned(), message: message.into() }
+    pub(crate) fn invalid(
+        path: &std::path::Path,
+        location: String,
+        field: &str,
+        message: impl Into<String>,
+    ) -> SceneError {
+        SceneError::Invalid {
+            path: path.to_owned(),
+            location,
+            field: field.to_owned(),
+            message: message.into(),
+        }
     }
 }
 
@@ -20,9 +43,23 @@ impl fmt::Display for SceneError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             SceneError::Io { path, message } => write!(f, "{}: {message}", path.display()),
-            SceneError::Parse { path, line, col, message } => write!(f, "{}:{line}:{col}: {message}", path.display()),
-            SceneError::Invalid { path, location, field, message } => {
-                write!(f, "{}: {location}, field `{field}`: {message}", path.display())
+            SceneError::Parse {
+                path,
+                line,
+                col,
+                message,
+            } => write!(f, "{}:{line}:{col}: {message}", path.display()),
+            SceneError::Invalid {
+                path,
+                location,
+                field,
+                message,
+            } => {
+                write!(
+                    f,
+                    "{}: {location}, field `{field}`: {message}",
+                    path.display()
+                )
             }
         }
     }

@@ -1,0 +1,50 @@
+//! The `simulate` pass: animations advanced to the frame's time, t = frame × time_step.
+
+use bevy_ecs::prelude::*;
+use candela_engine::components::{Spin, Transform};
+use candela_engine::frame::{
+    FrameReport, FrameSet, PassInfo, PassTimer, SceneFeatures, SimulationClock,
+};
+use candela_engine::scene::SceneSettings;
+use candela_engine::{Engine, Plugin};
+
+#[derive(Debug, Clone, Copy, Default)]
+pub struct AnimatePlugin;
+
+impl Plugin for AnimatePlugin {
+    fn build(&self, engine: &mut Engine) {
+        engine.add_pass(
+            PassInfo {
+                name: "simulate",
+                stage: FrameSet::Simulate,
+                needed: simulate_needed,
+            },
+            advance_animations,
+        );
+    }
+}
+
+fn simulate_needed(world: &World) -> Result<(), String> {
+    if world.resource::<SceneFeatures>().animated == 0 {
+        Err("nothing is animated".into())
+    } else {
+        Ok(())
+    }
+}
+
+fn advance_animations(
+    clock: Res<SimulationClock>,
+    settings: Res<SceneSettings>,
+    mut spinning: Query<(&Spin, &mut Transform)>,
+    mut report: ResMut<FrameReport>,
+) {
+    let timer = PassTimer::start();
+    // f64 so that late frames keep their sub-millisecond time exactly.
+    let seconds = (clock.frame as f64 * settings.time_step as f64) as f32;
+    let mut animated = 0;
+    for (spin, mut transform) in &mut spinning {
+        transform.rotation = spin.rotation_at(seconds);
+        animated += 1;
+    }
+    report.ran("simulate", timer.ms(), &[("animated", animated)]);
+}

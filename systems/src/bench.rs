@@ -1,0 +1,187 @@
+//! `candela bench raster`: a fixed workload, so the numbers compare with other rasterizers run
+//! the same way on the same machine.
+//!
+//! The camera looks at the mesh's bounding-box centre from direction normalize(0.35, 0.3, 1.0),
+//! up +Y, vertical fov 40°, square image, backed off until all eight bbox corners are inside the
+//! frustum and then 5% further; near = 0.01·diagonal, far = 10·diagonal. One directional light
+//! from normalize(−0.6, 1, 0.5); Blinn-Phong per pixel from interpolated smooth vertex normals
+//! (diffuse 0.8 grey, specular 0.2, shininess 32, ambient 0.05); depth test; no back-face
+//! culling. A frame is timed from the start of the raster pass to the resolved linear film.
+
+use std::path::{Path, PathBuf};
+
+use candela_engine::assets::Assets;
+use candela_engine::components::{
+    Camera, DirectionalLight, Fov, Mesh3d, MeshMaterial, Projection, Tonemap, Transform,
+};
+use candela_engine::material::{BlinnPhong, Material, ShadingFrequency, Surface};
+use candela_engine::math::Aabb;
+use candela_engine::mesh::{Mesh, load_mesh_file};
+use candela_engine::scene::SceneSettings;
+use glam::Vec3;
+
+#[derive(Clone, Debug)]
+pub struct RasterBench {
+    pub mesh: PathBuf,
+    pub res: u32,
+    pub msaa: u32,
+    pub threads: usize,
+    pub frames: usize,
+}
+
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct RasterBenchResult {
+    pub mesh: String,
+    pub triangles: usize,
+    pub res: u32,
+    pub msaa: u32,
+    pub threads: usize,
+    pub frame_ms_min: f64,
+    pub frame_ms_median: f64,
+    pub frame_ms_max: f64,
+    pub mtris_per_s: f64,
+}
+
+/// The benchmark camera: a placement and (near, far) for a mesh's bounds.
+pub fn bench_camera(bounds: &Aabb, fov_y: f32) -> (Transform, f32, f32) {
+    let centre = bounds.center();
+    let back = Vec3::new(0.35, 0.3, 1.0).normalize();
+    let placement = Transform::try_look_at(centre + back, centre, Vec3::Y)
+        .expect("the direction is not vertical");
+    let right = placement.rotation * Vec3::X;
+    let up = placement.rotation * Vec3::Y;
+    let tan = (0.5 * fov_y).tan();
+    // A corner c is inside when its lateral offsets fit within depth·tan(fov/2), with depth
+    // = d − (c − centre)·back at camera distance d: solve for the smallest d per corner.
+    let distance = bounds
+        .corners()
+        .iter()
+        .map(|&c| {
+            let v = c - centre;
+            v.dot(back) + v.dot(right).abs().max(v.dot(up).abs()) / tan
+        })
+        .fold(0.0f32, f32::max)
+        * 1.05;
+    let diagonal = bounds.diagonal();
+    let eye = centre + back * distance;
+    let placement = Transform::try_look_at(eye, centre, Vec3::Y).expect("eye differs from centre");
+    (placement, 0.01 * diagonal, 10.0 * diagonal)
+}
+
+pub fn run_raster_bench(config: &RasterBench) -> Result<RasterBenchResult, String> {
+    let mesh = load_mesh_file(&config.mesh).map_err(|e| e.to_string())?;
+    let triangles = mesh.triangles().len();
+    let bounds = mesh.aabb();
+    let mut engine = crate::default_engine();
+    engine
+        .set_threads(config.threads)
+        .map_err(|e| e.to_string())?;
+    let fov = 40f32.to_radians();
+    let (placement, near, far) = bench_camera(&bounds, fov);
+    let world = engine.world_mut();
+    world.insert_resource(SceneSettings {
+        time_step: 1.0 / 60.0,
+        ambient: Vec3::splat(0.05),
+    });
+    let mesh_handle = world.resource_mut::<Assets<Mesh>>().add(mesh);
+    let material = world.resource_mut::<Assets<Material>>().add(Material {
+        surface: Surface::BlinnPhong(BlinnPhong {
+            diffuse: Vec3::splat(0.8),
+            specular: Vec3::splat(0.2),
+            shininess: 32.0,
+        }),
+        emission: Vec3::ZERO,
+        two_sided: true,
+        shading: ShadingFrequency::Phong,
+    });
+    world.spawn((
+        Transform::IDENTITY,
+        Mesh3d(mesh_handle),
+        MeshMaterial(material),
+    ));
+    world.spawn((
+        placement,
+        Camera {
+            projection: Projection::Perspective {
+                fov: Fov::Vertical(fov),
+                near,
+                far,
+            },
+            width: config.res,
+            height: config.res,
+            exposure: 0.0,
+            tonemap: Tonemap::Aces,
+            msaa: config.msaa,
+        },
+    ));
+    let towards_light = Vec3::new(-0.6, 1.0, 0.5).normalize();
+    let light = Transform::try_look_at(Vec3::ZERO, -towards_light, Vec3::Y).expect("not vertical");
+    world.spawn((
+        light,
+        DirectionalLight {
+            irradiance: Vec3::splat(3.0),
+            shadows: false,
+        },
+    ));
+
+    // One warm-up frame, then the timed ones.
+    engine.run_frame();
+    let mut times: Vec<f64> = (0..config.frames.max(1))
+        .map(|_| {
+            engine
+                .run_frame()
+                .pass("raster")
+                .and_then(|p| p.ms)
+                .ok_or("the raster pass did not run")
+        })
+        .collect::<Result<_, _>>()?;
+    times.sort_by(f64::total_cmp);
+    let median = times[times.len() / 2];
+    Ok(RasterBenchResult {
+        mesh: display_name(&config.mesh),
+        triangles,
+        res: config.res,
+        msaa: config.msaa,
+        threads: engine
+            .world()
+            .resource::<candela_engine::backend::CpuBackend>()
+            .threads(),
+        frame_ms_min: times[0],
+        frame_ms_median: median,
+        frame_ms_max: times[times.len() - 1],
+        mtris_per_s: triangles as f64 / (median * 1e-3) / 1e6,
+    })
+}
+
+fn display_name(path: &Path) -> String {
+    path.file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| path.display().to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use candela_engine::math::{Frustum, perspective_reversed_z};
+
+    #[test]
+    fn bench_camera_sees_every_corner_with_margin() {
+        let b = Aabb {
+            min: Vec3::new(-0.1, 0.03, -0.06),
+            max: Vec3::new(0.06, 0.19, 0.06),
+        };
+        let fov = 40f32.to_radians();
+        let (t, near, far) = bench_camera(&b, fov);
+        let frustum = Frustum::from_clip_from_world(
+            &(perspective_reversed_z(fov, 1.0, near, far) * t.to_matrix().inverse()),
+        );
+        assert!(b.corners().iter().all(|&c| frustum.contains_point(c)));
+        // Without the 5% the closest corner touches the frustum; 2% closer must lose a corner.
+        let eye = b.center() + (t.translation - b.center()) * (0.98 / 1.05);
+        let closer = Transform::try_look_at(eye, b.center(), Vec3::Y).unwrap();
+        let frustum = Frustum::from_clip_from_world(
+            &(perspective_reversed_z(fov, 1.0, near, far) * closer.to_matrix().inverse()),
+        );
+        assert!(!b.corners().iter().all(|&c| frustum.contains_point(c)));
+    }
+}

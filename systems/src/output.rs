@@ -1,0 +1,129 @@
+//! The `output` pass: each requested camera film written to disk, one file per frame. A failed
+//! write is recorded (never a panic) and the frame goes on; the caller reads `OutputErrors`.
+
+use std::path::PathBuf;
+
+use bevy_ecs::prelude::*;
+use candela_engine::components::{Camera, CameraFilm};
+use candela_engine::frame::{FrameReport, FrameSet, PassInfo, PassTimer, SimulationClock};
+use candela_engine::image::write_image;
+use candela_engine::{Engine, Plugin};
+
+#[derive(Debug, Clone, Copy, Default)]
+pub struct OutputPlugin;
+
+impl Plugin for OutputPlugin {
+    fn build(&self, engine: &mut Engine) {
+        engine.world_mut().init_resource::<OutputTargets>();
+        engine.world_mut().init_resource::<OutputErrors>();
+        engine.add_pass(
+            PassInfo {
+                name: "output",
+                stage: FrameSet::Output,
+                needed: output_needed,
+            },
+            write_outputs,
+        );
+    }
+}
+
+/// Which camera's film goes where. `pattern` may hold `{}` or `{:0N}` for the frame index.
+#[derive(Resource, Clone, Debug, Default)]
+pub struct OutputTargets(pub Vec<OutputTarget>);
+
+#[derive(Clone, Debug)]
+pub struct OutputTarget {
+    pub camera: Entity,
+    pub pattern: String,
+}
+
+/// Writes that failed, in order.
+#[derive(Resource, Clone, Debug, Default)]
+pub struct OutputErrors(pub Vec<String>);
+
+fn output_needed(world: &World) -> Result<(), String> {
+    if world.resource::<OutputTargets>().0.is_empty() {
+        Err("no output file requested (films stay in memory)".into())
+    } else {
+        Ok(())
+    }
+}
+
+/// Whether a pattern names the frame index.
+pub fn has_frame_placeholder(pattern: &str) -> bool {
+    frame_path(pattern, 0).is_ok_and(|p| p.to_string_lossy() != pattern)
+}
+
+/// Substitutes the frame index into `{}` or `{:0N}` (zero-padded to N digits).
+pub fn frame_path(pattern: &str, frame: u64) -> Result<PathBuf, String> {
+    let Some(open) = pattern.find('{') else {
+        return Ok(PathBuf::from(pattern));
+    };
+    let close = pattern[open..]
+        .find('}')
+        .map(|c| open + c)
+        .ok_or_else(|| format!("'{pattern}': unclosed '{{'"))?;
+    let spec = &pattern[open + 1..close];
+    let index = match spec {
+        "" => frame.to_string(),
+        _ => {
+            let width = spec
+                .strip_prefix(":0")
+                .and_then(|w| w.parse::<usize>().ok())
+                .ok_or_else(|| {
+                    format!("'{pattern}': the placeholder must be {{}} or {{:0N}}, got {{{spec}}}")
+                })?;
+            format!("{frame:0width$}")
+        }
+    };
+    Ok(PathBuf::from(format!(
+        "{}{}{}",
+        &pattern[..open],
+        index,
+        &pattern[close + 1..]
+    )))
+}
+
+fn write_outputs(
+    targets: Res<OutputTargets>,
+    clock: Res<SimulationClock>,
+    films: Query<(&Camera, &CameraFilm)>,
+    mut errors: ResMut<OutputErrors>,
+    mut report: ResMut<FrameReport>,
+) {
+    let timer = PassTimer::start();
+    let mut written = 0;
+    for target in &targets.0 {
+        let result = frame_path(&target.pattern, clock.frame).and_then(|path| {
+            let (camera, film) = films
+                .get(target.camera)
+                .map_err(|_| format!("{}: the camera entity is gone", target.pattern))?;
+            write_image(&film.0, &path, camera.exposure, camera.tonemap).map_err(|e| e.to_string())
+        });
+        match result {
+            Ok(()) => written += 1,
+            Err(e) => errors.0.push(e),
+        }
+    }
+    report.ran("output", timer.ms(), &[("images_written", written)]);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frame_patterns_substitute_the_index() {
+        assert_eq!(
+            frame_path("out/frame_{:04}.png", 7).unwrap(),
+            PathBuf::from("out/frame_0007.png")
+        );
+        assert_eq!(frame_path("f{}.exr", 12).unwrap(), PathBuf::from("f12.exr"));
+        assert_eq!(
+            frame_path("plain.png", 3).unwrap(),
+            PathBuf::from("plain.png")
+        );
+        assert!(frame_path("bad{x}.png", 0).is_err());
+        assert!(has_frame_placeholder("a_{:03}.png") && !has_frame_placeholder("a.png"));
+    }
+}

@@ -1,0 +1,195 @@
+//! Rasterizing one screen tile: coverage per sample with the fill rule, reversed-Z depth test
+//! per sample, shading once per pixel and triangle (MSAA), then the box-filter resolve. A tile's
+//! samples live in a small buffer that stays in cache, as on a tiled GPU.
+
+use candela_engine::material::{Material, ShadingFrequency};
+use glam::Vec3;
+
+use super::assemble::{Chunk, Tri};
+use super::shade::Lighting;
+use super::vertex::VertexOut;
+use super::{TILE, View};
+use crate::raster::edge::{Edges, SUBPIXEL};
+
+/// Per-thread sample storage, reused across tiles.
+#[derive(Debug, Default)]
+pub struct TileScratch {
+    color: Vec<Vec3>,
+    depth: Vec<f32>,
+}
+
+#[derive(Debug, Default, Clone, Copy)]
+pub struct TileStats {
+    /// Pixels shaded (one per pixel and triangle with a visible sample).
+    pub fragments: u64,
+    /// Samples that passed the depth test.
+    pub samples: u64,
+}
+
+pub struct TileContext<'a> {
+    pub view: &'a View,
+    pub chunks: &'a [Chunk],
+    pub vertices: &'a [VertexOut],
+    pub materials: &'a [Material],
+    pub lighting: &'a Lighting,
+    /// Per sample, its offset from the pixel centre in fixed-point units.
+    pub sample_offsets: Vec<[i64; 2]>,
+}
+
+impl TileContext<'_> {
+    /// Renders tile (tx, ty) and returns its resolved pixels, row-major over the tile's extent.
+    pub fn render(
+        &self,
+        tile_index: usize,
+        origin: [i32; 2],
+        size: [i32; 2],
+        scratch: &mut TileScratch,
+    ) -> (Vec<Vec3>, TileStats) {
+        let samples = self.sample_offsets.len();
+        let n = TILE * TILE * samples;
+        scratch.color.clear();
+        scratch.color.resize(n, Vec3::ZERO);
+        scratch.depth.clear();
+        scratch.depth.resize(n, 0.0); // Reversed Z: 0 is the far plane.
+        let mut stats = TileStats::default();
+        for chunk in self.chunks {
+            for &t in &chunk.bins[tile_index] {
+                self.draw(
+                    chunk,
+                    &chunk.tris[t as usize],
+                    origin,
+                    size,
+                    scratch,
+                    &mut stats,
+                );
+            }
+        }
+        let mut pixels = Vec::with_capacity((size[0] * size[1]) as usize);
+        let inv = 1.0 / samples as f32;
+        for y in 0..size[1] as usize {
+            for x in 0..size[0] as usize {
+                let base = (y * TILE + x) * samples;
+                let sum: Vec3 = scratch.color[base..base + samples].iter().copied().sum();
+                pixels.push(sum * inv);
+            }
+        }
+        (pixels, stats)
+    }
+
+    fn draw(
+        &self,
+        chunk: &Chunk,
+        tri: &Tri,
+        origin: [i32; 2],
+        size: [i32; 2],
+        scratch: &mut TileScratch,
+        stats: &mut TileStats,
+    ) {
+        let v = [0, 1, 2].map(|i| [tri.x[i] as i64, tri.y[i] as i64]);
+        let Some(edges) = Edges::new(v) else { return };
+        let x0 = tri.bbox[0].max(origin[0]);
+        let y0 = tri.bbox[1].max(origin[1]);
+        let x1 = tri.bbox[2].min(origin[0] + size[0] - 1);
+        let y1 = tri.bbox[3].min(origin[1] + size[1] - 1);
+        if x0 > x1 || y0 > y1 {
+            return;
+        }
+        let samples = self.sample_offsets.len();
+        // Per sample, the edge values' offsets from the pixel centre's.
+        let mut sample_delta = [[0i64; 3]; 16];
+        for (s, o) in self.sample_offsets.iter().enumerate() {
+            for i in 0..3 {
+                sample_delta[s][i] = edges.dx[i] * o[0] + edges.dy[i] * o[1];
+            }
+        }
+        let inv_area = 1.0 / edges.area as f32;
+        let dz1 = (tri.z[1] - tri.z[0]) * inv_area;
+        let dz2 = (tri.z[2] - tri.z[0]) * inv_area;
+        let material = &self.materials[tri.material as usize];
+        let half = SUBPIXEL / 2;
+        let step = [0, 1, 2].map(|i| edges.dx[i] * SUBPIXEL);
+        let mut row = edges.biased_at(x0 as i64 * SUBPIXEL + half, y0 as i64 * SUBPIXEL + half);
+        for py in y0..=y1 {
+            let mut centre = row;
+            for px in x0..=x1 {
+                let mut visible = 0u32;
+                let mut shade_at = None;
+                for s in 0..samples {
+                    let e = [0, 1, 2].map(|i| centre[i] + sample_delta[s][i]);
+                    if e[0] < 0 || e[1] < 0 || e[2] < 0 {
+                        continue;
+                    }
+                    let (e1, e2) = ((e[1] - edges.bias[1]) as f32, (e[2] - edges.bias[2]) as f32);
+                    let z = tri.z[0] + dz1 * e1 + dz2 * e2;
+                    let k = (((py - origin[1]) as usize * TILE) + (px - origin[0]) as usize)
+                        * samples
+                        + s;
+                    if z > scratch.depth[k] {
+                        scratch.depth[k] = z;
+                        visible |= 1 << s;
+                        shade_at.get_or_insert(e);
+                    }
+                }
+                if visible != 0 {
+                    // Shade at the pixel centre when the triangle covers it, else at its first
+                    // visible sample, so attributes are never extrapolated outside the triangle.
+                    let at = if centre.iter().all(|&e| e >= 0) {
+                        centre
+                    } else {
+                        shade_at.expect("some sample visible")
+                    };
+                    let color = self.shade(chunk, tri, material, at, &edges);
+                    let base =
+                        (((py - origin[1]) as usize * TILE) + (px - origin[0]) as usize) * samples;
+                    for s in 0..samples {
+                        if visible & (1 << s) != 0 {
+                            scratch.color[base + s] = color;
+                        }
+                    }
+                    stats.fragments += 1;
+                    stats.samples += visible.count_ones() as u64;
+                }
+                for i in 0..3 {
+                    centre[i] += step[i];
+                }
+            }
+            for i in 0..3 {
+                row[i] += edges.dy[i] * SUBPIXEL;
+            }
+        }
+    }
+
+    /// Perspective-correct interpolation at biased edge values `e`, then lighting.
+    fn shade(
+        &self,
+        chunk: &Chunk,
+        tri: &Tri,
+        material: &Material,
+        e: [i64; 3],
+        edges: &Edges,
+    ) -> Vec3 {
+        if material.shading == ShadingFrequency::Flat {
+            return tri.flat;
+        }
+        // Screen-space barycentrics λᵢ = Eᵢ/area are affine in screen space; attributes are
+        // affine in 1/w-weighted form: a = Σ λᵢ aᵢ/wᵢ / Σ λᵢ/wᵢ.
+        let mut b = [0.0f32; 3];
+        let mut sum = 0.0;
+        for i in 0..3 {
+            b[i] = (e[i] - edges.bias[i]) as f32 * tri.inv_w[i];
+            sum += b[i];
+        }
+        let b = b.map(|x| x / sum);
+        let vs = tri.v.map(|i| chunk.vertex(self.vertices, i));
+        if material.shading == ShadingFrequency::Gouraud {
+            return vs[0].color * b[0] + vs[1].color * b[1] + vs[2].color * b[2];
+        }
+        let p = vs[0].world * b[0] + vs[1].world * b[1] + vs[2].world * b[2];
+        let mut n =
+            (vs[0].normal * b[0] + vs[1].normal * b[1] + vs[2].normal * b[2]).normalize_or_zero();
+        if tri.back_facing {
+            n = -n;
+        }
+        self.lighting.radiance(material, p, n, self.view.eye)
+    }
+}

@@ -1,0 +1,98 @@
+//! The vertex stage: model → world → clip space, world-space normals, and per-vertex lighting
+//! for Gouraud materials.
+
+use candela_engine::material::ShadingFrequency;
+use glam::{Mat3, Vec2, Vec3, Vec4};
+use rayon::prelude::*;
+
+use super::{Draw, View};
+use crate::raster::clip::ClipVertex;
+use crate::raster::cpu::shade::Lighting;
+use candela_engine::material::Material;
+
+/// A transformed vertex: everything the later stages interpolate.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct VertexOut {
+    pub clip: Vec4,
+    pub world: Vec3,
+    pub normal: Vec3,
+    pub uv: Vec2,
+    /// Lit colour (Gouraud materials only; zero otherwise).
+    pub color: Vec3,
+}
+
+impl ClipVertex for VertexOut {
+    fn clip(&self) -> Vec4 {
+        self.clip
+    }
+
+    /// Clip-space attributes are affine in the original triangle, so lerping them before the
+    /// divide is exact.
+    fn lerp(&self, o: &Self, t: f32) -> Self {
+        VertexOut {
+            clip: self.clip.lerp(o.clip, t),
+            world: self.world.lerp(o.world, t),
+            normal: self.normal.lerp(o.normal, t),
+            uv: self.uv.lerp(o.uv, t),
+            color: self.color.lerp(o.color, t),
+        }
+    }
+}
+
+const VERTEX_BATCH: usize = 4096;
+
+/// Transforms every draw's vertices into one array; `offsets[d]` is draw d's first vertex.
+pub fn transform_vertices(
+    view: &View,
+    draws: &[Draw],
+    materials: &[Material],
+    lighting: &Lighting,
+) -> (Vec<VertexOut>, Vec<u32>) {
+    let mut offsets = Vec::with_capacity(draws.len());
+    let mut total = 0usize;
+    for d in draws {
+        offsets.push(u32::try_from(total).expect("fewer than 2^31 vertices per frame"));
+        total += d.mesh.positions().len();
+    }
+    let mut out = vec![VertexOut::default(); total];
+    let mut slices = Vec::with_capacity(draws.len());
+    let mut rest = out.as_mut_slice();
+    for d in draws {
+        let (head, tail) = rest.split_at_mut(d.mesh.positions().len());
+        slices.push((d, head));
+        rest = tail;
+    }
+    slices.into_par_iter().for_each(|(draw, slice)| {
+        let m = draw.world_from_local;
+        // Normals transform by the inverse transpose so they stay perpendicular under
+        // non-uniform scale.
+        let normal_matrix = Mat3::from_mat4(m).inverse().transpose();
+        let material = &materials[draw.material as usize];
+        let gouraud = material.shading == ShadingFrequency::Gouraud;
+        let mesh = draw.mesh;
+        slice
+            .par_chunks_mut(VERTEX_BATCH)
+            .enumerate()
+            .for_each(|(batch, chunk)| {
+                let first = batch * VERTEX_BATCH;
+                for (k, v) in chunk.iter_mut().enumerate() {
+                    let i = first + k;
+                    let world = m.transform_point3(mesh.positions()[i]);
+                    let normal = (normal_matrix * mesh.normals()[i]).normalize_or_zero();
+                    let color = if gouraud {
+                        lighting.radiance(material, world, normal, view.eye)
+                    } else {
+                        Vec3::ZERO
+                    };
+                    *v = VertexOut {
+                        clip: view.clip_from_world * world.extend(1.0),
+                        world,
+                        normal,
+                        uv: mesh.uvs()[i],
+                        color,
+                    };
+                }
+            });
+    });
+    (out, offsets)
+}

@@ -1,0 +1,69 @@
+//! The `propagate` pass: local transforms composed down the hierarchy into `GlobalTransform`,
+//! then each mesh's local bounds carried into world space.
+
+use bevy_ecs::prelude::*;
+use candela_engine::assets::Assets;
+use candela_engine::components::{
+    ChildOf, Children, GlobalTransform, Mesh3d, Transform, WorldAabb,
+};
+use candela_engine::frame::{FrameReport, FrameSet, PassInfo, PassTimer};
+use candela_engine::mesh::Mesh;
+use candela_engine::{Engine, Plugin};
+use glam::Mat4;
+
+#[derive(Debug, Clone, Copy, Default)]
+pub struct TransformPlugin;
+
+impl Plugin for TransformPlugin {
+    fn build(&self, engine: &mut Engine) {
+        engine.add_pass(
+            PassInfo {
+                name: "propagate",
+                stage: FrameSet::Propagate,
+                needed: |_| Ok(()),
+            },
+            (propagate_transforms, update_world_aabbs).chain(),
+        );
+    }
+}
+
+/// Depth-first from every root; an explicit stack, so deep hierarchies cannot overflow.
+pub fn propagate_transforms(
+    roots: Query<Entity, (With<Transform>, Without<ChildOf>)>,
+    children: Query<&Children>,
+    locals: Query<&Transform>,
+    mut globals: Query<&mut GlobalTransform>,
+    mut report: ResMut<FrameReport>,
+) {
+    let timer = PassTimer::start();
+    let mut stack: Vec<(Entity, Mat4)> = roots.iter().map(|e| (e, Mat4::IDENTITY)).collect();
+    let mut updated = 0;
+    while let Some((entity, parent)) = stack.pop() {
+        let Ok(local) = locals.get(entity) else {
+            continue;
+        };
+        let world = parent * local.to_matrix();
+        if let Ok(mut global) = globals.get_mut(entity) {
+            global.0 = world;
+            updated += 1;
+        }
+        if let Ok(kids) = children.get(entity) {
+            stack.extend(kids.iter().map(|child| (child, world)));
+        }
+    }
+    report.ran("propagate", timer.ms(), &[("transforms", updated)]);
+}
+
+pub fn update_world_aabbs(
+    meshes: Res<Assets<Mesh>>,
+    mut bounded: Query<(&Mesh3d, &GlobalTransform, &mut WorldAabb)>,
+    mut report: ResMut<FrameReport>,
+) {
+    let timer = PassTimer::start();
+    let mut count = 0;
+    for (mesh, global, mut aabb) in &mut bounded {
+        aabb.0 = meshes.get(mesh.0).aabb().transformed(&global.0);
+        count += 1;
+    }
+    report.ran("propagate", timer.ms(), &[("world_aabbs", count)]);
+}
