@@ -38,15 +38,7 @@ impl<T> std::hash::Hash for Handle<T> {
 }
 impl<T> fmt::Debug for Handle<T> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "Handle<{}>({})",
-            std::any::type_name::<T>()
-                .rsplit("::")
-                .next()
-                .unwrap_or("?"),
-            self.index
-        )
+        write!(f, "Handle<{}>({})", std::any::type_name::<T>().rsplit("::").next().unwrap_or("?"), self.index)
     }
 }
 
@@ -66,10 +58,7 @@ impl<T: Send + Sync + 'static> Assets<T> {
     pub fn add(&mut self, item: T) -> Handle<T> {
         let index = u32::try_from(self.items.len()).expect("fewer than 2^32 assets");
         self.items.push(item);
-        Handle {
-            index,
-            marker: PhantomData,
-        }
+        Handle { index, marker: PhantomData }
     }
 
     pub fn get(&self, handle: Handle<T>) -> &T {
@@ -85,14 +74,6 @@ impl<T: Send + Sync + 'static> Assets<T> {
     }
 
     pub fn iter(&self) -> impl Iterator<Item = (Handle<T>, &T)> {
-        self.items.iter().enumerate().map(|(i, item)| {
-            (
-                Handle {
-                    index: i as u32,
-                    marker: PhantomData,
-                },
-                item,
-            )
-        })
+        self.items.iter().enumerate().map(|(i, item)| (Handle { index: i as u32, marker: PhantomData }, item))
     }
 }

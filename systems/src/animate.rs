@@ -2,9 +2,7 @@
 
 use bevy_ecs::prelude::*;
 use candela_engine::components::{Spin, Transform};
-use candela_engine::frame::{
-    FrameReport, FrameSet, PassInfo, PassTimer, SceneFeatures, SimulationClock,
-};
+use candela_engine::frame::{FrameReport, FrameSet, PassInfo, PassTimer, SceneFeatures, SimulationClock};
 use candela_engine::scene::SceneSettings;
 use candela_engine::{Engine, Plugin};
 
@@ -14,22 +12,14 @@ pub struct AnimatePlugin;
 impl Plugin for AnimatePlugin {
     fn build(&self, engine: &mut Engine) {
         engine.add_pass(
-            PassInfo {
-                name: "simulate",
-                stage: FrameSet::Simulate,
-                needed: simulate_needed,
-            },
+            PassInfo { name: "simulate", stage: FrameSet::Simulate, needed: simulate_needed },
             advance_animations,
         );
     }
 }
 
 fn simulate_needed(world: &World) -> Result<(), String> {
-    if world.resource::<SceneFeatures>().animated == 0 {
-        Err("nothing is animated".into())
-    } else {
-        Ok(())
-    }
+    if world.resource::<SceneFeatures>().animated == 0 { Err("nothing is animated".into()) } else { Ok(()) }
 }
 
 fn advance_animations(

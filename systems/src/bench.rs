@@ -11,9 +11,7 @@
 use std::path::{Path, PathBuf};
 
 use candela_engine::assets::Assets;
-use candela_engine::components::{
-    Camera, DirectionalLight, Fov, Mesh3d, MeshMaterial, Projection, Tonemap, Transform,
-};
+use candela_engine::components::{Camera, DirectionalLight, Fov, Mesh3d, MeshMaterial, Projection, Tonemap, Transform};
 use candela_engine::material::{BlinnPhong, Material, ShadingFrequency, Surface};
 use candela_engine::math::Aabb;
 use candela_engine::mesh::{Mesh, load_mesh_file};
@@ -46,8 +44,7 @@ pub struct RasterBenchResult {
 pub fn bench_camera(bounds: &Aabb, fov_y: f32) -> (Transform, f32, f32) {
     let centre = bounds.center();
     let back = Vec3::new(0.35, 0.3, 1.0).normalize();
-    let placement = Transform::try_look_at(centre + back, centre, Vec3::Y)
-        .expect("the direction is not vertical");
+    let placement = Transform::try_look_at(centre + back, centre, Vec3::Y).expect("the direction is not vertical");
     let right = placement.rotation * Vec3::X;
     let up = placement.rotation * Vec3::Y;
     let tan = (0.5 * fov_y).tan();
@@ -73,16 +70,11 @@ pub fn run_raster_bench(config: &RasterBench) -> Result<RasterBenchResult, Strin
     let triangles = mesh.triangles().len();
     let bounds = mesh.aabb();
     let mut engine = crate::default_engine();
-    engine
-        .set_threads(config.threads)
-        .map_err(|e| e.to_string())?;
+    engine.set_threads(config.threads).map_err(|e| e.to_string())?;
     let fov = 40f32.to_radians();
     let (placement, near, far) = bench_camera(&bounds, fov);
     let world = engine.world_mut();
-    world.insert_resource(SceneSettings {
-        time_step: 1.0 / 60.0,
-        ambient: Vec3::splat(0.05),
-    });
+    world.insert_resource(SceneSettings { time_step: 1.0 / 60.0, ambient: Vec3::splat(0.05) });
     let mesh_handle = world.resource_mut::<Assets<Mesh>>().add(mesh);
     let material = world.resource_mut::<Assets<Material>>().add(Material {
         surface: Surface::BlinnPhong(BlinnPhong {
@@ -94,19 +86,11 @@ pub fn run_raster_bench(config: &RasterBench) -> Result<RasterBenchResult, Strin
         two_sided: true,
         shading: ShadingFrequency::Phong,
     });
-    world.spawn((
-        Transform::IDENTITY,
-        Mesh3d(mesh_handle),
-        MeshMaterial(material),
-    ));
+    world.spawn((Transform::IDENTITY, Mesh3d(mesh_handle), MeshMaterial(material)));
     world.spawn((
         placement,
         Camera {
-            projection: Projection::Perspective {
-                fov: Fov::Vertical(fov),
-                near,
-                far,
-            },
+            projection: Projection::Perspective { fov: Fov::Vertical(fov), near, far },
             width: config.res,
             height: config.res,
             exposure: 0.0,
@@ -116,24 +100,12 @@ pub fn run_raster_bench(config: &RasterBench) -> Result<RasterBenchResult, Strin
     ));
     let towards_light = Vec3::new(-0.6, 1.0, 0.5).normalize();
     let light = Transform::try_look_at(Vec3::ZERO, -towards_light, Vec3::Y).expect("not vertical");
-    world.spawn((
-        light,
-        DirectionalLight {
-            irradiance: Vec3::splat(3.0),
-            shadows: false,
-        },
-    ));
+    world.spawn((light, DirectionalLight { irradiance: Vec3::splat(3.0), shadows: false }));
 
     // One warm-up frame, then the timed ones.
     engine.run_frame();
     let mut times: Vec<f64> = (0..config.frames.max(1))
-        .map(|_| {
-            engine
-                .run_frame()
-                .pass("raster")
-                .and_then(|p| p.ms)
-                .ok_or("the raster pass did not run")
-        })
+        .map(|_| engine.run_frame().pass("raster").and_then(|p| p.ms).ok_or("the raster pass did not run"))
         .collect::<Result<_, _>>()?;
     times.sort_by(f64::total_cmp);
     let median = times[times.len() / 2];
@@ -142,10 +114,7 @@ pub fn run_raster_bench(config: &RasterBench) -> Result<RasterBenchResult, Strin
         triangles,
         res: config.res,
         msaa: config.msaa,
-        threads: engine
-            .world()
-            .resource::<candela_engine::backend::CpuBackend>()
-            .threads(),
+        threads: engine.world().resource::<candela_engine::backend::CpuBackend>().threads(),
         frame_ms_min: times[0],
         frame_ms_median: median,
         frame_ms_max: times[times.len() - 1],
@@ -154,9 +123,7 @@ pub fn run_raster_bench(config: &RasterBench) -> Result<RasterBenchResult, Strin
 }
 
 fn display_name(path: &Path) -> String {
-    path.file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| path.display().to_string())
+    path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| path.display().to_string())
 }
 
 #[cfg(test)]
@@ -166,15 +133,11 @@ mod tests {
 
     #[test]
     fn bench_camera_sees_every_corner_with_margin() {
-        let b = Aabb {
-            min: Vec3::new(-0.1, 0.03, -0.06),
-            max: Vec3::new(0.06, 0.19, 0.06),
-        };
+        let b = Aabb { min: Vec3::new(-0.1, 0.03, -0.06), max: Vec3::new(0.06, 0.19, 0.06) };
         let fov = 40f32.to_radians();
         let (t, near, far) = bench_camera(&b, fov);
-        let frustum = Frustum::from_clip_from_world(
-            &(perspective_reversed_z(fov, 1.0, near, far) * t.to_matrix().inverse()),
-        );
+        let frustum =
+            Frustum::from_clip_from_world(&(perspective_reversed_z(fov, 1.0, near, far) * t.to_matrix().inverse()));
         assert!(b.corners().iter().all(|&c| frustum.contains_point(c)));
         // Without the 5% the closest corner touches the frustum; 2% closer must lose a corner.
         let eye = b.center() + (t.translation - b.center()) * (0.98 / 1.05);

@@ -16,14 +16,7 @@ impl Plugin for OutputPlugin {
     fn build(&self, engine: &mut Engine) {
         engine.world_mut().init_resource::<OutputTargets>();
         engine.world_mut().init_resource::<OutputErrors>();
-        engine.add_pass(
-            PassInfo {
-                name: "output",
-                stage: FrameSet::Output,
-                needed: output_needed,
-            },
-            write_outputs,
-        );
+        engine.add_pass(PassInfo { name: "output", stage: FrameSet::Output, needed: output_needed }, write_outputs);
     }
 }
 
@@ -59,10 +52,7 @@ pub fn frame_path(pattern: &str, frame: u64) -> Result<PathBuf, String> {
     let Some(open) = pattern.find('{') else {
         return Ok(PathBuf::from(pattern));
     };
-    let close = pattern[open..]
-        .find('}')
-        .map(|c| open + c)
-        .ok_or_else(|| format!("'{pattern}': unclosed '{{'"))?;
+    let close = pattern[open..].find('}').map(|c| open + c).ok_or_else(|| format!("'{pattern}': unclosed '{{'"))?;
     let spec = &pattern[open + 1..close];
     let index = match spec {
         "" => frame.to_string(),
@@ -70,18 +60,11 @@ pub fn frame_path(pattern: &str, frame: u64) -> Result<PathBuf, String> {
             let width = spec
                 .strip_prefix(":0")
                 .and_then(|w| w.parse::<usize>().ok())
-                .ok_or_else(|| {
-                    format!("'{pattern}': the placeholder must be {{}} or {{:0N}}, got {{{spec}}}")
-                })?;
+                .ok_or_else(|| format!("'{pattern}': the placeholder must be {{}} or {{:0N}}, got {{{spec}}}"))?;
             format!("{frame:0width$}")
         }
     };
-    Ok(PathBuf::from(format!(
-        "{}{}{}",
-        &pattern[..open],
-        index,
-        &pattern[close + 1..]
-    )))
+    Ok(PathBuf::from(format!("{}{}{}", &pattern[..open], index, &pattern[close + 1..])))
 }
 
 fn write_outputs(
@@ -95,9 +78,8 @@ fn write_outputs(
     let mut written = 0;
     for target in &targets.0 {
         let result = frame_path(&target.pattern, clock.frame).and_then(|path| {
-            let (camera, film) = films
-                .get(target.camera)
-                .map_err(|_| format!("{}: the camera entity is gone", target.pattern))?;
+            let (camera, film) =
+                films.get(target.camera).map_err(|_| format!("{}: the camera entity is gone", target.pattern))?;
             write_image(&film.0, &path, camera.exposure, camera.tonemap).map_err(|e| e.to_string())
         });
         match result {
@@ -114,15 +96,9 @@ mod tests {
 
     #[test]
     fn frame_patterns_substitute_the_index() {
-        assert_eq!(
-            frame_path("out/frame_{:04}.png", 7).unwrap(),
-            PathBuf::from("out/frame_0007.png")
-        );
+        assert_eq!(frame_path("out/frame_{:04}.png", 7).unwrap(), PathBuf::from("out/frame_0007.png"));
         assert_eq!(frame_path("f{}.exr", 12).unwrap(), PathBuf::from("f12.exr"));
-        assert_eq!(
-            frame_path("plain.png", 3).unwrap(),
-            PathBuf::from("plain.png")
-        );
+        assert_eq!(frame_path("plain.png", 3).unwrap(), PathBuf::from("plain.png"));
         assert!(frame_path("bad{x}.png", 0).is_err());
         assert!(has_frame_placeholder("a_{:03}.png") && !has_frame_placeholder("a.png"));
     }

@@ -3,9 +3,7 @@
 
 use bevy_ecs::prelude::*;
 use candela_engine::assets::Assets;
-use candela_engine::components::{
-    ChildOf, Children, GlobalTransform, Mesh3d, Transform, WorldAabb,
-};
+use candela_engine::components::{ChildOf, Children, GlobalTransform, Mesh3d, Transform, WorldAabb};
 use candela_engine::frame::{FrameReport, FrameSet, PassInfo, PassTimer};
 use candela_engine::mesh::Mesh;
 use candela_engine::{Engine, Plugin};
@@ -17,11 +15,7 @@ pub struct TransformPlugin;
 impl Plugin for TransformPlugin {
     fn build(&self, engine: &mut Engine) {
         engine.add_pass(
-            PassInfo {
-                name: "propagate",
-                stage: FrameSet::Propagate,
-                needed: |_| Ok(()),
-            },
+            PassInfo { name: "propagate", stage: FrameSet::Propagate, needed: |_| Ok(()) },
             (propagate_transforms, update_world_aabbs).chain(),
         );
     }

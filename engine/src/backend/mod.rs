@@ -13,12 +13,8 @@ pub struct CpuBackend {
 impl CpuBackend {
     /// `threads = 0` picks rayon's default (one per logical core).
     pub fn new(threads: usize) -> Result<CpuBackend, rayon::ThreadPoolBuildError> {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()?;
-        Ok(CpuBackend {
-            pool: Arc::new(pool),
-        })
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+        Ok(CpuBackend { pool: Arc::new(pool) })
     }
 
     pub fn threads(&self) -> usize {

@@ -61,14 +61,10 @@ impl Camera {
     /// Vertical field of view in radians (perspective cameras only).
     pub fn fov_y(&self) -> Option<f32> {
         match self.projection {
-            Projection::Perspective {
-                fov: Fov::Vertical(v),
-                ..
-            } => Some(v),
-            Projection::Perspective {
-                fov: Fov::Horizontal(h),
-                ..
-            } => Some(2.0 * ((0.5 * h).tan() / self.aspect()).atan()),
+            Projection::Perspective { fov: Fov::Vertical(v), .. } => Some(v),
+            Projection::Perspective { fov: Fov::Horizontal(h), .. } => {
+                Some(2.0 * ((0.5 * h).tan() / self.aspect()).atan())
+            }
             Projection::Orthographic { .. } => None,
         }
     }

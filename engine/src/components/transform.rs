@@ -22,24 +22,15 @@ impl Default for Transform {
 pub enum TransformError {
     #[error("the matrix is singular or not finite")]
     Singular,
-    #[error(
-        "the matrix has shear or a projective row (|M − TRS| = {0:.2e}); only translate·rotate·scale is allowed"
-    )]
+    #[error("the matrix has shear or a projective row (|M − TRS| = {0:.2e}); only translate·rotate·scale is allowed")]
     NotTrs(f32),
 }
 
 impl Transform {
-    pub const IDENTITY: Transform = Transform {
-        translation: Vec3::ZERO,
-        rotation: Quat::IDENTITY,
-        scale: Vec3::ONE,
-    };
+    pub const IDENTITY: Transform = Transform { translation: Vec3::ZERO, rotation: Quat::IDENTITY, scale: Vec3::ONE };
 
     pub fn from_translation(translation: Vec3) -> Transform {
-        Transform {
-            translation,
-            ..Transform::IDENTITY
-        }
+        Transform { translation, ..Transform::IDENTITY }
     }
 
     pub fn to_matrix(&self) -> Mat4 {
@@ -53,11 +44,7 @@ impl Transform {
         let right = up.cross(back).try_normalize()?;
         let true_up = back.cross(right);
         let rotation = Quat::from_mat3(&glam::Mat3::from_cols(right, true_up, back)).normalize();
-        Some(Transform {
-            translation: eye,
-            rotation,
-            scale: Vec3::ONE,
-        })
+        Some(Transform { translation: eye, rotation, scale: Vec3::ONE })
     }
 
     /// Decomposes an affine matrix into TRS, refusing shear (which TRS cannot hold) instead of
@@ -68,17 +55,10 @@ impl Transform {
             return Err(TransformError::Singular);
         }
         let (scale, rotation, translation) = m.to_scale_rotation_translation();
-        let t = Transform {
-            translation,
-            rotation: rotation.normalize(),
-            scale,
-        };
+        let t = Transform { translation, rotation: rotation.normalize(), scale };
         // Tolerance: the reconstruction differs from an exact TRS input only by f32 round-off,
         // relative to the largest entry; shear of 1e-4 or more is reported.
-        let error = (t.to_matrix() - m)
-            .to_cols_array()
-            .iter()
-            .fold(0f32, |a, e| a.max(e.abs()));
+        let error = (t.to_matrix() - m).to_cols_array().iter().fold(0f32, |a, e| a.max(e.abs()));
         let size = m.to_cols_array().iter().fold(1f32, |a, e| a.max(e.abs()));
         if error > 1e-4 * size {
             return Err(TransformError::NotTrs(error));
@@ -128,14 +108,8 @@ mod tests {
         assert!((back.to_matrix() - t.to_matrix()).abs_diff_eq(Mat4::ZERO, 1e-5));
         let mut shear = Mat4::IDENTITY;
         shear.y_axis.x = 0.5;
-        assert!(matches!(
-            Transform::try_from_matrix(shear),
-            Err(TransformError::NotTrs(_))
-        ));
-        assert_eq!(
-            Transform::try_from_matrix(Mat4::ZERO),
-            Err(TransformError::Singular)
-        );
+        assert!(matches!(Transform::try_from_matrix(shear), Err(TransformError::NotTrs(_))));
+        assert_eq!(Transform::try_from_matrix(Mat4::ZERO), Err(TransformError::Singular));
     }
 
     #[test]
@@ -143,9 +117,7 @@ mod tests {
         let t = Transform::try_look_at(Vec3::new(0.0, 0.0, 3.9), Vec3::ZERO, Vec3::Y).unwrap();
         let g = GlobalTransform(t.to_matrix());
         assert!((g.forward() - Vec3::NEG_Z).length() < 1e-6);
-        let t =
-            Transform::try_look_at(Vec3::new(1.0, 2.0, 3.0), Vec3::new(-1.0, 0.0, 0.5), Vec3::Y)
-                .unwrap();
+        let t = Transform::try_look_at(Vec3::new(1.0, 2.0, 3.0), Vec3::new(-1.0, 0.0, 0.5), Vec3::Y).unwrap();
         let g = GlobalTransform(t.to_matrix());
         let expected = (Vec3::new(-1.0, 0.0, 0.5) - Vec3::new(1.0, 2.0, 3.0)).normalize();
         assert!((g.forward() - expected).length() < 1e-5);

@@ -6,9 +6,7 @@ use bevy_ecs::schedule::{Schedule, ScheduleLabel, SingleThreadedExecutor};
 use bevy_ecs::system::{Res, ScheduleSystem};
 use bevy_ecs::world::World;
 
-use super::{
-    FramePlan, FrameReport, FrameSet, PassDecision, PassInfo, SceneFeatures, Seed, SimulationClock,
-};
+use super::{FramePlan, FrameReport, FrameSet, PassDecision, PassInfo, SceneFeatures, Seed, SimulationClock};
 use crate::backend::CpuBackend;
 use crate::components::{Camera, CameraFilm, Name};
 use crate::image::Film;
@@ -36,9 +34,7 @@ pub struct Engine {
 
 impl std::fmt::Debug for Engine {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Engine")
-            .field("entities", &self.world.entities().len())
-            .finish_non_exhaustive()
+        f.debug_struct("Engine").field("entities", &self.world.entities().len()).finish_non_exhaustive()
     }
 }
 
@@ -66,12 +62,7 @@ impl Engine {
         let mut schedule = Schedule::new(FrameSchedule);
         schedule.set_executor(SingleThreadedExecutor::new());
         use FrameSet::*;
-        schedule.configure_sets(
-            (
-                Simulate, Propagate, Prepare, Cull, Shadow, Draw, Post, Output,
-            )
-                .chain(),
-        );
+        schedule.configure_sets((Simulate, Propagate, Prepare, Cull, Shadow, Draw, Post, Output).chain());
         Engine { world, schedule }
     }
 
@@ -81,17 +72,9 @@ impl Engine {
     }
 
     /// Registers a pass: its systems go into its stage and run only when the plan says so.
-    pub fn add_pass<M>(
-        &mut self,
-        info: PassInfo,
-        systems: impl IntoScheduleConfigs<ScheduleSystem, M>,
-    ) -> &mut Engine {
+    pub fn add_pass<M>(&mut self, info: PassInfo, systems: impl IntoScheduleConfigs<ScheduleSystem, M>) -> &mut Engine {
         let name = info.name;
-        self.schedule.add_systems(
-            systems
-                .in_set(info.stage)
-                .run_if(move |plan: Res<FramePlan>| plan.runs(name)),
-        );
+        self.schedule.add_systems(systems.in_set(info.stage).run_if(move |plan: Res<FramePlan>| plan.runs(name)));
         self.declare_pass(info)
     }
 
@@ -128,8 +111,7 @@ impl Engine {
     pub fn refresh_plan(&mut self) -> &FramePlan {
         let features = SceneFeatures::detect(&mut self.world);
         self.world.insert_resource(features);
-        self.world
-            .resource_scope(|world, mut plan: bevy_ecs::world::Mut<FramePlan>| plan.refresh(world));
+        self.world.resource_scope(|world, mut plan: bevy_ecs::world::Mut<FramePlan>| plan.refresh(world));
         self.world.resource::<FramePlan>()
     }
 
@@ -141,22 +123,18 @@ impl Engine {
     pub fn run_frame(&mut self) -> FrameReport {
         self.refresh_plan();
         let index = self.world.resource::<SimulationClock>().frame;
-        *self.world.resource_mut::<FrameReport>() = FrameReport {
-            index,
-            passes: Vec::new(),
-        };
+        *self.world.resource_mut::<FrameReport>() = FrameReport { index, passes: Vec::new() };
         self.schedule.run(&mut self.world);
-        self.world
-            .resource_scope(|world, mut report: bevy_ecs::world::Mut<FrameReport>| {
-                let plan = world.resource::<FramePlan>();
-                for (info, decision) in &plan.passes {
-                    if let PassDecision::Skipped(reason) = decision {
-                        report.skipped(info.name, reason);
-                    }
+        self.world.resource_scope(|world, mut report: bevy_ecs::world::Mut<FrameReport>| {
+            let plan = world.resource::<FramePlan>();
+            for (info, decision) in &plan.passes {
+                if let PassDecision::Skipped(reason) = decision {
+                    report.skipped(info.name, reason);
                 }
-                let order = |name: &str| plan.passes.iter().position(|(i, _)| i.name == name);
-                report.passes.sort_by_key(|r| order(&r.name));
-            });
+            }
+            let order = |name: &str| plan.passes.iter().position(|(i, _)| i.name == name);
+            report.passes.sort_by_key(|r| order(&r.name));
+        });
         self.world.resource_mut::<SimulationClock>().frame += 1;
         self.world.resource::<FrameReport>().clone()
     }
@@ -167,22 +145,14 @@ impl Engine {
 
     /// Camera entities in spawn order.
     pub fn cameras(&mut self) -> Vec<Entity> {
-        let mut cameras: Vec<Entity> = self
-            .world
-            .query::<(Entity, &Camera)>()
-            .iter(&self.world)
-            .map(|(e, _)| e)
-            .collect();
+        let mut cameras: Vec<Entity> =
+            self.world.query::<(Entity, &Camera)>().iter(&self.world).map(|(e, _)| e).collect();
         cameras.sort();
         cameras
     }
 
     pub fn entity_by_name(&mut self, name: &str) -> Option<Entity> {
-        self.world
-            .query::<(Entity, &Name)>()
-            .iter(&self.world)
-            .find(|(_, n)| n.as_str() == name)
-            .map(|(e, _)| e)
+        self.world.query::<(Entity, &Name)>().iter(&self.world).find(|(_, n)| n.as_str() == name).map(|(e, _)| e)
     }
 
     /// The latest film of a camera.

@@ -2,9 +2,7 @@ use bevy_ecs::resource::Resource;
 use bevy_ecs::world::World;
 
 use crate::assets::Assets;
-use crate::components::{
-    Camera, DirectionalLight, Mesh3d, MeshMaterial, PointLight, Spin, SpotLight,
-};
+use crate::components::{Camera, DirectionalLight, Mesh3d, MeshMaterial, PointLight, Spin, SpotLight};
 use crate::material::Material;
 use crate::scene::SceneSettings;
 
@@ -30,52 +28,26 @@ impl SceneFeatures {
     pub fn detect(world: &mut World) -> SceneFeatures {
         let cameras = world.query::<&Camera>().iter(world).count();
         let meshes = world.query::<&Mesh3d>().iter(world).count();
-        let points: Vec<bool> = world
-            .query::<&PointLight>()
-            .iter(world)
-            .map(|l| l.shadows)
-            .collect();
-        let spots: Vec<bool> = world
-            .query::<&SpotLight>()
-            .iter(world)
-            .map(|l| l.shadows)
-            .collect();
-        let dirs: Vec<bool> = world
-            .query::<&DirectionalLight>()
-            .iter(world)
-            .map(|l| l.shadows)
-            .collect();
+        let points: Vec<bool> = world.query::<&PointLight>().iter(world).map(|l| l.shadows).collect();
+        let spots: Vec<bool> = world.query::<&SpotLight>().iter(world).map(|l| l.shadows).collect();
+        let dirs: Vec<bool> = world.query::<&DirectionalLight>().iter(world).map(|l| l.shadows).collect();
         let animated = world.query::<&Spin>().iter(world).count();
         let emissive_meshes = match world.get_resource::<Assets<Material>>() {
             Some(_) => {
-                let handles: Vec<_> = world
-                    .query::<(&Mesh3d, &MeshMaterial)>()
-                    .iter(world)
-                    .map(|(_, m)| m.0)
-                    .collect();
+                let handles: Vec<_> = world.query::<(&Mesh3d, &MeshMaterial)>().iter(world).map(|(_, m)| m.0).collect();
                 let materials = world.resource::<Assets<Material>>();
-                handles
-                    .into_iter()
-                    .filter(|&h| materials.get(h).is_emissive())
-                    .count()
+                handles.into_iter().filter(|&h| materials.get(h).is_emissive()).count()
             }
             None => 0,
         };
-        let ambient = world
-            .get_resource::<SceneSettings>()
-            .is_some_and(|s| s.ambient.max_element() > 0.0);
+        let ambient = world.get_resource::<SceneSettings>().is_some_and(|s| s.ambient.max_element() > 0.0);
         SceneFeatures {
             cameras,
             meshes,
             point_lights: points.len(),
             spot_lights: spots.len(),
             directional_lights: dirs.len(),
-            shadow_casting_lights: points
-                .iter()
-                .chain(&spots)
-                .chain(&dirs)
-                .filter(|&&s| s)
-                .count(),
+            shadow_casting_lights: points.iter().chain(&spots).chain(&dirs).filter(|&&s| s).count(),
             emissive_meshes,
             animated,
             ambient,

@@ -32,10 +32,7 @@ impl FramePlan {
     }
 
     pub fn decision(&self, name: &str) -> Option<&PassDecision> {
-        self.passes
-            .iter()
-            .find(|(p, _)| p.name == name)
-            .map(|(_, d)| d)
+        self.passes.iter().find(|(p, _)| p.name == name).map(|(_, d)| d)
     }
 
     /// Re-decides every pass for the world as it is now.
@@ -54,9 +51,7 @@ impl std::fmt::Display for FramePlan {
         for (info, decision) in &self.passes {
             match decision {
                 PassDecision::Runs => writeln!(f, "  {:<10} runs", info.name)?,
-                PassDecision::Skipped(reason) => {
-                    writeln!(f, "  {:<10} skipped: {reason}", info.name)?
-                }
+                PassDecision::Skipped(reason) => writeln!(f, "  {:<10} skipped: {reason}", info.name)?,
             }
         }
         Ok(())

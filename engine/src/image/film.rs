@@ -10,11 +10,7 @@ pub struct Film {
 
 impl Film {
     pub fn new(width: u32, height: u32) -> Film {
-        Film {
-            width,
-            height,
-            pixels: vec![Vec3::ZERO; width as usize * height as usize],
-        }
+        Film { width, height, pixels: vec![Vec3::ZERO; width as usize * height as usize] }
     }
 
     pub fn width(&self) -> u32 {

@@ -13,63 +13,39 @@ pub enum ImageWriteError {
 }
 
 /// Writes the film as PNG or EXR, chosen by the file extension.
-pub fn write_image(
-    film: &Film,
-    path: &Path,
-    exposure: f32,
-    tonemap: Tonemap,
-) -> Result<(), ImageWriteError> {
-    match path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-        .as_deref()
-    {
+pub fn write_image(film: &Film, path: &Path, exposure: f32, tonemap: Tonemap) -> Result<(), ImageWriteError> {
+    match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
         Some("png") => write_png(film, path, exposure, tonemap),
         Some("exr") => write_exr(film, path),
-        _ => Err(ImageWriteError::UnknownFormat {
-            path: path.to_owned(),
-        }),
+        _ => Err(ImageWriteError::UnknownFormat { path: path.to_owned() }),
     }
 }
 
 /// Linear radiance, 32-bit float RGB.
 pub fn write_exr(film: &Film, path: &Path) -> Result<(), ImageWriteError> {
     let data: Vec<f32> = film.pixels().iter().flat_map(|p| p.to_array()).collect();
-    let image = ::image::Rgb32FImage::from_raw(film.width(), film.height(), data)
-        .expect("buffer matches size");
+    let image = ::image::Rgb32FImage::from_raw(film.width(), film.height(), data).expect("buffer matches size");
     save(::image::DynamicImage::ImageRgb32F(image), path)
 }
 
 /// Exposure → tonemap → sRGB, 8 bits per channel.
-pub fn write_png(
-    film: &Film,
-    path: &Path,
-    exposure: f32,
-    tonemap: Tonemap,
-) -> Result<(), ImageWriteError> {
+pub fn write_png(film: &Film, path: &Path, exposure: f32, tonemap: Tonemap) -> Result<(), ImageWriteError> {
     let data: Vec<u8> = film
         .pixels()
         .iter()
         .flat_map(|&p| display_rgb(p, exposure, tonemap).to_array())
         .map(|c| (srgb_encode(c) * 255.0 + 0.5) as u8)
         .collect();
-    let image = ::image::RgbImage::from_raw(film.width(), film.height(), data)
-        .expect("buffer matches size");
+    let image = ::image::RgbImage::from_raw(film.width(), film.height(), data).expect("buffer matches size");
     save(::image::DynamicImage::ImageRgb8(image), path)
 }
 
 fn save(image: ::image::DynamicImage, path: &Path) -> Result<(), ImageWriteError> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|e| ImageWriteError::Write {
-            path: path.to_owned(),
-            message: e.to_string(),
-        })?;
+        std::fs::create_dir_all(dir)
+            .map_err(|e| ImageWriteError::Write { path: path.to_owned(), message: e.to_string() })?;
     }
-    image.save(path).map_err(|e| ImageWriteError::Write {
-        path: path.to_owned(),
-        message: e.to_string(),
-    })
+    image.save(path).map_err(|e| ImageWriteError::Write { path: path.to_owned(), message: e.to_string() })
 }
 
 #[cfg(test)]

@@ -55,10 +55,7 @@ pub fn polygon_projected_solid_angle(p: Vec3, n: Vec3, polygon: &[Vec3; 3]) -> O
     let mut sum = 0.0;
     let mut centroid = Vec3::ZERO;
     for i in 0..count {
-        let (a, b) = (
-            clipped[i].try_normalize()?,
-            clipped[(i + 1) % count].try_normalize()?,
-        );
+        let (a, b) = (clipped[i].try_normalize()?, clipped[(i + 1) % count].try_normalize()?);
         centroid += clipped[i];
         let cross = a.cross(b);
         let sin = cross.length();
@@ -79,18 +76,11 @@ mod tests {
     fn small_triangle_matches_area_times_cosines_over_distance_squared() {
         // A tiny triangle of area A at distance d straight above: ∫cos dω ≈ A/d².
         let d = 10.0;
-        let tri = [
-            Vec3::new(0.0, 0.0, d),
-            Vec3::new(0.01, 0.0, d),
-            Vec3::new(0.0, 0.01, d),
-        ];
+        let tri = [Vec3::new(0.0, 0.0, d), Vec3::new(0.01, 0.0, d), Vec3::new(0.0, 0.01, d)];
         let (value, dir) = polygon_projected_solid_angle(Vec3::ZERO, Vec3::Z, &tri).unwrap();
         let expected = 0.5 * 0.01 * 0.01 / (d * d);
         // Far-field approximation error is O((size/d)²) ≈ 1e-6, f32 round-off dominates.
-        assert!(
-            (value / expected - 1.0).abs() < 1e-3,
-            "{value} vs {expected}"
-        );
+        assert!((value / expected - 1.0).abs() < 1e-3, "{value} vs {expected}");
         assert!(dir.z > 0.999);
     }
 
@@ -99,11 +89,7 @@ mod tests {
         // A huge triangle far wider than its height above p covers almost the whole hemisphere;
         // ∫cos dω over the hemisphere is π.
         let s = 1e4;
-        let tri = [
-            Vec3::new(-s, -s, 1.0),
-            Vec3::new(3.0 * s, -s, 1.0),
-            Vec3::new(-s, 3.0 * s, 1.0),
-        ];
+        let tri = [Vec3::new(-s, -s, 1.0), Vec3::new(3.0 * s, -s, 1.0), Vec3::new(-s, 3.0 * s, 1.0)];
         let (value, _) = polygon_projected_solid_angle(Vec3::ZERO, Vec3::Z, &tri).unwrap();
         assert!((value - std::f32::consts::PI).abs() < 2e-3, "{value}");
     }
@@ -112,17 +98,9 @@ mod tests {
     fn part_below_the_horizon_is_clipped_away() {
         // A vertical triangle straddling the tangent plane: only the upper half counts, and a
         // triangle wholly below gives nothing.
-        let tri = [
-            Vec3::new(-1.0, 1.0, -1.0),
-            Vec3::new(1.0, 1.0, -1.0),
-            Vec3::new(0.0, 1.0, 1.0),
-        ];
+        let tri = [Vec3::new(-1.0, 1.0, -1.0), Vec3::new(1.0, 1.0, -1.0), Vec3::new(0.0, 1.0, 1.0)];
         let (value, _) = polygon_projected_solid_angle(Vec3::ZERO, Vec3::Z, &tri).unwrap();
-        let upper = [
-            Vec3::new(-0.5, 1.0, 0.0),
-            Vec3::new(0.5, 1.0, 0.0),
-            Vec3::new(0.0, 1.0, 1.0),
-        ];
+        let upper = [Vec3::new(-0.5, 1.0, 0.0), Vec3::new(0.5, 1.0, 0.0), Vec3::new(0.0, 1.0, 1.0)];
         let (upper_value, _) = polygon_projected_solid_angle(Vec3::ZERO, Vec3::Z, &upper).unwrap();
         assert!((value - upper_value).abs() < 1e-6);
         let below = tri.map(|v| v - Vec3::new(0.0, 0.0, 2.0));

@@ -7,13 +7,7 @@ pub enum PunctualLight {
     Point { position: Vec3, intensity: Vec3 },
     /// Radiant intensity on the axis `direction` (unit, the way it shines), full inside
     /// `cos_inner`, zero outside `cos_outer`, smoothstep in between (as pbrt-v4).
-    Spot {
-        position: Vec3,
-        direction: Vec3,
-        intensity: Vec3,
-        cos_inner: f32,
-        cos_outer: f32,
-    },
+    Spot { position: Vec3, direction: Vec3, intensity: Vec3, cos_inner: f32, cos_outer: f32 },
     /// Irradiance `irradiance` (W·m⁻²) on a surface facing the light; `direction` is the unit
     /// direction the light travels.
     Directional { direction: Vec3, irradiance: Vec3 },
@@ -34,24 +28,11 @@ impl PunctualLight {
     /// `None` where the light sends nothing (outside a spot cone, at the light's own position).
     pub fn incident(&self, p: Vec3) -> Option<Incident> {
         match *self {
-            PunctualLight::Point {
-                position,
-                intensity,
-            } => {
+            PunctualLight::Point { position, intensity } => {
                 let (wi, distance) = towards(position, p)?;
-                Some(Incident {
-                    wi,
-                    irradiance: intensity / (distance * distance),
-                    distance,
-                })
+                Some(Incident { wi, irradiance: intensity / (distance * distance), distance })
             }
-            PunctualLight::Spot {
-                position,
-                direction,
-                intensity,
-                cos_inner,
-                cos_outer,
-            } => {
+            PunctualLight::Spot { position, direction, intensity, cos_inner, cos_outer } => {
                 let (wi, distance) = towards(position, p)?;
                 let falloff = smoothstep(cos_outer, cos_inner, (-wi).dot(direction));
                 (falloff > 0.0).then(|| Incident {
@@ -60,14 +41,9 @@ impl PunctualLight {
                     distance,
                 })
             }
-            PunctualLight::Directional {
-                direction,
-                irradiance,
-            } => Some(Incident {
-                wi: -direction,
-                irradiance,
-                distance: f32::INFINITY,
-            }),
+            PunctualLight::Directional { direction, irradiance } => {
+                Some(Incident { wi: -direction, irradiance, distance: f32::INFINITY })
+            }
         }
     }
 }
@@ -92,10 +68,7 @@ mod tests {
 
     #[test]
     fn point_light_falls_off_as_inverse_square_and_spot_cone_cuts_off() {
-        let point = PunctualLight::Point {
-            position: Vec3::new(0.0, 2.0, 0.0),
-            intensity: Vec3::splat(8.0),
-        };
+        let point = PunctualLight::Point { position: Vec3::new(0.0, 2.0, 0.0), intensity: Vec3::splat(8.0) };
         let inc = point.incident(Vec3::ZERO).unwrap();
         assert_eq!(inc.wi, Vec3::Y);
         assert_eq!(inc.irradiance, Vec3::splat(2.0));
@@ -106,17 +79,9 @@ mod tests {
             cos_inner: 20f32.to_radians().cos(),
             cos_outer: 30f32.to_radians().cos(),
         };
-        assert_eq!(
-            spot.incident(Vec3::new(0.0, -1.0, 0.0)).unwrap().irradiance,
-            Vec3::ONE
-        );
-        assert!(
-            spot.incident(Vec3::new(1.0, -1.0, 0.0)).is_none(),
-            "45° is outside the 30° cone"
-        );
-        let half = spot
-            .incident(Vec3::new(25f32.to_radians().tan(), -1.0, 0.0))
-            .unwrap();
+        assert_eq!(spot.incident(Vec3::new(0.0, -1.0, 0.0)).unwrap().irradiance, Vec3::ONE);
+        assert!(spot.incident(Vec3::new(1.0, -1.0, 0.0)).is_none(), "45° is outside the 30° cone");
+        let half = spot.incident(Vec3::new(25f32.to_radians().tan(), -1.0, 0.0)).unwrap();
         assert!(half.irradiance.x > 0.0 && half.irradiance.x < 1.0);
     }
 }

@@ -42,11 +42,7 @@ mod tests {
 
     #[test]
     fn highlight_peaks_at_the_mirror_direction_and_is_symmetric() {
-        let b = BlinnPhong {
-            diffuse: Vec3::ZERO,
-            specular: Vec3::ONE,
-            shininess: 32.0,
-        };
+        let b = BlinnPhong { diffuse: Vec3::ZERO, specular: Vec3::ONE, shininess: 32.0 };
         let n = Vec3::Z;
         let wo = Vec3::new(0.5, 0.0, 1.0).normalize();
         let mirror = Vec3::new(-0.5, 0.0, 1.0).normalize();

@@ -79,9 +79,7 @@ impl Surface {
     /// The BRDF without its Lambertian part, for lights integrated by a representative direction.
     pub fn glossy_eval(&self, n: Vec3, wo: Vec3, wi: Vec3) -> Vec3 {
         match self {
-            Surface::BlinnPhong(b) if n.dot(wi) > 0.0 && n.dot(wo) > 0.0 => {
-                b.specular_lobe(n, wo, wi)
-            }
+            Surface::BlinnPhong(b) if n.dot(wi) > 0.0 && n.dot(wo) > 0.0 => b.specular_lobe(n, wo, wi),
             _ => Vec3::ZERO,
         }
     }

@@ -8,27 +8,18 @@ pub struct Aabb {
 }
 
 impl Aabb {
-    pub const EMPTY: Aabb = Aabb {
-        min: Vec3::INFINITY,
-        max: Vec3::NEG_INFINITY,
-    };
+    pub const EMPTY: Aabb = Aabb { min: Vec3::INFINITY, max: Vec3::NEG_INFINITY };
 
     pub fn from_points(points: impl IntoIterator<Item = Vec3>) -> Aabb {
         points.into_iter().fold(Aabb::EMPTY, |b, p| b.including(p))
     }
 
     pub fn including(self, p: Vec3) -> Aabb {
-        Aabb {
-            min: self.min.min(p),
-            max: self.max.max(p),
-        }
+        Aabb { min: self.min.min(p), max: self.max.max(p) }
     }
 
     pub fn union(self, other: Aabb) -> Aabb {
-        Aabb {
-            min: self.min.min(other.min),
-            max: self.max.max(other.max),
-        }
+        Aabb { min: self.min.min(other.min), max: self.max.max(other.max) }
     }
 
     pub fn is_empty(&self) -> bool {
@@ -84,10 +75,7 @@ mod tests {
 
     #[test]
     fn transformed_box_contains_every_transformed_corner_tightly() {
-        let b = Aabb {
-            min: Vec3::new(-1.0, -2.0, 0.5),
-            max: Vec3::new(2.0, 1.0, 3.0),
-        };
+        let b = Aabb { min: Vec3::new(-1.0, -2.0, 0.5), max: Vec3::new(2.0, 1.0, 3.0) };
         let m = Mat4::from_scale_rotation_translation(
             Vec3::new(0.5, 2.0, 1.5),
             Quat::from_euler(glam::EulerRot::YXZ, 0.3, -0.7, 1.1),

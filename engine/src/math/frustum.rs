@@ -21,9 +21,7 @@ impl Frustum {
     }
 
     pub fn contains_point(&self, p: Vec3) -> bool {
-        self.planes
-            .iter()
-            .all(|pl| pl.truncate().dot(p) + pl.w >= 0.0)
+        self.planes.iter().all(|pl| pl.truncate().dot(p) + pl.w >= 0.0)
     }
 
     /// Conservative test: false only if the box lies wholly outside one plane (the "positive
@@ -47,32 +45,12 @@ mod tests {
 
     #[test]
     fn box_in_front_is_kept_and_boxes_behind_or_aside_are_culled() {
-        let f = Frustum::from_clip_from_world(&perspective_reversed_z(
-            60f32.to_radians(),
-            1.0,
-            0.1,
-            100.0,
-        ));
-        let unit = |c: Vec3| Aabb {
-            min: c - 0.5,
-            max: c + 0.5,
-        };
+        let f = Frustum::from_clip_from_world(&perspective_reversed_z(60f32.to_radians(), 1.0, 0.1, 100.0));
+        let unit = |c: Vec3| Aabb { min: c - 0.5, max: c + 0.5 };
         assert!(f.intersects_aabb(&unit(Vec3::new(0.0, 0.0, -5.0))));
-        assert!(
-            !f.intersects_aabb(&unit(Vec3::new(0.0, 0.0, 5.0))),
-            "behind the camera"
-        );
-        assert!(
-            !f.intersects_aabb(&unit(Vec3::new(50.0, 0.0, -5.0))),
-            "far to the right"
-        );
-        assert!(
-            !f.intersects_aabb(&unit(Vec3::new(0.0, 0.0, -200.0))),
-            "beyond far"
-        );
-        assert!(
-            f.intersects_aabb(&unit(Vec3::new(0.0, 0.0, -0.2))),
-            "straddles near"
-        );
+        assert!(!f.intersects_aabb(&unit(Vec3::new(0.0, 0.0, 5.0))), "behind the camera");
+        assert!(!f.intersects_aabb(&unit(Vec3::new(50.0, 0.0, -5.0))), "far to the right");
+        assert!(!f.intersects_aabb(&unit(Vec3::new(0.0, 0.0, -200.0))), "beyond far");
+        assert!(f.intersects_aabb(&unit(Vec3::new(0.0, 0.0, -0.2))), "straddles near");
     }
 }

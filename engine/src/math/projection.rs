@@ -33,14 +33,8 @@ use glam::{Mat4, Vec4};
 /// product in f32 would cancel (n+f)/(n−f) against f/(n−f) and lose the small depth slope
 /// near/(far−near). The test `closed_form_equals_ortho_times_squish` checks the two agree.
 pub fn perspective_reversed_z(fov_y: f32, aspect: f32, near: f32, far: f32) -> Mat4 {
-    debug_assert!(
-        fov_y > 0.0 && fov_y < std::f32::consts::PI,
-        "fov_y in (0, π)"
-    );
-    debug_assert!(
-        aspect > 0.0 && near > 0.0 && far > near,
-        "0 < near < far, aspect > 0"
-    );
+    debug_assert!(fov_y > 0.0 && fov_y < std::f32::consts::PI, "fov_y in (0, π)");
+    debug_assert!(aspect > 0.0 && near > 0.0 && far > near, "0 < near < far, aspect > 0");
     let cot = 1.0 / (0.5 * fov_y).tan();
     let depth = 1.0 / (far - near);
     Mat4::from_cols(
@@ -68,10 +62,7 @@ fn perspective_as_ortho_times_squish(fov_y: f32, aspect: f32, near: f32, far: f3
 /// Orthographic projection of the view box |x| ≤ half_width, |y| ≤ half_height,
 /// −far ≤ z ≤ −near into reversed-Z clip space (w = 1).
 pub fn orthographic_reversed_z(half_width: f32, half_height: f32, near: f32, far: f32) -> Mat4 {
-    debug_assert!(
-        half_width > 0.0 && half_height > 0.0 && far > near,
-        "non-empty box"
-    );
+    debug_assert!(half_width > 0.0 && half_height > 0.0 && far > near, "non-empty box");
     orthographic_box(half_width, half_height, -near, -far)
 }
 
@@ -118,10 +109,7 @@ mod tests {
             // Tolerance: z_clip sums two terms of size near·far/(far−near) that cancel towards
             // the far plane, so the error is a few ulps of that size, divided by w = d.
             let tolerance = 4.0 * f32::EPSILON * near * far / (far - near) / d;
-            assert!(
-                (z - expected).abs() <= tolerance,
-                "d = {d}: {z} vs {expected}"
-            );
+            assert!((z - expected).abs() <= tolerance, "d = {d}: {z} vs {expected}");
         }
     }
 
@@ -137,11 +125,7 @@ mod tests {
     #[test]
     fn orthographic_maps_box_to_clip_cube() {
         let m = orthographic_reversed_z(2.0, 1.0, 1.0, 11.0);
-        assert!(
-            (project(&m, Vec3::new(2.0, -1.0, -1.0)) - Vec3::new(1.0, -1.0, 1.0)).length() < 1e-6
-        );
-        assert!(
-            (project(&m, Vec3::new(-2.0, 1.0, -11.0)) - Vec3::new(-1.0, 1.0, 0.0)).length() < 1e-6
-        );
+        assert!((project(&m, Vec3::new(2.0, -1.0, -1.0)) - Vec3::new(1.0, -1.0, 1.0)).length() < 1e-6);
+        assert!((project(&m, Vec3::new(-2.0, 1.0, -11.0)) - Vec3::new(-1.0, 1.0, 0.0)).length() < 1e-6);
     }
 }

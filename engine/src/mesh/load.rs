@@ -12,10 +12,7 @@ use super::{Mesh, MeshError};
 #[derive(Debug, thiserror::Error)]
 pub enum MeshLoadError {
     #[error("{path}: cannot open: {source}")]
-    Io {
-        path: PathBuf,
-        source: std::io::Error,
-    },
+    Io { path: PathBuf, source: std::io::Error },
     #[error("{path}: not a readable PLY file: {message}")]
     Ply { path: PathBuf, message: String },
     #[error("{path}: not a readable OBJ file: {message}")]
@@ -28,16 +25,11 @@ pub enum MeshLoadError {
 
 /// Loads a `.ply` or `.obj` file (chosen by extension, case-insensitive).
 pub fn load_mesh_file(path: &Path) -> Result<Mesh, MeshLoadError> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
+    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     match ext.as_deref() {
         Some("ply") => load_ply(path),
         Some("obj") => load_obj(path),
-        _ => Err(MeshLoadError::UnknownFormat {
-            path: path.to_owned(),
-        }),
+        _ => Err(MeshLoadError::UnknownFormat { path: path.to_owned() }),
     }
 }
 
@@ -127,18 +119,11 @@ impl PropertyAccess for Ignored {
 }
 
 fn load_ply(path: &Path) -> Result<Mesh, MeshLoadError> {
-    let file = std::fs::File::open(path).map_err(|source| MeshLoadError::Io {
-        path: path.to_owned(),
-        source,
-    })?;
-    let ply_error = |e: ply_rs_bw::parser::ParseError| MeshLoadError::Ply {
-        path: path.to_owned(),
-        message: e.to_string(),
-    };
+    let file = std::fs::File::open(path).map_err(|source| MeshLoadError::Io { path: path.to_owned(), source })?;
+    let ply_error =
+        |e: ply_rs_bw::parser::ParseError| MeshLoadError::Ply { path: path.to_owned(), message: e.to_string() };
     let mut reader = Reader::new(std::io::BufReader::new(file));
-    let header = Parser::<PlyVertex>::new()
-        .read_header(&mut reader)
-        .map_err(ply_error)?;
+    let header = Parser::<PlyVertex>::new().read_header(&mut reader).map_err(ply_error)?;
     let mut vertices = Vec::new();
     let mut faces = Vec::new();
     for element in header.elements.values() {
@@ -154,9 +139,7 @@ fn load_ply(path: &Path) -> Result<Mesh, MeshLoadError> {
                     .map_err(ply_error)?;
             }
             _ => {
-                Parser::<Ignored>::new()
-                    .read_payload_for_element(&mut reader, element, &header)
-                    .map_err(ply_error)?;
+                Parser::<Ignored>::new().read_payload_for_element(&mut reader, element, &header).map_err(ply_error)?;
             }
         }
     }
@@ -176,31 +159,17 @@ fn load_ply(path: &Path) -> Result<Mesh, MeshLoadError> {
             triangles.push([first, index(pair[0])?, index(pair[1])?]);
         }
     }
-    let normals = vertices
-        .iter()
-        .all(|v| v.has_normal)
-        .then(|| vertices.iter().map(|v| v.normal).collect());
-    let uvs = vertices
-        .iter()
-        .all(|v| v.has_uv)
-        .then(|| vertices.iter().map(|v| v.uv).collect());
+    let normals = vertices.iter().all(|v| v.has_normal).then(|| vertices.iter().map(|v| v.normal).collect());
+    let uvs = vertices.iter().all(|v| v.has_uv).then(|| vertices.iter().map(|v| v.uv).collect());
     let positions = vertices.iter().map(|v| v.position).collect();
-    Mesh::new(positions, normals, uvs, triangles).map_err(|source| MeshLoadError::Invalid {
-        path: path.to_owned(),
-        source,
-    })
+    Mesh::new(positions, normals, uvs, triangles)
+        .map_err(|source| MeshLoadError::Invalid { path: path.to_owned(), source })
 }
 
 fn load_obj(path: &Path) -> Result<Mesh, MeshLoadError> {
-    let options = tobj::LoadOptions {
-        triangulate: true,
-        single_index: true,
-        ..Default::default()
-    };
-    let (models, _materials) = tobj::load_obj(path, &options).map_err(|e| MeshLoadError::Obj {
-        path: path.to_owned(),
-        message: e.to_string(),
-    })?;
+    let options = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
+    let (models, _materials) = tobj::load_obj(path, &options)
+        .map_err(|e| MeshLoadError::Obj { path: path.to_owned(), message: e.to_string() })?;
     let mut positions = Vec::new();
     let mut normals = Vec::new();
     let mut uvs = Vec::new();
@@ -210,37 +179,13 @@ fn load_obj(path: &Path) -> Result<Mesh, MeshLoadError> {
     for model in &models {
         let mesh = &model.mesh;
         let base = positions.len() as u32;
-        positions.extend(
-            mesh.positions
-                .chunks_exact(3)
-                .map(|p| Vec3::new(p[0], p[1], p[2])),
-        );
-        normals.extend(
-            mesh.normals
-                .chunks_exact(3)
-                .map(|n| Vec3::new(n[0], n[1], n[2])),
-        );
-        uvs.extend(
-            mesh.texcoords
-                .chunks_exact(2)
-                .map(|t| Vec2::new(t[0], t[1])),
-        );
-        triangles.extend(
-            mesh.indices
-                .chunks_exact(3)
-                .map(|t| [base + t[0], base + t[1], base + t[2]]),
-        );
+        positions.extend(mesh.positions.chunks_exact(3).map(|p| Vec3::new(p[0], p[1], p[2])));
+        normals.extend(mesh.normals.chunks_exact(3).map(|n| Vec3::new(n[0], n[1], n[2])));
+        uvs.extend(mesh.texcoords.chunks_exact(2).map(|t| Vec2::new(t[0], t[1])));
+        triangles.extend(mesh.indices.chunks_exact(3).map(|t| [base + t[0], base + t[1], base + t[2]]));
     }
-    Mesh::new(
-        positions,
-        all_have_normals.then_some(normals),
-        all_have_uvs.then_some(uvs),
-        triangles,
-    )
-    .map_err(|source| MeshLoadError::Invalid {
-        path: path.to_owned(),
-        source,
-    })
+    Mesh::new(positions, all_have_normals.then_some(normals), all_have_uvs.then_some(uvs), triangles)
+        .map_err(|source| MeshLoadError::Invalid { path: path.to_owned(), source })
 }
 
 #[cfg(test)]
@@ -268,18 +213,9 @@ mod tests {
         assert_eq!(load_mesh_file(&obj).unwrap().triangles().len(), 1);
 
         let bad = dir.join("bad.ply");
-        std::fs::write(
-            &bad,
-            "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\nnot-a-number\n",
-        )
-        .unwrap();
-        assert!(matches!(
-            load_mesh_file(&bad),
-            Err(MeshLoadError::Ply { .. })
-        ));
-        assert!(matches!(
-            load_mesh_file(&dir.join("x.stl")),
-            Err(MeshLoadError::UnknownFormat { .. })
-        ));
+        std::fs::write(&bad, "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\nnot-a-number\n")
+            .unwrap();
+        assert!(matches!(load_mesh_file(&bad), Err(MeshLoadError::Ply { .. })));
+        assert!(matches!(load_mesh_file(&dir.join("x.stl")), Err(MeshLoadError::UnknownFormat { .. })));
     }
 }

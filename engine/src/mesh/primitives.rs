@@ -12,19 +12,9 @@ pub fn quad() -> Mesh {
         Vec3::new(1.0, 1.0, 0.0),
         Vec3::new(-1.0, 1.0, 0.0),
     ];
-    let uvs = vec![
-        Vec2::new(0.0, 0.0),
-        Vec2::new(1.0, 0.0),
-        Vec2::new(1.0, 1.0),
-        Vec2::new(0.0, 1.0),
-    ];
-    Mesh::new(
-        positions,
-        Some(vec![Vec3::Z; 4]),
-        Some(uvs),
-        vec![[0, 1, 2], [0, 2, 3]],
-    )
-    .expect("the quad is a valid mesh")
+    let uvs = vec![Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), Vec2::new(1.0, 1.0), Vec2::new(0.0, 1.0)];
+    Mesh::new(positions, Some(vec![Vec3::Z; 4]), Some(uvs), vec![[0, 1, 2], [0, 2, 3]])
+        .expect("the quad is a valid mesh")
 }
 
 /// The cube [−1, 1]³: 24 vertices (4 per face) so each face has its flat outward normal.
@@ -69,11 +59,7 @@ pub fn sphere(radius: f32, subdivisions: u32) -> Mesh {
         for s in 0..=segments {
             let u = s as f32 / segments as f32;
             let phi = u * std::f32::consts::TAU;
-            let n = Vec3::new(
-                theta.sin() * phi.cos(),
-                theta.cos(),
-                -theta.sin() * phi.sin(),
-            );
+            let n = Vec3::new(theta.sin() * phi.cos(), theta.cos(), -theta.sin() * phi.sin());
             positions.push(radius * n);
             normals.push(n);
             uvs.push(Vec2::new(u, 1.0 - v));
@@ -83,12 +69,7 @@ pub fn sphere(radius: f32, subdivisions: u32) -> Mesh {
     let mut triangles = Vec::new();
     for r in 0..rings {
         for s in 0..segments {
-            let (a, b, c, d) = (
-                r * row + s,
-                (r + 1) * row + s,
-                (r + 1) * row + s + 1,
-                r * row + s + 1,
-            );
+            let (a, b, c, d) = (r * row + s, (r + 1) * row + s, (r + 1) * row + s + 1, r * row + s + 1);
             // The pole rows collapse to a point: skip their zero-area halves.
             if r != 0 {
                 triangles.push([a, b, d]);
@@ -111,10 +92,7 @@ mod tests {
             let p = m.positions();
             let face = (p[b as usize] - p[a as usize]).cross(p[c as usize] - p[a as usize]);
             assert!(face.length() > 0.0, "no degenerate faces");
-            assert!(
-                face.dot(m.normals()[a as usize]) > 0.0,
-                "winding agrees with the normal"
-            );
+            assert!(face.dot(m.normals()[a as usize]) > 0.0, "winding agrees with the normal");
         }
     }
 
@@ -135,16 +113,9 @@ mod tests {
         let area: f32 = s
             .triangles()
             .iter()
-            .map(|&[a, b, c]| {
-                0.5 * (p[b as usize] - p[a as usize])
-                    .cross(p[c as usize] - p[a as usize])
-                    .length()
-            })
+            .map(|&[a, b, c]| 0.5 * (p[b as usize] - p[a as usize]).cross(p[c as usize] - p[a as usize]).length())
             .sum();
         // 128×64 facets inscribed in the sphere: area error O(h²) ≈ 0.1%.
-        assert!(
-            (area / (4.0 * std::f32::consts::PI) - 1.0).abs() < 2e-3,
-            "area {area}"
-        );
+        assert!((area / (4.0 * std::f32::consts::PI) - 1.0).abs() < 2e-3, "area {area}");
     }
 }

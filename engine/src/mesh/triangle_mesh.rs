@@ -17,17 +17,9 @@ pub struct Mesh {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum MeshError {
     #[error("{what} has {got} entries but there are {positions} positions")]
-    LengthMismatch {
-        what: &'static str,
-        got: usize,
-        positions: usize,
-    },
+    LengthMismatch { what: &'static str, got: usize, positions: usize },
     #[error("triangle {triangle} refers to vertex {index} but there are {positions} vertices")]
-    IndexOutOfRange {
-        triangle: usize,
-        index: u32,
-        positions: usize,
-    },
+    IndexOutOfRange { triangle: usize, index: u32, positions: usize },
     #[error("vertex {0} has a non-finite coordinate")]
     NonFinite(usize),
     #[error("the mesh has no triangles")]
@@ -52,43 +44,25 @@ impl Mesh {
         }
         for (t, tri) in triangles.iter().enumerate() {
             if let Some(&index) = tri.iter().find(|&&i| i as usize >= n) {
-                return Err(MeshError::IndexOutOfRange {
-                    triangle: t,
-                    index,
-                    positions: n,
-                });
+                return Err(MeshError::IndexOutOfRange { triangle: t, index, positions: n });
             }
         }
         let normals = match normals {
             Some(normals) if normals.len() != n => {
-                return Err(MeshError::LengthMismatch {
-                    what: "normals",
-                    got: normals.len(),
-                    positions: n,
-                });
+                return Err(MeshError::LengthMismatch { what: "normals", got: normals.len(), positions: n });
             }
             Some(normals) => normals.into_iter().map(|v| v.normalize_or_zero()).collect(),
             None => smooth_normals(&positions, &triangles),
         };
         let uvs = match uvs {
             Some(uvs) if uvs.len() != n => {
-                return Err(MeshError::LengthMismatch {
-                    what: "uvs",
-                    got: uvs.len(),
-                    positions: n,
-                });
+                return Err(MeshError::LengthMismatch { what: "uvs", got: uvs.len(), positions: n });
             }
             Some(uvs) => uvs,
             None => vec![Vec2::ZERO; n],
         };
         let aabb = Aabb::from_points(positions.iter().copied());
-        Ok(Mesh {
-            positions,
-            normals,
-            uvs,
-            triangles,
-            aabb,
-        })
+        Ok(Mesh { positions, normals, uvs, triangles, aabb })
     }
 
     pub fn positions(&self) -> &[Vec3] {
@@ -114,11 +88,7 @@ impl Mesh {
 fn smooth_normals(positions: &[Vec3], triangles: &[[u32; 3]]) -> Vec<Vec3> {
     let mut normals = vec![Vec3::ZERO; positions.len()];
     for &[a, b, c] in triangles {
-        let (pa, pb, pc) = (
-            positions[a as usize],
-            positions[b as usize],
-            positions[c as usize],
-        );
+        let (pa, pb, pc) = (positions[a as usize], positions[b as usize], positions[c as usize]);
         let face = (pb - pa).cross(pc - pa);
         for i in [a, b, c] {
             normals[i as usize] += face;
@@ -134,20 +104,14 @@ mod tests {
     #[test]
     fn invalid_meshes_are_refused_with_reasons() {
         let p = vec![Vec3::ZERO, Vec3::X, Vec3::Y];
-        assert_eq!(
-            Mesh::new(p.clone(), None, None, vec![]),
-            Err(MeshError::Empty)
-        );
+        assert_eq!(Mesh::new(p.clone(), None, None, vec![]), Err(MeshError::Empty));
         assert!(matches!(
             Mesh::new(p.clone(), None, None, vec![[0, 1, 3]]),
             Err(MeshError::IndexOutOfRange { index: 3, .. })
         ));
         assert!(matches!(
             Mesh::new(p.clone(), Some(vec![Vec3::Z]), None, vec![[0, 1, 2]]),
-            Err(MeshError::LengthMismatch {
-                what: "normals",
-                ..
-            })
+            Err(MeshError::LengthMismatch { what: "normals", .. })
         ));
         let m = Mesh::new(p, None, None, vec![[0, 1, 2]]).unwrap();
         assert_eq!(m.normals()[0], Vec3::Z, "counter-clockwise in xy faces +z");

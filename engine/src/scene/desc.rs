@@ -35,10 +35,7 @@ pub struct SettingsDesc {
 
 impl Default for SettingsDesc {
     fn default() -> Self {
-        SettingsDesc {
-            time_step: 1.0 / 60.0,
-            ambient: Rgb([0.0; 3]),
-        }
+        SettingsDesc { time_step: 1.0 / 60.0, ambient: Rgb([0.0; 3]) }
     }
 }
 
@@ -265,11 +262,7 @@ impl<'de, const N: usize> Visitor<'de> for FloatsVisitor<N> {
     }
 
     fn visit_f64<E: de::Error>(self, v: f64) -> Result<Self::Value, E> {
-        if self.allow_scalar {
-            Ok([v as f32; N])
-        } else {
-            Err(E::invalid_type(de::Unexpected::Float(v), &self))
-        }
+        if self.allow_scalar { Ok([v as f32; N]) } else { Err(E::invalid_type(de::Unexpected::Float(v), &self)) }
     }
 
     fn visit_i64<E: de::Error>(self, v: i64) -> Result<Self::Value, E> {
@@ -283,9 +276,7 @@ impl<'de, const N: usize> Visitor<'de> for FloatsVisitor<N> {
     fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Self::Value, A::Error> {
         let mut out = [0.0; N];
         for (i, slot) in out.iter_mut().enumerate() {
-            *slot = seq
-                .next_element()?
-                .ok_or_else(|| de::Error::invalid_length(i, &self))?;
+            *slot = seq.next_element()?.ok_or_else(|| de::Error::invalid_length(i, &self))?;
         }
         if seq.next_element::<f32>()?.is_some() {
             return Err(de::Error::invalid_length(N + 1, &self));
@@ -296,25 +287,18 @@ impl<'de, const N: usize> Visitor<'de> for FloatsVisitor<N> {
 
 impl<'de, const N: usize> Deserialize<'de> for Floats<N> {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        d.deserialize_any(FloatsVisitor::<N> {
-            allow_scalar: false,
-        })
-        .map(Floats)
+        d.deserialize_any(FloatsVisitor::<N> { allow_scalar: false }).map(Floats)
     }
 }
 
 impl<'de> Deserialize<'de> for V3 {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        d.deserialize_any(FloatsVisitor::<3> {
-            allow_scalar: false,
-        })
-        .map(V3)
+        d.deserialize_any(FloatsVisitor::<3> { allow_scalar: false }).map(V3)
     }
 }
 
 impl<'de> Deserialize<'de> for Rgb {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        d.deserialize_any(FloatsVisitor::<3> { allow_scalar: true })
-            .map(Rgb)
+        d.deserialize_any(FloatsVisitor::<3> { allow_scalar: true }).map(Rgb)
     }
 }

@@ -5,22 +5,9 @@ use std::path::PathBuf;
 /// and column, semantic errors the entity (or material) and field.
 #[derive(Debug, Clone, PartialEq)]
 pub enum SceneError {
-    Io {
-        path: PathBuf,
-        message: String,
-    },
-    Parse {
-        path: PathBuf,
-        line: usize,
-        col: usize,
-        message: String,
-    },
-    Invalid {
-        path: PathBuf,
-        location: String,
-        field: String,
-        message: String,
-    },
+    Io { path: PathBuf, message: String },
+    Parse { path: PathBuf, line: usize, col: usize, message: String },
+    Invalid { path: PathBuf, location: String, field: String, message: String },
 }
 
 impl SceneError {
@@ -30,12 +17,7 @@ impl SceneError {
         field: &str,
         message: impl Into<String>,
     ) -> SceneError {
-        SceneError::Invalid {
-            path: path.to_owned(),
-            location,
-            field: field.to_owned(),
-            message: message.into(),
-        }
+        SceneError::Invalid { path: path.to_owned(), location, field: field.to_owned(), message: message.into() }
     }
 }
 
@@ -43,23 +25,9 @@ impl fmt::Display for SceneError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             SceneError::Io { path, message } => write!(f, "{}: {message}", path.display()),
-            SceneError::Parse {
-                path,
-                line,
-                col,
-                message,
-            } => write!(f, "{}:{line}:{col}: {message}", path.display()),
-            SceneError::Invalid {
-                path,
-                location,
-                field,
-                message,
-            } => {
-                write!(
-                    f,
-                    "{}: {location}, field `{field}`: {message}",
-                    path.display()
-                )
+            SceneError::Parse { path, line, col, message } => write!(f, "{}:{line}:{col}: {message}", path.display()),
+            SceneError::Invalid { path, location, field, message } => {
+                write!(f, "{}: {location}, field `{field}`: {message}", path.display())
             }
         }
     }

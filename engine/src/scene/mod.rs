@@ -15,8 +15,7 @@ pub use validate::{MAX_RESOLUTION, MeshSource, ValidEntity, ValidLight, ValidSce
 /// Parses RON text (with `implicit_some`) into the scene description. `path` only names the
 /// source in errors.
 pub fn parse_scene(path: &Path, text: &str) -> Result<desc::SceneDesc, SceneError> {
-    let options =
-        ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
+    let options = ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
     options.from_str(text).map_err(|e| SceneError::Parse {
         path: path.to_owned(),
         line: e.span.start.line,
@@ -27,9 +26,7 @@ pub fn parse_scene(path: &Path, text: &str) -> Result<desc::SceneDesc, SceneErro
 
 /// Reads, parses and validates a scene file.
 pub fn load_scene_file(path: &Path) -> Result<ValidScene, SceneError> {
-    let text = std::fs::read_to_string(path).map_err(|e| SceneError::Io {
-        path: path.to_owned(),
-        message: format!("cannot read the scene file: {e}"),
-    })?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| SceneError::Io { path: path.to_owned(), message: format!("cannot read the scene file: {e}") })?;
     validate(path, &parse_scene(path, &text)?)
 }

@@ -26,10 +26,7 @@ pub struct SceneSettings {
 
 impl Default for SceneSettings {
     fn default() -> Self {
-        SceneSettings {
-            time_step: 1.0 / 60.0,
-            ambient: Vec3::ZERO,
-        }
+        SceneSettings { time_step: 1.0 / 60.0, ambient: Vec3::ZERO }
     }
 }
 
@@ -44,17 +41,11 @@ pub fn spawn(world: &mut World, scene: &ValidScene) -> Result<Vec<Entity>, Scene
         let mesh = match source {
             MeshSource::Quad => mesh::quad(),
             MeshSource::Cube => mesh::cube(),
-            MeshSource::Sphere {
-                radius_bits,
-                subdivisions,
-            } => mesh::sphere(f32::from_bits(*radius_bits), *subdivisions),
+            MeshSource::Sphere { radius_bits, subdivisions } => {
+                mesh::sphere(f32::from_bits(*radius_bits), *subdivisions)
+            }
             MeshSource::File(path) => mesh::load_mesh_file(path).map_err(|err| {
-                SceneError::invalid(
-                    &scene.path,
-                    format!("entity '{}'", e.name),
-                    "mesh",
-                    err.to_string(),
-                )
+                SceneError::invalid(&scene.path, format!("entity '{}'", e.name), "mesh", err.to_string())
             })?,
         };
         loaded.insert(source, mesh);
@@ -77,16 +68,9 @@ pub fn spawn(world: &mut World, scene: &ValidScene) -> Result<Vec<Entity>, Scene
     }
     let material_handles: Vec<Handle<Material>> = {
         let mut materials = world.resource_mut::<Assets<Material>>();
-        scene
-            .materials
-            .iter()
-            .map(|(_, m)| materials.add(*m))
-            .collect()
+        scene.materials.iter().map(|(_, m)| materials.add(*m)).collect()
     };
-    world.insert_resource(SceneSettings {
-        time_step: scene.time_step,
-        ambient: scene.ambient,
-    });
+    world.insert_resource(SceneSettings { time_step: scene.time_step, ambient: scene.ambient });
 
     let mut entities = Vec::with_capacity(scene.entities.len());
     for e in &scene.entities {

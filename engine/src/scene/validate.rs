@@ -9,9 +9,7 @@ use glam::{EulerRot, Mat4, Quat, Vec3, Vec4};
 
 use super::SceneError;
 use super::desc::*;
-use crate::components::{
-    Camera, DirectionalLight, Fov, PointLight, Projection, Spin, SpotLight, Transform,
-};
+use crate::components::{Camera, DirectionalLight, Fov, PointLight, Projection, Spin, SpotLight, Transform};
 use crate::material::{BlinnPhong, Diffuse, Material, Surface};
 
 /// The largest image side accepted: the rasterizer's fixed-point range is sized for it.
@@ -74,11 +72,7 @@ impl At<'_> {
     }
 
     fn finite(&self, field: &str, v: f32) -> Result<f32, SceneError> {
-        if v.is_finite() {
-            Ok(v)
-        } else {
-            Err(self.err(field, format!("must be a finite number, got {v}")))
-        }
+        if v.is_finite() { Ok(v) } else { Err(self.err(field, format!("must be a finite number, got {v}"))) }
     }
 
     fn positive(&self, field: &str, v: f32) -> Result<f32, SceneError> {
@@ -106,72 +100,45 @@ impl At<'_> {
 }
 
 pub fn validate(path: &Path, desc: &SceneDesc) -> Result<ValidScene, SceneError> {
-    let settings = At {
-        path,
-        location: "settings".into(),
-    };
+    let settings = At { path, location: "settings".into() };
     let time_step = settings.positive("time_step", desc.settings.time_step)?;
     let ambient = settings.non_negative_rgb("ambient", desc.settings.ambient)?;
 
     let mut materials = Vec::with_capacity(desc.materials.len());
     for (name, m) in &desc.materials {
-        let at = At {
-            path,
-            location: format!("material '{name}'"),
-        };
+        let at = At { path, location: format!("material '{name}'") };
         materials.push((name.clone(), material(&at, m, true)?));
     }
-    let material_index: HashMap<&str, usize> = materials
-        .iter()
-        .enumerate()
-        .map(|(i, (n, _))| (n.as_str(), i))
-        .collect();
+    let material_index: HashMap<&str, usize> =
+        materials.iter().enumerate().map(|(i, (n, _))| (n.as_str(), i)).collect();
 
     let mut entity_index = HashMap::new();
     for (i, e) in desc.entities.iter().enumerate() {
-        let at = At {
-            path,
-            location: format!("entity #{i}"),
-        };
+        let at = At { path, location: format!("entity #{i}") };
         if e.name.trim().is_empty() {
             return Err(at.err("name", "must not be empty"));
         }
         if entity_index.insert(e.name.as_str(), i).is_some() {
-            return Err(At {
-                path,
-                location: format!("entity '{}'", e.name),
-            }
-            .err("name", "is used by an earlier entity; names must be unique"));
+            return Err(At { path, location: format!("entity '{}'", e.name) }
+                .err("name", "is used by an earlier entity; names must be unique"));
         }
     }
 
     let scene_dir = path.parent().unwrap_or(Path::new("."));
     let mut entities = Vec::with_capacity(desc.entities.len());
     for e in &desc.entities {
-        let at = At {
-            path,
-            location: format!("entity '{}'", e.name),
-        };
+        let at = At { path, location: format!("entity '{}'", e.name) };
         let parent = match &e.parent {
             None => None,
             Some(p) => Some(*entity_index.get(p.as_str()).ok_or_else(|| {
-                at.err(
-                    "parent",
-                    format!(
-                        "no entity is named '{p}'; known: {}",
-                        known(entity_index.keys().copied())
-                    ),
-                )
+                at.err("parent", format!("no entity is named '{p}'; known: {}", known(entity_index.keys().copied())))
             })?),
         };
         let material = match (&e.material, &e.mesh) {
             (Some(m), Some(_)) => Some(*material_index.get(m.as_str()).ok_or_else(|| {
                 at.err(
                     "material",
-                    format!(
-                        "no material is named '{m}'; known: {}",
-                        known(material_index.keys().copied())
-                    ),
+                    format!("no material is named '{m}'; known: {}", known(material_index.keys().copied())),
                 )
             })?),
             (Some(_), None) => {
@@ -189,39 +156,21 @@ pub fn validate(path: &Path, desc: &SceneDesc) -> Result<ValidScene, SceneError>
             transform,
             camera: e.camera.as_ref().map(|c| camera(&at, c)).transpose()?,
             light: e.light.as_ref().map(|l| light(&at, l)).transpose()?,
-            mesh: e
-                .mesh
-                .as_ref()
-                .map(|m| mesh(&at, m, scene_dir))
-                .transpose()?,
+            mesh: e.mesh.as_ref().map(|m| mesh(&at, m, scene_dir)).transpose()?,
             material,
-            spin: e
-                .spin
-                .as_ref()
-                .map(|s| spin(&at, s, transform.rotation))
-                .transpose()?,
+            spin: e.spin.as_ref().map(|s| spin(&at, s, transform.rotation)).transpose()?,
             casts_shadows: e.casts_shadows,
             frustum_culling: e.frustum_culling,
         });
     }
     check_hierarchy_is_acyclic(path, &entities)?;
-    Ok(ValidScene {
-        path: path.to_owned(),
-        time_step,
-        ambient,
-        materials,
-        entities,
-    })
+    Ok(ValidScene { path: path.to_owned(), time_step, ambient, materials, entities })
 }
 
 fn known<'a>(names: impl Iterator<Item = &'a str>) -> String {
     let mut names: Vec<_> = names.map(|n| format!("'{n}'")).collect();
     names.sort();
-    if names.is_empty() {
-        "none".into()
-    } else {
-        names.join(", ")
-    }
+    if names.is_empty() { "none".into() } else { names.join(", ") }
 }
 
 fn check_hierarchy_is_acyclic(path: &Path, entities: &[ValidEntity]) -> Result<(), SceneError> {
@@ -231,14 +180,8 @@ fn check_hierarchy_is_acyclic(path: &Path, entities: &[ValidEntity]) -> Result<(
         while let Some(p) = cursor {
             steps += 1;
             if p == start || steps > entities.len() {
-                let at = At {
-                    path,
-                    location: format!("entity '{}'", e.name),
-                };
-                return Err(at.err(
-                    "parent",
-                    "the parent chain leads back to this entity (a cycle in the hierarchy)",
-                ));
+                let at = At { path, location: format!("entity '{}'", e.name) };
+                return Err(at.err("parent", "the parent chain leads back to this entity (a cycle in the hierarchy)"));
             }
             cursor = entities[p].parent;
         }
@@ -249,15 +192,9 @@ fn check_hierarchy_is_acyclic(path: &Path, entities: &[ValidEntity]) -> Result<(
 fn transform(at: &At, t: &TransformDesc) -> Result<Transform, SceneError> {
     match t {
         TransformDesc::Identity => Ok(Transform::IDENTITY),
-        TransformDesc::Trs {
-            translation,
-            rotation,
-            scale,
-        } => {
-            let translation = translation
-                .map(|v| at.vec3("transform.translation", v.0))
-                .transpose()?
-                .unwrap_or(Vec3::ZERO);
+        TransformDesc::Trs { translation, rotation, scale } => {
+            let translation =
+                translation.map(|v| at.vec3("transform.translation", v.0)).transpose()?.unwrap_or(Vec3::ZERO);
             let rotation = match rotation {
                 None => Quat::IDENTITY,
                 Some(RotationDesc::Euler(v)) => {
@@ -267,70 +204,45 @@ fn transform(at: &At, t: &TransformDesc) -> Result<Transform, SceneError> {
                 }
                 Some(RotationDesc::AxisAngle { axis, degrees }) => {
                     let axis = at.vec3("transform.rotation.axis", axis.0)?;
-                    let axis = axis.try_normalize().ok_or_else(|| {
-                        at.err("transform.rotation.axis", "must not be the zero vector")
-                    })?;
-                    Quat::from_axis_angle(
-                        axis,
-                        at.finite("transform.rotation.degrees", *degrees)?
-                            .to_radians(),
-                    )
+                    let axis = axis
+                        .try_normalize()
+                        .ok_or_else(|| at.err("transform.rotation.axis", "must not be the zero vector"))?;
+                    Quat::from_axis_angle(axis, at.finite("transform.rotation.degrees", *degrees)?.to_radians())
                 }
                 Some(RotationDesc::Quaternion(q)) => {
                     let q = Vec4::from_array(q.0);
                     if !q.is_finite() || q.length() < 1e-6 {
-                        return Err(at.err(
-                            "transform.rotation",
-                            "must be a finite, non-zero quaternion (x, y, z, w)",
-                        ));
+                        return Err(at.err("transform.rotation", "must be a finite, non-zero quaternion (x, y, z, w)"));
                     }
                     Quat::from_vec4(q.normalize())
                 }
             };
-            let scale = scale
-                .map(|s| at.vec3("transform.scale", s.0))
-                .transpose()?
-                .unwrap_or(Vec3::ONE);
+            let scale = scale.map(|s| at.vec3("transform.scale", s.0)).transpose()?.unwrap_or(Vec3::ONE);
             if scale.min_element() <= 0.0 {
-                return Err(at.err("transform.scale", format!("every component must be greater than 0 (mirroring is not supported), got {scale}")));
+                return Err(at.err(
+                    "transform.scale",
+                    format!("every component must be greater than 0 (mirroring is not supported), got {scale}"),
+                ));
             }
-            Ok(Transform {
-                translation,
-                rotation,
-                scale,
-            })
+            Ok(Transform { translation, rotation, scale })
         }
         TransformDesc::Matrix(rows) => {
             if rows.len() != 4 {
-                return Err(at.err(
-                    "transform",
-                    format!("a matrix has 4 rows of 4 numbers, got {} rows", rows.len()),
-                ));
+                return Err(at.err("transform", format!("a matrix has 4 rows of 4 numbers, got {} rows", rows.len())));
             }
-            let m =
-                Mat4::from_cols_array_2d(&[rows[0].0, rows[1].0, rows[2].0, rows[3].0]).transpose();
-            let t =
-                Transform::try_from_matrix(m).map_err(|e| at.err("transform", e.to_string()))?;
+            let m = Mat4::from_cols_array_2d(&[rows[0].0, rows[1].0, rows[2].0, rows[3].0]).transpose();
+            let t = Transform::try_from_matrix(m).map_err(|e| at.err("transform", e.to_string()))?;
             if t.scale.min_element() <= 0.0 {
-                return Err(at.err(
-                    "transform",
-                    "the matrix mirrors (negative determinant), which is not supported",
-                ));
+                return Err(at.err("transform", "the matrix mirrors (negative determinant), which is not supported"));
             }
             Ok(t)
         }
         TransformDesc::LookAt { eye, target, up } => {
             let eye = at.vec3("transform.eye", eye.0)?;
             let target = at.vec3("transform.target", target.0)?;
-            let up = up
-                .map(|u| at.vec3("transform.up", u.0))
-                .transpose()?
-                .unwrap_or(Vec3::Y);
+            let up = up.map(|u| at.vec3("transform.up", u.0)).transpose()?.unwrap_or(Vec3::Y);
             Transform::try_look_at(eye, target, up).ok_or_else(|| {
-                at.err(
-                    "transform",
-                    "look_at needs eye ≠ target and `up` not parallel to the view direction",
-                )
+                at.err("transform", "look_at needs eye ≠ target and `up` not parallel to the view direction")
             })
         }
     }
@@ -339,17 +251,11 @@ fn transform(at: &At, t: &TransformDesc) -> Result<Transform, SceneError> {
 fn camera(at: &At, c: &CameraDesc) -> Result<Camera, SceneError> {
     for (field, v) in [("camera.width", c.width), ("camera.height", c.height)] {
         if v == 0 || v > MAX_RESOLUTION {
-            return Err(at.err(
-                field,
-                format!("must be between 1 and {MAX_RESOLUTION} pixels, got {v}"),
-            ));
+            return Err(at.err(field, format!("must be between 1 and {MAX_RESOLUTION} pixels, got {v}")));
         }
     }
     if ![1, 2, 4, 8, 16].contains(&c.msaa) {
-        return Err(at.err(
-            "camera.msaa",
-            format!("must be 1, 2, 4, 8 or 16, got {}", c.msaa),
-        ));
+        return Err(at.err("camera.msaa", format!("must be 1, 2, 4, 8 or 16, got {}", c.msaa)));
     }
     let projection = match c.projection {
         ProjectionDesc::Perspective { fov, near, far } => {
@@ -359,17 +265,10 @@ fn camera(at: &At, c: &CameraDesc) -> Result<Camera, SceneError> {
             };
             let degrees = at.finite("camera.projection.fov", degrees)?;
             if degrees <= 0.0 || degrees >= 180.0 {
-                return Err(at.err(
-                    "camera.projection.fov",
-                    format!("must be inside (0°, 180°), got {degrees}°"),
-                ));
+                return Err(at.err("camera.projection.fov", format!("must be inside (0°, 180°), got {degrees}°")));
             }
             let (near, far) = near_far(at, near, far)?;
-            Projection::Perspective {
-                fov: make(degrees.to_radians()),
-                near,
-                far,
-            }
+            Projection::Perspective { fov: make(degrees.to_radians()), near, far }
         }
         ProjectionDesc::Orthographic { height, near, far } => {
             let height = at.positive("camera.projection.height", height)?;
@@ -378,53 +277,33 @@ fn camera(at: &At, c: &CameraDesc) -> Result<Camera, SceneError> {
         }
     };
     let exposure = at.finite("camera.exposure", c.exposure)?;
-    Ok(Camera {
-        projection,
-        width: c.width,
-        height: c.height,
-        exposure,
-        tonemap: c.tonemap,
-        msaa: c.msaa,
-    })
+    Ok(Camera { projection, width: c.width, height: c.height, exposure, tonemap: c.tonemap, msaa: c.msaa })
 }
 
 fn near_far(at: &At, near: f32, far: f32) -> Result<(f32, f32), SceneError> {
     let near = at.positive("camera.projection.near", near)?;
     let far = at.finite("camera.projection.far", far)?;
     if far <= near {
-        return Err(at.err(
-            "camera.projection.far",
-            format!("must be greater than near ({near}), got {far}"),
-        ));
+        return Err(at.err("camera.projection.far", format!("must be greater than near ({near}), got {far}")));
     }
     Ok((near, far))
 }
 
 fn light(at: &At, l: &LightDesc) -> Result<ValidLight, SceneError> {
     Ok(match *l {
-        LightDesc::Point { intensity, shadows } => ValidLight::Point(PointLight {
-            intensity: at.non_negative_rgb("light.intensity", intensity)?,
-            shadows,
-        }),
-        LightDesc::Spot {
-            intensity,
-            inner_angle,
-            outer_angle,
-            shadows,
-        } => {
+        LightDesc::Point { intensity, shadows } => {
+            ValidLight::Point(PointLight { intensity: at.non_negative_rgb("light.intensity", intensity)?, shadows })
+        }
+        LightDesc::Spot { intensity, inner_angle, outer_angle, shadows } => {
             let inner = at.finite("light.inner_angle", inner_angle)?;
             let outer = at.finite("light.outer_angle", outer_angle)?;
             if !(0.0..90.0).contains(&outer) || outer <= 0.0 {
-                return Err(at.err(
-                    "light.outer_angle",
-                    format!("must be inside (0°, 90°), got {outer}°"),
-                ));
+                return Err(at.err("light.outer_angle", format!("must be inside (0°, 90°), got {outer}°")));
             }
             if !(0.0..=outer).contains(&inner) {
-                return Err(at.err(
-                    "light.inner_angle",
-                    format!("must be inside [0°, outer_angle = {outer}°], got {inner}°"),
-                ));
+                return Err(
+                    at.err("light.inner_angle", format!("must be inside [0°, outer_angle = {outer}°], got {inner}°"))
+                );
             }
             ValidLight::Spot(SpotLight {
                 intensity: at.non_negative_rgb("light.intensity", intensity)?,
@@ -433,10 +312,7 @@ fn light(at: &At, l: &LightDesc) -> Result<ValidLight, SceneError> {
                 shadows,
             })
         }
-        LightDesc::Directional {
-            irradiance,
-            shadows,
-        } => ValidLight::Directional(DirectionalLight {
+        LightDesc::Directional { irradiance, shadows } => ValidLight::Directional(DirectionalLight {
             irradiance: at.non_negative_rgb("light.irradiance", irradiance)?,
             shadows,
         }),
@@ -447,29 +323,17 @@ fn mesh(at: &At, m: &MeshDesc, scene_dir: &Path) -> Result<MeshSource, SceneErro
     Ok(match m {
         MeshDesc::Quad => MeshSource::Quad,
         MeshDesc::Cube => MeshSource::Cube,
-        MeshDesc::Sphere {
-            radius,
-            subdivisions,
-        } => {
+        MeshDesc::Sphere { radius, subdivisions } => {
             let radius = at.positive("mesh.radius", *radius)?;
             if *subdivisions > 8 {
-                return Err(at.err(
-                    "mesh.subdivisions",
-                    format!("must be 0…8, got {subdivisions}"),
-                ));
+                return Err(at.err("mesh.subdivisions", format!("must be 0…8, got {subdivisions}")));
             }
-            MeshSource::Sphere {
-                radius_bits: radius.to_bits(),
-                subdivisions: *subdivisions,
-            }
+            MeshSource::Sphere { radius_bits: radius.to_bits(), subdivisions: *subdivisions }
         }
         MeshDesc::File(file) => {
             let full = scene_dir.join(file);
             if !full.is_file() {
-                return Err(at.err(
-                    "mesh",
-                    format!("file '{file}' not found (looked for {})", full.display()),
-                ));
+                return Err(at.err("mesh", format!("file '{file}' not found (looked for {})", full.display())));
             }
             MeshSource::File(full)
         }
@@ -478,25 +342,13 @@ fn mesh(at: &At, m: &MeshDesc, scene_dir: &Path) -> Result<MeshSource, SceneErro
 
 fn material(at: &At, m: &MaterialDesc, allow_emission: bool) -> Result<Material, SceneError> {
     Ok(match m {
-        MaterialDesc::Diffuse {
-            albedo,
-            two_sided,
-            shading,
-        } => Material {
-            surface: Surface::Diffuse(Diffuse {
-                albedo: at.non_negative_rgb("albedo", *albedo)?,
-            }),
+        MaterialDesc::Diffuse { albedo, two_sided, shading } => Material {
+            surface: Surface::Diffuse(Diffuse { albedo: at.non_negative_rgb("albedo", *albedo)? }),
             emission: Vec3::ZERO,
             two_sided: *two_sided,
             shading: *shading,
         },
-        MaterialDesc::BlinnPhong {
-            diffuse,
-            specular,
-            shininess,
-            two_sided,
-            shading,
-        } => Material {
+        MaterialDesc::BlinnPhong { diffuse, specular, shininess, two_sided, shading } => Material {
             surface: Surface::BlinnPhong(BlinnPhong {
                 diffuse: at.non_negative_rgb("diffuse", *diffuse)?,
                 specular: at.non_negative_rgb("specular", *specular)?,
@@ -506,16 +358,9 @@ fn material(at: &At, m: &MaterialDesc, allow_emission: bool) -> Result<Material,
             two_sided: *two_sided,
             shading: *shading,
         },
-        MaterialDesc::Emissive {
-            radiance,
-            surface,
-            two_sided,
-        } => {
+        MaterialDesc::Emissive { radiance, surface, two_sided } => {
             if !allow_emission {
-                return Err(at.err(
-                    "surface",
-                    "an Emissive material cannot be the surface of another",
-                ));
+                return Err(at.err("surface", "an Emissive material cannot be the surface of another"));
             }
             let base = match surface {
                 Some(s) => material(at, s, false)?,
@@ -540,9 +385,7 @@ fn spin(at: &At, s: &SpinDesc, start: Quat) -> Result<Spin, SceneError> {
         .vec3("spin.axis", s.axis.0)?
         .try_normalize()
         .ok_or_else(|| at.err("spin.axis", "must not be the zero vector"))?;
-    let rate = at
-        .finite("spin.degrees_per_second", s.degrees_per_second)?
-        .to_radians();
+    let rate = at.finite("spin.degrees_per_second", s.degrees_per_second)?.to_radians();
     Ok(Spin { axis, rate, start })
 }
 
@@ -552,10 +395,7 @@ mod tests {
 
     #[test]
     fn euler_degrees_rotate_x_then_y_then_z() {
-        let at = At {
-            path: Path::new("t.ron"),
-            location: "test".into(),
-        };
+        let at = At { path: Path::new("t.ron"), location: "test".into() };
         let t = transform(
             &at,
             &TransformDesc::Trs {

@@ -6,9 +6,7 @@ use std::process::ExitCode;
 
 use candela_engine::Engine;
 use candela_engine::assets::Assets;
-use candela_engine::components::{
-    Camera, DirectionalLight, Mesh3d, Name, PointLight, Spin, SpotLight,
-};
+use candela_engine::components::{Camera, DirectionalLight, Mesh3d, Name, PointLight, Spin, SpotLight};
 use candela_engine::frame::{FrameReport, Seed};
 use candela_engine::mesh::Mesh;
 use candela_engine::scene::MAX_RESOLUTION;
@@ -103,23 +101,9 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Render(args) => render(args),
         Command::Info { scene } => info(&scene),
-        Command::Bench(BenchCommand::Raster {
-            mesh,
-            res,
-            msaa,
-            threads,
-            frames,
-            json,
-        }) => bench_raster(
-            RasterBench {
-                mesh,
-                res,
-                msaa: msaa.parse().expect("clap checked"),
-                threads,
-                frames,
-            },
-            json,
-        ),
+        Command::Bench(BenchCommand::Raster { mesh, res, msaa, threads, frames, json }) => {
+            bench_raster(RasterBench { mesh, res, msaa: msaa.parse().expect("clap checked"), threads, frames }, json)
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -136,25 +120,19 @@ fn load(scene: &Path) -> Result<Engine, String> {
 
 fn render(args: RenderArgs) -> Result<(), String> {
     let mut engine = load(&args.scene)?;
-    engine
-        .set_threads(args.threads)
-        .map_err(|e| e.to_string())?;
+    engine.set_threads(args.threads).map_err(|e| e.to_string())?;
     engine.world_mut().insert_resource(Seed(args.seed));
     let camera = match &args.camera {
         Some(name) => engine
             .entity_by_name(name)
             .filter(|&e| engine.world().get::<Camera>(e).is_some())
             .ok_or_else(|| format!("{}: no camera is named '{name}'", args.scene.display()))?,
-        None => *engine
-            .cameras()
-            .first()
-            .ok_or_else(|| format!("{}: the scene has no camera", args.scene.display()))?,
+        None => {
+            *engine.cameras().first().ok_or_else(|| format!("{}: the scene has no camera", args.scene.display()))?
+        }
     };
     {
-        let mut cam = engine
-            .world_mut()
-            .get_mut::<Camera>(camera)
-            .expect("checked above");
+        let mut cam = engine.world_mut().get_mut::<Camera>(camera).expect("checked above");
         if let Some(w) = args.width {
             cam.width = w;
         }
@@ -166,16 +144,8 @@ fn render(args: RenderArgs) -> Result<(), String> {
         }
     }
     let out = args.out.clone().unwrap_or_else(|| {
-        let stem = args
-            .scene
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "frame".into());
-        if args.frames > 1 {
-            format!("{stem}_{{:04}}.png")
-        } else {
-            format!("{stem}.png")
-        }
+        let stem = args.scene.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "frame".into());
+        if args.frames > 1 { format!("{stem}_{{:04}}.png") } else { format!("{stem}.png") }
     });
     if args.frames > 1 && !has_frame_placeholder(&out) {
         return Err(format!(
@@ -183,18 +153,12 @@ fn render(args: RenderArgs) -> Result<(), String> {
             args.frames
         ));
     }
-    engine
-        .world_mut()
-        .insert_resource(OutputTargets(vec![OutputTarget {
-            camera,
-            pattern: out.clone(),
-        }]));
+    engine.world_mut().insert_resource(OutputTargets(vec![OutputTarget { camera, pattern: out.clone() }]));
 
     let progress = if args.frames > 1 && std::io::stderr().is_terminal() {
         let bar = ProgressBar::with_draw_target(Some(args.frames), ProgressDrawTarget::stderr());
         bar.set_style(
-            ProgressStyle::with_template("{bar:40} {pos}/{len} frames {per_sec} eta {eta}")
-                .expect("valid template"),
+            ProgressStyle::with_template("{bar:40} {pos}/{len} frames {per_sec} eta {eta}").expect("valid template"),
         );
         bar
     } else {
@@ -217,19 +181,13 @@ fn render(args: RenderArgs) -> Result<(), String> {
         struct Report<'a> {
             frames: &'a [FrameReport],
         }
-        std::fs::write(
-            path,
-            serde_json::to_string_pretty(&Report { frames: &reports }).expect("reports serialise"),
-        )
-        .map_err(|e| format!("{}: cannot write the report: {e}", path.display()))?;
+        std::fs::write(path, serde_json::to_string_pretty(&Report { frames: &reports }).expect("reports serialise"))
+            .map_err(|e| format!("{}: cannot write the report: {e}", path.display()))?;
     }
     if let Some(message) = failure {
         return Err(message);
     }
-    let raster_ms: Vec<f64> = reports
-        .iter()
-        .filter_map(|r| r.pass("raster").and_then(|p| p.ms))
-        .collect();
+    let raster_ms: Vec<f64> = reports.iter().filter_map(|r| r.pass("raster").and_then(|p| p.ms)).collect();
     let cam = engine.world().get::<Camera>(camera).expect("camera exists");
     eprintln!(
         "wrote {out}: {}×{}, {} frame(s), msaa {}, raster {:.1} ms/frame",
@@ -248,33 +206,22 @@ fn info(scene: &Path) -> Result<(), String> {
     let entities = world.query::<&Name>().iter(world).count();
     let cameras = world.query::<&Camera>().iter(world).count();
     let meshes: Vec<_> = world.query::<&Mesh3d>().iter(world).map(|m| m.0).collect();
-    let triangles: usize = meshes
-        .iter()
-        .map(|&h| world.resource::<Assets<Mesh>>().get(h).triangles().len())
-        .sum();
+    let triangles: usize = meshes.iter().map(|&h| world.resource::<Assets<Mesh>>().get(h).triangles().len()).sum();
     let points = world.query::<&PointLight>().iter(world).count();
     let spots = world.query::<&SpotLight>().iter(world).count();
     let dirs = world.query::<&DirectionalLight>().iter(world).count();
     let animated = world.query::<&Spin>().iter(world).count();
-    let materials = world
-        .resource::<Assets<candela_engine::material::Material>>()
-        .len();
+    let materials = world.resource::<Assets<candela_engine::material::Material>>().len();
     println!("{}", scene.display());
     println!("  entities            {entities}");
     println!("  cameras             {cameras}");
-    println!(
-        "  meshes              {} ({triangles} triangles)",
-        meshes.len()
-    );
+    println!("  meshes              {} ({triangles} triangles)", meshes.len());
     println!("  materials           {materials}");
     println!("  point lights        {points}");
     println!("  spot lights         {spots}");
     println!("  directional lights  {dirs}");
     let features = world.resource::<candela_engine::SceneFeatures>().clone();
-    println!(
-        "  area lights         {} emissive mesh(es)",
-        features.emissive_meshes
-    );
+    println!("  area lights         {} emissive mesh(es)", features.emissive_meshes);
     println!("  animated            {animated}");
     println!("frame plan:");
     print!("{}", engine.plan());

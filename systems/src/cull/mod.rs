@@ -2,9 +2,7 @@
 //! its view frustum. `NoFrustumCulling` entities are always visible.
 
 use bevy_ecs::prelude::*;
-use candela_engine::components::{
-    Camera, GlobalTransform, Mesh3d, NoFrustumCulling, VisibleEntities, WorldAabb,
-};
+use candela_engine::components::{Camera, GlobalTransform, Mesh3d, NoFrustumCulling, VisibleEntities, WorldAabb};
 use candela_engine::frame::{FrameReport, FrameSet, PassInfo, PassTimer, SceneFeatures};
 use candela_engine::math::Frustum;
 use candela_engine::{Engine, Plugin};
@@ -14,14 +12,7 @@ pub struct CullPlugin;
 
 impl Plugin for CullPlugin {
     fn build(&self, engine: &mut Engine) {
-        engine.add_pass(
-            PassInfo {
-                name: "cull",
-                stage: FrameSet::Cull,
-                needed: cull_needed,
-            },
-            cull_cameras,
-        );
+        engine.add_pass(PassInfo { name: "cull", stage: FrameSet::Cull, needed: cull_needed }, cull_cameras);
     }
 }
 
@@ -42,8 +33,7 @@ pub fn cull_cameras(
     let timer = PassTimer::start();
     let (mut visible_total, mut culled_total) = (0, 0);
     for (camera, global, mut visible) in &mut cameras {
-        let frustum =
-            Frustum::from_clip_from_world(&(camera.clip_from_view() * global.matrix().inverse()));
+        let frustum = Frustum::from_clip_from_world(&(camera.clip_from_view() * global.matrix().inverse()));
         visible.entities.clear();
         visible.culled = 0;
         for (entity, aabb, always) in &meshes {
@@ -58,9 +48,5 @@ pub fn cull_cameras(
         visible_total += visible.entities.len() as u64;
         culled_total += visible.culled as u64;
     }
-    report.ran(
-        "cull",
-        timer.ms(),
-        &[("visible", visible_total), ("culled", culled_total)],
-    );
+    report.ran("cull", timer.ms(), &[("visible", visible_total), ("culled", culled_total)]);
 }

@@ -37,13 +37,7 @@ fn distance(c: Vec4, plane: usize) -> f32 {
 
 /// One bit per plane the point is outside of.
 pub fn outcode(c: Vec4) -> u8 {
-    (0..PLANES).fold(0, |code, p| {
-        if distance(c, p) < 0.0 {
-            code | (1 << p)
-        } else {
-            code
-        }
-    })
+    (0..PLANES).fold(0, |code, p| if distance(c, p) < 0.0 { code | (1 << p) } else { code })
 }
 
 /// Sutherland–Hodgman against each plane the triangle crosses. Returns the number of polygon
@@ -70,11 +64,7 @@ pub fn clip_triangle<V: ClipVertex>(tri: [V; 3], crossed: u8, out: &mut [V; MAX_
                 n += 1;
             }
             if (dp >= 0.0) != (dq >= 0.0) {
-                b[n] = if dp >= 0.0 {
-                    p.lerp(&q, dp / (dp - dq))
-                } else {
-                    q.lerp(&p, dq / (dq - dp))
-                };
+                b[n] = if dp >= 0.0 { p.lerp(&q, dp / (dp - dq)) } else { q.lerp(&p, dq / (dq - dp)) };
                 n += 1;
             }
         }
@@ -104,11 +94,7 @@ mod tests {
     #[test]
     fn vertex_behind_the_camera_is_clipped_to_the_near_plane() {
         // Two vertices in front (w > 0), one behind (w < 0, z > w).
-        let tri = [
-            Vec4::new(0.0, 0.0, 0.1, 1.0),
-            Vec4::new(1.0, 0.0, 0.1, 1.0),
-            Vec4::new(0.0, 1.0, 0.5, -1.0),
-        ];
+        let tri = [Vec4::new(0.0, 0.0, 0.1, 1.0), Vec4::new(1.0, 0.0, 0.1, 1.0), Vec4::new(0.0, 1.0, 0.5, -1.0)];
         let crossed = tri.iter().fold(0, |c, v| c | outcode(*v));
         assert_eq!(crossed, 1, "only the near plane is crossed");
         let mut out = [Vec4::ZERO; MAX_CLIPPED];
@@ -121,20 +107,14 @@ mod tests {
 
     #[test]
     fn shared_edge_gets_identical_new_vertices_from_both_sides() {
-        let (p, q) = (
-            Vec4::new(0.3, -0.2, 0.2, 1.0),
-            Vec4::new(-0.1, 0.4, 0.9, -0.7),
-        );
+        let (p, q) = (Vec4::new(0.3, -0.2, 0.2, 1.0), Vec4::new(-0.1, 0.4, 0.9, -0.7));
         let mut out1 = [Vec4::ZERO; MAX_CLIPPED];
         let mut out2 = [Vec4::ZERO; MAX_CLIPPED];
         let n1 = clip_triangle([p, q, Vec4::new(1.0, 1.0, 0.3, 1.0)], 1, &mut out1);
         let n2 = clip_triangle([q, p, Vec4::new(-1.0, -1.0, 0.3, 1.0)], 1, &mut out2);
         // q is clipped away, p survives in both; exactly one more vertex (the cut of the shared
         // edge) must appear bit-identically in both outputs.
-        let common = out1[..n1]
-            .iter()
-            .filter(|v| **v != p && out2[..n2].contains(v))
-            .count();
+        let common = out1[..n1].iter().filter(|v| **v != p && out2[..n2].contains(v)).count();
         assert_eq!(common, 1, "bit-identical intersection on the shared edge");
     }
 }

@@ -53,13 +53,7 @@ impl Edges {
             debug_assert!(area == 0, "callers orient triangles positively");
             return None;
         }
-        let mut e = Edges {
-            dx: [0; 3],
-            dy: [0; 3],
-            biased_origin: [0; 3],
-            bias: [0; 3],
-            area,
-        };
+        let mut e = Edges { dx: [0; 3], dy: [0; 3], biased_origin: [0; 3], bias: [0; 3], area };
         for i in 0..3 {
             let a = v[(i + 1) % 3];
             let b = v[(i + 2) % 3];
@@ -151,17 +145,12 @@ mod tests {
                 px(4.0 + 3.0 * a.cos(), 4.0 + 3.0 * a.sin())
             })
             .collect();
-        let tris: Vec<_> = (0..8)
-            .map(|k| [centre, ring[k], ring[(k + 1) % 8]])
-            .collect();
+        let tris: Vec<_> = (0..8).map(|k| [centre, ring[k], ring[(k + 1) % 8]]).collect();
         let counts = coverage_counts(&tris, 8);
         assert!(counts.iter().all(|&c| c <= 1), "no sample covered twice");
         let n = 8 * 16;
         let at_centre = counts[(4 * 16) * n + 4 * 16];
-        assert_eq!(
-            at_centre, 1,
-            "the shared vertex's sample is covered by exactly one triangle"
-        );
+        assert_eq!(at_centre, 1, "the shared vertex's sample is covered by exactly one triangle");
         // Samples on the spokes (shared edges) inside the fan are covered once.
         let on_spoke = counts[(4 * 16) * n + 5 * 16];
         assert_eq!(on_spoke, 1);

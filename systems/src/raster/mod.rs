@@ -12,8 +12,8 @@ use bevy_ecs::prelude::*;
 use candela_engine::assets::Assets;
 use candela_engine::backend::CpuBackend;
 use candela_engine::components::{
-    Camera, CameraFilm, DirectionalLight, GlobalTransform, Mesh3d, MeshMaterial, PointLight,
-    Projection, SpotLight, VisibleEntities,
+    Camera, CameraFilm, DirectionalLight, GlobalTransform, Mesh3d, MeshMaterial, PointLight, Projection, SpotLight,
+    VisibleEntities,
 };
 use candela_engine::frame::{FrameReport, FrameSet, PassInfo, PassTimer, SceneFeatures};
 use candela_engine::light::{EmissiveTriangle, PunctualLight};
@@ -30,23 +30,12 @@ pub struct RasterPlugin;
 
 impl Plugin for RasterPlugin {
     fn build(&self, engine: &mut Engine) {
-        engine.add_pass(
-            PassInfo {
-                name: "raster",
-                stage: FrameSet::Draw,
-                needed: raster_needed,
-            },
-            draw_raster_frames,
-        );
+        engine.add_pass(PassInfo { name: "raster", stage: FrameSet::Draw, needed: raster_needed }, draw_raster_frames);
     }
 }
 
 fn raster_needed(world: &World) -> Result<(), String> {
-    if world.resource::<SceneFeatures>().cameras == 0 {
-        Err("the scene has no camera".into())
-    } else {
-        Ok(())
-    }
+    if world.resource::<SceneFeatures>().cameras == 0 { Err("the scene has no camera".into()) } else { Ok(()) }
 }
 
 /// The camera's view for the rasterizer.
@@ -71,15 +60,7 @@ pub struct LightSources<'w, 's> {
     points: Query<'w, 's, (&'static PointLight, &'static GlobalTransform)>,
     spots: Query<'w, 's, (&'static SpotLight, &'static GlobalTransform)>,
     dirs: Query<'w, 's, (&'static DirectionalLight, &'static GlobalTransform)>,
-    emitters: Query<
-        'w,
-        's,
-        (
-            &'static Mesh3d,
-            &'static MeshMaterial,
-            &'static GlobalTransform,
-        ),
-    >,
+    emitters: Query<'w, 's, (&'static Mesh3d, &'static MeshMaterial, &'static GlobalTransform)>,
     meshes: Res<'w, Assets<Mesh>>,
     materials: Res<'w, Assets<Material>>,
     settings: Res<'w, SceneSettings>,
@@ -91,10 +72,9 @@ impl LightSources<'_, '_> {
     /// ambient term.
     pub fn collect(&self) -> Lighting {
         let mut punctual = Vec::new();
-        punctual.extend(self.points.iter().map(|(l, g)| PunctualLight::Point {
-            position: g.translation(),
-            intensity: l.intensity,
-        }));
+        punctual.extend(
+            self.points.iter().map(|(l, g)| PunctualLight::Point { position: g.translation(), intensity: l.intensity }),
+        );
         punctual.extend(self.spots.iter().map(|(l, g)| PunctualLight::Spot {
             position: g.translation(),
             direction: g.forward(),
@@ -102,10 +82,11 @@ impl LightSources<'_, '_> {
             cos_inner: l.inner_angle.cos(),
             cos_outer: l.outer_angle.cos(),
         }));
-        punctual.extend(self.dirs.iter().map(|(l, g)| PunctualLight::Directional {
-            direction: g.forward(),
-            irradiance: l.irradiance,
-        }));
+        punctual.extend(
+            self.dirs
+                .iter()
+                .map(|(l, g)| PunctualLight::Directional { direction: g.forward(), irradiance: l.irradiance }),
+        );
         let mut area = Vec::new();
         for (mesh, material, global) in &self.emitters {
             let material = self.materials.get(material.0);
@@ -116,10 +97,7 @@ impl LightSources<'_, '_> {
             let m = global.matrix();
             for tri in mesh.triangles() {
                 let vertices = tri.map(|i| m.transform_point3(mesh.positions()[i as usize]));
-                let Some(normal) = (vertices[1] - vertices[0])
-                    .cross(vertices[2] - vertices[0])
-                    .try_normalize()
-                else {
+                let Some(normal) = (vertices[1] - vertices[0]).cross(vertices[2] - vertices[0]).try_normalize() else {
                     continue;
                 };
                 area.push(EmissiveTriangle {
@@ -130,11 +108,7 @@ impl LightSources<'_, '_> {
                 });
             }
         }
-        Lighting {
-            punctual,
-            area,
-            ambient: self.settings.ambient,
-        }
+        Lighting { punctual, area, ambient: self.settings.ambient }
     }
 }
 

@@ -11,19 +11,13 @@ pub struct ShadowPlugin;
 
 impl Plugin for ShadowPlugin {
     fn build(&self, engine: &mut Engine) {
-        engine.declare_pass(PassInfo {
-            name: "shadow",
-            stage: FrameSet::Shadow,
-            needed: shadow_decision,
-        });
+        engine.declare_pass(PassInfo { name: "shadow", stage: FrameSet::Shadow, needed: shadow_decision });
     }
 }
 
 fn shadow_decision(world: &World) -> Result<(), String> {
     match world.resource::<SceneFeatures>().shadow_casting_lights {
         0 => Err("no light casts shadows".into()),
-        n => Err(format!(
-            "shadow maps are not implemented yet: {n} light(s) with shadows: true are drawn unshadowed"
-        )),
+        n => Err(format!("shadow maps are not implemented yet: {n} light(s) with shadows: true are drawn unshadowed")),
     }
 }

@@ -10,7 +10,7 @@ use super::vertex::VertexOut;
 use super::{Draw, TileGrid, View};
 use crate::raster::clip::{MAX_CLIPPED, clip_triangle, outcode};
 use crate::raster::cpu::shade::Lighting;
-use crate::raster::edge::{SUBPIXEL_BITS, signed_area, to_fixed};
+use crate::raster::edge::{SUBPIXEL, signed_area, to_fixed};
 
 /// Triangles per assembly job.
 const CHUNK: usize = 8192;
@@ -66,6 +66,8 @@ pub struct Assembly<'a> {
     pub materials: &'a [Material],
     pub lighting: &'a Lighting,
     pub grid: &'a TileGrid,
+    /// Smallest and largest sample offset from the pixel centre, per axis, in fixed-point units.
+    pub sample_span: [[i64; 2]; 2],
 }
 
 impl Assembly<'_> {
@@ -76,24 +78,17 @@ impl Assembly<'_> {
             .enumerate()
             .flat_map(|(d, draw)| {
                 let n = draw.mesh.triangles().len();
-                (0..n)
-                    .step_by(CHUNK)
-                    .map(move |start| (d, start, (start + CHUNK).min(n)))
+                (0..n).step_by(CHUNK).map(move |start| (d, start, (start + CHUNK).min(n)))
             })
             .collect();
-        jobs.into_par_iter()
-            .map(|(d, start, end)| self.chunk(d, start, end))
-            .collect()
+        jobs.into_par_iter().map(|(d, start, end)| self.chunk(d, start, end)).collect()
     }
 
     fn chunk(&self, d: usize, start: usize, end: usize) -> Chunk {
         let draw = &self.draws[d];
         let base = self.offsets[d];
         let material = &self.materials[draw.material as usize];
-        let mut chunk = Chunk {
-            bins: vec![Vec::new(); self.grid.count()],
-            ..Chunk::default()
-        };
+        let mut chunk = Chunk { bins: vec![Vec::new(); self.grid.count()], ..Chunk::default() };
         let mut polygon = [VertexOut::default(); MAX_CLIPPED];
         for tri in &draw.mesh.triangles()[start..end] {
             let idx = tri.map(|i| base + i);
@@ -104,14 +99,7 @@ impl Assembly<'_> {
             }
             let world = verts.map(|v| v.world);
             if codes[0] | codes[1] | codes[2] == 0 {
-                self.emit(
-                    &mut chunk,
-                    draw.material,
-                    material,
-                    [verts[0], verts[1], verts[2]],
-                    idx,
-                    &world,
-                );
+                self.emit(&mut chunk, draw.material, material, [verts[0], verts[1], verts[2]], idx, &world);
                 continue;
             }
             chunk.clipped += 1;
@@ -123,14 +111,7 @@ impl Assembly<'_> {
             chunk.extra.extend_from_slice(&polygon[..n]);
             for k in 1..n - 1 {
                 let local = [0, k, k + 1].map(|j| EXTRA_VERTEX | (first_extra + j as u32));
-                self.emit(
-                    &mut chunk,
-                    draw.material,
-                    material,
-                    [polygon[0], polygon[k], polygon[k + 1]],
-                    local,
-                    &world,
-                );
+                self.emit(&mut chunk, draw.material, material, [polygon[0], polygon[k], polygon[k + 1]], local, &world);
             }
         }
         chunk
@@ -154,10 +135,7 @@ impl Assembly<'_> {
             inv_w[i] = 1.0 / c.w;
             let ndc = c.truncate() * inv_w[i];
             z[i] = ndc.z;
-            fixed[i] = [
-                to_fixed((ndc.x + 1.0) * 0.5 * w) as i64,
-                to_fixed((1.0 - ndc.y) * 0.5 * h) as i64,
-            ];
+            fixed[i] = [to_fixed((ndc.x + 1.0) * 0.5 * w) as i64, to_fixed((1.0 - ndc.y) * 0.5 * h) as i64];
         }
         let area = signed_area(fixed);
         if area == 0 {
@@ -176,28 +154,28 @@ impl Assembly<'_> {
             z.swap(1, 2);
             idx.swap(1, 2);
         }
-        let px = |f: i64, bias: i64| ((f + bias) >> SUBPIXEL_BITS) as i32;
-        // A sample lies within ±½ pixel of its pixel's centre, so one pixel of margin is enough.
+        // The pixels with a sample inside the triangle's bounds: pixel p's samples sit at
+        // p·256 + 128 + offset, so p ranges over ⌈(min − 128 − max_offset)/256⌉ …
+        // ⌊(max − 128 − min_offset)/256⌋. Most triangles of a dense mesh cover no sample at all
+        // and stop here, before binning.
+        let [lo, hi] = self.sample_span;
+        let first = |min: i64, axis: usize| -((-(min - SUBPIXEL / 2 - hi[axis])).div_euclid(SUBPIXEL)) as i32;
+        let last = |max: i64, axis: usize| (max - SUBPIXEL / 2 - lo[axis]).div_euclid(SUBPIXEL) as i32;
+        let min = |axis: usize| fixed.iter().map(|v| v[axis]).min().unwrap_or(0);
+        let max = |axis: usize| fixed.iter().map(|v| v[axis]).max().unwrap_or(0);
         let bbox = [
-            px(fixed.iter().map(|v| v[0]).min().unwrap_or(0), -256).max(0),
-            px(fixed.iter().map(|v| v[1]).min().unwrap_or(0), -256).max(0),
-            px(fixed.iter().map(|v| v[0]).max().unwrap_or(0), 256).min(self.view.width as i32 - 1),
-            px(fixed.iter().map(|v| v[1]).max().unwrap_or(0), 256).min(self.view.height as i32 - 1),
+            first(min(0), 0).max(0),
+            first(min(1), 1).max(0),
+            last(max(0), 0).min(self.view.width as i32 - 1),
+            last(max(1), 1).min(self.view.height as i32 - 1),
         ];
         if bbox[0] > bbox[2] || bbox[1] > bbox[3] {
             return;
         }
         let flat = if material.shading == ShadingFrequency::Flat {
-            let normal = (original[1] - original[0])
-                .cross(original[2] - original[0])
-                .normalize_or_zero();
+            let normal = (original[1] - original[0]).cross(original[2] - original[0]).normalize_or_zero();
             let centroid = (original[0] + original[1] + original[2]) / 3.0;
-            self.lighting.radiance(
-                material,
-                centroid,
-                if front { normal } else { -normal },
-                self.view.eye,
-            )
+            self.lighting.radiance(material, centroid, if front { normal } else { -normal }, self.view.eye)
         } else {
             Vec3::ZERO
         };

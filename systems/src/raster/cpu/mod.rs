@@ -60,10 +60,7 @@ pub struct TileGrid {
 
 impl TileGrid {
     fn new(width: u32, height: u32) -> TileGrid {
-        TileGrid {
-            tiles_x: (width as usize).div_ceil(TILE),
-            tiles_y: (height as usize).div_ceil(TILE),
-        }
+        TileGrid { tiles_x: (width as usize).div_ceil(TILE), tiles_y: (height as usize).div_ceil(TILE) }
     }
     pub fn count(&self) -> usize {
         self.tiles_x * self.tiles_y
@@ -73,60 +70,41 @@ impl TileGrid {
     }
     /// Tiles overlapped by an inclusive pixel box (already clamped to the screen).
     pub fn tile_range(&self, bbox: [i32; 4]) -> ([usize; 2], [usize; 2]) {
-        (
-            [bbox[0] as usize / TILE, bbox[1] as usize / TILE],
-            [bbox[2] as usize / TILE, bbox[3] as usize / TILE],
-        )
+        ([bbox[0] as usize / TILE, bbox[1] as usize / TILE], [bbox[2] as usize / TILE, bbox[3] as usize / TILE])
     }
 }
 
 /// Draws `draws` into a new film. Runs on the current rayon pool (install the backend's first).
-pub fn rasterize(
-    view: &View,
-    draws: &[Draw],
-    materials: &[Material],
-    lighting: &Lighting,
-) -> (Film, RasterStats) {
+pub fn rasterize(view: &View, draws: &[Draw], materials: &[Material], lighting: &Lighting) -> (Film, RasterStats) {
     let grid = TileGrid::new(view.width, view.height);
     let (vertices, offsets) = vertex::transform_vertices(view, draws, materials, lighting);
-    let chunks = Assembly {
-        view,
-        draws,
-        vertices: &vertices,
-        offsets: &offsets,
-        materials,
-        lighting,
-        grid: &grid,
-    }
-    .run();
-
     // 1/16-pixel sample offsets in the 1/256 fixed-point grid.
-    let sample_offsets = sample_offsets(view.msaa)
-        .iter()
-        .map(|&(x, y)| [x as i64 * SUBPIXEL / 16, y as i64 * SUBPIXEL / 16])
-        .collect();
-    let context = TileContext {
-        view,
-        chunks: &chunks,
-        vertices: &vertices,
-        materials,
-        lighting,
-        sample_offsets,
+    let sample_offsets: Vec<[i64; 2]> =
+        sample_offsets(view.msaa).iter().map(|&(x, y)| [x as i64 * SUBPIXEL / 16, y as i64 * SUBPIXEL / 16]).collect();
+    let span = |axis: usize| {
+        let values = sample_offsets.iter().map(|o| o[axis]);
+        (values.clone().min().unwrap_or(0), values.max().unwrap_or(0))
     };
+    let ((x_lo, x_hi), (y_lo, y_hi)) = (span(0), span(1));
+    let sample_span = [[x_lo, y_lo], [x_hi, y_hi]];
+    let chunks =
+        Assembly { view, draws, vertices: &vertices, offsets: &offsets, materials, lighting, grid: &grid, sample_span }
+            .run();
+    let context = TileContext { view, chunks: &chunks, vertices: &vertices, materials, lighting, sample_offsets };
     let tiles: Vec<_> = (0..grid.count())
         .into_par_iter()
         .map_init(TileScratch::default, |scratch, t| {
             let (tx, ty) = (t % grid.tiles_x, t / grid.tiles_x);
             let origin = [(tx * TILE) as i32, (ty * TILE) as i32];
-            let size = [
-                (view.width as i32 - origin[0]).min(TILE as i32),
-                (view.height as i32 - origin[1]).min(TILE as i32),
-            ];
+            let size =
+                [(view.width as i32 - origin[0]).min(TILE as i32), (view.height as i32 - origin[1]).min(TILE as i32)];
             let (pixels, stats) = context.render(t, origin, size, scratch);
             (origin, size, pixels, stats)
         })
         .collect();
 
+        eprintln!("vertex {:?} assemble {:?} tiles {:?}", t1, t2 - t1, t3 - t2);
+    }
     let mut film = Film::new(view.width, view.height);
     let mut stats = RasterStats {
         triangles_submitted: draws.iter().map(|d| d.mesh.triangles().len() as u64).sum(),
@@ -140,8 +118,7 @@ pub fn rasterize(
     for (origin, size, pixels, tile_stats) in tiles {
         for y in 0..size[1] as usize {
             let row = (origin[1] as usize + y) * width + origin[0] as usize;
-            out[row..row + size[0] as usize]
-                .copy_from_slice(&pixels[y * size[0] as usize..(y + 1) * size[0] as usize]);
+            out[row..row + size[0] as usize].copy_from_slice(&pixels[y * size[0] as usize..(y + 1) * size[0] as usize]);
         }
         stats.fragments += tile_stats.fragments;
         stats.samples += tile_stats.samples;

@@ -49,9 +49,7 @@ impl Lighting {
                 if !light.faces(p) {
                     continue;
                 }
-                if let Some((projected_solid_angle, wi)) =
-                    polygon_projected_solid_angle(p, n, &light.vertices)
-                {
+                if let Some((projected_solid_angle, wi)) = polygon_projected_solid_angle(p, n, &light.vertices) {
                     let f = surface.diffuse_brdf() + surface.glossy_eval(n, wo, wi);
                     radiance += f * light.radiance * projected_solid_angle;
                 }

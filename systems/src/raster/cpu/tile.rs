@@ -54,14 +54,7 @@ impl TileContext<'_> {
         let mut stats = TileStats::default();
         for chunk in self.chunks {
             for &t in &chunk.bins[tile_index] {
-                self.draw(
-                    chunk,
-                    &chunk.tris[t as usize],
-                    origin,
-                    size,
-                    scratch,
-                    &mut stats,
-                );
+                self.draw(chunk, &chunk.tris[t as usize], origin, size, scratch, &mut stats);
             }
         }
         let mut pixels = Vec::with_capacity((size[0] * size[1]) as usize);
@@ -121,9 +114,7 @@ impl TileContext<'_> {
                     }
                     let (e1, e2) = ((e[1] - edges.bias[1]) as f32, (e[2] - edges.bias[2]) as f32);
                     let z = tri.z[0] + dz1 * e1 + dz2 * e2;
-                    let k = (((py - origin[1]) as usize * TILE) + (px - origin[0]) as usize)
-                        * samples
-                        + s;
+                    let k = (((py - origin[1]) as usize * TILE) + (px - origin[0]) as usize) * samples + s;
                     if z > scratch.depth[k] {
                         scratch.depth[k] = z;
                         visible |= 1 << s;
@@ -133,14 +124,10 @@ impl TileContext<'_> {
                 if visible != 0 {
                     // Shade at the pixel centre when the triangle covers it, else at its first
                     // visible sample, so attributes are never extrapolated outside the triangle.
-                    let at = if centre.iter().all(|&e| e >= 0) {
-                        centre
-                    } else {
-                        shade_at.expect("some sample visible")
-                    };
+                    let at =
+                        if centre.iter().all(|&e| e >= 0) { centre } else { shade_at.expect("some sample visible") };
                     let color = self.shade(chunk, tri, material, at, &edges);
-                    let base =
-                        (((py - origin[1]) as usize * TILE) + (px - origin[0]) as usize) * samples;
+                    let base = (((py - origin[1]) as usize * TILE) + (px - origin[0]) as usize) * samples;
                     for s in 0..samples {
                         if visible & (1 << s) != 0 {
                             scratch.color[base + s] = color;
@@ -160,14 +147,7 @@ impl TileContext<'_> {
     }
 
     /// Perspective-correct interpolation at biased edge values `e`, then lighting.
-    fn shade(
-        &self,
-        chunk: &Chunk,
-        tri: &Tri,
-        material: &Material,
-        e: [i64; 3],
-        edges: &Edges,
-    ) -> Vec3 {
+    fn shade(&self, chunk: &Chunk, tri: &Tri, material: &Material, e: [i64; 3], edges: &Edges) -> Vec3 {
         if material.shading == ShadingFrequency::Flat {
             return tri.flat;
         }
@@ -185,8 +165,7 @@ impl TileContext<'_> {
             return vs[0].color * b[0] + vs[1].color * b[1] + vs[2].color * b[2];
         }
         let p = vs[0].world * b[0] + vs[1].world * b[1] + vs[2].world * b[2];
-        let mut n =
-            (vs[0].normal * b[0] + vs[1].normal * b[1] + vs[2].normal * b[2]).normalize_or_zero();
+        let mut n = (vs[0].normal * b[0] + vs[1].normal * b[1] + vs[2].normal * b[2]).normalize_or_zero();
         if tri.back_facing {
             n = -n;
         }

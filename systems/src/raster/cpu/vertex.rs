@@ -70,29 +70,22 @@ pub fn transform_vertices(
         let material = &materials[draw.material as usize];
         let gouraud = material.shading == ShadingFrequency::Gouraud;
         let mesh = draw.mesh;
-        slice
-            .par_chunks_mut(VERTEX_BATCH)
-            .enumerate()
-            .for_each(|(batch, chunk)| {
-                let first = batch * VERTEX_BATCH;
-                for (k, v) in chunk.iter_mut().enumerate() {
-                    let i = first + k;
-                    let world = m.transform_point3(mesh.positions()[i]);
-                    let normal = (normal_matrix * mesh.normals()[i]).normalize_or_zero();
-                    let color = if gouraud {
-                        lighting.radiance(material, world, normal, view.eye)
-                    } else {
-                        Vec3::ZERO
-                    };
-                    *v = VertexOut {
-                        clip: view.clip_from_world * world.extend(1.0),
-                        world,
-                        normal,
-                        uv: mesh.uvs()[i],
-                        color,
-                    };
-                }
-            });
+        slice.par_chunks_mut(VERTEX_BATCH).enumerate().for_each(|(batch, chunk)| {
+            let first = batch * VERTEX_BATCH;
+            for (k, v) in chunk.iter_mut().enumerate() {
+                let i = first + k;
+                let world = m.transform_point3(mesh.positions()[i]);
+                let normal = (normal_matrix * mesh.normals()[i]).normalize_or_zero();
+                let color = if gouraud { lighting.radiance(material, world, normal, view.eye) } else { Vec3::ZERO };
+                *v = VertexOut {
+                    clip: view.clip_from_world * world.extend(1.0),
+                    world,
+                    normal,
+                    uv: mesh.uvs()[i],
+                    color,
+                };
+            }
+        });
     });
     (out, offsets)
 }
