@@ -103,8 +103,6 @@ pub fn rasterize(view: &View, draws: &[Draw], materials: &[Material], lighting: 
         })
         .collect();
 
-        eprintln!("vertex {:?} assemble {:?} tiles {:?}", t1, t2 - t1, t3 - t2);
-    }
     let mut film = Film::new(view.width, view.height);
     let mut stats = RasterStats {
         triangles_submitted: draws.iter().map(|d| d.mesh.triangles().len() as u64).sum(),
