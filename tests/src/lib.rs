@@ -1,1 +1,53 @@
+//! Helpers for Candela's headless integration tests: locate the repository's scenes, build
+//! engines from RON text, and read films back.
 
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use candela_engine::Engine;
+use candela_engine::image::Film;
+use candela_engine::scene::SceneError;
+
+/// The repository root (the workspace directory).
+pub fn repo_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("tests/ sits in the workspace").to_owned()
+}
+
+/// `scenes/<name>` in the repository.
+pub fn scene(name: &str) -> PathBuf {
+    repo_root().join("scenes").join(name)
+}
+
+/// A fresh directory under the system temp dir, unique per call.
+pub fn temp_dir(tag: &str) -> PathBuf {
+    static COUNTER: AtomicUsize = AtomicUsize::new(0);
+    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+    let dir = std::env::temp_dir().join(format!("candela-test-{}-{tag}-{n}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir
+}
+
+/// A fully wired engine for a scene file; panics with the loader's message on failure.
+pub fn engine(path: &Path) -> Engine {
+    candela_systems::engine_for_scene_file(path).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Writes `ron` to a temporary scene file (beside any `files` it refers to) and loads it.
+pub fn engine_from_ron(ron: &str) -> Result<Engine, SceneError> {
+    let dir = temp_dir("scene");
+    let path = dir.join("scene.ron");
+    std::fs::write(&path, ron).expect("write scene");
+    candela_systems::engine_for_scene_file(&path)
+}
+
+/// Runs one frame and returns the first camera's film.
+pub fn render(engine: &mut Engine) -> Film {
+    engine.run_frame();
+    let camera = engine.cameras()[0];
+    engine.frame(camera).expect("the camera has a film").clone()
+}
+
+/// Rec.709 luminance.
+pub fn luminance(c: glam::Vec3) -> f32 {
+    0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z
+}

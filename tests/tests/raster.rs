@@ -1,0 +1,267 @@
+//! The CPU rasterizer against closed forms: watertight coverage, perspective-correct
+//! interpolation, near-plane clipping, depth precision, MSAA coverage, back-face culling.
+
+use candela_engine::components::Camera;
+use candela_engine::components::GlobalTransform;
+use candela_tests::{engine_from_ron, render, temp_dir};
+use glam::{Vec3, Vec4};
+
+/// Writes an OBJ file and returns its path.
+fn obj(name: &str, vertices: &[Vec3], faces: &[[usize; 3]]) -> std::path::PathBuf {
+    let mut text = String::new();
+    for v in vertices {
+        text += &format!("v {} {} {}\n", v.x, v.y, v.z);
+    }
+    for f in faces {
+        text += &format!("f {} {} {}\n", f[0] + 1, f[1] + 1, f[2] + 1);
+    }
+    let path = temp_dir("obj").join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn a_fan_of_triangles_has_no_cracks() {
+    // A 40-gon fanned around its centre, pure emitter of radiance 1 over black, 16× MSAA: a
+    // crack or a missed sample on any shared edge would leave a pixel below 1.
+    let n = 40;
+    let mut v = vec![Vec3::new(0.013, -0.021, 0.0)];
+    v.extend((0..n).map(|k| {
+        let a = k as f32 / n as f32 * std::f32::consts::TAU;
+        Vec3::new(0.9 * a.cos(), 0.9 * a.sin(), 0.0)
+    }));
+    let faces: Vec<_> = (0..n).map(|k| [0, 1 + k, 1 + (k + 1) % n]).collect();
+    let path = obj("fan.obj", &v, &faces);
+    let mut e = engine_from_ron(&format!(
+        r#"Scene(
+            materials: {{ "glow": Emissive(radiance: 1) }},
+            entities: [
+                (name: "cam", transform: LookAt(eye: (0, 0, 3), target: (0, 0, 0)),
+                 camera: (projection: Perspective(fov: Vertical(40), near: 0.1, far: 10), width: 97, height: 97, msaa: 16)),
+                (name: "fan", mesh: File("{}"), material: "glow"),
+            ],
+        )"#,
+        path.display()
+    ))
+    .unwrap();
+    let film = render(&mut e);
+    let camera = e.cameras()[0];
+    let clip_from_world = {
+        let w = e.world();
+        w.get::<Camera>(camera).unwrap().clip_from_view() * w.get::<GlobalTransform>(camera).unwrap().matrix().inverse()
+    };
+    // Rim vertices projected to pixels; a pixel is inside when its four corners are.
+    let rim: Vec<[f32; 2]> = v[1..]
+        .iter()
+        .map(|p| {
+            let c = clip_from_world * p.extend(1.0);
+            [(c.x / c.w + 1.0) * 0.5 * 97.0, (1.0 - c.y / c.w) * 0.5 * 97.0]
+        })
+        .collect();
+    // The rim is convex: a point is inside when it lies on the same side of every rim edge.
+    let inside = |x: f32, y: f32| {
+        let sides: Vec<f32> = (0..n)
+            .map(|k| {
+                let (a, b) = (rim[k], rim[(k + 1) % n]);
+                (b[0] - a[0]) * (y - a[1]) - (b[1] - a[1]) * (x - a[0])
+            })
+            .collect();
+        sides.iter().all(|&s| s > 0.0) || sides.iter().all(|&s| s < 0.0)
+    };
+    let mut checked = 0;
+    for y in 0..97 {
+        for x in 0..97 {
+            let (fx, fy) = (x as f32, y as f32);
+            if inside(fx, fy) && inside(fx + 1.0, fy) && inside(fx, fy + 1.0) && inside(fx + 1.0, fy + 1.0) {
+                assert_eq!(film.get(x, y), Vec3::ONE, "pixel ({x}, {y}) inside the fan lost samples");
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked > 4000, "most of the disk is checked: {checked}");
+}
+
+#[test]
+fn interpolation_is_perspective_correct_on_a_receding_plane() {
+    // A floor lit by a point light; the camera looks down at a grazing angle so screen-space
+    // interpolation of world positions would be far off. Expected radiance per pixel comes from
+    // intersecting the pixel-centre ray with the plane y = 0.
+    let mut e = engine_from_ron(
+        r#"Scene(
+            materials: { "white": Diffuse(albedo: 1) },
+            entities: [
+                (name: "cam", transform: LookAt(eye: (0, 1, 0), target: (0, 0, -4)),
+                 camera: (projection: Perspective(fov: Vertical(60), near: 0.05, far: 200), width: 64, height: 64)),
+                (name: "floor", transform: Trs(rotation: Euler((-90, 0, 0)), scale: 50), mesh: Quad, material: "white"),
+                (name: "lamp", transform: Trs(translation: (0.5, 3, -6)), light: Point(intensity: 10)),
+            ],
+        )"#,
+    )
+    .unwrap();
+    let report = e.run_frame();
+    assert!(report.pass("raster").unwrap().counts["triangles_clipped"] > 0, "the floor reaches behind the camera");
+    let camera = e.cameras()[0];
+    let film = e.frame(camera).unwrap().clone();
+    let w = e.world();
+    let world_from_clip = (w.get::<Camera>(camera).unwrap().clip_from_view()
+        * w.get::<GlobalTransform>(camera).unwrap().matrix().inverse())
+    .inverse();
+    let eye = Vec3::new(0.0, 1.0, 0.0);
+    let light = Vec3::new(0.5, 3.0, -6.0);
+    let mut worst: f32 = 0.0;
+    for y in 32..64 {
+        for x in 0..64 {
+            let ndc = Vec4::new((x as f32 + 0.5) / 32.0 - 1.0, 1.0 - (y as f32 + 0.5) / 32.0, 1.0, 1.0);
+            let near = world_from_clip * ndc;
+            let dir = (near.truncate() / near.w - eye).normalize();
+            let t = -eye.y / dir.y;
+            let p = eye + t * dir;
+            let to_light = light - p;
+            let r = to_light.length();
+            let expected = 10.0 * (to_light.y / r) / (r * r) / std::f32::consts::PI;
+            let got = film.get(x, y).x;
+            worst = worst.max((got - expected).abs() / expected);
+        }
+    }
+    // Tolerance: vertex snapping (1/256 px) and f32 interpolation; affine (not
+    // perspective-correct) interpolation errs by tens of percent here.
+    assert!(worst < 2e-3, "worst relative error {worst}");
+}
+
+#[test]
+fn a_floor_reaching_behind_the_camera_is_clipped_and_drawn_exactly() {
+    // Camera 1 m above an infinite-looking floor, looking at the horizon: every pixel below the
+    // horizon shows the floor's exact radiance albedo/π · E · cosθ, every pixel above is black.
+    let mut e = engine_from_ron(
+        r#"Scene(
+            materials: { "grey": Diffuse(albedo: 0.5) },
+            entities: [
+                (name: "cam", transform: LookAt(eye: (0, 1, 0), target: (0, 1, -1)),
+                 camera: (projection: Perspective(fov: Vertical(90), near: 0.01, far: 1000), width: 40, height: 40)),
+                (name: "floor", transform: Trs(rotation: Euler((-90, 0, 0)), scale: 400), mesh: Quad, material: "grey"),
+                (name: "sun", transform: LookAt(eye: (0, 0, 0), target: (0, -1, 0), up: (0, 0, -1)), light: Directional(irradiance: 2)),
+            ],
+        )"#,
+    )
+    .unwrap();
+    let report = e.run_frame();
+    assert!(report.pass("raster").unwrap().counts["triangles_clipped"] >= 1);
+    let camera = e.cameras()[0];
+    let film = e.frame(camera).unwrap().clone();
+    let expected = 0.5 / std::f32::consts::PI * 2.0;
+    for y in 0..40 {
+        for x in 0..40 {
+            let v = film.get(x, y);
+            assert!(v.is_finite());
+            if y >= 21 {
+                assert!((v.x - expected).abs() < 1e-5, "floor pixel ({x}, {y}) = {v}");
+            } else if y < 19 {
+                assert_eq!(v, Vec3::ZERO, "sky pixel ({x}, {y})");
+            }
+        }
+    }
+}
+
+#[test]
+fn quads_a_millimetre_apart_at_a_hundred_metres_keep_their_order() {
+    for front_first in [true, false] {
+        let front = r#"(name: "front", transform: Trs(translation: (0, 0, -100), scale: 20), mesh: Quad, material: "red"),"#;
+        let back = r#"(name: "back", transform: Trs(translation: (0, 0, -100.001), scale: 20), mesh: Quad, material: "green"),"#;
+        let (a, b) = if front_first { (front, back) } else { (back, front) };
+        let mut e = engine_from_ron(&format!(
+            r#"Scene(
+                materials: {{ "red": Emissive(radiance: (1, 0, 0)), "green": Emissive(radiance: (0, 1, 0)) }},
+                entities: [
+                    (name: "cam", camera: (projection: Perspective(fov: Vertical(10), near: 0.1, far: 1000), width: 32, height: 32)),
+                    {a}
+                    {b}
+                ],
+            )"#
+        ))
+        .unwrap();
+        let film = render(&mut e);
+        for (i, p) in film.pixels().iter().enumerate() {
+            assert_eq!(*p, Vec3::new(1.0, 0.0, 0.0), "pixel {i}: the nearer quad wins (front drawn first: {front_first})");
+        }
+    }
+}
+
+#[test]
+fn msaa_quantises_coverage_and_converges_to_the_exact_area() {
+    // An edge x = 0.1 + 0.3·y across an orthographic view of [−1, 1]²: each pixel's value is its
+    // covered-sample fraction k/N; the error against the exact covered area falls with N.
+    let path = obj("edge.obj", &[Vec3::new(-1.4, -5.0, 0.0), Vec3::new(1.6, 5.0, 0.0), Vec3::new(-20.0, 0.0, 0.0)], &[[0, 1, 2]]);
+    let exact = |x: u32, y: u32| {
+        let (x0, y_top) = (-1.0 + x as f64 / 32.0, 1.0 - y as f64 / 32.0);
+        let steps = 2000;
+        (0..steps)
+            .map(|k| {
+                let wy = y_top - (k as f64 + 0.5) / steps as f64 / 32.0;
+                ((0.1 + 0.3 * wy - x0) * 32.0).clamp(0.0, 1.0)
+            })
+            .sum::<f64>()
+            / steps as f64
+    };
+    let mut errors = Vec::new();
+    for n in [1u32, 2, 4, 8, 16] {
+        let mut e = engine_from_ron(&format!(
+            r#"Scene(
+                materials: {{ "glow": Emissive(radiance: 1, two_sided: true) }},
+                entities: [
+                    (name: "cam", transform: Trs(translation: (0, 0, 5)),
+                     camera: (projection: Orthographic(height: 2, near: 0.1, far: 10), width: 64, height: 64, msaa: {n})),
+                    (name: "edge", mesh: File("{}"), material: "glow"),
+                ],
+            )"#,
+            path.display()
+        ))
+        .unwrap();
+        let film = render(&mut e);
+        let mut error = 0.0;
+        let mut fractional = 0;
+        for y in 0..64 {
+            for x in 0..64 {
+                let v = film.get(x, y).x;
+                let k = v * n as f32;
+                assert!((k - k.round()).abs() < 1e-4, "msaa {n}: pixel ({x}, {y}) = {v} is not k/{n}");
+                if v > 0.0 && v < 1.0 {
+                    fractional += 1;
+                }
+                error += (v as f64 - exact(x, y)).abs();
+            }
+        }
+        assert_eq!(fractional > 0, n > 1, "msaa {n}: edge pixels are partially covered");
+        errors.push(error);
+    }
+    assert!(errors[0] > errors[2] && errors[2] > errors[4], "coverage error falls with samples: {errors:?}");
+}
+
+#[test]
+fn back_faces_are_culled_unless_two_sided() {
+    for two_sided in [false, true] {
+        let mut e = engine_from_ron(&format!(
+            r#"Scene(
+                materials: {{ "m": Diffuse(albedo: 0.8, two_sided: {two_sided}) }},
+                entities: [
+                    (name: "cam", transform: LookAt(eye: (0, 0, -3), target: (0, 0, 0)),
+                     camera: (projection: Perspective(fov: Vertical(40), near: 0.1, far: 10), width: 16, height: 16)),
+                    // Front normal +z, seen from −z: its back.
+                    (name: "quad", mesh: Quad, material: "m"),
+                    (name: "sun", transform: LookAt(eye: (0, 0, 0), target: (0, 0, 1)), light: Directional(irradiance: 1)),
+                ],
+            )"#
+        ))
+        .unwrap();
+        let report = e.run_frame();
+        let camera = e.cameras()[0];
+        let film = e.frame(camera).unwrap();
+        let centre = film.get(8, 8);
+        if two_sided {
+            // Lit from the viewer's side: the flipped normal faces the light.
+            assert!((centre.x - 0.8 / std::f32::consts::PI).abs() < 1e-5, "{centre}");
+        } else {
+            assert_eq!(centre, Vec3::ZERO);
+            assert_eq!(report.pass("raster").unwrap().counts["triangles_backface_culled"], 2);
+        }
+    }
+}
