@@ -165,7 +165,8 @@ fn a_floor_reaching_behind_the_camera_is_clipped_and_drawn_exactly() {
 #[test]
 fn quads_a_millimetre_apart_at_a_hundred_metres_keep_their_order() {
     for front_first in [true, false] {
-        let front = r#"(name: "front", transform: Trs(translation: (0, 0, -100), scale: 20), mesh: Quad, material: "red"),"#;
+        let front =
+            r#"(name: "front", transform: Trs(translation: (0, 0, -100), scale: 20), mesh: Quad, material: "red"),"#;
         let back = r#"(name: "back", transform: Trs(translation: (0, 0, -100.001), scale: 20), mesh: Quad, material: "green"),"#;
         let (a, b) = if front_first { (front, back) } else { (back, front) };
         let mut e = engine_from_ron(&format!(
@@ -181,7 +182,11 @@ fn quads_a_millimetre_apart_at_a_hundred_metres_keep_their_order() {
         .unwrap();
         let film = render(&mut e);
         for (i, p) in film.pixels().iter().enumerate() {
-            assert_eq!(*p, Vec3::new(1.0, 0.0, 0.0), "pixel {i}: the nearer quad wins (front drawn first: {front_first})");
+            assert_eq!(
+                *p,
+                Vec3::new(1.0, 0.0, 0.0),
+                "pixel {i}: the nearer quad wins (front drawn first: {front_first})"
+            );
         }
     }
 }
@@ -190,7 +195,11 @@ fn quads_a_millimetre_apart_at_a_hundred_metres_keep_their_order() {
 fn msaa_quantises_coverage_and_converges_to_the_exact_area() {
     // An edge x = 0.1 + 0.3·y across an orthographic view of [−1, 1]²: each pixel's value is its
     // covered-sample fraction k/N; the error against the exact covered area falls with N.
-    let path = obj("edge.obj", &[Vec3::new(-1.4, -5.0, 0.0), Vec3::new(1.6, 5.0, 0.0), Vec3::new(-20.0, 0.0, 0.0)], &[[0, 1, 2]]);
+    let path = obj(
+        "edge.obj",
+        &[Vec3::new(-1.4, -5.0, 0.0), Vec3::new(1.6, 5.0, 0.0), Vec3::new(-20.0, 0.0, 0.0)],
+        &[[0, 1, 2]],
+    );
     let exact = |x: u32, y: u32| {
         let (x0, y_top) = (-1.0 + x as f64 / 32.0, 1.0 - y as f64 / 32.0);
         let steps = 2000;

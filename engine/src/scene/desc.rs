@@ -24,7 +24,7 @@ pub struct SceneDesc {
 }
 
 #[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[serde(deny_unknown_fields, default, rename = "Settings")]
 pub struct SettingsDesc {
     /// Seconds of simulated time per frame. Default 1/60.
     pub time_step: f32,
@@ -40,7 +40,7 @@ impl Default for SettingsDesc {
 }
 
 #[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, rename = "Entity")]
 pub struct EntityDesc {
     /// Unique, non-empty; how errors, parents and `candela info` refer to the entity.
     pub name: String,
@@ -75,7 +75,7 @@ fn yes() -> bool {
 }
 
 #[derive(Debug, Clone, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, rename = "Transform")]
 pub enum TransformDesc {
     #[default]
     Identity,
@@ -101,7 +101,7 @@ pub enum TransformDesc {
 }
 
 #[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, rename = "Rotation")]
 pub enum RotationDesc {
     /// Degrees about X, then Y, then Z (fixed axes): R = Rz·Ry·Rx.
     Euler(V3),
@@ -114,7 +114,7 @@ pub enum RotationDesc {
 }
 
 #[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, rename = "Camera")]
 pub struct CameraDesc {
     pub projection: ProjectionDesc,
     pub width: u32,
@@ -135,7 +135,7 @@ fn one() -> u32 {
 }
 
 #[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, rename = "Projection")]
 pub enum ProjectionDesc {
     /// `fov` in degrees, in (0, 180); near > 0; far > near.
     Perspective { fov: FovDesc, near: f32, far: f32 },
@@ -144,13 +144,14 @@ pub enum ProjectionDesc {
 }
 
 #[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(rename = "Fov")]
 pub enum FovDesc {
     Vertical(f32),
     Horizontal(f32),
 }
 
 #[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, rename = "Light")]
 pub enum LightDesc {
     /// Radiant intensity, W·sr⁻¹.
     Point {
@@ -175,7 +176,7 @@ pub enum LightDesc {
 }
 
 #[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, rename = "Mesh")]
 pub enum MeshDesc {
     /// [−1, 1]² in z = 0, normal +z.
     Quad,
@@ -196,7 +197,7 @@ fn four() -> u32 {
 }
 
 #[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, rename = "Material")]
 pub enum MaterialDesc {
     Diffuse {
         albedo: Rgb,
@@ -226,7 +227,7 @@ pub enum MaterialDesc {
 }
 
 #[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, rename = "Spin")]
 pub struct SpinDesc {
     /// Local axis; normalised on load.
     pub axis: V3,

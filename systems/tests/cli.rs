@@ -1,0 +1,132 @@
+//! The `candela` binary as a user runs it.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn candela(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_candela")).args(args).current_dir(repo()).output().expect("candela runs")
+}
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_owned()
+}
+
+fn out_dir(tag: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("candela-cli-{}-{tag}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+#[test]
+fn info_prints_entities_and_the_same_plan_the_engine_reports() {
+    let out = candela(&["info", "scenes/cornell_box.ron"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    assert!(stdout.contains("cameras             1"), "{stdout}");
+    assert!(stdout.contains("meshes              8 (36 triangles)"), "{stdout}");
+    let engine = candela_systems::engine_for_scene_file(&repo().join("scenes/cornell_box.ron")).unwrap();
+    let plan = engine.plan().to_string();
+    assert!(stdout.ends_with(&plan), "info's plan:\n{stdout}\nengine's plan:\n{plan}");
+    assert!(plan.contains("simulate   skipped: nothing is animated"));
+    assert!(plan.contains("shadow     skipped: no light casts shadows"));
+}
+
+#[test]
+fn render_writes_the_png_and_a_report() {
+    let dir = out_dir("render");
+    let png = dir.join("cornell.png");
+    let report = dir.join("report.json");
+    let out = candela(&[
+        "render",
+        "scenes/cornell_box.ron",
+        "--out",
+        png.to_str().unwrap(),
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let image = image::open(&png).unwrap();
+    assert_eq!((image.width(), image.height()), (256, 256));
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    let passes = json["frames"][0]["passes"].as_array().unwrap();
+    let shadow = passes.iter().find(|p| p["name"] == "shadow").unwrap();
+    assert_eq!(shadow["ran"], false);
+    assert_eq!(shadow["reason"], "no light casts shadows");
+    let cull = passes.iter().find(|p| p["name"] == "cull").unwrap();
+    assert_eq!(cull["counts"]["visible"], 8);
+    assert_eq!(passes.iter().find(|p| p["name"] == "output").unwrap()["counts"]["images_written"], 1);
+}
+
+#[test]
+fn multi_frame_exr_output_follows_the_pattern_with_overrides() {
+    let dir = out_dir("frames");
+    let pattern = dir.join("spin_{:03}.exr");
+    let out = candela(&[
+        "render",
+        "scenes/spinning_hierarchy.ron",
+        "--frames",
+        "3",
+        "--width",
+        "64",
+        "--height",
+        "48",
+        "--msaa",
+        "2",
+        "--threads",
+        "1",
+        "--out",
+        pattern.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let frames: Vec<_> =
+        (0..3).map(|i| image::open(dir.join(format!("spin_{i:03}.exr"))).unwrap().into_rgb32f()).collect();
+    assert_eq!(frames[0].dimensions(), (64, 48));
+    assert_ne!(frames[0].as_raw(), frames[2].as_raw(), "the scene spins");
+    assert!(frames[2].as_raw().iter().all(|v| v.is_finite()));
+}
+
+#[test]
+fn mistakes_are_reported_without_a_panic() {
+    let bad = candela(&["render", "tests/scenes/bad/unknown_field.ron"]);
+    assert_eq!(bad.status.code(), Some(1));
+    let stderr = text(&bad.stderr);
+    assert!(stderr.contains("unknown_field.ron:3:26:") && !stderr.contains("panicked"), "{stderr}");
+
+    let overwrite = candela(&["render", "scenes/cornell_box.ron", "--frames", "2", "--out", "/tmp/x.png"]);
+    assert_eq!(overwrite.status.code(), Some(1));
+    assert!(text(&overwrite.stderr).contains("use a pattern such as"), "{}", text(&overwrite.stderr));
+
+    let unwritable = candela(&["render", "scenes/cornell_box.ron", "--out", "/proc/candela/x.png"]);
+    assert_eq!(unwritable.status.code(), Some(1));
+    assert!(text(&unwritable.stderr).contains("/proc/candela/x.png"), "{}", text(&unwritable.stderr));
+
+    let msaa = candela(&["render", "scenes/cornell_box.ron", "--msaa", "3"]);
+    assert!(!msaa.status.success());
+    assert!(text(&msaa.stderr).contains("possible values: 1, 2, 4, 8, 16"), "{}", text(&msaa.stderr));
+}
+
+#[test]
+fn bench_raster_prints_the_documented_json() {
+    let out = candela(&["bench", "raster", "scenes/meshes/bunny.ply", "--res", "128", "--frames", "2", "--json"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let json: serde_json::Value = serde_json::from_str(text(&out.stdout).trim()).unwrap();
+    for key in [
+        "mesh",
+        "triangles",
+        "res",
+        "msaa",
+        "threads",
+        "frame_ms_min",
+        "frame_ms_median",
+        "frame_ms_max",
+        "mtris_per_s",
+    ] {
+        assert!(json.get(key).is_some(), "missing {key}: {json}");
+    }
+    assert_eq!(json["triangles"], 3674);
+    assert_eq!(json["res"], 128);
+}

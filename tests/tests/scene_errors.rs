@@ -1,0 +1,77 @@
+//! Malformed and invalid scenes: one clear error naming the file and either the line and
+//! column or the entity (or material) and field — never a panic, never a half-spawned world.
+
+use candela_tests::repo_root;
+
+/// (file under tests/scenes/bad, fragments the message must contain)
+const CASES: &[(&str, &[&str])] = &[
+    ("syntax_error.ron", &["syntax_error.ron:3:55:", "Expected comma"]),
+    ("unknown_field.ron", &["unknown_field.ron:3:26:", "`colour`", "expected one of `name`, `parent`, `transform`"]),
+    ("unknown_mesh_kind.ron", &["unknown_mesh_kind.ron:4:31:", "`Torus`", "`Quad`, `Cube`, `Sphere`, or `File`"]),
+    ("missing_required_field.ron", &["missing_required_field.ron:5:", "missing field named `width` in `Camera`"]),
+    ("wrong_type.ron", &["wrong_type.ron:5:92:", "Expected integer"]),
+    ("nan_intensity.ron", &["entity 'lamp', field `light.intensity`", "finite", "NaN"]),
+    ("infinite_translation.ron", &["entity 'far_away', field `transform.translation`", "finite", "inf"]),
+    ("negative_radius.ron", &["entity 'ball', field `mesh.radius`", "greater than 0"]),
+    ("zero_scale.ron", &["entity 'flat', field `transform.scale`", "greater than 0"]),
+    ("zero_resolution.ron", &["entity 'camera', field `camera.width`", "between 1 and 16384"]),
+    ("fov_out_of_range.ron", &["entity 'camera', field `camera.projection.fov`", "(0°, 180°)", "180°"]),
+    ("far_before_near.ron", &["entity 'camera', field `camera.projection.far`", "greater than near"]),
+    ("bad_msaa.ron", &["entity 'camera', field `camera.msaa`", "1, 2, 4, 8 or 16"]),
+    ("missing_mesh_file.ron", &["entity 'statue', field `mesh`", "does_not_exist.ply", "not found"]),
+    ("corrupt_mesh_file.ron", &["entity 'statue', field `mesh`", "corrupt.ply", "vertex 7"]),
+    ("unknown_material.ron", &["entity 'box', field `material`", "'chrome'", "known: 'red', 'white'"]),
+    ("mesh_without_material.ron", &["entity 'box', field `material`", "required"]),
+    ("hierarchy_cycle.ron", &["entity 'a', field `parent`", "cycle"]),
+    ("unknown_parent.ron", &["entity 'child', field `parent`", "'nobody'"]),
+    ("duplicate_name.ron", &["entity 'twin', field `name`", "unique"]),
+    ("sheared_matrix.ron", &["entity 'skewed', field `transform`", "shear"]),
+    ("spot_cone_inverted.ron", &["entity 'spot', field `light.inner_angle`", "outer_angle"]),
+    ("negative_albedo.ron", &["material 'weird', field `albedo`", "negative"]),
+    ("degenerate_look_at.ron", &["entity 'camera', field `transform`", "eye ≠ target"]),
+];
+
+#[test]
+fn every_bad_scene_gets_its_own_clear_message() {
+    let dir = repo_root().join("tests/scenes/bad");
+    let mut seen = 0;
+    for (file, fragments) in CASES {
+        let path = dir.join(file);
+        let result = std::panic::catch_unwind(|| candela_systems::engine_for_scene_file(&path).map(|_| ()));
+        let error = match result {
+            Err(_) => panic!("{file}: loading panicked"),
+            Ok(Ok(())) => panic!("{file}: loaded although it is invalid"),
+            Ok(Err(e)) => e.to_string(),
+        };
+        assert!(error.starts_with(&path.display().to_string()), "{file}: the message names the file: {error}");
+        for fragment in *fragments {
+            assert!(error.contains(fragment), "{file}: expected «{fragment}» in «{error}»");
+        }
+        seen += 1;
+    }
+    // Every file in the folder is covered by a case.
+    let files = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter(|e| e.as_ref().unwrap().path().extension().is_some_and(|x| x == "ron"))
+        .count();
+    assert_eq!(seen, files, "each bad scene has an expectation");
+}
+
+#[test]
+fn a_failed_load_leaves_the_world_as_it_was() {
+    let mut engine = candela_tests::engine(&candela_tests::scene("cornell_box.ron"));
+    let before = engine.world().entities().len();
+    let bad = repo_root().join("tests/scenes/bad/corrupt_mesh_file.ron");
+    assert!(engine.load_scene_file(&bad).is_err());
+    assert_eq!(engine.world().entities().len(), before, "nothing was spawned");
+    // The engine still renders what it had.
+    let report = engine.run_frame();
+    assert!(report.pass("raster").unwrap().ran);
+}
+
+#[test]
+fn a_missing_scene_file_is_an_io_error_naming_it() {
+    let path = repo_root().join("scenes/no_such_scene.ron");
+    let error = candela_systems::engine_for_scene_file(&path).unwrap_err().to_string();
+    assert!(error.contains("no_such_scene.ron") && error.contains("cannot read"), "{error}");
+}
