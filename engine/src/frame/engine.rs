@@ -22,7 +22,7 @@ struct FrameSchedule;
 
 /// The World plus the per-frame Schedule whose stages are `FrameSet`.
 ///
-/// ```ignore
+/// ```text
 /// let mut engine = candela_systems::engine_for_scene_file("scenes/cornell_box.ron".as_ref())?;
 /// engine.run_frames(3);
 /// let film = engine.frame(engine.cameras()[0]).unwrap();

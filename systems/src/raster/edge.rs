@@ -19,9 +19,12 @@
 pub const SUBPIXEL_BITS: u32 = 8;
 pub const SUBPIXEL: i64 = 1 << SUBPIXEL_BITS;
 
-/// Snaps a screen coordinate in pixels to the fixed-point grid (round to nearest).
+/// Snaps a screen coordinate in pixels to the fixed-point grid (round half away from zero).
+/// Written as add-and-truncate: `f32::round` is a libm call on baseline x86-64, and this runs
+/// three times per triangle.
 pub fn to_fixed(pixels: f32) -> i32 {
-    (pixels * SUBPIXEL as f32).round() as i32
+    let scaled = pixels * SUBPIXEL as f32;
+    (scaled + 0.5f32.copysign(scaled)) as i32
 }
 
 /// Twice the signed area in fixed-point units²; > 0 for the orientation we rasterize.

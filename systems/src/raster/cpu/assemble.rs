@@ -3,7 +3,7 @@
 //! and chunk outputs keep submission order, so the frame is identical on any number of threads.
 
 use candela_engine::material::{Material, ShadingFrequency};
-use glam::Vec3;
+use glam::{Vec3, Vec4};
 use rayon::prelude::*;
 
 use super::vertex::VertexOut;
@@ -88,22 +88,26 @@ impl Assembly<'_> {
         let draw = &self.draws[d];
         let base = self.offsets[d];
         let material = &self.materials[draw.material as usize];
-        let mut chunk = Chunk { bins: vec![Vec::new(); self.grid.count()], ..Chunk::default() };
+        let mut chunk = Chunk {
+            tris: Vec::with_capacity(end - start),
+            bins: vec![Vec::new(); self.grid.count()],
+            ..Chunk::default()
+        };
         let mut polygon = [VertexOut::default(); MAX_CLIPPED];
         for tri in &draw.mesh.triangles()[start..end] {
             let idx = tri.map(|i| base + i);
-            let verts = idx.map(|i| self.vertices[i as usize]);
+            let verts = idx.map(|i| &self.vertices[i as usize]);
             let codes = verts.map(|v| outcode(v.clip));
             if codes[0] & codes[1] & codes[2] != 0 {
                 continue; // Wholly outside one plane.
             }
             let world = verts.map(|v| v.world);
             if codes[0] | codes[1] | codes[2] == 0 {
-                self.emit(&mut chunk, draw.material, material, [verts[0], verts[1], verts[2]], idx, &world);
+                self.emit(&mut chunk, draw.material, material, verts.map(|v| v.clip), idx, &world);
                 continue;
             }
             chunk.clipped += 1;
-            let n = clip_triangle(verts, codes[0] | codes[1] | codes[2], &mut polygon);
+            let n = clip_triangle(verts.map(|v| *v), codes[0] | codes[1] | codes[2], &mut polygon);
             if n == 0 {
                 continue;
             }
@@ -111,7 +115,14 @@ impl Assembly<'_> {
             chunk.extra.extend_from_slice(&polygon[..n]);
             for k in 1..n - 1 {
                 let local = [0, k, k + 1].map(|j| EXTRA_VERTEX | (first_extra + j as u32));
-                self.emit(&mut chunk, draw.material, material, [polygon[0], polygon[k], polygon[k + 1]], local, &world);
+                self.emit(
+                    &mut chunk,
+                    draw.material,
+                    material,
+                    [polygon[0].clip, polygon[k].clip, polygon[k + 1].clip],
+                    local,
+                    &world,
+                );
             }
         }
         chunk
@@ -122,7 +133,7 @@ impl Assembly<'_> {
         chunk: &mut Chunk,
         material_index: u32,
         material: &Material,
-        verts: [VertexOut; 3],
+        clip: [Vec4; 3],
         mut idx: [u32; 3],
         original: &[Vec3; 3],
     ) {
@@ -131,7 +142,7 @@ impl Assembly<'_> {
         let mut z = [0.0; 3];
         let mut fixed = [[0i64; 2]; 3];
         for i in 0..3 {
-            let c = verts[i].clip;
+            let c = clip[i];
             inv_w[i] = 1.0 / c.w;
             let ndc = c.truncate() * inv_w[i];
             z[i] = ndc.z;

@@ -52,9 +52,18 @@ impl TileContext<'_> {
         scratch.depth.clear();
         scratch.depth.resize(n, 0.0); // Reversed Z: 0 is the far plane.
         let mut stats = TileStats::default();
+        // The sample count is a compile-time constant inside `draw`, so its per-sample loops
+        // unroll and the single-sample case carries no multisample bookkeeping.
+        let draw = match samples {
+            1 => Self::draw::<1>,
+            2 => Self::draw::<2>,
+            4 => Self::draw::<4>,
+            8 => Self::draw::<8>,
+            _ => Self::draw::<16>,
+        };
         for chunk in self.chunks {
             for &t in &chunk.bins[tile_index] {
-                self.draw(chunk, &chunk.tris[t as usize], origin, size, scratch, &mut stats);
+                draw(self, chunk, &chunk.tris[t as usize], origin, size, scratch, &mut stats);
             }
         }
         let mut pixels = Vec::with_capacity((size[0] * size[1]) as usize);
@@ -69,7 +78,7 @@ impl TileContext<'_> {
         (pixels, stats)
     }
 
-    fn draw(
+    fn draw<const SAMPLES: usize>(
         &self,
         chunk: &Chunk,
         tri: &Tri,
@@ -78,6 +87,7 @@ impl TileContext<'_> {
         scratch: &mut TileScratch,
         stats: &mut TileStats,
     ) {
+        debug_assert_eq!(SAMPLES, self.sample_offsets.len());
         let v = [0, 1, 2].map(|i| [tri.x[i] as i64, tri.y[i] as i64]);
         let Some(edges) = Edges::new(v) else { return };
         let x0 = tri.bbox[0].max(origin[0]);
@@ -87,61 +97,57 @@ impl TileContext<'_> {
         if x0 > x1 || y0 > y1 {
             return;
         }
-        let samples = self.sample_offsets.len();
         // Per sample, the edge values' offsets from the pixel centre's.
-        let mut sample_delta = [[0i64; 3]; 16];
-        for (s, o) in self.sample_offsets.iter().enumerate() {
-            for i in 0..3 {
-                sample_delta[s][i] = edges.dx[i] * o[0] + edges.dy[i] * o[1];
-            }
-        }
+        let sample_delta: [[i64; 3]; SAMPLES] = std::array::from_fn(|s| {
+            let o = self.sample_offsets[s];
+            [0, 1, 2].map(|i| edges.dx[i] * o[0] + edges.dy[i] * o[1])
+        });
         let inv_area = 1.0 / edges.area as f32;
         let dz1 = (tri.z[1] - tri.z[0]) * inv_area;
         let dz2 = (tri.z[2] - tri.z[0]) * inv_area;
         let material = &self.materials[tri.material as usize];
         let half = SUBPIXEL / 2;
-        let step = [0, 1, 2].map(|i| edges.dx[i] * SUBPIXEL);
+        let step = edges.dx.map(|dx| dx * SUBPIXEL);
         let mut row = edges.biased_at(x0 as i64 * SUBPIXEL + half, y0 as i64 * SUBPIXEL + half);
         for py in y0..=y1 {
             let mut centre = row;
+            let line = (py - origin[1]) as usize * TILE;
             for px in x0..=x1 {
+                let base = (line + (px - origin[0]) as usize) * SAMPLES;
                 let mut visible = 0u32;
                 let mut shade_at = None;
-                for s in 0..samples {
-                    let e = [0, 1, 2].map(|i| centre[i] + sample_delta[s][i]);
+                for (s, delta) in sample_delta.iter().enumerate() {
+                    let e = [centre[0] + delta[0], centre[1] + delta[1], centre[2] + delta[2]];
                     if e[0] < 0 || e[1] < 0 || e[2] < 0 {
                         continue;
                     }
                     let (e1, e2) = ((e[1] - edges.bias[1]) as f32, (e[2] - edges.bias[2]) as f32);
                     let z = tri.z[0] + dz1 * e1 + dz2 * e2;
-                    let k = (((py - origin[1]) as usize * TILE) + (px - origin[0]) as usize) * samples + s;
-                    if z > scratch.depth[k] {
-                        scratch.depth[k] = z;
+                    if z > scratch.depth[base + s] {
+                        scratch.depth[base + s] = z;
                         visible |= 1 << s;
                         shade_at.get_or_insert(e);
                     }
                 }
-                if visible != 0 {
+                if let Some(first_visible) = shade_at {
                     // Shade at the pixel centre when the triangle covers it, else at its first
                     // visible sample, so attributes are never extrapolated outside the triangle.
-                    let at =
-                        if centre.iter().all(|&e| e >= 0) { centre } else { shade_at.expect("some sample visible") };
+                    let at = if centre.iter().all(|&e| e >= 0) { centre } else { first_visible };
                     let color = self.shade(chunk, tri, material, at, &edges);
-                    let base = (((py - origin[1]) as usize * TILE) + (px - origin[0]) as usize) * samples;
-                    for s in 0..samples {
+                    for (s, slot) in scratch.color[base..base + SAMPLES].iter_mut().enumerate() {
                         if visible & (1 << s) != 0 {
-                            scratch.color[base + s] = color;
+                            *slot = color;
                         }
                     }
                     stats.fragments += 1;
                     stats.samples += visible.count_ones() as u64;
                 }
-                for i in 0..3 {
-                    centre[i] += step[i];
+                for (c, s) in centre.iter_mut().zip(step) {
+                    *c += s;
                 }
             }
-            for i in 0..3 {
-                row[i] += edges.dy[i] * SUBPIXEL;
+            for (r, dy) in row.iter_mut().zip(edges.dy) {
+                *r += dy * SUBPIXEL;
             }
         }
     }
