@@ -4,7 +4,7 @@
 use bevy_ecs::prelude::*;
 use candela_engine::assets::Assets;
 use candela_engine::components::{ChildOf, Children, GlobalTransform, Mesh3d, Transform, WorldAabb};
-use candela_engine::frame::{FrameReport, FrameSet, PassInfo, PassTimer};
+use candela_engine::frame::{FrameReport, FrameSet, PassInfo, PassTimer, SceneFeatures};
 use candela_engine::mesh::Mesh;
 use candela_engine::{Engine, Plugin};
 use glam::Mat4;
@@ -15,10 +15,14 @@ pub struct TransformPlugin;
 impl Plugin for TransformPlugin {
     fn build(&self, engine: &mut Engine) {
         engine.add_pass(
-            PassInfo { name: "propagate", stage: FrameSet::Propagate, needed: |_| Ok(()) },
+            PassInfo { name: "propagate", stage: FrameSet::Propagate, needed: propagate_needed },
             (propagate_transforms, update_world_aabbs).chain(),
         );
     }
+}
+
+fn propagate_needed(world: &World) -> Result<(), String> {
+    if world.resource::<SceneFeatures>().placed == 0 { Err("no entity has a transform".into()) } else { Ok(()) }
 }
 
 /// Depth-first from every root; an explicit stack, so deep hierarchies cannot overflow.

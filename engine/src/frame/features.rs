@@ -2,7 +2,7 @@ use bevy_ecs::resource::Resource;
 use bevy_ecs::world::World;
 
 use crate::assets::Assets;
-use crate::components::{Camera, DirectionalLight, Mesh3d, MeshMaterial, PointLight, Spin, SpotLight};
+use crate::components::{Camera, DirectionalLight, Mesh3d, MeshMaterial, PointLight, Spin, SpotLight, Transform};
 use crate::material::Material;
 use crate::scene::SceneSettings;
 
@@ -10,6 +10,8 @@ use crate::scene::SceneSettings;
 /// when a frame starts (cheap: a walk over a few component columns).
 #[derive(Resource, Clone, Debug, Default, PartialEq, Eq, serde::Serialize)]
 pub struct SceneFeatures {
+    /// Entities with a `Transform`.
+    pub placed: usize,
     pub cameras: usize,
     pub meshes: usize,
     pub point_lights: usize,
@@ -26,6 +28,7 @@ pub struct SceneFeatures {
 
 impl SceneFeatures {
     pub fn detect(world: &mut World) -> SceneFeatures {
+        let placed = world.query::<&Transform>().iter(world).count();
         let cameras = world.query::<&Camera>().iter(world).count();
         let meshes = world.query::<&Mesh3d>().iter(world).count();
         let points: Vec<bool> = world.query::<&PointLight>().iter(world).map(|l| l.shadows).collect();
@@ -42,6 +45,7 @@ impl SceneFeatures {
         };
         let ambient = world.get_resource::<SceneSettings>().is_some_and(|s| s.ambient.max_element() > 0.0);
         SceneFeatures {
+            placed,
             cameras,
             meshes,
             point_lights: points.len(),
