@@ -18,6 +18,7 @@ pub mod light;
 pub mod material;
 pub mod math;
 pub mod mesh;
+pub mod sampling;
 pub mod scene;
 
 pub use frame::{Engine, FrameReport, FrameSet, Plugin, SceneFeatures};

@@ -1,0 +1,131 @@
+//! Pearson's χ² goodness-of-fit test of a direction sampler against its pdf — the oracle for
+//! every sampling routine (BSDFs, lights, warps), after Mitsuba's `ChiSquareTest`.
+//!
+//! The sphere is cut into `theta_bins × phi_bins` cells of equal solid angle (uniform in cos θ
+//! and φ). The expected count of a cell is n × ∫ pdf dω over it, integrated with a midpoint rule
+//! on `integration_resolution²` points per cell; samples that fail (`None`) are compared with
+//! the pdf's missing mass in one more cell. Cells expected to get fewer than 5 samples are
+//! pooled. The p-value comes from the χ² distribution with (cells − 1) degrees of freedom.
+
+use glam::{Vec2, Vec3};
+use statrs::distribution::{ChiSquared, ContinuousCDF};
+
+use super::rng::{hash_key, unit_float};
+
+#[derive(Clone, Debug)]
+pub struct Chi2Config {
+    pub samples: usize,
+    pub theta_bins: usize,
+    pub phi_bins: usize,
+    pub integration_resolution: usize,
+    pub seed: u64,
+}
+
+impl Default for Chi2Config {
+    /// 10⁶ samples over 20 × 40 cells, 6 × 6 integration points per cell.
+    fn default() -> Self {
+        Chi2Config { samples: 1_000_000, theta_bins: 20, phi_bins: 40, integration_resolution: 6, seed: 1 }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Chi2Result {
+    pub statistic: f64,
+    pub degrees_of_freedom: usize,
+    pub p_value: f64,
+    /// Samples the sampler produced (the rest returned `None`).
+    pub valid_samples: usize,
+    /// n × ∫ pdf over the sphere.
+    pub expected_valid: f64,
+}
+
+impl Chi2Result {
+    /// Accepts the null hypothesis at significance `alpha`.
+    pub fn passes(&self, alpha: f64) -> bool {
+        self.p_value.is_finite() && self.p_value >= alpha
+    }
+}
+
+/// Šidák correction: the per-test significance that keeps the family-wise rate at `alpha` over
+/// `tests` independent tests.
+pub fn sidak(alpha: f64, tests: usize) -> f64 {
+    1.0 - (1.0 - alpha).powf(1.0 / tests as f64)
+}
+
+/// `sample(u1, u2)` maps random numbers to a unit direction (or `None`); `pdf(w)` is its
+/// density in solid angle.
+pub fn sphere_test(
+    config: &Chi2Config,
+    sample: impl Fn(f32, Vec2) -> Option<Vec3> + Sync,
+    pdf: impl Fn(Vec3) -> f32 + Sync,
+) -> Chi2Result {
+    let (nt, np) = (config.theta_bins, config.phi_bins);
+    let cell = |w: Vec3| -> usize {
+        let t = (((1.0 - w.z.clamp(-1.0, 1.0)) * 0.5) * nt as f32) as usize;
+        let phi = w.y.atan2(w.x).rem_euclid(std::f32::consts::TAU);
+        let p = (phi / std::f32::consts::TAU * np as f32) as usize;
+        t.min(nt - 1) * np + p.min(np - 1)
+    };
+    let mut observed = vec![0f64; nt * np + 1];
+    for i in 0..config.samples {
+        let key = |d| unit_float(hash_key(config.seed, i as u64, 0, d));
+        match sample(key(0), Vec2::new(key(1), key(2))) {
+            Some(w) if w.is_finite() => observed[cell(w.normalize())] += 1.0,
+            Some(_) => return Chi2Result { statistic: f64::INFINITY, degrees_of_freedom: 0, p_value: 0.0, valid_samples: 0, expected_valid: 0.0 },
+            None => observed[nt * np] += 1.0,
+        }
+    }
+    let valid_samples = config.samples - observed[nt * np] as usize;
+
+    let res = config.integration_resolution;
+    let mut expected = vec![0f64; nt * np + 1];
+    for t in 0..nt {
+        for p in 0..np {
+            let mut sum = 0.0f64;
+            for a in 0..res {
+                for b in 0..res {
+                    // Cell-local midpoints in (cos θ, φ): dω = d(cos θ) dφ.
+                    let z = 1.0 - 2.0 * (t as f64 + (a as f64 + 0.5) / res as f64) / nt as f64;
+                    let phi = std::f64::consts::TAU * (p as f64 + (b as f64 + 0.5) / res as f64) / np as f64;
+                    let r = (1.0 - z * z).max(0.0).sqrt();
+                    let w = Vec3::new((r * phi.cos()) as f32, (r * phi.sin()) as f32, z as f32);
+                    sum += pdf(w) as f64;
+                }
+            }
+            let area = (2.0 / nt as f64) * (std::f64::consts::TAU / np as f64);
+            expected[t * np + p] = sum / (res * res) as f64 * area * config.samples as f64;
+        }
+    }
+    let expected_valid: f64 = expected[..nt * np].iter().sum();
+    expected[nt * np] = (config.samples as f64 - expected_valid).max(0.0);
+
+    // Pool low-expectation cells (in order of expectation) until the pool reaches 5.
+    let mut order: Vec<usize> = (0..expected.len()).collect();
+    order.sort_by(|&a, &b| expected[a].total_cmp(&expected[b]));
+    let (mut statistic, mut cells) = (0.0, 0usize);
+    let (mut pool_e, mut pool_o) = (0.0, 0.0);
+    for &i in &order {
+        if expected[i] < 5.0 {
+            pool_e += expected[i];
+            pool_o += observed[i];
+            if pool_e >= 5.0 {
+                statistic += (pool_o - pool_e) * (pool_o - pool_e) / pool_e;
+                cells += 1;
+                (pool_e, pool_o) = (0.0, 0.0);
+            }
+        } else {
+            statistic += (observed[i] - expected[i]).powi(2) / expected[i];
+            cells += 1;
+        }
+    }
+    if pool_e > 0.0 || pool_o > 0.0 {
+        // A leftover pool too small to test alone: observed samples where almost none are
+        // expected still count against the sampler.
+        let e = pool_e.max(1e-3);
+        statistic += (pool_o - e).powi(2) / e;
+        cells += 1;
+    }
+    let dof = cells.saturating_sub(1).max(1);
+    let p_value = ChiSquared::new(dof as f64).map(|d| d.sf(statistic)).unwrap_or(0.0);
+    Chi2Result { statistic, degrees_of_freedom: dof, p_value, valid_samples, expected_valid }
+}

@@ -1,0 +1,13 @@
+//! Random numbers and the warps that turn them into directions and points. Every random number
+//! comes from a counter-based generator keyed by (seed, pixel, sample, dimension), so a frame is
+//! bit-identical across runs and thread counts.
+
+mod alias;
+pub mod chi2;
+mod rng;
+mod sampler;
+pub mod warp;
+
+pub use alias::AliasTable;
+pub use rng::{hash_key, unit_float};
+pub use sampler::{PixelSampler, SamplerKind};
