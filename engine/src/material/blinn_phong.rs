@@ -52,3 +52,64 @@ mod tests {
         assert_eq!(b.eval(n, wo, off), b.eval(n, off, wo));
     }
 }
+
+use glam::Vec2;
+
+use super::BsdfSample;
+use super::microfacet::reflect;
+use crate::sampling::warp::{cosine_hemisphere_pdf, square_to_cosine_hemisphere};
+
+impl BlinnPhong {
+    /// Probability of sampling the specular lobe: its share of the two albedos' luminance.
+    fn specular_probability(&self) -> f32 {
+        let lum = |c: Vec3| c.dot(Vec3::new(0.2126, 0.7152, 0.0722));
+        let (s, d) = (lum(self.specular), lum(self.diffuse));
+        if s + d <= 0.0 { 0.0 } else { s / (s + d) }
+    }
+
+    /// Local frame, z = n.
+    pub fn eval_local(&self, wo: Vec3, wi: Vec3) -> Vec3 {
+        if wo.z <= 0.0 || wi.z <= 0.0 { Vec3::ZERO } else { self.eval(Vec3::Z, wo, wi) }
+    }
+
+    /// Mixture of the cosine lobe and the half-vector lobe p(h) = (p+1)/(2π)·cos^p θh, which
+    /// becomes p(h)/(4 wo·h) per solid angle of wi.
+    pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
+        if wo.z <= 0.0 || wi.z <= 0.0 {
+            return 0.0;
+        }
+        let ps = self.specular_probability();
+        let spec = match (wo + wi).try_normalize() {
+            Some(h) if h.z > 0.0 => {
+                (self.shininess + 1.0) / std::f32::consts::TAU * h.z.powf(self.shininess) / (4.0 * wo.dot(h))
+            }
+            _ => 0.0,
+        };
+        ps * spec + (1.0 - ps) * cosine_hemisphere_pdf(wi)
+    }
+
+    pub fn sample(&self, wo: Vec3, u1: f32, u: Vec2) -> Option<BsdfSample> {
+        if wo.z <= 0.0 || (self.diffuse.max_element() <= 0.0 && self.specular.max_element() <= 0.0) {
+            return None;
+        }
+        let wi = if u1 < self.specular_probability() {
+            let cos = u.x.powf(1.0 / (self.shininess + 1.0));
+            let sin = (1.0 - cos * cos).max(0.0).sqrt();
+            let phi = std::f32::consts::TAU * u.y;
+            reflect(wo, Vec3::new(sin * phi.cos(), sin * phi.sin(), cos))
+        } else {
+            square_to_cosine_hemisphere(u)
+        };
+        if wi.z <= 0.0 {
+            return None;
+        }
+        let pdf = self.pdf(wo, wi);
+        (pdf > 0.0).then(|| BsdfSample {
+            wi,
+            weight: self.eval_local(wo, wi) * wi.z / pdf,
+            pdf,
+            delta: false,
+            eta: 1.0,
+        })
+    }
+}

@@ -19,3 +19,34 @@ impl Diffuse {
         self.albedo * std::f32::consts::FRAC_1_PI
     }
 }
+
+use glam::Vec2;
+
+use super::BsdfSample;
+use crate::sampling::warp::{cosine_hemisphere_pdf, square_to_cosine_hemisphere};
+
+impl Diffuse {
+    /// Local frame, z = n; zero below the surface (one-sidedness is the caller's frame choice).
+    pub fn eval_local(&self, wo: Vec3, wi: Vec3) -> Vec3 {
+        if wo.z <= 0.0 || wi.z <= 0.0 { Vec3::ZERO } else { self.eval() }
+    }
+
+    pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
+        if wo.z <= 0.0 { 0.0 } else { cosine_hemisphere_pdf(wi) }
+    }
+
+    /// Cosine-weighted: the weight f·cos/pdf is exactly the albedo.
+    pub fn sample(&self, wo: Vec3, u: Vec2) -> Option<BsdfSample> {
+        if wo.z <= 0.0 {
+            return None;
+        }
+        let wi = square_to_cosine_hemisphere(u);
+        (wi.z > 0.0).then(|| BsdfSample {
+            wi,
+            weight: self.albedo,
+            pdf: cosine_hemisphere_pdf(wi),
+            delta: false,
+            eta: 1.0,
+        })
+    }
+}

@@ -5,12 +5,38 @@
 //! normal, `wo` towards the viewer, `wi` towards the light.
 
 mod blinn_phong;
+mod conductor;
+mod dielectric;
 mod diffuse;
+pub mod fresnel;
+pub mod microfacet;
+mod pbr;
+#[cfg(test)]
+mod tests;
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 
 pub use blinn_phong::BlinnPhong;
+pub use conductor::Conductor;
+pub use dielectric::Dielectric;
 pub use diffuse::Diffuse;
+pub use pbr::Pbr;
+
+use crate::math::ShadingFrame;
+
+/// A sampled incident direction (BSDF-sampling) in the shading frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BsdfSample {
+    pub wi: Vec3,
+    /// f·|cos θi| / pdf (for delta lobes: the lobe's weight over its selection probability).
+    pub weight: Vec3,
+    /// Solid-angle density (for delta lobes: the discrete selection probability).
+    pub pdf: f32,
+    /// A perfectly specular lobe: no other technique can produce wi.
+    pub delta: bool,
+    /// Relative index of refraction of the crossing (1 for reflection), for Russian roulette.
+    pub eta: f32,
+}
 
 /// A surface's scattering model. A closed set (`enum` + `match`), extended by later passes.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -19,6 +45,9 @@ pub enum Surface {
     Black,
     Diffuse(Diffuse),
     BlinnPhong(BlinnPhong),
+    Conductor(Conductor),
+    Dielectric(Dielectric),
+    Pbr(Pbr),
 }
 
 /// Which quantity is interpolated across a triangle before lighting.
@@ -50,24 +79,79 @@ impl Material {
 }
 
 impl Surface {
-    /// BRDF value f(wo, wi) (sr⁻¹); zero when either direction is below the surface.
+    /// BRDF value f(wo, wi) (sr⁻¹) for world-space directions around the normal n, reflection
+    /// only: the raster pass's view of every model (transmission and delta lobes give zero).
     pub fn eval(&self, n: Vec3, wo: Vec3, wi: Vec3) -> Vec3 {
         if n.dot(wi) <= 0.0 || n.dot(wo) <= 0.0 {
             return Vec3::ZERO;
         }
         match self {
-            Surface::Black => Vec3::ZERO,
             Surface::Diffuse(d) => d.eval(),
             Surface::BlinnPhong(b) => b.eval(n, wo, wi),
+            _ => {
+                let frame = ShadingFrame::from_normal(n);
+                self.eval_local(frame.to_local(wo), frame.to_local(wi))
+            }
         }
+    }
+
+    /// f(wo, wi) in the shading frame (z = n), both sides (transmission included).
+    pub fn eval_local(&self, wo: Vec3, wi: Vec3) -> Vec3 {
+        match self {
+            Surface::Black => Vec3::ZERO,
+            Surface::Diffuse(d) => d.eval_local(wo, wi),
+            Surface::BlinnPhong(b) => b.eval_local(wo, wi),
+            Surface::Conductor(c) => c.eval(wo, wi),
+            Surface::Dielectric(d) => d.eval(wo, wi),
+            Surface::Pbr(p) => p.eval(wo, wi),
+        }
+    }
+
+    /// Solid-angle density with which `sample_local` returns wi (0 for delta lobes).
+    pub fn pdf_local(&self, wo: Vec3, wi: Vec3) -> f32 {
+        match self {
+            Surface::Black => 0.0,
+            Surface::Diffuse(d) => d.pdf(wo, wi),
+            Surface::BlinnPhong(b) => b.pdf(wo, wi),
+            Surface::Conductor(c) => c.pdf(wo, wi),
+            Surface::Dielectric(d) => d.pdf(wo, wi),
+            Surface::Pbr(p) => p.pdf(wo, wi),
+        }
+    }
+
+    /// Draws wi given wo; `u1` picks a lobe, `u` places the direction.
+    pub fn sample_local(&self, wo: Vec3, u1: f32, u: Vec2) -> Option<BsdfSample> {
+        match self {
+            Surface::Black => None,
+            Surface::Diffuse(d) => d.sample(wo, u),
+            Surface::BlinnPhong(b) => b.sample(wo, u1, u),
+            Surface::Conductor(c) => c.sample(wo, u),
+            Surface::Dielectric(d) => d.sample(wo, u1, u),
+            Surface::Pbr(p) => p.sample(wo, u1, u),
+        }
+    }
+
+    /// Whether every lobe is a delta (light sampling cannot help).
+    pub fn is_delta(&self) -> bool {
+        match self {
+            Surface::Conductor(c) => c.ggx.is_smooth(),
+            Surface::Dielectric(d) => d.ggx.is_smooth(),
+            _ => false,
+        }
+    }
+
+    /// Whether light passes through (the tracer must not flip its frame for two-sidedness).
+    pub fn transmits(&self) -> bool {
+        matches!(self, Surface::Dielectric(_))
     }
 
     /// The colour that multiplies ambient radiance (the notes' k_a): the diffuse albedo.
     pub fn ambient_albedo(&self) -> Vec3 {
         match self {
-            Surface::Black => Vec3::ZERO,
+            Surface::Black | Surface::Conductor(_) | Surface::Dielectric(_) => Vec3::ZERO,
             Surface::Diffuse(d) => d.albedo,
             Surface::BlinnPhong(b) => b.diffuse,
+            Surface::Pbr(p) => p.diffuse_albedo(),
         }
     }
 
@@ -78,8 +162,16 @@ impl Surface {
 
     /// The BRDF without its Lambertian part, for lights integrated by a representative direction.
     pub fn glossy_eval(&self, n: Vec3, wo: Vec3, wi: Vec3) -> Vec3 {
+        if n.dot(wi) <= 0.0 || n.dot(wo) <= 0.0 {
+            return Vec3::ZERO;
+        }
         match self {
-            Surface::BlinnPhong(b) if n.dot(wi) > 0.0 && n.dot(wo) > 0.0 => b.specular_lobe(n, wo, wi),
+            Surface::BlinnPhong(b) => b.specular_lobe(n, wo, wi),
+            Surface::Conductor(_) => self.eval(n, wo, wi),
+            Surface::Pbr(p) => {
+                let frame = ShadingFrame::from_normal(n);
+                p.specular_eval(frame.to_local(wo), frame.to_local(wi))
+            }
             _ => Vec3::ZERO,
         }
     }

@@ -36,7 +36,13 @@ mod tests {
 
     #[test]
     fn basis_is_orthonormal_and_right_handed_everywhere() {
-        for n in [Vec3::Z, -Vec3::Z, Vec3::X, Vec3::new(0.3, -0.4, 0.866).normalize(), Vec3::new(1e-7, 0.0, -1.0).normalize()] {
+        for n in [
+            Vec3::Z,
+            -Vec3::Z,
+            Vec3::X,
+            Vec3::new(0.3, -0.4, 0.866).normalize(),
+            Vec3::new(1e-7, 0.0, -1.0).normalize(),
+        ] {
             let f = ShadingFrame::from_normal(n);
             // Tolerance: f32 round-off of a handful of products.
             assert!((f.s.length() - 1.0).abs() < 1e-5 && (f.t.length() - 1.0).abs() < 1e-5);

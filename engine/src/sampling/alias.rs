@@ -15,7 +15,8 @@ impl AliasTable {
         let n = weights.len();
         let clean = |w: f64| if w.is_finite() && w > 0.0 { w } else { 0.0 };
         let scaled: Vec<f64> = weights.iter().map(|&w| clean(w) * n as f64 / total).collect();
-        let mut bins: Vec<(f32, u32, f32)> = (0..n).map(|i| (1.0, i as u32, (clean(weights[i]) / total) as f32)).collect();
+        let mut bins: Vec<(f32, u32, f32)> =
+            (0..n).map(|i| (1.0, i as u32, (clean(weights[i]) / total) as f32)).collect();
         let mut small: Vec<usize> = (0..n).filter(|&i| scaled[i] < 1.0).collect();
         let mut large: Vec<usize> = (0..n).filter(|&i| scaled[i] >= 1.0).collect();
         let mut scaled = scaled;

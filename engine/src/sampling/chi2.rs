@@ -2,8 +2,9 @@
 //! every sampling routine (BSDFs, lights, warps), after Mitsuba's `ChiSquareTest`.
 //!
 //! The sphere is cut into `theta_bins × phi_bins` cells of equal solid angle (uniform in cos θ
-//! and φ). The expected count of a cell is n × ∫ pdf dω over it, integrated with a midpoint rule
-//! on `integration_resolution²` points per cell; samples that fail (`None`) are compared with
+//! and φ). The expected count of a cell is n × ∫ pdf dω over it, integrated adaptively (a 4×4
+//! midpoint rule, quadrants refined while they disagree with it by more than 10⁻⁵ relative, so
+//! lobes far narrower than a cell are still integrated accurately); samples that fail (`None`) are compared with
 //! the pdf's missing mass in one more cell. Cells expected to get fewer than 5 samples are
 //! pooled. The p-value comes from the χ² distribution with (cells − 1) degrees of freedom.
 
@@ -17,14 +18,13 @@ pub struct Chi2Config {
     pub samples: usize,
     pub theta_bins: usize,
     pub phi_bins: usize,
-    pub integration_resolution: usize,
     pub seed: u64,
 }
 
 impl Default for Chi2Config {
-    /// 10⁶ samples over 20 × 40 cells, 6 × 6 integration points per cell.
+    /// 10⁶ samples over 20 × 40 cells.
     fn default() -> Self {
-        Chi2Config { samples: 1_000_000, theta_bins: 20, phi_bins: 40, integration_resolution: 6, seed: 1 }
+        Chi2Config { samples: 1_000_000, theta_bins: 20, phi_bins: 40, seed: 1 }
     }
 }
 
@@ -52,6 +52,36 @@ pub fn sidak(alpha: f64, tests: usize) -> f64 {
     1.0 - (1.0 - alpha).powf(1.0 / tests as f64)
 }
 
+/// ∫ pdf d(cos θ) dφ over a cell by the 4×4 midpoint rule.
+fn midpoint(pdf: &impl Fn(Vec3) -> f32, z: (f64, f64), phi: (f64, f64)) -> f64 {
+    const N: usize = 4;
+    let mut sum = 0.0;
+    for a in 0..N {
+        let zz = z.0 + (z.1 - z.0) * (a as f64 + 0.5) / N as f64;
+        let r = (1.0 - zz * zz).max(0.0).sqrt();
+        for b in 0..N {
+            let ph = phi.0 + (phi.1 - phi.0) * (b as f64 + 0.5) / N as f64;
+            sum += pdf(Vec3::new((r * ph.cos()) as f32, (r * ph.sin()) as f32, zz as f32)) as f64;
+        }
+    }
+    sum / (N * N) as f64 * (z.0 - z.1).abs() * (phi.1 - phi.0)
+}
+
+/// Adaptive refinement of `midpoint` by quadrants.
+fn integrate(pdf: &impl Fn(Vec3) -> f32, z: (f64, f64), phi: (f64, f64), depth: u32) -> f64 {
+    let zm = 0.5 * (z.0 + z.1);
+    let pm = 0.5 * (phi.0 + phi.1);
+    let quads =
+        [((z.0, zm), (phi.0, pm)), ((z.0, zm), (pm, phi.1)), ((zm, z.1), (phi.0, pm)), ((zm, z.1), (pm, phi.1))];
+    let coarse = midpoint(pdf, z, phi);
+    let fine: f64 = quads.iter().map(|&(qz, qp)| midpoint(pdf, qz, qp)).sum();
+    // Depth 7 resolves features 1/128 of a cell wide.
+    if depth >= 7 || (fine - coarse).abs() <= 1e-5 * fine.abs() + 1e-12 {
+        return fine;
+    }
+    quads.iter().map(|&(qz, qp)| integrate(pdf, qz, qp, depth + 1)).sum()
+}
+
 /// `sample(u1, u2)` maps random numbers to a unit direction (or `None`); `pdf(w)` is its
 /// density in solid angle.
 pub fn sphere_test(
@@ -71,29 +101,27 @@ pub fn sphere_test(
         let key = |d| unit_float(hash_key(config.seed, i as u64, 0, d));
         match sample(key(0), Vec2::new(key(1), key(2))) {
             Some(w) if w.is_finite() => observed[cell(w.normalize())] += 1.0,
-            Some(_) => return Chi2Result { statistic: f64::INFINITY, degrees_of_freedom: 0, p_value: 0.0, valid_samples: 0, expected_valid: 0.0 },
+            Some(_) => {
+                return Chi2Result {
+                    statistic: f64::INFINITY,
+                    degrees_of_freedom: 0,
+                    p_value: 0.0,
+                    valid_samples: 0,
+                    expected_valid: 0.0,
+                };
+            }
             None => observed[nt * np] += 1.0,
         }
     }
     let valid_samples = config.samples - observed[nt * np] as usize;
 
-    let res = config.integration_resolution;
     let mut expected = vec![0f64; nt * np + 1];
     for t in 0..nt {
         for p in 0..np {
-            let mut sum = 0.0f64;
-            for a in 0..res {
-                for b in 0..res {
-                    // Cell-local midpoints in (cos θ, φ): dω = d(cos θ) dφ.
-                    let z = 1.0 - 2.0 * (t as f64 + (a as f64 + 0.5) / res as f64) / nt as f64;
-                    let phi = std::f64::consts::TAU * (p as f64 + (b as f64 + 0.5) / res as f64) / np as f64;
-                    let r = (1.0 - z * z).max(0.0).sqrt();
-                    let w = Vec3::new((r * phi.cos()) as f32, (r * phi.sin()) as f32, z as f32);
-                    sum += pdf(w) as f64;
-                }
-            }
-            let area = (2.0 / nt as f64) * (std::f64::consts::TAU / np as f64);
-            expected[t * np + p] = sum / (res * res) as f64 * area * config.samples as f64;
+            let z = (1.0 - 2.0 * t as f64 / nt as f64, 1.0 - 2.0 * (t + 1) as f64 / nt as f64);
+            let phi =
+                (std::f64::consts::TAU * p as f64 / np as f64, std::f64::consts::TAU * (p + 1) as f64 / np as f64);
+            expected[t * np + p] = integrate(&pdf, z, phi, 0) * config.samples as f64;
         }
     }
     let expected_valid: f64 = expected[..nt * np].iter().sum();

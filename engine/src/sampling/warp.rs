@@ -74,9 +74,13 @@ mod tests {
         let r = sphere_test(&Chi2Config::default(), |_, u| Some(square_to_uniform_sphere(u)), |_| UNIFORM_SPHERE_PDF);
         assert!(r.passes(0.01), "{r:?}");
         let cos_max = 0.9;
-        let r = sphere_test(&Chi2Config::default(), |_, u| Some(square_to_uniform_cone(u, cos_max)), |w| {
-            if w.z >= cos_max { uniform_cone_pdf(cos_max) } else { 0.0 }
-        });
+        let r = sphere_test(
+            &Chi2Config::default(),
+            |_, u| Some(square_to_uniform_cone(u, cos_max)),
+            |w| {
+                if w.z >= cos_max { uniform_cone_pdf(cos_max) } else { 0.0 }
+            },
+        );
         assert!(r.passes(0.01), "{r:?}");
     }
 
