@@ -9,6 +9,8 @@ use candela_engine::frame::{FrameReport, FrameSet, PassInfo, PassTimer, Simulati
 use candela_engine::image::write_image;
 use candela_engine::{Engine, Plugin};
 
+use crate::trace::film::TraceFilm;
+
 #[derive(Debug, Clone, Copy, Default)]
 pub struct OutputPlugin;
 
@@ -28,6 +30,17 @@ pub struct OutputTargets(pub Vec<OutputTarget>);
 pub struct OutputTarget {
     pub camera: Entity,
     pub pattern: String,
+    pub source: FilmSource,
+}
+
+/// Which of a camera's films a target writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FilmSource {
+    Raster,
+    /// The traced mean, with a JSON sidecar (`<file>.json`) recording spp and options.
+    Traced,
+    /// The variance of the traced mean, per pixel and channel.
+    TracedVariance,
 }
 
 /// Writes that failed, in order.
@@ -70,7 +83,7 @@ pub fn frame_path(pattern: &str, frame: u64) -> Result<PathBuf, String> {
 fn write_outputs(
     targets: Res<OutputTargets>,
     clock: Res<SimulationClock>,
-    films: Query<(&Camera, &CameraFilm)>,
+    films: Query<(&Camera, &CameraFilm, Option<&TraceFilm>)>,
     mut errors: ResMut<OutputErrors>,
     mut report: ResMut<FrameReport>,
 ) {
@@ -78,9 +91,24 @@ fn write_outputs(
     let mut written = 0;
     for target in &targets.0 {
         let result = frame_path(&target.pattern, clock.frame).and_then(|path| {
-            let (camera, film) =
+            let (camera, raster, traced) =
                 films.get(target.camera).map_err(|_| format!("{}: the camera entity is gone", target.pattern))?;
-            write_image(&film.0, &path, camera.exposure, camera.tonemap).map_err(|e| e.to_string())
+            let traced = || traced.ok_or_else(|| format!("{}: this camera has no traced film", path.display()));
+            let film = match target.source {
+                FilmSource::Raster => raster.0.clone(),
+                FilmSource::Traced => traced()?.mean(),
+                FilmSource::TracedVariance => traced()?.variance(),
+            };
+            write_image(&film, &path, camera.exposure, camera.tonemap).map_err(|e| e.to_string())?;
+            if target.source == FilmSource::Traced {
+                let t = traced()?;
+                let sidecar = serde_json::json!({ "spp": t.spp, "options": t.key.map(|k| k.options) });
+                let mut json_path = path.clone().into_os_string();
+                json_path.push(".json");
+                std::fs::write(&json_path, sidecar.to_string())
+                    .map_err(|e| format!("{}: {e}", PathBuf::from(&json_path).display()))?;
+            }
+            Ok(())
         });
         match result {
             Ok(()) => written += 1,

@@ -5,6 +5,7 @@ mod camera;
 mod light;
 mod markers;
 mod mesh;
+mod reference;
 mod transform;
 mod visibility;
 
@@ -13,6 +14,7 @@ pub use camera::{Camera, CameraFilm, Fov, Projection, Tonemap};
 pub use light::{DirectionalLight, PointLight, SpotLight};
 pub use markers::{NoFrustumCulling, NotShadowCaster};
 pub use mesh::{Mesh3d, MeshMaterial, WorldAabb};
+pub use reference::{EnvironmentLight, Integrator, Reference};
 pub use transform::{GlobalTransform, Transform, TransformError};
 pub use visibility::VisibleEntities;
 

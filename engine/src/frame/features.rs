@@ -2,7 +2,9 @@ use bevy_ecs::resource::Resource;
 use bevy_ecs::world::World;
 
 use crate::assets::Assets;
-use crate::components::{Camera, DirectionalLight, Mesh3d, MeshMaterial, PointLight, Spin, SpotLight, Transform};
+use crate::components::{
+    Camera, DirectionalLight, EnvironmentLight, Mesh3d, MeshMaterial, PointLight, Reference, Spin, SpotLight, Transform,
+};
 use crate::material::Material;
 use crate::scene::SceneSettings;
 
@@ -24,6 +26,10 @@ pub struct SceneFeatures {
     /// Entities with an animation component.
     pub animated: usize,
     pub ambient: bool,
+    /// Entities with an `EnvironmentLight`.
+    pub environment_lights: usize,
+    /// Cameras with a `Reference` (a traced reference is called for).
+    pub references: usize,
 }
 
 impl SceneFeatures {
@@ -35,6 +41,8 @@ impl SceneFeatures {
         let spots: Vec<bool> = world.query::<&SpotLight>().iter(world).map(|l| l.shadows).collect();
         let dirs: Vec<bool> = world.query::<&DirectionalLight>().iter(world).map(|l| l.shadows).collect();
         let animated = world.query::<&Spin>().iter(world).count();
+        let environment_lights = world.query::<&EnvironmentLight>().iter(world).count();
+        let references = world.query::<&Reference>().iter(world).count();
         let emissive_meshes = match world.get_resource::<Assets<Material>>() {
             Some(_) => {
                 let handles: Vec<_> = world.query::<(&Mesh3d, &MeshMaterial)>().iter(world).map(|(_, m)| m.0).collect();
@@ -55,6 +63,8 @@ impl SceneFeatures {
             emissive_meshes,
             animated,
             ambient,
+            environment_lights,
+            references,
         }
     }
 }

@@ -6,4 +6,4 @@ mod triangle_mesh;
 
 pub use load::{MeshLoadError, load_mesh_file};
 pub use primitives::{cube, quad, sphere};
-pub use triangle_mesh::{Mesh, MeshError};
+pub use triangle_mesh::{AnalyticSphere, Mesh, MeshError};

@@ -44,10 +44,10 @@ pub fn cube() -> Mesh {
     Mesh::new(positions, Some(normals), Some(uvs), triangles).expect("the cube is a valid mesh")
 }
 
-/// A UV sphere of the given radius centred at the origin, with `subdivisions` controlling the
+/// A UV sphere of the given radius centred at `center`, with `subdivisions` controlling the
 /// tessellation: 4·2^s segments around and 2·2^s rings (s = 0 gives 4×2, s = 4 gives 64×32).
 /// Normals are exact (position / radius); uv = (longitude, latitude) in [0, 1]².
-pub fn sphere(radius: f32, subdivisions: u32) -> Mesh {
+pub fn sphere(center: Vec3, radius: f32, subdivisions: u32) -> Mesh {
     let segments = 4u32 << subdivisions.min(8);
     let rings = segments / 2;
     let mut positions = Vec::new();
@@ -60,7 +60,7 @@ pub fn sphere(radius: f32, subdivisions: u32) -> Mesh {
             let u = s as f32 / segments as f32;
             let phi = u * std::f32::consts::TAU;
             let n = Vec3::new(theta.sin() * phi.cos(), theta.cos(), -theta.sin() * phi.sin());
-            positions.push(radius * n);
+            positions.push(center + radius * n);
             normals.push(n);
             uvs.push(Vec2::new(u, 1.0 - v));
         }
@@ -79,7 +79,9 @@ pub fn sphere(radius: f32, subdivisions: u32) -> Mesh {
             }
         }
     }
-    Mesh::new(positions, Some(normals), Some(uvs), triangles).expect("the sphere is a valid mesh")
+    Mesh::new(positions, Some(normals), Some(uvs), triangles)
+        .expect("the sphere is a valid mesh")
+        .with_analytic_sphere(super::AnalyticSphere { center, radius })
 }
 
 #[cfg(test)]
@@ -100,7 +102,7 @@ mod tests {
     fn primitives_are_outward_and_correctly_wound() {
         assert_winding_matches_normals(&quad());
         assert_winding_matches_normals(&cube());
-        let s = sphere(2.0, 3);
+        let s = sphere(Vec3::ZERO, 2.0, 3);
         assert_winding_matches_normals(&s);
         assert_eq!(cube().positions().len(), 24);
         assert!((s.aabb().max - Vec3::splat(2.0)).abs().max_element() < 1e-5);
@@ -108,7 +110,7 @@ mod tests {
 
     #[test]
     fn sphere_area_converges_to_four_pi_r_squared() {
-        let s = sphere(1.0, 5);
+        let s = sphere(Vec3::ZERO, 1.0, 5);
         let p = s.positions();
         let area: f32 = s
             .triangles()

@@ -12,6 +12,15 @@ pub struct Mesh {
     uvs: Vec<Vec2>,
     triangles: Vec<[u32; 3]>,
     aabb: Aabb,
+    /// The exact sphere this mesh tessellates, if any: the tracer intersects it analytically.
+    analytic_sphere: Option<AnalyticSphere>,
+}
+
+/// A sphere in the mesh's local frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AnalyticSphere {
+    pub center: Vec3,
+    pub radius: f32,
 }
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -62,7 +71,7 @@ impl Mesh {
             None => vec![Vec2::ZERO; n],
         };
         let aabb = Aabb::from_points(positions.iter().copied());
-        Ok(Mesh { positions, normals, uvs, triangles, aabb })
+        Ok(Mesh { positions, normals, uvs, triangles, aabb, analytic_sphere: None })
     }
 
     pub fn positions(&self) -> &[Vec3] {
@@ -77,6 +86,17 @@ impl Mesh {
     pub fn triangles(&self) -> &[[u32; 3]] {
         &self.triangles
     }
+    pub fn analytic_sphere(&self) -> Option<AnalyticSphere> {
+        self.analytic_sphere
+    }
+
+    /// Marks this mesh as the tessellation of an exact sphere (its bounds become the sphere's).
+    pub fn with_analytic_sphere(mut self, sphere: AnalyticSphere) -> Mesh {
+        self.aabb = Aabb { min: sphere.center - sphere.radius, max: sphere.center + sphere.radius };
+        self.analytic_sphere = Some(sphere);
+        self
+    }
+
     /// Local-space bounds.
     pub fn aabb(&self) -> Aabb {
         self.aabb

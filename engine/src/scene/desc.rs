@@ -128,6 +128,31 @@ pub struct CameraDesc {
     /// Raster samples per pixel: 1, 2, 4, 8 or 16. Default 1.
     #[serde(default = "one")]
     pub msaa: u32,
+    /// A path-traced reference of this view, rendered every frame. Default: none.
+    #[serde(default)]
+    pub reference: Option<ReferenceDesc>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, rename = "Reference")]
+pub struct ReferenceDesc {
+    /// Samples per pixel per frame (≥ 1). Default 64.
+    #[serde(default = "default_spp")]
+    pub spp: u32,
+    /// −1 (default) unbounded, 1 emitters only, 2 direct lighting, …
+    #[serde(default = "minus_one")]
+    pub max_depth: i32,
+    /// `Path` (default) | `Whitted` | `Direct`.
+    #[serde(default)]
+    pub integrator: crate::components::Integrator,
+}
+
+fn default_spp() -> u32 {
+    64
+}
+
+fn minus_one() -> i32 {
+    -1
 }
 
 fn one() -> u32 {
@@ -173,6 +198,8 @@ pub enum LightDesc {
         #[serde(default)]
         shadows: bool,
     },
+    /// Constant radiance from every direction (W·sr⁻¹·m⁻²); the transform is ignored.
+    Environment { radiance: Rgb },
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -182,9 +209,12 @@ pub enum MeshDesc {
     Quad,
     /// [−1, 1]³.
     Cube,
-    /// A tessellated sphere: radius > 0, subdivisions 0…8 (default 4: 64×32 facets).
+    /// A sphere: traced exactly; rasterized as a tessellation with `subdivisions` 0…8
+    /// (default 4: 64×32 facets). `center` defaults to the origin of the entity's frame.
     Sphere {
         radius: f32,
+        #[serde(default)]
+        center: Option<V3>,
         #[serde(default = "four")]
         subdivisions: u32,
     },
@@ -210,6 +240,41 @@ pub enum MaterialDesc {
         diffuse: Rgb,
         specular: Rgb,
         shininess: f32,
+        #[serde(default)]
+        two_sided: bool,
+        #[serde(default)]
+        shading: ShadingFrequency,
+    },
+    /// A metal: complex IOR η + ik per channel; GGX roughness as `alpha` (α as is), `roughness`
+    /// (glTF perceptual, α = r²) or `alpha_x` and `alpha_y` (anisotropic). Default: a mirror.
+    Conductor {
+        eta: Rgb,
+        k: Rgb,
+        #[serde(default)]
+        alpha: Option<f32>,
+        #[serde(default)]
+        roughness: Option<f32>,
+        #[serde(default)]
+        alpha_x: Option<f32>,
+        #[serde(default)]
+        alpha_y: Option<f32>,
+        #[serde(default)]
+        two_sided: bool,
+    },
+    /// Glass-like: `ior` = η_inside/η_outside (the normal points outside); smooth unless `alpha`
+    /// or `roughness` is given. Always two-sided (light enters and leaves).
+    Dielectric {
+        ior: f32,
+        #[serde(default)]
+        alpha: Option<f32>,
+        #[serde(default)]
+        roughness: Option<f32>,
+    },
+    /// glTF metallic-roughness.
+    Pbr {
+        base_color: Rgb,
+        metallic: f32,
+        roughness: f32,
         #[serde(default)]
         two_sided: bool,
         #[serde(default)]

@@ -41,9 +41,11 @@ pub fn spawn(world: &mut World, scene: &ValidScene) -> Result<Vec<Entity>, Scene
         let mesh = match source {
             MeshSource::Quad => mesh::quad(),
             MeshSource::Cube => mesh::cube(),
-            MeshSource::Sphere { radius_bits, subdivisions } => {
-                mesh::sphere(f32::from_bits(*radius_bits), *subdivisions)
-            }
+            MeshSource::Sphere { center_bits, radius_bits, subdivisions } => mesh::sphere(
+                Vec3::from_array(center_bits.map(f32::from_bits)),
+                f32::from_bits(*radius_bits),
+                *subdivisions,
+            ),
             MeshSource::File(path) => mesh::load_mesh_file(path).map_err(|err| {
                 SceneError::invalid(&scene.path, format!("entity '{}'", e.name), "mesh", err.to_string())
             })?,
@@ -78,6 +80,9 @@ pub fn spawn(world: &mut World, scene: &ValidScene) -> Result<Vec<Entity>, Scene
         if let Some(camera) = &e.camera {
             entity.insert(camera.clone());
         }
+        if let Some(reference) = e.reference {
+            entity.insert(reference);
+        }
         match e.light {
             Some(ValidLight::Point(l)) => {
                 entity.insert(l);
@@ -86,6 +91,9 @@ pub fn spawn(world: &mut World, scene: &ValidScene) -> Result<Vec<Entity>, Scene
                 entity.insert(l);
             }
             Some(ValidLight::Directional(l)) => {
+                entity.insert(l);
+            }
+            Some(ValidLight::Environment(l)) => {
                 entity.insert(l);
             }
             None => {}

@@ -9,8 +9,15 @@ use glam::{EulerRot, Mat4, Quat, Vec3, Vec4};
 
 use super::SceneError;
 use super::desc::*;
-use crate::components::{Camera, DirectionalLight, Fov, PointLight, Projection, Spin, SpotLight, Transform};
-use crate::material::{BlinnPhong, Diffuse, Material, Surface};
+use crate::components::{
+    Camera, DirectionalLight, EnvironmentLight, Fov, PointLight, Projection, Reference, Spin, SpotLight, Transform,
+};
+use crate::material::microfacet::Ggx;
+use crate::material::{BlinnPhong, Conductor, Dielectric, Diffuse, Material, Pbr, ShadingFrequency, Surface};
+
+fn iso(alpha: f32) -> Ggx {
+    Ggx { alpha_x: alpha, alpha_y: alpha }
+}
 
 /// The largest image side accepted: the rasterizer's fixed-point range is sized for it.
 pub const MAX_RESOLUTION: u32 = 16384;
@@ -31,6 +38,7 @@ pub struct ValidEntity {
     pub parent: Option<usize>,
     pub transform: Transform,
     pub camera: Option<Camera>,
+    pub reference: Option<Reference>,
     pub light: Option<ValidLight>,
     pub mesh: Option<MeshSource>,
     /// Index into `ValidScene::materials`.
@@ -45,6 +53,7 @@ pub enum ValidLight {
     Point(PointLight),
     Spot(SpotLight),
     Directional(DirectionalLight),
+    Environment(EnvironmentLight),
 }
 
 /// Where a mesh comes from; equal sources share one asset.
@@ -52,8 +61,9 @@ pub enum ValidLight {
 pub enum MeshSource {
     Quad,
     Cube,
-    /// Radius as f32 bits so the source can be a hash key.
+    /// Centre and radius as f32 bits so the source can be a hash key.
     Sphere {
+        center_bits: [u32; 3],
         radius_bits: u32,
         subdivisions: u32,
     },
@@ -80,6 +90,14 @@ impl At<'_> {
             Ok(v)
         } else {
             Err(self.err(field, format!("must be greater than 0, got {v}")))
+        }
+    }
+
+    fn unit(&self, field: &str, v: f32) -> Result<f32, SceneError> {
+        if (0.0..=1.0).contains(&self.finite(field, v)?) {
+            Ok(v)
+        } else {
+            Err(self.err(field, format!("must be in [0, 1], got {v}")))
         }
     }
 
@@ -155,6 +173,7 @@ pub fn validate(path: &Path, desc: &SceneDesc) -> Result<ValidScene, SceneError>
             parent,
             transform,
             camera: e.camera.as_ref().map(|c| camera(&at, c)).transpose()?,
+            reference: e.camera.as_ref().and_then(|c| c.reference.as_ref()).map(|r| reference(&at, r)).transpose()?,
             light: e.light.as_ref().map(|l| light(&at, l)).transpose()?,
             mesh: e.mesh.as_ref().map(|m| mesh(&at, m, scene_dir)).transpose()?,
             material,
@@ -280,6 +299,16 @@ fn camera(at: &At, c: &CameraDesc) -> Result<Camera, SceneError> {
     Ok(Camera { projection, width: c.width, height: c.height, exposure, tonemap: c.tonemap, msaa: c.msaa })
 }
 
+fn reference(at: &At, r: &ReferenceDesc) -> Result<Reference, SceneError> {
+    if r.spp == 0 {
+        return Err(at.err("camera.reference.spp", "must be at least 1"));
+    }
+    if r.max_depth == 0 || r.max_depth < -1 {
+        return Err(at.err("camera.reference.max_depth", format!("must be −1 (unbounded) or ≥ 1, got {}", r.max_depth)));
+    }
+    Ok(Reference { spp: r.spp, max_depth: r.max_depth, integrator: r.integrator })
+}
+
 fn near_far(at: &At, near: f32, far: f32) -> Result<(f32, f32), SceneError> {
     let near = at.positive("camera.projection.near", near)?;
     let far = at.finite("camera.projection.far", far)?;
@@ -312,6 +341,9 @@ fn light(at: &At, l: &LightDesc) -> Result<ValidLight, SceneError> {
                 shadows,
             })
         }
+        LightDesc::Environment { radiance } => {
+            ValidLight::Environment(EnvironmentLight { radiance: at.non_negative_rgb("light.radiance", radiance)? })
+        }
         LightDesc::Directional { irradiance, shadows } => ValidLight::Directional(DirectionalLight {
             irradiance: at.non_negative_rgb("light.irradiance", irradiance)?,
             shadows,
@@ -323,12 +355,17 @@ fn mesh(at: &At, m: &MeshDesc, scene_dir: &Path) -> Result<MeshSource, SceneErro
     Ok(match m {
         MeshDesc::Quad => MeshSource::Quad,
         MeshDesc::Cube => MeshSource::Cube,
-        MeshDesc::Sphere { radius, subdivisions } => {
+        MeshDesc::Sphere { radius, center, subdivisions } => {
             let radius = at.positive("mesh.radius", *radius)?;
+            let center = center.map(|c| at.vec3("mesh.center", c.0)).transpose()?.unwrap_or(Vec3::ZERO);
             if *subdivisions > 8 {
                 return Err(at.err("mesh.subdivisions", format!("must be 0…8, got {subdivisions}")));
             }
-            MeshSource::Sphere { radius_bits: radius.to_bits(), subdivisions: *subdivisions }
+            MeshSource::Sphere {
+                center_bits: center.to_array().map(f32::to_bits),
+                radius_bits: radius.to_bits(),
+                subdivisions: *subdivisions,
+            }
         }
         MeshDesc::File(file) => {
             let full = scene_dir.join(file);
@@ -353,6 +390,51 @@ fn material(at: &At, m: &MaterialDesc, allow_emission: bool) -> Result<Material,
                 diffuse: at.non_negative_rgb("diffuse", *diffuse)?,
                 specular: at.non_negative_rgb("specular", *specular)?,
                 shininess: at.positive("shininess", *shininess)?,
+            }),
+            emission: Vec3::ZERO,
+            two_sided: *two_sided,
+            shading: *shading,
+        },
+        MaterialDesc::Conductor { eta, k, alpha, roughness, alpha_x, alpha_y, two_sided } => {
+            let ggx = match (alpha, roughness, alpha_x, alpha_y) {
+                (None, None, None, None) => Ggx { alpha_x: 0.0, alpha_y: 0.0 },
+                (Some(a), None, None, None) => iso(at.unit("alpha", *a)?),
+                (None, Some(r), None, None) => iso(at.unit("roughness", *r)?.powi(2)),
+                (None, None, Some(x), Some(y)) => {
+                    Ggx { alpha_x: at.unit("alpha_x", *x)?, alpha_y: at.unit("alpha_y", *y)? }
+                }
+                _ => return Err(at.err("alpha", "give one of `alpha`, `roughness`, or both `alpha_x` and `alpha_y`")),
+            };
+            Material {
+                surface: Surface::Conductor(Conductor {
+                    eta: at.non_negative_rgb("eta", *eta)?,
+                    k: at.non_negative_rgb("k", *k)?,
+                    ggx,
+                }),
+                emission: Vec3::ZERO,
+                two_sided: *two_sided,
+                shading: ShadingFrequency::Phong,
+            }
+        }
+        MaterialDesc::Dielectric { ior, alpha, roughness } => {
+            let ggx = match (alpha, roughness) {
+                (None, None) => iso(0.0),
+                (Some(a), None) => iso(at.unit("alpha", *a)?),
+                (None, Some(r)) => iso(at.unit("roughness", *r)?.powi(2)),
+                _ => return Err(at.err("alpha", "give `alpha` or `roughness`, not both")),
+            };
+            Material {
+                surface: Surface::Dielectric(Dielectric { ior: at.positive("ior", *ior)?, ggx }),
+                emission: Vec3::ZERO,
+                two_sided: true,
+                shading: ShadingFrequency::Phong,
+            }
+        }
+        MaterialDesc::Pbr { base_color, metallic, roughness, two_sided, shading } => Material {
+            surface: Surface::Pbr(Pbr {
+                base_color: at.non_negative_rgb("base_color", *base_color)?,
+                metallic: at.unit("metallic", *metallic)?,
+                roughness: at.unit("roughness", *roughness)?,
             }),
             emission: Vec3::ZERO,
             two_sided: *two_sided,

@@ -6,14 +6,21 @@ use std::process::ExitCode;
 
 use candela_engine::Engine;
 use candela_engine::assets::Assets;
+use candela_engine::components::Integrator;
 use candela_engine::components::{Camera, DirectionalLight, Mesh3d, Name, PointLight, Spin, SpotLight};
 use candela_engine::frame::{FrameReport, Seed};
 use candela_engine::mesh::Mesh;
+use candela_engine::sampling::SamplerKind;
 use candela_engine::scene::MAX_RESOLUTION;
+use candela_systems::RenderMode;
 use candela_systems::bench::{RasterBench, run_raster_bench};
-use candela_systems::output::{OutputErrors, OutputTarget, OutputTargets, has_frame_placeholder};
+use candela_systems::output::{FilmSource, OutputErrors, OutputTarget, OutputTargets, has_frame_placeholder};
+use candela_systems::trace::TraceControl;
+use candela_systems::trace::film::TraceFilm;
+use candela_systems::trace::integrators::TraceOptions;
 use clap::{Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::sync::atomic::Ordering;
 
 #[derive(Parser, Debug)]
 #[command(
@@ -69,12 +76,43 @@ struct RenderArgs {
     /// Which camera to render, by entity name (default: the first).
     #[arg(long)]
     camera: Option<String>,
+    /// Traced samples per pixel per frame (trace and both modes).
+    #[arg(long, default_value_t = 64, value_parser = clap::value_parser!(u32).range(1..))]
+    spp: u32,
+    /// Longest traced path in segments: −1 unbounded, 1 emitters only, 2 direct lighting, …
+    #[arg(long, default_value_t = -1, allow_negative_numbers = true)]
+    max_depth: i32,
+    #[arg(long, value_enum, default_value_t = IntegratorArg::Path)]
+    integrator: IntegratorArg,
+    #[arg(long, value_enum, default_value_t = SamplerArg::Independent)]
+    sampler: SamplerArg,
+    /// Also write the variance of the traced mean as <out>.variance.exr.
+    #[arg(long)]
+    variance: bool,
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+enum IntegratorArg {
+    Path,
+    Whitted,
+    Direct,
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+enum SamplerArg {
+    Independent,
+    Stratified,
+    Sobol,
 }
 
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 enum Mode {
     /// The rasterized frame.
     Raster,
+    /// The path-traced frame.
+    Trace,
+    /// Both: the traced image goes to <out> with `.traced` before the extension.
+    Both,
 }
 
 #[derive(Subcommand, Debug)]
@@ -153,9 +191,60 @@ fn render(args: RenderArgs) -> Result<(), String> {
             args.frames
         ));
     }
-    engine.world_mut().insert_resource(OutputTargets(vec![OutputTarget { camera, pattern: out.clone() }]));
+    if args.max_depth == 0 || args.max_depth < -1 {
+        return Err(format!("--max-depth must be −1 (unbounded) or ≥ 1, got {}", args.max_depth));
+    }
+    let trace = (args.mode != Mode::Raster).then(|| TraceOptions {
+        spp: args.spp,
+        max_depth: args.max_depth,
+        integrator: match args.integrator {
+            IntegratorArg::Path => Integrator::Path,
+            IntegratorArg::Whitted => Integrator::Whitted,
+            IntegratorArg::Direct => Integrator::Direct,
+        },
+        sampler: match args.sampler {
+            SamplerArg::Independent => SamplerKind::Independent,
+            SamplerArg::Stratified => SamplerKind::Stratified,
+            SamplerArg::Sobol => SamplerKind::Sobol,
+        },
+        seed: args.seed,
+        ..TraceOptions::default()
+    });
+    engine.world_mut().insert_resource(RenderMode { raster: args.mode != Mode::Trace, trace });
+    let mut targets = Vec::new();
+    let sibling = |tag: &str, ext: Option<&str>| {
+        let path = Path::new(&out);
+        let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+        let ext = ext
+            .map(str::to_owned)
+            .or_else(|| path.extension().map(|e| e.to_string_lossy().into_owned()))
+            .unwrap_or_default();
+        path.with_file_name(format!("{stem}.{tag}.{ext}")).to_string_lossy().into_owned()
+    };
+    match args.mode {
+        Mode::Raster => targets.push(OutputTarget { camera, pattern: out.clone(), source: FilmSource::Raster }),
+        Mode::Trace => targets.push(OutputTarget { camera, pattern: out.clone(), source: FilmSource::Traced }),
+        Mode::Both => {
+            targets.push(OutputTarget { camera, pattern: out.clone(), source: FilmSource::Raster });
+            targets.push(OutputTarget { camera, pattern: sibling("traced", None), source: FilmSource::Traced });
+        }
+    }
+    if args.variance && args.mode != Mode::Raster {
+        targets.push(OutputTarget {
+            camera,
+            pattern: sibling("variance", Some("exr")),
+            source: FilmSource::TracedVariance,
+        });
+    }
+    engine.world_mut().insert_resource(OutputTargets(targets));
+    let control = engine.world().resource::<TraceControl>().clone();
+    if trace.is_some() {
+        let stop = control.stop.clone();
+        // Ctrl-C only asks: the render ends after the sample pass in flight and writes what it has.
+        let _ = ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed));
+    }
 
-    let progress = if args.frames > 1 && std::io::stderr().is_terminal() {
+    let progress = if args.frames > 1 && trace.is_none() && std::io::stderr().is_terminal() {
         let bar = ProgressBar::with_draw_target(Some(args.frames), ProgressDrawTarget::stderr());
         bar.set_style(
             ProgressStyle::with_template("{bar:40} {pos}/{len} frames {per_sec} eta {eta}").expect("valid template"),
@@ -163,6 +252,27 @@ fn render(args: RenderArgs) -> Result<(), String> {
         bar
     } else {
         ProgressBar::hidden()
+    };
+    // Traced renders: a bar over camera samples with samples/s, fed from the pass's counter.
+    let sample_bar = match (trace, std::io::stderr().is_terminal()) {
+        (Some(t), true) => {
+            let cam = engine.world().get::<Camera>(camera).expect("camera exists");
+            let total = cam.width as u64 * cam.height as u64 * t.spp as u64 * args.frames;
+            let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
+            bar.set_style(
+                ProgressStyle::with_template("{bar:40} {percent}% {per_sec} samples eta {eta}")
+                    .expect("valid template"),
+            );
+            let (bar2, counter) = (bar.clone(), control.samples.clone());
+            std::thread::spawn(move || {
+                while !bar2.is_finished() {
+                    bar2.set_position(counter.load(Ordering::Relaxed));
+                    std::thread::sleep(std::time::Duration::from_millis(200));
+                }
+            });
+            Some(bar)
+        }
+        _ => None,
     };
     let mut reports: Vec<FrameReport> = Vec::new();
     let mut failure = None;
@@ -176,6 +286,10 @@ fn render(args: RenderArgs) -> Result<(), String> {
         }
     }
     progress.finish_and_clear();
+    if let Some(bar) = sample_bar {
+        bar.finish_and_clear();
+    }
+    let interrupted = control.stop.load(Ordering::Relaxed);
     if let Some(path) = &args.report {
         #[derive(serde::Serialize)]
         struct Report<'a> {
@@ -187,16 +301,28 @@ fn render(args: RenderArgs) -> Result<(), String> {
     if let Some(message) = failure {
         return Err(message);
     }
-    let raster_ms: Vec<f64> = reports.iter().filter_map(|r| r.pass("raster").and_then(|p| p.ms)).collect();
+    let mean_ms = |pass: &str| {
+        let ms: Vec<f64> = reports.iter().filter_map(|r| r.pass(pass).and_then(|p| p.ms)).collect();
+        (!ms.is_empty()).then(|| ms.iter().sum::<f64>() / ms.len() as f64)
+    };
     let cam = engine.world().get::<Camera>(camera).expect("camera exists");
-    eprintln!(
-        "wrote {out}: {}×{}, {} frame(s), msaa {}, raster {:.1} ms/frame",
-        cam.width,
-        cam.height,
-        reports.len(),
-        cam.msaa,
-        raster_ms.iter().sum::<f64>() / raster_ms.len().max(1) as f64
-    );
+    let mut summary = format!("wrote {out}: {}×{}, {} frame(s)", cam.width, cam.height, reports.len());
+    if let Some(ms) = mean_ms("raster") {
+        summary += &format!(", msaa {}, raster {ms:.1} ms/frame", cam.msaa);
+    }
+    if let Some(ms) = mean_ms("trace") {
+        let film = engine.world().get::<TraceFilm>(camera);
+        let spp = film.map_or(0, |f| f.spp);
+        let mean = film.map(|f| f.mean().mean()).unwrap_or_default();
+        summary += &format!(
+            ", traced {spp} spp, trace {ms:.0} ms/frame, traced image mean ({:.6}, {:.6}, {:.6})",
+            mean.x, mean.y, mean.z
+        );
+    }
+    eprintln!("{summary}");
+    if interrupted {
+        return Err("interrupted: the image holds the samples finished so far (see the .json sidecar)".into());
+    }
     Ok(())
 }
 

@@ -35,7 +35,13 @@ impl Plugin for RasterPlugin {
 }
 
 fn raster_needed(world: &World) -> Result<(), String> {
-    if world.resource::<SceneFeatures>().cameras == 0 { Err("the scene has no camera".into()) } else { Ok(()) }
+    if world.resource::<SceneFeatures>().cameras == 0 {
+        Err("the scene has no camera".into())
+    } else if world.get_resource::<crate::RenderMode>().is_some_and(|m| !m.raster) {
+        Err("--mode trace".into())
+    } else {
+        Ok(())
+    }
 }
 
 /// The camera's view for the rasterizer.

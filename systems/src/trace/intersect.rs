@@ -1,0 +1,255 @@
+//! Ray–primitive intersection that never lies: watertight triangles (Woop, Benthin & Wald 2013),
+//! a numerically stable sphere quadratic, a NaN-free slab test, and pbrt-v4's floating-point
+//! error bounds for offsetting new ray origins off the surface.
+
+use glam::Vec3;
+
+/// A ray o + t·d; d need not be unit length (object-space rays keep world t).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ray {
+    pub origin: Vec3,
+    pub dir: Vec3,
+}
+
+/// γ(n) = n·ε/(1 − n·ε), the bound on relative error after n rounded operations (ε = 2⁻²⁴).
+pub fn gamma(n: i32) -> f32 {
+    let e = f32::EPSILON * 0.5 * n as f32;
+    e / (1.0 - e)
+}
+
+/// The ray's precomputed shear for the watertight test.
+#[derive(Clone, Copy, Debug)]
+pub struct RayShear {
+    k: [usize; 3],
+    shear: Vec3,
+}
+
+impl RayShear {
+    pub fn new(dir: Vec3) -> RayShear {
+        let a = dir.abs();
+        let kz = if a.x > a.y {
+            if a.x > a.z { 0 } else { 2 }
+        } else if a.y > a.z {
+            1
+        } else {
+            2
+        };
+        let mut kx = (kz + 1) % 3;
+        let mut ky = (kx + 1) % 3;
+        // Keep the winding: swapping two axes flips the triangle's orientation.
+        if dir[kz] < 0.0 {
+            std::mem::swap(&mut kx, &mut ky);
+        }
+        RayShear { k: [kx, ky, kz], shear: Vec3::new(-dir[kx] / dir[kz], -dir[ky] / dir[kz], 1.0 / dir[kz]) }
+    }
+}
+
+/// A triangle hit: distance and barycentrics (b0, b1, b2) of the vertices.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TriangleHit {
+    pub t: f32,
+    pub b: [f32; 3],
+}
+
+/// Watertight ray–triangle test: the ray is sheared so it points down +z from the origin, then
+/// the edge functions of the projected triangle decide coverage; edges and vertices shared by
+/// two triangles are never missed by both. Exactly-zero edge functions are recomputed in f64,
+/// as the paper prescribes. Degenerate triangles never hit.
+pub fn intersect_triangle(ray: &Ray, shear: &RayShear, p: [Vec3; 3], t_max: f32) -> Option<TriangleHit> {
+    let [kx, ky, kz] = shear.k;
+    let s = shear.shear;
+    let rel = p.map(|v| v - ray.origin);
+    let x = rel.map(|v| v[kx] + s.x * v[kz]);
+    let y = rel.map(|v| v[ky] + s.y * v[kz]);
+    let mut e0 = x[1] * y[2] - y[1] * x[2];
+    let mut e1 = x[2] * y[0] - y[2] * x[0];
+    let mut e2 = x[0] * y[1] - y[0] * x[1];
+    if e0 == 0.0 || e1 == 0.0 || e2 == 0.0 {
+        let (x, y) = (x.map(|v| v as f64), y.map(|v| v as f64));
+        e0 = (x[1] * y[2] - y[1] * x[2]) as f32;
+        e1 = (x[2] * y[0] - y[2] * x[0]) as f32;
+        e2 = (x[0] * y[1] - y[0] * x[1]) as f32;
+    }
+    if (e0 < 0.0 || e1 < 0.0 || e2 < 0.0) && (e0 > 0.0 || e1 > 0.0 || e2 > 0.0) {
+        return None;
+    }
+    let det = e0 + e1 + e2;
+    if det == 0.0 || !det.is_finite() {
+        return None;
+    }
+    let z = rel.map(|v| s.z * v[kz]);
+    let t_scaled = e0 * z[0] + e1 * z[1] + e2 * z[2];
+    if (det < 0.0 && (t_scaled >= 0.0 || t_scaled < t_max * det))
+        || (det > 0.0 && (t_scaled <= 0.0 || t_scaled > t_max * det))
+    {
+        return None;
+    }
+    let inv = 1.0 / det;
+    let t = t_scaled * inv;
+    // pbrt-v4 §6.8.7: t must be conservatively positive given the error in the sheared
+    // coordinates, or a ray leaving a surface could hit it again.
+    let max_z = z.iter().fold(0f32, |m, v| m.max(v.abs()));
+    let max_x = x.iter().fold(0f32, |m, v| m.max(v.abs()));
+    let max_y = y.iter().fold(0f32, |m, v| m.max(v.abs()));
+    let delta_z = gamma(3) * max_z;
+    let delta_x = gamma(5) * (max_x + max_z);
+    let delta_y = gamma(5) * (max_y + max_z);
+    let delta_e = 2.0 * (gamma(2) * max_x * max_y + delta_y * max_x + delta_x * max_y);
+    let max_e = e0.abs().max(e1.abs()).max(e2.abs());
+    let delta_t = 3.0 * (gamma(3) * max_e * max_z + delta_e * max_z + delta_z * max_e) * inv.abs();
+    if t <= delta_t {
+        return None;
+    }
+    Some(TriangleHit { t, b: [e0 * inv, e1 * inv, e2 * inv] })
+}
+
+/// Ray–sphere in f64 with the stable form of the quadratic (pbrt-v4 §6.8.4: the discriminant
+/// from the distance of the centre to the ray, the roots as q/a and c/q). Returns the nearest
+/// t in (t_min, t_max).
+pub fn intersect_sphere(ray: &Ray, center: Vec3, radius: f32, t_min: f32, t_max: f32) -> Option<f32> {
+    let o = ray.origin.as_dvec3() - center.as_dvec3();
+    let d = ray.dir.as_dvec3();
+    let r = radius as f64;
+    let a = d.length_squared();
+    let b = 2.0 * o.dot(d);
+    let c = o.length_squared() - r * r;
+    let closest = o - (o.dot(d) / a) * d;
+    let disc = 4.0 * a * (r * r - closest.length_squared());
+    if disc < 0.0 || a == 0.0 {
+        return None;
+    }
+    let root = disc.sqrt();
+    let q = if b < 0.0 { -0.5 * (b - root) } else { -0.5 * (b + root) };
+    let (mut t0, mut t1) = (q / a, if q != 0.0 { c / q } else { q / a });
+    if t0 > t1 {
+        std::mem::swap(&mut t0, &mut t1);
+    }
+    [t0, t1].into_iter().map(|t| t as f32).find(|&t| t > t_min && t < t_max)
+}
+
+/// A sphere hit point reprojected onto the surface and its error bound (pbrt-v4: γ5·|p|).
+pub fn sphere_point(ray: &Ray, t: f32, center: Vec3, radius: f32) -> (Vec3, Vec3) {
+    let p = (ray.origin + t * ray.dir).as_dvec3() - center.as_dvec3();
+    let p = (p * (radius as f64 / p.length())).as_vec3();
+    let error = gamma(5) * p.abs();
+    (center + p, error + gamma(1) * center.abs())
+}
+
+/// The slab test against [min, max] with a precomputed reciprocal direction. Zero direction
+/// components give ±∞ reciprocals; 0·∞ = NaN is absorbed because f32::min/max return the
+/// non-NaN operand. The far distance is widened by 2γ(3) so rounding never culls a true hit.
+#[inline]
+pub fn intersect_aabb(origin: Vec3, inv_dir: Vec3, min: Vec3, max: Vec3, t_max: f32) -> Option<f32> {
+    let t0 = (min - origin) * inv_dir;
+    let t1 = (max - origin) * inv_dir;
+    let near = t0.min(t1);
+    let far = t0.max(t1);
+    let t_near = near.x.max(near.y).max(near.z).max(0.0);
+    let t_far = far.x.min(far.y).min(far.z).min(t_max) * (1.0 + 2.0 * gamma(3));
+    (t_near <= t_far).then_some(t_near)
+}
+
+/// Moves a surface point off the surface along its geometric normal by its error bound, on the
+/// side `w` leaves to, then rounds away from the surface so the offset survives rounding
+/// (pbrt-v4 `OffsetRayOrigin`).
+pub fn offset_origin(p: Vec3, error: Vec3, n: Vec3, w: Vec3) -> Vec3 {
+    let d = n.abs().dot(error);
+    let mut offset = d * n;
+    if w.dot(n) < 0.0 {
+        offset = -offset;
+    }
+    let mut po = p + offset;
+    for i in 0..3 {
+        if offset[i] > 0.0 {
+            po[i] = next_up(po[i]);
+        } else if offset[i] < 0.0 {
+            po[i] = next_down(po[i]);
+        }
+    }
+    po
+}
+
+fn next_up(v: f32) -> f32 {
+    if v.is_infinite() && v > 0.0 {
+        return v;
+    }
+    let v = if v == -0.0 { 0.0 } else { v };
+    let bits = v.to_bits();
+    f32::from_bits(if v >= 0.0 { bits + 1 } else { bits - 1 })
+}
+
+fn next_down(v: f32) -> f32 {
+    -next_up(-v)
+}
+
+/// Error bound of a point transformed by an affine matrix (pbrt-v4 `Transform` on `Point3fi`):
+/// the carried error grows by (1 + γ3)·|M|, and the transform adds γ3·(|M|·|p| + |t|).
+pub fn transform_error(m: &glam::Mat4, p: Vec3, error: Vec3) -> Vec3 {
+    let abs = glam::Mat3::from_cols(m.x_axis.truncate().abs(), m.y_axis.truncate().abs(), m.z_axis.truncate().abs());
+    (1.0 + gamma(3)) * (abs * error) + gamma(3) * (abs * p.abs() + m.w_axis.truncate().abs())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn hit(o: Vec3, d: Vec3, p: [Vec3; 3]) -> Option<TriangleHit> {
+        let ray = Ray { origin: o, dir: d };
+        intersect_triangle(&ray, &RayShear::new(d), p, f32::INFINITY)
+    }
+
+    #[test]
+    fn triangle_hits_inside_misses_outside_and_degenerates_never_hit() {
+        let tri = [Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, -1.0, 0.0), Vec3::new(0.0, 1.0, 0.0)];
+        let h = hit(Vec3::new(0.0, 0.0, 2.0), -Vec3::Z, tri).unwrap();
+        assert!((h.t - 2.0).abs() < 1e-6);
+        assert!((h.b.iter().sum::<f32>() - 1.0).abs() < 1e-6);
+        assert!(hit(Vec3::new(2.0, 0.0, 2.0), -Vec3::Z, tri).is_none());
+        assert!(hit(Vec3::new(0.0, 0.0, -2.0), -Vec3::Z, tri).is_none(), "behind the origin");
+        let degenerate = [Vec3::ZERO, Vec3::X, 2.0 * Vec3::X];
+        for d in [Vec3::Y, -Vec3::Z, Vec3::new(0.5, -1.0, 0.0)] {
+            assert!(hit(Vec3::new(0.5, 1.0, 0.0), d, degenerate).is_none());
+        }
+    }
+
+    #[test]
+    fn rays_through_shared_edges_and_vertices_hit_at_least_one_triangle() {
+        // Two triangles sharing the diagonal of a square; rays exactly along the diagonal.
+        let (a, b, c, d) =
+            (Vec3::new(0.0, 0.0, 0.0), Vec3::new(1.0, 0.0, 0.0), Vec3::new(1.0, 1.0, 0.0), Vec3::new(0.0, 1.0, 0.0));
+        for i in 0..=100 {
+            let s = i as f32 / 100.0 * 0.999 + 0.0005;
+            let o = Vec3::new(s + 0.3, s - 0.2, 3.0);
+            let dir = Vec3::new(s, s, 0.0) - o;
+            let hits = [[a, b, c], [a, c, d]].iter().filter(|t| hit(o, dir, **t).is_some()).count();
+            assert!(hits >= 1, "ray to ({s}, {s}) slipped through the shared edge");
+        }
+    }
+
+    #[test]
+    fn sphere_hits_are_stable_far_from_the_origin() {
+        for scale in [1e-4f32, 1.0, 1e4] {
+            let c = Vec3::new(1e5, -3e4, 2e5);
+            let r = 0.5 * scale;
+            let ray = Ray { origin: c + Vec3::new(0.0, 0.0, 10.0 * scale), dir: -Vec3::Z };
+            let t = intersect_sphere(&ray, c, r, 0.0, f32::INFINITY).unwrap();
+            assert!((t - 9.5 * scale).abs() <= 1e-3 * scale.max(1.0) * 100.0, "scale {scale}: {t}");
+            let (p, err) = sphere_point(&ray, t, c, r);
+            assert!(((p - c).length() - r).abs() <= err.length() * 4.0 + r * 1e-6);
+        }
+    }
+
+    #[test]
+    fn slab_test_handles_zero_direction_components_without_nan() {
+        let (min, max) = (Vec3::ZERO, Vec3::ONE);
+        // Origin exactly on a slab plane with a zero direction component: 0·∞.
+        let o = Vec3::new(0.0, 0.5, -1.0);
+        let d = Vec3::new(0.0, 0.0, 1.0);
+        let t = intersect_aabb(o, d.recip(), min, max, f32::INFINITY);
+        assert_eq!(t, Some(1.0));
+        let miss = intersect_aabb(Vec3::new(2.0, 0.5, -1.0), d.recip(), min, max, f32::INFINITY);
+        assert!(miss.is_none());
+        let inside = intersect_aabb(Vec3::splat(0.5), Vec3::new(1.0, 0.0, 0.0).recip(), min, max, f32::INFINITY);
+        assert_eq!(inside, Some(0.0));
+    }
+}

@@ -1,0 +1,250 @@
+//! Light sampling for next-event estimation. One alias table over every light, weighted by
+//! power (pbrt's `PowerLightSampler`), then per light: emissive triangles uniformly on area
+//! (converted to solid angle), emissive spheres by the cone they subtend, delta lights
+//! directly, a constant environment uniformly over the sphere.
+
+use std::collections::HashMap;
+use std::f32::consts::PI;
+
+use candela_engine::light::PunctualLight;
+use candela_engine::math::{Aabb, ShadingFrame};
+use candela_engine::sampling::AliasTable;
+use candela_engine::sampling::warp::{UNIFORM_SPHERE_PDF, square_to_triangle, square_to_uniform_sphere};
+use glam::{Vec2, Vec3};
+
+use super::intersect::{Ray, intersect_sphere};
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Light {
+    Triangle { p: [Vec3; 3], normal: Vec3, area: f32, radiance: Vec3, two_sided: bool },
+    Sphere { center: Vec3, radius: f32, radiance: Vec3 },
+    Punctual(PunctualLight),
+    Environment { radiance: Vec3 },
+}
+
+/// Light arriving at a reference point from one sampled light point or direction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LightSample {
+    /// Unit direction from the reference point towards the light.
+    pub wi: Vec3,
+    /// Distance to the light point (∞ for directional and environment light).
+    pub distance: f32,
+    /// Radiance along wi (for delta lights: irradiance at the point, W·m⁻²).
+    pub radiance: Vec3,
+    /// Solid-angle density including the light's selection probability (delta: the selection
+    /// probability alone).
+    pub pdf: f32,
+    pub delta: bool,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct LightSet {
+    pub lights: Vec<Light>,
+    table: Option<AliasTable>,
+    /// (instance, primitive) → light index, so a BSDF ray that hits an emitter finds its pdf.
+    emitters: HashMap<(u32, u32), u32>,
+    environment: Option<u32>,
+}
+
+fn luminance(c: Vec3) -> f32 {
+    c.dot(Vec3::new(0.2126, 0.7152, 0.0722))
+}
+
+impl LightSet {
+    pub fn new(lights: Vec<Light>, emitters: HashMap<(u32, u32), u32>, scene: Aabb) -> LightSet {
+        let radius = if scene.is_empty() { 1.0 } else { 0.5 * scene.diagonal().max(1e-3) };
+        let power: Vec<f64> = lights
+            .iter()
+            .map(|l| {
+                (match *l {
+                    Light::Triangle { area, radiance, two_sided, .. } => {
+                        luminance(radiance) * area * PI * if two_sided { 2.0 } else { 1.0 }
+                    }
+                    Light::Sphere { radius, radiance, .. } => luminance(radiance) * 4.0 * PI * PI * radius * radius,
+                    Light::Punctual(PunctualLight::Point { intensity, .. }) => 4.0 * PI * luminance(intensity),
+                    Light::Punctual(PunctualLight::Spot { intensity, cos_inner, cos_outer, .. }) => {
+                        2.0 * PI * (1.0 - 0.5 * (cos_inner + cos_outer)) * luminance(intensity)
+                    }
+                    Light::Punctual(PunctualLight::Directional { irradiance, .. }) => {
+                        luminance(irradiance) * PI * radius * radius
+                    }
+                    Light::Environment { radiance } => luminance(radiance) * 4.0 * PI * PI * radius * radius,
+                }) as f64
+            })
+            .collect();
+        let environment = lights.iter().position(|l| matches!(l, Light::Environment { .. })).map(|i| i as u32);
+        LightSet { table: AliasTable::new(&power), lights, emitters, environment }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.table.is_none()
+    }
+
+    pub fn environment_radiance(&self) -> Option<Vec3> {
+        self.environment.map(|i| match self.lights[i as usize] {
+            Light::Environment { radiance } => radiance,
+            _ => unreachable!("environment index points at the environment"),
+        })
+    }
+
+    /// Draws a light and a point or direction on it, as seen from `p`.
+    pub fn sample(&self, p: Vec3, u_light: f32, u: Vec2) -> Option<LightSample> {
+        let table = self.table.as_ref()?;
+        let (index, pmf) = table.sample(u_light);
+        self.sample_light(index, p, u).map(|s| LightSample { pdf: s.pdf * pmf, ..s })
+    }
+
+    /// A point or direction on light `index` as seen from `p`; the pdf excludes selection.
+    pub fn sample_light(&self, index: usize, p: Vec3, u: Vec2) -> Option<LightSample> {
+        let pmf = 1.0;
+        let sample = match self.lights[index] {
+            Light::Triangle { p: v, normal, area, radiance, two_sided } => {
+                let b = square_to_triangle(u);
+                let q = (1.0 - b.x - b.y) * v[0] + b.x * v[1] + b.y * v[2];
+                let d = q - p;
+                let dist2 = d.length_squared();
+                let distance = dist2.sqrt();
+                let wi = d / distance;
+                let cos_light = -wi.dot(normal);
+                if distance == 0.0 || (!two_sided && cos_light <= 0.0) || cos_light == 0.0 {
+                    return None;
+                }
+                LightSample { wi, distance, radiance, pdf: pmf * dist2 / (cos_light.abs() * area), delta: false }
+            }
+            Light::Sphere { center, radius, radiance } => {
+                let (wi, pdf) = sample_sphere_cone(p, center, radius, u)?;
+                let ray = Ray { origin: p, dir: wi };
+                let distance =
+                    intersect_sphere(&ray, center, radius, 0.0, f32::INFINITY).unwrap_or((center - p).length());
+                LightSample { wi, distance, radiance, pdf: pmf * pdf, delta: false }
+            }
+            Light::Punctual(light) => {
+                let incident = light.incident(p)?;
+                LightSample {
+                    wi: incident.wi,
+                    distance: incident.distance,
+                    radiance: incident.irradiance,
+                    pdf: pmf,
+                    delta: true,
+                }
+            }
+            Light::Environment { radiance } => {
+                let wi = square_to_uniform_sphere(u);
+                LightSample { wi, distance: f32::INFINITY, radiance, pdf: pmf * UNIFORM_SPHERE_PDF, delta: false }
+            }
+        };
+        sample.pdf.is_finite().then_some(sample)
+    }
+
+    /// Solid-angle density with which `sample` would pick the emitter point `q` (normal `n`)
+    /// of (instance, prim) from `p`; 0 if that emitter is not sampled.
+    pub fn pdf_emitter(&self, instance: u32, prim: u32, p: Vec3, q: Vec3, n: Vec3) -> f32 {
+        let (Some(table), Some(&index)) = (self.table.as_ref(), self.emitters.get(&(instance, prim))) else {
+            return 0.0;
+        };
+        let pmf = table.pmf(index as usize);
+        match self.lights[index as usize] {
+            Light::Triangle { area, .. } => {
+                let d = q - p;
+                let cos = d.normalize_or_zero().dot(n).abs();
+                if cos == 0.0 { 0.0 } else { pmf * d.length_squared() / (cos * area) }
+            }
+            Light::Sphere { center, radius, .. } => cone_pdf(p, center, radius).map_or(0.0, |c| pmf * c),
+            _ => 0.0,
+        }
+    }
+
+    /// Density of sampling direction `wi` from the environment (0 without one).
+    pub fn pdf_environment(&self) -> f32 {
+        match (self.table.as_ref(), self.environment) {
+            (Some(t), Some(i)) => t.pmf(i as usize) * UNIFORM_SPHERE_PDF,
+            _ => 0.0,
+        }
+    }
+}
+
+/// cos θ_max of the cone a sphere subtends from p, or None from inside. 1 − cos is computed
+/// as sin²/(1 + cos) so tiny, distant spheres keep their solid angle.
+fn cone(p: Vec3, center: Vec3, radius: f32) -> Option<(f32, f32)> {
+    let d2 = (center - p).length_squared();
+    let sin2 = radius * radius / d2;
+    if sin2 >= 1.0 {
+        return None;
+    }
+    let cos_max = (1.0 - sin2).sqrt();
+    Some((cos_max, sin2 / (1.0 + cos_max)))
+}
+
+fn cone_pdf(p: Vec3, center: Vec3, radius: f32) -> Option<f32> {
+    cone(p, center, radius).map(|(_, one_minus_cos)| 1.0 / (2.0 * PI * one_minus_cos))
+}
+
+fn sample_sphere_cone(p: Vec3, center: Vec3, radius: f32, u: Vec2) -> Option<(Vec3, f32)> {
+    let (_, one_minus_cos) = cone(p, center, radius)?;
+    let axis = (center - p).normalize();
+    let frame = ShadingFrame::from_normal(axis);
+    // Sample 1 − cos uniformly in [0, 1 − cos_max] directly, for the same precision reason.
+    let z = 1.0 - u.x * one_minus_cos;
+    let r = (1.0 - z * z).max(0.0).sqrt();
+    let phi = 2.0 * PI * u.y;
+    let local = Vec3::new(r * phi.cos(), r * phi.sin(), z);
+    Some((frame.to_world(local), 1.0 / (2.0 * PI * one_minus_cos)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use candela_engine::sampling::chi2::{Chi2Config, sidak, sphere_test};
+
+    #[test]
+    fn area_and_sphere_light_sampling_pass_chi2() {
+        let p = Vec3::new(0.1, -0.2, 0.05);
+        let tri = Light::Triangle {
+            p: [Vec3::new(-0.5, 1.0, -0.4), Vec3::new(0.6, 1.2, -0.3), Vec3::new(0.0, 0.9, 0.7)],
+            normal: Vec3::ZERO,
+            area: 0.0,
+            radiance: Vec3::ONE,
+            two_sided: true,
+        };
+        let Light::Triangle { p: v, .. } = tri else { unreachable!() };
+        let cross = (v[1] - v[0]).cross(v[2] - v[0]);
+        let tri = Light::Triangle {
+            p: v,
+            normal: cross.normalize(),
+            area: 0.5 * cross.length(),
+            radiance: Vec3::ONE,
+            two_sided: true,
+        };
+        let sphere = Light::Sphere { center: Vec3::new(0.3, 0.8, -1.5), radius: 0.4, radiance: Vec3::ONE };
+        let tests = 2;
+        let alpha = sidak(0.01, tests);
+        for (i, light) in [tri, sphere].into_iter().enumerate() {
+            let mut emitters = HashMap::new();
+            emitters.insert((0, 0), 0);
+            let set = LightSet::new(vec![light], emitters, Aabb { min: Vec3::splat(-2.0), max: Vec3::splat(2.0) });
+            let pdf = |w: Vec3| -> f32 {
+                match light {
+                    Light::Triangle { p: v, normal, .. } => {
+                        let ray = Ray { origin: p, dir: w };
+                        let shear = super::super::intersect::RayShear::new(w);
+                        match super::super::intersect::intersect_triangle(&ray, &shear, v, f32::INFINITY) {
+                            Some(h) => set.pdf_emitter(0, 0, p, p + h.t * w, normal),
+                            None => 0.0,
+                        }
+                    }
+                    Light::Sphere { center, radius, .. } => {
+                        let ray = Ray { origin: p, dir: w };
+                        if intersect_sphere(&ray, center, radius, 0.0, f32::INFINITY).is_some() {
+                            set.pdf_emitter(0, 0, p, Vec3::ZERO, Vec3::ZERO)
+                        } else {
+                            0.0
+                        }
+                    }
+                    _ => 0.0,
+                }
+            };
+            let r = sphere_test(&Chi2Config::default(), |u1, u| set.sample(p, u1, u).map(|s| s.wi), pdf);
+            assert!(r.passes(alpha), "light {i}: {r:?}");
+        }
+    }
+}

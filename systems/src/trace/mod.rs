@@ -1,0 +1,265 @@
+//! The `prepare` and `trace` passes: a physically based reference of the same ECS scene the
+//! raster pass draws. `extract` turns the World into plain data; past it, the BVH,
+//! intersection, lights, camera and integrators are plain Rust with tests beside them.
+//!
+//! The trace pass runs for cameras with a `Reference` component, or for every camera when the
+//! `RenderMode` asks for traced frames (`candela render --mode trace|both`). Static scenes
+//! accumulate samples over frames; any change of the scene or the camera resets the film.
+
+pub mod bvh;
+pub mod camera;
+pub mod extract;
+pub mod film;
+pub mod integrators;
+pub mod intersect;
+pub mod lights;
+
+use std::hash::{Hash, Hasher};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+
+use bevy_ecs::prelude::*;
+use candela_engine::assets::Assets;
+use candela_engine::backend::CpuBackend;
+use candela_engine::components::{
+    Camera, DirectionalLight, EnvironmentLight, GlobalTransform, Mesh3d, MeshMaterial, PointLight, Reference, SpotLight,
+};
+use candela_engine::frame::{FrameReport, FrameSet, PassInfo, PassTimer, SceneFeatures};
+use candela_engine::material::Material;
+use candela_engine::mesh::Mesh;
+use candela_engine::sampling::PixelSampler;
+use candela_engine::{Engine, Plugin};
+use glam::Vec2;
+use rayon::prelude::*;
+
+use self::bvh::BvhBuild;
+use self::camera::TraceCamera;
+use self::extract::{BlasCache, SceneInputs, TraceScene};
+use self::film::TraceFilm;
+use self::integrators::{TraceOptions, radiance};
+use crate::RenderMode;
+
+#[derive(Debug, Clone, Copy, Default)]
+pub struct TracePlugin;
+
+impl Plugin for TracePlugin {
+    fn build(&self, engine: &mut Engine) {
+        let world = engine.world_mut();
+        world.init_resource::<BlasCache>();
+        world.init_resource::<PreparedScene>();
+        world.init_resource::<TraceControl>();
+        engine.add_pass(
+            PassInfo { name: "prepare", stage: FrameSet::Prepare, needed: trace_needed },
+            prepare_trace_scene,
+        );
+        engine.add_pass(PassInfo { name: "trace", stage: FrameSet::Draw, needed: trace_needed }, trace_cameras);
+    }
+}
+
+fn trace_needed(world: &World) -> Result<(), String> {
+    let features = world.resource::<SceneFeatures>();
+    if features.cameras == 0 {
+        return Err("the scene has no camera".into());
+    }
+    if world.get_resource::<RenderMode>().is_some_and(|m| m.trace.is_some()) || features.references > 0 {
+        Ok(())
+    } else {
+        Err("no camera has a Reference and --mode is raster".into())
+    }
+}
+
+/// The extracted scene and the signature of the World it came from.
+#[derive(Resource, Debug, Default)]
+pub struct PreparedScene {
+    pub scene: Arc<TraceScene>,
+    pub signature: u64,
+    /// Bumped whenever the scene is re-extracted; films compare it to know they are stale.
+    pub version: u64,
+    pub bvh: BvhBuild,
+}
+
+/// Lets a caller stop a long render between sample passes (Ctrl-C) and watch its progress.
+#[derive(Resource, Debug, Clone, Default)]
+pub struct TraceControl {
+    pub stop: Arc<AtomicBool>,
+    /// Camera-ray samples completed, over all frames.
+    pub samples: Arc<AtomicU64>,
+}
+
+#[allow(clippy::too_many_arguments)] // A system's parameters are its dependency list.
+fn prepare_trace_scene(
+    drawables: Query<(&Mesh3d, &MeshMaterial, &GlobalTransform)>,
+    points: Query<(&PointLight, &GlobalTransform)>,
+    spots: Query<(&SpotLight, &GlobalTransform)>,
+    dirs: Query<(&DirectionalLight, &GlobalTransform)>,
+    environments: Query<&EnvironmentLight>,
+    meshes: Res<Assets<Mesh>>,
+    materials: Res<Assets<Material>>,
+    mut cache: ResMut<BlasCache>,
+    mut prepared: ResMut<PreparedScene>,
+    backend: Res<CpuBackend>,
+    mut report: ResMut<FrameReport>,
+) {
+    let timer = PassTimer::start();
+    let mut inputs = SceneInputs {
+        drawables: drawables.iter().collect(),
+        points: points.iter().collect(),
+        spots: spots.iter().collect(),
+        dirs: dirs.iter().collect(),
+        meshes: &meshes,
+        materials: &materials,
+        environment: environments.iter().map(|e| e.radiance).reduce(|a, b| a + b),
+    };
+    // Spawn order, so instance indices (and with them every random key) are stable.
+    inputs
+        .drawables
+        .sort_by_key(|(m, mat, g)| (m.0.index(), mat.0.index(), g.matrix().to_cols_array().map(f32::to_bits)));
+    let signature = signature(&inputs, prepared.bvh);
+    if signature == prepared.signature && prepared.version > 0 {
+        report.ran("prepare", timer.ms(), &[("rebuilt", 0)]);
+        return;
+    }
+    let method = prepared.bvh;
+    let scene = backend.install(|| TraceScene::extract(&inputs, &mut cache, method));
+    let counts = [
+        ("rebuilt", 1),
+        ("blas_built", cache.built_last_frame as u64),
+        ("instances", scene.instances.len() as u64),
+        ("lights", scene.lights.lights.len() as u64),
+    ];
+    prepared.scene = Arc::new(scene);
+    prepared.signature = signature;
+    prepared.version += 1;
+    report.ran("prepare", timer.ms(), &counts);
+}
+
+/// A hash of everything the extracted scene depends on.
+fn signature(inputs: &SceneInputs, method: BvhBuild) -> u64 {
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    method.hash(&mut h);
+    let bits = |m: glam::Mat4| m.to_cols_array().map(f32::to_bits);
+    for (m, mat, g) in &inputs.drawables {
+        (m.0.index(), mat.0.index(), bits(g.matrix())).hash(&mut h);
+    }
+    for (l, g) in &inputs.points {
+        (l.intensity.to_array().map(f32::to_bits), bits(g.matrix())).hash(&mut h);
+    }
+    for (l, g) in &inputs.spots {
+        (l.intensity.to_array().map(f32::to_bits), l.inner_angle.to_bits(), l.outer_angle.to_bits(), bits(g.matrix()))
+            .hash(&mut h);
+    }
+    for (l, g) in &inputs.dirs {
+        (l.irradiance.to_array().map(f32::to_bits), bits(g.matrix())).hash(&mut h);
+    }
+    inputs.environment.map(|e| e.to_array().map(f32::to_bits)).hash(&mut h);
+    h.finish()
+}
+
+/// What a film was accumulated under; any difference resets it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FilmKey {
+    pub options: TraceOptions,
+    pub scene_version: u64,
+    pub camera: u64,
+}
+
+fn trace_cameras(
+    mut commands: Commands,
+    mut cameras: Query<(Entity, &Camera, &GlobalTransform, Option<&Reference>, Option<&mut TraceFilm>)>,
+    mode: Option<Res<RenderMode>>,
+    prepared: Res<PreparedScene>,
+    control: Res<TraceControl>,
+    backend: Res<CpuBackend>,
+    mut report: ResMut<FrameReport>,
+) {
+    let timer = PassTimer::start();
+    let (mut samples, mut views, mut spp) = (0u64, 0u64, 0u64);
+    for (entity, camera, global, reference, film) in &mut cameras {
+        let options = match (mode.as_ref().and_then(|m| m.trace), reference) {
+            (Some(o), _) => o,
+            (None, Some(r)) => {
+                TraceOptions { spp: r.spp, max_depth: r.max_depth, integrator: r.integrator, ..TraceOptions::default() }
+            }
+            (None, None) => continue,
+        };
+        let key = FilmKey { options, scene_version: prepared.version, camera: camera_signature(camera, global) };
+        let trace_camera = TraceCamera::new(camera, global);
+        let mut accumulate = |film: &mut TraceFilm| {
+            if film.key != Some(key) {
+                *film = TraceFilm::new(camera.width, camera.height);
+                film.key = Some(key);
+            }
+            trace_into(film, &prepared.scene, &trace_camera, &options, &control, &backend, &mut samples);
+            film.spp
+        };
+        views += 1;
+        spp = spp.max(match film {
+            Some(mut film) => accumulate(&mut film),
+            None => {
+                let mut film = TraceFilm::default();
+                let n = accumulate(&mut film);
+                commands.entity(entity).insert(film);
+                n
+            }
+        });
+    }
+    report.ran("trace", timer.ms(), &[("views", views), ("samples", samples), ("spp_accumulated", spp)]);
+}
+
+fn camera_signature(camera: &Camera, global: &GlobalTransform) -> u64 {
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    (
+        camera.width,
+        camera.height,
+        format!("{:?}", camera.projection),
+        global.matrix().to_cols_array().map(f32::to_bits),
+    )
+        .hash(&mut h);
+    h.finish()
+}
+
+/// Adds `options.spp` samples per pixel, one pass over the image per sample so that a stop
+/// request leaves every pixel with the same count.
+pub fn trace_into(
+    film: &mut TraceFilm,
+    scene: &TraceScene,
+    camera: &TraceCamera,
+    options: &TraceOptions,
+    control: &TraceControl,
+    backend: &CpuBackend,
+    samples: &mut u64,
+) {
+    let (w, h) = (film.width as usize, film.height as usize);
+    for _ in 0..options.spp {
+        if control.stop.load(Ordering::Relaxed) {
+            break;
+        }
+        let sample = film.spp;
+        let rows: Vec<Vec<glam::Vec3>> = backend.install(|| {
+            (0..h)
+                .into_par_iter()
+                .map(|y| {
+                    (0..w)
+                        .map(|x| {
+                            let pixel = (y * w + x) as u64;
+                            let mut sampler =
+                                PixelSampler::new(options.sampler, options.seed, pixel, sample, options.spp as u64);
+                            let jitter = sampler.next_2d();
+                            let film_pos =
+                                Vec2::new((x as f32 + jitter.x) / w as f32, (y as f32 + jitter.y) / h as f32);
+                            radiance(scene, camera.ray(film_pos), &mut sampler, options)
+                        })
+                        .collect()
+                })
+                .collect()
+        });
+        for (y, row) in rows.into_iter().enumerate() {
+            for (x, value) in row.into_iter().enumerate() {
+                film.add(y * w + x, value);
+            }
+        }
+        film.spp += 1;
+        *samples += (w * h) as u64;
+        control.samples.fetch_add((w * h) as u64, Ordering::Relaxed);
+    }
+}
