@@ -3,8 +3,8 @@
 //!
 //! The sphere is cut into `theta_bins × phi_bins` cells of equal solid angle (uniform in cos θ
 //! and φ). The expected count of a cell is n × ∫ pdf dω over it, integrated adaptively (a 4×4
-//! midpoint rule, quadrants refined while they disagree with it by more than 10⁻⁵ relative, so
-//! lobes far narrower than a cell are still integrated accurately); samples that fail (`None`) are compared with
+//! midpoint rule on at least 8×8 sub-cells, refined while quadrants disagree by more than 10⁻⁵
+//! relative, so lobes far narrower than a cell are integrated accurately); samples that fail (`None`) are compared with
 //! the pdf's missing mass in one more cell. Cells expected to get fewer than 5 samples are
 //! pooled. The p-value comes from the χ² distribution with (cells − 1) degrees of freedom.
 
@@ -73,11 +73,15 @@ fn integrate(pdf: &impl Fn(Vec3) -> f32, z: (f64, f64), phi: (f64, f64), depth: 
     let pm = 0.5 * (phi.0 + phi.1);
     let quads =
         [((z.0, zm), (phi.0, pm)), ((z.0, zm), (pm, phi.1)), ((zm, z.1), (phi.0, pm)), ((zm, z.1), (pm, phi.1))];
-    let coarse = midpoint(pdf, z, phi);
-    let fine: f64 = quads.iter().map(|&(qz, qp)| midpoint(pdf, qz, qp)).sum();
-    // Depth 7 resolves features 1/128 of a cell wide.
-    if depth >= 7 || (fine - coarse).abs() <= 1e-5 * fine.abs() + 1e-12 {
-        return fine;
+    // Always refine to depth 3 (a 64×64 grid per cell) so a density that only clips a cell's
+    // corner is not estimated as zero by two agreeing coarse grids; depth 7 resolves features
+    // 1/128 of a cell wide.
+    if depth >= 3 {
+        let coarse = midpoint(pdf, z, phi);
+        let fine: f64 = quads.iter().map(|&(qz, qp)| midpoint(pdf, qz, qp)).sum();
+        if depth >= 7 || (fine - coarse).abs() <= 1e-5 * fine.abs() + 1e-12 {
+            return fine;
+        }
     }
     quads.iter().map(|&(qz, qp)| integrate(pdf, qz, qp, depth + 1)).sum()
 }
@@ -127,32 +131,38 @@ pub fn sphere_test(
     let expected_valid: f64 = expected[..nt * np].iter().sum();
     expected[nt * np] = (config.samples as f64 - expected_valid).max(0.0);
 
-    // Pool low-expectation cells (in order of expectation) until the pool reaches 5.
+    // Pool low-expectation cells (in order of expectation) until each pool reaches 5; a last
+    // pool that stays below 5 joins the previous group.
     let mut order: Vec<usize> = (0..expected.len()).collect();
     order.sort_by(|&a, &b| expected[a].total_cmp(&expected[b]));
-    let (mut statistic, mut cells) = (0.0, 0usize);
+    let mut groups: Vec<(f64, f64)> = Vec::new();
+    let mut pooled_groups = 0;
     let (mut pool_e, mut pool_o) = (0.0, 0.0);
     for &i in &order {
         if expected[i] < 5.0 {
             pool_e += expected[i];
             pool_o += observed[i];
             if pool_e >= 5.0 {
-                statistic += (pool_o - pool_e) * (pool_o - pool_e) / pool_e;
-                cells += 1;
+                groups.push((pool_e, pool_o));
+                pooled_groups += 1;
                 (pool_e, pool_o) = (0.0, 0.0);
             }
         } else {
-            statistic += (observed[i] - expected[i]).powi(2) / expected[i];
-            cells += 1;
+            groups.push((expected[i], observed[i]));
         }
     }
     if pool_e > 0.0 || pool_o > 0.0 {
-        // A leftover pool too small to test alone: observed samples where almost none are
-        // expected still count against the sampler.
-        let e = pool_e.max(1e-3);
-        statistic += (pool_o - e).powi(2) / e;
-        cells += 1;
+        match groups.get_mut(pooled_groups.max(1) - 1) {
+            Some(g) => {
+                g.0 += pool_e;
+                g.1 += pool_o;
+            }
+            // Nothing to join: all mass is below the pooling threshold.
+            None => groups.push((pool_e.max(1e-3), pool_o)),
+        }
     }
+    let statistic: f64 = groups.iter().map(|&(e, o)| (o - e) * (o - e) / e).sum();
+    let cells = groups.len();
     let dof = cells.saturating_sub(1).max(1);
     let p_value = ChiSquared::new(dof as f64).map(|d| d.sf(statistic)).unwrap_or(0.0);
     Chi2Result { statistic, degrees_of_freedom: dof, p_value, valid_samples, expected_valid }

@@ -12,8 +12,8 @@ use bevy_ecs::prelude::*;
 use candela_engine::assets::Assets;
 use candela_engine::backend::CpuBackend;
 use candela_engine::components::{
-    Camera, CameraFilm, DirectionalLight, GlobalTransform, Mesh3d, MeshMaterial, PointLight, Projection, SpotLight,
-    VisibleEntities,
+    Camera, CameraFilm, DirectionalLight, EnvironmentLight, GlobalTransform, Mesh3d, MeshMaterial, PointLight,
+    Projection, SpotLight, VisibleEntities,
 };
 use candela_engine::frame::{FrameReport, FrameSet, PassInfo, PassTimer, SceneFeatures};
 use candela_engine::light::{EmissiveTriangle, PunctualLight};
@@ -67,6 +67,7 @@ pub struct LightSources<'w, 's> {
     spots: Query<'w, 's, (&'static SpotLight, &'static GlobalTransform)>,
     dirs: Query<'w, 's, (&'static DirectionalLight, &'static GlobalTransform)>,
     emitters: Query<'w, 's, (&'static Mesh3d, &'static MeshMaterial, &'static GlobalTransform)>,
+    environments: Query<'w, 's, &'static EnvironmentLight>,
     meshes: Res<'w, Assets<Mesh>>,
     materials: Res<'w, Assets<Material>>,
     settings: Res<'w, SceneSettings>,
@@ -114,7 +115,10 @@ impl LightSources<'_, '_> {
                 });
             }
         }
-        Lighting { punctual, area, ambient: self.settings.ambient }
+        // A constant environment lights an unoccluded surface like ambient light of the same
+        // radiance: exact for the diffuse part of convex objects (the white furnace).
+        let environment: glam::Vec3 = self.environments.iter().map(|e| e.radiance).sum();
+        Lighting { punctual, area, ambient: self.settings.ambient + environment }
     }
 }
 

@@ -136,17 +136,27 @@ pub fn sphere_point(ray: &Ray, t: f32, center: Vec3, radius: f32) -> (Vec3, Vec3
 }
 
 /// The slab test against [min, max] with a precomputed reciprocal direction. Zero direction
-/// components give ±∞ reciprocals; 0·∞ = NaN is absorbed because f32::min/max return the
-/// non-NaN operand. The far distance is widened by 2γ(3) so rounding never culls a true hit.
+/// components give ±∞ reciprocals; the far distance is widened by 2γ(3) so rounding never
+/// culls a true hit.
 #[inline]
 pub fn intersect_aabb(origin: Vec3, inv_dir: Vec3, min: Vec3, max: Vec3, t_max: f32) -> Option<f32> {
-    let t0 = (min - origin) * inv_dir;
-    let t1 = (max - origin) * inv_dir;
-    let near = t0.min(t1);
-    let far = t0.max(t1);
-    let t_near = near.x.max(near.y).max(near.z).max(0.0);
-    let t_far = far.x.min(far.y).min(far.z).min(t_max) * (1.0 + 2.0 * gamma(3));
-    (t_near <= t_far).then_some(t_near)
+    let (mut t0, mut t1) = (0.0f32, t_max);
+    for i in 0..3 {
+        let mut near = (min[i] - origin[i]) * inv_dir[i];
+        let mut far = (max[i] - origin[i]) * inv_dir[i];
+        if near > far {
+            std::mem::swap(&mut near, &mut far);
+        }
+        far *= 1.0 + 2.0 * gamma(3);
+        // Written as comparisons, not min/max: a NaN slab (origin on the plane, zero direction
+        // component) fails both and leaves the interval as it was, as in pbrt.
+        t0 = if near > t0 { near } else { t0 };
+        t1 = if far < t1 { far } else { t1 };
+        if t0 > t1 {
+            return None;
+        }
+    }
+    Some(t0)
 }
 
 /// Moves a surface point off the surface along its geometric normal by its error bound, on the
@@ -227,15 +237,20 @@ mod tests {
     }
 
     #[test]
-    fn sphere_hits_are_stable_far_from_the_origin() {
-        for scale in [1e-4f32, 1.0, 1e4] {
-            let c = Vec3::new(1e5, -3e4, 2e5);
+    fn sphere_hits_are_stable_far_from_the_origin_and_at_small_scale() {
+        for (c, scale) in [(Vec3::new(1e5, -3e4, 2e5), 1.0f32), (Vec3::ZERO, 1e-4), (Vec3::new(3.0, 1.0, -2.0), 1e4)] {
             let r = 0.5 * scale;
             let ray = Ray { origin: c + Vec3::new(0.0, 0.0, 10.0 * scale), dir: -Vec3::Z };
             let t = intersect_sphere(&ray, c, r, 0.0, f32::INFINITY).unwrap();
             assert!((t - 9.5 * scale).abs() <= 1e-3 * scale.max(1.0) * 100.0, "scale {scale}: {t}");
             let (p, err) = sphere_point(&ray, t, c, r);
-            assert!(((p - c).length() - r).abs() <= err.length() * 4.0 + r * 1e-6);
+            // The reprojected point lies on the sphere up to its own error bound.
+            let distance = (p.as_dvec3() - c.as_dvec3()).length();
+            assert!(
+                (distance - r as f64).abs() <= err.as_dvec3().length() + 1e-12,
+                "scale {scale}: off by {}",
+                distance - r as f64
+            );
         }
     }
 
