@@ -68,18 +68,15 @@ pub fn radiance(scene: &TraceScene, ray: Ray, sampler: &mut PixelSampler, option
 }
 
 /// The shading frame at a hit as seen from direction `wo` (world, pointing away from the
-/// surface), and whether the viewer is on the emitting side. `None` at the back of a one-sided,
-/// opaque surface: it neither reflects nor emits there.
-fn shading_frame(si: &Interaction, material: &Material, wo: Vec3) -> Option<(ShadingFrame, bool)> {
+/// surface), and the geometric normal on the frame's side (flipped with it for the back of a
+/// two-sided surface). `None` at the back of a one-sided, opaque surface: it neither reflects
+/// nor emits there.
+fn shading_frame(si: &Interaction, material: &Material, wo: Vec3) -> Option<(ShadingFrame, Vec3)> {
     let front = wo.dot(si.ng) > 0.0;
-    if material.surface.transmits() {
-        return Some((ShadingFrame::from_normal(si.ns), front));
+    if material.surface.transmits() || front {
+        return Some((ShadingFrame::from_normal(si.ns), si.ng));
     }
-    match (front, material.two_sided) {
-        (true, _) => Some((ShadingFrame::from_normal(si.ns), true)),
-        (false, true) => Some((ShadingFrame::from_normal(-si.ns), true)),
-        (false, false) => None,
-    }
+    material.two_sided.then(|| (ShadingFrame::from_normal(-si.ns), -si.ng))
 }
 
 /// Emitted radiance towards wo.

@@ -49,7 +49,7 @@ pub fn radiance(scene: &TraceScene, mut ray: Ray, sampler: &mut PixelSampler, op
         if !options.allows(segments + 1) {
             break;
         }
-        let Some((frame, _)) = shading_frame(&si, material, wo) else { break };
+        let Some((frame, ng)) = shading_frame(&si, material, wo) else { break };
         let wo_local = frame.to_local(wo);
         let surface = &material.surface;
 
@@ -60,7 +60,7 @@ pub fn radiance(scene: &TraceScene, mut ray: Ray, sampler: &mut PixelSampler, op
             let wi_local = frame.to_local(ls.wi);
             let f = surface.eval_local(wo_local, wi_local) * wi_local.z.abs();
             // The geometric normal must agree that wi leaves on the side the BSDF says.
-            if f != Vec3::ZERO && ls.wi.dot(si.ng) * wi_local.z > 0.0 {
+            if f != Vec3::ZERO && ls.wi.dot(ng) * wi_local.z > 0.0 {
                 let (shadow, t_max) = shadow_ray(&si, ls.wi, ls.distance);
                 if !scene.occluded(&shadow, t_max) {
                     let w = if ls.delta { 1.0 } else { power_heuristic(ls.pdf, surface.pdf_local(wo_local, wi_local)) };
@@ -71,7 +71,7 @@ pub fn radiance(scene: &TraceScene, mut ray: Ray, sampler: &mut PixelSampler, op
 
         let Some(bs) = surface.sample_local(wo_local, sampler.next_1d(), sampler.next_2d()) else { break };
         let wi = frame.to_world(bs.wi);
-        if wi.dot(si.ng) * bs.wi.z <= 0.0 {
+        if wi.dot(ng) * bs.wi.z <= 0.0 {
             break; // Shading and geometric normals disagree: the light leak is refused.
         }
         beta *= bs.weight;

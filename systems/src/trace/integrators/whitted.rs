@@ -24,7 +24,7 @@ pub fn radiance(scene: &TraceScene, ray: Ray, sampler: &mut PixelSampler, option
     let wo = -ray.dir.normalize();
     let mut l = emitted(&si, material, wo);
     let max_depth = if options.max_depth < 0 { UNBOUNDED_DEPTH } else { options.max_depth as u32 };
-    let Some((frame, _)) = shading_frame(&si, material, wo) else { return l };
+    let Some((frame, ng)) = shading_frame(&si, material, wo) else { return l };
     let wo_local = frame.to_local(wo);
     let recurse = depth < max_depth;
     match material.surface {
@@ -50,7 +50,7 @@ pub fn radiance(scene: &TraceScene, ray: Ray, sampler: &mut PixelSampler, option
                 let Some(ls) = scene.lights.sample_light(index, si.p, sampler.next_2d()) else { continue };
                 let wi_local = frame.to_local(ls.wi);
                 let f = material.surface.eval_local(wo_local, wi_local) * wi_local.z.abs();
-                if f == Vec3::ZERO || ls.wi.dot(si.ng) * wi_local.z <= 0.0 {
+                if f == Vec3::ZERO || ls.wi.dot(ng) * wi_local.z <= 0.0 {
                     continue;
                 }
                 let (shadow, t_max) = shadow_ray(&si, ls.wi, ls.distance);

@@ -1,0 +1,226 @@
+//! The traced reference against closed forms and Mitsuba: the Cornell box mean, white furnaces,
+//! pbrt's emitting sphere, convergence order, determinism, the plan.
+
+use candela_engine::Engine;
+use candela_engine::components::Camera;
+use candela_engine::image::Film;
+use candela_engine::material::Surface;
+use candela_engine::math::ShadingFrame;
+use candela_engine::sampling::SamplerKind;
+use candela_systems::RenderMode;
+use candela_systems::trace::film::TraceFilm;
+use candela_systems::trace::integrators::TraceOptions;
+use candela_tests::{engine, engine_from_ron, scene};
+use glam::Vec3;
+
+/// Traces the first camera at a chosen resolution and returns the mean film.
+fn trace(e: &mut Engine, width: u32, height: u32, options: TraceOptions) -> Film {
+    let camera = e.cameras()[0];
+    {
+        let mut c = e.world_mut().get_mut::<Camera>(camera).unwrap();
+        c.width = width;
+        c.height = height;
+    }
+    e.world_mut().insert_resource(RenderMode { raster: false, trace: Some(options) });
+    let report = e.run_frame();
+    assert!(report.pass("trace").unwrap().ran);
+    e.world().get::<TraceFilm>(camera).unwrap().mean()
+}
+
+fn options(spp: u32, seed: u64) -> TraceOptions {
+    TraceOptions { spp, seed, ..TraceOptions::default() }
+}
+
+#[test]
+fn cornell_box_mean_matches_mitsuba_within_half_a_percent() {
+    // Mitsuba 3.9, path, unbounded depth, box filter, 16384 spp: image mean linear RGB.
+    let mitsuba = Vec3::new(0.244420, 0.141436, 0.060006);
+    // The image mean of a box-filtered film does not depend on the resolution, so 64² × 256 spp
+    // (10⁶ paths; relative standard error ≈ 0.1%) tests the same integral as 256² × 1024 spp.
+    let mean = trace(&mut engine(&scene("cornell_box.ron")), 64, 64, options(256, 7)).mean();
+    let relative = (mean - mitsuba) / mitsuba;
+    assert!(relative.abs().max_element() < 5e-3, "mean {mean} vs Mitsuba {mitsuba}: {relative}");
+}
+
+#[test]
+fn white_furnace_diffuse_sphere_shows_its_albedo_and_glass_disappears() {
+    for (material, expected) in
+        [("Diffuse(albedo: 0.8)", 0.8f32), ("Diffuse(albedo: 1)", 1.0), ("Dielectric(ior: 1.5)", 1.0)]
+    {
+        let mut e = engine_from_ron(&format!(
+            r#"Scene(
+                materials: {{ "m": {material} }},
+                entities: [
+                    (name: "cam", transform: LookAt(eye: (0, 0, 4), target: (0, 0, 0)),
+                     camera: (projection: Perspective(fov: Vertical(40), near: 0.01, far: 100), width: 32, height: 32)),
+                    (name: "ball", mesh: Sphere(radius: 1), material: "m"),
+                    (name: "sky", light: Environment(radiance: 1)),
+                ],
+            )"#
+        ))
+        .unwrap();
+        let film = trace(&mut e, 32, 32, options(64, 3));
+        // Pixels well inside the sphere's silhouette (radius ≈ 11.5 px around the centre).
+        let mut sum = 0.0;
+        let mut n = 0;
+        for y in 0..32 {
+            for x in 0..32 {
+                let (dx, dy) = (x as f32 + 0.5 - 16.0, y as f32 + 0.5 - 16.0);
+                if dx * dx + dy * dy < 64.0 {
+                    sum += film.get(x, y).x;
+                    n += 1;
+                }
+            }
+        }
+        let mean = sum / n as f32;
+        // Tolerance 1% of the expected value (≈ 13k paths of low variance).
+        assert!((mean - expected).abs() < 0.01 * expected, "{material}: {mean} vs {expected}");
+        assert_eq!(film.get(0, 0), Vec3::ONE, "{material}: the background is the environment");
+    }
+}
+
+#[test]
+fn white_furnace_rough_gold_shows_its_single_scattering_albedo() {
+    let mut e = engine_from_ron(
+        r#"Scene(
+            materials: { "gold": Conductor(alpha: 0.2, eta: (0.143, 0.374, 1.442), k: (3.983, 2.385, 1.603)) },
+            entities: [
+                (name: "cam", transform: LookAt(eye: (0, 0, 4), target: (0, 0, 0)),
+                 camera: (projection: Perspective(fov: Vertical(40), near: 0.01, far: 100), width: 32, height: 32)),
+                (name: "ball", mesh: Sphere(radius: 1), material: "gold"),
+                (name: "sky", light: Environment(radiance: 1)),
+            ],
+        )"#,
+    )
+    .unwrap();
+    let film = trace(&mut e, 32, 32, options(256, 5));
+    // The centre pixels see the sphere at near-normal incidence; a convex object under a
+    // uniform environment shows ∫ f cos dω: the BSDF's directional albedo, by quadrature.
+    let world = e.world();
+    let materials = world.resource::<candela_engine::assets::Assets<candela_engine::material::Material>>();
+    let surface: Surface = materials.iter().next().unwrap().1.surface;
+    let frame = ShadingFrame::from_normal(Vec3::Z);
+    let wo = Vec3::Z;
+    let (nt, np) = (400, 200);
+    let mut albedo = Vec3::ZERO;
+    for i in 0..nt {
+        let z = (i as f32 + 0.5) / nt as f32;
+        for j in 0..np {
+            let phi = (j as f32 + 0.5) / np as f32 * std::f32::consts::TAU;
+            let r = (1.0 - z * z).sqrt();
+            let wi = frame.to_local(Vec3::new(r * phi.cos(), r * phi.sin(), z));
+            albedo += surface.eval_local(wo, wi) * z;
+        }
+    }
+    albedo *= std::f32::consts::TAU / (nt * np) as f32;
+    let centre = film.mean_over(15, 15, 17, 17);
+    // The four centre pixels span incidence angles up to ≈ 5°, where the albedo changes by
+    // < 0.1%; tolerance 2% for the Monte Carlo noise of 1024 paths.
+    assert!(((centre - albedo) / albedo).abs().max_element() < 0.02, "{centre} vs quadrature {albedo}");
+}
+
+#[test]
+fn inside_an_emitting_diffuse_sphere_radiance_is_one() {
+    // pbrt's analytic case: L = Le + ρ·L with Le = 0.5, ρ = 0.5 gives L = 1 everywhere.
+    let mut e = engine_from_ron(
+        r#"Scene(
+            materials: { "glow": Emissive(radiance: 0.5, surface: Diffuse(albedo: 0.5), two_sided: true) },
+            entities: [
+                (name: "cam", transform: LookAt(eye: (0.1, -0.2, 0.3), target: (1, 0.5, -2)),
+                 camera: (projection: Perspective(fov: Vertical(70), near: 0.01, far: 100), width: 16, height: 16)),
+                (name: "shell", mesh: Sphere(radius: 2), material: "glow"),
+            ],
+        )"#,
+    )
+    .unwrap();
+    let film = trace(&mut e, 16, 16, options(256, 11));
+    let mean = film.mean();
+    // 65k paths with Russian roulette: tolerance 1.5%.
+    assert!((mean - Vec3::ONE).abs().max_element() < 0.015, "{mean}");
+    assert!(film.all_finite());
+}
+
+#[test]
+fn error_falls_as_one_over_root_spp() {
+    // The RMSE of an N-spp render against the converged image, estimated without a reference:
+    // from 4 independent renders per N, the per-pixel sample variance across them is an
+    // unbiased estimate of that pixel's squared error. (A finite-spp reference would add its
+    // own heavy-tailed noise to every comparison and flatten the slope.)
+    let replicas = 4;
+    let mut points = Vec::new();
+    for spp in [4u32, 16, 64, 256] {
+        let films: Vec<Film> = (0..replicas)
+            .map(|r| trace(&mut engine(&scene("cornell_box.ron")), 32, 32, options(spp, 1000 * spp as u64 + r)))
+            .collect();
+        let pixels = films[0].pixels().len();
+        let mut variance = 0.0f64;
+        for i in 0..pixels {
+            let values: Vec<Vec3> = films.iter().map(|f| f.pixels()[i]).collect();
+            let mean = values.iter().copied().sum::<Vec3>() / replicas as f32;
+            variance += values.iter().map(|v| (*v - mean).length_squared() as f64).sum::<f64>() / (replicas - 1) as f64;
+        }
+        points.push(((spp as f64).ln(), (variance / pixels as f64).sqrt().ln()));
+    }
+    let n = points.len() as f64;
+    let (sx, sy) = points.iter().fold((0.0, 0.0), |(a, b), p| (a + p.0, b + p.1));
+    let (sxx, sxy) = points.iter().fold((0.0, 0.0), |(a, b), p| (a + p.0 * p.0, b + p.0 * p.1));
+    let slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+    assert!((slope + 0.5).abs() < 0.1, "log-log slope {slope} ({points:?})");
+}
+
+#[test]
+fn traced_frames_are_bit_identical_on_one_and_two_threads_for_every_sampler() {
+    for sampler in [SamplerKind::Independent, SamplerKind::Stratified, SamplerKind::Sobol] {
+        let films: Vec<Film> = [1, 2]
+            .into_iter()
+            .map(|threads| {
+                let mut e = engine(&scene("cornell_spheres.ron"));
+                e.set_threads(threads).unwrap();
+                trace(&mut e, 24, 24, TraceOptions { spp: 4, sampler, ..TraceOptions::default() })
+            })
+            .collect();
+        assert_eq!(films[0], films[1], "{sampler:?}");
+    }
+}
+
+#[test]
+fn whitted_on_mirror_and_glass_is_finite_and_plausible() {
+    let mut e = engine(&scene("cornell_spheres.ron"));
+    let film = trace(
+        &mut e,
+        32,
+        32,
+        TraceOptions { spp: 4, integrator: candela_engine::components::Integrator::Whitted, ..TraceOptions::default() },
+    );
+    assert!(film.all_finite());
+    let mean = film.mean();
+    assert!(mean.x > 0.05 && mean.x < 1.0, "{mean}");
+}
+
+#[test]
+fn the_trace_pass_runs_only_when_asked_and_accumulates_on_static_scenes() {
+    let mut e = engine(&scene("cornell_box.ron"));
+    let report = e.run_frame();
+    let trace = report.pass("trace").unwrap();
+    assert!(!trace.ran);
+    assert_eq!(trace.reason.as_deref(), Some("no camera has a Reference and --mode is raster"));
+    assert!(!report.pass("prepare").unwrap().ran);
+
+    // furnace.ron has a Reference on its camera: it traces without being asked, and a static
+    // scene accumulates over frames.
+    let mut f = engine(&scene("furnace.ron"));
+    let camera = f.cameras()[0];
+    {
+        let mut c = f.world_mut().get_mut::<Camera>(camera).unwrap();
+        c.width = 8;
+        c.height = 8;
+    }
+    let reports = f.run_frames(3);
+    assert!(reports.iter().all(|r| r.pass("trace").unwrap().ran));
+    assert_eq!(reports[1].pass("prepare").unwrap().counts["rebuilt"], 0, "static scene: nothing re-extracted");
+    assert_eq!(f.world().get::<TraceFilm>(camera).unwrap().spp, 3 * 64);
+    // Moving the camera resets the film.
+    f.world_mut().get_mut::<candela_engine::components::Transform>(camera).unwrap().translation.x += 0.1;
+    f.run_frame();
+    assert_eq!(f.world().get::<TraceFilm>(camera).unwrap().spp, 64);
+}
