@@ -319,3 +319,165 @@ impl TraceScene {
         Interaction { p, p_error, ng, ns, uv, material: inst.material, instance: hit.instance, prim: hit.prim }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::trace::intersect::offset_origin;
+    use candela_engine::sampling::warp::square_to_uniform_sphere;
+    use candela_engine::sampling::{hash_key, unit_float};
+
+    /// A closed icosphere with shared vertices, each pushed in or out radially by up to 10%.
+    fn perturbed_sphere(levels: u32) -> Mesh {
+        let t = (1.0 + 5f32.sqrt()) / 2.0;
+        let mut v: Vec<Vec3> = [
+            (-1.0, t, 0.0),
+            (1.0, t, 0.0),
+            (-1.0, -t, 0.0),
+            (1.0, -t, 0.0),
+            (0.0, -1.0, t),
+            (0.0, 1.0, t),
+            (0.0, -1.0, -t),
+            (0.0, 1.0, -t),
+            (t, 0.0, -1.0),
+            (t, 0.0, 1.0),
+            (-t, 0.0, -1.0),
+            (-t, 0.0, 1.0),
+        ]
+        .iter()
+        .map(|&(x, y, z)| Vec3::new(x, y, z).normalize())
+        .collect();
+        let mut f: Vec<[u32; 3]> = vec![
+            [0, 11, 5],
+            [0, 5, 1],
+            [0, 1, 7],
+            [0, 7, 10],
+            [0, 10, 11],
+            [1, 5, 9],
+            [5, 11, 4],
+            [11, 10, 2],
+            [10, 7, 6],
+            [7, 1, 8],
+            [3, 9, 4],
+            [3, 4, 2],
+            [3, 2, 6],
+            [3, 6, 8],
+            [3, 8, 9],
+            [4, 9, 5],
+            [2, 4, 11],
+            [6, 2, 10],
+            [8, 6, 7],
+            [9, 8, 1],
+        ];
+        for _ in 0..levels {
+            let mut mid = HashMap::new();
+            let mut next = Vec::new();
+            for [a, b, c] in f {
+                let mut m = |i: u32, j: u32| {
+                    *mid.entry((i.min(j), i.max(j))).or_insert_with(|| {
+                        v.push((v[i as usize] + v[j as usize]).normalize());
+                        v.len() as u32 - 1
+                    })
+                };
+                let (ab, bc, ca) = (m(a, b), m(b, c), m(c, a));
+                next.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
+            }
+            f = next;
+        }
+        let v = v.iter().enumerate().map(|(i, p)| *p * (0.9 + 0.2 * unit_float(hash_key(3, i as u64, 0, 0)))).collect();
+        Mesh::new(v, None, None, f).unwrap()
+    }
+
+    fn scene_of(mesh: &Mesh, world_from_object: Mat4) -> TraceScene {
+        let trace_mesh = Arc::new(TraceMesh::new(mesh, BvhBuild::Sah));
+        let instance = Instance {
+            world_from_object,
+            object_from_world: world_from_object.inverse(),
+            normal_matrix: Mat3::from_mat4(world_from_object).inverse().transpose(),
+            mesh: trace_mesh.clone(),
+            material: 0,
+        };
+        let bounds = trace_mesh.local_bounds().transformed(&world_from_object);
+        TraceScene {
+            tlas: Bvh::build(&[bounds], BvhBuild::Sah),
+            instances: vec![instance],
+            bounds,
+            ..TraceScene::default()
+        }
+    }
+
+    #[test]
+    fn rays_from_inside_a_closed_perturbed_mesh_always_hit_even_at_vertices_and_edges() {
+        let mesh = perturbed_sphere(4);
+        let scene = scene_of(&mesh, Mat4::IDENTITY);
+        let origin = Vec3::new(0.013, -0.021, 0.017);
+        let mut targets: Vec<Vec3> = mesh.positions().to_vec();
+        for t in mesh.triangles() {
+            for k in 0..3 {
+                targets.push(0.5 * (mesh.positions()[t[k] as usize] + mesh.positions()[t[(k + 1) % 3] as usize]));
+            }
+        }
+        let random = 100_000 - targets.len().min(100_000);
+        let mut misses = 0;
+        let dirs = targets.iter().map(|&p| p - origin).chain((0..random as u64).map(|i| {
+            square_to_uniform_sphere(glam::Vec2::new(
+                unit_float(hash_key(8, i, 0, 0)),
+                unit_float(hash_key(8, i, 0, 1)),
+            ))
+        }));
+        let mut total = 0;
+        for d in dirs {
+            total += 1;
+            if scene.intersect(&Ray { origin, dir: d }, f32::INFINITY).is_none() {
+                misses += 1;
+            }
+        }
+        assert!(total >= 100_000);
+        assert_eq!(misses, 0, "{misses} of {total} rays escaped a closed mesh");
+    }
+
+    #[test]
+    fn rays_leaving_a_surface_never_hit_it_again_far_away_or_tiny() {
+        let mesh = candela_engine::mesh::quad();
+        for m in
+            [Mat4::from_translation(Vec3::new(1e5, -1e5, 1e5)), Mat4::from_scale(Vec3::splat(1e-4)), Mat4::IDENTITY]
+        {
+            let scene = scene_of(&mesh, m);
+            let centre = m.transform_point3(Vec3::ZERO);
+            let scale = m.transform_vector3(Vec3::X).length();
+            let mut self_hits = 0;
+            for i in 0..10_000u64 {
+                let r = |d| unit_float(hash_key(2, i, 0, d));
+                // A camera ray from above hits the quad somewhere …
+                let target = centre + scale * Vec3::new(1.8 * r(0) - 0.9, 1.8 * r(1) - 0.9, 0.0);
+                let origin = target + scale * Vec3::new(0.3, -0.2, 1.0);
+                let ray = Ray { origin, dir: target - origin };
+                let hit = scene.intersect(&ray, f32::INFINITY).expect("the quad is hit");
+                let si = scene.interaction(&ray, &hit);
+                // … and a ray leaving it upwards in a random direction must not hit it.
+                let mut w = square_to_uniform_sphere(glam::Vec2::new(r(2), r(3)));
+                if w.z < 0.0 {
+                    w.z = -w.z;
+                }
+                let leave = Ray { origin: offset_origin(si.p, si.p_error, si.ng, w), dir: w };
+                if scene.intersect(&leave, f32::INFINITY).is_some() {
+                    self_hits += 1;
+                }
+            }
+            assert_eq!(self_hits, 0, "transform {m}");
+        }
+    }
+
+    #[test]
+    fn degenerate_triangles_never_hit_and_never_give_nan() {
+        let p = vec![Vec3::ZERO, Vec3::X, 2.0 * Vec3::X, Vec3::Y];
+        let mesh = Mesh::new(p, Some(vec![Vec3::Z; 4]), None, vec![[0, 1, 2], [1, 1, 3]]).unwrap();
+        let scene = scene_of(&mesh, Mat4::IDENTITY);
+        for i in 0..1000u64 {
+            let r = |d| unit_float(hash_key(6, i, 0, d));
+            let origin = Vec3::new(2.0 * r(0), 2.0 * r(1) - 1.0, 2.0 * r(2) - 1.0);
+            let dir = square_to_uniform_sphere(glam::Vec2::new(r(3), r(4)));
+            assert!(scene.intersect(&Ray { origin, dir }, f32::INFINITY).is_none());
+        }
+    }
+}
