@@ -36,23 +36,6 @@ impl BlinnPhong {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn highlight_peaks_at_the_mirror_direction_and_is_symmetric() {
-        let b = BlinnPhong { diffuse: Vec3::ZERO, specular: Vec3::ONE, shininess: 32.0 };
-        let n = Vec3::Z;
-        let wo = Vec3::new(0.5, 0.0, 1.0).normalize();
-        let mirror = Vec3::new(-0.5, 0.0, 1.0).normalize();
-        let off = Vec3::new(-0.2, 0.3, 1.0).normalize();
-        assert!(b.eval(n, wo, mirror).x > b.eval(n, wo, off).x);
-        // Reciprocity: f(wo, wi) = f(wi, wo), exactly, since h is symmetric.
-        assert_eq!(b.eval(n, wo, off), b.eval(n, off, wo));
-    }
-}
-
 use glam::Vec2;
 
 use super::BsdfSample;
@@ -111,5 +94,22 @@ impl BlinnPhong {
             delta: false,
             eta: 1.0,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn highlight_peaks_at_the_mirror_direction_and_is_symmetric() {
+        let b = BlinnPhong { diffuse: Vec3::ZERO, specular: Vec3::ONE, shininess: 32.0 };
+        let n = Vec3::Z;
+        let wo = Vec3::new(0.5, 0.0, 1.0).normalize();
+        let mirror = Vec3::new(-0.5, 0.0, 1.0).normalize();
+        let off = Vec3::new(-0.2, 0.3, 1.0).normalize();
+        assert!(b.eval(n, wo, mirror).x > b.eval(n, wo, off).x);
+        // Reciprocity: f(wo, wi) = f(wi, wo), exactly, since h is symmetric.
+        assert_eq!(b.eval(n, wo, off), b.eval(n, off, wo));
     }
 }

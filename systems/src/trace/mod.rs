@@ -163,9 +163,16 @@ pub struct FilmKey {
     pub camera: u64,
 }
 
+/// Cameras as the trace pass sees them.
+type TracedCameras<'w, 's> = Query<
+    'w,
+    's,
+    (Entity, &'static Camera, &'static GlobalTransform, Option<&'static Reference>, Option<&'static mut TraceFilm>),
+>;
+
 fn trace_cameras(
     mut commands: Commands,
-    mut cameras: Query<(Entity, &Camera, &GlobalTransform, Option<&Reference>, Option<&mut TraceFilm>)>,
+    mut cameras: TracedCameras,
     mode: Option<Res<RenderMode>>,
     prepared: Res<PreparedScene>,
     control: Res<TraceControl>,
