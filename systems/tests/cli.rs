@@ -130,3 +130,63 @@ fn bench_raster_prints_the_documented_json() {
     assert_eq!(json["triangles"], 3674);
     assert_eq!(json["res"], 128);
 }
+
+#[test]
+fn ctrl_c_stops_a_traced_render_and_keeps_the_samples_taken() {
+    let dir = out_dir("sigint");
+    let exr = dir.join("cornell.exr");
+    let child = Command::new(env!("CARGO_BIN_EXE_candela"))
+        .args([
+            "render",
+            "scenes/cornell_box.ron",
+            "--mode",
+            "trace",
+            "--spp",
+            "100000",
+            "--out",
+            exr.to_str().unwrap(),
+        ])
+        .current_dir(repo())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(2500));
+    let kill = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    assert!(kill.success());
+    let out = child.wait_with_output().unwrap();
+    let stderr = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("interrupted"), "{stderr}");
+    let sidecar: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("cornell.exr.json")).unwrap()).unwrap();
+    let spp = sidecar["spp"].as_u64().unwrap();
+    assert!(spp > 0 && spp < 100_000, "{spp} samples were kept");
+    let image = image::open(&exr).unwrap().into_rgb32f();
+    assert!(image.as_raw().iter().all(|v| v.is_finite()) && image.as_raw().iter().any(|&v| v > 0.0));
+}
+
+#[test]
+fn both_mode_writes_raster_traced_and_variance_images() {
+    let dir = out_dir("both");
+    let png = dir.join("furnace.png");
+    let out = candela(&[
+        "render",
+        "scenes/furnace.ron",
+        "--mode",
+        "both",
+        "--spp",
+        "4",
+        "--width",
+        "32",
+        "--height",
+        "32",
+        "--variance",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    for f in ["furnace.png", "furnace.traced.png", "furnace.traced.png.json", "furnace.variance.exr"] {
+        assert!(dir.join(f).exists(), "{f} missing");
+    }
+    assert!(text(&out.stderr).contains("traced 4 spp"), "{}", text(&out.stderr));
+}

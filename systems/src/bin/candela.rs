@@ -13,7 +13,7 @@ use candela_engine::mesh::Mesh;
 use candela_engine::sampling::SamplerKind;
 use candela_engine::scene::MAX_RESOLUTION;
 use candela_systems::RenderMode;
-use candela_systems::bench::{RasterBench, run_raster_bench};
+use candela_systems::bench::{RasterBench, RaysBench, TraceBench, run_raster_bench, run_rays_bench, run_trace_bench};
 use candela_systems::output::{FilmSource, OutputErrors, OutputTarget, OutputTargets, has_frame_placeholder};
 use candela_systems::trace::TraceControl;
 use candela_systems::trace::film::TraceFilm;
@@ -132,6 +132,26 @@ enum BenchCommand {
         #[arg(long)]
         json: bool,
     },
+    /// Ray throughput of the tracer on a mesh: primary, incoherent and shadow rays.
+    Rays {
+        mesh: PathBuf,
+        #[arg(long, default_value_t = 1024, value_parser = clap::value_parser!(u32).range(1..=MAX_RESOLUTION as i64))]
+        res: u32,
+        #[arg(long, default_value_t = 0)]
+        threads: usize,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Path-traced samples per second on a scene.
+    Trace {
+        scene: PathBuf,
+        #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u32).range(1..))]
+        spp: u32,
+        #[arg(long, default_value_t = 0)]
+        threads: usize,
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 fn main() -> ExitCode {
@@ -141,6 +161,30 @@ fn main() -> ExitCode {
         Command::Info { scene } => info(&scene),
         Command::Bench(BenchCommand::Raster { mesh, res, msaa, threads, frames, json }) => {
             bench_raster(RasterBench { mesh, res, msaa: msaa.parse().expect("clap checked"), threads, frames }, json)
+        }
+        Command::Bench(BenchCommand::Rays { mesh, res, threads, json }) => {
+            run_rays_bench(&RaysBench { mesh, res, threads }).map(|r| {
+                if json {
+                    println!("{}", serde_json::to_string(&r).expect("serialises"));
+                } else {
+                    println!(
+                        "{}: {} triangles, {} thread(s): BVH build {:.0} ms; primary {:.2} M rays/s ({:.1}% hit), incoherent {:.2} M rays/s ({:.1}% hit), shadow {:.2} M rays/s ({:.1}% occluded)",
+                        r.mesh, r.triangles, r.threads, r.build_ms, r.primary_mrays, r.primary_hit_pct, r.incoherent_mrays, r.incoherent_hit_pct, r.shadow_mrays, r.shadow_occluded_pct
+                    );
+                }
+            })
+        }
+        Command::Bench(BenchCommand::Trace { scene, spp, threads, json }) => {
+            run_trace_bench(&TraceBench { scene, spp, threads }).map(|r| {
+                if json {
+                    println!("{}", serde_json::to_string(&r).expect("serialises"));
+                } else {
+                    println!(
+                        "{}: {}×{} at {} spp on {} thread(s): {:.0} ms, {:.3} M samples/s (prepare {:.1} ms)",
+                        r.scene, r.width, r.height, r.spp, r.threads, r.trace_ms, r.samples_per_s / 1e6, r.prepare_ms
+                    );
+                }
+            })
         }
     };
     match result {

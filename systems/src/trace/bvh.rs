@@ -3,9 +3,9 @@
 //! nodes, near-child-first traversal with a fixed stack.
 
 use candela_engine::math::Aabb;
-use glam::Vec3;
+use glam::{Vec3, Vec3A};
 
-use super::intersect::intersect_aabb;
+use super::intersect::{intersect_aabb, safe_recip};
 
 /// 32 bytes. Interior: `count == 0`, left child at `index + 1`, right child at `offset`, split
 /// axis in `axis`. Leaf: `count` primitives from `offset` in `Bvh::order`.
@@ -60,24 +60,32 @@ impl Bvh {
         self.nodes.first().map(|n| Aabb { min: n.min, max: n.max }).unwrap_or(Aabb::EMPTY)
     }
 
-    /// Visits leaves front to back (roughly) until `leaf` returns a closer `t_max`. `leaf(first,
-    /// count, t_max)` tests primitives `order[first..first+count]` and returns the new t_max.
+    /// Visits leaves front to back (roughly), shrinking `t_max` as `leaf` finds hits.
+    /// `leaf(first, prims, t_max)` tests `prims = order[first..first + count]` and returns the new
+    /// t_max (a negative value ends the traversal).
     #[inline]
-    pub fn traverse(&self, origin: Vec3, dir: Vec3, mut t_max: f32, mut leaf: impl FnMut(&[u32], f32) -> f32) -> f32 {
+    pub fn traverse(
+        &self,
+        origin: Vec3,
+        dir: Vec3,
+        mut t_max: f32,
+        mut leaf: impl FnMut(usize, &[u32], f32) -> f32,
+    ) -> f32 {
         if self.nodes.is_empty() {
             return t_max;
         }
-        let inv = dir.recip();
+        let inv = Vec3A::from(safe_recip(dir));
+        let origin = Vec3A::from(origin);
         let negative = [dir.x < 0.0, dir.y < 0.0, dir.z < 0.0];
         let mut stack = [0u32; 64];
         let mut top = 0;
         let mut index = 0usize;
         loop {
             let node = &self.nodes[index];
-            if intersect_aabb(origin, inv, node.min, node.max, t_max).is_some() {
+            if intersect_aabb(origin, inv, node.min.into(), node.max.into(), t_max).is_some() {
                 if node.count > 0 {
                     let first = node.offset as usize;
-                    t_max = leaf(&self.order[first..first + node.count as usize], t_max);
+                    t_max = leaf(first, &self.order[first..first + node.count as usize], t_max);
                 } else {
                     // Near child first: on a negative direction, the right (upper) child.
                     let (near, far) = if negative[node.axis as usize] {
@@ -315,11 +323,12 @@ mod tests {
             let o = Vec3::new(-1.0, (i % 17) as f32 * 0.6, (i % 13) as f32 * 0.8);
             let d = Vec3::new(1.0, ((i * 7) % 11) as f32 * 0.01 - 0.05, ((i * 3) % 7) as f32 * 0.01 - 0.03);
             let test = |p: u32, t: f32| {
-                intersect_aabb(o, d.recip(), b[p as usize].min, b[p as usize].max, t).filter(|&h| h < t)
+                let (lo, hi) = (Vec3A::from(b[p as usize].min), Vec3A::from(b[p as usize].max));
+                intersect_aabb(o.into(), safe_recip(d).into(), lo, hi, t).filter(|&h| h < t)
             };
             let brute = (0..b.len() as u32).filter_map(|p| test(p, f32::INFINITY)).fold(f32::INFINITY, f32::min);
-            let found = bvh
-                .traverse(o, d, f32::INFINITY, |prims, t| prims.iter().filter_map(|&p| test(p, t)).fold(t, f32::min));
+            let found =
+                bvh.traverse(o, d, f32::INFINITY, |_, prims, t| prims.iter().filter_map(|&p| test(p, t)).fold(t, f32::min));
             assert_eq!(found, brute);
         }
     }

@@ -25,6 +25,8 @@ pub struct TraceMesh {
     pub uvs: Vec<Vec2>,
     pub triangles: Vec<[u32; 3]>,
     pub bvh: Bvh,
+    /// Each triangle's vertices in BVH leaf order, so a leaf's tests read contiguous memory.
+    leaf_vertices: Vec<[Vec3; 3]>,
     pub sphere: Option<AnalyticSphere>,
 }
 
@@ -39,7 +41,10 @@ impl TraceMesh {
                 mesh.triangles().iter().map(|t| Aabb::from_points(t.iter().map(|&i| p[i as usize]))).collect();
             Bvh::build(&bounds, method)
         };
+        let p = mesh.positions();
+        let leaf_vertices = bvh.order.iter().map(|&t| mesh.triangles()[t as usize].map(|i| p[i as usize])).collect();
         TraceMesh {
+            leaf_vertices,
             positions: mesh.positions().to_vec(),
             normals: mesh.normals().to_vec(),
             uvs: mesh.uvs().to_vec(),
@@ -215,13 +220,32 @@ impl TraceScene {
         TraceScene { instances, tlas, materials, lights, bounds }
     }
 
+    /// A scene of one mesh instance and nothing else (benchmarks and tests).
+    pub fn single_mesh(mesh: Arc<TraceMesh>, world_from_object: Mat4, material: Material) -> TraceScene {
+        let bounds = mesh.local_bounds().transformed(&world_from_object);
+        let instance = Instance {
+            world_from_object,
+            object_from_world: world_from_object.inverse(),
+            normal_matrix: Mat3::from_mat4(world_from_object).inverse().transpose(),
+            mesh,
+            material: 0,
+        };
+        TraceScene {
+            tlas: Bvh::build(&[bounds], BvhBuild::Sah),
+            instances: vec![instance],
+            materials: vec![material],
+            bounds,
+            ..TraceScene::default()
+        }
+    }
+
     /// The closest hit along the ray with t in (0, t_max).
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<Hit> {
         let mut best: Option<Hit> = None;
-        self.tlas.traverse(ray.origin, ray.dir, t_max, |leaf, t_max| {
+        self.tlas.traverse(ray.origin, ray.dir, t_max, |_, leaf, t_max| {
             let mut t_max = t_max;
             for &i in leaf {
-                if let Some(h) = self.intersect_instance(i, ray, t_max) {
+                if let Some(h) = self.intersect_instance(i, ray, t_max, false) {
                     t_max = h.t;
                     best = Some(h);
                 }
@@ -234,8 +258,8 @@ impl TraceScene {
     /// Whether anything blocks the ray before t_max (any hit; stops at the first).
     pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
         let mut blocked = false;
-        self.tlas.traverse(ray.origin, ray.dir, t_max, |leaf, t| {
-            if leaf.iter().any(|&i| self.intersect_instance(i, ray, t).is_some()) {
+        self.tlas.traverse(ray.origin, ray.dir, t_max, |_, leaf, t| {
+            if leaf.iter().any(|&i| self.intersect_instance(i, ray, t, true).is_some()) {
                 blocked = true;
                 return -1.0; // Every remaining box test fails: traversal ends.
             }
@@ -244,7 +268,8 @@ impl TraceScene {
         blocked
     }
 
-    fn intersect_instance(&self, index: u32, ray: &Ray, t_max: f32) -> Option<Hit> {
+    /// The closest hit in one instance, or with `any_hit` the first one found.
+    fn intersect_instance(&self, index: u32, ray: &Ray, t_max: f32, any_hit: bool) -> Option<Hit> {
         let inst = &self.instances[index as usize];
         let local = Ray {
             origin: inst.object_from_world.transform_point3(ray.origin),
@@ -261,12 +286,15 @@ impl TraceScene {
         let shear = RayShear::new(local.dir);
         let mut best = None;
         let mesh = &inst.mesh;
-        mesh.bvh.traverse(local.origin, local.dir, t_max, |leaf, t_max| {
+        mesh.bvh.traverse(local.origin, local.dir, t_max, |first, leaf, t_max| {
             let mut t_max = t_max;
-            for &prim in leaf {
-                if let Some(h) = intersect_triangle(&local, &shear, mesh.triangle(prim), t_max) {
+            for (k, &prim) in leaf.iter().enumerate() {
+                if let Some(h) = intersect_triangle(&local, &shear, mesh.leaf_vertices[first + k], t_max) {
                     t_max = h.t;
                     best = Some(Hit { t: h.t, instance: index, prim, b: h.b });
+                    if any_hit {
+                        return -1.0;
+                    }
                 }
             }
             t_max
@@ -389,21 +417,13 @@ mod tests {
     }
 
     fn scene_of(mesh: &Mesh, world_from_object: Mat4) -> TraceScene {
-        let trace_mesh = Arc::new(TraceMesh::new(mesh, BvhBuild::Sah));
-        let instance = Instance {
-            world_from_object,
-            object_from_world: world_from_object.inverse(),
-            normal_matrix: Mat3::from_mat4(world_from_object).inverse().transpose(),
-            mesh: trace_mesh.clone(),
-            material: 0,
+        let material = Material {
+            surface: candela_engine::material::Surface::Black,
+            emission: Vec3::ZERO,
+            two_sided: false,
+            shading: Default::default(),
         };
-        let bounds = trace_mesh.local_bounds().transformed(&world_from_object);
-        TraceScene {
-            tlas: Bvh::build(&[bounds], BvhBuild::Sah),
-            instances: vec![instance],
-            bounds,
-            ..TraceScene::default()
-        }
+        TraceScene::single_mesh(Arc::new(TraceMesh::new(mesh, BvhBuild::Sah)), world_from_object, material)
     }
 
     #[test]

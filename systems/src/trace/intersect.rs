@@ -2,7 +2,7 @@
 //! a numerically stable sphere quadratic, a NaN-free slab test, and pbrt-v4's floating-point
 //! error bounds for offsetting new ray origins off the surface.
 
-use glam::Vec3;
+use glam::{Vec3, Vec3A};
 
 /// A ray o + t·d; d need not be unit length (object-space rays keep world t).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -135,28 +135,23 @@ pub fn sphere_point(ray: &Ray, t: f32, center: Vec3, radius: f32) -> (Vec3, Vec3
     (center + p, error + gamma(1) * center.abs())
 }
 
-/// The slab test against [min, max] with a precomputed reciprocal direction. Zero direction
-/// components give ±∞ reciprocals; the far distance is widened by 2γ(3) so rounding never
-/// culls a true hit.
+/// 1/d per component, with zero components replaced by ±10⁻³⁰ first (sign kept), so the slab
+/// test never forms 0·∞ = NaN for a ray lying in a slab's plane: the product is then 0 or a huge
+/// finite number of the right sign, and plain SIMD min/max stay exact.
+pub fn safe_recip(d: Vec3) -> Vec3 {
+    let fix = |c: f32| if c == 0.0 { 1e-30f32.copysign(c) } else { c };
+    Vec3::new(fix(d.x), fix(d.y), fix(d.z)).recip()
+}
+
+/// The slab test against [min, max] with `safe_recip` of the direction. The far distance is
+/// widened by 2γ(3) so rounding never culls a true hit (pbrt-v4 §6.1.2).
 #[inline]
-pub fn intersect_aabb(origin: Vec3, inv_dir: Vec3, min: Vec3, max: Vec3, t_max: f32) -> Option<f32> {
-    let (mut t0, mut t1) = (0.0f32, t_max);
-    for i in 0..3 {
-        let mut near = (min[i] - origin[i]) * inv_dir[i];
-        let mut far = (max[i] - origin[i]) * inv_dir[i];
-        if near > far {
-            std::mem::swap(&mut near, &mut far);
-        }
-        far *= 1.0 + 2.0 * gamma(3);
-        // Written as comparisons, not min/max: a NaN slab (origin on the plane, zero direction
-        // component) fails both and leaves the interval as it was, as in pbrt.
-        t0 = if near > t0 { near } else { t0 };
-        t1 = if far < t1 { far } else { t1 };
-        if t0 > t1 {
-            return None;
-        }
-    }
-    Some(t0)
+pub fn intersect_aabb(origin: Vec3A, inv_dir: Vec3A, min: Vec3A, max: Vec3A, t_max: f32) -> Option<f32> {
+    let t0 = (min - origin) * inv_dir;
+    let t1 = (max - origin) * inv_dir;
+    let near = t0.min(t1).max_element().max(0.0);
+    let far = t0.max(t1).min_element().min(t_max) * (1.0 + 2.0 * gamma(3));
+    (near <= far).then_some(near)
 }
 
 /// Moves a surface point off the surface along its geometric normal by its error bound, on the
@@ -260,11 +255,16 @@ mod tests {
         // Origin exactly on a slab plane with a zero direction component: 0·∞.
         let o = Vec3::new(0.0, 0.5, -1.0);
         let d = Vec3::new(0.0, 0.0, 1.0);
-        let t = intersect_aabb(o, d.recip(), min, max, f32::INFINITY);
+        let a = |v: Vec3| Vec3A::from(v);
+        let t = intersect_aabb(a(o), a(safe_recip(d)), a(min), a(max), f32::INFINITY);
         assert_eq!(t, Some(1.0));
-        let miss = intersect_aabb(Vec3::new(2.0, 0.5, -1.0), d.recip(), min, max, f32::INFINITY);
+        let miss = intersect_aabb(a(Vec3::new(2.0, 0.5, -1.0)), a(safe_recip(d)), a(min), a(max), f32::INFINITY);
         assert!(miss.is_none());
-        let inside = intersect_aabb(Vec3::splat(0.5), Vec3::new(1.0, 0.0, 0.0).recip(), min, max, f32::INFINITY);
+        let inside = intersect_aabb(a(Vec3::splat(0.5)), a(safe_recip(Vec3::X)), a(min), a(max), f32::INFINITY);
         assert_eq!(inside, Some(0.0));
+        // Negative zero and an origin on the far plane: still no NaN.
+        let edge =
+            intersect_aabb(a(Vec3::new(1.0, 0.5, -1.0)), a(safe_recip(Vec3::new(-0.0, 0.0, 1.0))), a(min), a(max), 5.0);
+        assert_eq!(edge, Some(1.0));
     }
 }

@@ -8,7 +8,7 @@
 //! (diffuse 0.8 grey, specular 0.2, shininess 32, ambient 0.05); depth test; no back-face
 //! culling. A frame is timed from the start of the raster pass to the resolved linear film.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use candela_engine::assets::Assets;
 use candela_engine::components::{Camera, DirectionalLight, Fov, Mesh3d, MeshMaterial, Projection, Tonemap, Transform};
@@ -40,7 +40,8 @@ pub struct RasterBenchResult {
     pub mtris_per_s: f64,
 }
 
-/// The benchmark camera: a placement and (near, far) for a mesh's bounds.
+/// The benchmark camera shared by `bench raster` and `bench rays`: a placement and (near, far)
+/// for a mesh's bounds.
 pub fn bench_camera(bounds: &Aabb, fov_y: f32) -> (Transform, f32, f32) {
     let centre = bounds.center();
     let back = Vec3::new(0.35, 0.3, 1.0).normalize();
@@ -110,7 +111,7 @@ pub fn run_raster_bench(config: &RasterBench) -> Result<RasterBenchResult, Strin
     times.sort_by(f64::total_cmp);
     let median = times[times.len() / 2];
     Ok(RasterBenchResult {
-        mesh: display_name(&config.mesh),
+        mesh: super::display_name(&config.mesh),
         triangles,
         res: config.res,
         msaa: config.msaa,
@@ -120,10 +121,6 @@ pub fn run_raster_bench(config: &RasterBench) -> Result<RasterBenchResult, Strin
         frame_ms_max: times[times.len() - 1],
         mtris_per_s: triangles as f64 / (median * 1e-3) / 1e6,
     })
-}
-
-fn display_name(path: &Path) -> String {
-    path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| path.display().to_string())
 }
 
 #[cfg(test)]

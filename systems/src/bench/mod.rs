@@ -1,0 +1,16 @@
+//! `candela bench`: fixed workloads whose numbers compare with other renderers run the same way
+//! on the same machine. Speed is measured here, never asserted in tests.
+
+mod raster;
+mod rays;
+mod trace;
+
+use std::path::Path;
+
+pub use raster::{RasterBench, RasterBenchResult, bench_camera, run_raster_bench};
+pub use rays::{RaysBench, RaysBenchResult, run_rays_bench};
+pub use trace::{TraceBench, TraceBenchResult, run_trace_bench};
+
+fn display_name(path: &Path) -> String {
+    path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| path.display().to_string())
+}

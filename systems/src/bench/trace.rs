@@ -1,0 +1,58 @@
+//! `candela bench trace SCENE --spp N`: path-traced samples per second on a scene file (one
+//! frame at the scene's resolution after a warm-up frame of 1 spp that builds the BVHs).
+
+use std::path::PathBuf;
+
+use candela_engine::components::Camera;
+
+use crate::RenderMode;
+use crate::trace::integrators::TraceOptions;
+
+#[derive(Clone, Debug)]
+pub struct TraceBench {
+    pub scene: PathBuf,
+    pub spp: u32,
+    pub threads: usize,
+}
+
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct TraceBenchResult {
+    pub scene: String,
+    pub width: u32,
+    pub height: u32,
+    pub spp: u32,
+    pub threads: usize,
+    pub prepare_ms: f64,
+    pub trace_ms: f64,
+    pub samples_per_s: f64,
+}
+
+pub fn run_trace_bench(config: &TraceBench) -> Result<TraceBenchResult, String> {
+    let mut engine = crate::engine_for_scene_file(&config.scene).map_err(|e| e.to_string())?;
+    engine.set_threads(config.threads).map_err(|e| e.to_string())?;
+    let camera = *engine.cameras().first().ok_or("the scene has no camera")?;
+    let (width, height) = {
+        let c = engine.world().get::<Camera>(camera).expect("camera");
+        (c.width, c.height)
+    };
+    let warm = TraceOptions { spp: 1, ..TraceOptions::default() };
+    engine.world_mut().insert_resource(RenderMode { raster: false, trace: Some(warm) });
+    let first = engine.run_frame();
+    let prepare_ms = first.pass("prepare").and_then(|p| p.ms).unwrap_or(0.0);
+    // New options reset the film, so the timed frame traces exactly `spp` samples.
+    engine
+        .world_mut()
+        .insert_resource(RenderMode { raster: false, trace: Some(TraceOptions { spp: config.spp, ..warm }) });
+    let report = engine.run_frame();
+    let trace_ms = report.pass("trace").and_then(|p| p.ms).ok_or("the trace pass did not run")?;
+    Ok(TraceBenchResult {
+        scene: super::display_name(&config.scene),
+        width,
+        height,
+        spp: config.spp,
+        threads: engine.world().resource::<candela_engine::backend::CpuBackend>().threads(),
+        prepare_ms,
+        trace_ms,
+        samples_per_s: (width as f64 * height as f64 * config.spp as f64) / (trace_ms * 1e-3),
+    })
+}
