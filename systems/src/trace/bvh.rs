@@ -269,13 +269,19 @@ fn area(b: &Aabb) -> f32 {
     2.0 * (d.x * d.y + d.y * d.z + d.z * d.x)
 }
 
-/// Stable-order partition (deterministic): elements for which `left` holds come first.
+/// In-place two-pointer partition: elements for which `left` holds come first. It depends on
+/// nothing but the input order, so the tree is the same on any number of threads.
 fn partition(items: &mut [u32], left: impl Fn(&u32) -> bool) -> usize {
-    let (l, r): (Vec<u32>, Vec<u32>) = items.iter().partition(|p| left(p));
-    let mid = l.len();
-    items[..mid].copy_from_slice(&l);
-    items[mid..].copy_from_slice(&r);
-    mid
+    let (mut i, mut j) = (0, items.len());
+    while i < j {
+        if left(&items[i]) {
+            i += 1;
+        } else {
+            j -= 1;
+            items.swap(i, j);
+        }
+    }
+    i
 }
 
 #[cfg(test)]
