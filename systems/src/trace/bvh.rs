@@ -3,9 +3,13 @@
 //! nodes, near-child-first traversal with a fixed stack.
 
 use candela_engine::math::Aabb;
-use glam::{Vec3, Vec3A};
+#[cfg(test)]
+use glam::Vec3A;
+use glam::{Vec3, Vec4};
 
-use super::intersect::{intersect_aabb, safe_recip};
+#[cfg(test)]
+use super::intersect::intersect_aabb;
+use super::intersect::{gamma, safe_recip};
 
 /// 32 bytes. Interior: `count == 0`, left child at `index + 1`, right child at `offset`, split
 /// axis in `axis`. Leaf: `count` primitives from `offset` in `Bvh::order`.
@@ -20,10 +24,28 @@ pub struct Node {
 
 #[derive(Clone, Debug, Default)]
 pub struct Bvh {
+    /// The binary tree as built (depth-first).
     pub nodes: Vec<Node>,
+    /// The same tree collapsed to 4-wide nodes, which traversal walks (see `WideNode`).
+    pub wide: Vec<WideNode>,
     /// Primitive indices in leaf order.
     pub order: Vec<u32>,
 }
+
+/// Four children's boxes in structure-of-arrays form, so one SIMD slab test checks all four
+/// (the BVH4 of Embree and pbrt's successors). Child slots: `LEAF | first` with `counts[i]`
+/// primitives, an interior node index, or `EMPTY` (its box is inverted and never hit).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C, align(16))]
+pub struct WideNode {
+    pub min: [Vec4; 3],
+    pub max: [Vec4; 3],
+    pub children: [u32; 4],
+    pub counts: [u16; 4],
+}
+
+const LEAF: u32 = 1 << 31;
+const EMPTY: u32 = u32::MAX;
 
 /// How a BVH is built (the `bvh` quality knob).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -53,14 +75,21 @@ impl Bvh {
         let mut order: Vec<u32> = (0..bounds.len() as u32).collect();
         let ctx = Builder { bounds, centroids: &centroids, method };
         let nodes = ctx.build(&mut order, 0);
-        Bvh { nodes, order }
+        let mut wide = Vec::with_capacity(nodes.len() / 2 + 1);
+        if nodes[0].count > 0 {
+            // A single leaf: one wide node with one occupied slot.
+            collapse_leaf_root(&nodes[0], &mut wide);
+        } else {
+            collapse(&nodes, 0, &mut wide);
+        }
+        Bvh { nodes, wide, order }
     }
 
     pub fn bounds(&self) -> Aabb {
         self.nodes.first().map(|n| Aabb { min: n.min, max: n.max }).unwrap_or(Aabb::EMPTY)
     }
 
-    /// Visits leaves front to back (roughly), shrinking `t_max` as `leaf` finds hits.
+    /// Visits leaves nearest first, shrinking `t_max` as `leaf` finds hits.
     /// `leaf(first, prims, t_max)` tests `prims = order[first..first + count]` and returns the new
     /// t_max (a negative value ends the traversal).
     #[inline]
@@ -71,41 +100,130 @@ impl Bvh {
         mut t_max: f32,
         mut leaf: impl FnMut(usize, &[u32], f32) -> f32,
     ) -> f32 {
-        if self.nodes.is_empty() {
+        if self.wide.is_empty() {
             return t_max;
         }
-        let inv = Vec3A::from(safe_recip(dir));
-        let origin = Vec3A::from(origin);
-        let negative = [dir.x < 0.0, dir.y < 0.0, dir.z < 0.0];
-        let mut stack = [0u32; 64];
-        let mut top = 0;
-        let mut index = 0usize;
-        loop {
-            let node = &self.nodes[index];
-            if intersect_aabb(origin, inv, node.min.into(), node.max.into(), t_max).is_some() {
-                if node.count > 0 {
-                    let first = node.offset as usize;
-                    t_max = leaf(first, &self.order[first..first + node.count as usize], t_max);
-                } else {
-                    // Near child first: on a negative direction, the right (upper) child.
-                    let (near, far) = if negative[node.axis as usize] {
-                        (node.offset as usize, index + 1)
-                    } else {
-                        (index + 1, node.offset as usize)
-                    };
-                    stack[top] = far as u32;
-                    top += 1;
-                    index = near;
-                    continue;
+        let inv = safe_recip(dir);
+        let (ox, oy, oz) = (Vec4::splat(origin.x), Vec4::splat(origin.y), Vec4::splat(origin.z));
+        let (ix, iy, iz) = (Vec4::splat(inv.x), Vec4::splat(inv.y), Vec4::splat(inv.z));
+        // Far bound widened by 2γ(3) (pbrt-v4 §6.1.2) so rounding never culls a true hit.
+        let widen = 1.0 + 2.0 * gamma(3);
+        let mut stack = [0u32; 128];
+        let mut top = 1;
+        stack[0] = 0;
+        while top > 0 {
+            top -= 1;
+            let node = &self.wide[stack[top] as usize];
+            let tx0 = (node.min[0] - ox) * ix;
+            let tx1 = (node.max[0] - ox) * ix;
+            let ty0 = (node.min[1] - oy) * iy;
+            let ty1 = (node.max[1] - oy) * iy;
+            let tz0 = (node.min[2] - oz) * iz;
+            let tz1 = (node.max[2] - oz) * iz;
+            let near = tx0.min(tx1).max(ty0.min(ty1)).max(tz0.min(tz1)).max(Vec4::ZERO);
+            let far = tx0.max(tx1).min(ty0.max(ty1)).min(tz0.max(tz1)).min(Vec4::splat(t_max)) * widen;
+            let hit = near.cmple(far).bitmask();
+            if hit == 0 {
+                continue;
+            }
+            // Hit children sorted far to near, so the nearest is pushed last and popped first.
+            let near = near.to_array();
+            let mut order = [(0f32, 0usize); 4];
+            let mut n = 0;
+            for i in 0..4 {
+                // Empty slots: the slab test of an inverted box is not a miss (min/max swap it),
+                // so they are skipped by their tag.
+                if hit & (1 << i) != 0 && node.children[i] != EMPTY {
+                    order[n] = (near[i], i);
+                    n += 1;
                 }
             }
-            if top == 0 {
-                return t_max;
+            // Insertion sort, descending: at most four entries.
+            for a in 1..n {
+                let mut b = a;
+                while b > 0 && order[b - 1].0 < order[b].0 {
+                    order.swap(b - 1, b);
+                    b -= 1;
+                }
             }
-            top -= 1;
-            index = stack[top] as usize;
+            for &(_, i) in &order[..n] {
+                let child = node.children[i];
+                if child & LEAF != 0 {
+                    // Leaves are tested right away, nearest last, so later ones see a shorter t.
+                    let first = (child & !LEAF) as usize;
+                    t_max = leaf(first, &self.order[first..first + node.counts[i] as usize], t_max);
+                    if t_max < 0.0 {
+                        return t_max;
+                    }
+                } else {
+                    stack[top] = child;
+                    top += 1;
+                }
+            }
+        }
+        t_max
+    }
+}
+
+/// Emits the wide node for binary interior node `index` (and, recursively, its subtree):
+/// children are gathered by opening the interior child of largest surface area until four.
+fn collapse(nodes: &[Node], index: usize, wide: &mut Vec<WideNode>) -> u32 {
+    let slot = wide.len();
+    wide.push(WideNode {
+        min: [Vec4::splat(f32::INFINITY); 3],
+        max: [Vec4::splat(f32::NEG_INFINITY); 3],
+        children: [EMPTY; 4],
+        counts: [0; 4],
+    });
+    let node = &nodes[index];
+    let mut kids: Vec<usize> = vec![index + 1, node.offset as usize];
+    while kids.len() < 4 {
+        let open = kids
+            .iter()
+            .enumerate()
+            .filter(|(_, k)| nodes[**k].count == 0)
+            .max_by(|a, b| node_area(&nodes[*a.1]).total_cmp(&node_area(&nodes[*b.1])).then(b.0.cmp(&a.0)));
+        let Some((at, &k)) = open else { break };
+        kids.remove(at);
+        kids.insert(at, nodes[k].offset as usize);
+        kids.insert(at, k + 1);
+    }
+    let mut out = wide[slot];
+    for (i, &k) in kids.iter().enumerate() {
+        let child = &nodes[k];
+        for axis in 0..3 {
+            out.min[axis][i] = child.min[axis];
+            out.max[axis][i] = child.max[axis];
+        }
+        if child.count > 0 {
+            out.children[i] = LEAF | child.offset;
+            out.counts[i] = child.count;
+        } else {
+            out.children[i] = collapse(nodes, k, wide);
         }
     }
+    wide[slot] = out;
+    slot as u32
+}
+
+fn collapse_leaf_root(root: &Node, wide: &mut Vec<WideNode>) {
+    let mut n = WideNode {
+        min: [Vec4::splat(f32::INFINITY); 3],
+        max: [Vec4::splat(f32::NEG_INFINITY); 3],
+        children: [EMPTY; 4],
+        counts: [0; 4],
+    };
+    for axis in 0..3 {
+        n.min[axis][0] = root.min[axis];
+        n.max[axis][0] = root.max[axis];
+    }
+    n.children[0] = LEAF | root.offset;
+    n.counts[0] = root.count;
+    wide.push(n);
+}
+
+fn node_area(n: &Node) -> f32 {
+    area(&Aabb { min: n.min, max: n.max })
 }
 
 struct Builder<'a> {
@@ -333,9 +451,37 @@ mod tests {
                 intersect_aabb(o.into(), safe_recip(d).into(), lo, hi, t).filter(|&h| h < t)
             };
             let brute = (0..b.len() as u32).filter_map(|p| test(p, f32::INFINITY)).fold(f32::INFINITY, f32::min);
-            let found =
-                bvh.traverse(o, d, f32::INFINITY, |_, prims, t| prims.iter().filter_map(|&p| test(p, t)).fold(t, f32::min));
+            let found = bvh.traverse(o, d, f32::INFINITY, |_, prims, t| {
+                prims.iter().filter_map(|&p| test(p, t)).fold(t, f32::min)
+            });
             assert_eq!(found, brute);
+        }
+    }
+
+    #[test]
+    fn the_wide_tree_reaches_every_leaf_range_exactly_once() {
+        for n in [1, 3, 5, 17, 2000] {
+            let bvh = Bvh::build(&boxes(n), BvhBuild::Sah);
+            let mut covered = vec![0; n];
+            let mut stack = vec![0usize];
+            while let Some(i) = stack.pop() {
+                let node = &bvh.wide[i];
+                for k in 0..4 {
+                    let c = node.children[k];
+                    if c == EMPTY {
+                        continue;
+                    }
+                    if c & LEAF != 0 {
+                        let first = (c & !LEAF) as usize;
+                        for slot in &mut covered[first..first + node.counts[k] as usize] {
+                            *slot += 1;
+                        }
+                    } else {
+                        stack.push(c as usize);
+                    }
+                }
+            }
+            assert!(covered.iter().all(|&c| c == 1), "{n} primitives");
         }
     }
 
@@ -345,5 +491,12 @@ mod tests {
         let bvh = Bvh::build(&b, BvhBuild::Sah);
         let total: usize = bvh.nodes.iter().filter(|n| n.count > 0).map(|n| n.count as usize).sum();
         assert_eq!(total, 100);
+        // Every copy is found by a ray through them.
+        let mut found = 0;
+        bvh.traverse(Vec3::new(0.5, 0.5, -1.0), Vec3::Z, f32::INFINITY, |_, prims, t| {
+            found += prims.len();
+            t
+        });
+        assert_eq!(found, 100);
     }
 }
