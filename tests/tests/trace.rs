@@ -80,10 +80,11 @@ fn white_furnace_diffuse_sphere_shows_its_albedo_and_glass_disappears() {
 }
 
 #[test]
-fn white_furnace_rough_gold_shows_its_single_scattering_albedo() {
+fn white_furnace_rough_conductor_with_unit_fresnel_shows_its_single_scattering_albedo() {
+    // k = 10⁴ makes F = 1 to within 10⁻⁷: all that is lost is what single-scattering GGX loses.
     let mut e = engine_from_ron(
         r#"Scene(
-            materials: { "gold": Conductor(alpha: 0.2, eta: (0.143, 0.374, 1.442), k: (3.983, 2.385, 1.603)) },
+            materials: { "gold": Conductor(alpha: 0.7, eta: 1, k: 10000) },
             entities: [
                 (name: "cam", transform: LookAt(eye: (0, 0, 4), target: (0, 0, 0)),
                  camera: (projection: Perspective(fov: Vertical(40), near: 0.01, far: 100), width: 32, height: 32)),
@@ -117,6 +118,7 @@ fn white_furnace_rough_gold_shows_its_single_scattering_albedo() {
     // The four centre pixels span incidence angles up to ≈ 5°, where the albedo changes by
     // < 0.1%; tolerance 2% for the Monte Carlo noise of 1024 paths.
     assert!(((centre - albedo) / albedo).abs().max_element() < 0.02, "{centre} vs quadrature {albedo}");
+    assert!(albedo.x < 0.97, "α = 0.7 loses energy to multiple scattering: {albedo}");
 }
 
 #[test]
