@@ -73,6 +73,11 @@ pub struct Material {
 }
 
 impl Material {
+    /// A non-emitting material.
+    pub fn reflective(surface: Surface, two_sided: bool, shading: ShadingFrequency) -> Material {
+        Material { surface, emission: Vec3::ZERO, two_sided, shading }
+    }
+
     pub fn is_emissive(&self) -> bool {
         self.emission.max_element() > 0.0
     }

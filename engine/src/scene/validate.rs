@@ -379,22 +379,20 @@ fn mesh(at: &At, m: &MeshDesc, scene_dir: &Path) -> Result<MeshSource, SceneErro
 
 fn material(at: &At, m: &MaterialDesc, allow_emission: bool) -> Result<Material, SceneError> {
     Ok(match m {
-        MaterialDesc::Diffuse { albedo, two_sided, shading } => Material {
-            surface: Surface::Diffuse(Diffuse { albedo: at.non_negative_rgb("albedo", *albedo)? }),
-            emission: Vec3::ZERO,
-            two_sided: *two_sided,
-            shading: *shading,
-        },
-        MaterialDesc::BlinnPhong { diffuse, specular, shininess, two_sided, shading } => Material {
-            surface: Surface::BlinnPhong(BlinnPhong {
+        MaterialDesc::Diffuse { albedo, two_sided, shading } => Material::reflective(
+            Surface::Diffuse(Diffuse { albedo: at.non_negative_rgb("albedo", *albedo)? }),
+            *two_sided,
+            *shading,
+        ),
+        MaterialDesc::BlinnPhong { diffuse, specular, shininess, two_sided, shading } => Material::reflective(
+            Surface::BlinnPhong(BlinnPhong {
                 diffuse: at.non_negative_rgb("diffuse", *diffuse)?,
                 specular: at.non_negative_rgb("specular", *specular)?,
                 shininess: at.positive("shininess", *shininess)?,
             }),
-            emission: Vec3::ZERO,
-            two_sided: *two_sided,
-            shading: *shading,
-        },
+            *two_sided,
+            *shading,
+        ),
         MaterialDesc::Conductor { eta, k, alpha, roughness, alpha_x, alpha_y, two_sided } => {
             let ggx = match (alpha, roughness, alpha_x, alpha_y) {
                 (None, None, None, None) => Ggx { alpha_x: 0.0, alpha_y: 0.0 },
@@ -405,16 +403,15 @@ fn material(at: &At, m: &MaterialDesc, allow_emission: bool) -> Result<Material,
                 }
                 _ => return Err(at.err("alpha", "give one of `alpha`, `roughness`, or both `alpha_x` and `alpha_y`")),
             };
-            Material {
-                surface: Surface::Conductor(Conductor {
+            Material::reflective(
+                Surface::Conductor(Conductor {
                     eta: at.non_negative_rgb("eta", *eta)?,
                     k: at.non_negative_rgb("k", *k)?,
                     ggx,
                 }),
-                emission: Vec3::ZERO,
-                two_sided: *two_sided,
-                shading: ShadingFrequency::Phong,
-            }
+                *two_sided,
+                ShadingFrequency::Phong,
+            )
         }
         MaterialDesc::Dielectric { ior, alpha, roughness } => {
             let ggx = match (alpha, roughness) {
@@ -423,35 +420,28 @@ fn material(at: &At, m: &MaterialDesc, allow_emission: bool) -> Result<Material,
                 (None, Some(r)) => iso(at.unit("roughness", *r)?.powi(2)),
                 _ => return Err(at.err("alpha", "give `alpha` or `roughness`, not both")),
             };
-            Material {
-                surface: Surface::Dielectric(Dielectric { ior: at.positive("ior", *ior)?, ggx }),
-                emission: Vec3::ZERO,
-                two_sided: true,
-                shading: ShadingFrequency::Phong,
-            }
+            Material::reflective(
+                Surface::Dielectric(Dielectric { ior: at.positive("ior", *ior)?, ggx }),
+                true,
+                ShadingFrequency::Phong,
+            )
         }
-        MaterialDesc::Pbr { base_color, metallic, roughness, two_sided, shading } => Material {
-            surface: Surface::Pbr(Pbr {
+        MaterialDesc::Pbr { base_color, metallic, roughness, two_sided, shading } => Material::reflective(
+            Surface::Pbr(Pbr {
                 base_color: at.non_negative_rgb("base_color", *base_color)?,
                 metallic: at.unit("metallic", *metallic)?,
                 roughness: at.unit("roughness", *roughness)?,
             }),
-            emission: Vec3::ZERO,
-            two_sided: *two_sided,
-            shading: *shading,
-        },
+            *two_sided,
+            *shading,
+        ),
         MaterialDesc::Emissive { radiance, surface, two_sided } => {
             if !allow_emission {
                 return Err(at.err("surface", "an Emissive material cannot be the surface of another"));
             }
             let base = match surface {
                 Some(s) => material(at, s, false)?,
-                None => Material {
-                    surface: Surface::Black,
-                    emission: Vec3::ZERO,
-                    two_sided: false,
-                    shading: Default::default(),
-                },
+                None => Material::reflective(Surface::Black, false, ShadingFrequency::default()),
             };
             Material {
                 emission: at.non_negative_rgb("radiance", *radiance)?,

@@ -77,16 +77,10 @@ pub fn run_raster_bench(config: &RasterBench) -> Result<RasterBenchResult, Strin
     let world = engine.world_mut();
     world.insert_resource(SceneSettings { time_step: 1.0 / 60.0, ambient: Vec3::splat(0.05) });
     let mesh_handle = world.resource_mut::<Assets<Mesh>>().add(mesh);
-    let material = world.resource_mut::<Assets<Material>>().add(Material {
-        surface: Surface::BlinnPhong(BlinnPhong {
-            diffuse: Vec3::splat(0.8),
-            specular: Vec3::splat(0.2),
-            shininess: 32.0,
-        }),
-        emission: Vec3::ZERO,
-        two_sided: true,
-        shading: ShadingFrequency::Phong,
-    });
+    let surface =
+        Surface::BlinnPhong(BlinnPhong { diffuse: Vec3::splat(0.8), specular: Vec3::splat(0.2), shininess: 32.0 });
+    let material =
+        world.resource_mut::<Assets<Material>>().add(Material::reflective(surface, true, ShadingFrequency::Phong));
     world.spawn((Transform::IDENTITY, Mesh3d(mesh_handle), MeshMaterial(material)));
     world.spawn((
         placement,

@@ -57,8 +57,7 @@ fn run(config: &RaysBench, mesh: &candela_engine::mesh::Mesh) -> Result<RaysBenc
     let start = Instant::now();
     let trace_mesh = Arc::new(TraceMesh::new(mesh, BvhBuild::Sah));
     let build_ms = start.elapsed().as_secs_f64() * 1e3;
-    let material =
-        Material { surface: Surface::Black, emission: Vec3::ZERO, two_sided: true, shading: ShadingFrequency::Phong };
+    let material = Material::reflective(Surface::Black, true, ShadingFrequency::Phong);
     let scene = TraceScene::single_mesh(trace_mesh, Mat4::IDENTITY, material);
 
     let fov = 40f32.to_radians();

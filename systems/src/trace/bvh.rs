@@ -130,11 +130,11 @@ impl Bvh {
             let near = near.to_array();
             let mut order = [(0f32, 0usize); 4];
             let mut n = 0;
-            for i in 0..4 {
+            for (i, &distance) in near.iter().enumerate() {
                 // Empty slots: the slab test of an inverted box is not a miss (min/max swap it),
                 // so they are skipped by their tag.
                 if hit & (1 << i) != 0 && node.children[i] != EMPTY {
-                    order[n] = (near[i], i);
+                    order[n] = (distance, i);
                     n += 1;
                 }
             }

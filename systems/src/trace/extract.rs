@@ -417,12 +417,7 @@ mod tests {
     }
 
     fn scene_of(mesh: &Mesh, world_from_object: Mat4) -> TraceScene {
-        let material = Material {
-            surface: candela_engine::material::Surface::Black,
-            emission: Vec3::ZERO,
-            two_sided: false,
-            shading: Default::default(),
-        };
+        let material = Material::reflective(candela_engine::material::Surface::Black, false, Default::default());
         TraceScene::single_mesh(Arc::new(TraceMesh::new(mesh, BvhBuild::Sah)), world_from_object, material)
     }
 
