@@ -12,7 +12,11 @@
 //! al., "Real-Time Rendering") keeps the lobe's reflected energy near `specular` for every p, so
 //! changing the shininess changes the highlight's shape, not the scene's brightness.
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
+
+use super::BsdfSample;
+use super::microfacet::reflect;
+use crate::sampling::warp::{cosine_hemisphere_pdf, square_to_cosine_hemisphere};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BlinnPhong {
@@ -34,15 +38,7 @@ impl BlinnPhong {
         let normalisation = (self.shininess + 8.0) / (8.0 * std::f32::consts::PI);
         self.specular * normalisation * n.dot(h).max(0.0).powf(self.shininess)
     }
-}
 
-use glam::Vec2;
-
-use super::BsdfSample;
-use super::microfacet::reflect;
-use crate::sampling::warp::{cosine_hemisphere_pdf, square_to_cosine_hemisphere};
-
-impl BlinnPhong {
     /// Probability of sampling the specular lobe: its share of the two albedos' luminance.
     fn specular_probability(&self) -> f32 {
         let lum = |c: Vec3| c.dot(Vec3::new(0.2126, 0.7152, 0.0722));

@@ -6,7 +6,10 @@
 //!
 //! RON: `Diffuse(albedo: (0.885809, 0.698859, 0.666422))` or `Diffuse(albedo: 0.8)`.
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
+
+use super::BsdfSample;
+use crate::sampling::warp::{cosine_hemisphere_pdf, square_to_cosine_hemisphere};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Diffuse {
@@ -18,14 +21,7 @@ impl Diffuse {
     pub fn eval(&self) -> Vec3 {
         self.albedo * std::f32::consts::FRAC_1_PI
     }
-}
 
-use glam::Vec2;
-
-use super::BsdfSample;
-use crate::sampling::warp::{cosine_hemisphere_pdf, square_to_cosine_hemisphere};
-
-impl Diffuse {
     /// Local frame, z = n; zero below the surface (one-sidedness is the caller's frame choice).
     pub fn eval_local(&self, wo: Vec3, wi: Vec3) -> Vec3 {
         if wo.z <= 0.0 || wi.z <= 0.0 { Vec3::ZERO } else { self.eval() }

@@ -62,8 +62,8 @@ pub fn radiance(scene: &TraceScene, ray: Ray, sampler: &mut PixelSampler, option
         }
         Integrator::Whitted => whitted::radiance(scene, ray, sampler, options, 1),
     };
-    // A sample that went numerically wrong is dropped rather than allowed to poison the pixel;
-    // the tests assert this never happens on their scenes.
+    // A sample that went numerically wrong counts as zero rather than poisoning the pixel's
+    // mean forever (the furnace and analytic tests would show the bias if it happened often).
     if l.is_finite() { l } else { Vec3::ZERO }
 }
 
