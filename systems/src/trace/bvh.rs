@@ -6,6 +6,7 @@ use candela_engine::math::Aabb;
 #[cfg(test)]
 use glam::Vec3A;
 use glam::{Vec3, Vec4};
+use rayon::prelude::*;
 
 #[cfg(test)]
 use super::intersect::intersect_aabb;
@@ -61,8 +62,10 @@ const BINS: usize = 16;
 /// Leaves always made below this size; SAH may keep up to `MAX_SAH_LEAF` in one leaf.
 const MAX_LEAF: usize = 4;
 const MAX_SAH_LEAF: usize = 16;
-/// Subtrees larger than this are built with rayon::join; results do not depend on threads.
+/// Subtrees larger than this are built with rayon::join, and their binning is chunked in
+/// parallel; results do not depend on threads.
 const PARALLEL_THRESHOLD: usize = 32 * 1024;
+const PARALLEL_CHUNK: usize = 8 * 1024;
 /// SAH costs relative to one primitive test.
 const TRAVERSAL_COST: f32 = 1.0;
 
@@ -235,8 +238,51 @@ struct Builder<'a> {
 impl Builder<'_> {
     /// Builds the subtree over `prims` (a window of the order array starting at `first`) and
     /// returns its nodes with child offsets relative to the whole array.
+    /// Bounds of the primitives and of their centroids in one pass (chunked in parallel for
+    /// large nodes; min/max reductions are exact, so the result does not depend on threads).
+    fn measure(&self, prims: &[u32]) -> (Aabb, Aabb) {
+        let one = |chunk: &[u32]| {
+            chunk.iter().fold((Aabb::EMPTY, Aabb::EMPTY), |(b, c), &p| {
+                (b.union(self.bounds[p as usize]), c.including(self.centroids[p as usize]))
+            })
+        };
+        if prims.len() > PARALLEL_THRESHOLD {
+            prims
+                .par_chunks(PARALLEL_CHUNK)
+                .map(one)
+                .reduce(|| (Aabb::EMPTY, Aabb::EMPTY), |a, b| (a.0.union(b.0), a.1.union(b.1)))
+        } else {
+            one(prims)
+        }
+    }
+
+    /// Counts and boxes of the primitives in each of BINS centroid bins along all three axes, in
+    /// one pass (chunked in parallel for large nodes; counts and unions merge exactly).
+    fn bin(&self, prims: &[u32], cb: &Aabb) -> Bins {
+        let extent = cb.max - cb.min;
+        let scale = Vec3::select(extent.cmpgt(Vec3::ZERO), BINS as f32 / extent, Vec3::ZERO);
+        let one = |chunk: &[u32]| {
+            let mut bins = Bins::default();
+            for &p in chunk {
+                let c =
+                    ((self.centroids[p as usize] - cb.min) * scale).as_uvec3().min(glam::UVec3::splat(BINS as u32 - 1));
+                for axis in 0..3 {
+                    let b = c[axis] as usize;
+                    bins.counts[axis][b] += 1;
+                    bins.boxes[axis][b] = bins.boxes[axis][b].union(self.bounds[p as usize]);
+                }
+            }
+            bins
+        };
+        if prims.len() > PARALLEL_THRESHOLD {
+            prims.par_chunks(PARALLEL_CHUNK).map(one).reduce(Bins::default, Bins::merge)
+        } else {
+            one(prims)
+        }
+    }
+
     fn build(&self, prims: &mut [u32], first: usize) -> Vec<Node> {
-        let bounds = prims.iter().fold(Aabb::EMPTY, |b, &p| b.union(self.bounds[p as usize]));
+        let (bounds, centroid_bounds) = self.measure(prims);
         let leaf = |prims: &[u32]| Node {
             min: bounds.min,
             max: bounds.max,
@@ -247,7 +293,7 @@ impl Builder<'_> {
         if prims.len() <= MAX_LEAF {
             return vec![leaf(prims)];
         }
-        let (axis, mid) = match self.split(prims, &bounds) {
+        let (axis, mid) = match self.split(prims, &bounds, &centroid_bounds) {
             Split::At(axis, mid) => (axis, mid),
             Split::Leaf => return vec![leaf(prims)],
             Split::Degenerate => return self.forced_leaves(prims, first, bounds),
@@ -295,8 +341,7 @@ impl Builder<'_> {
     }
 
     /// Chooses the split axis and partitions `prims`.
-    fn split(&self, prims: &mut [u32], bounds: &Aabb) -> Split {
-        let cb = prims.iter().fold(Aabb::EMPTY, |b, &p| b.including(self.centroids[p as usize]));
+    fn split(&self, prims: &mut [u32], bounds: &Aabb, cb: &Aabb) -> Split {
         let extent = cb.max - cb.min;
         if self.method == BvhBuild::Median {
             let axis = if extent.x >= extent.y && extent.x >= extent.z {
@@ -316,33 +361,26 @@ impl Builder<'_> {
             return Split::At(axis, mid);
         }
         let mut best: Option<(f32, usize, usize)> = None;
+        let bins = self.bin(prims, cb);
         for axis in 0..3 {
             if extent[axis] <= 0.0 {
                 continue;
             }
-            let scale = BINS as f32 / extent[axis];
-            let bin_of = |p: u32| (((self.centroids[p as usize][axis] - cb.min[axis]) * scale) as usize).min(BINS - 1);
-            let mut counts = [0usize; BINS];
-            let mut boxes = [Aabb::EMPTY; BINS];
-            for &p in prims.iter() {
-                let b = bin_of(p);
-                counts[b] += 1;
-                boxes[b] = boxes[b].union(self.bounds[p as usize]);
-            }
+            let (counts, boxes) = (&bins.counts[axis], &bins.boxes[axis]);
             // Sweep: areas and counts left of each of the BINS−1 planes, then right of them.
             let mut left_area = [0f32; BINS];
             let mut left_count = [0usize; BINS];
             let (mut acc, mut n) = (Aabb::EMPTY, 0);
             for i in 0..BINS - 1 {
                 acc = acc.union(boxes[i]);
-                n += counts[i];
+                n += counts[i] as usize;
                 left_area[i] = area(&acc);
                 left_count[i] = n;
             }
             let (mut acc, mut n) = (Aabb::EMPTY, 0);
             for i in (1..BINS).rev() {
                 acc = acc.union(boxes[i]);
-                n += counts[i];
+                n += counts[i] as usize;
                 let plane = i - 1;
                 let cost = left_area[plane] * left_count[plane] as f32 + area(&acc) * n as f32;
                 if left_count[plane] > 0 && n > 0 && best.is_none_or(|(c, _, _)| cost < c) {
@@ -361,6 +399,30 @@ impl Builder<'_> {
             |p: &u32| ((((self.centroids[*p as usize][axis] - cb.min[axis]) * scale) as usize).min(BINS - 1)) <= plane;
         let mid = partition(prims, goes_left);
         if mid > 0 && mid < prims.len() { Split::At(axis, mid) } else { Split::Degenerate }
+    }
+}
+
+#[derive(Clone, Copy)]
+struct Bins {
+    counts: [[u32; BINS]; 3],
+    boxes: [[Aabb; BINS]; 3],
+}
+
+impl Default for Bins {
+    fn default() -> Self {
+        Bins { counts: [[0; BINS]; 3], boxes: [[Aabb::EMPTY; BINS]; 3] }
+    }
+}
+
+impl Bins {
+    fn merge(mut self, other: Bins) -> Bins {
+        for axis in 0..3 {
+            for b in 0..BINS {
+                self.counts[axis][b] += other.counts[axis][b];
+                self.boxes[axis][b] = self.boxes[axis][b].union(other.boxes[axis][b]);
+            }
+        }
+        self
     }
 }
 
@@ -483,6 +545,23 @@ mod tests {
             }
             assert!(covered.iter().all(|&c| c == 1), "{n} primitives");
         }
+    }
+
+    #[test]
+    fn the_tree_does_not_depend_on_the_thread_count() {
+        // Large enough for the parallel binning and subtree builds to engage.
+        let b = boxes(100_000);
+        let build = |threads| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| Bvh::build(&b, BvhBuild::Sah))
+        };
+        let (one, two) = (build(1), build(2));
+        assert_eq!(one.nodes, two.nodes);
+        assert_eq!(one.order, two.order);
+        assert_eq!(one.wide, two.wide);
     }
 
     #[test]
