@@ -96,7 +96,6 @@ impl LightSet {
 
     /// A point or direction on light `index` as seen from `p`; the pdf excludes selection.
     pub fn sample_light(&self, index: usize, p: Vec3, u: Vec2) -> Option<LightSample> {
-        let pmf = 1.0;
         let sample = match self.lights[index] {
             Light::Triangle { p: v, normal, area, radiance, two_sided } => {
                 let b = square_to_triangle(u);
@@ -109,14 +108,16 @@ impl LightSet {
                 if distance == 0.0 || (!two_sided && cos_light <= 0.0) || cos_light == 0.0 {
                     return None;
                 }
-                LightSample { wi, distance, radiance, pdf: pmf * dist2 / (cos_light.abs() * area), delta: false }
+                LightSample { wi, distance, radiance, pdf: dist2 / (cos_light.abs() * area), delta: false }
             }
             Light::Sphere { center, radius, radiance } => {
+                // From inside the sphere there is no cone to sample: such points are lit by
+                // BSDF sampling alone (the emitter's pdf_emitter is 0 there too, so MIS agrees).
                 let (wi, pdf) = sample_sphere_cone(p, center, radius, u)?;
                 let ray = Ray { origin: p, dir: wi };
                 let distance =
                     intersect_sphere(&ray, center, radius, 0.0, f32::INFINITY).unwrap_or((center - p).length());
-                LightSample { wi, distance, radiance, pdf: pmf * pdf, delta: false }
+                LightSample { wi, distance, radiance, pdf, delta: false }
             }
             Light::Punctual(light) => {
                 let incident = light.incident(p)?;
@@ -124,13 +125,13 @@ impl LightSet {
                     wi: incident.wi,
                     distance: incident.distance,
                     radiance: incident.irradiance,
-                    pdf: pmf,
+                    pdf: 1.0,
                     delta: true,
                 }
             }
             Light::Environment { radiance } => {
                 let wi = square_to_uniform_sphere(u);
-                LightSample { wi, distance: f32::INFINITY, radiance, pdf: pmf * UNIFORM_SPHERE_PDF, delta: false }
+                LightSample { wi, distance: f32::INFINITY, radiance, pdf: UNIFORM_SPHERE_PDF, delta: false }
             }
         };
         sample.pdf.is_finite().then_some(sample)
