@@ -1,6 +1,7 @@
 //! The `output` pass: each requested camera film written to disk, one file per frame. A failed
 //! write is recorded (never a panic) and the frame goes on; the caller reads `OutputErrors`.
 
+use std::borrow::Cow;
 use std::path::PathBuf;
 
 use bevy_ecs::prelude::*;
@@ -94,10 +95,11 @@ fn write_outputs(
             let (camera, raster, traced) =
                 films.get(target.camera).map_err(|_| format!("{}: the camera entity is gone", target.pattern))?;
             let traced = || traced.ok_or_else(|| format!("{}: this camera has no traced film", path.display()));
+            // The raster film is written in place; traced films are resolved (mean, variance) first.
             let film = match target.source {
-                FilmSource::Raster => raster.0.clone(),
-                FilmSource::Traced => traced()?.mean(),
-                FilmSource::TracedVariance => traced()?.variance(),
+                FilmSource::Raster => Cow::Borrowed(&raster.0),
+                FilmSource::Traced => Cow::Owned(traced()?.mean()),
+                FilmSource::TracedVariance => Cow::Owned(traced()?.variance()),
             };
             write_image(&film, &path, camera.exposure, camera.tonemap).map_err(|e| e.to_string())?;
             if target.source == FilmSource::Traced {

@@ -47,7 +47,4 @@ pub fn render(engine: &mut Engine) -> Film {
     engine.frame(camera).expect("the camera has a film").clone()
 }
 
-/// Rec.709 luminance.
-pub fn luminance(c: glam::Vec3) -> f32 {
-    0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z
-}
+pub use candela_engine::image::luminance;

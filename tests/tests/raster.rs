@@ -48,7 +48,7 @@ fn a_fan_of_triangles_has_no_cracks() {
     let camera = e.cameras()[0];
     let clip_from_world = {
         let w = e.world();
-        w.get::<Camera>(camera).unwrap().clip_from_view() * w.get::<GlobalTransform>(camera).unwrap().matrix().inverse()
+        w.get::<Camera>(camera).unwrap().clip_from_world(w.get::<GlobalTransform>(camera).unwrap())
     };
     // Rim vertices projected to pixels; a pixel is inside when its four corners are.
     let rim: Vec<[f32; 2]> = v[1..]
@@ -103,9 +103,8 @@ fn interpolation_is_perspective_correct_on_a_receding_plane() {
     let camera = e.cameras()[0];
     let film = e.frame(camera).unwrap().clone();
     let w = e.world();
-    let world_from_clip = (w.get::<Camera>(camera).unwrap().clip_from_view()
-        * w.get::<GlobalTransform>(camera).unwrap().matrix().inverse())
-    .inverse();
+    let world_from_clip =
+        w.get::<Camera>(camera).unwrap().clip_from_world(w.get::<GlobalTransform>(camera).unwrap()).inverse();
     let eye = Vec3::new(0.0, 1.0, 0.0);
     let light = Vec3::new(0.5, 3.0, -6.0);
     let mut worst: f32 = 0.0;

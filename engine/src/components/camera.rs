@@ -82,6 +82,13 @@ impl Camera {
     }
 }
 
+impl Camera {
+    /// Clip-from-world for a camera placed at `global` (its view matrix is the inverse).
+    pub fn clip_from_world(&self, global: &crate::components::GlobalTransform) -> Mat4 {
+        self.clip_from_view() * global.matrix().inverse()
+    }
+}
+
 /// The camera's latest frame: linear radiance, written by the draw stage.
 #[derive(Component, Clone, Debug, Default)]
 pub struct CameraFilm(pub Film);

@@ -7,4 +7,4 @@ mod tonemap;
 
 pub use film::Film;
 pub use output::{ImageWriteError, write_exr, write_image, write_png};
-pub use tonemap::{display_rgb, srgb_encode};
+pub use tonemap::{display_rgb, luminance, srgb_encode};

@@ -12,6 +12,11 @@ pub fn display_rgb(radiance: Vec3, exposure: f32, tonemap: Tonemap) -> Vec3 {
     }
 }
 
+/// Rec.709 luminance of linear RGB.
+pub fn luminance(c: Vec3) -> f32 {
+    c.dot(Vec3::new(0.2126, 0.7152, 0.0722))
+}
+
 /// The sRGB transfer function (IEC 61966-2-1), linear [0, 1] → encoded [0, 1].
 pub fn srgb_encode(linear: f32) -> f32 {
     if linear <= 0.003_130_8 { 12.92 * linear } else { 1.055 * linear.powf(1.0 / 2.4) - 0.055 }

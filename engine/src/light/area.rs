@@ -15,6 +15,17 @@ pub struct EmissiveTriangle {
 }
 
 impl EmissiveTriangle {
+    /// The emitter for a world-space triangle of an emissive material; `None` if degenerate.
+    /// The front (emitting) side is the one its counter-clockwise winding faces.
+    pub fn new(vertices: [Vec3; 3], radiance: Vec3, two_sided: bool) -> Option<EmissiveTriangle> {
+        let normal = (vertices[1] - vertices[0]).cross(vertices[2] - vertices[0]).try_normalize()?;
+        Some(EmissiveTriangle { vertices, radiance, normal, two_sided })
+    }
+
+    pub fn area(&self) -> f32 {
+        0.5 * (self.vertices[1] - self.vertices[0]).cross(self.vertices[2] - self.vertices[0]).length()
+    }
+
     /// Whether a point can see the emitting side.
     pub fn faces(&self, p: Vec3) -> bool {
         self.two_sided || (p - self.vertices[0]).dot(self.normal) > 0.0

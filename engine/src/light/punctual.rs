@@ -1,5 +1,7 @@
 use glam::Vec3;
 
+use crate::components::{DirectionalLight, GlobalTransform, PointLight, SpotLight};
+
 /// A delta light in world space.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum PunctualLight {
@@ -25,6 +27,24 @@ pub struct Incident {
 }
 
 impl PunctualLight {
+    pub fn from_point(light: &PointLight, global: &GlobalTransform) -> PunctualLight {
+        PunctualLight::Point { position: global.translation(), intensity: light.intensity }
+    }
+
+    pub fn from_spot(light: &SpotLight, global: &GlobalTransform) -> PunctualLight {
+        PunctualLight::Spot {
+            position: global.translation(),
+            direction: global.forward(),
+            intensity: light.intensity,
+            cos_inner: light.inner_angle.cos(),
+            cos_outer: light.outer_angle.cos(),
+        }
+    }
+
+    pub fn from_directional(light: &DirectionalLight, global: &GlobalTransform) -> PunctualLight {
+        PunctualLight::Directional { direction: global.forward(), irradiance: light.irradiance }
+    }
+
     /// `None` where the light sends nothing (outside a spot cone, at the light's own position).
     pub fn incident(&self, p: Vec3) -> Option<Incident> {
         match *self {

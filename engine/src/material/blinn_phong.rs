@@ -16,6 +16,7 @@ use glam::{Vec2, Vec3};
 
 use super::BsdfSample;
 use super::microfacet::reflect;
+use crate::image::luminance;
 use crate::sampling::warp::{cosine_hemisphere_pdf, square_to_cosine_hemisphere};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -41,8 +42,7 @@ impl BlinnPhong {
 
     /// Probability of sampling the specular lobe: its share of the two albedos' luminance.
     fn specular_probability(&self) -> f32 {
-        let lum = |c: Vec3| c.dot(Vec3::new(0.2126, 0.7152, 0.0722));
-        let (s, d) = (lum(self.specular), lum(self.diffuse));
+        let (s, d) = (luminance(self.specular), luminance(self.diffuse));
         if s + d <= 0.0 { 0.0 } else { s / (s + d) }
     }
 

@@ -16,6 +16,7 @@ use glam::{Vec2, Vec3};
 use super::BsdfSample;
 use super::fresnel::fresnel_schlick;
 use super::microfacet::{Ggx, reflect};
+use crate::image::luminance;
 use crate::sampling::warp::{cosine_hemisphere_pdf, square_to_cosine_hemisphere};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -45,9 +46,8 @@ impl Pbr {
 
     /// Probability of sampling the specular lobe, by the lobes' rough energy at this wo.
     fn specular_probability(&self, wo: Vec3) -> f32 {
-        let lum = |c: Vec3| c.dot(Vec3::new(0.2126, 0.7152, 0.0722));
-        let s = lum(fresnel_schlick(wo.z, self.f0()));
-        let d = lum(self.diffuse_albedo());
+        let s = luminance(fresnel_schlick(wo.z, self.f0()));
+        let d = luminance(self.diffuse_albedo());
         if s + d <= 0.0 { 1.0 } else { (s / (s + d)).clamp(0.05, 1.0) }
     }
 

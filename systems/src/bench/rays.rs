@@ -21,7 +21,7 @@ use rayon::prelude::*;
 
 use super::bench_camera;
 use crate::trace::bvh::BvhBuild;
-use crate::trace::extract::{TraceMesh, TraceScene};
+use crate::trace::extract::{Hit, TraceMesh, TraceScene};
 use crate::trace::intersect::Ray;
 
 #[derive(Clone, Debug)]
@@ -74,37 +74,31 @@ fn run(config: &RaysBench, mesh: &candela_engine::mesh::Mesh) -> Result<RaysBenc
             Ray { origin: placement.translation, dir: (sx * right + sy * up + forward).normalize() }
         })
         .collect();
-    let timed = |f: &dyn Fn() -> Vec<Option<f32>>| {
-        let start = Instant::now();
-        let out = f();
-        (out, start.elapsed().as_secs_f64())
-    };
-    let (primary_hits, primary_s) =
-        timed(&|| primary.par_iter().map(|r| scene.intersect(r, f32::INFINITY).map(|h| h.t)).collect());
+    let (primary_hits, primary_s): (Vec<Option<Hit>>, f64) =
+        timed(|| primary.par_iter().map(|r| scene.intersect(r, f32::INFINITY)).collect());
 
     // Secondary rays from every primary hit (not timed).
     let light = bounds.center() + Vec3::new(-0.6, 1.0, 0.5).normalize() * diagonal;
     let mut incoherent = Vec::new();
     let mut shadow = Vec::new();
     for (i, (ray, hit)) in primary.iter().zip(&primary_hits).enumerate() {
-        let Some(t) = hit else { continue };
-        let full = scene.intersect(ray, f32::INFINITY).expect("hit above");
-        let si = scene.interaction(ray, &full);
+        let Some(hit) = hit else { continue };
+        let si = scene.interaction(ray, hit);
         let n = if si.ng.dot(ray.dir) > 0.0 { -si.ng } else { si.ng };
-        let origin = ray.origin + *t * ray.dir + n * (1e-5 * diagonal);
+        let origin = ray.origin + hit.t * ray.dir + n * (1e-5 * diagonal);
         let u = Vec2::new(unit_float(hash_key(0, i as u64, 0, 0)), unit_float(hash_key(0, i as u64, 0, 1)));
         incoherent.push(Ray { origin, dir: ShadingFrame::from_normal(n).to_world(square_to_cosine_hemisphere(u)) });
         let to_light = light - origin;
         let distance = to_light.length();
         shadow.push((Ray { origin, dir: to_light / distance }, distance * (1.0 - 1e-4)));
     }
-    let (incoherent_hits, incoherent_s) =
-        timed(&|| incoherent.par_iter().map(|r| scene.intersect(r, f32::INFINITY).map(|h| h.t)).collect());
-    let (shadow_hits, shadow_s) =
-        timed(&|| shadow.par_iter().map(|(r, t)| scene.occluded(r, *t).then_some(0.0)).collect());
+    let (incoherent_hits, incoherent_s): (Vec<bool>, f64) =
+        timed(|| incoherent.par_iter().map(|r| scene.intersect(r, f32::INFINITY).is_some()).collect());
+    let (shadow_hits, shadow_s): (Vec<bool>, f64) =
+        timed(|| shadow.par_iter().map(|(r, t)| scene.occluded(r, *t)).collect());
 
-    let pct =
-        |hits: &[Option<f32>]| 100.0 * hits.iter().filter(|h| h.is_some()).count() as f64 / hits.len().max(1) as f64;
+    let pct = |hits: &[bool]| 100.0 * hits.iter().filter(|&&h| h).count() as f64 / hits.len().max(1) as f64;
+    let primary_hit_flags: Vec<bool> = primary_hits.iter().map(Option::is_some).collect();
     let mrays = |n: usize, s: f64| n as f64 / s / 1e6;
     Ok(RaysBenchResult {
         mesh: super::display_name(&config.mesh),
@@ -114,8 +108,15 @@ fn run(config: &RaysBench, mesh: &candela_engine::mesh::Mesh) -> Result<RaysBenc
         primary_mrays: mrays(primary.len(), primary_s),
         incoherent_mrays: mrays(incoherent.len(), incoherent_s),
         shadow_mrays: mrays(shadow.len(), shadow_s),
-        primary_hit_pct: pct(&primary_hits),
+        primary_hit_pct: pct(&primary_hit_flags),
         incoherent_hit_pct: pct(&incoherent_hits),
         shadow_occluded_pct: pct(&shadow_hits),
     })
+}
+
+/// Runs `f` and returns its result with the seconds it took.
+fn timed<T>(f: impl FnOnce() -> T) -> (T, f64) {
+    let start = Instant::now();
+    let out = f();
+    (out, start.elapsed().as_secs_f64())
 }

@@ -33,7 +33,7 @@ pub fn cull_cameras(
     let timer = PassTimer::start();
     let (mut visible_total, mut culled_total) = (0, 0);
     for (camera, global, mut visible) in &mut cameras {
-        let frustum = Frustum::from_clip_from_world(&(camera.clip_from_view() * global.matrix().inverse()));
+        let frustum = Frustum::from_clip_from_world(&camera.clip_from_world(global));
         visible.entities.clear();
         visible.culled = 0;
         for (entity, aabb, always) in &meshes {

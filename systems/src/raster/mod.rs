@@ -51,7 +51,7 @@ pub fn view_for(camera: &Camera, global: &GlobalTransform) -> View {
         Projection::Orthographic { .. } => Eye::Direction(-global.forward()),
     };
     View {
-        clip_from_world: camera.clip_from_view() * global.matrix().inverse(),
+        clip_from_world: camera.clip_from_world(global),
         width: camera.width,
         height: camera.height,
         msaa: camera.msaa,
@@ -78,22 +78,10 @@ impl LightSources<'_, '_> {
     /// mesh (lights shine into the view from outside it, so this ignores culling), and the
     /// ambient term.
     pub fn collect(&self) -> Lighting {
-        let mut punctual = Vec::new();
-        punctual.extend(
-            self.points.iter().map(|(l, g)| PunctualLight::Point { position: g.translation(), intensity: l.intensity }),
-        );
-        punctual.extend(self.spots.iter().map(|(l, g)| PunctualLight::Spot {
-            position: g.translation(),
-            direction: g.forward(),
-            intensity: l.intensity,
-            cos_inner: l.inner_angle.cos(),
-            cos_outer: l.outer_angle.cos(),
-        }));
-        punctual.extend(
-            self.dirs
-                .iter()
-                .map(|(l, g)| PunctualLight::Directional { direction: g.forward(), irradiance: l.irradiance }),
-        );
+        let mut punctual: Vec<PunctualLight> =
+            self.points.iter().map(|(l, g)| PunctualLight::from_point(l, g)).collect();
+        punctual.extend(self.spots.iter().map(|(l, g)| PunctualLight::from_spot(l, g)));
+        punctual.extend(self.dirs.iter().map(|(l, g)| PunctualLight::from_directional(l, g)));
         let mut area = Vec::new();
         for (mesh, material, global) in &self.emitters {
             let material = self.materials.get(material.0);
@@ -102,18 +90,10 @@ impl LightSources<'_, '_> {
             }
             let mesh = self.meshes.get(mesh.0);
             let m = global.matrix();
-            for tri in mesh.triangles() {
+            area.extend(mesh.triangles().iter().filter_map(|tri| {
                 let vertices = tri.map(|i| m.transform_point3(mesh.positions()[i as usize]));
-                let Some(normal) = (vertices[1] - vertices[0]).cross(vertices[2] - vertices[0]).try_normalize() else {
-                    continue;
-                };
-                area.push(EmissiveTriangle {
-                    vertices,
-                    radiance: material.emission,
-                    normal,
-                    two_sided: material.two_sided,
-                });
-            }
+                EmissiveTriangle::new(vertices, material.emission, material.two_sided)
+            }));
         }
         // A constant environment lights an unoccluded surface like ambient light of the same
         // radiance: exact for the diffuse part of convex objects (the white furnace).

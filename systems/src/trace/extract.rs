@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use candela_engine::assets::Assets;
 use candela_engine::components::{DirectionalLight, GlobalTransform, Mesh3d, MeshMaterial, PointLight, SpotLight};
-use candela_engine::light::PunctualLight;
+use candela_engine::light::{EmissiveTriangle, PunctualLight};
 use candela_engine::material::Material;
 use candela_engine::math::Aabb;
 use candela_engine::mesh::{AnalyticSphere, Mesh};
@@ -182,37 +182,15 @@ impl TraceScene {
             }
             for prim in 0..inst.mesh.triangles.len() as u32 {
                 let p = inst.mesh.triangle(prim).map(|v| inst.world_from_object.transform_point3(v));
-                let cross = (p[1] - p[0]).cross(p[2] - p[0]);
-                let area = 0.5 * cross.length();
-                if area <= 0.0 {
-                    continue;
+                if let Some(emitter) = EmissiveTriangle::new(p, material.emission, material.two_sided) {
+                    emitters.insert((index as u32, prim), lights.len() as u32);
+                    lights.push(Light::Triangle { area: emitter.area(), emitter });
                 }
-                emitters.insert((index as u32, prim), lights.len() as u32);
-                lights.push(Light::Triangle {
-                    p,
-                    normal: cross.normalize(),
-                    area,
-                    radiance: material.emission,
-                    two_sided: material.two_sided,
-                });
             }
         }
-        for (l, g) in &inputs.points {
-            lights.push(Light::Punctual(PunctualLight::Point { position: g.translation(), intensity: l.intensity }));
-        }
-        for (l, g) in &inputs.spots {
-            lights.push(Light::Punctual(PunctualLight::Spot {
-                position: g.translation(),
-                direction: g.forward(),
-                intensity: l.intensity,
-                cos_inner: l.inner_angle.cos(),
-                cos_outer: l.outer_angle.cos(),
-            }));
-        }
-        for (l, g) in &inputs.dirs {
-            lights
-                .push(Light::Punctual(PunctualLight::Directional { direction: g.forward(), irradiance: l.irradiance }));
-        }
+        lights.extend(inputs.points.iter().map(|(l, g)| Light::Punctual(PunctualLight::from_point(l, g))));
+        lights.extend(inputs.spots.iter().map(|(l, g)| Light::Punctual(PunctualLight::from_spot(l, g))));
+        lights.extend(inputs.dirs.iter().map(|(l, g)| Light::Punctual(PunctualLight::from_directional(l, g))));
         if let Some(radiance) = inputs.environment {
             lights.push(Light::Environment { radiance });
         }

@@ -47,10 +47,11 @@ impl TraceFilm {
         }
         film
     }
+}
 
-    pub fn add(&mut self, index: usize, value: Vec3) {
-        let v = value.as_dvec3();
-        self.sum[index] += v;
-        self.sum_sq[index] += v * v;
-    }
+/// Adds one sample to a pixel's running sum and sum of squares.
+pub fn accumulate(sum: &mut DVec3, sum_sq: &mut DVec3, value: Vec3) {
+    let v = value.as_dvec3();
+    *sum += v;
+    *sum_sq += v * v;
 }

@@ -6,7 +6,8 @@
 use std::collections::HashMap;
 use std::f32::consts::PI;
 
-use candela_engine::light::PunctualLight;
+use candela_engine::image::luminance;
+use candela_engine::light::{EmissiveTriangle, PunctualLight};
 use candela_engine::math::{Aabb, ShadingFrame};
 use candela_engine::sampling::AliasTable;
 use candela_engine::sampling::warp::{UNIFORM_SPHERE_PDF, square_to_triangle, square_to_uniform_sphere};
@@ -16,10 +17,20 @@ use super::intersect::{Ray, intersect_sphere};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Light {
-    Triangle { p: [Vec3; 3], normal: Vec3, area: f32, radiance: Vec3, two_sided: bool },
-    Sphere { center: Vec3, radius: f32, radiance: Vec3 },
+    /// The shared emitter description (raster lights with the same one), with its area cached.
+    Triangle {
+        emitter: EmissiveTriangle,
+        area: f32,
+    },
+    Sphere {
+        center: Vec3,
+        radius: f32,
+        radiance: Vec3,
+    },
     Punctual(PunctualLight),
-    Environment { radiance: Vec3 },
+    Environment {
+        radiance: Vec3,
+    },
 }
 
 /// Light arriving at a reference point from one sampled light point or direction.
@@ -46,10 +57,6 @@ pub struct LightSet {
     environment: Option<u32>,
 }
 
-fn luminance(c: Vec3) -> f32 {
-    c.dot(Vec3::new(0.2126, 0.7152, 0.0722))
-}
-
 impl LightSet {
     pub fn new(lights: Vec<Light>, emitters: HashMap<(u32, u32), u32>, scene: Aabb) -> LightSet {
         let radius = if scene.is_empty() { 1.0 } else { 0.5 * scene.diagonal().max(1e-3) };
@@ -57,8 +64,8 @@ impl LightSet {
             .iter()
             .map(|l| {
                 (match *l {
-                    Light::Triangle { area, radiance, two_sided, .. } => {
-                        luminance(radiance) * area * PI * if two_sided { 2.0 } else { 1.0 }
+                    Light::Triangle { emitter, area } => {
+                        luminance(emitter.radiance) * area * PI * if emitter.two_sided { 2.0 } else { 1.0 }
                     }
                     Light::Sphere { radius, radiance, .. } => luminance(radiance) * 4.0 * PI * PI * radius * radius,
                     Light::Punctual(PunctualLight::Point { intensity, .. }) => 4.0 * PI * luminance(intensity),
@@ -97,7 +104,7 @@ impl LightSet {
     /// A point or direction on light `index` as seen from `p`; the pdf excludes selection.
     pub fn sample_light(&self, index: usize, p: Vec3, u: Vec2) -> Option<LightSample> {
         let sample = match self.lights[index] {
-            Light::Triangle { p: v, normal, area, radiance, two_sided } => {
+            Light::Triangle { emitter: EmissiveTriangle { vertices: v, normal, radiance, two_sided }, area } => {
                 let b = square_to_triangle(u);
                 let q = (1.0 - b.x - b.y) * v[0] + b.x * v[1] + b.y * v[2];
                 let d = q - p;
@@ -200,22 +207,13 @@ mod tests {
     #[test]
     fn area_and_sphere_light_sampling_pass_chi2() {
         let p = Vec3::new(0.1, -0.2, 0.05);
-        let tri = Light::Triangle {
-            p: [Vec3::new(-0.5, 1.0, -0.4), Vec3::new(0.6, 1.2, -0.3), Vec3::new(0.0, 0.9, 0.7)],
-            normal: Vec3::ZERO,
-            area: 0.0,
-            radiance: Vec3::ONE,
-            two_sided: true,
-        };
-        let Light::Triangle { p: v, .. } = tri else { unreachable!() };
-        let cross = (v[1] - v[0]).cross(v[2] - v[0]);
-        let tri = Light::Triangle {
-            p: v,
-            normal: cross.normalize(),
-            area: 0.5 * cross.length(),
-            radiance: Vec3::ONE,
-            two_sided: true,
-        };
+        let emitter = EmissiveTriangle::new(
+            [Vec3::new(-0.5, 1.0, -0.4), Vec3::new(0.6, 1.2, -0.3), Vec3::new(0.0, 0.9, 0.7)],
+            Vec3::ONE,
+            true,
+        )
+        .unwrap();
+        let tri = Light::Triangle { area: emitter.area(), emitter };
         let sphere = Light::Sphere { center: Vec3::new(0.3, 0.8, -1.5), radius: 0.4, radiance: Vec3::ONE };
         let tests = 2;
         let alpha = sidak(0.01, tests);
@@ -225,7 +223,7 @@ mod tests {
             let set = LightSet::new(vec![light], emitters, Aabb { min: Vec3::splat(-2.0), max: Vec3::splat(2.0) });
             let pdf = |w: Vec3| -> f32 {
                 match light {
-                    Light::Triangle { p: v, normal, .. } => {
+                    Light::Triangle { emitter: EmissiveTriangle { vertices: v, normal, .. }, .. } => {
                         let ray = Ray { origin: p, dir: w };
                         let shear = super::super::intersect::RayShear::new(w);
                         match super::super::intersect::intersect_triangle(&ray, &shear, v, f32::INFINITY) {

@@ -35,7 +35,7 @@ use rayon::prelude::*;
 use self::bvh::BvhBuild;
 use self::camera::TraceCamera;
 use self::extract::{BlasCache, SceneInputs, TraceScene};
-use self::film::TraceFilm;
+use self::film::{TraceFilm, accumulate};
 use self::integrators::{TraceOptions, radiance};
 use crate::RenderMode;
 
@@ -88,7 +88,7 @@ pub struct TraceControl {
 
 #[allow(clippy::too_many_arguments)] // A system's parameters are its dependency list.
 fn prepare_trace_scene(
-    drawables: Query<(&Mesh3d, &MeshMaterial, &GlobalTransform)>,
+    drawables: Query<(Entity, &Mesh3d, &MeshMaterial, &GlobalTransform)>,
     points: Query<(&PointLight, &GlobalTransform)>,
     spots: Query<(&SpotLight, &GlobalTransform)>,
     dirs: Query<(&DirectionalLight, &GlobalTransform)>,
@@ -102,7 +102,7 @@ fn prepare_trace_scene(
 ) {
     let timer = PassTimer::start();
     let mut inputs = SceneInputs {
-        drawables: drawables.iter().collect(),
+        drawables: Vec::new(),
         points: points.iter().collect(),
         spots: spots.iter().collect(),
         dirs: dirs.iter().collect(),
@@ -111,9 +111,9 @@ fn prepare_trace_scene(
         environment: environments.iter().map(|e| e.radiance).reduce(|a, b| a + b),
     };
     // Spawn order, so instance indices (and with them every random key) are stable.
-    inputs
-        .drawables
-        .sort_by_key(|(m, mat, g)| (m.0.index(), mat.0.index(), g.matrix().to_cols_array().map(f32::to_bits)));
+    let mut placed: Vec<_> = drawables.iter().collect();
+    placed.sort_by_key(|(entity, ..)| *entity);
+    inputs.drawables = placed.into_iter().map(|(_, m, mat, g)| (m, mat, g)).collect();
     let signature = signature(&inputs, prepared.bvh);
     if signature == prepared.signature && prepared.version > 0 {
         report.ran("prepare", timer.ms(), &[("rebuilt", 0)]);
@@ -215,13 +215,9 @@ fn trace_cameras(
 
 fn camera_signature(camera: &Camera, global: &GlobalTransform) -> u64 {
     let mut h = std::collections::hash_map::DefaultHasher::new();
-    (
-        camera.width,
-        camera.height,
-        format!("{:?}", camera.projection),
-        global.matrix().to_cols_array().map(f32::to_bits),
-    )
-        .hash(&mut h);
+    // What the primary rays depend on: resolution, the clip-from-world matrix (placement and
+    // projection together), exactly as bits.
+    (camera.width, camera.height, camera.clip_from_world(global).to_cols_array().map(f32::to_bits)).hash(&mut h);
     h.finish()
 }
 
@@ -242,29 +238,24 @@ pub fn trace_into(
             break;
         }
         let sample = film.spp;
-        let rows: Vec<Vec<glam::Vec3>> = backend.install(|| {
-            (0..h)
-                .into_par_iter()
-                .map(|y| {
-                    (0..w)
-                        .map(|x| {
-                            let pixel = (y * w + x) as u64;
-                            let mut sampler =
-                                PixelSampler::new(options.sampler, options.seed, pixel, sample, options.spp as u64);
-                            let jitter = sampler.next_2d();
-                            let film_pos =
-                                Vec2::new((x as f32 + jitter.x) / w as f32, (y as f32 + jitter.y) / h as f32);
-                            radiance(scene, camera.ray(film_pos), &mut sampler, options)
-                        })
-                        .collect()
-                })
-                .collect()
+        // Each row adds its samples straight into the film; no per-pass buffers.
+        let (sum, sum_sq) = (&mut film.sum, &mut film.sum_sq);
+        backend.install(|| {
+            sum.par_chunks_mut(w).zip(sum_sq.par_chunks_mut(w)).enumerate().for_each(|(y, (sum, sum_sq))| {
+                for x in 0..w {
+                    let pixel = (y * w + x) as u64;
+                    let mut sampler =
+                        PixelSampler::new(options.sampler, options.seed, pixel, sample, options.spp as u64);
+                    let jitter = sampler.next_2d();
+                    let film_pos = Vec2::new((x as f32 + jitter.x) / w as f32, (y as f32 + jitter.y) / h as f32);
+                    accumulate(
+                        &mut sum[x],
+                        &mut sum_sq[x],
+                        radiance(scene, camera.ray(film_pos), &mut sampler, options),
+                    );
+                }
+            })
         });
-        for (y, row) in rows.into_iter().enumerate() {
-            for (x, value) in row.into_iter().enumerate() {
-                film.add(y * w + x, value);
-            }
-        }
         film.spp += 1;
         *samples += (w * h) as u64;
         control.samples.fetch_add((w * h) as u64, Ordering::Relaxed);
