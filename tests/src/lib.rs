@@ -48,3 +48,17 @@ pub fn render(engine: &mut Engine) -> Film {
 }
 
 pub use candela_engine::image::luminance;
+
+/// One frame drawn by both the raster pass and the trace pass with `options`: (raster, traced,
+/// the frame's report).
+pub fn raster_and_traced(
+    engine: &mut Engine,
+    options: candela_systems::trace::integrators::TraceOptions,
+) -> (Film, Film, candela_engine::frame::FrameReport) {
+    engine.world_mut().insert_resource(candela_systems::RenderMode { raster: true, trace: Some(options) });
+    let report = engine.run_frame();
+    let camera = engine.cameras()[0];
+    let raster = engine.frame(camera).expect("raster film").clone();
+    let traced = engine.world().get::<candela_systems::trace::film::TraceFilm>(camera).expect("traced film").mean();
+    (raster, traced, report)
+}

@@ -32,19 +32,6 @@ fn a_static_scene_without_shadow_lights_skips_simulate_and_shadow_and_says_why()
 }
 
 #[test]
-fn a_light_asking_for_shadows_is_reported_not_ignored() {
-    let mut e = engine_from_ron(
-        r#"Scene(entities: [(name: "sun", transform: LookAt(eye: (0, 0, 0), target: (1, -1, 0)), light: Directional(irradiance: 1, shadows: true))])"#,
-    )
-    .unwrap();
-    let report = e.run_frame();
-    let shadow = report.pass("shadow").unwrap();
-    assert!(!shadow.ran);
-    assert!(shadow.reason.as_deref().unwrap().contains("1 light(s) with shadows: true"), "{shadow:?}");
-    assert_eq!(report.pass("raster").unwrap().reason.as_deref(), Some("the scene has no camera"));
-}
-
-#[test]
 fn an_animated_scene_moves_and_any_frame_is_reproducible() {
     let path = scene("spinning_hierarchy.ron");
     let mut a = engine(&path);

@@ -6,6 +6,7 @@ mod light;
 mod markers;
 mod mesh;
 mod reference;
+mod shadow;
 mod transform;
 mod visibility;
 
@@ -15,6 +16,7 @@ pub use light::{DirectionalLight, PointLight, SpotLight};
 pub use markers::{NoFrustumCulling, NotShadowCaster};
 pub use mesh::{Mesh3d, MeshMaterial, WorldAabb};
 pub use reference::{EnvironmentLight, Integrator, Reference};
+pub use shadow::{AreaLight, CascadeSettings, ShadowBias, ShadowFilter, ShadowSettings};
 pub use transform::{GlobalTransform, Transform, TransformError};
 pub use visibility::VisibleEntities;
 

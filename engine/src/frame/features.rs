@@ -3,7 +3,7 @@ use bevy_ecs::world::World;
 
 use crate::assets::Assets;
 use crate::components::{
-    Camera, DirectionalLight, EnvironmentLight, Mesh3d, MeshMaterial, PointLight, Reference, Spin, SpotLight, Transform,
+    AreaLight, Camera, DirectionalLight, EnvironmentLight, Mesh3d, MeshMaterial, PointLight, Reference, Spin, SpotLight, Transform,
 };
 use crate::material::Material;
 use crate::scene::SceneSettings;
@@ -19,7 +19,7 @@ pub struct SceneFeatures {
     pub point_lights: usize,
     pub spot_lights: usize,
     pub directional_lights: usize,
-    /// Lights with `shadows: true`.
+    /// Lights (area lights included) with `shadows: true`.
     pub shadow_casting_lights: usize,
     /// Mesh entities with an emissive material (area lights).
     pub emissive_meshes: usize,
@@ -40,6 +40,7 @@ impl SceneFeatures {
         let points: Vec<bool> = world.query::<&PointLight>().iter(world).map(|l| l.shadows).collect();
         let spots: Vec<bool> = world.query::<&SpotLight>().iter(world).map(|l| l.shadows).collect();
         let dirs: Vec<bool> = world.query::<&DirectionalLight>().iter(world).map(|l| l.shadows).collect();
+        let areas: Vec<bool> = world.query::<&AreaLight>().iter(world).map(|l| l.shadows).collect();
         let animated = world.query::<&Spin>().iter(world).count();
         let environment_lights = world.query::<&EnvironmentLight>().iter(world).count();
         let references = world.query::<&Reference>().iter(world).count();
@@ -59,7 +60,7 @@ impl SceneFeatures {
             point_lights: points.len(),
             spot_lights: spots.len(),
             directional_lights: dirs.len(),
-            shadow_casting_lights: points.iter().chain(&spots).chain(&dirs).filter(|&&s| s).count(),
+            shadow_casting_lights: points.iter().chain(&spots).chain(&dirs).chain(&areas).filter(|&&s| s).count(),
             emissive_meshes,
             animated,
             ambient,

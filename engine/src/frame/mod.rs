@@ -13,7 +13,7 @@ use bevy_ecs::schedule::SystemSet;
 pub use engine::{Engine, Plugin};
 pub use features::SceneFeatures;
 pub use plan::{FramePlan, PassDecision, PassInfo};
-pub use report::{FrameReport, PassRecord, PassTimer};
+pub use report::{FrameReport, PassRecord, PassTimer, SkippedPart};
 
 /// The stages of a frame. Each doc says what holds after the stage.
 #[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]

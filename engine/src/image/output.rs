@@ -2,7 +2,7 @@ use std::path::{Path, PathBuf};
 
 use crate::components::Tonemap;
 
-use super::{Film, display_rgb, srgb_encode};
+use super::Film;
 
 #[derive(Debug, thiserror::Error)]
 pub enum ImageWriteError {
@@ -30,12 +30,7 @@ pub fn write_exr(film: &Film, path: &Path) -> Result<(), ImageWriteError> {
 
 /// Exposure → tonemap → sRGB, 8 bits per channel.
 pub fn write_png(film: &Film, path: &Path, exposure: f32, tonemap: Tonemap) -> Result<(), ImageWriteError> {
-    let data: Vec<u8> = film
-        .pixels()
-        .iter()
-        .flat_map(|&p| display_rgb(p, exposure, tonemap).to_array())
-        .map(|c| (srgb_encode(c) * 255.0 + 0.5) as u8)
-        .collect();
+    let data = super::display_srgb8(film, exposure, tonemap);
     let image = ::image::RgbImage::from_raw(film.width(), film.height(), data).expect("buffer matches size");
     save(::image::DynamicImage::ImageRgb8(image), path)
 }

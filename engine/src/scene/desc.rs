@@ -183,6 +183,9 @@ pub enum LightDesc {
         intensity: Rgb,
         #[serde(default)]
         shadows: bool,
+        /// Shadow-map settings (only with `shadows: true`). Default: see `ShadowDesc`.
+        #[serde(default)]
+        shadow: Option<ShadowDesc>,
     },
     /// Radiant intensity on the axis (local −Z); cone half-angles in degrees, inner ≤ outer < 90.
     Spot {
@@ -191,15 +194,77 @@ pub enum LightDesc {
         outer_angle: f32,
         #[serde(default)]
         shadows: bool,
+        #[serde(default)]
+        shadow: Option<ShadowDesc>,
     },
     /// Irradiance, W·m⁻², shining along local −Z.
     Directional {
         irradiance: Rgb,
         #[serde(default)]
         shadows: bool,
+        #[serde(default)]
+        shadow: Option<ShadowDesc>,
     },
     /// Constant radiance from every direction (W·sr⁻¹·m⁻²); the transform is ignored.
     Environment { radiance: Rgb },
+    /// The entity's emissive mesh as an area light with raster shadows (from a cube map at its
+    /// centroid, filtered with PCSS of the light's size by default).
+    Area {
+        #[serde(default)]
+        shadows: bool,
+        #[serde(default)]
+        shadow: Option<ShadowDesc>,
+    },
+}
+
+/// Shadow-map settings; every field has a default (`components::ShadowSettings`).
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields, default, rename = "Shadow")]
+pub struct ShadowDesc {
+    /// Texels per side of each map (cube face, cascade): 256…8192. Default 1024.
+    pub resolution: Option<u32>,
+    /// Default `Pcf(taps: 16, radius: 1.5)`; area lights `Pcss()`.
+    pub filter: Option<ShadowFilterDesc>,
+    pub bias: Option<ShadowBiasDesc>,
+    /// Directional lights: 1…4 cascades. Default 4.
+    pub cascades: Option<u32>,
+    /// Directional lights: practical split scheme λ in [0, 1]. Default 0.75.
+    pub split_lambda: Option<f32>,
+    /// Directional lights: metres from the camera that shadows reach. Default: to the farthest
+    /// mesh.
+    pub max_distance: Option<f32>,
+    /// Directional lights: fraction of a cascade blended into the next, [0, 0.5]. Default 0.1.
+    pub blend: Option<f32>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, rename = "Filter")]
+pub enum ShadowFilterDesc {
+    Hard,
+    /// `taps` 1…64 (default 16), `radius` in texels (default 1.5).
+    Pcf {
+        #[serde(default)]
+        taps: Option<u32>,
+        #[serde(default)]
+        radius: Option<f32>,
+    },
+    /// `light_size`: diameter in metres (degrees for directional lights); required except on
+    /// area lights. `taps` per step, 1…64 (default 16).
+    Pcss {
+        #[serde(default)]
+        light_size: Option<f32>,
+        #[serde(default)]
+        taps: Option<u32>,
+    },
+}
+
+/// In texels at the receiver; defaults `constant: 0.02, slope: 0.1, normal: 0`.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields, default, rename = "Bias")]
+pub struct ShadowBiasDesc {
+    pub constant: Option<f32>,
+    pub slope: Option<f32>,
+    pub normal: Option<f32>,
 }
 
 #[derive(Debug, Clone, Deserialize)]

@@ -96,7 +96,13 @@ pub fn spawn(world: &mut World, scene: &ValidScene) -> Result<Vec<Entity>, Scene
             Some(ValidLight::Environment(l)) => {
                 entity.insert(l);
             }
+            Some(ValidLight::Area(l)) => {
+                entity.insert(l);
+            }
             None => {}
+        }
+        if let Some(shadow) = e.shadow {
+            entity.insert(shadow);
         }
         if let Some(source) = &e.mesh {
             entity.insert(Mesh3d(mesh_handles[source]));

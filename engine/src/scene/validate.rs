@@ -10,7 +10,8 @@ use glam::{EulerRot, Mat4, Quat, Vec3, Vec4};
 use super::SceneError;
 use super::desc::*;
 use crate::components::{
-    Camera, DirectionalLight, EnvironmentLight, Fov, PointLight, Projection, Reference, Spin, SpotLight, Transform,
+    AreaLight, CascadeSettings, Camera, DirectionalLight, EnvironmentLight, Fov, PointLight, Projection, Reference,
+    ShadowBias, ShadowFilter, ShadowSettings, Spin, SpotLight, Transform,
 };
 use crate::material::microfacet::Ggx;
 use crate::material::{BlinnPhong, Conductor, Dielectric, Diffuse, Material, Pbr, ShadingFrequency, Surface};
@@ -40,6 +41,8 @@ pub struct ValidEntity {
     pub camera: Option<Camera>,
     pub reference: Option<Reference>,
     pub light: Option<ValidLight>,
+    /// Shadow-map settings of a light with shadows on.
+    pub shadow: Option<ShadowSettings>,
     pub mesh: Option<MeshSource>,
     /// Index into `ValidScene::materials`.
     pub material: Option<usize>,
@@ -54,6 +57,7 @@ pub enum ValidLight {
     Spot(SpotLight),
     Directional(DirectionalLight),
     Environment(EnvironmentLight),
+    Area(AreaLight),
 }
 
 /// Where a mesh comes from; equal sources share one asset.
@@ -168,13 +172,26 @@ pub fn validate(path: &Path, desc: &SceneDesc) -> Result<ValidScene, SceneError>
             (None, None) => None,
         };
         let transform = transform(&at, &e.transform)?;
+        let (light, shadow) = match &e.light {
+            Some(l) => {
+                let (light, shadow) = light(&at, l)?;
+                if matches!(light, ValidLight::Area(_))
+                    && !material.is_some_and(|m| materials[m].1.is_emissive())
+                {
+                    return Err(at.err("light", "an Area light needs a mesh with an emissive material"));
+                }
+                (Some(light), shadow)
+            }
+            None => (None, None),
+        };
         entities.push(ValidEntity {
             name: e.name.clone(),
             parent,
             transform,
             camera: e.camera.as_ref().map(|c| camera(&at, c)).transpose()?,
             reference: e.camera.as_ref().and_then(|c| c.reference.as_ref()).map(|r| reference(&at, r)).transpose()?,
-            light: e.light.as_ref().map(|l| light(&at, l)).transpose()?,
+            light,
+            shadow,
             mesh: e.mesh.as_ref().map(|m| mesh(&at, m, scene_dir)).transpose()?,
             material,
             spin: e.spin.as_ref().map(|s| spin(&at, s, transform.rotation)).transpose()?,
@@ -318,12 +335,13 @@ fn near_far(at: &At, near: f32, far: f32) -> Result<(f32, f32), SceneError> {
     Ok((near, far))
 }
 
-fn light(at: &At, l: &LightDesc) -> Result<ValidLight, SceneError> {
-    Ok(match *l {
-        LightDesc::Point { intensity, shadows } => {
-            ValidLight::Point(PointLight { intensity: at.non_negative_rgb("light.intensity", intensity)?, shadows })
-        }
-        LightDesc::Spot { intensity, inner_angle, outer_angle, shadows } => {
+fn light(at: &At, l: &LightDesc) -> Result<(ValidLight, Option<ShadowSettings>), SceneError> {
+    Ok(match l {
+        &LightDesc::Point { intensity, shadows, ref shadow } => (
+            ValidLight::Point(PointLight { intensity: at.non_negative_rgb("light.intensity", intensity)?, shadows }),
+            shadow_settings(at, shadows, shadow.as_ref(), LightKind::Positional)?,
+        ),
+        &LightDesc::Spot { intensity, inner_angle, outer_angle, shadows, ref shadow } => {
             let inner = at.finite("light.inner_angle", inner_angle)?;
             let outer = at.finite("light.outer_angle", outer_angle)?;
             if !(0.0..90.0).contains(&outer) || outer <= 0.0 {
@@ -334,21 +352,124 @@ fn light(at: &At, l: &LightDesc) -> Result<ValidLight, SceneError> {
                     at.err("light.inner_angle", format!("must be inside [0°, outer_angle = {outer}°], got {inner}°"))
                 );
             }
-            ValidLight::Spot(SpotLight {
+            let light = ValidLight::Spot(SpotLight {
                 intensity: at.non_negative_rgb("light.intensity", intensity)?,
                 inner_angle: inner.to_radians(),
                 outer_angle: outer.to_radians(),
                 shadows,
-            })
+            });
+            (light, shadow_settings(at, shadows, shadow.as_ref(), LightKind::Positional)?)
         }
-        LightDesc::Environment { radiance } => {
-            ValidLight::Environment(EnvironmentLight { radiance: at.non_negative_rgb("light.radiance", radiance)? })
+        &LightDesc::Environment { radiance } => (
+            ValidLight::Environment(EnvironmentLight { radiance: at.non_negative_rgb("light.radiance", radiance)? }),
+            None,
+        ),
+        &LightDesc::Directional { irradiance, shadows, ref shadow } => (
+            ValidLight::Directional(DirectionalLight {
+                irradiance: at.non_negative_rgb("light.irradiance", irradiance)?,
+                shadows,
+            }),
+            shadow_settings(at, shadows, shadow.as_ref(), LightKind::Directional)?,
+        ),
+        &LightDesc::Area { shadows, ref shadow } => {
+            (ValidLight::Area(AreaLight { shadows }), shadow_settings(at, shadows, shadow.as_ref(), LightKind::Area)?)
         }
-        LightDesc::Directional { irradiance, shadows } => ValidLight::Directional(DirectionalLight {
-            irradiance: at.non_negative_rgb("light.irradiance", irradiance)?,
-            shadows,
-        }),
     })
+}
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum LightKind {
+    Positional,
+    Directional,
+    Area,
+}
+
+/// Defaults filled in and ranges checked; `None` when the light has no shadows.
+fn shadow_settings(
+    at: &At,
+    shadows: bool,
+    desc: Option<&ShadowDesc>,
+    kind: LightKind,
+) -> Result<Option<ShadowSettings>, SceneError> {
+    if !shadows {
+        return match desc {
+            Some(_) => Err(at.err("light.shadow", "is given but `shadows` is false; add `shadows: true`")),
+            None => Ok(None),
+        };
+    }
+    let default_desc = ShadowDesc::default();
+    let d = desc.unwrap_or(&default_desc);
+    let mut s = ShadowSettings::default();
+    if kind == LightKind::Area {
+        s.filter = ShadowFilter::Pcss { light_size: None, taps: 16 };
+    }
+    if let Some(r) = d.resolution {
+        if !(256..=8192).contains(&r) {
+            return Err(at.err("light.shadow.resolution", format!("must be in 256…8192, got {r}")));
+        }
+        s.resolution = r;
+    }
+    let taps = |field: &str, t: Option<u32>| match t {
+        None => Ok(16),
+        Some(t @ 1..=64) => Ok(t),
+        Some(t) => Err(at.err(field, format!("must be in 1…64, got {t}"))),
+    };
+    match &d.filter {
+        None => {}
+        Some(ShadowFilterDesc::Hard) => s.filter = ShadowFilter::Hard,
+        Some(ShadowFilterDesc::Pcf { taps: t, radius }) => {
+            let radius = radius.map(|r| at.positive("light.shadow.filter.radius", r)).transpose()?.unwrap_or(1.5);
+            s.filter = ShadowFilter::Pcf { taps: taps("light.shadow.filter.taps", *t)?, radius };
+        }
+        Some(ShadowFilterDesc::Pcss { light_size, taps: t }) => {
+            let light_size = light_size.map(|l| at.positive("light.shadow.filter.light_size", l)).transpose()?;
+            if light_size.is_none() && kind != LightKind::Area {
+                return Err(at.err(
+                    "light.shadow.filter.light_size",
+                    "is required for Pcss on point, spot and directional lights (diameter in metres; degrees for directional)",
+                ));
+            }
+            s.filter = ShadowFilter::Pcss { light_size, taps: taps("light.shadow.filter.taps", *t)? };
+        }
+    }
+    if let Some(b) = &d.bias {
+        let non_negative = |field: &str, v: Option<f32>, default: f32| -> Result<f32, SceneError> {
+            match v {
+                None => Ok(default),
+                Some(v) if at.finite(field, v)? >= 0.0 => Ok(v),
+                Some(v) => Err(at.err(field, format!("must not be negative, got {v}"))),
+            }
+        };
+        let defaults = ShadowBias::default();
+        s.bias = ShadowBias {
+            constant: non_negative("light.shadow.bias.constant", b.constant, defaults.constant)?,
+            slope: non_negative("light.shadow.bias.slope", b.slope, defaults.slope)?,
+            normal: non_negative("light.shadow.bias.normal", b.normal, defaults.normal)?,
+        };
+    }
+    let cascade_fields = [d.cascades.is_some(), d.split_lambda.is_some(), d.max_distance.is_some(), d.blend.is_some()];
+    if kind != LightKind::Directional && cascade_fields.iter().any(|&f| f) {
+        return Err(at.err("light.shadow", "cascades, split_lambda, max_distance and blend apply to directional lights only"));
+    }
+    let mut c = CascadeSettings::default();
+    if let Some(n) = d.cascades {
+        if !(1..=4).contains(&n) {
+            return Err(at.err("light.shadow.cascades", format!("must be in 1…4, got {n}")));
+        }
+        c.count = n;
+    }
+    if let Some(l) = d.split_lambda {
+        c.split_lambda = at.unit("light.shadow.split_lambda", l)?;
+    }
+    c.max_distance = d.max_distance.map(|m| at.positive("light.shadow.max_distance", m)).transpose()?;
+    if let Some(b) = d.blend {
+        if !(0.0..=0.5).contains(&at.finite("light.shadow.blend", b)?) {
+            return Err(at.err("light.shadow.blend", format!("must be in [0, 0.5], got {b}")));
+        }
+        c.blend = b;
+    }
+    s.cascades = c;
+    Ok(Some(s))
 }
 
 fn mesh(at: &At, m: &MeshDesc, scene_dir: &Path) -> Result<MeshSource, SceneError> {

@@ -78,18 +78,19 @@ pub fn clip_triangle<V: ClipVertex>(tri: [V; 3], crossed: u8, out: &mut [V; MAX_
     count
 }
 
+/// A bare clip-space position (depth-only rendering: shadow maps).
+impl ClipVertex for Vec4 {
+    fn clip(&self) -> Vec4 {
+        *self
+    }
+    fn lerp(&self, other: &Self, t: f32) -> Self {
+        *self + (*other - *self) * t
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    impl ClipVertex for Vec4 {
-        fn clip(&self) -> Vec4 {
-            *self
-        }
-        fn lerp(&self, other: &Self, t: f32) -> Self {
-            *self + (*other - *self) * t
-        }
-    }
 
     #[test]
     fn vertex_behind_the_camera_is_clipped_to_the_near_plane() {

@@ -15,14 +15,15 @@ use candela_engine::components::{
     Camera, CameraFilm, DirectionalLight, EnvironmentLight, GlobalTransform, Mesh3d, MeshMaterial, PointLight,
     Projection, SpotLight, VisibleEntities,
 };
-use candela_engine::frame::{FrameReport, FrameSet, PassInfo, PassTimer, SceneFeatures};
+use candela_engine::frame::{FramePlan, FrameReport, FrameSet, PassInfo, PassTimer, SceneFeatures};
 use candela_engine::light::{EmissiveTriangle, PunctualLight};
 use candela_engine::material::Material;
 use candela_engine::mesh::Mesh;
 use candela_engine::scene::SceneSettings;
 use candela_engine::{Engine, Plugin};
 
-use self::cpu::shade::{Eye, Lighting};
+use self::cpu::shade::{AreaEmitter, Eye, Lighting};
+use crate::shadow::ShadowMaps;
 use self::cpu::{Draw, RasterStats, View, rasterize};
 
 #[derive(Debug, Clone, Copy, Default)]
@@ -63,47 +64,66 @@ pub fn view_for(camera: &Camera, global: &GlobalTransform) -> View {
 #[derive(bevy_ecs::system::SystemParam)]
 #[allow(missing_debug_implementations)] // Queries and resources have no useful Debug.
 pub struct LightSources<'w, 's> {
-    points: Query<'w, 's, (&'static PointLight, &'static GlobalTransform)>,
-    spots: Query<'w, 's, (&'static SpotLight, &'static GlobalTransform)>,
-    dirs: Query<'w, 's, (&'static DirectionalLight, &'static GlobalTransform)>,
-    emitters: Query<'w, 's, (&'static Mesh3d, &'static MeshMaterial, &'static GlobalTransform)>,
+    points: Query<'w, 's, (Entity, &'static PointLight, &'static GlobalTransform)>,
+    spots: Query<'w, 's, (Entity, &'static SpotLight, &'static GlobalTransform)>,
+    dirs: Query<'w, 's, (Entity, &'static DirectionalLight, &'static GlobalTransform)>,
+    emitters: Query<'w, 's, (Entity, &'static Mesh3d, &'static MeshMaterial, &'static GlobalTransform)>,
     environments: Query<'w, 's, &'static EnvironmentLight>,
     meshes: Res<'w, Assets<Mesh>>,
     materials: Res<'w, Assets<Material>>,
     settings: Res<'w, SceneSettings>,
+    shadows: Res<'w, ShadowMaps>,
+    plan: Res<'w, FramePlan>,
 }
 
 impl LightSources<'_, '_> {
-    /// The frame's lights in world space: punctual lights, every triangle of every emissive
-    /// mesh (lights shine into the view from outside it, so this ignores culling), and the
-    /// ambient term.
-    pub fn collect(&self) -> Lighting {
-        let mut punctual: Vec<PunctualLight> =
-            self.points.iter().map(|(l, g)| PunctualLight::from_point(l, g)).collect();
-        punctual.extend(self.spots.iter().map(|(l, g)| PunctualLight::from_spot(l, g)));
-        punctual.extend(self.dirs.iter().map(|(l, g)| PunctualLight::from_directional(l, g)));
+    /// The lights of `camera`'s view in world space: punctual lights, every triangle of every
+    /// emissive mesh (lights shine into the view from outside it, so this ignores culling), the
+    /// ambient term, and the shadow maps of this frame (cascades are per camera).
+    pub fn collect(&self, camera: Entity) -> Lighting {
+        let shadow_pass_ran = self.plan.runs("shadow");
+        let shadow = |light: Entity| if shadow_pass_ran { self.shadows.get(light, camera) } else { None };
+        let mut punctual = Vec::new();
+        let mut punctual_shadows = Vec::new();
+        for (e, l, g) in &self.points {
+            punctual.push(PunctualLight::from_point(l, g));
+            punctual_shadows.push(shadow(e));
+        }
+        for (e, l, g) in &self.spots {
+            punctual.push(PunctualLight::from_spot(l, g));
+            punctual_shadows.push(shadow(e));
+        }
+        for (e, l, g) in &self.dirs {
+            punctual.push(PunctualLight::from_directional(l, g));
+            punctual_shadows.push(shadow(e));
+        }
         let mut area = Vec::new();
-        for (mesh, material, global) in &self.emitters {
+        for (entity, mesh, material, global) in &self.emitters {
             let material = self.materials.get(material.0);
             if !material.is_emissive() {
                 continue;
             }
             let mesh = self.meshes.get(mesh.0);
             let m = global.matrix();
-            area.extend(mesh.triangles().iter().filter_map(|tri| {
-                let vertices = tri.map(|i| m.transform_point3(mesh.positions()[i as usize]));
-                EmissiveTriangle::new(vertices, material.emission, material.two_sided)
-            }));
+            let triangles = mesh
+                .triangles()
+                .iter()
+                .filter_map(|tri| {
+                    let vertices = tri.map(|i| m.transform_point3(mesh.positions()[i as usize]));
+                    EmissiveTriangle::new(vertices, material.emission, material.two_sided)
+                })
+                .collect();
+            area.push(AreaEmitter { triangles, shadow: shadow(entity) });
         }
         // A constant environment lights an unoccluded surface like ambient light of the same
         // radiance: exact for the diffuse part of convex objects (the white furnace).
         let environment: glam::Vec3 = self.environments.iter().map(|e| e.radiance).sum();
-        Lighting { punctual, area, ambient: self.settings.ambient + environment }
+        Lighting { punctual, punctual_shadows, area, ambient: self.settings.ambient + environment }
     }
 }
 
 fn draw_raster_frames(
-    mut cameras: Query<(&Camera, &GlobalTransform, &VisibleEntities, &mut CameraFilm)>,
+    mut cameras: Query<(Entity, &Camera, &GlobalTransform, &VisibleEntities, &mut CameraFilm)>,
     drawables: Query<(&Mesh3d, &MeshMaterial, &GlobalTransform)>,
     lights: LightSources,
     meshes: Res<Assets<Mesh>>,
@@ -112,11 +132,16 @@ fn draw_raster_frames(
     mut report: ResMut<FrameReport>,
 ) {
     let timer = PassTimer::start();
-    let lighting = lights.collect();
     let table: Vec<Material> = materials.iter().map(|(_, m)| *m).collect();
     let mut total = RasterStats::default();
     let mut views = 0;
-    for (camera, global, visible, mut film) in &mut cameras {
+    let (mut area_triangles, mut punctual_lights, mut shadowed_lights) = (0, 0, 0);
+    for (entity, camera, global, visible, mut film) in &mut cameras {
+        let lighting = lights.collect(entity);
+        area_triangles = lighting.area.iter().map(|a| a.triangles.len() as u64).sum();
+        punctual_lights = lighting.punctual.len() as u64;
+        shadowed_lights = lighting.punctual_shadows.iter().flatten().count() as u64
+            + lighting.area.iter().filter(|a| a.shadow.is_some()).count() as u64;
         let draws: Vec<Draw> = visible
             .entities
             .iter()
@@ -149,8 +174,9 @@ fn draw_raster_frames(
             ("triangles_backface_culled", total.triangles_backface_culled),
             ("fragments", total.fragments),
             ("samples", total.samples),
-            ("area_light_triangles", lighting.area.len() as u64),
-            ("punctual_lights", lighting.punctual.len() as u64),
+            ("area_light_triangles", area_triangles),
+            ("punctual_lights", punctual_lights),
+            ("shadowed_lights", shadowed_lights),
         ],
     );
 }

@@ -1,23 +1,270 @@
-//! The `shadow` pass's place in the plan. Shadow maps are not built yet (issue #4); until then
-//! the plan says, per scene, why the pass does not run, and lights with `shadows: true` are drawn
-//! unshadowed — reported, not hidden.
+//! The `shadow` pass: a depth map per shadow-casting light that sees a caster — a perspective
+//! map for spot lights, a cube map (six faces) for point lights and area lights, and cascades
+//! fitted to every camera for directional lights — filtered at lookup by `filter`.
+//!
+//! `view` is a map's geometry, `fit` fits views to lights and cameras, `cpu` renders the
+//! depth, `filter` answers "how lit is this point". Casters are culled per map against its
+//! frustum with the cull pass's math (`Frustum`); a light whose maps see no caster at all is
+//! skipped, and the report says which and why.
 
-use bevy_ecs::world::World;
-use candela_engine::frame::{FrameSet, PassInfo, SceneFeatures};
+pub mod cpu;
+pub mod filter;
+pub mod fit;
+pub mod view;
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use bevy_ecs::prelude::*;
+use candela_engine::assets::Assets;
+use candela_engine::backend::CpuBackend;
+use candela_engine::components::{
+    AreaLight, Camera, DirectionalLight, GlobalTransform, Mesh3d, Name, NotShadowCaster, PointLight, ShadowFilter,
+    ShadowSettings, SpotLight, WorldAabb,
+};
+use candela_engine::frame::{FrameReport, FrameSet, PassInfo, PassTimer, SceneFeatures};
+use candela_engine::math::{Aabb, Frustum};
+use candela_engine::mesh::Mesh;
 use candela_engine::{Engine, Plugin};
+use glam::{Mat4, Vec3};
+
+pub use self::cpu::{Caster, DepthMap, render_depth};
+pub use self::filter::{LightShadow, MapLayout};
+use self::fit::{CameraFrustum, cascade_splits, cascade_view, cube_views, shadow_distance, spot_view};
+use self::view::ShadowView;
 
 #[derive(Debug, Clone, Copy, Default)]
 pub struct ShadowPlugin;
 
 impl Plugin for ShadowPlugin {
     fn build(&self, engine: &mut Engine) {
-        engine.declare_pass(PassInfo { name: "shadow", stage: FrameSet::Shadow, needed: shadow_decision });
+        engine.world_mut().init_resource::<ShadowMaps>();
+        engine.add_pass(
+            PassInfo { name: "shadow", stage: FrameSet::Shadow, needed: shadow_needed },
+            render_shadow_maps,
+        );
     }
 }
 
-fn shadow_decision(world: &World) -> Result<(), String> {
-    match world.resource::<SceneFeatures>().shadow_casting_lights {
-        0 => Err("no light casts shadows".into()),
-        n => Err(format!("shadow maps are not implemented yet: {n} light(s) with shadows: true are drawn unshadowed")),
+fn shadow_needed(world: &World) -> Result<(), String> {
+    let features = world.resource::<SceneFeatures>();
+    if features.shadow_casting_lights == 0 {
+        Err("no light casts shadows".into())
+    } else if features.cameras == 0 {
+        Err("the scene has no camera".into())
+    } else if world.get_resource::<crate::RenderMode>().is_some_and(|m| !m.raster) {
+        Err("--mode trace: nothing is rasterized".into())
+    } else {
+        Ok(())
     }
+}
+
+/// This frame's shadow maps. Spot, point and area lights have one set for every camera;
+/// directional lights one per camera (cascades follow the view).
+#[derive(Resource, Debug, Default)]
+pub struct ShadowMaps {
+    pub lights: HashMap<Entity, Arc<LightShadow>>,
+    pub cascades: HashMap<(Entity, Entity), Arc<LightShadow>>,
+}
+
+impl ShadowMaps {
+    /// The maps of `light` as `camera` uses them.
+    pub fn get(&self, light: Entity, camera: Entity) -> Option<Arc<LightShadow>> {
+        self.lights.get(&light).or_else(|| self.cascades.get(&(light, camera))).cloned()
+    }
+}
+
+/// Every shadow caster of the frame, in spawn order.
+struct CasterSet<'a> {
+    list: Vec<(Entity, &'a Mesh, Mat4, Aabb)>,
+    bounds: Aabb,
+}
+
+impl CasterSet<'_> {
+    /// The casters whose bounds reach into `view`, except `own` (an emitter does not shadow
+    /// itself).
+    fn in_view(&self, view: &ShadowView, own: Option<Entity>) -> Vec<Caster<'_>> {
+        let frustum = Frustum::from_clip_from_world(&view.clip_from_world());
+        self.list
+            .iter()
+            .filter(|(e, _, _, b)| Some(*e) != own && frustum.intersects_aabb(b))
+            .map(|&(_, mesh, world_from_local, _)| Caster { mesh, world_from_local })
+            .collect()
+    }
+
+    /// Renders `view` if any caster is in it.
+    fn render(&self, view: ShadowView, own: Option<Entity>, stats: &mut ShadowStats) -> Option<DepthMap> {
+        let casters = self.in_view(&view, own);
+        if casters.is_empty() {
+            stats.empty_maps += 1;
+            return None;
+        }
+        let map = render_depth(view, &casters);
+        stats.maps += 1;
+        stats.texels += map.depth.len() as u64;
+        stats.triangles += map.triangles;
+        Some(map)
+    }
+}
+
+#[derive(Default)]
+struct ShadowStats {
+    maps: u64,
+    empty_maps: u64,
+    texels: u64,
+    triangles: u64,
+    lights: u64,
+}
+
+fn label(name: Option<&Name>, entity: Entity) -> String {
+    match name {
+        Some(n) => format!("light '{}'", n.as_str()),
+        None => format!("light {entity}"),
+    }
+}
+
+#[allow(clippy::too_many_arguments)] // A system's parameters are its dependency list.
+fn render_shadow_maps(
+    points: Query<(Entity, &PointLight, &GlobalTransform, Option<&ShadowSettings>, Option<&Name>)>,
+    spots: Query<(Entity, &SpotLight, &GlobalTransform, Option<&ShadowSettings>, Option<&Name>)>,
+    dirs: Query<(Entity, &DirectionalLight, &GlobalTransform, Option<&ShadowSettings>, Option<&Name>)>,
+    areas: Query<(Entity, &AreaLight, &Mesh3d, &GlobalTransform, Option<&ShadowSettings>, Option<&Name>)>,
+    cameras: Query<(Entity, &Camera, &GlobalTransform)>,
+    casters: Query<(Entity, &Mesh3d, &GlobalTransform, &WorldAabb), Without<NotShadowCaster>>,
+    scene_meshes: Query<&WorldAabb, With<Mesh3d>>,
+    meshes: Res<Assets<Mesh>>,
+    backend: Res<CpuBackend>,
+    mut maps: ResMut<ShadowMaps>,
+    mut report: ResMut<FrameReport>,
+) {
+    let timer = PassTimer::start();
+    let mut list: Vec<_> = casters.iter().map(|(e, m, g, b)| (e, meshes.get(m.0), g.matrix(), b.0)).collect();
+    list.sort_by_key(|c| c.0);
+    let bounds = list.iter().fold(Aabb::EMPTY, |acc, c| acc.union(c.3));
+    let set = CasterSet { list, bounds };
+    let scene_bounds = scene_meshes.iter().fold(Aabb::EMPTY, |acc, b| acc.union(b.0));
+    let mut stats = ShadowStats::default();
+    let mut skipped: Vec<(String, String)> = Vec::new();
+    maps.lights.clear();
+    maps.cascades.clear();
+
+    backend.install(|| {
+        let mut positional: Vec<(Entity, Option<&Name>, ShadowSettings, MapLayout)> = Vec::new();
+        for (entity, light, global, settings, name) in &points {
+            if light.shadows {
+                let settings = settings.copied().unwrap_or_default();
+                let position = global.translation();
+                let faces = cube_views(position, &set.bounds, settings.resolution)
+                    .map(|view| set.render(view, None, &mut stats));
+                positional.push((entity, name, settings, MapLayout::Cube { position, faces: Box::new(faces) }));
+            }
+        }
+        for (entity, light, global, settings, name) in &spots {
+            if light.shadows {
+                let settings = settings.copied().unwrap_or_default();
+                let position = global.translation();
+                let view =
+                    spot_view(position, global.forward(), light.outer_angle, &set.bounds, settings.resolution);
+                let map = set.render(view, None, &mut stats);
+                positional.push((entity, name, settings, MapLayout::Spot { position, map }));
+            }
+        }
+        for (entity, light, mesh, global, settings, name) in &areas {
+            if light.shadows {
+                let mut settings = settings.copied().unwrap_or_default();
+                let (centroid, area) = emitter_centroid_and_area(meshes.get(mesh.0), &global.matrix());
+                if let ShadowFilter::Pcss { light_size, taps } = settings.filter {
+                    // The disk of the same area: 2·√(A/π).
+                    let size = light_size.unwrap_or(2.0 * (area / std::f32::consts::PI).sqrt());
+                    settings.filter = ShadowFilter::Pcss { light_size: Some(size), taps };
+                }
+                let faces = cube_views(centroid, &set.bounds, settings.resolution)
+                    .map(|view| set.render(view, Some(entity), &mut stats));
+                positional.push((entity, name, settings, MapLayout::Cube { position: centroid, faces: Box::new(faces) }));
+            }
+        }
+        for (entity, name, settings, layout) in positional {
+            if layout.maps().next().is_none() {
+                skipped.push((label(name, entity), "no shadow caster in its frustum".into()));
+                continue;
+            }
+            stats.lights += 1;
+            let light_size = match settings.filter {
+                ShadowFilter::Pcss { light_size, .. } => light_size.unwrap_or(0.0),
+                _ => 0.0,
+            };
+            maps.lights.insert(entity, Arc::new(LightShadow::new(layout, settings.filter, settings.bias, light_size)));
+        }
+        for (entity, light, global, settings, name) in &dirs {
+            if !light.shadows {
+                continue;
+            }
+            let settings = settings.copied().unwrap_or_default();
+            let direction = global.forward();
+            let light_size = match settings.filter {
+                ShadowFilter::Pcss { light_size, .. } => (0.5 * light_size.unwrap_or(0.0).to_radians()).tan(),
+                _ => 0.0,
+            };
+            let mut any = false;
+            for (camera_entity, camera, camera_global) in &cameras {
+                let frustum = CameraFrustum::new(camera, camera_global);
+                let c = settings.cascades;
+                let far = shadow_distance(&frustum, &c, &scene_bounds);
+                let splits = cascade_splits(frustum.near, far, c.count, c.split_lambda);
+                let cascade_maps: Vec<Option<DepthMap>> = splits
+                    .windows(2)
+                    .map(|w| {
+                        let view = cascade_view(&frustum, w[0], w[1], direction, &set.bounds, settings.resolution);
+                        set.render(view, None, &mut stats)
+                    })
+                    .collect();
+                if cascade_maps.iter().all(Option::is_none) {
+                    continue;
+                }
+                any = true;
+                let layout = MapLayout::Cascades {
+                    direction,
+                    eye: frustum.eye,
+                    forward: frustum.forward,
+                    splits,
+                    maps: cascade_maps,
+                    blend: c.blend,
+                };
+                let shadow = LightShadow::new(layout, settings.filter, settings.bias, light_size);
+                maps.cascades.insert((entity, camera_entity), Arc::new(shadow));
+            }
+            if any {
+                stats.lights += 1;
+            } else {
+                skipped.push((label(name, entity), "no shadow caster in any cascade".into()));
+            }
+        }
+    });
+
+    report.ran(
+        "shadow",
+        timer.ms(),
+        &[
+            ("lights", stats.lights),
+            ("maps", stats.maps),
+            ("maps_without_casters", stats.empty_maps),
+            ("texels", stats.texels),
+            ("triangles", stats.triangles),
+        ],
+    );
+    for (what, reason) in skipped {
+        report.skip_part("shadow", &what, &reason);
+    }
+}
+
+/// Area-weighted centroid and total area of a mesh in world space.
+fn emitter_centroid_and_area(mesh: &Mesh, world_from_local: &Mat4) -> (Vec3, f32) {
+    let (mut sum, mut area) = (Vec3::ZERO, 0.0);
+    for tri in mesh.triangles() {
+        let v = tri.map(|i| world_from_local.transform_point3(mesh.positions()[i as usize]));
+        let a = 0.5 * (v[1] - v[0]).cross(v[2] - v[0]).length();
+        sum += a * (v[0] + v[1] + v[2]) / 3.0;
+        area += a;
+    }
+    (if area > 0.0 { sum / area } else { world_from_local.transform_point3(Vec3::ZERO) }, area)
 }

@@ -9,7 +9,7 @@ use rayon::prelude::*;
 use super::vertex::VertexOut;
 use super::{Draw, TileGrid, View};
 use crate::raster::clip::{MAX_CLIPPED, clip_triangle, outcode};
-use crate::raster::cpu::shade::Lighting;
+use crate::raster::cpu::shade::{Lighting, SurfacePoint};
 use crate::raster::edge::{SUBPIXEL, signed_area, to_fixed};
 
 /// Triangles per assembly job.
@@ -186,7 +186,9 @@ impl Assembly<'_> {
         let flat = if material.shading == ShadingFrequency::Flat {
             let normal = (original[1] - original[0]).cross(original[2] - original[0]).normalize_or_zero();
             let centroid = (original[0] + original[1] + original[2]) / 3.0;
-            self.lighting.radiance(material, centroid, if front { normal } else { -normal }, self.view.eye)
+            let normal = if front { normal } else { -normal };
+            let at = SurfacePoint { position: centroid, normal, geometric_normal: normal };
+            self.lighting.radiance(material, at, self.view.eye)
         } else {
             Vec3::ZERO
         };

@@ -6,7 +6,7 @@ use candela_engine::material::{Material, ShadingFrequency};
 use glam::Vec3;
 
 use super::assemble::{Chunk, Tri};
-use super::shade::Lighting;
+use super::shade::{Lighting, SurfacePoint};
 use super::vertex::VertexOut;
 use super::{TILE, View};
 use crate::raster::edge::{Edges, SUBPIXEL};
@@ -175,6 +175,8 @@ impl TileContext<'_> {
         if tri.back_facing {
             n = -n;
         }
-        self.lighting.radiance(material, p, n, self.view.eye)
+        // Clipped vertices lie on the original triangle, so any three give its plane.
+        let geometric_normal = (vs[1].world - vs[0].world).cross(vs[2].world - vs[0].world).normalize_or_zero();
+        self.lighting.radiance(material, SurfacePoint { position: p, normal: n, geometric_normal }, self.view.eye)
     }
 }

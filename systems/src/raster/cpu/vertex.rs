@@ -7,7 +7,7 @@ use rayon::prelude::*;
 
 use super::{Draw, View};
 use crate::raster::clip::ClipVertex;
-use crate::raster::cpu::shade::Lighting;
+use crate::raster::cpu::shade::{Lighting, SurfacePoint};
 use candela_engine::material::Material;
 
 /// A transformed vertex: everything the later stages interpolate.
@@ -76,7 +76,13 @@ pub fn transform_vertices(
                 let i = first + k;
                 let world = m.transform_point3(mesh.positions()[i]);
                 let normal = (normal_matrix * mesh.normals()[i]).normalize_or_zero();
-                let color = if gouraud { lighting.radiance(material, world, normal, view.eye) } else { Vec3::ZERO };
+                // Per-vertex lighting knows no face: the vertex normal stands in for the plane.
+                let color = if gouraud {
+                    let at = SurfacePoint { position: world, normal, geometric_normal: normal };
+                    lighting.radiance(material, at, view.eye)
+                } else {
+                    Vec3::ZERO
+                };
                 *v = VertexOut {
                     clip: view.clip_from_world * world.extend(1.0),
                     world,

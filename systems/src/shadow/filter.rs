@@ -1,0 +1,306 @@
+//! Shadow lookups: how much of a light a surface point sees, from the light's shadow maps —
+//! hard, PCF or PCSS, for spot maps, cube maps and cascades alike.
+//!
+//! Every depth comparison is made along the exact ray of the texel it reads: the receiver's
+//! depth there is where that ray meets the receiver's plane (its geometric normal through the
+//! point), and the caster's depth was stored the same way (`cpu`). A flat receiver therefore
+//! matches its own shadow-map depth to rounding at any incidence — receiver-plane depth bias,
+//! done exactly — and filter taps far from the centre do not drift into acne. Taps of a cube map
+//! that leave the face they started on are placed on the receiver plane and looked up in the
+//! face they fall in, so filtering crosses cube edges without seams.
+
+use candela_engine::components::{ShadowBias, ShadowFilter};
+use glam::{Vec2, Vec3};
+
+use super::cpu::DepthMap;
+use super::view::{ShadowProjection, ShadowView};
+
+/// tan θ is capped here for the slope bias: beyond ~84° the receiver is nearly edge-on to the
+/// light and receives almost nothing (cos θ < 0.1) anyway.
+const MAX_SLOPE: f32 = 10.0;
+
+/// A light's shadow maps and how to filter them.
+#[derive(Clone, Debug)]
+pub struct LightShadow {
+    pub layout: MapLayout,
+    pub filter: ShadowFilter,
+    pub bias: ShadowBias,
+    /// PCSS: the light's diameter in metres (positional lights) or tan of half its angular
+    /// diameter (directional).
+    pub light_size: f32,
+    /// Unit-disk tap offsets (Vogel's golden-angle spiral).
+    pattern: Vec<Vec2>,
+    /// The nearest depth any map stores: PCSS searches no wider than a blocker there needs.
+    nearest: f32,
+}
+
+#[derive(Clone, Debug)]
+pub enum MapLayout {
+    /// One perspective map (spot light); `None` when no caster is in it.
+    Spot { position: Vec3, map: Option<DepthMap> },
+    /// Six perspective faces around a point (+X, −X, +Y, −Y, +Z, −Z); `None` faces see no
+    /// caster.
+    Cube { position: Vec3, faces: Box<[Option<DepthMap>; 6]> },
+    /// Orthographic cascades of a directional light for one camera: cascade i covers view
+    /// depths `splits[i]…splits[i + 1]` along `forward` from `eye`.
+    Cascades { direction: Vec3, eye: Vec3, forward: Vec3, splits: Vec<f32>, maps: Vec<Option<DepthMap>>, blend: f32 },
+}
+
+/// Unit direction index of a cube face for direction `d` (major axis; ties to the lower axis).
+pub fn cube_face(d: Vec3) -> usize {
+    let a = d.abs();
+    if a.x >= a.y && a.x >= a.z {
+        if d.x >= 0.0 { 0 } else { 1 }
+    } else if a.y >= a.z {
+        if d.y >= 0.0 { 2 } else { 3 }
+    } else if d.z >= 0.0 {
+        4
+    } else {
+        5
+    }
+}
+
+/// A receiver plane in one map's view space: n·q = c.
+#[derive(Clone, Copy)]
+struct Plane {
+    n: Vec3,
+    c: f32,
+}
+
+impl Plane {
+    fn in_view(view: &ShadowView, p: Vec3, n: Vec3) -> Plane {
+        let n = view.view_from_world.transform_vector3(n);
+        Plane { n, c: n.dot(view.view_from_world.transform_point3(p)) }
+    }
+}
+
+/// One lookup's fixed inputs: the receiver point (normal offset applied), its normal facing the
+/// light, the home map and the bias in metres of depth.
+struct Lookup<'a> {
+    p: Vec3,
+    n: Vec3,
+    home: &'a DepthMap,
+    home_plane: Plane,
+    center: Vec2,
+    /// The receiver's depth in the home map.
+    depth: f32,
+    bias: f32,
+}
+
+impl LightShadow {
+    pub fn new(layout: MapLayout, filter: ShadowFilter, bias: ShadowBias, light_size: f32) -> LightShadow {
+        let taps = match filter {
+            ShadowFilter::Hard => 1,
+            ShadowFilter::Pcf { taps, .. } | ShadowFilter::Pcss { taps, .. } => taps.max(1) as usize,
+        };
+        let pattern = vogel_disk(taps);
+        let nearest = layout.maps().map(|m| m.nearest).fold(f32::INFINITY, f32::min);
+        LightShadow { layout, filter, bias, light_size, pattern, nearest }
+    }
+
+    /// Fraction of the light that reaches world point `p` with geometric normal `ng`: 1 lit,
+    /// 0 in shadow.
+    pub fn visibility(&self, p: Vec3, ng: Vec3) -> f32 {
+        match &self.layout {
+            MapLayout::Spot { position, map } => match map {
+                Some(map) => self.filtered(map, p, ng, *position - p, None),
+                None => 1.0,
+            },
+            MapLayout::Cube { position, faces } => match &faces[cube_face(p - *position)] {
+                Some(map) => self.filtered(map, p, ng, *position - p, Some((*position, faces))),
+                // No caster in this face: taps could still reach a neighbour's caster, but
+                // only within a filter radius of the edge; the face was culled because no
+                // caster's bounds reach into it at all.
+                None => 1.0,
+            },
+            MapLayout::Cascades { direction, eye, forward, splits, maps, blend } => {
+                let z = (p - *eye).dot(*forward);
+                let count = maps.len();
+                let Some(i) = (0..count).find(|&i| z < splits[i + 1]) else { return 1.0 };
+                let one = |i: usize| match &maps[i] {
+                    Some(map) => self.filtered(map, p, ng, -*direction, None),
+                    None => 1.0,
+                };
+                let v = one(i);
+                let (lo, hi) = (splits[i], splits[i + 1]);
+                let start = hi - blend * (hi - lo);
+                if *blend > 0.0 && z > start {
+                    // Fade into the next cascade (or, past the last, into unshadowed light).
+                    let f = (z - start) / (hi - start);
+                    let next = if i + 1 < count { one(i + 1) } else { 1.0 };
+                    v + (next - v) * f
+                } else {
+                    v
+                }
+            }
+        }
+    }
+
+    /// Filtered visibility starting from `home`; `to_light` points from p towards the light.
+    /// `cube` gives the other faces, for taps that leave the home face.
+    fn filtered(
+        &self,
+        home: &DepthMap,
+        p: Vec3,
+        ng: Vec3,
+        to_light: Vec3,
+        cube: Option<(Vec3, &[Option<DepthMap>; 6])>,
+    ) -> f32 {
+        let l = to_light.normalize_or_zero();
+        let n = if ng.dot(l) < 0.0 { -ng } else { ng };
+        let cos = n.dot(l).max(1e-4);
+        let tan = ((1.0 - cos * cos).max(0.0).sqrt() / cos).min(MAX_SLOPE);
+        let view = &home.view;
+        let q = view.view_from_world.transform_point3(p);
+        let Some((_, depth)) = view.project(q) else { return 1.0 };
+        let texel = view.texel_world(depth);
+        let p = p + n * (self.bias.normal * texel);
+        let q = view.view_from_world.transform_point3(p);
+        let Some((center, depth)) = view.project(q) else { return 1.0 };
+        let lookup = Lookup {
+            p,
+            n,
+            home,
+            home_plane: Plane::in_view(view, p, n),
+            center,
+            depth,
+            bias: texel * (self.bias.constant + self.bias.slope * tan),
+        };
+        let texel_ndc = view.texel_ndc();
+        match self.filter {
+            ShadowFilter::Hard => self.pcf(&lookup, cube, 0.0),
+            ShadowFilter::Pcf { radius, .. } => self.pcf(&lookup, cube, radius * texel_ndc),
+            ShadowFilter::Pcss { .. } => {
+                let max_texels = view.resolution as f32 / 8.0;
+                let perspective = matches!(view.projection, ShadowProjection::Perspective { .. });
+                // Blockers can sit anywhere between the nearest caster and the receiver; the
+                // search covers where such a blocker still hides part of the light.
+                let nearest = self.nearest.max(view.near());
+                let search_m = if perspective {
+                    0.5 * self.light_size * (depth - nearest).max(0.0) / nearest
+                } else {
+                    (depth - nearest).max(0.0) * self.light_size
+                };
+                let search = (search_m / texel).clamp(1.0, max_texels);
+                let Some(separation) = self.blocker_separation(&lookup, cube, search * texel_ndc, perspective)
+                else {
+                    return 1.0;
+                };
+                // Penumbra half-width at the receiver, by similar triangles: L·(d_r − d_b)/d_b
+                // for a light of diameter L, (d_r − d_b)·tan(α/2) for a directional light.
+                let radius_m =
+                    if perspective { 0.5 * self.light_size * separation } else { separation * self.light_size };
+                let radius = (radius_m / texel).clamp(0.5, max_texels);
+                self.pcf(&lookup, cube, radius * texel_ndc)
+            }
+        }
+    }
+
+    fn pcf(&self, lookup: &Lookup, cube: Option<(Vec3, &[Option<DepthMap>; 6])>, radius_ndc: f32) -> f32 {
+        let pattern: &[Vec2] = if radius_ndc == 0.0 { &[Vec2::ZERO] } else { &self.pattern };
+        let lit = pattern
+            .iter()
+            .filter(|&&o| match self.tap(lookup, cube, lookup.center + o * radius_ndc) {
+                Some((stored, receiver)) => stored >= receiver - lookup.bias,
+                None => true,
+            })
+            .count();
+        lit as f32 / pattern.len() as f32
+    }
+
+    /// The blockers' mean of (d_r − d_b)/d_b (perspective) or d_r − d_b (orthographic) over the
+    /// search disk; `None` if nothing blocks.
+    fn blocker_separation(
+        &self,
+        lookup: &Lookup,
+        cube: Option<(Vec3, &[Option<DepthMap>; 6])>,
+        radius_ndc: f32,
+        perspective: bool,
+    ) -> Option<f32> {
+        let (mut sum, mut count) = (0.0, 0);
+        for &o in &self.pattern {
+            if let Some((stored, receiver)) = self.tap(lookup, cube, lookup.center + o * radius_ndc)
+                && stored < receiver - lookup.bias
+            {
+                sum += if perspective { (receiver - stored) / stored } else { receiver - stored };
+                count += 1;
+            }
+        }
+        (count > 0).then(|| sum / count as f32)
+    }
+
+    /// (stored depth, receiver depth) at the texel containing home-map point `xy`; `None` off
+    /// the maps.
+    fn tap(&self, lookup: &Lookup, cube: Option<(Vec3, &[Option<DepthMap>; 6])>, xy: Vec2) -> Option<(f32, f32)> {
+        let home = &lookup.home.view;
+        if let Some((i, j)) = home.texel(xy) {
+            let receiver = home
+                .depth_on_plane(home.texel_center(i, j), lookup.home_plane.n, lookup.home_plane.c)
+                .unwrap_or(lookup.depth);
+            return Some((lookup.home.at(i, j), receiver));
+        }
+        // Off the home map: only cube maps continue in a neighbouring face.
+        let (position, faces) = cube?;
+        let (o, d) = home.ray(xy);
+        let t = home.depth_on_plane(xy, lookup.home_plane.n, lookup.home_plane.c)?;
+        let world = home.world_from_view.transform_point3(o + t * d);
+        let map = faces[cube_face(world - position)].as_ref()?;
+        let view = &map.view;
+        let (fxy, fdepth) = view.project(view.view_from_world.transform_point3(world))?;
+        let (i, j) = view.texel_clamped(fxy);
+        let plane = Plane::in_view(view, lookup.p, lookup.n);
+        let receiver = view.depth_on_plane(view.texel_center(i, j), plane.n, plane.c).unwrap_or(fdepth);
+        Some((map.at(i, j), receiver))
+    }
+}
+
+impl MapLayout {
+    pub fn maps(&self) -> impl Iterator<Item = &DepthMap> {
+        let list: Vec<&DepthMap> = match self {
+            MapLayout::Spot { map, .. } => map.iter().collect(),
+            MapLayout::Cube { faces, .. } => faces.iter().flatten().collect(),
+            MapLayout::Cascades { maps, .. } => maps.iter().flatten().collect(),
+        };
+        list.into_iter()
+    }
+}
+
+/// n points spread evenly over the unit disk: radius √((k + ½)/n), angle k·137.5°.
+fn vogel_disk(n: usize) -> Vec<Vec2> {
+    if n == 1 {
+        return vec![Vec2::ZERO];
+    }
+    let golden = std::f32::consts::PI * (3.0 - 5f32.sqrt());
+    (0..n)
+        .map(|k| {
+            let r = ((k as f32 + 0.5) / n as f32).sqrt();
+            let (s, c) = (k as f32 * golden).sin_cos();
+            Vec2::new(c, s) * r
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_vogel_disk_has_the_uniform_disk_moments() {
+        let p = vogel_disk(64);
+        let mean: Vec2 = p.iter().copied().sum::<Vec2>() / 64.0;
+        let r2: f32 = p.iter().map(|v| v.length_squared()).sum::<f32>() / 64.0;
+        assert!(mean.length() < 0.02, "{mean}");
+        assert!((r2 - 0.5).abs() < 1e-3, "E[r²] of the unit disk is 1/2, got {r2}");
+        assert!(p.iter().all(|v| v.length() <= 1.0));
+    }
+
+    #[test]
+    fn cube_faces_follow_the_major_axis() {
+        assert_eq!(cube_face(Vec3::new(2.0, 1.0, -1.0)), 0);
+        assert_eq!(cube_face(Vec3::new(-2.0, 1.0, -1.0)), 1);
+        assert_eq!(cube_face(Vec3::new(0.1, 1.0, -0.5)), 2);
+        assert_eq!(cube_face(Vec3::new(0.1, -1.0, -0.5)), 3);
+        assert_eq!(cube_face(Vec3::new(0.1, 0.2, 0.5)), 4);
+        assert_eq!(cube_face(Vec3::new(0.1, 0.2, -0.5)), 5);
+    }
+}

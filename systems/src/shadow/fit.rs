@@ -1,0 +1,200 @@
+//! Fitting shadow views to lights: a spot light's cone, a point light's six cube faces, and a
+//! directional light's cascades over a camera's view frustum.
+
+use candela_engine::components::{CascadeSettings, Camera, GlobalTransform, Projection};
+use candela_engine::math::Aabb;
+use glam::{Vec2, Vec3};
+
+use super::view::{ShadowProjection, ShadowView};
+
+/// Near planes sit this fraction of the far distance from a positional light. Depth is stored
+/// linearly (not as z/w), so a close near plane costs no precision; it only has to clip
+/// geometry at the light itself.
+const NEAR_FRACTION: f32 = 1e-5;
+
+/// The far distance that holds every caster: the farthest corner of their bounds, plus 1%.
+fn far_for(position: Vec3, casters: &Aabb) -> f32 {
+    let far = corners(casters).iter().map(|c| c.distance(position)).fold(0.0, f32::max) * 1.01;
+    far.max(1e-3)
+}
+
+/// An up vector not parallel to `forward`.
+fn up_hint(forward: Vec3) -> Vec3 {
+    if forward.y.abs() < 0.99 { Vec3::Y } else { Vec3::Z }
+}
+
+pub fn spot_view(position: Vec3, direction: Vec3, outer_angle: f32, casters: &Aabb, resolution: u32) -> ShadowView {
+    let far = far_for(position, casters);
+    let projection =
+        ShadowProjection::Perspective { tan_half_fov: outer_angle.tan(), near: far * NEAR_FRACTION, far };
+    ShadowView::looking(position, direction, up_hint(direction), projection, resolution)
+}
+
+/// The six faces in `filter::cube_face` order, each exactly 90° wide.
+pub fn cube_views(position: Vec3, casters: &Aabb, resolution: u32) -> [ShadowView; 6] {
+    let far = far_for(position, casters);
+    let projection = ShadowProjection::Perspective { tan_half_fov: 1.0, near: far * NEAR_FRACTION, far };
+    [Vec3::X, Vec3::NEG_X, Vec3::Y, Vec3::NEG_Y, Vec3::Z, Vec3::NEG_Z]
+        .map(|axis| ShadowView::looking(position, axis, up_hint(axis), projection, resolution))
+}
+
+/// A camera's view frustum as the cascades see it.
+#[derive(Clone, Copy, Debug)]
+pub struct CameraFrustum {
+    pub eye: Vec3,
+    pub forward: Vec3,
+    pub right: Vec3,
+    pub up: Vec3,
+    pub shape: FrustumShape,
+    pub near: f32,
+    pub far: f32,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub enum FrustumShape {
+    /// Half-extents grow with depth: tan of the half fields of view.
+    Perspective { tan_x: f32, tan_y: f32 },
+    /// Constant half-extents in metres.
+    Orthographic { half_x: f32, half_y: f32 },
+}
+
+impl CameraFrustum {
+    pub fn new(camera: &Camera, global: &GlobalTransform) -> CameraFrustum {
+        let (near, far, shape) = match camera.projection {
+            Projection::Perspective { near, far, .. } => {
+                let tan_y = (0.5 * camera.fov_y().unwrap_or(1.0)).tan();
+                (near, far, FrustumShape::Perspective { tan_x: tan_y * camera.aspect(), tan_y })
+            }
+            Projection::Orthographic { height, near, far } => (
+                near,
+                far,
+                FrustumShape::Orthographic { half_x: 0.5 * height * camera.aspect(), half_y: 0.5 * height },
+            ),
+        };
+        let m = global.matrix();
+        CameraFrustum {
+            eye: global.translation(),
+            forward: global.forward(),
+            right: m.transform_vector3(Vec3::X).normalize(),
+            up: m.transform_vector3(Vec3::Y).normalize(),
+            shape,
+            near,
+            far,
+        }
+    }
+
+    /// Half-extents across the view at `depth`.
+    fn half_extent(&self, depth: f32) -> Vec2 {
+        match self.shape {
+            FrustumShape::Perspective { tan_x, tan_y } => Vec2::new(tan_x, tan_y) * depth,
+            FrustumShape::Orthographic { half_x, half_y } => Vec2::new(half_x, half_y),
+        }
+    }
+
+    /// The point at view depth `depth` and (−1…1, −1…1) across the view.
+    pub fn point(&self, depth: f32, across: Vec2) -> Vec3 {
+        let h = self.half_extent(depth) * across;
+        self.eye + self.forward * depth + self.right * h.x + self.up * h.y
+    }
+
+    /// The farthest depth of `bounds`, clamped into the camera's depth range.
+    pub fn farthest(&self, bounds: &Aabb) -> f32 {
+        let far = corners(bounds).iter().map(|c| (*c - self.eye).dot(self.forward)).fold(f32::MIN, f32::max);
+        far.clamp(self.near * 1.001, self.far)
+    }
+}
+
+/// The practical split scheme: `count + 1` depths from `near` to `far`.
+pub fn cascade_splits(near: f32, far: f32, count: u32, lambda: f32) -> Vec<f32> {
+    (0..=count)
+        .map(|i| {
+            let f = i as f32 / count as f32;
+            let log = near * (far / near).powf(f);
+            let uniform = near + (far - near) * f;
+            lambda * log + (1.0 - lambda) * uniform
+        })
+        .collect()
+}
+
+/// One cascade's orthographic view: a box around the bounding sphere of the frustum slice
+/// `a…b`, reaching back towards the light past every caster. The sphere's radius does not
+/// change as the camera turns, and its centre is snapped to whole texels in light space, so the
+/// map's texel grid stays fixed on the world and shadow edges do not shimmer as the camera moves.
+pub fn cascade_view(
+    frustum: &CameraFrustum,
+    a: f32,
+    b: f32,
+    direction: Vec3,
+    casters: &Aabb,
+    resolution: u32,
+) -> ShadowView {
+    // The slice's corners are at lateral radius r_a, r_b at depths a, b; the centre m on the axis
+    // equalising the corner distances gives the smallest sphere through them.
+    let (ra, rb) = (frustum.half_extent(a).length(), frustum.half_extent(b).length());
+    let m = ((b * b + rb * rb - a * a - ra * ra) / (2.0 * (b - a))).clamp(a, b);
+    let radius = ((b - m) * (b - m) + rb * rb).sqrt().max((m - a).hypot(ra));
+    let centre = frustum.eye + frustum.forward * m;
+
+    // Light space with a fixed orientation (it depends on the light only).
+    let orient = ShadowView::looking(
+        Vec3::ZERO,
+        direction,
+        up_hint(direction),
+        ShadowProjection::Orthographic { half_size: radius, near: 0.0, far: 1.0 },
+        resolution,
+    );
+    let texel = 2.0 * radius / resolution as f32;
+    let c = orient.view_from_world.transform_point3(centre);
+    let snapped = Vec3::new((c.x / texel).round() * texel, (c.y / texel).round() * texel, c.z);
+    let centre = orient.world_from_view.transform_point3(snapped);
+    // How far towards the light the casters reach from the centre, plus a margin.
+    let back = corners(casters).iter().map(|k| -(*k - centre).dot(direction)).fold(radius, f32::max);
+    let margin = 0.01 * radius;
+    let origin = centre - direction * (back + margin);
+    let projection = ShadowProjection::Orthographic { half_size: radius, near: 0.5 * margin, far: back + margin + radius };
+    ShadowView::looking(origin, direction, up_hint(direction), projection, resolution)
+}
+
+/// The default reach of a directional light's shadows for a camera: as configured, or to the
+/// farthest mesh.
+pub fn shadow_distance(frustum: &CameraFrustum, settings: &CascadeSettings, scene: &Aabb) -> f32 {
+    settings.max_distance.map(|d| d.clamp(frustum.near * 1.001, frustum.far)).unwrap_or_else(|| frustum.farthest(scene))
+}
+
+pub fn corners(b: &Aabb) -> [Vec3; 8] {
+    std::array::from_fn(|i| {
+        Vec3::new(
+            if i & 1 == 0 { b.min.x } else { b.max.x },
+            if i & 2 == 0 { b.min.y } else { b.max.y },
+            if i & 4 == 0 { b.min.z } else { b.max.z },
+        )
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn splits_run_from_near_to_far_between_uniform_and_logarithmic() {
+        let s = cascade_splits(0.1, 100.0, 4, 0.5);
+        assert_eq!(s.len(), 5);
+        assert!((s[0] - 0.1).abs() < 1e-6 && (s[4] - 100.0).abs() < 1e-3);
+        let log = cascade_splits(0.1, 100.0, 4, 1.0);
+        let uniform = cascade_splits(0.1, 100.0, 4, 0.0);
+        assert!((log[2] - 10f32.sqrt()).abs() < 1e-3, "logarithmic midpoint √(0.1·100)");
+        assert!((uniform[2] - 50.05).abs() < 1e-3);
+        assert!(s.windows(2).all(|w| w[0] < w[1]));
+    }
+
+    #[test]
+    fn cube_faces_tile_every_direction() {
+        let views = cube_views(Vec3::ZERO, &Aabb { min: Vec3::splat(-1.0), max: Vec3::splat(1.0) }, 64);
+        for k in 0..200 {
+            let d = Vec3::new((k as f32 * 0.7).sin(), (k as f32 * 1.3).cos(), (k as f32 * 0.37).sin() - 0.2);
+            let face = super::super::filter::cube_face(d);
+            let (xy, depth) = views[face].project(views[face].view_from_world.transform_point3(d)).unwrap();
+            assert!(depth > 0.0 && xy.abs().max_element() <= 1.0 + 1e-6, "{d} in face {face}: {xy}");
+        }
+    }
+}
