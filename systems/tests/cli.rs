@@ -32,7 +32,7 @@ fn info_prints_entities_and_the_same_plan_the_engine_reports() {
     let plan = engine.plan().to_string();
     assert!(stdout.ends_with(&plan), "info's plan:\n{stdout}\nengine's plan:\n{plan}");
     assert!(plan.contains("simulate   skipped: nothing is animated"));
-    assert!(plan.contains("shadow     skipped: no light casts shadows"));
+    assert!(plan.contains("shadow     runs"), "the area light casts shadows");
 }
 
 #[test]
@@ -54,8 +54,8 @@ fn render_writes_the_png_and_a_report() {
     let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
     let passes = json["frames"][0]["passes"].as_array().unwrap();
     let shadow = passes.iter().find(|p| p["name"] == "shadow").unwrap();
-    assert_eq!(shadow["ran"], false);
-    assert_eq!(shadow["reason"], "no light casts shadows");
+    assert_eq!(shadow["ran"], true);
+    assert_eq!(shadow["counts"]["lights"], 1, "the area light's cube map");
     let cull = passes.iter().find(|p| p["name"] == "cull").unwrap();
     assert_eq!(cull["counts"]["visible"], 8);
     assert_eq!(passes.iter().find(|p| p["name"] == "output").unwrap()["counts"]["images_written"], 1);

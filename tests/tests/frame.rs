@@ -9,7 +9,7 @@ use glam::{Mat4, Quat, Vec3};
 
 #[test]
 fn a_static_scene_without_shadow_lights_skips_simulate_and_shadow_and_says_why() {
-    let mut e = engine(&scene("cornell_box.ron"));
+    let mut e = engine(&scene("lights.ron"));
     let report = e.run_frame();
     let simulate = report.pass("simulate").unwrap();
     assert!(!simulate.ran);

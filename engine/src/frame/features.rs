@@ -3,7 +3,8 @@ use bevy_ecs::world::World;
 
 use crate::assets::Assets;
 use crate::components::{
-    AreaLight, Camera, DirectionalLight, EnvironmentLight, Mesh3d, MeshMaterial, PointLight, Reference, Spin, SpotLight, Transform,
+    AreaLight, Camera, DirectionalLight, EnvironmentLight, Mesh3d, MeshMaterial, PointLight, Reference, Spin,
+    SpotLight, Transform,
 };
 use crate::material::Material;
 use crate::scene::SceneSettings;

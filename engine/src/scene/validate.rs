@@ -10,7 +10,7 @@ use glam::{EulerRot, Mat4, Quat, Vec3, Vec4};
 use super::SceneError;
 use super::desc::*;
 use crate::components::{
-    AreaLight, CascadeSettings, Camera, DirectionalLight, EnvironmentLight, Fov, PointLight, Projection, Reference,
+    AreaLight, Camera, CascadeSettings, DirectionalLight, EnvironmentLight, Fov, PointLight, Projection, Reference,
     ShadowBias, ShadowFilter, ShadowSettings, Spin, SpotLight, Transform,
 };
 use crate::material::microfacet::Ggx;
@@ -175,9 +175,7 @@ pub fn validate(path: &Path, desc: &SceneDesc) -> Result<ValidScene, SceneError>
         let (light, shadow) = match &e.light {
             Some(l) => {
                 let (light, shadow) = light(&at, l)?;
-                if matches!(light, ValidLight::Area(_))
-                    && !material.is_some_and(|m| materials[m].1.is_emissive())
-                {
+                if matches!(light, ValidLight::Area(_)) && !material.is_some_and(|m| materials[m].1.is_emissive()) {
                     return Err(at.err("light", "an Area light needs a mesh with an emissive material"));
                 }
                 (Some(light), shadow)
@@ -336,12 +334,12 @@ fn near_far(at: &At, near: f32, far: f32) -> Result<(f32, f32), SceneError> {
 }
 
 fn light(at: &At, l: &LightDesc) -> Result<(ValidLight, Option<ShadowSettings>), SceneError> {
-    Ok(match l {
-        &LightDesc::Point { intensity, shadows, ref shadow } => (
+    Ok(match *l {
+        LightDesc::Point { intensity, shadows, ref shadow } => (
             ValidLight::Point(PointLight { intensity: at.non_negative_rgb("light.intensity", intensity)?, shadows }),
             shadow_settings(at, shadows, shadow.as_ref(), LightKind::Positional)?,
         ),
-        &LightDesc::Spot { intensity, inner_angle, outer_angle, shadows, ref shadow } => {
+        LightDesc::Spot { intensity, inner_angle, outer_angle, shadows, ref shadow } => {
             let inner = at.finite("light.inner_angle", inner_angle)?;
             let outer = at.finite("light.outer_angle", outer_angle)?;
             if !(0.0..90.0).contains(&outer) || outer <= 0.0 {
@@ -360,18 +358,18 @@ fn light(at: &At, l: &LightDesc) -> Result<(ValidLight, Option<ShadowSettings>),
             });
             (light, shadow_settings(at, shadows, shadow.as_ref(), LightKind::Positional)?)
         }
-        &LightDesc::Environment { radiance } => (
+        LightDesc::Environment { radiance } => (
             ValidLight::Environment(EnvironmentLight { radiance: at.non_negative_rgb("light.radiance", radiance)? }),
             None,
         ),
-        &LightDesc::Directional { irradiance, shadows, ref shadow } => (
+        LightDesc::Directional { irradiance, shadows, ref shadow } => (
             ValidLight::Directional(DirectionalLight {
                 irradiance: at.non_negative_rgb("light.irradiance", irradiance)?,
                 shadows,
             }),
             shadow_settings(at, shadows, shadow.as_ref(), LightKind::Directional)?,
         ),
-        &LightDesc::Area { shadows, ref shadow } => {
+        LightDesc::Area { shadows, ref shadow } => {
             (ValidLight::Area(AreaLight { shadows }), shadow_settings(at, shadows, shadow.as_ref(), LightKind::Area)?)
         }
     })
@@ -449,7 +447,9 @@ fn shadow_settings(
     }
     let cascade_fields = [d.cascades.is_some(), d.split_lambda.is_some(), d.max_distance.is_some(), d.blend.is_some()];
     if kind != LightKind::Directional && cascade_fields.iter().any(|&f| f) {
-        return Err(at.err("light.shadow", "cascades, split_lambda, max_distance and blend apply to directional lights only"));
+        return Err(
+            at.err("light.shadow", "cascades, split_lambda, max_distance and blend apply to directional lights only")
+        );
     }
     let mut c = CascadeSettings::default();
     if let Some(n) = d.cascades {

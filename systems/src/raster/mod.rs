@@ -23,8 +23,8 @@ use candela_engine::scene::SceneSettings;
 use candela_engine::{Engine, Plugin};
 
 use self::cpu::shade::{AreaEmitter, Eye, Lighting};
-use crate::shadow::ShadowMaps;
 use self::cpu::{Draw, RasterStats, View, rasterize};
+use crate::shadow::ShadowMaps;
 
 #[derive(Debug, Clone, Copy, Default)]
 pub struct RasterPlugin;

@@ -93,7 +93,14 @@ pub fn render_depth(view: ShadowView, casters: &[Caster]) -> DepthMap {
     DepthMap { view, depth, nearest, triangles }
 }
 
-fn assemble(view: &ShadowView, clip_from_world: &Mat4, caster: &Caster, start: usize, end: usize, bands: usize) -> Chunk {
+fn assemble(
+    view: &ShadowView,
+    clip_from_world: &Mat4,
+    caster: &Caster,
+    start: usize,
+    end: usize,
+    bands: usize,
+) -> Chunk {
     let mut chunk = Chunk { tris: Vec::new(), bins: vec![Vec::new(); bands] };
     let view_from_local = Mat4::from(view.view_from_world) * caster.world_from_local;
     let clip_from_local = *clip_from_world * caster.world_from_local;

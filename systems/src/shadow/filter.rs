@@ -98,6 +98,19 @@ impl LightShadow {
         LightShadow { layout, filter, bias, light_size, pattern, nearest }
     }
 
+    /// The map a lookup at `p` starts from (`None` where no map covers it): for tests and
+    /// tools that measure in its texels.
+    pub fn home_map(&self, p: Vec3) -> Option<&DepthMap> {
+        match &self.layout {
+            MapLayout::Spot { map, .. } => map.as_ref(),
+            MapLayout::Cube { position, faces } => faces[cube_face(p - *position)].as_ref(),
+            MapLayout::Cascades { eye, forward, splits, maps, .. } => {
+                let z = (p - *eye).dot(*forward);
+                (0..maps.len()).find(|&i| z < splits[i + 1]).and_then(|i| maps[i].as_ref())
+            }
+        }
+    }
+
     /// Fraction of the light that reaches world point `p` with geometric normal `ng`: 1 lit,
     /// 0 in shadow.
     pub fn visibility(&self, p: Vec3, ng: Vec3) -> f32 {
@@ -182,8 +195,7 @@ impl LightShadow {
                     (depth - nearest).max(0.0) * self.light_size
                 };
                 let search = (search_m / texel).clamp(1.0, max_texels);
-                let Some(separation) = self.blocker_separation(&lookup, cube, search * texel_ndc, perspective)
-                else {
+                let Some(separation) = self.blocker_separation(&lookup, cube, search * texel_ndc, perspective) else {
                     return 1.0;
                 };
                 // Penumbra half-width at the receiver, by similar triangles: L·(d_r − d_b)/d_b

@@ -1,7 +1,7 @@
 //! Fitting shadow views to lights: a spot light's cone, a point light's six cube faces, and a
 //! directional light's cascades over a camera's view frustum.
 
-use candela_engine::components::{CascadeSettings, Camera, GlobalTransform, Projection};
+use candela_engine::components::{Camera, CascadeSettings, GlobalTransform, Projection};
 use candela_engine::math::Aabb;
 use glam::{Vec2, Vec3};
 
@@ -25,8 +25,7 @@ fn up_hint(forward: Vec3) -> Vec3 {
 
 pub fn spot_view(position: Vec3, direction: Vec3, outer_angle: f32, casters: &Aabb, resolution: u32) -> ShadowView {
     let far = far_for(position, casters);
-    let projection =
-        ShadowProjection::Perspective { tan_half_fov: outer_angle.tan(), near: far * NEAR_FRACTION, far };
+    let projection = ShadowProjection::Perspective { tan_half_fov: outer_angle.tan(), near: far * NEAR_FRACTION, far };
     ShadowView::looking(position, direction, up_hint(direction), projection, resolution)
 }
 
@@ -65,11 +64,9 @@ impl CameraFrustum {
                 let tan_y = (0.5 * camera.fov_y().unwrap_or(1.0)).tan();
                 (near, far, FrustumShape::Perspective { tan_x: tan_y * camera.aspect(), tan_y })
             }
-            Projection::Orthographic { height, near, far } => (
-                near,
-                far,
-                FrustumShape::Orthographic { half_x: 0.5 * height * camera.aspect(), half_y: 0.5 * height },
-            ),
+            Projection::Orthographic { height, near, far } => {
+                (near, far, FrustumShape::Orthographic { half_x: 0.5 * height * camera.aspect(), half_y: 0.5 * height })
+            }
         };
         let m = global.matrix();
         CameraFrustum {
@@ -151,7 +148,8 @@ pub fn cascade_view(
     let back = corners(casters).iter().map(|k| -(*k - centre).dot(direction)).fold(radius, f32::max);
     let margin = 0.01 * radius;
     let origin = centre - direction * (back + margin);
-    let projection = ShadowProjection::Orthographic { half_size: radius, near: 0.5 * margin, far: back + margin + radius };
+    let projection =
+        ShadowProjection::Orthographic { half_size: radius, near: 0.5 * margin, far: back + margin + radius };
     ShadowView::looking(origin, direction, up_hint(direction), projection, resolution)
 }
 

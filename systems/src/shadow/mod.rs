@@ -39,10 +39,8 @@ pub struct ShadowPlugin;
 impl Plugin for ShadowPlugin {
     fn build(&self, engine: &mut Engine) {
         engine.world_mut().init_resource::<ShadowMaps>();
-        engine.add_pass(
-            PassInfo { name: "shadow", stage: FrameSet::Shadow, needed: shadow_needed },
-            render_shadow_maps,
-        );
+        engine
+            .add_pass(PassInfo { name: "shadow", stage: FrameSet::Shadow, needed: shadow_needed }, render_shadow_maps);
     }
 }
 
@@ -123,12 +121,31 @@ fn label(name: Option<&Name>, entity: Entity) -> String {
     }
 }
 
+/// A light of kind `L` with what its shadows need.
+type Lights<'w, 's, L> = Query<
+    'w,
+    's,
+    (Entity, &'static L, &'static GlobalTransform, Option<&'static ShadowSettings>, Option<&'static Name>),
+>;
+type AreaLights<'w, 's> = Query<
+    'w,
+    's,
+    (
+        Entity,
+        &'static AreaLight,
+        &'static Mesh3d,
+        &'static GlobalTransform,
+        Option<&'static ShadowSettings>,
+        Option<&'static Name>,
+    ),
+>;
+
 #[allow(clippy::too_many_arguments)] // A system's parameters are its dependency list.
 fn render_shadow_maps(
-    points: Query<(Entity, &PointLight, &GlobalTransform, Option<&ShadowSettings>, Option<&Name>)>,
-    spots: Query<(Entity, &SpotLight, &GlobalTransform, Option<&ShadowSettings>, Option<&Name>)>,
-    dirs: Query<(Entity, &DirectionalLight, &GlobalTransform, Option<&ShadowSettings>, Option<&Name>)>,
-    areas: Query<(Entity, &AreaLight, &Mesh3d, &GlobalTransform, Option<&ShadowSettings>, Option<&Name>)>,
+    points: Lights<PointLight>,
+    spots: Lights<SpotLight>,
+    dirs: Lights<DirectionalLight>,
+    areas: AreaLights,
     cameras: Query<(Entity, &Camera, &GlobalTransform)>,
     casters: Query<(Entity, &Mesh3d, &GlobalTransform, &WorldAabb), Without<NotShadowCaster>>,
     scene_meshes: Query<&WorldAabb, With<Mesh3d>>,
@@ -163,8 +180,7 @@ fn render_shadow_maps(
             if light.shadows {
                 let settings = settings.copied().unwrap_or_default();
                 let position = global.translation();
-                let view =
-                    spot_view(position, global.forward(), light.outer_angle, &set.bounds, settings.resolution);
+                let view = spot_view(position, global.forward(), light.outer_angle, &set.bounds, settings.resolution);
                 let map = set.render(view, None, &mut stats);
                 positional.push((entity, name, settings, MapLayout::Spot { position, map }));
             }
@@ -180,7 +196,12 @@ fn render_shadow_maps(
                 }
                 let faces = cube_views(centroid, &set.bounds, settings.resolution)
                     .map(|view| set.render(view, Some(entity), &mut stats));
-                positional.push((entity, name, settings, MapLayout::Cube { position: centroid, faces: Box::new(faces) }));
+                positional.push((
+                    entity,
+                    name,
+                    settings,
+                    MapLayout::Cube { position: centroid, faces: Box::new(faces) },
+                ));
             }
         }
         for (entity, name, settings, layout) in positional {

@@ -80,7 +80,7 @@ impl ShadowView {
     pub fn texel(&self, xy: Vec2) -> Option<(u32, u32)> {
         let res = self.resolution as f32;
         let (fx, fy) = ((xy.x + 1.0) * 0.5 * res, (1.0 - xy.y) * 0.5 * res);
-        (fx >= 0.0 && fy >= 0.0 && fx < res && fy < res).then(|| (fx as u32, fy as u32))
+        (fx >= 0.0 && fy >= 0.0 && fx < res && fy < res).then_some((fx as u32, fy as u32))
     }
 
     /// The texel nearest to map point `xy` (cube faces: a direction on a face's border belongs

@@ -1,5 +1,5 @@
-//! Lighting a surface point for the raster pass: emission + ambient + every punctual light
-//! + every area light, through the materials' shared BRDF `eval`, each light attenuated by its
+//! Lighting a surface point for the raster pass: emission, ambient, every punctual light and
+//! every area light, through the materials' shared BRDF `eval`, each light attenuated by its
 //! shadow maps where it has them.
 
 use std::sync::Arc;
