@@ -29,6 +29,13 @@ const CASES: &[(&str, &[&str])] = &[
     ("spot_cone_inverted.ron", &["entity 'spot', field `light.inner_angle`", "outer_angle"]),
     ("negative_albedo.ron", &["material 'weird', field `albedo`", "negative"]),
     ("degenerate_look_at.ron", &["entity 'camera', field `transform`", "eye ≠ target"]),
+    ("shadow_settings_without_shadows.ron", &["entity 'lamp', field `light.shadow`", "`shadows` is false"]),
+    ("shadow_resolution_out_of_range.ron", &["entity 'lamp', field `light.shadow.resolution`", "256…8192", "100"]),
+    ("pcss_without_light_size.ron", &["entity 'spot', field `light.shadow.filter.light_size`", "required"]),
+    ("cascades_on_a_point_light.ron", &["entity 'lamp', field `light.shadow`", "directional lights only"]),
+    ("too_many_cascades.ron", &["entity 'sun', field `light.shadow.cascades`", "1…4", "6"]),
+    ("area_light_without_emitter.ron", &["entity 'panel', field `light`", "emissive material"]),
+    ("unknown_shadow_filter.ron", &["unknown_shadow_filter.ron:2:", "`Vsm`", "`Hard`, `Pcf`, or `Pcss`"]),
 ];
 
 #[test]

@@ -3,7 +3,9 @@
 
 use std::f32::consts::FRAC_PI_2;
 
-use candela_engine::components::{Camera, GlobalTransform, Integrator, ShadowBias, ShadowFilter, Tonemap};
+use candela_engine::components::{
+    AreaLight, Camera, GlobalTransform, Integrator, PointLight, ShadowBias, ShadowFilter, SpotLight, Tonemap,
+};
 use candela_engine::frame::SkippedPart;
 use candela_engine::image::{flip, rmse};
 use candela_engine::math::Aabb;
@@ -18,7 +20,9 @@ fn direct(spp: u32) -> TraceOptions {
     TraceOptions { spp, integrator: Integrator::Direct, max_depth: 2, ..TraceOptions::default() }
 }
 
-fn flip_against_direct(name: &str, spp: u32) -> f32 {
+/// Mean FLIP of the raster frame against traced direct lighting, with the scene's shadows and
+/// with every light's shadows off (so a test can tell that the shadow maps did the work).
+fn flip_against_direct(name: &str, spp: u32) -> (f32, f32) {
     let mut e = engine(&scene(name));
     let (raster, traced, report) = raster_and_traced(&mut e, direct(spp));
     let error = flip(&traced, &raster, 0.0, Tonemap::Aces);
@@ -29,25 +33,41 @@ fn flip_against_direct(name: &str, spp: u32) -> f32 {
         report.pass("shadow").and_then(|p| p.ms).unwrap_or(0.0),
         report.pass("raster").and_then(|p| p.ms).unwrap_or(0.0)
     );
-    error.mean
+    let world = e.world_mut();
+    for mut l in world.query::<&mut PointLight>().iter_mut(world) {
+        l.shadows = false;
+    }
+    for mut l in world.query::<&mut SpotLight>().iter_mut(world) {
+        l.shadows = false;
+    }
+    for mut l in world.query::<&mut AreaLight>().iter_mut(world) {
+        l.shadows = false;
+    }
+    let unshadowed = render(&mut e);
+    let without = flip(&traced, &unshadowed, 0.0, Tonemap::Aces).mean;
+    eprintln!("{name}: without shadows mean FLIP {without:.4}");
+    (error.mean, without)
 }
 
 #[test]
 fn point_light_hard_shadows_match_traced_direct_lighting() {
-    let f = flip_against_direct("shadows_point.ron", 64);
-    assert!(f <= 0.05, "mean FLIP {f}");
+    let (with, without) = flip_against_direct("shadows_point.ron", 64);
+    assert!(with <= 0.05, "mean FLIP {with}");
+    assert!(with < without / 3.0, "shadow maps explain most of the difference: {with} vs {without} unshadowed");
 }
 
 #[test]
 fn spot_light_shadows_match_traced_direct_lighting() {
-    let f = flip_against_direct("shadows_spot.ron", 64);
-    assert!(f <= 0.05, "mean FLIP {f}");
+    let (with, without) = flip_against_direct("shadows_spot.ron", 64);
+    assert!(with <= 0.05, "mean FLIP {with}");
+    assert!(with < without / 3.0, "shadow maps explain most of the difference: {with} vs {without} unshadowed");
 }
 
 #[test]
 fn cornell_box_area_light_with_pcss_matches_traced_direct_lighting() {
-    let f = flip_against_direct("cornell_box.ron", 256);
-    assert!(f <= 0.08, "mean FLIP {f}");
+    let (with, without) = flip_against_direct("cornell_box.ron", 256);
+    assert!(with <= 0.08, "mean FLIP {with}");
+    assert!(with < without / 1.5, "shadow maps explain much of the difference: {with} vs {without} unshadowed");
 }
 
 /// The shadow maps of the first light named `light` as the first camera sees them.

@@ -3,12 +3,14 @@
 
 mod raster;
 mod rays;
+mod shadow;
 mod trace;
 
 use std::path::Path;
 
 pub use raster::{RasterBench, RasterBenchResult, bench_camera, run_raster_bench};
 pub use rays::{RaysBench, RaysBenchResult, run_rays_bench};
+pub use shadow::{ShadowBench, ShadowBenchResult, ShadowBenchRow, filter_label, run_shadow_bench};
 pub use trace::{TraceBench, TraceBenchResult, run_trace_bench};
 
 fn display_name(path: &Path) -> String {

@@ -7,13 +7,17 @@ use std::process::ExitCode;
 use candela_engine::Engine;
 use candela_engine::assets::Assets;
 use candela_engine::components::Integrator;
+use candela_engine::components::ShadowFilter;
 use candela_engine::components::{Camera, DirectionalLight, Mesh3d, Name, PointLight, Spin, SpotLight};
 use candela_engine::frame::{FrameReport, Seed};
 use candela_engine::mesh::Mesh;
 use candela_engine::sampling::SamplerKind;
 use candela_engine::scene::MAX_RESOLUTION;
 use candela_systems::RenderMode;
-use candela_systems::bench::{RasterBench, RaysBench, TraceBench, run_raster_bench, run_rays_bench, run_trace_bench};
+use candela_systems::bench::{
+    RasterBench, RaysBench, ShadowBench, ShadowBenchResult, TraceBench, run_raster_bench, run_rays_bench,
+    run_shadow_bench, run_trace_bench,
+};
 use candela_systems::output::{FilmSource, OutputErrors, OutputTarget, OutputTargets, has_frame_placeholder};
 use candela_systems::trace::TraceControl;
 use candela_systems::trace::film::TraceFilm;
@@ -142,6 +146,28 @@ enum BenchCommand {
         #[arg(long)]
         json: bool,
     },
+    /// Shadow quality against time: each resolution × filter on every shadowed light of a
+    /// scene, timed and compared with the traced direct-lighting reference (a Markdown table).
+    Shadows {
+        scene: PathBuf,
+        /// Samples per pixel of the traced reference.
+        #[arg(long, default_value_t = 256, value_parser = clap::value_parser!(u32).range(1..))]
+        spp: u32,
+        /// Shadow-map resolutions, comma-separated (256…8192).
+        #[arg(long, value_delimiter = ',', default_value = "256,512,1024,2048,4096",
+              value_parser = clap::value_parser!(u32).range(256..=8192))]
+        res: Vec<u32>,
+        /// Filters, comma-separated: hard, pcf (16 taps, radius 1.5 texels), pcss (16 taps).
+        #[arg(long, value_delimiter = ',', default_value = "hard,pcf,pcss", value_parser = ["hard", "pcf", "pcss"])]
+        filters: Vec<String>,
+        /// Timed frames per setting (median reported), after one warm-up frame.
+        #[arg(long, default_value_t = 3)]
+        runs: usize,
+        #[arg(long, default_value_t = 0)]
+        threads: usize,
+        #[arg(long)]
+        json: bool,
+    },
     /// Path-traced samples per second on a scene.
     Trace {
         scene: PathBuf,
@@ -173,6 +199,18 @@ fn main() -> ExitCode {
                     );
                 }
             })
+        }
+        Command::Bench(BenchCommand::Shadows { scene, spp, res, filters, runs, threads, json }) => {
+            let filters = filters
+                .iter()
+                .map(|f| match f.as_str() {
+                    "hard" => ShadowFilter::Hard,
+                    "pcf" => ShadowFilter::Pcf { taps: 16, radius: 1.5 },
+                    _ => ShadowFilter::Pcss { light_size: None, taps: 16 },
+                })
+                .collect();
+            run_shadow_bench(&ShadowBench { scene, spp, resolutions: res, filters, runs, threads })
+                .map(|r| print_shadow_bench(&r, json))
         }
         Command::Bench(BenchCommand::Trace { scene, spp, threads, json }) => {
             run_trace_bench(&TraceBench { scene, spp, threads }).map(|r| {
@@ -396,6 +434,26 @@ fn info(scene: &Path) -> Result<(), String> {
     println!("frame plan:");
     print!("{}", engine.plan());
     Ok(())
+}
+
+fn print_shadow_bench(r: &ShadowBenchResult, json: bool) {
+    if json {
+        println!("{}", serde_json::to_string(r).expect("serialises"));
+        return;
+    }
+    println!(
+        "{} ({}×{}, {} thread(s)); reference: traced direct lighting, {} spp\n",
+        r.scene, r.width, r.height, r.threads, r.reference_spp
+    );
+    println!("| resolution | filter | shadow ms | raster ms | frame ms | mean FLIP | RMSE |");
+    println!("|---:|---|---:|---:|---:|---:|---:|");
+    for row in std::iter::once(&r.unshadowed).chain(&r.rows) {
+        let res = if row.resolution == 0 { "—".to_string() } else { row.resolution.to_string() };
+        println!(
+            "| {res} | {} | {:.1} | {:.1} | {:.1} | {:.4} | {:.4} |",
+            row.filter, row.shadow_ms, row.raster_ms, row.frame_ms, row.flip, row.rmse
+        );
+    }
 }
 
 fn bench_raster(config: RasterBench, json: bool) -> Result<(), String> {

@@ -30,8 +30,6 @@ pub struct LightShadow {
     pub light_size: f32,
     /// Unit-disk tap offsets (Vogel's golden-angle spiral).
     pattern: Vec<Vec2>,
-    /// The nearest depth any map stores: PCSS searches no wider than a blocker there needs.
-    nearest: f32,
 }
 
 #[derive(Clone, Debug)]
@@ -82,8 +80,10 @@ struct Lookup<'a> {
     home: &'a DepthMap,
     home_plane: Plane,
     center: Vec2,
-    /// The receiver's depth in the home map.
+    /// The receiver's depth in the home map, a texel's width there (metres) and in map units.
     depth: f32,
+    texel: f32,
+    texel_ndc: f32,
     bias: f32,
 }
 
@@ -93,9 +93,7 @@ impl LightShadow {
             ShadowFilter::Hard => 1,
             ShadowFilter::Pcf { taps, .. } | ShadowFilter::Pcss { taps, .. } => taps.max(1) as usize,
         };
-        let pattern = vogel_disk(taps);
-        let nearest = layout.maps().map(|m| m.nearest).fold(f32::INFINITY, f32::min);
-        LightShadow { layout, filter, bias, light_size, pattern, nearest }
+        LightShadow { layout, filter, bias, light_size, pattern: vogel_disk(taps) }
     }
 
     /// The map a lookup at `p` starts from (`None` where no map covers it): for tests and
@@ -177,6 +175,8 @@ impl LightShadow {
             home_plane: Plane::in_view(view, p, n),
             center,
             depth,
+            texel,
+            texel_ndc: view.texel_ndc(),
             bias: texel * (self.bias.constant + self.bias.slope * tan),
         };
         let texel_ndc = view.texel_ndc();
@@ -186,9 +186,9 @@ impl LightShadow {
             ShadowFilter::Pcss { .. } => {
                 let max_texels = view.resolution as f32 / 8.0;
                 let perspective = matches!(view.projection, ShadowProjection::Perspective { .. });
-                // Blockers can sit anywhere between the nearest caster and the receiver; the
-                // search covers where such a blocker still hides part of the light.
-                let nearest = self.nearest.max(view.near());
+                // Blockers can sit anywhere between the map's nearest caster and the receiver;
+                // the search covers where such a blocker still hides part of the light.
+                let nearest = home.nearest.max(view.near());
                 let search_m = if perspective {
                     0.5 * self.light_size * (depth - nearest).max(0.0) / nearest
                 } else {
@@ -210,14 +210,20 @@ impl LightShadow {
 
     fn pcf(&self, lookup: &Lookup, cube: Option<(Vec3, &[Option<DepthMap>; 6])>, radius_ndc: f32) -> f32 {
         let pattern: &[Vec2] = if radius_ndc == 0.0 { &[Vec2::ZERO] } else { &self.pattern };
-        let lit = pattern
-            .iter()
-            .filter(|&&o| match self.tap(lookup, cube, lookup.center + o * radius_ndc) {
-                Some((stored, receiver)) => stored >= receiver - lookup.bias,
-                None => true,
-            })
-            .count();
-        lit as f32 / pattern.len() as f32
+        let (mut lit, mut counted) = (0, 0);
+        for &o in pattern {
+            match self.tap(lookup, cube, lookup.center + o * radius_ndc) {
+                Tap::OffMap => (lit, counted) = (lit + 1, counted + 1),
+                Tap::NoReceiver => {}
+                Tap::Depths { stored, receiver } => {
+                    counted += 1;
+                    if stored >= receiver - lookup.bias {
+                        lit += 1;
+                    }
+                }
+            }
+        }
+        if counted == 0 { 1.0 } else { lit as f32 / counted as f32 }
     }
 
     /// The blockers' mean of (d_r − d_b)/d_b (perspective) or d_r − d_b (orthographic) over the
@@ -231,7 +237,7 @@ impl LightShadow {
     ) -> Option<f32> {
         let (mut sum, mut count) = (0.0, 0);
         for &o in &self.pattern {
-            if let Some((stored, receiver)) = self.tap(lookup, cube, lookup.center + o * radius_ndc)
+            if let Tap::Depths { stored, receiver } = self.tap(lookup, cube, lookup.center + o * radius_ndc)
                 && stored < receiver - lookup.bias
             {
                 sum += if perspective { (receiver - stored) / stored } else { receiver - stored };
@@ -241,28 +247,56 @@ impl LightShadow {
         (count > 0).then(|| sum / count as f32)
     }
 
-    /// (stored depth, receiver depth) at the texel containing home-map point `xy`; `None` off
-    /// the maps.
-    fn tap(&self, lookup: &Lookup, cube: Option<(Vec3, &[Option<DepthMap>; 6])>, xy: Vec2) -> Option<(f32, f32)> {
+    /// The comparison at the texel containing home-map point `xy`.
+    fn tap(&self, lookup: &Lookup, cube: Option<(Vec3, &[Option<DepthMap>; 6])>, xy: Vec2) -> Tap {
         let home = &lookup.home.view;
         if let Some((i, j)) = home.texel(xy) {
-            let receiver = home
-                .depth_on_plane(home.texel_center(i, j), lookup.home_plane.n, lookup.home_plane.c)
-                .unwrap_or(lookup.depth);
-            return Some((lookup.home.at(i, j), receiver));
+            let centre = home.texel_center(i, j);
+            return match lookup.receiver_depth(home, centre, lookup.home_plane) {
+                Some(receiver) => Tap::Depths { stored: lookup.home.at(i, j), receiver },
+                None => Tap::NoReceiver,
+            };
         }
         // Off the home map: only cube maps continue in a neighbouring face.
-        let (position, faces) = cube?;
+        let Some((position, faces)) = cube else { return Tap::OffMap };
+        let Some(t) = lookup.receiver_depth(home, xy, lookup.home_plane) else { return Tap::NoReceiver };
         let (o, d) = home.ray(xy);
-        let t = home.depth_on_plane(xy, lookup.home_plane.n, lookup.home_plane.c)?;
         let world = home.world_from_view.transform_point3(o + t * d);
-        let map = faces[cube_face(world - position)].as_ref()?;
+        let Some(map) = faces[cube_face(world - position)].as_ref() else { return Tap::OffMap };
         let view = &map.view;
-        let (fxy, fdepth) = view.project(view.view_from_world.transform_point3(world))?;
+        let Some((fxy, fdepth)) = view.project(view.view_from_world.transform_point3(world)) else {
+            return Tap::NoReceiver;
+        };
         let (i, j) = view.texel_clamped(fxy);
         let plane = Plane::in_view(view, lookup.p, lookup.n);
         let receiver = view.depth_on_plane(view.texel_center(i, j), plane.n, plane.c).unwrap_or(fdepth);
-        Some((map.at(i, j), receiver))
+        Tap::Depths { stored: map.at(i, j), receiver }
+    }
+}
+
+/// One filter tap's outcome.
+enum Tap {
+    /// Beyond every map: nothing is known to block (outside a spot's cone no light comes
+    /// anyway).
+    OffMap,
+    /// The receiver's plane, extended to this texel's ray, is out of reach (behind the light or
+    /// steeper than `MAX_SLOPE`): there is no neighbouring receiver point to ask about, so the
+    /// tap does not count.
+    NoReceiver,
+    Depths {
+        stored: f32,
+        receiver: f32,
+    },
+}
+
+impl Lookup<'_> {
+    /// Where the ray of map point `xy` meets the receiver's plane, if that is no steeper from
+    /// the lookup point than `MAX_SLOPE` — a receiver seen nearly edge-on from the light would
+    /// otherwise extrapolate its plane far away, into other surfaces' texels.
+    fn receiver_depth(&self, view: &ShadowView, xy: Vec2, plane: Plane) -> Option<f32> {
+        let t = view.depth_on_plane(xy, plane.n, plane.c)?;
+        let lateral = (xy - self.center).length() / self.texel_ndc * self.texel;
+        ((t - self.depth).abs() <= MAX_SLOPE * lateral + self.bias).then_some(t)
     }
 }
 

@@ -19,10 +19,11 @@ use bevy_ecs::prelude::*;
 use candela_engine::assets::Assets;
 use candela_engine::backend::CpuBackend;
 use candela_engine::components::{
-    AreaLight, Camera, DirectionalLight, GlobalTransform, Mesh3d, Name, NotShadowCaster, PointLight, ShadowFilter,
-    ShadowSettings, SpotLight, WorldAabb,
+    AreaLight, Camera, DirectionalLight, GlobalTransform, Mesh3d, MeshMaterial, Name, NotShadowCaster, PointLight,
+    ShadowFilter, ShadowSettings, SpotLight, WorldAabb,
 };
 use candela_engine::frame::{FrameReport, FrameSet, PassInfo, PassTimer, SceneFeatures};
+use candela_engine::material::Material;
 use candela_engine::math::{Aabb, Frustum};
 use candela_engine::mesh::Mesh;
 use candela_engine::{Engine, Plugin};
@@ -79,20 +80,20 @@ struct CasterSet<'a> {
 }
 
 impl CasterSet<'_> {
-    /// The casters whose bounds reach into `view`, except `own` (an emitter does not shadow
-    /// itself).
-    fn in_view(&self, view: &ShadowView, own: Option<Entity>) -> Vec<Caster<'_>> {
+    /// The casters whose bounds reach into `view` and in front of `emitter`'s plane, except the
+    /// emitter itself.
+    fn in_view(&self, view: &ShadowView, emitter: Option<&Emitter>) -> Vec<Caster<'_>> {
         let frustum = Frustum::from_clip_from_world(&view.clip_from_world());
         self.list
             .iter()
-            .filter(|(e, _, _, b)| Some(*e) != own && frustum.intersects_aabb(b))
+            .filter(|(e, _, _, b)| frustum.intersects_aabb(b) && emitter.is_none_or(|em| em.may_shadow(*e, b)))
             .map(|&(_, mesh, world_from_local, _)| Caster { mesh, world_from_local })
             .collect()
     }
 
     /// Renders `view` if any caster is in it.
-    fn render(&self, view: ShadowView, own: Option<Entity>, stats: &mut ShadowStats) -> Option<DepthMap> {
-        let casters = self.in_view(&view, own);
+    fn render(&self, view: ShadowView, emitter: Option<&Emitter>, stats: &mut ShadowStats) -> Option<DepthMap> {
+        let casters = self.in_view(&view, emitter);
         if casters.is_empty() {
             stats.empty_maps += 1;
             return None;
@@ -102,6 +103,24 @@ impl CasterSet<'_> {
         stats.texels += map.depth.len() as u64;
         stats.triangles += map.triangles;
         Some(map)
+    }
+}
+
+/// An area light as the caster filter sees it.
+struct Emitter {
+    entity: Entity,
+    /// A one-sided flat emitter lights only the half-space in front of it, and a blocker of that
+    /// light lies between it and the receiver — in front too. Casters wholly behind the plane
+    /// (the ceiling a light is mounted under) never shadow it.
+    front: Option<(Vec3, Vec3)>,
+}
+
+impl Emitter {
+    fn may_shadow(&self, caster: Entity, bounds: &Aabb) -> bool {
+        caster != self.entity
+            && self
+                .front
+                .is_none_or(|(point, normal)| fit::corners(bounds).iter().any(|c| (*c - point).dot(normal) > 0.0))
     }
 }
 
@@ -134,6 +153,7 @@ type AreaLights<'w, 's> = Query<
         Entity,
         &'static AreaLight,
         &'static Mesh3d,
+        &'static MeshMaterial,
         &'static GlobalTransform,
         Option<&'static ShadowSettings>,
         Option<&'static Name>,
@@ -146,6 +166,7 @@ fn render_shadow_maps(
     spots: Lights<SpotLight>,
     dirs: Lights<DirectionalLight>,
     areas: AreaLights,
+    materials: Res<Assets<Material>>,
     cameras: Query<(Entity, &Camera, &GlobalTransform)>,
     casters: Query<(Entity, &Mesh3d, &GlobalTransform, &WorldAabb), Without<NotShadowCaster>>,
     scene_meshes: Query<&WorldAabb, With<Mesh3d>>,
@@ -185,17 +206,20 @@ fn render_shadow_maps(
                 positional.push((entity, name, settings, MapLayout::Spot { position, map }));
             }
         }
-        for (entity, light, mesh, global, settings, name) in &areas {
+        for (entity, light, mesh, material, global, settings, name) in &areas {
             if light.shadows {
                 let mut settings = settings.copied().unwrap_or_default();
-                let (centroid, area) = emitter_centroid_and_area(meshes.get(mesh.0), &global.matrix());
+                let shape = EmitterShape::of(meshes.get(mesh.0), &global.matrix());
+                let (centroid, area) = (shape.centroid, shape.area);
+                let one_sided = !materials.get(material.0).two_sided;
+                let emitter = Emitter { entity, front: shape.plane.filter(|_| one_sided) };
                 if let ShadowFilter::Pcss { light_size, taps } = settings.filter {
                     // The disk of the same area: 2·√(A/π).
                     let size = light_size.unwrap_or(2.0 * (area / std::f32::consts::PI).sqrt());
                     settings.filter = ShadowFilter::Pcss { light_size: Some(size), taps };
                 }
                 let faces = cube_views(centroid, &set.bounds, settings.resolution)
-                    .map(|view| set.render(view, Some(entity), &mut stats));
+                    .map(|view| set.render(view, Some(&emitter), &mut stats));
                 positional.push((
                     entity,
                     name,
@@ -278,14 +302,28 @@ fn render_shadow_maps(
     }
 }
 
-/// Area-weighted centroid and total area of a mesh in world space.
-fn emitter_centroid_and_area(mesh: &Mesh, world_from_local: &Mat4) -> (Vec3, f32) {
-    let (mut sum, mut area) = (Vec3::ZERO, 0.0);
-    for tri in mesh.triangles() {
-        let v = tri.map(|i| world_from_local.transform_point3(mesh.positions()[i as usize]));
-        let a = 0.5 * (v[1] - v[0]).cross(v[2] - v[0]).length();
-        sum += a * (v[0] + v[1] + v[2]) / 3.0;
-        area += a;
+/// An emissive mesh's shape in world space.
+struct EmitterShape {
+    /// Area-weighted centroid.
+    centroid: Vec3,
+    area: f32,
+    /// (point, unit normal on the emitting side) if the mesh is flat.
+    plane: Option<(Vec3, Vec3)>,
+}
+
+impl EmitterShape {
+    fn of(mesh: &Mesh, world_from_local: &Mat4) -> EmitterShape {
+        let (mut sum, mut area, mut normal) = (Vec3::ZERO, 0.0, Vec3::ZERO);
+        for tri in mesh.triangles() {
+            let v = tri.map(|i| world_from_local.transform_point3(mesh.positions()[i as usize]));
+            let n = 0.5 * (v[1] - v[0]).cross(v[2] - v[0]);
+            sum += n.length() * (v[0] + v[1] + v[2]) / 3.0;
+            area += n.length();
+            normal += n;
+        }
+        let centroid = if area > 0.0 { sum / area } else { world_from_local.transform_point3(Vec3::ZERO) };
+        // Flat when the summed vector area is the total area (to 1e-4: rounding of the sums).
+        let flat = area > 0.0 && normal.length() >= area * (1.0 - 1e-4);
+        EmitterShape { centroid, area, plane: flat.then(|| (centroid, normal.normalize())) }
     }
-    (if area > 0.0 { sum / area } else { world_from_local.transform_point3(Vec3::ZERO) }, area)
 }
