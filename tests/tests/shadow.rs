@@ -340,3 +340,40 @@ fn only_lights_that_see_a_caster_get_shadow_maps_and_the_report_says_which() {
     let report = no_camera.run_frame();
     assert_eq!(report.pass("shadow").unwrap().reason.as_deref(), Some("the scene has no camera"));
 }
+
+#[test]
+fn cascades_keep_their_texel_grid_on_the_world_as_the_camera_moves() {
+    // Moving the camera by a fraction of a texel moves each cascade by whole texels (or not at
+    // all): a static point keeps its sub-texel position, so shadow edges do not crawl.
+    let scene = |x: f32| {
+        format!(
+            r#"Scene(materials: {{"white": Diffuse(albedo: 0.8)}}, entities: [
+        (name: "camera", transform: LookAt(eye: ({x}, 3, 6), target: ({x}, 0, -4)),
+         camera: (projection: Perspective(fov: Vertical(50), near: 0.1, far: 100), width: 32, height: 32)),
+        {FLOOR_AND_CAMERA}
+        (name: "sun", transform: LookAt(eye: (0, 0, 0), target: (-0.4, -1, -0.3)),
+         light: Directional(irradiance: 3, shadows: true, shadow: (max_distance: 30))),
+    ])"#
+        )
+    };
+    let sub_texel = |x: f32| {
+        let mut e = engine_from_ron(&scene(x)).unwrap();
+        e.run_frame();
+        let shadow = shadow_of(&mut e, "sun");
+        let MapLayout::Cascades { maps, .. } = &shadow.layout else { panic!("cascades") };
+        let p = Vec3::new(0.3, 0.0, -1.0);
+        maps.iter()
+            .map(|m| {
+                let view = &m.as_ref().unwrap().view;
+                let (xy, _) = view.project(view.view_from_world.transform_point3(p)).unwrap();
+                let texels = (xy + 1.0) * 0.5 * view.resolution as f32;
+                texels - texels.round()
+            })
+            .collect::<Vec<_>>()
+    };
+    let (a, b) = (sub_texel(0.0), sub_texel(0.0137));
+    for (i, (a, b)) in a.iter().zip(&b).enumerate() {
+        // 1e-2 texel: rounding of the light-space transforms of a point ~10 m away.
+        assert!((*a - *b).abs().max_element() < 1e-2, "cascade {i}: {a} → {b}");
+    }
+}
