@@ -6,6 +6,7 @@
 
 pub mod animate;
 pub mod bench;
+pub mod compare;
 pub mod cull;
 pub mod output;
 pub mod raster;

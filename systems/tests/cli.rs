@@ -190,3 +190,55 @@ fn both_mode_writes_raster_traced_and_variance_images() {
     }
     assert!(text(&out.stderr).contains("traced 4 spp"), "{}", text(&out.stderr));
 }
+
+/// A headless Chromium on PATH, if any.
+fn browser() -> Option<&'static str> {
+    ["chromium-headless-shell", "chromium", "chromium-browser", "google-chrome"]
+        .into_iter()
+        .find(|b| Command::new(b).arg("--version").output().is_ok_and(|o| o.status.success()))
+}
+
+#[test]
+fn compare_writes_images_metrics_and_a_page_that_loads_in_a_browser() {
+    let dir = out_dir("compare");
+    let out = candela(&["compare", "scenes/cornell_box.ron", "--spp", "4", "--out", dir.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(text(&out.stdout).contains("mean FLIP"), "{}", text(&out.stdout));
+    for file in
+        ["raster.exr", "raster.png", "traced.exr", "traced.png", "flip.png", "diff.png", "metrics.json", "report.html"]
+    {
+        assert!(dir.join(file).is_file(), "{file} written");
+    }
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("metrics.json")).unwrap()).unwrap();
+    for key in ["rmse", "rel_mse", "psnr", "ssim", "flip_mean", "flip_p95", "flip_max"] {
+        let v = json["metrics"][key].as_f64().unwrap_or_else(|| panic!("metrics.{key}: {json}"));
+        assert!(v.is_finite() && v >= 0.0, "{key} = {v}");
+    }
+    assert!(json["raster_ms"].as_f64().unwrap() > 0.0 && json["traced_ms"].as_f64().unwrap() > 0.0);
+    let flip = image::open(dir.join("flip.png")).unwrap();
+    assert_eq!((flip.width(), flip.height()), (256, 256));
+
+    let Some(browser) = browser() else {
+        assert!(
+            std::env::var("CANDELA_REQUIRE_BROWSER").as_deref() != Ok("1"),
+            "CANDELA_REQUIRE_BROWSER=1 but no headless Chromium is installed"
+        );
+        eprintln!(
+            "skipped: no headless Chromium on PATH to load report.html (apt-get install chromium-headless-shell)"
+        );
+        return;
+    };
+    let page = format!("file://{}", dir.join("report.html").canonicalize().unwrap().display());
+    let dom = Command::new(browser)
+        .args(["--headless", "--no-sandbox", "--disable-gpu", "--virtual-time-budget=10000", "--dump-dom", &page])
+        .output()
+        .expect("browser runs");
+    let dom = text(&dom.stdout);
+    assert!(
+        dom.contains(r#"data-ready="yes""#),
+        "every image decoded and the script ran: {}",
+        &dom[..dom.len().min(400)]
+    );
+    assert!(dom.contains("mean FLIP") && dom.contains("id=\"wipe\""), "the table and the slider are there");
+}

@@ -1,5 +1,9 @@
-//! Image error metrics: FLIP (NVIDIA's perceptual difference, through the `nv-flip` crate) on
-//! the images as displayed, and RMSE on linear radiance.
+//! Image error metrics of a test image against a reference: on linear radiance RMSE and relMSE
+//! (pbrt's), on the images as displayed PSNR, SSIM and FLIP (NVIDIA's perceptual difference,
+//! through the `nv-flip` crate).
+//!
+//! `compare(&reference, &test)` gives them all at the default display (exposure 0, ACES);
+//! `compare_displayed` takes the camera's.
 
 use glam::Vec3;
 
@@ -54,6 +58,129 @@ pub fn rmse(reference: &Film, test: &Film) -> f32 {
     (sum / (3 * reference.pixels().len()).max(1) as f64).sqrt() as f32
 }
 
+/// pbrt's relative MSE: mean over pixels and channels of (test − ref)² / (ref² + 0.01); the
+/// 0.01 keeps black reference pixels from dominating.
+pub fn rel_mse(reference: &Film, test: &Film) -> f32 {
+    assert_eq!((reference.width(), reference.height()), (test.width(), test.height()), "relMSE needs equal sizes");
+    let sum: f64 = reference
+        .pixels()
+        .iter()
+        .zip(test.pixels())
+        .map(|(r, t)| {
+            let d = (*t - *r) * (*t - *r) / (*r * *r + 0.01);
+            (d.x + d.y + d.z) as f64
+        })
+        .sum();
+    (sum / (3 * reference.pixels().len()).max(1) as f64) as f32
+}
+
+/// Display-referred values in [0, 1] after exposure, tonemap and sRGB encoding, unquantised.
+fn displayed(film: &Film, exposure: f32, tonemap: Tonemap) -> Vec<Vec3> {
+    film.pixels().iter().map(|&p| display_rgb(p, exposure, tonemap).map(srgb_encode)).collect()
+}
+
+/// Peak signal-to-noise ratio (dB) of displayed images with peak 1: 10·log₁₀(1 / MSE).
+/// Identical images give +∞.
+pub fn psnr(reference: &[Vec3], test: &[Vec3]) -> f32 {
+    let mse: f64 = reference.iter().zip(test).map(|(a, b)| (*a - *b).length_squared() as f64).sum::<f64>()
+        / (3 * reference.len()).max(1) as f64;
+    (10.0 * (1.0 / mse).log10()) as f32
+}
+
+/// Mean structural similarity (Wang et al. 2004) of the displayed images' Rec.709 luma, with the
+/// paper's constants: an 11×11 Gaussian window of σ = 1.5 (clamped at the borders),
+/// C₁ = (0.01)², C₂ = (0.03)² for a dynamic range of 1.
+pub fn ssim(reference: &[Vec3], test: &[Vec3], width: u32, height: u32) -> f32 {
+    let (w, h) = (width as usize, height as usize);
+    let luma = |img: &[Vec3]| -> Vec<f32> { img.iter().map(|c| c.dot(Vec3::new(0.2126, 0.7152, 0.0722))).collect() };
+    let (a, b) = (luma(reference), luma(test));
+    let kernel: Vec<f32> = {
+        let k: Vec<f32> = (-5..=5).map(|i: i32| (-((i * i) as f32) / (2.0 * 1.5 * 1.5)).exp()).collect();
+        let sum: f32 = k.iter().sum();
+        k.into_iter().map(|v| v / sum).collect()
+    };
+    // Separable Gaussian blur with clamped borders.
+    let blur = |img: &[f32]| -> Vec<f32> {
+        let mut tmp = vec![0.0; w * h];
+        for y in 0..h {
+            for x in 0..w {
+                tmp[y * w + x] = (0..11)
+                    .map(|k| kernel[k] * img[y * w + (x as i64 + k as i64 - 5).clamp(0, w as i64 - 1) as usize])
+                    .sum();
+            }
+        }
+        let mut out = vec![0.0; w * h];
+        for y in 0..h {
+            for x in 0..w {
+                out[y * w + x] = (0..11)
+                    .map(|k| kernel[k] * tmp[(y as i64 + k as i64 - 5).clamp(0, h as i64 - 1) as usize * w + x])
+                    .sum();
+            }
+        }
+        out
+    };
+    let product = |p: &[f32], q: &[f32]| -> Vec<f32> { p.iter().zip(q).map(|(x, y)| x * y).collect() };
+    let (mu_a, mu_b) = (blur(&a), blur(&b));
+    let (aa, bb, ab) = (blur(&product(&a, &a)), blur(&product(&b, &b)), blur(&product(&a, &b)));
+    let (c1, c2) = (0.01f32 * 0.01, 0.03f32 * 0.03);
+    let sum: f64 = (0..w * h)
+        .map(|i| {
+            let (ma, mb) = (mu_a[i], mu_b[i]);
+            let (va, vb, cov) = (aa[i] - ma * ma, bb[i] - mb * mb, ab[i] - ma * mb);
+            (((2.0 * ma * mb + c1) * (2.0 * cov + c2)) / ((ma * ma + mb * mb + c1) * (va + vb + c2))) as f64
+        })
+        .sum();
+    (sum / (w * h).max(1) as f64) as f32
+}
+
+/// Every metric of `test` against `reference`.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Metrics {
+    pub rmse: f32,
+    pub rel_mse: f32,
+    /// dB; +∞ for identical images (serialised as null).
+    pub psnr: f32,
+    pub ssim: f32,
+    pub flip_mean: f32,
+    pub flip_p95: f32,
+    pub flip_max: f32,
+}
+
+/// `compare_displayed` at exposure 0 with the ACES tonemap (the default camera's display).
+pub fn compare(reference: &Film, test: &Film) -> Metrics {
+    compare_displayed(reference, test, 0.0, Tonemap::Aces)
+}
+
+/// All metrics, the displayed ones (PSNR, SSIM, FLIP) after `exposure` and `tonemap`.
+pub fn compare_displayed(reference: &Film, test: &Film, exposure: f32, tonemap: Tonemap) -> Metrics {
+    compare_with_flip(reference, test, exposure, tonemap).0
+}
+
+/// The metrics and the FLIP error image they came from.
+pub fn compare_with_flip(reference: &Film, test: &Film, exposure: f32, tonemap: Tonemap) -> (Metrics, FlipError) {
+    let f = flip(reference, test, exposure, tonemap);
+    let (a, b) = (displayed(reference, exposure, tonemap), displayed(test, exposure, tonemap));
+    let mut sorted = f.per_pixel.clone();
+    sorted.sort_by(f32::total_cmp);
+    let p95 = sorted.get(((sorted.len() as f32 * 0.95) as usize).min(sorted.len().saturating_sub(1))).copied();
+    let metrics = Metrics {
+        rmse: rmse(reference, test),
+        rel_mse: rel_mse(reference, test),
+        psnr: psnr(&a, &b),
+        ssim: ssim(&a, &b, reference.width(), reference.height()),
+        flip_mean: f.mean,
+        flip_p95: p95.unwrap_or(0.0),
+        flip_max: sorted.last().copied().unwrap_or(0.0),
+    };
+    (metrics, f)
+}
+
+/// The FLIP error image coloured with FLIP's magma map, 8-bit RGB.
+pub fn flip_heatmap(error: &FlipError) -> Vec<u8> {
+    let image = nv_flip::FlipImageFloat::with_data(error.width, error.height, &error.per_pixel);
+    image.apply_color_lut(&nv_flip::magma_lut()).to_vec()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -72,10 +199,41 @@ mod tests {
     fn identical_images_have_zero_flip_and_a_changed_one_does_not() {
         let a = film(64, 48, |x, y| Vec3::new(x as f32 / 64.0, y as f32 / 48.0, 0.3));
         assert_eq!(flip(&a, &a, 0.0, Tonemap::None).mean, 0.0);
+        assert_eq!(compare(&a, &a).flip_max, 0.0);
         let b = film(64, 48, |x, y| if x > 32 { Vec3::ONE } else { a.get(x, y) });
         let e = flip(&a, &b, 0.0, Tonemap::None);
         assert!(e.mean > 0.1, "{}", e.mean);
         assert!(e.per_pixel[10] < e.per_pixel[60], "the error sits where the change is");
+    }
+
+    #[test]
+    fn psnr_and_ssim_give_their_known_answers() {
+        // Half the pixels black against white: MSE 0.5, PSNR 10·log₁₀ 2 = 3.0103 dB.
+        let white = film(16, 16, |_, _| Vec3::ONE);
+        let half = film(16, 16, |x, _| if x < 8 { Vec3::ZERO } else { Vec3::ONE });
+        let m = compare_displayed(&white, &half, 0.0, Tonemap::None);
+        assert!((m.psnr - 3.0103).abs() < 1e-3, "{}", m.psnr);
+        assert_eq!(compare_displayed(&white, &white, 0.0, Tonemap::None).psnr, f32::INFINITY);
+        // Constant images: SSIM = (2·μa·μb + C₁)/(μa² + μb² + C₁) (the contrast term is 1).
+        // Displayed 0.5 and 0.25 are sRGB codes of these linear values.
+        let (la, lb) = (0.214_041_14, 0.050_876_09);
+        let a = film(32, 32, |_, _| Vec3::splat(la));
+        let b = film(32, 32, |_, _| Vec3::splat(lb));
+        let m = compare_displayed(&a, &b, 0.0, Tonemap::None);
+        let expected = (2.0 * 0.5 * 0.25 + 1e-4) / (0.25 + 0.0625 + 1e-4);
+        assert!((m.ssim - expected).abs() < 2e-4, "{} vs {expected}", m.ssim);
+        assert!((compare(&a, &a).ssim - 1.0).abs() < 1e-6);
+        // Noise lowers SSIM below 1 even at the same mean.
+        let noisy = film(32, 32, |x, y| Vec3::splat(if (x + y) % 2 == 0 { 0.1 } else { 0.35 }));
+        assert!(compare_displayed(&a, &noisy, 0.0, Tonemap::None).ssim < 0.5);
+    }
+
+    #[test]
+    fn rel_mse_is_relative() {
+        let a = film(4, 4, |_, _| Vec3::splat(10.0));
+        let b = film(4, 4, |_, _| Vec3::splat(11.0));
+        // (1)² / (100 + 0.01)
+        assert!((rel_mse(&a, &b) - 1.0 / 100.01).abs() < 1e-7);
     }
 
     #[test]

@@ -7,6 +7,9 @@ mod output;
 mod tonemap;
 
 pub use film::Film;
-pub use metrics::{FlipError, display_srgb8, flip, rmse};
-pub use output::{ImageWriteError, write_exr, write_image, write_png};
+pub use metrics::{
+    FlipError, Metrics, compare, compare_displayed, compare_with_flip, display_srgb8, flip, flip_heatmap, psnr,
+    rel_mse, rmse, ssim,
+};
+pub use output::{ImageWriteError, encode_png, read_image, write_exr, write_image, write_png, write_rgb8_png};
 pub use tonemap::{display_rgb, luminance, srgb_encode};

@@ -10,6 +10,36 @@ pub enum ImageWriteError {
     Write { path: PathBuf, message: String },
     #[error("{path}: unknown image extension (expected .png or .exr)")]
     UnknownFormat { path: PathBuf },
+    #[error("{path}: {message}")]
+    Read { path: PathBuf, message: String },
+}
+
+/// 8-bit RGB pixels as a PNG file.
+pub fn write_rgb8_png(data: &[u8], width: u32, height: u32, path: &Path) -> Result<(), ImageWriteError> {
+    let image = ::image::RgbImage::from_raw(width, height, data.to_vec()).expect("buffer matches size");
+    save(::image::DynamicImage::ImageRgb8(image), path)
+}
+
+/// 8-bit RGB pixels encoded as PNG in memory (for pages that inline their images).
+pub fn encode_png(data: &[u8], width: u32, height: u32) -> Vec<u8> {
+    use ::image::ImageEncoder;
+    let mut out = Vec::new();
+    ::image::codecs::png::PngEncoder::new(&mut out)
+        .write_image(data, width, height, ::image::ExtendedColorType::Rgb8)
+        .expect("encoding to memory cannot fail for a matching buffer");
+    out
+}
+
+/// A linear-radiance image (EXR, or any format the image crate reads, taken as linear).
+pub fn read_image(path: &Path) -> Result<Film, ImageWriteError> {
+    let image =
+        ::image::open(path).map_err(|e| ImageWriteError::Read { path: path.to_owned(), message: e.to_string() })?;
+    let rgb = image.to_rgb32f();
+    let mut film = Film::new(rgb.width(), rgb.height());
+    for (dst, src) in film.pixels_mut().iter_mut().zip(rgb.pixels()) {
+        *dst = glam::Vec3::from_array(src.0);
+    }
+    Ok(film)
 }
 
 /// Writes the film as PNG or EXR, chosen by the file extension.

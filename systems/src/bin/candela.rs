@@ -1,4 +1,4 @@
-//! The `candela` command line: render | info | bench.
+//! The `candela` command line: render | info | compare | bench.
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -18,6 +18,7 @@ use candela_systems::bench::{
     RasterBench, RaysBench, ShadowBench, ShadowBenchResult, TraceBench, run_raster_bench, run_rays_bench,
     run_shadow_bench, run_trace_bench,
 };
+use candela_systems::compare::{CompareConfig, run_compare};
 use candela_systems::output::{FilmSource, OutputErrors, OutputTarget, OutputTargets, has_frame_placeholder};
 use candela_systems::trace::TraceControl;
 use candela_systems::trace::film::TraceFilm;
@@ -43,9 +44,39 @@ enum Command {
     Render(RenderArgs),
     /// Print the scene's entities and its frame plan (which passes run, and why not).
     Info { scene: PathBuf },
+    /// Compare the raster frame with its traced reference: images, FLIP heatmap, metrics,
+    /// and an HTML report, written into --out.
+    Compare(CompareArgs),
     /// Fixed benchmark workloads.
     #[command(subcommand)]
     Bench(BenchCommand),
+}
+
+#[derive(clap::Args, Debug)]
+struct CompareArgs {
+    scene: PathBuf,
+    /// Samples per pixel of the traced reference.
+    #[arg(long, default_value_t = 256, value_parser = clap::value_parser!(u32).range(1..))]
+    spp: u32,
+    /// `direct` is the raster pass's counterpart; `path` adds indirect light.
+    #[arg(long, value_enum, default_value_t = CompareIntegrator::Direct)]
+    integrator: CompareIntegrator,
+    /// The raster backend (only the CPU one exists so far).
+    #[arg(long, default_value = "cpu", value_parser = ["cpu"])]
+    backend: String,
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
+    /// Output folder.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum CompareIntegrator {
+    Direct,
+    Path,
 }
 
 #[derive(clap::Args, Debug)]
@@ -185,6 +216,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Render(args) => render(args),
         Command::Info { scene } => info(&scene),
+        Command::Compare(args) => compare(args),
         Command::Bench(BenchCommand::Raster { mesh, res, msaa, threads, frames, json }) => {
             bench_raster(RasterBench { mesh, res, msaa: msaa.parse().expect("clap checked"), threads, frames }, json)
         }
@@ -433,6 +465,44 @@ fn info(scene: &Path) -> Result<(), String> {
     println!("  animated            {animated}");
     println!("frame plan:");
     print!("{}", engine.plan());
+    Ok(())
+}
+
+fn compare(args: CompareArgs) -> Result<(), String> {
+    let integrator = match args.integrator {
+        CompareIntegrator::Direct => Integrator::Direct,
+        CompareIntegrator::Path => Integrator::Path,
+    };
+    let config = CompareConfig {
+        scene: args.scene,
+        trace: TraceOptions {
+            spp: args.spp,
+            integrator,
+            max_depth: if integrator == Integrator::Direct { 2 } else { -1 },
+            seed: args.seed,
+            ..TraceOptions::default()
+        },
+        out: args.out.clone(),
+        threads: args.threads,
+    };
+    let r = run_compare(&config)?;
+    let m = &r.metrics;
+    println!(
+        "{}: mean FLIP {:.4} (p95 {:.4}, max {:.4}), RMSE {:.5}, relMSE {:.5}, PSNR {:.2} dB, SSIM {:.4}; raster {:.1} ms, traced {:.0} ms ({} spp {}); wrote {}",
+        r.scene,
+        m.flip_mean,
+        m.flip_p95,
+        m.flip_max,
+        m.rmse,
+        m.rel_mse,
+        m.psnr,
+        m.ssim,
+        r.raster_ms,
+        r.traced_ms,
+        r.spp,
+        r.integrator,
+        args.out.join("report.html").display()
+    );
     Ok(())
 }
 

@@ -1,0 +1,117 @@
+//! `candela compare`: a camera's raster frame against its traced reference — images, a FLIP
+//! heatmap, a difference image, every metric, and a self-contained HTML page to look at them.
+//!
+//! Files written into the output folder:
+//!
+//! | file | what |
+//! |---|---|
+//! | `raster.exr`, `raster.png` | the raster frame (linear; displayed with the camera's exposure and tonemap) |
+//! | `traced.exr`, `traced.png` | the traced reference |
+//! | `flip.png` | per-pixel FLIP error, FLIP's magma colour map (black 0 … yellow 1) |
+//! | `diff.png` | \|raster − traced\| of the displayed images, ×4 so small differences show |
+//! | `metrics.json` | `Metrics` (RMSE, relMSE, PSNR, SSIM, mean/p95/max FLIP) and both frames' times |
+//! | `report.html` | the metrics table and a slider/toggle between raster, traced, FLIP and difference; images inline |
+
+mod report;
+
+use std::path::{Path, PathBuf};
+
+use candela_engine::components::{Camera, Tonemap};
+use candela_engine::frame::FrameReport;
+use candela_engine::image::{
+    Film, Metrics, compare_with_flip, display_srgb8, flip_heatmap, write_exr, write_png, write_rgb8_png,
+};
+
+use crate::RenderMode;
+use crate::trace::film::TraceFilm;
+use crate::trace::integrators::TraceOptions;
+
+#[derive(Clone, Debug)]
+pub struct CompareConfig {
+    pub scene: PathBuf,
+    pub trace: TraceOptions,
+    pub out: PathBuf,
+    pub threads: usize,
+}
+
+/// What a comparison measured.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct CompareResult {
+    pub scene: String,
+    pub width: u32,
+    pub height: u32,
+    pub spp: u32,
+    pub integrator: String,
+    pub metrics: Metrics,
+    /// Shadow + raster + post passes.
+    pub raster_ms: f64,
+    /// Prepare + trace passes.
+    pub traced_ms: f64,
+}
+
+/// Milliseconds the named passes took in `report`.
+pub fn pass_ms(report: &FrameReport, passes: &[&str]) -> f64 {
+    passes.iter().filter_map(|p| report.pass(p).and_then(|r| r.ms)).sum()
+}
+
+/// The passes that make a raster frame, and those that make a traced one.
+pub const RASTER_PASSES: &[&str] = &["shadow", "raster", "post"];
+pub const TRACE_PASSES: &[&str] = &["prepare", "trace"];
+
+pub fn run_compare(config: &CompareConfig) -> Result<CompareResult, String> {
+    let mut engine = crate::engine_for_scene_file(&config.scene).map_err(|e| e.to_string())?;
+    engine.set_threads(config.threads).map_err(|e| e.to_string())?;
+    let camera =
+        *engine.cameras().first().ok_or_else(|| format!("{}: the scene has no camera", config.scene.display()))?;
+    let (exposure, tonemap) = {
+        let c = engine.world().get::<Camera>(camera).expect("camera");
+        (c.exposure, c.tonemap)
+    };
+    engine.world_mut().insert_resource(RenderMode { raster: true, trace: Some(config.trace) });
+    let report = engine.run_frame();
+    let raster = engine.frame(camera).ok_or("the raster pass drew nothing")?.clone();
+    let traced = engine.world().get::<TraceFilm>(camera).ok_or("the trace pass traced nothing")?.mean();
+    let (metrics, flip) = compare_with_flip(&traced, &raster, exposure, tonemap);
+    let result = CompareResult {
+        scene: config.scene.display().to_string(),
+        width: raster.width(),
+        height: raster.height(),
+        spp: config.trace.spp,
+        integrator: format!("{:?}", config.trace.integrator).to_lowercase(),
+        metrics,
+        raster_ms: pass_ms(&report, RASTER_PASSES),
+        traced_ms: pass_ms(&report, TRACE_PASSES),
+    };
+    write_outputs(&config.out, &raster, &traced, &flip, &result, exposure, tonemap)?;
+    Ok(result)
+}
+
+fn write_outputs(
+    dir: &Path,
+    raster: &Film,
+    traced: &Film,
+    flip: &candela_engine::image::FlipError,
+    result: &CompareResult,
+    exposure: f32,
+    tonemap: Tonemap,
+) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let err = |e: candela_engine::image::ImageWriteError| e.to_string();
+    let (w, h) = (raster.width(), raster.height());
+    write_exr(raster, &dir.join("raster.exr")).map_err(err)?;
+    write_png(raster, &dir.join("raster.png"), exposure, tonemap).map_err(err)?;
+    write_exr(traced, &dir.join("traced.exr")).map_err(err)?;
+    write_png(traced, &dir.join("traced.png"), exposure, tonemap).map_err(err)?;
+    let heatmap = flip_heatmap(flip);
+    write_rgb8_png(&heatmap, w, h, &dir.join("flip.png")).map_err(err)?;
+    let (a, b) = (display_srgb8(raster, exposure, tonemap), display_srgb8(traced, exposure, tonemap));
+    let diff: Vec<u8> = a.iter().zip(&b).map(|(x, y)| (x.abs_diff(*y) as u32 * 4).min(255) as u8).collect();
+    write_rgb8_png(&diff, w, h, &dir.join("diff.png")).map_err(err)?;
+    let json = serde_json::to_string_pretty(result).expect("serialises");
+    let path = dir.join("metrics.json");
+    std::fs::write(&path, json + "\n").map_err(|e| format!("{}: {e}", path.display()))?;
+    let page =
+        report::html(result, [("raster", &a), ("traced", &b), ("FLIP", &heatmap), ("difference ×4", &diff)], w, h);
+    let path = dir.join("report.html");
+    std::fs::write(&path, page).map_err(|e| format!("{}: {e}", path.display()))
+}
