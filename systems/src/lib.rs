@@ -1,7 +1,7 @@
 //! # candela-systems
 //!
 //! One module and plugin per pass — `simulate` (animate), `propagate` (transform), `cull`,
-//! `shadow`, `raster`, `output` — and `DefaultPlugins`, which wires them all into an `Engine`.
+//! `shadow`, `raster`, `trace`, `post`, `output` — and `DefaultPlugins`, which wires them all into an `Engine`.
 //! The `candela` CLI lives in `src/bin/candela.rs`.
 
 pub mod animate;
@@ -9,6 +9,7 @@ pub mod bench;
 pub mod compare;
 pub mod cull;
 pub mod output;
+pub mod post;
 pub mod raster;
 pub mod shadow;
 pub mod trace;
@@ -47,6 +48,7 @@ impl Plugin for DefaultPlugins {
             .add_plugin(shadow::ShadowPlugin)
             .add_plugin(raster::RasterPlugin)
             .add_plugin(trace::TracePlugin)
+            .add_plugin(post::PostPlugin)
             .add_plugin(output::OutputPlugin);
     }
 }

@@ -25,7 +25,7 @@ fn a_static_scene_without_shadow_lights_skips_simulate_and_shadow_and_says_why()
     assert_eq!(e.plan().decision("simulate"), Some(&PassDecision::Skipped("nothing is animated".into())));
     // Report entries come in stage order.
     let names: Vec<_> = report.passes.iter().map(|p| p.name.as_str()).collect();
-    assert_eq!(names, ["simulate", "propagate", "prepare", "cull", "shadow", "raster", "trace", "output"]);
+    assert_eq!(names, ["simulate", "propagate", "prepare", "cull", "shadow", "raster", "trace", "post", "output"]);
     let json = serde_json::to_string(&report).unwrap();
     assert!(json.contains(r#"{"name":"shadow","ran":false,"reason":"no light casts shadows"}"#), "{json}");
     assert!(json.contains(r#""name":"cull","ran":true,"ms":"#), "{json}");

@@ -18,6 +18,21 @@ pub struct Camera {
     pub tonemap: Tonemap,
     /// Raster samples per pixel: 1, 2, 4, 8 or 16 (the standard D3D sample patterns).
     pub msaa: u32,
+    /// Post-process anti-aliasing of the raster frame, on top of `msaa`.
+    pub aa: AntiAliasing,
+}
+
+/// Post-process anti-aliasing (the `post` pass).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum AntiAliasing {
+    #[default]
+    None,
+    /// Fast approximate AA: luma edges found and blended along, one frame (Lottes 2009).
+    Fxaa,
+    /// Temporal AA: the projection jittered by sub-pixel Halton(2, 3) offsets, history
+    /// reprojected by per-pixel motion, clamped to the current 3×3 neighbourhood, blended
+    /// exponentially with weight `blend` for the new frame (1/n over the first frames).
+    Taa { blend: f32 },
 }
 
 /// How the view volume is shaped. Lengths in metres, angles in radians.

@@ -11,7 +11,7 @@ mod transform;
 mod visibility;
 
 pub use animation::Spin;
-pub use camera::{Camera, CameraFilm, Fov, Projection, Tonemap};
+pub use camera::{AntiAliasing, Camera, CameraFilm, Fov, Projection, Tonemap};
 pub use light::{DirectionalLight, PointLight, SpotLight};
 pub use markers::{NoFrustumCulling, NotShadowCaster};
 pub use mesh::{Mesh3d, MeshMaterial, WorldAabb};

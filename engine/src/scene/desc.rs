@@ -128,9 +128,25 @@ pub struct CameraDesc {
     /// Raster samples per pixel: 1, 2, 4, 8 or 16. Default 1.
     #[serde(default = "one")]
     pub msaa: u32,
+    /// Post-process anti-aliasing: `None` (default), `Fxaa`, or `Taa(blend: 0.1)`.
+    #[serde(default)]
+    pub aa: AaDesc,
     /// A path-traced reference of this view, rendered every frame. Default: none.
     #[serde(default)]
     pub reference: Option<ReferenceDesc>,
+}
+
+#[derive(Debug, Clone, Copy, Default, Deserialize)]
+#[serde(deny_unknown_fields, rename = "Aa")]
+pub enum AaDesc {
+    #[default]
+    None,
+    Fxaa,
+    /// `blend`: the new frame's weight in (0, 1]; default 0.1.
+    Taa {
+        #[serde(default)]
+        blend: Option<f32>,
+    },
 }
 
 #[derive(Debug, Clone, Deserialize)]

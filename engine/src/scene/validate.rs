@@ -10,8 +10,8 @@ use glam::{EulerRot, Mat4, Quat, Vec3, Vec4};
 use super::SceneError;
 use super::desc::*;
 use crate::components::{
-    AreaLight, Camera, CascadeSettings, DirectionalLight, EnvironmentLight, Fov, PointLight, Projection, Reference,
-    ShadowBias, ShadowFilter, ShadowSettings, Spin, SpotLight, Transform,
+    AntiAliasing, AreaLight, Camera, CascadeSettings, DirectionalLight, EnvironmentLight, Fov, PointLight, Projection,
+    Reference, ShadowBias, ShadowFilter, ShadowSettings, Spin, SpotLight, Transform,
 };
 use crate::material::microfacet::Ggx;
 use crate::material::{BlinnPhong, Conductor, Dielectric, Diffuse, Material, Pbr, ShadingFrequency, Surface};
@@ -311,7 +311,18 @@ fn camera(at: &At, c: &CameraDesc) -> Result<Camera, SceneError> {
         }
     };
     let exposure = at.finite("camera.exposure", c.exposure)?;
-    Ok(Camera { projection, width: c.width, height: c.height, exposure, tonemap: c.tonemap, msaa: c.msaa })
+    let aa = match c.aa {
+        AaDesc::None => AntiAliasing::None,
+        AaDesc::Fxaa => AntiAliasing::Fxaa,
+        AaDesc::Taa { blend } => {
+            let blend = blend.map(|b| at.positive("camera.aa.blend", b)).transpose()?.unwrap_or(0.1);
+            if blend > 1.0 {
+                return Err(at.err("camera.aa.blend", format!("must be in (0, 1], got {blend}")));
+            }
+            AntiAliasing::Taa { blend }
+        }
+    };
+    Ok(Camera { projection, width: c.width, height: c.height, exposure, tonemap: c.tonemap, msaa: c.msaa, aa })
 }
 
 fn reference(at: &At, r: &ReferenceDesc) -> Result<Reference, SceneError> {

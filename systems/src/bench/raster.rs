@@ -11,7 +11,9 @@
 use std::path::PathBuf;
 
 use candela_engine::assets::Assets;
-use candela_engine::components::{Camera, DirectionalLight, Fov, Mesh3d, MeshMaterial, Projection, Tonemap, Transform};
+use candela_engine::components::{
+    AntiAliasing, Camera, DirectionalLight, Fov, Mesh3d, MeshMaterial, Projection, Tonemap, Transform,
+};
 use candela_engine::material::{BlinnPhong, Material, ShadingFrequency, Surface};
 use candela_engine::math::Aabb;
 use candela_engine::mesh::{Mesh, load_mesh_file};
@@ -91,6 +93,7 @@ pub fn run_raster_bench(config: &RasterBench) -> Result<RasterBenchResult, Strin
             exposure: 0.0,
             tonemap: Tonemap::Aces,
             msaa: config.msaa,
+            aa: AntiAliasing::None,
         },
     ));
     let towards_light = Vec3::new(-0.6, 1.0, 0.5).normalize();

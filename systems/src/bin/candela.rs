@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use candela_engine::Engine;
 use candela_engine::assets::Assets;
 use candela_engine::components::Integrator;
-use candela_engine::components::ShadowFilter;
+use candela_engine::components::{AntiAliasing, ShadowFilter};
 use candela_engine::components::{Camera, DirectionalLight, Mesh3d, Name, PointLight, Spin, SpotLight};
 use candela_engine::frame::{FrameReport, Seed};
 use candela_engine::mesh::Mesh;
@@ -74,6 +74,13 @@ struct CompareArgs {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum AaArg {
+    None,
+    Fxaa,
+    Taa,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 enum CompareIntegrator {
     Direct,
     Path,
@@ -99,6 +106,10 @@ struct RenderArgs {
     /// Raster samples per pixel (overrides the camera's).
     #[arg(long, value_parser = ["1", "2", "4", "8", "16"])]
     msaa: Option<String>,
+    /// Post-process anti-aliasing, overriding the camera's: none, fxaa, or taa (blend 0.1; use
+    /// --frames so the history converges).
+    #[arg(long, value_enum)]
+    aa: Option<AaArg>,
     /// Worker threads (default: one per core).
     #[arg(long, default_value_t = 0)]
     threads: usize,
@@ -290,6 +301,13 @@ fn render(args: RenderArgs) -> Result<(), String> {
         }
         if let Some(h) = args.height {
             cam.height = h;
+        }
+        if let Some(aa) = args.aa {
+            cam.aa = match aa {
+                AaArg::None => AntiAliasing::None,
+                AaArg::Fxaa => AntiAliasing::Fxaa,
+                AaArg::Taa => AntiAliasing::Taa { blend: 0.1 },
+            };
         }
         if let Some(m) = &args.msaa {
             cam.msaa = m.parse().expect("clap checked");

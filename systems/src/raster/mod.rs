@@ -12,8 +12,8 @@ use bevy_ecs::prelude::*;
 use candela_engine::assets::Assets;
 use candela_engine::backend::CpuBackend;
 use candela_engine::components::{
-    Camera, CameraFilm, DirectionalLight, EnvironmentLight, GlobalTransform, Mesh3d, MeshMaterial, PointLight,
-    Projection, SpotLight, VisibleEntities,
+    AntiAliasing, Camera, CameraFilm, DirectionalLight, EnvironmentLight, GlobalTransform, Mesh3d, MeshMaterial,
+    PointLight, Projection, SpotLight, VisibleEntities,
 };
 use candela_engine::frame::{FramePlan, FrameReport, FrameSet, PassInfo, PassTimer, SceneFeatures};
 use candela_engine::light::{EmissiveTriangle, PunctualLight};
@@ -23,7 +23,9 @@ use candela_engine::scene::SceneSettings;
 use candela_engine::{Engine, Plugin};
 
 use self::cpu::shade::{AreaEmitter, Eye, Lighting};
-use self::cpu::{Draw, RasterStats, View, rasterize};
+use self::cpu::{Draw, MotionView, RasterStats, View, rasterize};
+use crate::post::PreviousTransform;
+use crate::post::taa::{self, MotionVectors, TaaHistory};
 use crate::shadow::ShadowMaps;
 
 #[derive(Debug, Clone, Copy, Default)]
@@ -57,6 +59,7 @@ pub fn view_for(camera: &Camera, global: &GlobalTransform) -> View {
         height: camera.height,
         msaa: camera.msaa,
         eye,
+        motion: None,
     }
 }
 
@@ -122,9 +125,24 @@ impl LightSources<'_, '_> {
     }
 }
 
+/// A TAA camera's view: the projection jittered by this frame's Halton offset, and motion
+/// vectors measured from last frame's unjittered projection.
+fn taa_view(mut view: View, history: Option<&TaaHistory>) -> View {
+    let frames = history.map_or(0, |h| h.frames);
+    let unjittered = view.clip_from_world;
+    view.clip_from_world = taa::jittered(unjittered, taa::jitter(frames), view.width, view.height);
+    view.motion = Some(MotionView {
+        clip_from_world: unjittered,
+        prev_clip_from_world: history.map_or(unjittered, |h| h.clip_from_world),
+    });
+    view
+}
+
+#[allow(clippy::too_many_arguments)] // A system's parameters are its dependency list.
 fn draw_raster_frames(
-    mut cameras: Query<(Entity, &Camera, &GlobalTransform, &VisibleEntities, &mut CameraFilm)>,
-    drawables: Query<(&Mesh3d, &MeshMaterial, &GlobalTransform)>,
+    mut cameras: Query<(Entity, &Camera, &GlobalTransform, &VisibleEntities, &mut CameraFilm, Option<&TaaHistory>)>,
+    drawables: Query<(&Mesh3d, &MeshMaterial, &GlobalTransform, Option<&PreviousTransform>)>,
+    mut commands: Commands,
     lights: LightSources,
     meshes: Res<Assets<Mesh>>,
     materials: Res<Assets<Material>>,
@@ -136,7 +154,7 @@ fn draw_raster_frames(
     let mut total = RasterStats::default();
     let mut views = 0;
     let (mut area_triangles, mut punctual_lights, mut shadowed_lights) = (0, 0, 0);
-    for (entity, camera, global, visible, mut film) in &mut cameras {
+    for (entity, camera, global, visible, mut film, history) in &mut cameras {
         let lighting = lights.collect(entity);
         area_triangles = lighting.area.iter().map(|a| a.triangles.len() as u64).sum();
         punctual_lights = lighting.punctual.len() as u64;
@@ -146,15 +164,23 @@ fn draw_raster_frames(
             .entities
             .iter()
             .filter_map(|&e| drawables.get(e).ok())
-            .map(|(mesh, material, g)| Draw {
+            .map(|(mesh, material, g, prev)| Draw {
                 mesh: meshes.get(mesh.0),
                 material: material.0.index() as u32,
                 world_from_local: g.matrix(),
+                prev_world_from_local: prev.map_or(g.matrix(), |p| p.0),
             })
             .collect();
-        let view = view_for(camera, global);
-        let (image, stats) = backend.install(|| rasterize(&view, &draws, &table, &lighting));
-        film.0 = image;
+        let mut view = view_for(camera, global);
+        if matches!(camera.aa, AntiAliasing::Taa { .. }) {
+            view = taa_view(view, history);
+        }
+        let output = backend.install(|| rasterize(&view, &draws, &table, &lighting));
+        let stats = output.stats;
+        film.0 = output.film;
+        if let Some(motion) = output.motion {
+            commands.entity(entity).insert(MotionVectors(motion));
+        }
         views += 1;
         total.triangles_submitted += stats.triangles_submitted;
         total.triangles_rasterized += stats.triangles_rasterized;

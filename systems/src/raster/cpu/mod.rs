@@ -9,7 +9,7 @@ mod vertex;
 use candela_engine::image::Film;
 use candela_engine::material::Material;
 use candela_engine::mesh::Mesh;
-use glam::Mat4;
+use glam::{Mat4, Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 
 use self::assemble::Assembly;
@@ -28,16 +28,51 @@ pub struct Draw<'a> {
     /// Index into the frame's material table.
     pub material: u32,
     pub world_from_local: Mat4,
+    /// Where the instance was last frame (for motion vectors; the current transform if new).
+    pub prev_world_from_local: Mat4,
 }
 
 /// What a camera sees and at which resolution.
 #[derive(Clone, Copy, Debug)]
 pub struct View {
+    /// The (possibly jittered) projection the frame is drawn with.
     pub clip_from_world: Mat4,
     pub width: u32,
     pub height: u32,
     pub msaa: u32,
     pub eye: Eye,
+    /// Ask for per-pixel motion vectors (TAA).
+    pub motion: Option<MotionView>,
+}
+
+/// The unjittered projections of this frame and the last, between which motion is measured.
+#[derive(Clone, Copy, Debug)]
+pub struct MotionView {
+    pub clip_from_world: Mat4,
+    pub prev_clip_from_world: Mat4,
+}
+
+impl MotionView {
+    /// Pixels a surface point moved since last frame: where this frame's unjittered projection
+    /// puts `world` minus where last frame's put `prev_world` (y down, like the film).
+    pub fn motion(&self, view: &View, world: Vec3, prev_world: Vec3) -> Vec2 {
+        let to_pixels = |clip: Vec4| {
+            let ndc = clip.truncate().truncate() / clip.w;
+            Vec2::new((ndc.x + 1.0) * 0.5 * view.width as f32, (1.0 - ndc.y) * 0.5 * view.height as f32)
+        };
+        let now = to_pixels(self.clip_from_world * world.extend(1.0));
+        let before = to_pixels(self.prev_clip_from_world * prev_world.extend(1.0));
+        let m = now - before;
+        if m.is_finite() { m } else { Vec2::ZERO }
+    }
+}
+
+/// A drawn view: the film, per-pixel motion if asked for (pixels, row-major), the work done.
+#[derive(Debug)]
+pub struct RasterOutput {
+    pub film: Film,
+    pub motion: Option<Vec<Vec2>>,
+    pub stats: RasterStats,
 }
 
 /// Work done drawing one view.
@@ -75,7 +110,7 @@ impl TileGrid {
 }
 
 /// Draws `draws` into a new film. Runs on the current rayon pool (install the backend's first).
-pub fn rasterize(view: &View, draws: &[Draw], materials: &[Material], lighting: &Lighting) -> (Film, RasterStats) {
+pub fn rasterize(view: &View, draws: &[Draw], materials: &[Material], lighting: &Lighting) -> RasterOutput {
     let grid = TileGrid::new(view.width, view.height);
     let (vertices, offsets) = vertex::transform_vertices(view, draws, materials, lighting);
     // 1/16-pixel sample offsets in the 1/256 fixed-point grid.
@@ -98,8 +133,8 @@ pub fn rasterize(view: &View, draws: &[Draw], materials: &[Material], lighting: 
             let origin = [(tx * TILE) as i32, (ty * TILE) as i32];
             let size =
                 [(view.width as i32 - origin[0]).min(TILE as i32), (view.height as i32 - origin[1]).min(TILE as i32)];
-            let (pixels, stats) = context.render(t, origin, size, scratch);
-            (origin, size, pixels, stats)
+            let (pixels, motion, stats) = context.render(t, origin, size, scratch);
+            (origin, size, pixels, motion, stats)
         })
         .collect();
 
@@ -112,14 +147,19 @@ pub fn rasterize(view: &View, draws: &[Draw], materials: &[Material], lighting: 
         ..RasterStats::default()
     };
     let width = view.width as usize;
+    let mut motion = view.motion.map(|_| vec![Vec2::ZERO; width * view.height as usize]);
     let out = film.pixels_mut();
-    for (origin, size, pixels, tile_stats) in tiles {
+    for (origin, size, pixels, tile_motion, tile_stats) in tiles {
         for y in 0..size[1] as usize {
             let row = (origin[1] as usize + y) * width + origin[0] as usize;
-            out[row..row + size[0] as usize].copy_from_slice(&pixels[y * size[0] as usize..(y + 1) * size[0] as usize]);
+            let span = y * size[0] as usize..(y + 1) * size[0] as usize;
+            out[row..row + size[0] as usize].copy_from_slice(&pixels[span.clone()]);
+            if let (Some(all), Some(tile)) = (motion.as_mut(), tile_motion.as_ref()) {
+                all[row..row + size[0] as usize].copy_from_slice(&tile[span]);
+            }
         }
         stats.fragments += tile_stats.fragments;
         stats.samples += tile_stats.samples;
     }
-    (film, stats)
+    RasterOutput { film, motion, stats }
 }

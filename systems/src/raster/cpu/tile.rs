@@ -16,6 +16,8 @@ use crate::raster::edge::{Edges, SUBPIXEL};
 pub struct TileScratch {
     color: Vec<Vec3>,
     depth: Vec<f32>,
+    /// Per pixel: the motion of the nearest surface shaded there, and its depth.
+    motion: Vec<(glam::Vec2, f32)>,
 }
 
 #[derive(Debug, Default, Clone, Copy)]
@@ -44,13 +46,17 @@ impl TileContext<'_> {
         origin: [i32; 2],
         size: [i32; 2],
         scratch: &mut TileScratch,
-    ) -> (Vec<Vec3>, TileStats) {
+    ) -> (Vec<Vec3>, Option<Vec<glam::Vec2>>, TileStats) {
         let samples = self.sample_offsets.len();
         let n = TILE * TILE * samples;
         scratch.color.clear();
         scratch.color.resize(n, Vec3::ZERO);
         scratch.depth.clear();
         scratch.depth.resize(n, 0.0); // Reversed Z: 0 is the far plane.
+        scratch.motion.clear();
+        if self.view.motion.is_some() {
+            scratch.motion.resize(TILE * TILE, (glam::Vec2::ZERO, 0.0));
+        }
         let mut stats = TileStats::default();
         // The sample count is a compile-time constant inside `draw`, so its per-sample loops
         // unroll and the single-sample case carries no multisample bookkeeping.
@@ -75,7 +81,13 @@ impl TileContext<'_> {
                 pixels.push(sum * inv);
             }
         }
-        (pixels, stats)
+        let motion = self.view.motion.map(|_| {
+            (0..size[1] as usize)
+                .flat_map(|y| (0..size[0] as usize).map(move |x| (y, x)))
+                .map(|(y, x)| scratch.motion[y * TILE + x].0)
+                .collect()
+        });
+        (pixels, motion, stats)
     }
 
     fn draw<const SAMPLES: usize>(
@@ -134,6 +146,16 @@ impl TileContext<'_> {
                     // visible sample, so attributes are never extrapolated outside the triangle.
                     let at = if centre.iter().all(|&e| e >= 0) { centre } else { first_visible };
                     let color = self.shade(chunk, tri, material, at, &edges);
+                    if let Some(motion) = &self.view.motion {
+                        // The nearest surface shaded in the pixel owns its motion vector.
+                        let (e1, e2) = ((at[1] - edges.bias[1]) as f32, (at[2] - edges.bias[2]) as f32);
+                        let z = tri.z[0] + dz1 * e1 + dz2 * e2;
+                        let slot = &mut scratch.motion[line + (px - origin[0]) as usize];
+                        if z >= slot.1 {
+                            let (world, prev_world) = self.interpolate_positions(chunk, tri, at, &edges);
+                            *slot = (motion.motion(self.view, world, prev_world), z);
+                        }
+                    }
                     for (s, slot) in scratch.color[base..base + SAMPLES].iter_mut().enumerate() {
                         if visible & (1 << s) != 0 {
                             *slot = color;
@@ -152,20 +174,22 @@ impl TileContext<'_> {
         }
     }
 
+    /// This frame's and last frame's world position at biased edge values `e`.
+    fn interpolate_positions(&self, chunk: &Chunk, tri: &Tri, e: [i64; 3], edges: &Edges) -> (Vec3, Vec3) {
+        let b = perspective_barycentrics(tri, e, edges);
+        let vs = tri.v.map(|i| chunk.vertex(self.vertices, i));
+        (
+            vs[0].world * b[0] + vs[1].world * b[1] + vs[2].world * b[2],
+            vs[0].prev_world * b[0] + vs[1].prev_world * b[1] + vs[2].prev_world * b[2],
+        )
+    }
+
     /// Perspective-correct interpolation at biased edge values `e`, then lighting.
     fn shade(&self, chunk: &Chunk, tri: &Tri, material: &Material, e: [i64; 3], edges: &Edges) -> Vec3 {
         if material.shading == ShadingFrequency::Flat {
             return tri.flat;
         }
-        // Screen-space barycentrics λᵢ = Eᵢ/area are affine in screen space; attributes are
-        // affine in 1/w-weighted form: a = Σ λᵢ aᵢ/wᵢ / Σ λᵢ/wᵢ.
-        let mut b = [0.0f32; 3];
-        let mut sum = 0.0;
-        for i in 0..3 {
-            b[i] = (e[i] - edges.bias[i]) as f32 * tri.inv_w[i];
-            sum += b[i];
-        }
-        let b = b.map(|x| x / sum);
+        let b = perspective_barycentrics(tri, e, edges);
         let vs = tri.v.map(|i| chunk.vertex(self.vertices, i));
         if material.shading == ShadingFrequency::Gouraud {
             return vs[0].color * b[0] + vs[1].color * b[1] + vs[2].color * b[2];
@@ -179,4 +203,16 @@ impl TileContext<'_> {
         let geometric_normal = (vs[1].world - vs[0].world).cross(vs[2].world - vs[0].world).normalize_or_zero();
         self.lighting.radiance(material, SurfacePoint { position: p, normal: n, geometric_normal }, self.view.eye)
     }
+}
+
+/// Screen-space barycentrics λᵢ = Eᵢ/area are affine in screen space; attributes are affine in
+/// 1/w-weighted form: a = Σ λᵢ aᵢ/wᵢ / Σ λᵢ/wᵢ. Returns those weights at biased edge values `e`.
+fn perspective_barycentrics(tri: &Tri, e: [i64; 3], edges: &Edges) -> [f32; 3] {
+    let mut b = [0.0f32; 3];
+    let mut sum = 0.0;
+    for i in 0..3 {
+        b[i] = (e[i] - edges.bias[i]) as f32 * tri.inv_w[i];
+        sum += b[i];
+    }
+    b.map(|x| x / sum)
 }

@@ -15,6 +15,8 @@ use candela_engine::material::Material;
 pub struct VertexOut {
     pub clip: Vec4,
     pub world: Vec3,
+    /// The same point last frame (motion vectors).
+    pub prev_world: Vec3,
     pub normal: Vec3,
     pub uv: Vec2,
     /// Lit colour (Gouraud materials only; zero otherwise).
@@ -32,6 +34,7 @@ impl ClipVertex for VertexOut {
         VertexOut {
             clip: self.clip.lerp(o.clip, t),
             world: self.world.lerp(o.world, t),
+            prev_world: self.prev_world.lerp(o.prev_world, t),
             normal: self.normal.lerp(o.normal, t),
             uv: self.uv.lerp(o.uv, t),
             color: self.color.lerp(o.color, t),
@@ -64,6 +67,7 @@ pub fn transform_vertices(
     }
     slices.into_par_iter().for_each(|(draw, slice)| {
         let m = draw.world_from_local;
+        let prev = draw.prev_world_from_local;
         // Normals transform by the inverse transpose so they stay perpendicular under
         // non-uniform scale.
         let normal_matrix = Mat3::from_mat4(m).inverse().transpose();
@@ -74,7 +78,9 @@ pub fn transform_vertices(
             let first = batch * VERTEX_BATCH;
             for (k, v) in chunk.iter_mut().enumerate() {
                 let i = first + k;
-                let world = m.transform_point3(mesh.positions()[i]);
+                let local = mesh.positions()[i];
+                let world = m.transform_point3(local);
+                let prev_world = if view.motion.is_some() { prev.transform_point3(local) } else { world };
                 let normal = (normal_matrix * mesh.normals()[i]).normalize_or_zero();
                 // Per-vertex lighting knows no face: the vertex normal stands in for the plane.
                 let color = if gouraud {
@@ -86,6 +92,7 @@ pub fn transform_vertices(
                 *v = VertexOut {
                     clip: view.clip_from_world * world.extend(1.0),
                     world,
+                    prev_world,
                     normal,
                     uv: mesh.uvs()[i],
                     color,
