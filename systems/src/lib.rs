@@ -12,6 +12,7 @@ pub mod output;
 pub mod post;
 pub mod raster;
 pub mod shadow;
+pub mod sweep;
 pub mod trace;
 pub mod transform;
 

@@ -242,3 +242,84 @@ fn compare_writes_images_metrics_and_a_page_that_loads_in_a_browser() {
     );
     assert!(dom.contains("mean FLIP") && dom.contains("id=\"wipe\""), "the table and the slider are there");
 }
+
+/// The ★ rows of sweep.md as (ms, FLIP), in the table's (time) order.
+fn front_rows(md: &str) -> Vec<(f64, f64)> {
+    md.lines()
+        .filter(|l| l.starts_with('|') && l.trim_end().ends_with("★ |"))
+        .map(|l| {
+            let cells: Vec<&str> = l.split('|').map(str::trim).filter(|c| !c.is_empty()).collect();
+            let n = cells.len();
+            (cells[n - 5].parse().unwrap(), cells[n - 4].parse().unwrap())
+        })
+        .collect()
+}
+
+#[test]
+fn a_two_by_two_sweep_writes_the_table_both_plots_and_a_monotone_front() {
+    for (knobs, tag) in [(["spp=2,8", "integrator=path,direct"], "trace"), (["msaa=1,4", "aa=none,fxaa"], "raster")] {
+        let dir = out_dir(&format!("sweep-{tag}"));
+        let out = candela(&[
+            "sweep",
+            "scenes/cornell_box.ron",
+            "--knob",
+            knobs[0],
+            "--knob",
+            knobs[1],
+            "--reference-spp",
+            "32",
+            "--width",
+            "48",
+            "--height",
+            "48",
+            "--runs",
+            "1",
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+        assert!(out.status.success(), "{tag}: {}", text(&out.stderr));
+        let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
+        let lines: Vec<&str> = csv.lines().collect();
+        let (k0, k1) = (knobs[0].split('=').next().unwrap(), knobs[1].split('=').next().unwrap());
+        assert_eq!(lines[0], format!("{k0},{k1},ms,rmse,relmse,flip"), "{tag}");
+        assert_eq!(lines.len(), 5, "{tag}: 4 settings + header:\n{csv}");
+        for row in &lines[1..] {
+            let numbers: Vec<f64> = row.split(',').skip(2).map(|v| v.parse().unwrap()).collect();
+            assert!(numbers.iter().all(|v| v.is_finite() && *v >= 0.0) && numbers[0] > 0.0, "{tag}: {row}");
+        }
+        let png = image::open(dir.join("sweep.png")).unwrap();
+        assert_eq!((png.width(), png.height()), (960, 640));
+        let svg = std::fs::read_to_string(dir.join("sweep.svg")).unwrap();
+        assert!(svg.contains("<svg") && svg.contains("Pareto front"), "{tag}: the SVG has its legend");
+        let md = std::fs::read_to_string(dir.join("sweep.md")).unwrap();
+        assert!(md.contains("the cheapest setting is") || md.contains("no setting reaches"), "{md}");
+        let front = front_rows(&md);
+        assert!(!front.is_empty(), "{tag}: {md}");
+        for w in front.windows(2) {
+            assert!(w[1].0 >= w[0].0 && w[1].1 < w[0].1, "{tag}: more time bought more error on the front: {front:?}");
+        }
+    }
+}
+
+#[test]
+fn sweep_refuses_unknown_knobs_and_mixed_renderers_with_the_valid_choices() {
+    let dir = out_dir("sweep-bad");
+    let out = candela(&["sweep", "scenes/cornell_box.ron", "--knob", "colour=red", "--out", dir.to_str().unwrap()]);
+    assert!(!out.status.success());
+    let err = text(&out.stderr);
+    assert!(err.contains("unknown knob 'colour'") && err.contains("shadow_filter"), "{err}");
+    let out = candela(&[
+        "sweep",
+        "scenes/cornell_box.ron",
+        "--knob",
+        "spp=1,2",
+        "--knob",
+        "msaa=1,4",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(!out.status.success());
+    assert!(text(&out.stderr).contains("one renderer at a time"), "{}", text(&out.stderr));
+    let out = candela(&["sweep", "scenes/cornell_box.ron", "--knob", "aa=smaa", "--out", dir.to_str().unwrap()]);
+    assert!(text(&out.stderr).contains("valid values: none, fxaa, taa"), "{}", text(&out.stderr));
+}

@@ -8,21 +8,13 @@
 
 use std::path::PathBuf;
 
-use bevy_ecs::component::Mutable;
-use bevy_ecs::prelude::*;
-use candela_engine::components::{
-    AreaLight, Camera, DirectionalLight, Integrator, PointLight, ShadowFilter, ShadowSettings, SpotLight,
-};
+use candela_engine::components::{Camera, Integrator, ShadowFilter};
 use candela_engine::image::{flip, rmse};
 
 use crate::RenderMode;
+use crate::shadow::ShadowLights;
 use crate::trace::film::TraceFilm;
 use crate::trace::integrators::TraceOptions;
-
-/// Metres: a small bulb.
-pub const PCSS_FALLBACK_SIZE: f32 = 0.05;
-/// Degrees: the sun.
-pub const PCSS_FALLBACK_DEGREES: f32 = 0.53;
 
 #[derive(Clone, Debug)]
 pub struct ShadowBench {
@@ -83,8 +75,8 @@ pub fn run_shadow_bench(config: &ShadowBench) -> Result<ShadowBenchResult, Strin
     let reference = engine.world().get::<TraceFilm>(camera).ok_or("no traced film")?.mean();
     engine.world_mut().insert_resource(RenderMode::default());
 
-    let original = shadow_lights(engine.world_mut());
-    if original.is_empty() {
+    let original = ShadowLights::find(engine.world_mut());
+    if original.0.is_empty() {
         return Err(format!("{}: no light has shadows: true", config.scene.display()));
     }
     let measure = |engine: &mut candela_engine::Engine, resolution: u32, filter: String| {
@@ -109,12 +101,12 @@ pub fn run_shadow_bench(config: &ShadowBench) -> Result<ShadowBenchResult, Strin
         }
     };
 
-    set_shadows(engine.world_mut(), &original, None);
+    original.apply(engine.world_mut(), None);
     let unshadowed = measure(&mut engine, 0, "off".into());
     let mut rows = Vec::new();
     for &resolution in &config.resolutions {
         for filter in &config.filters {
-            set_shadows(engine.world_mut(), &original, Some((resolution, *filter)));
+            original.apply(engine.world_mut(), Some((Some(resolution), Some(*filter))));
             rows.push(measure(&mut engine, resolution, filter_label(filter)));
         }
     }
@@ -132,85 +124,4 @@ pub fn run_shadow_bench(config: &ShadowBench) -> Result<ShadowBenchResult, Strin
 fn median(v: &mut [f64]) -> f64 {
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]
-}
-
-/// Which kind of light an entity with shadows is (for the PCSS size fallback).
-#[derive(Clone, Copy)]
-enum Kind {
-    Positional,
-    Directional,
-    Area,
-}
-
-/// A light component with a `shadows` switch.
-trait ShadowSwitch: Component<Mutability = Mutable> {
-    const KIND: Kind;
-    fn switch(&mut self) -> &mut bool;
-}
-
-macro_rules! shadow_switch {
-    ($light:ty, $kind:expr) => {
-        impl ShadowSwitch for $light {
-            const KIND: Kind = $kind;
-            fn switch(&mut self) -> &mut bool {
-                &mut self.shadows
-            }
-        }
-    };
-}
-shadow_switch!(PointLight, Kind::Positional);
-shadow_switch!(SpotLight, Kind::Positional);
-shadow_switch!(DirectionalLight, Kind::Directional);
-shadow_switch!(AreaLight, Kind::Area);
-
-/// Lights with shadows on, with their settings as the scene gave them.
-fn shadow_lights(world: &mut World) -> Vec<(Entity, Kind, ShadowSettings)> {
-    fn of<L: ShadowSwitch>(world: &mut World, out: &mut Vec<(Entity, Kind, ShadowSettings)>) {
-        let mut q = world.query::<(Entity, &mut L, Option<&ShadowSettings>)>();
-        for (e, mut light, settings) in q.iter_mut(world) {
-            if *light.switch() {
-                out.push((e, L::KIND, settings.copied().unwrap_or_default()));
-            }
-        }
-    }
-    let mut out = Vec::new();
-    of::<PointLight>(world, &mut out);
-    of::<SpotLight>(world, &mut out);
-    of::<DirectionalLight>(world, &mut out);
-    of::<AreaLight>(world, &mut out);
-    out
-}
-
-/// Applies (resolution, filter) to every shadow light, or turns their shadows off (`None`).
-fn set_shadows(world: &mut World, lights: &[(Entity, Kind, ShadowSettings)], setting: Option<(u32, ShadowFilter)>) {
-    fn switch<L: ShadowSwitch>(e: &mut EntityWorldMut, on: bool) {
-        if let Some(mut l) = e.get_mut::<L>() {
-            *l.switch() = on;
-        }
-    }
-    for &(entity, kind, original) in lights {
-        let mut e = world.entity_mut(entity);
-        let on = setting.is_some();
-        switch::<PointLight>(&mut e, on);
-        switch::<SpotLight>(&mut e, on);
-        switch::<DirectionalLight>(&mut e, on);
-        switch::<AreaLight>(&mut e, on);
-        let Some((resolution, filter)) = setting else { continue };
-        let filter = match filter {
-            ShadowFilter::Pcss { light_size: None, taps } => {
-                let scene_size = match original.filter {
-                    ShadowFilter::Pcss { light_size, .. } => light_size,
-                    _ => None,
-                };
-                let light_size = scene_size.or(match kind {
-                    Kind::Positional => Some(PCSS_FALLBACK_SIZE),
-                    Kind::Directional => Some(PCSS_FALLBACK_DEGREES),
-                    Kind::Area => None,
-                });
-                ShadowFilter::Pcss { light_size, taps }
-            }
-            f => f,
-        };
-        e.insert(ShadowSettings { resolution, filter, ..original });
-    }
 }

@@ -1,4 +1,4 @@
-//! The `candela` command line: render | info | compare | bench.
+//! The `candela` command line: render | info | compare | sweep | bench.
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -20,6 +20,7 @@ use candela_systems::bench::{
 };
 use candela_systems::compare::{CompareConfig, run_compare};
 use candela_systems::output::{FilmSource, OutputErrors, OutputTarget, OutputTargets, has_frame_placeholder};
+use candela_systems::sweep::{SweepConfig, output_files, pareto_front, parse_knob, run_sweep};
 use candela_systems::trace::TraceControl;
 use candela_systems::trace::film::TraceFilm;
 use candela_systems::trace::integrators::TraceOptions;
@@ -47,6 +48,9 @@ enum Command {
     /// Compare the raster frame with its traced reference: images, FLIP heatmap, metrics,
     /// and an HTML report, written into --out.
     Compare(CompareArgs),
+    /// Sweep quality knobs: render every combination, time it, measure its error against a
+    /// reference, and write sweep.csv, sweep.png/.svg (error against time) and sweep.md.
+    Sweep(SweepArgs),
     /// Fixed benchmark workloads.
     #[command(subcommand)]
     Bench(BenchCommand),
@@ -66,6 +70,36 @@ struct CompareArgs {
     backend: String,
     #[arg(long, default_value_t = 0)]
     seed: u64,
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
+    /// Output folder.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+#[derive(clap::Args, Debug)]
+struct SweepArgs {
+    scene: PathBuf,
+    /// NAME=V1,V2,… (repeatable). Trace knobs: spp, integrator, sampler, max_depth, bvh;
+    /// raster knobs: msaa, aa, taa_frames, shadow_res, shadow_filter; either: backend.
+    #[arg(long = "knob", required = true)]
+    knobs: Vec<String>,
+    /// A linear EXR to measure against; default: a traced render, made once and cached in --out.
+    #[arg(long)]
+    reference: Option<PathBuf>,
+    #[arg(long, default_value_t = 1024, value_parser = clap::value_parser!(u32).range(1..))]
+    reference_spp: u32,
+    /// Default: path for trace sweeps, direct for raster sweeps.
+    #[arg(long, value_enum)]
+    reference_integrator: Option<CompareIntegrator>,
+    /// Timed runs per setting, after a warm-up run; the median is reported.
+    #[arg(long, default_value_t = 3)]
+    runs: usize,
+    /// Override the camera's width in pixels.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=MAX_RESOLUTION as i64))]
+    width: Option<u32>,
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=MAX_RESOLUTION as i64))]
+    height: Option<u32>,
     #[arg(long, default_value_t = 0)]
     threads: usize,
     /// Output folder.
@@ -228,6 +262,7 @@ fn main() -> ExitCode {
         Command::Render(args) => render(args),
         Command::Info { scene } => info(&scene),
         Command::Compare(args) => compare(args),
+        Command::Sweep(args) => sweep(args),
         Command::Bench(BenchCommand::Raster { mesh, res, msaa, threads, frames, json }) => {
             bench_raster(RasterBench { mesh, res, msaa: msaa.parse().expect("clap checked"), threads, frames }, json)
         }
@@ -520,6 +555,44 @@ fn compare(args: CompareArgs) -> Result<(), String> {
         r.spp,
         r.integrator,
         args.out.join("report.html").display()
+    );
+    Ok(())
+}
+
+fn sweep(args: SweepArgs) -> Result<(), String> {
+    let knobs = args.knobs.iter().map(|k| parse_knob(k)).collect::<Result<Vec<_>, _>>()?;
+    let total: usize = knobs.iter().map(|k| k.values.len()).product();
+    let config = SweepConfig {
+        scene: args.scene,
+        knobs,
+        reference: args.reference,
+        reference_spp: args.reference_spp,
+        reference_integrator: args.reference_integrator.map(|i| match i {
+            CompareIntegrator::Direct => Integrator::Direct,
+            CompareIntegrator::Path => Integrator::Path,
+        }),
+        runs: args.runs,
+        width: args.width,
+        height: args.height,
+        threads: args.threads,
+        out: args.out.clone(),
+    };
+    let bar = ProgressBar::with_draw_target(Some(total as u64), ProgressDrawTarget::stderr());
+    bar.set_style(
+        ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} settings, {elapsed} ({eta} left)")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    bar.set_prefix("sweep");
+    let result = run_sweep(&config, |done, _| bar.set_position(done as u64));
+    bar.finish_and_clear();
+    let result = result?;
+    let front = pareto_front(&result.points);
+    println!(
+        "swept {} settings ({} on the Pareto front); wrote {}",
+        result.points.len(),
+        front.len(),
+        output_files(&args.out).map(|p| p.display().to_string()).join(", ")
     );
     Ok(())
 }

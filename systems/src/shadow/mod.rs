@@ -10,6 +10,7 @@
 pub mod cpu;
 pub mod filter;
 pub mod fit;
+pub mod overrides;
 pub mod view;
 
 use std::collections::HashMap;
@@ -32,6 +33,7 @@ use glam::{Mat4, Vec3};
 pub use self::cpu::{Caster, DepthMap, render_depth};
 pub use self::filter::{LightShadow, MapLayout};
 use self::fit::{CameraFrustum, cascade_splits, cascade_view, cube_views, shadow_distance, spot_view};
+pub use self::overrides::ShadowLights;
 use self::view::ShadowView;
 
 #[derive(Debug, Clone, Copy, Default)]

@@ -56,6 +56,10 @@ pub enum BvhBuild {
     Sah,
     /// Split at the centroid median of the longest axis.
     Median,
+    /// No acceleration: leaves in input order under nodes whose boxes are all the whole mesh's,
+    /// so every ray tests every primitive through the same traversal code (the sweep's
+    /// `bvh=none`, for timing).
+    BruteForce,
 }
 
 const BINS: usize = 16;
@@ -77,7 +81,16 @@ impl Bvh {
         let centroids: Vec<Vec3> = bounds.iter().map(|b| b.center()).collect();
         let mut order: Vec<u32> = (0..bounds.len() as u32).collect();
         let ctx = Builder { bounds, centroids: &centroids, method };
-        let nodes = ctx.build(&mut order, 0);
+        let nodes = if method == BvhBuild::BruteForce {
+            let all = bounds.iter().fold(Aabb::EMPTY, |acc, b| acc.union(*b));
+            let mut nodes = ctx.forced_leaves(&mut order, 0, all);
+            for n in &mut nodes {
+                (n.min, n.max) = (all.min, all.max);
+            }
+            nodes
+        } else {
+            ctx.build(&mut order, 0)
+        };
         let mut wide = Vec::with_capacity(nodes.len() / 2 + 1);
         if nodes[0].count > 0 {
             // A single leaf: one wide node with one occupied slot.
@@ -479,7 +492,7 @@ mod tests {
 
     #[test]
     fn every_primitive_is_in_exactly_one_leaf_inside_its_ancestors_bounds() {
-        for method in [BvhBuild::Sah, BvhBuild::Median] {
+        for method in [BvhBuild::Sah, BvhBuild::Median, BvhBuild::BruteForce] {
             let b = boxes(5000);
             let bvh = Bvh::build(&b, method);
             let mut seen = vec![0; b.len()];
@@ -503,8 +516,14 @@ mod tests {
 
     #[test]
     fn traversal_finds_the_same_closest_box_as_brute_force() {
+        for method in [BvhBuild::Sah, BvhBuild::BruteForce] {
+            closest_box_matches_brute_force(method);
+        }
+    }
+
+    fn closest_box_matches_brute_force(method: BvhBuild) {
         let b = boxes(3000);
-        let bvh = Bvh::build(&b, BvhBuild::Sah);
+        let bvh = Bvh::build(&b, method);
         for i in 0..200 {
             let o = Vec3::new(-1.0, (i % 17) as f32 * 0.6, (i % 13) as f32 * 0.8);
             let d = Vec3::new(1.0, ((i * 7) % 11) as f32 * 0.01 - 0.05, ((i * 3) % 7) as f32 * 0.01 - 0.03);

@@ -1,0 +1,163 @@
+//! The quality knobs a sweep can turn, parsed from `NAME=V1,V2,…`.
+//!
+//! | knob | renderer | values |
+//! |---|---|---|
+//! | `spp` | trace | samples per pixel ≥ 1 |
+//! | `integrator` | trace | `path`, `whitted`, `direct` |
+//! | `sampler` | trace | `independent`, `stratified`, `sobol` |
+//! | `max_depth` | trace | −1 (unbounded) or ≥ 1 |
+//! | `bvh` | trace | `sah`, `median`, `none` (brute force; changes time only) |
+//! | `msaa` | raster | 1, 2, 4, 8, 16 |
+//! | `aa` | raster | `none`, `fxaa`, `taa` |
+//! | `taa_frames` | raster | frames TAA accumulates before the image is measured, ≥ 1 (default 16) |
+//! | `shadow_res` | raster | 256…8192 |
+//! | `shadow_filter` | raster | `hard`, `pcf` (16 taps, 1.5 texels), `pcss` (16 taps) |
+//! | `backend` | either | `cpu` (the only backend so far) |
+
+use candela_engine::components::{AntiAliasing, Integrator, ShadowFilter};
+use candela_engine::sampling::SamplerKind;
+
+use crate::trace::bvh::BvhBuild;
+
+/// Which renderer a knob belongs to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Renderer {
+    Trace,
+    Raster,
+    Either,
+}
+
+/// One value of one knob.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum KnobValue {
+    Spp(u32),
+    Integrator(Integrator),
+    Sampler(SamplerKind),
+    MaxDepth(i32),
+    Bvh(BvhBuild),
+    Msaa(u32),
+    Aa(AntiAliasing),
+    TaaFrames(u32),
+    ShadowRes(u32),
+    ShadowFilter(ShadowFilter),
+    Backend,
+}
+
+/// A knob and the values to sweep it over, in the order given.
+#[derive(Clone, Debug)]
+pub struct Knob {
+    pub name: &'static str,
+    pub values: Vec<(String, KnobValue)>,
+}
+
+/// (name, renderer, what its values are) for every knob.
+pub const KNOBS: &[(&str, Renderer, &str)] = &[
+    ("spp", Renderer::Trace, "integers ≥ 1"),
+    ("integrator", Renderer::Trace, "path, whitted, direct"),
+    ("sampler", Renderer::Trace, "independent, stratified, sobol"),
+    ("max_depth", Renderer::Trace, "−1 or integers ≥ 1"),
+    ("bvh", Renderer::Trace, "sah, median, none"),
+    ("msaa", Renderer::Raster, "1, 2, 4, 8, 16"),
+    ("aa", Renderer::Raster, "none, fxaa, taa"),
+    ("taa_frames", Renderer::Raster, "integers ≥ 1"),
+    ("shadow_res", Renderer::Raster, "256…8192"),
+    ("shadow_filter", Renderer::Raster, "hard, pcf, pcss"),
+    ("backend", Renderer::Either, "cpu"),
+];
+
+impl Knob {
+    pub fn renderer(&self) -> Renderer {
+        KNOBS.iter().find(|k| k.0 == self.name).map(|k| k.1).expect("parsed knobs are known")
+    }
+}
+
+/// Parses `NAME=V1,V2,…`.
+pub fn parse_knob(spec: &str) -> Result<Knob, String> {
+    let names = || KNOBS.iter().map(|k| k.0).collect::<Vec<_>>().join(", ");
+    let (name, list) =
+        spec.split_once('=').ok_or_else(|| format!("--knob '{spec}': expected NAME=V1,V2,… (knobs: {})", names()))?;
+    let &(name, _, valid) = KNOBS
+        .iter()
+        .find(|k| k.0 == name.trim())
+        .ok_or_else(|| format!("--knob '{spec}': unknown knob '{}'; valid knobs: {}", name.trim(), names()))?;
+    let bad = |v: &str| format!("--knob {name}: invalid value '{v}'; valid values: {valid}");
+    let int = |v: &str| v.parse::<i64>().map_err(|_| bad(v));
+    let mut values = Vec::new();
+    for v in list.split(',').map(str::trim).filter(|v| !v.is_empty()) {
+        let value = match name {
+            "spp" => KnobValue::Spp(u32::try_from(int(v)?).ok().filter(|&n| n >= 1).ok_or_else(|| bad(v))?),
+            "integrator" => KnobValue::Integrator(match v {
+                "path" => Integrator::Path,
+                "whitted" => Integrator::Whitted,
+                "direct" => Integrator::Direct,
+                _ => return Err(bad(v)),
+            }),
+            "sampler" => KnobValue::Sampler(match v {
+                "independent" => SamplerKind::Independent,
+                "stratified" => SamplerKind::Stratified,
+                "sobol" => SamplerKind::Sobol,
+                _ => return Err(bad(v)),
+            }),
+            "max_depth" => match int(v)? {
+                d @ (-1 | 1..=1000) => KnobValue::MaxDepth(d as i32),
+                _ => return Err(bad(v)),
+            },
+            "bvh" => KnobValue::Bvh(match v {
+                "sah" => BvhBuild::Sah,
+                "median" => BvhBuild::Median,
+                "none" => BvhBuild::BruteForce,
+                _ => return Err(bad(v)),
+            }),
+            "msaa" => match int(v)? {
+                m @ (1 | 2 | 4 | 8 | 16) => KnobValue::Msaa(m as u32),
+                _ => return Err(bad(v)),
+            },
+            "aa" => KnobValue::Aa(match v {
+                "none" => AntiAliasing::None,
+                "fxaa" => AntiAliasing::Fxaa,
+                "taa" => AntiAliasing::Taa { blend: 0.1 },
+                _ => return Err(bad(v)),
+            }),
+            "taa_frames" => {
+                KnobValue::TaaFrames(u32::try_from(int(v)?).ok().filter(|&n| n >= 1).ok_or_else(|| bad(v))?)
+            }
+            "shadow_res" => match int(v)? {
+                r @ 256..=8192 => KnobValue::ShadowRes(r as u32),
+                _ => return Err(bad(v)),
+            },
+            "shadow_filter" => KnobValue::ShadowFilter(match v {
+                "hard" => ShadowFilter::Hard,
+                "pcf" => ShadowFilter::Pcf { taps: 16, radius: 1.5 },
+                "pcss" => ShadowFilter::Pcss { light_size: None, taps: 16 },
+                _ => return Err(bad(v)),
+            }),
+            "backend" if v == "cpu" => KnobValue::Backend,
+            _ => return Err(bad(v)),
+        };
+        values.push((v.to_string(), value));
+    }
+    if values.is_empty() {
+        return Err(format!("--knob {name}: no values given; valid values: {valid}"));
+    }
+    Ok(Knob { name, values })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn knobs_parse_and_bad_ones_say_what_is_valid() {
+        let k = parse_knob("spp=4,16, 64").unwrap();
+        assert_eq!(k.name, "spp");
+        assert_eq!(k.values.iter().map(|v| v.1).collect::<Vec<_>>(), [4, 16, 64].map(KnobValue::Spp));
+        assert_eq!(k.renderer(), Renderer::Trace);
+        assert_eq!(parse_knob("aa=fxaa").unwrap().renderer(), Renderer::Raster);
+        let e = parse_knob("colour=red").unwrap_err();
+        assert!(e.contains("unknown knob 'colour'") && e.contains("spp, integrator"), "{e}");
+        let e = parse_knob("msaa=3").unwrap_err();
+        assert!(e.contains("invalid value '3'") && e.contains("1, 2, 4, 8, 16"), "{e}");
+        assert!(parse_knob("spp").unwrap_err().contains("NAME=V1,V2"));
+        assert!(parse_knob("integrator=").unwrap_err().contains("no values"));
+    }
+}

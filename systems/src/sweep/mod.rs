@@ -1,0 +1,287 @@
+//! `candela sweep`: what accuracy costs in time. Every combination of the given knobs is
+//! rendered and timed (median of warm runs), and its error measured against a reference — a
+//! given EXR, or a traced render at high spp made once and cached in the output folder.
+//!
+//! Outputs: `sweep.csv` (knobs, ms, RMSE, relMSE, FLIP), `sweep.png` and `sweep.svg` (mean FLIP
+//! against time, log-log, a series per setting of all but the first knob, the Pareto front
+//! drawn over them) and `sweep.md` (the table and the cheapest setting for each error budget).
+
+pub mod knob;
+mod plot;
+mod summary;
+
+use std::path::{Path, PathBuf};
+
+use candela_engine::Engine;
+use candela_engine::components::{AntiAliasing, Camera, Integrator};
+use candela_engine::image::{Film, Metrics, compare_displayed, read_image, write_exr};
+
+pub use self::knob::{KNOBS, Knob, KnobValue, Renderer, parse_knob};
+pub use self::summary::pareto_front;
+use crate::RenderMode;
+use crate::compare::{RASTER_PASSES, pass_ms};
+use crate::shadow::ShadowLights;
+use crate::trace::PreparedScene;
+use crate::trace::bvh::BvhBuild;
+use crate::trace::film::TraceFilm;
+use crate::trace::integrators::TraceOptions;
+
+#[derive(Clone, Debug)]
+pub struct SweepConfig {
+    pub scene: PathBuf,
+    pub knobs: Vec<Knob>,
+    /// A reference image (linear EXR); otherwise one is traced and cached in `out`.
+    pub reference: Option<PathBuf>,
+    pub reference_spp: u32,
+    /// Default: path for trace sweeps, direct for raster sweeps (the raster pass's counterpart).
+    pub reference_integrator: Option<Integrator>,
+    /// Timed runs per setting (after one warm-up run); the median is reported.
+    pub runs: usize,
+    pub width: Option<u32>,
+    pub height: Option<u32>,
+    pub threads: usize,
+    pub out: PathBuf,
+}
+
+/// One rendered combination.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct SweepPoint {
+    /// (knob, value) in knob order.
+    pub setting: Vec<(String, String)>,
+    pub ms: f64,
+    pub metrics: Metrics,
+}
+
+#[derive(Clone, Debug)]
+pub struct SweepResult {
+    pub renderer: Renderer,
+    pub points: Vec<SweepPoint>,
+    pub reference_note: String,
+}
+
+/// Every combination of the knobs' values, first knob varying slowest.
+fn combinations(knobs: &[Knob]) -> Vec<Vec<(String, KnobValue)>> {
+    knobs.iter().fold(vec![Vec::new()], |acc, knob| {
+        acc.iter()
+            .flat_map(|prefix| {
+                knob.values.iter().map(move |v| {
+                    let mut c = prefix.clone();
+                    c.push(v.clone());
+                    c
+                })
+            })
+            .collect()
+    })
+}
+
+/// Which renderer the knobs sweep; mixing trace and raster knobs is refused.
+fn renderer_of(knobs: &[Knob]) -> Result<Renderer, String> {
+    let of = |r: Renderer| knobs.iter().filter(|k| k.renderer() == r).map(|k| k.name).collect::<Vec<_>>();
+    match (of(Renderer::Trace).as_slice(), of(Renderer::Raster).as_slice()) {
+        ([], _) => Ok(Renderer::Raster),
+        (_, []) => Ok(Renderer::Trace),
+        (t, r) => Err(format!(
+            "knobs {} sweep the tracer and {} the rasterizer; sweep one renderer at a time",
+            t.join(", "),
+            r.join(", ")
+        )),
+    }
+}
+
+fn load(config: &SweepConfig) -> Result<(Engine, bevy_ecs::entity::Entity), String> {
+    let mut engine = crate::engine_for_scene_file(&config.scene).map_err(|e| e.to_string())?;
+    engine.set_threads(config.threads).map_err(|e| e.to_string())?;
+    let camera =
+        *engine.cameras().first().ok_or_else(|| format!("{}: the scene has no camera", config.scene.display()))?;
+    let mut c = engine.world_mut().get_mut::<Camera>(camera).expect("camera");
+    if let Some(w) = config.width {
+        c.width = w;
+    }
+    if let Some(h) = config.height {
+        c.height = h;
+    }
+    Ok((engine, camera))
+}
+
+fn traced(engine: &mut Engine, camera: bevy_ecs::entity::Entity, options: TraceOptions) -> Result<(Film, f64), String> {
+    engine.world_mut().insert_resource(RenderMode { raster: false, trace: Some(options) });
+    let report = engine.run_frame();
+    let film = engine.world().get::<TraceFilm>(camera).ok_or("the trace pass traced nothing")?.mean();
+    Ok((film, report.pass("trace").and_then(|p| p.ms).unwrap_or(0.0)))
+}
+
+/// The reference: the given file, or a cached traced render (re-traced when the scene, size or
+/// options differ from the cache's record).
+fn reference(config: &SweepConfig, renderer: Renderer) -> Result<(Film, String), String> {
+    if let Some(path) = &config.reference {
+        let film = read_image(path).map_err(|e| e.to_string())?;
+        return Ok((film, format!("`{}`", path.display())));
+    }
+    let integrator = config.reference_integrator.unwrap_or(match renderer {
+        Renderer::Raster => Integrator::Direct,
+        _ => Integrator::Path,
+    });
+    let (mut engine, camera) = load(config)?;
+    let (w, h) = {
+        let c = engine.world().get::<Camera>(camera).expect("camera");
+        (c.width, c.height)
+    };
+    let key = format!(
+        "{} {w}x{h} {integrator:?} {} spp (modified {:?})",
+        config.scene.display(),
+        config.reference_spp,
+        std::fs::metadata(&config.scene).and_then(|m| m.modified()).ok()
+    );
+    let (exr, record) = (config.out.join("reference.exr"), config.out.join("reference.txt"));
+    let note =
+        format!("traced `{integrator:?}` at {} spp, cached in `reference.exr`", config.reference_spp).to_lowercase();
+    if std::fs::read_to_string(&record).ok().as_deref() == Some(key.as_str())
+        && let Ok(film) = read_image(&exr)
+    {
+        return Ok((film, note));
+    }
+    let max_depth = if integrator == Integrator::Direct { 2 } else { -1 };
+    let options =
+        TraceOptions { spp: config.reference_spp, integrator, max_depth, seed: 0x5eed, ..TraceOptions::default() };
+    let (film, _) = traced(&mut engine, camera, options)?;
+    write_exr(&film, &exr).map_err(|e| e.to_string())?;
+    std::fs::write(&record, &key).map_err(|e| format!("{}: {e}", record.display()))?;
+    Ok((film, note))
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// Renders one combination: (film, median ms).
+fn render_setting(
+    config: &SweepConfig,
+    renderer: Renderer,
+    setting: &[(String, KnobValue)],
+) -> Result<(Film, f64), String> {
+    let (mut engine, camera) = load(config)?;
+    let runs = config.runs.max(1);
+    if renderer == Renderer::Trace {
+        let mut options = TraceOptions::default();
+        let mut bvh = BvhBuild::Sah;
+        for (_, v) in setting {
+            match *v {
+                KnobValue::Spp(n) => options.spp = n,
+                KnobValue::Integrator(i) => options.integrator = i,
+                KnobValue::Sampler(s) => options.sampler = s,
+                KnobValue::MaxDepth(d) => options.max_depth = d,
+                KnobValue::Bvh(b) => bvh = b,
+                _ => {}
+            }
+        }
+        if options.integrator == Integrator::Direct {
+            options.max_depth = 2;
+        }
+        engine.world_mut().resource_mut::<PreparedScene>().bvh = bvh;
+        // Warm-up: builds the BVHs. Each timed run has its own seed, so its film starts afresh
+        // and the last one holds exactly `spp` samples.
+        traced(&mut engine, camera, TraceOptions { spp: 1, ..options })?;
+        let mut times = Vec::new();
+        let mut film = None;
+        for run in 0..runs {
+            let (f, ms) = traced(&mut engine, camera, TraceOptions { seed: options.seed + 1 + run as u64, ..options })?;
+            times.push(ms);
+            film = Some(f);
+        }
+        return Ok((film.expect("runs ≥ 1"), median(times)));
+    }
+    let (mut resolution, mut filter, mut taa_frames) = (None, None, 16);
+    {
+        let mut c = engine.world_mut().get_mut::<Camera>(camera).expect("camera");
+        for (_, v) in setting {
+            match *v {
+                KnobValue::Msaa(m) => c.msaa = m,
+                KnobValue::Aa(a) => c.aa = a,
+                KnobValue::TaaFrames(n) => taa_frames = n,
+                KnobValue::ShadowRes(r) => resolution = Some(r),
+                KnobValue::ShadowFilter(f) => filter = Some(f),
+                _ => {}
+            }
+        }
+    }
+    if resolution.is_some() || filter.is_some() {
+        let lights = ShadowLights::find(engine.world_mut());
+        if lights.0.is_empty() {
+            return Err(format!("{}: shadow knobs, but no light has shadows: true", config.scene.display()));
+        }
+        lights.apply(engine.world_mut(), Some((resolution, filter)));
+    }
+    let taa = matches!(engine.world().get::<Camera>(camera).expect("camera").aa, AntiAliasing::Taa { .. });
+    engine.world_mut().insert_resource(RenderMode::default());
+    let frames = if taa { taa_frames as usize } else { 1 + runs };
+    let mut times = Vec::new();
+    for frame in 0..frames {
+        let report = engine.run_frame();
+        // TAA: every frame counts (each one is the same work); otherwise frame 0 warms up.
+        if taa || frame > 0 {
+            times.push(pass_ms(&report, RASTER_PASSES));
+        }
+    }
+    let film = engine.frame(camera).ok_or("the raster pass drew nothing")?.clone();
+    Ok((film, median(times)))
+}
+
+/// Runs the sweep and writes its files. `progress` is told after each combination.
+pub fn run_sweep(config: &SweepConfig, mut progress: impl FnMut(usize, usize)) -> Result<SweepResult, String> {
+    if config.knobs.is_empty() {
+        return Err("give at least one --knob NAME=V1,V2,…".into());
+    }
+    let renderer = renderer_of(&config.knobs)?;
+    std::fs::create_dir_all(&config.out).map_err(|e| format!("{}: {e}", config.out.display()))?;
+    let (reference, reference_note) = reference(config, renderer)?;
+    let (exposure, tonemap) = {
+        let (engine, camera) = load(config)?;
+        let c = engine.world().get::<Camera>(camera).expect("camera");
+        (c.exposure, c.tonemap)
+    };
+    let combos = combinations(&config.knobs);
+    let mut points = Vec::with_capacity(combos.len());
+    for (i, setting) in combos.iter().enumerate() {
+        let (film, ms) = render_setting(config, renderer, setting)?;
+        if (film.width(), film.height()) != (reference.width(), reference.height()) {
+            return Err(format!(
+                "the reference is {}×{} but the render is {}×{}",
+                reference.width(),
+                reference.height(),
+                film.width(),
+                film.height()
+            ));
+        }
+        let metrics = compare_displayed(&reference, &film, exposure, tonemap);
+        points.push(SweepPoint {
+            setting: setting
+                .iter()
+                .map(|(v, _)| v.clone())
+                .zip(&config.knobs)
+                .map(|(v, k)| (k.name.to_string(), v))
+                .collect(),
+            ms,
+            metrics,
+        });
+        progress(i + 1, combos.len());
+    }
+    let result = SweepResult { renderer, points, reference_note };
+    write_outputs(config, &result)?;
+    Ok(result)
+}
+
+fn write_outputs(config: &SweepConfig, result: &SweepResult) -> Result<(), String> {
+    let write = |name: &str, text: String| {
+        let path = config.out.join(name);
+        std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))
+    };
+    write("sweep.csv", summary::csv(&result.points))?;
+    write("sweep.md", summary::markdown(&config.scene, result))?;
+    plot::plots(&result.points, &config.scene, &config.out)
+}
+
+/// `out`'s files, for callers that list them.
+pub fn output_files(out: &Path) -> [PathBuf; 4] {
+    ["sweep.csv", "sweep.md", "sweep.png", "sweep.svg"].map(|f| out.join(f))
+}

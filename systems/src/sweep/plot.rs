@@ -1,0 +1,109 @@
+//! Error against time, log-log, as PNG and SVG (plotters): one series per setting of every knob
+//! but the first (which varies along each line), and the Pareto front drawn over them.
+//! Labels use DejaVu Sans, embedded (assets/fonts), so plotting needs no system fonts.
+
+use std::path::Path;
+use std::sync::Once;
+
+use candela_engine::image::write_rgb8_png;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::SweepPoint;
+use super::summary::pareto_front;
+
+const SIZE: (u32, u32) = (960, 640);
+static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+
+fn register_font() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        // The bytes are a valid TrueType font, embedded at build time.
+        plotters::style::register_font("sans-serif", FontStyle::Normal, FONT)
+            .unwrap_or_else(|_| panic!("the embedded DejaVu Sans font parses"));
+    });
+}
+
+/// A tick label without float noise: 3 significant digits, trailing zeros dropped.
+fn short(v: f64) -> String {
+    let digits = (2 - v.abs().log10().floor() as i32).max(0) as usize;
+    let s = format!("{v:.digits$}");
+    if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s }
+}
+
+pub fn plots(points: &[SweepPoint], scene: &Path, out: &Path) -> Result<(), String> {
+    register_font();
+    let title = format!("{}: error against time", scene.file_name().map(|n| n.to_string_lossy()).unwrap_or_default());
+    let svg = out.join("sweep.svg");
+    draw(SVGBackend::new(&svg, SIZE).into_drawing_area(), points, &title)?;
+    let mut rgb = vec![255u8; (SIZE.0 * SIZE.1 * 3) as usize];
+    draw(BitMapBackend::with_buffer(&mut rgb, SIZE).into_drawing_area(), points, &title)?;
+    write_rgb8_png(&rgb, SIZE.0, SIZE.1, &out.join("sweep.png")).map_err(|e| e.to_string())
+}
+
+fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, points: &[SweepPoint], title: &str) -> Result<(), String> {
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    root.fill(&WHITE).map_err(err)?;
+    // Log axes need positive bounds: FLIP of an identical image is 0, shown at the floor.
+    const FLOOR: f32 = 1e-5;
+    let xs = points.iter().map(|p| p.ms.max(1e-3));
+    let ys = points.iter().map(|p| (p.metrics.flip_mean.max(FLOOR)) as f64);
+    let (x0, x1) = (xs.clone().fold(f64::INFINITY, f64::min) / 1.5, xs.fold(0.0, f64::max) * 1.5);
+    let (y0, y1) = (ys.clone().fold(f64::INFINITY, f64::min) / 1.5, ys.fold(0.0, f64::max) * 1.5);
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 26))
+        .margin(20)
+        .x_label_area_size(50)
+        .y_label_area_size(80)
+        .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_labels(12)
+        .y_labels(16)
+        .x_label_formatter(&|v| short(*v))
+        .y_label_formatter(&|v| short(*v))
+        .x_desc("frame time (ms, median of warm runs)")
+        .y_desc("mean FLIP against the reference")
+        .label_style(("sans-serif", 16))
+        .draw()
+        .map_err(err)?;
+
+    let at = |p: &SweepPoint| (p.ms.max(1e-3), p.metrics.flip_mean.max(FLOOR) as f64);
+    // Series: points that agree on every knob after the first, ordered by time.
+    let mut series: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
+    for p in points {
+        let key = p.setting.iter().skip(1).map(|(k, v)| format!("{k}={v}")).collect::<Vec<_>>().join(", ");
+        let key = if key.is_empty() { p.setting.first().map(|(k, _)| k.clone()).unwrap_or_default() } else { key };
+        match series.iter_mut().find(|(k, _)| *k == key) {
+            Some((_, v)) => v.push(at(p)),
+            None => series.push((key, vec![at(p)])),
+        }
+    }
+    for (i, (name, mut line)) in series.into_iter().enumerate() {
+        line.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let color = Palette99::pick(i).to_rgba();
+        chart
+            .draw_series(LineSeries::new(line.clone(), color.stroke_width(2)))
+            .map_err(err)?
+            .label(name)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+        chart.draw_series(line.iter().map(|&p| Circle::new(p, 4, color.filled()))).map_err(err)?;
+    }
+    let front: Vec<(f64, f64)> = pareto_front(points).into_iter().map(|i| at(&points[i])).collect();
+    chart
+        .draw_series(LineSeries::new(front.clone(), BLACK.stroke_width(4)))
+        .map_err(err)?
+        .label("Pareto front")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(4)));
+    chart.draw_series(front.iter().map(|&p| Circle::new(p, 7, BLACK.stroke_width(2)))).map_err(err)?;
+    chart
+        .configure_series_labels()
+        .label_font(("sans-serif", 15))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .map_err(err)?;
+    root.present().map_err(err)
+}
