@@ -44,32 +44,39 @@ pub fn plots(points: &[SweepPoint], scene: &Path, out: &Path) -> Result<(), Stri
 fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, points: &[SweepPoint], title: &str) -> Result<(), String> {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     root.fill(&WHITE).map_err(err)?;
-    // Log axes need positive bounds: FLIP of an identical image is 0, shown at the floor.
+    // Log-log: the chart's coordinates are log₁₀ of the values, so ticks fall evenly however
+    // narrow the range is (plotters' log axes label only around powers of ten); the labels
+    // show the values themselves. FLIP of an identical image is 0, drawn at the floor.
     const FLOOR: f32 = 1e-5;
-    let xs = points.iter().map(|p| p.ms.max(1e-3));
-    let ys = points.iter().map(|p| (p.metrics.flip_mean.max(FLOOR)) as f64);
-    let (x0, x1) = (xs.clone().fold(f64::INFINITY, f64::min) / 1.5, xs.fold(0.0, f64::max) * 1.5);
-    let (y0, y1) = (ys.clone().fold(f64::INFINITY, f64::min) / 1.5, ys.fold(0.0, f64::max) * 1.5);
+    let lx = |ms: f64| ms.max(1e-3).log10();
+    let ly = |flip: f32| (flip.max(FLOOR) as f64).log10();
+    let range = |values: Vec<f64>| {
+        let (lo, hi) = values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+        let pad = ((hi - lo) * 0.08).max(0.05);
+        (lo - pad)..(hi + pad)
+    };
+    let x_range = range(points.iter().map(|p| lx(p.ms)).collect());
+    let y_range = range(points.iter().map(|p| ly(p.metrics.flip_mean)).collect());
     let mut chart = ChartBuilder::on(&root)
         .caption(title, ("sans-serif", 26))
         .margin(20)
         .x_label_area_size(50)
         .y_label_area_size(80)
-        .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
+        .build_cartesian_2d(x_range, y_range)
         .map_err(err)?;
     chart
         .configure_mesh()
-        .x_labels(12)
-        .y_labels(16)
-        .x_label_formatter(&|v| short(*v))
-        .y_label_formatter(&|v| short(*v))
-        .x_desc("frame time (ms, median of warm runs)")
-        .y_desc("mean FLIP against the reference")
+        .x_labels(10)
+        .y_labels(10)
+        .x_label_formatter(&|v| short(10f64.powf(*v)))
+        .y_label_formatter(&|v| short(10f64.powf(*v)))
+        .x_desc("frame time (ms, median of warm runs; log scale)")
+        .y_desc("mean FLIP against the reference (log scale)")
         .label_style(("sans-serif", 16))
         .draw()
         .map_err(err)?;
 
-    let at = |p: &SweepPoint| (p.ms.max(1e-3), p.metrics.flip_mean.max(FLOOR) as f64);
+    let at = |p: &SweepPoint| (lx(p.ms), ly(p.metrics.flip_mean));
     // Series: points that agree on every knob after the first, ordered by time.
     let mut series: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
     for p in points {
