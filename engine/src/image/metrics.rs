@@ -43,35 +43,30 @@ pub fn flip(reference: &Film, test: &Film, exposure: f32, tonemap: Tonemap) -> F
     FlipError { width: w, height: h, per_pixel: map.to_vec(), mean }
 }
 
-/// Root-mean-square difference of linear radiance over all pixels and channels.
-pub fn rmse(reference: &Film, test: &Film) -> f32 {
-    assert_eq!((reference.width(), reference.height()), (test.width(), test.height()), "RMSE needs equal sizes");
-    let sum: f64 = reference
-        .pixels()
-        .iter()
-        .zip(test.pixels())
-        .map(|(a, b)| {
-            let d: Vec3 = *a - *b;
-            d.length_squared() as f64
-        })
-        .sum();
-    (sum / (3 * reference.pixels().len()).max(1) as f64).sqrt() as f32
-}
-
-/// pbrt's relative MSE: mean over pixels and channels of (test − ref)² / (ref² + 0.01); the
-/// 0.01 keeps black reference pixels from dominating.
-pub fn rel_mse(reference: &Film, test: &Film) -> f32 {
-    assert_eq!((reference.width(), reference.height()), (test.width(), test.height()), "relMSE needs equal sizes");
+/// The mean over pixels and channels of `f(reference, test)` per pixel.
+fn mean_per_channel(reference: &Film, test: &Film, what: &str, f: impl Fn(Vec3, Vec3) -> Vec3) -> f64 {
+    assert_eq!((reference.width(), reference.height()), (test.width(), test.height()), "{what} needs equal sizes");
     let sum: f64 = reference
         .pixels()
         .iter()
         .zip(test.pixels())
         .map(|(r, t)| {
-            let d = (*t - *r) * (*t - *r) / (*r * *r + 0.01);
-            (d.x + d.y + d.z) as f64
+            let v = f(*r, *t);
+            (v.x as f64) + (v.y as f64) + (v.z as f64)
         })
         .sum();
-    (sum / (3 * reference.pixels().len()).max(1) as f64) as f32
+    sum / (3 * reference.pixels().len()).max(1) as f64
+}
+
+/// Root-mean-square difference of linear radiance over all pixels and channels.
+pub fn rmse(reference: &Film, test: &Film) -> f32 {
+    mean_per_channel(reference, test, "RMSE", |r, t| (t - r) * (t - r)).sqrt() as f32
+}
+
+/// pbrt's relative MSE: mean over pixels and channels of (test − ref)² / (ref² + 0.01); the
+/// 0.01 keeps black reference pixels from dominating.
+pub fn rel_mse(reference: &Film, test: &Film) -> f32 {
+    mean_per_channel(reference, test, "relMSE", |r, t| (t - r) * (t - r) / (r * r + 0.01)) as f32
 }
 
 /// Display-referred values in [0, 1] after exposure, tonemap and sRGB encoding, unquantised.

@@ -11,6 +11,8 @@ use candela_engine::image::{Film, display_rgb, srgb_encode};
 use glam::{Vec2, Vec3};
 use rayon::prelude::*;
 
+use super::pixels::Image;
+
 const EDGE_THRESHOLD: f32 = 1.0 / 8.0;
 const EDGE_THRESHOLD_MIN: f32 = 1.0 / 32.0;
 const SUBPIXEL: f32 = 0.75;
@@ -20,31 +22,6 @@ const STEPS: [f32; 12] = [1.0, 1.0, 1.0, 1.0, 1.0, 1.5, 2.0, 2.0, 2.0, 2.0, 4.0,
 fn luma(c: Vec3, exposure: f32, tonemap: Tonemap) -> f32 {
     let d = display_rgb(c, exposure, tonemap);
     srgb_encode(d.dot(Vec3::new(0.299, 0.587, 0.114)))
-}
-
-struct Image<'a, T> {
-    data: &'a [T],
-    width: usize,
-    height: usize,
-}
-
-impl<T: Copy + std::ops::Mul<f32, Output = T> + std::ops::Add<Output = T>> Image<'_, T> {
-    fn at(&self, x: i64, y: i64) -> T {
-        let x = x.clamp(0, self.width as i64 - 1) as usize;
-        let y = y.clamp(0, self.height as i64 - 1) as usize;
-        self.data[y * self.width + x]
-    }
-
-    /// Bilinear sample at continuous pixel coordinates (pixel centres at +0.5), clamped.
-    fn sample(&self, p: Vec2) -> T {
-        let q = p - 0.5;
-        let (x0, y0) = (q.x.floor(), q.y.floor());
-        let (fx, fy) = (q.x - x0, q.y - y0);
-        let (x0, y0) = (x0 as i64, y0 as i64);
-        let top = self.at(x0, y0) * (1.0 - fx) + self.at(x0 + 1, y0) * fx;
-        let bottom = self.at(x0, y0 + 1) * (1.0 - fx) + self.at(x0 + 1, y0 + 1) * fx;
-        top * (1.0 - fy) + bottom * fy
-    }
 }
 
 /// The film with FXAA applied; `exposure` and `tonemap` are the camera's display.

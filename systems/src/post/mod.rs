@@ -7,6 +7,7 @@
 //! ```
 
 pub mod fxaa;
+mod pixels;
 pub mod taa;
 
 use bevy_ecs::prelude::*;
@@ -46,15 +47,22 @@ fn post_needed(world: &World) -> Result<(), String> {
 #[derive(Component, Clone, Copy, Debug)]
 pub struct PreviousTransform(pub Mat4);
 
-fn resolve_anti_aliasing(
-    mut cameras: Query<(
+/// Cameras with what their anti-aliasing reads and writes.
+type AntiAliasedViews<'w, 's> = Query<
+    'w,
+    's,
+    (
         Entity,
-        &Camera,
-        &GlobalTransform,
-        &mut CameraFilm,
-        Option<&MotionVectors>,
-        Option<&mut TaaHistory>,
-    )>,
+        &'static Camera,
+        &'static GlobalTransform,
+        &'static mut CameraFilm,
+        Option<&'static MotionVectors>,
+        Option<&'static mut TaaHistory>,
+    ),
+>;
+
+fn resolve_anti_aliasing(
+    mut cameras: AntiAliasedViews,
     backend: Res<CpuBackend>,
     mut commands: Commands,
     mut report: ResMut<FrameReport>,

@@ -9,6 +9,8 @@ use candela_engine::image::Film;
 use glam::{Mat4, Vec2, Vec3};
 use rayon::prelude::*;
 
+use super::pixels::Image;
+
 /// Jitter offsets repeat after this many frames.
 pub const JITTER_PERIOD: u32 = 16;
 
@@ -56,9 +58,8 @@ pub struct MotionVectors(pub Vec<Vec2>);
 pub fn resolve(current: &Film, motion: &[Vec2], history: &Film, frames: u32, blend: f32) -> Film {
     let (w, h) = (current.width() as usize, current.height() as usize);
     let alpha = blend.max(1.0 / (frames as f32 + 1.0));
-    let at = |img: &Film, x: i64, y: i64| {
-        img.pixels()[y.clamp(0, h as i64 - 1) as usize * w + x.clamp(0, w as i64 - 1) as usize]
-    };
+    let now = Image { data: current.pixels(), width: w, height: h };
+    let before = Image { data: history.pixels(), width: w, height: h };
     let mut out = Film::new(current.width(), current.height());
     out.pixels_mut().par_chunks_mut(w).enumerate().for_each(|(y, row)| {
         for (x, px) in row.iter_mut().enumerate() {
@@ -68,19 +69,12 @@ pub fn resolve(current: &Film, motion: &[Vec2], history: &Film, frames: u32, ble
                 *px = c; // Newly visible: nothing to remember.
                 continue;
             }
-            // Bilinear history.
-            let q = prev - 0.5;
-            let (x0, y0) = (q.x.floor(), q.y.floor());
-            let (fx, fy) = (q.x - x0, q.y - y0);
-            let (x0, y0) = (x0 as i64, y0 as i64);
-            let top = at(history, x0, y0) * (1.0 - fx) + at(history, x0 + 1, y0) * fx;
-            let bottom = at(history, x0, y0 + 1) * (1.0 - fx) + at(history, x0 + 1, y0 + 1) * fx;
-            let remembered = top * (1.0 - fy) + bottom * fy;
+            let remembered = before.sample(prev);
             // The current 3×3 neighbourhood bounds what this pixel may plausibly be.
             let (mut lo, mut hi) = (Vec3::INFINITY, Vec3::NEG_INFINITY);
             for dy in -1..=1 {
                 for dx in -1..=1 {
-                    let n = at(current, x as i64 + dx, y as i64 + dy);
+                    let n = now.at(x as i64 + dx, y as i64 + dy);
                     lo = lo.min(n);
                     hi = hi.max(n);
                 }

@@ -138,9 +138,23 @@ fn taa_view(mut view: View, history: Option<&TaaHistory>) -> View {
     view
 }
 
+/// Cameras with what drawing them reads and writes.
+type RasterViews<'w, 's> = Query<
+    'w,
+    's,
+    (
+        Entity,
+        &'static Camera,
+        &'static GlobalTransform,
+        &'static VisibleEntities,
+        &'static mut CameraFilm,
+        Option<&'static TaaHistory>,
+    ),
+>;
+
 #[allow(clippy::too_many_arguments)] // A system's parameters are its dependency list.
 fn draw_raster_frames(
-    mut cameras: Query<(Entity, &Camera, &GlobalTransform, &VisibleEntities, &mut CameraFilm, Option<&TaaHistory>)>,
+    mut cameras: RasterViews,
     drawables: Query<(&Mesh3d, &MeshMaterial, &GlobalTransform, Option<&PreviousTransform>)>,
     mut commands: Commands,
     lights: LightSources,
