@@ -111,7 +111,7 @@ fn an_object_outside_the_frustum_is_culled_and_changes_nothing() {
 
 #[test]
 fn frames_are_bit_identical_on_one_and_two_threads() {
-    for name in ["cornell_box.ron", "lights.ron", "bunny.ron"] {
+    for name in ["cornell_box.ron", "lights.ron", "bunny.ron", "shadows_point.ron", "shadows_spot.ron"] {
         let films: Vec<_> = [1, 2]
             .into_iter()
             .map(|threads| {
