@@ -377,3 +377,22 @@ fn cascades_keep_their_texel_grid_on_the_world_as_the_camera_moves() {
         assert!((*a - *b).abs().max_element() < 1e-2, "cascade {i}: {a} → {b}");
     }
 }
+
+#[test]
+fn static_shadow_maps_are_rendered_once_and_redone_when_something_moves() {
+    let mut e = engine(&scene("shadows_spot.ron"));
+    let camera = e.cameras()[0];
+    let first = e.run_frame();
+    let image = e.frame(camera).unwrap().clone();
+    assert_eq!(first.pass("shadow").unwrap().counts["maps"], 1);
+    let second = e.run_frame();
+    let shadow = second.pass("shadow").unwrap();
+    assert_eq!((shadow.counts["maps"], shadow.counts["lights_reused"]), (0, 1), "nothing changed: {shadow:?}");
+    assert_eq!(e.frame(camera).unwrap(), &image, "the reused maps give the same frame");
+    // Moving a caster (or the light) makes them anew.
+    let ball = e.entity_by_name("ball").unwrap();
+    e.world_mut().get_mut::<candela_engine::components::Transform>(ball).unwrap().translation.x += 0.1;
+    let third = e.run_frame();
+    assert_eq!(third.pass("shadow").unwrap().counts["maps"], 1);
+    assert_ne!(e.frame(camera).unwrap(), &image);
+}

@@ -1,10 +1,10 @@
 //! `candela bench shadows SCENE`: what shadow quality costs. For every shadow-map resolution and
-//! filter, the raster frame's time (shadow pass + raster pass, median of warm runs) and its error
-//! (mean FLIP, RMSE) against the traced `direct` reference, rendered once.
+//! filter, the raster frame's time (shadow pass + raster pass, median of warm runs, the maps
+//! rendered every frame as in a scene whose lights or casters move) and its error (mean FLIP,
+//! RMSE) against the traced `direct` reference, rendered once.
 //!
-//! Every light with shadows gets the resolution and filter under test. PCSS needs a light size:
-//! lights whose scene gives none use `PCSS_FALLBACK_SIZE` (point and spot lights) or
-//! `PCSS_FALLBACK_DEGREES` (directional); area lights derive it from their area.
+//! Every light with shadows gets the resolution and filter under test (`shadow::ShadowLights`,
+//! which also says what size PCSS assumes for lights the scene gives none).
 
 use std::path::PathBuf;
 
@@ -12,7 +12,7 @@ use candela_engine::components::{Camera, Integrator, ShadowFilter};
 use candela_engine::image::{flip, rmse};
 
 use crate::RenderMode;
-use crate::shadow::ShadowLights;
+use crate::shadow::{ShadowLights, ShadowMaps};
 use crate::trace::film::TraceFilm;
 use crate::trace::integrators::TraceOptions;
 
@@ -74,6 +74,8 @@ pub fn run_shadow_bench(config: &ShadowBench) -> Result<ShadowBenchResult, Strin
     engine.run_frame();
     let reference = engine.world().get::<TraceFilm>(camera).ok_or("no traced film")?.mean();
     engine.world_mut().insert_resource(RenderMode::default());
+    // Time every frame's shadow maps, as in a scene whose lights or casters move.
+    engine.world_mut().resource_mut::<ShadowMaps>().reuse = false;
 
     let original = ShadowLights::find(engine.world_mut());
     if original.0.is_empty() {

@@ -14,6 +14,7 @@ pub mod overrides;
 pub mod view;
 
 use std::collections::HashMap;
+use std::hash::{Hash, Hasher};
 use std::sync::Arc;
 
 use bevy_ecs::prelude::*;
@@ -60,25 +61,58 @@ fn shadow_needed(world: &World) -> Result<(), String> {
     }
 }
 
+/// Whose maps: a light, and for directional lights the camera its cascades follow.
+type MapKey = (Entity, Option<Entity>);
+
 /// This frame's shadow maps. Spot, point and area lights have one set for every camera;
-/// directional lights one per camera (cascades follow the view).
-#[derive(Resource, Debug, Default)]
+/// directional lights one per camera (cascades follow the view). Each set keeps the signature
+/// of what it was rendered from — the light, its settings, every caster's mesh and transform,
+/// and for cascades the camera — and is reused while that does not change, so a static scene
+/// renders its shadow maps once.
+#[derive(Resource, Debug)]
 pub struct ShadowMaps {
-    pub lights: HashMap<Entity, Arc<LightShadow>>,
-    pub cascades: HashMap<(Entity, Entity), Arc<LightShadow>>,
+    maps: HashMap<MapKey, (u64, Arc<LightShadow>)>,
+    /// Whether unchanged maps are reused (default). Benchmarks turn it off to time the frame of
+    /// a scene whose shadows change every frame.
+    pub reuse: bool,
+}
+
+impl Default for ShadowMaps {
+    fn default() -> Self {
+        ShadowMaps { maps: HashMap::new(), reuse: true }
+    }
 }
 
 impl ShadowMaps {
     /// The maps of `light` as `camera` uses them.
     pub fn get(&self, light: Entity, camera: Entity) -> Option<Arc<LightShadow>> {
-        self.lights.get(&light).or_else(|| self.cascades.get(&(light, camera))).cloned()
+        self.maps.get(&(light, None)).or_else(|| self.maps.get(&(light, Some(camera)))).map(|(_, m)| m.clone())
     }
+
+    /// Last frame's maps for `key` if they were made from the same `signature`.
+    fn unchanged(&self, key: MapKey, signature: u64) -> Option<Arc<LightShadow>> {
+        self.maps.get(&key).filter(|(s, _)| *s == signature).map(|(_, m)| m.clone())
+    }
+}
+
+/// A hash of everything a set of maps depends on (floats by their bits, settings by their
+/// exact Debug form).
+fn signature(parts: impl Hash) -> u64 {
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    parts.hash(&mut h);
+    h.finish()
+}
+
+fn matrix_bits(m: &Mat4) -> [u32; 16] {
+    m.to_cols_array().map(f32::to_bits)
 }
 
 /// Every shadow caster of the frame, in spawn order.
 struct CasterSet<'a> {
     list: Vec<(Entity, &'a Mesh, Mat4, Aabb)>,
     bounds: Aabb,
+    /// Of every caster's entity, mesh asset and transform.
+    signature: u64,
 }
 
 impl CasterSet<'_> {
@@ -133,6 +167,7 @@ struct ShadowStats {
     texels: u64,
     triangles: u64,
     lights: u64,
+    reused: u64,
 }
 
 fn label(name: Option<&Name>, entity: Entity) -> String {
@@ -178,69 +213,73 @@ fn render_shadow_maps(
     mut report: ResMut<FrameReport>,
 ) {
     let timer = PassTimer::start();
-    let mut list: Vec<_> = casters.iter().map(|(e, m, g, b)| (e, meshes.get(m.0), g.matrix(), b.0)).collect();
+    let mut list: Vec<_> =
+        casters.iter().map(|(e, m, g, b)| (e, m.0.index(), meshes.get(m.0), g.matrix(), b.0)).collect();
     list.sort_by_key(|c| c.0);
+    let casters_signature =
+        signature(list.iter().map(|(e, handle, _, m, _)| (e.to_bits(), *handle, matrix_bits(m))).collect::<Vec<_>>());
+    let list: Vec<_> = list.into_iter().map(|(e, _, mesh, m, b)| (e, mesh, m, b)).collect();
     let bounds = list.iter().fold(Aabb::EMPTY, |acc, c| acc.union(c.3));
-    let set = CasterSet { list, bounds };
+    let set = CasterSet { list, bounds, signature: casters_signature };
     let scene_bounds = scene_meshes.iter().fold(Aabb::EMPTY, |acc, b| acc.union(b.0));
-    let mut stats = ShadowStats::default();
     let mut skipped: Vec<(String, String)> = Vec::new();
-    maps.lights.clear();
-    maps.cascades.clear();
+    let reuse = maps.reuse;
+    let previous = std::mem::take(&mut maps.maps);
+    let mut frame = MapsOfFrame {
+        previous: ShadowMaps { maps: if reuse { previous } else { HashMap::new() }, reuse },
+        maps: &mut maps,
+        stats: ShadowStats::default(),
+        casters: set.signature,
+    };
 
     backend.install(|| {
-        let mut positional: Vec<(Entity, Option<&Name>, ShadowSettings, MapLayout)> = Vec::new();
         for (entity, light, global, settings, name) in &points {
             if light.shadows {
                 let settings = settings.copied().unwrap_or_default();
                 let position = global.translation();
-                let faces = cube_views(position, &set.bounds, settings.resolution)
-                    .map(|view| set.render(view, None, &mut stats));
-                positional.push((entity, name, settings, MapLayout::Cube { position, faces: Box::new(faces) }));
+                let parts = format!("point {:?} {settings:?}", position.to_array().map(f32::to_bits));
+                let made = frame.keep_or_make((entity, None), parts, |stats| {
+                    let faces = cube_views(position, &set.bounds, settings.resolution)
+                        .map(|view| set.render(view, None, stats));
+                    positional(MapLayout::Cube { position, faces: Box::new(faces) }, &settings)
+                });
+                count(made, name, entity, &mut frame.stats, &mut skipped);
             }
         }
         for (entity, light, global, settings, name) in &spots {
             if light.shadows {
                 let settings = settings.copied().unwrap_or_default();
-                let position = global.translation();
-                let view = spot_view(position, global.forward(), light.outer_angle, &set.bounds, settings.resolution);
-                let map = set.render(view, None, &mut stats);
-                positional.push((entity, name, settings, MapLayout::Spot { position, map }));
+                let parts =
+                    format!("spot {:?} {} {settings:?}", matrix_bits(&global.matrix()), light.outer_angle.to_bits());
+                let made = frame.keep_or_make((entity, None), parts, |stats| {
+                    let position = global.translation();
+                    let view =
+                        spot_view(position, global.forward(), light.outer_angle, &set.bounds, settings.resolution);
+                    positional(MapLayout::Spot { position, map: set.render(view, None, stats) }, &settings)
+                });
+                count(made, name, entity, &mut frame.stats, &mut skipped);
             }
         }
         for (entity, light, mesh, material, global, settings, name) in &areas {
             if light.shadows {
                 let mut settings = settings.copied().unwrap_or_default();
-                let shape = EmitterShape::of(meshes.get(mesh.0), &global.matrix());
-                let (centroid, area) = (shape.centroid, shape.area);
-                let one_sided = !materials.get(material.0).two_sided;
-                let emitter = Emitter { entity, front: shape.plane.filter(|_| one_sided) };
-                if let ShadowFilter::Pcss { light_size, taps } = settings.filter {
-                    // The disk of the same area: 2·√(A/π).
-                    let size = light_size.unwrap_or(2.0 * (area / std::f32::consts::PI).sqrt());
-                    settings.filter = ShadowFilter::Pcss { light_size: Some(size), taps };
-                }
-                let faces = cube_views(centroid, &set.bounds, settings.resolution)
-                    .map(|view| set.render(view, Some(&emitter), &mut stats));
-                positional.push((
-                    entity,
-                    name,
-                    settings,
-                    MapLayout::Cube { position: centroid, faces: Box::new(faces) },
-                ));
+                let two_sided = materials.get(material.0).two_sided;
+                let parts =
+                    format!("area {:?} {} {two_sided} {settings:?}", matrix_bits(&global.matrix()), mesh.0.index());
+                let made = frame.keep_or_make((entity, None), parts, |stats| {
+                    let shape = EmitterShape::of(meshes.get(mesh.0), &global.matrix());
+                    let emitter = Emitter { entity, front: shape.plane.filter(|_| !two_sided) };
+                    if let ShadowFilter::Pcss { light_size, taps } = settings.filter {
+                        // The disk of the same area: 2·√(A/π).
+                        let size = light_size.unwrap_or(2.0 * (shape.area / std::f32::consts::PI).sqrt());
+                        settings.filter = ShadowFilter::Pcss { light_size: Some(size), taps };
+                    }
+                    let faces = cube_views(shape.centroid, &set.bounds, settings.resolution)
+                        .map(|view| set.render(view, Some(&emitter), stats));
+                    positional(MapLayout::Cube { position: shape.centroid, faces: Box::new(faces) }, &settings)
+                });
+                count(made, name, entity, &mut frame.stats, &mut skipped);
             }
-        }
-        for (entity, name, settings, layout) in positional {
-            if layout.maps().next().is_none() {
-                skipped.push((label(name, entity), "no shadow caster in its frustum".into()));
-                continue;
-            }
-            stats.lights += 1;
-            let light_size = match settings.filter {
-                ShadowFilter::Pcss { light_size, .. } => light_size.unwrap_or(0.0),
-                _ => 0.0,
-            };
-            maps.lights.insert(entity, Arc::new(LightShadow::new(layout, settings.filter, settings.bias, light_size)));
         }
         for (entity, light, global, settings, name) in &dirs {
             if !light.shadows {
@@ -254,45 +293,57 @@ fn render_shadow_maps(
             };
             let mut any = false;
             for (camera_entity, camera, camera_global) in &cameras {
-                let frustum = CameraFrustum::new(camera, camera_global);
-                let c = settings.cascades;
-                let far = shadow_distance(&frustum, &c, &scene_bounds);
-                let splits = cascade_splits(frustum.near, far, c.count, c.split_lambda);
-                let cascade_maps: Vec<Option<DepthMap>> = splits
-                    .windows(2)
-                    .map(|w| {
-                        let view = cascade_view(&frustum, w[0], w[1], direction, &set.bounds, settings.resolution);
-                        set.render(view, None, &mut stats)
-                    })
-                    .collect();
-                if cascade_maps.iter().all(Option::is_none) {
-                    continue;
-                }
-                any = true;
-                let layout = MapLayout::Cascades {
-                    direction,
-                    eye: frustum.eye,
-                    forward: frustum.forward,
-                    splits,
-                    maps: cascade_maps,
-                    blend: c.blend,
-                };
-                let shadow = LightShadow::new(layout, settings.filter, settings.bias, light_size);
-                maps.cascades.insert((entity, camera_entity), Arc::new(shadow));
+                let parts = format!(
+                    "directional {:?} {settings:?} {:?} {:?} {} {} {:?} {:?}",
+                    direction.to_array().map(f32::to_bits),
+                    matrix_bits(&camera_global.matrix()),
+                    camera.projection,
+                    camera.width,
+                    camera.height,
+                    scene_bounds.min.to_array().map(f32::to_bits),
+                    scene_bounds.max.to_array().map(f32::to_bits),
+                );
+                any |= frame.keep_or_make((entity, Some(camera_entity)), parts, |stats| {
+                    let frustum = CameraFrustum::new(camera, camera_global);
+                    let c = settings.cascades;
+                    let far = shadow_distance(&frustum, &c, &scene_bounds);
+                    let splits = cascade_splits(frustum.near, far, c.count, c.split_lambda);
+                    let cascade_maps: Vec<Option<DepthMap>> = splits
+                        .windows(2)
+                        .map(|w| {
+                            let view = cascade_view(&frustum, w[0], w[1], direction, &set.bounds, settings.resolution);
+                            set.render(view, None, stats)
+                        })
+                        .collect();
+                    if cascade_maps.iter().all(Option::is_none) {
+                        return None;
+                    }
+                    let layout = MapLayout::Cascades {
+                        direction,
+                        eye: frustum.eye,
+                        forward: frustum.forward,
+                        splits,
+                        maps: cascade_maps,
+                        blend: c.blend,
+                    };
+                    Some(LightShadow::new(layout, settings.filter, settings.bias, light_size))
+                });
             }
             if any {
-                stats.lights += 1;
+                frame.stats.lights += 1;
             } else {
                 skipped.push((label(name, entity), "no shadow caster in any cascade".into()));
             }
         }
     });
+    let stats = frame.stats;
 
     report.ran(
         "shadow",
         timer.ms(),
         &[
             ("lights", stats.lights),
+            ("lights_reused", stats.reused),
             ("maps", stats.maps),
             ("maps_without_casters", stats.empty_maps),
             ("texels", stats.texels),
@@ -301,6 +352,65 @@ fn render_shadow_maps(
     );
     for (what, reason) in skipped {
         report.skip_part("shadow", &what, &reason);
+    }
+}
+
+/// This frame's maps as they are made, next to last frame's.
+struct MapsOfFrame<'a> {
+    previous: ShadowMaps,
+    maps: &'a mut ShadowMaps,
+    stats: ShadowStats,
+    /// Of the caster set, part of every map's signature.
+    casters: u64,
+}
+
+impl MapsOfFrame<'_> {
+    /// Reuses last frame's maps for `key` if nothing they depend on (`parts` and the casters)
+    /// changed, else makes them; false when there are none (no caster in view).
+    fn keep_or_make(
+        &mut self,
+        key: MapKey,
+        parts: String,
+        make: impl FnOnce(&mut ShadowStats) -> Option<LightShadow>,
+    ) -> bool {
+        let sig = signature((self.casters, parts));
+        if let Some(old) = self.previous.unchanged(key, sig) {
+            self.stats.reused += 1;
+            self.maps.maps.insert(key, (sig, old));
+            return true;
+        }
+        match make(&mut self.stats) {
+            Some(shadow) => {
+                self.maps.maps.insert(key, (sig, Arc::new(shadow)));
+                true
+            }
+            None => false,
+        }
+    }
+}
+
+/// A positional light's maps, unless none of them sees a caster.
+fn positional(layout: MapLayout, settings: &ShadowSettings) -> Option<LightShadow> {
+    layout.maps().next()?;
+    let light_size = match settings.filter {
+        ShadowFilter::Pcss { light_size, .. } => light_size.unwrap_or(0.0),
+        _ => 0.0,
+    };
+    Some(LightShadow::new(layout, settings.filter, settings.bias, light_size))
+}
+
+/// Counts a light that has maps, or lists it as skipped.
+fn count(
+    made: bool,
+    name: Option<&Name>,
+    entity: Entity,
+    stats: &mut ShadowStats,
+    skipped: &mut Vec<(String, String)>,
+) {
+    if made {
+        stats.lights += 1;
+    } else {
+        skipped.push((label(name, entity), "no shadow caster in its frustum".into()));
     }
 }
 

@@ -20,7 +20,7 @@ pub use self::knob::{KNOBS, Knob, KnobValue, Renderer, parse_knob};
 pub use self::summary::pareto_front;
 use crate::RenderMode;
 use crate::compare::{RASTER_PASSES, pass_ms};
-use crate::shadow::ShadowLights;
+use crate::shadow::{ShadowLights, ShadowMaps};
 use crate::trace::PreparedScene;
 use crate::trace::bvh::BvhBuild;
 use crate::trace::film::TraceFilm;
@@ -214,6 +214,8 @@ fn render_setting(
     }
     let taa = matches!(engine.world().get::<Camera>(camera).expect("camera").aa, AntiAliasing::Taa { .. });
     engine.world_mut().insert_resource(RenderMode::default());
+    // Time every frame's shadow maps, as in a scene whose lights or casters move.
+    engine.world_mut().resource_mut::<ShadowMaps>().reuse = false;
     let frames = if taa { taa_frames as usize } else { 1 + runs };
     let mut times = Vec::new();
     for frame in 0..frames {
