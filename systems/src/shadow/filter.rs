@@ -159,6 +159,7 @@ impl LightShadow {
     ) -> f32 {
         let l = to_light.normalize_or_zero();
         let n = if ng.dot(l) < 0.0 { -ng } else { ng };
+        // cos θ floored at 1e-4 so tan θ stays finite (it is capped at MAX_SLOPE anyway).
         let cos = n.dot(l).max(1e-4);
         let tan = ((1.0 - cos * cos).max(0.0).sqrt() / cos).min(MAX_SLOPE);
         let view = &home.view;
@@ -184,6 +185,8 @@ impl LightShadow {
             ShadowFilter::Hard => self.pcf(&lookup, cube, 0.0),
             ShadowFilter::Pcf { radius, .. } => self.pcf(&lookup, cube, radius * texel_ndc),
             ShadowFilter::Pcss { .. } => {
+                // Kernels are capped at 1/8 of the map: a fixed tap count spread wider would band,
+                // and such penumbrae exceed what one shadow map of the scene resolves anyway.
                 let max_texels = view.resolution as f32 / 8.0;
                 let perspective = matches!(view.projection, ShadowProjection::Perspective { .. });
                 // Blockers can sit anywhere between the map's nearest caster and the receiver;
@@ -202,6 +205,7 @@ impl LightShadow {
                 // for a light of diameter L, (d_r − d_b)·tan(α/2) for a directional light.
                 let radius_m =
                     if perspective { 0.5 * self.light_size * separation } else { separation * self.light_size };
+                // At least half a texel, so a contact shadow is filtered like a hard one.
                 let radius = (radius_m / texel).clamp(0.5, max_texels);
                 self.pcf(&lookup, cube, radius * texel_ndc)
             }
