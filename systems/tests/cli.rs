@@ -28,6 +28,7 @@ fn info_prints_entities_and_the_same_plan_the_engine_reports() {
     let stdout = text(&out.stdout);
     assert!(stdout.contains("cameras             1"), "{stdout}");
     assert!(stdout.contains("meshes              8 (36 triangles)"), "{stdout}");
+    assert!(stdout.contains("casting shadows     1 light(s)"), "{stdout}");
     let engine = candela_systems::engine_for_scene_file(&repo().join("scenes/cornell_box.ron")).unwrap();
     let plan = engine.plan().to_string();
     assert!(stdout.ends_with(&plan), "info's plan:\n{stdout}\nengine's plan:\n{plan}");

@@ -515,6 +515,7 @@ fn info(scene: &Path) -> Result<(), String> {
     println!("  directional lights  {dirs}");
     let features = world.resource::<candela_engine::SceneFeatures>().clone();
     println!("  area lights         {} emissive mesh(es)", features.emissive_meshes);
+    println!("  casting shadows     {} light(s)", features.shadow_casting_lights);
     println!("  animated            {animated}");
     println!("frame plan:");
     print!("{}", engine.plan());
