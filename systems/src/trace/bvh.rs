@@ -109,7 +109,25 @@ impl Bvh {
     /// `leaf(first, prims, t_max)` tests `prims = order[first..first + count]` and returns the new
     /// t_max (a negative value ends the traversal).
     #[inline]
-    pub fn traverse(
+    pub fn traverse(&self, origin: Vec3, dir: Vec3, t_max: f32, leaf: impl FnMut(usize, &[u32], f32) -> f32) -> f32 {
+        self.walk::<true>(origin, dir, t_max, leaf)
+    }
+
+    /// As `traverse`, visiting leaves in no particular order: for any-hit queries (shadow rays),
+    /// where the first hit ends the walk and sorting children would be wasted work.
+    #[inline]
+    pub fn traverse_any_order(
+        &self,
+        origin: Vec3,
+        dir: Vec3,
+        t_max: f32,
+        leaf: impl FnMut(usize, &[u32], f32) -> f32,
+    ) -> f32 {
+        self.walk::<false>(origin, dir, t_max, leaf)
+    }
+
+    #[inline]
+    fn walk<const NEAREST_FIRST: bool>(
         &self,
         origin: Vec3,
         dir: Vec3,
@@ -140,6 +158,25 @@ impl Bvh {
             let far = tx0.max(tx1).min(ty0.max(ty1)).min(tz0.max(tz1)).min(Vec4::splat(t_max)) * widen;
             let hit = near.cmple(far).bitmask();
             if hit == 0 {
+                continue;
+            }
+            if !NEAREST_FIRST {
+                for i in 0..4 {
+                    let child = node.children[i];
+                    if hit & (1 << i) == 0 || child == EMPTY {
+                        continue;
+                    }
+                    if child & LEAF != 0 {
+                        let first = (child & !LEAF) as usize;
+                        t_max = leaf(first, &self.order[first..first + node.counts[i] as usize], t_max);
+                        if t_max < 0.0 {
+                            return t_max;
+                        }
+                    } else {
+                        stack[top] = child;
+                        top += 1;
+                    }
+                }
                 continue;
             }
             // Hit children sorted far to near, so the nearest is pushed last and popped first.
@@ -536,6 +573,11 @@ mod tests {
                 prims.iter().filter_map(|&p| test(p, t)).fold(t, f32::min)
             });
             assert_eq!(found, brute);
+            // Any-hit order finds a hit exactly when there is one.
+            let any = bvh.traverse_any_order(o, d, f32::INFINITY, |_, prims, t| {
+                if prims.iter().any(|&p| test(p, t).is_some()) { -1.0 } else { t }
+            });
+            assert_eq!(any < 0.0, brute.is_finite(), "ray {i}");
         }
     }
 

@@ -236,7 +236,7 @@ impl TraceScene {
     /// Whether anything blocks the ray before t_max (any hit; stops at the first).
     pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
         let mut blocked = false;
-        self.tlas.traverse(ray.origin, ray.dir, t_max, |_, leaf, t| {
+        self.tlas.traverse_any_order(ray.origin, ray.dir, t_max, |_, leaf, t| {
             if leaf.iter().any(|&i| self.intersect_instance(i, ray, t, true).is_some()) {
                 blocked = true;
                 return -1.0; // Every remaining box test fails: traversal ends.
@@ -264,7 +264,7 @@ impl TraceScene {
         let shear = RayShear::new(local.dir);
         let mut best = None;
         let mesh = &inst.mesh;
-        mesh.bvh.traverse(local.origin, local.dir, t_max, |first, leaf, t_max| {
+        let test_leaf = |first: usize, leaf: &[u32], t_max: f32| {
             let mut t_max = t_max;
             for (k, &prim) in leaf.iter().enumerate() {
                 if let Some(h) = intersect_triangle(&local, &shear, mesh.leaf_vertices[first + k], t_max) {
@@ -276,7 +276,12 @@ impl TraceScene {
                 }
             }
             t_max
-        });
+        };
+        if any_hit {
+            mesh.bvh.traverse_any_order(local.origin, local.dir, t_max, test_leaf);
+        } else {
+            mesh.bvh.traverse(local.origin, local.dir, t_max, test_leaf);
+        }
         best
     }
 
