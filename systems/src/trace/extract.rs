@@ -14,7 +14,10 @@ use candela_engine::mesh::{AnalyticSphere, Mesh};
 use glam::{Mat3, Mat4, Vec2, Vec3};
 
 use super::bvh::{Bvh, BvhBuild};
-use super::intersect::{Ray, RayShear, gamma, intersect_sphere, intersect_triangle, sphere_point, transform_error};
+use super::intersect::{
+    Ray, RayShear, TrianglePacket, gamma, intersect_sphere, intersect_triangle, sphere_point, transform_error,
+    triangle_packets,
+};
 use super::lights::{Light, LightSet};
 
 /// A mesh in its own frame with its BVH, or an exact sphere.
@@ -27,6 +30,9 @@ pub struct TraceMesh {
     pub bvh: Bvh,
     /// Each triangle's vertices in BVH leaf order, so a leaf's tests read contiguous memory.
     leaf_vertices: Vec<[Vec3; 3]>,
+    /// The same in packets of four (triangle i is lane i % 4 of packet i / 4), for the SIMD
+    /// pre-test that rejects most triangles four at a time.
+    leaf_packets: Vec<TrianglePacket>,
     pub sphere: Option<AnalyticSphere>,
 }
 
@@ -42,8 +48,10 @@ impl TraceMesh {
             Bvh::build(&bounds, method)
         };
         let p = mesh.positions();
-        let leaf_vertices = bvh.order.iter().map(|&t| mesh.triangles()[t as usize].map(|i| p[i as usize])).collect();
+        let leaf_vertices: Vec<[Vec3; 3]> =
+            bvh.order.iter().map(|&t| mesh.triangles()[t as usize].map(|i| p[i as usize])).collect();
         TraceMesh {
+            leaf_packets: triangle_packets(&leaf_vertices),
             leaf_vertices,
             positions: mesh.positions().to_vec(),
             normals: mesh.normals().to_vec(),
@@ -266,12 +274,22 @@ impl TraceScene {
         let mesh = &inst.mesh;
         let test_leaf = |first: usize, leaf: &[u32], t_max: f32| {
             let mut t_max = t_max;
-            for (k, &prim) in leaf.iter().enumerate() {
-                if let Some(h) = intersect_triangle(&local, &shear, mesh.leaf_vertices[first + k], t_max) {
-                    t_max = h.t;
-                    best = Some(Hit { t: h.t, instance: index, prim, b: h.b });
-                    if any_hit {
-                        return -1.0;
+            let end = first + leaf.len();
+            // Packets overlapping the leaf; lanes outside it are masked off. Candidates are
+            // tested in index order, as a scalar loop would, so results are the same bits.
+            for packet in first / 4..end.div_ceil(4) {
+                let base = packet * 4;
+                let in_leaf = (0..4).filter(|l| (first..end).contains(&(base + l))).fold(0, |m, l| m | 1 << l);
+                let mut lanes = shear.candidates(&local, &mesh.leaf_packets[packet], t_max) & in_leaf;
+                while lanes != 0 {
+                    let i = base + lanes.trailing_zeros() as usize;
+                    lanes &= lanes - 1;
+                    if let Some(h) = intersect_triangle(&local, &shear, mesh.leaf_vertices[i], t_max) {
+                        t_max = h.t;
+                        best = Some(Hit { t: h.t, instance: index, prim: leaf[i - first], b: h.b });
+                        if any_hit {
+                            return -1.0;
+                        }
                     }
                 }
             }

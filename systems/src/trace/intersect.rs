@@ -2,7 +2,7 @@
 //! a numerically stable sphere quadratic, a NaN-free slab test, and pbrt-v4's floating-point
 //! error bounds for offsetting new ray origins off the surface.
 
-use glam::{Vec3, Vec3A};
+use glam::{Vec3, Vec3A, Vec4};
 
 /// A ray o + t·d; d need not be unit length (object-space rays keep world t).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -103,6 +103,68 @@ pub fn intersect_triangle(ray: &Ray, shear: &RayShear, p: [Vec3; 3], t_max: f32)
     Some(TriangleHit { t, b: [e0 * inv, e1 * inv, e2 * inv] })
 }
 
+/// Four triangles' vertices in structure-of-arrays form: `v[vertex][axis]`, one triangle per
+/// lane. Padding lanes are all-zero triangles, which never hit.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TrianglePacket {
+    v: [[Vec4; 3]; 3],
+}
+
+/// `triangles` in packets of four, in order (triangle i is lane i % 4 of packet i / 4).
+pub fn triangle_packets(triangles: &[[Vec3; 3]]) -> Vec<TrianglePacket> {
+    triangles
+        .chunks(4)
+        .map(|chunk| {
+            let mut p = TrianglePacket::default();
+            for (lane, tri) in chunk.iter().enumerate() {
+                for (vertex, v) in tri.iter().enumerate() {
+                    for axis in 0..3 {
+                        p.v[vertex][axis][lane] = v[axis];
+                    }
+                }
+            }
+            p
+        })
+        .collect()
+}
+
+impl RayShear {
+    /// Lanes of `packet` that `intersect_triangle` might accept with this `t_max`, as a bit mask:
+    /// the watertight test's early rejections (mixed edge signs, zero determinant, t outside
+    /// (0, t_max)) done four at a time with the scalar test's exact operations, so a lane it
+    /// rejects the scalar test rejects too. Lanes with an exactly-zero edge function stay in:
+    /// the scalar test decides them in f64. Survivors go through `intersect_triangle`.
+    #[inline]
+    pub fn candidates(&self, ray: &Ray, packet: &TrianglePacket, t_max: f32) -> u32 {
+        let [kx, ky, kz] = self.k;
+        let o = ray.origin;
+        let (ox, oy, oz) = (Vec4::splat(o[kx]), Vec4::splat(o[ky]), Vec4::splat(o[kz]));
+        let (sx, sy, sz) = (Vec4::splat(self.shear.x), Vec4::splat(self.shear.y), Vec4::splat(self.shear.z));
+        let sheared = |vertex: usize| {
+            let v = &packet.v[vertex];
+            let z = v[kz] - oz;
+            ((v[kx] - ox) + sx * z, (v[ky] - oy) + sy * z, sz * z)
+        };
+        let (x0, y0, z0) = sheared(0);
+        let (x1, y1, z1) = sheared(1);
+        let (x2, y2, z2) = sheared(2);
+        let e0 = x1 * y2 - y1 * x2;
+        let e1 = x2 * y0 - y2 * x0;
+        let e2 = x0 * y1 - y0 * x1;
+        let zero = Vec4::ZERO;
+        let any_zero = e0.cmpeq(zero) | e1.cmpeq(zero) | e2.cmpeq(zero);
+        let mixed =
+            (e0.cmplt(zero) | e1.cmplt(zero) | e2.cmplt(zero)) & (e0.cmpgt(zero) | e1.cmpgt(zero) | e2.cmpgt(zero));
+        let det = e0 + e1 + e2;
+        let t_scaled = e0 * z0 + e1 * z1 + e2 * z2;
+        let limit = Vec4::splat(t_max) * det;
+        let negative = det.cmplt(zero) & (t_scaled.cmpge(zero) | t_scaled.cmplt(limit));
+        let positive = det.cmpgt(zero) & (t_scaled.cmple(zero) | t_scaled.cmpgt(limit));
+        let rejected = mixed | negative | positive | det.cmpeq(zero) | !det.is_finite_mask();
+        (any_zero | !rejected).bitmask()
+    }
+}
+
 /// Ray–sphere in f64 with the stable form of the quadratic (pbrt-v4 §6.8.4: the discriminant
 /// from the distance of the centre to the ray, the roots as q/a and c/q). Returns the nearest
 /// t in (t_min, t_max).
@@ -201,6 +263,57 @@ mod tests {
     fn hit(o: Vec3, d: Vec3, p: [Vec3; 3]) -> Option<TriangleHit> {
         let ray = Ray { origin: o, dir: d };
         intersect_triangle(&ray, &RayShear::new(d), p, f32::INFINITY)
+    }
+
+    #[test]
+    fn the_packet_pre_test_never_drops_a_triangle_the_scalar_test_accepts() {
+        // Pseudo-random triangles (some degenerate, some sharing the ray's vertex hits) and rays,
+        // with finite and infinite t_max: every scalar hit is among the packet's candidates, and
+        // most misses are rejected by the packet already.
+        let r = |i: u32| (hash(i) as f32 / u32::MAX as f32) * 4.0 - 2.0;
+        let (mut hits, mut rejected, mut misses) = (0, 0, 0);
+        for n in 0..2000u32 {
+            let tris: Vec<[Vec3; 3]> = (0..4)
+                .map(|k| {
+                    let b = n * 40 + k * 10;
+                    let v = |j: u32| Vec3::new(r(b + 3 * j), r(b + 3 * j + 1), r(b + 3 * j + 2));
+                    if k == 3 && n % 5 == 0 { [v(0), v(0), v(1)] } else { [v(0), v(1), v(2)] }
+                })
+                .collect();
+            let packet = triangle_packets(&tris)[0];
+            let origin = Vec3::new(r(n * 7 + 1), r(n * 7 + 2), r(n * 7 + 3)) * 2.0;
+            // Aim at a vertex now and then: the exactly-on-edge cases.
+            let target = if n % 7 == 0 { tris[0][0] } else { Vec3::new(r(n * 11), r(n * 11 + 1), r(n * 11 + 2)) };
+            let ray = Ray { origin, dir: target - origin };
+            let shear = RayShear::new(ray.dir);
+            let t_max = if n % 2 == 0 { f32::INFINITY } else { 1.0 };
+            let mask = shear.candidates(&ray, &packet, t_max);
+            for (lane, tri) in tris.iter().enumerate() {
+                match intersect_triangle(&ray, &shear, *tri, t_max) {
+                    Some(_) => {
+                        hits += 1;
+                        assert!(mask & (1 << lane) != 0, "ray {n}, lane {lane}: a hit the packet test dropped");
+                    }
+                    None => {
+                        misses += 1;
+                        if mask & (1 << lane) == 0 {
+                            rejected += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert!(hits > 200, "{hits} hits exercised");
+        assert!(rejected * 10 > misses * 9, "the packet test rejects most misses: {rejected} of {misses}");
+    }
+
+    fn hash(i: u32) -> u32 {
+        let mut x = i.wrapping_mul(0x9E37_79B9) ^ 0x85EB_CA6B;
+        x ^= x >> 16;
+        x = x.wrapping_mul(0x7FEB_352D);
+        x ^= x >> 15;
+        x = x.wrapping_mul(0x846C_A68B);
+        x ^ (x >> 16)
     }
 
     #[test]
