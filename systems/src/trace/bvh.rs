@@ -70,8 +70,12 @@ const MAX_SAH_LEAF: usize = 16;
 /// parallel; results do not depend on threads.
 const PARALLEL_THRESHOLD: usize = 32 * 1024;
 const PARALLEL_CHUNK: usize = 8 * 1024;
-/// SAH costs relative to one primitive test.
-const TRAVERSAL_COST: f32 = 1.0;
+/// SAH cost of visiting a node, relative to one primitive test. Leaves are tested four
+/// triangles at a time (`RayShear::candidates`), which makes a primitive cheap next to a node:
+/// measured on the dragon (1 thread), raising this from 1 to 6 took incoherent rays from 1.38 to
+/// ~1.48 M/s and shadow rays from ~2.55 to ~2.83 M/s, and the build from ~680 to ~560 ms (fewer,
+/// larger leaves); 8 measured the same as 6.
+const TRAVERSAL_COST: f32 = 6.0;
 
 impl Bvh {
     pub fn build(bounds: &[Aabb], method: BvhBuild) -> Bvh {
