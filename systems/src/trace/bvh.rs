@@ -164,26 +164,8 @@ impl Bvh {
             if hit == 0 {
                 continue;
             }
-            if !NEAREST_FIRST {
-                for i in 0..4 {
-                    let child = node.children[i];
-                    if hit & (1 << i) == 0 || child == EMPTY {
-                        continue;
-                    }
-                    if child & LEAF != 0 {
-                        let first = (child & !LEAF) as usize;
-                        t_max = leaf(first, &self.order[first..first + node.counts[i] as usize], t_max);
-                        if t_max < 0.0 {
-                            return t_max;
-                        }
-                    } else {
-                        stack[top] = child;
-                        top += 1;
-                    }
-                }
-                continue;
-            }
-            // Hit children sorted far to near, so the nearest is pushed last and popped first.
+            // Hit children sorted far to near (closest-hit walks), so the nearest is pushed last
+            // and popped first.
             let near = near.to_array();
             let mut order = [(0f32, 0usize); 4];
             let mut n = 0;
@@ -195,12 +177,14 @@ impl Bvh {
                     n += 1;
                 }
             }
-            // Insertion sort, descending: at most four entries.
-            for a in 1..n {
-                let mut b = a;
-                while b > 0 && order[b - 1].0 < order[b].0 {
-                    order.swap(b - 1, b);
-                    b -= 1;
+            if NEAREST_FIRST {
+                // Insertion sort, descending: at most four entries.
+                for a in 1..n {
+                    let mut b = a;
+                    while b > 0 && order[b - 1].0 < order[b].0 {
+                        order.swap(b - 1, b);
+                        b -= 1;
+                    }
                 }
             }
             for &(_, i) in &order[..n] {
