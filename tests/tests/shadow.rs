@@ -17,7 +17,7 @@ use candela_tests::{engine, engine_from_ron, luminance, raster_and_traced, rende
 use glam::{Mat4, Vec2, Vec3};
 
 fn direct(spp: u32) -> TraceOptions {
-    TraceOptions { spp, integrator: Integrator::Direct, max_depth: 2, ..TraceOptions::default() }
+    TraceOptions { spp, integrator: Integrator::Direct, ..TraceOptions::default() }
 }
 
 /// Mean FLIP of the raster frame against traced direct lighting, with the scene's shadows and

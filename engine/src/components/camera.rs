@@ -35,6 +35,11 @@ pub enum AntiAliasing {
     Taa { blend: f32 },
 }
 
+impl AntiAliasing {
+    /// TAA's weight for the new frame unless a scene says otherwise.
+    pub const DEFAULT_TAA_BLEND: f32 = 0.1;
+}
+
 /// How the view volume is shaped. Lengths in metres, angles in radians.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Projection {

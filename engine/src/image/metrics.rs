@@ -13,11 +13,7 @@ use crate::components::Tonemap;
 
 /// What a viewer sees: exposure, tonemap and sRGB encoding at 8 bits (as PNG output).
 pub fn display_srgb8(film: &Film, exposure: f32, tonemap: Tonemap) -> Vec<u8> {
-    film.pixels()
-        .iter()
-        .flat_map(|&p| display_rgb(p, exposure, tonemap).to_array())
-        .map(|c| (srgb_encode(c) * 255.0 + 0.5) as u8)
-        .collect()
+    displayed(film, exposure, tonemap).into_iter().flat_map(|c| c.to_array()).map(|c| (c * 255.0 + 0.5) as u8).collect()
 }
 
 /// A FLIP error image, one value in [0, 1] per pixel, and its mean.

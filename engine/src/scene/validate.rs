@@ -315,7 +315,10 @@ fn camera(at: &At, c: &CameraDesc) -> Result<Camera, SceneError> {
         AaDesc::None => AntiAliasing::None,
         AaDesc::Fxaa => AntiAliasing::Fxaa,
         AaDesc::Taa { blend } => {
-            let blend = blend.map(|b| at.positive("camera.aa.blend", b)).transpose()?.unwrap_or(0.1);
+            let blend = blend
+                .map(|b| at.positive("camera.aa.blend", b))
+                .transpose()?
+                .unwrap_or(AntiAliasing::DEFAULT_TAA_BLEND);
             if blend > 1.0 {
                 return Err(at.err("camera.aa.blend", format!("must be in (0, 1], got {blend}")));
             }

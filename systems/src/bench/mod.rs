@@ -13,6 +13,12 @@ pub use rays::{RaysBench, RaysBenchResult, run_rays_bench};
 pub use shadow::{ShadowBench, ShadowBenchResult, ShadowBenchRow, filter_label, run_shadow_bench};
 pub use trace::{TraceBench, TraceBenchResult, run_trace_bench};
 
+/// The median of timings (sorts them).
+pub(crate) fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
 fn display_name(path: &Path) -> String {
     path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| path.display().to_string())
 }

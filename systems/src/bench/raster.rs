@@ -105,8 +105,7 @@ pub fn run_raster_bench(config: &RasterBench) -> Result<RasterBenchResult, Strin
     let mut times: Vec<f64> = (0..config.frames.max(1))
         .map(|_| engine.run_frame().pass("raster").and_then(|p| p.ms).ok_or("the raster pass did not run"))
         .collect::<Result<_, _>>()?;
-    times.sort_by(f64::total_cmp);
-    let median = times[times.len() / 2];
+    let median = super::median(&mut times);
     Ok(RasterBenchResult {
         mesh: super::display_name(&config.mesh),
         triangles,

@@ -68,8 +68,7 @@ pub fn run_shadow_bench(config: &ShadowBench) -> Result<ShadowBenchResult, Strin
         let c = engine.world().get::<Camera>(camera).expect("camera");
         (c.width, c.height, c.exposure, c.tonemap)
     };
-    let options =
-        TraceOptions { spp: config.spp, integrator: Integrator::Direct, max_depth: 2, ..TraceOptions::default() };
+    let options = TraceOptions { spp: config.spp, integrator: Integrator::Direct, ..TraceOptions::default() };
     engine.world_mut().insert_resource(RenderMode { raster: false, trace: Some(options) });
     engine.run_frame();
     let reference = engine.world().get::<TraceFilm>(camera).ok_or("no traced film")?.mean();
@@ -91,7 +90,7 @@ pub fn run_shadow_bench(config: &ShadowBench) -> Result<ShadowBenchResult, Strin
             raster_ms.push(report.pass("raster").and_then(|p| p.ms).unwrap_or(0.0));
         }
         let film = engine.frame(camera).expect("raster film");
-        let (shadow_ms, raster_ms) = (median(&mut shadow_ms), median(&mut raster_ms));
+        let (shadow_ms, raster_ms) = (super::median(&mut shadow_ms), super::median(&mut raster_ms));
         ShadowBenchRow {
             resolution,
             filter,
@@ -121,9 +120,4 @@ pub fn run_shadow_bench(config: &ShadowBench) -> Result<ShadowBenchResult, Strin
         unshadowed,
         rows,
     })
-}
-
-fn median(v: &mut [f64]) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
 }

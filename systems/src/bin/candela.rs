@@ -6,8 +6,8 @@ use std::process::ExitCode;
 
 use candela_engine::Engine;
 use candela_engine::assets::Assets;
+use candela_engine::components::AntiAliasing;
 use candela_engine::components::Integrator;
-use candela_engine::components::{AntiAliasing, ShadowFilter};
 use candela_engine::components::{Camera, DirectionalLight, Mesh3d, Name, PointLight, Spin, SpotLight};
 use candela_engine::frame::{FrameReport, Seed};
 use candela_engine::mesh::Mesh;
@@ -20,6 +20,7 @@ use candela_systems::bench::{
 };
 use candela_systems::compare::{CompareConfig, run_compare};
 use candela_systems::output::{FilmSource, OutputErrors, OutputTarget, OutputTargets, has_frame_placeholder};
+use candela_systems::shadow::overrides::named_filter;
 use candela_systems::sweep::{SweepConfig, output_files, pareto_front, parse_knob, run_sweep};
 use candela_systems::trace::TraceControl;
 use candela_systems::trace::film::TraceFilm;
@@ -279,14 +280,7 @@ fn main() -> ExitCode {
             })
         }
         Command::Bench(BenchCommand::Shadows { scene, spp, res, filters, runs, threads, json }) => {
-            let filters = filters
-                .iter()
-                .map(|f| match f.as_str() {
-                    "hard" => ShadowFilter::Hard,
-                    "pcf" => ShadowFilter::Pcf { taps: 16, radius: 1.5 },
-                    _ => ShadowFilter::Pcss { light_size: None, taps: 16 },
-                })
-                .collect();
+            let filters = filters.iter().map(|f| named_filter(f).expect("clap checked the names")).collect();
             run_shadow_bench(&ShadowBench { scene, spp, resolutions: res, filters, runs, threads })
                 .map(|r| print_shadow_bench(&r, json))
         }
@@ -341,7 +335,7 @@ fn render(args: RenderArgs) -> Result<(), String> {
             cam.aa = match aa {
                 AaArg::None => AntiAliasing::None,
                 AaArg::Fxaa => AntiAliasing::Fxaa,
-                AaArg::Taa => AntiAliasing::Taa { blend: 0.1 },
+                AaArg::Taa => AntiAliasing::Taa { blend: AntiAliasing::DEFAULT_TAA_BLEND },
             };
         }
         if let Some(m) = &args.msaa {
@@ -529,13 +523,7 @@ fn compare(args: CompareArgs) -> Result<(), String> {
     };
     let config = CompareConfig {
         scene: args.scene,
-        trace: TraceOptions {
-            spp: args.spp,
-            integrator,
-            max_depth: if integrator == Integrator::Direct { 2 } else { -1 },
-            seed: args.seed,
-            ..TraceOptions::default()
-        },
+        trace: TraceOptions { spp: args.spp, integrator, seed: args.seed, ..TraceOptions::default() },
         out: args.out.clone(),
         threads: args.threads,
     };

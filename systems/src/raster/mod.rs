@@ -80,25 +80,23 @@ pub struct LightSources<'w, 's> {
 }
 
 impl LightSources<'_, '_> {
-    /// The lights of `camera`'s view in world space: punctual lights, every triangle of every
-    /// emissive mesh (lights shine into the view from outside it, so this ignores culling), the
-    /// ambient term, and the shadow maps of this frame (cascades are per camera).
-    pub fn collect(&self, camera: Entity) -> Lighting {
-        let shadow_pass_ran = self.plan.runs("shadow");
-        let shadow = |light: Entity| if shadow_pass_ran { self.shadows.get(light, camera) } else { None };
+    /// The frame's lights in world space: punctual lights, every triangle of every emissive mesh
+    /// (lights shine into the view from outside it, so this ignores culling) and the ambient
+    /// term, with `entities` naming each light for `with_shadows`.
+    pub fn collect(&self) -> (Lighting, LightEntities) {
         let mut punctual = Vec::new();
-        let mut punctual_shadows = Vec::new();
+        let mut entities = LightEntities::default();
         for (e, l, g) in &self.points {
             punctual.push(PunctualLight::from_point(l, g));
-            punctual_shadows.push(shadow(e));
+            entities.punctual.push(e);
         }
         for (e, l, g) in &self.spots {
             punctual.push(PunctualLight::from_spot(l, g));
-            punctual_shadows.push(shadow(e));
+            entities.punctual.push(e);
         }
         for (e, l, g) in &self.dirs {
             punctual.push(PunctualLight::from_directional(l, g));
-            punctual_shadows.push(shadow(e));
+            entities.punctual.push(e);
         }
         let mut area = Vec::new();
         for (entity, mesh, material, global) in &self.emitters {
@@ -116,13 +114,35 @@ impl LightSources<'_, '_> {
                     EmissiveTriangle::new(vertices, material.emission, material.two_sided)
                 })
                 .collect();
-            area.push(AreaEmitter { triangles, shadow: shadow(entity) });
+            area.push(AreaEmitter { triangles, shadow: None });
+            entities.area.push(entity);
         }
         // A constant environment lights an unoccluded surface like ambient light of the same
         // radiance: exact for the diffuse part of convex objects (the white furnace).
         let environment: glam::Vec3 = self.environments.iter().map(|e| e.radiance).sum();
-        Lighting { punctual, punctual_shadows, area, ambient: self.settings.ambient + environment }
+        let punctual_shadows = vec![None; punctual.len()];
+        (Lighting { punctual, punctual_shadows, area, ambient: self.settings.ambient + environment }, entities)
     }
+
+    /// Gives `lighting` the shadow maps `camera` sees this frame (cascades are per camera), or
+    /// none if the shadow pass did not run.
+    pub fn with_shadows(&self, lighting: &mut Lighting, entities: &LightEntities, camera: Entity) {
+        let ran = self.plan.runs("shadow");
+        let shadow = |light: Entity| if ran { self.shadows.get(light, camera) } else { None };
+        for (slot, &e) in lighting.punctual_shadows.iter_mut().zip(&entities.punctual) {
+            *slot = shadow(e);
+        }
+        for (emitter, &e) in lighting.area.iter_mut().zip(&entities.area) {
+            emitter.shadow = shadow(e);
+        }
+    }
+}
+
+/// The entity behind each light of a `Lighting`, in its order.
+#[derive(Debug, Default)]
+pub struct LightEntities {
+    punctual: Vec<Entity>,
+    area: Vec<Entity>,
 }
 
 /// A TAA camera's view: the projection jittered by this frame's Halton offset, and motion
@@ -167,11 +187,13 @@ fn draw_raster_frames(
     let table: Vec<Material> = materials.iter().map(|(_, m)| *m).collect();
     let mut total = RasterStats::default();
     let mut views = 0;
-    let (mut area_triangles, mut punctual_lights, mut shadowed_lights) = (0, 0, 0);
+    let mut shadowed_lights = 0;
+    // Lights are gathered once; only their shadow maps differ between cameras.
+    let (mut lighting, light_entities) = lights.collect();
+    let area_triangles: u64 = lighting.area.iter().map(|a| a.triangles.len() as u64).sum();
+    let punctual_lights = lighting.punctual.len() as u64;
     for (entity, camera, global, visible, mut film, history) in &mut cameras {
-        let lighting = lights.collect(entity);
-        area_triangles = lighting.area.iter().map(|a| a.triangles.len() as u64).sum();
-        punctual_lights = lighting.punctual.len() as u64;
+        lights.with_shadows(&mut lighting, &light_entities, entity);
         shadowed_lights = lighting.punctual_shadows.iter().flatten().count() as u64
             + lighting.area.iter().filter(|a| a.shadow.is_some()).count() as u64;
         let draws: Vec<Draw> = visible

@@ -163,12 +163,14 @@ impl LightShadow {
         let cos = n.dot(l).max(1e-4);
         let tan = ((1.0 - cos * cos).max(0.0).sqrt() / cos).min(MAX_SLOPE);
         let view = &home.view;
-        let q = view.view_from_world.transform_point3(p);
-        let Some((_, depth)) = view.project(q) else { return 1.0 };
+        let Some((mut center, mut depth)) = view.project(view.view_from_world.transform_point3(p)) else { return 1.0 };
         let texel = view.texel_world(depth);
-        let p = p + n * (self.bias.normal * texel);
-        let q = view.view_from_world.transform_point3(p);
-        let Some((center, depth)) = view.project(q) else { return 1.0 };
+        let mut p = p;
+        if self.bias.normal > 0.0 {
+            p += n * (self.bias.normal * texel);
+            let Some(moved) = view.project(view.view_from_world.transform_point3(p)) else { return 1.0 };
+            (center, depth) = moved;
+        }
         let lookup = Lookup {
             p,
             n,

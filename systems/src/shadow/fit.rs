@@ -14,7 +14,7 @@ const NEAR_FRACTION: f32 = 1e-5;
 
 /// The far distance that holds every caster: the farthest corner of their bounds, plus 1%.
 fn far_for(position: Vec3, casters: &Aabb) -> f32 {
-    let far = corners(casters).iter().map(|c| c.distance(position)).fold(0.0, f32::max) * 1.01;
+    let far = casters.corners().iter().map(|c| c.distance(position)).fold(0.0, f32::max) * 1.01;
     far.max(1e-3)
 }
 
@@ -96,7 +96,7 @@ impl CameraFrustum {
 
     /// The farthest depth of `bounds`, clamped into the camera's depth range.
     pub fn farthest(&self, bounds: &Aabb) -> f32 {
-        let far = corners(bounds).iter().map(|c| (*c - self.eye).dot(self.forward)).fold(f32::MIN, f32::max);
+        let far = bounds.corners().iter().map(|c| (*c - self.eye).dot(self.forward)).fold(f32::MIN, f32::max);
         far.clamp(self.near * 1.001, self.far)
     }
 }
@@ -145,7 +145,7 @@ pub fn cascade_view(
     let snapped = Vec3::new((c.x / texel).round() * texel, (c.y / texel).round() * texel, c.z);
     let centre = orient.world_from_view.transform_point3(snapped);
     // How far towards the light the casters reach from the centre, plus a margin.
-    let back = corners(casters).iter().map(|k| -(*k - centre).dot(direction)).fold(radius, f32::max);
+    let back = casters.corners().iter().map(|k| -(*k - centre).dot(direction)).fold(radius, f32::max);
     let margin = 0.01 * radius;
     let origin = centre - direction * (back + margin);
     let projection =
@@ -157,16 +157,6 @@ pub fn cascade_view(
 /// farthest mesh.
 pub fn shadow_distance(frustum: &CameraFrustum, settings: &CascadeSettings, scene: &Aabb) -> f32 {
     settings.max_distance.map(|d| d.clamp(frustum.near * 1.001, frustum.far)).unwrap_or_else(|| frustum.farthest(scene))
-}
-
-pub fn corners(b: &Aabb) -> [Vec3; 8] {
-    std::array::from_fn(|i| {
-        Vec3::new(
-            if i & 1 == 0 { b.min.x } else { b.max.x },
-            if i & 2 == 0 { b.min.y } else { b.max.y },
-            if i & 4 == 0 { b.min.z } else { b.max.z },
-        )
-    })
 }
 
 #[cfg(test)]

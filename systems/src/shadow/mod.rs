@@ -154,9 +154,7 @@ struct Emitter {
 impl Emitter {
     fn may_shadow(&self, caster: Entity, bounds: &Aabb) -> bool {
         caster != self.entity
-            && self
-                .front
-                .is_none_or(|(point, normal)| fit::corners(bounds).iter().any(|c| (*c - point).dot(normal) > 0.0))
+            && self.front.is_none_or(|(point, normal)| bounds.corners().iter().any(|c| (*c - point).dot(normal) > 0.0))
     }
 }
 

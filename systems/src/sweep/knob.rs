@@ -17,6 +17,7 @@
 use candela_engine::components::{AntiAliasing, Integrator, ShadowFilter};
 use candela_engine::sampling::SamplerKind;
 
+use crate::shadow::overrides::named_filter;
 use crate::trace::bvh::BvhBuild;
 
 /// Which renderer a knob belongs to.
@@ -115,7 +116,7 @@ pub fn parse_knob(spec: &str) -> Result<Knob, String> {
             "aa" => KnobValue::Aa(match v {
                 "none" => AntiAliasing::None,
                 "fxaa" => AntiAliasing::Fxaa,
-                "taa" => AntiAliasing::Taa { blend: 0.1 },
+                "taa" => AntiAliasing::Taa { blend: AntiAliasing::DEFAULT_TAA_BLEND },
                 _ => return Err(bad(v)),
             }),
             "taa_frames" => {
@@ -125,12 +126,7 @@ pub fn parse_knob(spec: &str) -> Result<Knob, String> {
                 r @ 256..=8192 => KnobValue::ShadowRes(r as u32),
                 _ => return Err(bad(v)),
             },
-            "shadow_filter" => KnobValue::ShadowFilter(match v {
-                "hard" => ShadowFilter::Hard,
-                "pcf" => ShadowFilter::Pcf { taps: 16, radius: 1.5 },
-                "pcss" => ShadowFilter::Pcss { light_size: None, taps: 16 },
-                _ => return Err(bad(v)),
-            }),
+            "shadow_filter" => KnobValue::ShadowFilter(named_filter(v).ok_or_else(|| bad(v))?),
             "backend" if v == "cpu" => KnobValue::Backend,
             _ => return Err(bad(v)),
         };

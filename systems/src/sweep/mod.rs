@@ -13,7 +13,7 @@ mod summary;
 use std::path::{Path, PathBuf};
 
 use candela_engine::Engine;
-use candela_engine::components::{AntiAliasing, Camera, Integrator};
+use candela_engine::components::{AntiAliasing, Camera, Integrator, Tonemap};
 use candela_engine::image::{Film, Metrics, compare_displayed, read_image, write_exr};
 
 pub use self::knob::{KNOBS, Knob, KnobValue, Renderer, parse_knob};
@@ -140,27 +140,31 @@ fn reference(config: &SweepConfig, renderer: Renderer) -> Result<(Film, String),
     {
         return Ok((film, note));
     }
-    let max_depth = if integrator == Integrator::Direct { 2 } else { -1 };
-    let options =
-        TraceOptions { spp: config.reference_spp, integrator, max_depth, seed: 0x5eed, ..TraceOptions::default() };
+    let options = TraceOptions { spp: config.reference_spp, integrator, seed: 0x5eed, ..TraceOptions::default() };
     let (film, _) = traced(&mut engine, camera, options)?;
     write_exr(&film, &exr).map_err(|e| e.to_string())?;
     std::fs::write(&record, &key).map_err(|e| format!("{}: {e}", record.display()))?;
     Ok((film, note))
 }
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
+/// One combination rendered: its film, median ms, and how the camera displays it.
+struct Rendered {
+    film: Film,
+    ms: f64,
+    exposure: f32,
+    tonemap: Tonemap,
 }
 
-/// Renders one combination: (film, median ms).
 fn render_setting(
     config: &SweepConfig,
     renderer: Renderer,
     setting: &[(String, KnobValue)],
-) -> Result<(Film, f64), String> {
+) -> Result<Rendered, String> {
     let (mut engine, camera) = load(config)?;
+    let (exposure, tonemap) = {
+        let c = engine.world().get::<Camera>(camera).expect("camera");
+        (c.exposure, c.tonemap)
+    };
     let runs = config.runs.max(1);
     if renderer == Renderer::Trace {
         let mut options = TraceOptions::default();
@@ -175,9 +179,6 @@ fn render_setting(
                 _ => {}
             }
         }
-        if options.integrator == Integrator::Direct {
-            options.max_depth = 2;
-        }
         engine.world_mut().resource_mut::<PreparedScene>().bvh = bvh;
         // Warm-up: builds the BVHs. Each timed run has its own seed, so its film starts afresh
         // and the last one holds exactly `spp` samples.
@@ -189,7 +190,8 @@ fn render_setting(
             times.push(ms);
             film = Some(f);
         }
-        return Ok((film.expect("runs ≥ 1"), median(times)));
+        let film = film.expect("runs ≥ 1");
+        return Ok(Rendered { film, ms: crate::bench::median(&mut times), exposure, tonemap });
     }
     let (mut resolution, mut filter, mut taa_frames) = (None, None, 16);
     {
@@ -226,7 +228,7 @@ fn render_setting(
         }
     }
     let film = engine.frame(camera).ok_or("the raster pass drew nothing")?.clone();
-    Ok((film, median(times)))
+    Ok(Rendered { film, ms: crate::bench::median(&mut times), exposure, tonemap })
 }
 
 /// Runs the sweep and writes its files. `progress` is told after each combination.
@@ -237,15 +239,10 @@ pub fn run_sweep(config: &SweepConfig, mut progress: impl FnMut(usize, usize)) -
     let renderer = renderer_of(&config.knobs)?;
     std::fs::create_dir_all(&config.out).map_err(|e| format!("{}: {e}", config.out.display()))?;
     let (reference, reference_note) = reference(config, renderer)?;
-    let (exposure, tonemap) = {
-        let (engine, camera) = load(config)?;
-        let c = engine.world().get::<Camera>(camera).expect("camera");
-        (c.exposure, c.tonemap)
-    };
     let combos = combinations(&config.knobs);
     let mut points = Vec::with_capacity(combos.len());
     for (i, setting) in combos.iter().enumerate() {
-        let (film, ms) = render_setting(config, renderer, setting)?;
+        let Rendered { film, ms, exposure, tonemap } = render_setting(config, renderer, setting)?;
         if (film.width(), film.height()) != (reference.width(), reference.height()) {
             return Err(format!(
                 "the reference is {}×{} but the render is {}×{}",
