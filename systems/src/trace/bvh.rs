@@ -1,6 +1,6 @@
 //! A bounding volume hierarchy over any primitives with bounds: binned SAH build (16 bins on
-//! centroids; large subtrees built in parallel, deterministically), flattened depth-first
-//! nodes, near-child-first traversal with a fixed stack.
+//! centroids, costs in packets of four; large subtrees built in parallel, deterministically),
+//! collapsed to flattened `WIDTH`-wide nodes; near-child-first traversal with a fixed stack.
 
 use candela_engine::math::Aabb;
 #[cfg(test)]
@@ -27,26 +27,39 @@ pub struct Node {
 pub struct Bvh {
     /// The binary tree as built (depth-first).
     pub nodes: Vec<Node>,
-    /// The same tree collapsed to 4-wide nodes, which traversal walks (see `WideNode`).
+    /// The same tree collapsed to `WIDTH`-wide nodes, which traversal walks (see `WideNode`).
     pub wide: Vec<WideNode>,
-    /// Primitive indices in leaf order.
+    /// Primitive indices in leaf order; every leaf starts at a multiple of `LEAF_ALIGN`, the gaps
+    /// filled with `PADDING`, so callers can store leaves in blocks of four.
     pub order: Vec<u32>,
 }
 
-/// Four children's boxes in structure-of-arrays form, so one SIMD slab test checks all four
-/// (the BVH4 of Embree and pbrt's successors). Child slots: `LEAF | first` with `counts[i]`
-/// primitives, an interior node index, or `EMPTY` (its box is inverted and never hit).
+/// Children per wide node, and the groups of four lanes their boxes are tested in. Measured on
+/// the dragon (1 thread), 8 beats 4: incoherent rays ~1.6 vs ~1.5 M/s, shadow rays ~2.9 vs ~2.6
+/// M/s (fewer levels, so fewer dependent cache misses per ray).
+pub const WIDTH: usize = 8;
+const GROUPS: usize = WIDTH / 4;
+
+/// Up to `WIDTH` children's boxes in structure-of-arrays form, so SIMD slab tests check four at
+/// a time (the BVH4/BVH8 of Embree and pbrt's successors). Occupied slots come first (`occupied`
+/// has their bits): `LEAF | first` with `counts[i]` primitives, or an interior node index.
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[repr(C, align(16))]
+#[repr(C, align(64))]
 pub struct WideNode {
-    pub min: [Vec4; 3],
-    pub max: [Vec4; 3],
-    pub children: [u32; 4],
-    pub counts: [u16; 4],
+    /// Planes `[min x, min y, min z, max x, max y, max z]`, each for all children.
+    pub planes: [[Vec4; GROUPS]; 6],
+    pub children: [u32; WIDTH],
+    pub counts: [u8; WIDTH],
+    pub occupied: u8,
 }
 
 const LEAF: u32 = 1 << 31;
-const EMPTY: u32 = u32::MAX;
+// Leaf sizes are stored in a byte.
+const _: () = assert!(MAX_SAH_LEAF <= u8::MAX as usize && MAX_LEAF <= MAX_SAH_LEAF);
+/// Leaves start on a boundary of this many `order` entries: the triangle packets' width.
+pub const LEAF_ALIGN: usize = 4;
+/// The `order` entries between leaves.
+pub const PADDING: u32 = u32::MAX;
 
 /// How a BVH is built (the `bvh` quality knob).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -70,12 +83,10 @@ const MAX_SAH_LEAF: usize = 16;
 /// parallel; results do not depend on threads.
 const PARALLEL_THRESHOLD: usize = 32 * 1024;
 const PARALLEL_CHUNK: usize = 8 * 1024;
-/// SAH cost of visiting a node, relative to one primitive test. Leaves are tested four
-/// triangles at a time (`RayShear::candidates`), which makes a primitive cheap next to a node:
-/// measured on the dragon (1 thread), raising this from 1 to 6 took incoherent rays from 1.38 to
-/// ~1.48 M/s and shadow rays from ~2.55 to ~2.83 M/s, and the build from ~680 to ~560 ms (fewer,
-/// larger leaves); 8 measured the same as 6.
-const TRAVERSAL_COST: f32 = 6.0;
+/// SAH cost of visiting a node, relative to testing one packet of four primitives (leaves cost
+/// ⌈n/4⌉ packets, see `blocks`). Measured on the dragon (1 thread, 8-wide nodes): 0.5, 1, 2 and 4
+/// trace at the same speed within noise (~1.85 M incoherent rays/s); 2 builds fastest.
+const TRAVERSAL_COST: f32 = 2.0;
 
 impl Bvh {
     pub fn build(bounds: &[Aabb], method: BvhBuild) -> Bvh {
@@ -95,6 +106,8 @@ impl Bvh {
         } else {
             ctx.build(&mut order, 0)
         };
+        let mut nodes = nodes;
+        let order = align_leaves(&mut nodes, &order);
         let mut wide = Vec::with_capacity(nodes.len() / 2 + 1);
         if nodes[0].count > 0 {
             // A single leaf: one wide node with one occupied slot.
@@ -145,60 +158,83 @@ impl Bvh {
         let (ox, oy, oz) = (Vec4::splat(origin.x), Vec4::splat(origin.y), Vec4::splat(origin.z));
         let (ix, iy, iz) = (Vec4::splat(inv.x), Vec4::splat(inv.y), Vec4::splat(inv.z));
         // Far bound widened by 2γ(3) (pbrt-v4 §6.1.2) so rounding never culls a true hit.
-        let widen = 1.0 + 2.0 * gamma(3);
-        let mut stack = [0u32; 128];
-        let mut top = 1;
-        stack[0] = 0;
-        while top > 0 {
-            top -= 1;
-            let node = &self.wide[stack[top] as usize];
-            let tx0 = (node.min[0] - ox) * ix;
-            let tx1 = (node.max[0] - ox) * ix;
-            let ty0 = (node.min[1] - oy) * iy;
-            let ty1 = (node.max[1] - oy) * iy;
-            let tz0 = (node.min[2] - oz) * iz;
-            let tz1 = (node.max[2] - oz) * iz;
-            let near = tx0.min(tx1).max(ty0.min(ty1)).max(tz0.min(tz1)).max(Vec4::ZERO);
-            let far = tx0.max(tx1).min(ty0.max(ty1)).min(tz0.max(tz1)).min(Vec4::splat(t_max)) * widen;
-            let hit = near.cmple(far).bitmask();
+        let widen = Vec4::splat(1.0 + 2.0 * gamma(3));
+        // Indices of the entry and exit planes per axis in `WideNode::planes`. `safe_recip` keeps
+        // the sign of zero components, so a ray along a slab still picks a side.
+        let near_plane = [0, 1, 2].map(|axis| if inv[axis] >= 0.0 { axis } else { axis + 3 });
+        let far_plane = near_plane.map(|plane| (plane + 3) % 6);
+        let mut stack = NodeStack::new();
+        stack.push(0);
+        while let Some(index) = stack.pop() {
+            let node = &self.wide[index as usize];
+            let limit = Vec4::splat(t_max);
+            let mut near = [0f32; WIDTH];
+            let mut hit = 0u32;
+            for g in 0..GROUPS {
+                // The near plane per axis is the min plane where the direction is positive, so
+                // no min/max of the two slab distances is needed (same bits: (b − o)·inv is
+                // monotonic in b).
+                let planes = &node.planes;
+                let tx0 = (planes[near_plane[0]][g] - ox) * ix;
+                let tx1 = (planes[far_plane[0]][g] - ox) * ix;
+                let ty0 = (planes[near_plane[1]][g] - oy) * iy;
+                let ty1 = (planes[far_plane[1]][g] - oy) * iy;
+                let tz0 = (planes[near_plane[2]][g] - oz) * iz;
+                let tz1 = (planes[far_plane[2]][g] - oz) * iz;
+                let enter = tx0.max(ty0).max(tz0).max(Vec4::ZERO);
+                let exit = tx1.min(ty1).min(tz1).min(limit) * widen;
+                hit |= enter.cmple(exit).bitmask() << (4 * g);
+                near[4 * g..4 * g + 4].copy_from_slice(&enter.to_array());
+            }
+            // Unoccupied slots hold inverted boxes, which the slab test does not reject (min/max
+            // swap them), so they are masked off here.
+            hit &= node.occupied as u32;
             if hit == 0 {
                 continue;
             }
-            // Hit children sorted far to near (closest-hit walks), so the nearest is pushed last
-            // and popped first.
-            let near = near.to_array();
-            let mut order = [(0f32, 0usize); 4];
-            let mut n = 0;
-            for (i, &distance) in near.iter().enumerate() {
-                // Empty slots: the slab test of an inverted box is not a miss (min/max swap it),
-                // so they are skipped by their tag.
-                if hit & (1 << i) != 0 && node.children[i] != EMPTY {
-                    order[n] = (distance, i);
-                    n += 1;
+            // A leaf is tested right away; an interior child is pushed.
+            let mut visit = |slot: usize, t_max: f32| {
+                let child = node.children[slot];
+                if child & LEAF == 0 {
+                    stack.push(child);
+                    return t_max;
                 }
-            }
-            if NEAREST_FIRST {
-                // Insertion sort, descending: at most four entries.
-                for a in 1..n {
-                    let mut b = a;
-                    while b > 0 && order[b - 1].0 < order[b].0 {
-                        order.swap(b - 1, b);
-                        b -= 1;
-                    }
-                }
-            }
-            for &(_, i) in &order[..n] {
-                let child = node.children[i];
-                if child & LEAF != 0 {
-                    // Leaves are tested right away, nearest last, so later ones see a shorter t.
-                    let first = (child & !LEAF) as usize;
-                    t_max = leaf(first, &self.order[first..first + node.counts[i] as usize], t_max);
+                let first = (child & !LEAF) as usize;
+                leaf(first, &self.order[first..first + node.counts[slot] as usize], t_max)
+            };
+            if !NEAREST_FIRST {
+                while hit != 0 {
+                    let slot = hit.trailing_zeros() as usize;
+                    hit &= hit - 1;
+                    t_max = visit(slot, t_max);
                     if t_max < 0.0 {
                         return t_max;
                     }
-                } else {
-                    stack[top] = child;
-                    top += 1;
+                }
+                continue;
+            }
+            // Hit children sorted far to near, so the nearest is pushed last and popped first;
+            // leaves are tested as they come, nearest last, so later ones see a shorter t.
+            let mut order = [(0f32, 0u8); WIDTH];
+            let mut n = 0;
+            for (slot, &distance) in near.iter().enumerate() {
+                if hit & (1 << slot) != 0 {
+                    order[n] = (distance, slot as u8);
+                    n += 1;
+                }
+            }
+            // Insertion sort, descending: at most WIDTH entries.
+            for a in 1..n {
+                let mut b = a;
+                while b > 0 && order[b - 1].0 < order[b].0 {
+                    order.swap(b - 1, b);
+                    b -= 1;
+                }
+            }
+            for &(_, slot) in &order[..n] {
+                t_max = visit(slot as usize, t_max);
+                if t_max < 0.0 {
+                    return t_max;
                 }
             }
         }
@@ -206,19 +242,75 @@ impl Bvh {
     }
 }
 
+/// The traversal stack: a fixed array that covers any reasonable tree (at most WIDTH − 1 waiting
+/// siblings per level of the current path), spilling to the heap only for pathologically deep
+/// ones (SAH may peel one primitive at a time off a cluster), so no tree overflows it.
+struct NodeStack {
+    inline: [u32; 64],
+    len: usize,
+    spill: Vec<u32>,
+}
+
+impl NodeStack {
+    fn new() -> NodeStack {
+        NodeStack { inline: [0; 64], len: 0, spill: Vec::new() }
+    }
+
+    #[inline]
+    fn push(&mut self, node: u32) {
+        if self.len < self.inline.len() {
+            self.inline[self.len] = node;
+            self.len += 1;
+        } else {
+            self.spill.push(node);
+        }
+    }
+
+    #[inline]
+    fn pop(&mut self) -> Option<u32> {
+        if let Some(node) = self.spill.pop() {
+            return Some(node);
+        }
+        self.len = self.len.checked_sub(1)?;
+        Some(self.inline[self.len])
+    }
+}
+
+impl WideNode {
+    const UNOCCUPIED: WideNode = WideNode {
+        planes: [
+            [Vec4::INFINITY; GROUPS],
+            [Vec4::INFINITY; GROUPS],
+            [Vec4::INFINITY; GROUPS],
+            [Vec4::NEG_INFINITY; GROUPS],
+            [Vec4::NEG_INFINITY; GROUPS],
+            [Vec4::NEG_INFINITY; GROUPS],
+        ],
+        children: [0; WIDTH],
+        counts: [0; WIDTH],
+        occupied: 0,
+    };
+
+    fn set(&mut self, slot: usize, child: &Node, index: u32) {
+        let (group, lane) = (slot / 4, slot % 4);
+        for axis in 0..3 {
+            self.planes[axis][group][lane] = child.min[axis];
+            self.planes[axis + 3][group][lane] = child.max[axis];
+        }
+        self.children[slot] = index;
+        self.counts[slot] = child.count as u8;
+        self.occupied |= 1 << slot;
+    }
+}
+
 /// Emits the wide node for binary interior node `index` (and, recursively, its subtree):
-/// children are gathered by opening the interior child of largest surface area until four.
+/// children are gathered by opening the interior child of largest surface area until WIDTH.
 fn collapse(nodes: &[Node], index: usize, wide: &mut Vec<WideNode>) -> u32 {
     let slot = wide.len();
-    wide.push(WideNode {
-        min: [Vec4::splat(f32::INFINITY); 3],
-        max: [Vec4::splat(f32::NEG_INFINITY); 3],
-        children: [EMPTY; 4],
-        counts: [0; 4],
-    });
+    wide.push(WideNode::UNOCCUPIED);
     let node = &nodes[index];
     let mut kids: Vec<usize> = vec![index + 1, node.offset as usize];
-    while kids.len() < 4 {
+    while kids.len() < WIDTH {
         let open = kids
             .iter()
             .enumerate()
@@ -232,35 +324,29 @@ fn collapse(nodes: &[Node], index: usize, wide: &mut Vec<WideNode>) -> u32 {
     let mut out = wide[slot];
     for (i, &k) in kids.iter().enumerate() {
         let child = &nodes[k];
-        for axis in 0..3 {
-            out.min[axis][i] = child.min[axis];
-            out.max[axis][i] = child.max[axis];
-        }
-        if child.count > 0 {
-            out.children[i] = LEAF | child.offset;
-            out.counts[i] = child.count;
-        } else {
-            out.children[i] = collapse(nodes, k, wide);
-        }
+        let index = if child.count > 0 { LEAF | child.offset } else { collapse(nodes, k, wide) };
+        out.set(i, child, index);
     }
     wide[slot] = out;
     slot as u32
 }
 
 fn collapse_leaf_root(root: &Node, wide: &mut Vec<WideNode>) {
-    let mut n = WideNode {
-        min: [Vec4::splat(f32::INFINITY); 3],
-        max: [Vec4::splat(f32::NEG_INFINITY); 3],
-        children: [EMPTY; 4],
-        counts: [0; 4],
-    };
-    for axis in 0..3 {
-        n.min[axis][0] = root.min[axis];
-        n.max[axis][0] = root.max[axis];
-    }
-    n.children[0] = LEAF | root.offset;
-    n.counts[0] = root.count;
+    let mut n = WideNode::UNOCCUPIED;
+    n.set(0, root, LEAF | root.offset);
     wide.push(n);
+}
+
+/// Copies each leaf's primitives to the next multiple of LEAF_ALIGN and points the leaf there.
+fn align_leaves(nodes: &mut [Node], order: &[u32]) -> Vec<u32> {
+    let mut aligned = Vec::with_capacity(order.len() + order.len() / 2);
+    for leaf in nodes.iter_mut().filter(|n| n.count > 0) {
+        let start = leaf.offset as usize;
+        leaf.offset = aligned.len() as u32;
+        aligned.extend_from_slice(&order[start..start + leaf.count as usize]);
+        aligned.resize(aligned.len().next_multiple_of(LEAF_ALIGN), PADDING);
+    }
+    aligned
 }
 
 fn node_area(n: &Node) -> f32 {
@@ -420,14 +506,14 @@ impl Builder<'_> {
                 acc = acc.union(boxes[i]);
                 n += counts[i] as usize;
                 let plane = i - 1;
-                let cost = left_area[plane] * left_count[plane] as f32 + area(&acc) * n as f32;
+                let cost = left_area[plane] * blocks(left_count[plane]) + area(&acc) * blocks(n);
                 if left_count[plane] > 0 && n > 0 && best.is_none_or(|(c, _, _)| cost < c) {
                     best = Some((cost, axis, plane));
                 }
             }
         }
         let Some((cost, axis, plane)) = best else { return Split::Degenerate };
-        let leaf_cost = prims.len() as f32;
+        let leaf_cost = blocks(prims.len());
         let split_cost = TRAVERSAL_COST + cost / area(bounds).max(f32::MIN_POSITIVE);
         if prims.len() <= MAX_SAH_LEAF && split_cost >= leaf_cost {
             return Split::Leaf;
@@ -477,6 +563,11 @@ fn shift(mut n: Node, by: usize) -> Node {
         n.offset += by as u32;
     }
     n
+}
+
+/// Primitives are tested LEAF_ALIGN at a time: a leaf of n costs ⌈n/4⌉ tests.
+fn blocks(n: usize) -> f32 {
+    n.div_ceil(LEAF_ALIGN) as f32
 }
 
 fn area(b: &Aabb) -> f32 {
@@ -577,15 +668,16 @@ mod tests {
             let mut stack = vec![0usize];
             while let Some(i) = stack.pop() {
                 let node = &bvh.wide[i];
-                for k in 0..4 {
+                for k in 0..WIDTH {
                     let c = node.children[k];
-                    if c == EMPTY {
+                    if node.occupied & (1 << k) == 0 {
                         continue;
                     }
                     if c & LEAF != 0 {
                         let first = (c & !LEAF) as usize;
-                        for slot in &mut covered[first..first + node.counts[k] as usize] {
-                            *slot += 1;
+                        assert_eq!(first % LEAF_ALIGN, 0);
+                        for &p in &bvh.order[first..first + node.counts[k] as usize] {
+                            covered[p as usize] += 1;
                         }
                     } else {
                         stack.push(c as usize);

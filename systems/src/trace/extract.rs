@@ -13,7 +13,7 @@ use candela_engine::math::Aabb;
 use candela_engine::mesh::{AnalyticSphere, Mesh};
 use glam::{Mat3, Mat4, Vec2, Vec3};
 
-use super::bvh::{Bvh, BvhBuild};
+use super::bvh::{Bvh, BvhBuild, PADDING};
 use super::intersect::{
     Ray, RayShear, TrianglePacket, gamma, intersect_sphere, intersect_triangle, sphere_point, transform_error,
     triangle_packets,
@@ -28,10 +28,8 @@ pub struct TraceMesh {
     pub uvs: Vec<Vec2>,
     pub triangles: Vec<[u32; 3]>,
     pub bvh: Bvh,
-    /// Each triangle's vertices in BVH leaf order, so a leaf's tests read contiguous memory.
-    leaf_vertices: Vec<[Vec3; 3]>,
-    /// The same in packets of four (triangle i is lane i % 4 of packet i / 4), for the SIMD
-    /// pre-test that rejects most triangles four at a time.
+    /// Each triangle's vertices in BVH leaf order (`bvh.order`), in packets of four (entry i is
+    /// lane i % 4 of packet i / 4): a leaf's tests read contiguous memory, four at a time.
     leaf_packets: Vec<TrianglePacket>,
     pub sphere: Option<AnalyticSphere>,
 }
@@ -48,11 +46,14 @@ impl TraceMesh {
             Bvh::build(&bounds, method)
         };
         let p = mesh.positions();
-        let leaf_vertices: Vec<[Vec3; 3]> =
-            bvh.order.iter().map(|&t| mesh.triangles()[t as usize].map(|i| p[i as usize])).collect();
+        // Padding between leaves becomes all-zero triangles, which never hit (and are masked off).
+        let leaf_vertices: Vec<[Vec3; 3]> = bvh
+            .order
+            .iter()
+            .map(|&t| if t == PADDING { [Vec3::ZERO; 3] } else { mesh.triangles()[t as usize].map(|i| p[i as usize]) })
+            .collect();
         TraceMesh {
             leaf_packets: triangle_packets(&leaf_vertices),
-            leaf_vertices,
             positions: mesh.positions().to_vec(),
             normals: mesh.normals().to_vec(),
             uvs: mesh.uvs().to_vec(),
@@ -72,6 +73,14 @@ impl TraceMesh {
             None => self.bvh.bounds(),
         }
     }
+}
+
+/// A hit in one instance: `slot` indexes its mesh's `bvh.order` (0 for a sphere).
+#[derive(Clone, Copy, Debug)]
+struct SlotHit {
+    t: f32,
+    slot: usize,
+    b: [f32; 3],
 }
 
 #[derive(Clone, Debug)]
@@ -227,11 +236,15 @@ impl TraceScene {
 
     /// The closest hit along the ray with t in (0, t_max).
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<Hit> {
+        // One instance needs no top level: its own tree's root boxes cull as tightly.
+        if self.instances.len() == 1 {
+            return self.intersect_instance(0, ray, t_max);
+        }
         let mut best: Option<Hit> = None;
         self.tlas.traverse(ray.origin, ray.dir, t_max, |_, leaf, t_max| {
             let mut t_max = t_max;
             for &i in leaf {
-                if let Some(h) = self.intersect_instance(i, ray, t_max, false) {
+                if let Some(h) = self.intersect_instance(i, ray, t_max) {
                     t_max = h.t;
                     best = Some(h);
                 }
@@ -243,9 +256,12 @@ impl TraceScene {
 
     /// Whether anything blocks the ray before t_max (any hit; stops at the first).
     pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
+        if self.instances.len() == 1 {
+            return self.hit_in_instance(0, ray, t_max, true).is_some();
+        }
         let mut blocked = false;
         self.tlas.traverse_any_order(ray.origin, ray.dir, t_max, |_, leaf, t| {
-            if leaf.iter().any(|&i| self.intersect_instance(i, ray, t, true).is_some()) {
+            if leaf.iter().any(|&i| self.hit_in_instance(i, ray, t, true).is_some()) {
                 blocked = true;
                 return -1.0; // Every remaining box test fails: traversal ends.
             }
@@ -254,39 +270,52 @@ impl TraceScene {
         blocked
     }
 
-    /// The closest hit in one instance, or with `any_hit` the first one found.
-    fn intersect_instance(&self, index: u32, ray: &Ray, t_max: f32, any_hit: bool) -> Option<Hit> {
+    /// The closest hit in one instance.
+    fn intersect_instance(&self, index: u32, ray: &Ray, t_max: f32) -> Option<Hit> {
+        let mesh = &self.instances[index as usize].mesh;
+        self.hit_in_instance(index, ray, t_max, false).map(|h| Hit {
+            t: h.t,
+            instance: index,
+            prim: if mesh.sphere.is_some() { 0 } else { mesh.bvh.order[h.slot] },
+            b: h.b,
+        })
+    }
+
+    /// The closest hit in one instance, or with `any_hit` the first one found, before its
+    /// primitive id is looked up (only the final hit of a closest-hit query needs it).
+    fn hit_in_instance(&self, index: u32, ray: &Ray, t_max: f32, any_hit: bool) -> Option<SlotHit> {
         let inst = &self.instances[index as usize];
         let local = Ray {
             origin: inst.object_from_world.transform_point3(ray.origin),
             dir: inst.object_from_world.transform_vector3(ray.dir),
         };
         if let Some(s) = inst.mesh.sphere {
-            return intersect_sphere(&local, s.center, s.radius, 0.0, t_max).map(|t| Hit {
+            return intersect_sphere(&local, s.center, s.radius, 0.0, t_max).map(|t| SlotHit {
                 t,
-                instance: index,
-                prim: 0,
+                slot: 0,
                 b: [0.0; 3],
             });
         }
         let shear = RayShear::new(local.dir);
+        let packet_ray = shear.packet_ray(&local);
         let mut best = None;
         let mesh = &inst.mesh;
         let test_leaf = |first: usize, leaf: &[u32], t_max: f32| {
             let mut t_max = t_max;
-            let end = first + leaf.len();
-            // Packets overlapping the leaf; lanes outside it are masked off. Candidates are
-            // tested in index order, as a scalar loop would, so results are the same bits.
-            for packet in first / 4..end.div_ceil(4) {
+            // The leaf's packets (leaves start on a packet); padding lanes of the last one are
+            // masked off. Candidates are tested in index order, as a scalar loop would, so
+            // results are the same bits.
+            for (k, packet) in (first / 4..(first + leaf.len()).div_ceil(4)).enumerate() {
                 let base = packet * 4;
-                let in_leaf = (0..4).filter(|l| (first..end).contains(&(base + l))).fold(0, |m, l| m | 1 << l);
-                let mut lanes = shear.candidates(&local, &mesh.leaf_packets[packet], t_max) & in_leaf;
+                let in_leaf = (1u32 << (leaf.len() - 4 * k).min(4)) - 1;
+                let mut lanes = packet_ray.candidates(&mesh.leaf_packets[packet], t_max) & in_leaf;
                 while lanes != 0 {
                     let i = base + lanes.trailing_zeros() as usize;
                     lanes &= lanes - 1;
-                    if let Some(h) = intersect_triangle(&local, &shear, mesh.leaf_vertices[i], t_max) {
+                    let triangle = mesh.leaf_packets[packet].triangle(i - base);
+                    if let Some(h) = intersect_triangle(&local, &shear, triangle, t_max) {
                         t_max = h.t;
-                        best = Some(Hit { t: h.t, instance: index, prim: leaf[i - first], b: h.b });
+                        best = Some(SlotHit { t: h.t, slot: i, b: h.b });
                         if any_hit {
                             return -1.0;
                         }

@@ -110,6 +110,14 @@ pub struct TrianglePacket {
     v: [[Vec4; 3]; 3],
 }
 
+impl TrianglePacket {
+    /// The vertices of the triangle in `lane`.
+    #[inline]
+    pub fn triangle(&self, lane: usize) -> [Vec3; 3] {
+        self.v.map(|vertex| Vec3::new(vertex[0][lane], vertex[1][lane], vertex[2][lane]))
+    }
+}
+
 /// `triangles` in packets of four, in order (triangle i is lane i % 4 of packet i / 4).
 pub fn triangle_packets(triangles: &[[Vec3; 3]]) -> Vec<TrianglePacket> {
     triangles
@@ -128,18 +136,36 @@ pub fn triangle_packets(triangles: &[[Vec3; 3]]) -> Vec<TrianglePacket> {
         .collect()
 }
 
+/// A ray prepared for `TrianglePacket` tests: its origin and shear splatted across the lanes once
+/// per ray instead of once per packet.
+#[derive(Clone, Copy, Debug)]
+pub struct PacketRay {
+    k: [usize; 3],
+    origin: [Vec4; 3],
+    shear: [Vec4; 3],
+}
+
 impl RayShear {
+    pub fn packet_ray(&self, ray: &Ray) -> PacketRay {
+        PacketRay {
+            k: self.k,
+            origin: self.k.map(|axis| Vec4::splat(ray.origin[axis])),
+            shear: [0, 1, 2].map(|i| Vec4::splat(self.shear[i])),
+        }
+    }
+}
+
+impl PacketRay {
     /// Lanes of `packet` that `intersect_triangle` might accept with this `t_max`, as a bit mask:
     /// the watertight test's early rejections (mixed edge signs, zero determinant, t outside
     /// (0, t_max)) done four at a time with the scalar test's exact operations, so a lane it
     /// rejects the scalar test rejects too. Lanes with an exactly-zero edge function stay in:
     /// the scalar test decides them in f64. Survivors go through `intersect_triangle`.
     #[inline]
-    pub fn candidates(&self, ray: &Ray, packet: &TrianglePacket, t_max: f32) -> u32 {
+    pub fn candidates(&self, packet: &TrianglePacket, t_max: f32) -> u32 {
         let [kx, ky, kz] = self.k;
-        let o = ray.origin;
-        let (ox, oy, oz) = (Vec4::splat(o[kx]), Vec4::splat(o[ky]), Vec4::splat(o[kz]));
-        let (sx, sy, sz) = (Vec4::splat(self.shear.x), Vec4::splat(self.shear.y), Vec4::splat(self.shear.z));
+        let [ox, oy, oz] = self.origin;
+        let [sx, sy, sz] = self.shear;
         let sheared = |vertex: usize| {
             let v = &packet.v[vertex];
             let z = v[kz] - oz;
@@ -287,7 +313,7 @@ mod tests {
             let ray = Ray { origin, dir: target - origin };
             let shear = RayShear::new(ray.dir);
             let t_max = if n % 2 == 0 { f32::INFINITY } else { 1.0 };
-            let mask = shear.candidates(&ray, &packet, t_max);
+            let mask = shear.packet_ray(&ray).candidates(&packet, t_max);
             for (lane, tri) in tris.iter().enumerate() {
                 match intersect_triangle(&ray, &shear, *tri, t_max) {
                     Some(_) => {
