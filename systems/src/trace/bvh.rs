@@ -75,7 +75,7 @@ pub enum BvhBuild {
     BruteForce,
 }
 
-const BINS: usize = 16;
+const BINS: usize = 32;
 /// Leaves always made below this size; SAH may keep up to `MAX_SAH_LEAF` in one leaf.
 const MAX_LEAF: usize = 4;
 const MAX_SAH_LEAF: usize = 16;

@@ -300,22 +300,22 @@ impl TraceScene {
         let packet_ray = shear.packet_ray(&local);
         let mut best = None;
         let mesh = &inst.mesh;
+        let packets = &mesh.leaf_packets[..];
         let test_leaf = |first: usize, leaf: &[u32], t_max: f32| {
             let mut t_max = t_max;
             // The leaf's packets (leaves start on a packet); padding lanes of the last one are
             // masked off. Candidates are tested in index order, as a scalar loop would, so
             // results are the same bits.
-            for (k, packet) in (first / 4..(first + leaf.len()).div_ceil(4)).enumerate() {
-                let base = packet * 4;
+            let leaf_packets = &packets[first / 4..(first + leaf.len()).div_ceil(4)];
+            for (k, packet) in leaf_packets.iter().enumerate() {
                 let in_leaf = (1u32 << (leaf.len() - 4 * k).min(4)) - 1;
-                let mut lanes = packet_ray.candidates(&mesh.leaf_packets[packet], t_max) & in_leaf;
+                let mut lanes = packet_ray.candidates(packet, t_max) & in_leaf;
                 while lanes != 0 {
-                    let i = base + lanes.trailing_zeros() as usize;
+                    let lane = lanes.trailing_zeros() as usize;
                     lanes &= lanes - 1;
-                    let triangle = mesh.leaf_packets[packet].triangle(i - base);
-                    if let Some(h) = intersect_triangle(&local, &shear, triangle, t_max) {
+                    if let Some(h) = intersect_triangle(&local, &shear, packet.triangle(lane), t_max) {
                         t_max = h.t;
-                        best = Some(SlotHit { t: h.t, slot: i, b: h.b });
+                        best = Some(SlotHit { t: h.t, slot: first + 4 * k + lane, b: h.b });
                         if any_hit {
                             return -1.0;
                         }
