@@ -640,9 +640,15 @@ mod tests {
     fn closest_box_matches_brute_force(method: BvhBuild) {
         let b = boxes(3000);
         let bvh = Bvh::build(&b, method);
-        for i in 0..200 {
+        for i in 0..400 {
             let o = Vec3::new(-1.0, (i % 17) as f32 * 0.6, (i % 13) as f32 * 0.8);
-            let d = Vec3::new(1.0, ((i * 7) % 11) as f32 * 0.01 - 0.05, ((i * 3) % 7) as f32 * 0.01 - 0.03);
+            let mut d = Vec3::new(1.0, ((i * 7) % 11) as f32 * 0.01 - 0.05, ((i * 3) % 7) as f32 * 0.01 - 0.03);
+            if i % 5 == 0 {
+                d.z = -0.0; // A signed zero component picks the far plane as the entry.
+            }
+            // Every other ray runs the other way from beyond the far side: all eight octants
+            // choose their entry and exit planes.
+            let (o, d) = if i % 2 == 1 { (Vec3::new(12.0, o.y, o.z), -d) } else { (o, d) };
             let test = |p: u32, t: f32| {
                 let (lo, hi) = (Vec3A::from(b[p as usize].min), Vec3A::from(b[p as usize].max));
                 intersect_aabb(o.into(), safe_recip(d).into(), lo, hi, t).filter(|&h| h < t)
@@ -703,6 +709,28 @@ mod tests {
         assert_eq!(one.nodes, two.nodes);
         assert_eq!(one.order, two.order);
         assert_eq!(one.wide, two.wide);
+    }
+
+    #[test]
+    fn the_traversal_stack_spills_past_its_array_in_order() {
+        let mut stack = NodeStack::new();
+        for node in 0..300 {
+            stack.push(node);
+        }
+        let popped: Vec<u32> = std::iter::from_fn(|| stack.pop()).collect();
+        assert_eq!(popped, (0..300).rev().collect::<Vec<u32>>());
+    }
+
+    #[test]
+    fn leaves_start_on_packet_boundaries_with_padding_between() {
+        let bvh = Bvh::build(&boxes(1000), BvhBuild::Sah);
+        let leaves: Vec<&Node> = bvh.nodes.iter().filter(|n| n.count > 0).collect();
+        assert!(leaves.iter().all(|n| n.offset as usize % LEAF_ALIGN == 0));
+        let padding = bvh.order.iter().filter(|&&p| p == PADDING).count();
+        let slack: usize =
+            leaves.iter().map(|n| (n.count as usize).next_multiple_of(LEAF_ALIGN) - n.count as usize).sum();
+        assert_eq!(padding, slack);
+        assert_eq!(bvh.order.len(), 1000 + padding);
     }
 
     #[test]
