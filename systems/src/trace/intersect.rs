@@ -150,7 +150,7 @@ impl RayShear {
         PacketRay {
             k: self.k,
             origin: self.k.map(|axis| Vec4::splat(ray.origin[axis])),
-            shear: [0, 1, 2].map(|i| Vec4::splat(self.shear[i])),
+            shear: [self.shear.x, self.shear.y, self.shear.z].map(Vec4::splat),
         }
     }
 }
