@@ -35,8 +35,8 @@ pub struct Bvh {
 }
 
 /// Children per wide node, and the groups of four lanes their boxes are tested in. Measured on
-/// the dragon (1 thread), 8 beats 4: incoherent rays ~1.6 vs ~1.5 M/s, shadow rays ~2.9 vs ~2.6
-/// M/s (fewer levels, so fewer dependent cache misses per ray).
+/// the dragon (1 thread), 8 beats 4: incoherent rays ~1.60 vs ~1.59 M/s, shadow rays ~2.74 vs
+/// ~2.57 M/s (fewer levels, so fewer dependent cache misses per ray).
 pub const WIDTH: usize = 8;
 const GROUPS: usize = WIDTH / 4;
 
