@@ -79,6 +79,8 @@ const BINS: usize = 32;
 /// Leaves always made below this size; SAH may keep up to `MAX_SAH_LEAF` in one leaf.
 const MAX_LEAF: usize = 4;
 const MAX_SAH_LEAF: usize = 16;
+/// The most primitives a leaf holds.
+pub const MAX_LEAF_PRIMITIVES: usize = MAX_SAH_LEAF;
 /// Subtrees larger than this are built with rayon::join, and their binning is chunked in
 /// parallel; results do not depend on threads.
 const PARALLEL_THRESHOLD: usize = 32 * 1024;

@@ -13,10 +13,10 @@ use candela_engine::math::Aabb;
 use candela_engine::mesh::{AnalyticSphere, Mesh};
 use glam::{Mat3, Mat4, Vec2, Vec3};
 
-use super::bvh::{Bvh, BvhBuild, PADDING};
+use super::bvh::{Bvh, BvhBuild, MAX_LEAF_PRIMITIVES, PADDING};
 use super::intersect::{
-    Ray, RayShear, TrianglePacket, gamma, intersect_sphere, intersect_triangle, sphere_point, transform_error,
-    triangle_packets,
+    Ray, RayShear, TrianglePacket, gamma, intersect_aabb, intersect_sphere, intersect_triangle, safe_recip,
+    sphere_point, transform_error, triangle_packets,
 };
 use super::lights::{Light, LightSet};
 
@@ -90,6 +90,28 @@ pub struct Instance {
     pub normal_matrix: Mat3,
     pub mesh: Arc<TraceMesh>,
     pub material: u32,
+    /// The mesh's bounds in world space.
+    pub world_bounds: Aabb,
+}
+
+impl Instance {
+    pub fn new(mesh: Arc<TraceMesh>, world_from_object: Mat4, material: u32) -> Instance {
+        Instance {
+            world_from_object,
+            object_from_world: world_from_object.inverse(),
+            normal_matrix: Mat3::from_mat4(world_from_object).inverse().transpose(),
+            world_bounds: mesh.local_bounds().transformed(&world_from_object),
+            mesh,
+            material,
+        }
+    }
+}
+
+/// The BVH over the instances' world boxes, and the scene's bounds.
+fn top_level(instances: &[Instance]) -> (Bvh, Aabb) {
+    let world_bounds: Vec<Aabb> = instances.iter().map(|i| i.world_bounds).collect();
+    let bounds = world_bounds.iter().fold(Aabb::EMPTY, |a, b| a.union(*b));
+    (Bvh::build(&world_bounds, BvhBuild::Sah), bounds)
 }
 
 /// The closest hit of a ray.
@@ -159,19 +181,9 @@ impl TraceScene {
                     built
                 }
             };
-            let m = global.matrix();
-            instances.push(Instance {
-                world_from_object: m,
-                object_from_world: m.inverse(),
-                normal_matrix: Mat3::from_mat4(m).inverse().transpose(),
-                mesh: trace_mesh,
-                material: material.0.index() as u32,
-            });
+            instances.push(Instance::new(trace_mesh, global.matrix(), material.0.index() as u32));
         }
-        let world_bounds: Vec<Aabb> =
-            instances.iter().map(|i| i.mesh.local_bounds().transformed(&i.world_from_object)).collect();
-        let bounds = world_bounds.iter().fold(Aabb::EMPTY, |a, b| a.union(*b));
-        let tlas = Bvh::build(&world_bounds, BvhBuild::Sah);
+        let (tlas, bounds) = top_level(&instances);
         let materials: Vec<Material> = inputs.materials.iter().map(|(_, m)| *m).collect();
 
         let mut lights = Vec::new();
@@ -217,21 +229,14 @@ impl TraceScene {
 
     /// A scene of one mesh instance and nothing else (benchmarks and tests).
     pub fn single_mesh(mesh: Arc<TraceMesh>, world_from_object: Mat4, material: Material) -> TraceScene {
-        let bounds = mesh.local_bounds().transformed(&world_from_object);
-        let instance = Instance {
-            world_from_object,
-            object_from_world: world_from_object.inverse(),
-            normal_matrix: Mat3::from_mat4(world_from_object).inverse().transpose(),
-            mesh,
-            material: 0,
-        };
-        TraceScene {
-            tlas: Bvh::build(&[bounds], BvhBuild::Sah),
-            instances: vec![instance],
-            materials: vec![material],
-            bounds,
-            ..TraceScene::default()
-        }
+        TraceScene::of_meshes(vec![(mesh, world_from_object)], material)
+    }
+
+    /// A scene of mesh instances sharing one material, without lights (benchmarks and tests).
+    pub fn of_meshes(meshes: Vec<(Arc<TraceMesh>, Mat4)>, material: Material) -> TraceScene {
+        let instances: Vec<Instance> = meshes.into_iter().map(|(mesh, m)| Instance::new(mesh, m, 0)).collect();
+        let (tlas, bounds) = top_level(&instances);
+        TraceScene { tlas, instances, materials: vec![material], bounds, ..TraceScene::default() }
     }
 
     /// The closest hit along the ray with t in (0, t_max).
@@ -241,9 +246,27 @@ impl TraceScene {
             return self.intersect_instance(0, ray, t_max);
         }
         let mut best: Option<Hit> = None;
+        let inv_dir = safe_recip(ray.dir);
         self.tlas.traverse(ray.origin, ray.dir, t_max, |_, leaf, t_max| {
-            let mut t_max = t_max;
+            // Entering an instance costs a ray transform and a walk of its tree, so a leaf's
+            // instances are entered only where the ray crosses their boxes, nearest first, and
+            // skipped once a hit nearer than the box is known.
+            let mut entries = [(0f32, 0u32); MAX_LEAF_PRIMITIVES];
+            let mut n = 0;
             for &i in leaf {
+                if let Some(entry) = self.enters_instance(i, ray.origin, inv_dir, t_max) {
+                    entries[n] = (entry, i);
+                    n += 1;
+                }
+            }
+            entries[..n].sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            let mut t_max = t_max;
+            for &(entry, i) in &entries[..n] {
+                // Widened as the slab test's far bound: a hit on a flat box's face may come out
+                // a rounding error nearer than the box's computed entry.
+                if entry > t_max * (1.0 + 2.0 * gamma(3)) {
+                    break;
+                }
                 if let Some(h) = self.intersect_instance(i, ray, t_max) {
                     t_max = h.t;
                     best = Some(h);
@@ -254,14 +277,25 @@ impl TraceScene {
         best
     }
 
+    /// Where the ray enters instance `index`'s world box before t_max, if it does.
+    fn enters_instance(&self, index: u32, origin: Vec3, inv_dir: Vec3, t_max: f32) -> Option<f32> {
+        let b = &self.instances[index as usize].world_bounds;
+        intersect_aabb(origin.into(), inv_dir.into(), b.min.into(), b.max.into(), t_max)
+    }
+
     /// Whether anything blocks the ray before t_max (any hit; stops at the first).
     pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
         if self.instances.len() == 1 {
             return self.hit_in_instance(0, ray, t_max, true).is_some();
         }
         let mut blocked = false;
+        let inv_dir = safe_recip(ray.dir);
         self.tlas.traverse_any_order(ray.origin, ray.dir, t_max, |_, leaf, t| {
-            if leaf.iter().any(|&i| self.hit_in_instance(i, ray, t, true).is_some()) {
+            let blocks = |&i: &u32| {
+                self.enters_instance(i, ray.origin, inv_dir, t).is_some()
+                    && self.hit_in_instance(i, ray, t, true).is_some()
+            };
+            if leaf.iter().any(blocks) {
                 blocked = true;
                 return -1.0; // Every remaining box test fails: traversal ends.
             }
@@ -444,6 +478,49 @@ mod tests {
         }
         let v = v.iter().enumerate().map(|(i, p)| *p * (0.9 + 0.2 * unit_float(hash_key(3, i as u64, 0, 0)))).collect();
         Mesh::new(v, None, None, f).unwrap()
+    }
+
+    #[test]
+    fn the_top_level_finds_the_same_hits_as_testing_every_instance() {
+        // Overlapping cubes and spheres in random poses: closest hits across instances must not
+        // depend on the order boxes are entered or on boxes skipped beyond a hit.
+        let cube = Arc::new(TraceMesh::new(&candela_engine::mesh::cube(), BvhBuild::Sah));
+        let ball = Arc::new(TraceMesh::new(&candela_engine::mesh::sphere(Vec3::ZERO, 1.0, 2), BvhBuild::Sah));
+        let r = |i: u64, d: u64| unit_float(hash_key(11, i, 0, d));
+        let meshes = (0..60)
+            .map(|i| {
+                let position = Vec3::new(r(i, 0), r(i, 1), r(i, 2)) * 10.0 - 5.0;
+                let rotation = glam::Quat::from_axis_angle(
+                    square_to_uniform_sphere(glam::Vec2::new(r(i, 3), r(i, 4))),
+                    r(i, 5) * 6.0,
+                );
+                let scale = Vec3::new(r(i, 6), r(i, 7), r(i, 8)) * 1.5 + 0.05;
+                let mesh = if i % 3 == 0 { ball.clone() } else { cube.clone() };
+                (mesh, Mat4::from_scale_rotation_translation(scale, rotation, position))
+            })
+            .collect();
+        let material = Material::reflective(candela_engine::material::Surface::Black, false, Default::default());
+        let scene = TraceScene::of_meshes(meshes, material);
+        let mut hits = 0;
+        for i in 0..3000u64 {
+            let origin = Vec3::new(r(i, 20), r(i, 21), r(i, 22)) * 16.0 - 8.0;
+            // Every other ray is aimed at an instance's centre, so most of those hit.
+            let dir = if i % 2 == 0 {
+                square_to_uniform_sphere(glam::Vec2::new(r(i, 23), r(i, 24)))
+            } else {
+                (scene.instances[(i % 60) as usize].world_from_object.w_axis.truncate() - origin).normalize()
+            };
+            let ray = Ray { origin, dir };
+            let brute = (0..scene.instances.len() as u32)
+                .filter_map(|k| scene.intersect_instance(k, &ray, f32::INFINITY))
+                .min_by(|a, b| a.t.total_cmp(&b.t));
+            let found = scene.intersect(&ray, f32::INFINITY);
+            assert_eq!(found.map(|h| h.t), brute.map(|h| h.t), "ray {i}");
+            hits += found.is_some() as u32;
+            let t = brute.map_or(20.0, |h| h.t * 1.001);
+            assert_eq!(scene.occluded(&ray, t), brute.is_some(), "ray {i}");
+        }
+        assert!(hits > 1500, "{hits} rays hit something");
     }
 
     fn scene_of(mesh: &Mesh, world_from_object: Mat4) -> TraceScene {
