@@ -727,7 +727,7 @@ mod tests {
     fn leaves_start_on_packet_boundaries_with_padding_between() {
         let bvh = Bvh::build(&boxes(1000), BvhBuild::Sah);
         let leaves: Vec<&Node> = bvh.nodes.iter().filter(|n| n.count > 0).collect();
-        assert!(leaves.iter().all(|n| n.offset as usize % LEAF_ALIGN == 0));
+        assert!(leaves.iter().all(|n| (n.offset as usize).is_multiple_of(LEAF_ALIGN)));
         let padding = bvh.order.iter().filter(|&&p| p == PADDING).count();
         let slack: usize =
             leaves.iter().map(|n| (n.count as usize).next_multiple_of(LEAF_ALIGN) - n.count as usize).sum();
