@@ -338,16 +338,22 @@ impl TraceScene {
         let test_leaf = |first: usize, leaf: &[u32], t_max: f32| {
             let mut t_max = t_max;
             // The leaf's packets (leaves start on a packet); padding lanes of the last one are
-            // masked off. Candidates are tested in index order, as a scalar loop would, so
-            // results are the same bits.
+            // masked off. Lanes are taken in index order with t_max lowered after each hit, as a
+            // scalar loop over the triangles would, so results are the same bits.
             let leaf_packets = &packets[first / 4..(first + leaf.len()).div_ceil(4)];
             for (k, packet) in leaf_packets.iter().enumerate() {
                 let in_leaf = (1u32 << (leaf.len() - 4 * k).min(4)) - 1;
-                let mut lanes = packet_ray.candidates(packet, t_max) & in_leaf;
+                let tested = packet_ray.intersect(packet, t_max);
+                let mut lanes = (tested.hits | tested.undecided) & in_leaf;
                 while lanes != 0 {
                     let lane = lanes.trailing_zeros() as usize;
                     lanes &= lanes - 1;
-                    if let Some(h) = intersect_triangle(&local, &shear, packet.triangle(lane), t_max) {
+                    let hit = if tested.undecided & (1 << lane) != 0 {
+                        intersect_triangle(&local, &shear, packet.triangle(lane), t_max)
+                    } else {
+                        tested.within(lane, t_max)
+                    };
+                    if let Some(h) = hit {
                         t_max = h.t;
                         best = Some(SlotHit { t: h.t, slot: first + 4 * k + lane, b: h.b });
                         if any_hit {

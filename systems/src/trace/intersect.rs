@@ -157,14 +157,24 @@ impl RayShear {
     }
 }
 
+/// The watertight test of one ray against the four lanes of a packet.
+#[derive(Clone, Copy, Debug)]
+pub struct PacketHits {
+    /// Lanes that `intersect_triangle` accepts with the `t_max` the packet was tested with.
+    pub hits: u32,
+    /// Lanes with an exactly-zero edge function: `intersect_triangle` decides those in f64.
+    pub undecided: u32,
+    det: [f32; 4],
+    t_scaled: [f32; 4],
+    t: [f32; 4],
+    b: [[f32; 4]; 3],
+}
+
 impl PacketRay {
-    /// Lanes of `packet` that `intersect_triangle` might accept with this `t_max`, as a bit mask:
-    /// the watertight test's early rejections (mixed edge signs, zero determinant, t outside
-    /// (0, t_max)) done four at a time with the scalar test's exact operations, so a lane it
-    /// rejects the scalar test rejects too. Lanes with an exactly-zero edge function stay in:
-    /// the scalar test decides them in f64. Survivors go through `intersect_triangle`.
+    /// `intersect_triangle` for all four lanes of `packet` at once, with its exact operations in
+    /// its order, so every decided lane gets the same answer and the same bits.
     #[inline]
-    pub fn candidates(&self, packet: &TrianglePacket, t_max: f32) -> u32 {
+    pub fn intersect(&self, packet: &TrianglePacket, t_max: f32) -> PacketHits {
         let [kx, ky, kz] = self.k;
         let [ox, oy, oz] = self.origin;
         let [sx, sy, sz] = self.shear;
@@ -180,7 +190,7 @@ impl PacketRay {
         let e1 = x2 * y0 - y2 * x0;
         let e2 = x0 * y1 - y0 * x1;
         let zero = Vec4::ZERO;
-        let any_zero = e0.cmpeq(zero) | e1.cmpeq(zero) | e2.cmpeq(zero);
+        let undecided = (e0.cmpeq(zero) | e1.cmpeq(zero) | e2.cmpeq(zero)).bitmask();
         let mixed =
             (e0.cmplt(zero) | e1.cmplt(zero) | e2.cmplt(zero)) & (e0.cmpgt(zero) | e1.cmpgt(zero) | e2.cmpgt(zero));
         let det = e0 + e1 + e2;
@@ -189,7 +199,45 @@ impl PacketRay {
         let negative = det.cmplt(zero) & (t_scaled.cmpge(zero) | t_scaled.cmplt(limit));
         let positive = det.cmpgt(zero) & (t_scaled.cmple(zero) | t_scaled.cmpgt(limit));
         let rejected = mixed | negative | positive | det.cmpeq(zero) | !det.is_finite_mask();
-        (any_zero | !rejected).bitmask()
+        // Most packets end here: the bound on t below costs as much again.
+        if (!rejected).bitmask() | undecided == 0 {
+            return PacketHits::NONE;
+        }
+        let inv = Vec4::ONE / det;
+        let t = t_scaled * inv;
+        // The conservative-t bound of `intersect_triangle`, lane by lane.
+        let max_z = z0.abs().max(z1.abs()).max(z2.abs());
+        let max_x = x0.abs().max(x1.abs()).max(x2.abs());
+        let max_y = y0.abs().max(y1.abs()).max(y2.abs());
+        let delta_z = gamma(3) * max_z;
+        let delta_x = gamma(5) * (max_x + max_z);
+        let delta_y = gamma(5) * (max_y + max_z);
+        let delta_e = 2.0 * (gamma(2) * max_x * max_y + delta_y * max_x + delta_x * max_y);
+        let max_e = e0.abs().max(e1.abs()).max(e2.abs());
+        let delta_t = 3.0 * (gamma(3) * max_e * max_z + delta_e * max_z + delta_z * max_e) * inv.abs();
+        let too_close = t.cmple(delta_t);
+        PacketHits {
+            hits: (!(rejected | too_close)).bitmask() & !undecided,
+            undecided,
+            det: det.to_array(),
+            t_scaled: t_scaled.to_array(),
+            t: t.to_array(),
+            b: [e0 * inv, e1 * inv, e2 * inv].map(|b| b.to_array()),
+        }
+    }
+}
+
+impl PacketHits {
+    const NONE: PacketHits =
+        PacketHits { hits: 0, undecided: 0, det: [0.0; 4], t_scaled: [0.0; 4], t: [0.0; 4], b: [[0.0; 4]; 3] };
+
+    /// The hit in `lane` (one of `hits`) if it is still within a `t_max` lowered since the test:
+    /// the scalar test's range check with the new bound.
+    #[inline]
+    pub fn within(&self, lane: usize, t_max: f32) -> Option<TriangleHit> {
+        let (det, t_scaled) = (self.det[lane], self.t_scaled[lane]);
+        let beyond = if det < 0.0 { t_scaled < t_max * det } else { t_scaled > t_max * det };
+        (!beyond).then(|| TriangleHit { t: self.t[lane], b: self.b.map(|b| b[lane]) })
     }
 }
 
@@ -294,13 +342,13 @@ mod tests {
     }
 
     #[test]
-    fn the_packet_pre_test_never_drops_a_triangle_the_scalar_test_accepts() {
+    fn the_packet_test_gives_the_scalar_tests_answers_and_bits() {
         // Pseudo-random triangles (some degenerate, some sharing the ray's vertex hits) and rays,
-        // with finite and infinite t_max: every scalar hit is among the packet's candidates, and
-        // most misses are rejected by the packet already.
+        // with finite and infinite t_max: every lane the packet decides matches the scalar test
+        // exactly, hits bit for bit; only exactly-zero edge functions are left to the scalar test.
         let r = |i: u32| (hash(i) as f32 / u32::MAX as f32) * 4.0 - 2.0;
-        let (mut hits, mut rejected, mut misses) = (0, 0, 0);
-        for n in 0..2000u32 {
+        let (mut hits, mut undecided) = (0, 0);
+        for n in 0..4000u32 {
             let tris: Vec<[Vec3; 3]> = (0..4)
                 .map(|k| {
                     let b = n * 40 + k * 10;
@@ -315,24 +363,27 @@ mod tests {
             let ray = Ray { origin, dir: target - origin };
             let shear = RayShear::new(ray.dir);
             let t_max = if n % 2 == 0 { f32::INFINITY } else { 1.0 };
-            let mask = shear.packet_ray(&ray).candidates(&packet, t_max);
+            let tested = shear.packet_ray(&ray).intersect(&packet, t_max);
             for (lane, tri) in tris.iter().enumerate() {
-                match intersect_triangle(&ray, &shear, *tri, t_max) {
-                    Some(_) => {
-                        hits += 1;
-                        assert!(mask & (1 << lane) != 0, "ray {n}, lane {lane}: a hit the packet test dropped");
-                    }
-                    None => {
-                        misses += 1;
-                        if mask & (1 << lane) == 0 {
-                            rejected += 1;
-                        }
-                    }
+                assert_eq!(packet.triangle(lane), *tri);
+                let scalar = intersect_triangle(&ray, &shear, *tri, t_max);
+                if tested.undecided & (1 << lane) != 0 {
+                    undecided += 1;
+                    continue;
+                }
+                let packed = (tested.hits & (1 << lane) != 0).then(|| tested.within(lane, t_max).unwrap());
+                assert_eq!(packed, scalar, "ray {n}, lane {lane}");
+                if let Some(h) = scalar {
+                    hits += 1;
+                    // A lowered bound is checked as the scalar test would check it.
+                    let lower = h.t * 0.999;
+                    assert_eq!(tested.within(lane, lower), intersect_triangle(&ray, &shear, *tri, lower));
                 }
             }
         }
-        assert!(hits > 200, "{hits} hits exercised");
-        assert!(rejected * 10 > misses * 9, "the packet test rejects most misses: {rejected} of {misses}");
+        assert!(hits > 400, "{hits} hits exercised");
+        // The degenerate lanes (800) and rays aimed at a vertex (~570) leave edge functions at zero.
+        assert!(undecided > 0 && undecided < 2000, "{undecided} lanes left to the scalar test");
     }
 
     fn hash(i: u32) -> u32 {
