@@ -2,6 +2,8 @@
 //! a numerically stable sphere quadratic, a NaN-free slab test, and pbrt-v4's floating-point
 //! error bounds for offsetting new ray origins off the surface.
 
+use std::ops::{Add, Mul};
+
 use glam::{Vec3, Vec3A, Vec4};
 
 /// A ray o + t·d; d need not be unit length (object-space rays keep world t).
@@ -93,16 +95,26 @@ pub fn intersect_triangle(ray: &Ray, shear: &RayShear, p: [Vec3; 3], t_max: f32)
     let max_z = z.iter().fold(0f32, |m, v| m.max(v.abs()));
     let max_x = x.iter().fold(0f32, |m, v| m.max(v.abs()));
     let max_y = y.iter().fold(0f32, |m, v| m.max(v.abs()));
-    let delta_z = gamma(3) * max_z;
-    let delta_x = gamma(5) * (max_x + max_z);
-    let delta_y = gamma(5) * (max_y + max_z);
-    let delta_e = 2.0 * (gamma(2) * max_x * max_y + delta_y * max_x + delta_x * max_y);
     let max_e = e0.abs().max(e1.abs()).max(e2.abs());
-    let delta_t = 3.0 * (gamma(3) * max_e * max_z + delta_e * max_z + delta_z * max_e) * inv.abs();
-    if t <= delta_t {
+    if t <= t_error_bound(max_x, max_y, max_z, max_e, inv.abs()) {
         return None;
     }
     Some(TriangleHit { t, b: [e0 * inv, e1 * inv, e2 * inv] })
+}
+
+/// pbrt-v4's bound on the rounding error of the watertight test's t (§6.8.7), from the largest
+/// magnitudes of the sheared coordinates and edge functions and |1/det|: one expression for the
+/// scalar test and the four-lane packet test, so both decide alike to the bit.
+#[inline]
+fn t_error_bound<T>(max_x: T, max_y: T, max_z: T, max_e: T, inv_abs: T) -> T
+where
+    T: Copy + Add<Output = T> + Mul<Output = T> + Mul<f32, Output = T>,
+{
+    let delta_z = max_z * gamma(3);
+    let delta_x = (max_x + max_z) * gamma(5);
+    let delta_y = (max_y + max_z) * gamma(5);
+    let delta_e = (max_x * gamma(2) * max_y + delta_y * max_x + delta_x * max_y) * 2.0;
+    (max_e * gamma(3) * max_z + delta_e * max_z + delta_z * max_e) * 3.0 * inv_abs
 }
 
 /// Four triangles' vertices in structure-of-arrays form: `v[vertex][axis]`, one triangle per
@@ -205,17 +217,11 @@ impl PacketRay {
         }
         let inv = Vec4::ONE / det;
         let t = t_scaled * inv;
-        // The conservative-t bound of `intersect_triangle`, lane by lane.
         let max_z = z0.abs().max(z1.abs()).max(z2.abs());
         let max_x = x0.abs().max(x1.abs()).max(x2.abs());
         let max_y = y0.abs().max(y1.abs()).max(y2.abs());
-        let delta_z = gamma(3) * max_z;
-        let delta_x = gamma(5) * (max_x + max_z);
-        let delta_y = gamma(5) * (max_y + max_z);
-        let delta_e = 2.0 * (gamma(2) * max_x * max_y + delta_y * max_x + delta_x * max_y);
         let max_e = e0.abs().max(e1.abs()).max(e2.abs());
-        let delta_t = 3.0 * (gamma(3) * max_e * max_z + delta_e * max_z + delta_z * max_e) * inv.abs();
-        let too_close = t.cmple(delta_t);
+        let too_close = t.cmple(t_error_bound(max_x, max_y, max_z, max_e, inv.abs()));
         PacketHits {
             hits: (!(rejected | too_close)).bitmask() & !undecided,
             undecided,
