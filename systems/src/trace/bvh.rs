@@ -98,7 +98,7 @@ impl Bvh {
         let centroids: Vec<Vec3> = bounds.iter().map(|b| b.center()).collect();
         let mut order: Vec<u32> = (0..bounds.len() as u32).collect();
         let ctx = Builder { bounds, centroids: &centroids, method };
-        let nodes = if method == BvhBuild::BruteForce {
+        let mut nodes = if method == BvhBuild::BruteForce {
             let all = bounds.iter().fold(Aabb::EMPTY, |acc, b| acc.union(*b));
             let mut nodes = ctx.forced_leaves(&mut order, 0, all);
             for n in &mut nodes {
@@ -108,7 +108,6 @@ impl Bvh {
         } else {
             ctx.build(&mut order, 0)
         };
-        let mut nodes = nodes;
         let order = align_leaves(&mut nodes, &order);
         let mut wide = Vec::with_capacity(nodes.len() / 2 + 1);
         if nodes[0].count > 0 {
