@@ -23,8 +23,9 @@ pub fn gamma(n: i32) -> f32 {
 #[derive(Clone, Copy, Debug)]
 pub struct RayShear {
     k: [usize; 3],
-    /// A 16-byte vector, so it is stored and reloaded whole (three scalar stores read back as
-    /// one vector stall store forwarding: 9% of a Cornell-box render).
+    /// A 16-byte vector, stored and reloaded whole when splatted for the packet test (three
+    /// scalar stores read back as one vector would defeat store forwarding; the profile showed a
+    /// stall there, though the render time did not measurably change).
     shear: Vec3A,
 }
 
