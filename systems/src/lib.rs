@@ -67,3 +67,12 @@ pub fn engine_for_scene_file(path: &Path) -> Result<Engine, SceneError> {
     engine.load_scene_file(path)?;
     Ok(engine)
 }
+
+/// The scene file's engine on `threads` threads (0: all cores) and its first camera: what every
+/// command that measures one camera's frames starts from.
+pub fn engine_and_first_camera(path: &Path, threads: usize) -> Result<(Engine, bevy_ecs::entity::Entity), String> {
+    let mut engine = engine_for_scene_file(path).map_err(|e| e.to_string())?;
+    engine.set_threads(threads).map_err(|e| e.to_string())?;
+    let camera = *engine.cameras().first().ok_or_else(|| format!("{}: the scene has no camera", path.display()))?;
+    Ok((engine, camera))
+}

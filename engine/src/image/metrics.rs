@@ -8,7 +8,7 @@
 use glam::Vec3;
 
 use super::Film;
-use super::tonemap::{display_rgb, srgb_encode};
+use super::tonemap::{display_rgb, luminance, srgb_encode};
 use crate::components::Tonemap;
 
 /// What a viewer sees: exposure, tonemap and sRGB encoding at 8 bits (as PNG output).
@@ -83,7 +83,7 @@ pub fn psnr(reference: &[Vec3], test: &[Vec3]) -> f32 {
 /// C₁ = (0.01)², C₂ = (0.03)² for a dynamic range of 1.
 pub fn ssim(reference: &[Vec3], test: &[Vec3], width: u32, height: u32) -> f32 {
     let (w, h) = (width as usize, height as usize);
-    let luma = |img: &[Vec3]| -> Vec<f32> { img.iter().map(|c| c.dot(Vec3::new(0.2126, 0.7152, 0.0722))).collect() };
+    let luma = |img: &[Vec3]| -> Vec<f32> { img.iter().map(|&c| luminance(c)).collect() };
     let (a, b) = (luma(reference), luma(test));
     let kernel: Vec<f32> = {
         let k: Vec<f32> = (-5..=5).map(|i: i32| (-((i * i) as f32) / (2.0 * 1.5 * 1.5)).exp()).collect();

@@ -13,8 +13,8 @@ use candela_engine::image::{flip, rmse};
 
 use crate::RenderMode;
 use crate::shadow::{ShadowLights, ShadowMaps};
-use crate::trace::film::TraceFilm;
 use crate::trace::integrators::TraceOptions;
+use crate::trace::trace_frame;
 
 #[derive(Clone, Debug)]
 pub struct ShadowBench {
@@ -61,17 +61,13 @@ pub fn filter_label(filter: &ShadowFilter) -> String {
 }
 
 pub fn run_shadow_bench(config: &ShadowBench) -> Result<ShadowBenchResult, String> {
-    let mut engine = crate::engine_for_scene_file(&config.scene).map_err(|e| e.to_string())?;
-    engine.set_threads(config.threads).map_err(|e| e.to_string())?;
-    let camera = *engine.cameras().first().ok_or("the scene has no camera")?;
+    let (mut engine, camera) = crate::engine_and_first_camera(&config.scene, config.threads)?;
     let (width, height, exposure, tonemap) = {
         let c = engine.world().get::<Camera>(camera).expect("camera");
         (c.width, c.height, c.exposure, c.tonemap)
     };
     let options = TraceOptions { spp: config.spp, integrator: Integrator::Direct, ..TraceOptions::default() };
-    engine.world_mut().insert_resource(RenderMode { raster: false, trace: Some(options) });
-    engine.run_frame();
-    let reference = engine.world().get::<TraceFilm>(camera).ok_or("no traced film")?.mean();
+    let (reference, _) = trace_frame(&mut engine, camera, options)?;
     engine.world_mut().insert_resource(RenderMode::default());
     // Time every frame's shadow maps, as in a scene whose lights or casters move.
     engine.world_mut().resource_mut::<ShadowMaps>().reuse = false;

@@ -28,9 +28,7 @@ pub struct TraceBenchResult {
 }
 
 pub fn run_trace_bench(config: &TraceBench) -> Result<TraceBenchResult, String> {
-    let mut engine = crate::engine_for_scene_file(&config.scene).map_err(|e| e.to_string())?;
-    engine.set_threads(config.threads).map_err(|e| e.to_string())?;
-    let camera = *engine.cameras().first().ok_or("the scene has no camera")?;
+    let (mut engine, camera) = crate::engine_and_first_camera(&config.scene, config.threads)?;
     let (width, height) = {
         let c = engine.world().get::<Camera>(camera).expect("camera");
         (c.width, c.height)

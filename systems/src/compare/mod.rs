@@ -59,10 +59,7 @@ pub const RASTER_PASSES: &[&str] = &["shadow", "raster", "post"];
 pub const TRACE_PASSES: &[&str] = &["prepare", "trace"];
 
 pub fn run_compare(config: &CompareConfig) -> Result<CompareResult, String> {
-    let mut engine = crate::engine_for_scene_file(&config.scene).map_err(|e| e.to_string())?;
-    engine.set_threads(config.threads).map_err(|e| e.to_string())?;
-    let camera =
-        *engine.cameras().first().ok_or_else(|| format!("{}: the scene has no camera", config.scene.display()))?;
+    let (mut engine, camera) = crate::engine_and_first_camera(&config.scene, config.threads)?;
     let (exposure, tonemap) = {
         let c = engine.world().get::<Camera>(camera).expect("camera");
         (c.exposure, c.tonemap)

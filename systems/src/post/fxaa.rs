@@ -7,7 +7,7 @@
 //! viewer sees them, while blending mixes linear radiance.
 
 use candela_engine::components::Tonemap;
-use candela_engine::image::{Film, display_rgb, srgb_encode};
+use candela_engine::image::{Film, display_rgb, luminance, srgb_encode};
 use glam::{Vec2, Vec3};
 use rayon::prelude::*;
 
@@ -18,10 +18,9 @@ const EDGE_THRESHOLD_MIN: f32 = 1.0 / 32.0;
 const SUBPIXEL: f32 = 0.75;
 const STEPS: [f32; 12] = [1.0, 1.0, 1.0, 1.0, 1.0, 1.5, 2.0, 2.0, 2.0, 2.0, 4.0, 8.0];
 
-/// Perceptual luma of the displayed pixel.
+/// Perceptual luma of the displayed pixel: its luminance, sRGB-encoded.
 fn luma(c: Vec3, exposure: f32, tonemap: Tonemap) -> f32 {
-    let d = display_rgb(c, exposure, tonemap);
-    srgb_encode(d.dot(Vec3::new(0.299, 0.587, 0.114)))
+    srgb_encode(luminance(display_rgb(c, exposure, tonemap)))
 }
 
 /// The film with FXAA applied; `exposure` and `tonemap` are the camera's display.

@@ -21,10 +21,9 @@ pub use self::summary::pareto_front;
 use crate::RenderMode;
 use crate::compare::{RASTER_PASSES, pass_ms};
 use crate::shadow::{ShadowLights, ShadowMaps};
-use crate::trace::PreparedScene;
 use crate::trace::bvh::BvhBuild;
-use crate::trace::film::TraceFilm;
 use crate::trace::integrators::TraceOptions;
+use crate::trace::{PreparedScene, trace_frame};
 
 #[derive(Clone, Debug)]
 pub struct SweepConfig {
@@ -89,10 +88,7 @@ fn renderer_of(knobs: &[Knob]) -> Result<Renderer, String> {
 }
 
 fn load(config: &SweepConfig) -> Result<(Engine, bevy_ecs::entity::Entity), String> {
-    let mut engine = crate::engine_for_scene_file(&config.scene).map_err(|e| e.to_string())?;
-    engine.set_threads(config.threads).map_err(|e| e.to_string())?;
-    let camera =
-        *engine.cameras().first().ok_or_else(|| format!("{}: the scene has no camera", config.scene.display()))?;
+    let (mut engine, camera) = crate::engine_and_first_camera(&config.scene, config.threads)?;
     let mut c = engine.world_mut().get_mut::<Camera>(camera).expect("camera");
     if let Some(w) = config.width {
         c.width = w;
@@ -101,13 +97,6 @@ fn load(config: &SweepConfig) -> Result<(Engine, bevy_ecs::entity::Entity), Stri
         c.height = h;
     }
     Ok((engine, camera))
-}
-
-fn traced(engine: &mut Engine, camera: bevy_ecs::entity::Entity, options: TraceOptions) -> Result<(Film, f64), String> {
-    engine.world_mut().insert_resource(RenderMode { raster: false, trace: Some(options) });
-    let report = engine.run_frame();
-    let film = engine.world().get::<TraceFilm>(camera).ok_or("the trace pass traced nothing")?.mean();
-    Ok((film, report.pass("trace").and_then(|p| p.ms).unwrap_or(0.0)))
 }
 
 /// The reference: the given file, or a cached traced render (re-traced when the scene, size or
@@ -141,7 +130,7 @@ fn reference(config: &SweepConfig, renderer: Renderer) -> Result<(Film, String),
         return Ok((film, note));
     }
     let options = TraceOptions { spp: config.reference_spp, integrator, seed: 0x5eed, ..TraceOptions::default() };
-    let (film, _) = traced(&mut engine, camera, options)?;
+    let (film, _) = trace_frame(&mut engine, camera, options)?;
     write_exr(&film, &exr).map_err(|e| e.to_string())?;
     std::fs::write(&record, &key).map_err(|e| format!("{}: {e}", record.display()))?;
     Ok((film, note))
@@ -182,11 +171,12 @@ fn render_setting(
         engine.world_mut().resource_mut::<PreparedScene>().bvh = bvh;
         // Warm-up: builds the BVHs. Each timed run has its own seed, so its film starts afresh
         // and the last one holds exactly `spp` samples.
-        traced(&mut engine, camera, TraceOptions { spp: 1, ..options })?;
+        trace_frame(&mut engine, camera, TraceOptions { spp: 1, ..options })?;
         let mut times = Vec::new();
         let mut film = None;
         for run in 0..runs {
-            let (f, ms) = traced(&mut engine, camera, TraceOptions { seed: options.seed + 1 + run as u64, ..options })?;
+            let (f, ms) =
+                trace_frame(&mut engine, camera, TraceOptions { seed: options.seed + 1 + run as u64, ..options })?;
             times.push(ms);
             film = Some(f);
         }

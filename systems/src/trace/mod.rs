@@ -261,3 +261,16 @@ pub fn trace_into(
         control.samples.fetch_add((w * h) as u64, Ordering::Relaxed);
     }
 }
+
+/// Traces one frame of `camera` with `options` and nothing rasterized; its mean film and the
+/// trace pass's milliseconds. New options reset the film, so the frame has exactly `options.spp`.
+pub fn trace_frame(
+    engine: &mut Engine,
+    camera: Entity,
+    options: integrators::TraceOptions,
+) -> Result<(candela_engine::image::Film, f64), String> {
+    engine.world_mut().insert_resource(RenderMode { raster: false, trace: Some(options) });
+    let report = engine.run_frame();
+    let film = engine.world().get::<film::TraceFilm>(camera).ok_or("the trace pass traced nothing")?.mean();
+    Ok((film, report.pass("trace").and_then(|p| p.ms).unwrap_or(0.0)))
+}
