@@ -22,7 +22,7 @@ use candela_engine::mesh::Mesh;
 use candela_engine::scene::SceneSettings;
 use candela_engine::{Engine, Plugin};
 
-use self::cpu::shade::{AreaEmitter, Eye, Lighting};
+use self::cpu::shade::{AreaEmitter, Eye, Lighting, PunctualSource};
 use self::cpu::{Draw, MotionView, RasterStats, View, rasterize};
 use crate::post::PreviousTransform;
 use crate::post::taa::{self, MotionVectors, TaaHistory};
@@ -87,15 +87,15 @@ impl LightSources<'_, '_> {
         let mut punctual = Vec::new();
         let mut entities = LightEntities::default();
         for (e, l, g) in &self.points {
-            punctual.push(PunctualLight::from_point(l, g));
+            punctual.push(PunctualSource { light: PunctualLight::from_point(l, g), shadow: None });
             entities.punctual.push(e);
         }
         for (e, l, g) in &self.spots {
-            punctual.push(PunctualLight::from_spot(l, g));
+            punctual.push(PunctualSource { light: PunctualLight::from_spot(l, g), shadow: None });
             entities.punctual.push(e);
         }
         for (e, l, g) in &self.dirs {
-            punctual.push(PunctualLight::from_directional(l, g));
+            punctual.push(PunctualSource { light: PunctualLight::from_directional(l, g), shadow: None });
             entities.punctual.push(e);
         }
         let mut area = Vec::new();
@@ -120,8 +120,7 @@ impl LightSources<'_, '_> {
         // A constant environment lights an unoccluded surface like ambient light of the same
         // radiance: exact for the diffuse part of convex objects (the white furnace).
         let environment: glam::Vec3 = self.environments.iter().map(|e| e.radiance).sum();
-        let punctual_shadows = vec![None; punctual.len()];
-        (Lighting { punctual, punctual_shadows, area, ambient: self.settings.ambient + environment }, entities)
+        (Lighting { punctual, area, ambient: self.settings.ambient + environment }, entities)
     }
 
     /// Gives `lighting` the shadow maps `camera` sees this frame (cascades are per camera), or
@@ -129,8 +128,8 @@ impl LightSources<'_, '_> {
     pub fn with_shadows(&self, lighting: &mut Lighting, entities: &LightEntities, camera: Entity) {
         let ran = self.plan.runs("shadow");
         let shadow = |light: Entity| if ran { self.shadows.get(light, camera) } else { None };
-        for (slot, &e) in lighting.punctual_shadows.iter_mut().zip(&entities.punctual) {
-            *slot = shadow(e);
+        for (source, &e) in lighting.punctual.iter_mut().zip(&entities.punctual) {
+            source.shadow = shadow(e);
         }
         for (emitter, &e) in lighting.area.iter_mut().zip(&entities.area) {
             emitter.shadow = shadow(e);
@@ -194,7 +193,7 @@ fn draw_raster_frames(
     let punctual_lights = lighting.punctual.len() as u64;
     for (entity, camera, global, visible, mut film, history) in &mut cameras {
         lights.with_shadows(&mut lighting, &light_entities, entity);
-        shadowed_lights = lighting.punctual_shadows.iter().flatten().count() as u64
+        shadowed_lights = lighting.punctual.iter().filter(|p| p.shadow.is_some()).count() as u64
             + lighting.area.iter().filter(|a| a.shadow.is_some()).count() as u64;
         let draws: Vec<Draw> = visible
             .entities

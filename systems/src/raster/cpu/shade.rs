@@ -28,6 +28,13 @@ pub struct SurfacePoint {
     pub geometric_normal: Vec3,
 }
 
+/// A point, spot or directional light with its shadow maps if it casts shadows.
+#[derive(Debug)]
+pub struct PunctualSource {
+    pub light: PunctualLight,
+    pub shadow: Option<Arc<LightShadow>>,
+}
+
 /// One emissive mesh as an area light.
 #[derive(Debug, Default)]
 pub struct AreaEmitter {
@@ -38,9 +45,7 @@ pub struct AreaEmitter {
 /// The lights of one view in world space.
 #[derive(Debug, Default)]
 pub struct Lighting {
-    pub punctual: Vec<PunctualLight>,
-    /// Per punctual light (same order), its shadow maps if it casts shadows.
-    pub punctual_shadows: Vec<Option<Arc<LightShadow>>>,
+    pub punctual: Vec<PunctualSource>,
     pub area: Vec<AreaEmitter>,
     pub ambient: Vec3,
 }
@@ -63,7 +68,7 @@ impl Lighting {
         };
         let surface = &material.surface;
         let mut radiance = material.emission + self.ambient * surface.ambient_albedo();
-        for (light, shadow) in self.punctual.iter().zip(&self.punctual_shadows) {
+        for PunctualSource { light, shadow } in &self.punctual {
             if let Some(incident) = light.incident(p) {
                 let cos = n.dot(incident.wi);
                 if cos > 0.0 {
