@@ -19,6 +19,7 @@ use candela_systems::bench::{
     run_shadow_bench, run_trace_bench,
 };
 use candela_systems::compare::{CompareConfig, run_compare};
+use candela_systems::names::{ANTI_ALIASING, INTEGRATORS, SAMPLERS, named, names};
 use candela_systems::output::{FilmSource, OutputErrors, OutputTarget, OutputTargets, has_frame_placeholder};
 use candela_systems::shadow::overrides::named_filter;
 use candela_systems::sweep::{SweepConfig, output_files, pareto_front, parse_knob, run_sweep};
@@ -109,13 +110,6 @@ struct SweepArgs {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-enum AaArg {
-    None,
-    Fxaa,
-    Taa,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 enum CompareIntegrator {
     Direct,
     Path,
@@ -143,8 +137,8 @@ struct RenderArgs {
     msaa: Option<String>,
     /// Post-process anti-aliasing, overriding the camera's: none, fxaa, or taa (blend 0.1; use
     /// --frames so the history converges).
-    #[arg(long, value_enum)]
-    aa: Option<AaArg>,
+    #[arg(long, value_parser = from_table(&ANTI_ALIASING))]
+    aa: Option<AntiAliasing>,
     /// Worker threads (default: one per core).
     #[arg(long, default_value_t = 0)]
     threads: usize,
@@ -163,27 +157,23 @@ struct RenderArgs {
     /// Longest traced path in segments: −1 unbounded, 1 emitters only, 2 direct lighting, …
     #[arg(long, default_value_t = -1, allow_negative_numbers = true)]
     max_depth: i32,
-    #[arg(long, value_enum, default_value_t = IntegratorArg::Path)]
-    integrator: IntegratorArg,
-    #[arg(long, value_enum, default_value_t = SamplerArg::Independent)]
-    sampler: SamplerArg,
+    #[arg(long, value_parser = from_table(&INTEGRATORS), default_value = "path")]
+    integrator: Integrator,
+    #[arg(long, value_parser = from_table(&SAMPLERS), default_value = "independent")]
+    sampler: SamplerKind,
     /// Also write the variance of the traced mean as <out>.variance.exr.
     #[arg(long)]
     variance: bool,
 }
 
-#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-enum IntegratorArg {
-    Path,
-    Whitted,
-    Direct,
-}
-
-#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-enum SamplerArg {
-    Independent,
-    Stratified,
-    Sobol,
+/// A parser for one of the `names` tables: its names are the possible values in --help and in
+/// the error for anything else.
+fn from_table<T: Copy + Send + Sync + 'static>(
+    table: &'static [(&'static str, T)],
+) -> impl clap::builder::TypedValueParser<Value = T> {
+    use clap::builder::TypedValueParser;
+    clap::builder::PossibleValuesParser::new(names(table))
+        .map(move |s: String| named(table, &s).expect("a listed name"))
 }
 
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -332,11 +322,7 @@ fn render(args: RenderArgs) -> Result<(), String> {
             cam.height = h;
         }
         if let Some(aa) = args.aa {
-            cam.aa = match aa {
-                AaArg::None => AntiAliasing::None,
-                AaArg::Fxaa => AntiAliasing::Fxaa,
-                AaArg::Taa => AntiAliasing::Taa { blend: AntiAliasing::DEFAULT_TAA_BLEND },
-            };
+            cam.aa = aa;
         }
         if let Some(m) = &args.msaa {
             cam.msaa = m.parse().expect("clap checked");
@@ -358,16 +344,8 @@ fn render(args: RenderArgs) -> Result<(), String> {
     let trace = (args.mode != Mode::Raster).then(|| TraceOptions {
         spp: args.spp,
         max_depth: args.max_depth,
-        integrator: match args.integrator {
-            IntegratorArg::Path => Integrator::Path,
-            IntegratorArg::Whitted => Integrator::Whitted,
-            IntegratorArg::Direct => Integrator::Direct,
-        },
-        sampler: match args.sampler {
-            SamplerArg::Independent => SamplerKind::Independent,
-            SamplerArg::Stratified => SamplerKind::Stratified,
-            SamplerArg::Sobol => SamplerKind::Sobol,
-        },
+        integrator: args.integrator,
+        sampler: args.sampler,
         seed: args.seed,
         ..TraceOptions::default()
     });

@@ -17,6 +17,7 @@
 use candela_engine::components::{AntiAliasing, Integrator, ShadowFilter};
 use candela_engine::sampling::SamplerKind;
 
+use crate::names::{ANTI_ALIASING, BVH_BUILDS, INTEGRATORS, SAMPLERS, named};
 use crate::shadow::overrides::named_filter;
 use crate::trace::bvh::BvhBuild;
 
@@ -87,38 +88,18 @@ pub fn parse_knob(spec: &str) -> Result<Knob, String> {
     for v in list.split(',').map(str::trim).filter(|v| !v.is_empty()) {
         let value = match name {
             "spp" => KnobValue::Spp(u32::try_from(int(v)?).ok().filter(|&n| n >= 1).ok_or_else(|| bad(v))?),
-            "integrator" => KnobValue::Integrator(match v {
-                "path" => Integrator::Path,
-                "whitted" => Integrator::Whitted,
-                "direct" => Integrator::Direct,
-                _ => return Err(bad(v)),
-            }),
-            "sampler" => KnobValue::Sampler(match v {
-                "independent" => SamplerKind::Independent,
-                "stratified" => SamplerKind::Stratified,
-                "sobol" => SamplerKind::Sobol,
-                _ => return Err(bad(v)),
-            }),
+            "integrator" => KnobValue::Integrator(named(&INTEGRATORS, v).ok_or_else(|| bad(v))?),
+            "sampler" => KnobValue::Sampler(named(&SAMPLERS, v).ok_or_else(|| bad(v))?),
             "max_depth" => match int(v)? {
                 d @ (-1 | 1..=1000) => KnobValue::MaxDepth(d as i32),
                 _ => return Err(bad(v)),
             },
-            "bvh" => KnobValue::Bvh(match v {
-                "sah" => BvhBuild::Sah,
-                "median" => BvhBuild::Median,
-                "none" => BvhBuild::BruteForce,
-                _ => return Err(bad(v)),
-            }),
+            "bvh" => KnobValue::Bvh(named(&BVH_BUILDS, v).ok_or_else(|| bad(v))?),
             "msaa" => match int(v)? {
                 m @ (1 | 2 | 4 | 8 | 16) => KnobValue::Msaa(m as u32),
                 _ => return Err(bad(v)),
             },
-            "aa" => KnobValue::Aa(match v {
-                "none" => AntiAliasing::None,
-                "fxaa" => AntiAliasing::Fxaa,
-                "taa" => AntiAliasing::Taa { blend: AntiAliasing::DEFAULT_TAA_BLEND },
-                _ => return Err(bad(v)),
-            }),
+            "aa" => KnobValue::Aa(named(&ANTI_ALIASING, v).ok_or_else(|| bad(v))?),
             "taa_frames" => {
                 KnobValue::TaaFrames(u32::try_from(int(v)?).ok().filter(|&n| n >= 1).ok_or_else(|| bad(v))?)
             }
