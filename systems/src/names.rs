@@ -1,7 +1,7 @@
 //! The lowercase names the command line and the sweep's knobs give to the engine's choices: one
 //! table each, so `--integrator whitted` and `--knob integrator=whitted` cannot disagree.
 
-use candela_engine::components::{AntiAliasing, Integrator};
+use candela_engine::components::{AntiAliasing, Integrator, ShadowFilter};
 use candela_engine::sampling::SamplerKind;
 
 use crate::trace::bvh::BvhBuild;
@@ -22,6 +22,13 @@ pub const ANTI_ALIASING: [(&str, AntiAliasing); 3] = [
 /// `none` is brute force: every ray tests every primitive (for timing).
 pub const BVH_BUILDS: [(&str, BvhBuild); 3] =
     [("sah", BvhBuild::Sah), ("median", BvhBuild::Median), ("none", BvhBuild::BruteForce)];
+
+/// `pcss` takes the light's size from the scene, or `shadow::overrides`' fallbacks.
+pub const SHADOW_FILTERS: [(&str, ShadowFilter); 3] = [
+    ("hard", ShadowFilter::Hard),
+    ("pcf", ShadowFilter::Pcf { taps: 16, radius: 1.5 }),
+    ("pcss", ShadowFilter::Pcss { light_size: None, taps: 16 }),
+];
 
 /// The value `name` stands for in `table`.
 pub fn named<T: Copy>(table: &[(&str, T)], name: &str) -> Option<T> {

@@ -28,6 +28,12 @@ pub struct ShadowSettings {
     pub cascades: CascadeSettings,
 }
 
+impl ShadowSettings {
+    /// The texels per side a map may have: below 256 shadows are mush, above 8192 a cube map
+    /// holds 1.6 GB.
+    pub const RESOLUTIONS: std::ops::RangeInclusive<u32> = 256..=8192;
+}
+
 impl Default for ShadowSettings {
     fn default() -> Self {
         ShadowSettings {

@@ -416,8 +416,10 @@ fn shadow_settings(
         s.filter = ShadowFilter::Pcss { light_size: None, taps: 16 };
     }
     if let Some(r) = d.resolution {
-        if !(256..=8192).contains(&r) {
-            return Err(at.err("light.shadow.resolution", format!("must be in 256…8192, got {r}")));
+        let range = ShadowSettings::RESOLUTIONS;
+        if !range.contains(&r) {
+            let (lo, hi) = (range.start(), range.end());
+            return Err(at.err("light.shadow.resolution", format!("must be in {lo}…{hi}, got {r}")));
         }
         s.resolution = r;
     }

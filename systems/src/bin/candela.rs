@@ -8,7 +8,9 @@ use candela_engine::Engine;
 use candela_engine::assets::Assets;
 use candela_engine::components::AntiAliasing;
 use candela_engine::components::Integrator;
-use candela_engine::components::{Camera, DirectionalLight, Mesh3d, Name, PointLight, Spin, SpotLight};
+use candela_engine::components::{
+    Camera, DirectionalLight, Mesh3d, Name, PointLight, ShadowFilter, ShadowSettings, Spin, SpotLight,
+};
 use candela_engine::frame::{FrameReport, Seed};
 use candela_engine::mesh::Mesh;
 use candela_engine::sampling::SamplerKind;
@@ -19,9 +21,8 @@ use candela_systems::bench::{
     run_shadow_bench, run_trace_bench,
 };
 use candela_systems::compare::{CompareConfig, run_compare};
-use candela_systems::names::{ANTI_ALIASING, INTEGRATORS, SAMPLERS, named, names};
+use candela_systems::names::{ANTI_ALIASING, INTEGRATORS, SAMPLERS, SHADOW_FILTERS, named, names};
 use candela_systems::output::{FilmSource, OutputErrors, OutputTarget, OutputTargets, has_frame_placeholder};
-use candela_systems::shadow::overrides::named_filter;
 use candela_systems::sweep::{SweepConfig, output_files, pareto_front, parse_knob, run_sweep};
 use candela_systems::trace::TraceControl;
 use candela_systems::trace::film::TraceFilm;
@@ -222,11 +223,12 @@ enum BenchCommand {
         spp: u32,
         /// Shadow-map resolutions, comma-separated (256…8192).
         #[arg(long, value_delimiter = ',', default_value = "256,512,1024,2048,4096",
-              value_parser = clap::value_parser!(u32).range(256..=8192))]
+              value_parser = clap::value_parser!(u32).range(
+                  *ShadowSettings::RESOLUTIONS.start() as i64..=*ShadowSettings::RESOLUTIONS.end() as i64))]
         res: Vec<u32>,
         /// Filters, comma-separated: hard, pcf (16 taps, radius 1.5 texels), pcss (16 taps).
-        #[arg(long, value_delimiter = ',', default_value = "hard,pcf,pcss", value_parser = ["hard", "pcf", "pcss"])]
-        filters: Vec<String>,
+        #[arg(long, value_delimiter = ',', default_value = "hard,pcf,pcss", value_parser = from_table(&SHADOW_FILTERS))]
+        filters: Vec<ShadowFilter>,
         /// Timed frames per setting (median reported), after one warm-up frame.
         #[arg(long, default_value_t = 3)]
         runs: usize,
@@ -270,7 +272,6 @@ fn main() -> ExitCode {
             })
         }
         Command::Bench(BenchCommand::Shadows { scene, spp, res, filters, runs, threads, json }) => {
-            let filters = filters.iter().map(|f| named_filter(f).expect("clap checked the names")).collect();
             run_shadow_bench(&ShadowBench { scene, spp, resolutions: res, filters, runs, threads })
                 .map(|r| print_shadow_bench(&r, json))
         }

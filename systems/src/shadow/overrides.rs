@@ -8,17 +8,6 @@ use bevy_ecs::component::Mutable;
 use bevy_ecs::prelude::*;
 use candela_engine::components::{AreaLight, DirectionalLight, PointLight, ShadowFilter, ShadowSettings, SpotLight};
 
-/// The filters benchmarks and sweeps name: `hard`, `pcf` (16 taps, 1.5 texels) and `pcss` (16
-/// taps, the light's size from the scene or the fallbacks below).
-pub fn named_filter(name: &str) -> Option<ShadowFilter> {
-    match name {
-        "hard" => Some(ShadowFilter::Hard),
-        "pcf" => Some(ShadowFilter::Pcf { taps: 16, radius: 1.5 }),
-        "pcss" => Some(ShadowFilter::Pcss { light_size: None, taps: 16 }),
-        _ => None,
-    }
-}
-
 /// Metres: a small bulb.
 pub const PCSS_FALLBACK_SIZE: f32 = 0.05;
 /// Degrees: the sun.

@@ -14,11 +14,10 @@
 //! | `shadow_filter` | raster | `hard`, `pcf` (16 taps, 1.5 texels), `pcss` (16 taps) |
 //! | `backend` | either | `cpu` (the only backend so far) |
 
-use candela_engine::components::{AntiAliasing, Integrator, ShadowFilter};
+use candela_engine::components::{AntiAliasing, Integrator, ShadowFilter, ShadowSettings};
 use candela_engine::sampling::SamplerKind;
 
-use crate::names::{ANTI_ALIASING, BVH_BUILDS, INTEGRATORS, SAMPLERS, named};
-use crate::shadow::overrides::named_filter;
+use crate::names::{ANTI_ALIASING, BVH_BUILDS, INTEGRATORS, SAMPLERS, SHADOW_FILTERS, named};
 use crate::trace::bvh::BvhBuild;
 
 /// Which renderer a knob belongs to.
@@ -103,11 +102,13 @@ pub fn parse_knob(spec: &str) -> Result<Knob, String> {
             "taa_frames" => {
                 KnobValue::TaaFrames(u32::try_from(int(v)?).ok().filter(|&n| n >= 1).ok_or_else(|| bad(v))?)
             }
-            "shadow_res" => match int(v)? {
-                r @ 256..=8192 => KnobValue::ShadowRes(r as u32),
-                _ => return Err(bad(v)),
-            },
-            "shadow_filter" => KnobValue::ShadowFilter(named_filter(v).ok_or_else(|| bad(v))?),
+            "shadow_res" => KnobValue::ShadowRes(
+                u32::try_from(int(v)?)
+                    .ok()
+                    .filter(|r| ShadowSettings::RESOLUTIONS.contains(r))
+                    .ok_or_else(|| bad(v))?,
+            ),
+            "shadow_filter" => KnobValue::ShadowFilter(named(&SHADOW_FILTERS, v).ok_or_else(|| bad(v))?),
             "backend" if v == "cpu" => KnobValue::Backend,
             _ => return Err(bad(v)),
         };
