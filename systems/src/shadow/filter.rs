@@ -307,13 +307,14 @@ impl Lookup<'_> {
 }
 
 impl MapLayout {
+    /// The maps that were rendered (those that saw a caster).
     pub fn maps(&self) -> impl Iterator<Item = &DepthMap> {
-        let list: Vec<&DepthMap> = match self {
-            MapLayout::Spot { map, .. } => map.iter().collect(),
-            MapLayout::Cube { faces, .. } => faces.iter().flatten().collect(),
-            MapLayout::Cascades { maps, .. } => maps.iter().flatten().collect(),
+        let maps: &[Option<DepthMap>] = match self {
+            MapLayout::Spot { map, .. } => std::slice::from_ref(map),
+            MapLayout::Cube { faces, .. } => &faces[..],
+            MapLayout::Cascades { maps, .. } => maps,
         };
-        list.into_iter()
+        maps.iter().flatten()
     }
 }
 
