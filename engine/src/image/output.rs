@@ -60,9 +60,7 @@ pub fn write_exr(film: &Film, path: &Path) -> Result<(), ImageWriteError> {
 
 /// Exposure → tonemap → sRGB, 8 bits per channel.
 pub fn write_png(film: &Film, path: &Path, exposure: f32, tonemap: Tonemap) -> Result<(), ImageWriteError> {
-    let data = super::display_srgb8(film, exposure, tonemap);
-    let image = ::image::RgbImage::from_raw(film.width(), film.height(), data).expect("buffer matches size");
-    save(::image::DynamicImage::ImageRgb8(image), path)
+    write_rgb8_png(&super::display_srgb8(film, exposure, tonemap), film.width(), film.height(), path)
 }
 
 fn save(image: ::image::DynamicImage, path: &Path) -> Result<(), ImageWriteError> {
