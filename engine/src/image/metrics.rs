@@ -13,7 +13,12 @@ use crate::components::Tonemap;
 
 /// What a viewer sees: exposure, tonemap and sRGB encoding at 8 bits (as PNG output).
 pub fn display_srgb8(film: &Film, exposure: f32, tonemap: Tonemap) -> Vec<u8> {
-    displayed(film, exposure, tonemap).into_iter().flat_map(|c| c.to_array()).map(|c| (c * 255.0 + 0.5) as u8).collect()
+    quantized(&displayed(film, exposure, tonemap))
+}
+
+/// Displayed values at 8 bits per channel.
+fn quantized(displayed: &[Vec3]) -> Vec<u8> {
+    displayed.iter().flat_map(|c| c.to_array()).map(|c| (c * 255.0 + 0.5) as u8).collect()
 }
 
 /// A FLIP error image, one value in [0, 1] per pixel, and its mean.
@@ -31,9 +36,14 @@ pub struct FlipError {
 /// Panics if the sizes differ (a caller's bug, not bad input).
 pub fn flip(reference: &Film, test: &Film, exposure: f32, tonemap: Tonemap) -> FlipError {
     assert_eq!((reference.width(), reference.height()), (test.width(), test.height()), "FLIP needs equal sizes");
-    let (w, h) = (reference.width(), reference.height());
-    let a = nv_flip::FlipImageRgb8::with_data(w, h, &display_srgb8(reference, exposure, tonemap));
-    let b = nv_flip::FlipImageRgb8::with_data(w, h, &display_srgb8(test, exposure, tonemap));
+    let (a, b) = (displayed(reference, exposure, tonemap), displayed(test, exposure, tonemap));
+    flip_of_displayed(&a, &b, reference.width(), reference.height())
+}
+
+/// FLIP of two images already displayed (`displayed`), quantised to 8 bits as a viewer sees them.
+fn flip_of_displayed(reference: &[Vec3], test: &[Vec3], w: u32, h: u32) -> FlipError {
+    let a = nv_flip::FlipImageRgb8::with_data(w, h, &quantized(reference));
+    let b = nv_flip::FlipImageRgb8::with_data(w, h, &quantized(test));
     let map = nv_flip::flip(a, b, nv_flip::DEFAULT_PIXELS_PER_DEGREE);
     let mean = nv_flip::FlipPool::from_image(&map).mean();
     FlipError { width: w, height: h, per_pixel: map.to_vec(), mean }
@@ -149,8 +159,9 @@ pub fn compare_displayed(reference: &Film, test: &Film, exposure: f32, tonemap: 
 
 /// The metrics and the FLIP error image they came from.
 pub fn compare_with_flip(reference: &Film, test: &Film, exposure: f32, tonemap: Tonemap) -> (Metrics, FlipError) {
-    let f = flip(reference, test, exposure, tonemap);
+    assert_eq!((reference.width(), reference.height()), (test.width(), test.height()), "metrics need equal sizes");
     let (a, b) = (displayed(reference, exposure, tonemap), displayed(test, exposure, tonemap));
+    let f = flip_of_displayed(&a, &b, reference.width(), reference.height());
     let mut sorted = f.per_pixel.clone();
     sorted.sort_by(f32::total_cmp);
     let p95 = sorted.get(((sorted.len() as f32 * 0.95) as usize).min(sorted.len().saturating_sub(1))).copied();
