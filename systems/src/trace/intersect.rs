@@ -204,8 +204,8 @@ impl PacketRay {
         let e2 = x0 * y1 - y0 * x1;
         let zero = Vec4::ZERO;
         let undecided = (e0.cmpeq(zero) | e1.cmpeq(zero) | e2.cmpeq(zero)).bitmask();
-        let mixed =
-            (e0.cmplt(zero) | e1.cmplt(zero) | e2.cmplt(zero)) & (e0.cmpgt(zero) | e1.cmpgt(zero) | e2.cmpgt(zero));
+        // Some edge function below zero and some above (a NaN one makes det NaN, rejected below).
+        let mixed = e0.min(e1).min(e2).cmplt(zero) & e0.max(e1).max(e2).cmpgt(zero);
         let det = e0 + e1 + e2;
         let t_scaled = e0 * z0 + e1 * z1 + e2 * z2;
         let limit = Vec4::splat(t_max) * det;
