@@ -184,10 +184,11 @@ pub struct PacketHits {
 }
 
 impl PacketRay {
-    /// `intersect_triangle` for all four lanes of `packet` at once, with its exact operations in
-    /// its order, so every decided lane gets the same answer and the same bits.
+    /// `intersect_triangle` for the `lanes` (a bit mask) of `packet` at once, with its exact
+    /// operations in its order, so every decided lane gets the same answer and the same bits.
+    /// Other lanes (a leaf's padding) are neither hits nor undecided.
     #[inline]
-    pub fn intersect(&self, packet: &TrianglePacket, t_max: f32) -> PacketHits {
+    pub fn intersect(&self, packet: &TrianglePacket, t_max: f32, lanes: u32) -> PacketHits {
         let [kx, ky, kz] = self.k;
         let [ox, oy, oz] = self.origin;
         let [sx, sy, sz] = self.shear;
@@ -203,17 +204,22 @@ impl PacketRay {
         let e1 = x2 * y0 - y2 * x0;
         let e2 = x0 * y1 - y0 * x1;
         let zero = Vec4::ZERO;
-        let undecided = (e0.cmpeq(zero) | e1.cmpeq(zero) | e2.cmpeq(zero)).bitmask();
+        let undecided = (e0.cmpeq(zero) | e1.cmpeq(zero) | e2.cmpeq(zero)).bitmask() & lanes;
         // Some edge function below zero and some above (a NaN one makes det NaN, rejected below).
         let mixed = e0.min(e1).min(e2).cmplt(zero) & e0.max(e1).max(e2).cmpgt(zero);
+        // Most packets end here, the ray passing beside all their triangles: the rest of the
+        // test costs as much again.
+        if (!mixed).bitmask() & lanes | undecided == 0 {
+            return PacketHits::NONE;
+        }
         let det = e0 + e1 + e2;
         let t_scaled = e0 * z0 + e1 * z1 + e2 * z2;
         let limit = Vec4::splat(t_max) * det;
         let negative = det.cmplt(zero) & (t_scaled.cmpge(zero) | t_scaled.cmplt(limit));
         let positive = det.cmpgt(zero) & (t_scaled.cmple(zero) | t_scaled.cmpgt(limit));
         let rejected = mixed | negative | positive | det.cmpeq(zero) | !det.is_finite_mask();
-        // Most packets end here: the bound on t below costs as much again.
-        if (!rejected).bitmask() | undecided == 0 {
+        // The bound on t below costs as much again.
+        if (!rejected).bitmask() & lanes | undecided == 0 {
             return PacketHits::NONE;
         }
         let inv = Vec4::ONE / det;
@@ -224,7 +230,7 @@ impl PacketRay {
         let max_e = e0.abs().max(e1.abs()).max(e2.abs());
         let too_close = t.cmple(t_error_bound(max_x, max_y, max_z, max_e, inv.abs()));
         PacketHits {
-            hits: (!(rejected | too_close)).bitmask() & !undecided,
+            hits: (!(rejected | too_close)).bitmask() & lanes & !undecided,
             undecided,
             det: det.to_array(),
             t_scaled: t_scaled.to_array(),
@@ -370,7 +376,11 @@ mod tests {
             let ray = Ray { origin, dir: target - origin };
             let shear = RayShear::new(ray.dir);
             let t_max = if n % 2 == 0 { f32::INFINITY } else { 1.0 };
-            let tested = shear.packet_ray(&ray).intersect(&packet, t_max);
+            let tested = shear.packet_ray(&ray).intersect(&packet, t_max, 0b1111);
+            // A lane mask (a leaf's last packet) leaves the other lanes out and no others.
+            let lanes = 1 + n % 15;
+            let masked = shear.packet_ray(&ray).intersect(&packet, t_max, lanes);
+            assert_eq!((masked.hits, masked.undecided), (tested.hits & lanes, tested.undecided & lanes), "ray {n}");
             for (lane, tri) in tris.iter().enumerate() {
                 assert_eq!(packet.triangle(lane), *tri);
                 let scalar = intersect_triangle(&ray, &shear, *tri, t_max);
