@@ -338,8 +338,9 @@ impl TraceScene {
         let test_leaf = |first: usize, leaf: &[u32], t_max: f32| {
             let mut t_max = t_max;
             // The leaf's packets (leaves start on a packet); padding lanes of the last one are
-            // left out of its test (they would defeat its early exit). Lanes are taken in index order with t_max lowered after each hit, as a
-            // scalar loop over the triangles would, so results are the same bits.
+            // left out of its test (they would defeat its early exit). Lanes are taken in index
+            // order with t_max lowered after each hit, as a scalar loop over the triangles
+            // would, so results are the same bits.
             let leaf_packets = &packets[first / 4..(first + leaf.len()).div_ceil(4)];
             for (k, packet) in leaf_packets.iter().enumerate() {
                 let in_leaf = (1u32 << (leaf.len() - 4 * k).min(4)) - 1;
