@@ -5,8 +5,9 @@
 use candela_engine::math::Aabb;
 #[cfg(test)]
 use glam::Vec3A;
-use glam::{Vec3, Vec4};
+use glam::Vec3;
 use rayon::prelude::*;
+use wide::f32x8;
 
 #[cfg(test)]
 use super::intersect::intersect_aabb;
@@ -34,20 +35,22 @@ pub struct Bvh {
     pub order: Vec<u32>,
 }
 
-/// Children per wide node, and the groups of four lanes their boxes are tested in. Measured on
-/// the dragon (1 thread), 8 beats 4: incoherent rays ~1.60 vs ~1.59 M/s, shadow rays ~2.74 vs
-/// ~2.57 M/s (fewer levels, so fewer dependent cache misses per ray).
+/// Children per wide node: the lanes of `f32x8`. Measured on the dragon (1 thread), 8 beats 4:
+/// incoherent rays ~1.60 vs ~1.59 M/s, shadow rays ~2.74 vs ~2.57 M/s (fewer levels, so fewer
+/// dependent cache misses per ray).
 pub const WIDTH: usize = 8;
-const GROUPS: usize = WIDTH / 4;
 
-/// Up to `WIDTH` children's boxes in structure-of-arrays form, so SIMD slab tests check four at
-/// a time (the BVH4/BVH8 of Embree and pbrt's successors). Occupied slots come first (`occupied`
-/// has their bits): `LEAF | first` with `counts[i]` primitives, or an interior node index.
+/// Up to `WIDTH` children's boxes in structure-of-arrays form, so one SIMD slab test checks all
+/// eight (the BVH8 of Embree and pbrt's successors). Occupied slots come first (`occupied` has
+/// their bits): `LEAF | first` with `counts[i]` primitives, or an interior node index.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C, align(64))]
 pub struct WideNode {
-    /// Planes `[min x, min y, min z, max x, max y, max z]`, each for all children.
-    pub planes: [[Vec4; GROUPS]; 6],
+    /// Planes `[min x, min y, min z, max x, max y, max z]`, each for all children. `f32x8` is one
+    /// AVX register where the build enables AVX (`-C target-cpu=native`: ~5% more rays/s), two
+    /// SSE ones otherwise; measured against two glam `Vec4` groups, the same SSE code is ~3%
+    /// faster on incoherent and shadow rays (dragon, 1 thread).
+    pub planes: [f32x8; 6],
     pub children: [u32; WIDTH],
     pub counts: [u8; WIDTH],
     pub occupied: u8,
@@ -156,10 +159,10 @@ impl Bvh {
             return t_max;
         }
         let inv = safe_recip(dir);
-        let (ox, oy, oz) = (Vec4::splat(origin.x), Vec4::splat(origin.y), Vec4::splat(origin.z));
-        let (ix, iy, iz) = (Vec4::splat(inv.x), Vec4::splat(inv.y), Vec4::splat(inv.z));
+        let (ox, oy, oz) = (f32x8::splat(origin.x), f32x8::splat(origin.y), f32x8::splat(origin.z));
+        let (ix, iy, iz) = (f32x8::splat(inv.x), f32x8::splat(inv.y), f32x8::splat(inv.z));
         // Far bound widened by 2γ(3) (pbrt-v4 §6.1.2) so rounding never culls a true hit.
-        let widen = Vec4::splat(1.0 + 2.0 * gamma(3));
+        let widen = f32x8::splat(1.0 + 2.0 * gamma(3));
         // Indices of the entry and exit planes per axis in `WideNode::planes`. `safe_recip` keeps
         // the sign of zero components, so a ray along a slab still picks a side.
         let near_plane = [0, 1, 2].map(|axis| if inv[axis] >= 0.0 { axis } else { axis + 3 });
@@ -168,25 +171,20 @@ impl Bvh {
         stack.push(0);
         while let Some(index) = stack.pop() {
             let node = &self.wide[index as usize];
-            let limit = Vec4::splat(t_max);
-            let mut near = [0f32; WIDTH];
-            let mut hit = 0u32;
-            for g in 0..GROUPS {
-                // The near plane per axis is the min plane where the direction is positive, so
-                // no min/max of the two slab distances is needed (same bits: (b − o)·inv is
-                // monotonic in b).
-                let planes = &node.planes;
-                let tx0 = (planes[near_plane[0]][g] - ox) * ix;
-                let tx1 = (planes[far_plane[0]][g] - ox) * ix;
-                let ty0 = (planes[near_plane[1]][g] - oy) * iy;
-                let ty1 = (planes[far_plane[1]][g] - oy) * iy;
-                let tz0 = (planes[near_plane[2]][g] - oz) * iz;
-                let tz1 = (planes[far_plane[2]][g] - oz) * iz;
-                let enter = tx0.max(ty0).max(tz0).max(Vec4::ZERO);
-                let exit = tx1.min(ty1).min(tz1).min(limit) * widen;
-                hit |= enter.cmple(exit).bitmask() << (4 * g);
-                near[4 * g..4 * g + 4].copy_from_slice(&enter.to_array());
-            }
+            // The near plane per axis is the min plane where the direction is positive, so no
+            // min/max of the two slab distances is needed (same bits: (b − o)·inv is monotonic
+            // in b). `fast_max`/`fast_min` are the plain SIMD instructions (maxps/minps).
+            let planes = &node.planes;
+            let tx0 = (planes[near_plane[0]] - ox) * ix;
+            let tx1 = (planes[far_plane[0]] - ox) * ix;
+            let ty0 = (planes[near_plane[1]] - oy) * iy;
+            let ty1 = (planes[far_plane[1]] - oy) * iy;
+            let tz0 = (planes[near_plane[2]] - oz) * iz;
+            let tz1 = (planes[far_plane[2]] - oz) * iz;
+            let enter = tx0.fast_max(ty0).fast_max(tz0).fast_max(f32x8::ZERO);
+            let exit = tx1.fast_min(ty1).fast_min(tz1).fast_min(f32x8::splat(t_max)) * widen;
+            let mut hit = enter.simd_le(exit).to_bitmask();
+            let near = enter.to_array();
             // Unoccupied slots hold inverted boxes, which the slab test does not reject (min/max
             // swap them), so they are masked off here.
             hit &= node.occupied as u32;
@@ -280,12 +278,12 @@ impl NodeStack {
 impl WideNode {
     const UNOCCUPIED: WideNode = WideNode {
         planes: [
-            [Vec4::INFINITY; GROUPS],
-            [Vec4::INFINITY; GROUPS],
-            [Vec4::INFINITY; GROUPS],
-            [Vec4::NEG_INFINITY; GROUPS],
-            [Vec4::NEG_INFINITY; GROUPS],
-            [Vec4::NEG_INFINITY; GROUPS],
+            f32x8::splat(f32::INFINITY),
+            f32x8::splat(f32::INFINITY),
+            f32x8::splat(f32::INFINITY),
+            f32x8::splat(f32::NEG_INFINITY),
+            f32x8::splat(f32::NEG_INFINITY),
+            f32x8::splat(f32::NEG_INFINITY),
         ],
         children: [0; WIDTH],
         counts: [0; WIDTH],
@@ -293,10 +291,9 @@ impl WideNode {
     };
 
     fn set(&mut self, slot: usize, child: &Node, index: u32) {
-        let (group, lane) = (slot / 4, slot % 4);
         for axis in 0..3 {
-            self.planes[axis][group][lane] = child.min[axis];
-            self.planes[axis + 3][group][lane] = child.max[axis];
+            self.planes[axis].as_mut_array()[slot] = child.min[axis];
+            self.planes[axis + 3].as_mut_array()[slot] = child.max[axis];
         }
         self.children[slot] = index;
         self.counts[slot] = child.count as u8;
