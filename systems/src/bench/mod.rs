@@ -2,6 +2,7 @@
 //! on the same machine. Speed is measured here, never asserted in tests.
 
 mod raster;
+mod ray_export;
 mod rays;
 mod shadow;
 mod trace;

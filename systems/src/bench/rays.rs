@@ -20,6 +20,7 @@ use glam::{Mat4, Vec2, Vec3};
 use rayon::prelude::*;
 
 use super::bench_camera;
+use super::ray_export::export_rays;
 use crate::trace::bvh::BvhBuild;
 use crate::trace::extract::{Hit, TraceMesh, TraceScene};
 use crate::trace::intersect::Ray;
@@ -29,6 +30,8 @@ pub struct RaysBench {
     pub mesh: PathBuf,
     pub res: u32,
     pub threads: usize,
+    /// Where to write the mesh and the three ray sets for other tracers (see `ray_export`).
+    pub export: Option<PathBuf>,
 }
 
 #[derive(Clone, Debug, serde::Serialize)]
@@ -91,6 +94,11 @@ fn run(config: &RaysBench, mesh: &candela_engine::mesh::Mesh) -> Result<RaysBenc
         let to_light = light - origin;
         let distance = to_light.length();
         shadow.push((Ray { origin, dir: to_light / distance }, distance * (1.0 - 1e-4)));
+    }
+    if let Some(dir) = &config.export {
+        let closest = |rays: &[Ray]| rays.iter().map(|r| (*r, f32::INFINITY)).collect::<Vec<_>>();
+        let sets = [("primary", &closest(&primary)[..]), ("incoherent", &closest(&incoherent)), ("shadow", &shadow)];
+        export_rays(dir, mesh, &sets)?;
     }
     let (incoherent_hits, incoherent_s): (Vec<bool>, f64) =
         timed(|| incoherent.par_iter().map(|r| scene.intersect(r, f32::INFINITY).is_some()).collect());

@@ -213,6 +213,10 @@ enum BenchCommand {
         threads: usize,
         #[arg(long)]
         json: bool,
+        /// Also write the mesh and the three ray sets as binaries into this folder, to time
+        /// another ray tracer on the same rays (docs/embree/embree_rays.c).
+        #[arg(long)]
+        export: Option<PathBuf>,
     },
     /// Shadow quality against time: each resolution × filter on every shadowed light of a
     /// scene, timed and compared with the traced direct-lighting reference (a Markdown table).
@@ -259,8 +263,8 @@ fn main() -> ExitCode {
         Command::Bench(BenchCommand::Raster { mesh, res, msaa, threads, frames, json }) => {
             bench_raster(RasterBench { mesh, res, msaa: msaa.parse().expect("clap checked"), threads, frames }, json)
         }
-        Command::Bench(BenchCommand::Rays { mesh, res, threads, json }) => {
-            run_rays_bench(&RaysBench { mesh, res, threads }).map(|r| {
+        Command::Bench(BenchCommand::Rays { mesh, res, threads, json, export }) => {
+            run_rays_bench(&RaysBench { mesh, res, threads, export }).map(|r| {
                 if json {
                     println!("{}", serde_json::to_string(&r).expect("serialises"));
                 } else {

@@ -3,9 +3,9 @@
 //! collapsed to flattened `WIDTH`-wide nodes; near-child-first traversal with a fixed stack.
 
 use candela_engine::math::Aabb;
+use glam::Vec3;
 #[cfg(test)]
 use glam::Vec3A;
-use glam::Vec3;
 use rayon::prelude::*;
 use wide::f32x8;
 
