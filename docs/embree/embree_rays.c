@@ -98,14 +98,15 @@ int main(int argc, char **argv) {
         float *rays = load_rays(dir, sets[s], &n);
         long hits = 0;
         start = now();
-#pragma omp parallel for schedule(dynamic, 4096) reduction(+ : hits)
+#pragma omp parallel for schedule(dynamic, 16384) reduction(+ : hits)
         for (size_t i = 0; i < n; i++) {
             struct RTCIntersectContext context;
             rtcInitIntersectContext(&context);
             struct RTCRayHit rh;
+            memset(&rh, 0, sizeof rh);
             rh.ray = ray_at(rays + 7 * i);
             if (s < 2) {
-                rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+                rh.hit.geomID = rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
                 rtcIntersect1(scene, &context, &rh);
                 hits += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
             } else {
