@@ -17,7 +17,7 @@
 use candela_engine::components::{AntiAliasing, Integrator, ShadowFilter, ShadowSettings};
 use candela_engine::sampling::SamplerKind;
 
-use crate::names::{ANTI_ALIASING, BVH_BUILDS, INTEGRATORS, SAMPLERS, SHADOW_FILTERS, named};
+use crate::names::{ANTI_ALIASING, BVH_BUILDS, INTEGRATORS, SAMPLERS, SHADOW_FILTERS, named, names};
 use crate::trace::bvh::BvhBuild;
 
 /// Which renderer a knob belongs to.
@@ -51,19 +51,22 @@ pub struct Knob {
     pub values: Vec<(String, KnobValue)>,
 }
 
-/// (name, renderer, what its values are) for every knob.
-pub const KNOBS: &[(&str, Renderer, &str)] = &[
-    ("spp", Renderer::Trace, "integers ≥ 1"),
-    ("integrator", Renderer::Trace, "path, whitted, direct"),
-    ("sampler", Renderer::Trace, "independent, stratified, sobol"),
-    ("max_depth", Renderer::Trace, "−1 or integers ≥ 1"),
-    ("bvh", Renderer::Trace, "sah, median, none"),
-    ("msaa", Renderer::Raster, "1, 2, 4, 8, 16"),
-    ("aa", Renderer::Raster, "none, fxaa, taa"),
-    ("taa_frames", Renderer::Raster, "integers ≥ 1"),
-    ("shadow_res", Renderer::Raster, "256…8192"),
-    ("shadow_filter", Renderer::Raster, "hard, pcf, pcss"),
-    ("backend", Renderer::Either, "cpu"),
+/// (name, renderer, what its values are) for every knob; named values are listed from the
+/// tables in `names`, which the command line reads too.
+pub const KNOBS: &[(&str, Renderer, fn() -> String)] = &[
+    ("spp", Renderer::Trace, || "integers ≥ 1".into()),
+    ("integrator", Renderer::Trace, || names(&INTEGRATORS).join(", ")),
+    ("sampler", Renderer::Trace, || names(&SAMPLERS).join(", ")),
+    ("max_depth", Renderer::Trace, || "−1 or integers ≥ 1".into()),
+    ("bvh", Renderer::Trace, || names(&BVH_BUILDS).join(", ")),
+    ("msaa", Renderer::Raster, || "1, 2, 4, 8, 16".into()),
+    ("aa", Renderer::Raster, || names(&ANTI_ALIASING).join(", ")),
+    ("taa_frames", Renderer::Raster, || "integers ≥ 1".into()),
+    ("shadow_res", Renderer::Raster, || {
+        format!("{}…{}", ShadowSettings::RESOLUTIONS.start(), ShadowSettings::RESOLUTIONS.end())
+    }),
+    ("shadow_filter", Renderer::Raster, || names(&SHADOW_FILTERS).join(", ")),
+    ("backend", Renderer::Either, || "cpu".into()),
 ];
 
 impl Knob {
@@ -74,13 +77,15 @@ impl Knob {
 
 /// Parses `NAME=V1,V2,…`.
 pub fn parse_knob(spec: &str) -> Result<Knob, String> {
-    let names = || KNOBS.iter().map(|k| k.0).collect::<Vec<_>>().join(", ");
-    let (name, list) =
-        spec.split_once('=').ok_or_else(|| format!("--knob '{spec}': expected NAME=V1,V2,… (knobs: {})", names()))?;
-    let &(name, _, valid) = KNOBS
+    let knob_names = || KNOBS.iter().map(|k| k.0).collect::<Vec<_>>().join(", ");
+    let (name, list) = spec
+        .split_once('=')
+        .ok_or_else(|| format!("--knob '{spec}': expected NAME=V1,V2,… (knobs: {})", knob_names()))?;
+    let &(name, _, valid_values) = KNOBS
         .iter()
         .find(|k| k.0 == name.trim())
-        .ok_or_else(|| format!("--knob '{spec}': unknown knob '{}'; valid knobs: {}", name.trim(), names()))?;
+        .ok_or_else(|| format!("--knob '{spec}': unknown knob '{}'; valid knobs: {}", name.trim(), knob_names()))?;
+    let valid = valid_values();
     let bad = |v: &str| format!("--knob {name}: invalid value '{v}'; valid values: {valid}");
     let int = |v: &str| v.parse::<i64>().map_err(|_| bad(v));
     let mut values = Vec::new();
