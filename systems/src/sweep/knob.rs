@@ -51,9 +51,12 @@ pub struct Knob {
     pub values: Vec<(String, KnobValue)>,
 }
 
+/// Describes a knob's valid values for error messages.
+type ValidValues = fn() -> String;
+
 /// (name, renderer, what its values are) for every knob; named values are listed from the
 /// tables in `names`, which the command line reads too.
-pub const KNOBS: &[(&str, Renderer, fn() -> String)] = &[
+pub const KNOBS: &[(&str, Renderer, ValidValues)] = &[
     ("spp", Renderer::Trace, || "integers ≥ 1".into()),
     ("integrator", Renderer::Trace, || names(&INTEGRATORS).join(", ")),
     ("sampler", Renderer::Trace, || names(&SAMPLERS).join(", ")),
