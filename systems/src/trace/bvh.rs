@@ -48,7 +48,7 @@ pub const WIDTH: usize = 8;
 pub struct WideNode {
     /// Planes `[min x, min y, min z, max x, max y, max z]`, each for all children. `f32x8` is one
     /// AVX register where the build enables AVX (`-C target-cpu=native`: ~5% more rays/s), two
-    /// SSE ones otherwise; measured against two glam `Vec4` groups, the same SSE code is ~3%
+    /// SSE ones otherwise; measured against two glam `Vec4` groups, the same SSE code is 0–3%
     /// faster on incoherent and shadow rays (dragon, 1 thread).
     pub planes: [f32x8; 6],
     pub children: [u32; WIDTH],
