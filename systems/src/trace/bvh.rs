@@ -1,4 +1,4 @@
-//! A bounding volume hierarchy over any primitives with bounds: binned SAH build (16 bins on
+//! A bounding volume hierarchy over any primitives with bounds: binned SAH build (32 bins on
 //! centroids, costs in packets of four; large subtrees built in parallel, deterministically),
 //! collapsed to flattened `WIDTH`-wide nodes; near-child-first traversal with a fixed stack.
 
