@@ -5,7 +5,10 @@
 //   apt-get install -y libembree-dev
 //   cc -O2 -fopenmp docs/embree/embree_rays.c -lembree3 -o /tmp/embree_rays
 //   candela bench rays ../shared/assets/meshes/dragon.ply --threads 1 --export /tmp/rays
-//   /tmp/embree_rays /tmp/rays 1
+//   /tmp/embree_rays /tmp/rays 1           # or: /tmp/embree_rays /tmp/rays 1 robust
+//
+// `robust` sets RTC_SCENE_FLAG_ROBUST: Embree's watertight triangle test and conservative box
+// test, the guarantees our tracer always gives (Embree's default test is Moeller-Trumbore).
 //
 // The file layout is documented in systems/src/bench/ray_export.rs.
 #include <embree3/rtcore.h>
@@ -64,11 +67,12 @@ static struct RTCRay ray_at(const float *r) {
 
 int main(int argc, char **argv) {
     if (argc < 2) {
-        fprintf(stderr, "usage: %s EXPORT_DIR [THREADS]\n", argv[0]);
+        fprintf(stderr, "usage: %s EXPORT_DIR [THREADS] [robust]\n", argv[0]);
         return 2;
     }
     const char *dir = argv[1];
     int threads = argc > 2 ? atoi(argv[2]) : 1;
+    int robust = argc > 3 && strcmp(argv[3], "robust") == 0;
     omp_set_num_threads(threads);
     char config[64];
     snprintf(config, sizeof config, "threads=%d", threads);
@@ -84,6 +88,8 @@ int main(int argc, char **argv) {
     read_or_die(indices, 12, counts[1], f, "mesh.bin");
     fclose(f);
     RTCScene scene = rtcNewScene(device);
+    if (robust)
+        rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
     rtcCommitGeometry(mesh);
     rtcAttachGeometry(scene, mesh);
     rtcReleaseGeometry(mesh);
@@ -120,8 +126,9 @@ int main(int argc, char **argv) {
         free(rays);
     }
     printf("{\"build_ms\":%.1f,\"primary_mrays\":%.3f,\"incoherent_mrays\":%.3f,\"shadow_mrays\":%.3f,"
-           "\"primary_hit_pct\":%.1f,\"incoherent_hit_pct\":%.1f,\"shadow_occluded_pct\":%.1f,\"threads\":%d}\n",
-           build_ms, mrays[0], mrays[1], mrays[2], pct[0], pct[1], pct[2], threads);
+           "\"primary_hit_pct\":%.1f,\"incoherent_hit_pct\":%.1f,\"shadow_occluded_pct\":%.1f,\"threads\":%d,"
+           "\"robust\":%s}\n",
+           build_ms, mrays[0], mrays[1], mrays[2], pct[0], pct[1], pct[2], threads, robust ? "true" : "false");
     rtcReleaseScene(scene);
     rtcReleaseDevice(device);
     return 0;
