@@ -290,7 +290,7 @@ impl TraceScene {
         }
         let mut blocked = false;
         let inv_dir = safe_recip(ray.dir);
-        self.tlas.traverse_any_order(ray.origin, ray.dir, t_max, |_, leaf, t| {
+        self.tlas.traverse_farthest_first(ray.origin, ray.dir, t_max, |_, leaf, t| {
             let blocks = |&i: &u32| {
                 self.enters_instance(i, ray.origin, inv_dir, t).is_some()
                     && self.hit_in_instance(i, ray, t, true).is_some()
@@ -366,7 +366,7 @@ impl TraceScene {
             t_max
         };
         if any_hit {
-            mesh.bvh.traverse_any_order(local.origin, local.dir, t_max, test_leaf);
+            mesh.bvh.traverse_farthest_first(local.origin, local.dir, t_max, test_leaf);
         } else {
             mesh.bvh.traverse(local.origin, local.dir, t_max, test_leaf);
         }
