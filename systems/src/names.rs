@@ -24,11 +24,8 @@ pub const BVH_BUILDS: [(&str, BvhBuild); 3] =
     [("sah", BvhBuild::Sah), ("median", BvhBuild::Median), ("none", BvhBuild::BruteForce)];
 
 /// `pcss` takes the light's size from the scene, or `shadow::overrides`' fallbacks.
-pub const SHADOW_FILTERS: [(&str, ShadowFilter); 3] = [
-    ("hard", ShadowFilter::Hard),
-    ("pcf", ShadowFilter::Pcf { taps: 16, radius: 1.5 }),
-    ("pcss", ShadowFilter::Pcss { light_size: None, taps: 16 }),
-];
+pub const SHADOW_FILTERS: [(&str, ShadowFilter); 3] =
+    [("hard", ShadowFilter::Hard), ("pcf", ShadowFilter::DEFAULT_PCF), ("pcss", ShadowFilter::DEFAULT_PCSS)];
 
 /// The value `name` stands for in `table`.
 pub fn named<T: Copy>(table: &[(&str, T)], name: &str) -> Option<T> {

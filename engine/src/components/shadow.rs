@@ -38,7 +38,7 @@ impl Default for ShadowSettings {
     fn default() -> Self {
         ShadowSettings {
             resolution: 1024,
-            filter: ShadowFilter::Pcf { taps: 16, radius: 1.5 },
+            filter: ShadowFilter::DEFAULT_PCF,
             bias: ShadowBias::default(),
             cascades: CascadeSettings::default(),
         }
@@ -63,6 +63,16 @@ pub enum ShadowFilter {
 }
 
 impl ShadowFilter {
+    /// Taps of PCF and of each PCSS step unless a scene says otherwise.
+    pub const DEFAULT_TAPS: u32 = 16;
+    /// PCF's radius in texels unless a scene says otherwise.
+    pub const DEFAULT_PCF_RADIUS: f32 = 1.5;
+    /// The default filter.
+    pub const DEFAULT_PCF: ShadowFilter =
+        ShadowFilter::Pcf { taps: ShadowFilter::DEFAULT_TAPS, radius: ShadowFilter::DEFAULT_PCF_RADIUS };
+    /// PCSS with the light's size taken from the light itself (area lights' default).
+    pub const DEFAULT_PCSS: ShadowFilter = ShadowFilter::Pcss { light_size: None, taps: ShadowFilter::DEFAULT_TAPS };
+
     /// Depth comparisons per lookup (PCSS: blocker search plus filter).
     pub fn taps(&self) -> u32 {
         match *self {

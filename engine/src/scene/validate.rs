@@ -413,7 +413,7 @@ fn shadow_settings(
     let d = desc.unwrap_or(&default_desc);
     let mut s = ShadowSettings::default();
     if kind == LightKind::Area {
-        s.filter = ShadowFilter::Pcss { light_size: None, taps: 16 };
+        s.filter = ShadowFilter::DEFAULT_PCSS;
     }
     if let Some(r) = d.resolution {
         let range = ShadowSettings::RESOLUTIONS;
@@ -424,7 +424,7 @@ fn shadow_settings(
         s.resolution = r;
     }
     let taps = |field: &str, t: Option<u32>| match t {
-        None => Ok(16),
+        None => Ok(ShadowFilter::DEFAULT_TAPS),
         Some(t @ 1..=64) => Ok(t),
         Some(t) => Err(at.err(field, format!("must be in 1…64, got {t}"))),
     };
@@ -432,7 +432,10 @@ fn shadow_settings(
         None => {}
         Some(ShadowFilterDesc::Hard) => s.filter = ShadowFilter::Hard,
         Some(ShadowFilterDesc::Pcf { taps: t, radius }) => {
-            let radius = radius.map(|r| at.positive("light.shadow.filter.radius", r)).transpose()?.unwrap_or(1.5);
+            let radius = radius
+                .map(|r| at.positive("light.shadow.filter.radius", r))
+                .transpose()?
+                .unwrap_or(ShadowFilter::DEFAULT_PCF_RADIUS);
             s.filter = ShadowFilter::Pcf { taps: taps("light.shadow.filter.taps", *t)?, radius };
         }
         Some(ShadowFilterDesc::Pcss { light_size, taps: t }) => {
