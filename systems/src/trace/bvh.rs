@@ -11,7 +11,7 @@ use wide::f32x8;
 
 #[cfg(test)]
 use super::intersect::intersect_aabb;
-use super::intersect::{gamma, safe_recip};
+use super::intersect::{PACKET_LANES, gamma, safe_recip};
 
 /// 32 bytes. Interior: `count == 0`, left child at `index + 1`, right child at `offset`, split
 /// axis in `axis`. Leaf: `count` primitives from `offset` in `Bvh::order`.
@@ -60,7 +60,7 @@ const LEAF: u32 = 1 << 31;
 // Leaf sizes are stored in a byte.
 const _: () = assert!(MAX_SAH_LEAF <= u8::MAX as usize && MAX_LEAF <= MAX_SAH_LEAF);
 /// Leaves start on a boundary of this many `order` entries: the triangle packets' width.
-pub const LEAF_ALIGN: usize = 4;
+pub const LEAF_ALIGN: usize = PACKET_LANES;
 /// The `order` entries between leaves.
 pub const PADDING: u32 = u32::MAX;
 

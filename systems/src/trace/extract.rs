@@ -15,8 +15,8 @@ use glam::{Mat3, Mat4, Vec2, Vec3};
 
 use super::bvh::{Bvh, BvhBuild, MAX_LEAF_PRIMITIVES, PADDING};
 use super::intersect::{
-    Ray, RayShear, TrianglePacket, gamma, intersect_aabb, intersect_sphere, intersect_triangle, safe_recip,
-    sphere_point, transform_error, triangle_packets,
+    PACKET_LANES, Ray, RayShear, TrianglePacket, gamma, intersect_aabb, intersect_sphere, intersect_triangle,
+    safe_recip, sphere_point, transform_error, triangle_packets,
 };
 use super::lights::{Light, LightSet};
 
@@ -341,9 +341,9 @@ impl TraceScene {
             // left out of its test (they would defeat its early exit). Lanes are taken in index
             // order with t_max lowered after each hit, as a scalar loop over the triangles
             // would, so results are the same bits.
-            let leaf_packets = &packets[first / 4..(first + leaf.len()).div_ceil(4)];
+            let leaf_packets = &packets[first / PACKET_LANES..(first + leaf.len()).div_ceil(PACKET_LANES)];
             for (k, packet) in leaf_packets.iter().enumerate() {
-                let in_leaf = (1u32 << (leaf.len() - 4 * k).min(4)) - 1;
+                let in_leaf = (1u32 << (leaf.len() - PACKET_LANES * k).min(PACKET_LANES)) - 1;
                 let tested = packet_ray.intersect(packet, t_max, in_leaf);
                 let mut lanes = tested.hits | tested.undecided;
                 while lanes != 0 {
@@ -356,7 +356,7 @@ impl TraceScene {
                     };
                     if let Some(h) = hit {
                         t_max = h.t;
-                        best = Some(SlotHit { t: h.t, slot: first + 4 * k + lane, b: h.b });
+                        best = Some(SlotHit { t: h.t, slot: first + PACKET_LANES * k + lane, b: h.b });
                         if any_hit {
                             return -1.0;
                         }

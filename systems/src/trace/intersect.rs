@@ -118,6 +118,9 @@ where
     (max_e * gamma(3) * max_z + delta_e * max_z + delta_z * max_e) * 3.0 * inv_abs
 }
 
+/// Triangles per `TrianglePacket`: the lanes of a `Vec4`.
+pub const PACKET_LANES: usize = 4;
+
 /// Four triangles' vertices in structure-of-arrays form: `v[vertex][axis]`, one triangle per
 /// lane. Padding lanes are all-zero triangles, which never hit.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -136,7 +139,7 @@ impl TrianglePacket {
 /// `triangles` in packets of four, in order (triangle i is lane i % 4 of packet i / 4).
 pub fn triangle_packets(triangles: &[[Vec3; 3]]) -> Vec<TrianglePacket> {
     triangles
-        .chunks(4)
+        .chunks(PACKET_LANES)
         .map(|chunk| {
             let mut p = TrianglePacket::default();
             for (lane, tri) in chunk.iter().enumerate() {
