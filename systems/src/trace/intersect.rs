@@ -84,9 +84,9 @@ pub fn intersect_triangle(ray: &Ray, shear: &RayShear, p: [Vec3; 3], t_max: f32)
     }
     let z = rel.map(|v| s.z * v[kz]);
     let t_scaled = e0 * z[0] + e1 * z[1] + e2 * z[2];
-    if (det < 0.0 && (t_scaled >= 0.0 || t_scaled < t_max * det))
-        || (det > 0.0 && (t_scaled <= 0.0 || t_scaled > t_max * det))
-    {
+    // t = t_scaled/det must be positive (same signs) and within t_max.
+    let behind = if det < 0.0 { t_scaled >= 0.0 } else { t_scaled <= 0.0 };
+    if behind || beyond(det, t_scaled, t_max) {
         return None;
     }
     let inv = 1.0 / det;
@@ -101,6 +101,13 @@ pub fn intersect_triangle(ray: &Ray, shear: &RayShear, p: [Vec3; 3], t_max: f32)
         return None;
     }
     Some(TriangleHit { t, b: [e0 * inv, e1 * inv, e2 * inv] })
+}
+
+/// Whether t = t_scaled/det (det ≠ 0) lies past `t_max`, decided without the division (the
+/// scalar test, and a packet lane rechecked against a t_max lowered since its test).
+#[inline]
+fn beyond(det: f32, t_scaled: f32, t_max: f32) -> bool {
+    if det < 0.0 { t_scaled < t_max * det } else { t_scaled > t_max * det }
 }
 
 /// pbrt-v4's bound on the rounding error of the watertight test's t (§6.8.7), from the largest
@@ -251,9 +258,8 @@ impl PacketHits {
     /// the scalar test's range check with the new bound.
     #[inline]
     pub fn within(&self, lane: usize, t_max: f32) -> Option<TriangleHit> {
-        let (det, t_scaled) = (self.det[lane], self.t_scaled[lane]);
-        let beyond = if det < 0.0 { t_scaled < t_max * det } else { t_scaled > t_max * det };
-        (!beyond).then(|| TriangleHit { t: self.t[lane], b: self.b.map(|b| b[lane]) })
+        (!beyond(self.det[lane], self.t_scaled[lane], t_max))
+            .then(|| TriangleHit { t: self.t[lane], b: self.b.map(|b| b[lane]) })
     }
 }
 
