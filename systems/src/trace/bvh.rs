@@ -1,6 +1,7 @@
 //! A bounding volume hierarchy over any primitives with bounds: binned SAH build (32 bins on
 //! centroids, costs in packets of four; large subtrees built in parallel, deterministically),
-//! collapsed to flattened `WIDTH`-wide nodes; near-child-first traversal with a fixed stack.
+//! collapsed to flattened `WIDTH`-wide nodes; nearest-child-first traversal for closest hits,
+//! farthest-child-first for any hit.
 
 use candela_engine::math::Aabb;
 use glam::Vec3;
