@@ -5,10 +5,12 @@
 //   apt-get install -y libembree-dev
 //   cc -O2 -fopenmp docs/embree/embree_rays.c -lembree3 -o /tmp/embree_rays
 //   candela bench rays ../shared/assets/meshes/dragon.ply --threads 1 --export /tmp/rays
-//   /tmp/embree_rays /tmp/rays 1           # or: /tmp/embree_rays /tmp/rays 1 robust
+//   /tmp/embree_rays /tmp/rays 1           # or: /tmp/embree_rays /tmp/rays 1 robust runs=5
 //
 // `robust` sets RTC_SCENE_FLAG_ROBUST: Embree's watertight triangle test and conservative box
 // test, the guarantees our tracer always gives (Embree's default test is Moeller-Trumbore).
+// `runs=N` times the build and each ray set N times and reports the fastest, as
+// `candela bench rays --runs N` does.
 //
 // The file layout is documented in systems/src/bench/ray_export.rs.
 #include <embree3/rtcore.h>
@@ -65,14 +67,50 @@ static struct RTCRay ray_at(const float *r) {
     return ray;
 }
 
+// Traces one ray set (closest hits, or any hit with `occlusion`) and returns the seconds it took;
+// `hits_out` gets the count of rays that hit (or are occluded).
+static double trace_set(RTCScene scene, const float *rays, size_t n, int occlusion, long *hits_out) {
+    long hits = 0;
+    double start = now();
+#pragma omp parallel for schedule(dynamic, 16384) reduction(+ : hits)
+    for (size_t i = 0; i < n; i++) {
+        struct RTCIntersectContext context;
+        rtcInitIntersectContext(&context);
+        struct RTCRayHit rh;
+        memset(&rh, 0, sizeof rh);
+        rh.ray = ray_at(rays + 7 * i);
+        if (!occlusion) {
+            rh.hit.geomID = rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+            rtcIntersect1(scene, &context, &rh);
+            hits += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+        } else {
+            rtcOccluded1(scene, &context, &rh.ray);
+            hits += rh.ray.tfar < 0.0f; // Embree marks an occluded ray with tfar = −∞.
+        }
+    }
+    double seconds = now() - start;
+    *hits_out = hits;
+    return seconds;
+}
+
 int main(int argc, char **argv) {
     if (argc < 2) {
-        fprintf(stderr, "usage: %s EXPORT_DIR [THREADS] [robust]\n", argv[0]);
+        fprintf(stderr, "usage: %s EXPORT_DIR [THREADS] [robust] [runs=N]\n", argv[0]);
         return 2;
     }
     const char *dir = argv[1];
     int threads = argc > 2 ? atoi(argv[2]) : 1;
-    int robust = argc > 3 && strcmp(argv[3], "robust") == 0;
+    int robust = 0, runs = 1;
+    for (int a = 3; a < argc; a++) {
+        if (strcmp(argv[a], "robust") == 0)
+            robust = 1;
+        else if (strncmp(argv[a], "runs=", 5) == 0 && atoi(argv[a] + 5) > 0)
+            runs = atoi(argv[a] + 5);
+        else {
+            fprintf(stderr, "unknown argument: %s\n", argv[a]);
+            return 2;
+        }
+    }
     omp_set_num_threads(threads);
     char config[64];
     snprintf(config, sizeof config, "threads=%d", threads);
@@ -87,15 +125,23 @@ int main(int argc, char **argv) {
     read_or_die(vertices, 12, counts[0], f, "mesh.bin");
     read_or_die(indices, 12, counts[1], f, "mesh.bin");
     fclose(f);
-    RTCScene scene = rtcNewScene(device);
-    if (robust)
-        rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
     rtcCommitGeometry(mesh);
-    rtcAttachGeometry(scene, mesh);
+    // Committing an unchanged scene does nothing, so each timed build is a new scene.
+    RTCScene scene = NULL;
+    double build_ms = 1e30;
+    for (int run = 0; run < runs; run++) {
+        if (scene)
+            rtcReleaseScene(scene);
+        scene = rtcNewScene(device);
+        if (robust)
+            rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
+        rtcAttachGeometry(scene, mesh);
+        double start = now();
+        rtcCommitScene(scene);
+        double ms = (now() - start) * 1e3;
+        build_ms = ms < build_ms ? ms : build_ms;
+    }
     rtcReleaseGeometry(mesh);
-    double start = now();
-    rtcCommitScene(scene);
-    double build_ms = (now() - start) * 1e3;
 
     const char *sets[3] = {"primary.bin", "incoherent.bin", "shadow.bin"};
     double mrays[3], pct[3];
@@ -103,24 +149,11 @@ int main(int argc, char **argv) {
         size_t n;
         float *rays = load_rays(dir, sets[s], &n);
         long hits = 0;
-        start = now();
-#pragma omp parallel for schedule(dynamic, 16384) reduction(+ : hits)
-        for (size_t i = 0; i < n; i++) {
-            struct RTCIntersectContext context;
-            rtcInitIntersectContext(&context);
-            struct RTCRayHit rh;
-            memset(&rh, 0, sizeof rh);
-            rh.ray = ray_at(rays + 7 * i);
-            if (s < 2) {
-                rh.hit.geomID = rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-                rtcIntersect1(scene, &context, &rh);
-                hits += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
-            } else {
-                rtcOccluded1(scene, &context, &rh.ray);
-                hits += rh.ray.tfar < 0.0f; // Embree marks an occluded ray with tfar = −∞.
-            }
+        double seconds = 1e30;
+        for (int run = 0; run < runs; run++) {
+            double elapsed = trace_set(scene, rays, n, s == 2, &hits);
+            seconds = elapsed < seconds ? elapsed : seconds;
         }
-        double seconds = now() - start;
         mrays[s] = n / seconds / 1e6;
         pct[s] = 100.0 * hits / (n ? n : 1);
         free(rays);

@@ -5,7 +5,9 @@
 //! hit — geometric normal flipped to face the viewer, origin offset by 10⁻⁵·diagonal along it —
 //! one cosine-distributed incoherent ray (closest hit) and one shadow ray (any hit) towards a
 //! point light at centre + normalize(−0.6, 1, 0.5)·diagonal, with t_max = distance·(1 − 10⁻⁴).
-//! Each set of rays is generated first and timed alone.
+//! Each set of rays is generated first and timed alone; with `runs` > 1 the build and each set
+//! are timed that many times and the fastest is reported (on a shared machine other work only
+//! ever adds time, so the fastest run is the least disturbed one).
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -30,6 +32,8 @@ pub struct RaysBench {
     pub mesh: PathBuf,
     pub res: u32,
     pub threads: usize,
+    /// Timed runs of the build and of each ray set; the fastest counts.
+    pub runs: usize,
     /// Where to write the mesh and the three ray sets for other tracers (see `ray_export`).
     pub export: Option<PathBuf>,
 }
@@ -57,9 +61,8 @@ pub fn run_rays_bench(config: &RaysBench) -> Result<RaysBenchResult, String> {
 fn run(config: &RaysBench, mesh: &candela_engine::mesh::Mesh) -> Result<RaysBenchResult, String> {
     let bounds = mesh.aabb();
     let diagonal = bounds.diagonal();
-    let start = Instant::now();
-    let trace_mesh = Arc::new(TraceMesh::new(mesh, BvhBuild::Sah));
-    let build_ms = start.elapsed().as_secs_f64() * 1e3;
+    let (trace_mesh, build_s) = fastest_of(config.runs, || TraceMesh::new(mesh, BvhBuild::Sah));
+    let trace_mesh = Arc::new(trace_mesh);
     let material = Material::reflective(Surface::Black, true, ShadingFrequency::Phong);
     let scene = TraceScene::single_mesh(trace_mesh, Mat4::IDENTITY, material);
 
@@ -78,7 +81,7 @@ fn run(config: &RaysBench, mesh: &candela_engine::mesh::Mesh) -> Result<RaysBenc
         })
         .collect();
     let (primary_hits, primary_s): (Vec<Option<Hit>>, f64) =
-        timed(|| primary.par_iter().map(|r| scene.intersect(r, f32::INFINITY)).collect());
+        fastest_of(config.runs, || primary.par_iter().map(|r| scene.intersect(r, f32::INFINITY)).collect());
 
     // Secondary rays from every primary hit (not timed).
     let light = bounds.center() + Vec3::new(-0.6, 1.0, 0.5).normalize() * diagonal;
@@ -100,10 +103,11 @@ fn run(config: &RaysBench, mesh: &candela_engine::mesh::Mesh) -> Result<RaysBenc
         let sets = [("primary", &closest(&primary)[..]), ("incoherent", &closest(&incoherent)), ("shadow", &shadow)];
         export_rays(dir, mesh, &sets)?;
     }
-    let (incoherent_hits, incoherent_s): (Vec<bool>, f64) =
-        timed(|| incoherent.par_iter().map(|r| scene.intersect(r, f32::INFINITY).is_some()).collect());
+    let (incoherent_hits, incoherent_s): (Vec<bool>, f64) = fastest_of(config.runs, || {
+        incoherent.par_iter().map(|r| scene.intersect(r, f32::INFINITY).is_some()).collect()
+    });
     let (shadow_hits, shadow_s): (Vec<bool>, f64) =
-        timed(|| shadow.par_iter().map(|(r, t)| scene.occluded(r, *t)).collect());
+        fastest_of(config.runs, || shadow.par_iter().map(|(r, t)| scene.occluded(r, *t)).collect());
 
     let pct = |hits: &[bool]| 100.0 * hits.iter().filter(|&&h| h).count() as f64 / hits.len().max(1) as f64;
     let primary_hit_flags: Vec<bool> = primary_hits.iter().map(Option::is_some).collect();
@@ -112,7 +116,7 @@ fn run(config: &RaysBench, mesh: &candela_engine::mesh::Mesh) -> Result<RaysBenc
         mesh: super::display_name(&config.mesh),
         triangles: mesh.triangles().len(),
         threads: rayon::current_num_threads(),
-        build_ms,
+        build_ms: build_s * 1e3,
         primary_mrays: mrays(primary.len(), primary_s),
         incoherent_mrays: mrays(incoherent.len(), incoherent_s),
         shadow_mrays: mrays(shadow.len(), shadow_s),
@@ -122,9 +126,59 @@ fn run(config: &RaysBench, mesh: &candela_engine::mesh::Mesh) -> Result<RaysBenc
     })
 }
 
-/// Runs `f` and returns its result with the seconds it took.
-fn timed<T>(f: impl FnOnce() -> T) -> (T, f64) {
+/// Runs `f` `runs` times (at least once) and returns the last run's result with the fewest
+/// seconds a run took (every run computes the same result).
+fn fastest_of<T>(runs: usize, f: impl Fn() -> T) -> (T, f64) {
     let start = Instant::now();
-    let out = f();
-    (out, start.elapsed().as_secs_f64())
+    let mut result = f();
+    let mut fastest = start.elapsed().as_secs_f64();
+    for _ in 1..runs {
+        let start = Instant::now();
+        result = f();
+        fastest = fastest.min(start.elapsed().as_secs_f64());
+    }
+    (result, fastest)
+}
+
+#[cfg(test)]
+mod tests {
+    use std::cell::Cell;
+
+    use candela_engine::mesh::Mesh;
+
+    use super::*;
+
+    #[test]
+    fn fastest_of_runs_the_work_as_often_as_asked_and_keeps_the_last_result() {
+        for (runs, calls) in [(0, 1), (1, 1), (4, 4)] {
+            let count = Cell::new(0);
+            let (last, seconds) = fastest_of(runs, || {
+                count.set(count.get() + 1);
+                count.get()
+            });
+            assert_eq!((count.get(), last), (calls, calls), "{runs} runs");
+            assert!(seconds.is_finite() && seconds >= 0.0);
+        }
+    }
+
+    #[test]
+    fn repeated_runs_trace_the_same_rays_with_the_same_results() {
+        // A tetrahedron seen from the bench camera: some rays hit, some miss.
+        let mesh = Mesh::new(
+            vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::Z],
+            None,
+            None,
+            vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]],
+        )
+        .unwrap();
+        let config =
+            |runs| RaysBench { mesh: PathBuf::from("tetrahedron.ply"), res: 16, threads: 1, runs, export: None };
+        let (once, thrice) = (run(&config(1), &mesh).unwrap(), run(&config(3), &mesh).unwrap());
+        assert!(once.primary_hit_pct > 0.0 && once.primary_hit_pct < 100.0, "{}", once.primary_hit_pct);
+        let percentages = |r: &RaysBenchResult| [r.primary_hit_pct, r.incoherent_hit_pct, r.shadow_occluded_pct];
+        assert_eq!(percentages(&once), percentages(&thrice));
+        for r in [&once, &thrice] {
+            assert!([r.build_ms, r.primary_mrays, r.incoherent_mrays, r.shadow_mrays].iter().all(|v| v.is_finite()));
+        }
+    }
 }

@@ -213,6 +213,10 @@ enum BenchCommand {
         threads: usize,
         #[arg(long)]
         json: bool,
+        /// Times the BVH build and each ray set this many times and reports the fastest run
+        /// (the least disturbed on a shared machine).
+        #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=1000))]
+        runs: u32,
         /// Also write the mesh and the three ray sets as binaries into this folder, to time
         /// another ray tracer on the same rays (docs/embree/embree_rays.c).
         #[arg(long)]
@@ -263,8 +267,8 @@ fn main() -> ExitCode {
         Command::Bench(BenchCommand::Raster { mesh, res, msaa, threads, frames, json }) => {
             bench_raster(RasterBench { mesh, res, msaa: msaa.parse().expect("clap checked"), threads, frames }, json)
         }
-        Command::Bench(BenchCommand::Rays { mesh, res, threads, json, export }) => {
-            run_rays_bench(&RaysBench { mesh, res, threads, export }).map(|r| {
+        Command::Bench(BenchCommand::Rays { mesh, res, threads, json, runs, export }) => {
+            run_rays_bench(&RaysBench { mesh, res, threads, runs: runs as usize, export }).map(|r| {
                 if json {
                     println!("{}", serde_json::to_string(&r).expect("serialises"));
                 } else {
