@@ -160,8 +160,8 @@ int main(int argc, char **argv) {
     }
     printf("{\"build_ms\":%.1f,\"primary_mrays\":%.3f,\"incoherent_mrays\":%.3f,\"shadow_mrays\":%.3f,"
            "\"primary_hit_pct\":%.1f,\"incoherent_hit_pct\":%.1f,\"shadow_occluded_pct\":%.1f,\"threads\":%d,"
-           "\"robust\":%s}\n",
-           build_ms, mrays[0], mrays[1], mrays[2], pct[0], pct[1], pct[2], threads, robust ? "true" : "false");
+           "\"runs\":%d,\"robust\":%s}\n",
+           build_ms, mrays[0], mrays[1], mrays[2], pct[0], pct[1], pct[2], threads, runs, robust ? "true" : "false");
     rtcReleaseScene(scene);
     rtcReleaseDevice(device);
     return 0;

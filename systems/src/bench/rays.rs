@@ -43,6 +43,8 @@ pub struct RaysBenchResult {
     pub mesh: String,
     pub triangles: usize,
     pub threads: usize,
+    /// Timed runs per figure (the fastest is reported).
+    pub runs: usize,
     pub build_ms: f64,
     pub primary_mrays: f64,
     pub incoherent_mrays: f64,
@@ -116,6 +118,7 @@ fn run(config: &RaysBench, mesh: &candela_engine::mesh::Mesh) -> Result<RaysBenc
         mesh: super::display_name(&config.mesh),
         triangles: mesh.triangles().len(),
         threads: rayon::current_num_threads(),
+        runs: config.runs.max(1),
         build_ms: build_s * 1e3,
         primary_mrays: mrays(primary.len(), primary_s),
         incoherent_mrays: mrays(incoherent.len(), incoherent_s),
@@ -177,6 +180,7 @@ mod tests {
         assert!(once.primary_hit_pct > 0.0 && once.primary_hit_pct < 100.0, "{}", once.primary_hit_pct);
         let percentages = |r: &RaysBenchResult| [r.primary_hit_pct, r.incoherent_hit_pct, r.shadow_occluded_pct];
         assert_eq!(percentages(&once), percentages(&thrice));
+        assert_eq!((once.runs, thrice.runs), (1, 3));
         for r in [&once, &thrice] {
             assert!([r.build_ms, r.primary_mrays, r.incoherent_mrays, r.shadow_mrays].iter().all(|v| v.is_finite()));
         }
