@@ -188,14 +188,14 @@ impl Bvh {
             let tz1 = (planes[far_plane[2]] - oz) * iz;
             let enter = tx0.fast_max(ty0).fast_max(tz0).fast_max(f32x8::ZERO);
             let exit = tx1.fast_min(ty1).fast_min(tz1).fast_min(f32x8::splat(t_max)) * widen;
-            let mut hit = enter.simd_le(exit).to_bitmask();
-            let near = enter.to_array();
-            // Unoccupied slots hold inverted boxes, which the slab test does not reject (min/max
-            // swap them), so they are masked off here.
-            hit &= node.occupied as u32;
+            // Unoccupied slots hold inverted boxes (min +∞, max −∞): the sign-picked planes give
+            // them entry +∞ and exit −∞, so the test already rejects them; the mask keeps that
+            // from resting on infinity arithmetic alone.
+            let hit = enter.simd_le(exit).to_bitmask() & node.occupied as u32;
             if hit == 0 {
                 continue;
             }
+            let near = enter.to_array();
             // A leaf is tested right away; an interior child is pushed.
             let mut visit = |slot: usize, t_max: f32| {
                 let child = node.children[slot];
