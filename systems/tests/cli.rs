@@ -133,6 +133,21 @@ fn bench_raster_prints_the_documented_json() {
 }
 
 #[test]
+fn bench_trace_reports_the_fastest_of_its_runs_in_the_documented_json() {
+    let out = candela(&["bench", "trace", "scenes/cornell_box.ron", "--spp", "1", "--runs", "2", "--json"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let json: serde_json::Value = serde_json::from_str(text(&out.stdout).trim()).unwrap();
+    for key in ["scene", "width", "height", "spp", "threads", "runs", "prepare_ms", "trace_ms", "samples_per_s"] {
+        assert!(json.get(key).is_some(), "missing {key}: {json}");
+    }
+    assert_eq!((json["spp"].as_u64(), json["runs"].as_u64()), (Some(1), Some(2)));
+    let (ms, rate) = (json["trace_ms"].as_f64().unwrap(), json["samples_per_s"].as_f64().unwrap());
+    assert!(ms > 0.0 && rate.is_finite(), "{json}");
+    // The rate is of one frame of spp samples: the fastest run, not the runs added up.
+    assert!((rate * ms * 1e-3 - 256.0 * 256.0).abs() < 1.0, "{json}");
+}
+
+#[test]
 fn ctrl_c_stops_a_traced_render_and_keeps_the_samples_taken() {
     let dir = out_dir("sigint");
     let exr = dir.join("cornell.exr");

@@ -1,5 +1,6 @@
-//! `candela bench trace SCENE --spp N`: path-traced samples per second on a scene file (one
-//! frame at the scene's resolution after a warm-up frame of 1 spp that builds the BVHs).
+//! `candela bench trace SCENE --spp N [--runs R]`: path-traced samples per second on a scene file
+//! (a frame of N spp at the scene's resolution after a warm-up frame of 1 spp that builds the
+//! BVHs; with R runs, the fastest of R such frames).
 
 use std::path::PathBuf;
 
@@ -13,6 +14,8 @@ pub struct TraceBench {
     pub scene: PathBuf,
     pub spp: u32,
     pub threads: usize,
+    /// Timed frames; the fastest is reported (0 counts as 1).
+    pub runs: usize,
 }
 
 #[derive(Clone, Debug, serde::Serialize)]
@@ -22,6 +25,7 @@ pub struct TraceBenchResult {
     pub height: u32,
     pub spp: u32,
     pub threads: usize,
+    pub runs: usize,
     pub prepare_ms: f64,
     pub trace_ms: f64,
     pub samples_per_s: f64,
@@ -37,18 +41,24 @@ pub fn run_trace_bench(config: &TraceBench) -> Result<TraceBenchResult, String> 
     engine.world_mut().insert_resource(RenderMode { raster: false, trace: Some(warm) });
     let first = engine.run_frame();
     let prepare_ms = first.pass("prepare").and_then(|p| p.ms).unwrap_or(0.0);
-    // New options reset the film, so the timed frame traces exactly `spp` samples.
+    // New options reset the film, so the first timed frame traces exactly `spp` samples; each
+    // further frame of the static scene adds `spp` more to the same film, the same work.
     engine
         .world_mut()
         .insert_resource(RenderMode { raster: false, trace: Some(TraceOptions { spp: config.spp, ..warm }) });
-    let report = engine.run_frame();
-    let trace_ms = report.pass("trace").and_then(|p| p.ms).ok_or("the trace pass did not run")?;
+    let runs = config.runs.max(1);
+    let mut trace_ms = f64::INFINITY;
+    for _ in 0..runs {
+        let report = engine.run_frame();
+        trace_ms = trace_ms.min(report.pass("trace").and_then(|p| p.ms).ok_or("the trace pass did not run")?);
+    }
     Ok(TraceBenchResult {
         scene: super::display_name(&config.scene),
         width,
         height,
         spp: config.spp,
         threads: engine.world().resource::<candela_engine::backend::CpuBackend>().threads(),
+        runs,
         prepare_ms,
         trace_ms,
         samples_per_s: (width as f64 * height as f64 * config.spp as f64) / (trace_ms * 1e-3),

@@ -252,6 +252,10 @@ enum BenchCommand {
         spp: u32,
         #[arg(long, default_value_t = 0)]
         threads: usize,
+        /// Traces the timed frame this many times and reports the fastest (the least disturbed
+        /// on a shared machine).
+        #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=1000))]
+        runs: u32,
         #[arg(long)]
         json: bool,
     },
@@ -283,14 +287,22 @@ fn main() -> ExitCode {
             run_shadow_bench(&ShadowBench { scene, spp, resolutions: res, filters, runs, threads })
                 .map(|r| print_shadow_bench(&r, json))
         }
-        Command::Bench(BenchCommand::Trace { scene, spp, threads, json }) => {
-            run_trace_bench(&TraceBench { scene, spp, threads }).map(|r| {
+        Command::Bench(BenchCommand::Trace { scene, spp, threads, runs, json }) => {
+            run_trace_bench(&TraceBench { scene, spp, threads, runs: runs as usize }).map(|r| {
                 if json {
                     println!("{}", serde_json::to_string(&r).expect("serialises"));
                 } else {
                     println!(
-                        "{}: {}×{} at {} spp on {} thread(s): {:.0} ms, {:.3} M samples/s (prepare {:.1} ms)",
-                        r.scene, r.width, r.height, r.spp, r.threads, r.trace_ms, r.samples_per_s / 1e6, r.prepare_ms
+                        "{}: {}×{} at {} spp on {} thread(s): {:.0} ms, {:.3} M samples/s (prepare {:.1} ms{})",
+                        r.scene,
+                        r.width,
+                        r.height,
+                        r.spp,
+                        r.threads,
+                        r.trace_ms,
+                        r.samples_per_s / 1e6,
+                        r.prepare_ms,
+                        if r.runs > 1 { format!("; fastest of {} runs", r.runs) } else { String::new() }
                     );
                 }
             })
