@@ -143,7 +143,7 @@ fn bench_trace_reports_the_fastest_of_its_runs_in_the_documented_json() {
     assert_eq!((json["spp"].as_u64(), json["runs"].as_u64()), (Some(1), Some(2)));
     let (ms, rate) = (json["trace_ms"].as_f64().unwrap(), json["samples_per_s"].as_f64().unwrap());
     assert!(ms > 0.0 && rate.is_finite(), "{json}");
-    // The rate is of one frame of spp samples: the fastest run, not the runs added up.
+    // The rate counts one frame's samples (width × height × spp) over the reported time.
     assert!((rate * ms * 1e-3 - 256.0 * 256.0).abs() < 1.0, "{json}");
 }
 
