@@ -133,7 +133,7 @@ fn bench_raster_prints_the_documented_json() {
 }
 
 #[test]
-fn bench_trace_reports_the_fastest_of_its_runs_in_the_documented_json() {
+fn bench_trace_prints_the_documented_json_with_its_runs() {
     let out = candela(&["bench", "trace", "scenes/cornell_box.ron", "--spp", "1", "--runs", "2", "--json"]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     let json: serde_json::Value = serde_json::from_str(text(&out.stdout).trim()).unwrap();
