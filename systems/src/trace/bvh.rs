@@ -12,7 +12,9 @@ use wide::f32x8;
 
 #[cfg(test)]
 use super::intersect::intersect_aabb;
-use super::intersect::{PACKET_LANES, gamma, safe_recip};
+#[cfg(test)]
+use super::intersect::safe_recip;
+use super::intersect::{PACKET_LANES, gamma};
 
 /// 32 bytes. Interior: `count == 0`, left child at `index + 1`, right child at `offset`, split
 /// axis in `axis`. Leaf: `count` primitives from `offset` in `Bvh::order`.
@@ -127,12 +129,19 @@ impl Bvh {
         self.nodes.first().map(|n| Aabb { min: n.min, max: n.max }).unwrap_or(Aabb::EMPTY)
     }
 
-    /// Visits leaves nearest first, shrinking `t_max` as `leaf` finds hits.
-    /// `leaf(first, prims, t_max)` tests `prims = order[first..first + count]` and returns the new
+    /// Visits leaves nearest first, shrinking `t_max` as `leaf` finds hits, for the ray from
+    /// `origin` with `inv_dir = safe_recip(direction)` (callers that also test boxes of their own
+    /// compute it once). `leaf(first, prims, t_max)` tests `prims = order[first..first + count]` and returns the new
     /// t_max (a negative value ends the traversal).
     #[inline]
-    pub fn traverse(&self, origin: Vec3, dir: Vec3, t_max: f32, leaf: impl FnMut(usize, &[u32], f32) -> f32) -> f32 {
-        self.walk::<true>(origin, dir, t_max, leaf)
+    pub fn traverse(
+        &self,
+        origin: Vec3,
+        inv_dir: Vec3,
+        t_max: f32,
+        leaf: impl FnMut(usize, &[u32], f32) -> f32,
+    ) -> f32 {
+        self.walk::<true>(origin, inv_dir, t_max, leaf)
     }
 
     /// As `traverse`, walking the farthest hit child first: for any-hit queries (shadow rays).
@@ -144,11 +153,11 @@ impl Bvh {
     pub fn traverse_farthest_first(
         &self,
         origin: Vec3,
-        dir: Vec3,
+        inv_dir: Vec3,
         t_max: f32,
         leaf: impl FnMut(usize, &[u32], f32) -> f32,
     ) -> f32 {
-        self.walk::<false>(origin, dir, t_max, leaf)
+        self.walk::<false>(origin, inv_dir, t_max, leaf)
     }
 
     /// The walk of `traverse` (`NEAREST_FIRST`) and `traverse_farthest_first`.
@@ -156,14 +165,13 @@ impl Bvh {
     fn walk<const NEAREST_FIRST: bool>(
         &self,
         origin: Vec3,
-        dir: Vec3,
+        inv: Vec3,
         mut t_max: f32,
         mut leaf: impl FnMut(usize, &[u32], f32) -> f32,
     ) -> f32 {
         if self.wide.is_empty() {
             return t_max;
         }
-        let inv = safe_recip(dir);
         let (ox, oy, oz) = (f32x8::splat(origin.x), f32x8::splat(origin.y), f32x8::splat(origin.z));
         let (ix, iy, iz) = (f32x8::splat(inv.x), f32x8::splat(inv.y), f32x8::splat(inv.z));
         // Far bound widened by 2γ(3) (pbrt-v4 §6.1.2) so rounding never culls a true hit.
@@ -642,17 +650,18 @@ mod tests {
             // Every other ray runs the other way from beyond the far side: all eight octants
             // choose their entry and exit planes.
             let (o, d) = if i % 2 == 1 { (Vec3::new(12.0, o.y, o.z), -d) } else { (o, d) };
+            let inv = safe_recip(d);
             let test = |p: u32, t: f32| {
                 let (lo, hi) = (Vec3A::from(b[p as usize].min), Vec3A::from(b[p as usize].max));
-                intersect_aabb(o.into(), safe_recip(d).into(), lo, hi, t).filter(|&h| h < t)
+                intersect_aabb(o.into(), inv.into(), lo, hi, t).filter(|&h| h < t)
             };
             let brute = (0..b.len() as u32).filter_map(|p| test(p, f32::INFINITY)).fold(f32::INFINITY, f32::min);
-            let found = bvh.traverse(o, d, f32::INFINITY, |_, prims, t| {
+            let found = bvh.traverse(o, inv, f32::INFINITY, |_, prims, t| {
                 prims.iter().filter_map(|&p| test(p, t)).fold(t, f32::min)
             });
             assert_eq!(found, brute);
             // Any-hit order finds a hit exactly when there is one.
-            let any = bvh.traverse_farthest_first(o, d, f32::INFINITY, |_, prims, t| {
+            let any = bvh.traverse_farthest_first(o, inv, f32::INFINITY, |_, prims, t| {
                 if prims.iter().any(|&p| test(p, t).is_some()) { -1.0 } else { t }
             });
             assert_eq!(any < 0.0, brute.is_finite(), "ray {i}");
@@ -734,7 +743,7 @@ mod tests {
         assert_eq!(total, 100);
         // Every copy is found by a ray through them.
         let mut found = 0;
-        bvh.traverse(Vec3::new(0.5, 0.5, -1.0), Vec3::Z, f32::INFINITY, |_, prims, t| {
+        bvh.traverse(Vec3::new(0.5, 0.5, -1.0), safe_recip(Vec3::Z), f32::INFINITY, |_, prims, t| {
             found += prims.len();
             t
         });

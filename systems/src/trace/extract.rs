@@ -247,7 +247,7 @@ impl TraceScene {
         }
         let mut best: Option<Hit> = None;
         let inv_dir = safe_recip(ray.dir);
-        self.tlas.traverse(ray.origin, ray.dir, t_max, |_, leaf, t_max| {
+        self.tlas.traverse(ray.origin, inv_dir, t_max, |_, leaf, t_max| {
             // Entering an instance costs a ray transform and a walk of its tree, so a leaf's
             // instances are entered only where the ray crosses their boxes, nearest first, and
             // skipped once a hit nearer than the box is known.
@@ -290,7 +290,7 @@ impl TraceScene {
         }
         let mut blocked = false;
         let inv_dir = safe_recip(ray.dir);
-        self.tlas.traverse_farthest_first(ray.origin, ray.dir, t_max, |_, leaf, t| {
+        self.tlas.traverse_farthest_first(ray.origin, inv_dir, t_max, |_, leaf, t| {
             let blocks = |&i: &u32| {
                 self.enters_instance(i, ray.origin, inv_dir, t).is_some()
                     && self.hit_in_instance(i, ray, t, true).is_some()
@@ -365,10 +365,11 @@ impl TraceScene {
             }
             t_max
         };
+        let inv_dir = safe_recip(local.dir);
         if any_hit {
-            mesh.bvh.traverse_farthest_first(local.origin, local.dir, t_max, test_leaf);
+            mesh.bvh.traverse_farthest_first(local.origin, inv_dir, t_max, test_leaf);
         } else {
-            mesh.bvh.traverse(local.origin, local.dir, t_max, test_leaf);
+            mesh.bvh.traverse(local.origin, inv_dir, t_max, test_leaf);
         }
         best
     }
