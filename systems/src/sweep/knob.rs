@@ -146,4 +146,29 @@ mod tests {
         assert!(parse_knob("spp").unwrap_err().contains("NAME=V1,V2"));
         assert!(parse_knob("integrator=").unwrap_err().contains("no values"));
     }
+
+    /// The module's doc table describes the knobs in words; this keeps it from drifting from
+    /// `KNOBS`: the same knobs in the same order, the same renderers, and every one-word valid
+    /// value (the named ones, msaa's counts, shadow_res's range) in its row.
+    #[test]
+    fn the_doc_table_lists_every_knob_with_its_renderer_and_values() {
+        let rows: Vec<Vec<&str>> = include_str!("knob.rs")
+            .lines()
+            .filter_map(|line| line.strip_prefix("//! | `"))
+            .map(|row| row.split(" | ").collect())
+            .collect();
+        let documented: Vec<&str> = rows.iter().map(|row| row[0].trim_end_matches('`')).collect();
+        assert_eq!(documented, KNOBS.iter().map(|k| k.0).collect::<Vec<_>>());
+        for (row, &(name, renderer, valid_values)) in rows.iter().zip(KNOBS) {
+            let expected = match renderer {
+                Renderer::Trace => "trace",
+                Renderer::Raster => "raster",
+                Renderer::Either => "either",
+            };
+            assert_eq!(row[1], expected, "knob {name}");
+            for value in valid_values().split(", ").filter(|v| !v.contains(' ')) {
+                assert!(row[2].contains(value), "knob {name}: value {value} is not in its doc row");
+            }
+        }
+    }
 }
