@@ -131,8 +131,8 @@ impl Bvh {
 
     /// Visits leaves nearest first, shrinking `t_max` as `leaf` finds hits, for the ray from
     /// `origin` with `inv_dir = safe_recip(direction)` (callers that also test boxes of their own
-    /// compute it once). `leaf(first, prims, t_max)` tests `prims = order[first..first + count]` and returns the new
-    /// t_max (a negative value ends the traversal).
+    /// compute it once). `leaf(first, prims, t_max)` tests `prims = order[first..first + count]`
+    /// and returns the new t_max (a negative value ends the traversal).
     #[inline]
     pub fn traverse(
         &self,
