@@ -160,12 +160,8 @@ mod tests {
         let documented: Vec<&str> = rows.iter().map(|row| row[0].trim_end_matches('`')).collect();
         assert_eq!(documented, KNOBS.iter().map(|k| k.0).collect::<Vec<_>>());
         for (row, &(name, renderer, valid_values)) in rows.iter().zip(KNOBS) {
-            let expected = match renderer {
-                Renderer::Trace => "trace",
-                Renderer::Raster => "raster",
-                Renderer::Either => "either",
-            };
-            assert_eq!(row[1], expected, "knob {name}");
+            // The table names a renderer by its variant, in lower case.
+            assert_eq!(row[1], format!("{renderer:?}").to_lowercase(), "knob {name}");
             for value in valid_values().split(", ").filter(|v| !v.contains(' ')) {
                 assert!(row[2].contains(value), "knob {name}: value {value} is not in its doc row");
             }
