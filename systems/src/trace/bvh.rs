@@ -5,15 +5,9 @@
 
 use candela_engine::math::Aabb;
 use glam::Vec3;
-#[cfg(test)]
-use glam::Vec3A;
 use rayon::prelude::*;
 use wide::f32x8;
 
-#[cfg(test)]
-use super::intersect::intersect_aabb;
-#[cfg(test)]
-use super::intersect::safe_recip;
 use super::intersect::{PACKET_LANES, gamma};
 
 /// 32 bytes. Interior: `count == 0`, left child at `index + 1`, right child at `offset`, split
@@ -596,7 +590,10 @@ fn partition(items: &mut [u32], left: impl Fn(&u32) -> bool) -> usize {
 
 #[cfg(test)]
 mod tests {
+    use glam::Vec3A;
+
     use super::*;
+    use crate::trace::intersect::{intersect_aabb, safe_recip};
 
     fn boxes(n: usize) -> Vec<Aabb> {
         (0..n)
