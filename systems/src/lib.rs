@@ -12,6 +12,7 @@ pub mod names;
 pub mod output;
 pub mod post;
 pub mod raster;
+pub mod rasterize;
 pub mod shadow;
 pub mod sweep;
 pub mod trace;

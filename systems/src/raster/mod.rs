@@ -1,12 +1,9 @@
 //! The `raster` pass: every camera's visible meshes drawn into its film.
 //!
-//! `clip`, `edge` and `msaa` are the backend-independent math (homogeneous clipping, fixed-point
-//! edge functions with the fill rule, sample patterns); `cpu` is the tiled software rasterizer.
+//! `cpu` is the tiled software rasterizer, built on the shared kernels of `crate::rasterize`
+//! (clipping, fixed-point edge functions, sample patterns, triangle chunks).
 
-pub mod clip;
 pub mod cpu;
-pub mod edge;
-pub mod msaa;
 
 use bevy_ecs::prelude::*;
 use candela_engine::assets::Assets;

@@ -1,7 +1,7 @@
 //! The CPU shadow-map renderer: casters' triangles clipped and rasterized with the raster pass's
 //! fill rule, both faces, keeping the nearest depth per texel.
 //!
-//! Coverage comes from the shared fixed-point edge functions (`raster::edge`), so a closed caster
+//! Coverage comes from the shared fixed-point edge functions (`rasterize::edge`), so a closed caster
 //! leaves no texel uncovered along shared edges. Depth does not come from interpolating snapped
 //! vertices: each covered texel stores where its own ray (`ShadowView::ray`) meets the caster
 //! triangle's plane, computed from the unsnapped world-space vertices. Lookups compare against
@@ -13,11 +13,10 @@ use glam::{Mat4, Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 
 use super::view::ShadowView;
-use crate::raster::clip::{MAX_CLIPPED, clip_triangle, outcode};
-use crate::raster::edge::{Edges, SUBPIXEL, signed_area, to_fixed};
+use crate::rasterize::chunk::triangle_chunks;
+use crate::rasterize::clip::{MAX_CLIPPED, clip_triangle, outcode};
+use crate::rasterize::edge::{Edges, SUBPIXEL, signed_area, to_fixed};
 
-/// Triangles per assembly job (fixed, so binning never depends on the thread count).
-const CHUNK: usize = 8192;
 /// Rows per band; bands are filled in parallel.
 const BAND: usize = 32;
 
@@ -66,17 +65,10 @@ pub fn render_depth(view: ShadowView, casters: &[Caster]) -> DepthMap {
     let res = view.resolution as usize;
     let bands = res.div_ceil(BAND);
     let clip_from_world = view.clip_from_world();
-    let jobs: Vec<(usize, usize, usize)> = casters
-        .iter()
-        .enumerate()
-        .flat_map(|(c, caster)| {
-            let n = caster.mesh.triangles().len();
-            (0..n).step_by(CHUNK).map(move |s| (c, s, (s + CHUNK).min(n)))
-        })
-        .collect();
+    let jobs = triangle_chunks(casters.iter().map(|c| c.mesh.triangles().len()));
     let chunks: Vec<Chunk> = jobs
         .into_par_iter()
-        .map(|(c, start, end)| assemble(&view, &clip_from_world, &casters[c], start, end, bands))
+        .map(|job| assemble(&view, &clip_from_world, &casters[job.mesh], job.start, job.end, bands))
         .collect();
     let mut depth = vec![f32::INFINITY; res * res];
     depth.par_chunks_mut(BAND * res).enumerate().for_each(|(band, rows)| {

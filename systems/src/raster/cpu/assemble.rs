@@ -8,12 +8,10 @@ use rayon::prelude::*;
 
 use super::vertex::VertexOut;
 use super::{Draw, TileGrid, View};
-use crate::raster::clip::{MAX_CLIPPED, clip_triangle, outcode};
 use crate::raster::cpu::shade::{Lighting, SurfacePoint};
-use crate::raster::edge::{SUBPIXEL, signed_area, to_fixed};
-
-/// Triangles per assembly job.
-const CHUNK: usize = 8192;
+use crate::rasterize::chunk::triangle_chunks;
+use crate::rasterize::clip::{MAX_CLIPPED, clip_triangle, outcode};
+use crate::rasterize::edge::{SUBPIXEL, signed_area, to_fixed};
 
 /// Marks a vertex index that points into the chunk's own `extra` vertices (made by clipping).
 pub const EXTRA_VERTEX: u32 = 1 << 31;
@@ -72,16 +70,8 @@ pub struct Assembly<'a> {
 
 impl Assembly<'_> {
     pub fn run(&self) -> Vec<Chunk> {
-        let jobs: Vec<(usize, usize, usize)> = self
-            .draws
-            .iter()
-            .enumerate()
-            .flat_map(|(d, draw)| {
-                let n = draw.mesh.triangles().len();
-                (0..n).step_by(CHUNK).map(move |start| (d, start, (start + CHUNK).min(n)))
-            })
-            .collect();
-        jobs.into_par_iter().map(|(d, start, end)| self.chunk(d, start, end)).collect()
+        let jobs = triangle_chunks(self.draws.iter().map(|d| d.mesh.triangles().len()));
+        jobs.into_par_iter().map(|job| self.chunk(job.mesh, job.start, job.end)).collect()
     }
 
     fn chunk(&self, d: usize, start: usize, end: usize) -> Chunk {

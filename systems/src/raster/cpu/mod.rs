@@ -15,8 +15,8 @@ use rayon::prelude::*;
 use self::assemble::Assembly;
 use self::shade::{Eye, Lighting};
 use self::tile::{TileContext, TileScratch};
-use super::edge::SUBPIXEL;
-use super::msaa::sample_offsets;
+use crate::rasterize::edge::SUBPIXEL;
+use crate::rasterize::msaa::sample_offsets;
 
 /// Tile side in pixels: 64×64 pixels × 16 samples × 16 bytes = 1 MiB at most, cache-resident.
 pub const TILE: usize = 64;

@@ -9,7 +9,7 @@ use super::assemble::{Chunk, Tri};
 use super::shade::{Lighting, SurfacePoint};
 use super::vertex::VertexOut;
 use super::{TILE, View};
-use crate::raster::edge::{Edges, SUBPIXEL};
+use crate::rasterize::edge::{Edges, SUBPIXEL};
 
 /// Per-thread sample storage, reused across tiles.
 #[derive(Debug, Default)]

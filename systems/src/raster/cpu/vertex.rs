@@ -6,8 +6,8 @@ use glam::{Mat3, Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 
 use super::{Draw, View};
-use crate::raster::clip::ClipVertex;
 use crate::raster::cpu::shade::{Lighting, SurfacePoint};
+use crate::rasterize::clip::ClipVertex;
 use candela_engine::material::Material;
 
 /// A transformed vertex: everything the later stages interpolate.
