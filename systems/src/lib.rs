@@ -23,21 +23,6 @@ use std::path::Path;
 use candela_engine::scene::SceneError;
 use candela_engine::{Engine, Plugin};
 
-/// What the user asked to render: raster frames, traced frames, or both. Without this resource
-/// (or with the default) only raster frames are drawn, plus traced references for cameras with
-/// a `Reference` component.
-#[derive(bevy_ecs::resource::Resource, Debug, Clone, Copy, PartialEq)]
-pub struct RenderMode {
-    pub raster: bool,
-    pub trace: Option<trace::integrators::TraceOptions>,
-}
-
-impl Default for RenderMode {
-    fn default() -> Self {
-        RenderMode { raster: true, trace: None }
-    }
-}
-
 /// Every pass this build has, in stage order.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct DefaultPlugins;

@@ -4,7 +4,7 @@
 use candela_engine::components::{AntiAliasing, Integrator, ShadowFilter};
 use candela_engine::sampling::SamplerKind;
 
-use crate::trace::bvh::BvhBuild;
+use candela_engine::frame::BvhBuild;
 
 pub const INTEGRATORS: [(&str, Integrator); 3] =
     [("path", Integrator::Path), ("whitted", Integrator::Whitted), ("direct", Integrator::Direct)];

@@ -53,9 +53,9 @@ pub use candela_engine::image::luminance;
 /// the frame's report).
 pub fn raster_and_traced(
     engine: &mut Engine,
-    options: candela_systems::trace::integrators::TraceOptions,
+    options: candela_engine::frame::TraceOptions,
 ) -> (Film, Film, candela_engine::frame::FrameReport) {
-    engine.world_mut().insert_resource(candela_systems::RenderMode { raster: true, trace: Some(options) });
+    engine.world_mut().insert_resource(candela_engine::frame::RenderMode { raster: true, trace: Some(options) });
     let report = engine.run_frame();
     let camera = engine.cameras()[0];
     let raster = engine.frame(camera).expect("raster film").clone();

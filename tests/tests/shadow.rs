@@ -7,12 +7,12 @@ use candela_engine::components::{
     AreaLight, Camera, GlobalTransform, Integrator, PointLight, ShadowBias, ShadowFilter, SpotLight, Tonemap,
 };
 use candela_engine::frame::SkippedPart;
+use candela_engine::frame::TraceOptions;
 use candela_engine::image::{flip, rmse};
 use candela_engine::math::Aabb;
 use candela_engine::mesh;
 use candela_systems::shadow::fit::{CameraFrustum, cube_views};
 use candela_systems::shadow::{Caster, LightShadow, MapLayout, ShadowMaps, render_depth};
-use candela_systems::trace::integrators::TraceOptions;
 use candela_tests::{engine, engine_from_ron, luminance, raster_and_traced, render, scene};
 use glam::{Mat4, Vec2, Vec3};
 

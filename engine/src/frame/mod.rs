@@ -4,6 +4,7 @@
 
 mod engine;
 mod features;
+mod mode;
 mod plan;
 mod report;
 
@@ -12,6 +13,7 @@ use bevy_ecs::schedule::SystemSet;
 
 pub use engine::{Engine, Plugin};
 pub use features::SceneFeatures;
+pub use mode::{BvhBuild, RenderMode, TraceOptions};
 pub use plan::{FramePlan, PassDecision, PassInfo};
 pub use report::{FrameReport, PassRecord, PassTimer, SkippedPart};
 

@@ -23,9 +23,9 @@ use rayon::prelude::*;
 
 use super::bench_camera;
 use super::ray_export::export_rays;
-use crate::trace::bvh::BvhBuild;
 use crate::trace::extract::{Hit, TraceMesh, TraceScene};
 use crate::trace::intersect::Ray;
+use candela_engine::frame::BvhBuild;
 
 #[derive(Clone, Debug)]
 pub struct RaysBench {

@@ -11,10 +11,10 @@ use std::path::PathBuf;
 use candela_engine::components::{Camera, Integrator, ShadowFilter};
 use candela_engine::image::{flip, rmse};
 
-use crate::RenderMode;
 use crate::shadow::{ShadowLights, ShadowMaps};
-use crate::trace::integrators::TraceOptions;
 use crate::trace::trace_frame;
+use candela_engine::frame::RenderMode;
+use candela_engine::frame::TraceOptions;
 
 #[derive(Clone, Debug)]
 pub struct ShadowBench {

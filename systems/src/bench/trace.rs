@@ -6,8 +6,8 @@ use std::path::PathBuf;
 
 use candela_engine::components::Camera;
 
-use crate::RenderMode;
-use crate::trace::integrators::TraceOptions;
+use candela_engine::frame::RenderMode;
+use candela_engine::frame::TraceOptions;
 
 #[derive(Clone, Debug)]
 pub struct TraceBench {

@@ -11,11 +11,12 @@ use candela_engine::components::Integrator;
 use candela_engine::components::{
     Camera, DirectionalLight, Mesh3d, Name, PointLight, ShadowFilter, ShadowSettings, Spin, SpotLight,
 };
+use candela_engine::frame::RenderMode;
+use candela_engine::frame::TraceOptions;
 use candela_engine::frame::{FrameReport, Seed};
 use candela_engine::mesh::Mesh;
 use candela_engine::sampling::SamplerKind;
 use candela_engine::scene::MAX_RESOLUTION;
-use candela_systems::RenderMode;
 use candela_systems::bench::{
     RasterBench, RaysBench, ShadowBench, ShadowBenchResult, TraceBench, run_raster_bench, run_rays_bench,
     run_shadow_bench, run_trace_bench,
@@ -26,7 +27,6 @@ use candela_systems::output::{FilmSource, OutputErrors, OutputTarget, OutputTarg
 use candela_systems::sweep::{SweepConfig, output_files, pareto_front, parse_knob, run_sweep};
 use candela_systems::trace::TraceControl;
 use candela_systems::trace::film::TraceFilm;
-use candela_systems::trace::integrators::TraceOptions;
 use clap::{Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::sync::atomic::Ordering;

@@ -13,7 +13,7 @@ pub mod taa;
 use bevy_ecs::prelude::*;
 use candela_engine::backend::CpuBackend;
 use candela_engine::components::{AntiAliasing, Camera, CameraFilm, GlobalTransform, Mesh3d};
-use candela_engine::frame::{FrameReport, FrameSet, PassInfo, PassTimer};
+use candela_engine::frame::{FrameReport, FrameSet, PassInfo, PassTimer, RenderMode};
 use candela_engine::{Engine, Plugin};
 use glam::Mat4;
 
@@ -32,7 +32,7 @@ impl Plugin for PostPlugin {
 }
 
 fn post_needed(world: &World) -> Result<(), String> {
-    if world.get_resource::<crate::RenderMode>().is_some_and(|m| !m.raster) {
+    if !RenderMode::rasterizes(world.get_resource::<RenderMode>()) {
         return Err("--mode trace: nothing is rasterized".into());
     }
     let mut cameras = world.try_query::<&Camera>().expect("Camera is registered");

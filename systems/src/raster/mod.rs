@@ -12,7 +12,7 @@ use candela_engine::components::{
     AntiAliasing, Camera, CameraFilm, DirectionalLight, EnvironmentLight, GlobalTransform, Mesh3d, MeshMaterial,
     PointLight, Projection, SpotLight, VisibleEntities,
 };
-use candela_engine::frame::{FramePlan, FrameReport, FrameSet, PassInfo, PassTimer, SceneFeatures};
+use candela_engine::frame::{FramePlan, FrameReport, FrameSet, PassInfo, PassTimer, RenderMode, SceneFeatures};
 use candela_engine::light::{EmissiveTriangle, PunctualLight};
 use candela_engine::material::Material;
 use candela_engine::mesh::Mesh;
@@ -37,7 +37,7 @@ impl Plugin for RasterPlugin {
 fn raster_needed(world: &World) -> Result<(), String> {
     if world.resource::<SceneFeatures>().cameras == 0 {
         Err("the scene has no camera".into())
-    } else if world.get_resource::<crate::RenderMode>().is_some_and(|m| !m.raster) {
+    } else if !RenderMode::rasterizes(world.get_resource::<RenderMode>()) {
         Err("--mode trace".into())
     } else {
         Ok(())

@@ -24,7 +24,7 @@ use candela_engine::components::{
     AreaLight, Camera, DirectionalLight, GlobalTransform, Mesh3d, MeshMaterial, Name, NotShadowCaster, PointLight,
     ShadowFilter, ShadowSettings, SpotLight, WorldAabb,
 };
-use candela_engine::frame::{FrameReport, FrameSet, PassInfo, PassTimer, SceneFeatures};
+use candela_engine::frame::{FrameReport, FrameSet, PassInfo, PassTimer, RenderMode, SceneFeatures};
 use candela_engine::material::Material;
 use candela_engine::math::{Aabb, Frustum};
 use candela_engine::mesh::Mesh;
@@ -54,7 +54,7 @@ fn shadow_needed(world: &World) -> Result<(), String> {
         Err("no light casts shadows".into())
     } else if features.cameras == 0 {
         Err("the scene has no camera".into())
-    } else if world.get_resource::<crate::RenderMode>().is_some_and(|m| !m.raster) {
+    } else if !RenderMode::rasterizes(world.get_resource::<RenderMode>()) {
         Err("--mode trace: nothing is rasterized".into())
     } else {
         Ok(())

@@ -18,7 +18,7 @@ use candela_engine::components::{AntiAliasing, Integrator, ShadowFilter, ShadowS
 use candela_engine::sampling::SamplerKind;
 
 use crate::names::{ANTI_ALIASING, BVH_BUILDS, INTEGRATORS, SAMPLERS, SHADOW_FILTERS, named, names};
-use crate::trace::bvh::BvhBuild;
+use candela_engine::frame::BvhBuild;
 
 /// Which renderer a knob belongs to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -3,6 +3,7 @@
 //! collapsed to flattened `WIDTH`-wide nodes; nearest-child-first traversal for closest hits,
 //! farthest-child-first for any hit.
 
+use candela_engine::frame::BvhBuild;
 use candela_engine::math::Aabb;
 use glam::Vec3;
 use rayon::prelude::*;
@@ -60,20 +61,6 @@ const _: () = assert!(MAX_SAH_LEAF <= u8::MAX as usize && MAX_LEAF <= MAX_SAH_LE
 pub const LEAF_ALIGN: usize = PACKET_LANES;
 /// The `order` entries between leaves.
 pub const PADDING: u32 = u32::MAX;
-
-/// How a BVH is built (the `bvh` quality knob).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-pub enum BvhBuild {
-    /// Binned surface-area heuristic.
-    #[default]
-    Sah,
-    /// Split at the centroid median of the longest axis.
-    Median,
-    /// No acceleration: leaves in input order under nodes whose boxes are all the whole mesh's,
-    /// so every ray tests every primitive through the same traversal code (the sweep's
-    /// `bvh=none`, for timing).
-    BruteForce,
-}
 
 const BINS: usize = 32;
 /// Leaves always made below this size; SAH may keep up to `MAX_SAH_LEAF` in one leaf.

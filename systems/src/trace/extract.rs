@@ -13,12 +13,13 @@ use candela_engine::math::Aabb;
 use candela_engine::mesh::{AnalyticSphere, Mesh};
 use glam::{Mat3, Mat4, Vec2, Vec3};
 
-use super::bvh::{Bvh, BvhBuild, MAX_LEAF_PRIMITIVES, PADDING};
+use super::bvh::{Bvh, MAX_LEAF_PRIMITIVES, PADDING};
 use super::intersect::{
     PACKET_LANES, Ray, RayShear, TrianglePacket, gamma, intersect_aabb, intersect_sphere, intersect_triangle,
     safe_recip, sphere_point, transform_error, triangle_packets,
 };
 use super::lights::{Light, LightSet};
+use candela_engine::frame::BvhBuild;
 
 /// A mesh in its own frame with its BVH, or an exact sphere.
 #[derive(Debug)]

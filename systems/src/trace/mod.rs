@@ -32,12 +32,13 @@ use candela_engine::{Engine, Plugin};
 use glam::Vec2;
 use rayon::prelude::*;
 
-use self::bvh::BvhBuild;
 use self::camera::TraceCamera;
 use self::extract::{BlasCache, SceneInputs, TraceScene};
 use self::film::{TraceFilm, accumulate};
-use self::integrators::{TraceOptions, radiance};
-use crate::RenderMode;
+use self::integrators::radiance;
+use candela_engine::frame::BvhBuild;
+use candela_engine::frame::RenderMode;
+use candela_engine::frame::TraceOptions;
 
 #[derive(Debug, Clone, Copy, Default)]
 pub struct TracePlugin;
@@ -267,7 +268,7 @@ pub fn trace_into(
 pub fn trace_frame(
     engine: &mut Engine,
     camera: Entity,
-    options: integrators::TraceOptions,
+    options: TraceOptions,
 ) -> Result<(candela_engine::image::Film, f64), String> {
     engine.world_mut().insert_resource(RenderMode { raster: false, trace: Some(options) });
     let report = engine.run_frame();

@@ -6,48 +6,14 @@ mod path;
 mod whitted;
 
 use candela_engine::components::Integrator;
+use candela_engine::frame::TraceOptions;
 use candela_engine::material::Material;
 use candela_engine::math::ShadingFrame;
-use candela_engine::sampling::{PixelSampler, SamplerKind};
+use candela_engine::sampling::PixelSampler;
 use glam::Vec3;
 
 use super::extract::{Interaction, TraceScene};
 use super::intersect::{Ray, offset_origin};
-
-/// What the trace pass computes.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
-pub struct TraceOptions {
-    /// Samples per pixel per frame.
-    pub spp: u32,
-    /// Longest path in segments, as in Mitsuba 3: −1 unbounded, 1 only emitters seen
-    /// directly, 2 direct lighting, …
-    pub max_depth: i32,
-    pub integrator: Integrator,
-    pub sampler: SamplerKind,
-    pub seed: u64,
-    /// Path depth from which Russian roulette may end paths.
-    pub rr_depth: u32,
-}
-
-impl Default for TraceOptions {
-    fn default() -> Self {
-        TraceOptions {
-            spp: 16,
-            max_depth: -1,
-            integrator: Integrator::Path,
-            sampler: SamplerKind::Independent,
-            seed: 0,
-            rr_depth: 5,
-        }
-    }
-}
-
-impl TraceOptions {
-    /// Whether a path of `segments` segments may contribute.
-    fn allows(&self, segments: u32) -> bool {
-        self.max_depth < 0 || segments as i64 <= self.max_depth as i64
-    }
-}
 
 /// Radiance arriving along a camera ray.
 pub fn radiance(scene: &TraceScene, ray: Ray, sampler: &mut PixelSampler, options: &TraceOptions) -> Vec3 {
