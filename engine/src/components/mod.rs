@@ -7,6 +7,7 @@ mod markers;
 mod mesh;
 mod reference;
 mod shadow;
+mod temporal;
 mod transform;
 mod visibility;
 
@@ -17,6 +18,7 @@ pub use markers::{NoFrustumCulling, NotShadowCaster};
 pub use mesh::{Mesh3d, MeshMaterial, WorldAabb};
 pub use reference::{EnvironmentLight, Integrator, Reference};
 pub use shadow::{AreaLight, CascadeSettings, ShadowBias, ShadowFilter, ShadowSettings};
+pub use temporal::{MotionVectors, PreviousTransform, TaaHistory};
 pub use transform::{GlobalTransform, Transform, TransformError};
 pub use visibility::VisibleEntities;
 

@@ -12,12 +12,11 @@ pub mod taa;
 
 use bevy_ecs::prelude::*;
 use candela_engine::backend::CpuBackend;
-use candela_engine::components::{AntiAliasing, Camera, CameraFilm, GlobalTransform, Mesh3d};
+use candela_engine::components::{
+    AntiAliasing, Camera, CameraFilm, GlobalTransform, Mesh3d, MotionVectors, PreviousTransform, TaaHistory,
+};
 use candela_engine::frame::{FrameReport, FrameSet, PassInfo, PassTimer, RenderMode};
 use candela_engine::{Engine, Plugin};
-use glam::Mat4;
-
-pub use self::taa::{MotionVectors, TaaHistory};
 
 #[derive(Debug, Clone, Copy, Default)]
 pub struct PostPlugin;
@@ -42,10 +41,6 @@ fn post_needed(world: &World) -> Result<(), String> {
         Err("no camera asks for FXAA or TAA".into())
     }
 }
-
-/// Where each mesh entity was drawn last frame (TAA's motion vectors).
-#[derive(Component, Clone, Copy, Debug)]
-pub struct PreviousTransform(pub Mat4);
 
 /// Cameras with what their anti-aliasing reads and writes.
 type AntiAliasedViews<'w, 's> = Query<

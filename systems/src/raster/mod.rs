@@ -10,19 +10,18 @@ use candela_engine::assets::Assets;
 use candela_engine::backend::CpuBackend;
 use candela_engine::components::{
     AntiAliasing, Camera, CameraFilm, DirectionalLight, EnvironmentLight, GlobalTransform, Mesh3d, MeshMaterial,
-    PointLight, Projection, SpotLight, VisibleEntities,
+    MotionVectors, PointLight, PreviousTransform, Projection, SpotLight, TaaHistory, VisibleEntities,
 };
 use candela_engine::frame::{FramePlan, FrameReport, FrameSet, PassInfo, PassTimer, RenderMode, SceneFeatures};
 use candela_engine::light::{EmissiveTriangle, PunctualLight};
 use candela_engine::material::Material;
+use candela_engine::math::{jitter, jittered};
 use candela_engine::mesh::Mesh;
 use candela_engine::scene::SceneSettings;
 use candela_engine::{Engine, Plugin};
 
 use self::cpu::shade::{AreaEmitter, Eye, Lighting, PunctualSource};
 use self::cpu::{Draw, MotionView, RasterStats, View, rasterize};
-use crate::post::PreviousTransform;
-use crate::post::taa::{self, MotionVectors, TaaHistory};
 use crate::shadow::ShadowMaps;
 
 #[derive(Debug, Clone, Copy, Default)]
@@ -146,7 +145,7 @@ pub struct LightEntities {
 fn taa_view(mut view: View, history: Option<&TaaHistory>) -> View {
     let frames = history.map_or(0, |h| h.frames);
     let unjittered = view.clip_from_world;
-    view.clip_from_world = taa::jittered(unjittered, taa::jitter(frames), view.width, view.height);
+    view.clip_from_world = jittered(unjittered, jitter(frames), view.width, view.height);
     view.motion = Some(MotionView {
         clip_from_world: unjittered,
         prev_clip_from_world: history.map_or(unjittered, |h| h.clip_from_world),
