@@ -20,5 +20,6 @@ pub mod math;
 pub mod mesh;
 pub mod sampling;
 pub mod scene;
+pub mod shadow;
 
 pub use frame::{Engine, FrameReport, FrameSet, Plugin, SceneFeatures};

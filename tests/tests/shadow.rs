@@ -11,8 +11,9 @@ use candela_engine::frame::TraceOptions;
 use candela_engine::image::{flip, rmse};
 use candela_engine::math::Aabb;
 use candela_engine::mesh;
+use candela_engine::shadow::{LightShadow, MapLayout, ShadowMaps};
 use candela_systems::shadow::fit::{CameraFrustum, cube_views};
-use candela_systems::shadow::{Caster, LightShadow, MapLayout, ShadowMaps, render_depth};
+use candela_systems::shadow::{Caster, render_depth};
 use candela_tests::{engine, engine_from_ron, luminance, raster_and_traced, render, scene};
 use glam::{Mat4, Vec2, Vec3};
 

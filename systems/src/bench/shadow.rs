@@ -11,10 +11,11 @@ use std::path::PathBuf;
 use candela_engine::components::{Camera, Integrator, ShadowFilter};
 use candela_engine::image::{flip, rmse};
 
-use crate::shadow::{ShadowLights, ShadowMaps};
+use crate::shadow::ShadowLights;
 use crate::trace::trace_frame;
 use candela_engine::frame::RenderMode;
 use candela_engine::frame::TraceOptions;
+use candela_engine::shadow::ShadowMaps;
 
 #[derive(Clone, Debug)]
 pub struct ShadowBench {

@@ -22,7 +22,7 @@ use candela_engine::{Engine, Plugin};
 
 use self::cpu::shade::{AreaEmitter, Eye, Lighting, PunctualSource};
 use self::cpu::{Draw, MotionView, RasterStats, View, rasterize};
-use crate::shadow::ShadowMaps;
+use candela_engine::shadow::ShadowMaps;
 
 #[derive(Debug, Clone, Copy, Default)]
 pub struct RasterPlugin;

@@ -12,10 +12,10 @@ use candela_engine::mesh::Mesh;
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 
-use super::view::ShadowView;
 use crate::rasterize::chunk::triangle_chunks;
 use crate::rasterize::clip::{MAX_CLIPPED, clip_triangle, outcode};
 use crate::rasterize::edge::{Edges, SUBPIXEL, signed_area, to_fixed};
+use candela_engine::shadow::{DepthMap, ShadowView};
 
 /// Rows per band; bands are filled in parallel.
 const BAND: usize = 32;
@@ -25,23 +25,6 @@ const BAND: usize = 32;
 pub struct Caster<'a> {
     pub mesh: &'a Mesh,
     pub world_from_local: Mat4,
-}
-
-/// A rendered shadow map.
-#[derive(Clone, Debug)]
-pub struct DepthMap {
-    pub view: ShadowView,
-    /// Row-major; `f32::INFINITY` where no caster is.
-    pub depth: Vec<f32>,
-    /// The smallest depth stored (∞ if none): where the nearest blocker can be, for PCSS.
-    pub nearest: f32,
-    pub triangles: u64,
-}
-
-impl DepthMap {
-    pub fn at(&self, i: u32, j: u32) -> f32 {
-        self.depth[j as usize * self.view.resolution as usize + i as usize]
-    }
 }
 
 /// A triangle ready for coverage: positively oriented fixed-point texel coordinates, its
@@ -183,8 +166,8 @@ fn fill(view: &ShadowView, tri: &DepthTri, y0: i32, y1: i32, rows: &mut [f32]) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::shadow::view::ShadowProjection;
     use candela_engine::mesh;
+    use candela_engine::shadow::ShadowProjection;
 
     #[test]
     fn a_plane_seen_at_a_grazing_angle_stores_its_exact_depth() {

@@ -5,7 +5,7 @@ use candela_engine::components::{Camera, CascadeSettings, GlobalTransform, Proje
 use candela_engine::math::Aabb;
 use glam::{Vec2, Vec3};
 
-use super::view::{ShadowProjection, ShadowView};
+use candela_engine::shadow::{ShadowProjection, ShadowView};
 
 /// Near planes sit this fraction of the far distance from a positional light. Depth is stored
 /// linearly (not as z/w), so a close near plane costs no precision; it only has to clip
@@ -29,7 +29,7 @@ pub fn spot_view(position: Vec3, direction: Vec3, outer_angle: f32, casters: &Aa
     ShadowView::looking(position, direction, up_hint(direction), projection, resolution)
 }
 
-/// The six faces in `filter::cube_face` order, each exactly 90° wide.
+/// The six faces in `candela_engine::shadow::cube_face` order, each exactly 90° wide.
 pub fn cube_views(position: Vec3, casters: &Aabb, resolution: u32) -> [ShadowView; 6] {
     let far = far_for(position, casters);
     let projection = ShadowProjection::Perspective { tan_half_fov: 1.0, near: far * NEAR_FRACTION, far };
@@ -180,7 +180,7 @@ mod tests {
         let views = cube_views(Vec3::ZERO, &Aabb { min: Vec3::splat(-1.0), max: Vec3::splat(1.0) }, 64);
         for k in 0..200 {
             let d = Vec3::new((k as f32 * 0.7).sin(), (k as f32 * 1.3).cos(), (k as f32 * 0.37).sin() - 0.2);
-            let face = super::super::filter::cube_face(d);
+            let face = candela_engine::shadow::cube_face(d);
             let (xy, depth) = views[face].project(views[face].view_from_world.transform_point3(d)).unwrap();
             assert!(depth > 0.0 && xy.abs().max_element() <= 1.0 + 1e-6, "{d} in face {face}: {xy}");
         }

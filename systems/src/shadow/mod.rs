@@ -8,12 +8,9 @@
 //! skipped, and the report says which and why.
 
 pub mod cpu;
-pub mod filter;
 pub mod fit;
 pub mod overrides;
-pub mod view;
 
-use std::collections::HashMap;
 use std::hash::{Hash, Hasher};
 use std::sync::Arc;
 
@@ -28,14 +25,13 @@ use candela_engine::frame::{FrameReport, FrameSet, PassInfo, PassTimer, RenderMo
 use candela_engine::material::Material;
 use candela_engine::math::{Aabb, Frustum};
 use candela_engine::mesh::Mesh;
+use candela_engine::shadow::{DepthMap, LightShadow, MapKey, MapLayout, ShadowMaps, ShadowView};
 use candela_engine::{Engine, Plugin};
 use glam::{Mat4, Vec3};
 
-pub use self::cpu::{Caster, DepthMap, render_depth};
-pub use self::filter::{LightShadow, MapLayout};
+pub use self::cpu::{Caster, render_depth};
 use self::fit::{CameraFrustum, cascade_splits, cascade_view, cube_views, shadow_distance, spot_view};
 pub use self::overrides::ShadowLights;
-use self::view::ShadowView;
 
 #[derive(Debug, Clone, Copy, Default)]
 pub struct ShadowPlugin;
@@ -58,40 +54,6 @@ fn shadow_needed(world: &World) -> Result<(), String> {
         Err("--mode trace: nothing is rasterized".into())
     } else {
         Ok(())
-    }
-}
-
-/// Whose maps: a light, and for directional lights the camera its cascades follow.
-type MapKey = (Entity, Option<Entity>);
-
-/// This frame's shadow maps. Spot, point and area lights have one set for every camera;
-/// directional lights one per camera (cascades follow the view). Each set keeps the signature
-/// of what it was rendered from — the light, its settings, every caster's mesh and transform,
-/// and for cascades the camera — and is reused while that does not change, so a static scene
-/// renders its shadow maps once.
-#[derive(Resource, Debug)]
-pub struct ShadowMaps {
-    maps: HashMap<MapKey, (u64, Arc<LightShadow>)>,
-    /// Whether unchanged maps are reused (default). Benchmarks turn it off to time the frame of
-    /// a scene whose shadows change every frame.
-    pub reuse: bool,
-}
-
-impl Default for ShadowMaps {
-    fn default() -> Self {
-        ShadowMaps { maps: HashMap::new(), reuse: true }
-    }
-}
-
-impl ShadowMaps {
-    /// The maps of `light` as `camera` uses them.
-    pub fn get(&self, light: Entity, camera: Entity) -> Option<Arc<LightShadow>> {
-        self.maps.get(&(light, None)).or_else(|| self.maps.get(&(light, Some(camera)))).map(|(_, m)| m.clone())
-    }
-
-    /// Last frame's maps for `key` if they were made from the same `signature`.
-    fn unchanged(&self, key: MapKey, signature: u64) -> Option<Arc<LightShadow>> {
-        self.maps.get(&key).filter(|(s, _)| *s == signature).map(|(_, m)| m.clone())
     }
 }
 
@@ -221,10 +183,8 @@ fn render_shadow_maps(
     let set = CasterSet { list, bounds, signature: casters_signature };
     let scene_bounds = scene_meshes.iter().fold(Aabb::EMPTY, |acc, b| acc.union(b.0));
     let mut skipped: Vec<(String, String)> = Vec::new();
-    let reuse = maps.reuse;
-    let previous = std::mem::take(&mut maps.maps);
     let mut frame = MapsOfFrame {
-        previous: ShadowMaps { maps: if reuse { previous } else { HashMap::new() }, reuse },
+        previous: maps.begin_frame(),
         maps: &mut maps,
         stats: ShadowStats::default(),
         casters: set.signature,
@@ -374,12 +334,12 @@ impl MapsOfFrame<'_> {
         let sig = signature((self.casters, parts));
         if let Some(old) = self.previous.unchanged(key, sig) {
             self.stats.reused += 1;
-            self.maps.maps.insert(key, (sig, old));
+            self.maps.insert(key, sig, old);
             return true;
         }
         match make(&mut self.stats) {
             Some(shadow) => {
-                self.maps.maps.insert(key, (sig, Arc::new(shadow)));
+                self.maps.insert(key, sig, Arc::new(shadow));
                 true
             }
             None => false,

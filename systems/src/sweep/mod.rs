@@ -19,11 +19,12 @@ use candela_engine::image::{Film, Metrics, compare_displayed, read_image, write_
 pub use self::knob::{KNOBS, Knob, KnobValue, Renderer, parse_knob};
 pub use self::summary::pareto_front;
 use crate::compare::{RASTER_PASSES, pass_ms};
-use crate::shadow::{ShadowLights, ShadowMaps};
+use crate::shadow::ShadowLights;
 use crate::trace::{PreparedScene, trace_frame};
 use candela_engine::frame::BvhBuild;
 use candela_engine::frame::RenderMode;
 use candela_engine::frame::TraceOptions;
+use candela_engine::shadow::ShadowMaps;
 
 #[derive(Clone, Debug)]
 pub struct SweepConfig {

@@ -8,7 +8,7 @@ use candela_engine::light::{EmissiveTriangle, PunctualLight, polygon_projected_s
 use candela_engine::material::Material;
 use glam::Vec3;
 
-use crate::shadow::LightShadow;
+use candela_engine::shadow::LightShadow;
 
 /// Where the viewer is, for the outgoing direction wo.
 #[derive(Clone, Copy, Debug)]

@@ -3,16 +3,16 @@
 //!
 //! Every depth comparison is made along the exact ray of the texel it reads: the receiver's
 //! depth there is where that ray meets the receiver's plane (its geometric normal through the
-//! point), and the caster's depth was stored the same way (`cpu`). A flat receiver therefore
+//! point), and the caster's depth was stored the same way (by the shadow pass). A flat receiver therefore
 //! matches its own shadow-map depth to rounding at any incidence — receiver-plane depth bias,
 //! done exactly — and filter taps far from the centre do not drift into acne. Taps of a cube map
 //! that leave the face they started on are placed on the receiver plane and looked up in the
 //! face they fall in, so filtering crosses cube edges without seams.
 
-use candela_engine::components::{ShadowBias, ShadowFilter};
+use crate::components::{ShadowBias, ShadowFilter};
 use glam::{Vec2, Vec3};
 
-use super::cpu::DepthMap;
+use super::map::DepthMap;
 use super::view::{ShadowProjection, ShadowView};
 
 /// tan θ is capped here for the slope bias: beyond ~84° the receiver is nearly edge-on to the

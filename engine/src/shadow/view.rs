@@ -6,7 +6,7 @@
 //! the distance along the view axis (−Z), in metres — for orthographic maps from the view
 //! origin's plane, for perspective maps (spot lights, cube faces) from the light's position.
 
-use candela_engine::math::{orthographic_reversed_z, perspective_reversed_z};
+use crate::math::{orthographic_reversed_z, perspective_reversed_z};
 use glam::{Affine3A, Mat4, Vec2, Vec3};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
