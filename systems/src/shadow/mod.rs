@@ -1,9 +1,10 @@
 //! The `shadow` pass: a depth map per shadow-casting light that sees a caster — a perspective
 //! map for spot lights, a cube map (six faces) for point lights and area lights, and cascades
-//! fitted to every camera for directional lights — filtered at lookup by `filter`.
+//! fitted to every camera for directional lights — left in `candela_engine::shadow::ShadowMaps`
+//! for the passes that shade, whose lookups (`candela_engine::shadow`'s filters) answer "how lit
+//! is this point".
 //!
-//! `view` is a map's geometry, `fit` fits views to lights and cameras, `cpu` renders the
-//! depth, `filter` answers "how lit is this point". Casters are culled per map against its
+//! `fit` fits views to lights and cameras, `cpu` renders the depth. Casters are culled per map against its
 //! frustum with the cull pass's math (`Frustum`); a light whose maps see no caster at all is
 //! skipped, and the report says which and why.
 
