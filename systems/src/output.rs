@@ -10,7 +10,7 @@ use candela_engine::frame::{FrameReport, FrameSet, PassInfo, PassTimer, Simulati
 use candela_engine::image::write_image;
 use candela_engine::{Engine, Plugin};
 
-use crate::trace::film::TraceFilm;
+use candela_engine::image::TraceFilm;
 
 #[derive(Debug, Clone, Copy, Default)]
 pub struct OutputPlugin;

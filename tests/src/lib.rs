@@ -59,6 +59,6 @@ pub fn raster_and_traced(
     let report = engine.run_frame();
     let camera = engine.cameras()[0];
     let raster = engine.frame(camera).expect("raster film").clone();
-    let traced = engine.world().get::<candela_systems::trace::film::TraceFilm>(camera).expect("traced film").mean();
+    let traced = engine.world().get::<candela_engine::image::TraceFilm>(camera).expect("traced film").mean();
     (raster, traced, report)
 }

@@ -6,10 +6,10 @@ use candela_engine::components::Camera;
 use candela_engine::frame::RenderMode;
 use candela_engine::frame::TraceOptions;
 use candela_engine::image::Film;
+use candela_engine::image::TraceFilm;
 use candela_engine::material::Surface;
 use candela_engine::math::ShadingFrame;
 use candela_engine::sampling::SamplerKind;
-use candela_systems::trace::film::TraceFilm;
 use candela_tests::{engine, engine_from_ron, scene};
 use glam::Vec3;
 

@@ -5,6 +5,7 @@ mod film;
 mod metrics;
 mod output;
 mod tonemap;
+mod trace_film;
 
 pub use film::Film;
 pub use metrics::{
@@ -13,3 +14,4 @@ pub use metrics::{
 };
 pub use output::{ImageWriteError, encode_png, read_image, write_exr, write_image, write_png, write_rgb8_png};
 pub use tonemap::{display_rgb, luminance, srgb_encode};
+pub use trace_film::{FilmKey, TraceFilm, accumulate};

@@ -14,6 +14,7 @@ use candela_engine::components::{
 use candela_engine::frame::RenderMode;
 use candela_engine::frame::TraceOptions;
 use candela_engine::frame::{FrameReport, Seed};
+use candela_engine::image::TraceFilm;
 use candela_engine::mesh::Mesh;
 use candela_engine::sampling::SamplerKind;
 use candela_engine::scene::MAX_RESOLUTION;
@@ -26,7 +27,6 @@ use candela_systems::names::{ANTI_ALIASING, INTEGRATORS, SAMPLERS, SHADOW_FILTER
 use candela_systems::output::{FilmSource, OutputErrors, OutputTarget, OutputTargets, has_frame_placeholder};
 use candela_systems::sweep::{SweepConfig, output_files, pareto_front, parse_knob, run_sweep};
 use candela_systems::trace::TraceControl;
-use candela_systems::trace::film::TraceFilm;
 use clap::{Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::sync::atomic::Ordering;

@@ -22,9 +22,9 @@ use candela_engine::image::{
     Film, Metrics, compare_with_flip, display_srgb8, flip_heatmap, write_exr, write_png, write_rgb8_png,
 };
 
-use crate::trace::film::TraceFilm;
 use candela_engine::frame::RenderMode;
 use candela_engine::frame::TraceOptions;
+use candela_engine::image::TraceFilm;
 
 #[derive(Clone, Debug)]
 pub struct CompareConfig {

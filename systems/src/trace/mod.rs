@@ -9,7 +9,6 @@
 pub mod bvh;
 pub mod camera;
 pub mod extract;
-pub mod film;
 pub mod integrators;
 pub mod intersect;
 pub mod lights;
@@ -34,11 +33,11 @@ use rayon::prelude::*;
 
 use self::camera::TraceCamera;
 use self::extract::{BlasCache, SceneInputs, TraceScene};
-use self::film::{TraceFilm, accumulate};
 use self::integrators::radiance;
 use candela_engine::frame::BvhBuild;
 use candela_engine::frame::RenderMode;
 use candela_engine::frame::TraceOptions;
+use candela_engine::image::{FilmKey, TraceFilm, accumulate};
 
 #[derive(Debug, Clone, Copy, Default)]
 pub struct TracePlugin;
@@ -156,14 +155,6 @@ fn signature(inputs: &SceneInputs, method: BvhBuild) -> u64 {
     h.finish()
 }
 
-/// What a film was accumulated under; any difference resets it.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct FilmKey {
-    pub options: TraceOptions,
-    pub scene_version: u64,
-    pub camera: u64,
-}
-
 /// Cameras as the trace pass sees them.
 type TracedCameras<'w, 's> = Query<
     'w,
@@ -272,6 +263,6 @@ pub fn trace_frame(
 ) -> Result<(candela_engine::image::Film, f64), String> {
     engine.world_mut().insert_resource(RenderMode { raster: false, trace: Some(options) });
     let report = engine.run_frame();
-    let film = engine.world().get::<film::TraceFilm>(camera).ok_or("the trace pass traced nothing")?.mean();
+    let film = engine.world().get::<TraceFilm>(camera).ok_or("the trace pass traced nothing")?.mean();
     Ok((film, report.pass("trace").and_then(|p| p.ms).unwrap_or(0.0)))
 }

@@ -2,9 +2,13 @@
 //! of samples add without loss), and the sample count, reset whenever the scene changes.
 
 use bevy_ecs::component::Component;
-use candela_engine::image::Film;
 use glam::{DVec3, Vec3};
 
+use super::Film;
+use crate::frame::TraceOptions;
+
+/// A camera's traced samples, written by the trace pass (any backend) and read by output,
+/// compare and the CLI.
 #[derive(Component, Clone, Debug, Default)]
 pub struct TraceFilm {
     pub width: u32,
@@ -14,7 +18,15 @@ pub struct TraceFilm {
     /// Samples per pixel accumulated so far.
     pub spp: u64,
     /// What the samples were taken under; `None` for a film not yet started.
-    pub key: Option<super::FilmKey>,
+    pub key: Option<FilmKey>,
+}
+
+/// What a film was accumulated under; any difference resets it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FilmKey {
+    pub options: TraceOptions,
+    pub scene_version: u64,
+    pub camera: u64,
 }
 
 impl TraceFilm {
