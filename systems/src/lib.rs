@@ -8,6 +8,7 @@ pub mod animate;
 pub mod bench;
 pub mod compare;
 pub mod cull;
+pub mod lights;
 pub mod names;
 pub mod output;
 pub mod post;

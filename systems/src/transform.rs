@@ -1,22 +1,27 @@
 //! The `propagate` pass: local transforms composed down the hierarchy into `GlobalTransform`,
-//! then each mesh's local bounds carried into world space.
+//! then each mesh's local bounds carried into world space, then the lights extracted in world
+//! space (`crate::lights`).
 
 use bevy_ecs::prelude::*;
 use candela_engine::assets::Assets;
 use candela_engine::components::{ChildOf, Children, GlobalTransform, Mesh3d, Transform, WorldAabb};
 use candela_engine::frame::{FrameReport, FrameSet, PassInfo, PassTimer, SceneFeatures};
+use candela_engine::light::SceneLights;
 use candela_engine::mesh::Mesh;
 use candela_engine::{Engine, Plugin};
 use glam::Mat4;
+
+use crate::lights::extract_lights;
 
 #[derive(Debug, Clone, Copy, Default)]
 pub struct TransformPlugin;
 
 impl Plugin for TransformPlugin {
     fn build(&self, engine: &mut Engine) {
+        engine.world_mut().init_resource::<SceneLights>();
         engine.add_pass(
             PassInfo { name: "propagate", stage: FrameSet::Propagate, needed: propagate_needed },
-            (propagate_transforms, update_world_aabbs).chain(),
+            (propagate_transforms, update_world_aabbs, extract_lights).chain(),
         );
     }
 }
@@ -25,7 +30,8 @@ fn propagate_needed(world: &World) -> Result<(), String> {
     if world.resource::<SceneFeatures>().placed == 0 { Err("no entity has a transform".into()) } else { Ok(()) }
 }
 
-/// Depth-first from every root; an explicit stack, so deep hierarchies cannot overflow.
+/// Depth-first from every root; an explicit stack, so deep hierarchies cannot overflow. Reports
+/// how many transforms changed.
 pub fn propagate_transforms(
     roots: Query<Entity, (With<Transform>, Without<ChildOf>)>,
     children: Query<&Children>,
@@ -41,15 +47,17 @@ pub fn propagate_transforms(
             continue;
         };
         let world = parent * local.to_matrix();
-        if let Ok(mut global) = globals.get_mut(entity) {
-            global.0 = world;
+        // Written only when it changed, so `Changed<GlobalTransform>` means moved.
+        if let Ok(mut global) = globals.get_mut(entity)
+            && global.set_if_neq(GlobalTransform(world))
+        {
             updated += 1;
         }
         if let Ok(kids) = children.get(entity) {
             stack.extend(kids.iter().map(|child| (child, world)));
         }
     }
-    report.ran("propagate", timer.ms(), &[("transforms", updated)]);
+    report.ran("propagate", timer.ms(), &[("transforms_changed", updated)]);
 }
 
 pub fn update_world_aabbs(
@@ -60,8 +68,7 @@ pub fn update_world_aabbs(
     let timer = PassTimer::start();
     let mut count = 0;
     for (mesh, global, mut aabb) in &mut bounded {
-        aabb.0 = meshes.get(mesh.0).aabb().transformed(&global.0);
-        count += 1;
+        count += aabb.set_if_neq(WorldAabb(meshes.get(mesh.0).aabb().transformed(&global.0))) as u64;
     }
-    report.ran("propagate", timer.ms(), &[("world_aabbs", count)]);
+    report.ran("propagate", timer.ms(), &[("world_aabbs_changed", count)]);
 }

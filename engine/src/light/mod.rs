@@ -1,9 +1,11 @@
-//! World-space light data, extracted from the ECS each frame, and the radiometry that turns it
-//! into light arriving at a surface point. Plain Rust: the raster pass uses it now and the tracer
-//! reuses it.
+//! World-space light data, extracted from the ECS once per frame (`SceneLights`), and the
+//! radiometry that turns it into light arriving at a surface point. Plain Rust, shared by the
+//! raster pass, the shadow pass and the tracer.
 
 mod area;
 mod punctual;
+mod scene_lights;
 
 pub use area::{EmissiveTriangle, polygon_projected_solid_angle};
 pub use punctual::{Incident, PunctualLight};
+pub use scene_lights::{Emitter, EmitterSphere, EmitterTriangle, PunctualEntry, SceneLights};

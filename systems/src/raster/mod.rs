@@ -9,15 +9,14 @@ use bevy_ecs::prelude::*;
 use candela_engine::assets::Assets;
 use candela_engine::backend::CpuBackend;
 use candela_engine::components::{
-    AntiAliasing, Camera, CameraFilm, DirectionalLight, EnvironmentLight, GlobalTransform, Mesh3d, MeshMaterial,
-    MotionVectors, PointLight, PreviousTransform, Projection, SpotLight, TaaHistory, VisibleEntities,
+    AntiAliasing, Camera, CameraFilm, GlobalTransform, Mesh3d, MeshMaterial, MotionVectors, PreviousTransform,
+    Projection, TaaHistory, VisibleEntities,
 };
 use candela_engine::frame::{FramePlan, FrameReport, FrameSet, PassInfo, PassTimer, RenderMode, SceneFeatures};
-use candela_engine::light::{EmissiveTriangle, PunctualLight};
+use candela_engine::light::SceneLights;
 use candela_engine::material::Material;
 use candela_engine::math::{jitter, jittered};
 use candela_engine::mesh::Mesh;
-use candela_engine::scene::SceneSettings;
 use candela_engine::{Engine, Plugin};
 
 use self::cpu::shade::{AreaEmitter, Eye, Lighting, PunctualSource};
@@ -59,85 +58,45 @@ pub fn view_for(camera: &Camera, global: &GlobalTransform) -> View {
     }
 }
 
-/// Everything that lights a frame, as one system parameter.
+/// What lights a frame, as one system parameter: the extracted lights and their shadow maps.
 #[derive(bevy_ecs::system::SystemParam)]
-#[allow(missing_debug_implementations)] // Queries and resources have no useful Debug.
-pub struct LightSources<'w, 's> {
-    points: Query<'w, 's, (Entity, &'static PointLight, &'static GlobalTransform)>,
-    spots: Query<'w, 's, (Entity, &'static SpotLight, &'static GlobalTransform)>,
-    dirs: Query<'w, 's, (Entity, &'static DirectionalLight, &'static GlobalTransform)>,
-    emitters: Query<'w, 's, (Entity, &'static Mesh3d, &'static MeshMaterial, &'static GlobalTransform)>,
-    environments: Query<'w, 's, &'static EnvironmentLight>,
-    meshes: Res<'w, Assets<Mesh>>,
-    materials: Res<'w, Assets<Material>>,
-    settings: Res<'w, SceneSettings>,
+#[allow(missing_debug_implementations)] // Resources have no useful Debug.
+pub struct LightSources<'w> {
+    lights: Res<'w, SceneLights>,
     shadows: Res<'w, ShadowMaps>,
     plan: Res<'w, FramePlan>,
 }
 
-impl LightSources<'_, '_> {
-    /// The frame's lights in world space: punctual lights, every triangle of every emissive mesh
+impl LightSources<'_> {
+    /// The frame's lights for shading: punctual lights, every triangle of every emissive mesh
     /// (lights shine into the view from outside it, so this ignores culling) and the ambient
-    /// term, with `entities` naming each light for `with_shadows`.
-    pub fn collect(&self) -> (Lighting, LightEntities) {
-        let mut punctual = Vec::new();
-        let mut entities = LightEntities::default();
-        for (e, l, g) in &self.points {
-            punctual.push(PunctualSource { light: PunctualLight::from_point(l, g), shadow: None });
-            entities.punctual.push(e);
-        }
-        for (e, l, g) in &self.spots {
-            punctual.push(PunctualSource { light: PunctualLight::from_spot(l, g), shadow: None });
-            entities.punctual.push(e);
-        }
-        for (e, l, g) in &self.dirs {
-            punctual.push(PunctualSource { light: PunctualLight::from_directional(l, g), shadow: None });
-            entities.punctual.push(e);
-        }
-        let mut area = Vec::new();
-        for (entity, mesh, material, global) in &self.emitters {
-            let material = self.materials.get(material.0);
-            if !material.is_emissive() {
-                continue;
-            }
-            let mesh = self.meshes.get(mesh.0);
-            let m = global.matrix();
-            let triangles = mesh
-                .triangles()
-                .iter()
-                .filter_map(|tri| {
-                    let vertices = tri.map(|i| m.transform_point3(mesh.positions()[i as usize]));
-                    EmissiveTriangle::new(vertices, material.emission, material.two_sided)
-                })
-                .collect();
-            area.push(AreaEmitter { triangles, shadow: None });
-            entities.area.push(entity);
-        }
+    /// term, in `SceneLights`' order.
+    pub fn collect(&self) -> Lighting {
+        let lights = &self.lights;
+        let punctual = lights.punctual.iter().map(|p| PunctualSource { light: p.light, shadow: None }).collect();
+        let area = lights
+            .emitters
+            .iter()
+            .map(|e| AreaEmitter { triangles: e.emissive_triangles().collect(), shadow: None })
+            .collect();
         // A constant environment lights an unoccluded surface like ambient light of the same
         // radiance: exact for the diffuse part of convex objects (the white furnace).
-        let environment: glam::Vec3 = self.environments.iter().map(|e| e.radiance).sum();
-        (Lighting { punctual, area, ambient: self.settings.ambient + environment }, entities)
+        let environment = lights.environment.unwrap_or(glam::Vec3::ZERO);
+        Lighting { punctual, area, ambient: lights.ambient + environment }
     }
 
     /// Gives `lighting` the shadow maps `camera` sees this frame (cascades are per camera), or
     /// none if the shadow pass did not run.
-    pub fn with_shadows(&self, lighting: &mut Lighting, entities: &LightEntities, camera: Entity) {
+    pub fn with_shadows(&self, lighting: &mut Lighting, camera: Entity) {
         let ran = self.plan.runs("shadow");
         let shadow = |light: Entity| if ran { self.shadows.get(light, camera) } else { None };
-        for (source, &e) in lighting.punctual.iter_mut().zip(&entities.punctual) {
-            source.shadow = shadow(e);
+        for (source, p) in lighting.punctual.iter_mut().zip(&self.lights.punctual) {
+            source.shadow = shadow(p.entity);
         }
-        for (emitter, &e) in lighting.area.iter_mut().zip(&entities.area) {
-            emitter.shadow = shadow(e);
+        for (emitter, e) in lighting.area.iter_mut().zip(&self.lights.emitters) {
+            emitter.shadow = shadow(e.entity);
         }
     }
-}
-
-/// The entity behind each light of a `Lighting`, in its order.
-#[derive(Debug, Default)]
-pub struct LightEntities {
-    punctual: Vec<Entity>,
-    area: Vec<Entity>,
 }
 
 /// A TAA camera's view: the projection jittered by this frame's Halton offset, and motion
@@ -184,11 +143,11 @@ fn draw_raster_frames(
     let mut views = 0;
     let mut shadowed_lights = 0;
     // Lights are gathered once; only their shadow maps differ between cameras.
-    let (mut lighting, light_entities) = lights.collect();
+    let mut lighting = lights.collect();
     let area_triangles: u64 = lighting.area.iter().map(|a| a.triangles.len() as u64).sum();
     let punctual_lights = lighting.punctual.len() as u64;
     for (entity, camera, global, visible, mut film, history) in &mut cameras {
-        lights.with_shadows(&mut lighting, &light_entities, entity);
+        lights.with_shadows(&mut lighting, entity);
         shadowed_lights = lighting.punctual.iter().filter(|p| p.shadow.is_some()).count() as u64
             + lighting.area.iter().filter(|a| a.shadow.is_some()).count() as u64;
         let draws: Vec<Draw> = visible

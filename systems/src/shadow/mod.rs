@@ -19,11 +19,10 @@ use bevy_ecs::prelude::*;
 use candela_engine::assets::Assets;
 use candela_engine::backend::CpuBackend;
 use candela_engine::components::{
-    AreaLight, Camera, DirectionalLight, GlobalTransform, Mesh3d, MeshMaterial, Name, NotShadowCaster, PointLight,
-    ShadowFilter, ShadowSettings, SpotLight, WorldAabb,
+    Camera, Fov, GlobalTransform, Mesh3d, Name, NotShadowCaster, Projection, ShadowFilter, ShadowSettings, WorldAabb,
 };
 use candela_engine::frame::{FrameReport, FrameSet, PassInfo, PassTimer, RenderMode, SceneFeatures};
-use candela_engine::material::Material;
+use candela_engine::light::{PunctualLight, SceneLights};
 use candela_engine::math::{Aabb, Frustum};
 use candela_engine::mesh::Mesh;
 use candela_engine::shadow::{DepthMap, LightShadow, MapKey, MapLayout, ShadowMaps, ShadowView};
@@ -58,8 +57,8 @@ fn shadow_needed(world: &World) -> Result<(), String> {
     }
 }
 
-/// A hash of everything a set of maps depends on (floats by their bits, settings by their
-/// exact Debug form).
+/// A hash of everything a set of maps depends on, floats by their bits. (Change detection
+/// cannot see all of it: a cascade depends on the camera and on every mesh's bounds.)
 fn signature(parts: impl Hash) -> u64 {
     let mut h = std::collections::hash_map::DefaultHasher::new();
     parts.hash(&mut h);
@@ -68,6 +67,38 @@ fn signature(parts: impl Hash) -> u64 {
 
 fn matrix_bits(m: &Mat4) -> [u32; 16] {
     m.to_cols_array().map(f32::to_bits)
+}
+
+fn vec3_bits(v: Vec3) -> [u32; 3] {
+    v.to_array().map(f32::to_bits)
+}
+
+/// The camera projection's kind and parameters, floats by their bits.
+fn projection_bits(p: &Projection) -> (u8, u32, u32, u32) {
+    match *p {
+        Projection::Perspective { fov: Fov::Vertical(a), near, far } => (0, a.to_bits(), near.to_bits(), far.to_bits()),
+        Projection::Perspective { fov: Fov::Horizontal(a), near, far } => {
+            (1, a.to_bits(), near.to_bits(), far.to_bits())
+        }
+        Projection::Orthographic { height, near, far } => (2, height.to_bits(), near.to_bits(), far.to_bits()),
+    }
+}
+
+/// Every field of the settings, floats by their bits.
+fn settings_bits(s: &ShadowSettings) -> impl Hash {
+    let filter = match s.filter {
+        ShadowFilter::Hard => (0, 0, 0),
+        ShadowFilter::Pcf { taps, radius } => (1, taps, radius.to_bits()),
+        ShadowFilter::Pcss { light_size, taps } => (2, taps, light_size.map_or(u32::MAX, f32::to_bits)),
+    };
+    let b = s.bias;
+    let c = s.cascades;
+    (
+        s.resolution,
+        filter,
+        [b.constant, b.slope, b.normal].map(f32::to_bits),
+        (c.count, c.split_lambda.to_bits(), c.max_distance.map(f32::to_bits), c.blend.to_bits()),
+    )
 }
 
 /// Every shadow caster of the frame, in spawn order.
@@ -138,33 +169,13 @@ fn label(name: Option<&Name>, entity: Entity) -> String {
     }
 }
 
-/// A light of kind `L` with what its shadows need.
-type Lights<'w, 's, L> = Query<
-    'w,
-    's,
-    (Entity, &'static L, &'static GlobalTransform, Option<&'static ShadowSettings>, Option<&'static Name>),
->;
-type AreaLights<'w, 's> = Query<
-    'w,
-    's,
-    (
-        Entity,
-        &'static AreaLight,
-        &'static Mesh3d,
-        &'static MeshMaterial,
-        &'static GlobalTransform,
-        Option<&'static ShadowSettings>,
-        Option<&'static Name>,
-    ),
->;
+/// A shadowed light's own settings and name.
+type ShadowedLights<'w, 's> = Query<'w, 's, (Option<&'static ShadowSettings>, Option<&'static Name>)>;
 
 #[allow(clippy::too_many_arguments)] // A system's parameters are its dependency list.
 fn render_shadow_maps(
-    points: Lights<PointLight>,
-    spots: Lights<SpotLight>,
-    dirs: Lights<DirectionalLight>,
-    areas: AreaLights,
-    materials: Res<Assets<Material>>,
+    lights: Res<SceneLights>,
+    shadowed: ShadowedLights,
     cameras: Query<(Entity, &Camera, &GlobalTransform)>,
     casters: Query<(Entity, &Mesh3d, &GlobalTransform, &WorldAabb), Without<NotShadowCaster>>,
     scene_meshes: Query<&WorldAabb, With<Mesh3d>>,
@@ -190,79 +201,84 @@ fn render_shadow_maps(
         stats: ShadowStats::default(),
         casters: set.signature,
     };
+    let settings_and_name = |entity: Entity| {
+        let (settings, name) = shadowed.get(entity).unwrap_or((None, None));
+        (settings.copied().unwrap_or_default(), name)
+    };
+    let punctual = || lights.punctual.iter().filter(|p| p.shadows);
 
     backend.install(|| {
-        for (entity, light, global, settings, name) in &points {
-            if light.shadows {
-                let settings = settings.copied().unwrap_or_default();
-                let position = global.translation();
-                let parts = format!("point {:?} {settings:?}", position.to_array().map(f32::to_bits));
-                let made = frame.keep_or_make((entity, None), parts, |stats| {
-                    let faces = cube_views(position, &set.bounds, settings.resolution)
-                        .map(|view| set.render(view, None, stats));
-                    positional(MapLayout::Cube { position, faces: Box::new(faces) }, &settings)
-                });
-                count(made, name, entity, &mut frame.stats, &mut skipped);
-            }
+        // Positional lights first (point, spot, area), then directional: the report lists
+        // skipped lights in this order.
+        for entry in punctual() {
+            let entity = entry.entity;
+            let (settings, name) = settings_and_name(entity);
+            let made = match entry.light {
+                PunctualLight::Point { position, .. } => {
+                    let parts = (b"point", vec3_bits(position), settings_bits(&settings));
+                    frame.keep_or_make((entity, None), signature(parts), |stats| {
+                        let faces = cube_views(position, &set.bounds, settings.resolution)
+                            .map(|view| set.render(view, None, stats));
+                        positional(MapLayout::Cube { position, faces: Box::new(faces) }, &settings)
+                    })
+                }
+                PunctualLight::Spot { position, direction, .. } => {
+                    let outer = entry.outer_angle;
+                    let parts =
+                        (b"spot", vec3_bits(position), vec3_bits(direction), outer.to_bits(), settings_bits(&settings));
+                    frame.keep_or_make((entity, None), signature(parts), |stats| {
+                        let view = spot_view(position, direction, outer, &set.bounds, settings.resolution);
+                        positional(MapLayout::Spot { position, map: set.render(view, None, stats) }, &settings)
+                    })
+                }
+                PunctualLight::Directional { .. } => continue,
+            };
+            count(made, name, entity, &mut frame.stats, &mut skipped);
         }
-        for (entity, light, global, settings, name) in &spots {
-            if light.shadows {
-                let settings = settings.copied().unwrap_or_default();
-                let parts =
-                    format!("spot {:?} {} {settings:?}", matrix_bits(&global.matrix()), light.outer_angle.to_bits());
-                let made = frame.keep_or_make((entity, None), parts, |stats| {
-                    let position = global.translation();
-                    let view =
-                        spot_view(position, global.forward(), light.outer_angle, &set.bounds, settings.resolution);
-                    positional(MapLayout::Spot { position, map: set.render(view, None, stats) }, &settings)
-                });
-                count(made, name, entity, &mut frame.stats, &mut skipped);
-            }
+        for emitter in lights.emitters.iter().filter(|e| e.shadows) {
+            let entity = emitter.entity;
+            let (mut settings, name) = settings_and_name(entity);
+            let vertices: Vec<[Vec3; 3]> = emitter.emissive_triangles().map(|t| t.vertices).collect();
+            let parts = (
+                b"area",
+                vertices.iter().map(|v| v.map(vec3_bits)).collect::<Vec<_>>(),
+                emitter.two_sided,
+                settings_bits(&settings),
+            );
+            let made = frame.keep_or_make((entity, None), signature(parts), |stats| {
+                let shape = EmitterShape::of(&vertices, &emitter.world_from_local);
+                let caster_filter = Emitter { entity, front: shape.plane.filter(|_| !emitter.two_sided) };
+                if let ShadowFilter::Pcss { light_size, taps } = settings.filter {
+                    // The disk of the same area: 2·√(A/π).
+                    let size = light_size.unwrap_or(2.0 * (shape.area / std::f32::consts::PI).sqrt());
+                    settings.filter = ShadowFilter::Pcss { light_size: Some(size), taps };
+                }
+                let faces = cube_views(shape.centroid, &set.bounds, settings.resolution)
+                    .map(|view| set.render(view, Some(&caster_filter), stats));
+                positional(MapLayout::Cube { position: shape.centroid, faces: Box::new(faces) }, &settings)
+            });
+            count(made, name, entity, &mut frame.stats, &mut skipped);
         }
-        for (entity, light, mesh, material, global, settings, name) in &areas {
-            if light.shadows {
-                let mut settings = settings.copied().unwrap_or_default();
-                let two_sided = materials.get(material.0).two_sided;
-                let parts =
-                    format!("area {:?} {} {two_sided} {settings:?}", matrix_bits(&global.matrix()), mesh.0.index());
-                let made = frame.keep_or_make((entity, None), parts, |stats| {
-                    let shape = EmitterShape::of(meshes.get(mesh.0), &global.matrix());
-                    let emitter = Emitter { entity, front: shape.plane.filter(|_| !two_sided) };
-                    if let ShadowFilter::Pcss { light_size, taps } = settings.filter {
-                        // The disk of the same area: 2·√(A/π).
-                        let size = light_size.unwrap_or(2.0 * (shape.area / std::f32::consts::PI).sqrt());
-                        settings.filter = ShadowFilter::Pcss { light_size: Some(size), taps };
-                    }
-                    let faces = cube_views(shape.centroid, &set.bounds, settings.resolution)
-                        .map(|view| set.render(view, Some(&emitter), stats));
-                    positional(MapLayout::Cube { position: shape.centroid, faces: Box::new(faces) }, &settings)
-                });
-                count(made, name, entity, &mut frame.stats, &mut skipped);
-            }
-        }
-        for (entity, light, global, settings, name) in &dirs {
-            if !light.shadows {
-                continue;
-            }
-            let settings = settings.copied().unwrap_or_default();
-            let direction = global.forward();
+        for entry in punctual() {
+            let PunctualLight::Directional { direction, .. } = entry.light else { continue };
+            let entity = entry.entity;
+            let (settings, name) = settings_and_name(entity);
             let light_size = match settings.filter {
                 ShadowFilter::Pcss { light_size, .. } => (0.5 * light_size.unwrap_or(0.0).to_radians()).tan(),
                 _ => 0.0,
             };
             let mut any = false;
             for (camera_entity, camera, camera_global) in &cameras {
-                let parts = format!(
-                    "directional {:?} {settings:?} {:?} {:?} {} {} {:?} {:?}",
-                    direction.to_array().map(f32::to_bits),
+                let parts = (
+                    b"directional",
+                    vec3_bits(direction),
+                    settings_bits(&settings),
+                    projection_bits(&camera.projection),
                     matrix_bits(&camera_global.matrix()),
-                    camera.projection,
-                    camera.width,
-                    camera.height,
-                    scene_bounds.min.to_array().map(f32::to_bits),
-                    scene_bounds.max.to_array().map(f32::to_bits),
+                    (camera.width, camera.height),
+                    (vec3_bits(scene_bounds.min), vec3_bits(scene_bounds.max)),
                 );
-                any |= frame.keep_or_make((entity, Some(camera_entity)), parts, |stats| {
+                any |= frame.keep_or_make((entity, Some(camera_entity)), signature(parts), |stats| {
                     let frustum = CameraFrustum::new(camera, camera_global);
                     let c = settings.cascades;
                     let far = shadow_distance(&frustum, &c, &scene_bounds);
@@ -324,12 +340,13 @@ struct MapsOfFrame<'a> {
 }
 
 impl MapsOfFrame<'_> {
-    /// Reuses last frame's maps for `key` if nothing they depend on (`parts` and the casters)
+    /// Reuses last frame's maps for `key` if nothing they depend on (`parts`, a signature of
+    /// the light and its settings, and the casters)
     /// changed, else makes them; false when there are none (no caster in view).
     fn keep_or_make(
         &mut self,
         key: MapKey,
-        parts: String,
+        parts: u64,
         make: impl FnOnce(&mut ShadowStats) -> Option<LightShadow>,
     ) -> bool {
         let sig = signature((self.casters, parts));
@@ -383,10 +400,10 @@ struct EmitterShape {
 }
 
 impl EmitterShape {
-    fn of(mesh: &Mesh, world_from_local: &Mat4) -> EmitterShape {
+    /// Of the emitting triangles' world-space vertices; the mesh origin when they have no area.
+    fn of(triangles: &[[Vec3; 3]], world_from_local: &Mat4) -> EmitterShape {
         let (mut sum, mut area, mut normal) = (Vec3::ZERO, 0.0, Vec3::ZERO);
-        for tri in mesh.triangles() {
-            let v = tri.map(|i| world_from_local.transform_point3(mesh.positions()[i as usize]));
+        for v in triangles {
             let n = 0.5 * (v[1] - v[0]).cross(v[2] - v[0]);
             sum += n.length() * (v[0] + v[1] + v[2]) / 3.0;
             area += n.length();

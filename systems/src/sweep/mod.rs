@@ -20,7 +20,7 @@ pub use self::knob::{KNOBS, Knob, KnobValue, Renderer, parse_knob};
 pub use self::summary::pareto_front;
 use crate::compare::{RASTER_PASSES, pass_ms};
 use crate::shadow::ShadowLights;
-use crate::trace::{PreparedScene, trace_frame};
+use crate::trace::trace_frame;
 use candela_engine::frame::BvhBuild;
 use candela_engine::frame::RenderMode;
 use candela_engine::frame::TraceOptions;
@@ -169,7 +169,10 @@ fn render_setting(
                 _ => {}
             }
         }
-        engine.world_mut().resource_mut::<PreparedScene>().bvh = bvh;
+        bevy_ecs::change_detection::DetectChangesMut::set_if_neq(
+            &mut engine.world_mut().resource_mut::<BvhBuild>(),
+            bvh,
+        );
         // Warm-up: builds the BVHs. Each timed run has its own seed, so its film starts afresh
         // and the last one holds exactly `spp` samples.
         trace_frame(&mut engine, camera, TraceOptions { spp: 1, ..options })?;

@@ -5,9 +5,10 @@
 use std::collections::HashMap;
 use std::sync::Arc;
 
+use bevy_ecs::entity::Entity;
 use candela_engine::assets::Assets;
-use candela_engine::components::{DirectionalLight, GlobalTransform, Mesh3d, MeshMaterial, PointLight, SpotLight};
-use candela_engine::light::{EmissiveTriangle, PunctualLight};
+use candela_engine::assets::Handle;
+use candela_engine::light::{Emitter, EmitterSphere, SceneLights};
 use candela_engine::material::Material;
 use candela_engine::math::Aabb;
 use candela_engine::mesh::{AnalyticSphere, Mesh};
@@ -62,10 +63,6 @@ impl TraceMesh {
             bvh,
             sphere,
         }
-    }
-
-    fn triangle(&self, prim: u32) -> [Vec3; 3] {
-        self.triangles[prim as usize].map(|i| self.positions[i as usize])
     }
 
     fn local_bounds(&self) -> Aabb {
@@ -156,72 +153,73 @@ pub struct BlasCache {
     pub built_last_frame: usize,
 }
 
+/// A mesh entity as the tracer extracts it.
+#[derive(Clone, Copy, Debug)]
+pub struct Drawable {
+    pub entity: Entity,
+    pub mesh: Handle<Mesh>,
+    pub material: Handle<Material>,
+    pub world_from_local: Mat4,
+}
+
+/// What a traced scene is extracted from: the mesh entities in spawn order (their indices are
+/// the instance indices, and with them every random key), the assets, and the frame's lights.
 #[derive(Debug)]
 pub struct SceneInputs<'a> {
-    pub drawables: Vec<(&'a Mesh3d, &'a MeshMaterial, &'a GlobalTransform)>,
-    pub points: Vec<(&'a PointLight, &'a GlobalTransform)>,
-    pub spots: Vec<(&'a SpotLight, &'a GlobalTransform)>,
-    pub dirs: Vec<(&'a DirectionalLight, &'a GlobalTransform)>,
+    pub drawables: Vec<Drawable>,
     pub meshes: &'a Assets<Mesh>,
     pub materials: &'a Assets<Material>,
-    pub environment: Option<Vec3>,
+    pub lights: &'a SceneLights,
 }
 
 impl TraceScene {
     pub fn extract(inputs: &SceneInputs, cache: &mut BlasCache, method: BvhBuild) -> TraceScene {
         cache.built_last_frame = 0;
         let mut instances = Vec::with_capacity(inputs.drawables.len());
-        for (mesh, material, global) in &inputs.drawables {
-            let key = (mesh.0.index(), method);
+        for d in &inputs.drawables {
+            let key = (d.mesh.index(), method);
             let trace_mesh = match cache.meshes.get(&key) {
                 Some(m) => m.clone(),
                 None => {
                     cache.built_last_frame += 1;
-                    let built = Arc::new(TraceMesh::new(inputs.meshes.get(mesh.0), method));
+                    let built = Arc::new(TraceMesh::new(inputs.meshes.get(d.mesh), method));
                     cache.meshes.insert(key, built.clone());
                     built
                 }
             };
-            instances.push(Instance::new(trace_mesh, global.matrix(), material.0.index() as u32));
+            instances.push(Instance::new(trace_mesh, d.world_from_local, d.material.index() as u32));
         }
         let (tlas, bounds) = top_level(&instances);
         let materials: Vec<Material> = inputs.materials.iter().map(|(_, m)| *m).collect();
 
+        // Emitters in instance order (spawn order), each triangle (or sphere) one light, then
+        // the punctual lights, then the environment: the order of the light table.
+        let instance_of: HashMap<Entity, u32> =
+            inputs.drawables.iter().enumerate().map(|(i, d)| (d.entity, i as u32)).collect();
+        let mut emitting: Vec<(u32, &Emitter)> =
+            inputs.lights.emitters.iter().filter_map(|e| Some((*instance_of.get(&e.entity)?, e))).collect();
+        emitting.sort_by_key(|(index, _)| *index);
         let mut lights = Vec::new();
         let mut emitters = HashMap::new();
-        for (index, inst) in instances.iter().enumerate() {
-            let material = &materials[inst.material as usize];
-            if !material.is_emissive() {
-                continue;
-            }
-            if let Some(sphere) = inst.mesh.sphere {
-                // Cone sampling needs a true sphere: uniform scale only. A stretched emissive
-                // sphere is still hit by BSDF rays (with pdf_light = 0, so MIS gives them full weight).
-                let m = inst.world_from_object;
-                let scales =
-                    Vec3::new(m.x_axis.truncate().length(), m.y_axis.truncate().length(), m.z_axis.truncate().length());
-                if (scales.max_element() - scales.min_element()).abs() <= 1e-5 * scales.max_element() {
-                    emitters.insert((index as u32, 0), lights.len() as u32);
-                    lights.push(Light::Sphere {
-                        center: m.transform_point3(sphere.center),
-                        radius: sphere.radius * scales.x,
-                        radiance: material.emission,
-                    });
+        for (index, emitter) in emitting {
+            match emitter.sphere {
+                Some(EmitterSphere::Sphere { center, radius, radiance }) => {
+                    emitters.insert((index, 0), lights.len() as u32);
+                    lights.push(Light::Sphere { center, radius, radiance });
                 }
-                continue;
-            }
-            for prim in 0..inst.mesh.triangles.len() as u32 {
-                let p = inst.mesh.triangle(prim).map(|v| inst.world_from_object.transform_point3(v));
-                if let Some(emitter) = EmissiveTriangle::new(p, material.emission, material.two_sided) {
-                    emitters.insert((index as u32, prim), lights.len() as u32);
-                    lights.push(Light::Triangle { area: emitter.area(), emitter });
+                // A stretched emissive sphere is still hit by BSDF rays (with pdf_light = 0, so
+                // MIS gives them full weight), but cone sampling needs a true sphere.
+                Some(EmitterSphere::Stretched) => {}
+                None => {
+                    for t in &emitter.triangles {
+                        emitters.insert((index, t.index), lights.len() as u32);
+                        lights.push(Light::Triangle { area: t.triangle.area(), emitter: t.triangle });
+                    }
                 }
             }
         }
-        lights.extend(inputs.points.iter().map(|(l, g)| Light::Punctual(PunctualLight::from_point(l, g))));
-        lights.extend(inputs.spots.iter().map(|(l, g)| Light::Punctual(PunctualLight::from_spot(l, g))));
-        lights.extend(inputs.dirs.iter().map(|(l, g)| Light::Punctual(PunctualLight::from_directional(l, g))));
-        if let Some(radiance) = inputs.environment {
+        lights.extend(inputs.lights.punctual.iter().map(|p| Light::Punctual(p.light)));
+        if let Some(radiance) = inputs.lights.environment {
             lights.push(Light::Environment { radiance });
         }
         let lights = LightSet::new(lights, emitters, bounds);

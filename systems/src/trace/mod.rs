@@ -20,10 +20,9 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use bevy_ecs::prelude::*;
 use candela_engine::assets::Assets;
 use candela_engine::backend::CpuBackend;
-use candela_engine::components::{
-    Camera, DirectionalLight, EnvironmentLight, GlobalTransform, Mesh3d, MeshMaterial, PointLight, Reference, SpotLight,
-};
+use candela_engine::components::{Camera, GlobalTransform, Mesh3d, MeshMaterial, Reference};
 use candela_engine::frame::{FrameReport, FrameSet, PassInfo, PassTimer, SceneFeatures};
+use candela_engine::light::SceneLights;
 use candela_engine::material::Material;
 use candela_engine::mesh::Mesh;
 use candela_engine::sampling::PixelSampler;
@@ -32,7 +31,7 @@ use glam::Vec2;
 use rayon::prelude::*;
 
 use self::camera::TraceCamera;
-use self::extract::{BlasCache, SceneInputs, TraceScene};
+use self::extract::{BlasCache, Drawable, SceneInputs, TraceScene};
 use self::integrators::radiance;
 use candela_engine::frame::BvhBuild;
 use candela_engine::frame::RenderMode;
@@ -47,6 +46,7 @@ impl Plugin for TracePlugin {
         let world = engine.world_mut();
         world.init_resource::<BlasCache>();
         world.init_resource::<PreparedScene>();
+        world.init_resource::<BvhBuild>();
         world.init_resource::<TraceControl>();
         engine.add_pass(
             PassInfo { name: "prepare", stage: FrameSet::Prepare, needed: trace_needed },
@@ -68,14 +68,12 @@ fn trace_needed(world: &World) -> Result<(), String> {
     }
 }
 
-/// The extracted scene and the signature of the World it came from.
+/// The extracted scene.
 #[derive(Resource, Debug, Default)]
 pub struct PreparedScene {
     pub scene: Arc<TraceScene>,
-    pub signature: u64,
     /// Bumped whenever the scene is re-extracted; films compare it to know they are stale.
     pub version: u64,
-    pub bvh: BvhBuild,
 }
 
 /// Lets a caller stop a long render between sample passes (Ctrl-C) and watch its progress.
@@ -86,13 +84,20 @@ pub struct TraceControl {
     pub samples: Arc<AtomicU64>,
 }
 
+/// Mesh entities whose mesh, material or placement changed since the prepare pass last ran.
+type ChangedDrawables<'w, 's> =
+    Query<'w, 's, (), (With<Mesh3d>, Or<(Changed<Mesh3d>, Changed<MeshMaterial>, Changed<GlobalTransform>)>)>;
+
+/// Re-extracts the traced scene when anything it is made of changed, found by change detection:
+/// a mesh entity's mesh, material or transform (propagation writes only transforms that
+/// changed), a mesh entity removed, the lights, the materials or the BVH method.
 #[allow(clippy::too_many_arguments)] // A system's parameters are its dependency list.
 fn prepare_trace_scene(
     drawables: Query<(Entity, &Mesh3d, &MeshMaterial, &GlobalTransform)>,
-    points: Query<(&PointLight, &GlobalTransform)>,
-    spots: Query<(&SpotLight, &GlobalTransform)>,
-    dirs: Query<(&DirectionalLight, &GlobalTransform)>,
-    environments: Query<&EnvironmentLight>,
+    changed: ChangedDrawables,
+    mut removed: RemovedComponents<Mesh3d>,
+    lights: Res<SceneLights>,
+    method: Res<BvhBuild>,
     meshes: Res<Assets<Mesh>>,
     materials: Res<Assets<Material>>,
     mut cache: ResMut<BlasCache>,
@@ -101,26 +106,30 @@ fn prepare_trace_scene(
     mut report: ResMut<FrameReport>,
 ) {
     let timer = PassTimer::start();
-    let mut inputs = SceneInputs {
-        drawables: Vec::new(),
-        points: points.iter().collect(),
-        spots: spots.iter().collect(),
-        dirs: dirs.iter().collect(),
-        meshes: &meshes,
-        materials: &materials,
-        environment: environments.iter().map(|e| e.radiance).reduce(|a, b| a + b),
-    };
-    // Spawn order, so instance indices (and with them every random key) are stable.
-    let mut placed: Vec<_> = drawables.iter().collect();
-    placed.sort_by_key(|(entity, ..)| *entity);
-    inputs.drawables = placed.into_iter().map(|(_, m, mat, g)| (m, mat, g)).collect();
-    let signature = signature(&inputs, prepared.bvh);
-    if signature == prepared.signature && prepared.version > 0 {
+    let removed_any = removed.read().count() > 0;
+    let stale = prepared.version == 0
+        || removed_any
+        || !changed.is_empty()
+        || lights.is_changed()
+        || method.is_changed()
+        || materials.is_changed();
+    if !stale {
         report.ran("prepare", timer.ms(), &[("rebuilt", 0)]);
         return;
     }
-    let method = prepared.bvh;
-    let scene = backend.install(|| TraceScene::extract(&inputs, &mut cache, method));
+    // Spawn order, so instance indices (and with them every random key) are stable.
+    let mut placed: Vec<Drawable> = drawables
+        .iter()
+        .map(|(entity, mesh, material, global)| Drawable {
+            entity,
+            mesh: mesh.0,
+            material: material.0,
+            world_from_local: global.matrix(),
+        })
+        .collect();
+    placed.sort_by_key(|d| d.entity);
+    let inputs = SceneInputs { drawables: placed, meshes: &meshes, materials: &materials, lights: &lights };
+    let scene = backend.install(|| TraceScene::extract(&inputs, &mut cache, *method));
     let counts = [
         ("rebuilt", 1),
         ("blas_built", cache.built_last_frame as u64),
@@ -128,31 +137,8 @@ fn prepare_trace_scene(
         ("lights", scene.lights.lights.len() as u64),
     ];
     prepared.scene = Arc::new(scene);
-    prepared.signature = signature;
     prepared.version += 1;
     report.ran("prepare", timer.ms(), &counts);
-}
-
-/// A hash of everything the extracted scene depends on.
-fn signature(inputs: &SceneInputs, method: BvhBuild) -> u64 {
-    let mut h = std::collections::hash_map::DefaultHasher::new();
-    method.hash(&mut h);
-    let bits = |m: glam::Mat4| m.to_cols_array().map(f32::to_bits);
-    for (m, mat, g) in &inputs.drawables {
-        (m.0.index(), mat.0.index(), bits(g.matrix())).hash(&mut h);
-    }
-    for (l, g) in &inputs.points {
-        (l.intensity.to_array().map(f32::to_bits), bits(g.matrix())).hash(&mut h);
-    }
-    for (l, g) in &inputs.spots {
-        (l.intensity.to_array().map(f32::to_bits), l.inner_angle.to_bits(), l.outer_angle.to_bits(), bits(g.matrix()))
-            .hash(&mut h);
-    }
-    for (l, g) in &inputs.dirs {
-        (l.irradiance.to_array().map(f32::to_bits), bits(g.matrix())).hash(&mut h);
-    }
-    inputs.environment.map(|e| e.to_array().map(f32::to_bits)).hash(&mut h);
-    h.finish()
 }
 
 /// Cameras as the trace pass sees them.

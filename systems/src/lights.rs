@@ -1,0 +1,111 @@
+//! Light extraction: every light of the World in world space, once per frame, as the
+//! backend-neutral `SceneLights` that the raster, shadow and trace passes all read. It runs in
+//! the propagate pass right after transforms (lights are placed by them) and writes the resource
+//! only when a light changed, so readers can rely on change detection.
+
+use bevy_ecs::prelude::*;
+use candela_engine::assets::Assets;
+use candela_engine::components::{
+    AreaLight, DirectionalLight, EnvironmentLight, GlobalTransform, Mesh3d, MeshMaterial, PointLight, SpotLight,
+};
+use candela_engine::frame::{FrameReport, PassTimer};
+use candela_engine::light::{
+    EmissiveTriangle, Emitter, EmitterSphere, EmitterTriangle, PunctualEntry, PunctualLight, SceneLights,
+};
+use candela_engine::material::Material;
+use candela_engine::mesh::Mesh;
+use candela_engine::scene::SceneSettings;
+use glam::{Mat4, Vec3};
+
+/// Relative tolerance on a sphere's three axis scales for it to count as uniformly scaled (cone
+/// sampling needs a true sphere): above f32 rounding of a composed transform, far below any
+/// visible stretch.
+const UNIFORM_SCALE_TOLERANCE: f32 = 1e-5;
+
+/// Every light the World holds, punctual lights and emitters in query order.
+#[derive(bevy_ecs::system::SystemParam)]
+#[allow(missing_debug_implementations)] // Queries and resources have no useful Debug.
+pub struct LightQueries<'w, 's> {
+    points: Query<'w, 's, (Entity, &'static PointLight, &'static GlobalTransform)>,
+    spots: Query<'w, 's, (Entity, &'static SpotLight, &'static GlobalTransform)>,
+    dirs: Query<'w, 's, (Entity, &'static DirectionalLight, &'static GlobalTransform)>,
+    emitters: Query<'w, 's, (Entity, &'static Mesh3d, &'static MeshMaterial, &'static GlobalTransform)>,
+    areas: Query<'w, 's, &'static AreaLight>,
+    environments: Query<'w, 's, &'static EnvironmentLight>,
+    meshes: Res<'w, Assets<Mesh>>,
+    materials: Res<'w, Assets<Material>>,
+    settings: Res<'w, SceneSettings>,
+}
+
+pub fn extract_lights(queries: LightQueries, mut lights: ResMut<SceneLights>, mut report: ResMut<FrameReport>) {
+    let timer = PassTimer::start();
+    let extracted = queries.extract();
+    let counts = [("punctual_lights", extracted.punctual.len() as u64), ("emitters", extracted.emitters.len() as u64)];
+    let changed = lights.set_if_neq(extracted);
+    report.ran("propagate", timer.ms(), &[counts[0], counts[1], ("lights_changed", changed as u64)]);
+}
+
+impl LightQueries<'_, '_> {
+    fn extract(&self) -> SceneLights {
+        let mut punctual = Vec::new();
+        for (entity, l, g) in &self.points {
+            punctual.push(PunctualEntry {
+                entity,
+                light: PunctualLight::from_point(l, g),
+                outer_angle: 0.0,
+                shadows: l.shadows,
+            });
+        }
+        for (entity, l, g) in &self.spots {
+            let light = PunctualLight::from_spot(l, g);
+            punctual.push(PunctualEntry { entity, light, outer_angle: l.outer_angle, shadows: l.shadows });
+        }
+        for (entity, l, g) in &self.dirs {
+            let light = PunctualLight::from_directional(l, g);
+            punctual.push(PunctualEntry { entity, light, outer_angle: 0.0, shadows: l.shadows });
+        }
+        let emitters = self
+            .emitters
+            .iter()
+            .filter_map(|(entity, mesh, material, global)| {
+                let material = self.materials.get(material.0);
+                let shadows = self.areas.get(entity).is_ok_and(|a| a.shadows);
+                material
+                    .is_emissive()
+                    .then(|| emitter(entity, self.meshes.get(mesh.0), material, global.matrix(), shadows))
+            })
+            .collect();
+        let environment = self.environments.iter().map(|e| e.radiance).reduce(|a, b| a + b);
+        SceneLights { punctual, emitters, environment, ambient: self.settings.ambient }
+    }
+}
+
+/// An emissive mesh placed by `world_from_local`: its emitting triangles, and its sphere if the
+/// mesh is an exact one.
+fn emitter(entity: Entity, mesh: &Mesh, material: &Material, world_from_local: Mat4, shadows: bool) -> Emitter {
+    let m = world_from_local;
+    let triangles = mesh
+        .triangles()
+        .iter()
+        .enumerate()
+        .filter_map(|(index, tri)| {
+            let vertices = tri.map(|i| m.transform_point3(mesh.positions()[i as usize]));
+            let triangle = EmissiveTriangle::new(vertices, material.emission, material.two_sided)?;
+            Some(EmitterTriangle { index: index as u32, triangle })
+        })
+        .collect();
+    let sphere = mesh.analytic_sphere().map(|sphere| {
+        let scales =
+            Vec3::new(m.x_axis.truncate().length(), m.y_axis.truncate().length(), m.z_axis.truncate().length());
+        if (scales.max_element() - scales.min_element()).abs() <= UNIFORM_SCALE_TOLERANCE * scales.max_element() {
+            EmitterSphere::Sphere {
+                center: m.transform_point3(sphere.center),
+                radius: sphere.radius * scales.x,
+                radiance: material.emission,
+            }
+        } else {
+            EmitterSphere::Stretched
+        }
+    });
+    Emitter { entity, world_from_local, two_sided: material.two_sided, shadows, triangles, sphere }
+}
