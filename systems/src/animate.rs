@@ -2,7 +2,7 @@
 
 use bevy_ecs::prelude::*;
 use candela_engine::components::{Spin, Transform};
-use candela_engine::frame::{FrameReport, FrameSet, PassInfo, PassTimer, SceneFeatures, SimulationClock};
+use candela_engine::frame::{FrameReport, PassId, PassInfo, PassTimer, SceneFeatures, SimulationClock};
 use candela_engine::scene::SceneSettings;
 use candela_engine::{Engine, Plugin};
 
@@ -11,10 +11,7 @@ pub struct AnimatePlugin;
 
 impl Plugin for AnimatePlugin {
     fn build(&self, engine: &mut Engine) {
-        engine.add_pass(
-            PassInfo { name: "simulate", stage: FrameSet::Simulate, needed: simulate_needed },
-            advance_animations,
-        );
+        engine.add_pass(PassInfo::cpu(PassId::Simulate, simulate_needed), advance_animations);
     }
 }
 
@@ -36,5 +33,5 @@ fn advance_animations(
         transform.rotation = spin.rotation_at(seconds);
         animated += 1;
     }
-    report.ran("simulate", timer.ms(), &[("animated", animated)]);
+    report.ran(PassId::Simulate, timer.ms(), &[("animated", animated)]);
 }

@@ -8,7 +8,7 @@ use candela_engine::assets::Assets;
 use candela_engine::components::{
     AreaLight, DirectionalLight, EnvironmentLight, GlobalTransform, Mesh3d, MeshMaterial, PointLight, SpotLight,
 };
-use candela_engine::frame::{FrameReport, PassTimer};
+use candela_engine::frame::{FrameReport, PassId, PassTimer};
 use candela_engine::light::{
     EmissiveTriangle, Emitter, EmitterSphere, EmitterTriangle, PunctualEntry, PunctualLight, SceneLights,
 };
@@ -42,7 +42,7 @@ pub fn extract_lights(queries: LightQueries, mut lights: ResMut<SceneLights>, mu
     let extracted = queries.extract();
     let counts = [("punctual_lights", extracted.punctual.len() as u64), ("emitters", extracted.emitters.len() as u64)];
     let changed = lights.set_if_neq(extracted);
-    report.ran("propagate", timer.ms(), &[counts[0], counts[1], ("lights_changed", changed as u64)]);
+    report.ran(PassId::Propagate, timer.ms(), &[counts[0], counts[1], ("lights_changed", changed as u64)]);
 }
 
 impl LightQueries<'_, '_> {

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use bevy_ecs::prelude::*;
 use candela_engine::components::{Camera, CameraFilm};
-use candela_engine::frame::{FrameReport, FrameSet, PassInfo, PassTimer, SimulationClock};
+use candela_engine::frame::{FrameReport, PassId, PassInfo, PassTimer, SimulationClock};
 use candela_engine::image::write_image;
 use candela_engine::{Engine, Plugin};
 
@@ -19,7 +19,7 @@ impl Plugin for OutputPlugin {
     fn build(&self, engine: &mut Engine) {
         engine.world_mut().init_resource::<OutputTargets>();
         engine.world_mut().init_resource::<OutputErrors>();
-        engine.add_pass(PassInfo { name: "output", stage: FrameSet::Output, needed: output_needed }, write_outputs);
+        engine.add_pass(PassInfo::cpu(PassId::Output, output_needed), write_outputs);
     }
 }
 
@@ -117,7 +117,7 @@ fn write_outputs(
             Err(e) => errors.0.push(e),
         }
     }
-    report.ran("output", timer.ms(), &[("images_written", written)]);
+    report.ran(PassId::Output, timer.ms(), &[("images_written", written)]);
 }
 
 #[cfg(test)]

@@ -5,7 +5,7 @@
 use bevy_ecs::prelude::*;
 use candela_engine::assets::Assets;
 use candela_engine::components::{ChildOf, Children, GlobalTransform, Mesh3d, Transform, WorldAabb};
-use candela_engine::frame::{FrameReport, FrameSet, PassInfo, PassTimer, SceneFeatures};
+use candela_engine::frame::{FrameReport, PassId, PassInfo, PassTimer, SceneFeatures};
 use candela_engine::light::SceneLights;
 use candela_engine::mesh::Mesh;
 use candela_engine::{Engine, Plugin};
@@ -20,7 +20,7 @@ impl Plugin for TransformPlugin {
     fn build(&self, engine: &mut Engine) {
         engine.world_mut().init_resource::<SceneLights>();
         engine.add_pass(
-            PassInfo { name: "propagate", stage: FrameSet::Propagate, needed: propagate_needed },
+            PassInfo::cpu(PassId::Propagate, propagate_needed),
             (propagate_transforms, update_world_aabbs, extract_lights).chain(),
         );
     }
@@ -57,7 +57,7 @@ pub fn propagate_transforms(
             stack.extend(kids.iter().map(|child| (child, world)));
         }
     }
-    report.ran("propagate", timer.ms(), &[("transforms_changed", updated)]);
+    report.ran(PassId::Propagate, timer.ms(), &[("transforms_changed", updated)]);
 }
 
 pub fn update_world_aabbs(
@@ -70,5 +70,5 @@ pub fn update_world_aabbs(
     for (mesh, global, mut aabb) in &mut bounded {
         count += aabb.set_if_neq(WorldAabb(meshes.get(mesh.0).aabb().transformed(&global.0))) as u64;
     }
-    report.ran("propagate", timer.ms(), &[("world_aabbs_changed", count)]);
+    report.ran(PassId::Propagate, timer.ms(), &[("world_aabbs_changed", count)]);
 }

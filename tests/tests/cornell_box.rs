@@ -1,5 +1,6 @@
 //! The Cornell box through the whole frame, headless.
 
+use candela_engine::frame::PassId;
 use candela_tests::{engine, luminance, scene};
 
 #[test]
@@ -40,12 +41,12 @@ fn three_frames_show_red_left_green_right_and_the_light_brightest() {
 fn walls_face_inward_and_boxes_are_drawn() {
     let mut e = engine(&scene("cornell_box.ron"));
     let report = e.run_frame();
-    let raster = report.pass("raster").unwrap();
+    let raster = report.pass(PassId::Raster).unwrap();
     // 8 meshes: 5 walls + light (2 triangles each) + 2 cubes (12 each) = 36 triangles; walls and
     // light are one-sided and face the camera or sideways; cube back faces are culled.
     assert_eq!(raster.counts["triangles"], 36);
     assert!(raster.counts["triangles_backface_culled"] >= 10);
-    let cull = report.pass("cull").unwrap();
+    let cull = report.pass(PassId::Cull).unwrap();
     assert_eq!(cull.counts["visible"], 8);
     assert_eq!(cull.counts["culled"], 0);
 }

@@ -2,7 +2,7 @@
 //! animation, culling, determinism across thread counts.
 
 use candela_engine::components::{GlobalTransform, Transform, WorldAabb};
-use candela_engine::frame::PassDecision;
+use candela_engine::frame::{PassDecision, PassId};
 use candela_engine::mesh;
 use candela_tests::{engine, engine_from_ron, render, scene};
 use glam::{Mat4, Quat, Vec3};
@@ -11,20 +11,20 @@ use glam::{Mat4, Quat, Vec3};
 fn a_static_scene_without_shadow_lights_skips_simulate_and_shadow_and_says_why() {
     let mut e = engine(&scene("lights.ron"));
     let report = e.run_frame();
-    let simulate = report.pass("simulate").unwrap();
+    let simulate = report.pass(PassId::Simulate).unwrap();
     assert!(!simulate.ran);
     assert_eq!(simulate.reason.as_deref(), Some("nothing is animated"));
-    let shadow = report.pass("shadow").unwrap();
+    let shadow = report.pass(PassId::Shadow).unwrap();
     assert!(!shadow.ran);
     assert_eq!(shadow.reason.as_deref(), Some("no light casts shadows"));
-    for ran in ["propagate", "cull", "raster"] {
+    for ran in [PassId::Propagate, PassId::Cull, PassId::Raster] {
         assert!(report.pass(ran).unwrap().ran, "{ran} ran");
         assert!(report.pass(ran).unwrap().ms.is_some());
     }
     // The plan printed before rendering says the same.
-    assert_eq!(e.plan().decision("simulate"), Some(&PassDecision::Skipped("nothing is animated".into())));
+    assert_eq!(e.plan().decision(PassId::Simulate), Some(&PassDecision::Skipped("nothing is animated".into())));
     // Report entries come in stage order.
-    let names: Vec<_> = report.passes.iter().map(|p| p.name.as_str()).collect();
+    let names: Vec<_> = report.passes.iter().map(|p| p.name.name()).collect();
     assert_eq!(names, ["simulate", "propagate", "prepare", "cull", "shadow", "raster", "trace", "post", "output"]);
     let json = serde_json::to_string(&report).unwrap();
     assert!(json.contains(r#"{"name":"shadow","ran":false,"reason":"no light casts shadows"}"#), "{json}");
@@ -36,7 +36,7 @@ fn an_animated_scene_moves_and_any_frame_is_reproducible() {
     let path = scene("spinning_hierarchy.ron");
     let mut a = engine(&path);
     let reports = a.run_frames(6);
-    assert!(reports.iter().all(|r| r.pass("simulate").unwrap().ran));
+    assert!(reports.iter().all(|r| r.pass(PassId::Simulate).unwrap().ran));
     let cam = a.cameras()[0];
     let frame5 = a.frame(cam).unwrap().clone();
     let mut b = engine(&path);
@@ -101,7 +101,7 @@ fn an_object_outside_the_frustum_is_culled_and_changes_nothing() {
     std::fs::write(dir.join("with_extra.ron"), extra).unwrap();
     let mut with = engine(&dir.join("with_extra.ron"));
     let report = with.run_frame();
-    let cull = report.pass("cull").unwrap();
+    let cull = report.pass(PassId::Cull).unwrap();
     assert_eq!(cull.counts["culled"], 1);
     assert_eq!(cull.counts["visible"], 9, "8 in view + the one exempt from culling");
     let cam = with.cameras()[0];

@@ -3,6 +3,7 @@
 
 use candela_engine::components::Camera;
 use candela_engine::components::GlobalTransform;
+use candela_engine::frame::PassId;
 use candela_tests::{engine_from_ron, render, temp_dir};
 use glam::{Vec3, Vec4};
 
@@ -99,7 +100,10 @@ fn interpolation_is_perspective_correct_on_a_receding_plane() {
     )
     .unwrap();
     let report = e.run_frame();
-    assert!(report.pass("raster").unwrap().counts["triangles_clipped"] > 0, "the floor reaches behind the camera");
+    assert!(
+        report.pass(PassId::Raster).unwrap().counts["triangles_clipped"] > 0,
+        "the floor reaches behind the camera"
+    );
     let camera = e.cameras()[0];
     let film = e.frame(camera).unwrap().clone();
     let w = e.world();
@@ -144,7 +148,7 @@ fn a_floor_reaching_behind_the_camera_is_clipped_and_drawn_exactly() {
     )
     .unwrap();
     let report = e.run_frame();
-    assert!(report.pass("raster").unwrap().counts["triangles_clipped"] >= 1);
+    assert!(report.pass(PassId::Raster).unwrap().counts["triangles_clipped"] >= 1);
     let camera = e.cameras()[0];
     let film = e.frame(camera).unwrap().clone();
     let expected = 0.5 / std::f32::consts::PI * 2.0;
@@ -269,7 +273,7 @@ fn back_faces_are_culled_unless_two_sided() {
             assert!((centre.x - 0.8 / std::f32::consts::PI).abs() < 1e-5, "{centre}");
         } else {
             assert_eq!(centre, Vec3::ZERO);
-            assert_eq!(report.pass("raster").unwrap().counts["triangles_backface_culled"], 2);
+            assert_eq!(report.pass(PassId::Raster).unwrap().counts["triangles_backface_culled"], 2);
         }
     }
 }

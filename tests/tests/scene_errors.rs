@@ -1,6 +1,7 @@
 //! Malformed and invalid scenes: one clear error naming the file and either the line and
 //! column or the entity (or material) and field — never a panic, never a half-spawned world.
 
+use candela_engine::frame::PassId;
 use candela_tests::repo_root;
 
 /// (file under tests/scenes/bad, fragments the message must contain)
@@ -73,7 +74,7 @@ fn a_failed_load_leaves_the_world_as_it_was() {
     assert_eq!(engine.world().entities().len(), before, "nothing was spawned");
     // The engine still renders what it had.
     let report = engine.run_frame();
-    assert!(report.pass("raster").unwrap().ran);
+    assert!(report.pass(PassId::Raster).unwrap().ran);
 }
 
 #[test]

@@ -1,6 +1,7 @@
 //! Shadow maps against the traced reference and against their known failure modes: acne,
 //! peter-panning, cascade coverage, cube-map seams, PCSS penumbra growth, and the plan.
 
+use candela_engine::frame::PassId;
 use std::f32::consts::FRAC_PI_2;
 
 use candela_engine::components::{
@@ -31,8 +32,8 @@ fn flip_against_direct(name: &str, spp: u32) -> (f32, f32) {
         "{name}: mean FLIP {:.4}, RMSE {:.4}, shadow {:.1} ms, raster {:.1} ms",
         error.mean,
         rmse(&traced, &raster),
-        report.pass("shadow").and_then(|p| p.ms).unwrap_or(0.0),
-        report.pass("raster").and_then(|p| p.ms).unwrap_or(0.0)
+        report.pass(PassId::Shadow).and_then(|p| p.ms).unwrap_or(0.0),
+        report.pass(PassId::Raster).and_then(|p| p.ms).unwrap_or(0.0)
     );
     let world = e.world_mut();
     for mut l in world.query::<&mut PointLight>().iter_mut(world) {
@@ -324,7 +325,7 @@ fn only_lights_that_see_a_caster_get_shadow_maps_and_the_report_says_which() {
     )
     .unwrap();
     let report = e.run_frame();
-    let shadow = report.pass("shadow").unwrap();
+    let shadow = report.pass(PassId::Shadow).unwrap();
     assert!(shadow.ran);
     assert_eq!(shadow.counts["lights"], 1);
     assert_eq!(shadow.counts["maps"], 1);
@@ -339,7 +340,7 @@ fn only_lights_that_see_a_caster_get_shadow_maps_and_the_report_says_which() {
     )
     .unwrap();
     let report = no_camera.run_frame();
-    assert_eq!(report.pass("shadow").unwrap().reason.as_deref(), Some("the scene has no camera"));
+    assert_eq!(report.pass(PassId::Shadow).unwrap().reason.as_deref(), Some("the scene has no camera"));
 }
 
 #[test]
@@ -385,15 +386,15 @@ fn static_shadow_maps_are_rendered_once_and_redone_when_something_moves() {
     let camera = e.cameras()[0];
     let first = e.run_frame();
     let image = e.frame(camera).unwrap().clone();
-    assert_eq!(first.pass("shadow").unwrap().counts["maps"], 1);
+    assert_eq!(first.pass(PassId::Shadow).unwrap().counts["maps"], 1);
     let second = e.run_frame();
-    let shadow = second.pass("shadow").unwrap();
+    let shadow = second.pass(PassId::Shadow).unwrap();
     assert_eq!((shadow.counts["maps"], shadow.counts["lights_reused"]), (0, 1), "nothing changed: {shadow:?}");
     assert_eq!(e.frame(camera).unwrap(), &image, "the reused maps give the same frame");
     // Moving a caster (or the light) makes them anew.
     let ball = e.entity_by_name("ball").unwrap();
     e.world_mut().get_mut::<candela_engine::components::Transform>(ball).unwrap().translation.x += 0.1;
     let third = e.run_frame();
-    assert_eq!(third.pass("shadow").unwrap().counts["maps"], 1);
+    assert_eq!(third.pass(PassId::Shadow).unwrap().counts["maps"], 1);
     assert_ne!(e.frame(camera).unwrap(), &image);
 }

@@ -3,8 +3,8 @@
 
 use candela_engine::Engine;
 use candela_engine::components::Camera;
-use candela_engine::frame::RenderMode;
 use candela_engine::frame::TraceOptions;
+use candela_engine::frame::{PassId, RenderMode};
 use candela_engine::image::Film;
 use candela_engine::image::TraceFilm;
 use candela_engine::material::Surface;
@@ -23,7 +23,7 @@ fn trace(e: &mut Engine, width: u32, height: u32, options: TraceOptions) -> Film
     }
     e.world_mut().insert_resource(RenderMode { raster: false, trace: Some(options) });
     let report = e.run_frame();
-    assert!(report.pass("trace").unwrap().ran);
+    assert!(report.pass(PassId::Trace).unwrap().ran);
     e.world().get::<TraceFilm>(camera).unwrap().mean()
 }
 
@@ -203,10 +203,10 @@ fn whitted_on_mirror_and_glass_is_finite_and_plausible() {
 fn the_trace_pass_runs_only_when_asked_and_accumulates_on_static_scenes() {
     let mut e = engine(&scene("cornell_box.ron"));
     let report = e.run_frame();
-    let trace = report.pass("trace").unwrap();
+    let trace = report.pass(PassId::Trace).unwrap();
     assert!(!trace.ran);
     assert_eq!(trace.reason.as_deref(), Some("no camera has a Reference and --mode is raster"));
-    assert!(!report.pass("prepare").unwrap().ran);
+    assert!(!report.pass(PassId::Prepare).unwrap().ran);
 
     // furnace.ron has a Reference on its camera: it traces without being asked, and a static
     // scene accumulates over frames.
@@ -218,8 +218,8 @@ fn the_trace_pass_runs_only_when_asked_and_accumulates_on_static_scenes() {
         c.height = 8;
     }
     let reports = f.run_frames(3);
-    assert!(reports.iter().all(|r| r.pass("trace").unwrap().ran));
-    assert_eq!(reports[1].pass("prepare").unwrap().counts["rebuilt"], 0, "static scene: nothing re-extracted");
+    assert!(reports.iter().all(|r| r.pass(PassId::Trace).unwrap().ran));
+    assert_eq!(reports[1].pass(PassId::Prepare).unwrap().counts["rebuilt"], 0, "static scene: nothing re-extracted");
     assert_eq!(f.world().get::<TraceFilm>(camera).unwrap().spp, 3 * 64);
     // Moving the camera resets the film.
     f.world_mut().get_mut::<candela_engine::components::Transform>(camera).unwrap().translation.x += 0.1;

@@ -7,7 +7,7 @@ use bevy_ecs::system::{Res, ScheduleSystem};
 use bevy_ecs::world::World;
 
 use super::{FramePlan, FrameReport, FrameSet, PassDecision, PassInfo, SceneFeatures, Seed, SimulationClock};
-use crate::backend::CpuBackend;
+use crate::backend::Backend;
 use crate::components::{Camera, CameraFilm, Name};
 use crate::image::Film;
 use crate::scene::{SceneError, SceneSettings, ValidScene, load_scene_file, spawn};
@@ -58,7 +58,7 @@ impl Engine {
         world.init_resource::<Seed>();
         world.init_resource::<crate::assets::Assets<crate::mesh::Mesh>>();
         world.init_resource::<crate::assets::Assets<crate::material::Material>>();
-        world.insert_resource(CpuBackend::new(0).expect("the default rayon pool builds"));
+        world.insert_resource(Backend::cpu(0).expect("the default rayon pool builds"));
         let mut schedule = Schedule::new(FrameSchedule);
         schedule.set_executor(SingleThreadedExecutor::new());
         use FrameSet::*;
@@ -73,8 +73,8 @@ impl Engine {
 
     /// Registers a pass: its systems go into its stage and run only when the plan says so.
     pub fn add_pass<M>(&mut self, info: PassInfo, systems: impl IntoScheduleConfigs<ScheduleSystem, M>) -> &mut Engine {
-        let name = info.name;
-        self.schedule.add_systems(systems.in_set(info.stage).run_if(move |plan: Res<FramePlan>| plan.runs(name)));
+        let id = info.id;
+        self.schedule.add_systems(systems.in_set(id.stage()).run_if(move |plan: Res<FramePlan>| plan.runs(id)));
         self.declare_pass(info)
     }
 
@@ -83,9 +83,8 @@ impl Engine {
     /// always return `Err(reason)`.
     pub fn declare_pass(&mut self, info: PassInfo) -> &mut Engine {
         let mut plan = self.world.resource_mut::<FramePlan>();
-        plan.passes.push((info, PassDecision::Runs));
-        let order = |i: &PassInfo| FrameSet::ALL.iter().position(|s| *s == i.stage);
-        plan.passes.sort_by_key(|(i, _)| order(i));
+        plan.passes.push((info, PassDecision::Skipped("not decided yet".into())));
+        plan.passes.sort_by_key(|(i, _)| i.id);
         self
     }
 
@@ -103,7 +102,7 @@ impl Engine {
 
     /// Uses a pool of `threads` threads (0: one per core) for every parallel pass.
     pub fn set_threads(&mut self, threads: usize) -> Result<(), rayon::ThreadPoolBuildError> {
-        self.world.insert_resource(CpuBackend::new(threads)?);
+        self.world.insert_resource(Backend::cpu(threads)?);
         Ok(())
     }
 
@@ -128,12 +127,17 @@ impl Engine {
         self.world.resource_scope(|world, mut report: bevy_ecs::world::Mut<FrameReport>| {
             let plan = world.resource::<FramePlan>();
             for (info, decision) in &plan.passes {
-                if let PassDecision::Skipped(reason) = decision {
-                    report.skipped(info.name, reason);
+                match decision {
+                    PassDecision::Skipped(reason) => report.skipped(info.id, reason),
+                    // Passes record their own work; the plan adds where they ran.
+                    PassDecision::Runs(backend) => {
+                        if let Some(record) = report.passes.iter_mut().find(|r| r.name == info.id) {
+                            record.backend = Some(*backend);
+                        }
+                    }
                 }
             }
-            let order = |name: &str| plan.passes.iter().position(|(i, _)| i.name == name);
-            report.passes.sort_by_key(|r| order(&r.name));
+            report.passes.sort_by_key(|r| r.name);
         });
         self.world.resource_mut::<SimulationClock>().frame += 1;
         self.world.resource::<FrameReport>().clone()

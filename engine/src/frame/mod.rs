@@ -5,6 +5,7 @@
 mod engine;
 mod features;
 mod mode;
+mod pass_id;
 mod plan;
 mod report;
 
@@ -14,6 +15,7 @@ use bevy_ecs::schedule::SystemSet;
 pub use engine::{Engine, Plugin};
 pub use features::SceneFeatures;
 pub use mode::{BvhBuild, RenderMode, TraceOptions};
+pub use pass_id::PassId;
 pub use plan::{FramePlan, PassDecision, PassInfo};
 pub use report::{FrameReport, PassRecord, PassTimer, SkippedPart};
 

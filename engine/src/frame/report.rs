@@ -3,9 +3,12 @@ use std::time::Instant;
 
 use bevy_ecs::resource::Resource;
 
+use super::PassId;
+use crate::backend::BackendKind;
+
 /// What one frame did: each pass that ran (wall time, work counts) or was skipped (reason), in
 /// stage order. Serialises as `{"index":0,"passes":[{"name":"cull","ran":true,"ms":0.1,
-/// "counts":{…}},{"name":"shadow","ran":false,"reason":"…"}]}`.
+/// "backend":"cpu","counts":{…}},{"name":"shadow","ran":false,"reason":"…"}]}`.
 #[derive(Resource, Clone, Debug, Default, PartialEq, serde::Serialize)]
 pub struct FrameReport {
     pub index: u64,
@@ -14,10 +17,13 @@ pub struct FrameReport {
 
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct PassRecord {
-    pub name: String,
+    pub name: PassId,
     pub ran: bool,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub ms: Option<f64>,
+    /// Where it ran.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub backend: Option<BackendKind>,
     #[serde(skip_serializing_if = "BTreeMap::is_empty")]
     pub counts: BTreeMap<String, u64>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -35,27 +41,28 @@ pub struct SkippedPart {
 }
 
 impl FrameReport {
-    /// Records that `name` ran; several systems of one pass add up.
-    pub fn ran(&mut self, name: &str, ms: f64, counts: &[(&str, u64)]) {
-        let record = self.running(name);
+    /// Records that `pass` ran; several systems of one pass add up.
+    pub fn ran(&mut self, pass: PassId, ms: f64, counts: &[(&str, u64)]) {
+        let record = self.running(pass);
         *record.ms.get_or_insert(0.0) += ms;
         for &(key, value) in counts {
             *record.counts.entry(key.into()).or_insert(0) += value;
         }
     }
 
-    /// Records that a part of running pass `name` was skipped.
-    pub fn skip_part(&mut self, name: &str, what: &str, reason: &str) {
-        self.running(name).skipped_parts.push(SkippedPart { what: what.into(), reason: reason.into() });
+    /// Records that a part of running pass `pass` was skipped.
+    pub fn skip_part(&mut self, pass: PassId, what: &str, reason: &str) {
+        self.running(pass).skipped_parts.push(SkippedPart { what: what.into(), reason: reason.into() });
     }
 
-    fn running(&mut self, name: &str) -> &mut PassRecord {
-        if let Some(i) = self.passes.iter().position(|p| p.name == name) {
+    fn running(&mut self, pass: PassId) -> &mut PassRecord {
+        if let Some(i) = self.passes.iter().position(|p| p.name == pass) {
             return &mut self.passes[i];
         }
         self.passes.push(PassRecord {
-            name: name.into(),
+            name: pass,
             ran: true,
+            backend: None,
             ms: Some(0.0),
             counts: BTreeMap::new(),
             reason: None,
@@ -64,10 +71,11 @@ impl FrameReport {
         self.passes.last_mut().expect("just pushed")
     }
 
-    pub(crate) fn skipped(&mut self, name: &str, reason: &str) {
+    pub(crate) fn skipped(&mut self, pass: PassId, reason: &str) {
         self.passes.push(PassRecord {
-            name: name.into(),
+            name: pass,
             ran: false,
+            backend: None,
             ms: None,
             counts: BTreeMap::new(),
             reason: Some(reason.into()),
@@ -75,8 +83,13 @@ impl FrameReport {
         });
     }
 
-    pub fn pass(&self, name: &str) -> Option<&PassRecord> {
-        self.passes.iter().find(|p| p.name == name)
+    pub fn pass(&self, pass: PassId) -> Option<&PassRecord> {
+        self.passes.iter().find(|p| p.name == pass)
+    }
+
+    /// Milliseconds `passes` took together (those that ran).
+    pub fn ms_of(&self, passes: &[PassId]) -> f64 {
+        passes.iter().filter_map(|&p| self.pass(p).and_then(|r| r.ms)).sum()
     }
 }
 

@@ -14,6 +14,7 @@ use candela_engine::assets::Assets;
 use candela_engine::components::{
     AntiAliasing, Camera, DirectionalLight, Fov, Mesh3d, MeshMaterial, Projection, Tonemap, Transform,
 };
+use candela_engine::frame::PassId;
 use candela_engine::material::{BlinnPhong, Material, ShadingFrequency, Surface};
 use candela_engine::math::Aabb;
 use candela_engine::mesh::{Mesh, load_mesh_file};
@@ -103,7 +104,7 @@ pub fn run_raster_bench(config: &RasterBench) -> Result<RasterBenchResult, Strin
     // One warm-up frame, then the timed ones.
     engine.run_frame();
     let mut times: Vec<f64> = (0..config.frames.max(1))
-        .map(|_| engine.run_frame().pass("raster").and_then(|p| p.ms).ok_or("the raster pass did not run"))
+        .map(|_| engine.run_frame().pass(PassId::Raster).and_then(|p| p.ms).ok_or("the raster pass did not run"))
         .collect::<Result<_, _>>()?;
     let median = super::median(&mut times);
     Ok(RasterBenchResult {
@@ -111,7 +112,7 @@ pub fn run_raster_bench(config: &RasterBench) -> Result<RasterBenchResult, Strin
         triangles,
         res: config.res,
         msaa: config.msaa,
-        threads: engine.world().resource::<candela_engine::backend::CpuBackend>().threads(),
+        threads: engine.world().resource::<candela_engine::backend::Backend>().threads(),
         frame_ms_min: times[0],
         frame_ms_median: median,
         frame_ms_max: times[times.len() - 1],

@@ -13,8 +13,8 @@ use candela_engine::image::{flip, rmse};
 
 use crate::shadow::ShadowLights;
 use crate::trace::trace_frame;
-use candela_engine::frame::RenderMode;
 use candela_engine::frame::TraceOptions;
+use candela_engine::frame::{PassId, RenderMode};
 use candela_engine::shadow::ShadowMaps;
 
 #[derive(Clone, Debug)]
@@ -83,8 +83,8 @@ pub fn run_shadow_bench(config: &ShadowBench) -> Result<ShadowBenchResult, Strin
         let mut raster_ms = Vec::new();
         for _ in 0..config.runs.max(1) {
             let report = engine.run_frame();
-            shadow_ms.push(report.pass("shadow").and_then(|p| p.ms).unwrap_or(0.0));
-            raster_ms.push(report.pass("raster").and_then(|p| p.ms).unwrap_or(0.0));
+            shadow_ms.push(report.pass(PassId::Shadow).and_then(|p| p.ms).unwrap_or(0.0));
+            raster_ms.push(report.pass(PassId::Raster).and_then(|p| p.ms).unwrap_or(0.0));
         }
         let film = engine.frame(camera).expect("raster film");
         let (shadow_ms, raster_ms) = (super::median(&mut shadow_ms), super::median(&mut raster_ms));
@@ -113,7 +113,7 @@ pub fn run_shadow_bench(config: &ShadowBench) -> Result<ShadowBenchResult, Strin
         width,
         height,
         reference_spp: config.spp,
-        threads: engine.world().resource::<candela_engine::backend::CpuBackend>().threads(),
+        threads: engine.world().resource::<candela_engine::backend::Backend>().threads(),
         unshadowed,
         rows,
     })

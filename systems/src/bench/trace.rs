@@ -6,8 +6,8 @@ use std::path::PathBuf;
 
 use candela_engine::components::Camera;
 
-use candela_engine::frame::RenderMode;
 use candela_engine::frame::TraceOptions;
+use candela_engine::frame::{PassId, RenderMode};
 
 #[derive(Clone, Debug)]
 pub struct TraceBench {
@@ -40,7 +40,7 @@ pub fn run_trace_bench(config: &TraceBench) -> Result<TraceBenchResult, String> 
     let warm = TraceOptions { spp: 1, ..TraceOptions::default() };
     engine.world_mut().insert_resource(RenderMode { raster: false, trace: Some(warm) });
     let first = engine.run_frame();
-    let prepare_ms = first.pass("prepare").and_then(|p| p.ms).unwrap_or(0.0);
+    let prepare_ms = first.pass(PassId::Prepare).and_then(|p| p.ms).unwrap_or(0.0);
     // New options reset the film, so the first timed frame traces exactly `spp` samples; each
     // further frame of the static scene adds `spp` more to the same film, the same work.
     engine
@@ -50,14 +50,14 @@ pub fn run_trace_bench(config: &TraceBench) -> Result<TraceBenchResult, String> 
     let mut trace_ms = f64::INFINITY;
     for _ in 0..runs {
         let report = engine.run_frame();
-        trace_ms = trace_ms.min(report.pass("trace").and_then(|p| p.ms).ok_or("the trace pass did not run")?);
+        trace_ms = trace_ms.min(report.pass(PassId::Trace).and_then(|p| p.ms).ok_or("the trace pass did not run")?);
     }
     Ok(TraceBenchResult {
         scene: super::display_name(&config.scene),
         width,
         height,
         spp: config.spp,
-        threads: engine.world().resource::<candela_engine::backend::CpuBackend>().threads(),
+        threads: engine.world().resource::<candela_engine::backend::Backend>().threads(),
         runs,
         prepare_ms,
         trace_ms,

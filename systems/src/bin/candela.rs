@@ -13,7 +13,7 @@ use candela_engine::components::{
 };
 use candela_engine::frame::RenderMode;
 use candela_engine::frame::TraceOptions;
-use candela_engine::frame::{FrameReport, Seed};
+use candela_engine::frame::{FrameReport, PassId, Seed};
 use candela_engine::image::TraceFilm;
 use candela_engine::mesh::Mesh;
 use candela_engine::sampling::SamplerKind;
@@ -461,16 +461,16 @@ fn render(args: RenderArgs) -> Result<(), String> {
     if let Some(message) = failure {
         return Err(message);
     }
-    let mean_ms = |pass: &str| {
+    let mean_ms = |pass: PassId| {
         let ms: Vec<f64> = reports.iter().filter_map(|r| r.pass(pass).and_then(|p| p.ms)).collect();
         (!ms.is_empty()).then(|| ms.iter().sum::<f64>() / ms.len() as f64)
     };
     let cam = engine.world().get::<Camera>(camera).expect("camera exists");
     let mut summary = format!("wrote {out}: {}×{}, {} frame(s)", cam.width, cam.height, reports.len());
-    if let Some(ms) = mean_ms("raster") {
+    if let Some(ms) = mean_ms(PassId::Raster) {
         summary += &format!(", msaa {}, raster {ms:.1} ms/frame", cam.msaa);
     }
-    if let Some(ms) = mean_ms("trace") {
+    if let Some(ms) = mean_ms(PassId::Trace) {
         let film = engine.world().get::<TraceFilm>(camera);
         let spp = film.map_or(0, |f| f.spp);
         let mean = film.map(|f| f.mean().mean()).unwrap_or_default();

@@ -17,7 +17,7 @@ mod report;
 use std::path::{Path, PathBuf};
 
 use candela_engine::components::{Camera, Tonemap};
-use candela_engine::frame::FrameReport;
+use candela_engine::frame::PassId;
 use candela_engine::image::{
     Film, Metrics, compare_with_flip, display_srgb8, flip_heatmap, write_exr, write_png, write_rgb8_png,
 };
@@ -49,15 +49,6 @@ pub struct CompareResult {
     pub traced_ms: f64,
 }
 
-/// Milliseconds the named passes took in `report`.
-pub fn pass_ms(report: &FrameReport, passes: &[&str]) -> f64 {
-    passes.iter().filter_map(|p| report.pass(p).and_then(|r| r.ms)).sum()
-}
-
-/// The passes that make a raster frame, and those that make a traced one.
-pub const RASTER_PASSES: &[&str] = &["shadow", "raster", "post"];
-pub const TRACE_PASSES: &[&str] = &["prepare", "trace"];
-
 pub fn run_compare(config: &CompareConfig) -> Result<CompareResult, String> {
     let (mut engine, camera) = crate::engine_and_first_camera(&config.scene, config.threads)?;
     let (exposure, tonemap) = {
@@ -76,8 +67,8 @@ pub fn run_compare(config: &CompareConfig) -> Result<CompareResult, String> {
         spp: config.trace.spp,
         integrator: format!("{:?}", config.trace.integrator).to_lowercase(),
         metrics,
-        raster_ms: pass_ms(&report, RASTER_PASSES),
-        traced_ms: pass_ms(&report, TRACE_PASSES),
+        raster_ms: report.ms_of(&PassId::RASTER_FRAME),
+        traced_ms: report.ms_of(&PassId::TRACED_FRAME),
     };
     write_outputs(&config.out, &raster, &traced, &flip, &result, exposure, tonemap)?;
     Ok(result)

@@ -3,7 +3,7 @@
 
 use bevy_ecs::prelude::*;
 use candela_engine::components::{Camera, GlobalTransform, Mesh3d, NoFrustumCulling, VisibleEntities, WorldAabb};
-use candela_engine::frame::{FrameReport, FrameSet, PassInfo, PassTimer, SceneFeatures};
+use candela_engine::frame::{FrameReport, PassId, PassInfo, PassTimer, SceneFeatures};
 use candela_engine::math::Frustum;
 use candela_engine::{Engine, Plugin};
 
@@ -12,7 +12,7 @@ pub struct CullPlugin;
 
 impl Plugin for CullPlugin {
     fn build(&self, engine: &mut Engine) {
-        engine.add_pass(PassInfo { name: "cull", stage: FrameSet::Cull, needed: cull_needed }, cull_cameras);
+        engine.add_pass(PassInfo::cpu(PassId::Cull, cull_needed), cull_cameras);
     }
 }
 
@@ -48,5 +48,5 @@ pub fn cull_cameras(
         visible_total += visible.entities.len() as u64;
         culled_total += visible.culled as u64;
     }
-    report.ran("cull", timer.ms(), &[("visible", visible_total), ("culled", culled_total)]);
+    report.ran(PassId::Cull, timer.ms(), &[("visible", visible_total), ("culled", culled_total)]);
 }

@@ -11,11 +11,11 @@ mod pixels;
 pub mod taa;
 
 use bevy_ecs::prelude::*;
-use candela_engine::backend::CpuBackend;
+use candela_engine::backend::Backend;
 use candela_engine::components::{
     AntiAliasing, Camera, CameraFilm, GlobalTransform, Mesh3d, MotionVectors, PreviousTransform, TaaHistory,
 };
-use candela_engine::frame::{FrameReport, FrameSet, PassInfo, PassTimer, RenderMode};
+use candela_engine::frame::{FrameReport, PassId, PassInfo, PassTimer, RenderMode};
 use candela_engine::{Engine, Plugin};
 
 #[derive(Debug, Clone, Copy, Default)]
@@ -23,10 +23,7 @@ pub struct PostPlugin;
 
 impl Plugin for PostPlugin {
     fn build(&self, engine: &mut Engine) {
-        engine.add_pass(
-            PassInfo { name: "post", stage: FrameSet::Post, needed: post_needed },
-            (resolve_anti_aliasing, remember_transforms).chain(),
-        );
+        engine.add_pass(PassInfo::cpu(PassId::Post, post_needed), (resolve_anti_aliasing, remember_transforms).chain());
     }
 }
 
@@ -58,7 +55,7 @@ type AntiAliasedViews<'w, 's> = Query<
 
 fn resolve_anti_aliasing(
     mut cameras: AntiAliasedViews,
-    backend: Res<CpuBackend>,
+    backend: Res<Backend>,
     mut commands: Commands,
     mut report: ResMut<FrameReport>,
 ) {
@@ -92,7 +89,7 @@ fn resolve_anti_aliasing(
             }
         }
     }
-    report.ran("post", timer.ms(), &[("fxaa_views", fxaa), ("taa_views", taa)]);
+    report.ran(PassId::Post, timer.ms(), &[("fxaa_views", fxaa), ("taa_views", taa)]);
 }
 
 /// Records every mesh's transform for the next frame's motion vectors (only when some camera

@@ -7,12 +7,12 @@ pub mod cpu;
 
 use bevy_ecs::prelude::*;
 use candela_engine::assets::Assets;
-use candela_engine::backend::CpuBackend;
+use candela_engine::backend::Backend;
 use candela_engine::components::{
     AntiAliasing, Camera, CameraFilm, GlobalTransform, Mesh3d, MeshMaterial, MotionVectors, PreviousTransform,
     Projection, TaaHistory, VisibleEntities,
 };
-use candela_engine::frame::{FramePlan, FrameReport, FrameSet, PassInfo, PassTimer, RenderMode, SceneFeatures};
+use candela_engine::frame::{FramePlan, FrameReport, PassId, PassInfo, PassTimer, RenderMode, SceneFeatures};
 use candela_engine::light::SceneLights;
 use candela_engine::material::Material;
 use candela_engine::math::{jitter, jittered};
@@ -28,7 +28,7 @@ pub struct RasterPlugin;
 
 impl Plugin for RasterPlugin {
     fn build(&self, engine: &mut Engine) {
-        engine.add_pass(PassInfo { name: "raster", stage: FrameSet::Draw, needed: raster_needed }, draw_raster_frames);
+        engine.add_pass(PassInfo::cpu(PassId::Raster, raster_needed), draw_raster_frames);
     }
 }
 
@@ -88,7 +88,7 @@ impl LightSources<'_> {
     /// Gives `lighting` the shadow maps `camera` sees this frame (cascades are per camera), or
     /// none if the shadow pass did not run.
     pub fn with_shadows(&self, lighting: &mut Lighting, camera: Entity) {
-        let ran = self.plan.runs("shadow");
+        let ran = self.plan.runs(PassId::Shadow);
         let shadow = |light: Entity| if ran { self.shadows.get(light, camera) } else { None };
         for (source, p) in lighting.punctual.iter_mut().zip(&self.lights.punctual) {
             source.shadow = shadow(p.entity);
@@ -134,7 +134,7 @@ fn draw_raster_frames(
     lights: LightSources,
     meshes: Res<Assets<Mesh>>,
     materials: Res<Assets<Material>>,
-    backend: Res<CpuBackend>,
+    backend: Res<Backend>,
     mut report: ResMut<FrameReport>,
 ) {
     let timer = PassTimer::start();
@@ -180,7 +180,7 @@ fn draw_raster_frames(
         total.samples += stats.samples;
     }
     report.ran(
-        "raster",
+        PassId::Raster,
         timer.ms(),
         &[
             ("views", views),

@@ -17,11 +17,11 @@ use std::sync::Arc;
 
 use bevy_ecs::prelude::*;
 use candela_engine::assets::Assets;
-use candela_engine::backend::CpuBackend;
+use candela_engine::backend::Backend;
 use candela_engine::components::{
     Camera, Fov, GlobalTransform, Mesh3d, Name, NotShadowCaster, Projection, ShadowFilter, ShadowSettings, WorldAabb,
 };
-use candela_engine::frame::{FrameReport, FrameSet, PassInfo, PassTimer, RenderMode, SceneFeatures};
+use candela_engine::frame::{FrameReport, PassId, PassInfo, PassTimer, RenderMode, SceneFeatures};
 use candela_engine::light::{PunctualLight, SceneLights};
 use candela_engine::math::{Aabb, Frustum};
 use candela_engine::mesh::Mesh;
@@ -39,8 +39,7 @@ pub struct ShadowPlugin;
 impl Plugin for ShadowPlugin {
     fn build(&self, engine: &mut Engine) {
         engine.world_mut().init_resource::<ShadowMaps>();
-        engine
-            .add_pass(PassInfo { name: "shadow", stage: FrameSet::Shadow, needed: shadow_needed }, render_shadow_maps);
+        engine.add_pass(PassInfo::cpu(PassId::Shadow, shadow_needed), render_shadow_maps);
     }
 }
 
@@ -180,7 +179,7 @@ fn render_shadow_maps(
     casters: Query<(Entity, &Mesh3d, &GlobalTransform, &WorldAabb), Without<NotShadowCaster>>,
     scene_meshes: Query<&WorldAabb, With<Mesh3d>>,
     meshes: Res<Assets<Mesh>>,
-    backend: Res<CpuBackend>,
+    backend: Res<Backend>,
     mut maps: ResMut<ShadowMaps>,
     mut report: ResMut<FrameReport>,
 ) {
@@ -314,7 +313,7 @@ fn render_shadow_maps(
     let stats = frame.stats;
 
     report.ran(
-        "shadow",
+        PassId::Shadow,
         timer.ms(),
         &[
             ("lights", stats.lights),
@@ -326,7 +325,7 @@ fn render_shadow_maps(
         ],
     );
     for (what, reason) in skipped {
-        report.skip_part("shadow", &what, &reason);
+        report.skip_part(PassId::Shadow, &what, &reason);
     }
 }
 

@@ -18,12 +18,11 @@ use candela_engine::image::{Film, Metrics, compare_displayed, read_image, write_
 
 pub use self::knob::{KNOBS, Knob, KnobValue, Renderer, parse_knob};
 pub use self::summary::pareto_front;
-use crate::compare::{RASTER_PASSES, pass_ms};
 use crate::shadow::ShadowLights;
 use crate::trace::trace_frame;
-use candela_engine::frame::BvhBuild;
 use candela_engine::frame::RenderMode;
 use candela_engine::frame::TraceOptions;
+use candela_engine::frame::{BvhBuild, PassId};
 use candela_engine::shadow::ShadowMaps;
 
 #[derive(Clone, Debug)]
@@ -218,7 +217,7 @@ fn render_setting(
         let report = engine.run_frame();
         // TAA: every frame counts (each one is the same work); otherwise frame 0 warms up.
         if taa || frame > 0 {
-            times.push(pass_ms(&report, RASTER_PASSES));
+            times.push(report.ms_of(&PassId::RASTER_FRAME));
         }
     }
     let film = engine.frame(camera).ok_or("the raster pass drew nothing")?.clone();

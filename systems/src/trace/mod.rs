@@ -19,9 +19,9 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 use bevy_ecs::prelude::*;
 use candela_engine::assets::Assets;
-use candela_engine::backend::CpuBackend;
+use candela_engine::backend::Backend;
 use candela_engine::components::{Camera, GlobalTransform, Mesh3d, MeshMaterial, Reference};
-use candela_engine::frame::{FrameReport, FrameSet, PassInfo, PassTimer, SceneFeatures};
+use candela_engine::frame::{FrameReport, PassId, PassInfo, PassTimer, SceneFeatures};
 use candela_engine::light::SceneLights;
 use candela_engine::material::Material;
 use candela_engine::mesh::Mesh;
@@ -48,11 +48,8 @@ impl Plugin for TracePlugin {
         world.init_resource::<PreparedScene>();
         world.init_resource::<BvhBuild>();
         world.init_resource::<TraceControl>();
-        engine.add_pass(
-            PassInfo { name: "prepare", stage: FrameSet::Prepare, needed: trace_needed },
-            prepare_trace_scene,
-        );
-        engine.add_pass(PassInfo { name: "trace", stage: FrameSet::Draw, needed: trace_needed }, trace_cameras);
+        engine.add_pass(PassInfo::cpu(PassId::Prepare, trace_needed), prepare_trace_scene);
+        engine.add_pass(PassInfo::cpu(PassId::Trace, trace_needed), trace_cameras);
     }
 }
 
@@ -102,7 +99,7 @@ fn prepare_trace_scene(
     materials: Res<Assets<Material>>,
     mut cache: ResMut<BlasCache>,
     mut prepared: ResMut<PreparedScene>,
-    backend: Res<CpuBackend>,
+    backend: Res<Backend>,
     mut report: ResMut<FrameReport>,
 ) {
     let timer = PassTimer::start();
@@ -114,7 +111,7 @@ fn prepare_trace_scene(
         || method.is_changed()
         || materials.is_changed();
     if !stale {
-        report.ran("prepare", timer.ms(), &[("rebuilt", 0)]);
+        report.ran(PassId::Prepare, timer.ms(), &[("rebuilt", 0)]);
         return;
     }
     // Spawn order, so instance indices (and with them every random key) are stable.
@@ -138,7 +135,7 @@ fn prepare_trace_scene(
     ];
     prepared.scene = Arc::new(scene);
     prepared.version += 1;
-    report.ran("prepare", timer.ms(), &counts);
+    report.ran(PassId::Prepare, timer.ms(), &counts);
 }
 
 /// Cameras as the trace pass sees them.
@@ -154,7 +151,7 @@ fn trace_cameras(
     mode: Option<Res<RenderMode>>,
     prepared: Res<PreparedScene>,
     control: Res<TraceControl>,
-    backend: Res<CpuBackend>,
+    backend: Res<Backend>,
     mut report: ResMut<FrameReport>,
 ) {
     let timer = PassTimer::start();
@@ -188,7 +185,7 @@ fn trace_cameras(
             }
         });
     }
-    report.ran("trace", timer.ms(), &[("views", views), ("samples", samples), ("spp_accumulated", spp)]);
+    report.ran(PassId::Trace, timer.ms(), &[("views", views), ("samples", samples), ("spp_accumulated", spp)]);
 }
 
 fn camera_signature(camera: &Camera, global: &GlobalTransform) -> u64 {
@@ -207,7 +204,7 @@ pub fn trace_into(
     camera: &TraceCamera,
     options: &TraceOptions,
     control: &TraceControl,
-    backend: &CpuBackend,
+    backend: &Backend,
     samples: &mut u64,
 ) {
     let (w, h) = (film.width as usize, film.height as usize);
@@ -250,5 +247,5 @@ pub fn trace_frame(
     engine.world_mut().insert_resource(RenderMode { raster: false, trace: Some(options) });
     let report = engine.run_frame();
     let film = engine.world().get::<TraceFilm>(camera).ok_or("the trace pass traced nothing")?.mean();
-    Ok((film, report.pass("trace").and_then(|p| p.ms).unwrap_or(0.0)))
+    Ok((film, report.pass(PassId::Trace).and_then(|p| p.ms).unwrap_or(0.0)))
 }
