@@ -8,12 +8,14 @@ pub mod animate;
 pub mod bench;
 pub mod compare;
 pub mod cull;
+pub mod error;
 pub mod lights;
 pub mod names;
 pub mod output;
 pub mod post;
 pub mod raster;
 pub mod rasterize;
+pub mod render_job;
 pub mod shadow;
 pub mod sweep;
 pub mod trace;
@@ -23,6 +25,8 @@ use std::path::Path;
 
 use candela_engine::scene::SceneError;
 use candela_engine::{Engine, Plugin};
+
+pub use self::error::Error;
 
 /// Every pass this build has, in stage order.
 #[derive(Debug, Clone, Copy, Default)]
@@ -58,9 +62,9 @@ pub fn engine_for_scene_file(path: &Path) -> Result<Engine, SceneError> {
 
 /// The scene file's engine on `threads` threads (0: all cores) and its first camera: what every
 /// command that measures one camera's frames starts from.
-pub fn engine_and_first_camera(path: &Path, threads: usize) -> Result<(Engine, bevy_ecs::entity::Entity), String> {
-    let mut engine = engine_for_scene_file(path).map_err(|e| e.to_string())?;
-    engine.set_threads(threads).map_err(|e| e.to_string())?;
-    let camera = *engine.cameras().first().ok_or_else(|| format!("{}: the scene has no camera", path.display()))?;
+pub fn engine_and_first_camera(path: &Path, threads: usize) -> Result<(Engine, bevy_ecs::entity::Entity), Error> {
+    let mut engine = engine_for_scene_file(path)?;
+    engine.set_threads(threads)?;
+    let camera = *engine.cameras().first().ok_or_else(|| Error::NoCamera(path.to_path_buf()))?;
     Ok((engine, camera))
 }

@@ -8,6 +8,7 @@
 //! (diffuse 0.8 grey, specular 0.2, shininess 32, ambient 0.05); depth test; no back-face
 //! culling. A frame is timed from the start of the raster pass to the resolved linear film.
 
+use crate::error::Error;
 use std::path::PathBuf;
 
 use candela_engine::assets::Assets;
@@ -69,12 +70,12 @@ pub fn bench_camera(bounds: &Aabb, fov_y: f32) -> (Transform, f32, f32) {
     (placement, 0.01 * diagonal, 10.0 * diagonal)
 }
 
-pub fn run_raster_bench(config: &RasterBench) -> Result<RasterBenchResult, String> {
-    let mesh = load_mesh_file(&config.mesh).map_err(|e| e.to_string())?;
+pub fn run_raster_bench(config: &RasterBench) -> Result<RasterBenchResult, Error> {
+    let mesh = load_mesh_file(&config.mesh)?;
     let triangles = mesh.triangles().len();
     let bounds = mesh.aabb();
     let mut engine = crate::default_engine();
-    engine.set_threads(config.threads).map_err(|e| e.to_string())?;
+    engine.set_threads(config.threads)?;
     let fov = 40f32.to_radians();
     let (placement, near, far) = bench_camera(&bounds, fov);
     let world = engine.world_mut();
@@ -104,7 +105,7 @@ pub fn run_raster_bench(config: &RasterBench) -> Result<RasterBenchResult, Strin
     // One warm-up frame, then the timed ones.
     engine.run_frame();
     let mut times: Vec<f64> = (0..config.frames.max(1))
-        .map(|_| engine.run_frame().pass(PassId::Raster).and_then(|p| p.ms).ok_or("the raster pass did not run"))
+        .map(|_| engine.run_frame().pass(PassId::Raster).and_then(|p| p.ms).ok_or(Error::PassDidNotRun(PassId::Raster)))
         .collect::<Result<_, _>>()?;
     let median = super::median(&mut times);
     Ok(RasterBenchResult {

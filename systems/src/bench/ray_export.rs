@@ -7,6 +7,7 @@
 //! - `primary.bin`, `incoherent.bin`, `shadow.bin`: per ray seven f32: origin x y z, direction
 //!   x y z, t_max (+∞ for the closest-hit sets; the shadow rays' light distance·(1 − 10⁻⁴)).
 
+use crate::error::Error;
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::Path;
@@ -16,8 +17,8 @@ use candela_engine::mesh::Mesh;
 use crate::trace::intersect::Ray;
 
 /// Writes `mesh.bin` and one file per named ray set into `dir` (created if missing).
-pub fn export_rays(dir: &Path, mesh: &Mesh, sets: &[(&str, &[(Ray, f32)])]) -> Result<(), String> {
-    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+pub fn export_rays(dir: &Path, mesh: &Mesh, sets: &[(&str, &[(Ray, f32)])]) -> Result<(), Error> {
+    std::fs::create_dir_all(dir).map_err(Error::io(dir))?;
     write_file(&dir.join("mesh.bin"), |out| {
         let (positions, triangles) = (mesh.positions(), mesh.triangles());
         out.write_all(&(positions.len() as u32).to_le_bytes())?;
@@ -45,10 +46,9 @@ pub fn export_rays(dir: &Path, mesh: &Mesh, sets: &[(&str, &[(Ray, f32)])]) -> R
     Ok(())
 }
 
-fn write_file(path: &Path, body: impl FnOnce(&mut BufWriter<File>) -> std::io::Result<()>) -> Result<(), String> {
-    let fail = |e: std::io::Error| format!("{}: {e}", path.display());
-    let mut out = BufWriter::new(File::create(path).map_err(fail)?);
-    body(&mut out).and_then(|()| out.flush()).map_err(fail)
+fn write_file(path: &Path, body: impl FnOnce(&mut BufWriter<File>) -> std::io::Result<()>) -> Result<(), Error> {
+    let mut out = BufWriter::new(File::create(path).map_err(Error::io(path))?);
+    body(&mut out).and_then(|()| out.flush()).map_err(Error::io(path))
 }
 
 fn write_f32s(out: &mut impl Write, values: &[f32]) -> std::io::Result<()> {

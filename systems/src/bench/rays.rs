@@ -9,6 +9,7 @@
 //! are timed that many times and the fastest is reported (on a shared machine other work only
 //! ever adds time, so the fastest run is the least disturbed one).
 
+use crate::error::Error;
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Instant;
@@ -54,13 +55,13 @@ pub struct RaysBenchResult {
     pub shadow_occluded_pct: f64,
 }
 
-pub fn run_rays_bench(config: &RaysBench) -> Result<RaysBenchResult, String> {
-    let mesh = load_mesh_file(&config.mesh).map_err(|e| e.to_string())?;
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(config.threads).build().map_err(|e| e.to_string())?;
+pub fn run_rays_bench(config: &RaysBench) -> Result<RaysBenchResult, Error> {
+    let mesh = load_mesh_file(&config.mesh)?;
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(config.threads).build()?;
     pool.install(|| run(config, &mesh))
 }
 
-fn run(config: &RaysBench, mesh: &candela_engine::mesh::Mesh) -> Result<RaysBenchResult, String> {
+fn run(config: &RaysBench, mesh: &candela_engine::mesh::Mesh) -> Result<RaysBenchResult, Error> {
     let bounds = mesh.aabb();
     let diagonal = bounds.diagonal();
     let (trace_mesh, build_s) = fastest_of(config.runs, || TraceMesh::new(mesh, BvhBuild::Sah));

@@ -6,6 +6,7 @@
 //! Every light with shadows gets the resolution and filter under test (`shadow::ShadowLights`,
 //! which also says what size PCSS assumes for lights the scene gives none).
 
+use crate::error::Error;
 use std::path::PathBuf;
 
 use candela_engine::components::{Camera, Integrator, ShadowFilter};
@@ -61,21 +62,21 @@ pub fn filter_label(filter: &ShadowFilter) -> String {
     }
 }
 
-pub fn run_shadow_bench(config: &ShadowBench) -> Result<ShadowBenchResult, String> {
+pub fn run_shadow_bench(config: &ShadowBench) -> Result<ShadowBenchResult, Error> {
     let (mut engine, camera) = crate::engine_and_first_camera(&config.scene, config.threads)?;
     let (width, height, exposure, tonemap) = {
         let c = engine.world().get::<Camera>(camera).expect("camera");
         (c.width, c.height, c.exposure, c.tonemap)
     };
     let options = TraceOptions { spp: config.spp, integrator: Integrator::Direct, ..TraceOptions::default() };
-    let (reference, _) = trace_frame(&mut engine, camera, options)?;
+    let reference = trace_frame(&mut engine, camera, options)?.film;
     engine.world_mut().insert_resource(RenderMode::default());
     // Time every frame's shadow maps, as in a scene whose lights or casters move.
     engine.world_mut().resource_mut::<ShadowMaps>().reuse = false;
 
     let original = ShadowLights::find(engine.world_mut());
     if original.0.is_empty() {
-        return Err(format!("{}: no light has shadows: true", config.scene.display()));
+        return Err(Error::Invalid(format!("{}: no light has shadows: true", config.scene.display())));
     }
     let measure = |engine: &mut candela_engine::Engine, resolution: u32, filter: String| {
         engine.run_frame(); // Warm: allocations, caches.

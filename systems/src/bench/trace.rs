@@ -2,6 +2,7 @@
 //! (a frame of N spp at the scene's resolution after a warm-up frame of 1 spp that builds the
 //! BVHs; with R runs, the fastest of R such frames).
 
+use crate::error::Error;
 use std::path::PathBuf;
 
 use candela_engine::components::Camera;
@@ -31,7 +32,7 @@ pub struct TraceBenchResult {
     pub samples_per_s: f64,
 }
 
-pub fn run_trace_bench(config: &TraceBench) -> Result<TraceBenchResult, String> {
+pub fn run_trace_bench(config: &TraceBench) -> Result<TraceBenchResult, Error> {
     let (mut engine, camera) = crate::engine_and_first_camera(&config.scene, config.threads)?;
     let (width, height) = {
         let c = engine.world().get::<Camera>(camera).expect("camera");
@@ -50,7 +51,8 @@ pub fn run_trace_bench(config: &TraceBench) -> Result<TraceBenchResult, String> 
     let mut trace_ms = f64::INFINITY;
     for _ in 0..runs {
         let report = engine.run_frame();
-        trace_ms = trace_ms.min(report.pass(PassId::Trace).and_then(|p| p.ms).ok_or("the trace pass did not run")?);
+        trace_ms =
+            trace_ms.min(report.pass(PassId::Trace).and_then(|p| p.ms).ok_or(Error::PassDidNotRun(PassId::Trace))?);
     }
     Ok(TraceBenchResult {
         scene: super::display_name(&config.scene),

@@ -14,6 +14,7 @@
 
 mod report;
 
+use crate::error::Error;
 use std::path::{Path, PathBuf};
 
 use candela_engine::components::{Camera, Tonemap};
@@ -49,7 +50,7 @@ pub struct CompareResult {
     pub traced_ms: f64,
 }
 
-pub fn run_compare(config: &CompareConfig) -> Result<CompareResult, String> {
+pub fn run_compare(config: &CompareConfig) -> Result<CompareResult, Error> {
     let (mut engine, camera) = crate::engine_and_first_camera(&config.scene, config.threads)?;
     let (exposure, tonemap) = {
         let c = engine.world().get::<Camera>(camera).expect("camera");
@@ -57,8 +58,8 @@ pub fn run_compare(config: &CompareConfig) -> Result<CompareResult, String> {
     };
     engine.world_mut().insert_resource(RenderMode { raster: true, trace: Some(config.trace) });
     let report = engine.run_frame();
-    let raster = engine.frame(camera).ok_or("the raster pass drew nothing")?.clone();
-    let traced = engine.world().get::<TraceFilm>(camera).ok_or("the trace pass traced nothing")?.mean();
+    let raster = engine.frame(camera).ok_or(Error::PassDidNotRun(PassId::Raster))?.clone();
+    let traced = engine.world().get::<TraceFilm>(camera).ok_or(Error::PassDidNotRun(PassId::Trace))?.mean();
     let (metrics, flip) = compare_with_flip(&traced, &raster, exposure, tonemap);
     let result = CompareResult {
         scene: config.scene.display().to_string(),
@@ -82,24 +83,23 @@ fn write_outputs(
     result: &CompareResult,
     exposure: f32,
     tonemap: Tonemap,
-) -> Result<(), String> {
-    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    let err = |e: candela_engine::image::ImageWriteError| e.to_string();
+) -> Result<(), Error> {
+    std::fs::create_dir_all(dir).map_err(Error::io(dir))?;
     let (w, h) = (raster.width(), raster.height());
-    write_exr(raster, &dir.join("raster.exr")).map_err(err)?;
-    write_png(raster, &dir.join("raster.png"), exposure, tonemap).map_err(err)?;
-    write_exr(traced, &dir.join("traced.exr")).map_err(err)?;
-    write_png(traced, &dir.join("traced.png"), exposure, tonemap).map_err(err)?;
+    write_exr(raster, &dir.join("raster.exr"))?;
+    write_png(raster, &dir.join("raster.png"), exposure, tonemap)?;
+    write_exr(traced, &dir.join("traced.exr"))?;
+    write_png(traced, &dir.join("traced.png"), exposure, tonemap)?;
     let heatmap = flip_heatmap(flip);
-    write_rgb8_png(&heatmap, w, h, &dir.join("flip.png")).map_err(err)?;
+    write_rgb8_png(&heatmap, w, h, &dir.join("flip.png"))?;
     let (a, b) = (display_srgb8(raster, exposure, tonemap), display_srgb8(traced, exposure, tonemap));
     let diff: Vec<u8> = a.iter().zip(&b).map(|(x, y)| (x.abs_diff(*y) as u32 * 4).min(255) as u8).collect();
-    write_rgb8_png(&diff, w, h, &dir.join("diff.png")).map_err(err)?;
+    write_rgb8_png(&diff, w, h, &dir.join("diff.png"))?;
     let json = serde_json::to_string_pretty(result).expect("serialises");
     let path = dir.join("metrics.json");
-    std::fs::write(&path, json + "\n").map_err(|e| format!("{}: {e}", path.display()))?;
+    std::fs::write(&path, json + "\n").map_err(Error::io(&path))?;
     let page =
         report::html(result, [("raster", &a), ("traced", &b), ("FLIP", &heatmap), ("difference ×4", &diff)], w, h);
     let path = dir.join("report.html");
-    std::fs::write(&path, page).map_err(|e| format!("{}: {e}", path.display()))
+    std::fs::write(&path, page).map_err(Error::io(&path))
 }

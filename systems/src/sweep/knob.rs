@@ -14,6 +14,7 @@
 //! | `shadow_filter` | raster | `hard`, `pcf` (16 taps, 1.5 texels), `pcss` (16 taps) |
 //! | `backend` | either | `cpu` (the only backend so far) |
 
+use crate::error::Error;
 use candela_engine::components::{AntiAliasing, Integrator, ShadowFilter, ShadowSettings};
 use candela_engine::sampling::SamplerKind;
 
@@ -79,7 +80,11 @@ impl Knob {
 }
 
 /// Parses `NAME=V1,V2,…`.
-pub fn parse_knob(spec: &str) -> Result<Knob, String> {
+pub fn parse_knob(spec: &str) -> Result<Knob, Error> {
+    parse(spec).map_err(Error::Invalid)
+}
+
+fn parse(spec: &str) -> Result<Knob, String> {
     let knob_names = || KNOBS.iter().map(|k| k.0).collect::<Vec<_>>().join(", ");
     let (name, list) = spec
         .split_once('=')

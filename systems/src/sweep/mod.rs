@@ -10,6 +10,7 @@ pub mod knob;
 mod plot;
 mod summary;
 
+use crate::error::{Error, Result};
 use std::path::{Path, PathBuf};
 
 use candela_engine::Engine;
@@ -74,20 +75,20 @@ fn combinations(knobs: &[Knob]) -> Vec<Vec<(String, KnobValue)>> {
 }
 
 /// Which renderer the knobs sweep; mixing trace and raster knobs is refused.
-fn renderer_of(knobs: &[Knob]) -> Result<Renderer, String> {
+fn renderer_of(knobs: &[Knob]) -> Result<Renderer> {
     let of = |r: Renderer| knobs.iter().filter(|k| k.renderer() == r).map(|k| k.name).collect::<Vec<_>>();
     match (of(Renderer::Trace).as_slice(), of(Renderer::Raster).as_slice()) {
         ([], _) => Ok(Renderer::Raster),
         (_, []) => Ok(Renderer::Trace),
-        (t, r) => Err(format!(
+        (t, r) => Err(Error::Invalid(format!(
             "knobs {} sweep the tracer and {} the rasterizer; sweep one renderer at a time",
             t.join(", "),
             r.join(", ")
-        )),
+        ))),
     }
 }
 
-fn load(config: &SweepConfig) -> Result<(Engine, bevy_ecs::entity::Entity), String> {
+fn load(config: &SweepConfig) -> Result<(Engine, bevy_ecs::entity::Entity)> {
     let (mut engine, camera) = crate::engine_and_first_camera(&config.scene, config.threads)?;
     let mut c = engine.world_mut().get_mut::<Camera>(camera).expect("camera");
     if let Some(w) = config.width {
@@ -99,12 +100,17 @@ fn load(config: &SweepConfig) -> Result<(Engine, bevy_ecs::entity::Entity), Stri
     Ok((engine, camera))
 }
 
+/// What the sweep measures against, and a note on where it came from.
+struct Reference {
+    film: Film,
+    note: String,
+}
+
 /// The reference: the given file, or a cached traced render (re-traced when the scene, size or
 /// options differ from the cache's record).
-fn reference(config: &SweepConfig, renderer: Renderer) -> Result<(Film, String), String> {
+fn reference(config: &SweepConfig, renderer: Renderer) -> Result<Reference> {
     if let Some(path) = &config.reference {
-        let film = read_image(path).map_err(|e| e.to_string())?;
-        return Ok((film, format!("`{}`", path.display())));
+        return Ok(Reference { film: read_image(path)?, note: format!("`{}`", path.display()) });
     }
     let integrator = config.reference_integrator.unwrap_or(match renderer {
         Renderer::Raster => Integrator::Direct,
@@ -127,13 +133,13 @@ fn reference(config: &SweepConfig, renderer: Renderer) -> Result<(Film, String),
     if std::fs::read_to_string(&record).ok().as_deref() == Some(key.as_str())
         && let Ok(film) = read_image(&exr)
     {
-        return Ok((film, note));
+        return Ok(Reference { film, note });
     }
     let options = TraceOptions { spp: config.reference_spp, integrator, seed: 0x5eed, ..TraceOptions::default() };
-    let (film, _) = trace_frame(&mut engine, camera, options)?;
-    write_exr(&film, &exr).map_err(|e| e.to_string())?;
-    std::fs::write(&record, &key).map_err(|e| format!("{}: {e}", record.display()))?;
-    Ok((film, note))
+    let film = trace_frame(&mut engine, camera, options)?.film;
+    write_exr(&film, &exr)?;
+    std::fs::write(&record, &key).map_err(Error::io(&record))?;
+    Ok(Reference { film, note })
 }
 
 /// One combination rendered: its film, median ms, and how the camera displays it.
@@ -144,11 +150,7 @@ struct Rendered {
     tonemap: Tonemap,
 }
 
-fn render_setting(
-    config: &SweepConfig,
-    renderer: Renderer,
-    setting: &[(String, KnobValue)],
-) -> Result<Rendered, String> {
+fn render_setting(config: &SweepConfig, renderer: Renderer, setting: &[(String, KnobValue)]) -> Result<Rendered> {
     let (mut engine, camera) = load(config)?;
     let (exposure, tonemap) = {
         let c = engine.world().get::<Camera>(camera).expect("camera");
@@ -178,10 +180,10 @@ fn render_setting(
         let mut times = Vec::new();
         let mut film = None;
         for run in 0..runs {
-            let (f, ms) =
+            let traced =
                 trace_frame(&mut engine, camera, TraceOptions { seed: options.seed + 1 + run as u64, ..options })?;
-            times.push(ms);
-            film = Some(f);
+            times.push(traced.trace_ms);
+            film = Some(traced.film);
         }
         let film = film.expect("runs ≥ 1");
         return Ok(Rendered { film, ms: crate::bench::median(&mut times), exposure, tonemap });
@@ -203,7 +205,10 @@ fn render_setting(
     if resolution.is_some() || filter.is_some() {
         let lights = ShadowLights::find(engine.world_mut());
         if lights.0.is_empty() {
-            return Err(format!("{}: shadow knobs, but no light has shadows: true", config.scene.display()));
+            return Err(Error::Invalid(format!(
+                "{}: shadow knobs, but no light has shadows: true",
+                config.scene.display()
+            )));
         }
         lights.apply(engine.world_mut(), Some((resolution, filter)));
     }
@@ -220,30 +225,30 @@ fn render_setting(
             times.push(report.ms_of(&PassId::RASTER_FRAME));
         }
     }
-    let film = engine.frame(camera).ok_or("the raster pass drew nothing")?.clone();
+    let film = engine.frame(camera).ok_or(Error::PassDidNotRun(PassId::Raster))?.clone();
     Ok(Rendered { film, ms: crate::bench::median(&mut times), exposure, tonemap })
 }
 
 /// Runs the sweep and writes its files. `progress` is told after each combination.
-pub fn run_sweep(config: &SweepConfig, mut progress: impl FnMut(usize, usize)) -> Result<SweepResult, String> {
+pub fn run_sweep(config: &SweepConfig, mut progress: impl FnMut(usize, usize)) -> Result<SweepResult> {
     if config.knobs.is_empty() {
-        return Err("give at least one --knob NAME=V1,V2,…".into());
+        return Err(Error::Invalid("give at least one --knob NAME=V1,V2,…".into()));
     }
     let renderer = renderer_of(&config.knobs)?;
-    std::fs::create_dir_all(&config.out).map_err(|e| format!("{}: {e}", config.out.display()))?;
-    let (reference, reference_note) = reference(config, renderer)?;
+    std::fs::create_dir_all(&config.out).map_err(Error::io(&config.out))?;
+    let Reference { film: reference, note: reference_note } = reference(config, renderer)?;
     let combos = combinations(&config.knobs);
     let mut points = Vec::with_capacity(combos.len());
     for (i, setting) in combos.iter().enumerate() {
         let Rendered { film, ms, exposure, tonemap } = render_setting(config, renderer, setting)?;
         if (film.width(), film.height()) != (reference.width(), reference.height()) {
-            return Err(format!(
+            return Err(Error::Invalid(format!(
                 "the reference is {}×{} but the render is {}×{}",
                 reference.width(),
                 reference.height(),
                 film.width(),
                 film.height()
-            ));
+            )));
         }
         let metrics = compare_displayed(&reference, &film, exposure, tonemap);
         points.push(SweepPoint {
@@ -263,10 +268,10 @@ pub fn run_sweep(config: &SweepConfig, mut progress: impl FnMut(usize, usize)) -
     Ok(result)
 }
 
-fn write_outputs(config: &SweepConfig, result: &SweepResult) -> Result<(), String> {
+fn write_outputs(config: &SweepConfig, result: &SweepResult) -> Result<()> {
     let write = |name: &str, text: String| {
         let path = config.out.join(name);
-        std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))
+        std::fs::write(&path, text).map_err(Error::io(&path))
     };
     write("sweep.csv", summary::csv(&result.points))?;
     write("sweep.md", summary::markdown(&config.scene, result))?;

@@ -2,6 +2,7 @@
 //! but the first (which varies along each line), and the Pareto front drawn over them.
 //! Labels use DejaVu Sans, embedded (assets/fonts), so plotting needs no system fonts.
 
+use crate::error::Error;
 use std::path::Path;
 use std::sync::Once;
 
@@ -31,14 +32,14 @@ fn short(v: f64) -> String {
     if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s }
 }
 
-pub fn plots(points: &[SweepPoint], scene: &Path, out: &Path) -> Result<(), String> {
+pub fn plots(points: &[SweepPoint], scene: &Path, out: &Path) -> Result<(), Error> {
     register_font();
     let title = format!("{}: error against time", scene.file_name().map(|n| n.to_string_lossy()).unwrap_or_default());
     let svg = out.join("sweep.svg");
-    draw(SVGBackend::new(&svg, SIZE).into_drawing_area(), points, &title)?;
+    draw(SVGBackend::new(&svg, SIZE).into_drawing_area(), points, &title).map_err(Error::Plot)?;
     let mut rgb = vec![255u8; (SIZE.0 * SIZE.1 * 3) as usize];
-    draw(BitMapBackend::with_buffer(&mut rgb, SIZE).into_drawing_area(), points, &title)?;
-    write_rgb8_png(&rgb, SIZE.0, SIZE.1, &out.join("sweep.png")).map_err(|e| e.to_string())
+    draw(BitMapBackend::with_buffer(&mut rgb, SIZE).into_drawing_area(), points, &title).map_err(Error::Plot)?;
+    Ok(write_rgb8_png(&rgb, SIZE.0, SIZE.1, &out.join("sweep.png"))?)
 }
 
 fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, points: &[SweepPoint], title: &str) -> Result<(), String> {

@@ -36,7 +36,7 @@ use self::integrators::radiance;
 use candela_engine::frame::BvhBuild;
 use candela_engine::frame::RenderMode;
 use candela_engine::frame::TraceOptions;
-use candela_engine::image::{FilmKey, TraceFilm, accumulate};
+use candela_engine::image::{Film, FilmKey, TraceFilm, accumulate};
 
 #[derive(Debug, Clone, Copy, Default)]
 pub struct TracePlugin;
@@ -237,15 +237,19 @@ pub fn trace_into(
     }
 }
 
-/// Traces one frame of `camera` with `options` and nothing rasterized; its mean film and the
-/// trace pass's milliseconds. New options reset the film, so the frame has exactly `options.spp`.
-pub fn trace_frame(
-    engine: &mut Engine,
-    camera: Entity,
-    options: TraceOptions,
-) -> Result<(candela_engine::image::Film, f64), String> {
+/// One traced frame: the camera's mean film and what the trace pass took.
+#[derive(Clone, Debug)]
+pub struct TracedFrame {
+    pub film: Film,
+    pub trace_ms: f64,
+}
+
+/// Traces one frame of `camera` with `options` and nothing rasterized. New options reset the
+/// film, so the frame has exactly `options.spp`.
+pub fn trace_frame(engine: &mut Engine, camera: Entity, options: TraceOptions) -> Result<TracedFrame, crate::Error> {
     engine.world_mut().insert_resource(RenderMode { raster: false, trace: Some(options) });
     let report = engine.run_frame();
-    let film = engine.world().get::<TraceFilm>(camera).ok_or("the trace pass traced nothing")?.mean();
-    Ok((film, report.pass(PassId::Trace).and_then(|p| p.ms).unwrap_or(0.0)))
+    let trace_ms = report.pass(PassId::Trace).and_then(|p| p.ms).ok_or(crate::Error::PassDidNotRun(PassId::Trace))?;
+    let film = engine.world().get::<TraceFilm>(camera).ok_or(crate::Error::PassDidNotRun(PassId::Trace))?.mean();
+    Ok(TracedFrame { film, trace_ms })
 }

@@ -1,0 +1,38 @@
+//! `candela info SCENE`: the entities by kind and the frame plan (each pass, where it runs or
+//! why it is skipped).
+
+use std::path::Path;
+
+use candela_engine::assets::Assets;
+use candela_engine::components::{Camera, DirectionalLight, Mesh3d, Name, PointLight, Spin, SpotLight};
+use candela_engine::mesh::Mesh;
+use candela_systems::Error;
+
+pub fn run(scene: &Path) -> Result<(), Error> {
+    let mut engine = candela_systems::engine_for_scene_file(scene)?;
+    let world = engine.world_mut();
+    let entities = world.query::<&Name>().iter(world).count();
+    let cameras = world.query::<&Camera>().iter(world).count();
+    let meshes: Vec<_> = world.query::<&Mesh3d>().iter(world).map(|m| m.0).collect();
+    let triangles: usize = meshes.iter().map(|&h| world.resource::<Assets<Mesh>>().get(h).triangles().len()).sum();
+    let points = world.query::<&PointLight>().iter(world).count();
+    let spots = world.query::<&SpotLight>().iter(world).count();
+    let dirs = world.query::<&DirectionalLight>().iter(world).count();
+    let animated = world.query::<&Spin>().iter(world).count();
+    let materials = world.resource::<Assets<candela_engine::material::Material>>().len();
+    println!("{}", scene.display());
+    println!("  entities            {entities}");
+    println!("  cameras             {cameras}");
+    println!("  meshes              {} ({triangles} triangles)", meshes.len());
+    println!("  materials           {materials}");
+    println!("  point lights        {points}");
+    println!("  spot lights         {spots}");
+    println!("  directional lights  {dirs}");
+    let features = world.resource::<candela_engine::SceneFeatures>().clone();
+    println!("  area lights         {} emissive mesh(es)", features.emissive_meshes);
+    println!("  casting shadows     {} light(s)", features.shadow_casting_lights);
+    println!("  animated            {animated}");
+    println!("frame plan:");
+    print!("{}", engine.plan());
+    Ok(())
+}

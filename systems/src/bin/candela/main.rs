@@ -1,0 +1,60 @@
+//! The `candela` command line: render | info | compare | sweep | bench, one module per command.
+//! Each module parses its arguments into the library's own job or config and prints the result;
+//! the work itself is `candela_systems`' (so tests and other programs can do the same).
+
+mod bench;
+mod compare;
+mod info;
+mod options;
+mod render;
+mod sweep;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "candela",
+    version,
+    about = "Candela: an entity-component renderer whose raster frames answer to a traced reference"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Render a scene headless to PNG or EXR.
+    Render(render::RenderArgs),
+    /// Print the scene's entities and its frame plan (which passes run, and why not).
+    Info { scene: std::path::PathBuf },
+    /// Compare the raster frame with its traced reference: images, FLIP heatmap, metrics,
+    /// and an HTML report, written into --out.
+    Compare(compare::CompareArgs),
+    /// Sweep quality knobs: render every combination, time it, measure its error against a
+    /// reference, and write sweep.csv, sweep.png/.svg (error against time) and sweep.md.
+    Sweep(sweep::SweepArgs),
+    /// Fixed benchmark workloads.
+    #[command(subcommand)]
+    Bench(bench::BenchCommand),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Render(args) => render::run(args),
+        Command::Info { scene } => info::run(&scene),
+        Command::Compare(args) => compare::run(args),
+        Command::Sweep(args) => sweep::run(args),
+        Command::Bench(command) => bench::run(command),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(error) => {
+            eprintln!("error: {error}");
+            ExitCode::FAILURE
+        }
+    }
+}
