@@ -144,12 +144,12 @@ mod tests {
         assert_eq!(k.values.iter().map(|v| v.1).collect::<Vec<_>>(), [4, 16, 64].map(KnobValue::Spp));
         assert_eq!(k.renderer(), Renderer::Trace);
         assert_eq!(parse_knob("aa=fxaa").unwrap().renderer(), Renderer::Raster);
-        let e = parse_knob("colour=red").unwrap_err();
+        let e = parse_knob("colour=red").unwrap_err().to_string();
         assert!(e.contains("unknown knob 'colour'") && e.contains("spp, integrator"), "{e}");
-        let e = parse_knob("msaa=3").unwrap_err();
+        let e = parse_knob("msaa=3").unwrap_err().to_string();
         assert!(e.contains("invalid value '3'") && e.contains("1, 2, 4, 8, 16"), "{e}");
-        assert!(parse_knob("spp").unwrap_err().contains("NAME=V1,V2"));
-        assert!(parse_knob("integrator=").unwrap_err().contains("no values"));
+        assert!(parse_knob("spp").unwrap_err().to_string().contains("NAME=V1,V2"));
+        assert!(parse_knob("integrator=").unwrap_err().to_string().contains("no values"));
     }
 
     /// The module's doc table describes the knobs in words; this keeps it from drifting from
