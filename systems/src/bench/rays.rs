@@ -24,8 +24,8 @@ use rayon::prelude::*;
 
 use super::bench_camera;
 use super::ray_export::export_rays;
-use crate::trace::extract::{Hit, TraceMesh, TraceScene};
 use crate::trace::intersect::Ray;
+use crate::trace::scene::{Hit, TraceMesh, TraceScene};
 use candela_engine::frame::BvhBuild;
 
 #[derive(Clone, Debug)]

@@ -1,6 +1,8 @@
 //! The `prepare` and `trace` passes: a physically based reference of the same ECS scene the
-//! raster pass draws. `extract` turns the World into plain data; past it, the BVH,
-//! intersection, lights, camera and integrators are plain Rust with tests beside them.
+//! raster pass draws. `extract` is the edge: it turns the World into the plain-data `scene`
+//! (instances, BVHs from `bvh/{build, wide, traverse}`, `intersect`ion kernels, the `lights`
+//! table); past it, the camera, integrators and film accumulation are plain Rust with tests
+//! beside them.
 //!
 //! The trace pass runs for cameras with a `Reference` component, or for every camera when the
 //! `RenderMode` asks for traced frames (`candela render --mode trace|both`). Static scenes
@@ -12,31 +14,29 @@ pub mod extract;
 pub mod integrators;
 pub mod intersect;
 pub mod lights;
+pub mod scene;
 
 use std::hash::{Hash, Hasher};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 use bevy_ecs::prelude::*;
-use candela_engine::assets::Assets;
 use candela_engine::backend::Backend;
-use candela_engine::components::{Camera, GlobalTransform, Mesh3d, MeshMaterial, Reference};
-use candela_engine::frame::{FrameReport, PassId, PassInfo, PassTimer, SceneFeatures};
-use candela_engine::light::SceneLights;
-use candela_engine::material::Material;
-use candela_engine::mesh::Mesh;
+use candela_engine::components::{Camera, GlobalTransform, Reference};
+use candela_engine::frame::{
+    BvhBuild, FrameReport, PassId, PassInfo, PassTimer, RenderMode, SceneFeatures, TraceOptions,
+};
+use candela_engine::image::{Film, FilmKey, TraceFilm, accumulate};
 use candela_engine::sampling::PixelSampler;
 use candela_engine::{Engine, Plugin};
 use glam::Vec2;
 use rayon::prelude::*;
 
 use self::camera::TraceCamera;
-use self::extract::{BlasCache, Drawable, SceneInputs, TraceScene};
+pub use self::extract::PreparedScene;
+use self::extract::{BlasCache, prepare_trace_scene};
 use self::integrators::radiance;
-use candela_engine::frame::BvhBuild;
-use candela_engine::frame::RenderMode;
-use candela_engine::frame::TraceOptions;
-use candela_engine::image::{Film, FilmKey, TraceFilm, accumulate};
+use self::scene::TraceScene;
 
 #[derive(Debug, Clone, Copy, Default)]
 pub struct TracePlugin;
@@ -65,77 +65,12 @@ fn trace_needed(world: &World) -> Result<(), String> {
     }
 }
 
-/// The extracted scene.
-#[derive(Resource, Debug, Default)]
-pub struct PreparedScene {
-    pub scene: Arc<TraceScene>,
-    /// Bumped whenever the scene is re-extracted; films compare it to know they are stale.
-    pub version: u64,
-}
-
 /// Lets a caller stop a long render between sample passes (Ctrl-C) and watch its progress.
 #[derive(Resource, Debug, Clone, Default)]
 pub struct TraceControl {
     pub stop: Arc<AtomicBool>,
     /// Camera-ray samples completed, over all frames.
     pub samples: Arc<AtomicU64>,
-}
-
-/// Mesh entities whose mesh, material or placement changed since the prepare pass last ran.
-type ChangedDrawables<'w, 's> =
-    Query<'w, 's, (), (With<Mesh3d>, Or<(Changed<Mesh3d>, Changed<MeshMaterial>, Changed<GlobalTransform>)>)>;
-
-/// Re-extracts the traced scene when anything it is made of changed, found by change detection:
-/// a mesh entity's mesh, material or transform (propagation writes only transforms that
-/// changed), a mesh entity removed, the lights, the materials or the BVH method.
-#[allow(clippy::too_many_arguments)] // A system's parameters are its dependency list.
-fn prepare_trace_scene(
-    drawables: Query<(Entity, &Mesh3d, &MeshMaterial, &GlobalTransform)>,
-    changed: ChangedDrawables,
-    mut removed: RemovedComponents<Mesh3d>,
-    lights: Res<SceneLights>,
-    method: Res<BvhBuild>,
-    meshes: Res<Assets<Mesh>>,
-    materials: Res<Assets<Material>>,
-    mut cache: ResMut<BlasCache>,
-    mut prepared: ResMut<PreparedScene>,
-    backend: Res<Backend>,
-    mut report: ResMut<FrameReport>,
-) {
-    let timer = PassTimer::start();
-    let removed_any = removed.read().count() > 0;
-    let stale = prepared.version == 0
-        || removed_any
-        || !changed.is_empty()
-        || lights.is_changed()
-        || method.is_changed()
-        || materials.is_changed();
-    if !stale {
-        report.ran(PassId::Prepare, timer.ms(), &[("rebuilt", 0)]);
-        return;
-    }
-    // Spawn order, so instance indices (and with them every random key) are stable.
-    let mut placed: Vec<Drawable> = drawables
-        .iter()
-        .map(|(entity, mesh, material, global)| Drawable {
-            entity,
-            mesh: mesh.0,
-            material: material.0,
-            world_from_local: global.matrix(),
-        })
-        .collect();
-    placed.sort_by_key(|d| d.entity);
-    let inputs = SceneInputs { drawables: placed, meshes: &meshes, materials: &materials, lights: &lights };
-    let scene = backend.install(|| TraceScene::extract(&inputs, &mut cache, *method));
-    let counts = [
-        ("rebuilt", 1),
-        ("blas_built", cache.built_last_frame as u64),
-        ("instances", scene.instances.len() as u64),
-        ("lights", scene.lights.lights.len() as u64),
-    ];
-    prepared.scene = Arc::new(scene);
-    prepared.version += 1;
-    report.ran(PassId::Prepare, timer.ms(), &counts);
 }
 
 /// Cameras as the trace pass sees them.

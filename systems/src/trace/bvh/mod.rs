@@ -38,7 +38,6 @@ pub struct Bvh {
     pub order: Vec<u32>,
 }
 
-
 /// Marks a wide node's child slot as a leaf (the rest of the word is its first `order` entry).
 const LEAF: u32 = 1 << 31;
 /// Leaves start on a boundary of this many `order` entries: the triangle packets' width.

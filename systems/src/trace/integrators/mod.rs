@@ -12,8 +12,8 @@ use candela_engine::math::ShadingFrame;
 use candela_engine::sampling::PixelSampler;
 use glam::Vec3;
 
-use super::extract::{Interaction, TraceScene};
 use super::intersect::{Ray, offset_origin};
+use super::scene::{Interaction, TraceScene};
 
 /// Radiance arriving along a camera ray.
 pub fn radiance(scene: &TraceScene, ray: Ray, sampler: &mut PixelSampler, options: &TraceOptions) -> Vec3 {

@@ -10,8 +10,8 @@ use candela_engine::sampling::PixelSampler;
 use glam::Vec3;
 
 use super::{TraceOptions, emitted, shading_frame, shadow_ray, spawn};
-use crate::trace::extract::TraceScene;
 use crate::trace::intersect::Ray;
+use crate::trace::scene::TraceScene;
 
 const UNBOUNDED_DEPTH: u32 = 16;
 
