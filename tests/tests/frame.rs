@@ -137,3 +137,32 @@ fn every_shipped_scene_loads_and_renders_finite_nonblack_frames() {
         assert!(film.mean().max_element() > 0.01, "{} is not black", path.display());
     }
 }
+
+/// Change detection is exact: a static scene's second frame finds no transform, bound or light
+/// changed (so nothing downstream is redone), an animated one finds what moved.
+#[test]
+fn propagation_writes_only_what_changed() {
+    let count = |r: &candela_engine::FrameReport, key: &str| r.pass(PassId::Propagate).unwrap().counts[key];
+    let mut still = engine(&scene("lights.ron"));
+    let reports = still.run_frames(2);
+    assert!(count(&reports[0], "transforms_changed") > 0 && count(&reports[0], "lights_changed") == 1);
+    for key in ["transforms_changed", "world_aabbs_changed", "lights_changed"] {
+        assert_eq!(count(&reports[1], key), 0, "{key} on a static frame");
+    }
+    let mut moving = engine(&scene("spinning_hierarchy.ron"));
+    let reports = moving.run_frames(2);
+    assert!(count(&reports[1], "transforms_changed") > 0);
+    assert!(count(&reports[1], "world_aabbs_changed") > 0);
+}
+
+/// The lights every pass reads are extracted once, in the propagate pass, from the World.
+#[test]
+fn the_frames_lights_are_extracted_once_for_every_pass() {
+    let mut e = engine(&scene("lights.ron"));
+    let report = e.run_frame();
+    let lights = e.world().resource::<candela_engine::light::SceneLights>();
+    let propagate = report.pass(PassId::Propagate).unwrap();
+    assert_eq!(propagate.counts["punctual_lights"], lights.punctual.len() as u64);
+    assert_eq!(report.pass(PassId::Raster).unwrap().counts["punctual_lights"], lights.punctual.len() as u64);
+    assert_eq!(lights.punctual.len(), 3, "lights.ron has a point, a spot and a directional light");
+}
