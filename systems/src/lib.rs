@@ -60,11 +60,18 @@ pub fn engine_for_scene_file(path: &Path) -> Result<Engine, SceneError> {
     Ok(engine)
 }
 
+/// A loaded scene's engine and the camera a command measures.
+#[derive(Debug)]
+pub struct SceneCamera {
+    pub engine: Engine,
+    pub camera: bevy_ecs::entity::Entity,
+}
+
 /// The scene file's engine on `threads` threads (0: all cores) and its first camera: what every
 /// command that measures one camera's frames starts from.
-pub fn engine_and_first_camera(path: &Path, threads: usize) -> Result<(Engine, bevy_ecs::entity::Entity), Error> {
+pub fn engine_and_first_camera(path: &Path, threads: usize) -> Result<SceneCamera, Error> {
     let mut engine = engine_for_scene_file(path)?;
     engine.set_threads(threads)?;
     let camera = *engine.cameras().first().ok_or_else(|| Error::NoCamera(path.to_path_buf()))?;
-    Ok((engine, camera))
+    Ok(SceneCamera { engine, camera })
 }

@@ -154,11 +154,18 @@ pub fn compare(reference: &Film, test: &Film) -> Metrics {
 
 /// All metrics, the displayed ones (PSNR, SSIM, FLIP) after `exposure` and `tonemap`.
 pub fn compare_displayed(reference: &Film, test: &Film, exposure: f32, tonemap: Tonemap) -> Metrics {
-    compare_with_flip(reference, test, exposure, tonemap).0
+    compare_with_flip(reference, test, exposure, tonemap).metrics
+}
+
+/// The metrics of a test image against a reference, and the FLIP error image they came from.
+#[derive(Clone, Debug)]
+pub struct Comparison {
+    pub metrics: Metrics,
+    pub flip: FlipError,
 }
 
 /// The metrics and the FLIP error image they came from.
-pub fn compare_with_flip(reference: &Film, test: &Film, exposure: f32, tonemap: Tonemap) -> (Metrics, FlipError) {
+pub fn compare_with_flip(reference: &Film, test: &Film, exposure: f32, tonemap: Tonemap) -> Comparison {
     assert_eq!((reference.width(), reference.height()), (test.width(), test.height()), "metrics need equal sizes");
     let (a, b) = (displayed(reference, exposure, tonemap), displayed(test, exposure, tonemap));
     let f = flip_of_displayed(&a, &b, reference.width(), reference.height());
@@ -174,7 +181,7 @@ pub fn compare_with_flip(reference: &Film, test: &Film, exposure: f32, tonemap: 
         flip_p95: p95.unwrap_or(0.0),
         flip_max: sorted.last().copied().unwrap_or(0.0),
     };
-    (metrics, f)
+    Comparison { metrics, flip: f }
 }
 
 /// The FLIP error image coloured with FLIP's magma map, 8-bit RGB.

@@ -9,8 +9,8 @@ mod trace_film;
 
 pub use film::Film;
 pub use metrics::{
-    FlipError, Metrics, compare, compare_displayed, compare_with_flip, display_srgb8, flip, flip_heatmap, psnr,
-    rel_mse, rmse, ssim,
+    Comparison, FlipError, Metrics, compare, compare_displayed, compare_with_flip, display_srgb8, flip, flip_heatmap,
+    psnr, rel_mse, rmse, ssim,
 };
 pub use output::{ImageWriteError, encode_png, read_image, write_exr, write_image, write_png, write_rgb8_png};
 pub use tonemap::{display_rgb, luminance, srgb_encode};

@@ -9,7 +9,7 @@ mod trace;
 
 use std::path::Path;
 
-pub use raster::{RasterBench, RasterBenchResult, bench_camera, run_raster_bench};
+pub use raster::{BenchCamera, RasterBench, RasterBenchResult, bench_camera, run_raster_bench};
 pub use rays::{RaysBench, RaysBenchResult, run_rays_bench};
 pub use shadow::{ShadowBench, ShadowBenchResult, ShadowBenchRow, filter_label, run_shadow_bench};
 pub use trace::{TraceBench, TraceBenchResult, run_trace_bench};

@@ -44,9 +44,16 @@ pub struct RasterBenchResult {
     pub mtris_per_s: f64,
 }
 
-/// The benchmark camera shared by `bench raster` and `bench rays`: a placement and (near, far)
-/// for a mesh's bounds.
-pub fn bench_camera(bounds: &Aabb, fov_y: f32) -> (Transform, f32, f32) {
+/// Where the benchmark camera stands for a mesh, and its clip planes.
+#[derive(Clone, Copy, Debug)]
+pub struct BenchCamera {
+    pub placement: Transform,
+    pub near: f32,
+    pub far: f32,
+}
+
+/// The benchmark camera shared by `bench raster` and `bench rays`, for a mesh's bounds.
+pub fn bench_camera(bounds: &Aabb, fov_y: f32) -> BenchCamera {
     let centre = bounds.center();
     let back = Vec3::new(0.35, 0.3, 1.0).normalize();
     let placement = Transform::try_look_at(centre + back, centre, Vec3::Y).expect("the direction is not vertical");
@@ -67,7 +74,7 @@ pub fn bench_camera(bounds: &Aabb, fov_y: f32) -> (Transform, f32, f32) {
     let diagonal = bounds.diagonal();
     let eye = centre + back * distance;
     let placement = Transform::try_look_at(eye, centre, Vec3::Y).expect("eye differs from centre");
-    (placement, 0.01 * diagonal, 10.0 * diagonal)
+    BenchCamera { placement, near: 0.01 * diagonal, far: 10.0 * diagonal }
 }
 
 pub fn run_raster_bench(config: &RasterBench) -> Result<RasterBenchResult, Error> {
@@ -77,7 +84,7 @@ pub fn run_raster_bench(config: &RasterBench) -> Result<RasterBenchResult, Error
     let mut engine = crate::default_engine();
     engine.set_threads(config.threads)?;
     let fov = 40f32.to_radians();
-    let (placement, near, far) = bench_camera(&bounds, fov);
+    let BenchCamera { placement, near, far } = bench_camera(&bounds, fov);
     let world = engine.world_mut();
     world.insert_resource(SceneSettings { time_step: 1.0 / 60.0, ambient: Vec3::splat(0.05) });
     let mesh_handle = world.resource_mut::<Assets<Mesh>>().add(mesh);
@@ -130,7 +137,7 @@ mod tests {
     fn bench_camera_sees_every_corner_with_margin() {
         let b = Aabb { min: Vec3::new(-0.1, 0.03, -0.06), max: Vec3::new(0.06, 0.19, 0.06) };
         let fov = 40f32.to_radians();
-        let (t, near, far) = bench_camera(&b, fov);
+        let BenchCamera { placement: t, near, far } = bench_camera(&b, fov);
         let frustum =
             Frustum::from_clip_from_world(&(perspective_reversed_z(fov, 1.0, near, far) * t.to_matrix().inverse()));
         assert!(b.corners().iter().all(|&c| frustum.contains_point(c)));

@@ -70,7 +70,7 @@ fn run(config: &RaysBench, mesh: &candela_engine::mesh::Mesh) -> Result<RaysBenc
     let scene = TraceScene::single_mesh(trace_mesh, Mat4::IDENTITY, material);
 
     let fov = 40f32.to_radians();
-    let (placement, _, _) = bench_camera(&bounds, fov);
+    let placement = bench_camera(&bounds, fov).placement;
     let (right, up, forward) =
         (placement.rotation * Vec3::X, placement.rotation * Vec3::Y, placement.rotation * Vec3::NEG_Z);
     let tan = (0.5 * fov).tan();

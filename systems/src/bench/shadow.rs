@@ -63,7 +63,7 @@ pub fn filter_label(filter: &ShadowFilter) -> String {
 }
 
 pub fn run_shadow_bench(config: &ShadowBench) -> Result<ShadowBenchResult, Error> {
-    let (mut engine, camera) = crate::engine_and_first_camera(&config.scene, config.threads)?;
+    let crate::SceneCamera { mut engine, camera } = crate::engine_and_first_camera(&config.scene, config.threads)?;
     let (width, height, exposure, tonemap) = {
         let c = engine.world().get::<Camera>(camera).expect("camera");
         (c.width, c.height, c.exposure, c.tonemap)

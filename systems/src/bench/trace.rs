@@ -33,7 +33,7 @@ pub struct TraceBenchResult {
 }
 
 pub fn run_trace_bench(config: &TraceBench) -> Result<TraceBenchResult, Error> {
-    let (mut engine, camera) = crate::engine_and_first_camera(&config.scene, config.threads)?;
+    let crate::SceneCamera { mut engine, camera } = crate::engine_and_first_camera(&config.scene, config.threads)?;
     let (width, height) = {
         let c = engine.world().get::<Camera>(camera).expect("camera");
         (c.width, c.height)

@@ -20,7 +20,7 @@ use std::path::{Path, PathBuf};
 use candela_engine::components::{Camera, Tonemap};
 use candela_engine::frame::PassId;
 use candela_engine::image::{
-    Film, Metrics, compare_with_flip, display_srgb8, flip_heatmap, write_exr, write_png, write_rgb8_png,
+    Comparison, Film, Metrics, compare_with_flip, display_srgb8, flip_heatmap, write_exr, write_png, write_rgb8_png,
 };
 
 use candela_engine::frame::RenderMode;
@@ -51,7 +51,7 @@ pub struct CompareResult {
 }
 
 pub fn run_compare(config: &CompareConfig) -> Result<CompareResult, Error> {
-    let (mut engine, camera) = crate::engine_and_first_camera(&config.scene, config.threads)?;
+    let crate::SceneCamera { mut engine, camera } = crate::engine_and_first_camera(&config.scene, config.threads)?;
     let (exposure, tonemap) = {
         let c = engine.world().get::<Camera>(camera).expect("camera");
         (c.exposure, c.tonemap)
@@ -60,7 +60,7 @@ pub fn run_compare(config: &CompareConfig) -> Result<CompareResult, Error> {
     let report = engine.run_frame();
     let raster = engine.frame(camera).ok_or(Error::PassDidNotRun(PassId::Raster))?.clone();
     let traced = engine.world().get::<TraceFilm>(camera).ok_or(Error::PassDidNotRun(PassId::Trace))?.mean();
-    let (metrics, flip) = compare_with_flip(&traced, &raster, exposure, tonemap);
+    let Comparison { metrics, flip } = compare_with_flip(&traced, &raster, exposure, tonemap);
     let result = CompareResult {
         scene: config.scene.display().to_string(),
         width: raster.width(),

@@ -13,7 +13,6 @@ mod summary;
 use crate::error::{Error, Result};
 use std::path::{Path, PathBuf};
 
-use candela_engine::Engine;
 use candela_engine::components::{AntiAliasing, Camera, Integrator, Tonemap};
 use candela_engine::image::{Film, Metrics, compare_displayed, read_image, write_exr};
 
@@ -88,8 +87,8 @@ fn renderer_of(knobs: &[Knob]) -> Result<Renderer> {
     }
 }
 
-fn load(config: &SweepConfig) -> Result<(Engine, bevy_ecs::entity::Entity)> {
-    let (mut engine, camera) = crate::engine_and_first_camera(&config.scene, config.threads)?;
+fn load(config: &SweepConfig) -> Result<crate::SceneCamera> {
+    let crate::SceneCamera { mut engine, camera } = crate::engine_and_first_camera(&config.scene, config.threads)?;
     let mut c = engine.world_mut().get_mut::<Camera>(camera).expect("camera");
     if let Some(w) = config.width {
         c.width = w;
@@ -97,7 +96,7 @@ fn load(config: &SweepConfig) -> Result<(Engine, bevy_ecs::entity::Entity)> {
     if let Some(h) = config.height {
         c.height = h;
     }
-    Ok((engine, camera))
+    Ok(crate::SceneCamera { engine, camera })
 }
 
 /// What the sweep measures against, and a note on where it came from.
@@ -116,7 +115,7 @@ fn reference(config: &SweepConfig, renderer: Renderer) -> Result<Reference> {
         Renderer::Raster => Integrator::Direct,
         _ => Integrator::Path,
     });
-    let (mut engine, camera) = load(config)?;
+    let crate::SceneCamera { mut engine, camera } = load(config)?;
     let (w, h) = {
         let c = engine.world().get::<Camera>(camera).expect("camera");
         (c.width, c.height)
@@ -151,7 +150,7 @@ struct Rendered {
 }
 
 fn render_setting(config: &SweepConfig, renderer: Renderer, setting: &[(String, KnobValue)]) -> Result<Rendered> {
-    let (mut engine, camera) = load(config)?;
+    let crate::SceneCamera { mut engine, camera } = load(config)?;
     let (exposure, tonemap) = {
         let c = engine.world().get::<Camera>(camera).expect("camera");
         (c.exposure, c.tonemap)
