@@ -33,6 +33,15 @@ fn refract(w: Vec3, n: Vec3, eta: f32) -> Option<Vec3> {
 }
 
 impl Dielectric {
+    /// Whether the interface scatters only into the mirror and refraction directions: a smooth
+    /// surface, or an index-matched one (η = 1), which a rough microfacet model cannot express —
+    /// refraction with η = 1 does not bend, so every micro-normal sends light straight on, the
+    /// generalised half vector of that direction is zero and the BTDF is a delta (as pbrt-v4).
+    /// Any η ≠ 1 keeps the rough lobe, however narrow (1 ± 1e-4 is measured in `scenes/hard/`).
+    pub fn is_specular(&self) -> bool {
+        self.ggx.is_smooth() || self.ior == 1.0
+    }
+
     /// The crossing's relative index for a pair of directions, and the generalised half vector.
     fn half_vector(&self, wo: Vec3, wi: Vec3) -> Option<(Vec3, f32, bool)> {
         let reflect = wo.z * wi.z > 0.0;
@@ -68,7 +77,7 @@ impl Dielectric {
     }
 
     pub fn eval(&self, wo: Vec3, wi: Vec3) -> Vec3 {
-        if self.ggx.is_smooth() {
+        if self.is_specular() {
             return Vec3::ZERO;
         }
         let Some((wm, etap, is_reflection)) = self.half_vector(wo, wi) else { return Vec3::ZERO };
@@ -85,7 +94,7 @@ impl Dielectric {
     }
 
     pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
-        if self.ggx.is_smooth() {
+        if self.is_specular() {
             return 0.0;
         }
         let Some((wm, etap, is_reflection)) = self.half_vector(wo, wi) else { return 0.0 };
@@ -103,7 +112,7 @@ impl Dielectric {
         if wo.z == 0.0 {
             return None;
         }
-        if self.ggx.is_smooth() {
+        if self.is_specular() {
             let (f, cos_t, eta_crossing) = fresnel_dielectric(wo.z, self.ior);
             return Some(if u1 < f {
                 BsdfSample { wi: Vec3::new(-wo.x, -wo.y, wo.z), weight: Vec3::ONE, pdf: f, delta: true, eta: 1.0 }

@@ -140,7 +140,7 @@ impl Surface {
     pub fn is_delta(&self) -> bool {
         match self {
             Surface::Conductor(c) => c.ggx.is_smooth(),
-            Surface::Dielectric(d) => d.ggx.is_smooth(),
+            Surface::Dielectric(d) => d.is_specular(),
             _ => false,
         }
     }

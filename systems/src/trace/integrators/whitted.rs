@@ -28,7 +28,7 @@ pub fn radiance(scene: &TraceScene, ray: Ray, sampler: &mut PixelSampler, option
     let wo_local = frame.to_local(wo);
     let recurse = depth < max_depth;
     match material.surface {
-        Surface::Dielectric(d) if d.ggx.is_smooth() => {
+        Surface::Dielectric(d) if d.is_specular() => {
             if recurse {
                 let (f, cos_t, eta) = fresnel_dielectric(wo_local.z, d.ior);
                 let reflected = frame.to_world(glam::Vec3::new(-wo_local.x, -wo_local.y, wo_local.z));
