@@ -116,6 +116,38 @@ mod tests {
         counts
     }
 
+    /// The rule is top-left, not merely consistent: samples exactly on a top or a left edge are
+    /// inside, samples exactly on a bottom or right edge are not. (Coverage counts cannot tell —
+    /// a bottom-right rule also covers every shared-edge sample once — so this pins the choice
+    /// D3D and Vulkan make, which the GPU backend will inherit.)
+    #[test]
+    fn samples_on_top_and_left_edges_are_inside_and_on_bottom_and_right_edges_outside() {
+        // y grows downwards. A right triangle with its right angle at the top left: its top edge
+        // and left edge, and the hypotenuse as its bottom-right edge.
+        let top_left = Edges::new(positive([px(0.5, 0.5), px(3.5, 0.5), px(0.5, 3.5)])).unwrap();
+        // The same triangle mirrored: right angle at the bottom right, so its edges are a bottom
+        // edge, a right edge and a top-left hypotenuse.
+        let bottom_right = Edges::new(positive([px(3.5, 3.5), px(0.5, 3.5), px(3.5, 0.5)])).unwrap();
+        let at = |e: &Edges, x: f32, y: f32| {
+            let [x, y] = px(x, y);
+            e.covers(x, y)
+        };
+        for (x, y) in [(1.5, 0.5), (2.5, 0.5)] {
+            assert!(at(&top_left, x, y), "on the top edge at ({x}, {y})");
+            assert!(!at(&bottom_right, x, 4.0 - y), "on the bottom edge at ({x}, {})", 4.0 - y);
+        }
+        for (x, y) in [(0.5, 1.5), (0.5, 2.5)] {
+            assert!(at(&top_left, x, y), "on the left edge at ({x}, {y})");
+            assert!(!at(&bottom_right, 4.0 - x, y), "on the right edge at ({}, {y})", 4.0 - x);
+        }
+        for (x, y) in [(2.5, 1.5), (1.5, 2.5)] {
+            assert!(!at(&top_left, x, y), "on the bottom-right hypotenuse at ({x}, {y})");
+            assert!(at(&bottom_right, x, y), "on the top-left hypotenuse at ({x}, {y})");
+        }
+        // Strictly inside is inside either way.
+        assert!(at(&top_left, 1.5, 1.5) && at(&bottom_right, 2.5, 2.5));
+    }
+
     #[test]
     fn two_triangles_sharing_an_edge_cover_each_sample_exactly_once() {
         // A square split along its diagonal, and along a steep non-axis edge.
