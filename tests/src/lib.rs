@@ -1,6 +1,8 @@
 //! Helpers for Candela's headless integration tests: locate the repository's scenes, build
 //! engines from RON text, and read films back.
 
+pub mod reference;
+
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 

@@ -7,10 +7,8 @@ use candela_engine::frame::TraceOptions;
 use candela_engine::frame::{PassId, RenderMode};
 use candela_engine::image::Film;
 use candela_engine::image::TraceFilm;
-use candela_engine::material::Surface;
-use candela_engine::math::ShadingFrame;
 use candela_engine::sampling::SamplerKind;
-use candela_tests::{engine, engine_from_ron, scene};
+use candela_tests::{engine, engine_from_ron, reference, scene};
 use glam::Vec3;
 
 /// Traces the first camera at a chosen resolution and returns the mean film.
@@ -96,24 +94,15 @@ fn white_furnace_rough_conductor_with_unit_fresnel_shows_its_single_scattering_a
     .unwrap();
     let film = trace(&mut e, 32, 32, options(256, 5));
     // The centre pixels see the sphere at near-normal incidence; a convex object under a
-    // uniform environment shows ∫ f cos dω: the BSDF's directional albedo, by quadrature.
-    let world = e.world();
-    let materials = world.resource::<candela_engine::assets::Assets<candela_engine::material::Material>>();
-    let surface: Surface = materials.iter().next().unwrap().1.surface;
-    let frame = ShadingFrame::from_normal(Vec3::Z);
-    let wo = Vec3::Z;
-    let (nt, np) = (400, 200);
-    let mut albedo = Vec3::ZERO;
-    for i in 0..nt {
-        let z = (i as f32 + 0.5) / nt as f32;
-        for j in 0..np {
-            let phi = (j as f32 + 0.5) / np as f32 * std::f32::consts::TAU;
-            let r = (1.0 - z * z).sqrt();
-            let wi = frame.to_local(Vec3::new(r * phi.cos(), r * phi.sin(), z));
-            albedo += surface.eval_local(wo, wi) * z;
-        }
-    }
-    albedo *= std::f32::consts::TAU / (nt * np) as f32;
+    // uniform environment shows ∫ f cos dω: the BSDF's directional albedo, here by quadrature of
+    // the published GGX formulas with F = 1 (`candela_tests::reference`, not the renderer's eval).
+    let mf = reference::Microfacet { ax: 0.7, ay: 0.7 };
+    let wo = glam::DVec3::Z;
+    let albedo = reference::quadrature(false, |wi| {
+        let h = (wo + wi).normalize();
+        mf.d(h) * mf.g1(wo, h) * mf.g1(wi, h) / (4.0 * wo.z * wi.z)
+    });
+    let albedo = Vec3::splat(albedo as f32);
     let centre = film.mean_over(15, 15, 17, 17);
     // The four centre pixels span incidence angles up to ≈ 5°, where the albedo changes by
     // < 0.1%; tolerance 2% for the Monte Carlo noise of 1024 paths.
@@ -225,4 +214,82 @@ fn the_trace_pass_runs_only_when_asked_and_accumulates_on_static_scenes() {
     f.world_mut().get_mut::<candela_engine::components::Transform>(camera).unwrap().translation.x += 0.1;
     f.run_frame();
     assert_eq!(f.world().get::<TraceFilm>(camera).unwrap().spp, 64);
+}
+
+/// Russian roulette is unbiased: the Cornell box's image mean with roulette from depth 1 (most
+/// paths cut early, survivors reweighted) and from depth 64 (practically never) agree within 3σ
+/// of their difference, σ from the variance images.
+#[test]
+fn russian_roulette_changes_noise_not_the_mean() {
+    let mean_and_sigma = |rr_depth: u32| {
+        let mut e = engine(&scene("cornell_box.ron"));
+        let options = TraceOptions { spp: 64, seed: 11 + rr_depth as u64, rr_depth, ..TraceOptions::default() };
+        trace(&mut e, 32, 32, options);
+        let camera = e.cameras()[0];
+        let film = e.world().get::<TraceFilm>(camera).unwrap();
+        let n = (film.width * film.height) as f64;
+        // The image mean's variance: the pixel means' variances summed, over n².
+        let var: f64 = film.variance().pixels().iter().map(|v| v.x as f64).sum::<f64>() / (n * n);
+        (film.mean().mean().x as f64, var)
+    };
+    let (early, var_early) = mean_and_sigma(1);
+    let (late, var_late) = mean_and_sigma(64);
+    let sigma = (var_early + var_late).sqrt();
+    assert!((early - late).abs() <= 3.0 * sigma, "rr from 1: {early}, from 64: {late}, σ {sigma}");
+    assert!(var_early > var_late, "roulette from depth 1 is noisier");
+}
+
+/// Next-event estimation with lights of very different power: the light is chosen by power, and
+/// the estimate must divide by that choice's probability. An orthographic camera looks straight
+/// down on a diffuse floor lit by a 1 W·sr⁻¹ and a 100 W·sr⁻¹ point light; every pixel's traced
+/// direct lighting is compared with the closed form ρ/π · Σ I cos θ / r² at its centre.
+#[test]
+fn next_event_estimation_with_unequal_lights_matches_the_closed_form() {
+    let mut e = engine_from_ron(
+        r#"Scene(
+            materials: { "floor": Diffuse(albedo: 0.5) },
+            entities: [
+                (name: "cam", transform: LookAt(eye: (0, 5, 0), target: (0, 0, 0), up: (0, 0, -1)),
+                 camera: (projection: Orthographic(height: 2, near: 0.1, far: 10), width: 16, height: 16)),
+                (name: "floor", transform: Trs(rotation: Euler((-90, 0, 0)), scale: 4), mesh: Quad, material: "floor"),
+                (name: "dim", transform: Trs(translation: (-0.5, 1, 0.3)), light: Point(intensity: 1)),
+                (name: "bright", transform: Trs(translation: (0.7, 1.5, -0.4)), light: Point(intensity: 100)),
+            ],
+        )"#,
+    )
+    .unwrap();
+    let options = TraceOptions {
+        spp: 4096,
+        seed: 3,
+        integrator: candela_engine::components::Integrator::Direct,
+        ..TraceOptions::default()
+    };
+    let film = trace(&mut e, 16, 16, options);
+    let lights = [(Vec3::new(-0.5, 1.0, 0.3), 1.0f32), (Vec3::new(0.7, 1.5, -0.4), 100.0)];
+    let (mut worst, mut sum_traced, mut sum_exact) = (0.0f32, 0.0, 0.0);
+    for y in 0..16 {
+        for x in 0..16 {
+            // Pixel centre → floor point: x to +x, image rows down to +z (up is −z).
+            let p = Vec3::new((x as f32 + 0.5) / 8.0 - 1.0, 0.0, (y as f32 + 0.5) / 8.0 - 1.0);
+            let exact: f32 = lights
+                .iter()
+                .map(|&(l, intensity)| {
+                    let d = l - p;
+                    intensity * d.y / d.length() / d.length_squared()
+                })
+                .sum::<f32>()
+                * 0.5
+                / std::f32::consts::PI;
+            let traced = film.get(x, y).x;
+            worst = worst.max((traced - exact).abs() / exact);
+            sum_traced += traced;
+            sum_exact += exact;
+        }
+    }
+    // Per pixel the noise is which light is picked: the dim one has pmf ≈ 1%, so at 4096 samples
+    // it is drawn ~40 times and its share (≤ 6% of a pixel) is known to ~16%, ≤ 1% of the pixel:
+    // 5% is over 4σ for the worst of 256 pixels. The pixel footprint's curvature error is under
+    // 0.5%. A missing or squared 1/pmf is off by ~99% or ~1%, far outside.
+    assert!(worst < 0.05, "worst pixel off by {worst}");
+    assert!(((sum_traced - sum_exact) / sum_exact).abs() < 0.01, "{sum_traced} vs {sum_exact}");
 }
