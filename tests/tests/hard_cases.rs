@@ -203,3 +203,36 @@ fn lights_without_power_give_exact_black_and_a_one_sided_emitter_is_dark_from_be
     assert_eq!(traced.get(x, y), glam::Vec3::ZERO, "traced: the panel's back at ({x}, {y}) is black");
     assert!(raster.get(x, y).x > 0.0, "raster: the culled back face shows the lit floor behind it");
 }
+
+/// Degenerate geometry stays finite, and a triangle whose vertex normals are unusable (zero or
+/// NaN) still shades as its plane: at a point on each of the quad's two triangles the frame
+/// matches the same scene with an ordinary quad there. Bounds: raster 1e-4 relative (the same
+/// lighting arithmetic from a normal that differs by rounding); traced 3% (256 spp per pixel,
+/// two independent renders of a pixel whose noise is ~1%).
+#[test]
+fn triangles_with_zero_or_nan_normals_shade_as_their_plane() {
+    let path = hard("degenerate_geometry.ron");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mesh = hard("meshes/degenerate.obj").to_string_lossy().replace('\\', "/");
+    let text = text.replace(r#"File("meshes/degenerate.obj")"#, &format!("File({mesh:?})"));
+    let well_formed = text.replace(
+        &format!(r#"(name: "degenerate", mesh: File({mesh:?}), material: "clay")"#),
+        r#"(name: "degenerate", transform: Trs(rotation: Euler((-90, 0, 0))), mesh: Quad, material: "clay")"#,
+    );
+    assert_ne!(text, well_formed);
+    let mut bad = candela_tests::engine_from_ron(&text).unwrap();
+    let mut good = candela_tests::engine_from_ron(&well_formed).unwrap();
+    let (bad_raster, good_raster) = (raster_frame(&mut bad), raster_frame(&mut good));
+    let (bad_traced, good_traced) =
+        (traced_frame(&mut bad, Integrator::Path, 256), traced_frame(&mut good, Integrator::Path, 256));
+    // (0.75, 0, −0.25) lies on the zero-normal triangle, (−0.75, 0, 0.25) on the NaN one: off
+    // both quads' diagonals (a pixel on a triangle edge is shaded per triangle) and outside the
+    // copies above the quad.
+    for point in [glam::Vec3::new(0.75, 0.0, -0.25), glam::Vec3::new(-0.75, 0.0, 0.25)] {
+        let (x, y) = pixel_of(&mut good, point);
+        let (b, g) = (bad_raster.get(x, y).x, good_raster.get(x, y).x);
+        assert!((b - g).abs() <= 1e-4 * g && g > 0.05, "raster at {point}: {b} vs {g}");
+        let (b, g) = (bad_traced.get(x, y).x, good_traced.get(x, y).x);
+        assert!((b - g).abs() <= 0.03 * g, "traced at {point}: {b} vs {g}");
+    }
+}

@@ -36,8 +36,8 @@ pub enum MeshError {
 }
 
 impl Mesh {
-    /// Builds a mesh. Missing normals (`None`) are computed as area-weighted smooth normals;
-    /// missing uvs are zero.
+    /// Builds a mesh. Missing normals (`None`), and given ones that are zero or not finite, are
+    /// computed as area-weighted smooth normals; missing uvs are zero.
     pub fn new(
         positions: Vec<Vec3>,
         normals: Option<Vec<Vec3>>,
@@ -60,7 +60,18 @@ impl Mesh {
             Some(normals) if normals.len() != n => {
                 return Err(MeshError::LengthMismatch { what: "normals", got: normals.len(), positions: n });
             }
-            Some(normals) => normals.into_iter().map(|v| v.normalize_or_zero()).collect(),
+            Some(normals) => {
+                // A zero, NaN or infinite normal cannot shade: such vertices take the smooth normal
+                // of the triangles around them instead, as if the file had given none.
+                let mut normals: Vec<Vec3> = normals.into_iter().map(|v| v.normalize_or_zero()).collect();
+                if normals.contains(&Vec3::ZERO) {
+                    let smooth = smooth_normals(&positions, &triangles);
+                    for (n, s) in normals.iter_mut().zip(smooth).filter(|(n, _)| **n == Vec3::ZERO) {
+                        *n = s;
+                    }
+                }
+                normals
+            }
             None => smooth_normals(&positions, &triangles),
         };
         let uvs = match uvs {

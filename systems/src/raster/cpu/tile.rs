@@ -195,12 +195,15 @@ impl TileContext<'_> {
             return vs[0].color * b[0] + vs[1].color * b[1] + vs[2].color * b[2];
         }
         let p = vs[0].world * b[0] + vs[1].world * b[1] + vs[2].world * b[2];
-        let mut n = (vs[0].normal * b[0] + vs[1].normal * b[1] + vs[2].normal * b[2]).normalize_or_zero();
+        // Clipped vertices lie on the original triangle, so any three give its plane.
+        let geometric_normal = (vs[1].world - vs[0].world).cross(vs[2].world - vs[0].world).normalize_or_zero();
+        // Vertex normals that cancel where they are interpolated (or a vertex with none usable)
+        // leave the plane's normal to shade with, as the tracer does.
+        let interpolated = vs[0].normal * b[0] + vs[1].normal * b[1] + vs[2].normal * b[2];
+        let mut n = interpolated.try_normalize().unwrap_or(geometric_normal);
         if tri.back_facing {
             n = -n;
         }
-        // Clipped vertices lie on the original triangle, so any three give its plane.
-        let geometric_normal = (vs[1].world - vs[0].world).cross(vs[2].world - vs[0].world).normalize_or_zero();
         self.lighting.radiance(material, SurfacePoint { position: p, normal: n, geometric_normal }, self.view.eye)
     }
 }
