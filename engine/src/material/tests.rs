@@ -61,6 +61,13 @@ fn incidences(s: &Surface) -> Vec<(f32, bool)> {
     v
 }
 
+/// The BSDF suite's χ² configuration: 2·10⁶ samples over 20 × 40 cells. 10⁶ did not reject a 1%
+/// change of the rough glass lobe's roughness (p = 2.3e-4 against the per-test α of 1.7e-4);
+/// 2·10⁶ rejects every negative control below (p ≤ 3e-5). More θ bins lowered the power.
+fn bsdf_chi2() -> Chi2Config {
+    Chi2Config { samples: 2_000_000, ..Chi2Config::default() }
+}
+
 #[test]
 fn every_sampling_routine_passes_chi2_with_sidak_correction() {
     let models = rough_models();
@@ -76,11 +83,8 @@ fn every_sampling_routine_passes_chi2_with_sidak_correction() {
     let failures: Vec<String> = cases
         .iter()
         .filter_map(|(name, s, wo)| {
-            let r = sphere_test(
-                &Chi2Config::default(),
-                |u1, u| s.sample_local(*wo, u1, u).map(|b| b.wi),
-                |wi| s.pdf_local(*wo, wi),
-            );
+            let r =
+                sphere_test(&bsdf_chi2(), |u1, u| s.sample_local(*wo, u1, u).map(|b| b.wi), |wi| s.pdf_local(*wo, wi));
             (!r.passes(alpha)).then(|| format!("{name}: {r:?}"))
         })
         .collect();
@@ -180,5 +184,60 @@ fn smooth_dielectric_chooses_reflection_with_probability_fresnel_and_conserves_e
             }
         }
         assert!((reflected as f32 / n as f32 - f).abs() < 1e-3, "θ={theta} inside={inside}: {reflected} vs F={f}");
+    }
+}
+
+/// The χ² test has the power to see a wrong *shape*: samples of each model tested against the pdf
+/// of the same model with its roughness (or exponent) 1% off — itself a normalised density, so
+/// only the shape differs — are rejected at the same per-test α as the suite above, with the
+/// suite's configuration. A test that passed these would not be evidence of anything.
+#[test]
+fn chi2_rejects_a_one_percent_change_of_shape() {
+    let perturbed = |s: &Surface| -> Surface {
+        match *s {
+            Surface::Conductor(c) => {
+                Surface::Conductor(Conductor { ggx: ggx(c.ggx.alpha_x * 1.01, c.ggx.alpha_y * 1.01), ..c })
+            }
+            Surface::Dielectric(d) => {
+                Surface::Dielectric(Dielectric { ggx: ggx(d.ggx.alpha_x * 1.01, d.ggx.alpha_y * 1.01), ..d })
+            }
+            Surface::BlinnPhong(b) => Surface::BlinnPhong(BlinnPhong { shininess: b.shininess * 1.01, ..b }),
+            Surface::Pbr(p) => Surface::Pbr(Pbr { roughness: p.roughness * 1.01, ..p }),
+            other => other,
+        }
+    };
+    let cases = [
+        (
+            "conductor α=0.2 at 45°",
+            Surface::Conductor(Conductor { eta: GOLD_ETA, k: GOLD_K, ggx: ggx(0.2, 0.2) }),
+            45.0,
+        ),
+        (
+            "conductor α=0.2 at 85° (grazing visible normals)",
+            Surface::Conductor(Conductor { eta: GOLD_ETA, k: GOLD_K, ggx: ggx(0.2, 0.2) }),
+            85.0,
+        ),
+        ("rough glass α=0.2 at 30°", Surface::Dielectric(Dielectric { ior: 1.5, ggx: ggx(0.2, 0.2) }), 30.0),
+        (
+            "blinn-phong n=32 at 30°",
+            Surface::BlinnPhong(BlinnPhong { diffuse: Vec3::splat(0.1), specular: Vec3::splat(0.8), shininess: 32.0 }),
+            30.0,
+        ),
+        (
+            "pbr metal r=0.3 at 30°",
+            Surface::Pbr(Pbr { base_color: Vec3::splat(0.9), metallic: 1.0, roughness: 0.3 }),
+            30.0,
+        ),
+    ];
+    // The suite's per-test α (Šidák over its cases): a negative control must fail at least that.
+    let suite_cases: usize = rough_models().iter().map(|(_, s)| incidences(s).len()).sum();
+    let alpha = sidak(0.01, suite_cases);
+    for (name, s, theta) in cases {
+        let wrong = perturbed(&s);
+        assert_ne!(wrong, s);
+        let wo = incident(theta, 0.7, false);
+        let r =
+            sphere_test(&bsdf_chi2(), |u1, u| s.sample_local(wo, u1, u).map(|b| b.wi), |wi| wrong.pdf_local(wo, wi));
+        assert!(!r.passes(alpha), "{name}: a 1% change of shape was not rejected: {r:?}");
     }
 }
