@@ -277,3 +277,87 @@ fn back_faces_are_culled_unless_two_sided() {
         }
     }
 }
+
+/// MSAA coverage against the exact count: each pixel of a constant-radiance triangle resolves to
+/// (standard sample positions inside it) / N, the count done here in exact integer arithmetic from
+/// the D3D / Vulkan rules (samples at the standard positions; inside when every edge function is
+/// positive, or zero on a top edge — horizontal, the triangle below it — or a left edge), not
+/// with the rasterizer's kernels. Vertices lie on the 1/16-pixel grid, so edges run exactly
+/// through sample positions and the fill rule decides many of them; the projection maps world
+/// units to pixels exactly (powers of two), so snapping adds no rounding.
+#[test]
+fn msaa_coverage_equals_the_exact_count_of_standard_sample_positions() {
+    use candela_engine::material::{Material, ShadingFrequency, Surface};
+    use candela_engine::mesh::Mesh;
+    use candela_engine::sampling::{hash_key, unit_float};
+    use candela_systems::raster::cpu::shade::{Eye, Lighting};
+    use candela_systems::raster::cpu::{Draw, View, rasterize};
+    use glam::{Mat4, Vec3, Vec4};
+
+    const SIZE: u32 = 32;
+    // Standard sample positions in 1/16 pixel from the centre, +y down (Vulkan §25.3 table).
+    let patterns: [(u32, &[(i64, i64)]); 4] = [
+        (1, &[(0, 0)]),
+        (2, &[(4, 4), (-4, -4)]),
+        (4, &[(-2, -6), (6, -2), (-6, 2), (2, 6)]),
+        (8, &[(1, -3), (-1, 3), (5, 1), (-3, -5), (-5, 5), (-7, -1), (3, 7), (7, -7)]),
+    ];
+    // World (x, y) in pixels, y down → clip space; z constant, in the reversed-Z range.
+    let clip_from_world = Mat4::from_cols(
+        Vec4::new(2.0 / SIZE as f32, 0.0, 0.0, 0.0),
+        Vec4::new(0.0, -2.0 / SIZE as f32, 0.0, 0.0),
+        Vec4::new(0.0, 0.0, 0.0, 0.0),
+        Vec4::new(-1.0, 1.0, 0.5, 1.0),
+    );
+    let mut emitter = Material::reflective(Surface::Black, true, ShadingFrequency::Flat);
+    emitter.emission = Vec3::ONE;
+    // 1/16-pixel units.
+    let inside = |v: [[i64; 2]; 3], p: [i64; 2]| {
+        let cross =
+            |a: [i64; 2], b: [i64; 2], c: [i64; 2]| (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+        let v = if cross(v[0], v[1], v[2]) < 0 { [v[0], v[2], v[1]] } else { v };
+        (0..3).all(|i| {
+            let (a, b) = (v[i], v[(i + 1) % 3]);
+            let e = cross(a, b, p);
+            let top = a[1] == b[1] && b[0] > a[0];
+            let left = b[1] < a[1];
+            e > 0 || (e == 0 && (top || left))
+        })
+    };
+    for t in 0..40u64 {
+        let coord = |d: u64| (unit_float(hash_key(5, t, 0, d)) * (SIZE * 16) as f32) as i64;
+        let v = [[coord(0), coord(1)], [coord(2), coord(3)], [coord(4), coord(5)]];
+        let area = (v[1][0] - v[0][0]) * (v[2][1] - v[0][1]) - (v[1][1] - v[0][1]) * (v[2][0] - v[0][0]);
+        if area == 0 {
+            continue;
+        }
+        let positions = v.map(|p| Vec3::new(p[0] as f32 / 16.0, p[1] as f32 / 16.0, 0.0)).to_vec();
+        let mesh = Mesh::new(positions, None, None, vec![[0, 1, 2]]).unwrap();
+        for (n, offsets) in patterns {
+            let view = View {
+                clip_from_world,
+                width: SIZE,
+                height: SIZE,
+                msaa: n,
+                eye: Eye::Direction(Vec3::Z),
+                motion: None,
+            };
+            let draw = Draw {
+                mesh: &mesh,
+                material: 0,
+                world_from_local: Mat4::IDENTITY,
+                prev_world_from_local: Mat4::IDENTITY,
+            };
+            let film = rasterize(&view, &[draw], &[emitter], &Lighting::default()).film;
+            for y in 0..SIZE {
+                for x in 0..SIZE {
+                    let centre = [x as i64 * 16 + 8, y as i64 * 16 + 8];
+                    let count = offsets.iter().filter(|o| inside(v, [centre[0] + o.0, centre[1] + o.1])).count();
+                    // The resolve averages N samples of radiance 1: exact in f32 for N ≤ 16.
+                    let expected = count as f32 / n as f32;
+                    assert_eq!(film.get(x, y).x, expected, "triangle {t} {v:?}, msaa {n}, pixel ({x}, {y})");
+                }
+            }
+        }
+    }
+}
