@@ -174,14 +174,24 @@ fn load_obj(path: &Path) -> Result<Mesh, MeshLoadError> {
     let mut normals = Vec::new();
     let mut uvs = Vec::new();
     let mut triangles = Vec::new();
-    let all_have_normals = models.iter().all(|m| !m.mesh.normals.is_empty());
-    let all_have_uvs = models.iter().all(|m| !m.mesh.texcoords.is_empty());
+    // A file may mix `v`, `v/vt`, `v//vn` and `v/vt/vn` faces; tobj then returns normals or uvs
+    // for only some vertices (shorter arrays that no longer line up with the positions). An
+    // attribute counts only where every vertex of every model has it; otherwise normals are
+    // computed and uvs are zero, as for a file without them.
+    let complete =
+        |m: &tobj::Model, per_vertex: usize, len: usize| len > 0 && len * 3 == m.mesh.positions.len() * per_vertex;
+    let all_have_normals = models.iter().all(|m| complete(m, 3, m.mesh.normals.len()));
+    let all_have_uvs = models.iter().all(|m| complete(m, 2, m.mesh.texcoords.len()));
     for model in &models {
         let mesh = &model.mesh;
         let base = positions.len() as u32;
         positions.extend(mesh.positions.chunks_exact(3).map(|p| Vec3::new(p[0], p[1], p[2])));
-        normals.extend(mesh.normals.chunks_exact(3).map(|n| Vec3::new(n[0], n[1], n[2])));
-        uvs.extend(mesh.texcoords.chunks_exact(2).map(|t| Vec2::new(t[0], t[1])));
+        if all_have_normals {
+            normals.extend(mesh.normals.chunks_exact(3).map(|n| Vec3::new(n[0], n[1], n[2])));
+        }
+        if all_have_uvs {
+            uvs.extend(mesh.texcoords.chunks_exact(2).map(|t| Vec2::new(t[0], t[1])));
+        }
         triangles.extend(mesh.indices.chunks_exact(3).map(|t| [base + t[0], base + t[1], base + t[2]]));
     }
     Mesh::new(positions, all_have_normals.then_some(normals), all_have_uvs.then_some(uvs), triangles)
