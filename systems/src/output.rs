@@ -101,7 +101,12 @@ fn write_outputs(
                 FilmSource::Traced => Cow::Owned(traced()?.mean()),
                 FilmSource::TracedVariance => Cow::Owned(traced()?.variance()),
             };
-            write_image(&film, &path, camera.exposure, camera.tonemap).map_err(|e| e.to_string())?;
+            if let Err(e) = write_image(&film, &path, camera.exposure, camera.tonemap) {
+                return Err(match rescue(&film, &path, clock.frame, camera) {
+                    Some(saved) => format!("{e} (the image was saved to {} instead)", saved.display()),
+                    None => format!("{e} (and no rescue copy could be written to the temporary folder)"),
+                });
+            }
             if target.source == FilmSource::Traced {
                 let t = traced()?;
                 let sidecar = serde_json::json!({ "spp": t.spp, "options": t.key.map(|k| k.options) });
@@ -118,6 +123,14 @@ fn write_outputs(
         }
     }
     report.ran(PassId::Output, timer.ms(), &[("images_written", written)]);
+}
+
+/// When a film cannot be written where asked (a full disk, a vanished folder), it is not lost:
+/// the same image goes to the system's temporary folder, named after the file and the frame.
+fn rescue(film: &candela_engine::image::Film, path: &std::path::Path, frame: u64, camera: &Camera) -> Option<PathBuf> {
+    let name = path.file_name()?.to_string_lossy();
+    let target = std::env::temp_dir().join(format!("candela-rescue-{}-{frame}-{name}", std::process::id()));
+    write_image(film, &target, camera.exposure, camera.tonemap).ok().map(|()| target)
 }
 
 #[cfg(test)]

@@ -124,7 +124,11 @@ impl RenderJob {
         self.override_camera(&mut engine, camera);
         let trace = self.trace_options();
         engine.world_mut().insert_resource(RenderMode { raster: self.kind != RenderKind::Trace, trace });
-        engine.world_mut().insert_resource(OutputTargets(self.targets(camera, &out)));
+        let targets = self.targets(camera, &out);
+        for target in &targets {
+            check_writable(&target.pattern)?;
+        }
+        engine.world_mut().insert_resource(OutputTargets(targets));
         Ok(Render { engine, camera, job: self, out })
     }
 
@@ -171,6 +175,29 @@ impl RenderJob {
     }
 }
 
+/// Refuses, before anything is rendered, an output pattern that cannot become a file: one whose
+/// folder lies under a regular file. (Missing folders are created when the image is written.)
+/// Failures that only writing can find (a full disk) are handled by the output pass, which keeps
+/// the film in a rescue file.
+fn check_writable(pattern: &str) -> Result<()> {
+    let path = crate::output::frame_path(pattern, 0).map_err(Error::Invalid)?;
+    let mut dir = path.parent();
+    while let Some(d) = dir.filter(|d| !d.as_os_str().is_empty()) {
+        if d.exists() {
+            if !d.is_dir() {
+                return Err(Error::Invalid(format!(
+                    "{}: cannot write there: {} is not a folder",
+                    path.display(),
+                    d.display()
+                )));
+            }
+            break;
+        }
+        dir = d.parent();
+    }
+    Ok(())
+}
+
 /// `out` with `.tag` before its extension (or with extension `ext`).
 fn sibling(out: &str, tag: &str, ext: Option<&str>) -> String {
     let path = Path::new(out);
@@ -210,7 +237,13 @@ impl Render {
     pub fn run(mut self, mut after_frame: impl FnMut(&FrameReport)) -> Result<RenderOutcome> {
         let mut reports: Vec<FrameReport> = Vec::new();
         let mut failure = None;
+        let stop = self.control().stop;
         for _ in 0..self.job.frames {
+            // A stop request (Ctrl-C, SIGTERM) ends the render between frames; the frame in
+            // flight is finished and written first.
+            if stop.load(std::sync::atomic::Ordering::Relaxed) {
+                break;
+            }
             let report = self.engine.run_frame();
             after_frame(&report);
             reports.push(report);

@@ -339,3 +339,122 @@ fn sweep_refuses_unknown_knobs_and_mixed_renderers_with_the_valid_choices() {
     let out = candela(&["sweep", "scenes/cornell_box.ron", "--knob", "aa=smaa", "--out", dir.to_str().unwrap()]);
     assert!(text(&out.stderr).contains("valid values: none, fxaa, taa"), "{}", text(&out.stderr));
 }
+
+/// Starts `candela` with `args`, sends `signal` after `after`, and returns what it printed.
+fn interrupted(args: &[&str], signal: &str, after: std::time::Duration) -> Output {
+    let child = Command::new(env!("CARGO_BIN_EXE_candela"))
+        .args(args)
+        .current_dir(repo())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(after);
+    assert!(Command::new("kill").args([signal, &child.id().to_string()]).status().unwrap().success());
+    child.wait_with_output().unwrap()
+}
+
+/// SIGTERM is a stop request as SIGINT is: a traced render keeps the samples it has, and a
+/// multi-frame raster render finishes the frame in flight, writes it, and says how many it wrote.
+#[test]
+fn sigterm_stops_renders_and_keeps_what_was_done() {
+    let dir = out_dir("sigterm");
+    let exr = dir.join("traced.exr");
+    let args =
+        ["render", "scenes/cornell_box.ron", "--mode", "trace", "--spp", "100000", "--out", exr.to_str().unwrap()];
+    let out = interrupted(&args, "-TERM", std::time::Duration::from_millis(2500));
+    let stderr = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("interrupted"), "{stderr}");
+    let sidecar: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("traced.exr.json")).unwrap()).unwrap();
+    assert!(sidecar["spp"].as_u64().unwrap() > 0);
+
+    let pattern = dir.join("frame_{:06}.png");
+    let args = [
+        "render",
+        "scenes/spinning_hierarchy.ron",
+        "--frames",
+        "100000",
+        "--width",
+        "32",
+        "--height",
+        "24",
+        "--out",
+        pattern.to_str().unwrap(),
+    ];
+    let out = interrupted(&args, "-TERM", std::time::Duration::from_millis(2000));
+    let stderr = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    let written = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter(|e| e.as_ref().unwrap().file_name().to_string_lossy().starts_with("frame_"))
+        .count();
+    assert!(written > 0, "{stderr}");
+    assert!(
+        stderr.contains(&format!("interrupted: {written} of 100000 frame(s) written")),
+        "{written} files; {stderr}"
+    );
+}
+
+/// An output that cannot become a file (a path under a regular file) is refused before
+/// rendering; a missing folder is created. A write that fails afterwards (a full disk:
+/// `/dev/full`, since CI runs as root and permissions would not stop it) keeps the image in a
+/// rescue file that the message names, and the exit status says it failed.
+#[test]
+fn unwritable_outputs_are_refused_early_or_rescued() {
+    let dir = out_dir("unwritable");
+    let file = dir.join("a_file");
+    std::fs::write(&file, "x").unwrap();
+    let under_file = file.join("deeper/x.png");
+    let started = std::time::Instant::now();
+    let args = [
+        "render",
+        "scenes/cornell_box.ron",
+        "--mode",
+        "trace",
+        "--spp",
+        "100000",
+        "--out",
+        under_file.to_str().unwrap(),
+    ];
+    let result = candela(&args);
+    let stderr = text(&result.stderr);
+    assert_eq!(result.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("is not a folder") && stderr.contains(&under_file.display().to_string()), "{stderr}");
+    assert!(started.elapsed().as_secs() < 10, "refused before the 100000-spp render");
+    let missing = dir.join("new/folder/x.png");
+    let result = candela(&[
+        "render",
+        "scenes/cornell_box.ron",
+        "--width",
+        "8",
+        "--height",
+        "8",
+        "--out",
+        missing.to_str().unwrap(),
+    ]);
+    assert!(result.status.success() && missing.is_file(), "{}", text(&result.stderr));
+
+    let full = dir.join("full.png");
+    let _ = std::fs::remove_file(&full);
+    std::os::unix::fs::symlink("/dev/full", &full).unwrap();
+    let result = candela(&[
+        "render",
+        "scenes/cornell_box.ron",
+        "--width",
+        "32",
+        "--height",
+        "32",
+        "--out",
+        full.to_str().unwrap(),
+    ]);
+    let stderr = text(&result.stderr);
+    assert_eq!(result.status.code(), Some(1), "{stderr}");
+    let rescued = stderr
+        .split("the image was saved to ")
+        .nth(1)
+        .and_then(|s| s.split(" instead").next())
+        .unwrap_or_else(|| panic!("{stderr}"));
+    let image = image::open(rescued).unwrap();
+    assert_eq!((image.width(), image.height()), (32, 32));
+}

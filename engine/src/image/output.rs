@@ -68,7 +68,14 @@ fn save(image: ::image::DynamicImage, path: &Path) -> Result<(), ImageWriteError
         std::fs::create_dir_all(dir)
             .map_err(|e| ImageWriteError::Write { path: path.to_owned(), message: e.to_string() })?;
     }
-    image.save(path).map_err(|e| ImageWriteError::Write { path: path.to_owned(), message: e.to_string() })
+    let write_error = |message: String| ImageWriteError::Write { path: path.to_owned(), message };
+    // Encoded in memory, then written in one call whose every error is seen: the image crate's
+    // own `save` writes through a buffer whose final flush fails silently, so a full disk lost
+    // the image without a word.
+    let format = ::image::ImageFormat::from_path(path).map_err(|e| write_error(e.to_string()))?;
+    let mut bytes = std::io::Cursor::new(Vec::new());
+    image.write_to(&mut bytes, format).map_err(|e| write_error(e.to_string()))?;
+    std::fs::write(path, bytes.into_inner()).map_err(|e| write_error(e.to_string()))
 }
 
 #[cfg(test)]

@@ -116,9 +116,10 @@ pub fn run(args: RenderArgs) -> Result<(), Error> {
     let control = render.control();
     let frames = render.job().frames;
     let traced_samples = render.traced_samples();
-    if traced_samples.is_some() {
+    {
         let stop = control.stop.clone();
-        // Ctrl-C only asks: the render ends after the sample pass in flight and writes what it has.
+        // Ctrl-C and SIGTERM only ask: a traced render ends after the sample pass in flight, a
+        // multi-frame render after the frame in flight, and each writes what it has.
         let _ = ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed));
     }
     let terminal = std::io::stderr().is_terminal();
@@ -154,9 +155,12 @@ pub fn run(args: RenderArgs) -> Result<(), Error> {
     let outcome = outcome?;
     eprintln!("{}", outcome.summary());
     if outcome.interrupted {
-        return Err(Error::Invalid(
-            "interrupted: the image holds the samples finished so far (see the .json sidecar)".into(),
-        ));
+        let what = if traced_samples.is_some() {
+            "the image holds the samples finished so far (see the .json sidecar)".to_string()
+        } else {
+            format!("{} of {frames} frame(s) written", outcome.reports.len())
+        };
+        return Err(Error::Invalid(format!("interrupted: {what}")));
     }
     Ok(())
 }
