@@ -62,7 +62,7 @@ fn incidences(s: &Surface) -> Vec<(f32, bool)> {
 }
 
 /// The BSDF suite's χ² configuration: 2·10⁶ samples over 20 × 40 cells. 10⁶ did not reject a 1%
-/// change of the rough glass lobe's roughness (p = 2.3e-4 against the per-test α of 1.7e-4);
+/// change of the rough glass lobe's roughness (p = 2.3e-4 against the per-test α of 1.5e-4);
 /// 2·10⁶ rejects every negative control below (p ≤ 3e-5). More θ bins lowered the power.
 fn bsdf_chi2() -> Chi2Config {
     Chi2Config { samples: 2_000_000, ..Chi2Config::default() }
