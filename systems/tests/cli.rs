@@ -7,6 +7,19 @@ fn candela(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_candela")).args(args).current_dir(repo()).output().expect("candela runs")
 }
 
+/// Starts `candela` with `args`, sends `signal` after `after`, and returns what it printed.
+fn interrupted(args: &[&str], signal: &str, after: std::time::Duration) -> Output {
+    let child = Command::new(env!("CARGO_BIN_EXE_candela"))
+        .args(args)
+        .current_dir(repo())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(after);
+    assert!(Command::new("kill").args([signal, &child.id().to_string()]).status().unwrap().success());
+    child.wait_with_output().unwrap()
+}
+
 fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_owned()
 }
@@ -151,25 +164,9 @@ fn bench_trace_prints_the_documented_json_with_its_runs() {
 fn ctrl_c_stops_a_traced_render_and_keeps_the_samples_taken() {
     let dir = out_dir("sigint");
     let exr = dir.join("cornell.exr");
-    let child = Command::new(env!("CARGO_BIN_EXE_candela"))
-        .args([
-            "render",
-            "scenes/cornell_box.ron",
-            "--mode",
-            "trace",
-            "--spp",
-            "100000",
-            "--out",
-            exr.to_str().unwrap(),
-        ])
-        .current_dir(repo())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(2500));
-    let kill = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
-    assert!(kill.success());
-    let out = child.wait_with_output().unwrap();
+    let args =
+        ["render", "scenes/cornell_box.ron", "--mode", "trace", "--spp", "100000", "--out", exr.to_str().unwrap()];
+    let out = interrupted(&args, "-INT", std::time::Duration::from_millis(2500));
     let stderr = text(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("interrupted"), "{stderr}");
@@ -338,19 +335,6 @@ fn sweep_refuses_unknown_knobs_and_mixed_renderers_with_the_valid_choices() {
     assert!(text(&out.stderr).contains("one renderer at a time"), "{}", text(&out.stderr));
     let out = candela(&["sweep", "scenes/cornell_box.ron", "--knob", "aa=smaa", "--out", dir.to_str().unwrap()]);
     assert!(text(&out.stderr).contains("valid values: none, fxaa, taa"), "{}", text(&out.stderr));
-}
-
-/// Starts `candela` with `args`, sends `signal` after `after`, and returns what it printed.
-fn interrupted(args: &[&str], signal: &str, after: std::time::Duration) -> Output {
-    let child = Command::new(env!("CARGO_BIN_EXE_candela"))
-        .args(args)
-        .current_dir(repo())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    std::thread::sleep(after);
-    assert!(Command::new("kill").args([signal, &child.id().to_string()]).status().unwrap().success());
-    child.wait_with_output().unwrap()
 }
 
 /// SIGTERM is a stop request as SIGINT is: a traced render keeps the samples it has, and a

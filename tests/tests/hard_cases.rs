@@ -20,9 +20,7 @@ const SPP: u32 = 4;
 
 fn raster_frame(e: &mut Engine) -> Film {
     e.world_mut().insert_resource(RenderMode::default());
-    e.run_frame();
-    let camera = e.cameras()[0];
-    e.frame(camera).expect("a raster film").clone()
+    candela_tests::render(e)
 }
 
 fn traced_frame(e: &mut Engine, integrator: Integrator, spp: u32) -> Film {
@@ -237,11 +235,9 @@ fn triangles_with_zero_or_nan_normals_shade_as_their_plane() {
     }
 }
 
-/// Relative RMSE between two films: RMSE over the reference's mean.
-fn relative_rmse(a: &Film, b: &Film) -> f32 {
-    let n = a.pixels().len() as f32;
-    let mse: f32 = a.pixels().iter().zip(b.pixels()).map(|(x, y)| (*x - *y).length_squared() / 3.0).sum::<f32>() / n;
-    mse.sqrt() / a.mean().x.max(1e-12)
+/// RMSE between two films over the reference's mean.
+fn relative_rmse(reference: &Film, test: &Film) -> f32 {
+    candela_engine::image::rmse(reference, test) / reference.mean().x.max(1e-12)
 }
 
 /// Near 1e-6 and far 1e9 give the frame of near 0.01 and far 100: reversed-Z float depth keeps
