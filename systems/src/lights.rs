@@ -39,10 +39,13 @@ pub struct LightQueries<'w, 's> {
 
 pub fn extract_lights(queries: LightQueries, mut lights: ResMut<SceneLights>, mut report: ResMut<FrameReport>) {
     let timer = PassTimer::start();
-    let extracted = queries.extract();
-    let counts = [("punctual_lights", extracted.punctual.len() as u64), ("emitters", extracted.emitters.len() as u64)];
-    let changed = lights.set_if_neq(extracted);
-    report.ran(PassId::Propagate, timer.ms(), &[counts[0], counts[1], ("lights_changed", changed as u64)]);
+    let changed = lights.set_if_neq(queries.extract());
+    let counts = [
+        ("punctual_lights", lights.punctual.len() as u64),
+        ("emitters", lights.emitters.len() as u64),
+        ("lights_changed", changed as u64),
+    ];
+    report.ran(PassId::Propagate, timer.ms(), &counts);
 }
 
 impl LightQueries<'_, '_> {

@@ -7,10 +7,8 @@ use std::path::PathBuf;
 use bevy_ecs::prelude::*;
 use candela_engine::components::{Camera, CameraFilm};
 use candela_engine::frame::{FrameReport, PassId, PassInfo, PassTimer, SimulationClock};
-use candela_engine::image::write_image;
+use candela_engine::image::{ImageWriteError, TraceFilm, write_image};
 use candela_engine::{Engine, Plugin};
-
-use candela_engine::image::TraceFilm;
 
 #[derive(Debug, Clone, Copy, Default)]
 pub struct OutputPlugin;
@@ -101,11 +99,17 @@ fn write_outputs(
                 FilmSource::Traced => Cow::Owned(traced()?.mean()),
                 FilmSource::TracedVariance => Cow::Owned(traced()?.variance()),
             };
-            if let Err(e) = write_image(&film, &path, camera.exposure, camera.tonemap) {
-                return Err(match rescue(&film, &path, clock.frame, camera) {
-                    Some(saved) => format!("{e} (the image was saved to {} instead)", saved.display()),
-                    None => format!("{e} (and no rescue copy could be written to the temporary folder)"),
-                });
+            match write_image(&film, &path, camera.exposure, camera.tonemap) {
+                Ok(()) => {}
+                // Only a failed write has an image worth rescuing; an unknown format would fail
+                // the same way in the temporary folder.
+                Err(e @ ImageWriteError::Write { .. }) => {
+                    return Err(match rescue(&film, &path, clock.frame, camera) {
+                        Some(saved) => format!("{e} (the image was saved to {} instead)", saved.display()),
+                        None => format!("{e} (and no rescue copy could be written to the temporary folder)"),
+                    });
+                }
+                Err(e) => return Err(e.to_string()),
             }
             if target.source == FilmSource::Traced {
                 let t = traced()?;
