@@ -2,9 +2,8 @@
 //! table each, so `--integrator whitted` and `--knob integrator=whitted` cannot disagree.
 
 use candela_engine::components::{AntiAliasing, Integrator, ShadowFilter};
-use candela_engine::sampling::SamplerKind;
-
 use candela_engine::frame::BvhBuild;
+use candela_engine::sampling::SamplerKind;
 
 pub const INTEGRATORS: [(&str, Integrator); 3] =
     [("path", Integrator::Path), ("whitted", Integrator::Whitted), ("direct", Integrator::Direct)];

@@ -1,8 +1,7 @@
 //! The CPU rasterizer against closed forms: watertight coverage, perspective-correct
 //! interpolation, near-plane clipping, depth precision, MSAA coverage, back-face culling.
 
-use candela_engine::components::Camera;
-use candela_engine::components::GlobalTransform;
+use candela_engine::components::{Camera, GlobalTransform};
 use candela_engine::frame::PassId;
 use candela_tests::{engine_from_ron, render, temp_dir};
 use glam::{Vec3, Vec4};

@@ -1,14 +1,12 @@
 //! Shadow maps against the traced reference and against their known failure modes: acne,
 //! peter-panning, cascade coverage, cube-map seams, PCSS penumbra growth, and the plan.
 
-use candela_engine::frame::PassId;
 use std::f32::consts::FRAC_PI_2;
 
 use candela_engine::components::{
     AreaLight, Camera, GlobalTransform, Integrator, PointLight, ShadowBias, ShadowFilter, SpotLight, Tonemap,
 };
-use candela_engine::frame::SkippedPart;
-use candela_engine::frame::TraceOptions;
+use candela_engine::frame::{PassId, SkippedPart, TraceOptions};
 use candela_engine::image::{flip, rmse};
 use candela_engine::math::Aabb;
 use candela_engine::mesh;

@@ -3,10 +3,8 @@
 
 use candela_engine::Engine;
 use candela_engine::components::Camera;
-use candela_engine::frame::TraceOptions;
-use candela_engine::frame::{PassId, RenderMode};
-use candela_engine::image::Film;
-use candela_engine::image::TraceFilm;
+use candela_engine::frame::{PassId, RenderMode, TraceOptions};
+use candela_engine::image::{Film, TraceFilm};
 use candela_engine::sampling::SamplerKind;
 use candela_tests::{engine, engine_from_ron, reference, scene};
 use glam::Vec3;

@@ -1,8 +1,7 @@
 use std::path::{Path, PathBuf};
 
-use crate::components::Tonemap;
-
 use super::Film;
+use crate::components::Tonemap;
 
 #[derive(Debug, thiserror::Error)]
 pub enum ImageWriteError {

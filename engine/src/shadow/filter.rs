@@ -9,11 +9,11 @@
 //! that leave the face they started on are placed on the receiver plane and looked up in the
 //! face they fall in, so filtering crosses cube edges without seams.
 
-use crate::components::{ShadowBias, ShadowFilter};
 use glam::{Vec2, Vec3};
 
 use super::map::DepthMap;
 use super::view::{ShadowProjection, ShadowView};
+use crate::components::{ShadowBias, ShadowFilter};
 
 /// tan θ is capped here for the slope bias: beyond ~84° the receiver is nearly edge-on to the
 /// light and receives almost nothing (cos θ < 0.1) anyway.

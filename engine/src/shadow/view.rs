@@ -6,8 +6,9 @@
 //! the distance along the view axis (−Z), in metres — for orthographic maps from the view
 //! origin's plane, for perspective maps (spot lights, cube faces) from the light's position.
 
-use crate::math::{orthographic_reversed_z, perspective_reversed_z};
 use glam::{Affine3A, Mat4, Vec2, Vec3};
+
+use crate::math::{orthographic_reversed_z, perspective_reversed_z};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum ShadowProjection {

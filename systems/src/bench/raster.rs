@@ -8,7 +8,6 @@
 //! (diffuse 0.8 grey, specular 0.2, shininess 32, ambient 0.05); depth test; no back-face
 //! culling. A frame is timed from the start of the raster pass to the resolved linear film.
 
-use crate::error::Error;
 use std::path::PathBuf;
 
 use candela_engine::assets::Assets;
@@ -21,6 +20,8 @@ use candela_engine::math::Aabb;
 use candela_engine::mesh::{Mesh, load_mesh_file};
 use candela_engine::scene::SceneSettings;
 use glam::Vec3;
+
+use crate::error::Error;
 
 #[derive(Clone, Debug)]
 pub struct RasterBench {

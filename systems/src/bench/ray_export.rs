@@ -7,13 +7,13 @@
 //! - `primary.bin`, `incoherent.bin`, `shadow.bin`: per ray seven f32: origin x y z, direction
 //!   x y z, t_max (+∞ for the closest-hit sets; the shadow rays' light distance·(1 − 10⁻⁴)).
 
-use crate::error::Error;
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::Path;
 
 use candela_engine::mesh::Mesh;
 
+use crate::error::Error;
 use crate::trace::intersect::Ray;
 
 /// Writes `mesh.bin` and one file per named ray set into `dir` (created if missing).

@@ -9,11 +9,11 @@
 //! are timed that many times and the fastest is reported (on a shared machine other work only
 //! ever adds time, so the fastest run is the least disturbed one).
 
-use crate::error::Error;
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Instant;
 
+use candela_engine::frame::BvhBuild;
 use candela_engine::material::{Material, ShadingFrequency, Surface};
 use candela_engine::math::ShadingFrame;
 use candela_engine::mesh::load_mesh_file;
@@ -24,9 +24,9 @@ use rayon::prelude::*;
 
 use super::bench_camera;
 use super::ray_export::export_rays;
+use crate::error::Error;
 use crate::trace::intersect::Ray;
 use crate::trace::scene::{Hit, TraceMesh, TraceScene};
-use candela_engine::frame::BvhBuild;
 
 #[derive(Clone, Debug)]
 pub struct RaysBench {

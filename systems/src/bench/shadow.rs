@@ -6,17 +6,16 @@
 //! Every light with shadows gets the resolution and filter under test (`shadow::ShadowLights`,
 //! which also says what size PCSS assumes for lights the scene gives none).
 
-use crate::error::Error;
 use std::path::PathBuf;
 
 use candela_engine::components::{Camera, Integrator, ShadowFilter};
+use candela_engine::frame::{PassId, RenderMode, TraceOptions};
 use candela_engine::image::{flip, rmse};
+use candela_engine::shadow::ShadowMaps;
 
+use crate::error::Error;
 use crate::shadow::ShadowLights;
 use crate::trace::trace_frame;
-use candela_engine::frame::TraceOptions;
-use candela_engine::frame::{PassId, RenderMode};
-use candela_engine::shadow::ShadowMaps;
 
 #[derive(Clone, Debug)]
 pub struct ShadowBench {

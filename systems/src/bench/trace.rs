@@ -2,13 +2,12 @@
 //! (a frame of N spp at the scene's resolution after a warm-up frame of 1 spp that builds the
 //! BVHs; with R runs, the fastest of R such frames).
 
-use crate::error::Error;
 use std::path::PathBuf;
 
 use candela_engine::components::Camera;
+use candela_engine::frame::{PassId, RenderMode, TraceOptions};
 
-use candela_engine::frame::TraceOptions;
-use candela_engine::frame::{PassId, RenderMode};
+use crate::error::Error;
 
 #[derive(Clone, Debug)]
 pub struct TraceBench {

@@ -14,18 +14,16 @@
 
 mod report;
 
-use crate::error::Error;
 use std::path::{Path, PathBuf};
 
 use candela_engine::components::{Camera, Tonemap};
-use candela_engine::frame::PassId;
+use candela_engine::frame::{PassId, RenderMode, TraceOptions};
 use candela_engine::image::{
-    Comparison, Film, Metrics, compare_with_flip, display_srgb8, flip_heatmap, write_exr, write_png, write_rgb8_png,
+    Comparison, Film, Metrics, TraceFilm, compare_with_flip, display_srgb8, flip_heatmap, write_exr, write_png,
+    write_rgb8_png,
 };
 
-use candela_engine::frame::RenderMode;
-use candela_engine::frame::TraceOptions;
-use candela_engine::image::TraceFilm;
+use crate::error::Error;
 
 #[derive(Clone, Debug)]
 pub struct CompareConfig {

@@ -17,11 +17,11 @@ use candela_engine::light::SceneLights;
 use candela_engine::material::Material;
 use candela_engine::math::{jitter, jittered};
 use candela_engine::mesh::Mesh;
+use candela_engine::shadow::ShadowMaps;
 use candela_engine::{Engine, Plugin};
 
 use self::cpu::shade::{AreaEmitter, Eye, Lighting, PunctualSource};
 use self::cpu::{Draw, MotionView, RasterStats, View, rasterize};
-use candela_engine::shadow::ShadowMaps;
 
 #[derive(Debug, Clone, Copy, Default)]
 pub struct RasterPlugin;

@@ -9,13 +9,13 @@
 //! rounding, at any angle.
 
 use candela_engine::mesh::Mesh;
+use candela_engine::shadow::{DepthMap, ShadowView};
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 
 use crate::rasterize::chunk::triangle_chunks;
 use crate::rasterize::clip::{MAX_CLIPPED, clip_triangle, outcode};
 use crate::rasterize::edge::{Edges, SUBPIXEL, signed_area, to_fixed};
-use candela_engine::shadow::{DepthMap, ShadowView};
 
 /// Rows per band; bands are filled in parallel.
 const BAND: usize = 32;

@@ -3,9 +3,8 @@
 
 use candela_engine::components::{Camera, CascadeSettings, GlobalTransform, Projection};
 use candela_engine::math::Aabb;
-use glam::{Vec2, Vec3};
-
 use candela_engine::shadow::{ShadowProjection, ShadowView};
+use glam::{Vec2, Vec3};
 
 /// Near planes sit this fraction of the far distance from a positional light. Depth is stored
 /// linearly (not as z/w), so a close near plane costs no precision; it only has to clip

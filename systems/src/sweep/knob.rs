@@ -14,12 +14,12 @@
 //! | `shadow_filter` | raster | `hard`, `pcf` (16 taps, 1.5 texels), `pcss` (16 taps) |
 //! | `backend` | either | `cpu` (the only backend so far) |
 
-use crate::error::Error;
 use candela_engine::components::{AntiAliasing, Integrator, ShadowFilter, ShadowSettings};
+use candela_engine::frame::BvhBuild;
 use candela_engine::sampling::SamplerKind;
 
+use crate::error::Error;
 use crate::names::{ANTI_ALIASING, BVH_BUILDS, INTEGRATORS, SAMPLERS, SHADOW_FILTERS, named, names};
-use candela_engine::frame::BvhBuild;
 
 /// Which renderer a knob belongs to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -10,11 +10,12 @@ pub mod knob;
 mod plot;
 mod summary;
 
-use crate::error::{Error, Result};
 use std::path::{Path, PathBuf};
 
 use candela_engine::components::{AntiAliasing, Camera, Integrator, Tonemap};
 use candela_engine::image::{Film, Metrics, compare_displayed, read_image, write_exr};
+
+use crate::error::{Error, Result};
 
 pub use self::knob::{KNOBS, Knob, KnobValue, Renderer, parse_knob};
 pub use self::summary::pareto_front;

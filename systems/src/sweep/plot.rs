@@ -2,7 +2,6 @@
 //! but the first (which varies along each line), and the Pareto front drawn over them.
 //! Labels use DejaVu Sans, embedded (assets/fonts), so plotting needs no system fonts.
 
-use crate::error::Error;
 use std::path::Path;
 use std::sync::Once;
 
@@ -12,6 +11,7 @@ use plotters::prelude::*;
 
 use super::SweepPoint;
 use super::summary::pareto_front;
+use crate::error::Error;
 
 const SIZE: (u32, u32) = (960, 640);
 static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");

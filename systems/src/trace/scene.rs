@@ -4,6 +4,7 @@
 
 use std::sync::Arc;
 
+use candela_engine::frame::BvhBuild;
 use candela_engine::material::Material;
 use candela_engine::math::Aabb;
 use candela_engine::mesh::{AnalyticSphere, Mesh};
@@ -15,7 +16,6 @@ use super::intersect::{
     safe_recip, sphere_point, transform_error, triangle_packets,
 };
 use super::lights::LightSet;
-use candela_engine::frame::BvhBuild;
 
 /// A mesh in its own frame with its BVH, or an exact sphere.
 #[derive(Debug)]

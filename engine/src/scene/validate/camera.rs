@@ -1,7 +1,6 @@
 //! Cameras and their traced references: resolution, projection, clip planes, anti-aliasing.
 
-use super::At;
-use super::MAX_RESOLUTION;
+use super::{At, MAX_RESOLUTION};
 use crate::components::{AntiAliasing, Camera, Fov, Projection, Reference};
 use crate::scene::SceneError;
 use crate::scene::desc::*;

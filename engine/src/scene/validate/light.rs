@@ -1,7 +1,6 @@
 //! Lights and their shadow settings.
 
-use super::At;
-use super::ValidLight;
+use super::{At, ValidLight};
 use crate::components::{
     AreaLight, CascadeSettings, DirectionalLight, EnvironmentLight, PointLight, ShadowBias, ShadowFilter,
     ShadowSettings, SpotLight,

@@ -4,8 +4,7 @@ use std::path::Path;
 
 use glam::Vec3;
 
-use super::At;
-use super::MeshSource;
+use super::{At, MeshSource};
 use crate::scene::SceneError;
 use crate::scene::desc::*;
 

@@ -6,9 +6,8 @@ use std::sync::Arc;
 
 use candela_engine::light::{EmissiveTriangle, PunctualLight, polygon_projected_solid_angle};
 use candela_engine::material::Material;
-use glam::Vec3;
-
 use candela_engine::shadow::LightShadow;
+use glam::Vec3;
 
 /// Where the viewer is, for the outgoing direction wo.
 #[derive(Clone, Copy, Debug)]

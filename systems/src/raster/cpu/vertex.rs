@@ -1,14 +1,13 @@
 //! The vertex stage: model → world → clip space, world-space normals, and per-vertex lighting
 //! for Gouraud materials.
 
-use candela_engine::material::ShadingFrequency;
+use candela_engine::material::{Material, ShadingFrequency};
 use glam::{Mat3, Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 
 use super::{Draw, View};
 use crate::raster::cpu::shade::{Lighting, SurfacePoint};
 use crate::rasterize::clip::ClipVertex;
-use candela_engine::material::Material;
 
 /// A transformed vertex: everything the later stages interpolate.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
