@@ -92,15 +92,37 @@ pub fn intersect_triangle(ray: &Ray, shear: &RayShear, p: [Vec3; 3], t_max: f32)
     let inv = 1.0 / det;
     let t = t_scaled * inv;
     // pbrt-v4 §6.8.7: t must be conservatively positive given the error in the sheared
-    // coordinates, or a ray leaving a surface could hit it again.
+    // coordinates, or a ray leaving a surface could hit it again. Within the bound the sign
+    // of t is decided exactly instead (`ahead_of_origin`).
     let max_z = z.iter().fold(0f32, |m, v| m.max(v.abs()));
+    let max_along = max_z * ray.dir.length();
     let max_x = x.iter().fold(0f32, |m, v| m.max(v.abs()));
     let max_y = y.iter().fold(0f32, |m, v| m.max(v.abs()));
     let max_e = e0.abs().max(e1.abs()).max(e2.abs());
-    if t <= t_error_bound(max_x, max_y, max_z, max_e, inv.abs()) {
+    if t <= t_error_bound(max_x, max_y, max_z, max_along, max_e, inv.abs()) && !ahead_of_origin(ray, p) {
         return None;
     }
     Some(TriangleHit { t, b: [e0 * inv, e1 * inv, e2 * inv] })
+}
+
+/// Whether the ray meets the triangle's plane ahead of its origin, decided in f64: the plane's
+/// normal and the origin's offset from it are exact there for f32 inputs (products of two f32
+/// are exact in f64; what rounding is left is ~10⁻¹⁶ relative), so the sign of t is exact
+/// unless the origin lies on the plane to 10⁻¹⁶.
+///
+/// pbrt's bound on t's error rejects every hit nearer than it, which is ~10⁻⁷ of the
+/// triangle's size: a path bouncing off one wall of a closed box within a few micrometres of
+/// the next wall missed that wall and left the box (the contact leak of
+/// `scenes/hard/camera_inside_box.ron`). Rays leave surfaces from origins moved off them by
+/// their error bounds (`offset_origin`), so the surface just left is behind the origin exactly,
+/// and a true hit on a neighbour is ahead: this test tells them apart where the bound cannot.
+fn ahead_of_origin(ray: &Ray, p: [Vec3; 3]) -> bool {
+    let [a, b, c] = p.map(|v| v.as_dvec3());
+    let n = (b - a).cross(c - a);
+    let distance = n.dot(ray.origin.as_dvec3() - a);
+    let approach = n.dot(ray.dir.as_dvec3());
+    // t = −distance/approach > 0.
+    distance != 0.0 && approach != 0.0 && (distance < 0.0) != (approach < 0.0)
 }
 
 /// Whether t = t_scaled/det (det ≠ 0) lies past `t_max`, decided without the division (the
@@ -111,16 +133,25 @@ fn beyond(det: f32, t_scaled: f32, t_max: f32) -> bool {
 }
 
 /// pbrt-v4's bound on the rounding error of the watertight test's t (§6.8.7), from the largest
-/// magnitudes of the sheared coordinates and edge functions and |1/det|: one expression for the
+/// magnitudes of the sheared coordinates and edge functions, |1/det|, and `max_along`: the
+/// largest sheared z as a unit-length direction would give it (z'·|d|). One expression for the
 /// scalar test and the four-lane packet test, so both decide alike to the bit.
+///
+/// The error of x' = x + S_x·z is γ5·(|x| + |S_x·z|) ≤ γ5·(|x| + |z|) with z the unscaled
+/// offset (|S_x| ≤ 1 on the dominant axis; pbrt-v3 §3.9.6). pbrt's code takes the scaled
+/// z' = z/d_z there, an over-estimate by 1/|d_z| ∈ [1, √3] for a unit direction — but an
+/// instance's object-space direction is not unit: under a scale of 10⁴, |d| = 10⁻⁴ and the
+/// bound grew 10⁴-fold, rejecting true hits near the ray's origin (a floor seen from a camera
+/// above its edge went missing). z'·|d| is pbrt's value for the unit direction, so a ray in a
+/// unit-scale frame is decided exactly as before, and any scale decides alike.
 #[inline]
-fn t_error_bound<T>(max_x: T, max_y: T, max_z: T, max_e: T, inv_abs: T) -> T
+fn t_error_bound<T>(max_x: T, max_y: T, max_z: T, max_along: T, max_e: T, inv_abs: T) -> T
 where
     T: Copy + Add<Output = T> + Mul<Output = T> + Mul<f32, Output = T>,
 {
     let delta_z = max_z * gamma(3);
-    let delta_x = (max_x + max_z) * gamma(5);
-    let delta_y = (max_y + max_z) * gamma(5);
+    let delta_x = (max_x + max_along) * gamma(5);
+    let delta_y = (max_y + max_along) * gamma(5);
     let delta_e = (max_x * gamma(2) * max_y + delta_y * max_x + delta_x * max_y) * 2.0;
     (max_e * gamma(3) * max_z + delta_e * max_z + delta_z * max_e) * 3.0 * inv_abs
 }
@@ -168,6 +199,8 @@ pub struct PacketRay {
     k: [usize; 3],
     origin: [Vec4; 3],
     shear: [Vec4; 3],
+    /// |d|, for the error bound (`t_error_bound`'s `max_along`).
+    length: Vec4,
 }
 
 impl RayShear {
@@ -176,6 +209,7 @@ impl RayShear {
             k: self.k,
             origin: self.k.map(|axis| Vec4::splat(ray.origin[axis])),
             shear: [self.shear.x, self.shear.y, self.shear.z].map(Vec4::splat),
+            length: Vec4::splat(ray.dir.length()),
         }
     }
 }
@@ -185,7 +219,8 @@ impl RayShear {
 pub struct PacketHits {
     /// Lanes that `intersect_triangle` accepts with the `t_max` the packet was tested with.
     pub hits: u32,
-    /// Lanes with an exactly-zero edge function: `intersect_triangle` decides those in f64.
+    /// Lanes `intersect_triangle` decides alone: an exactly-zero edge function (recomputed in
+    /// f64) or a t within its error bound (its sign decided in f64).
     pub undecided: u32,
     det: [f32; 4],
     t_scaled: [f32; 4],
@@ -235,13 +270,15 @@ impl PacketRay {
         let inv = Vec4::ONE / det;
         let t = t_scaled * inv;
         let max_z = z0.abs().max(z1.abs()).max(z2.abs());
+        let max_along = max_z * self.length;
         let max_x = x0.abs().max(x1.abs()).max(x2.abs());
         let max_y = y0.abs().max(y1.abs()).max(y2.abs());
         let max_e = e0.abs().max(e1.abs()).max(e2.abs());
-        let too_close = t.cmple(t_error_bound(max_x, max_y, max_z, max_e, inv.abs()));
+        let too_close = t.cmple(t_error_bound(max_x, max_y, max_z, max_along, max_e, inv.abs()));
+        let near = (too_close & !rejected).bitmask() & lanes;
         PacketHits {
             hits: (!(rejected | too_close)).bitmask() & lanes & !undecided,
-            undecided,
+            undecided: undecided | near,
             det: det.to_array(),
             t_scaled: t_scaled.to_array(),
             t: t.to_array(),
@@ -432,6 +469,26 @@ mod tests {
         let degenerate = [Vec3::ZERO, Vec3::X, 2.0 * Vec3::X];
         for d in [Vec3::Y, -Vec3::Z, Vec3::new(0.5, -1.0, 0.0)] {
             assert!(hit(Vec3::new(0.5, 1.0, 0.0), d, degenerate).is_none());
+        }
+    }
+
+    /// An instance's object-space ray has the direction's length of 1/scale; the hit must not
+    /// depend on it (t scales by the inverse). The ray starts just outside the triangle's
+    /// edge, where a bound that grew with 1/|d| rejected the hit (the scaled-scene test's
+    /// missing floor).
+    #[test]
+    fn the_hit_does_not_depend_on_the_direction_s_length() {
+        let quad = [Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, -1.0, 0.0), Vec3::new(1.0, 1.0, 0.0)];
+        let (o, d) = (Vec3::new(0.9, -1.000_000_1, 0.583_333_4), Vec3::new(-0.075, 0.106, -0.104));
+        let reference = hit(o, d, quad).expect("the unit-scale ray hits");
+        for scale in [1e-5f32, 1e-4, 1e-2, 1e2, 1e4, 1e5] {
+            let scaled = hit(o, d * scale, quad).unwrap_or_else(|| panic!("direction × {scale}: no hit"));
+            // Tolerance: rounding of t_scaled/det at different magnitudes, a few ulps.
+            assert!((scaled.t * scale / reference.t - 1.0).abs() < 1e-5, "× {scale}: {}", scaled.t * scale);
+            let shear = RayShear::new(d * scale);
+            let ray = Ray { origin: o, dir: d * scale };
+            let tested = shear.packet_ray(&ray).intersect(&triangle_packets(&[quad])[0], f32::INFINITY, 1);
+            assert_eq!(tested.hits | tested.undecided, 1, "× {scale}: the packet test disagrees");
         }
     }
 

@@ -515,6 +515,42 @@ mod tests {
         }
     }
 
+    /// Paths bouncing inside a closed box (as seen by a camera inside it, off its centre so no
+    /// coordinate is round) never leave it, however close to a corner they bounce. Before the
+    /// exact test of t's sign (`intersect::ahead_of_origin`), 4 bounces in 2·10⁶ left within
+    /// micrometres of an edge: the next wall's hit was nearer than pbrt's bound on t's error.
+    #[test]
+    fn bounces_off_the_inside_of_a_closed_box_never_leave_it() {
+        let cube = candela_engine::mesh::cube();
+        for (scale, shift) in
+            [(1.0f32, Vec3::new(-0.1, -0.05, -0.2)), (1e-4, Vec3::new(3e-6, 0.0, -1e-5)), (1e4, Vec3::ZERO)]
+        {
+            let m = Mat4::from_translation(shift) * Mat4::from_scale(Vec3::splat(scale));
+            let scene = scene_of(&cube, m);
+            let mut escapes = 0;
+            for i in 0..300_000u64 {
+                let r = |d| unit_float(hash_key(9, i, 0, d));
+                let inside = Vec3::new(1.8 * r(0) - 0.9, 1.8 * r(1) - 0.9, 1.8 * r(2) - 0.9);
+                let ray = Ray {
+                    origin: m.transform_point3(inside),
+                    dir: square_to_uniform_sphere(glam::Vec2::new(r(3), r(4))),
+                };
+                let hit = scene.intersect(&ray, f32::INFINITY).expect("a wall all around");
+                let si = scene.interaction(&ray, &hit);
+                let inward = if si.ng.dot(ray.dir) < 0.0 { si.ng } else { -si.ng };
+                let mut w = square_to_uniform_sphere(glam::Vec2::new(r(5), r(6)));
+                if w.dot(inward) < 0.0 {
+                    w = -w;
+                }
+                let bounce = Ray { origin: offset_origin(si.p, si.p_error, inward, w), dir: w };
+                if scene.intersect(&bounce, f32::INFINITY).is_none() {
+                    escapes += 1;
+                }
+            }
+            assert_eq!(escapes, 0, "scale {scale}");
+        }
+    }
+
     #[test]
     fn degenerate_triangles_never_hit_and_never_give_nan() {
         let p = vec![Vec3::ZERO, Vec3::X, 2.0 * Vec3::X, Vec3::Y];
