@@ -25,10 +25,30 @@ pub enum MeshLoadError {
 
 /// Loads a `.ply` or `.obj` file (chosen by extension, case-insensitive).
 pub fn load_mesh_file(path: &Path) -> Result<Mesh, MeshLoadError> {
+    format_of(path)?;
+    let bytes = std::fs::read(path).map_err(|source| MeshLoadError::Io { path: path.to_owned(), source })?;
+    read_mesh(path, &bytes)
+}
+
+/// The mesh in `bytes`, in the format `path`'s extension names (`path` also names the file in
+/// errors). What `load_mesh_file` does after reading the file; the fuzz targets call it.
+pub fn read_mesh(path: &Path, bytes: &[u8]) -> Result<Mesh, MeshLoadError> {
+    match format_of(path)? {
+        MeshFormat::Ply => read_ply(path, bytes),
+        MeshFormat::Obj => read_obj(path, bytes),
+    }
+}
+
+enum MeshFormat {
+    Ply,
+    Obj,
+}
+
+fn format_of(path: &Path) -> Result<MeshFormat, MeshLoadError> {
     let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     match ext.as_deref() {
-        Some("ply") => load_ply(path),
-        Some("obj") => load_obj(path),
+        Some("ply") => Ok(MeshFormat::Ply),
+        Some("obj") => Ok(MeshFormat::Obj),
         _ => Err(MeshLoadError::UnknownFormat { path: path.to_owned() }),
     }
 }
@@ -118,11 +138,10 @@ impl PropertyAccess for Ignored {
     }
 }
 
-fn load_ply(path: &Path) -> Result<Mesh, MeshLoadError> {
-    let file = std::fs::File::open(path).map_err(|source| MeshLoadError::Io { path: path.to_owned(), source })?;
+fn read_ply(path: &Path, bytes: &[u8]) -> Result<Mesh, MeshLoadError> {
     let ply_error =
         |e: ply_rs_bw::parser::ParseError| MeshLoadError::Ply { path: path.to_owned(), message: e.to_string() };
-    let mut reader = Reader::new(std::io::BufReader::new(file));
+    let mut reader = Reader::new(bytes);
     let header = Parser::<PlyVertex>::new().read_header(&mut reader).map_err(ply_error)?;
     let mut vertices = Vec::new();
     let mut faces = Vec::new();
@@ -166,10 +185,13 @@ fn load_ply(path: &Path) -> Result<Mesh, MeshLoadError> {
         .map_err(|source| MeshLoadError::Invalid { path: path.to_owned(), source })
 }
 
-fn load_obj(path: &Path) -> Result<Mesh, MeshLoadError> {
+fn read_obj(path: &Path, bytes: &[u8]) -> Result<Mesh, MeshLoadError> {
     let options = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
-    let (models, _materials) = tobj::load_obj(path, &options)
-        .map_err(|e| MeshLoadError::Obj { path: path.to_owned(), message: e.to_string() })?;
+    // Materials (`mtllib`) are not read: a mesh's material comes from the scene.
+    let (models, _materials) = tobj::load_obj_buf(&mut std::io::BufReader::new(bytes), &options, |_| {
+        Err(tobj::LoadError::OpenFileFailed)
+    })
+    .map_err(|e| MeshLoadError::Obj { path: path.to_owned(), message: e.to_string() })?;
     let mut positions = Vec::new();
     let mut normals = Vec::new();
     let mut uvs = Vec::new();

@@ -4,6 +4,6 @@ mod load;
 mod primitives;
 mod triangle_mesh;
 
-pub use load::{MeshLoadError, load_mesh_file};
+pub use load::{MeshLoadError, load_mesh_file, read_mesh};
 pub use primitives::{cube, quad, sphere};
 pub use triangle_mesh::{AnalyticSphere, Mesh, MeshError};
