@@ -1,4 +1,5 @@
-//! Light extraction: every light of the World in world space, once per frame, as the
+//! Light extraction: every light of the World in render space (see `RenderOrigin`), once per
+//! frame, as the
 //! backend-neutral `SceneLights` that the raster, shadow and trace passes all read. It runs in
 //! the propagate pass right after transforms (lights are placed by them) and writes the resource
 //! only when a light changed, so readers can rely on change detection.
@@ -6,7 +7,8 @@
 use bevy_ecs::prelude::*;
 use candela_engine::assets::Assets;
 use candela_engine::components::{
-    AreaLight, DirectionalLight, EnvironmentLight, GlobalTransform, Mesh3d, MeshMaterial, PointLight, SpotLight,
+    AreaLight, DirectionalLight, EnvironmentLight, GlobalTransform, Mesh3d, MeshMaterial, PointLight, RenderOrigin,
+    SpotLight,
 };
 use candela_engine::frame::{FrameReport, PassId, PassTimer};
 use candela_engine::light::{
@@ -35,6 +37,7 @@ pub struct LightQueries<'w, 's> {
     meshes: Res<'w, Assets<Mesh>>,
     materials: Res<'w, Assets<Material>>,
     settings: Res<'w, SceneSettings>,
+    origin: Res<'w, RenderOrigin>,
 }
 
 pub fn extract_lights(queries: LightQueries, mut lights: ResMut<SceneLights>, mut report: ResMut<FrameReport>) {
@@ -51,20 +54,21 @@ pub fn extract_lights(queries: LightQueries, mut lights: ResMut<SceneLights>, mu
 impl LightQueries<'_, '_> {
     fn extract(&self) -> SceneLights {
         let mut punctual = Vec::new();
+        let placed = |g: &GlobalTransform| self.origin.relative(g);
         for (entity, l, g) in &self.points {
             punctual.push(PunctualEntry {
                 entity,
-                light: PunctualLight::from_point(l, g),
+                light: PunctualLight::from_point(l, &placed(g)),
                 outer_angle: 0.0,
                 shadows: l.shadows,
             });
         }
         for (entity, l, g) in &self.spots {
-            let light = PunctualLight::from_spot(l, g);
+            let light = PunctualLight::from_spot(l, &placed(g));
             punctual.push(PunctualEntry { entity, light, outer_angle: l.outer_angle, shadows: l.shadows });
         }
         for (entity, l, g) in &self.dirs {
-            let light = PunctualLight::from_directional(l, g);
+            let light = PunctualLight::from_directional(l, &placed(g));
             punctual.push(PunctualEntry { entity, light, outer_angle: 0.0, shadows: l.shadows });
         }
         let emitters = self
@@ -75,7 +79,7 @@ impl LightQueries<'_, '_> {
                 let shadows = self.areas.get(entity).is_ok_and(|a| a.shadows);
                 material
                     .is_emissive()
-                    .then(|| emitter(entity, self.meshes.get(mesh.0), material, global.matrix(), shadows))
+                    .then(|| emitter(entity, self.meshes.get(mesh.0), material, placed(global), shadows))
             })
             .collect();
         let environment = self.environments.iter().map(|e| e.radiance).reduce(|a, b| a + b);

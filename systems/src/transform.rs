@@ -1,15 +1,17 @@
-//! The `propagate` pass: local transforms composed down the hierarchy into `GlobalTransform`,
-//! then each mesh's local bounds carried into world space, then the lights extracted in world
-//! space (`crate::lights`).
+//! The `propagate` pass: local transforms composed down the hierarchy into `GlobalTransform`
+//! (f64), the frame's `RenderOrigin` placed on the first camera, each mesh's local bounds
+//! carried into world space (f64), then the lights extracted in render space (`crate::lights`).
 
 use bevy_ecs::prelude::*;
 use candela_engine::assets::Assets;
-use candela_engine::components::{ChildOf, Children, GlobalTransform, Mesh3d, Transform, WorldAabb};
+use candela_engine::components::{
+    Camera, ChildOf, Children, GlobalTransform, Mesh3d, RenderOrigin, Transform, WorldAabb,
+};
 use candela_engine::frame::{FrameReport, PassId, PassInfo, PassTimer, SceneFeatures};
 use candela_engine::light::SceneLights;
 use candela_engine::mesh::Mesh;
 use candela_engine::{Engine, Plugin};
-use glam::Mat4;
+use glam::DAffine3;
 
 use crate::lights::extract_lights;
 
@@ -19,9 +21,10 @@ pub struct TransformPlugin;
 impl Plugin for TransformPlugin {
     fn build(&self, engine: &mut Engine) {
         engine.world_mut().init_resource::<SceneLights>();
+        engine.world_mut().init_resource::<RenderOrigin>();
         engine.add_pass(
             PassInfo::cpu(PassId::Propagate, propagate_needed),
-            (propagate_transforms, update_world_aabbs, extract_lights).chain(),
+            (propagate_transforms, place_render_origin, update_world_aabbs, extract_lights).chain(),
         );
     }
 }
@@ -40,13 +43,13 @@ pub fn propagate_transforms(
     mut report: ResMut<FrameReport>,
 ) {
     let timer = PassTimer::start();
-    let mut stack: Vec<(Entity, Mat4)> = roots.iter().map(|e| (e, Mat4::IDENTITY)).collect();
+    let mut stack: Vec<(Entity, DAffine3)> = roots.iter().map(|e| (e, DAffine3::IDENTITY)).collect();
     let mut updated = 0;
     while let Some((entity, parent)) = stack.pop() {
         let Ok(local) = locals.get(entity) else {
             continue;
         };
-        let world = parent * local.to_matrix();
+        let world = parent * local.to_affine();
         // Written only when it changed, so `Changed<GlobalTransform>` means moved.
         if let Ok(mut global) = globals.get_mut(entity)
             && global.set_if_neq(GlobalTransform(world))
@@ -60,6 +63,14 @@ pub fn propagate_transforms(
     report.ran(PassId::Propagate, timer.ms(), &[("transforms_changed", updated)]);
 }
 
+/// Render space is centred on the first camera (lowest entity: scene order, the same every
+/// run); a scene without cameras keeps the world's origin. Written only when it moved, so
+/// `is_changed` means every render-space position moved.
+pub fn place_render_origin(cameras: Query<(Entity, &GlobalTransform), With<Camera>>, mut origin: ResMut<RenderOrigin>) {
+    let first = cameras.iter().min_by_key(|(entity, _)| *entity);
+    origin.set_if_neq(RenderOrigin(first.map_or(glam::DVec3::ZERO, |(_, g)| g.translation())));
+}
+
 pub fn update_world_aabbs(
     meshes: Res<Assets<Mesh>>,
     mut bounded: Query<(&Mesh3d, &GlobalTransform, &mut WorldAabb)>,
@@ -68,7 +79,7 @@ pub fn update_world_aabbs(
     let timer = PassTimer::start();
     let mut count = 0;
     for (mesh, global, mut aabb) in &mut bounded {
-        count += aabb.set_if_neq(WorldAabb(meshes.get(mesh.0).aabb().transformed(&global.0))) as u64;
+        count += aabb.set_if_neq(WorldAabb::of(&meshes.get(mesh.0).aabb(), &global.0)) as u64;
     }
     report.ran(PassId::Propagate, timer.ms(), &[("world_aabbs_changed", count)]);
 }

@@ -1,12 +1,14 @@
 //! Helpers for Candela's headless integration tests: locate the repository's scenes, build
 //! engines from RON text, and read films back.
 
+pub mod hard;
 pub mod reference;
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use candela_engine::Engine;
+use candela_engine::components::{Camera, GlobalTransform, RenderOrigin};
 use candela_engine::image::Film;
 use candela_engine::scene::SceneError;
 
@@ -50,6 +52,25 @@ pub fn render(engine: &mut Engine) -> Film {
 }
 
 pub use candela_engine::image::luminance;
+
+/// A camera's world-from-view placement in f32 *world* coordinates (test scenes sit near the
+/// world's origin; passes see the same camera in render space, `render_from_view`).
+pub fn world_from_view(engine: &Engine, camera: bevy_ecs::entity::Entity) -> glam::Mat4 {
+    let global = engine.world().get::<GlobalTransform>(camera).expect("a placed camera");
+    RenderOrigin::default().relative(global)
+}
+
+/// A camera's placement in this frame's render space, as the passes see it.
+pub fn render_from_view(engine: &Engine, camera: bevy_ecs::entity::Entity) -> glam::Mat4 {
+    let global = engine.world().get::<GlobalTransform>(camera).expect("a placed camera");
+    engine.world().resource::<RenderOrigin>().relative(global)
+}
+
+/// A camera's clip-from-world matrix, world in f32 world coordinates (see `world_from_view`).
+pub fn clip_from_world(engine: &Engine, camera: bevy_ecs::entity::Entity) -> glam::Mat4 {
+    let lens = engine.world().get::<Camera>(camera).expect("a camera");
+    lens.clip_from_world(&world_from_view(engine, camera))
+}
 
 /// One frame drawn by both the raster pass and the trace pass with `options`: (raster, traced,
 /// the frame's report).

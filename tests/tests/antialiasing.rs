@@ -82,7 +82,7 @@ fn taa_leaves_no_ghost_trail_behind_a_moving_object() {
         let x = -2.0 + step * frame as f32;
         for e in [&mut taa, &mut plain] {
             let square = e.entity_by_name("square").unwrap();
-            e.world_mut().get_mut::<Transform>(square).unwrap().translation = Vec3::new(x, 0.0, 0.0);
+            e.world_mut().get_mut::<Transform>(square).unwrap().translation = glam::DVec3::new(x as f64, 0.0, 0.0);
         }
         let (a, b) = (render(&mut taa), render(&mut plain));
         if frame < 4 {

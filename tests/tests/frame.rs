@@ -1,7 +1,7 @@
 //! The frame as a whole: the plan simulates only what the scene calls for, hierarchy and
 //! animation, culling, determinism across thread counts.
 
-use candela_engine::components::{GlobalTransform, Transform, WorldAabb};
+use candela_engine::components::{GlobalTransform, RenderOrigin, Transform, WorldAabb};
 use candela_engine::frame::{PassDecision, PassId};
 use candela_engine::mesh;
 use candela_tests::{engine, engine_from_ron, render, scene};
@@ -70,16 +70,16 @@ fn a_child_of_a_rotated_scaled_parent_lands_where_the_matrices_say() {
         Mat4::from_scale_rotation_translation(Vec3::splat(0.5), Quat::from_rotation_y(45f32.to_radians()), Vec3::X);
     let child = e.entity_by_name("child").unwrap();
     let grandchild = e.entity_by_name("grandchild").unwrap();
-    let g = e.world().get::<GlobalTransform>(child).unwrap().matrix();
+    let g = RenderOrigin::default().relative(e.world().get::<GlobalTransform>(child).unwrap());
     // Tolerance: f32 round-off of two 4×4 products.
     assert!(g.abs_diff_eq(parent * child_local, 1e-5), "{g} vs {}", parent * child_local);
     // The child's origin: parent scales x by 2 then turns +x into +y, then moves by (1, 2, 3).
     assert!((g.transform_point3(Vec3::ZERO) - Vec3::new(1.0, 4.0, 3.0)).length() < 1e-5);
-    let gg = e.world().get::<GlobalTransform>(grandchild).unwrap().matrix();
-    let local = e.world().get::<Transform>(grandchild).unwrap().to_matrix();
+    let gg = RenderOrigin::default().relative(e.world().get::<GlobalTransform>(grandchild).unwrap());
+    let local = RenderOrigin::default().relative_affine(&e.world().get::<Transform>(grandchild).unwrap().to_affine());
     assert!(gg.abs_diff_eq(g * local, 1e-5));
     // World bounds hold every transformed corner of the cube.
-    let aabb = e.world().get::<WorldAabb>(child).unwrap().0;
+    let aabb = RenderOrigin::default().aabb(e.world().get::<WorldAabb>(child).unwrap());
     for c in mesh::cube().aabb().corners() {
         let p = g.transform_point3(c);
         assert!(p.cmpge(aabb.min - 1e-5).all() && p.cmple(aabb.max + 1e-5).all());

@@ -6,30 +6,13 @@ use std::path::PathBuf;
 
 use candela_engine::Engine;
 use candela_engine::components::Integrator;
-use candela_engine::frame::{RenderMode, TraceOptions};
-use candela_engine::image::{Film, TraceFilm};
+use candela_engine::image::Film;
+use candela_tests::hard::{hard, raster_frame, relative_rmse, traced_frame};
 use candela_tests::{engine, repo_root};
-
-fn hard(name: &str) -> PathBuf {
-    repo_root().join("scenes/hard").join(name)
-}
 
 /// Samples per pixel for the traced frames: enough for every path type to occur somewhere, few
 /// enough that the suite stays quick (the finite-pixel property is per sample, not converged).
 const SPP: u32 = 4;
-
-fn raster_frame(e: &mut Engine) -> Film {
-    e.world_mut().insert_resource(RenderMode::default());
-    candela_tests::render(e)
-}
-
-fn traced_frame(e: &mut Engine, integrator: Integrator, spp: u32) -> Film {
-    let options = TraceOptions { spp, integrator, seed: 7, ..TraceOptions::default() };
-    e.world_mut().insert_resource(RenderMode { raster: false, trace: Some(options) });
-    e.run_frame();
-    let camera = e.cameras()[0];
-    e.world().get::<TraceFilm>(camera).expect("a traced film").mean()
-}
 
 fn non_finite(film: &Film) -> usize {
     film.pixels().iter().filter(|p| !p.is_finite()).count()
@@ -114,15 +97,14 @@ fn from_inside_a_closed_box_nothing_outside_is_seen_or_lets_light_in() {
     let lit = raster.pixels().iter().filter(|p| p.max_element() > 1e-6).count();
     let max = max_radiance(&raster);
     assert!(lit <= 3 && max <= 0.01, "two-sided walls, shadowed light: {lit} lit pixels (max {max})");
-    // Direct light never gets in. Declared for paths too: exactly black. Measured: 1 pixel of
-    // 6912 at 0.014 (one path in 110,592 escaped, so the frame's mean is 2e-6): a bounce whose
-    // hit point, computed from barycentrics, lands an ulp outside the adjacent wall at the box's
-    // edge, from where a ray leaves the box. Held at the measured level (open, README).
+    // No light gets in: exactly black, direct and paths. (Paths used to escape: a bounce within
+    // micrometres of the next wall missed it, its hit nearer than pbrt's bound on t's error —
+    // 1 to 3 pixels of 6912. The sign of t is now decided exactly there; README.)
     let direct = traced_frame(&mut two_sided, Integrator::Direct, 16);
     assert_eq!(max_radiance(&direct), 0.0, "traced direct, two-sided");
     let traced = traced_frame(&mut two_sided, Integrator::Path, 16);
     let escaped = traced.pixels().iter().filter(|p| p.max_element() > 0.0).count();
-    assert!(escaped <= 1 && traced.mean().max_element() <= 1e-5, "traced, two-sided: {escaped} lit pixels");
+    assert_eq!(escaped, 0, "traced, two-sided: {escaped} lit pixels");
 }
 
 /// A light sealed in a closed box on a floor lights nothing outside. Traced: exactly black.
@@ -170,11 +152,9 @@ fn index_matched_dielectrics_are_invisible_in_a_white_furnace() {
 
 /// The pixel `point` projects to in the first camera (after a frame has placed it).
 fn pixel_of(e: &mut Engine, point: glam::Vec3) -> (u32, u32) {
-    use candela_engine::components::{Camera, GlobalTransform};
     let camera = e.cameras()[0];
-    let world = e.world();
-    let (c, g) = (world.get::<Camera>(camera).unwrap(), world.get::<GlobalTransform>(camera).unwrap());
-    let clip = c.clip_from_world(g) * point.extend(1.0);
+    let c = e.world().get::<candela_engine::components::Camera>(camera).unwrap();
+    let clip = candela_tests::clip_from_world(e, camera) * point.extend(1.0);
     let ndc = clip.truncate() / clip.w;
     (((ndc.x + 1.0) * 0.5 * c.width as f32) as u32, ((1.0 - ndc.y) * 0.5 * c.height as f32) as u32)
 }
@@ -233,11 +213,6 @@ fn triangles_with_zero_or_nan_normals_shade_as_their_plane() {
         let (b, g) = (bad_traced.get(x, y).x, good_traced.get(x, y).x);
         assert!((b - g).abs() <= 0.03 * g, "traced at {point}: {b} vs {g}");
     }
-}
-
-/// RMSE between two films over the reference's mean.
-fn relative_rmse(reference: &Film, test: &Film) -> f32 {
-    candela_engine::image::rmse(reference, test) / reference.mean().x.max(1e-12)
 }
 
 /// Near 1e-6 and far 1e9 give the frame of near 0.01 and far 100: reversed-Z float depth keeps

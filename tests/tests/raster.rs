@@ -1,7 +1,6 @@
 //! The CPU rasterizer against closed forms: watertight coverage, perspective-correct
 //! interpolation, near-plane clipping, depth precision, MSAA coverage, back-face culling.
 
-use candela_engine::components::{Camera, GlobalTransform};
 use candela_engine::frame::PassId;
 use candela_tests::{engine_from_ron, render, temp_dir};
 use glam::{Vec3, Vec4};
@@ -46,10 +45,7 @@ fn a_fan_of_triangles_has_no_cracks() {
     .unwrap();
     let film = render(&mut e);
     let camera = e.cameras()[0];
-    let clip_from_world = {
-        let w = e.world();
-        w.get::<Camera>(camera).unwrap().clip_from_world(w.get::<GlobalTransform>(camera).unwrap())
-    };
+    let clip_from_world = candela_tests::clip_from_world(&e, camera);
     // Rim vertices projected to pixels; a pixel is inside when its four corners are.
     let rim: Vec<[f32; 2]> = v[1..]
         .iter()
@@ -105,9 +101,7 @@ fn interpolation_is_perspective_correct_on_a_receding_plane() {
     );
     let camera = e.cameras()[0];
     let film = e.frame(camera).unwrap().clone();
-    let w = e.world();
-    let world_from_clip =
-        w.get::<Camera>(camera).unwrap().clip_from_world(w.get::<GlobalTransform>(camera).unwrap()).inverse();
+    let world_from_clip = candela_tests::clip_from_world(&e, camera).inverse();
     let eye = Vec3::new(0.0, 1.0, 0.0);
     let light = Vec3::new(0.5, 3.0, -6.0);
     let mut worst: f32 = 0.0;

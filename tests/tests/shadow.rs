@@ -4,7 +4,7 @@
 use std::f32::consts::FRAC_PI_2;
 
 use candela_engine::components::{
-    AreaLight, Camera, GlobalTransform, Integrator, PointLight, ShadowBias, ShadowFilter, SpotLight, Tonemap,
+    AreaLight, Camera, Integrator, PointLight, ShadowBias, ShadowFilter, SpotLight, Tonemap,
 };
 use candela_engine::frame::{PassId, SkippedPart, TraceOptions};
 use candela_engine::image::{flip, rmse};
@@ -111,8 +111,8 @@ fn a_plane_at_80_degrees_incidence_has_no_acne_in_any_cascade() {
     // Each pixel's depth along the view axis, where its centre ray meets the floor (y = 0).
     let camera_entity = e.cameras()[0];
     let camera = e.world().get::<Camera>(camera_entity).unwrap().clone();
-    let global = *e.world().get::<GlobalTransform>(camera_entity).unwrap();
-    let frustum = CameraFrustum::new(&camera, &global);
+    // In world coordinates: the floor is the plane y = 0 there.
+    let frustum = CameraFrustum::new(&camera, &candela_tests::world_from_view(&e, camera_entity));
     let (mut visible, mut false_shadow) = ([0u32; 4], [0u32; 4]);
     for y in 0..240 {
         for x in 0..320 {
@@ -188,8 +188,8 @@ fn cascades_cover_the_view_frustum_up_to_the_shadow_distance() {
         let MapLayout::Cascades { splits, maps, .. } = &shadow.layout else { panic!("cascades") };
         let camera_entity = e.cameras()[0];
         let camera = e.world().get::<Camera>(camera_entity).unwrap().clone();
-        let global = *e.world().get::<GlobalTransform>(camera_entity).unwrap();
-        let frustum = CameraFrustum::new(&camera, &global);
+        // In render space, where the cascades are.
+        let frustum = CameraFrustum::new(&camera, &candela_tests::render_from_view(&e, camera_entity));
         assert!((splits[0] - 0.2).abs() < 1e-6 && (splits[count] - 60.0).abs() < 1e-3);
         for k in 0..=200 {
             let depth = 0.2 + (60.0 - 0.2) * (k as f32 / 200.0).powi(2) * 0.99999;

@@ -103,9 +103,10 @@ impl Camera {
 }
 
 impl Camera {
-    /// Clip-from-world for a camera placed at `global` (its view matrix is the inverse).
-    pub fn clip_from_world(&self, global: &crate::components::GlobalTransform) -> Mat4 {
-        self.clip_from_view() * global.matrix().inverse()
+    /// Clip-from-world (render space, see `RenderOrigin`) for a camera placed at
+    /// `world_from_view` (its view matrix is the inverse).
+    pub fn clip_from_world(&self, world_from_view: &Mat4) -> Mat4 {
+        self.clip_from_view() * world_from_view.inverse()
     }
 }
 

@@ -5,13 +5,14 @@
 //! motion vectors).
 
 use bevy_ecs::component::Component;
-use glam::{Mat4, Vec2};
+use glam::{DAffine3, DVec3, Mat4, Vec2};
 
 use crate::image::Film;
 
-/// Where a mesh entity was drawn last frame (TAA's motion vectors).
+/// Where a mesh entity was drawn last frame (TAA's motion vectors), in world space (f64: the
+/// render origin may have moved since).
 #[derive(Component, Clone, Copy, Debug)]
-pub struct PreviousTransform(pub Mat4);
+pub struct PreviousTransform(pub DAffine3);
 
 /// A camera's TAA state between frames.
 #[derive(Component, Clone, Debug)]
@@ -20,8 +21,12 @@ pub struct TaaHistory {
     pub film: Film,
     /// Frames resolved so far.
     pub frames: u32,
-    /// Last frame's unjittered projection (motion vectors measure from it).
+    /// Last frame's unjittered projection (motion vectors measure from it), in last frame's
+    /// render space.
     pub clip_from_world: Mat4,
+    /// Last frame's render origin: this frame's render space is last frame's shifted by
+    /// `origin_now − origin`.
+    pub origin: DVec3,
 }
 
 /// Per-pixel motion (pixels since last frame) of the camera's raster frame.

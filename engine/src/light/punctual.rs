@@ -1,8 +1,8 @@
-use glam::Vec3;
+use glam::{Mat4, Vec3};
 
-use crate::components::{DirectionalLight, GlobalTransform, PointLight, SpotLight};
+use crate::components::{DirectionalLight, PointLight, SpotLight};
 
-/// A delta light in world space.
+/// A delta light in world space (render space: see `RenderOrigin`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum PunctualLight {
     /// Radiant intensity `intensity` (W·sr⁻¹) in every direction.
@@ -13,6 +13,11 @@ pub enum PunctualLight {
     /// Irradiance `irradiance` (W·m⁻²) on a surface facing the light; `direction` is the unit
     /// direction the light travels.
     Directional { direction: Vec3, irradiance: Vec3 },
+}
+
+/// The local −Z axis (the way a light shines), normalised.
+fn forward(world_from_local: &Mat4) -> Vec3 {
+    (-world_from_local.z_axis.truncate()).normalize_or_zero()
 }
 
 /// Light arriving at a point from a delta light.
@@ -27,22 +32,22 @@ pub struct Incident {
 }
 
 impl PunctualLight {
-    pub fn from_point(light: &PointLight, global: &GlobalTransform) -> PunctualLight {
-        PunctualLight::Point { position: global.translation(), intensity: light.intensity }
+    pub fn from_point(light: &PointLight, world_from_local: &Mat4) -> PunctualLight {
+        PunctualLight::Point { position: world_from_local.w_axis.truncate(), intensity: light.intensity }
     }
 
-    pub fn from_spot(light: &SpotLight, global: &GlobalTransform) -> PunctualLight {
+    pub fn from_spot(light: &SpotLight, world_from_local: &Mat4) -> PunctualLight {
         PunctualLight::Spot {
-            position: global.translation(),
-            direction: global.forward(),
+            position: world_from_local.w_axis.truncate(),
+            direction: forward(world_from_local),
             intensity: light.intensity,
             cos_inner: light.inner_angle.cos(),
             cos_outer: light.outer_angle.cos(),
         }
     }
 
-    pub fn from_directional(light: &DirectionalLight, global: &GlobalTransform) -> PunctualLight {
-        PunctualLight::Directional { direction: global.forward(), irradiance: light.irradiance }
+    pub fn from_directional(light: &DirectionalLight, world_from_local: &Mat4) -> PunctualLight {
+        PunctualLight::Directional { direction: forward(world_from_local), irradiance: light.irradiance }
     }
 
     /// `None` where the light sends nothing (outside a spot cone, at the light's own position).

@@ -380,17 +380,18 @@ pub struct SpinDesc {
     pub degrees_per_second: f32,
 }
 
-/// A 3-vector written `(x, y, z)` or `[x, y, z]`.
+/// A 3-vector written `(x, y, z)` or `[x, y, z]`, read as f64 (positions keep sub-millimetre
+/// detail 10⁷ m from the origin; directions are cast to f32 when validated).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct V3(pub [f32; 3]);
+pub struct V3(pub [f64; 3]);
 
 /// A colour (or a scale) written `(r, g, b)`, `[r, g, b]`, or one number for all three.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Rgb(pub [f32; 3]);
 
-/// N numbers written `(a, b, …)` or `[a, b, …]` (RON reads fixed arrays only as tuples).
+/// N numbers written `(a, b, …)` or `[a, b, …]` (RON reads fixed arrays only as tuples), as f64.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Floats<const N: usize>(pub [f32; N]);
+pub struct Floats<const N: usize>(pub [f64; N]);
 
 struct FloatsVisitor<const N: usize> {
     /// Whether one number may stand for all N.
@@ -398,7 +399,7 @@ struct FloatsVisitor<const N: usize> {
 }
 
 impl<'de, const N: usize> Visitor<'de> for FloatsVisitor<N> {
-    type Value = [f32; N];
+    type Value = [f64; N];
 
     fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
         if self.allow_scalar {
@@ -409,7 +410,7 @@ impl<'de, const N: usize> Visitor<'de> for FloatsVisitor<N> {
     }
 
     fn visit_f64<E: de::Error>(self, v: f64) -> Result<Self::Value, E> {
-        if self.allow_scalar { Ok([v as f32; N]) } else { Err(E::invalid_type(de::Unexpected::Float(v), &self)) }
+        if self.allow_scalar { Ok([v; N]) } else { Err(E::invalid_type(de::Unexpected::Float(v), &self)) }
     }
 
     fn visit_i64<E: de::Error>(self, v: i64) -> Result<Self::Value, E> {
@@ -425,7 +426,7 @@ impl<'de, const N: usize> Visitor<'de> for FloatsVisitor<N> {
         for (i, slot) in out.iter_mut().enumerate() {
             *slot = seq.next_element()?.ok_or_else(|| de::Error::invalid_length(i, &self))?;
         }
-        if seq.next_element::<f32>()?.is_some() {
+        if seq.next_element::<f64>()?.is_some() {
             return Err(de::Error::invalid_length(N + 1, &self));
         }
         Ok(out)
@@ -446,6 +447,7 @@ impl<'de> Deserialize<'de> for V3 {
 
 impl<'de> Deserialize<'de> for Rgb {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        d.deserialize_any(FloatsVisitor::<3> { allow_scalar: true }).map(Rgb)
+        // Colours and scales need no more than f32.
+        d.deserialize_any(FloatsVisitor::<3> { allow_scalar: true }).map(|v| Rgb(v.map(|c| c as f32)))
     }
 }

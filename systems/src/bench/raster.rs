@@ -57,7 +57,8 @@ pub struct BenchCamera {
 pub fn bench_camera(bounds: &Aabb, fov_y: f32) -> BenchCamera {
     let centre = bounds.center();
     let back = Vec3::new(0.35, 0.3, 1.0).normalize();
-    let placement = Transform::try_look_at(centre + back, centre, Vec3::Y).expect("the direction is not vertical");
+    let placement = Transform::try_look_at((centre + back).as_dvec3(), centre.as_dvec3(), Vec3::Y)
+        .expect("the direction is not vertical");
     let right = placement.rotation * Vec3::X;
     let up = placement.rotation * Vec3::Y;
     let tan = (0.5 * fov_y).tan();
@@ -74,7 +75,8 @@ pub fn bench_camera(bounds: &Aabb, fov_y: f32) -> BenchCamera {
         * 1.05;
     let diagonal = bounds.diagonal();
     let eye = centre + back * distance;
-    let placement = Transform::try_look_at(eye, centre, Vec3::Y).expect("eye differs from centre");
+    let placement =
+        Transform::try_look_at(eye.as_dvec3(), centre.as_dvec3(), Vec3::Y).expect("eye differs from centre");
     BenchCamera { placement, near: 0.01 * diagonal, far: 10.0 * diagonal }
 }
 
@@ -107,7 +109,7 @@ pub fn run_raster_bench(config: &RasterBench) -> Result<RasterBenchResult, Error
         },
     ));
     let towards_light = Vec3::new(-0.6, 1.0, 0.5).normalize();
-    let light = Transform::try_look_at(Vec3::ZERO, -towards_light, Vec3::Y).expect("not vertical");
+    let light = Transform::try_look_at(glam::DVec3::ZERO, -towards_light.as_dvec3(), Vec3::Y).expect("not vertical");
     world.spawn((light, DirectionalLight { irradiance: Vec3::splat(3.0), shadows: false }));
 
     // One warm-up frame, then the timed ones.
@@ -132,6 +134,7 @@ pub fn run_raster_bench(config: &RasterBench) -> Result<RasterBenchResult, Error
 #[cfg(test)]
 mod tests {
     use super::*;
+    use candela_engine::components::RenderOrigin;
     use candela_engine::math::{Frustum, perspective_reversed_z};
 
     #[test]
@@ -139,15 +142,14 @@ mod tests {
         let b = Aabb { min: Vec3::new(-0.1, 0.03, -0.06), max: Vec3::new(0.06, 0.19, 0.06) };
         let fov = 40f32.to_radians();
         let BenchCamera { placement: t, near, far } = bench_camera(&b, fov);
-        let frustum =
-            Frustum::from_clip_from_world(&(perspective_reversed_z(fov, 1.0, near, far) * t.to_matrix().inverse()));
+        let view = |t: &Transform| RenderOrigin::default().relative_affine(&t.to_affine()).inverse();
+        let frustum = Frustum::from_clip_from_world(&(perspective_reversed_z(fov, 1.0, near, far) * view(&t)));
         assert!(b.corners().iter().all(|&c| frustum.contains_point(c)));
         // Without the 5% the closest corner touches the frustum; 2% closer must lose a corner.
-        let eye = b.center() + (t.translation - b.center()) * (0.98 / 1.05);
-        let closer = Transform::try_look_at(eye, b.center(), Vec3::Y).unwrap();
-        let frustum = Frustum::from_clip_from_world(
-            &(perspective_reversed_z(fov, 1.0, near, far) * closer.to_matrix().inverse()),
-        );
+        let centre = b.center().as_dvec3();
+        let eye = centre + (t.translation - centre) * (0.98 / 1.05);
+        let closer = Transform::try_look_at(eye, centre, Vec3::Y).unwrap();
+        let frustum = Frustum::from_clip_from_world(&(perspective_reversed_z(fov, 1.0, near, far) * view(&closer)));
         assert!(!b.corners().iter().all(|&c| frustum.contains_point(c)));
     }
 }

@@ -80,7 +80,7 @@ fn run(config: &RaysBench, mesh: &candela_engine::mesh::Mesh) -> Result<RaysBenc
             let (x, y) = ((i % res) as f32 + 0.5, (i / res) as f32 + 0.5);
             let sx = (2.0 * x / res as f32 - 1.0) * tan;
             let sy = -(2.0 * y / res as f32 - 1.0) * tan;
-            Ray { origin: placement.translation, dir: (sx * right + sy * up + forward).normalize() }
+            Ray { origin: placement.translation.as_vec3(), dir: (sx * right + sy * up + forward).normalize() }
         })
         .collect();
     let (primary_hits, primary_s): (Vec<Option<Hit>>, f64) =

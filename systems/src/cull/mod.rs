@@ -2,7 +2,9 @@
 //! its view frustum. `NoFrustumCulling` entities are always visible.
 
 use bevy_ecs::prelude::*;
-use candela_engine::components::{Camera, GlobalTransform, Mesh3d, NoFrustumCulling, VisibleEntities, WorldAabb};
+use candela_engine::components::{
+    Camera, GlobalTransform, Mesh3d, NoFrustumCulling, RenderOrigin, VisibleEntities, WorldAabb,
+};
 use candela_engine::frame::{FrameReport, PassId, PassInfo, PassTimer, SceneFeatures};
 use candela_engine::math::Frustum;
 use candela_engine::{Engine, Plugin};
@@ -28,16 +30,18 @@ fn cull_needed(world: &World) -> Result<(), String> {
 pub fn cull_cameras(
     mut cameras: Query<(&Camera, &GlobalTransform, &mut VisibleEntities)>,
     meshes: Query<(Entity, &WorldAabb, Has<NoFrustumCulling>), With<Mesh3d>>,
+    origin: Res<RenderOrigin>,
     mut report: ResMut<FrameReport>,
 ) {
     let timer = PassTimer::start();
     let (mut visible_total, mut culled_total) = (0, 0);
     for (camera, global, mut visible) in &mut cameras {
-        let frustum = Frustum::from_clip_from_world(&camera.clip_from_world(global));
+        // Culled in render space: the planes and boxes are f32 relative to the camera.
+        let frustum = Frustum::from_clip_from_world(&camera.clip_from_world(&origin.relative(global)));
         visible.entities.clear();
         visible.culled = 0;
         for (entity, aabb, always) in &meshes {
-            if always || frustum.intersects_aabb(&aabb.0) {
+            if always || frustum.intersects_aabb(&origin.aabb(aabb)) {
                 visible.entities.push(entity);
             } else {
                 visible.culled += 1;

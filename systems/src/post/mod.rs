@@ -13,7 +13,8 @@ pub mod taa;
 use bevy_ecs::prelude::*;
 use candela_engine::backend::Backend;
 use candela_engine::components::{
-    AntiAliasing, Camera, CameraFilm, GlobalTransform, Mesh3d, MotionVectors, PreviousTransform, TaaHistory,
+    AntiAliasing, Camera, CameraFilm, GlobalTransform, Mesh3d, MotionVectors, PreviousTransform, RenderOrigin,
+    TaaHistory,
 };
 use candela_engine::frame::{FrameReport, PassId, PassInfo, PassTimer, RenderMode};
 use candela_engine::{Engine, Plugin};
@@ -56,6 +57,7 @@ type AntiAliasedViews<'w, 's> = Query<
 fn resolve_anti_aliasing(
     mut cameras: AntiAliasedViews,
     backend: Res<Backend>,
+    origin: Res<RenderOrigin>,
     mut commands: Commands,
     mut report: ResMut<FrameReport>,
 ) {
@@ -70,7 +72,7 @@ fn resolve_anti_aliasing(
             }
             AntiAliasing::Taa { blend } => {
                 taa += 1;
-                let clip_from_world = camera.clip_from_world(global);
+                let clip_from_world = camera.clip_from_world(&origin.relative(global));
                 let same_size = |h: &TaaHistory| h.film.width() == film.0.width() && h.film.height() == film.0.height();
                 match (history, motion) {
                     (Some(mut history), Some(motion)) if same_size(&history) => {
@@ -80,10 +82,16 @@ fn resolve_anti_aliasing(
                         history.film = resolved;
                         history.frames += 1;
                         history.clip_from_world = clip_from_world;
+                        history.origin = origin.0;
                     }
                     // The first frame (or a resize) starts the history.
                     _ => {
-                        commands.entity(entity).insert(TaaHistory { film: film.0.clone(), frames: 1, clip_from_world });
+                        commands.entity(entity).insert(TaaHistory {
+                            film: film.0.clone(),
+                            frames: 1,
+                            clip_from_world,
+                            origin: origin.0,
+                        });
                     }
                 }
             }
@@ -103,6 +111,6 @@ fn remember_transforms(
         return;
     }
     for (entity, global) in &meshes {
-        commands.entity(entity).insert(PreviousTransform(global.matrix()));
+        commands.entity(entity).insert(PreviousTransform(global.0));
     }
 }

@@ -10,7 +10,7 @@ use candela_engine::assets::Assets;
 use candela_engine::backend::Backend;
 use candela_engine::components::{
     AntiAliasing, Camera, CameraFilm, GlobalTransform, Mesh3d, MeshMaterial, MotionVectors, PreviousTransform,
-    Projection, TaaHistory, VisibleEntities,
+    Projection, RenderOrigin, TaaHistory, VisibleEntities,
 };
 use candela_engine::frame::{FramePlan, FrameReport, PassId, PassInfo, PassTimer, RenderMode, SceneFeatures};
 use candela_engine::light::SceneLights;
@@ -19,6 +19,7 @@ use candela_engine::math::{jitter, jittered};
 use candela_engine::mesh::Mesh;
 use candela_engine::shadow::ShadowMaps;
 use candela_engine::{Engine, Plugin};
+use glam::Mat4;
 
 use self::cpu::shade::{AreaEmitter, Eye, Lighting, PunctualSource};
 use self::cpu::{Draw, MotionView, RasterStats, View, rasterize};
@@ -42,14 +43,14 @@ fn raster_needed(world: &World) -> Result<(), String> {
     }
 }
 
-/// The camera's view for the rasterizer.
-pub fn view_for(camera: &Camera, global: &GlobalTransform) -> View {
+/// The camera's view for the rasterizer, placed by `world_from_view` (render space).
+pub fn view_for(camera: &Camera, world_from_view: &Mat4) -> View {
     let eye = match camera.projection {
-        Projection::Perspective { .. } => Eye::Point(global.translation()),
-        Projection::Orthographic { .. } => Eye::Direction(-global.forward()),
+        Projection::Perspective { .. } => Eye::Point(world_from_view.w_axis.truncate()),
+        Projection::Orthographic { .. } => Eye::Direction(world_from_view.z_axis.truncate().normalize()),
     };
     View {
-        clip_from_world: camera.clip_from_world(global),
+        clip_from_world: camera.clip_from_world(world_from_view),
         width: camera.width,
         height: camera.height,
         msaa: camera.msaa,
@@ -100,15 +101,18 @@ impl LightSources<'_> {
 }
 
 /// A TAA camera's view: the projection jittered by this frame's Halton offset, and motion
-/// vectors measured from last frame's unjittered projection.
-fn taa_view(mut view: View, history: Option<&TaaHistory>) -> View {
+/// vectors measured from last frame's unjittered projection, carried into this frame's render
+/// space.
+fn taa_view(mut view: View, history: Option<&TaaHistory>, origin: &RenderOrigin) -> View {
     let frames = history.map_or(0, |h| h.frames);
     let unjittered = view.clip_from_world;
     view.clip_from_world = jittered(unjittered, jitter(frames), view.width, view.height);
-    view.motion = Some(MotionView {
-        clip_from_world: unjittered,
-        prev_clip_from_world: history.map_or(unjittered, |h| h.clip_from_world),
-    });
+    let previous = |h: &TaaHistory| {
+        // Last frame's render space is this frame's shifted by origin_now − origin_then.
+        h.clip_from_world * Mat4::from_translation(RenderOrigin(h.origin).point(origin.0))
+    };
+    view.motion =
+        Some(MotionView { clip_from_world: unjittered, prev_clip_from_world: history.map_or(unjittered, previous) });
     view
 }
 
@@ -135,6 +139,7 @@ fn draw_raster_frames(
     meshes: Res<Assets<Mesh>>,
     materials: Res<Assets<Material>>,
     backend: Res<Backend>,
+    origin: Res<RenderOrigin>,
     mut report: ResMut<FrameReport>,
 ) {
     let timer = PassTimer::start();
@@ -157,13 +162,13 @@ fn draw_raster_frames(
             .map(|(mesh, material, g, prev)| Draw {
                 mesh: meshes.get(mesh.0),
                 material: material.0.index() as u32,
-                world_from_local: g.matrix(),
-                prev_world_from_local: prev.map_or(g.matrix(), |p| p.0),
+                world_from_local: origin.relative(g),
+                prev_world_from_local: origin.relative_affine(&prev.map_or(g.0, |p| p.0)),
             })
             .collect();
-        let mut view = view_for(camera, global);
+        let mut view = view_for(camera, &origin.relative(global));
         if matches!(camera.aa, AntiAliasing::Taa { .. }) {
-            view = taa_view(view, history);
+            view = taa_view(view, history, &origin);
         }
         let output = backend.install(|| rasterize(&view, &draws, &table, &lighting));
         let stats = output.stats;

@@ -1,10 +1,10 @@
 //! Fitting shadow views to lights: a spot light's cone, a point light's six cube faces, and a
 //! directional light's cascades over a camera's view frustum.
 
-use candela_engine::components::{Camera, CascadeSettings, GlobalTransform, Projection};
+use candela_engine::components::{Camera, CascadeSettings, Projection};
 use candela_engine::math::Aabb;
 use candela_engine::shadow::{ShadowProjection, ShadowView};
-use glam::{Vec2, Vec3};
+use glam::{Mat4, Vec2, Vec3};
 
 /// Near planes sit this fraction of the far distance from a positional light. Depth is stored
 /// linearly (not as z/w), so a close near plane costs no precision; it only has to clip
@@ -57,7 +57,8 @@ pub enum FrustumShape {
 }
 
 impl CameraFrustum {
-    pub fn new(camera: &Camera, global: &GlobalTransform) -> CameraFrustum {
+    /// The frustum of `camera` placed by `world_from_view` (render space).
+    pub fn new(camera: &Camera, world_from_view: &Mat4) -> CameraFrustum {
         let (near, far, shape) = match camera.projection {
             Projection::Perspective { near, far, .. } => {
                 let tan_y = (0.5 * camera.fov_y().unwrap_or(1.0)).tan();
@@ -67,10 +68,10 @@ impl CameraFrustum {
                 (near, far, FrustumShape::Orthographic { half_x: 0.5 * height * camera.aspect(), half_y: 0.5 * height })
             }
         };
-        let m = global.matrix();
+        let m = world_from_view;
         CameraFrustum {
-            eye: global.translation(),
-            forward: global.forward(),
+            eye: m.w_axis.truncate(),
+            forward: (-m.z_axis.truncate()).normalize_or_zero(),
             right: m.transform_vector3(Vec3::X).normalize(),
             up: m.transform_vector3(Vec3::Y).normalize(),
             shape,

@@ -19,7 +19,8 @@ use bevy_ecs::prelude::*;
 use candela_engine::assets::Assets;
 use candela_engine::backend::Backend;
 use candela_engine::components::{
-    Camera, Fov, GlobalTransform, Mesh3d, Name, NotShadowCaster, Projection, ShadowFilter, ShadowSettings, WorldAabb,
+    Camera, Fov, GlobalTransform, Mesh3d, Name, NotShadowCaster, Projection, RenderOrigin, ShadowFilter,
+    ShadowSettings, WorldAabb,
 };
 use candela_engine::frame::{FrameReport, PassId, PassInfo, PassTimer, RenderMode, SceneFeatures};
 use candela_engine::light::{PunctualLight, SceneLights};
@@ -180,19 +181,24 @@ fn render_shadow_maps(
     scene_meshes: Query<&WorldAabb, With<Mesh3d>>,
     meshes: Res<Assets<Mesh>>,
     backend: Res<Backend>,
+    origin: Res<RenderOrigin>,
     mut maps: ResMut<ShadowMaps>,
     mut report: ResMut<FrameReport>,
 ) {
     let timer = PassTimer::start();
-    let mut list: Vec<_> =
-        casters.iter().map(|(e, m, g, b)| (e, m.0.index(), meshes.get(m.0), g.matrix(), b.0)).collect();
+    // Maps are rendered in render space; the caster matrices in the signature are too, so a
+    // moved origin renders them again.
+    let mut list: Vec<_> = casters
+        .iter()
+        .map(|(e, m, g, b)| (e, m.0.index(), meshes.get(m.0), origin.relative(g), origin.aabb(b)))
+        .collect();
     list.sort_by_key(|c| c.0);
     let casters_signature =
         signature(list.iter().map(|(e, handle, _, m, _)| (e.to_bits(), *handle, matrix_bits(m))).collect::<Vec<_>>());
     let list: Vec<_> = list.into_iter().map(|(e, _, mesh, m, b)| (e, mesh, m, b)).collect();
     let bounds = list.iter().fold(Aabb::EMPTY, |acc, c| acc.union(c.3));
     let set = CasterSet { list, bounds, signature: casters_signature };
-    let scene_bounds = scene_meshes.iter().fold(Aabb::EMPTY, |acc, b| acc.union(b.0));
+    let scene_bounds = scene_meshes.iter().fold(Aabb::EMPTY, |acc, b| acc.union(origin.aabb(b)));
     let mut skipped: Vec<(String, String)> = Vec::new();
     let mut frame = MapsOfFrame {
         previous: maps.begin_frame(),
@@ -268,17 +274,18 @@ fn render_shadow_maps(
             };
             let mut any = false;
             for (camera_entity, camera, camera_global) in &cameras {
+                let world_from_view = origin.relative(camera_global);
                 let parts = (
                     b"directional",
                     vec3_bits(direction),
                     settings_bits(&settings),
                     projection_bits(&camera.projection),
-                    matrix_bits(&camera_global.matrix()),
+                    matrix_bits(&world_from_view),
                     (camera.width, camera.height),
                     (vec3_bits(scene_bounds.min), vec3_bits(scene_bounds.max)),
                 );
                 any |= frame.keep_or_make((entity, Some(camera_entity)), signature(parts), |stats| {
-                    let frustum = CameraFrustum::new(camera, camera_global);
+                    let frustum = CameraFrustum::new(camera, &world_from_view);
                     let c = settings.cascades;
                     let far = shadow_distance(&frustum, &c, &scene_bounds);
                     let splits = cascade_splits(frustum.near, far, c.count, c.split_lambda);

@@ -1,8 +1,8 @@
 //! Primary rays, matching Mitsuba's pinhole: for film coordinates u, v ∈ [0, 1] (v down), the
 //! camera-space direction is normalize(((2u−1)·tan(fov_x/2), −(2v−1)·tan(fov_y/2), −1)).
 
-use candela_engine::components::{Camera, GlobalTransform, Projection};
-use glam::{Vec2, Vec3};
+use candela_engine::components::{Camera, Projection};
+use glam::{Mat4, Vec2, Vec3};
 
 use super::intersect::Ray;
 
@@ -18,8 +18,9 @@ pub struct TraceCamera {
 }
 
 impl TraceCamera {
-    pub fn new(camera: &Camera, global: &GlobalTransform) -> TraceCamera {
-        let m = global.matrix();
+    /// The camera placed by `world_from_view` (render space).
+    pub fn new(camera: &Camera, world_from_view: &Mat4) -> TraceCamera {
+        let m = world_from_view;
         let right = m.x_axis.truncate().normalize();
         let up = m.y_axis.truncate().normalize();
         let forward = -m.z_axis.truncate().normalize();
@@ -31,7 +32,7 @@ impl TraceCamera {
             }
             Projection::Orthographic { height, .. } => (Vec2::new(0.5 * height * aspect, 0.5 * height), true),
         };
-        TraceCamera { origin: global.translation(), right, up, forward, half, orthographic }
+        TraceCamera { origin: m.w_axis.truncate(), right, up, forward, half, orthographic }
     }
 
     /// The ray through film position (u, v) ∈ [0, 1]², v down.

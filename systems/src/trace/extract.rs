@@ -9,7 +9,7 @@ use std::sync::Arc;
 use bevy_ecs::prelude::*;
 use candela_engine::assets::{Assets, Handle};
 use candela_engine::backend::Backend;
-use candela_engine::components::{GlobalTransform, Mesh3d, MeshMaterial};
+use candela_engine::components::{GlobalTransform, Mesh3d, MeshMaterial, RenderOrigin};
 use candela_engine::frame::{BvhBuild, FrameReport, PassId, PassTimer};
 use candela_engine::light::{Emitter, EmitterSphere, SceneLights};
 use candela_engine::material::Material;
@@ -114,7 +114,8 @@ type ChangedDrawables<'w, 's> =
 
 /// Re-extracts the traced scene when anything it is made of changed, found by change detection:
 /// a mesh entity's mesh, material or transform (propagation writes only transforms that
-/// changed), a mesh entity removed, the lights, the materials or the BVH method.
+/// changed), a mesh entity removed, the lights, the materials, the BVH method, or the render
+/// origin (the scene is extracted in render space; a moving camera moves every instance).
 #[allow(clippy::too_many_arguments)] // A system's parameters are its dependency list.
 pub(super) fn prepare_trace_scene(
     drawables: Query<(Entity, &Mesh3d, &MeshMaterial, &GlobalTransform)>,
@@ -127,6 +128,7 @@ pub(super) fn prepare_trace_scene(
     mut cache: ResMut<BlasCache>,
     mut prepared: ResMut<PreparedScene>,
     backend: Res<Backend>,
+    origin: Res<RenderOrigin>,
     mut report: ResMut<FrameReport>,
 ) {
     let timer = PassTimer::start();
@@ -136,7 +138,8 @@ pub(super) fn prepare_trace_scene(
         || !changed.is_empty()
         || lights.is_changed()
         || method.is_changed()
-        || materials.is_changed();
+        || materials.is_changed()
+        || origin.is_changed();
     if !stale {
         report.ran(PassId::Prepare, timer.ms(), &[("rebuilt", 0)]);
         return;
@@ -148,7 +151,7 @@ pub(super) fn prepare_trace_scene(
             entity,
             mesh: mesh.0,
             material: material.0,
-            world_from_local: global.matrix(),
+            world_from_local: origin.relative(global),
         })
         .collect();
     placed.sort_by_key(|d| d.entity);

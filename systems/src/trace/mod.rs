@@ -22,7 +22,7 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 use bevy_ecs::prelude::*;
 use candela_engine::backend::Backend;
-use candela_engine::components::{Camera, GlobalTransform, Reference};
+use candela_engine::components::{Camera, GlobalTransform, Reference, RenderOrigin};
 use candela_engine::frame::{
     BvhBuild, FrameReport, PassId, PassInfo, PassTimer, RenderMode, SceneFeatures, TraceOptions,
 };
@@ -80,6 +80,7 @@ type TracedCameras<'w, 's> = Query<
     (Entity, &'static Camera, &'static GlobalTransform, Option<&'static Reference>, Option<&'static mut TraceFilm>),
 >;
 
+#[allow(clippy::too_many_arguments)] // A system's parameters are its dependency list.
 fn trace_cameras(
     mut commands: Commands,
     mut cameras: TracedCameras,
@@ -87,6 +88,7 @@ fn trace_cameras(
     prepared: Res<PreparedScene>,
     control: Res<TraceControl>,
     backend: Res<Backend>,
+    origin: Res<RenderOrigin>,
     mut report: ResMut<FrameReport>,
 ) {
     let timer = PassTimer::start();
@@ -99,8 +101,9 @@ fn trace_cameras(
             }
             (None, None) => continue,
         };
+        let world_from_view = origin.relative(global);
         let key = FilmKey { options, scene_version: prepared.version, camera: camera_signature(camera, global) };
-        let trace_camera = TraceCamera::new(camera, global);
+        let trace_camera = TraceCamera::new(camera, &world_from_view);
         let mut accumulate = |film: &mut TraceFilm| {
             if film.key != Some(key) {
                 *film = TraceFilm::new(camera.width, camera.height);
@@ -125,9 +128,10 @@ fn trace_cameras(
 
 fn camera_signature(camera: &Camera, global: &GlobalTransform) -> u64 {
     let mut h = std::collections::hash_map::DefaultHasher::new();
-    // What the primary rays depend on: resolution, the clip-from-world matrix (placement and
-    // projection together), exactly as bits.
-    (camera.width, camera.height, camera.clip_from_world(global).to_cols_array().map(f32::to_bits)).hash(&mut h);
+    // What the primary rays depend on: resolution, projection and the f64 world placement,
+    // exactly as bits.
+    let placement = glam::DMat4::from(global.0).to_cols_array().map(f64::to_bits);
+    (camera.width, camera.height, camera.clip_from_view().to_cols_array().map(f32::to_bits), placement).hash(&mut h);
     h.finish()
 }
 

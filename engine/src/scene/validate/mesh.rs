@@ -14,7 +14,7 @@ pub(super) fn mesh(at: &At, m: &MeshDesc, scene_dir: &Path) -> Result<MeshSource
         MeshDesc::Cube => MeshSource::Cube,
         MeshDesc::Sphere { radius, center, subdivisions } => {
             let radius = at.positive("mesh.radius", *radius)?;
-            let center = center.map(|c| at.vec3("mesh.center", c.0)).transpose()?.unwrap_or(Vec3::ZERO);
+            let center = center.map(|c| at.vector("mesh.center", c.0)).transpose()?.unwrap_or(Vec3::ZERO);
             if *subdivisions > 8 {
                 return Err(at.err("mesh.subdivisions", format!("must be 0…8, got {subdivisions}")));
             }

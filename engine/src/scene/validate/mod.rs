@@ -16,7 +16,7 @@ mod transform;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
-use glam::Vec3;
+use glam::{DVec3, Vec3};
 
 use self::camera::{camera, reference};
 use self::light::light;
@@ -121,6 +121,22 @@ impl At<'_> {
             self.finite(field, c)?;
         }
         Ok(Vec3::from_array(v))
+    }
+
+    /// A direction, an angle triple or a local offset: finite, and within f32's range.
+    fn vector(&self, field: &str, v: [f64; 3]) -> Result<Vec3, SceneError> {
+        self.position(field, v)?;
+        self.vec3(field, v.map(|c| c as f32))
+    }
+
+    /// A world position, kept in f64.
+    fn position(&self, field: &str, v: [f64; 3]) -> Result<DVec3, SceneError> {
+        for c in v {
+            if !c.is_finite() {
+                return Err(self.err(field, format!("must be a finite number, got {c}")));
+            }
+        }
+        Ok(DVec3::from_array(v))
     }
 
     fn non_negative_rgb(&self, field: &str, v: Rgb) -> Result<Vec3, SceneError> {

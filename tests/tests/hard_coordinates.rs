@@ -1,0 +1,200 @@
+//! Hard cases of placement: a scene far from the world's origin gives the frame it gives at the
+//! origin (f64 placements, camera-relative rendering). Bounds and measurements in
+//! `scenes/hard/README.md`.
+
+use bevy_ecs::prelude::*;
+use candela_engine::Engine;
+use candela_engine::components::{
+    AntiAliasing, Camera, ChildOf, Integrator, Mesh3d, MotionVectors, PointLight, Projection, SpotLight, Transform,
+};
+use candela_engine::image::Film;
+use candela_tests::engine;
+use candela_tests::hard::{hard, raster_frame, relative_rmse, traced_frame};
+use glam::{DVec3, Vec2, Vec4};
+
+/// Where `far_from_origin.ron` is written.
+const FAR: f64 = 1e7;
+
+/// Moves every root entity (camera and lights included) by `offset`.
+fn moved(e: &mut Engine, offset: DVec3) {
+    let world = e.world_mut();
+    let mut roots = world.query_filtered::<&mut Transform, Without<ChildOf>>();
+    for mut t in roots.iter_mut(world) {
+        t.translation += offset;
+    }
+}
+
+/// The scene with its site at `site` (the file has it at 10⁷ on every axis).
+fn far_scene_at(site: f64) -> Engine {
+    let mut e = engine(&hard("far_from_origin.ron"));
+    moved(&mut e, DVec3::splat(site - FAR));
+    e
+}
+
+fn max_difference(a: &Film, b: &Film) -> f32 {
+    a.pixels().iter().zip(b.pixels()).map(|(p, q)| (*p - *q).abs().max_element()).fold(0.0, f32::max)
+}
+
+/// The scene's detail is finer than f32 can place at 10⁷ (its step there is 1 m): the test
+/// below would fail for any pass that let a world position reach f32.
+#[test]
+fn the_far_scene_has_detail_that_f32_world_coordinates_lose() {
+    let mut e = engine(&hard("far_from_origin.ron"));
+    let mut x = |name: &str| {
+        let entity = e.entity_by_name(name).unwrap();
+        e.world().get::<Transform>(entity).unwrap().translation.x
+    };
+    let (first, last) = (x("tooth_0"), x("tooth_9"));
+    // Tolerance: the file's decimals, read as f64 (2e-9 m steps at 10⁷).
+    assert!((last - first - 0.009).abs() < 1e-8, "{first} … {last}");
+    assert_eq!(first as f32, last as f32, "f32 tells the comb's ends apart: the scene is not far enough");
+}
+
+/// 10⁵ and 10⁷ from the origin give the origin's frame. Raster bound: relative RMSE ≤ 1e-3.
+/// Render-space positions are differences taken in f64, and f64's step at 10⁷ (1.9e-9 m) is
+/// about one f32 step of a coordinate 3 cm from the camera; a vertex one ulp elsewhere can move
+/// an MSAA sample across an edge, a few of them per frame, each 1/4 of a pixel. Traced bound:
+/// relative RMSE ≤ 1e-2 at 16 spp with the same seeds: a path whose hit moves by an ulp takes
+/// the same samples, but one in many can cross an edge or a shadow boundary and change its pixel
+/// by up to 1/16 of its value.
+#[test]
+fn far_from_the_origin_both_passes_give_the_frame_of_the_origin() {
+    let mut origin = far_scene_at(0.0);
+    let raster_at_origin = raster_frame(&mut origin);
+    let traced_at_origin = traced_frame(&mut origin, Integrator::Path, 16);
+    for site in [1e5, FAR] {
+        let mut e = far_scene_at(site);
+        let raster = raster_frame(&mut e);
+        let error = relative_rmse(&raster_at_origin, &raster);
+        let worst = max_difference(&raster_at_origin, &raster);
+        eprintln!("at {site:e}: raster relative RMSE {error:.2e}, largest pixel difference {worst:.2e}");
+        assert!(error <= 1e-3, "raster at {site:e}: relative RMSE {error}");
+        let traced = traced_frame(&mut e, Integrator::Path, 16);
+        let error = relative_rmse(&traced_at_origin, &traced);
+        eprintln!("at {site:e}: traced relative RMSE {error:.2e}");
+        assert!(error <= 1e-2, "traced at {site:e}: relative RMSE {error}");
+    }
+}
+
+/// TAA with a camera that moves each frame, far from the origin: the render origin follows the
+/// camera, so last frame's projection must be carried into this frame's render space. After
+/// six frames the film equals the one at the origin. Bound: relative RMSE ≤ 1e-3, as for one
+/// raster frame (the history adds the same per-frame differences, blended).
+#[test]
+fn taa_history_follows_a_moving_camera_far_from_the_origin() {
+    let frames = |site: f64| {
+        let mut e = far_scene_at(site);
+        let camera = e.cameras()[0];
+        e.world_mut().get_mut::<Camera>(camera).unwrap().aa = AntiAliasing::Taa { blend: 0.2 };
+        for _ in 0..6 {
+            raster_frame(&mut e);
+            // 0.3 mm a frame, across the comb.
+            e.world_mut().get_mut::<Transform>(camera).unwrap().translation.x += 3e-4;
+        }
+        raster_frame(&mut e)
+    };
+    let (at_origin, far) = (frames(0.0), frames(FAR));
+    let error = relative_rmse(&at_origin, &far);
+    eprintln!("TAA at 1e7: relative RMSE {error:.2e}");
+    assert!(error <= 1e-3, "relative RMSE {error}");
+}
+
+/// Motion vectors of a still surface seen by a moving camera: the render origin moves with the
+/// camera, so last frame's projection has to be carried into this frame's render space or every
+/// pixel would seem to move by the camera's whole step. The expected motion is worked out at the
+/// origin in world coordinates: a pixel's ray meets the plate (the plane y = 0), and last
+/// frame's projection of that point gives where it was. Bound 0.2 px: the stored motion is of
+/// the surface point at a jittered sample (≤ 0.5 px from the centre), across which this 7 px
+/// motion varies by ~1% (with the depth); a missing shift is the whole 7 px.
+#[test]
+fn motion_vectors_of_a_still_surface_measure_the_camera_step_far_from_the_origin() {
+    let pixel = (20usize, 110usize);
+    let step = DVec3::new(1e-3, 0.0, 0.0);
+    let mut expected = None;
+    for site in [0.0, FAR] {
+        let mut e = far_scene_at(site);
+        let camera = e.cameras()[0];
+        e.world_mut().get_mut::<Camera>(camera).unwrap().aa = AntiAliasing::Taa { blend: 0.2 };
+        raster_frame(&mut e);
+        let before = candela_tests::clip_from_world(&e, camera);
+        e.world_mut().get_mut::<Transform>(camera).unwrap().translation += step;
+        raster_frame(&mut e);
+        let motion = e.world().get::<MotionVectors>(camera).expect("TAA asks for motion vectors");
+        let width = e.world().get::<Camera>(camera).unwrap().width as usize;
+        let measured = motion.0[pixel.1 * width + pixel.0];
+        let expected = *expected.get_or_insert_with(|| {
+            let now = candela_tests::clip_from_world(&e, camera);
+            let (w, h) = (width as f32, e.world().get::<Camera>(camera).unwrap().height as f32);
+            let centre = Vec2::new(pixel.0 as f32 + 0.5, pixel.1 as f32 + 0.5);
+            let ndc = Vec2::new(centre.x / w * 2.0 - 1.0, 1.0 - centre.y / h * 2.0);
+            let unproject = |z: f32| {
+                let p = now.inverse() * Vec4::new(ndc.x, ndc.y, z, 1.0);
+                p.truncate() / p.w
+            };
+            let (a, b) = (unproject(1.0), unproject(0.5));
+            let on_plate = a + (b - a) * (-a.y / (b.y - a.y));
+            let clip = before * on_plate.extend(1.0);
+            let ndc_before = clip.truncate().truncate() / clip.w;
+            let before_px = Vec2::new((ndc_before.x + 1.0) * 0.5 * w, (1.0 - ndc_before.y) * 0.5 * h);
+            centre - before_px
+        });
+        eprintln!("at {site:e}: motion {measured} (expected {expected})");
+        assert!(expected.length() > 3.0, "the step must move the plate visibly: {expected}");
+        assert!((measured - expected).length() <= 0.2, "at {site:e}: motion {measured}, expected {expected}");
+    }
+}
+
+/// The whole scene scaled by `s` so that the picture stays: every root's position and every
+/// mesh's size times `s`, the cameras' clip planes too, point and spot intensities times s² (so
+/// irradiance I/r² stays). Radiance, directional irradiance and angles do not depend on scale.
+fn scaled(e: &mut Engine, s: f32) {
+    let world = e.world_mut();
+    let mut roots = world.query_filtered::<(&mut Transform, Has<Mesh3d>), Without<ChildOf>>();
+    for (mut t, is_mesh) in roots.iter_mut(world) {
+        t.translation *= s as f64;
+        if is_mesh {
+            t.scale *= s;
+        }
+    }
+    for mut camera in world.query::<&mut Camera>().iter_mut(world) {
+        match &mut camera.projection {
+            Projection::Perspective { near, far, .. } => (*near, *far) = (*near * s, *far * s),
+            Projection::Orthographic { height, near, far } => {
+                (*height, *near, *far) = (*height * s, *near * s, *far * s)
+            }
+        }
+    }
+    for mut light in world.query::<&mut PointLight>().iter_mut(world) {
+        light.intensity *= s * s;
+    }
+    for mut light in world.query::<&mut SpotLight>().iter_mut(world) {
+        light.intensity *= s * s;
+    }
+}
+
+/// 1e-4 and 1e4 times the size give the frame of metre scale, shadows of every light type
+/// included: bias, offsets, near planes and cascade fits must follow the scene. Raster bound:
+/// relative RMSE ≤ 1e-3 — every length scales exactly by a power-of-ten factor, so only
+/// rounding differs; shadow depths compared in texels (a scale-free unit) give the same
+/// decisions except at a few texels that rounding tips. Traced bound: 1e-2 at 16 spp, same
+/// seeds, as for large coordinates (rounding sends a few paths elsewhere). A shadow that
+/// vanished or an absolute offset that swallowed the scene is the whole shadow, 0.1 or more.
+#[test]
+fn a_scene_scaled_by_ten_thousand_either_way_gives_the_same_frame() {
+    let frame = |s: f32| {
+        let mut e = engine(&hard("scaled_shadows.ron"));
+        scaled(&mut e, s);
+        (raster_frame(&mut e), traced_frame(&mut e, Integrator::Path, 16))
+    };
+    let (raster, traced) = frame(1.0);
+    let mut failures = Vec::new();
+    for s in [1e-4, 1e4] {
+        let (r, t) = frame(s);
+        let (raster_error, traced_error) = (relative_rmse(&raster, &r), relative_rmse(&traced, &t));
+        eprintln!("scale {s:e}: raster relative RMSE {raster_error:.2e}, traced {traced_error:.2e}");
+        if raster_error > 1e-3 || traced_error > 1e-2 {
+            failures.push(format!("scale {s:e}: raster {raster_error:.2e}, traced {traced_error:.2e}"));
+        }
+    }
+    assert!(failures.is_empty(), "{failures:?}");
+}
