@@ -1,0 +1,7 @@
+//! The PLY loader (ascii and binary): a mesh or an error, never a panic, a hang or an abort.
+
+fn main() {
+    afl::fuzz!(|data: &[u8]| {
+        let _ = candela_engine::mesh::read_mesh(std::path::Path::new("fuzz.ply"), data);
+    });
+}
