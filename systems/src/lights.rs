@@ -15,6 +15,7 @@ use candela_engine::light::{
     EmissiveTriangle, Emitter, EmitterSphere, EmitterTriangle, PunctualEntry, PunctualLight, SceneLights,
 };
 use candela_engine::material::Material;
+use candela_engine::math::{flattens, mirrors, placed_winding};
 use candela_engine::mesh::Mesh;
 use candela_engine::scene::SceneSettings;
 use glam::{Mat4, Vec3};
@@ -77,9 +78,10 @@ impl LightQueries<'_, '_> {
             .filter_map(|(entity, mesh, material, global)| {
                 let material = self.materials.get(material.0);
                 let shadows = self.areas.get(entity).is_ok_and(|a| a.shadows);
-                material
-                    .is_emissive()
-                    .then(|| emitter(entity, self.meshes.get(mesh.0), material, placed(global), shadows))
+                let m = placed(global);
+                // A flattened emitter has no area to shine from (and is drawn by no pass).
+                (material.is_emissive() && !flattens(&m))
+                    .then(|| emitter(entity, self.meshes.get(mesh.0), material, m, shadows))
             })
             .collect();
         let environment = self.environments.iter().map(|e| e.radiance).reduce(|a, b| a + b);
@@ -91,12 +93,14 @@ impl LightQueries<'_, '_> {
 /// mesh is an exact one.
 fn emitter(entity: Entity, mesh: &Mesh, material: &Material, world_from_local: Mat4, shadows: bool) -> Emitter {
     let m = world_from_local;
+    let mirrored = mirrors(&m);
     let triangles = mesh
         .triangles()
         .iter()
         .enumerate()
-        .filter_map(|(index, tri)| {
-            let vertices = tri.map(|i| m.transform_point3(mesh.positions()[i as usize]));
+        .filter_map(|(index, &tri)| {
+            // The emitting side follows the winding, which a mirror turns around.
+            let vertices = placed_winding(tri, mirrored).map(|i| m.transform_point3(mesh.positions()[i as usize]));
             let triangle = EmissiveTriangle::new(vertices, material.emission, material.two_sided)?;
             Some(EmitterTriangle { index: index as u32, triangle })
         })

@@ -5,10 +5,11 @@
 use bevy_ecs::prelude::*;
 use candela_engine::assets::Assets;
 use candela_engine::components::{
-    Camera, ChildOf, Children, GlobalTransform, Mesh3d, RenderOrigin, Transform, WorldAabb,
+    Camera, ChildOf, Children, GlobalTransform, Mesh3d, Name, RenderOrigin, Transform, WorldAabb,
 };
 use candela_engine::frame::{FrameReport, PassId, PassInfo, PassTimer, SceneFeatures};
 use candela_engine::light::SceneLights;
+use candela_engine::math::flattens;
 use candela_engine::mesh::Mesh;
 use candela_engine::{Engine, Plugin};
 use glam::DAffine3;
@@ -71,15 +72,29 @@ pub fn place_render_origin(cameras: Query<(Entity, &GlobalTransform), With<Camer
     origin.set_if_neq(RenderOrigin(first.map_or(glam::DVec3::ZERO, |(_, g)| g.translation())));
 }
 
+/// Also names, in the report, every mesh entity whose placement flattens it (a zero scale):
+/// no pass draws those, and a user should hear why one is missing.
 pub fn update_world_aabbs(
     meshes: Res<Assets<Mesh>>,
-    mut bounded: Query<(&Mesh3d, &GlobalTransform, &mut WorldAabb)>,
+    mut bounded: Query<(Entity, &Mesh3d, &GlobalTransform, &mut WorldAabb, Option<&Name>)>,
+    origin: Res<RenderOrigin>,
     mut report: ResMut<FrameReport>,
 ) {
     let timer = PassTimer::start();
-    let mut count = 0;
-    for (mesh, global, mut aabb) in &mut bounded {
+    let (mut count, mut flattened) = (0, Vec::new());
+    for (entity, mesh, global, mut aabb, name) in &mut bounded {
         count += aabb.set_if_neq(WorldAabb::of(&meshes.get(mesh.0).aabb(), &global.0)) as u64;
+        if flattens(&origin.relative(global)) {
+            flattened.push(name.map_or_else(|| format!("entity {entity}"), |n| format!("entity '{}'", n.as_str())));
+        }
     }
-    report.ran(PassId::Propagate, timer.ms(), &[("world_aabbs_changed", count)]);
+    report.ran(
+        PassId::Propagate,
+        timer.ms(),
+        &[("world_aabbs_changed", count), ("flattened_entities", flattened.len() as u64)],
+    );
+    flattened.sort();
+    for what in flattened {
+        report.skip_part(PassId::Propagate, &what, "a zero scale flattens it: no pass draws it");
+    }
 }

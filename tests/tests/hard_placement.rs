@@ -1,6 +1,7 @@
 //! Hard cases of placement: a scene far from the world's origin gives the frame it gives at the
-//! origin (f64 placements, camera-relative rendering). Bounds and measurements in
-//! `scenes/hard/README.md`.
+//! origin (f64 placements, camera-relative rendering), a scene scaled by 10^±4 the frame of
+//! metre scale, mirrored placements the frame of their mirror images, and a zero scale hides
+//! an entity. Bounds and measurements in `scenes/hard/README.md`.
 
 use bevy_ecs::prelude::*;
 use candela_engine::Engine;
@@ -197,4 +198,69 @@ fn a_scene_scaled_by_ten_thousand_either_way_gives_the_same_frame() {
         }
     }
     assert!(failures.is_empty(), "{failures:?}");
+}
+
+fn set_transform(e: &mut Engine, name: &str, change: impl FnOnce(&mut Transform)) {
+    let entity = e.entity_by_name(name).unwrap_or_else(|| panic!("no entity '{name}'"));
+    change(&mut e.world_mut().get_mut::<Transform>(entity).unwrap());
+}
+
+/// A one-sided cube mirrored on x is the cube itself, seen the same: windings come out
+/// clockwise under a mirror, and back-face culling takes them reversed. Bound: raster relative
+/// RMSE ≤ 1e-3, traced ≤ 1e-2 (16 spp, same seeds) — the same solid; only which triangle owns
+/// a sample on a face's diagonal differs. Without the reversal the raster pass culls the
+/// cube's front faces and shows its inside: the whole block, ~0.1 of the frame.
+#[test]
+fn a_mirrored_cube_looks_like_the_cube() {
+    let path = hard("mirrored_and_flattened.ron");
+    let (mut mirrored, mut plain) = (engine(&path), engine(&path));
+    set_transform(&mut plain, "block", |t| t.scale = t.scale.abs());
+    let raster_error = relative_rmse(&raster_frame(&mut plain), &raster_frame(&mut mirrored));
+    let traced_error = relative_rmse(
+        &traced_frame(&mut plain, Integrator::Path, 16),
+        &traced_frame(&mut mirrored, Integrator::Path, 16),
+    );
+    eprintln!("mirrored cube: raster relative RMSE {raster_error:.2e}, traced {traced_error:.2e}");
+    assert!(raster_error <= 1e-3 && traced_error <= 1e-2, "raster {raster_error}, traced {traced_error}");
+}
+
+/// A one-sided emitting panel mirrored in z shines towards −z, as the same square turned half
+/// a turn about its y axis does (the square is symmetric in x, so the two are one surface
+/// with one front). Bound: raster relative RMSE ≤ 1e-2. The two triangulate the square along
+/// different diagonals: the diffuse integral (Lambert's polygon formula) agrees to rounding,
+/// but the glossy part of the block's Blinn-Phong takes one representative direction per
+/// triangle (`raster::cpu::shade`), which depends on the triangulation (a first bound of 1e-3,
+/// declared without that in mind, measured 4.5e-3). Traced: the mean within 1% — the
+/// light is sampled on different triangles, so the noise differs, not the expectation (64 spp
+/// of `direct` over 12,288 pixels: the mean's noise is ~0.2%). A mirror that lit the +z side
+/// instead lights the other half of the floor: a change of the mean of ~50%.
+#[test]
+fn a_mirrored_one_sided_emitter_shines_from_its_mirrored_side() {
+    let path = hard("mirrored_and_flattened.ron");
+    let (mut mirrored, mut turned) = (engine(&path), engine(&path));
+    set_transform(&mut turned, "panel", |t| {
+        t.rotation *= glam::Quat::from_rotation_y(std::f32::consts::PI);
+        t.scale = t.scale.abs();
+    });
+    let raster_error = relative_rmse(&raster_frame(&mut turned), &raster_frame(&mut mirrored));
+    let (a, b) = (traced_frame(&mut turned, Integrator::Direct, 64), traced_frame(&mut mirrored, Integrator::Direct, 64));
+    let mean_error = (b.mean().x / a.mean().x - 1.0).abs();
+    eprintln!("mirrored panel: raster relative RMSE {raster_error:.2e}, traced mean {mean_error:.2e}");
+    assert!(raster_error <= 1e-2 && mean_error <= 1e-2, "raster {raster_error}, traced mean {mean_error}");
+}
+
+/// A zero scale flattens the ball: no pass draws it — both frames are the frames without it,
+/// bit for bit — and the frame report names it.
+#[test]
+fn a_flattened_entity_is_drawn_by_no_pass_and_named_in_the_report() {
+    let path = hard("mirrored_and_flattened.ron");
+    let (mut flattened, mut without) = (engine(&path), engine(&path));
+    let ball = without.entity_by_name("flat_ball").unwrap();
+    without.world_mut().despawn(ball);
+    assert_eq!(raster_frame(&mut flattened), raster_frame(&mut without));
+    assert_eq!(traced_frame(&mut flattened, Integrator::Path, 4), traced_frame(&mut without, Integrator::Path, 4));
+    let report = flattened.run_frame();
+    let propagate = report.pass(candela_engine::frame::PassId::Propagate).unwrap();
+    assert_eq!(propagate.counts["flattened_entities"], 1);
+    assert!(propagate.skipped_parts.iter().any(|p| p.what == "entity 'flat_ball'" && p.reason.contains("zero scale")));
 }

@@ -14,7 +14,7 @@ const CASES: &[(&str, &[&str])] = &[
     ("nan_intensity.ron", &["entity 'lamp', field `light.intensity`", "finite", "NaN"]),
     ("infinite_translation.ron", &["entity 'far_away', field `transform.translation`", "finite", "inf"]),
     ("negative_radius.ron", &["entity 'ball', field `mesh.radius`", "greater than 0"]),
-    ("zero_scale.ron", &["entity 'flat', field `transform.scale`", "greater than 0"]),
+    ("zero_scale.ron", &["entity 'flat_lamp', field `transform.scale`", "cannot have a zero scale"]),
     ("zero_resolution.ron", &["entity 'camera', field `camera.width`", "between 1 and 16384"]),
     ("fov_out_of_range.ron", &["entity 'camera', field `camera.projection.fov`", "(0°, 180°)", "180°"]),
     ("far_before_near.ron", &["entity 'camera', field `camera.projection.far`", "greater than near"]),

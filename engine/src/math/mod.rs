@@ -4,10 +4,12 @@ mod aabb;
 mod frame;
 mod frustum;
 mod jitter;
+mod placement;
 mod projection;
 
 pub use aabb::Aabb;
 pub use frame::ShadingFrame;
 pub use frustum::Frustum;
 pub use jitter::{JITTER_PERIOD, halton, jitter, jittered};
+pub use placement::{flattens, mirrors, placed_winding};
 pub use projection::{orthographic_reversed_z, perspective_reversed_z};

@@ -15,7 +15,7 @@ use candela_engine::components::{
 use candela_engine::frame::{FramePlan, FrameReport, PassId, PassInfo, PassTimer, RenderMode, SceneFeatures};
 use candela_engine::light::SceneLights;
 use candela_engine::material::Material;
-use candela_engine::math::{jitter, jittered};
+use candela_engine::math::{flattens, jitter, jittered};
 use candela_engine::mesh::Mesh;
 use candela_engine::shadow::ShadowMaps;
 use candela_engine::{Engine, Plugin};
@@ -165,6 +165,8 @@ fn draw_raster_frames(
                 world_from_local: origin.relative(g),
                 prev_world_from_local: origin.relative_affine(&prev.map_or(g.0, |p| p.0)),
             })
+            // A zero scale leaves nothing to draw (and no inverse transpose for normals).
+            .filter(|d| !flattens(&d.world_from_local))
             .collect();
         let mut view = view_for(camera, &origin.relative(global));
         if matches!(camera.aa, AntiAliasing::Taa { .. }) {

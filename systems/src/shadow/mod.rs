@@ -24,7 +24,7 @@ use candela_engine::components::{
 };
 use candela_engine::frame::{FrameReport, PassId, PassInfo, PassTimer, RenderMode, SceneFeatures};
 use candela_engine::light::{PunctualLight, SceneLights};
-use candela_engine::math::{Aabb, Frustum};
+use candela_engine::math::{Aabb, Frustum, flattens};
 use candela_engine::mesh::Mesh;
 use candela_engine::shadow::{DepthMap, LightShadow, MapKey, MapLayout, ShadowMaps, ShadowView};
 use candela_engine::{Engine, Plugin};
@@ -191,6 +191,7 @@ fn render_shadow_maps(
     let mut list: Vec<_> = casters
         .iter()
         .map(|(e, m, g, b)| (e, m.0.index(), meshes.get(m.0), origin.relative(g), origin.aabb(b)))
+        .filter(|c| !flattens(&c.3)) // As in the raster pass: a flattened entity is not drawn.
         .collect();
     list.sort_by_key(|c| c.0);
     let casters_signature =

@@ -13,6 +13,7 @@ use candela_engine::components::{GlobalTransform, Mesh3d, MeshMaterial, RenderOr
 use candela_engine::frame::{BvhBuild, FrameReport, PassId, PassTimer};
 use candela_engine::light::{Emitter, EmitterSphere, SceneLights};
 use candela_engine::material::Material;
+use candela_engine::math::flattens;
 use candela_engine::mesh::Mesh;
 use glam::Mat4;
 
@@ -153,6 +154,8 @@ pub(super) fn prepare_trace_scene(
             material: material.0,
             world_from_local: origin.relative(global),
         })
+        // A flattened placement has no inverse to carry rays into (and nothing to hit).
+        .filter(|d| !flattens(&d.world_from_local))
         .collect();
     placed.sort_by_key(|d| d.entity);
     let inputs = SceneInputs { drawables: placed, meshes: &meshes, materials: &materials, lights: &lights };

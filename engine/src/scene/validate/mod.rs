@@ -199,6 +199,16 @@ pub fn validate(path: &Path, desc: &SceneDesc) -> Result<ValidScene, SceneError>
             (None, None) => None,
         };
         let transform = transform(&at, &e.transform)?;
+        // A camera or a light needs a frame to look or shine along; a mesh may be flattened.
+        if (e.camera.is_some() || e.light.is_some() && e.mesh.is_none()) && transform.scale.abs().min_element() == 0.0 {
+            return Err(at.err(
+                "transform.scale",
+                format!(
+                    "a camera or a light cannot have a zero scale (it needs a frame to point along), got {}",
+                    transform.scale
+                ),
+            ));
+        }
         let (light, shadow) = match &e.light {
             Some(l) => {
                 let (light, shadow) = light(&at, l)?;

@@ -1,5 +1,5 @@
 //! Transforms and spin animations: finite translations, rotations as angles or quaternions,
-//! non-zero scales.
+//! finite scales (negative ones mirror, zero ones flatten).
 
 use glam::{DMat4, DVec3, EulerRot, Quat, Vec3, Vec4};
 
@@ -36,13 +36,10 @@ pub(super) fn transform(at: &At, t: &TransformDesc) -> Result<Transform, SceneEr
                     Quat::from_vec4(q.normalize())
                 }
             };
+            // Negative components mirror (windings are reversed where it matters, see
+            // `math::mirrors`); a zero component flattens the entity, which no pass then draws
+            // (the frame report names it).
             let scale = scale.map(|s| at.vec3("transform.scale", s.0)).transpose()?.unwrap_or(Vec3::ONE);
-            if scale.min_element() <= 0.0 {
-                return Err(at.err(
-                    "transform.scale",
-                    format!("every component must be greater than 0 (mirroring is not supported), got {scale}"),
-                ));
-            }
             Ok(Transform { translation, rotation, scale })
         }
         TransformDesc::Matrix(rows) => {
@@ -50,11 +47,7 @@ pub(super) fn transform(at: &At, t: &TransformDesc) -> Result<Transform, SceneEr
                 return Err(at.err("transform", format!("a matrix has 4 rows of 4 numbers, got {} rows", rows.len())));
             }
             let m = DMat4::from_cols_array_2d(&[rows[0].0, rows[1].0, rows[2].0, rows[3].0]).transpose();
-            let t = Transform::try_from_matrix(m).map_err(|e| at.err("transform", e.to_string()))?;
-            if t.scale.min_element() <= 0.0 {
-                return Err(at.err("transform", "the matrix mirrors (negative determinant), which is not supported"));
-            }
-            Ok(t)
+            Transform::try_from_matrix(m).map_err(|e| at.err("transform", e.to_string()))
         }
         TransformDesc::LookAt { eye, target, up } => {
             let eye = at.position("transform.eye", eye.0)?;

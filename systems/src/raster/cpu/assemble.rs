@@ -3,6 +3,7 @@
 //! and chunk outputs keep submission order, so the frame is identical on any number of threads.
 
 use candela_engine::material::{Material, ShadingFrequency};
+use candela_engine::math::{mirrors, placed_winding};
 use glam::{Vec3, Vec4};
 use rayon::prelude::*;
 
@@ -84,8 +85,9 @@ impl Assembly<'_> {
             ..Chunk::default()
         };
         let mut polygon = [VertexOut::default(); MAX_CLIPPED];
-        for tri in &draw.mesh.triangles()[start..end] {
-            let idx = tri.map(|i| base + i);
+        let mirrored = mirrors(&draw.world_from_local);
+        for &tri in &draw.mesh.triangles()[start..end] {
+            let idx = placed_winding(tri, mirrored).map(|i| base + i);
             let verts = idx.map(|i| &self.vertices[i as usize]);
             let codes = verts.map(|v| outcode(v.clip));
             if codes[0] & codes[1] & codes[2] != 0 {
