@@ -313,6 +313,12 @@ impl RenderOutcome {
     }
 
     /// The line `candela render` prints.
+    /// The last frame's numerical warnings, one line each ("warning: 3 triangles with …").
+    pub fn warnings(&self) -> Vec<String> {
+        let last = self.reports.last().map_or(&[][..], |r| &r.warnings[..]);
+        last.iter().map(|w| format!("warning: {} {} ({} pass)", w.count, w.what, w.pass.name())).collect()
+    }
+
     pub fn summary(&self) -> String {
         let mut line = format!("wrote {}: {}×{}, {} frame(s)", self.out, self.width, self.height, self.reports.len());
         if let Some(ms) = self.mean_ms(PassId::Raster) {

@@ -10,7 +10,7 @@ use candela_engine::components::{
 use candela_engine::frame::{FrameReport, PassId, PassInfo, PassTimer, SceneFeatures};
 use candela_engine::light::SceneLights;
 use candela_engine::math::flattens;
-use candela_engine::mesh::Mesh;
+use candela_engine::mesh::{Mesh, MeshRepairs};
 use candela_engine::{Engine, Plugin};
 use glam::DAffine3;
 
@@ -72,6 +72,9 @@ pub fn place_render_origin(cameras: Query<(Entity, &GlobalTransform), With<Camer
     origin.set_if_neq(RenderOrigin(first.map_or(glam::DVec3::ZERO, |(_, g)| g.translation())));
 }
 
+/// The numerical warning for entities a zero scale flattens.
+pub const FLATTENED: &str = "entities flattened by a zero scale (never drawn)";
+
 /// Also names, in the report, every mesh entity whose placement flattens it (a zero scale):
 /// no pass draws those, and a user should hear why one is missing.
 pub fn update_world_aabbs(
@@ -82,8 +85,12 @@ pub fn update_world_aabbs(
 ) {
     let timer = PassTimer::start();
     let (mut count, mut flattened) = (0, Vec::new());
+    let mut repairs = MeshRepairs::default();
     for (entity, mesh, global, mut aabb, name) in &mut bounded {
-        count += aabb.set_if_neq(WorldAabb::of(&meshes.get(mesh.0).aabb(), &global.0)) as u64;
+        let mesh = meshes.get(mesh.0);
+        count += aabb.set_if_neq(WorldAabb::of(&mesh.aabb(), &global.0)) as u64;
+        repairs.zero_area_triangles += mesh.repairs().zero_area_triangles;
+        repairs.normals_replaced += mesh.repairs().normals_replaced;
         if flattens(&origin.relative(global)) {
             flattened.push(name.map_or_else(|| format!("entity {entity}"), |n| format!("entity '{}'", n.as_str())));
         }
@@ -93,6 +100,10 @@ pub fn update_world_aabbs(
         timer.ms(),
         &[("world_aabbs_changed", count), ("flattened_entities", flattened.len() as u64)],
     );
+    for (what, n) in repairs.warnings() {
+        report.warn(PassId::Propagate, what, n);
+    }
+    report.warn(PassId::Propagate, FLATTENED, flattened.len() as u64);
     flattened.sort();
     for what in flattened {
         report.skip_part(PassId::Propagate, &what, "a zero scale flattens it: no pass draws it");

@@ -47,6 +47,29 @@ fn info_prints_entities_and_the_same_plan_the_engine_reports() {
     assert!(stdout.ends_with(&plan), "info's plan:\n{stdout}\nengine's plan:\n{plan}");
     assert!(plan.contains("simulate   skipped: nothing is animated"));
     assert!(plan.contains("shadow     runs"), "the area light casts shadows");
+    assert!(stdout.contains("numerical warnings:\n  none\n"), "{stdout}");
+}
+
+/// `info` lists numerical warnings with counts before any frame runs, and `render` prints the
+/// frame report's: the same kinds and numbers.
+#[test]
+fn info_and_render_list_numerical_warnings_with_counts() {
+    let out = candela(&["info", "scenes/hard/degenerate_geometry.ron"]);
+    let stdout = text(&out.stdout);
+    assert!(stdout.contains("  6 triangles with zero area (never drawn)\n"), "{stdout}");
+    assert!(stdout.contains("  198 vertex normals zero or not finite (replaced by smooth normals)\n"), "{stdout}");
+    let dir = std::env::temp_dir().join(format!("candela-cli-warnings-{}", std::process::id()));
+    let png = dir.join("flat.png");
+    let out = candela(&["render", "scenes/hard/mirrored_and_flattened.ron", "--out", png.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let stderr = text(&out.stderr);
+    assert!(
+        stderr.contains("warning: 1 entities flattened by a zero scale (never drawn) (propagate pass)"),
+        "{stderr}"
+    );
+    let info = text(&candela(&["info", "scenes/hard/mirrored_and_flattened.ron"]).stdout);
+    assert!(info.contains("  1 entities flattened by a zero scale (never drawn)\n"), "{info}");
+    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]

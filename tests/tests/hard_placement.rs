@@ -243,7 +243,8 @@ fn a_mirrored_one_sided_emitter_shines_from_its_mirrored_side() {
         t.scale = t.scale.abs();
     });
     let raster_error = relative_rmse(&raster_frame(&mut turned), &raster_frame(&mut mirrored));
-    let (a, b) = (traced_frame(&mut turned, Integrator::Direct, 64), traced_frame(&mut mirrored, Integrator::Direct, 64));
+    let (a, b) =
+        (traced_frame(&mut turned, Integrator::Direct, 64), traced_frame(&mut mirrored, Integrator::Direct, 64));
     let mean_error = (b.mean().x / a.mean().x - 1.0).abs();
     eprintln!("mirrored panel: raster relative RMSE {raster_error:.2e}, traced mean {mean_error:.2e}");
     assert!(raster_error <= 1e-2 && mean_error <= 1e-2, "raster {raster_error}, traced mean {mean_error}");

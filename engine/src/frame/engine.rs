@@ -122,7 +122,7 @@ impl Engine {
     pub fn run_frame(&mut self) -> FrameReport {
         self.refresh_plan();
         let index = self.world.resource::<SimulationClock>().frame;
-        *self.world.resource_mut::<FrameReport>() = FrameReport { index, passes: Vec::new() };
+        *self.world.resource_mut::<FrameReport>() = FrameReport { index, ..FrameReport::default() };
         self.schedule.run(&mut self.world);
         self.world.resource_scope(|world, mut report: bevy_ecs::world::Mut<FrameReport>| {
             let plan = world.resource::<FramePlan>();

@@ -17,7 +17,7 @@ pub use features::SceneFeatures;
 pub use mode::{BvhBuild, RenderMode, TraceOptions};
 pub use pass_id::PassId;
 pub use plan::{FramePlan, PassDecision, PassInfo};
-pub use report::{FrameReport, PassRecord, PassTimer, SkippedPart};
+pub use report::{FrameReport, NumericalWarning, PassRecord, PassTimer, SkippedPart};
 
 /// The stages of a frame. Each doc says what holds after the stage.
 #[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]

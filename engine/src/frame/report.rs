@@ -13,6 +13,18 @@ use crate::backend::BackendKind;
 pub struct FrameReport {
     pub index: u64,
     pub passes: Vec<PassRecord>,
+    /// Numerical trouble found and worked around (degenerate triangles, replaced normals,
+    /// flattened entities), with counts; only kinds that occurred.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<NumericalWarning>,
+}
+
+/// One kind of numerical trouble in a frame, how often, and the pass that met it.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct NumericalWarning {
+    pub pass: PassId,
+    pub what: String,
+    pub count: u64,
 }
 
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -47,6 +59,13 @@ impl FrameReport {
         *record.ms.get_or_insert(0.0) += ms;
         for &(key, value) in counts {
             *record.counts.entry(key.into()).or_insert(0) += value;
+        }
+    }
+
+    /// Records `count` occurrences of numerical trouble `what` (nothing when 0).
+    pub fn warn(&mut self, pass: PassId, what: &str, count: u64) {
+        if count > 0 {
+            self.warnings.push(NumericalWarning { pass, what: what.into(), count });
         }
     }
 

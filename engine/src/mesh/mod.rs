@@ -7,4 +7,4 @@ mod triangle_mesh;
 
 pub use load::{MeshLoadError, load_mesh_file, read_mesh};
 pub use primitives::{cube, quad, sphere};
-pub use triangle_mesh::{AnalyticSphere, Mesh, MeshError};
+pub use triangle_mesh::{AnalyticSphere, Mesh, MeshError, MeshRepairs};

@@ -14,6 +14,27 @@ pub struct Mesh {
     aabb: Aabb,
     /// The exact sphere this mesh tessellates, if any: the tracer intersects it analytically.
     analytic_sphere: Option<AnalyticSphere>,
+    repairs: MeshRepairs,
+}
+
+/// What `Mesh::new` found wrong in its input and worked around, for the numerical warnings of
+/// `candela info` and the frame report.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct MeshRepairs {
+    /// Triangles with exactly zero area (a repeated vertex, collinear points): no pass draws them.
+    pub zero_area_triangles: u64,
+    /// Vertex normals that were zero or not finite, replaced by smooth normals.
+    pub normals_replaced: u64,
+}
+
+impl MeshRepairs {
+    /// (what, how many) for each kind of repair, in a fixed order.
+    pub fn warnings(&self) -> [(&'static str, u64); 2] {
+        [
+            ("triangles with zero area (never drawn)", self.zero_area_triangles),
+            ("vertex normals zero or not finite (replaced by smooth normals)", self.normals_replaced),
+        ]
+    }
 }
 
 /// A sphere in the mesh's local frame.
@@ -56,6 +77,14 @@ impl Mesh {
                 return Err(MeshError::IndexOutOfRange { triangle: t, index, positions: n });
             }
         }
+        let mut repairs = MeshRepairs::default();
+        repairs.zero_area_triangles = triangles
+            .iter()
+            .filter(|t| {
+                let [a, b, c] = t.map(|i| positions[i as usize]);
+                (b - a).cross(c - a) == Vec3::ZERO
+            })
+            .count() as u64;
         let normals = match normals {
             Some(normals) if normals.len() != n => {
                 return Err(MeshError::LengthMismatch { what: "normals", got: normals.len(), positions: n });
@@ -64,7 +93,8 @@ impl Mesh {
                 // A zero, NaN or infinite normal cannot shade: such vertices take the smooth normal
                 // of the triangles around them instead, as if the file had given none.
                 let mut normals: Vec<Vec3> = normals.into_iter().map(|v| v.normalize_or_zero()).collect();
-                if normals.contains(&Vec3::ZERO) {
+                repairs.normals_replaced = normals.iter().filter(|n| **n == Vec3::ZERO).count() as u64;
+                if repairs.normals_replaced > 0 {
                     let smooth = smooth_normals(&positions, &triangles);
                     for (n, s) in normals.iter_mut().zip(smooth).filter(|(n, _)| **n == Vec3::ZERO) {
                         *n = s;
@@ -82,7 +112,7 @@ impl Mesh {
             None => vec![Vec2::ZERO; n],
         };
         let aabb = Aabb::from_points(positions.iter().copied());
-        Ok(Mesh { positions, normals, uvs, triangles, aabb, analytic_sphere: None })
+        Ok(Mesh { positions, normals, uvs, triangles, aabb, analytic_sphere: None, repairs })
     }
 
     pub fn positions(&self) -> &[Vec3] {
@@ -99,6 +129,9 @@ impl Mesh {
     }
     pub fn analytic_sphere(&self) -> Option<AnalyticSphere> {
         self.analytic_sphere
+    }
+    pub fn repairs(&self) -> MeshRepairs {
+        self.repairs
     }
 
     /// Marks this mesh as the tessellation of an exact sphere (its bounds become the sphere's).

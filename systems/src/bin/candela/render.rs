@@ -153,6 +153,9 @@ pub fn run(args: RenderArgs) -> Result<(), Error> {
         bar.finish_and_clear();
     }
     let outcome = outcome?;
+    for warning in outcome.warnings() {
+        eprintln!("{warning}");
+    }
     eprintln!("{}", outcome.summary());
     if outcome.interrupted {
         let what = if traced_samples.is_some() {
