@@ -183,3 +183,53 @@ fn pbr_and_blinn_phong_albedo_match_the_published_formulas() {
         }
     }
 }
+
+/// Mean sample weight (channel 0) split into reflection (wi on wo's side) and transmission,
+/// delta samples included: what a path carries on, on average, either way.
+fn reflected_and_transmitted(s: &Surface, wo: Vec3, n: u64) -> (f64, f64) {
+    let (mut reflected, mut transmitted) = (0.0, 0.0);
+    for i in 0..n {
+        let u = |d| unit_float(hash_key(43, i, 0, d));
+        if let Some(b) = s.sample_local(wo, u(0), Vec2::new(u(1), u(2))) {
+            let w = b.weight.x as f64;
+            if b.wi.z * wo.z > 0.0 { reflected += w } else { transmitted += w }
+        }
+    }
+    (reflected / n as f64, transmitted / n as f64)
+}
+
+/// As α → 0 the rough models approach the smooth ones continuously: the mean weight a sample
+/// carries (reflected and transmitted apart) tends to the smooth model's — the Fresnel
+/// reflectance for a conductor; Fresnel's split of the crossing for glass — with no jump where
+/// the renderer switches to the delta model (α < `SMOOTH_ALPHA` = 1e-4). Bound: within 1e-2 at
+/// α = 2e-4 and shrinking: the rough lobe at α loses ~α of its energy to masking and spreads
+/// over ~α radians, so the error is O(α) plus the estimate's noise (2·10⁵ samples of weights
+/// ≤ 1 with the same random numbers for every α: ~2e-3).
+#[test]
+fn rough_models_approach_the_smooth_ones_continuously_as_alpha_goes_to_zero() {
+    let n = 200_000;
+    let conductor = |alpha: f32| {
+        Surface::Conductor(Conductor {
+            eta: Vec3::splat(0.143),
+            k: Vec3::splat(3.983),
+            ggx: Ggx { alpha_x: alpha, alpha_y: alpha },
+        })
+    };
+    let glass = |alpha: f32| Surface::Dielectric(Dielectric { ior: 1.5, ggx: Ggx { alpha_x: alpha, alpha_y: alpha } });
+    for (name, model) in [("conductor", &conductor as &dyn Fn(f32) -> Surface), ("glass", &glass)] {
+        for theta in [0.0, 45.0, 75.0] {
+            let wo = incident(theta, false).as_vec3();
+            let (r0, t0) = reflected_and_transmitted(&model(0.0), wo, n);
+            let mut errors = Vec::new();
+            for alpha in [0.1f32, 0.01, 1e-3, 2e-4] {
+                let (r, t) = reflected_and_transmitted(&model(alpha), wo, n);
+                errors.push(((r - r0).abs() + (t - t0).abs(), alpha));
+            }
+            let listed: Vec<String> = errors.iter().map(|(e, a)| format!("α {a}: {e:.1e}")).collect();
+            eprintln!("{name} θ={theta}: smooth ({r0:.4}, {t0:.4}); |Δ| {}", listed.join(", "));
+            let last = errors.last().unwrap().0;
+            assert!(last <= 1e-2, "{name} θ={theta}: {last} from the smooth model at α = 2e-4");
+            assert!(last <= errors[0].0 + 2e-3, "{name} θ={theta}: no closer at α = 2e-4 than at 0.1: {errors:?}");
+        }
+    }
+}

@@ -11,7 +11,7 @@ use super::MeshLoadError;
 /// Positions (`v`), texture coordinates (`vt`) and normals (`vn`), in that order.
 const KINDS: [(&str, &str); 3] = [("v", "position"), ("vt", "texture coordinate"), ("vn", "normal")];
 
-/// Every face (`f`) index must name an existing element: 1…n counting from the file's first,
+/// Every face (`f`) and line (`l`) index must name an existing element: 1…n counting from the file's first,
 /// or −1…−k counting back from the line (k elements defined so far). 0 names none.
 pub(super) fn check_face_indices(path: &Path, text: &str) -> Result<(), MeshLoadError> {
     let mut totals = [0usize; 3];
@@ -23,7 +23,8 @@ pub(super) fn check_face_indices(path: &Path, text: &str) -> Result<(), MeshLoad
     let mut so_far = [0usize; 3];
     for (number, line) in text.lines().enumerate() {
         match first_word(line) {
-            Some("f") => {
+            // `tobj` reads line elements (`l`) with the same index parser.
+            Some("f" | "l") => {
                 for vertex in line.split_whitespace().skip(1) {
                     for (kind, field) in vertex.split('/').enumerate().take(3) {
                         if field.is_empty() {
