@@ -254,3 +254,19 @@ fn orthographic_views_a_millimetre_and_ten_kilometres_high_show_the_same_picture
     let error = relative_rmse(&a, &b);
     assert!(error <= 1e-3, "traced: relative RMSE {error}");
 }
+
+/// A stack of smooth glass slabs in a white furnace, seen at 70°: total internal reflection
+/// keeps paths bouncing inside and between the slabs, and glass absorbs nothing, so the stack
+/// vanishes — the traced frame's mean is 1. Bound 1%: Russian roulette is unbiased, the depth is
+/// unlimited, and the mean of 3072 pixels × 64 spp has a standard error of ~0.1% here (each
+/// path carries exactly 1 until roulette rescales it). A path lost to a wrong 1/η² on
+/// crossing, to a TIR branch that absorbs, or to a self-intersection inside a slab darkens the
+/// slabs (a quarter of the frame) by tens of percent.
+#[test]
+fn a_stack_of_glass_slabs_vanishes_in_a_white_furnace() {
+    let mut e = engine(&hard("glass_slab_stack.ron"));
+    let film = traced_frame(&mut e, Integrator::Path, 64);
+    let mean = film.mean();
+    eprintln!("glass slab stack: traced mean {mean}");
+    assert!((mean - glam::Vec3::ONE).abs().max_element() <= 1e-2, "{mean}");
+}
