@@ -32,6 +32,13 @@ pub enum Error {
     /// A frame's output pass failed to write some files (each message names its file).
     #[error("{}", .0.join("\n"))]
     Output(Vec<String>),
+    /// The render's memory estimate (`memory::MemoryEstimate`) exceeds what the machine has.
+    #[error(
+        "this render needs about {} but {} are available; the largest part: {largest}",
+        crate::memory::gib(*needed),
+        crate::memory::gib(*available)
+    )]
+    OutOfMemory { needed: u64, available: u64, largest: String },
     #[error("cannot draw the plot: {0}")]
     Plot(String),
     /// A request that cannot be carried out as given: an option or knob value, or a

@@ -10,6 +10,7 @@ pub mod compare;
 pub mod cull;
 pub mod error;
 pub mod lights;
+pub mod memory;
 pub mod names;
 pub mod output;
 pub mod post;

@@ -60,6 +60,9 @@ pub struct RenderJob {
     pub sampler: SamplerKind,
     /// Also write the variance of the traced mean beside it (`.variance.exr`).
     pub variance: bool,
+    /// Bytes the render may use; a larger estimate (`memory::MemoryEstimate`) is refused before
+    /// anything is allocated. Default: what the machine has available.
+    pub memory_limit: Option<u64>,
 }
 
 impl RenderJob {
@@ -83,6 +86,7 @@ impl RenderJob {
             integrator: Integrator::Path,
             sampler: SamplerKind::Independent,
             variance: false,
+            memory_limit: None,
         }
     }
 
@@ -124,6 +128,9 @@ impl RenderJob {
         self.override_camera(&mut engine, camera);
         let trace = self.trace_options();
         engine.world_mut().insert_resource(RenderMode { raster: self.kind != RenderKind::Trace, trace });
+        if let Some(available) = self.memory_limit.or_else(crate::memory::available_memory) {
+            crate::memory::MemoryEstimate::of(engine.world_mut()).check(available)?;
+        }
         let targets = self.targets(camera, &out);
         for target in &targets {
             check_writable(&target.pattern)?;

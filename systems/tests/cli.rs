@@ -465,3 +465,17 @@ fn unwritable_outputs_are_refused_early_or_rescued() {
     let image = image::open(rescued).unwrap();
     assert_eq!((image.width(), image.height()), (32, 32));
 }
+
+/// `--memory-limit` (GiB) refuses a render whose estimate passes it, before anything is
+/// written, with a non-zero exit code.
+#[test]
+fn render_refuses_a_render_over_the_memory_limit() {
+    let dir = std::env::temp_dir().join(format!("candela-cli-memory-{}", std::process::id()));
+    let png = dir.join("box.png");
+    let out =
+        candela(&["render", "scenes/cornell_box.ron", "--memory-limit", "0.0001", "--out", png.to_str().unwrap()]);
+    assert!(!out.status.success());
+    let stderr = text(&out.stderr);
+    assert!(stderr.contains("this render needs about") && stderr.contains("lower"), "{stderr}");
+    assert!(!png.exists());
+}

@@ -77,14 +77,14 @@ impl Mesh {
                 return Err(MeshError::IndexOutOfRange { triangle: t, index, positions: n });
             }
         }
-        let mut repairs = MeshRepairs::default();
-        repairs.zero_area_triangles = triangles
+        let zero_area_triangles = triangles
             .iter()
             .filter(|t| {
                 let [a, b, c] = t.map(|i| positions[i as usize]);
                 (b - a).cross(c - a) == Vec3::ZERO
             })
             .count() as u64;
+        let mut repairs = MeshRepairs { zero_area_triangles, normals_replaced: 0 };
         let normals = match normals {
             Some(normals) if normals.len() != n => {
                 return Err(MeshError::LengthMismatch { what: "normals", got: normals.len(), positions: n });

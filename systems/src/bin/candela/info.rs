@@ -43,6 +43,11 @@ pub fn run(scene: &Path) -> Result<(), Error> {
     for (what, n) in warnings.iter().filter(|(_, n)| *n > 0) {
         println!("  {n} {what}");
     }
+    let estimate = candela_systems::memory::MemoryEstimate::of(engine.world_mut());
+    println!("memory estimate (one raster frame): {}", candela_systems::memory::gib(estimate.total()));
+    for item in &estimate.items {
+        println!("  {:>10}  {}", candela_systems::memory::gib(item.bytes), item.what);
+    }
     println!("frame plan:");
     print!("{}", engine.plan());
     Ok(())

@@ -65,6 +65,10 @@ pub struct RenderArgs {
     /// Also write the variance of the traced mean as <out>.variance.exr.
     #[arg(long)]
     pub variance: bool,
+    /// Refuse the render, before allocating anything, if its memory estimate passes this many
+    /// GiB (default: the memory the machine has available).
+    #[arg(long, value_name = "GIB")]
+    pub memory_limit: Option<f64>,
 }
 
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -107,6 +111,7 @@ impl RenderArgs {
             integrator: self.integrator,
             sampler: self.sampler,
             variance: self.variance,
+            memory_limit: self.memory_limit.map(|gib| (gib * (1u64 << 30) as f64) as u64),
         }
     }
 }
