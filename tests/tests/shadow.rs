@@ -4,7 +4,7 @@
 use std::f32::consts::FRAC_PI_2;
 
 use candela_engine::components::{
-    AreaLight, Camera, Integrator, PointLight, ShadowBias, ShadowFilter, SpotLight, Tonemap,
+    AreaLight, Camera, Integrator, PointLight, RenderOrigin, ShadowBias, ShadowFilter, SpotLight, Tonemap,
 };
 use candela_engine::frame::{PassId, SkippedPart, TraceOptions};
 use candela_engine::image::{flip, rmse};
@@ -71,10 +71,37 @@ fn cornell_box_area_light_with_pcss_matches_traced_direct_lighting() {
 }
 
 /// The shadow maps of the first light named `light` as the first camera sees them.
-fn shadow_of(e: &mut candela_engine::Engine, light: &str) -> std::sync::Arc<LightShadow> {
+/// A light's shadow maps as these tests probe them: at world points (the scenes sit near the
+/// world's origin), carried into the render space the maps live in (`RenderOrigin`).
+struct WorldShadow {
+    shadow: std::sync::Arc<LightShadow>,
+    origin: RenderOrigin,
+}
+
+impl std::ops::Deref for WorldShadow {
+    type Target = LightShadow;
+    fn deref(&self) -> &LightShadow {
+        &self.shadow
+    }
+}
+
+impl WorldShadow {
+    fn render(&self, world: Vec3) -> Vec3 {
+        self.origin.point(world.as_dvec3())
+    }
+    fn visibility(&self, world: Vec3, normal: Vec3) -> f32 {
+        self.shadow.visibility(self.render(world), normal)
+    }
+    fn home_map(&self, world: Vec3) -> Option<&candela_engine::shadow::DepthMap> {
+        self.shadow.home_map(self.render(world))
+    }
+}
+
+fn shadow_of(e: &mut candela_engine::Engine, light: &str) -> WorldShadow {
     let light = e.entity_by_name(light).expect("light");
     let camera = e.cameras()[0];
-    e.world().resource::<ShadowMaps>().get(light, camera).expect("the light has shadow maps")
+    let shadow = e.world().resource::<ShadowMaps>().get(light, camera).expect("the light has shadow maps");
+    WorldShadow { shadow, origin: *e.world().resource::<RenderOrigin>() }
 }
 
 const FLOOR_AND_CAMERA: &str = r#"
@@ -361,7 +388,8 @@ fn cascades_keep_their_texel_grid_on_the_world_as_the_camera_moves() {
         e.run_frame();
         let shadow = shadow_of(&mut e, "sun");
         let MapLayout::Cascades { maps, .. } = &shadow.layout else { panic!("cascades") };
-        let p = Vec3::new(0.3, 0.0, -1.0);
+        // A world point, in each frame's render space (which moves with the camera).
+        let p = shadow.render(Vec3::new(0.3, 0.0, -1.0));
         maps.iter()
             .map(|m| {
                 let view = &m.as_ref().unwrap().view;
@@ -395,4 +423,48 @@ fn static_shadow_maps_are_rendered_once_and_redone_when_something_moves() {
     let third = e.run_frame();
     assert_eq!(third.pass(PassId::Shadow).unwrap().counts["maps"], 1);
     assert_ne!(e.frame(camera).unwrap(), &image);
+}
+
+/// The PCSS penumbra of a blocker at one depth against its similar-triangles width: a light of
+/// diameter L at height H over the floor, a thin plate at height h whose edge lies under the
+/// light, gives a penumbra w = L·h/(H − h) wide on the floor, whose visibility ramps like the
+/// fraction of a disk of diameter w past a line. Its 10–90 % width is that of the disk profile,
+/// c·w with c computed below (≈ 0.66). Bound: 15% — one blocker depth makes PCSS's blocker
+/// average exact, leaving the filter's 64 Vogel taps (steps of 1/64 in the ramp) and the cube
+/// map's texels (≤ 4 mm here, 3% of the narrower penumbra). The plank test above cannot be
+/// this tight: its blockers span many depths.
+#[test]
+fn pcss_penumbra_width_follows_similar_triangles() {
+    // The disk profile: the fraction of a unit-diameter disk with x < s, and where it crosses
+    // 10% and 90%.
+    let fraction = |s: f64| {
+        let d = (2.0 * s).clamp(-1.0, 1.0); // offset over the radius
+        (std::f64::consts::PI - d.acos() + d * (1.0 - d * d).sqrt()) / std::f64::consts::PI
+    };
+    let crossing =
+        |level: f64| (0..=100_000).map(|k| -0.5 + k as f64 / 100_000.0).find(|&s| fraction(s) >= level).unwrap();
+    let c = (crossing(0.9) - crossing(0.1)) as f32;
+    let (light_size, height) = (0.4f32, 4.0f32);
+    for h in [1.0f32, 2.0] {
+        let mut e = engine_from_ron(&format!(
+            r#"Scene(materials: {{"white": Diffuse(albedo: 0.8)}}, entities: [
+            (name: "camera", transform: LookAt(eye: (0, 5, 6), target: (0, 0, 0)),
+             camera: (projection: Perspective(fov: Vertical(40), near: 0.1, far: 50), width: 32, height: 32)),
+            (name: "floor", transform: Trs(rotation: Euler((-90, 0, 0)), scale: 50), mesh: Quad, material: "white"),
+            (name: "plate", transform: Trs(translation: (-2, {h}, 0), scale: (2, 0.001, 2)), mesh: Cube, material: "white"),
+            (name: "lamp", transform: Trs(translation: (0, {height}, 0)),
+             light: Point(intensity: 10, shadows: true, shadow: (resolution: 2048, filter: Pcss(light_size: {light_size}, taps: 64)))),
+        ])"#
+        ))
+        .unwrap();
+        e.run_frame();
+        let shadow = shadow_of(&mut e, "lamp");
+        let v = |x: f32| shadow.visibility(Vec3::new(x, 0.0, 0.0), Vec3::Y);
+        let xs: Vec<f32> = (0..=2000).map(|k| -0.6 + k as f32 * 0.0006).collect();
+        let first = |level: f32| xs.iter().copied().find(|&x| v(x) >= level).unwrap();
+        let measured = first(0.9) - first(0.1);
+        let expected = c * light_size * h / (height - h);
+        eprintln!("plate at {h} m: 10–90 % penumbra {measured:.4} m, similar triangles {expected:.4} m (c = {c:.3})");
+        assert!((measured / expected - 1.0).abs() <= 0.15, "plate at {h}: {measured} vs {expected}");
+    }
 }

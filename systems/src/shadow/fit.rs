@@ -1,7 +1,7 @@
 //! Fitting shadow views to lights: a spot light's cone, a point light's six cube faces, and a
 //! directional light's cascades over a camera's view frustum.
 
-use candela_engine::components::{Camera, CascadeSettings, Projection};
+use candela_engine::components::{Camera, CascadeSettings, Projection, RenderOrigin};
 use candela_engine::math::Aabb;
 use candela_engine::shadow::{ShadowProjection, ShadowView};
 use glam::{Mat4, Vec2, Vec3};
@@ -117,6 +117,7 @@ pub fn cascade_splits(near: f32, far: f32, count: u32, lambda: f32) -> Vec<f32> 
 /// `a…b`, reaching back towards the light past every caster. The sphere's radius does not
 /// change as the camera turns, and its centre is snapped to whole texels in light space, so the
 /// map's texel grid stays fixed on the world and shadow edges do not shimmer as the camera moves.
+#[allow(clippy::too_many_arguments)] // The slice, the light, the casters, the map, the origin.
 pub fn cascade_view(
     frustum: &CameraFrustum,
     a: f32,
@@ -124,6 +125,7 @@ pub fn cascade_view(
     direction: Vec3,
     casters: &Aabb,
     resolution: u32,
+    origin: &RenderOrigin,
 ) -> ShadowView {
     // The slice's corners are at lateral radius r_a, r_b at depths a, b; the centre m on the axis
     // equalising the corner distances gives the smallest sphere through them.
@@ -140,10 +142,15 @@ pub fn cascade_view(
         ShadowProjection::Orthographic { half_size: radius, near: 0.0, far: 1.0 },
         resolution,
     );
-    let texel = 2.0 * radius / resolution as f32;
-    let c = orient.view_from_world.transform_point3(centre);
-    let snapped = Vec3::new((c.x / texel).round() * texel, (c.y / texel).round() * texel, c.z);
-    let centre = orient.world_from_view.transform_point3(snapped);
+    // The grid is the world's, not render space's (which moves with the camera): the centre is
+    // snapped in light-space coordinates of the world position, in f64 (10⁷ from the origin
+    // f32 has no texels to snap to), then brought back to render space.
+    let texel = 2.0 * radius as f64 / resolution as f64;
+    let rotation = glam::Mat3::from_mat4(Mat4::from(orient.view_from_world)).as_dmat3();
+    let offset = rotation * origin.0;
+    let c = rotation * centre.as_dvec3() + offset;
+    let snapped = glam::DVec3::new((c.x / texel).round() * texel, (c.y / texel).round() * texel, c.z) - offset;
+    let centre = orient.world_from_view.transform_point3(snapped.as_vec3());
     // How far towards the light the casters reach from the centre, plus a margin.
     let back = casters.corners().iter().map(|k| -(*k - centre).dot(direction)).fold(radius, f32::max);
     let margin = 0.01 * radius;

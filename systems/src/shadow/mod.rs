@@ -293,7 +293,15 @@ fn render_shadow_maps(
                     let cascade_maps: Vec<Option<DepthMap>> = splits
                         .windows(2)
                         .map(|w| {
-                            let view = cascade_view(&frustum, w[0], w[1], direction, &set.bounds, settings.resolution);
+                            let view = cascade_view(
+                                &frustum,
+                                w[0],
+                                w[1],
+                                direction,
+                                &set.bounds,
+                                settings.resolution,
+                                &origin,
+                            );
                             set.render(view, None, stats)
                         })
                         .collect();
