@@ -49,25 +49,29 @@ fn flip_against_direct(name: &str, spp: u32) -> (f32, f32) {
     (error.mean, without)
 }
 
+/// The FLIP bounds are set so that the unshadowed frame fails them on its own (asserted): a
+/// bound the frame without shadow maps also meets would not test the maps. Point and spot:
+/// 0.015 — measured 0.006 with shadows (the traced reference's 64-spp noise and the raster's
+/// filtered edges), 0.034–0.035 without. Cornell box: 0.05 — measured 0.033 (PCSS penumbrae
+/// and the representative-direction glossy term), 0.078 without.
+fn assert_flip_bound(name: &str, (with, without): (f32, f32), bound: f32) {
+    assert!(with <= bound, "{name}: mean FLIP {with}, bound {bound}");
+    assert!(without > bound, "{name}: the unshadowed frame ({without}) meets the bound {bound} too");
+}
+
 #[test]
 fn point_light_hard_shadows_match_traced_direct_lighting() {
-    let (with, without) = flip_against_direct("shadows_point.ron", 64);
-    assert!(with <= 0.05, "mean FLIP {with}");
-    assert!(with < without / 3.0, "shadow maps explain most of the difference: {with} vs {without} unshadowed");
+    assert_flip_bound("shadows_point.ron", flip_against_direct("shadows_point.ron", 64), 0.015);
 }
 
 #[test]
 fn spot_light_shadows_match_traced_direct_lighting() {
-    let (with, without) = flip_against_direct("shadows_spot.ron", 64);
-    assert!(with <= 0.05, "mean FLIP {with}");
-    assert!(with < without / 3.0, "shadow maps explain most of the difference: {with} vs {without} unshadowed");
+    assert_flip_bound("shadows_spot.ron", flip_against_direct("shadows_spot.ron", 64), 0.015);
 }
 
 #[test]
 fn cornell_box_area_light_with_pcss_matches_traced_direct_lighting() {
-    let (with, without) = flip_against_direct("cornell_box.ron", 256);
-    assert!(with <= 0.08, "mean FLIP {with}");
-    assert!(with < without / 1.5, "shadow maps explain much of the difference: {with} vs {without} unshadowed");
+    assert_flip_bound("cornell_box.ron", flip_against_direct("cornell_box.ron", 256), 0.05);
 }
 
 /// The shadow maps of the first light named `light` as the first camera sees them.
