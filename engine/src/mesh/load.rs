@@ -188,7 +188,7 @@ fn read_ply(path: &Path, bytes: &[u8]) -> Result<Mesh, MeshLoadError> {
 fn read_obj(path: &Path, bytes: &[u8]) -> Result<Mesh, MeshLoadError> {
     let text = std::str::from_utf8(bytes)
         .map_err(|e| MeshLoadError::Obj { path: path.to_owned(), message: format!("not UTF-8 text: {e}") })?;
-    super::obj_indices::check_face_indices(path, text)?;
+    super::obj_lines::check_lines(path, text)?;
     let options = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
     // Materials (`mtllib`) are not read: a mesh's material comes from the scene.
     let (models, _materials) =

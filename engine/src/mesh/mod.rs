@@ -1,7 +1,7 @@
 //! Triangle meshes: the data, the built-in primitives and the file loaders.
 
 mod load;
-mod obj_indices;
+mod obj_lines;
 mod primitives;
 mod triangle_mesh;
 

@@ -1,8 +1,9 @@
-//! A check of an OBJ file's face indices before `tobj` reads it: `tobj` 4.0 multiplies an
+//! A check of an OBJ file's element lines before `tobj` reads it. `tobj` 4.0 multiplies a face
 //! index it has not range-checked (`vt * 2 + 1`), which overflows — a panic with overflow
 //! checks, a wrong vertex without them — for indices such as −10¹⁹ that a corrupt file can hold
 //! (found by fuzzing, `tests/fuzz/regressions/obj/`). Checking here also lets the error name
-//! the line, which `tobj`'s errors do not.
+//! the line, which `tobj`'s errors do not: vertex lines must hold their numbers, face and line
+//! elements must name existing vertices.
 
 use std::path::Path;
 
@@ -11,9 +12,24 @@ use super::MeshLoadError;
 /// Positions (`v`), texture coordinates (`vt`) and normals (`vn`), in that order.
 const KINDS: [(&str, &str); 3] = [("v", "position"), ("vt", "texture coordinate"), ("vn", "normal")];
 
-/// Every face (`f`) and line (`l`) index must name an existing element: 1…n counting from the file's first,
-/// or −1…−k counting back from the line (k elements defined so far). 0 names none.
-pub(super) fn check_face_indices(path: &Path, text: &str) -> Result<(), MeshLoadError> {
+/// `v` and `vn` lines need three numbers, `vt` lines one. Every face (`f`) and line (`l`)
+/// index must name an existing element: 1…n counting from the file's first, or −1…−k counting
+/// back from the line (k elements defined so far). 0 names none.
+pub(super) fn check_lines(path: &Path, text: &str) -> Result<(), MeshLoadError> {
+    for (number, line) in text.lines().enumerate() {
+        let mut words = line.split_whitespace();
+        let needed = match words.next() {
+            Some("v" | "vn") => 3,
+            Some("vt") => 1,
+            _ => continue,
+        };
+        if let Some(bad) = words.clone().take(needed).find(|w| w.parse::<f32>().is_err()) {
+            return Err(obj_error(path, number, format!("`{bad}` is not a number")));
+        }
+        if words.count() < needed {
+            return Err(obj_error(path, number, format!("`{}` needs {needed} number(s)", line.trim())));
+        }
+    }
     let mut totals = [0usize; 3];
     for line in text.lines() {
         if let Some(kind) = KINDS.iter().position(|(tag, _)| first_word(line) == Some(tag)) {
@@ -37,16 +53,12 @@ pub(super) fn check_face_indices(path: &Path, text: &str) -> Result<(), MeshLoad
                         };
                         if !fine {
                             let (tag, what) = KINDS[kind];
-                            return Err(MeshLoadError::Obj {
-                                path: path.to_owned(),
-                                message: format!(
-                                    "line {}: face vertex `{vertex}` has the {what} index `{field}`, but the file \
-                                     defines {} `{tag}` line(s) ({} before this line)",
-                                    number + 1,
-                                    totals[kind],
-                                    so_far[kind]
-                                ),
-                            });
+                            let message = format!(
+                                "face vertex `{vertex}` has the {what} index `{field}`, but the file defines {} \
+                                 `{tag}` line(s) ({} before this line)",
+                                totals[kind], so_far[kind]
+                            );
+                            return Err(obj_error(path, number, message));
                         }
                     }
                 }
@@ -61,6 +73,11 @@ pub(super) fn check_face_indices(path: &Path, text: &str) -> Result<(), MeshLoad
     Ok(())
 }
 
+/// An error at 0-based line `number`.
+fn obj_error(path: &Path, number: usize, message: String) -> MeshLoadError {
+    MeshLoadError::Obj { path: path.to_owned(), message: format!("line {}: {message}", number + 1) }
+}
+
 fn first_word(line: &str) -> Option<&str> {
     line.split_whitespace().next()
 }
@@ -70,7 +87,7 @@ mod tests {
     use super::*;
 
     fn check(text: &str) -> Result<(), String> {
-        check_face_indices(Path::new("m.obj"), text).map_err(|e| e.to_string())
+        check_lines(Path::new("m.obj"), text).map_err(|e| e.to_string())
     }
 
     #[test]
@@ -87,6 +104,8 @@ mod tests {
             ("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/-6 2/1 3/1\n", "line 5", "texture coordinate index `-6`"),
             ("v 0 0 0\nf 1//-9223372036854775808 1 1\n", "line 2", "normal index"),
             ("v 0 0 0\nf 1/x 1 1\n", "line 2", "`x`"),
+            ("v 0 0 0\nv 0 0 zero\nf 1 2 3\n", "line 2", "`zero` is not a number"),
+            ("v 0 0\nf 1 1 1\n", "line 1", "needs 3 number(s)"),
         ];
         for (text, line, what) in bad {
             let e = check(text).expect_err(text);
