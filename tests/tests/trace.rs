@@ -108,53 +108,53 @@ fn white_furnace_rough_conductor_with_unit_fresnel_shows_its_single_scattering_a
     assert!(albedo.x < 0.97, "α = 0.7 loses energy to multiple scattering: {albedo}");
 }
 
+/// pbrt's analytic case: L = Le + ρ·L with Le = 0.5, ρ = 0.5 gives L = 1 everywhere inside.
+const EMITTING_SHELL: &str = r#"Scene(
+    materials: { "glow": Emissive(radiance: 0.5, surface: Diffuse(albedo: 0.5), two_sided: true) },
+    entities: [
+        (name: "cam", transform: LookAt(eye: (0.1, -0.2, 0.3), target: (1, 0.5, -2)),
+         camera: (projection: Perspective(fov: Vertical(70), near: 0.01, far: 100), width: 16, height: 16)),
+        (name: "shell", mesh: Sphere(radius: 2), material: "glow"),
+    ],
+)"#;
+
 #[test]
 fn inside_an_emitting_diffuse_sphere_radiance_is_one() {
-    // pbrt's analytic case: L = Le + ρ·L with Le = 0.5, ρ = 0.5 gives L = 1 everywhere.
-    let mut e = engine_from_ron(
-        r#"Scene(
-            materials: { "glow": Emissive(radiance: 0.5, surface: Diffuse(albedo: 0.5), two_sided: true) },
-            entities: [
-                (name: "cam", transform: LookAt(eye: (0.1, -0.2, 0.3), target: (1, 0.5, -2)),
-                 camera: (projection: Perspective(fov: Vertical(70), near: 0.01, far: 100), width: 16, height: 16)),
-                (name: "shell", mesh: Sphere(radius: 2), material: "glow"),
-            ],
-        )"#,
-    )
-    .unwrap();
+    let mut e = engine_from_ron(EMITTING_SHELL).unwrap();
     let film = trace(&mut e, 16, 16, options(256, 11));
     let mean = film.mean();
-    // 65k paths with Russian roulette: tolerance 1.5%.
-    assert!((mean - Vec3::ONE).abs().max_element() < 0.015, "{mean}");
+    // 65k paths, each bounce cosine-sampled under uniform radiance: only Russian roulette adds
+    // noise (measured 1e-5 off). Tolerance 0.2%. (It was 1.5% while points on the shell drew
+    // light samples towards themselves and lost 3%: `trace::lights::cone`.)
+    assert!((mean - Vec3::ONE).abs().max_element() < 2e-3, "{mean}");
     assert!(film.all_finite());
 }
 
+/// The error against an analytic value falls as 1/√spp: inside an emitting diffuse sphere
+/// (Le = 0.5, ρ = 0.5) the radiance is exactly 1 everywhere, so each pixel's error is known
+/// without a reference render or replicas. The log-log slope of RMSE against spp over 4…256
+/// must be −½ within 0.1 (an unbiased estimator with finite variance; a bias would flatten it
+/// towards 0 as the noise falls below it). Also asserted: the 256-spp RMSE is below 0.05.
 #[test]
-fn error_falls_as_one_over_root_spp() {
-    // The RMSE of an N-spp render against the converged image, estimated without a reference:
-    // from 4 independent renders per N, the per-pixel sample variance across them is an
-    // unbiased estimate of that pixel's squared error. (A finite-spp reference would add its
-    // own heavy-tailed noise to every comparison and flatten the slope.)
-    let replicas = 4;
+fn error_against_the_analytic_value_falls_as_one_over_root_spp() {
     let mut points = Vec::new();
     for spp in [4u32, 16, 64, 256] {
-        let films: Vec<Film> = (0..replicas)
-            .map(|r| trace(&mut engine(&scene("cornell_box.ron")), 32, 32, options(spp, 1000 * spp as u64 + r)))
-            .collect();
-        let pixels = films[0].pixels().len();
-        let mut variance = 0.0f64;
-        for i in 0..pixels {
-            let values: Vec<Vec3> = films.iter().map(|f| f.pixels()[i]).collect();
-            let mean = values.iter().copied().sum::<Vec3>() / replicas as f32;
-            variance += values.iter().map(|v| (*v - mean).length_squared() as f64).sum::<f64>() / (replicas - 1) as f64;
-        }
-        points.push(((spp as f64).ln(), (variance / pixels as f64).sqrt().ln()));
+        let mut e = engine_from_ron(EMITTING_SHELL).unwrap();
+        let film = trace(&mut e, 32, 32, options(spp, 100 + spp as u64));
+        let squared: f64 = film.pixels().iter().map(|p| (*p - Vec3::ONE).length_squared() as f64 / 3.0).sum();
+        let rmse = (squared / film.pixels().len() as f64).sqrt();
+        points.push(((spp as f64).ln(), rmse.ln()));
     }
     let n = points.len() as f64;
     let (sx, sy) = points.iter().fold((0.0, 0.0), |(a, b), p| (a + p.0, b + p.1));
     let (sxx, sxy) = points.iter().fold((0.0, 0.0), |(a, b), p| (a + p.0 * p.0, b + p.0 * p.1));
     let slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+    eprintln!(
+        "RMSE against L = 1 by spp: {:?}",
+        points.iter().map(|p| (p.0.exp().round(), p.1.exp())).collect::<Vec<_>>()
+    );
     assert!((slope + 0.5).abs() < 0.1, "log-log slope {slope} ({points:?})");
+    assert!(points[3].1.exp() < 0.05, "RMSE at 256 spp {}", points[3].1.exp());
 }
 
 #[test]

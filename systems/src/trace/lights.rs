@@ -171,12 +171,19 @@ impl LightSet {
     }
 }
 
-/// cos θ_max of the cone a sphere subtends from p, or None from inside. 1 − cos is computed
-/// as sin²/(1 + cos) so tiny, distant spheres keep their solid angle.
+/// cos θ_max of the cone a sphere subtends from p, or None from inside — and from the sphere's
+/// own surface: a point on it, rounded a hair outside, would sample the "cone" of the inward
+/// hemisphere, whose first hit is the point itself (t ≈ 0), and the shadow ray towards that
+/// hit crosses the surface and counts as occluded: direct light inside an emitting shell came
+/// out 8% low once the shell was off the render origin (`inside_an_emitting_diffuse_sphere_…`).
+/// Such points are lit by BSDF sampling alone, with `pdf_emitter` agreeing (0), so MIS stays
+/// unbiased. The band: sin² ≥ 1 − 10⁻⁵, i.e. within 5·10⁻⁶ of the radius — ten times the
+/// rounding of a reprojected hit point (γ5 ≈ 3·10⁻⁷) and far inside any visible distance.
+/// 1 − cos is computed as sin²/(1 + cos) so tiny, distant spheres keep their solid angle.
 fn cone(p: Vec3, center: Vec3, radius: f32) -> Option<(f32, f32)> {
     let d2 = (center - p).length_squared();
     let sin2 = radius * radius / d2;
-    if sin2 >= 1.0 {
+    if sin2 >= 1.0 - 1e-5 {
         return None;
     }
     let cos_max = (1.0 - sin2).sqrt();
@@ -203,6 +210,21 @@ fn sample_sphere_cone(p: Vec3, center: Vec3, radius: f32, u: Vec2) -> Option<(Ve
 mod tests {
     use super::*;
     use candela_engine::sampling::chi2::{Chi2Config, sidak, sphere_test};
+
+    #[test]
+    fn points_on_a_sphere_light_draw_no_light_samples_from_it() {
+        let (center, radius) = (Vec3::new(-0.1, 0.2, -0.3), 2.0);
+        for i in 0..10_000u64 {
+            let u = |d| candela_engine::sampling::unit_float(candela_engine::sampling::hash_key(5, i, 0, d));
+            let n = square_to_uniform_sphere(Vec2::new(u(0), u(1)));
+            // A hit point as `sphere_point` makes it: reprojected, then rounded.
+            let p = center + n * radius;
+            assert!(cone(p, center, radius).is_none(), "{p}: the surface samples its own cone");
+        }
+        // Just off the surface the cone is there, and wide.
+        let outside = center + Vec3::X * radius * 1.001;
+        assert!(cone(outside, center, radius).is_some_and(|(cos_max, _)| cos_max < 0.05));
+    }
 
     #[test]
     fn area_and_sphere_light_sampling_pass_chi2() {
