@@ -6,7 +6,8 @@
 use bevy_ecs::prelude::*;
 use candela_engine::Engine;
 use candela_engine::components::{
-    AntiAliasing, Camera, ChildOf, Integrator, Mesh3d, MotionVectors, PointLight, Projection, SpotLight, Transform,
+    AntiAliasing, Camera, ChildOf, DirectionalLight, Integrator, Mesh3d, MotionVectors, PointLight, Projection,
+    SpotLight, Transform,
 };
 use candela_engine::image::Film;
 use candela_tests::engine;
@@ -51,29 +52,45 @@ fn the_far_scene_has_detail_that_f32_world_coordinates_lose() {
     assert_eq!(first as f32, last as f32, "f32 tells the comb's ends apart: the scene is not far enough");
 }
 
-/// 10⁵ and 10⁷ from the origin give the origin's frame. Raster bound: relative RMSE ≤ 1e-3.
-/// Render-space positions are differences taken in f64, and f64's step at 10⁷ (1.9e-9 m) is
-/// about one f32 step of a coordinate 3 cm from the camera; a vertex one ulp elsewhere can move
-/// an MSAA sample across an edge, a few of them per frame, each 1/4 of a pixel. Traced bound:
-/// relative RMSE ≤ 1e-2 at 16 spp with the same seeds: a path whose hit moves by an ulp takes
-/// the same samples, but one in many can cross an edge or a shadow boundary and change its pixel
-/// by up to 1/16 of its value.
+/// 10⁵ and 10⁷ from the origin give the origin's frame. Raster bound: relative RMSE ≤ 1e-3
+/// with the sun's cascades off. Render-space positions are differences taken in f64, and
+/// f64's step at 10⁷ (1.9e-9 m) is about one f32 step of a coordinate 3 cm from the camera; a
+/// vertex one ulp elsewhere can move an MSAA sample across an edge, a few of them per frame,
+/// each 1/4 of a pixel. With the cascades on: ≤ 5e-3 — their texel grid is anchored to the
+/// world (so shadows hold still as the camera moves), and moving the scene by 10⁵ or 10⁷ shifts
+/// the scene against that grid by a fraction of a texel: the sun's PCF edges move by < 1
+/// texel (0.2 mm here), a few percent of the edge pixels. Traced bound: relative RMSE ≤ 1e-2 at
+/// 16 spp with the same seeds: a path whose hit moves by an ulp takes the same samples, but one
+/// in many can cross an edge or a shadow boundary and change its pixel by up to 1/16 of its
+/// value.
 #[test]
 fn far_from_the_origin_both_passes_give_the_frame_of_the_origin() {
-    let mut origin = far_scene_at(0.0);
-    let raster_at_origin = raster_frame(&mut origin);
-    let traced_at_origin = traced_frame(&mut origin, Integrator::Path, 16);
-    for site in [1e5, FAR] {
-        let mut e = far_scene_at(site);
-        let raster = raster_frame(&mut e);
-        let error = relative_rmse(&raster_at_origin, &raster);
-        let worst = max_difference(&raster_at_origin, &raster);
-        eprintln!("at {site:e}: raster relative RMSE {error:.2e}, largest pixel difference {worst:.2e}");
-        assert!(error <= 1e-3, "raster at {site:e}: relative RMSE {error}");
-        let traced = traced_frame(&mut e, Integrator::Path, 16);
-        let error = relative_rmse(&traced_at_origin, &traced);
-        eprintln!("at {site:e}: traced relative RMSE {error:.2e}");
-        assert!(error <= 1e-2, "traced at {site:e}: relative RMSE {error}");
+    let sun_shadows = |e: &mut Engine, on: bool| {
+        let world = e.world_mut();
+        for mut sun in world.query::<&mut DirectionalLight>().iter_mut(world) {
+            sun.shadows = on;
+        }
+    };
+    for (cascades, bound) in [(false, 1e-3), (true, 5e-3)] {
+        let mut origin = far_scene_at(0.0);
+        sun_shadows(&mut origin, cascades);
+        let raster_at_origin = raster_frame(&mut origin);
+        let traced_at_origin = traced_frame(&mut origin, Integrator::Path, 16);
+        for site in [1e5, FAR] {
+            let mut e = far_scene_at(site);
+            sun_shadows(&mut e, cascades);
+            let raster = raster_frame(&mut e);
+            let error = relative_rmse(&raster_at_origin, &raster);
+            let worst = max_difference(&raster_at_origin, &raster);
+            eprintln!(
+                "at {site:e}, cascades {cascades}: raster relative RMSE {error:.2e}, largest pixel difference {worst:.2e}"
+            );
+            assert!(error <= bound, "raster at {site:e}, cascades {cascades}: relative RMSE {error}");
+            let traced = traced_frame(&mut e, Integrator::Path, 16);
+            let error = relative_rmse(&traced_at_origin, &traced);
+            eprintln!("at {site:e}: traced relative RMSE {error:.2e}");
+            assert!(error <= 1e-2, "traced at {site:e}: relative RMSE {error}");
+        }
     }
 }
 
