@@ -64,11 +64,11 @@ fn info_and_render_list_numerical_warnings_with_counts() {
     assert!(out.status.success(), "{}", text(&out.stderr));
     let stderr = text(&out.stderr);
     assert!(
-        stderr.contains("warning: 1 entities flattened by a zero scale (never drawn) (propagate pass)"),
+        stderr.contains("warning: 2 entities flattened by a zero scale (never drawn) (propagate pass)"),
         "{stderr}"
     );
     let info = text(&candela(&["info", "scenes/hard/mirrored_and_flattened.ron"]).stdout);
-    assert!(info.contains("  1 entities flattened by a zero scale (never drawn)\n"), "{info}");
+    assert!(info.contains("  2 entities flattened by a zero scale (never drawn)\n"), "{info}");
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -270,3 +270,26 @@ fn a_stack_of_glass_slabs_vanishes_in_a_white_furnace() {
     eprintln!("glass slab stack: traced mean {mean}");
     assert!((mean - glam::Vec3::ONE).abs().max_element() <= 1e-2, "{mean}");
 }
+
+/// Albedo 1 everywhere (two-sided diffuse surfaces facing each other, and glass) in a white
+/// furnace: nothing absorbs, so the traced frame is 1 everywhere. Bound: frame mean within 1%,
+/// and every 8×8 block's mean within 5% — Russian roulette is unbiased and the depth unlimited;
+/// the block means of 64 pixels × 64 spp have a few percent of noise where paths bounce between
+/// the cube, the ball and the floor many times (their weights stay 1 until roulette rescales
+/// them). A surface that lost energy (a wrong cosine, a pdf mismatch) shows as a dark block.
+#[test]
+fn albedo_one_everywhere_in_a_white_furnace_gives_one_everywhere() {
+    let mut e = engine(&hard("white_furnace.ron"));
+    let film = traced_frame(&mut e, Integrator::Path, 64);
+    let mean = film.mean();
+    let mut worst: f32 = 0.0;
+    for by in 0..film.height() / 8 {
+        for bx in 0..film.width() / 8 {
+            let block = film.mean_over(bx * 8, by * 8, bx * 8 + 8, by * 8 + 8);
+            worst = worst.max((block - glam::Vec3::ONE).abs().max_element());
+        }
+    }
+    eprintln!("white furnace, albedo 1: mean {mean}, worst 8×8 block off by {worst:.4}");
+    assert!((mean - glam::Vec3::ONE).abs().max_element() <= 1e-2, "{mean}");
+    assert!(worst <= 5e-2, "an 8×8 block is off by {worst}");
+}

@@ -267,18 +267,24 @@ fn a_mirrored_one_sided_emitter_shines_from_its_mirrored_side() {
     assert!(raster_error <= 1e-2 && mean_error <= 1e-2, "raster {raster_error}, traced mean {mean_error}");
 }
 
-/// A zero scale flattens the ball: no pass draws it — both frames are the frames without it,
-/// bit for bit — and the frame report names it.
+/// A zero scale flattens the ball and the emitting quad (a zero-area light): no pass draws or
+/// lights with them — both frames are the frames without them, bit for bit — and the frame
+/// report names them.
 #[test]
 fn a_flattened_entity_is_drawn_by_no_pass_and_named_in_the_report() {
     let path = hard("mirrored_and_flattened.ron");
     let (mut flattened, mut without) = (engine(&path), engine(&path));
-    let ball = without.entity_by_name("flat_ball").unwrap();
-    without.world_mut().despawn(ball);
+    for name in ["flat_ball", "flat_lamp"] {
+        let entity = without.entity_by_name(name).unwrap();
+        without.world_mut().despawn(entity);
+    }
     assert_eq!(raster_frame(&mut flattened), raster_frame(&mut without));
     assert_eq!(traced_frame(&mut flattened, Integrator::Path, 4), traced_frame(&mut without, Integrator::Path, 4));
     let report = flattened.run_frame();
     let propagate = report.pass(candela_engine::frame::PassId::Propagate).unwrap();
-    assert_eq!(propagate.counts["flattened_entities"], 1);
-    assert!(propagate.skipped_parts.iter().any(|p| p.what == "entity 'flat_ball'" && p.reason.contains("zero scale")));
+    assert_eq!(propagate.counts["flattened_entities"], 2);
+    for name in ["flat_ball", "flat_lamp"] {
+        let named = format!("entity '{name}'");
+        assert!(propagate.skipped_parts.iter().any(|p| p.what == named && p.reason.contains("zero scale")), "{name}");
+    }
 }
