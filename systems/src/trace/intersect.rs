@@ -116,6 +116,14 @@ pub fn intersect_triangle(ray: &Ray, shear: &RayShear, p: [Vec3; 3], t_max: f32)
 /// `scenes/hard/camera_inside_box.ron`). Rays leave surfaces from origins moved off them by
 /// their error bounds (`offset_origin`), so the surface just left is behind the origin exactly,
 /// and a true hit on a neighbour is ahead: this test tells them apart where the bound cannot.
+///
+/// The offset is made in world space (with the instance transform's error in the bound) and
+/// this test runs in the mesh's frame, after the ray's origin was transformed back, which
+/// rounds once more; a margin for that (γ3 of the magnitudes, ~4·10⁻⁷) was tried and brought
+/// an escape back (bounces land that close to the next wall), so there is none. What guards
+/// it: no ray leaving a surface re-hits it under a 10⁵ translation or a 10⁻⁴ scale
+/// (`scene::tests::rays_leaving_a_surface_never_hit_it_again_far_away_or_tiny`), and the
+/// furnaces and the Cornell box against Mitsuba hold.
 fn ahead_of_origin(ray: &Ray, p: [Vec3; 3]) -> bool {
     let [a, b, c] = p.map(|v| v.as_dvec3());
     let n = (b - a).cross(c - a);
