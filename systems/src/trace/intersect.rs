@@ -227,9 +227,11 @@ impl RayShear {
 pub struct PacketHits {
     /// Lanes that `intersect_triangle` accepts with the `t_max` the packet was tested with.
     pub hits: u32,
-    /// Lanes `intersect_triangle` decides alone: an exactly-zero edge function (recomputed in
-    /// f64) or a t within its error bound (its sign decided in f64).
+    /// Lanes with an exactly-zero edge function: `intersect_triangle` decides those in f64.
     pub undecided: u32,
+    /// Lanes whose t lies within its error bound: hits only if `ahead_of_origin` says so
+    /// (`near_hit`), as in `intersect_triangle`.
+    pub near: u32,
     det: [f32; 4],
     t_scaled: [f32; 4],
     t: [f32; 4],
@@ -283,10 +285,10 @@ impl PacketRay {
         let max_y = y0.abs().max(y1.abs()).max(y2.abs());
         let max_e = e0.abs().max(e1.abs()).max(e2.abs());
         let too_close = t.cmple(t_error_bound(max_x, max_y, max_z, max_along, max_e, inv.abs()));
-        let near = (too_close & !rejected).bitmask() & lanes;
         PacketHits {
             hits: (!(rejected | too_close)).bitmask() & lanes & !undecided,
-            undecided: undecided | near,
+            undecided,
+            near: (too_close & !rejected).bitmask() & lanes & !undecided,
             det: det.to_array(),
             t_scaled: t_scaled.to_array(),
             t: t.to_array(),
@@ -297,11 +299,18 @@ impl PacketRay {
 
 impl PacketHits {
     const NONE: PacketHits =
-        PacketHits { hits: 0, undecided: 0, det: [0.0; 4], t_scaled: [0.0; 4], t: [0.0; 4], b: [[0.0; 4]; 3] };
+        PacketHits { hits: 0, undecided: 0, near: 0, det: [0.0; 4], t_scaled: [0.0; 4], t: [0.0; 4], b: [[0.0; 4]; 3] };
 
     /// The hit in `lane` (one of `hits`) if it is still within a `t_max` lowered since the test:
     /// the scalar test's range check with the new bound.
     #[inline]
+    /// A `near` lane's hit: `intersect_triangle`'s exact sign test on the packet's own t, so no
+    /// lane is tested twice (each ray leaving a surface meets its own triangle here).
+    #[inline]
+    pub fn near_hit(&self, lane: usize, t_max: f32, ray: &Ray, triangle: [Vec3; 3]) -> Option<TriangleHit> {
+        if ahead_of_origin(ray, triangle) { self.within(lane, t_max) } else { None }
+    }
+
     pub fn within(&self, lane: usize, t_max: f32) -> Option<TriangleHit> {
         (!beyond(self.det[lane], self.t_scaled[lane], t_max))
             .then(|| TriangleHit { t: self.t[lane], b: self.b.map(|b| b[lane]) })
@@ -434,7 +443,11 @@ mod tests {
             // A lane mask (a leaf's last packet) leaves the other lanes out and no others.
             let lanes = 1 + n % 15;
             let masked = shear.packet_ray(&ray).intersect(&packet, t_max, lanes);
-            assert_eq!((masked.hits, masked.undecided), (tested.hits & lanes, tested.undecided & lanes), "ray {n}");
+            assert_eq!(
+                (masked.hits, masked.undecided, masked.near),
+                (tested.hits & lanes, tested.undecided & lanes, tested.near & lanes),
+                "ray {n}"
+            );
             for (lane, tri) in tris.iter().enumerate() {
                 assert_eq!(packet.triangle(lane), *tri);
                 let scalar = intersect_triangle(&ray, &shear, *tri, t_max);
@@ -442,7 +455,11 @@ mod tests {
                     undecided += 1;
                     continue;
                 }
-                let packed = (tested.hits & (1 << lane) != 0).then(|| tested.within(lane, t_max).unwrap());
+                let packed = if tested.near & (1 << lane) != 0 {
+                    tested.near_hit(lane, t_max, &ray, *tri)
+                } else {
+                    (tested.hits & (1 << lane) != 0).then(|| tested.within(lane, t_max).unwrap())
+                };
                 assert_eq!(packed, scalar, "ray {n}, lane {lane}");
                 if let Some(h) = scalar {
                     hits += 1;
@@ -496,7 +513,7 @@ mod tests {
             let shear = RayShear::new(d * scale);
             let ray = Ray { origin: o, dir: d * scale };
             let tested = shear.packet_ray(&ray).intersect(&triangle_packets(&[quad])[0], f32::INFINITY, 1);
-            assert_eq!(tested.hits | tested.undecided, 1, "× {scale}: the packet test disagrees");
+            assert_eq!(tested.hits | tested.undecided | tested.near, 1, "× {scale}: the packet test disagrees");
         }
     }
 

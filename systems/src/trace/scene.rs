@@ -260,12 +260,14 @@ impl TraceScene {
             for (k, packet) in leaf_packets.iter().enumerate() {
                 let in_leaf = (1u32 << (leaf.len() - PACKET_LANES * k).min(PACKET_LANES)) - 1;
                 let tested = packet_ray.intersect(packet, t_max, in_leaf);
-                let mut lanes = tested.hits | tested.undecided;
+                let mut lanes = tested.hits | tested.undecided | tested.near;
                 while lanes != 0 {
                     let lane = lanes.trailing_zeros() as usize;
                     lanes &= lanes - 1;
                     let hit = if tested.undecided & (1 << lane) != 0 {
                         intersect_triangle(&local, &shear, packet.triangle(lane), t_max)
+                    } else if tested.near & (1 << lane) != 0 {
+                        tested.near_hit(lane, t_max, &local, packet.triangle(lane))
                     } else {
                         tested.within(lane, t_max)
                     };
