@@ -301,9 +301,6 @@ impl PacketHits {
     const NONE: PacketHits =
         PacketHits { hits: 0, undecided: 0, near: 0, det: [0.0; 4], t_scaled: [0.0; 4], t: [0.0; 4], b: [[0.0; 4]; 3] };
 
-    /// The hit in `lane` (one of `hits`) if it is still within a `t_max` lowered since the test:
-    /// the scalar test's range check with the new bound.
-    #[inline]
     /// A `near` lane's hit: `intersect_triangle`'s exact sign test on the packet's own t, so no
     /// lane is tested twice (each ray leaving a surface meets its own triangle here).
     #[inline]
@@ -311,6 +308,9 @@ impl PacketHits {
         if ahead_of_origin(ray, triangle) { self.within(lane, t_max) } else { None }
     }
 
+    /// The hit in `lane` (one of `hits`) if it is still within a `t_max` lowered since the test:
+    /// the scalar test's range check with the new bound.
+    #[inline]
     pub fn within(&self, lane: usize, t_max: f32) -> Option<TriangleHit> {
         (!beyond(self.det[lane], self.t_scaled[lane], t_max))
             .then(|| TriangleHit { t: self.t[lane], b: self.b.map(|b| b[lane]) })
