@@ -7,7 +7,7 @@ use candela_engine::assets::Assets;
 use candela_engine::components::{
     Camera, ChildOf, Children, GlobalTransform, Mesh3d, Name, RenderOrigin, Transform, WorldAabb,
 };
-use candela_engine::frame::{FrameReport, PassId, PassInfo, PassTimer, SceneFeatures};
+use candela_engine::frame::{FrameReport, NumericalWarning, PassId, PassInfo, PassTimer, SceneFeatures};
 use candela_engine::light::SceneLights;
 use candela_engine::math::flattens;
 use candela_engine::mesh::{Mesh, MeshRepairs};
@@ -70,6 +70,18 @@ pub fn propagate_transforms(
 pub fn place_render_origin(cameras: Query<(Entity, &GlobalTransform), With<Camera>>, mut origin: ResMut<RenderOrigin>) {
     let first = cameras.iter().min_by_key(|(entity, _)| *entity);
     origin.set_if_neq(RenderOrigin(first.map_or(glam::DVec3::ZERO, |(_, g)| g.translation())));
+}
+
+/// The numerical warnings the propagate pass would report, found before any frame runs
+/// (`candela info`): it runs the pass's placement systems once, so the warnings are the pass's
+/// own, not a second reckoning of them.
+pub fn placement_warnings(world: &mut World) -> Result<Vec<NumericalWarning>, String> {
+    use bevy_ecs::system::RunSystemOnce;
+    let before = world.resource::<FrameReport>().warnings.len();
+    world.run_system_once(propagate_transforms).map_err(|e| e.to_string())?;
+    world.run_system_once(place_render_origin).map_err(|e| e.to_string())?;
+    world.run_system_once(update_world_aabbs).map_err(|e| e.to_string())?;
+    Ok(world.resource_mut::<FrameReport>().warnings.split_off(before))
 }
 
 /// The numerical warning for entities a zero scale flattens.
