@@ -19,7 +19,7 @@ use bevy_ecs::prelude::*;
 use candela_engine::assets::Assets;
 use candela_engine::components::{
     AntiAliasing, AreaLight, Camera, CascadeSettings, DirectionalLight, Mesh3d, Name, PointLight, Reference,
-    ShadowSettings, SpotLight,
+    ShadowSettings, SpotLight, entity_label,
 };
 use candela_engine::frame::RenderMode;
 use candela_engine::mesh::Mesh;
@@ -62,12 +62,10 @@ impl MemoryEstimate {
                 items.push(MemoryItem { what, bytes, lowered_by: lowered_by.into() });
             }
         };
-        let label = |name: Option<&Name>, entity: Entity| {
-            name.map_or_else(|| format!("entity {entity}"), |n| format!("'{}'", n.as_str()))
-        };
         let size = "the camera's width and height (--width, --height)";
         let mut cameras = world.query::<(Entity, &Camera, Option<&Name>, Has<Reference>)>();
-        let cameras: Vec<_> = cameras.iter(world).map(|(e, c, n, r)| (label(n, e), c.clone(), r)).collect();
+        let cameras: Vec<_> =
+            cameras.iter(world).map(|(e, c, n, r)| (entity_label("camera", n, e), c.clone(), r)).collect();
         for (name, camera, reference) in &cameras {
             let pixels = camera.width as u64 * camera.height as u64;
             if mode.raster {
@@ -76,10 +74,10 @@ impl MemoryEstimate {
                     AntiAliasing::Fxaa => 24,
                     AntiAliasing::Taa { .. } => 44,
                 };
-                item(format!("raster film of camera {name}"), pixels * per_pixel, size);
+                item(format!("raster film of {name}"), pixels * per_pixel, size);
             }
             if mode.trace.is_some() || *reference {
-                item(format!("traced film of camera {name}"), pixels * 36, size);
+                item(format!("traced film of {name}"), pixels * 36, size);
             }
         }
         let tracing = mode.trace.is_some() || cameras.iter().any(|c| c.2);
@@ -123,7 +121,7 @@ impl MemoryEstimate {
                     }
                     _ => 0,
                 };
-                item(format!("shadow maps of light {}", label(name, entity)), maps * map(settings), shadow);
+                item(format!("shadow maps of {}", entity_label("light", name, entity)), maps * map(settings), shadow);
             }
         }
         MemoryEstimate { items }

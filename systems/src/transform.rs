@@ -5,7 +5,7 @@
 use bevy_ecs::prelude::*;
 use candela_engine::assets::Assets;
 use candela_engine::components::{
-    Camera, ChildOf, Children, GlobalTransform, Mesh3d, Name, RenderOrigin, Transform, WorldAabb,
+    Camera, ChildOf, Children, GlobalTransform, Mesh3d, Name, RenderOrigin, Transform, WorldAabb, entity_label,
 };
 use candela_engine::frame::{FrameReport, NumericalWarning, PassId, PassInfo, PassTimer, SceneFeatures};
 use candela_engine::light::SceneLights;
@@ -104,7 +104,7 @@ pub fn update_world_aabbs(
         repairs.zero_area_triangles += mesh.repairs().zero_area_triangles;
         repairs.normals_replaced += mesh.repairs().normals_replaced;
         if flattens(&origin.relative(global)) {
-            flattened.push(name.map_or_else(|| format!("entity {entity}"), |n| format!("entity '{}'", n.as_str())));
+            flattened.push(entity_label("entity", name, entity));
         }
     }
     report.ran(

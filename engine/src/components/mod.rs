@@ -28,3 +28,11 @@ pub use visibility::VisibleEntities;
 pub use bevy_ecs::hierarchy::{ChildOf, Children};
 /// Entity names, as written in the scene file.
 pub use bevy_ecs::name::Name;
+
+/// How reports and errors name an entity: `kind 'name'`, or `kind 12v0` if it has no name.
+pub fn entity_label(kind: &str, name: Option<&Name>, entity: bevy_ecs::entity::Entity) -> String {
+    match name {
+        Some(n) => format!("{kind} '{}'", n.as_str()),
+        None => format!("{kind} {entity}"),
+    }
+}

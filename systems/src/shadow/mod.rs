@@ -20,7 +20,7 @@ use candela_engine::assets::Assets;
 use candela_engine::backend::Backend;
 use candela_engine::components::{
     Camera, Fov, GlobalTransform, Mesh3d, Name, NotShadowCaster, Projection, RenderOrigin, ShadowFilter,
-    ShadowSettings, WorldAabb,
+    ShadowSettings, WorldAabb, entity_label,
 };
 use candela_engine::frame::{FrameReport, PassId, PassInfo, PassTimer, RenderMode, SceneFeatures};
 use candela_engine::light::{PunctualLight, SceneLights};
@@ -160,13 +160,6 @@ struct ShadowStats {
     triangles: u64,
     lights: u64,
     reused: u64,
-}
-
-fn label(name: Option<&Name>, entity: Entity) -> String {
-    match name {
-        Some(n) => format!("light '{}'", n.as_str()),
-        None => format!("light {entity}"),
-    }
 }
 
 /// A shadowed light's own settings and name.
@@ -322,7 +315,7 @@ fn render_shadow_maps(
             if any {
                 frame.stats.lights += 1;
             } else {
-                skipped.push((label(name, entity), "no shadow caster in any cascade".into()));
+                skipped.push((entity_label("light", name, entity), "no shadow caster in any cascade".into()));
             }
         }
     });
@@ -401,7 +394,7 @@ fn count(
     if made {
         stats.lights += 1;
     } else {
-        skipped.push((label(name, entity), "no shadow caster in its frustum".into()));
+        skipped.push((entity_label("light", name, entity), "no shadow caster in its frustum".into()));
     }
 }
 
