@@ -16,24 +16,19 @@ const KINDS: [(&str, &str); 3] = [("v", "position"), ("vt", "texture coordinate"
 /// index must name an existing element: 1…n counting from the file's first, or −1…−k counting
 /// back from the line (k elements defined so far). 0 names none.
 pub(super) fn check_lines(path: &Path, text: &str) -> Result<(), MeshLoadError> {
+    // First pass: every vertex line holds its numbers, and how many of each kind there are
+    // (positive face indices may refer forward).
+    let mut totals = [0usize; 3];
     for (number, line) in text.lines().enumerate() {
         let mut words = line.split_whitespace();
-        let needed = match words.next() {
-            Some("v" | "vn") => 3,
-            Some("vt") => 1,
-            _ => continue,
-        };
+        let Some(kind) = words.next().and_then(|w| KINDS.iter().position(|(tag, _)| *tag == w)) else { continue };
+        totals[kind] += 1;
+        let needed = if KINDS[kind].0 == "vt" { 1 } else { 3 };
         if let Some(bad) = words.clone().take(needed).find(|w| w.parse::<f32>().is_err()) {
             return Err(obj_error(path, number, format!("`{bad}` is not a number")));
         }
         if words.count() < needed {
             return Err(obj_error(path, number, format!("`{}` needs {needed} number(s)", line.trim())));
-        }
-    }
-    let mut totals = [0usize; 3];
-    for line in text.lines() {
-        if let Some(kind) = KINDS.iter().position(|(tag, _)| first_word(line) == Some(tag)) {
-            totals[kind] += 1;
         }
     }
     let mut so_far = [0usize; 3];
