@@ -6,8 +6,8 @@ use bevy_ecs::schedule::{Schedule, ScheduleLabel, SingleThreadedExecutor};
 use bevy_ecs::system::{Res, ScheduleSystem};
 use bevy_ecs::world::World;
 
-use super::{FramePlan, FrameReport, FrameSet, PassDecision, PassInfo, SceneFeatures, Seed, SimulationClock};
-use crate::backend::Backend;
+use super::{FramePlan, FrameReport, FrameSet, PassDecision, PassId, PassInfo, SceneFeatures, Seed, SimulationClock};
+use crate::backend::{Backend, BackendKind};
 use crate::components::{Camera, CameraFilm, Name};
 use crate::image::Film;
 use crate::scene::{SceneError, SceneSettings, ValidScene, load_scene_file, spawn};
@@ -72,10 +72,25 @@ impl Engine {
     }
 
     /// Registers a pass: its systems go into its stage and run only when the plan says so.
+    /// Registers a pass with its CPU implementation: its systems go into its stage and run only
+    /// when the plan says so. A GPU twin is added with `add_pass_on`.
     pub fn add_pass<M>(&mut self, info: PassInfo, systems: impl IntoScheduleConfigs<ScheduleSystem, M>) -> &mut Engine {
-        let id = info.id;
-        self.schedule.add_systems(systems.in_set(id.stage()).run_if(move |plan: Res<FramePlan>| plan.runs(id)));
+        debug_assert!(info.backends.contains(&BackendKind::Cpu), "{}: every pass has a CPU implementation", info.id);
+        self.add_pass_on(info.id, BackendKind::Cpu, systems);
         self.declare_pass(info)
+    }
+
+    /// Adds a declared pass's implementation on `backend`: it runs when the plan puts the pass
+    /// there.
+    pub fn add_pass_on<M>(
+        &mut self,
+        id: PassId,
+        backend: BackendKind,
+        systems: impl IntoScheduleConfigs<ScheduleSystem, M>,
+    ) -> &mut Engine {
+        let runs_here = move |plan: Res<FramePlan>| plan.backend(id) == Some(backend);
+        self.schedule.add_systems(systems.in_set(id.stage()).run_if(runs_here));
+        self
     }
 
     /// Puts a pass in the plan without systems: for a stage this build decides about but cannot
@@ -100,10 +115,36 @@ impl Engine {
         Ok(entities)
     }
 
-    /// Uses a pool of `threads` threads (0: one per core) for every parallel pass.
+    /// Uses a pool of `threads` threads (0: one per core) for every parallel pass, on the same
+    /// backend as before.
     pub fn set_threads(&mut self, threads: usize) -> Result<(), rayon::ThreadPoolBuildError> {
-        self.world.insert_resource(Backend::cpu(threads)?);
+        let backend = match self.world.resource::<Backend>().gpu() {
+            Some(gpu) => Backend::wgpu(threads, gpu.clone())?,
+            None => Backend::cpu(threads)?,
+        };
+        self.world.insert_resource(backend);
         Ok(())
+    }
+
+    /// Runs the passes on `backend` from the next frame.
+    pub fn set_backend(&mut self, backend: Backend) {
+        self.world.insert_resource(backend);
+    }
+
+    pub fn backend(&self) -> &Backend {
+        self.world.resource::<Backend>()
+    }
+
+    /// A lost GPU device moves the run to the CPU (same thread pool): said once on stderr and
+    /// recorded in this frame's report.
+    fn fall_back_if_device_lost(&mut self) -> Option<String> {
+        let backend = self.world.resource::<Backend>();
+        let why = backend.gpu()?.lost()?;
+        let note = format!("the GPU device was lost ({why}); the run continues on the CPU");
+        eprintln!("candela: {note}");
+        let cpu = Backend::Cpu(backend.cpu_pool().clone());
+        self.world.insert_resource(cpu);
+        Some(note)
     }
 
     /// Re-detects the scene's features and re-decides the plan.
@@ -120,9 +161,10 @@ impl Engine {
 
     /// Runs one frame through every stage and returns its report.
     pub fn run_frame(&mut self) -> FrameReport {
+        let fallback = self.fall_back_if_device_lost();
         self.refresh_plan();
         let index = self.world.resource::<SimulationClock>().frame;
-        *self.world.resource_mut::<FrameReport>() = FrameReport { index, ..FrameReport::default() };
+        *self.world.resource_mut::<FrameReport>() = FrameReport { index, fallback, ..FrameReport::default() };
         self.schedule.run(&mut self.world);
         self.world.resource_scope(|world, mut report: bevy_ecs::world::Mut<FrameReport>| {
             let plan = world.resource::<FramePlan>();

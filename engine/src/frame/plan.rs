@@ -20,6 +20,11 @@ impl PassInfo {
         PassInfo { id, backends: &[BackendKind::Cpu], needed }
     }
 
+    /// A pass with CPU and wgpu implementations.
+    pub const fn cpu_and_wgpu(id: PassId, needed: fn(&World) -> Result<(), String>) -> PassInfo {
+        PassInfo { id, backends: &[BackendKind::Cpu, BackendKind::Wgpu], needed }
+    }
+
     /// The backend that runs this pass when the frame's backend is `preferred`.
     pub fn backend_for(&self, preferred: BackendKind) -> BackendKind {
         if self.backends.contains(&preferred) { preferred } else { self.backends[0] }

@@ -17,6 +17,12 @@ pub struct FrameReport {
     /// flattened entities), with counts; only kinds that occurred.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub warnings: Vec<NumericalWarning>,
+    /// Set on the frame where a lost GPU device moved the run to the CPU: what happened.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fallback: Option<String>,
+    /// GPU work that failed this frame (validation, device loss), naming the pass.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub errors: Vec<String>,
 }
 
 /// One kind of numerical trouble in a frame, how often, and the pass that met it.
@@ -67,6 +73,12 @@ impl FrameReport {
         if count > 0 {
             self.warnings.push(NumericalWarning { pass, what: what.into(), count });
         }
+    }
+
+    /// Records that `pass`'s GPU work failed this frame (said once on stderr too).
+    pub fn failed(&mut self, pass: PassId, error: &str) {
+        eprintln!("candela: {error}");
+        self.errors.push(format!("{pass}: {error}"));
     }
 
     /// Records that a part of running pass `pass` was skipped.

@@ -1,0 +1,251 @@
+//! The wgpu backend's device: headless (no surface), requested within the adapter's own limits,
+//! with error handling that never panics.
+//!
+//! wgpu's default uncaptured-error handler panics. `GpuContext` installs its own, which records
+//! the error; passes wrap their work in error scopes and turn what they catch into `GpuError`s
+//! naming the pass. A lost device (driver reset, `Device::destroy`, out of memory) is recorded by
+//! the device-lost callback and read by the frame loop, which moves the run to the CPU from the
+//! next frame (`Engine::run_frame`).
+
+use std::sync::{Arc, Mutex};
+
+use wgpu::{Adapter, Device, Queue};
+
+/// What an adapter is, as `candela info` lists it and reports record it.
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct AdapterSummary {
+    pub name: String,
+    /// "vulkan", "gl", "metal", "dx12".
+    pub api: String,
+    /// "discrete", "integrated", "virtual", "cpu", "other".
+    pub device_type: String,
+    pub driver: String,
+}
+
+impl AdapterSummary {
+    pub fn of(adapter: &Adapter) -> AdapterSummary {
+        let info = adapter.get_info();
+        let device_type = match info.device_type {
+            wgpu::DeviceType::DiscreteGpu => "discrete",
+            wgpu::DeviceType::IntegratedGpu => "integrated",
+            wgpu::DeviceType::VirtualGpu => "virtual",
+            wgpu::DeviceType::Cpu => "cpu",
+            wgpu::DeviceType::Other => "other",
+        };
+        let driver = [info.driver.as_str(), info.driver_info.as_str()]
+            .iter()
+            .filter(|s| !s.is_empty())
+            .copied()
+            .collect::<Vec<_>>()
+            .join(" ");
+        AdapterSummary {
+            name: info.name.clone(),
+            api: info.backend.to_str().to_string(),
+            device_type: device_type.into(),
+            driver,
+        }
+    }
+
+    /// A GPU in hardware, not a software rasterizer. Mesa's llvmpipe (GL) reports itself as
+    /// "other" rather than "cpu", so the names of the known software drivers count too.
+    pub fn is_hardware(&self) -> bool {
+        let software = ["llvmpipe", "lavapipe", "softpipe", "swiftshader", "warp"];
+        let name = self.name.to_lowercase();
+        self.device_type != "cpu" && !software.iter().any(|s| name.contains(s))
+    }
+}
+
+impl std::fmt::Display for AdapterSummary {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} ({}, {}", self.name, self.api, self.device_type)?;
+        if !self.driver.is_empty() {
+            write!(f, ", {}", self.driver)?;
+        }
+        f.write_str(")")
+    }
+}
+
+/// Why the GPU could not do what was asked.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum GpuError {
+    #[error("no GPU adapter was found (wgpu found none on Vulkan, GL, Metal or DX12)")]
+    NoAdapter,
+    #[error("the adapter {adapter} refused a device: {message}")]
+    RequestDevice { adapter: String, message: String },
+    #[error("the {pass} pass's GPU work failed validation: {message}")]
+    Validation { pass: String, message: String },
+    #[error("the {pass} pass ran out of GPU memory: {message}")]
+    OutOfMemory { pass: String, message: String },
+    #[error("the GPU device was lost: {0}")]
+    Lost(String),
+    #[error("the adapter {adapter} cannot {what}")]
+    Unsupported { adapter: String, what: String },
+}
+
+impl GpuError {
+    /// Whether the device is gone (lost, or out of memory): later frames must run on the CPU.
+    pub fn loses_device(&self) -> bool {
+        matches!(self, GpuError::Lost(_) | GpuError::OutOfMemory { .. })
+    }
+}
+
+/// Every adapter wgpu finds on this machine, on every API it was built with, in a fixed order
+/// (by API, then name) so tests and `info` list them the same way each run.
+pub fn adapters() -> Vec<Adapter> {
+    let instance = instance();
+    let mut found = pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()));
+    found.sort_by_key(|a| {
+        let info = a.get_info();
+        (info.backend.to_str(), info.name.clone())
+    });
+    found
+}
+
+fn instance() -> wgpu::Instance {
+    // Environment variables (WGPU_BACKEND, …) still narrow the choice, as wgpu documents.
+    wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env())
+}
+
+/// A device on one adapter, and what went wrong on it.
+pub struct GpuContext {
+    pub adapter: Adapter,
+    pub device: Device,
+    pub queue: Queue,
+    pub summary: AdapterSummary,
+    /// Set by the device-lost callback (or by a pass that met out-of-memory): why the device is
+    /// unusable.
+    lost: Arc<Mutex<Option<String>>>,
+    /// Errors no error scope caught, in order.
+    uncaptured: Arc<Mutex<Vec<String>>>,
+}
+
+impl std::fmt::Debug for GpuContext {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("GpuContext").field("adapter", &self.summary).finish_non_exhaustive()
+    }
+}
+
+impl GpuContext {
+    /// A device on `adapter`, with the adapter's full limits and the features the passes use
+    /// where the adapter has them.
+    pub fn new(adapter: Adapter) -> Result<GpuContext, GpuError> {
+        let summary = AdapterSummary::of(&adapter);
+        let descriptor = wgpu::DeviceDescriptor {
+            label: Some("candela"),
+            required_features: adapter.features() & optional_features(),
+            required_limits: adapter.limits(),
+            ..Default::default()
+        };
+        let (device, queue) = pollster::block_on(adapter.request_device(&descriptor))
+            .map_err(|e| GpuError::RequestDevice { adapter: summary.to_string(), message: e.to_string() })?;
+        let lost = Arc::new(Mutex::new(None));
+        let uncaptured = Arc::new(Mutex::new(Vec::new()));
+        let on_lost = lost.clone();
+        device.set_device_lost_callback(move |reason, message| {
+            let mut lost = on_lost.lock().unwrap_or_else(|p| p.into_inner());
+            lost.get_or_insert_with(|| format!("{reason:?}: {message}"));
+        });
+        let on_error = uncaptured.clone();
+        device.on_uncaptured_error(Arc::new(move |error: wgpu::Error| {
+            on_error.lock().unwrap_or_else(|p| p.into_inner()).push(error.to_string());
+        }));
+        Ok(GpuContext { adapter, device, queue, summary, lost, uncaptured })
+    }
+
+    /// The first hardware GPU, if any.
+    pub fn hardware() -> Option<Result<GpuContext, GpuError>> {
+        adapters().into_iter().find(|a| AdapterSummary::of(a).is_hardware()).map(GpuContext::new)
+    }
+
+    /// The preferred adapter of any kind (hardware first, then software).
+    pub fn any() -> Result<GpuContext, GpuError> {
+        let mut all = adapters();
+        all.sort_by_key(|a| !AdapterSummary::of(a).is_hardware());
+        all.into_iter().next().map_or(Err(GpuError::NoAdapter), GpuContext::new)
+    }
+
+    /// Why the device is unusable, if it is.
+    pub fn lost(&self) -> Option<String> {
+        self.lost.lock().unwrap_or_else(|p| p.into_inner()).clone()
+    }
+
+    /// Marks the device unusable (out of memory mid-frame): later frames go to the CPU.
+    pub fn mark_lost(&self, why: &str) {
+        self.lost.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert_with(|| why.to_string());
+    }
+
+    /// Errors that reached the uncaptured handler since the last call.
+    pub fn take_uncaptured(&self) -> Vec<String> {
+        std::mem::take(&mut *self.uncaptured.lock().unwrap_or_else(|p| p.into_inner()))
+    }
+
+    /// Runs `f` inside validation and out-of-memory error scopes and reports what they caught,
+    /// naming `pass`.
+    pub fn scoped<R>(&self, pass: &str, f: impl FnOnce() -> R) -> Result<R, GpuError> {
+        let memory = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let validation = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let result = f();
+        let validation = pollster::block_on(validation.pop());
+        let memory = pollster::block_on(memory.pop());
+        if let Some(e) = memory {
+            self.mark_lost(&format!("out of memory in the {pass} pass"));
+            return Err(GpuError::OutOfMemory { pass: pass.into(), message: e.to_string() });
+        }
+        if let Some(e) = validation {
+            return Err(GpuError::Validation { pass: pass.into(), message: e.to_string() });
+        }
+        if let Some(why) = self.lost() {
+            return Err(GpuError::Lost(why));
+        }
+        Ok(result)
+    }
+
+    /// Waits until the queue has finished everything submitted.
+    pub fn wait(&self) -> Result<(), GpuError> {
+        self.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| GpuError::Lost(e.to_string()))?;
+        match self.lost() {
+            Some(why) => Err(GpuError::Lost(why)),
+            None => Ok(()),
+        }
+    }
+
+    /// The MSAA sample counts `format` supports as a render target here.
+    pub fn sample_counts(&self, format: wgpu::TextureFormat) -> Vec<u32> {
+        let flags = self.adapter.get_texture_format_features(format).flags;
+        [1, 2, 4, 8, 16].into_iter().filter(|&n| n == 1 || flags.sample_count_supported(n)).collect()
+    }
+}
+
+/// Features used where present; none is required.
+fn optional_features() -> wgpu::Features {
+    wgpu::Features::TEXTURE_ADAPTER_SPECIFIC_FORMAT_FEATURES
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn software_drivers_are_not_hardware() {
+        let summary = |name: &str, device_type: &str| AdapterSummary {
+            name: name.into(),
+            api: "gl".into(),
+            device_type: device_type.into(),
+            driver: String::new(),
+        };
+        assert!(!summary("llvmpipe (LLVM 15.0.6, 256 bits)", "other").is_hardware());
+        assert!(!summary("anything", "cpu").is_hardware());
+        assert!(summary("NVIDIA H100", "discrete").is_hardware());
+    }
+
+    #[test]
+    fn every_adapter_found_gives_a_device() {
+        for adapter in adapters() {
+            let summary = AdapterSummary::of(&adapter);
+            println!("adapter: {summary}");
+            let gpu = GpuContext::new(adapter).unwrap_or_else(|e| panic!("{summary}: {e}"));
+            println!("  rgba16float MSAA: {:?}", gpu.sample_counts(wgpu::TextureFormat::Rgba16Float));
+            assert!(gpu.lost().is_none());
+        }
+    }
+}
