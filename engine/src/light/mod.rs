@@ -3,6 +3,7 @@
 //! raster pass, the shadow pass and the tracer.
 
 mod area;
+pub mod gpu;
 mod punctual;
 mod scene_lights;
 

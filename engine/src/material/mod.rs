@@ -9,6 +9,7 @@ mod conductor;
 mod dielectric;
 mod diffuse;
 pub mod fresnel;
+pub mod gpu;
 pub mod microfacet;
 mod pbr;
 #[cfg(test)]

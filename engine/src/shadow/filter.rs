@@ -96,6 +96,11 @@ impl LightShadow {
         LightShadow { layout, filter, bias, light_size, pattern: vogel_disk(taps) }
     }
 
+    /// The unit-disk tap offsets of PCF and of each PCSS step.
+    pub fn pattern(&self) -> &[Vec2] {
+        &self.pattern
+    }
+
     /// The map a lookup at `p` starts from (`None` where no map covers it): for tests and
     /// tools that measure in its texels.
     pub fn home_map(&self, p: Vec3) -> Option<&DepthMap> {

@@ -5,6 +5,7 @@
 //! plain depth data. Rendering depth and fitting views to lights are the shadow pass's own.
 
 mod filter;
+pub mod gpu;
 mod map;
 mod view;
 

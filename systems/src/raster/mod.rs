@@ -4,10 +4,11 @@
 //! (clipping, fixed-point edge functions, sample patterns, triangle chunks).
 
 pub mod cpu;
+pub mod gpu;
 
 use bevy_ecs::prelude::*;
 use candela_engine::assets::Assets;
-use candela_engine::backend::Backend;
+use candela_engine::backend::{Backend, BackendKind};
 use candela_engine::components::{
     AntiAliasing, Camera, CameraFilm, GlobalTransform, Mesh3d, MeshMaterial, MotionVectors, PreviousTransform,
     Projection, RenderOrigin, TaaHistory, VisibleEntities,
@@ -23,13 +24,15 @@ use glam::Mat4;
 
 use self::cpu::shade::{AreaEmitter, Eye, Lighting, PunctualSource};
 use self::cpu::{Draw, MotionView, RasterStats, View, rasterize};
+use self::gpu::{GpuLights, GpuRaster, Uploads};
 
 #[derive(Debug, Clone, Copy, Default)]
 pub struct RasterPlugin;
 
 impl Plugin for RasterPlugin {
     fn build(&self, engine: &mut Engine) {
-        engine.add_pass(PassInfo::cpu(PassId::Raster, raster_needed), draw_raster_frames);
+        engine.add_pass(PassInfo::cpu_and_wgpu(PassId::Raster, raster_needed), draw_raster_frames);
+        engine.add_pass_on(PassId::Raster, BackendKind::Wgpu, draw_raster_frames_on_gpu);
     }
 }
 
@@ -86,6 +89,19 @@ impl LightSources<'_> {
         Lighting { punctual, area, ambient: lights.ambient + environment }
     }
 
+    /// The frame's lights for the GPU, with the shadow maps `camera` sees: the same lights, in
+    /// the same order, as `collect` and `with_shadows` give the CPU.
+    pub fn for_gpu(&self, camera: Entity) -> GpuLights<'_> {
+        let ran = self.plan.runs(PassId::Shadow);
+        let shadow = |light: Entity| if ran { self.shadows.get(light, camera) } else { None };
+        let lights = &self.lights;
+        GpuLights {
+            punctual: lights.punctual.iter().map(|p| (&p.light, shadow(p.entity))).collect(),
+            emitters: lights.emitters.iter().map(|e| (e.emissive_triangles().collect(), shadow(e.entity))).collect(),
+            ambient: lights.ambient + lights.environment.unwrap_or(glam::Vec3::ZERO),
+        }
+    }
+
     /// Gives `lighting` the shadow maps `camera` sees this frame (cascades are per camera), or
     /// none if the shadow pass did not run.
     pub fn with_shadows(&self, lighting: &mut Lighting, camera: Entity) {
@@ -116,6 +132,41 @@ fn taa_view(mut view: View, history: Option<&TaaHistory>, origin: &RenderOrigin)
     view
 }
 
+/// Meshes with their placements, as the raster pass reads them.
+type Drawables<'w, 's> =
+    Query<'w, 's, (&'static Mesh3d, &'static MeshMaterial, &'static GlobalTransform, Option<&'static PreviousTransform>)>;
+
+/// What one camera draws, in render space, and each draw's mesh asset index.
+fn camera_draws<'a>(
+    visible: &VisibleEntities,
+    drawables: &'a Drawables,
+    meshes: &'a Assets<Mesh>,
+    origin: &RenderOrigin,
+) -> (Vec<Draw<'a>>, Vec<usize>) {
+    visible
+        .entities
+        .iter()
+        .filter_map(|&e| drawables.get(e).ok())
+        .map(|(mesh, material, g, prev)| {
+            let draw = Draw {
+                mesh: meshes.get(mesh.0),
+                material: material.0.index() as u32,
+                world_from_local: origin.relative(g),
+                prev_world_from_local: origin.relative_affine(&prev.map_or(g.0, |p| p.0)),
+            };
+            (draw, mesh.0.index())
+        })
+        // A zero scale leaves nothing to draw (and no inverse transpose for normals).
+        .filter(|(d, _)| !flattens(&d.world_from_local))
+        .unzip()
+}
+
+/// The camera's view this frame: jittered with motion vectors under TAA.
+fn camera_view(camera: &Camera, global: &GlobalTransform, history: Option<&TaaHistory>, origin: &RenderOrigin) -> View {
+    let view = view_for(camera, &origin.relative(global));
+    if matches!(camera.aa, AntiAliasing::Taa { .. }) { taa_view(view, history, origin) } else { view }
+}
+
 /// Cameras with what drawing them reads and writes.
 type RasterViews<'w, 's> = Query<
     'w,
@@ -133,7 +184,7 @@ type RasterViews<'w, 's> = Query<
 #[allow(clippy::too_many_arguments)] // A system's parameters are its dependency list.
 fn draw_raster_frames(
     mut cameras: RasterViews,
-    drawables: Query<(&Mesh3d, &MeshMaterial, &GlobalTransform, Option<&PreviousTransform>)>,
+    drawables: Drawables,
     mut commands: Commands,
     lights: LightSources,
     meshes: Res<Assets<Mesh>>,
@@ -155,23 +206,8 @@ fn draw_raster_frames(
         lights.with_shadows(&mut lighting, entity);
         shadowed_lights = lighting.punctual.iter().filter(|p| p.shadow.is_some()).count() as u64
             + lighting.area.iter().filter(|a| a.shadow.is_some()).count() as u64;
-        let draws: Vec<Draw> = visible
-            .entities
-            .iter()
-            .filter_map(|&e| drawables.get(e).ok())
-            .map(|(mesh, material, g, prev)| Draw {
-                mesh: meshes.get(mesh.0),
-                material: material.0.index() as u32,
-                world_from_local: origin.relative(g),
-                prev_world_from_local: origin.relative_affine(&prev.map_or(g.0, |p| p.0)),
-            })
-            // A zero scale leaves nothing to draw (and no inverse transpose for normals).
-            .filter(|d| !flattens(&d.world_from_local))
-            .collect();
-        let mut view = view_for(camera, &origin.relative(global));
-        if matches!(camera.aa, AntiAliasing::Taa { .. }) {
-            view = taa_view(view, history, &origin);
-        }
+        let (draws, _) = camera_draws(visible, &drawables, &meshes, &origin);
+        let view = camera_view(camera, global, history, &origin);
         let output = backend.install(|| rasterize(&view, &draws, &table, &lighting));
         let stats = output.stats;
         film.0 = output.film;
@@ -200,6 +236,66 @@ fn draw_raster_frames(
             ("area_light_triangles", area_triangles),
             ("punctual_lights", punctual_lights),
             ("shadowed_lights", shadowed_lights),
+        ],
+    );
+}
+
+/// The raster pass on wgpu: the CPU system's inputs, drawn by `gpu::GpuRaster`. A failure is
+/// recorded in the report (naming the pass) and leaves the camera's last film; a lost device
+/// moves the run to the CPU from the next frame.
+#[allow(clippy::too_many_arguments)] // A system's parameters are its dependency list.
+fn draw_raster_frames_on_gpu(
+    mut cameras: RasterViews,
+    drawables: Drawables,
+    mut commands: Commands,
+    lights: LightSources,
+    meshes: Res<Assets<Mesh>>,
+    materials: Res<Assets<Material>>,
+    backend: Res<Backend>,
+    origin: Res<RenderOrigin>,
+    mut report: ResMut<FrameReport>,
+    mut state: Local<Option<GpuRaster>>,
+) {
+    let timer = PassTimer::start();
+    let Some(gpu) = backend.gpu() else { return };
+    if !state.as_ref().is_some_and(|s| s.is_on(gpu)) {
+        match GpuRaster::new(gpu.clone()) {
+            Ok(s) => *state = Some(s),
+            Err(e) => return report.failed(PassId::Raster, &e.to_string()),
+        }
+    }
+    let raster = state.as_mut().expect("just made");
+    let table: Vec<Material> = materials.iter().map(|(_, m)| *m).collect();
+    let mut uploads = Uploads::default();
+    let (mut views, mut triangles) = (0, 0);
+    for (entity, camera, global, visible, mut film, history) in &mut cameras {
+        let (draws, mesh_ids) = camera_draws(visible, &drawables, &meshes, &origin);
+        let view = camera_view(camera, global, history, &origin);
+        let gpu_lights = lights.for_gpu(entity);
+        match raster.render(&view, &draws, &mesh_ids, &table, &gpu_lights, &mut uploads) {
+            Ok(output) => {
+                film.0 = output.film;
+                if let Some(motion) = output.motion {
+                    commands.entity(entity).insert(MotionVectors(motion));
+                }
+                views += 1;
+                triangles += draws.iter().map(|d| d.mesh.triangles().len() as u64).sum::<u64>();
+            }
+            Err(e) => {
+                report.failed(PassId::Raster, &e.to_string());
+                break;
+            }
+        }
+    }
+    report.ran(
+        PassId::Raster,
+        timer.ms(),
+        &[
+            ("views", views),
+            ("triangles", triangles),
+            ("meshes_uploaded", uploads.meshes),
+            ("materials_uploaded", uploads.materials),
+            ("bytes_uploaded", uploads.bytes),
         ],
     );
 }

@@ -1,0 +1,359 @@
+// The materials' BRDFs as the raster pass evaluates them: the WGSL twin of `material/*.rs`
+// (`Surface::eval`, `glossy_eval`, `ambient_albedo`, `diffuse_brdf`, and the Fresnel and GGX
+// terms they use). Function for function the same formulas; `material/gpu.rs` writes the
+// `Material` records, and tests compare every function here against its Rust twin.
+//
+// WGSL may assume no infinities or NaNs: where Rust relies on `try_normalize` rejecting a zero
+// or denormal length, this code asks for a length above TINY_LENGTH instead (1/TINY_LENGTH is
+// finite), and powers of zero are returned as zero before `pow` (which is exp2·log2) sees them.
+
+const PI: f32 = 3.14159265358979;
+const FRAC_1_PI: f32 = 0.318309886183791;
+// GGX α below which a lobe is a delta: `microfacet::SMOOTH_ALPHA`.
+const SMOOTH_ALPHA: f32 = 1e-4;
+// Pbr's α floor: `pbr::MIN_ALPHA`.
+const MIN_ALPHA: f32 = 1e-3;
+const TINY_LENGTH: f32 = 1e-30;
+
+const SURFACE_BLACK: u32 = 0u;
+const SURFACE_DIFFUSE: u32 = 1u;
+const SURFACE_BLINN_PHONG: u32 = 2u;
+const SURFACE_CONDUCTOR: u32 = 3u;
+const SURFACE_DIELECTRIC: u32 = 4u;
+const SURFACE_PBR: u32 = 5u;
+
+const SHADING_FLAT: u32 = 0u;
+const SHADING_GOURAUD: u32 = 1u;
+const SHADING_PHONG: u32 = 2u;
+
+// One material, 64 bytes (`material::gpu::GpuMaterial`). Parameters by surface:
+//   Diffuse:     a.rgb albedo
+//   BlinnPhong:  a.rgb diffuse, a.w shininess, b.rgb specular
+//   Conductor:   a.rgb η, a.w αx, b.rgb k, b.w αy
+//   Dielectric:  a.x ior, a.y αx, a.z αy
+//   Pbr:         a.rgb base colour, a.w metallic, b.x perceptual roughness
+struct Material {
+    surface: u32,
+    shading: u32,
+    two_sided: u32,
+    pad: u32,
+    emission: vec4<f32>,
+    a: vec4<f32>,
+    b: vec4<f32>,
+}
+
+fn luminance(c: vec3<f32>) -> f32 {
+    return dot(c, vec3<f32>(0.2126, 0.7152, 0.0722));
+}
+
+// glam's `try_normalize`, as (ok, unit vector).
+struct Unit {
+    ok: bool,
+    v: vec3<f32>,
+}
+
+fn try_normalize(v: vec3<f32>) -> Unit {
+    let len = length(v);
+    if len > TINY_LENGTH {
+        return Unit(true, v / len);
+    }
+    return Unit(false, vec3<f32>(0.0));
+}
+
+fn normalize_or_zero(v: vec3<f32>) -> vec3<f32> {
+    return try_normalize(v).v;
+}
+
+// x^n for a small integer n by repeated products, as Rust's `powi`.
+fn pow5(x: f32) -> f32 {
+    let x2 = x * x;
+    return x2 * x2 * x;
+}
+
+fn pow_nonnegative(x: f32, p: f32) -> f32 {
+    if x <= 0.0 {
+        return 0.0;
+    }
+    return pow(x, p);
+}
+
+// `math::ShadingFrame::from_normal` (Duff et al. 2017); the sign of n.z is read from its bits so
+// that −0 picks the same branch as Rust's `copysign`.
+struct Frame {
+    s: vec3<f32>,
+    t: vec3<f32>,
+    n: vec3<f32>,
+}
+
+fn frame_from_normal(n: vec3<f32>) -> Frame {
+    let sign = select(1.0, -1.0, (bitcast<u32>(n.z) & 0x80000000u) != 0u);
+    let a = -1.0 / (sign + n.z);
+    let b = n.x * n.y * a;
+    let s = vec3<f32>(1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x);
+    let t = vec3<f32>(b, sign + n.y * n.y * a, -n.y);
+    return Frame(s, t, n);
+}
+
+fn to_local(f: Frame, v: vec3<f32>) -> vec3<f32> {
+    return vec3<f32>(dot(v, f.s), dot(v, f.t), dot(v, f.n));
+}
+
+// --- Fresnel (`material/fresnel.rs`) ---
+
+fn fresnel_schlick(cos_i: f32, f0: vec3<f32>) -> vec3<f32> {
+    let m = pow5(1.0 - clamp(cos_i, 0.0, 1.0));
+    return f0 + (vec3<f32>(1.0) - f0) * m;
+}
+
+// F of a dielectric interface; `eta` = η_inside/η_outside, cos_i < 0 from inside.
+fn fresnel_dielectric(cos_i: f32, eta: f32) -> f32 {
+    var c = cos_i;
+    var e = eta;
+    if cos_i < 0.0 {
+        c = -cos_i;
+        e = 1.0 / eta;
+    }
+    let sin2_t = max(1.0 - c * c, 0.0) / (e * e);
+    if sin2_t >= 1.0 {
+        return 1.0;
+    }
+    let cos_t = sqrt(1.0 - sin2_t);
+    let rs = (c - e * cos_t) / (c + e * cos_t);
+    let rp = (e * c - cos_t) / (e * c + cos_t);
+    return 0.5 * (rs * rs + rp * rp);
+}
+
+// One channel of the conductor Fresnel term with complex index η + ik. Rust computes it in f64;
+// WGSL has no f64, so this is the same algebra in f32 (the bound in the parity test says what
+// that costs).
+fn fresnel_conductor_channel(c: f32, eta: f32, k: f32) -> f32 {
+    let sin2 = 1.0 - c * c;
+    let e2r = eta * eta - k * k;
+    let e2i = 2.0 * eta * k;
+    let d = e2r * e2r + e2i * e2i;
+    let zr = 1.0 - sin2 * e2r / d;
+    let zi = sin2 * e2i / d;
+    let modulus = sqrt(zr * zr + zi * zi);
+    let tr = sqrt(max((modulus + zr) * 0.5, 0.0));
+    let ti_abs = sqrt(max((modulus - zr) * 0.5, 0.0));
+    let ti = select(ti_abs, -ti_abs, zi < 0.0);
+    let ect_r = eta * tr - k * ti;
+    let ect_i = eta * ti + k * tr;
+    let rs = ((c - ect_r) * (c - ect_r) + ect_i * ect_i) / ((c + ect_r) * (c + ect_r) + ect_i * ect_i);
+    let eci_r = eta * c;
+    let eci_i = k * c;
+    let rp = ((eci_r - tr) * (eci_r - tr) + (eci_i - ti) * (eci_i - ti))
+        / ((eci_r + tr) * (eci_r + tr) + (eci_i + ti) * (eci_i + ti));
+    return 0.5 * (rs + rp);
+}
+
+fn fresnel_conductor(cos_i: f32, eta: vec3<f32>, k: vec3<f32>) -> vec3<f32> {
+    let c = clamp(cos_i, 0.0, 1.0);
+    return vec3<f32>(
+        fresnel_conductor_channel(c, eta.x, k.x),
+        fresnel_conductor_channel(c, eta.y, k.y),
+        fresnel_conductor_channel(c, eta.z, k.z),
+    );
+}
+
+// --- GGX (`material/microfacet.rs`) ---
+
+struct Ggx {
+    ax: f32,
+    ay: f32,
+}
+
+fn ggx_is_smooth(g: Ggx) -> bool {
+    return max(g.ax, g.ay) < SMOOTH_ALPHA;
+}
+
+fn ggx_d(g: Ggx, h: vec3<f32>) -> f32 {
+    if h.z <= 0.0 {
+        return 0.0;
+    }
+    let x = h.x / g.ax;
+    let y = h.y / g.ay;
+    let e = x * x + y * y + h.z * h.z;
+    return 1.0 / (PI * g.ax * g.ay * e * e);
+}
+
+fn ggx_lambda(g: Ggx, w: vec3<f32>) -> f32 {
+    let x = g.ax * w.x;
+    let y = g.ay * w.y;
+    let xy2 = x * x + y * y;
+    if xy2 <= 0.0 {
+        return 0.0;
+    }
+    let tan2 = xy2 / (w.z * w.z);
+    return 0.5 * (sqrt(1.0 + tan2) - 1.0);
+}
+
+fn ggx_smith_g1(g: Ggx, w: vec3<f32>) -> f32 {
+    return 1.0 / (1.0 + ggx_lambda(g, w));
+}
+
+fn ggx_g1(g: Ggx, w: vec3<f32>, h: vec3<f32>) -> f32 {
+    if dot(w, h) * w.z <= 0.0 {
+        return 0.0;
+    }
+    return 1.0 / (1.0 + ggx_lambda(g, w));
+}
+
+// --- The models, reflection only, in the shading frame (z = n) unless named _world ---
+
+fn blinn_phong_specular_world(m: Material, n: vec3<f32>, wo: vec3<f32>, wi: vec3<f32>) -> vec3<f32> {
+    let h = try_normalize(wo + wi);
+    if !h.ok {
+        return vec3<f32>(0.0);
+    }
+    let shininess = m.a.w;
+    let normalisation = (shininess + 8.0) / (8.0 * PI);
+    return m.b.rgb * normalisation * pow_nonnegative(max(dot(n, h.v), 0.0), shininess);
+}
+
+fn conductor_eval(m: Material, wo: vec3<f32>, wi: vec3<f32>) -> vec3<f32> {
+    let g = Ggx(m.a.w, m.b.w);
+    if ggx_is_smooth(g) || wo.z <= 0.0 || wi.z <= 0.0 {
+        return vec3<f32>(0.0);
+    }
+    let h = try_normalize(wo + wi);
+    if !h.ok {
+        return vec3<f32>(0.0);
+    }
+    let f = fresnel_conductor(dot(wo, h.v), m.a.rgb, m.b.rgb);
+    return f * (ggx_d(g, h.v) * ggx_g1(g, wo, h.v) * ggx_g1(g, wi, h.v) / (4.0 * wo.z * wi.z));
+}
+
+// `Dielectric::eval`, both sides: the rough reflection and transmission lobes (delta
+// interfaces scatter nothing a light direction can hit).
+fn dielectric_eval(m: Material, wo: vec3<f32>, wi: vec3<f32>) -> vec3<f32> {
+    let ior = m.a.x;
+    let g = Ggx(m.a.y, m.a.z);
+    if ggx_is_smooth(g) || ior == 1.0 {
+        return vec3<f32>(0.0);
+    }
+    let is_reflection = wo.z * wi.z > 0.0;
+    var etap = 1.0;
+    if !is_reflection {
+        etap = select(1.0 / ior, ior, wo.z > 0.0);
+    }
+    let sum = wi * etap + wo;
+    if wi.z == 0.0 || wo.z == 0.0 || dot(sum, sum) == 0.0 {
+        return vec3<f32>(0.0);
+    }
+    var wm = normalize(sum);
+    if wm.z < 0.0 {
+        wm = -wm;
+    }
+    if dot(wm, wi) * wi.z < 0.0 || dot(wm, wo) * wo.z < 0.0 {
+        return vec3<f32>(0.0);
+    }
+    let f = fresnel_dielectric(dot(wo, wm), ior);
+    let d = ggx_d(g, wm);
+    let gg = ggx_smith_g1(g, wo) * ggx_smith_g1(g, wi);
+    if is_reflection {
+        return vec3<f32>(d * gg * f / abs(4.0 * wi.z * wo.z));
+    }
+    let s = dot(wi, wm) + dot(wo, wm) / etap;
+    let denom = s * s * wi.z * wo.z;
+    let ft = d * (1.0 - f) * gg * abs(dot(wi, wm) * dot(wo, wm) / denom);
+    return vec3<f32>(ft / (etap * etap));
+}
+
+fn pbr_ggx(m: Material) -> Ggx {
+    let a = max(m.b.x * m.b.x, MIN_ALPHA);
+    return Ggx(a, a);
+}
+
+fn pbr_diffuse_albedo(m: Material) -> vec3<f32> {
+    return m.a.rgb * (1.0 - m.a.w);
+}
+
+fn pbr_specular(m: Material, wo: vec3<f32>, wi: vec3<f32>) -> vec3<f32> {
+    if wo.z <= 0.0 || wi.z <= 0.0 {
+        return vec3<f32>(0.0);
+    }
+    let h = try_normalize(wo + wi);
+    if !h.ok {
+        return vec3<f32>(0.0);
+    }
+    let g = pbr_ggx(m);
+    let f0 = mix(vec3<f32>(0.04), m.a.rgb, m.a.w);
+    return fresnel_schlick(dot(wo, h.v), f0) * (ggx_d(g, h.v) * ggx_g1(g, wo, h.v) * ggx_g1(g, wi, h.v) / (4.0 * wo.z * wi.z));
+}
+
+// --- What the raster pass calls (`Surface` methods) ---
+
+// `Surface::ambient_albedo`: the colour that multiplies ambient radiance.
+fn ambient_albedo(m: Material) -> vec3<f32> {
+    switch m.surface {
+        case SURFACE_DIFFUSE, SURFACE_BLINN_PHONG: {
+            return m.a.rgb;
+        }
+        case SURFACE_PBR: {
+            return pbr_diffuse_albedo(m);
+        }
+        default: {
+            return vec3<f32>(0.0);
+        }
+    }
+}
+
+fn diffuse_brdf(m: Material) -> vec3<f32> {
+    return ambient_albedo(m) * FRAC_1_PI;
+}
+
+// `Surface::eval`: f(wo, wi) for world directions around the unit normal n, reflection only.
+fn surface_eval(m: Material, n: vec3<f32>, wo: vec3<f32>, wi: vec3<f32>) -> vec3<f32> {
+    if dot(n, wi) <= 0.0 || dot(n, wo) <= 0.0 {
+        return vec3<f32>(0.0);
+    }
+    switch m.surface {
+        case SURFACE_DIFFUSE: {
+            return m.a.rgb * FRAC_1_PI;
+        }
+        case SURFACE_BLINN_PHONG: {
+            return m.a.rgb * FRAC_1_PI + blinn_phong_specular_world(m, n, wo, wi);
+        }
+        case SURFACE_CONDUCTOR, SURFACE_DIELECTRIC, SURFACE_PBR: {
+            let f = frame_from_normal(n);
+            let lo = to_local(f, wo);
+            let li = to_local(f, wi);
+            if m.surface == SURFACE_CONDUCTOR {
+                return conductor_eval(m, lo, li);
+            }
+            if m.surface == SURFACE_DIELECTRIC {
+                return dielectric_eval(m, lo, li);
+            }
+            if lo.z <= 0.0 || li.z <= 0.0 {
+                return vec3<f32>(0.0);
+            }
+            return pbr_diffuse_albedo(m) * FRAC_1_PI + pbr_specular(m, lo, li);
+        }
+        default: {
+            return vec3<f32>(0.0);
+        }
+    }
+}
+
+// `Surface::glossy_eval`: the BRDF without its Lambertian part.
+fn glossy_eval(m: Material, n: vec3<f32>, wo: vec3<f32>, wi: vec3<f32>) -> vec3<f32> {
+    if dot(n, wi) <= 0.0 || dot(n, wo) <= 0.0 {
+        return vec3<f32>(0.0);
+    }
+    switch m.surface {
+        case SURFACE_BLINN_PHONG: {
+            return blinn_phong_specular_world(m, n, wo, wi);
+        }
+        case SURFACE_CONDUCTOR: {
+            return surface_eval(m, n, wo, wi);
+        }
+        case SURFACE_PBR: {
+            let f = frame_from_normal(n);
+            return pbr_specular(m, to_local(f, wo), to_local(f, wi));
+        }
+        default: {
+            return vec3<f32>(0.0);
+        }
+    }
+}

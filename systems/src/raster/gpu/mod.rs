@@ -1,0 +1,415 @@
+//! The raster pass on wgpu: the same draws, lights, shadow maps and view as the CPU twin
+//! (`raster/cpu`), drawn by the GPU's rasterizer with `raster.wgsl`, read back into the
+//! camera's film.
+//!
+//! What stays on the device between frames: meshes (uploaded once per mesh asset, which never
+//! change), the material table (re-uploaded when materials are added) and the pipelines.
+//! Lights, shadow maps and per-draw transforms are written each frame; the report counts every
+//! upload.
+
+mod pipeline;
+mod readback;
+pub mod shader;
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use candela_engine::backend::{GpuContext, GpuError};
+use candela_engine::gpu_bytes::GpuBytes;
+use candela_engine::image::Film;
+use candela_engine::light::gpu::{
+    GPU_EMISSIVE_TRIANGLE_SIZE, GPU_EMITTER_SIZE, GPU_PUNCTUAL_SIZE, NO_SHADOW, write_emissive_triangle,
+    write_emitter, write_punctual,
+};
+use candela_engine::material::Material;
+use candela_engine::material::gpu::GPU_MATERIAL_SIZE;
+use candela_engine::mesh::Mesh;
+use candela_engine::shadow::LightShadow;
+use candela_engine::shadow::gpu::{GPU_SHADOW_LIGHT_SIZE, GPU_SHADOW_MAP_SIZE, ShadowTables};
+use glam::{Mat3, Vec2, Vec3};
+use wgpu::util::DeviceExt;
+
+use self::pipeline::{DEPTH_FORMAT, Layouts, Target, motion_format};
+use self::readback::Readback;
+use super::cpu::shade::Eye;
+use super::cpu::{Draw, View};
+
+/// Bytes of the WGSL `Draw` uniform (two mat4, a mat3x3 of three 16-byte columns, two u32,
+/// rounded up to the struct's 16-byte alignment).
+const DRAW_UNIFORM_SIZE: u64 = 192;
+
+/// The lights of one view as the GPU reads them, with each light's shadow maps (if any).
+#[derive(Debug, Default)]
+pub struct GpuLights<'a> {
+    pub punctual: Vec<(&'a candela_engine::light::PunctualLight, Option<Arc<LightShadow>>)>,
+    pub emitters: Vec<(Vec<candela_engine::light::EmissiveTriangle>, Option<Arc<LightShadow>>)>,
+    pub ambient: Vec3,
+}
+
+/// One uploaded mesh.
+#[derive(Debug)]
+struct GpuMesh {
+    bind_group: wgpu::BindGroup,
+    triangles: u32,
+}
+
+/// Upload counts of one frame, for the report.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct Uploads {
+    pub meshes: u64,
+    pub materials: u64,
+    pub bytes: u64,
+}
+
+/// What the GPU raster pass keeps between frames, for one device.
+#[derive(Debug)]
+pub struct GpuRaster {
+    gpu: Arc<GpuContext>,
+    layouts: Layouts,
+    pipelines: HashMap<(Target, bool), wgpu::RenderPipeline>,
+    meshes: HashMap<usize, GpuMesh>,
+    /// The material table and how many materials it holds.
+    materials: Option<(usize, wgpu::Buffer)>,
+}
+
+/// A drawn view read back.
+#[derive(Debug)]
+pub struct GpuOutput {
+    pub film: Film,
+    pub motion: Option<Vec<Vec2>>,
+}
+
+impl GpuRaster {
+    pub fn new(gpu: Arc<GpuContext>) -> Result<GpuRaster, GpuError> {
+        let layouts = Layouts::new(&gpu)?;
+        Ok(GpuRaster { gpu, layouts, pipelines: HashMap::new(), meshes: HashMap::new(), materials: None })
+    }
+
+    /// Whether this state belongs to `gpu`'s device.
+    pub fn is_on(&self, gpu: &Arc<GpuContext>) -> bool {
+        Arc::ptr_eq(&self.gpu, gpu)
+    }
+
+    fn storage(&self, label: &str, bytes: &GpuBytes, element: usize, uploads: &mut Uploads) -> wgpu::Buffer {
+        // A runtime-sized array binding holds at least one element; empty tables bind zeros.
+        let mut data = bytes.0.clone();
+        if data.len() < element {
+            data.resize(element, 0);
+        }
+        uploads.bytes += data.len() as u64;
+        self.gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(label),
+            contents: &data,
+            usage: wgpu::BufferUsages::STORAGE,
+        })
+    }
+
+    /// Checks a buffer against the device's limits before it is allocated.
+    fn check_size(&self, what: &str, bytes: u64) -> Result<(), GpuError> {
+        let limits = self.gpu.device.limits();
+        let max = (limits.max_storage_buffer_binding_size as u64).min(limits.max_buffer_size);
+        if bytes > max {
+            return Err(GpuError::Unsupported {
+                adapter: self.gpu.summary.to_string(),
+                what: format!("hold {what} ({bytes} bytes; its largest storage buffer is {max} bytes)"),
+            });
+        }
+        Ok(())
+    }
+
+    fn upload_mesh(&mut self, index: usize, mesh: &Mesh, uploads: &mut Uploads) -> Result<(), GpuError> {
+        if self.meshes.contains_key(&index) {
+            return Ok(());
+        }
+        let floats = |v: &[Vec3]| {
+            let mut out = GpuBytes::with_capacity(v.len() * 12);
+            for p in v {
+                out.f32s(&[p.x, p.y, p.z]);
+            }
+            out
+        };
+        let positions = floats(mesh.positions());
+        let normals = floats(mesh.normals());
+        let mut indices = GpuBytes::with_capacity(mesh.triangles().len() * 12);
+        for t in mesh.triangles() {
+            indices.u32s(t);
+        }
+        self.check_size("a mesh's positions", positions.len() as u64)?;
+        self.check_size("a mesh's indices", indices.len() as u64)?;
+        let buffers = [
+            self.storage("positions", &positions, 12, uploads),
+            self.storage("normals", &normals, 12, uploads),
+            self.storage("indices", &indices, 12, uploads),
+        ];
+        let bind_group = self.gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("mesh"),
+            layout: &self.layouts.mesh,
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: buffers[0].as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: buffers[1].as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 2, resource: buffers[2].as_entire_binding() },
+            ],
+        });
+        uploads.meshes += 1;
+        self.meshes.insert(index, GpuMesh { bind_group, triangles: mesh.triangles().len() as u32 });
+        Ok(())
+    }
+
+    fn upload_materials(&mut self, materials: &[Material], uploads: &mut Uploads) {
+        if self.materials.as_ref().is_some_and(|(n, _)| *n == materials.len()) {
+            return;
+        }
+        let mut bytes = GpuBytes::with_capacity(materials.len() * GPU_MATERIAL_SIZE);
+        for m in materials {
+            m.write_gpu(&mut bytes);
+        }
+        let buffer = self.storage("materials", &bytes, GPU_MATERIAL_SIZE, uploads);
+        uploads.materials += materials.len() as u64;
+        self.materials = Some((materials.len(), buffer));
+    }
+
+    fn pipeline(&mut self, target: Target, motion: bool) -> Result<wgpu::RenderPipeline, GpuError> {
+        if let Some(p) = self.pipelines.get(&(target, motion)) {
+            return Ok(p.clone());
+        }
+        let p = self.layouts.pipeline(&self.gpu, target, motion)?;
+        self.pipelines.insert((target, motion), p.clone());
+        Ok(p)
+    }
+
+    /// Draws `view` on the GPU and reads the film (and motion vectors, if asked) back.
+    /// `mesh_ids[d]` is the asset index of `draws[d]`'s mesh (the key of the mesh cache).
+    pub fn render(
+        &mut self,
+        view: &View,
+        draws: &[Draw],
+        mesh_ids: &[usize],
+        materials: &[Material],
+        lights: &GpuLights,
+        uploads: &mut Uploads,
+    ) -> Result<GpuOutput, GpuError> {
+        let gpu = self.gpu.clone();
+        let supported = gpu.sample_counts(Target { samples: view.msaa }.format());
+        if !supported.contains(&view.msaa) {
+            return Err(GpuError::Unsupported {
+                adapter: gpu.summary.to_string(),
+                what: format!("draw with MSAA {} (it offers {supported:?})", view.msaa),
+            });
+        }
+        let max_side = gpu.device.limits().max_texture_dimension_2d;
+        if view.width > max_side || view.height > max_side {
+            return Err(GpuError::Unsupported {
+                adapter: gpu.summary.to_string(),
+                what: format!("draw a {}×{} frame (its largest texture side is {max_side})", view.width, view.height),
+            });
+        }
+        for (draw, &id) in draws.iter().zip(mesh_ids) {
+            self.upload_mesh(id, draw.mesh, uploads)?;
+        }
+        self.upload_materials(materials, uploads);
+        let target = Target { samples: view.msaa };
+        let pipeline = self.pipeline(target, view.motion.is_some())?;
+        let result = gpu.scoped("raster", || self.encode(view, draws, mesh_ids, lights, target, &pipeline, uploads));
+        let (readbacks, motion_readback) = result??;
+        let pixels = readbacks.finish(&gpu)?;
+        let motion = motion_readback.map(|r| r.finish(&gpu)).transpose()?;
+        let scale = 1.0 / target.output_scale();
+        let mut film = Film::new(view.width, view.height);
+        for (p, rgba) in film.pixels_mut().iter_mut().zip(pixels.chunks_exact(4)) {
+            *p = Vec3::new(rgba[0], rgba[1], rgba[2]) * scale;
+        }
+        let motion = motion.map(|m| {
+            m.chunks_exact(2).map(|v| Vec2::new(v[0], v[1])).map(|v| if v.is_finite() { v } else { Vec2::ZERO }).collect()
+        });
+        Ok(GpuOutput { film, motion })
+    }
+
+    #[allow(clippy::too_many_arguments)] // One view's inputs, as `render` received them.
+    fn encode(
+        &self,
+        view: &View,
+        draws: &[Draw],
+        mesh_ids: &[usize],
+        lights: &GpuLights,
+        target: Target,
+        pipeline: &wgpu::RenderPipeline,
+        uploads: &mut Uploads,
+    ) -> Result<(Readback, Option<Readback>), GpuError> {
+        let device = &self.gpu.device;
+        let view_group = self.view_bind_group(view, lights, target, uploads)?;
+        let stride = DRAW_UNIFORM_SIZE.next_multiple_of(device.limits().min_uniform_buffer_offset_alignment as u64);
+        let mut draw_bytes = GpuBytes::with_capacity(draws.len() * stride as usize);
+        for d in draws {
+            let normal_matrix = Mat3::from_mat4(d.world_from_local).inverse().transpose();
+            draw_bytes.mat4(&d.world_from_local).mat4(&d.prev_world_from_local);
+            for c in [normal_matrix.x_axis, normal_matrix.y_axis, normal_matrix.z_axis] {
+                draw_bytes.f32s(&[c.x, c.y, c.z, 0.0]);
+            }
+            let mirrored = candela_engine::math::mirrors(&d.world_from_local);
+            draw_bytes.u32s(&[d.material, mirrored as u32]).pad_to(stride as usize);
+        }
+        if draw_bytes.is_empty() {
+            draw_bytes.pad_to(16).0.resize(stride as usize, 0);
+        }
+        uploads.bytes += draw_bytes.len() as u64;
+        let draw_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("draws"),
+            contents: &draw_bytes.0,
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let draw_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("draw"),
+            layout: &self.layouts.draw,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                    buffer: &draw_buffer,
+                    offset: 0,
+                    size: wgpu::BufferSize::new(DRAW_UNIFORM_SIZE),
+                }),
+            }],
+        });
+        let size = wgpu::Extent3d { width: view.width, height: view.height, depth_or_array_layers: 1 };
+        let texture = |label: &str, format: wgpu::TextureFormat, samples: u32, copy: bool| {
+            let mut usage = wgpu::TextureUsages::RENDER_ATTACHMENT;
+            if copy {
+                usage |= wgpu::TextureUsages::COPY_SRC;
+            }
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size,
+                mip_level_count: 1,
+                sample_count: samples,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let multisampled = target.samples > 1;
+        let color = texture("color", target.format(), target.samples, !multisampled);
+        let resolved = multisampled.then(|| texture("resolved", target.format(), 1, true));
+        let depth = texture("depth", DEPTH_FORMAT, target.samples, false);
+        let motion = view.motion.map(|_| texture("motion", motion_format(target), target.samples, !multisampled));
+        let motion_resolved =
+            view.motion.filter(|_| multisampled).map(|_| texture("motion resolved", motion_format(target), 1, true));
+        let views = |t: &wgpu::Texture| t.create_view(&Default::default());
+        let (color_view, resolved_view, depth_view) = (views(&color), resolved.as_ref().map(views), views(&depth));
+        let (motion_view, motion_resolved_view) = (motion.as_ref().map(views), motion_resolved.as_ref().map(views));
+        fn attachment<'t>(
+            view: &'t wgpu::TextureView,
+            resolve: Option<&'t wgpu::TextureView>,
+        ) -> Option<wgpu::RenderPassColorAttachment<'t>> {
+            Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target: resolve,
+                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT), store: wgpu::StoreOp::Store },
+            })
+        }
+        let mut attachments = vec![attachment(&color_view, resolved_view.as_ref())];
+        if let Some(m) = &motion_view {
+            attachments.push(attachment(m, motion_resolved_view.as_ref()));
+        }
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("raster") });
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("raster"),
+                color_attachments: &attachments,
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &depth_view,
+                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(0.0), store: wgpu::StoreOp::Discard }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(pipeline);
+            pass.set_bind_group(0, &view_group, &[]);
+            for (d, id) in mesh_ids.iter().enumerate() {
+                let mesh = &self.meshes[id];
+                if mesh.triangles == 0 {
+                    continue;
+                }
+                pass.set_bind_group(1, &mesh.bind_group, &[]);
+                pass.set_bind_group(2, &draw_group, &[(d as u64 * stride) as u32]);
+                pass.draw(0..3 * mesh.triangles, 0..1);
+            }
+        }
+        let film_source = resolved.as_ref().unwrap_or(&color);
+        let film = Readback::record(&self.gpu, &mut encoder, film_source, target.format());
+        let motion = motion_resolved
+            .as_ref()
+            .or(motion.as_ref())
+            .map(|t| Readback::record(&self.gpu, &mut encoder, t, motion_format(target)));
+        self.gpu.queue.submit([encoder.finish()]);
+        Ok((film, motion))
+    }
+
+    /// Group 0: the view uniform, the materials, the lights and their shadow tables.
+    fn view_bind_group(
+        &self,
+        view: &View,
+        lights: &GpuLights,
+        target: Target,
+        uploads: &mut Uploads,
+    ) -> Result<wgpu::BindGroup, GpuError> {
+        let mut shadows = ShadowTables::default();
+        let mut shadow_index = |s: &Option<Arc<LightShadow>>| s.as_ref().map_or(NO_SHADOW, |s| shadows.index_of(s));
+        let mut punctual = GpuBytes::new();
+        for (light, shadow) in &lights.punctual {
+            write_punctual(&mut punctual, light, shadow_index(shadow));
+        }
+        let (mut emitters, mut triangles) = (GpuBytes::new(), GpuBytes::new());
+        let mut first = 0u32;
+        for (tris, shadow) in &lights.emitters {
+            write_emitter(&mut emitters, first, tris.len() as u32, shadow_index(shadow));
+            for t in tris {
+                write_emissive_triangle(&mut triangles, t);
+            }
+            first += tris.len() as u32;
+        }
+        self.check_size("the shadow maps", shadows.depths.len() as u64)?;
+        let (eye, eye_w) = match view.eye {
+            Eye::Point(p) => (p, 1.0),
+            Eye::Direction(d) => (d, 0.0),
+        };
+        let (unjittered, previous) =
+            view.motion.map_or((view.clip_from_world, view.clip_from_world), |m| (m.clip_from_world, m.prev_clip_from_world));
+        let mut uniform = GpuBytes::new();
+        uniform.mat4(&view.clip_from_world).mat4(&previous).mat4(&unjittered);
+        uniform.f32s(&[eye.x, eye.y, eye.z, eye_w]);
+        let a = lights.ambient;
+        uniform.f32s(&[a.x, a.y, a.z, target.output_scale()]);
+        uniform.u32s(&[lights.punctual.len() as u32, lights.emitters.len() as u32, view.width, view.height]);
+        let device = &self.gpu.device;
+        let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("view"),
+            contents: &uniform.0,
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let buffers = [
+            self.storage("punctual lights", &punctual, GPU_PUNCTUAL_SIZE, uploads),
+            self.storage("emitters", &emitters, GPU_EMITTER_SIZE, uploads),
+            self.storage("emissive triangles", &triangles, GPU_EMISSIVE_TRIANGLE_SIZE, uploads),
+            self.storage("shadow lights", &shadows.lights, GPU_SHADOW_LIGHT_SIZE, uploads),
+            self.storage("shadow maps", &shadows.maps, GPU_SHADOW_MAP_SIZE, uploads),
+            self.storage("shadow depths", &shadows.depths, 4, uploads),
+            self.storage("shadow pattern", &shadows.pattern, 8, uploads),
+        ];
+        let (_, materials) = self.materials.as_ref().expect("materials are uploaded before views");
+        let mut entries = vec![
+            wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 1, resource: materials.as_entire_binding() },
+        ];
+        for (i, b) in buffers.iter().enumerate() {
+            entries.push(wgpu::BindGroupEntry { binding: 2 + i as u32, resource: b.as_entire_binding() });
+        }
+        Ok(device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("view"),
+            layout: &self.layouts.view,
+            entries: &entries,
+        }))
+    }
+}

@@ -1,0 +1,170 @@
+//! The raster pipeline's layouts and its pipelines, one per (sample count, target format),
+//! built on first use and kept for the run.
+
+use candela_engine::backend::{GpuContext, GpuError};
+
+use super::shader::raster_source;
+
+/// The HDR target. Single-sampled frames use `Rgba32Float` (exact f32 radiance, as the CPU).
+/// `Rgba32Float` cannot be multisampled in core wgpu, so MSAA frames use `Rgba16Float` and the
+/// shader scales radiance by 2⁻⁸ first (a power of two: no rounding of its own): f16's largest
+/// value, 65504, becomes 1.7·10⁷ W·sr⁻¹·m⁻², above any emitter our scenes hold, at f16's
+/// relative precision of 2⁻¹¹ (half values below 6·10⁻⁵, i.e. radiance below 0.016, lose that
+/// relative precision gradually: an absolute error under 2⁻²⁴·2⁸ ≈ 1.5·10⁻⁵ W·sr⁻¹·m⁻²).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Target {
+    pub samples: u32,
+}
+
+impl Target {
+    pub fn format(self) -> wgpu::TextureFormat {
+        if self.samples == 1 { wgpu::TextureFormat::Rgba32Float } else { wgpu::TextureFormat::Rgba16Float }
+    }
+
+    /// What the shader multiplies radiance by before writing it.
+    pub fn output_scale(self) -> f32 {
+        if self.samples == 1 { 1.0 } else { 1.0 / 256.0 }
+    }
+}
+
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+/// TAA's motion vectors, in pixels: `Rg32Float` single-sampled, `Rg16Float` (±65504 px at
+/// 2⁻¹¹ relative precision) when multisampled, for the same reason as the colour target.
+pub fn motion_format(target: Target) -> wgpu::TextureFormat {
+    if target.samples == 1 { wgpu::TextureFormat::Rg32Float } else { wgpu::TextureFormat::Rg16Float }
+}
+
+/// Bind group layouts: 0 the view (uniforms, materials, lights, shadows), 1 a mesh, 2 a draw.
+#[derive(Debug)]
+pub struct Layouts {
+    pub view: wgpu::BindGroupLayout,
+    pub mesh: wgpu::BindGroupLayout,
+    pub draw: wgpu::BindGroupLayout,
+    pub pipeline: wgpu::PipelineLayout,
+    pub module: wgpu::ShaderModule,
+}
+
+fn storage(binding: u32) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Storage { read_only: true },
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    }
+}
+
+fn uniform(binding: u32, dynamic: bool) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Uniform,
+            has_dynamic_offset: dynamic,
+            min_binding_size: None,
+        },
+        count: None,
+    }
+}
+
+impl Layouts {
+    pub fn new(gpu: &GpuContext) -> Result<Layouts, GpuError> {
+        let device = &gpu.device;
+        let needed = 11; // storage buffers the vertex stage binds (Gouraud lighting reads them all)
+        let have = device.limits().max_storage_buffers_per_shader_stage;
+        if have < needed {
+            return Err(GpuError::Unsupported {
+                adapter: gpu.summary.to_string(),
+                what: format!("bind {needed} storage buffers per shader stage (it allows {have})"),
+            });
+        }
+        gpu.scoped("raster", || {
+            let view = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some("raster view"),
+                entries: &[
+                    uniform(0, false),
+                    storage(1),
+                    storage(2),
+                    storage(3),
+                    storage(4),
+                    storage(5),
+                    storage(6),
+                    storage(7),
+                    storage(8),
+                ],
+            });
+            let mesh = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some("raster mesh"),
+                entries: &[storage(0), storage(1), storage(2)],
+            });
+            let draw = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some("raster draw"),
+                entries: &[uniform(0, true)],
+            });
+            let pipeline = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("raster"),
+                bind_group_layouts: &[Some(&view), Some(&mesh), Some(&draw)],
+                immediate_size: 0,
+            });
+            let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some("raster.wgsl"),
+                source: wgpu::ShaderSource::Wgsl(raster_source().into()),
+            });
+            Layouts { view, mesh, draw, pipeline, module }
+        })
+    }
+
+    /// The pipeline drawing into `target`, with a motion-vector target when `motion`.
+    pub fn pipeline(&self, gpu: &GpuContext, target: Target, motion: bool) -> Result<wgpu::RenderPipeline, GpuError> {
+        let color = Some(wgpu::ColorTargetState {
+            format: target.format(),
+            blend: None,
+            write_mask: wgpu::ColorWrites::ALL,
+        });
+        let motion_target =
+            Some(wgpu::ColorTargetState { format: motion_format(target), blend: None, write_mask: wgpu::ColorWrites::ALL });
+        let targets = [color, motion_target];
+        let targets = if motion { &targets[..] } else { &targets[..1] };
+        gpu.scoped("raster", || {
+            gpu.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("raster"),
+                layout: Some(&self.pipeline),
+                vertex: wgpu::VertexState {
+                    module: &self.module,
+                    entry_point: Some("vs_main"),
+                    compilation_options: Default::default(),
+                    buffers: &[],
+                },
+                primitive: wgpu::PrimitiveState {
+                    topology: wgpu::PrimitiveTopology::TriangleList,
+                    // Counter-clockwise in NDC is front-facing, as on the CPU; one-sided
+                    // materials discard back faces in the fragment stage (materials vary per
+                    // draw, culling is per pipeline).
+                    front_face: wgpu::FrontFace::Ccw,
+                    cull_mode: None,
+                    ..Default::default()
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    // Reversed Z: nearer is greater, cleared to 0 (the far plane).
+                    depth_write_enabled: Some(true),
+                    depth_compare: Some(wgpu::CompareFunction::Greater),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample: wgpu::MultisampleState { count: target.samples, ..Default::default() },
+                fragment: Some(wgpu::FragmentState {
+                    module: &self.module,
+                    entry_point: Some("fs_main"),
+                    compilation_options: Default::default(),
+                    targets,
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        })
+    }
+}

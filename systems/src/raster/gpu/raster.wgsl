@@ -1,0 +1,198 @@
+// The raster pass on the GPU: the twin of `raster/cpu` (vertex.rs, assemble.rs' flat colour,
+// tile.rs' shading, shade.rs' lighting). Prepended at build time: bsdf.wgsl, lights.wgsl,
+// filter.wgsl (see `gpu/shader.rs`).
+//
+// Vertices are pulled from storage buffers by index rather than fed as vertex attributes, so
+// each vertex knows its whole triangle: the flat colour (lit at the centroid with the plane's
+// normal, as the CPU's assembly does) and the geometric normal (for shadow lookups) go to the
+// fragment stage as flat attributes of the exact same values.
+
+struct View {
+    clip_from_world: mat4x4<f32>,
+    // Last frame's unjittered projection and this frame's (TAA motion vectors).
+    prev_clip_from_world: mat4x4<f32>,
+    unjittered_clip_from_world: mat4x4<f32>,
+    // xyz: the eye's position (w = 1) or the direction towards the camera (w = 0, orthographic).
+    eye: vec4<f32>,
+    // Ambient radiance (rgb); w = the factor the output is scaled by (2^-8 into Rgba16Float).
+    ambient: vec4<f32>,
+    // x: punctual lights, y: emitters; z, w: the film's width and height.
+    counts: vec4<u32>,
+}
+
+struct Draw {
+    world_from_local: mat4x4<f32>,
+    prev_world_from_local: mat4x4<f32>,
+    // The inverse transpose of the upper 3×3 (columns), for normals.
+    normal_matrix: mat3x3<f32>,
+    material: u32,
+    // 1 when the placement mirrors (windings reverse, as `math::placed_winding`).
+    mirrored: u32,
+}
+
+@group(0) @binding(0) var<uniform> view: View;
+@group(0) @binding(1) var<storage, read> materials: array<Material>;
+@group(0) @binding(2) var<storage, read> punctual: array<Punctual>;
+@group(0) @binding(3) var<storage, read> emitters: array<Emitter>;
+@group(0) @binding(4) var<storage, read> emissive: array<EmissiveTriangle>;
+@group(0) @binding(5) var<storage, read> shadow_lights: array<ShadowLight>;
+@group(0) @binding(6) var<storage, read> shadow_maps: array<ShadowMap>;
+@group(0) @binding(7) var<storage, read> shadow_depths: array<f32>;
+@group(0) @binding(8) var<storage, read> shadow_pattern: array<vec2<f32>>;
+
+// One mesh: positions and normals as packed xyz triples, indices three per triangle.
+@group(1) @binding(0) var<storage, read> positions: array<f32>;
+@group(1) @binding(1) var<storage, read> normals: array<f32>;
+@group(1) @binding(2) var<storage, read> indices: array<u32>;
+
+@group(2) @binding(0) var<uniform> draw: Draw;
+
+fn mesh_position(i: u32) -> vec3<f32> {
+    return vec3<f32>(positions[3u * i], positions[3u * i + 1u], positions[3u * i + 2u]);
+}
+
+fn mesh_normal(i: u32) -> vec3<f32> {
+    return vec3<f32>(normals[3u * i], normals[3u * i + 1u], normals[3u * i + 2u]);
+}
+
+// The outgoing direction towards the viewer (`Eye`).
+fn towards_eye(p: vec3<f32>) -> vec3<f32> {
+    if view.eye.w == 0.0 {
+        return view.eye.xyz;
+    }
+    return normalize_or_zero(view.eye.xyz - p);
+}
+
+// `Lighting::radiance`: outgoing radiance at p (unit shading normal n, plane normal ng).
+fn radiance(m: Material, p: vec3<f32>, n: vec3<f32>, ng: vec3<f32>) -> vec3<f32> {
+    let wo = towards_eye(p);
+    var l = m.emission.rgb + view.ambient.rgb * ambient_albedo(m);
+    for (var i = 0u; i < view.counts.x; i++) {
+        let light = punctual[i];
+        let incident = punctual_incident(light, p);
+        if incident.ok {
+            let cos_i = dot(n, incident.wi);
+            if cos_i > 0.0 {
+                let visible = shadow_visibility(light.shadow, p, ng);
+                if visible > 0.0 {
+                    l += surface_eval(m, n, wo, incident.wi) * incident.irradiance * (cos_i * visible);
+                }
+            }
+        }
+    }
+    if dot(n, wo) > 0.0 {
+        for (var e = 0u; e < view.counts.y; e++) {
+            let emitter = emitters[e];
+            var unoccluded = vec3<f32>(0.0);
+            for (var t = emitter.first; t < emitter.first + emitter.count; t++) {
+                let tri = emissive[t];
+                if !emitter_faces(tri, p) {
+                    continue;
+                }
+                let projected = polygon_projected_solid_angle(p, n, tri);
+                if projected.ok {
+                    let f = diffuse_brdf(m) + glossy_eval(m, n, wo, projected.wi);
+                    unoccluded += f * tri.radiance.rgb * projected.value;
+                }
+            }
+            if any(unoccluded != vec3<f32>(0.0)) {
+                l += unoccluded * shadow_visibility(emitter.shadow, p, ng);
+            }
+        }
+    }
+    return l;
+}
+
+struct VertexOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) @interpolate(perspective, centroid) world: vec3<f32>,
+    @location(1) @interpolate(perspective, centroid) normal: vec3<f32>,
+    @location(2) @interpolate(perspective, centroid) color: vec3<f32>,
+    @location(3) @interpolate(perspective, centroid) prev_world: vec3<f32>,
+    @location(4) @interpolate(flat) flat_color: vec3<f32>,
+    @location(5) @interpolate(flat) geometric_normal: vec3<f32>,
+}
+
+fn placed(i: u32) -> vec3<f32> {
+    return (draw.world_from_local * vec4<f32>(mesh_position(i), 1.0)).xyz;
+}
+
+@vertex
+fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
+    let triangle = vertex / 3u;
+    var corner = vertex % 3u;
+    var first = array<u32, 3>(0u, 1u, 2u);
+    if draw.mirrored != 0u {
+        first = array<u32, 3>(0u, 2u, 1u);
+    }
+    let ids = array<u32, 3>(
+        indices[3u * triangle + first[0]],
+        indices[3u * triangle + first[1]],
+        indices[3u * triangle + first[2]],
+    );
+    let id = ids[corner];
+    let m = materials[draw.material];
+    let world = placed(id);
+    let normal = normalize_or_zero(draw.normal_matrix * mesh_normal(id));
+    var out: VertexOut;
+    out.clip = view.clip_from_world * vec4<f32>(world, 1.0);
+    out.world = world;
+    out.normal = normal;
+    out.prev_world = (draw.prev_world_from_local * vec4<f32>(mesh_position(id), 1.0)).xyz;
+    let a = placed(ids[0]);
+    let b = placed(ids[1]);
+    let c = placed(ids[2]);
+    let plane = normalize_or_zero(cross(b - a, c - a));
+    out.geometric_normal = plane;
+    out.color = vec3<f32>(0.0);
+    out.flat_color = vec3<f32>(0.0);
+    if m.shading == SHADING_GOURAUD {
+        // Per-vertex lighting knows no face: the vertex normal stands in for the plane.
+        out.color = radiance(m, world, normal, normal);
+    } else if m.shading == SHADING_FLAT {
+        // Both faces' colours are needed only for two-sided materials; the fragment stage picks.
+        out.flat_color = radiance(m, (a + b + c) / 3.0, plane, plane);
+    }
+    return out;
+}
+
+struct FragmentOut {
+    @location(0) color: vec4<f32>,
+    @location(1) motion: vec2<f32>,
+}
+
+fn to_pixels(clip: vec4<f32>) -> vec2<f32> {
+    let ndc = clip.xy / clip.w;
+    return vec2<f32>((ndc.x + 1.0) * 0.5 * f32(view.counts.z), (1.0 - ndc.y) * 0.5 * f32(view.counts.w));
+}
+
+@fragment
+fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> FragmentOut {
+    let m = materials[draw.material];
+    if !front && m.two_sided == 0u {
+        discard;
+    }
+    var color: vec3<f32>;
+    if m.shading == SHADING_FLAT {
+        color = in.flat_color;
+        if !front {
+            color = radiance(m, in.world, -in.geometric_normal, -in.geometric_normal);
+        }
+    } else if m.shading == SHADING_GOURAUD {
+        color = in.color;
+    } else {
+        // Normals that cancel where they are interpolated leave the plane's normal.
+        let interpolated = try_normalize(in.normal);
+        var n = select(in.geometric_normal, interpolated.v, interpolated.ok);
+        if !front {
+            n = -n;
+        }
+        color = radiance(m, in.world, n, in.geometric_normal);
+    }
+    var out: FragmentOut;
+    out.color = vec4<f32>(color * view.ambient.w, 1.0);
+    let motion = to_pixels(view.unjittered_clip_from_world * vec4<f32>(in.world, 1.0))
+        - to_pixels(view.prev_clip_from_world * vec4<f32>(in.prev_world, 1.0));
+    out.motion = motion;
+    return out;
+}
