@@ -16,7 +16,7 @@ const PROJECTION_ORTHOGRAPHIC: u32 = 0u;
 // `filter::MAX_SLOPE`.
 const MAX_SLOPE: f32 = 10.0;
 
-// One light's maps and filter (`LightShadow`), 80 bytes.
+// One light's maps and filter (`LightShadow`), 96 bytes.
 struct ShadowLight {
     map_layout: u32,
     filter_kind: u32,

@@ -14,7 +14,7 @@ use crate::gpu_bytes::GpuBytes;
 /// The WGSL source of the lookups (`filter.wgsl`); it needs `BSDF_WGSL` before it.
 pub const SHADOW_FILTER_WGSL: &str = include_str!("filter.wgsl");
 
-pub const GPU_SHADOW_LIGHT_SIZE: usize = 80;
+pub const GPU_SHADOW_LIGHT_SIZE: usize = 96;
 pub const GPU_SHADOW_MAP_SIZE: usize = 176;
 
 /// One view's shadow tables, built light by light.
@@ -98,6 +98,8 @@ impl ShadowTables {
             self.write_map(map, range);
         }
         self.sources.push(shadow.clone());
+        debug_assert_eq!(self.lights.len(), self.sources.len() * GPU_SHADOW_LIGHT_SIZE);
+        debug_assert_eq!(self.maps.len(), self.map_count as usize * GPU_SHADOW_MAP_SIZE);
         index
     }
 

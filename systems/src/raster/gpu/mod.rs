@@ -29,7 +29,7 @@ use candela_engine::shadow::gpu::{GPU_SHADOW_LIGHT_SIZE, GPU_SHADOW_MAP_SIZE, Sh
 use glam::{Mat3, Vec2, Vec3};
 use wgpu::util::DeviceExt;
 
-use self::pipeline::{DEPTH_FORMAT, Layouts, Target, motion_format};
+use self::pipeline::{DEPTH_FORMAT, Layouts, Target};
 use self::readback::Readback;
 use super::cpu::shade::Eye;
 use super::cpu::{Draw, View};
@@ -37,6 +37,8 @@ use super::cpu::{Draw, View};
 /// Bytes of the WGSL `Draw` uniform (two mat4, a mat3x3 of three 16-byte columns, two u32,
 /// rounded up to the struct's 16-byte alignment).
 const DRAW_UNIFORM_SIZE: u64 = 192;
+/// Bytes of the WGSL `View` uniform: three mat4 and three vec4.
+const VIEW_UNIFORM_SIZE: usize = 240;
 
 /// The lights of one view as the GPU reads them, with each light's shadow maps (if any).
 #[derive(Debug, Default)]
@@ -189,7 +191,8 @@ impl GpuRaster {
         uploads: &mut Uploads,
     ) -> Result<GpuOutput, GpuError> {
         let gpu = self.gpu.clone();
-        let supported = gpu.sample_counts(Target { samples: view.msaa }.format());
+        let target = Target::new(&gpu, view.msaa);
+        let supported = gpu.sample_counts(target.format());
         if !supported.contains(&view.msaa) {
             return Err(GpuError::Unsupported {
                 adapter: gpu.summary.to_string(),
@@ -207,7 +210,6 @@ impl GpuRaster {
             self.upload_mesh(id, draw.mesh, uploads)?;
         }
         self.upload_materials(materials, uploads);
-        let target = Target { samples: view.msaa };
         let pipeline = self.pipeline(target, view.motion.is_some())?;
         let result = gpu.scoped("raster", || self.encode(view, draws, mesh_ids, lights, target, &pipeline, uploads));
         let (readbacks, motion_readback) = result??;
@@ -290,9 +292,9 @@ impl GpuRaster {
         let color = texture("color", target.format(), target.samples, !multisampled);
         let resolved = multisampled.then(|| texture("resolved", target.format(), 1, true));
         let depth = texture("depth", DEPTH_FORMAT, target.samples, false);
-        let motion = view.motion.map(|_| texture("motion", motion_format(target), target.samples, !multisampled));
+        let motion = view.motion.map(|_| texture("motion", target.motion_format(), target.samples, !multisampled));
         let motion_resolved =
-            view.motion.filter(|_| multisampled).map(|_| texture("motion resolved", motion_format(target), 1, true));
+            view.motion.filter(|_| multisampled).map(|_| texture("motion resolved", target.motion_format(), 1, true));
         let views = |t: &wgpu::Texture| t.create_view(&Default::default());
         let (color_view, resolved_view, depth_view) = (views(&color), resolved.as_ref().map(views), views(&depth));
         let (motion_view, motion_resolved_view) = (motion.as_ref().map(views), motion_resolved.as_ref().map(views));
@@ -342,7 +344,7 @@ impl GpuRaster {
         let motion = motion_resolved
             .as_ref()
             .or(motion.as_ref())
-            .map(|t| Readback::record(&self.gpu, &mut encoder, t, motion_format(target)));
+            .map(|t| Readback::record(&self.gpu, &mut encoder, t, target.motion_format()));
         self.gpu.queue.submit([encoder.finish()]);
         Ok((film, motion))
     }
@@ -383,6 +385,7 @@ impl GpuRaster {
         let a = lights.ambient;
         uniform.f32s(&[a.x, a.y, a.z, target.output_scale()]);
         uniform.u32s(&[lights.punctual.len() as u32, lights.emitters.len() as u32, view.width, view.height]);
+        debug_assert_eq!(uniform.len(), VIEW_UNIFORM_SIZE);
         let device = &self.gpu.device;
         let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("view"),

@@ -5,35 +5,43 @@ use candela_engine::backend::{GpuContext, GpuError};
 
 use super::shader::raster_source;
 
-/// The HDR target. Single-sampled frames use `Rgba32Float` (exact f32 radiance, as the CPU).
-/// `Rgba32Float` cannot be multisampled in core wgpu, so MSAA frames use `Rgba16Float` and the
-/// shader scales radiance by 2⁻⁸ first (a power of two: no rounding of its own): f16's largest
-/// value, 65504, becomes 1.7·10⁷ W·sr⁻¹·m⁻², above any emitter our scenes hold, at f16's
-/// relative precision of 2⁻¹¹ (half values below 6·10⁻⁵, i.e. radiance below 0.016, lose that
+/// The HDR target. Where the adapter can render into `Rgba32Float` single-sampled, frames
+/// without MSAA use it (exact f32 radiance, as the CPU). `Rgba32Float` cannot be multisampled
+/// in core wgpu (and llvmpipe's GL cannot render into it at all), so the other frames use
+/// `Rgba16Float` and the shader scales radiance by 2⁻⁸ first (a power of two: no rounding of
+/// its own): f16's largest value, 65504, becomes 1.7·10⁷ W·sr⁻¹·m⁻², above any emitter our
+/// scenes hold, at f16's relative precision of 2⁻¹¹ (values below f16's smallest normal lose
 /// relative precision gradually: an absolute error under 2⁻²⁴·2⁸ ≈ 1.5·10⁻⁵ W·sr⁻¹·m⁻²).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Target {
     pub samples: u32,
+    pub full_float: bool,
 }
 
 impl Target {
+    pub fn new(gpu: &GpuContext, samples: u32) -> Target {
+        let features = gpu.adapter.get_texture_format_features(wgpu::TextureFormat::Rgba32Float);
+        let renderable = features.allowed_usages.contains(wgpu::TextureUsages::RENDER_ATTACHMENT);
+        Target { samples, full_float: samples == 1 && renderable }
+    }
+
     pub fn format(self) -> wgpu::TextureFormat {
-        if self.samples == 1 { wgpu::TextureFormat::Rgba32Float } else { wgpu::TextureFormat::Rgba16Float }
+        if self.full_float { wgpu::TextureFormat::Rgba32Float } else { wgpu::TextureFormat::Rgba16Float }
     }
 
     /// What the shader multiplies radiance by before writing it.
     pub fn output_scale(self) -> f32 {
-        if self.samples == 1 { 1.0 } else { 1.0 / 256.0 }
+        if self.full_float { 1.0 } else { 1.0 / 256.0 }
+    }
+
+    /// TAA's motion vectors, in pixels: `Rg32Float` beside a full-float target, else
+    /// `Rg16Float` (±65504 px at 2⁻¹¹ relative precision).
+    pub fn motion_format(self) -> wgpu::TextureFormat {
+        if self.full_float { wgpu::TextureFormat::Rg32Float } else { wgpu::TextureFormat::Rg16Float }
     }
 }
 
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
-/// TAA's motion vectors, in pixels: `Rg32Float` single-sampled, `Rg16Float` (±65504 px at
-/// 2⁻¹¹ relative precision) when multisampled, for the same reason as the colour target.
-pub fn motion_format(target: Target) -> wgpu::TextureFormat {
-    if target.samples == 1 { wgpu::TextureFormat::Rg32Float } else { wgpu::TextureFormat::Rg16Float }
-}
-
 /// Bind group layouts: 0 the view (uniforms, materials, lights, shadows), 1 a mesh, 2 a draw.
 #[derive(Debug)]
 pub struct Layouts {
@@ -125,7 +133,7 @@ impl Layouts {
             write_mask: wgpu::ColorWrites::ALL,
         });
         let motion_target =
-            Some(wgpu::ColorTargetState { format: motion_format(target), blend: None, write_mask: wgpu::ColorWrites::ALL });
+            Some(wgpu::ColorTargetState { format: target.motion_format(), blend: None, write_mask: wgpu::ColorWrites::ALL });
         let targets = [color, motion_target];
         let targets = if motion { &targets[..] } else { &targets[..1] };
         gpu.scoped("raster", || {

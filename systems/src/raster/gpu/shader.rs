@@ -17,14 +17,46 @@ pub fn raster_source() -> String {
 mod tests {
     use super::*;
 
+    fn module() -> naga::Module {
+        let source = raster_source();
+        naga::front::wgsl::parse_str(&source).unwrap_or_else(|e| panic!("{}", e.emit_to_string(&source)))
+    }
+
+    /// The records the host writes byte by byte have the sizes naga lays their WGSL structs out
+    /// with (the layout test of hand-written GPU records).
+    #[test]
+    fn host_records_match_the_wgsl_layouts() {
+        use candela_engine::light::gpu::*;
+        use candela_engine::material::gpu::GPU_MATERIAL_SIZE;
+        use candela_engine::shadow::gpu::{GPU_SHADOW_LIGHT_SIZE, GPU_SHADOW_MAP_SIZE};
+        let module = module();
+        let mut layouter = naga::proc::Layouter::default();
+        layouter.update(module.to_ctx()).expect("layouts");
+        let size_of = |name: &str| {
+            let (handle, _) = module.types.iter().find(|(_, t)| t.name.as_deref() == Some(name)).expect(name);
+            layouter[handle].size as usize
+        };
+        for (name, host) in [
+            ("Material", GPU_MATERIAL_SIZE),
+            ("Punctual", GPU_PUNCTUAL_SIZE),
+            ("EmissiveTriangle", GPU_EMISSIVE_TRIANGLE_SIZE),
+            ("Emitter", GPU_EMITTER_SIZE),
+            ("ShadowLight", GPU_SHADOW_LIGHT_SIZE),
+            ("ShadowMap", GPU_SHADOW_MAP_SIZE),
+            ("Draw", super::super::DRAW_UNIFORM_SIZE as usize),
+            ("View", super::super::VIEW_UNIFORM_SIZE),
+        ] {
+            assert_eq!(size_of(name), host, "{name}");
+        }
+    }
+
     /// Every WGSL module parses and validates with naga, with no adapter: shader errors show up
     /// wherever the tests run, GPU or not.
     #[test]
     fn the_raster_shader_validates() {
         let source = raster_source();
-        let module = naga::front::wgsl::parse_str(&source).unwrap_or_else(|e| panic!("{}", e.emit_to_string(&source)));
         naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::empty())
-            .validate(&module)
+            .validate(&module())
             .unwrap_or_else(|e| panic!("{}", e.emit_to_string(&source)));
     }
 }
