@@ -18,6 +18,8 @@ pub enum Error {
     Mesh(#[from] MeshLoadError),
     #[error(transparent)]
     Image(#[from] ImageWriteError),
+    #[error(transparent)]
+    Backend(#[from] candela_engine::backend::BackendError),
     #[error("cannot start the worker threads: {0}")]
     Threads(#[from] rayon::ThreadPoolBuildError),
     #[error("{}: {source}", path.display())]

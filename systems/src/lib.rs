@@ -24,7 +24,8 @@ pub mod transform;
 
 use std::path::Path;
 
-use candela_engine::scene::SceneError;
+use candela_engine::backend::{Backend, BackendChoice};
+use candela_engine::scene::{SceneError, SceneSettings};
 use candela_engine::{Engine, Plugin};
 
 pub use self::error::Error;
@@ -61,6 +62,19 @@ pub fn engine_for_scene_file(path: &Path) -> Result<Engine, SceneError> {
     Ok(engine)
 }
 
+/// Puts `engine` on the backend a run asks for: `choice` (a `--backend` flag) or else the
+/// scene's `backend:` setting, with a CPU pool of `threads` (0: one per core). `auto` falling
+/// back to the CPU is said on stderr.
+pub fn use_backend(engine: &mut Engine, choice: Option<BackendChoice>, threads: usize) -> Result<(), Error> {
+    let choice = choice.unwrap_or(engine.world().resource::<SceneSettings>().backend);
+    let chosen = Backend::choose(choice, threads)?;
+    if let Some(note) = &chosen.note {
+        eprintln!("candela: {note}");
+    }
+    engine.set_backend(chosen.backend);
+    Ok(())
+}
+
 /// A loaded scene's engine and the camera a command measures.
 #[derive(Debug)]
 pub struct SceneCamera {
@@ -68,11 +82,16 @@ pub struct SceneCamera {
     pub camera: bevy_ecs::entity::Entity,
 }
 
-/// The scene file's engine on `threads` threads (0: all cores) and its first camera: what every
-/// command that measures one camera's frames starts from.
-pub fn engine_and_first_camera(path: &Path, threads: usize) -> Result<SceneCamera, Error> {
+/// The scene file's engine on `backend` (see `use_backend`) with `threads` threads (0: all
+/// cores) and its first camera: what every command that measures one camera's frames starts
+/// from.
+pub fn engine_and_first_camera(
+    path: &Path,
+    threads: usize,
+    backend: Option<BackendChoice>,
+) -> Result<SceneCamera, Error> {
     let mut engine = engine_for_scene_file(path)?;
-    engine.set_threads(threads)?;
+    use_backend(&mut engine, backend, threads)?;
     let camera = *engine.cameras().first().ok_or_else(|| Error::NoCamera(path.to_path_buf()))?;
     Ok(SceneCamera { engine, camera })
 }

@@ -12,6 +12,7 @@ use std::path::{Path, PathBuf};
 
 use bevy_ecs::entity::Entity;
 use candela_engine::Engine;
+use candela_engine::backend::BackendChoice;
 use candela_engine::components::{AntiAliasing, Camera, Integrator};
 use candela_engine::frame::{FrameReport, PassId, RenderMode, Seed, TraceOptions};
 use candela_engine::image::TraceFilm;
@@ -49,6 +50,8 @@ pub struct RenderJob {
     pub aa: Option<AntiAliasing>,
     /// Worker threads (0: one per core).
     pub threads: usize,
+    /// Where the passes run (`None`: the scene's `backend:` setting).
+    pub backend: Option<BackendChoice>,
     pub seed: u64,
     /// Where to write the per-frame reports as JSON.
     pub report: Option<PathBuf>,
@@ -78,6 +81,7 @@ impl RenderJob {
             msaa: None,
             aa: None,
             threads: 0,
+            backend: None,
             seed: 0,
             report: None,
             camera: None,
@@ -122,7 +126,7 @@ impl RenderJob {
             return Err(Error::Invalid(format!("--max-depth must be −1 (unbounded) or ≥ 1, got {}", self.max_depth)));
         }
         let mut engine = crate::engine_for_scene_file(&self.scene)?;
-        engine.set_threads(self.threads)?;
+        crate::use_backend(&mut engine, self.backend, self.threads)?;
         engine.world_mut().insert_resource(Seed(self.seed));
         let camera = self.choose_camera(&mut engine)?;
         self.override_camera(&mut engine, camera);

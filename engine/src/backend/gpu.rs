@@ -7,6 +7,8 @@
 //! the device-lost callback and read by the frame loop, which moves the run to the CPU from the
 //! next frame (`Engine::run_frame`).
 
+use std::any::{Any, TypeId};
+use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 
 use wgpu::{Adapter, Device, Queue};
@@ -117,6 +119,9 @@ pub struct GpuContext {
     lost: Arc<Mutex<Option<String>>>,
     /// Errors no error scope caught, in order.
     uncaptured: Arc<Mutex<Vec<String>>>,
+    /// Per-device state that passes share between engines on this device (pipelines: llvmpipe
+    /// compiles each for seconds), one value per type.
+    shared: Mutex<HashMap<TypeId, Arc<dyn Any + Send + Sync>>>,
 }
 
 impl std::fmt::Debug for GpuContext {
@@ -149,7 +154,7 @@ impl GpuContext {
         device.on_uncaptured_error(Arc::new(move |error: wgpu::Error| {
             on_error.lock().unwrap_or_else(|p| p.into_inner()).push(error.to_string());
         }));
-        Ok(GpuContext { adapter, device, queue, summary, lost, uncaptured })
+        Ok(GpuContext { adapter, device, queue, summary, lost, uncaptured, shared: Mutex::new(HashMap::new()) })
     }
 
     /// The first hardware GPU, if any.
@@ -162,6 +167,21 @@ impl GpuContext {
         let mut all = adapters();
         all.sort_by_key(|a| !AdapterSummary::of(a).is_hardware());
         all.into_iter().next().map_or(Err(GpuError::NoAdapter), GpuContext::new)
+    }
+
+    /// This device's one `T`, made by `make` on first use (a failed `make` is tried again next
+    /// time).
+    pub fn shared<T: Send + Sync + 'static>(
+        &self,
+        make: impl FnOnce() -> Result<T, GpuError>,
+    ) -> Result<Arc<T>, GpuError> {
+        let mut shared = self.shared.lock().unwrap_or_else(|p| p.into_inner());
+        if let Some(value) = shared.get(&TypeId::of::<T>()) {
+            return Ok(value.clone().downcast::<T>().expect("keyed by its type"));
+        }
+        let value = Arc::new(make()?);
+        shared.insert(TypeId::of::<T>(), value.clone());
+        Ok(value)
     }
 
     /// Why the device is unusable, if it is.

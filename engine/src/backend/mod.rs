@@ -22,8 +22,7 @@ pub enum Backend {
 }
 
 /// Which backend a run asks for (`--backend`, a scene's `backend:`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize)]
 pub enum BackendChoice {
     #[default]
     Cpu,
@@ -128,6 +127,16 @@ impl Backend {
         match self {
             Backend::Cpu(_) => BackendKind::Cpu,
             Backend::Wgpu { .. } => BackendKind::Wgpu,
+        }
+    }
+}
+
+impl std::fmt::Display for Backend {
+    /// `cpu`, or `wgpu on <adapter>`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Backend::Cpu(_) => f.write_str("cpu"),
+            Backend::Wgpu { gpu, .. } => write!(f, "wgpu on {}", gpu.summary),
         }
     }
 }

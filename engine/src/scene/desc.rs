@@ -8,6 +8,7 @@ use std::fmt;
 use serde::Deserialize;
 use serde::de::{self, Deserializer, SeqAccess, Visitor};
 
+use crate::backend::BackendChoice;
 use crate::components::Tonemap;
 use crate::material::ShadingFrequency;
 
@@ -31,11 +32,14 @@ pub struct SettingsDesc {
     /// Ambient radiance (the notes' I_a), W·sr⁻¹·m⁻². Default 0: off, as a traced reference
     /// has no such term.
     pub ambient: Rgb,
+    /// Where the passes run: `Cpu`, `Wgpu` or `Auto` (a hardware GPU if one is found, else the
+    /// CPU). `--backend` overrides it. Default `Cpu`.
+    pub backend: BackendChoice,
 }
 
 impl Default for SettingsDesc {
     fn default() -> Self {
-        SettingsDesc { time_step: 1.0 / 60.0, ambient: Rgb([0.0; 3]) }
+        SettingsDesc { time_step: 1.0 / 60.0, ambient: Rgb([0.0; 3]), backend: BackendChoice::Cpu }
     }
 }
 

@@ -12,6 +12,7 @@ use super::SceneError;
 use super::validate::{MeshSource, ValidLight, ValidScene};
 use crate::assets::{Assets, Handle};
 use crate::components::{ChildOf, Mesh3d, MeshMaterial, Name, NoFrustumCulling, NotShadowCaster};
+use crate::backend::BackendChoice;
 use crate::material::Material;
 use crate::mesh::{self, Mesh};
 
@@ -22,11 +23,13 @@ pub struct SceneSettings {
     pub time_step: f32,
     /// Ambient radiance, W·sr⁻¹·m⁻².
     pub ambient: Vec3,
+    /// The backend the scene asks for (a run's `--backend` overrides it).
+    pub backend: BackendChoice,
 }
 
 impl Default for SceneSettings {
     fn default() -> Self {
-        SceneSettings { time_step: 1.0 / 60.0, ambient: Vec3::ZERO }
+        SceneSettings { time_step: 1.0 / 60.0, ambient: Vec3::ZERO, backend: BackendChoice::Cpu }
     }
 }
 
@@ -72,7 +75,7 @@ pub fn spawn(world: &mut World, scene: &ValidScene) -> Result<Vec<Entity>, Scene
         let mut materials = world.resource_mut::<Assets<Material>>();
         scene.materials.iter().map(|(_, m)| materials.add(*m)).collect()
     };
-    world.insert_resource(SceneSettings { time_step: scene.time_step, ambient: scene.ambient });
+    world.insert_resource(SceneSettings { time_step: scene.time_step, ambient: scene.ambient, backend: scene.backend });
 
     let mut entities = Vec::with_capacity(scene.entities.len());
     for e in &scene.entities {

@@ -29,6 +29,7 @@ pub struct RasterBench {
     pub res: u32,
     pub msaa: u32,
     pub threads: usize,
+    pub backend: candela_engine::backend::BackendChoice,
     pub frames: usize,
 }
 
@@ -39,6 +40,8 @@ pub struct RasterBenchResult {
     pub res: u32,
     pub msaa: u32,
     pub threads: usize,
+    /// The backend that drew the frames (`cpu`, or `wgpu` and the adapter).
+    pub backend: String,
     pub frame_ms_min: f64,
     pub frame_ms_median: f64,
     pub frame_ms_max: f64,
@@ -85,11 +88,11 @@ pub fn run_raster_bench(config: &RasterBench) -> Result<RasterBenchResult, Error
     let triangles = mesh.triangles().len();
     let bounds = mesh.aabb();
     let mut engine = crate::default_engine();
-    engine.set_threads(config.threads)?;
+    crate::use_backend(&mut engine, Some(config.backend), config.threads)?;
     let fov = 40f32.to_radians();
     let BenchCamera { placement, near, far } = bench_camera(&bounds, fov);
     let world = engine.world_mut();
-    world.insert_resource(SceneSettings { time_step: 1.0 / 60.0, ambient: Vec3::splat(0.05) });
+    world.insert_resource(SceneSettings { ambient: Vec3::splat(0.05), ..SceneSettings::default() });
     let mesh_handle = world.resource_mut::<Assets<Mesh>>().add(mesh);
     let surface =
         Surface::BlinnPhong(BlinnPhong { diffuse: Vec3::splat(0.8), specular: Vec3::splat(0.2), shininess: 32.0 });
@@ -124,6 +127,7 @@ pub fn run_raster_bench(config: &RasterBench) -> Result<RasterBenchResult, Error
         res: config.res,
         msaa: config.msaa,
         threads: engine.world().resource::<candela_engine::backend::Backend>().threads(),
+        backend: engine.backend().to_string(),
         frame_ms_min: times[0],
         frame_ms_median: median,
         frame_ms_max: times[times.len() - 1],

@@ -27,6 +27,8 @@ pub struct ShadowBench {
     /// Timed frames per setting (after one warm-up frame); the median is reported.
     pub runs: usize,
     pub threads: usize,
+    /// Where the passes run (`None`: the scene's `backend:` setting).
+    pub backend: Option<candela_engine::backend::BackendChoice>,
 }
 
 #[derive(Clone, Debug, serde::Serialize)]
@@ -47,6 +49,8 @@ pub struct ShadowBenchResult {
     pub height: u32,
     pub reference_spp: u32,
     pub threads: usize,
+    /// The backend that drew the frames (`cpu`, or `wgpu` and the adapter).
+    pub backend: String,
     /// The same frame with shadows off, for scale.
     pub unshadowed: ShadowBenchRow,
     pub rows: Vec<ShadowBenchRow>,
@@ -62,7 +66,7 @@ pub fn filter_label(filter: &ShadowFilter) -> String {
 }
 
 pub fn run_shadow_bench(config: &ShadowBench) -> Result<ShadowBenchResult, Error> {
-    let crate::SceneCamera { mut engine, camera } = crate::engine_and_first_camera(&config.scene, config.threads)?;
+    let crate::SceneCamera { mut engine, camera } = crate::engine_and_first_camera(&config.scene, config.threads, config.backend)?;
     let (width, height, exposure, tonemap) = {
         let c = engine.world().get::<Camera>(camera).expect("camera");
         (c.width, c.height, c.exposure, c.tonemap)
@@ -114,6 +118,7 @@ pub fn run_shadow_bench(config: &ShadowBench) -> Result<ShadowBenchResult, Error
         height,
         reference_spp: config.spp,
         threads: engine.world().resource::<candela_engine::backend::Backend>().threads(),
+        backend: engine.backend().to_string(),
         unshadowed,
         rows,
     })

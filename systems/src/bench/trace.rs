@@ -14,6 +14,8 @@ pub struct TraceBench {
     pub scene: PathBuf,
     pub spp: u32,
     pub threads: usize,
+    /// Where the passes run (`None`: the scene's `backend:` setting).
+    pub backend: Option<candela_engine::backend::BackendChoice>,
     /// Timed frames; the fastest is reported (0 counts as 1).
     pub runs: usize,
 }
@@ -32,7 +34,7 @@ pub struct TraceBenchResult {
 }
 
 pub fn run_trace_bench(config: &TraceBench) -> Result<TraceBenchResult, Error> {
-    let crate::SceneCamera { mut engine, camera } = crate::engine_and_first_camera(&config.scene, config.threads)?;
+    let crate::SceneCamera { mut engine, camera } = crate::engine_and_first_camera(&config.scene, config.threads, config.backend)?;
     let (width, height) = {
         let c = engine.world().get::<Camera>(camera).expect("camera");
         (c.width, c.height)

@@ -31,6 +31,8 @@ pub struct CompareConfig {
     pub trace: TraceOptions,
     pub out: PathBuf,
     pub threads: usize,
+    /// Where the passes run (`None`: the scene's `backend:` setting).
+    pub backend: Option<candela_engine::backend::BackendChoice>,
 }
 
 /// What a comparison measured.
@@ -49,7 +51,7 @@ pub struct CompareResult {
 }
 
 pub fn run_compare(config: &CompareConfig) -> Result<CompareResult, Error> {
-    let crate::SceneCamera { mut engine, camera } = crate::engine_and_first_camera(&config.scene, config.threads)?;
+    let crate::SceneCamera { mut engine, camera } = crate::engine_and_first_camera(&config.scene, config.threads, config.backend)?;
     let (exposure, tonemap) = {
         let c = engine.world().get::<Camera>(camera).expect("camera");
         (c.exposure, c.tonemap)

@@ -40,6 +40,8 @@ pub struct SweepConfig {
     pub width: Option<u32>,
     pub height: Option<u32>,
     pub threads: usize,
+    /// Where the passes run (`None`: the scene's `backend:` setting).
+    pub backend: Option<candela_engine::backend::BackendChoice>,
     pub out: PathBuf,
 }
 
@@ -89,7 +91,7 @@ fn renderer_of(knobs: &[Knob]) -> Result<Renderer> {
 }
 
 fn load(config: &SweepConfig) -> Result<crate::SceneCamera> {
-    let crate::SceneCamera { mut engine, camera } = crate::engine_and_first_camera(&config.scene, config.threads)?;
+    let crate::SceneCamera { mut engine, camera } = crate::engine_and_first_camera(&config.scene, config.threads, config.backend)?;
     let mut c = engine.world_mut().get_mut::<Camera>(camera).expect("camera");
     if let Some(w) = config.width {
         c.width = w;

@@ -19,6 +19,7 @@ use std::path::{Path, PathBuf};
 use glam::{DVec3, Vec3};
 
 use self::camera::{camera, reference};
+use crate::backend::BackendChoice;
 use self::light::light;
 use self::material::material;
 use self::mesh::mesh;
@@ -39,6 +40,7 @@ pub struct ValidScene {
     pub path: PathBuf,
     pub time_step: f32,
     pub ambient: Vec3,
+    pub backend: BackendChoice,
     pub materials: Vec<(String, Material)>,
     pub entities: Vec<ValidEntity>,
 }
@@ -235,7 +237,7 @@ pub fn validate(path: &Path, desc: &SceneDesc) -> Result<ValidScene, SceneError>
         });
     }
     check_hierarchy_is_acyclic(path, &entities)?;
-    Ok(ValidScene { path: path.to_owned(), time_step, ambient, materials, entities })
+    Ok(ValidScene { path: path.to_owned(), time_step, ambient, backend: desc.settings.backend, materials, entities })
 }
 
 fn known<'a>(names: impl Iterator<Item = &'a str>) -> String {

@@ -2,6 +2,7 @@
 
 use std::path::PathBuf;
 
+use candela_engine::backend::BackendChoice;
 use candela_engine::components::{ShadowFilter, ShadowSettings};
 use candela_engine::scene::MAX_RESOLUTION;
 use candela_systems::Error;
@@ -12,7 +13,7 @@ use candela_systems::bench::{
 use candela_systems::names::SHADOW_FILTERS;
 use clap::Subcommand;
 
-use crate::options::from_table;
+use crate::options::{BackendArg, from_table};
 
 #[derive(Subcommand, Debug)]
 pub enum BenchCommand {
@@ -25,6 +26,9 @@ pub enum BenchCommand {
         msaa: String,
         #[arg(long, default_value_t = 0)]
         threads: usize,
+        /// Where the passes run: cpu, wgpu, or auto (a hardware GPU if found, else the CPU).
+        #[arg(long, value_enum)]
+        backend: Option<BackendArg>,
         #[arg(long, default_value_t = 20)]
         frames: usize,
         /// Print one JSON object instead of text.
@@ -69,6 +73,9 @@ pub enum BenchCommand {
         runs: usize,
         #[arg(long, default_value_t = 0)]
         threads: usize,
+        /// Where the passes run: cpu, wgpu, or auto (a hardware GPU if found, else the CPU).
+        #[arg(long, value_enum)]
+        backend: Option<BackendArg>,
         #[arg(long)]
         json: bool,
     },
@@ -79,6 +86,9 @@ pub enum BenchCommand {
         spp: u32,
         #[arg(long, default_value_t = 0)]
         threads: usize,
+        /// Where the passes run: cpu, wgpu, or auto (a hardware GPU if found, else the CPU).
+        #[arg(long, value_enum)]
+        backend: Option<BackendArg>,
         /// Traces the timed frame this many times and reports the fastest (the least disturbed
         /// on a shared machine).
         #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=1000))]
@@ -90,8 +100,9 @@ pub enum BenchCommand {
 
 pub fn run(command: BenchCommand) -> Result<(), Error> {
     match command {
-    BenchCommand::Raster { mesh, res, msaa, threads, frames, json } => {
-        bench_raster(RasterBench { mesh, res, msaa: msaa.parse().expect("clap checked"), threads, frames }, json)
+    BenchCommand::Raster { mesh, res, msaa, threads, backend, frames, json } => {
+        let backend = backend.map_or(BackendChoice::Cpu, BackendChoice::from);
+        bench_raster(RasterBench { mesh, res, msaa: msaa.parse().expect("clap checked"), threads, backend, frames }, json)
     }
     BenchCommand::Rays { mesh, res, threads, json, runs, export } => {
         run_rays_bench(&RaysBench { mesh, res, threads, runs: runs as usize, export }).map(|r| {
@@ -105,12 +116,14 @@ pub fn run(command: BenchCommand) -> Result<(), Error> {
             }
         })
     }
-    BenchCommand::Shadows { scene, spp, res, filters, runs, threads, json } => {
-        run_shadow_bench(&ShadowBench { scene, spp, resolutions: res, filters, runs, threads })
+    BenchCommand::Shadows { scene, spp, res, filters, runs, threads, backend, json } => {
+        let backend = backend.map(BackendChoice::from);
+        run_shadow_bench(&ShadowBench { scene, spp, resolutions: res, filters, runs, threads, backend })
             .map(|r| print_shadow_bench(&r, json))
     }
-    BenchCommand::Trace { scene, spp, threads, runs, json } => {
-        run_trace_bench(&TraceBench { scene, spp, threads, runs: runs as usize }).map(|r| {
+    BenchCommand::Trace { scene, spp, threads, backend, runs, json } => {
+        let backend = backend.map(BackendChoice::from);
+        run_trace_bench(&TraceBench { scene, spp, threads, backend, runs: runs as usize }).map(|r| {
             if json {
                 println!("{}", serde_json::to_string(&r).expect("serialises"));
             } else {

@@ -6,7 +6,7 @@ use candela_engine::frame::TraceOptions;
 use candela_systems::Error;
 use candela_systems::compare::{CompareConfig, run_compare};
 
-use crate::options::CompareIntegrator;
+use crate::options::{BackendArg, CompareIntegrator};
 
 #[derive(clap::Args, Debug)]
 pub struct CompareArgs {
@@ -21,6 +21,10 @@ pub struct CompareArgs {
     seed: u64,
     #[arg(long, default_value_t = 0)]
     threads: usize,
+    /// Where the passes run: cpu, wgpu, or auto (a hardware GPU if found, else the CPU).
+    /// Default: the scene's `backend:` setting.
+    #[arg(long, value_enum)]
+    backend: Option<BackendArg>,
     /// Output folder.
     #[arg(long)]
     out: PathBuf,
@@ -37,6 +41,7 @@ pub fn run(args: CompareArgs) -> Result<(), Error> {
         },
         out: args.out.clone(),
         threads: args.threads,
+        backend: args.backend.map(Into::into),
     };
     let r = run_compare(&config)?;
     let m = &r.metrics;

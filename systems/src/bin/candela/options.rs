@@ -1,5 +1,6 @@
 //! Argument parsing shared by several commands.
 
+use candela_engine::backend::BackendChoice;
 use candela_engine::components::Integrator;
 use candela_systems::names::{named, names};
 use clap::ValueEnum;
@@ -15,6 +16,25 @@ impl From<CompareIntegrator> for Integrator {
         match i {
             CompareIntegrator::Direct => Integrator::Direct,
             CompareIntegrator::Path => Integrator::Path,
+        }
+    }
+}
+
+/// `--backend cpu|wgpu|auto`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum BackendArg {
+    Cpu,
+    Wgpu,
+    /// A hardware GPU if one is found, else the CPU.
+    Auto,
+}
+
+impl From<BackendArg> for BackendChoice {
+    fn from(b: BackendArg) -> BackendChoice {
+        match b {
+            BackendArg::Cpu => BackendChoice::Cpu,
+            BackendArg::Wgpu => BackendChoice::Wgpu,
+            BackendArg::Auto => BackendChoice::Auto,
         }
     }
 }

@@ -14,7 +14,7 @@ use candela_systems::render_job::{RenderJob, RenderKind};
 use clap::ValueEnum;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use crate::options::from_table;
+use crate::options::{BackendArg, from_table};
 
 #[derive(clap::Args, Debug)]
 pub struct RenderArgs {
@@ -43,6 +43,10 @@ pub struct RenderArgs {
     /// Worker threads (default: one per core).
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
+    /// Where the passes run: cpu, wgpu, or auto (a hardware GPU if found, else the CPU).
+    /// Default: the scene's `backend:` setting.
+    #[arg(long, value_enum)]
+    pub backend: Option<BackendArg>,
     /// Seed of every random stream (stochastic passes only; raster frames draw none).
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
@@ -103,6 +107,7 @@ impl RenderArgs {
             msaa: self.msaa.map(|m| m.parse().expect("clap checked")),
             aa: self.aa,
             threads: self.threads,
+            backend: self.backend.map(Into::into),
             seed: self.seed,
             report: self.report,
             camera: self.camera,

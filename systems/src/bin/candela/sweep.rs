@@ -7,7 +7,7 @@ use candela_systems::Error;
 use candela_systems::sweep::{SweepConfig, output_files, pareto_front, parse_knob, run_sweep};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use crate::options::CompareIntegrator;
+use crate::options::{BackendArg, CompareIntegrator};
 
 #[derive(clap::Args, Debug)]
 pub struct SweepArgs {
@@ -34,6 +34,10 @@ pub struct SweepArgs {
     height: Option<u32>,
     #[arg(long, default_value_t = 0)]
     threads: usize,
+    /// Where the passes run: cpu, wgpu, or auto (a hardware GPU if found, else the CPU).
+    /// Default: the scene's `backend:` setting. The `backend` knob sweeps it instead.
+    #[arg(long, value_enum)]
+    backend: Option<BackendArg>,
     /// Output folder.
     #[arg(long)]
     out: PathBuf,
@@ -52,6 +56,7 @@ pub fn run(args: SweepArgs) -> Result<(), Error> {
         width: args.width,
         height: args.height,
         threads: args.threads,
+        backend: args.backend.map(Into::into),
         out: args.out.clone(),
     };
     let bar = ProgressBar::with_draw_target(Some(total as u64), ProgressDrawTarget::stderr());

@@ -67,8 +67,7 @@ pub struct Uploads {
 #[derive(Debug)]
 pub struct GpuRaster {
     gpu: Arc<GpuContext>,
-    layouts: Layouts,
-    pipelines: HashMap<(Target, bool), wgpu::RenderPipeline>,
+    layouts: Arc<Layouts>,
     meshes: HashMap<usize, GpuMesh>,
     /// The material table and how many materials it holds.
     materials: Option<(usize, wgpu::Buffer)>,
@@ -83,8 +82,8 @@ pub struct GpuOutput {
 
 impl GpuRaster {
     pub fn new(gpu: Arc<GpuContext>) -> Result<GpuRaster, GpuError> {
-        let layouts = Layouts::new(&gpu)?;
-        Ok(GpuRaster { gpu, layouts, pipelines: HashMap::new(), meshes: HashMap::new(), materials: None })
+        let layouts = gpu.shared(|| Layouts::new(&gpu))?;
+        Ok(GpuRaster { gpu, layouts, meshes: HashMap::new(), materials: None })
     }
 
     /// Whether this state belongs to `gpu`'s device.
@@ -170,15 +169,6 @@ impl GpuRaster {
         self.materials = Some((materials.len(), buffer));
     }
 
-    fn pipeline(&mut self, target: Target, motion: bool) -> Result<wgpu::RenderPipeline, GpuError> {
-        if let Some(p) = self.pipelines.get(&(target, motion)) {
-            return Ok(p.clone());
-        }
-        let p = self.layouts.pipeline(&self.gpu, target, motion)?;
-        self.pipelines.insert((target, motion), p.clone());
-        Ok(p)
-    }
-
     /// Draws `view` on the GPU and reads the film (and motion vectors, if asked) back.
     /// `mesh_ids[d]` is the asset index of `draws[d]`'s mesh (the key of the mesh cache).
     pub fn render(
@@ -210,7 +200,7 @@ impl GpuRaster {
             self.upload_mesh(id, draw.mesh, uploads)?;
         }
         self.upload_materials(materials, uploads);
-        let pipeline = self.pipeline(target, view.motion.is_some())?;
+        let pipeline = self.layouts.pipeline(&gpu, target, view.motion.is_some())?;
         let result = gpu.scoped("raster", || self.encode(view, draws, mesh_ids, lights, target, &pipeline, uploads));
         let (readbacks, motion_readback) = result??;
         let pixels = readbacks.finish(&gpu)?;

@@ -1,5 +1,8 @@
-//! The raster pipeline's layouts and its pipelines, one per (sample count, target format),
-//! built on first use and kept for the run.
+//! The raster pipeline's layouts and its pipelines, one per target and motion output, built on
+//! first use and kept with the device (`GpuContext::shared`) for every engine on it.
+
+use std::collections::HashMap;
+use std::sync::Mutex;
 
 use candela_engine::backend::{GpuContext, GpuError};
 
@@ -50,6 +53,7 @@ pub struct Layouts {
     pub draw: wgpu::BindGroupLayout,
     pub pipeline: wgpu::PipelineLayout,
     pub module: wgpu::ShaderModule,
+    pipelines: Mutex<HashMap<(Target, bool), wgpu::RenderPipeline>>,
 }
 
 fn storage(binding: u32) -> wgpu::BindGroupLayoutEntry {
@@ -121,12 +125,22 @@ impl Layouts {
                 label: Some("raster.wgsl"),
                 source: wgpu::ShaderSource::Wgsl(raster_source().into()),
             });
-            Layouts { view, mesh, draw, pipeline, module }
+            Layouts { view, mesh, draw, pipeline, module, pipelines: Mutex::new(HashMap::new()) }
         })
     }
 
     /// The pipeline drawing into `target`, with a motion-vector target when `motion`.
     pub fn pipeline(&self, gpu: &GpuContext, target: Target, motion: bool) -> Result<wgpu::RenderPipeline, GpuError> {
+        let mut pipelines = self.pipelines.lock().unwrap_or_else(|p| p.into_inner());
+        if let Some(p) = pipelines.get(&(target, motion)) {
+            return Ok(p.clone());
+        }
+        let p = self.build(gpu, target, motion)?;
+        pipelines.insert((target, motion), p.clone());
+        Ok(p)
+    }
+
+    fn build(&self, gpu: &GpuContext, target: Target, motion: bool) -> Result<wgpu::RenderPipeline, GpuError> {
         let color = Some(wgpu::ColorTargetState {
             format: target.format(),
             blend: None,
