@@ -58,3 +58,79 @@ pub fn on_every_adapter(name: &str, mut test: impl FnMut(&Arc<GpuContext>)) {
 pub fn use_gpu(engine: &mut Engine, gpu: &Arc<GpuContext>) {
     engine.set_backend(Backend::wgpu(0, gpu.clone()).expect("the thread pool builds"));
 }
+
+/// Runs one compute entry point `main` of `source` over `invocations` threads (workgroups of
+/// 64) with `inputs` bound as read-only storage buffers 0, 1, … of group 0 and a read-write
+/// output buffer of `output_bytes` after them; returns the output. The harness through which
+/// WGSL that mirrors Rust is compared with it.
+pub fn run_compute(gpu: &GpuContext, source: &str, inputs: &[&[u8]], invocations: u32, output_bytes: u64) -> Vec<u8> {
+    use wgpu::util::DeviceExt;
+    let device = &gpu.device;
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("harness"),
+        source: wgpu::ShaderSource::Wgsl(source.into()),
+    });
+    let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: Some("harness"),
+        layout: None,
+        module: &module,
+        entry_point: Some("main"),
+        compilation_options: Default::default(),
+        cache: None,
+    });
+    let buffers: Vec<wgpu::Buffer> = inputs
+        .iter()
+        .map(|bytes| {
+            let mut data = bytes.to_vec();
+            data.resize(data.len().max(16), 0);
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("input"),
+                contents: &data,
+                usage: wgpu::BufferUsages::STORAGE,
+            })
+        })
+        .collect();
+    let output = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("output"),
+        size: output_bytes,
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+        mapped_at_creation: false,
+    });
+    let staging = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("staging"),
+        size: output_bytes,
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let mut entries: Vec<wgpu::BindGroupEntry> = buffers
+        .iter()
+        .enumerate()
+        .map(|(i, b)| wgpu::BindGroupEntry { binding: i as u32, resource: b.as_entire_binding() })
+        .collect();
+    entries.push(wgpu::BindGroupEntry { binding: inputs.len() as u32, resource: output.as_entire_binding() });
+    let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("harness"),
+        layout: &pipeline.get_bind_group_layout(0),
+        entries: &entries,
+    });
+    let mut encoder = device.create_command_encoder(&Default::default());
+    {
+        let mut pass = encoder.begin_compute_pass(&Default::default());
+        pass.set_pipeline(&pipeline);
+        pass.set_bind_group(0, &group, &[]);
+        pass.dispatch_workgroups(invocations.div_ceil(64), 1, 1);
+    }
+    encoder.copy_buffer_to_buffer(&output, 0, &staging, 0, output_bytes);
+    gpu.queue.submit([encoder.finish()]);
+    let slice = staging.slice(..);
+    slice.map_async(wgpu::MapMode::Read, |r| r.expect("the output maps"));
+    gpu.wait().expect("the device finishes");
+    let bytes = slice.get_mapped_range().expect("mapped").to_vec();
+    staging.unmap();
+    bytes
+}
+
+/// Little-endian f32s of a byte buffer.
+pub fn f32s(bytes: &[u8]) -> Vec<f32> {
+    bytes.chunks_exact(4).map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect()
+}

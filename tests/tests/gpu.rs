@@ -1,6 +1,10 @@
-//! The wgpu backend, on every adapter present: parity with the CPU passes, determinism,
-//! failure handling. One test binary, so each adapter's device (and llvmpipe's pipeline
-//! compilation) is made once.
+//! The wgpu backend, on every adapter present: parity with the CPU passes, the WGSL twins of
+//! Rust math, determinism, failure handling. One test binary, so each adapter's device (and
+//! llvmpipe's pipeline compilation) is made once.
 
 #[path = "gpu/parity.rs"]
 mod parity;
+#[path = "gpu/random.rs"]
+mod random;
+#[path = "gpu/shadow_filter.rs"]
+mod shadow_filter;

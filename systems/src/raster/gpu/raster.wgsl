@@ -111,6 +111,8 @@ struct VertexOut {
     @location(3) @interpolate(perspective, centroid) prev_world: vec3<f32>,
     @location(4) @interpolate(flat) flat_color: vec3<f32>,
     @location(5) @interpolate(flat) geometric_normal: vec3<f32>,
+    // The triangle's centroid: a point of its plane, and where flat shading lights it.
+    @location(6) @interpolate(flat) centroid: vec3<f32>,
 }
 
 fn placed(i: u32) -> vec3<f32> {
@@ -144,14 +146,24 @@ fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
     let c = placed(ids[2]);
     let plane = normalize_or_zero(cross(b - a, c - a));
     out.geometric_normal = plane;
+    out.centroid = (a + b + c) / 3.0;
     out.color = vec3<f32>(0.0);
     out.flat_color = vec3<f32>(0.0);
-    if m.shading == SHADING_GOURAUD {
-        // Per-vertex lighting knows no face: the vertex normal stands in for the plane.
-        out.color = radiance(m, world, normal, normal);
-    } else if m.shading == SHADING_FLAT {
-        // Both faces' colours are needed only for two-sided materials; the fragment stage picks.
-        out.flat_color = radiance(m, (a + b + c) / 3.0, plane, plane);
+    // One call of `radiance` per stage: llvmpipe inlines every call site, and each one costs
+    // seconds of pipeline compilation.
+    if m.shading != SHADING_PHONG {
+        // Gouraud: per-vertex lighting knows no face, the vertex normal stands in for the plane.
+        // Flat: the front face lit at the centroid with the plane's normal, as the CPU's
+        // assembly does (a two-sided back face is lit in the fragment stage).
+        var at = world;
+        var n = normal;
+        if m.shading == SHADING_FLAT {
+            at = out.centroid;
+            n = plane;
+        }
+        let lit = radiance(m, at, n, n);
+        out.color = lit;
+        out.flat_color = lit;
     }
     return out;
 }
@@ -172,22 +184,31 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> FragmentOut {
     if !front && m.two_sided == 0u {
         discard;
     }
+    let ng = in.geometric_normal;
     var color: vec3<f32>;
-    if m.shading == SHADING_FLAT {
-        color = in.flat_color;
-        if !front {
-            color = radiance(m, in.world, -in.geometric_normal, -in.geometric_normal);
-        }
-    } else if m.shading == SHADING_GOURAUD {
+    if m.shading == SHADING_GOURAUD {
         color = in.color;
+    } else if m.shading == SHADING_FLAT && front {
+        color = in.flat_color;
     } else {
+        // The interpolated position, put back on the triangle's plane: attribute interpolation
+        // (llvmpipe's centroid interpolation measurably so) leaves it off the plane by more
+        // than the shadow lookups' receiver-plane test tolerates, which showed as acne along
+        // edges under MSAA.
+        var p = in.world - ng * dot(in.world - in.centroid, ng);
         // Normals that cancel where they are interpolated leave the plane's normal.
         let interpolated = try_normalize(in.normal);
-        var n = select(in.geometric_normal, interpolated.v, interpolated.ok);
-        if !front {
+        var n = select(ng, interpolated.v, interpolated.ok);
+        var g = ng;
+        if m.shading == SHADING_FLAT {
+            // A two-sided flat triangle seen from behind: lit at its centroid, facing the eye.
+            p = in.centroid;
+            n = -ng;
+            g = -ng;
+        } else if !front {
             n = -n;
         }
-        color = radiance(m, in.world, n, in.geometric_normal);
+        color = radiance(m, p, n, g);
     }
     var out: FragmentOut;
     out.color = vec4<f32>(color * view.ambient.w, 1.0);
