@@ -2,6 +2,10 @@
 //! Rust math, determinism, failure handling. One test binary, so each adapter's device (and
 //! llvmpipe's pipeline compilation) is made once.
 
+#[path = "gpu/bsdf.rs"]
+mod bsdf;
+#[path = "gpu/failures.rs"]
+mod failures;
 #[path = "gpu/parity.rs"]
 mod parity;
 #[path = "gpu/random.rs"]

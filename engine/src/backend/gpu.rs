@@ -212,12 +212,43 @@ impl GpuContext {
             return Err(GpuError::OutOfMemory { pass: pass.into(), message: e.to_string() });
         }
         if let Some(e) = validation {
+            // A destroyed or lost device shows first as invalid objects; polling lets the
+            // device-lost callback run, so the error says what really happened.
+            if let Err(poll) = self.device.poll(wgpu::PollType::Poll) {
+                self.mark_lost(&poll.to_string());
+            }
+            if let Some(why) = self.lost() {
+                return Err(GpuError::Lost(why));
+            }
             return Err(GpuError::Validation { pass: pass.into(), message: e.to_string() });
         }
         if let Some(why) = self.lost() {
             return Err(GpuError::Lost(why));
         }
         Ok(result)
+    }
+
+    /// A buffer holding `bytes`, written through the queue. (wgpu's `create_buffer_init` maps
+    /// the buffer at creation and panics when the device is gone; this records the error
+    /// instead, for the pass's error scope.)
+    pub fn buffer_with(&self, label: &str, usage: wgpu::BufferUsages, bytes: &[u8]) -> wgpu::Buffer {
+        let size = (bytes.len() as u64).next_multiple_of(wgpu::COPY_BUFFER_ALIGNMENT);
+        let buffer = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size,
+            usage: usage | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let mut padded;
+        let data = if size as usize == bytes.len() {
+            bytes
+        } else {
+            padded = bytes.to_vec();
+            padded.resize(size as usize, 0);
+            &padded
+        };
+        self.queue.write_buffer(&buffer, 0, data);
+        buffer
     }
 
     /// Waits until the queue has finished everything submitted.

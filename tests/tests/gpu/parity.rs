@@ -1,5 +1,9 @@
 //! Every raster scene of `scenes/` and `scenes/hard/` on the CPU and on each adapter: mean FLIP
-//! between the two frames (as displayed: the scene's exposure and tonemap).
+//! between the two frames (as displayed: the camera's exposure and tonemap) at most 0.02.
+//!
+//! Measured (lavapipe and llvmpipe, Mesa 22.3.6): every scene ≤ 0.004 on both. GL is a little
+//! further off on single-sampled scenes (cornell_box 0.0018 against Vulkan's 0.0003) because
+//! llvmpipe's GL cannot render into `Rgba32Float`, so its frames go through `Rgba16Float`.
 
 use candela_engine::frame::PassId;
 use candela_engine::image::{Film, flip};
@@ -48,9 +52,16 @@ fn raster_scenes() -> Vec<String> {
 fn raster_scenes_match_the_cpu() {
     on_every_adapter("raster parity", |gpu| {
         for scene in raster_scenes() {
+            if scene.ends_with("many_instances.ron") && !gpu.summary.is_hardware() {
+                // 10⁷ instanced triangles take two minutes a frame on a software rasterizer
+                // (measured: FLIP 0.0020 on both); a hardware GPU draws them in milliseconds.
+                println!("  {scene}: not on a software adapter (two minutes a frame)");
+                continue;
+            }
             let start = std::time::Instant::now();
             let f = mean_flip(&scene, gpu);
             println!("  {scene}: mean FLIP {f:.4} ({:.1} s)", start.elapsed().as_secs_f32());
+            assert!(f <= 0.02, "{scene} on {}: mean FLIP {f}", gpu.summary);
         }
     });
 }

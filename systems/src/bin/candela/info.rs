@@ -1,15 +1,19 @@
-//! `candela info SCENE`: the entities by kind, the numerical warnings, the memory estimate and
-//! the frame plan (each pass, where it runs or why it is skipped).
+//! `candela info SCENE`: the entities by kind, the numerical warnings, the memory estimate, the
+//! GPU adapters found, the backend and the frame plan (each pass, where it runs or why it is
+//! skipped).
 
 use std::path::Path;
 
 use candela_engine::assets::Assets;
+use candela_engine::backend::{AdapterSummary, BackendChoice, gpu};
 use candela_engine::components::{Camera, DirectionalLight, Mesh3d, Name, PointLight, Spin, SpotLight};
 use candela_engine::mesh::Mesh;
 use candela_systems::Error;
 
-pub fn run(scene: &Path) -> Result<(), Error> {
+pub fn run(scene: &Path, backend: Option<BackendChoice>) -> Result<(), Error> {
     let mut engine = candela_systems::engine_for_scene_file(scene)?;
+    let adapters: Vec<AdapterSummary> = gpu::adapters().iter().map(AdapterSummary::of).collect();
+    candela_systems::use_backend(&mut engine, backend, 0)?;
     let world = engine.world_mut();
     let entities = world.query::<&Name>().iter(world).count();
     let cameras = world.query::<&Camera>().iter(world).count();
@@ -45,6 +49,16 @@ pub fn run(scene: &Path) -> Result<(), Error> {
     for item in &estimate.items {
         println!("  {:>10}  {}", candela_systems::memory::gib(item.bytes), item.what);
     }
+    println!("GPU adapters:");
+    if adapters.is_empty() {
+        println!("  none found");
+    }
+    for a in &adapters {
+        let kind = if a.is_hardware() { "hardware" } else { "software" };
+        println!("  {a} [{kind}]");
+    }
+    println!("backend: {}", engine.backend());
+    engine.refresh_plan();
     println!("frame plan:");
     print!("{}", engine.plan());
     Ok(())

@@ -28,8 +28,14 @@ struct Cli {
 enum Command {
     /// Render a scene headless to PNG or EXR.
     Render(render::RenderArgs),
-    /// Print the scene's entities and its frame plan (which passes run, and why not).
-    Info { scene: std::path::PathBuf },
+    /// Print the scene's entities, the GPU adapters found and the frame plan (which passes run,
+    /// on which backend, and why not).
+    Info {
+        scene: std::path::PathBuf,
+        /// The backend to plan for: cpu, wgpu, or auto (default: the scene's `backend:`).
+        #[arg(long, value_enum)]
+        backend: Option<options::BackendArg>,
+    },
     /// Compare the raster frame with its traced reference: images, FLIP heatmap, metrics,
     /// and an HTML report, written into --out.
     Compare(compare::CompareArgs),
@@ -45,7 +51,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Render(args) => render::run(args),
-        Command::Info { scene } => info::run(&scene),
+        Command::Info { scene, backend } => info::run(&scene, backend.map(Into::into)),
         Command::Compare(args) => compare::run(args),
         Command::Sweep(args) => sweep::run(args),
         Command::Bench(command) => bench::run(command),

@@ -27,7 +27,6 @@ use candela_engine::mesh::Mesh;
 use candela_engine::shadow::LightShadow;
 use candela_engine::shadow::gpu::{GPU_SHADOW_LIGHT_SIZE, GPU_SHADOW_MAP_SIZE, ShadowTables};
 use glam::{Mat3, Vec2, Vec3};
-use wgpu::util::DeviceExt;
 
 use self::pipeline::{DEPTH_FORMAT, Layouts, Target};
 use self::readback::Readback;
@@ -98,11 +97,7 @@ impl GpuRaster {
             data.resize(element, 0);
         }
         uploads.bytes += data.len() as u64;
-        self.gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some(label),
-            contents: &data,
-            usage: wgpu::BufferUsages::STORAGE,
-        })
+        self.gpu.buffer_with(label, wgpu::BufferUsages::STORAGE, &data)
     }
 
     /// Checks a buffer against the device's limits before it is allocated.
@@ -181,6 +176,9 @@ impl GpuRaster {
         uploads: &mut Uploads,
     ) -> Result<GpuOutput, GpuError> {
         let gpu = self.gpu.clone();
+        if let Some(why) = gpu.lost() {
+            return Err(GpuError::Lost(why));
+        }
         let target = Target::new(&gpu, view.msaa);
         let supported = gpu.sample_counts(target.format());
         if !supported.contains(&view.msaa) {
@@ -200,12 +198,16 @@ impl GpuRaster {
             self.upload_mesh(id, draw.mesh, uploads)?;
         }
         self.upload_materials(materials, uploads);
+        let max_emission = materials.iter().map(|m| m.emission.max_element()).fold(0.0, f32::max);
+        let output_scale = target.output_scale(max_emission);
         let pipeline = self.layouts.pipeline(&gpu, target, view.motion.is_some())?;
-        let result = gpu.scoped("raster", || self.encode(view, draws, mesh_ids, lights, target, &pipeline, uploads));
+        let result = gpu.scoped("raster", || {
+            self.encode(view, draws, mesh_ids, lights, (target, output_scale), &pipeline, uploads)
+        });
         let (readbacks, motion_readback) = result??;
         let pixels = readbacks.finish(&gpu)?;
         let motion = motion_readback.map(|r| r.finish(&gpu)).transpose()?;
-        let scale = 1.0 / target.output_scale();
+        let scale = 1.0 / output_scale;
         let mut film = Film::new(view.width, view.height);
         for (p, rgba) in film.pixels_mut().iter_mut().zip(pixels.chunks_exact(4)) {
             *p = Vec3::new(rgba[0], rgba[1], rgba[2]) * scale;
@@ -223,12 +225,12 @@ impl GpuRaster {
         draws: &[Draw],
         mesh_ids: &[usize],
         lights: &GpuLights,
-        target: Target,
+        (target, output_scale): (Target, f32),
         pipeline: &wgpu::RenderPipeline,
         uploads: &mut Uploads,
     ) -> Result<(Readback, Option<Readback>), GpuError> {
         let device = &self.gpu.device;
-        let view_group = self.view_bind_group(view, lights, target, uploads)?;
+        let view_group = self.view_bind_group(view, lights, output_scale, uploads)?;
         let stride = DRAW_UNIFORM_SIZE.next_multiple_of(device.limits().min_uniform_buffer_offset_alignment as u64);
         let mut draw_bytes = GpuBytes::with_capacity(draws.len() * stride as usize);
         for d in draws {
@@ -244,11 +246,7 @@ impl GpuRaster {
             draw_bytes.pad_to(16).0.resize(stride as usize, 0);
         }
         uploads.bytes += draw_bytes.len() as u64;
-        let draw_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("draws"),
-            contents: &draw_bytes.0,
-            usage: wgpu::BufferUsages::UNIFORM,
-        });
+        let draw_buffer = self.gpu.buffer_with("draws", wgpu::BufferUsages::UNIFORM, &draw_bytes.0);
         let draw_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("draw"),
             layout: &self.layouts.draw,
@@ -344,7 +342,7 @@ impl GpuRaster {
         &self,
         view: &View,
         lights: &GpuLights,
-        target: Target,
+        output_scale: f32,
         uploads: &mut Uploads,
     ) -> Result<wgpu::BindGroup, GpuError> {
         let mut shadows = ShadowTables::default();
@@ -373,15 +371,11 @@ impl GpuRaster {
         uniform.mat4(&view.clip_from_world).mat4(&previous).mat4(&unjittered);
         uniform.f32s(&[eye.x, eye.y, eye.z, eye_w]);
         let a = lights.ambient;
-        uniform.f32s(&[a.x, a.y, a.z, target.output_scale()]);
+        uniform.f32s(&[a.x, a.y, a.z, output_scale]);
         uniform.u32s(&[lights.punctual.len() as u32, lights.emitters.len() as u32, view.width, view.height]);
         debug_assert_eq!(uniform.len(), VIEW_UNIFORM_SIZE);
         let device = &self.gpu.device;
-        let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("view"),
-            contents: &uniform.0,
-            usage: wgpu::BufferUsages::UNIFORM,
-        });
+        let uniform = self.gpu.buffer_with("view", wgpu::BufferUsages::UNIFORM, &uniform.0);
         let buffers = [
             self.storage("punctual lights", &punctual, GPU_PUNCTUAL_SIZE, uploads),
             self.storage("emitters", &emitters, GPU_EMITTER_SIZE, uploads),

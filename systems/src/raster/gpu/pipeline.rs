@@ -11,10 +11,10 @@ use super::shader::raster_source;
 /// The HDR target. Where the adapter can render into `Rgba32Float` single-sampled, frames
 /// without MSAA use it (exact f32 radiance, as the CPU). `Rgba32Float` cannot be multisampled
 /// in core wgpu (and llvmpipe's GL cannot render into it at all), so the other frames use
-/// `Rgba16Float` and the shader scales radiance by 2⁻⁸ first (a power of two: no rounding of
-/// its own): f16's largest value, 65504, becomes 1.7·10⁷ W·sr⁻¹·m⁻², above any emitter our
-/// scenes hold, at f16's relative precision of 2⁻¹¹ (values below f16's smallest normal lose
-/// relative precision gradually: an absolute error under 2⁻²⁴·2⁸ ≈ 1.5·10⁻⁵ W·sr⁻¹·m⁻²).
+/// `Rgba16Float`: 2⁻¹¹ relative precision, normal values from 6.1·10⁻⁵ to 65504. Bright
+/// emitters survive by `output_scale`: radiance is multiplied by a power of two (exact) that
+/// keeps the brightest emission four times below f16's largest value, and divided out on
+/// readback.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Target {
     pub samples: u32,
@@ -32,9 +32,17 @@ impl Target {
         if self.full_float { wgpu::TextureFormat::Rgba32Float } else { wgpu::TextureFormat::Rgba16Float }
     }
 
-    /// What the shader multiplies radiance by before writing it.
-    pub fn output_scale(self) -> f32 {
-        if self.full_float { 1.0 } else { 1.0 / 256.0 }
+    /// What the shader multiplies radiance by before writing it, for a frame whose brightest
+    /// emitted radiance is `max_emission`: 1 while that stays under 65504/4 (the headroom
+    /// leaves lit surfaces brighter than the emitters unclipped), else the power of two that
+    /// brings it there. A scale of 1 keeps dark values normal in f16 (a smaller fixed scale
+    /// would push radiance below 0.016·2^k into f16's subnormals, which some GPUs flush).
+    pub fn output_scale(self, max_emission: f32) -> f32 {
+        const CEILING: f32 = 65504.0 / 4.0;
+        if self.full_float || max_emission <= CEILING {
+            return 1.0;
+        }
+        (CEILING / max_emission).log2().floor().exp2()
     }
 
     /// TAA's motion vectors, in pixels: `Rg32Float` beside a full-float target, else

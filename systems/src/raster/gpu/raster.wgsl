@@ -14,7 +14,7 @@ struct View {
     unjittered_clip_from_world: mat4x4<f32>,
     // xyz: the eye's position (w = 1) or the direction towards the camera (w = 0, orthographic).
     eye: vec4<f32>,
-    // Ambient radiance (rgb); w = the factor the output is scaled by (2^-8 into Rgba16Float).
+    // Ambient radiance (rgb); w = the power of two the output is scaled by (`output_scale`).
     ambient: vec4<f32>,
     // x: punctual lights, y: emitters; z, w: the film's width and height.
     counts: vec4<u32>,
