@@ -12,3 +12,5 @@ mod parity;
 mod random;
 #[path = "gpu/shadow_filter.rs"]
 mod shadow_filter;
+#[path = "gpu/shadow_maps.rs"]
+mod shadow_maps;

@@ -122,6 +122,9 @@ pub struct GpuContext {
     /// Per-device state that passes share between engines on this device (pipelines: llvmpipe
     /// compiles each for seconds), one value per type.
     shared: Mutex<HashMap<TypeId, Arc<dyn Any + Send + Sync>>>,
+    /// Chosen by `--backend auto`: what the adapter lacks (an MSAA count) is replaced by the
+    /// nearest it has, and reported, instead of failing.
+    pub adapts: bool,
 }
 
 impl std::fmt::Debug for GpuContext {
@@ -154,7 +157,16 @@ impl GpuContext {
         device.on_uncaptured_error(Arc::new(move |error: wgpu::Error| {
             on_error.lock().unwrap_or_else(|p| p.into_inner()).push(error.to_string());
         }));
-        Ok(GpuContext { adapter, device, queue, summary, lost, uncaptured, shared: Mutex::new(HashMap::new()) })
+        Ok(GpuContext {
+            adapter,
+            device,
+            queue,
+            summary,
+            lost,
+            uncaptured,
+            shared: Mutex::new(HashMap::new()),
+            adapts: false,
+        })
     }
 
     /// The first hardware GPU, if any.

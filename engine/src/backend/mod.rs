@@ -6,6 +6,7 @@
 
 mod cpu;
 pub mod gpu;
+mod readback;
 
 use std::sync::Arc;
 
@@ -13,6 +14,7 @@ use bevy_ecs::resource::Resource;
 
 pub use cpu::CpuBackend;
 pub use gpu::{AdapterSummary, GpuContext, GpuError};
+pub use readback::Readback;
 
 /// The backend the frame's passes run on.
 #[derive(Resource, Clone, Debug)]
@@ -77,11 +79,13 @@ impl Backend {
             BackendChoice::Cpu => Ok(ChosenBackend { backend: cpu()?, note: None }),
             BackendChoice::Wgpu => {
                 let gpu = GpuContext::any()?;
-                let backend = Backend::wgpu(threads, Arc::new(gpu)).map_err(|e| BackendError::Threads(e.to_string()))?;
+                let backend =
+                    Backend::wgpu(threads, Arc::new(gpu)).map_err(|e| BackendError::Threads(e.to_string()))?;
                 Ok(ChosenBackend { backend, note: None })
             }
             BackendChoice::Auto => match GpuContext::hardware() {
-                Some(Ok(gpu)) => {
+                Some(Ok(mut gpu)) => {
+                    gpu.adapts = true;
                     let backend =
                         Backend::wgpu(threads, Arc::new(gpu)).map_err(|e| BackendError::Threads(e.to_string()))?;
                     Ok(ChosenBackend { backend, note: None })

@@ -21,9 +21,7 @@ pub fn write_punctual(out: &mut GpuBytes, light: &PunctualLight, shadow: u32) {
         PunctualLight::Spot { position, direction, intensity, cos_inner, cos_outer } => {
             (1, position, direction, intensity, cos_inner, cos_outer)
         }
-        PunctualLight::Directional { direction, irradiance } => {
-            (2, glam::Vec3::ZERO, direction, irradiance, 0.0, 0.0)
-        }
+        PunctualLight::Directional { direction, irradiance } => (2, glam::Vec3::ZERO, direction, irradiance, 0.0, 0.0),
     };
     out.u32s(&[kind, shadow, 0, 0]);
     out.f32s(&[position.x, position.y, position.z, cos_inner]);

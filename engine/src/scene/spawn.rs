@@ -11,8 +11,8 @@ use glam::Vec3;
 use super::SceneError;
 use super::validate::{MeshSource, ValidLight, ValidScene};
 use crate::assets::{Assets, Handle};
-use crate::components::{ChildOf, Mesh3d, MeshMaterial, Name, NoFrustumCulling, NotShadowCaster};
 use crate::backend::BackendChoice;
+use crate::components::{ChildOf, Mesh3d, MeshMaterial, Name, NoFrustumCulling, NotShadowCaster};
 use crate::material::Material;
 use crate::mesh::{self, Mesh};
 

@@ -66,7 +66,8 @@ pub fn filter_label(filter: &ShadowFilter) -> String {
 }
 
 pub fn run_shadow_bench(config: &ShadowBench) -> Result<ShadowBenchResult, Error> {
-    let crate::SceneCamera { mut engine, camera } = crate::engine_and_first_camera(&config.scene, config.threads, config.backend)?;
+    let crate::SceneCamera { mut engine, camera } =
+        crate::engine_and_first_camera(&config.scene, config.threads, config.backend)?;
     let (width, height, exposure, tonemap) = {
         let c = engine.world().get::<Camera>(camera).expect("camera");
         (c.width, c.height, c.exposure, c.tonemap)

@@ -34,7 +34,8 @@ pub struct TraceBenchResult {
 }
 
 pub fn run_trace_bench(config: &TraceBench) -> Result<TraceBenchResult, Error> {
-    let crate::SceneCamera { mut engine, camera } = crate::engine_and_first_camera(&config.scene, config.threads, config.backend)?;
+    let crate::SceneCamera { mut engine, camera } =
+        crate::engine_and_first_camera(&config.scene, config.threads, config.backend)?;
     let (width, height) = {
         let c = engine.world().get::<Camera>(camera).expect("camera");
         (c.width, c.height)

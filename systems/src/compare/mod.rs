@@ -51,7 +51,8 @@ pub struct CompareResult {
 }
 
 pub fn run_compare(config: &CompareConfig) -> Result<CompareResult, Error> {
-    let crate::SceneCamera { mut engine, camera } = crate::engine_and_first_camera(&config.scene, config.threads, config.backend)?;
+    let crate::SceneCamera { mut engine, camera } =
+        crate::engine_and_first_camera(&config.scene, config.threads, config.backend)?;
     let (exposure, tonemap) = {
         let c = engine.world().get::<Camera>(camera).expect("camera");
         (c.exposure, c.tonemap)

@@ -133,8 +133,11 @@ fn taa_view(mut view: View, history: Option<&TaaHistory>, origin: &RenderOrigin)
 }
 
 /// Meshes with their placements, as the raster pass reads them.
-type Drawables<'w, 's> =
-    Query<'w, 's, (&'static Mesh3d, &'static MeshMaterial, &'static GlobalTransform, Option<&'static PreviousTransform>)>;
+type Drawables<'w, 's> = Query<
+    'w,
+    's,
+    (&'static Mesh3d, &'static MeshMaterial, &'static GlobalTransform, Option<&'static PreviousTransform>),
+>;
 
 /// What one camera draws, in render space, and each draw's mesh asset index.
 fn camera_draws<'a>(
@@ -274,6 +277,11 @@ fn draw_raster_frames_on_gpu(
         let gpu_lights = lights.for_gpu(entity);
         match raster.render(&view, &draws, &mesh_ids, &table, &gpu_lights, &mut uploads) {
             Ok(output) => {
+                if output.samples != camera.msaa {
+                    let what = format!("MSAA {}", camera.msaa);
+                    let why = format!("--backend auto: the adapter lacks it; drew with MSAA {}", output.samples);
+                    report.skip_part(PassId::Raster, &what, &why);
+                }
                 film.0 = output.film;
                 if let Some(motion) = output.motion {
                     commands.entity(entity).insert(MotionVectors(motion));

@@ -24,6 +24,8 @@ const BAND: usize = 32;
 #[derive(Clone, Copy, Debug)]
 pub struct Caster<'a> {
     pub mesh: &'a Mesh,
+    /// The mesh's asset index (the GPU twin keeps meshes uploaded by it).
+    pub mesh_id: usize,
     pub world_from_local: Mat4,
 }
 
@@ -182,7 +184,7 @@ mod tests {
         );
         let quad = mesh::quad();
         let tilt = Mat4::from_rotation_x(80f32.to_radians());
-        let map = render_depth(view, &[Caster { mesh: &quad, world_from_local: tilt }]);
+        let map = render_depth(view, &[Caster { mesh: &quad, mesh_id: 0, world_from_local: tilt }]);
         let n = view.view_from_world.transform_vector3(tilt.transform_vector3(Vec3::Z)).normalize();
         let c = n.dot(view.view_from_world.transform_point3(Vec3::ZERO));
         let mut covered = 0;
@@ -215,7 +217,7 @@ mod tests {
             300,
         );
         let cube = mesh::cube();
-        let map = render_depth(view, &[Caster { mesh: &cube, world_from_local: Mat4::IDENTITY }]);
+        let map = render_depth(view, &[Caster { mesh: &cube, mesh_id: 0, world_from_local: Mat4::IDENTITY }]);
         let (centre, _) = view.project(view.view_from_world.transform_point3(Vec3::ZERO)).unwrap();
         let inscribed = 1.0 / (48f32.sqrt() * 0.4); // Radius 1 at distance √48, in map units.
         for j in 0..300 {

@@ -4,12 +4,14 @@
 //! for the passes that shade, whose lookups (`candela_engine::shadow`'s filters) answer "how lit
 //! is this point".
 //!
-//! `fit` fits views to lights and cameras, `cpu` renders the depth. Casters are culled per map against its
+//! `fit` fits views to lights and cameras; `cpu` renders the depth, or on wgpu `gpu` does (the
+//! rest of the pass is the same code on both). Casters are culled per map against its
 //! frustum with the cull pass's math (`Frustum`); a light whose maps see no caster at all is
 //! skipped, and the report says which and why.
 
 pub mod cpu;
 pub mod fit;
+pub mod gpu;
 pub mod overrides;
 
 use std::hash::{Hash, Hasher};
@@ -17,7 +19,7 @@ use std::sync::Arc;
 
 use bevy_ecs::prelude::*;
 use candela_engine::assets::Assets;
-use candela_engine::backend::Backend;
+use candela_engine::backend::{Backend, BackendKind};
 use candela_engine::components::{
     Camera, Fov, GlobalTransform, Mesh3d, Name, NotShadowCaster, Projection, RenderOrigin, ShadowFilter,
     ShadowSettings, WorldAabb, entity_label,
@@ -40,7 +42,8 @@ pub struct ShadowPlugin;
 impl Plugin for ShadowPlugin {
     fn build(&self, engine: &mut Engine) {
         engine.world_mut().init_resource::<ShadowMaps>();
-        engine.add_pass(PassInfo::cpu(PassId::Shadow, shadow_needed), render_shadow_maps);
+        engine.add_pass(PassInfo::cpu_and_wgpu(PassId::Shadow, shadow_needed), render_shadow_maps);
+        engine.add_pass_on(PassId::Shadow, BackendKind::Wgpu, render_shadow_maps_on_gpu);
     }
 }
 
@@ -101,23 +104,28 @@ fn settings_bits(s: &ShadowSettings) -> impl Hash {
     )
 }
 
+/// Renders one map's depth: `cpu::render_depth`, or the GPU's (`None` where it failed; the
+/// failure is reported by the system that owns the GPU state).
+type DepthRenderer<'a> = dyn FnMut(ShadowView, &[Caster]) -> Option<DepthMap> + Send + 'a;
+
 /// Every shadow caster of the frame, in spawn order.
-struct CasterSet<'a> {
-    list: Vec<(Entity, &'a Mesh, Mat4, Aabb)>,
+struct CasterSet<'a, 'r> {
+    list: Vec<(Entity, usize, &'a Mesh, Mat4, Aabb)>,
     bounds: Aabb,
     /// Of every caster's entity, mesh asset and transform.
     signature: u64,
+    depth: std::sync::Mutex<&'r mut DepthRenderer<'r>>,
 }
 
-impl CasterSet<'_> {
+impl CasterSet<'_, '_> {
     /// The casters whose bounds reach into `view` and in front of `emitter`'s plane, except the
     /// emitter itself.
     fn in_view(&self, view: &ShadowView, emitter: Option<&Emitter>) -> Vec<Caster<'_>> {
         let frustum = Frustum::from_clip_from_world(&view.clip_from_world());
         self.list
             .iter()
-            .filter(|(e, _, _, b)| frustum.intersects_aabb(b) && emitter.is_none_or(|em| em.may_shadow(*e, b)))
-            .map(|&(_, mesh, world_from_local, _)| Caster { mesh, world_from_local })
+            .filter(|(e, _, _, _, b)| frustum.intersects_aabb(b) && emitter.is_none_or(|em| em.may_shadow(*e, b)))
+            .map(|&(_, mesh_id, mesh, world_from_local, _)| Caster { mesh, mesh_id, world_from_local })
             .collect()
     }
 
@@ -128,7 +136,8 @@ impl CasterSet<'_> {
             stats.empty_maps += 1;
             return None;
         }
-        let map = render_depth(view, &casters);
+        let mut depth = self.depth.lock().unwrap_or_else(|p| p.into_inner());
+        let map = depth(view, &casters)?;
         stats.maps += 1;
         stats.texels += map.depth.len() as u64;
         stats.triangles += map.triangles;
@@ -165,19 +174,56 @@ struct ShadowStats {
 /// A shadowed light's own settings and name.
 type ShadowedLights<'w, 's> = Query<'w, 's, (Option<&'static ShadowSettings>, Option<&'static Name>)>;
 
-#[allow(clippy::too_many_arguments)] // A system's parameters are its dependency list.
-fn render_shadow_maps(
-    lights: Res<SceneLights>,
-    shadowed: ShadowedLights,
-    cameras: Query<(Entity, &Camera, &GlobalTransform)>,
-    casters: Query<(Entity, &Mesh3d, &GlobalTransform, &WorldAabb), Without<NotShadowCaster>>,
-    scene_meshes: Query<&WorldAabb, With<Mesh3d>>,
-    meshes: Res<Assets<Mesh>>,
-    backend: Res<Backend>,
-    origin: Res<RenderOrigin>,
-    mut maps: ResMut<ShadowMaps>,
-    mut report: ResMut<FrameReport>,
-) {
+/// What the shadow pass reads and writes, on either backend.
+#[derive(bevy_ecs::system::SystemParam)]
+#[allow(missing_debug_implementations)] // Queries and resources have no useful Debug.
+struct ShadowInputs<'w, 's> {
+    lights: Res<'w, SceneLights>,
+    shadowed: ShadowedLights<'w, 's>,
+    cameras: Query<'w, 's, (Entity, &'static Camera, &'static GlobalTransform)>,
+    casters: Query<
+        'w,
+        's,
+        (Entity, &'static Mesh3d, &'static GlobalTransform, &'static WorldAabb),
+        Without<NotShadowCaster>,
+    >,
+    scene_meshes: Query<'w, 's, &'static WorldAabb, With<Mesh3d>>,
+    meshes: Res<'w, Assets<Mesh>>,
+    backend: Res<'w, Backend>,
+    origin: Res<'w, RenderOrigin>,
+    maps: ResMut<'w, ShadowMaps>,
+    report: ResMut<'w, FrameReport>,
+}
+
+fn render_shadow_maps(mut inputs: ShadowInputs) {
+    make_shadow_maps(&mut inputs, &mut |view, casters| Some(render_depth(view, casters)));
+}
+
+/// The shadow pass on wgpu: the same maps, their depth rendered by `gpu::GpuShadows`. A
+/// failure is recorded in the report (naming the pass) and leaves that map out.
+fn render_shadow_maps_on_gpu(mut inputs: ShadowInputs, mut state: Local<Option<gpu::GpuShadows>>) {
+    let Some(device) = inputs.backend.gpu().cloned() else { return };
+    if !state.as_ref().is_some_and(|s| s.is_on(&device)) {
+        match gpu::GpuShadows::new(device) {
+            Ok(s) => *state = Some(s),
+            Err(e) => return inputs.report.failed(PassId::Shadow, &e.to_string()),
+        }
+    }
+    let shadows = state.as_mut().expect("just made");
+    let mut errors = Vec::new();
+    make_shadow_maps(&mut inputs, &mut |view, casters| {
+        shadows.render_depth(view, casters).map_err(|e| errors.push(e.to_string())).ok()
+    });
+    let uploaded = shadows.take_uploads();
+    inputs.report.ran(PassId::Shadow, 0.0, &[("meshes_uploaded", uploaded)]);
+    if let Some(first) = errors.first() {
+        inputs.report.failed(PassId::Shadow, first);
+    }
+}
+
+fn make_shadow_maps(inputs: &mut ShadowInputs, depth: &mut DepthRenderer) {
+    let ShadowInputs { lights, shadowed, cameras, casters, scene_meshes, meshes, backend, origin, maps, report } =
+        inputs;
     let timer = PassTimer::start();
     // Maps are rendered in render space; the caster matrices in the signature are too, so a
     // moved origin renders them again.
@@ -189,14 +235,14 @@ fn render_shadow_maps(
     list.sort_by_key(|c| c.0);
     let casters_signature =
         signature(list.iter().map(|(e, handle, _, m, _)| (e.to_bits(), *handle, matrix_bits(m))).collect::<Vec<_>>());
-    let list: Vec<_> = list.into_iter().map(|(e, _, mesh, m, b)| (e, mesh, m, b)).collect();
-    let bounds = list.iter().fold(Aabb::EMPTY, |acc, c| acc.union(c.3));
-    let set = CasterSet { list, bounds, signature: casters_signature };
+    let list: Vec<_> = list.into_iter().map(|(e, handle, mesh, m, b)| (e, handle, mesh, m, b)).collect();
+    let bounds = list.iter().fold(Aabb::EMPTY, |acc, c| acc.union(c.4));
+    let set = CasterSet { list, bounds, signature: casters_signature, depth: std::sync::Mutex::new(depth) };
     let scene_bounds = scene_meshes.iter().fold(Aabb::EMPTY, |acc, b| acc.union(origin.aabb(b)));
     let mut skipped: Vec<(String, String)> = Vec::new();
     let mut frame = MapsOfFrame {
         previous: maps.begin_frame(),
-        maps: &mut maps,
+        maps: &mut **maps,
         stats: ShadowStats::default(),
         casters: set.signature,
     };
@@ -267,7 +313,7 @@ fn render_shadow_maps(
                 _ => 0.0,
             };
             let mut any = false;
-            for (camera_entity, camera, camera_global) in &cameras {
+            for (camera_entity, camera, camera_global) in cameras.iter() {
                 let world_from_view = origin.relative(camera_global);
                 let parts = (
                     b"directional",

@@ -91,7 +91,8 @@ fn renderer_of(knobs: &[Knob]) -> Result<Renderer> {
 }
 
 fn load(config: &SweepConfig) -> Result<crate::SceneCamera> {
-    let crate::SceneCamera { mut engine, camera } = crate::engine_and_first_camera(&config.scene, config.threads, config.backend)?;
+    let crate::SceneCamera { mut engine, camera } =
+        crate::engine_and_first_camera(&config.scene, config.threads, config.backend)?;
     let mut c = engine.world_mut().get_mut::<Camera>(camera).expect("camera");
     if let Some(w) = config.width {
         c.width = w;

@@ -201,8 +201,12 @@ fn the_wgsl_lights_match_the_rust_ones() {
         };
         let (p, n) = (point(&mut r), r.unit_vector());
         let vertices = [point(&mut r), point(&mut r), point(&mut r)];
-        let emitter = EmissiveTriangle::new(vertices, power, i % 2 == 0)
-            .unwrap_or(EmissiveTriangle { vertices, radiance: power, normal: Vec3::Z, two_sided: true });
+        let emitter = EmissiveTriangle::new(vertices, power, i % 2 == 0).unwrap_or(EmissiveTriangle {
+            vertices,
+            radiance: power,
+            normal: Vec3::Z,
+            two_sided: true,
+        });
         write_punctual(&mut lights, &light, u32::MAX);
         write_emissive_triangle(&mut triangles, &emitter);
         queries.f32s(&[p.x, p.y, p.z, 0.0, n.x, n.y, n.z, 0.0]);
@@ -211,7 +215,12 @@ fn the_wgsl_lights_match_the_rust_ones() {
         let wi = incident.map_or(Vec3::ZERO, |i| i.wi);
         cpu.extend([e.x, e.y, e.z, incident.is_some() as u32 as f32, wi.x, wi.y, wi.z, 0.0]);
         let projected = polygon_projected_solid_angle(p, n, &emitter.vertices);
-        cpu.extend([projected.map_or(0.0, |(v, _)| v), emitter.faces(p) as u32 as f32, projected.is_some() as u32 as f32, 0.0]);
+        cpu.extend([
+            projected.map_or(0.0, |(v, _)| v),
+            emitter.faces(p) as u32 as f32,
+            projected.is_some() as u32 as f32,
+            0.0,
+        ]);
     }
     let source = [BSDF_WGSL, LIGHTS_WGSL, LIGHTS_KERNEL].join("\n");
     on_every_adapter("lights", |gpu| {

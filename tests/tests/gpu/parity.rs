@@ -5,9 +5,9 @@
 //! further off on single-sampled scenes (cornell_box 0.0018 against Vulkan's 0.0003) because
 //! llvmpipe's GL cannot render into `Rgba32Float`, so its frames go through `Rgba16Float`.
 
+use candela_engine::components::Camera;
 use candela_engine::frame::PassId;
 use candela_engine::image::{Film, flip};
-use candela_engine::components::Camera;
 use candela_tests::gpu::{on_every_adapter, use_gpu};
 use candela_tests::{engine, repo_root};
 

@@ -19,13 +19,13 @@ use std::path::{Path, PathBuf};
 use glam::{DVec3, Vec3};
 
 use self::camera::{camera, reference};
-use crate::backend::BackendChoice;
 use self::light::light;
 use self::material::material;
 use self::mesh::mesh;
 use self::transform::{spin, transform};
 use super::SceneError;
 use super::desc::*;
+use crate::backend::BackendChoice;
 use crate::components::{
     AreaLight, Camera, DirectionalLight, EnvironmentLight, PointLight, Reference, ShadowSettings, Spin, SpotLight,
     Transform,

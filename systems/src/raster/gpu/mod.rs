@@ -8,18 +8,17 @@
 //! upload.
 
 mod pipeline;
-mod readback;
 pub mod shader;
 
 use std::collections::HashMap;
 use std::sync::Arc;
 
-use candela_engine::backend::{GpuContext, GpuError};
+use candela_engine::backend::{GpuContext, GpuError, Readback};
 use candela_engine::gpu_bytes::GpuBytes;
 use candela_engine::image::Film;
 use candela_engine::light::gpu::{
-    GPU_EMISSIVE_TRIANGLE_SIZE, GPU_EMITTER_SIZE, GPU_PUNCTUAL_SIZE, NO_SHADOW, write_emissive_triangle,
-    write_emitter, write_punctual,
+    GPU_EMISSIVE_TRIANGLE_SIZE, GPU_EMITTER_SIZE, GPU_PUNCTUAL_SIZE, NO_SHADOW, write_emissive_triangle, write_emitter,
+    write_punctual,
 };
 use candela_engine::material::Material;
 use candela_engine::material::gpu::GPU_MATERIAL_SIZE;
@@ -29,7 +28,6 @@ use candela_engine::shadow::gpu::{GPU_SHADOW_LIGHT_SIZE, GPU_SHADOW_MAP_SIZE, Sh
 use glam::{Mat3, Vec2, Vec3};
 
 use self::pipeline::{DEPTH_FORMAT, Layouts, Target};
-use self::readback::Readback;
 use super::cpu::shade::Eye;
 use super::cpu::{Draw, View};
 
@@ -77,6 +75,8 @@ pub struct GpuRaster {
 pub struct GpuOutput {
     pub film: Film,
     pub motion: Option<Vec<Vec2>>,
+    /// The MSAA count drawn with (the camera's, or under `auto` the nearest the adapter has).
+    pub samples: u32,
 }
 
 impl GpuRaster {
@@ -179,14 +179,9 @@ impl GpuRaster {
         if let Some(why) = gpu.lost() {
             return Err(GpuError::Lost(why));
         }
-        let target = Target::new(&gpu, view.msaa);
-        let supported = gpu.sample_counts(target.format());
-        if !supported.contains(&view.msaa) {
-            return Err(GpuError::Unsupported {
-                adapter: gpu.summary.to_string(),
-                what: format!("draw with MSAA {} (it offers {supported:?})", view.msaa),
-            });
-        }
+        let samples = self.sample_count(view.msaa)?;
+        let view = &View { msaa: samples, ..*view };
+        let target = Target::new(&gpu, samples);
         let max_side = gpu.device.limits().max_texture_dimension_2d;
         if view.width > max_side || view.height > max_side {
             return Err(GpuError::Unsupported {
@@ -213,9 +208,29 @@ impl GpuRaster {
             *p = Vec3::new(rgba[0], rgba[1], rgba[2]) * scale;
         }
         let motion = motion.map(|m| {
-            m.chunks_exact(2).map(|v| Vec2::new(v[0], v[1])).map(|v| if v.is_finite() { v } else { Vec2::ZERO }).collect()
+            m.chunks_exact(2)
+                .map(|v| Vec2::new(v[0], v[1]))
+                .map(|v| if v.is_finite() { v } else { Vec2::ZERO })
+                .collect()
         });
-        Ok(GpuOutput { film, motion })
+        Ok(GpuOutput { film, motion, samples })
+    }
+
+    /// The MSAA count to draw `asked` with: itself where the adapter has it; else an error, or
+    /// under `--backend auto` the nearest count it has (ties to the larger).
+    fn sample_count(&self, asked: u32) -> Result<u32, GpuError> {
+        let supported = self.gpu.sample_counts(Target::new(&self.gpu, asked).format());
+        if supported.contains(&asked) {
+            return Ok(asked);
+        }
+        if !self.gpu.adapts {
+            return Err(GpuError::Unsupported {
+                adapter: self.gpu.summary.to_string(),
+                what: format!("draw with MSAA {asked} (it offers {supported:?})"),
+            });
+        }
+        let distance = |n: u32| (n.ilog2() as i32 - asked.ilog2() as i32).abs();
+        Ok(supported.iter().copied().min_by_key(|&n| (distance(n), std::cmp::Reverse(n))).unwrap_or(1))
     }
 
     #[allow(clippy::too_many_arguments)] // One view's inputs, as `render` received them.
@@ -294,7 +309,10 @@ impl GpuRaster {
                 view,
                 depth_slice: None,
                 resolve_target: resolve,
-                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT), store: wgpu::StoreOp::Store },
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                    store: wgpu::StoreOp::Store,
+                },
             })
         }
         let mut attachments = vec![attachment(&color_view, resolved_view.as_ref())];
@@ -365,8 +383,9 @@ impl GpuRaster {
             Eye::Point(p) => (p, 1.0),
             Eye::Direction(d) => (d, 0.0),
         };
-        let (unjittered, previous) =
-            view.motion.map_or((view.clip_from_world, view.clip_from_world), |m| (m.clip_from_world, m.prev_clip_from_world));
+        let (unjittered, previous) = view
+            .motion
+            .map_or((view.clip_from_world, view.clip_from_world), |m| (m.clip_from_world, m.prev_clip_from_world));
         let mut uniform = GpuBytes::new();
         uniform.mat4(&view.clip_from_world).mat4(&previous).mat4(&unjittered);
         uniform.f32s(&[eye.x, eye.y, eye.z, eye_w]);

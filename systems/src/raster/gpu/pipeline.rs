@@ -149,13 +149,13 @@ impl Layouts {
     }
 
     fn build(&self, gpu: &GpuContext, target: Target, motion: bool) -> Result<wgpu::RenderPipeline, GpuError> {
-        let color = Some(wgpu::ColorTargetState {
-            format: target.format(),
+        let color =
+            Some(wgpu::ColorTargetState { format: target.format(), blend: None, write_mask: wgpu::ColorWrites::ALL });
+        let motion_target = Some(wgpu::ColorTargetState {
+            format: target.motion_format(),
             blend: None,
             write_mask: wgpu::ColorWrites::ALL,
         });
-        let motion_target =
-            Some(wgpu::ColorTargetState { format: target.motion_format(), blend: None, write_mask: wgpu::ColorWrites::ALL });
         let targets = [color, motion_target];
         let targets = if motion { &targets[..] } else { &targets[..1] };
         gpu.scoped("raster", || {

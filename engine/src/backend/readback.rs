@@ -1,7 +1,7 @@
-//! Copying a render target back into host memory: rows padded to wgpu's 256-byte alignment on
+//! Copying a render target back into host memory (what every GPU pass ends with): rows padded to wgpu's 256-byte alignment on
 //! the way out, unpadded and decoded into f32 on the way in.
 
-use candela_engine::backend::{GpuContext, GpuError};
+use super::{GpuContext, GpuError};
 
 /// A texture copy in flight: the staging buffer and how its rows are laid out.
 #[derive(Debug)]
@@ -20,6 +20,7 @@ fn texel(format: wgpu::TextureFormat) -> (u32, usize) {
         wgpu::TextureFormat::Rgba16Float => (8, 4),
         wgpu::TextureFormat::Rg32Float => (8, 2),
         wgpu::TextureFormat::Rg16Float => (4, 2),
+        wgpu::TextureFormat::R32Float => (4, 1),
         other => unreachable!("{other:?} is not read back"),
     }
 }

@@ -1,0 +1,74 @@
+// Shadow depth on the GPU: the twin of `shadow/cpu.rs`. The GPU's rasterizer decides coverage
+// (both faces), and each covered texel stores where its own ray (`ShadowView::ray`) meets the
+// caster triangle's plane, computed in view space from the triangle's unsnapped vertices —
+// linear depth in metres, as on the CPU, so `filter.wgsl` and `filter.rs` read the same kind
+// of map. The hardware depth test (reversed Z) keeps the nearest surface per texel.
+
+struct ShadowView {
+    clip_from_world: mat4x4<f32>,
+    view_from_world: mat4x4<f32>,
+    // x: half size (orthographic) or tan of the half field of view; y: 0 orthographic,
+    // 1 perspective; z: texels per side.
+    params: vec4<f32>,
+}
+
+@group(0) @binding(0) var<uniform> view: ShadowView;
+@group(1) @binding(0) var<storage, read> positions: array<f32>;
+@group(1) @binding(1) var<storage, read> indices: array<u32>;
+@group(2) @binding(0) var<uniform> world_from_local: mat4x4<f32>;
+
+struct VertexOut {
+    @builtin(position) clip: vec4<f32>,
+    // The triangle's plane in view space, n·q = c (n unit).
+    @location(0) @interpolate(flat) plane: vec4<f32>,
+}
+
+fn corner(triangle: u32, k: u32) -> vec3<f32> {
+    let i = indices[3u * triangle + k];
+    let local = vec3<f32>(positions[3u * i], positions[3u * i + 1u], positions[3u * i + 2u]);
+    return (world_from_local * vec4<f32>(local, 1.0)).xyz;
+}
+
+@vertex
+fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
+    let triangle = vertex / 3u;
+    let world = corner(triangle, vertex % 3u);
+    let q0 = (view.view_from_world * vec4<f32>(corner(triangle, 0u), 1.0)).xyz;
+    let q1 = (view.view_from_world * vec4<f32>(corner(triangle, 1u), 1.0)).xyz;
+    let q2 = (view.view_from_world * vec4<f32>(corner(triangle, 2u), 1.0)).xyz;
+    let normal = cross(q1 - q0, q2 - q0);
+    let len = length(normal);
+    var out: VertexOut;
+    out.clip = view.clip_from_world * vec4<f32>(world, 1.0);
+    if len <= 0.0 {
+        // Degenerate: no plane, no shadow (the CPU skips it). Sent outside the clip volume.
+        out.clip = vec4<f32>(2.0, 2.0, 2.0, 1.0);
+        out.plane = vec4<f32>(0.0);
+        return out;
+    }
+    let n = normal / len;
+    out.plane = vec4<f32>(n, dot(n, q0));
+    return out;
+}
+
+@fragment
+fn fs_main(in: VertexOut) -> @location(0) f32 {
+    // The texel centre's map point (`ShadowView::texel_center`) and its ray.
+    let res = view.params.z;
+    let xy = vec2<f32>(in.clip.x / res * 2.0 - 1.0, 1.0 - in.clip.y / res * 2.0);
+    var o = vec3<f32>(xy * view.params.x, 0.0);
+    var d = vec3<f32>(0.0, 0.0, -1.0);
+    if view.params.y != 0.0 {
+        o = vec3<f32>(0.0);
+        d = vec3<f32>(xy * view.params.x, -1.0);
+    }
+    let nd = dot(in.plane.xyz, d);
+    if nd == 0.0 {
+        discard;
+    }
+    let t = (in.plane.w - dot(in.plane.xyz, o)) / nd;
+    if t <= 0.0 {
+        discard;
+    }
+    return t;
+}

@@ -1,0 +1,264 @@
+//! Shadow depth maps on wgpu: the twin of `shadow/cpu.rs`, behind the same call
+//! (`render_depth(view, casters) → DepthMap`), so the pass's fitting, culling, reuse and
+//! reporting are the same code on both backends. `depth.wgsl` stores linear depth along each
+//! texel's ray, as the CPU does; the map is read back into host memory, where the raster pass on
+//! either backend reads it.
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use candela_engine::backend::{GpuContext, GpuError, Readback};
+use candela_engine::gpu_bytes::GpuBytes;
+use candela_engine::shadow::{DepthMap, ShadowProjection, ShadowView};
+
+use super::cpu::Caster;
+
+pub const DEPTH_WGSL: &str = include_str!("depth.wgsl");
+
+/// What no caster covers: cleared to the largest f32, read back as ∞ (`DepthMap`'s "none").
+const EMPTY: f32 = f32::MAX;
+
+/// Per-device layouts and the pipeline (`GpuContext::shared`).
+#[derive(Debug)]
+struct Pipeline {
+    view: wgpu::BindGroupLayout,
+    mesh: wgpu::BindGroupLayout,
+    caster: wgpu::BindGroupLayout,
+    pipeline: wgpu::RenderPipeline,
+}
+
+fn entry(binding: u32, ty: wgpu::BufferBindingType, dynamic: bool) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+        ty: wgpu::BindingType::Buffer { ty, has_dynamic_offset: dynamic, min_binding_size: None },
+        count: None,
+    }
+}
+
+impl Pipeline {
+    fn new(gpu: &GpuContext) -> Result<Pipeline, GpuError> {
+        let device = &gpu.device;
+        let storage = wgpu::BufferBindingType::Storage { read_only: true };
+        gpu.scoped("shadow", || {
+            let layout = |label, entries: &[wgpu::BindGroupLayoutEntry]| {
+                device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some(label), entries })
+            };
+            let view = layout("shadow view", &[entry(0, wgpu::BufferBindingType::Uniform, false)]);
+            let mesh = layout("shadow mesh", &[entry(0, storage, false), entry(1, storage, false)]);
+            let caster = layout("shadow caster", &[entry(0, wgpu::BufferBindingType::Uniform, true)]);
+            let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some("depth.wgsl"),
+                source: wgpu::ShaderSource::Wgsl(DEPTH_WGSL.into()),
+            });
+            let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("shadow"),
+                bind_group_layouts: &[Some(&view), Some(&mesh), Some(&caster)],
+                immediate_size: 0,
+            });
+            let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("shadow"),
+                layout: Some(&pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module: &module,
+                    entry_point: Some("vs_main"),
+                    compilation_options: Default::default(),
+                    buffers: &[],
+                },
+                // Both faces cast, as on the CPU.
+                primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: wgpu::TextureFormat::Depth32Float,
+                    depth_write_enabled: Some(true),
+                    depth_compare: Some(wgpu::CompareFunction::Greater),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &module,
+                    entry_point: Some("fs_main"),
+                    compilation_options: Default::default(),
+                    targets: &[Some(wgpu::TextureFormat::R32Float.into())],
+                }),
+                multiview_mask: None,
+                cache: None,
+            });
+            Pipeline { view, mesh, caster, pipeline }
+        })
+    }
+}
+
+/// The GPU shadow renderer's state for one device: the pipeline and the casters' meshes.
+#[derive(Debug)]
+pub struct GpuShadows {
+    gpu: Arc<GpuContext>,
+    pipeline: Arc<Pipeline>,
+    /// Mesh asset index → (bind group, triangle count).
+    meshes: HashMap<usize, (wgpu::BindGroup, u32)>,
+    /// Meshes uploaded since the last `take_uploads`.
+    uploaded: u64,
+}
+
+impl GpuShadows {
+    pub fn new(gpu: Arc<GpuContext>) -> Result<GpuShadows, GpuError> {
+        let pipeline = gpu.shared(|| Pipeline::new(&gpu))?;
+        Ok(GpuShadows { gpu, pipeline, meshes: HashMap::new(), uploaded: 0 })
+    }
+
+    pub fn is_on(&self, gpu: &Arc<GpuContext>) -> bool {
+        Arc::ptr_eq(&self.gpu, gpu)
+    }
+
+    /// Meshes uploaded since the last call.
+    pub fn take_uploads(&mut self) -> u64 {
+        std::mem::take(&mut self.uploaded)
+    }
+
+    fn upload(&mut self, caster: &Caster) {
+        if self.meshes.contains_key(&caster.mesh_id) {
+            return;
+        }
+        let mesh = caster.mesh;
+        let mut positions = GpuBytes::with_capacity(mesh.positions().len() * 12);
+        for p in mesh.positions() {
+            positions.f32s(&[p.x, p.y, p.z]);
+        }
+        let mut indices = GpuBytes::with_capacity(mesh.triangles().len() * 12);
+        for t in mesh.triangles() {
+            indices.u32s(t);
+        }
+        let (positions, indices) = (positions.pad_to(12), indices.pad_to(12));
+        let grow = |b: &GpuBytes| if b.is_empty() { vec![0; 12] } else { b.0.clone() };
+        let positions = self.gpu.buffer_with("shadow positions", wgpu::BufferUsages::STORAGE, &grow(positions));
+        let indices = self.gpu.buffer_with("shadow indices", wgpu::BufferUsages::STORAGE, &grow(indices));
+        let group = self.gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("shadow mesh"),
+            layout: &self.pipeline.mesh,
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: positions.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: indices.as_entire_binding() },
+            ],
+        });
+        self.meshes.insert(caster.mesh_id, (group, mesh.triangles().len() as u32));
+        self.uploaded += 1;
+    }
+
+    /// `view`'s depth map of `casters`, read back.
+    pub fn render_depth(&mut self, view: ShadowView, casters: &[Caster]) -> Result<DepthMap, GpuError> {
+        let gpu = self.gpu.clone();
+        if let Some(why) = gpu.lost() {
+            return Err(GpuError::Lost(why));
+        }
+        let res = view.resolution;
+        let max_side = gpu.device.limits().max_texture_dimension_2d;
+        if res > max_side {
+            return Err(GpuError::Unsupported {
+                adapter: gpu.summary.to_string(),
+                what: format!("render a {res}² shadow map (its largest texture side is {max_side})"),
+            });
+        }
+        for c in casters {
+            self.upload(c);
+        }
+        let readback = gpu.scoped("shadow", || self.encode(&view, casters))?;
+        let texels = readback.finish(&gpu)?;
+        let depth: Vec<f32> = texels.into_iter().map(|d| if d >= EMPTY { f32::INFINITY } else { d }).collect();
+        let nearest = depth.iter().copied().fold(f32::INFINITY, f32::min);
+        let triangles = casters.iter().map(|c| c.mesh.triangles().len() as u64).sum();
+        Ok(DepthMap { view, depth, nearest, triangles })
+    }
+
+    fn encode(&self, view: &ShadowView, casters: &[Caster]) -> Readback {
+        let device = &self.gpu.device;
+        let (size, perspective) = match view.projection {
+            ShadowProjection::Orthographic { half_size, .. } => (half_size, 0.0),
+            ShadowProjection::Perspective { tan_half_fov, .. } => (tan_half_fov, 1.0),
+        };
+        let mut uniform = GpuBytes::new();
+        uniform.mat4(&view.clip_from_world()).mat4(&glam::Mat4::from(view.view_from_world));
+        uniform.f32s(&[size, perspective, view.resolution as f32, 0.0]);
+        let uniform = self.gpu.buffer_with("shadow view", wgpu::BufferUsages::UNIFORM, &uniform.0);
+        let stride = 64u64.next_multiple_of(device.limits().min_uniform_buffer_offset_alignment as u64);
+        let mut transforms = GpuBytes::with_capacity(casters.len().max(1) * stride as usize);
+        for c in casters {
+            transforms.mat4(&c.world_from_local).pad_to(stride as usize);
+        }
+        transforms.0.resize(transforms.len().max(stride as usize), 0);
+        let transforms = self.gpu.buffer_with("casters", wgpu::BufferUsages::UNIFORM, &transforms.0);
+        let view_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("shadow view"),
+            layout: &self.pipeline.view,
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() }],
+        });
+        let caster_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("shadow casters"),
+            layout: &self.pipeline.caster,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                    buffer: &transforms,
+                    offset: 0,
+                    size: wgpu::BufferSize::new(64),
+                }),
+            }],
+        });
+        let extent = wgpu::Extent3d { width: view.resolution, height: view.resolution, depth_or_array_layers: 1 };
+        let texture = |label, format, usage| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size: extent,
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let color = texture(
+            "shadow depth",
+            wgpu::TextureFormat::R32Float,
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        );
+        let depth = texture("shadow z", wgpu::TextureFormat::Depth32Float, wgpu::TextureUsages::RENDER_ATTACHMENT);
+        let (color_view, depth_view) = (color.create_view(&Default::default()), depth.create_view(&Default::default()));
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("shadow") });
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("shadow"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &color_view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color { r: EMPTY as f64, g: 0.0, b: 0.0, a: 0.0 }),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &depth_view,
+                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(0.0), store: wgpu::StoreOp::Discard }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(&self.pipeline.pipeline);
+            pass.set_bind_group(0, &view_group, &[]);
+            for (i, c) in casters.iter().enumerate() {
+                let (group, triangles) = &self.meshes[&c.mesh_id];
+                if *triangles == 0 {
+                    continue;
+                }
+                pass.set_bind_group(1, group, &[]);
+                pass.set_bind_group(2, &caster_group, &[(i as u64 * stride) as u32]);
+                pass.draw(0..3 * triangles, 0..1);
+            }
+        }
+        let readback = Readback::record(&self.gpu, &mut encoder, &color, wgpu::TextureFormat::R32Float);
+        self.gpu.queue.submit([encoder.finish()]);
+        readback
+    }
+}

@@ -1,0 +1,59 @@
+//! The shadow pass on wgpu against the CPU's: the same maps (spot, cube faces, cascades, area
+//! lights), texel by texel. Coverage follows each rasterizer's own fill rule, so texels along a
+//! caster's silhouette may be covered by one and not the other; where both cover a texel they
+//! store the same depth along its ray.
+
+use candela_engine::backend::BackendKind;
+use candela_engine::frame::PassId;
+use candela_engine::shadow::{DepthMap, ShadowMaps};
+use candela_tests::gpu::{on_every_adapter, use_gpu};
+use candela_tests::{engine, repo_root};
+
+/// Every map of the scene after one frame, lights and cameras in a fixed order.
+fn maps_of(e: &mut candela_engine::Engine) -> Vec<DepthMap> {
+    let camera = e.cameras()[0];
+    let lights = e.world().resource::<candela_engine::light::SceneLights>().clone();
+    let maps = e.world().resource::<ShadowMaps>();
+    let entities = lights.punctual.iter().map(|p| p.entity).chain(lights.emitters.iter().map(|e| e.entity));
+    entities.filter_map(|l| maps.get(l, camera)).flat_map(|s| s.layout.maps().cloned().collect::<Vec<_>>()).collect()
+}
+
+#[test]
+fn gpu_shadow_maps_match_the_cpu_ones() {
+    on_every_adapter("shadow maps", |gpu| {
+        for scene in ["scenes/shadows_spot.ron", "scenes/shadows_point.ron", "scenes/hard/scaled_shadows.ron"] {
+            let path = repo_root().join(scene);
+            let mut cpu = engine(&path);
+            cpu.run_frame();
+            let mut on_gpu = engine(&path);
+            use_gpu(&mut on_gpu, gpu);
+            let report = on_gpu.run_frame();
+            assert!(report.errors.is_empty(), "{:?}", report.errors);
+            assert_eq!(report.pass(PassId::Shadow).and_then(|p| p.backend), Some(BackendKind::Wgpu));
+            let (a, b) = (maps_of(&mut cpu), maps_of(&mut on_gpu));
+            assert_eq!(a.len(), b.len(), "{scene}: the same maps");
+            let (mut texels, mut coverage_differs, mut worst) = (0usize, 0usize, 0f32);
+            for (m, n) in a.iter().zip(&b) {
+                assert_eq!(m.view, n.view, "{scene}: the same views");
+                for (d, e) in m.depth.iter().zip(&n.depth) {
+                    texels += 1;
+                    match (d.is_finite(), e.is_finite()) {
+                        (true, true) => worst = worst.max((d - e).abs() / d.max(1e-3)),
+                        (false, false) => {}
+                        _ => coverage_differs += 1,
+                    }
+                }
+            }
+            let share = coverage_differs as f64 / texels as f64;
+            println!(
+                "  {scene}: {} maps, coverage differs at {share:.2e} of texels, depth within {worst:.1e}",
+                a.len()
+            );
+            // Silhouette texels only: well under 1% of a map.
+            assert!(share < 2e-3, "{scene}: coverage differs at {share} of the texels");
+            // Both store the caster plane met along the texel's ray, from the same f32
+            // vertices: equal to a few ulps (relative 1e-5).
+            assert!(worst < 1e-5, "{scene}: depths differ by {worst} (relative)");
+        }
+    });
+}
