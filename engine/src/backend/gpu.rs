@@ -263,6 +263,26 @@ impl GpuContext {
         buffer
     }
 
+    /// Maps a submitted `MAP_READ` buffer, waits for it and returns its little-endian u32s.
+    pub fn read_buffer(&self, buffer: &wgpu::Buffer) -> Result<Vec<u32>, GpuError> {
+        let slice = buffer.slice(..);
+        let (sender, receiver) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |r| {
+            let _ = sender.send(r);
+        });
+        self.wait()?;
+        match receiver.recv() {
+            Ok(Ok(())) => {}
+            Ok(Err(e)) => return Err(GpuError::Lost(format!("reading a buffer back: {e}"))),
+            Err(_) => return Err(GpuError::Lost("reading a buffer back: the map never completed".into())),
+        }
+        let mapped = slice.get_mapped_range().map_err(|e| GpuError::Lost(format!("reading a buffer back: {e}")))?;
+        let words = mapped.chunks_exact(4).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect();
+        drop(mapped);
+        buffer.unmap();
+        Ok(words)
+    }
+
     /// Waits until the queue has finished everything submitted.
     pub fn wait(&self) -> Result<(), GpuError> {
         self.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| GpuError::Lost(e.to_string()))?;

@@ -2,7 +2,13 @@
 // (both faces), and each covered texel stores where its own ray (`ShadowView::ray`) meets the
 // caster triangle's plane, computed in view space from the triangle's unsnapped vertices —
 // linear depth in metres, as on the CPU, so `filter.wgsl` and `filter.rs` read the same kind
-// of map. The hardware depth test (reversed Z) keeps the nearest surface per texel.
+// of map.
+//
+// The nearest depth per texel is kept by an atomic maximum on 0xffffffff − bits(t) in a storage
+// buffer: positive floats order as their bit patterns do, so this is the exact minimum of t,
+// with 0 (the cleared buffer) meaning no caster. No float render target is needed, which
+// llvmpipe's GL lacks; the hardware depth test (reversed Z) only spares work behind nearer
+// casters.
 
 struct ShadowView {
     clip_from_world: mat4x4<f32>,
@@ -16,6 +22,7 @@ struct ShadowView {
 @group(1) @binding(0) var<storage, read> positions: array<f32>;
 @group(1) @binding(1) var<storage, read> indices: array<u32>;
 @group(2) @binding(0) var<uniform> world_from_local: mat4x4<f32>;
+@group(0) @binding(1) var<storage, read_write> depths: array<atomic<u32>>;
 
 struct VertexOut {
     @builtin(position) clip: vec4<f32>,
@@ -52,7 +59,7 @@ fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
 }
 
 @fragment
-fn fs_main(in: VertexOut) -> @location(0) f32 {
+fn fs_main(in: VertexOut) {
     // The texel centre's map point (`ShadowView::texel_center`) and its ray.
     let res = view.params.z;
     let xy = vec2<f32>(in.clip.x / res * 2.0 - 1.0, 1.0 - in.clip.y / res * 2.0);
@@ -70,5 +77,6 @@ fn fs_main(in: VertexOut) -> @location(0) f32 {
     if t <= 0.0 {
         discard;
     }
-    return t;
+    let texel = u32(in.clip.y) * u32(res) + u32(in.clip.x);
+    atomicMax(&depths[texel], 0xffffffffu - bitcast<u32>(t));
 }

@@ -7,16 +7,13 @@
 use std::collections::HashMap;
 use std::sync::Arc;
 
-use candela_engine::backend::{GpuContext, GpuError, Readback};
+use candela_engine::backend::{GpuContext, GpuError};
 use candela_engine::gpu_bytes::GpuBytes;
 use candela_engine::shadow::{DepthMap, ShadowProjection, ShadowView};
 
 use super::cpu::Caster;
 
 pub const DEPTH_WGSL: &str = include_str!("depth.wgsl");
-
-/// What no caster covers: cleared to the largest f32, read back as ∞ (`DepthMap`'s "none").
-const EMPTY: f32 = f32::MAX;
 
 /// Per-device layouts and the pipeline (`GpuContext::shared`).
 #[derive(Debug)]
@@ -44,7 +41,12 @@ impl Pipeline {
             let layout = |label, entries: &[wgpu::BindGroupLayoutEntry]| {
                 device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some(label), entries })
             };
-            let view = layout("shadow view", &[entry(0, wgpu::BufferBindingType::Uniform, false)]);
+            let depths = wgpu::BufferBindingType::Storage { read_only: false };
+            // The depths are written by the fragment stage only (vertex-stage writes are an
+            // optional feature).
+            let depths =
+                wgpu::BindGroupLayoutEntry { visibility: wgpu::ShaderStages::FRAGMENT, ..entry(1, depths, false) };
+            let view = layout("shadow view", &[entry(0, wgpu::BufferBindingType::Uniform, false), depths]);
             let mesh = layout("shadow mesh", &[entry(0, storage, false), entry(1, storage, false)]);
             let caster = layout("shadow caster", &[entry(0, wgpu::BufferBindingType::Uniform, true)]);
             let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
@@ -79,7 +81,7 @@ impl Pipeline {
                     module: &module,
                     entry_point: Some("fs_main"),
                     compilation_options: Default::default(),
-                    targets: &[Some(wgpu::TextureFormat::R32Float.into())],
+                    targets: &[],
                 }),
                 multiview_mask: None,
                 cache: None,
@@ -161,15 +163,27 @@ impl GpuShadows {
         for c in casters {
             self.upload(c);
         }
-        let readback = gpu.scoped("shadow", || self.encode(&view, casters))?;
-        let texels = readback.finish(&gpu)?;
-        let depth: Vec<f32> = texels.into_iter().map(|d| if d >= EMPTY { f32::INFINITY } else { d }).collect();
+        let bytes = res as u64 * res as u64 * 4;
+        let limit =
+            (gpu.device.limits().max_storage_buffer_binding_size as u64).min(gpu.device.limits().max_buffer_size);
+        if bytes > limit {
+            return Err(GpuError::Unsupported {
+                adapter: gpu.summary.to_string(),
+                what: format!("hold a {res}² shadow map ({bytes} bytes; its largest storage buffer is {limit})"),
+            });
+        }
+        let staging = gpu.scoped("shadow", || self.encode(&view, casters, bytes))?;
+        let words = gpu.read_buffer(&staging)?;
+        // 0: no caster; else 0xffffffff − bits(t) (see depth.wgsl).
+        let depth: Vec<f32> =
+            words.into_iter().map(|v| if v == 0 { f32::INFINITY } else { f32::from_bits(u32::MAX - v) }).collect();
         let nearest = depth.iter().copied().fold(f32::INFINITY, f32::min);
         let triangles = casters.iter().map(|c| c.mesh.triangles().len() as u64).sum();
         Ok(DepthMap { view, depth, nearest, triangles })
     }
 
-    fn encode(&self, view: &ShadowView, casters: &[Caster]) -> Readback {
+    /// Records and submits the map's draws; returns the staging buffer the depths land in.
+    fn encode(&self, view: &ShadowView, casters: &[Caster], bytes: u64) -> wgpu::Buffer {
         let device = &self.gpu.device;
         let (size, perspective) = match view.projection {
             ShadowProjection::Orthographic { half_size, .. } => (half_size, 0.0),
@@ -186,10 +200,25 @@ impl GpuShadows {
         }
         transforms.0.resize(transforms.len().max(stride as usize), 0);
         let transforms = self.gpu.buffer_with("casters", wgpu::BufferUsages::UNIFORM, &transforms.0);
+        let depths = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("shadow depths"),
+            size: bytes,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let staging = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("shadow readback"),
+            size: bytes,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
         let view_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("shadow view"),
             layout: &self.pipeline.view,
-            entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() }],
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: depths.as_entire_binding() },
+            ],
         });
         let caster_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("shadow casters"),
@@ -216,26 +245,14 @@ impl GpuShadows {
                 view_formats: &[],
             })
         };
-        let color = texture(
-            "shadow depth",
-            wgpu::TextureFormat::R32Float,
-            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        );
         let depth = texture("shadow z", wgpu::TextureFormat::Depth32Float, wgpu::TextureUsages::RENDER_ATTACHMENT);
-        let (color_view, depth_view) = (color.create_view(&Default::default()), depth.create_view(&Default::default()));
+        let depth_view = depth.create_view(&Default::default());
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("shadow") });
+        encoder.clear_buffer(&depths, 0, None);
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("shadow"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &color_view,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color { r: EMPTY as f64, g: 0.0, b: 0.0, a: 0.0 }),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
+                color_attachments: &[],
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                     view: &depth_view,
                     depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(0.0), store: wgpu::StoreOp::Discard }),
@@ -257,8 +274,8 @@ impl GpuShadows {
                 pass.draw(0..3 * triangles, 0..1);
             }
         }
-        let readback = Readback::record(&self.gpu, &mut encoder, &color, wgpu::TextureFormat::R32Float);
+        encoder.copy_buffer_to_buffer(&depths, 0, &staging, 0, bytes);
         self.gpu.queue.submit([encoder.finish()]);
-        readback
+        staging
     }
 }
