@@ -8,6 +8,8 @@ mod bsdf;
 mod failures;
 #[path = "gpu/parity.rs"]
 mod parity;
+#[path = "gpu/post.rs"]
+mod post;
 #[path = "gpu/random.rs"]
 mod random;
 #[path = "gpu/shadow_filter.rs"]

@@ -14,4 +14,15 @@ pub use metrics::{
 };
 pub use output::{ImageWriteError, encode_png, read_image, write_exr, write_image, write_png, write_rgb8_png};
 pub use tonemap::{display_rgb, luminance, srgb_encode};
+
+/// The WGSL source of the display mapping (`tonemap.wgsl`); it needs `BSDF_WGSL` before it.
+pub const TONEMAP_WGSL: &str = include_str!("tonemap.wgsl");
+
+/// `TONEMAP_NONE` / `TONEMAP_ACES` in `tonemap.wgsl`.
+pub fn tonemap_gpu_code(tonemap: crate::components::Tonemap) -> u32 {
+    match tonemap {
+        crate::components::Tonemap::None => 0,
+        crate::components::Tonemap::Aces => 1,
+    }
+}
 pub use trace_film::{FilmKey, TraceFilm, accumulate};

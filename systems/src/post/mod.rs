@@ -7,24 +7,36 @@
 //! ```
 
 pub mod fxaa;
+pub mod gpu;
 mod pixels;
 pub mod taa;
 
 use bevy_ecs::prelude::*;
-use candela_engine::backend::Backend;
+use candela_engine::backend::{Backend, BackendKind, GpuError};
+use candela_engine::components::Tonemap;
 use candela_engine::components::{
     AntiAliasing, Camera, CameraFilm, GlobalTransform, Mesh3d, MotionVectors, PreviousTransform, RenderOrigin,
     TaaHistory,
 };
 use candela_engine::frame::{FrameReport, PassId, PassInfo, PassTimer, RenderMode};
+use candela_engine::image::Film;
 use candela_engine::{Engine, Plugin};
+use glam::Vec2;
 
 #[derive(Debug, Clone, Copy, Default)]
 pub struct PostPlugin;
 
 impl Plugin for PostPlugin {
     fn build(&self, engine: &mut Engine) {
-        engine.add_pass(PassInfo::cpu(PassId::Post, post_needed), (resolve_anti_aliasing, remember_transforms).chain());
+        engine.add_pass(
+            PassInfo::cpu_and_wgpu(PassId::Post, post_needed),
+            (resolve_anti_aliasing, remember_transforms).chain(),
+        );
+        engine.add_pass_on(
+            PassId::Post,
+            BackendKind::Wgpu,
+            (resolve_anti_aliasing_on_gpu, remember_transforms).chain(),
+        );
     }
 }
 
@@ -54,10 +66,88 @@ type AntiAliasedViews<'w, 's> = Query<
     ),
 >;
 
+/// The two filters, on one backend or the other.
+trait Filters {
+    fn fxaa(&mut self, film: &Film, exposure: f32, tonemap: Tonemap) -> Result<Film, GpuError>;
+    fn taa(
+        &mut self,
+        current: &Film,
+        motion: &[Vec2],
+        history: &Film,
+        frames: u32,
+        blend: f32,
+    ) -> Result<Film, GpuError>;
+}
+
+/// The CPU filters, on the backend's thread pool.
+struct CpuFilters<'a>(&'a Backend);
+
+impl Filters for CpuFilters<'_> {
+    fn fxaa(&mut self, film: &Film, exposure: f32, tonemap: Tonemap) -> Result<Film, GpuError> {
+        Ok(self.0.install(|| fxaa::fxaa(film, exposure, tonemap)))
+    }
+    fn taa(
+        &mut self,
+        current: &Film,
+        motion: &[Vec2],
+        history: &Film,
+        frames: u32,
+        blend: f32,
+    ) -> Result<Film, GpuError> {
+        Ok(self.0.install(|| taa::resolve(current, motion, history, frames, blend)))
+    }
+}
+
+impl Filters for gpu::GpuPost {
+    fn fxaa(&mut self, film: &Film, exposure: f32, tonemap: Tonemap) -> Result<Film, GpuError> {
+        gpu::GpuPost::fxaa(self, film, exposure, tonemap)
+    }
+    fn taa(
+        &mut self,
+        current: &Film,
+        motion: &[Vec2],
+        history: &Film,
+        frames: u32,
+        blend: f32,
+    ) -> Result<Film, GpuError> {
+        gpu::GpuPost::taa(self, current, motion, history, frames, blend)
+    }
+}
+
 fn resolve_anti_aliasing(
-    mut cameras: AntiAliasedViews,
+    cameras: AntiAliasedViews,
     backend: Res<Backend>,
     origin: Res<RenderOrigin>,
+    commands: Commands,
+    report: ResMut<FrameReport>,
+) {
+    resolve_with(&mut CpuFilters(&backend), cameras, &origin, commands, report);
+}
+
+/// The post pass on wgpu: the same resolve, its filters run by `gpu::GpuPost`. A failure is
+/// recorded in the report and leaves that camera's frame unfiltered.
+fn resolve_anti_aliasing_on_gpu(
+    cameras: AntiAliasedViews,
+    backend: Res<Backend>,
+    origin: Res<RenderOrigin>,
+    commands: Commands,
+    mut report: ResMut<FrameReport>,
+    mut state: Local<Option<gpu::GpuPost>>,
+) {
+    let Some(device) = backend.gpu() else { return };
+    if !state.as_ref().is_some_and(|s| s.is_on(device)) {
+        match gpu::GpuPost::new(device.clone()) {
+            Ok(s) => *state = Some(s),
+            Err(e) => return report.failed(PassId::Post, &e.to_string()),
+        }
+    }
+    resolve_with(state.as_mut().expect("just made"), cameras, &origin, commands, report);
+}
+
+fn resolve_with(
+    filters: &mut impl Filters,
+    mut cameras: AntiAliasedViews,
+    origin: &RenderOrigin,
     mut commands: Commands,
     mut report: ResMut<FrameReport>,
 ) {
@@ -66,18 +156,26 @@ fn resolve_anti_aliasing(
     for (entity, camera, global, mut film, motion, history) in &mut cameras {
         match camera.aa {
             AntiAliasing::None => {}
-            AntiAliasing::Fxaa => {
-                film.0 = backend.install(|| fxaa::fxaa(&film.0, camera.exposure, camera.tonemap));
-                fxaa += 1;
-            }
+            AntiAliasing::Fxaa => match filters.fxaa(&film.0, camera.exposure, camera.tonemap) {
+                Ok(filtered) => {
+                    film.0 = filtered;
+                    fxaa += 1;
+                }
+                Err(e) => report.failed(PassId::Post, &e.to_string()),
+            },
             AntiAliasing::Taa { blend } => {
                 taa += 1;
                 let clip_from_world = camera.clip_from_world(&origin.relative(global));
                 let same_size = |h: &TaaHistory| h.film.width() == film.0.width() && h.film.height() == film.0.height();
                 match (history, motion) {
                     (Some(mut history), Some(motion)) if same_size(&history) => {
-                        let resolved =
-                            backend.install(|| taa::resolve(&film.0, &motion.0, &history.film, history.frames, blend));
+                        let resolved = match filters.taa(&film.0, &motion.0, &history.film, history.frames, blend) {
+                            Ok(resolved) => resolved,
+                            Err(e) => {
+                                report.failed(PassId::Post, &e.to_string());
+                                continue;
+                            }
+                        };
                         film.0 = resolved.clone();
                         history.film = resolved;
                         history.frames += 1;

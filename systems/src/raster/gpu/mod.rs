@@ -20,14 +20,14 @@ use candela_engine::light::gpu::{
     GPU_EMISSIVE_TRIANGLE_SIZE, GPU_EMITTER_SIZE, GPU_PUNCTUAL_SIZE, NO_SHADOW, write_emissive_triangle, write_emitter,
     write_punctual,
 };
-use candela_engine::material::Material;
 use candela_engine::material::gpu::GPU_MATERIAL_SIZE;
+use candela_engine::material::{Material, ShadingFrequency};
 use candela_engine::mesh::Mesh;
 use candela_engine::shadow::LightShadow;
 use candela_engine::shadow::gpu::{GPU_SHADOW_LIGHT_SIZE, GPU_SHADOW_MAP_SIZE, ShadowTables};
 use glam::{Mat3, Vec2, Vec3};
 
-use self::pipeline::{DEPTH_FORMAT, Layouts, Target};
+use self::pipeline::{DEPTH_FORMAT, Features, Layouts, Target};
 use super::cpu::shade::Eye;
 use super::cpu::{Draw, View};
 
@@ -195,7 +195,14 @@ impl GpuRaster {
         self.upload_materials(materials, uploads);
         let max_emission = materials.iter().map(|m| m.emission.max_element()).fold(0.0, f32::max);
         let output_scale = target.output_scale(max_emission);
-        let pipeline = self.layouts.pipeline(&gpu, target, view.motion.is_some())?;
+        let features = Features {
+            shadows: lights.punctual.iter().any(|(_, s)| s.is_some())
+                || lights.emitters.iter().any(|(_, s)| s.is_some()),
+            area_lights: !lights.emitters.is_empty(),
+            vertex_lighting: draws.iter().any(|d| materials[d.material as usize].shading != ShadingFrequency::Phong),
+            motion: view.motion.is_some(),
+        };
+        let pipeline = self.layouts.pipeline(&gpu, target, features)?;
         let result = gpu.scoped("raster", || {
             self.encode(view, draws, mesh_ids, lights, (target, output_scale), &pipeline, uploads)
         });

@@ -53,6 +53,15 @@ impl Target {
 }
 
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+/// What a frame's shaders need, as pipeline-overridable constants of `raster.wgsl`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Features {
+    pub shadows: bool,
+    pub area_lights: bool,
+    pub vertex_lighting: bool,
+    pub motion: bool,
+}
+
 /// Bind group layouts: 0 the view (uniforms, materials, lights, shadows), 1 a mesh, 2 a draw.
 #[derive(Debug)]
 pub struct Layouts {
@@ -61,7 +70,7 @@ pub struct Layouts {
     pub draw: wgpu::BindGroupLayout,
     pub pipeline: wgpu::PipelineLayout,
     pub module: wgpu::ShaderModule,
-    pipelines: Mutex<HashMap<(Target, bool), wgpu::RenderPipeline>>,
+    pipelines: Mutex<HashMap<(Target, Features), wgpu::RenderPipeline>>,
 }
 
 fn storage(binding: u32) -> wgpu::BindGroupLayoutEntry {
@@ -137,18 +146,31 @@ impl Layouts {
         })
     }
 
-    /// The pipeline drawing into `target`, with a motion-vector target when `motion`.
-    pub fn pipeline(&self, gpu: &GpuContext, target: Target, motion: bool) -> Result<wgpu::RenderPipeline, GpuError> {
+    /// The pipeline drawing into `target` with `features` (a motion-vector target when asked).
+    pub fn pipeline(
+        &self,
+        gpu: &GpuContext,
+        target: Target,
+        features: Features,
+    ) -> Result<wgpu::RenderPipeline, GpuError> {
         let mut pipelines = self.pipelines.lock().unwrap_or_else(|p| p.into_inner());
-        if let Some(p) = pipelines.get(&(target, motion)) {
+        if let Some(p) = pipelines.get(&(target, features)) {
             return Ok(p.clone());
         }
-        let p = self.build(gpu, target, motion)?;
-        pipelines.insert((target, motion), p.clone());
+        let p = self.build(gpu, target, features)?;
+        pipelines.insert((target, features), p.clone());
         Ok(p)
     }
 
-    fn build(&self, gpu: &GpuContext, target: Target, motion: bool) -> Result<wgpu::RenderPipeline, GpuError> {
+    fn build(&self, gpu: &GpuContext, target: Target, features: Features) -> Result<wgpu::RenderPipeline, GpuError> {
+        let motion = features.motion;
+        let flag = |b: bool| if b { 1.0 } else { 0.0 };
+        let constants = [
+            ("SHADOWS", flag(features.shadows)),
+            ("AREA_LIGHTS", flag(features.area_lights)),
+            ("VERTEX_LIGHTING", flag(features.vertex_lighting)),
+        ];
+        let options = wgpu::PipelineCompilationOptions { constants: &constants, ..Default::default() };
         let color =
             Some(wgpu::ColorTargetState { format: target.format(), blend: None, write_mask: wgpu::ColorWrites::ALL });
         let motion_target = Some(wgpu::ColorTargetState {
@@ -165,7 +187,7 @@ impl Layouts {
                 vertex: wgpu::VertexState {
                     module: &self.module,
                     entry_point: Some("vs_main"),
-                    compilation_options: Default::default(),
+                    compilation_options: options.clone(),
                     buffers: &[],
                 },
                 primitive: wgpu::PrimitiveState {
@@ -189,7 +211,7 @@ impl Layouts {
                 fragment: Some(wgpu::FragmentState {
                     module: &self.module,
                     entry_point: Some("fs_main"),
-                    compilation_options: Default::default(),
+                    compilation_options: options.clone(),
                     targets,
                 }),
                 multiview_mask: None,

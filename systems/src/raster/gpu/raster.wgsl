@@ -7,6 +7,14 @@
 // normal, as the CPU's assembly does) and the geometric normal (for shadow lookups) go to the
 // fragment stage as flat attributes of the exact same values.
 
+// Pipeline specialisations (`pipeline::Features`): code a frame does not need is compiled out.
+// On llvmpipe an unused but inlined shadow lookup alone triples the fragment stage's time
+// (measured: dragon 1024², 4.3 s against 1.2 s a frame), and llvmpipe inlines every call.
+override SHADOWS: bool = true;
+override AREA_LIGHTS: bool = true;
+// Whether any draw lights per vertex (Gouraud) or per triangle (flat).
+override VERTEX_LIGHTING: bool = true;
+
 struct View {
     clip_from_world: mat4x4<f32>,
     // Last frame's unjittered projection and this frame's (TAA motion vectors).
@@ -73,14 +81,17 @@ fn radiance(m: Material, p: vec3<f32>, n: vec3<f32>, ng: vec3<f32>) -> vec3<f32>
         if incident.ok {
             let cos_i = dot(n, incident.wi);
             if cos_i > 0.0 {
-                let visible = shadow_visibility(light.shadow, p, ng);
+                var visible = 1.0;
+                if SHADOWS {
+                    visible = shadow_visibility(light.shadow, p, ng);
+                }
                 if visible > 0.0 {
                     l += surface_eval(m, n, wo, incident.wi) * incident.irradiance * (cos_i * visible);
                 }
             }
         }
     }
-    if dot(n, wo) > 0.0 {
+    if AREA_LIGHTS && dot(n, wo) > 0.0 {
         for (var e = 0u; e < view.counts.y; e++) {
             let emitter = emitters[e];
             var unoccluded = vec3<f32>(0.0);
@@ -96,7 +107,11 @@ fn radiance(m: Material, p: vec3<f32>, n: vec3<f32>, ng: vec3<f32>) -> vec3<f32>
                 }
             }
             if any(unoccluded != vec3<f32>(0.0)) {
-                l += unoccluded * shadow_visibility(emitter.shadow, p, ng);
+                var visible = 1.0;
+                if SHADOWS {
+                    visible = shadow_visibility(emitter.shadow, p, ng);
+                }
+                l += unoccluded * visible;
             }
         }
     }
@@ -151,7 +166,7 @@ fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
     out.flat_color = vec3<f32>(0.0);
     // One call of `radiance` per stage: llvmpipe inlines every call site, and each one costs
     // seconds of pipeline compilation.
-    if m.shading != SHADING_PHONG {
+    if VERTEX_LIGHTING && m.shading != SHADING_PHONG {
         // Gouraud: per-vertex lighting knows no face, the vertex normal stands in for the plane.
         // Flat: the front face lit at the centroid with the plane's normal, as the CPU's
         // assembly does (a two-sided back face is lit in the fragment stage).
