@@ -240,6 +240,20 @@ impl GpuContext {
         Ok(result)
     }
 
+    /// Checks a buffer of `bytes` against the device's limits before it is allocated; the error
+    /// names `what` it was for.
+    pub fn check_buffer(&self, what: &str, bytes: u64) -> Result<(), GpuError> {
+        let limits = self.device.limits();
+        let max = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size);
+        if bytes > max {
+            return Err(GpuError::Unsupported {
+                adapter: self.summary.to_string(),
+                what: format!("hold {what} ({bytes} bytes; its largest storage buffer is {max} bytes)"),
+            });
+        }
+        Ok(())
+    }
+
     /// A buffer holding `bytes`, written through the queue. (wgpu's `create_buffer_init` maps
     /// the buffer at creation and panics when the device is gone; this records the error
     /// instead, for the pass's error scope.)

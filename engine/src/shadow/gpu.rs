@@ -17,6 +17,10 @@ pub const SHADOW_FILTER_WGSL: &str = include_str!("filter.wgsl");
 pub const GPU_SHADOW_LIGHT_SIZE: usize = 96;
 pub const GPU_SHADOW_MAP_SIZE: usize = 176;
 
+/// A light's maps (absent where no caster was seen), each with the view depths it covers
+/// (cascades; zero for the others).
+type MapsWithRanges<'a> = Vec<(Option<&'a DepthMap>, [f32; 2])>;
+
 /// One view's shadow tables, built light by light.
 #[derive(Debug, Default)]
 pub struct ShadowTables {
@@ -55,28 +59,27 @@ impl ShadowTables {
 
     fn add(&mut self, shadow: &Arc<LightShadow>) -> u32 {
         let index = self.sources.len() as u32;
-        let (layout, origin, eye, forward, blend, maps): (u32, _, _, _, f32, Vec<(Option<&DepthMap>, [f32; 2])>) =
-            match &shadow.layout {
-                MapLayout::Spot { position, map } => {
-                    (0, *position, glam::Vec3::ZERO, glam::Vec3::ZERO, 0.0, vec![(map.as_ref(), [0.0; 2])])
-                }
-                MapLayout::Cube { position, faces } => (
-                    1,
-                    *position,
-                    glam::Vec3::ZERO,
-                    glam::Vec3::ZERO,
-                    0.0,
-                    faces.iter().map(|f| (f.as_ref(), [0.0; 2])).collect(),
-                ),
-                MapLayout::Cascades { direction, eye, forward, splits, maps, blend } => (
-                    2,
-                    *direction,
-                    *eye,
-                    *forward,
-                    *blend,
-                    maps.iter().enumerate().map(|(i, m)| (m.as_ref(), [splits[i], splits[i + 1]])).collect(),
-                ),
-            };
+        let (layout, origin, eye, forward, blend, maps): (u32, _, _, _, f32, MapsWithRanges) = match &shadow.layout {
+            MapLayout::Spot { position, map } => {
+                (0, *position, glam::Vec3::ZERO, glam::Vec3::ZERO, 0.0, vec![(map.as_ref(), [0.0; 2])])
+            }
+            MapLayout::Cube { position, faces } => (
+                1,
+                *position,
+                glam::Vec3::ZERO,
+                glam::Vec3::ZERO,
+                0.0,
+                faces.iter().map(|f| (f.as_ref(), [0.0; 2])).collect(),
+            ),
+            MapLayout::Cascades { direction, eye, forward, splits, maps, blend } => (
+                2,
+                *direction,
+                *eye,
+                *forward,
+                *blend,
+                maps.iter().enumerate().map(|(i, m)| (m.as_ref(), [splits[i], splits[i + 1]])).collect(),
+            ),
+        };
         let (filter, pcf_radius) = match shadow.filter {
             ShadowFilter::Hard => (0, 0.0),
             ShadowFilter::Pcf { radius, .. } => (1, radius),

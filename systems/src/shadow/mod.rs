@@ -235,17 +235,12 @@ fn make_shadow_maps(inputs: &mut ShadowInputs, depth: &mut DepthRenderer) {
     list.sort_by_key(|c| c.0);
     let casters_signature =
         signature(list.iter().map(|(e, handle, _, m, _)| (e.to_bits(), *handle, matrix_bits(m))).collect::<Vec<_>>());
-    let list: Vec<_> = list.into_iter().map(|(e, handle, mesh, m, b)| (e, handle, mesh, m, b)).collect();
     let bounds = list.iter().fold(Aabb::EMPTY, |acc, c| acc.union(c.4));
     let set = CasterSet { list, bounds, signature: casters_signature, depth: std::sync::Mutex::new(depth) };
     let scene_bounds = scene_meshes.iter().fold(Aabb::EMPTY, |acc, b| acc.union(origin.aabb(b)));
     let mut skipped: Vec<(String, String)> = Vec::new();
-    let mut frame = MapsOfFrame {
-        previous: maps.begin_frame(),
-        maps: &mut **maps,
-        stats: ShadowStats::default(),
-        casters: set.signature,
-    };
+    let mut frame =
+        MapsOfFrame { previous: maps.begin_frame(), maps, stats: ShadowStats::default(), casters: set.signature };
     let settings_and_name = |entity: Entity| {
         let (settings, name) = shadowed.get(entity).unwrap_or((None, None));
         (settings.copied().unwrap_or_default(), name)
@@ -332,15 +327,8 @@ fn make_shadow_maps(inputs: &mut ShadowInputs, depth: &mut DepthRenderer) {
                     let cascade_maps: Vec<Option<DepthMap>> = splits
                         .windows(2)
                         .map(|w| {
-                            let view = cascade_view(
-                                &frustum,
-                                w[0],
-                                w[1],
-                                direction,
-                                &set.bounds,
-                                settings.resolution,
-                                &origin,
-                            );
+                            let view =
+                                cascade_view(&frustum, w[0], w[1], direction, &set.bounds, settings.resolution, origin);
                             set.render(view, None, stats)
                         })
                         .collect();

@@ -12,8 +12,9 @@
 //! | `taa_frames` | raster | frames TAA accumulates before the image is measured, ≥ 1 (default 16) |
 //! | `shadow_res` | raster | 256…8192 |
 //! | `shadow_filter` | raster | `hard`, `pcf` (16 taps, 1.5 texels), `pcss` (16 taps) |
-//! | `backend` | either | `cpu` (the only backend so far) |
+//! | `backend` | either | `cpu`, `wgpu`, `auto` (the tracer runs on the CPU on every backend) |
 
+use candela_engine::backend::BackendChoice;
 use candela_engine::components::{AntiAliasing, Integrator, ShadowFilter, ShadowSettings};
 use candela_engine::frame::BvhBuild;
 use candela_engine::sampling::SamplerKind;
@@ -42,7 +43,7 @@ pub enum KnobValue {
     TaaFrames(u32),
     ShadowRes(u32),
     ShadowFilter(ShadowFilter),
-    Backend,
+    Backend(BackendChoice),
 }
 
 /// A knob and the values to sweep it over, in the order given.
@@ -70,7 +71,7 @@ pub const KNOBS: &[(&str, Renderer, ValidValues)] = &[
         format!("{}…{}", ShadowSettings::RESOLUTIONS.start(), ShadowSettings::RESOLUTIONS.end())
     }),
     ("shadow_filter", Renderer::Raster, || names(&SHADOW_FILTERS).join(", ")),
-    ("backend", Renderer::Either, || "cpu".into()),
+    ("backend", Renderer::Either, || "cpu, wgpu, auto".into()),
 ];
 
 impl Knob {
@@ -122,7 +123,7 @@ fn parse(spec: &str) -> Result<Knob, String> {
                     .ok_or_else(|| bad(v))?,
             ),
             "shadow_filter" => KnobValue::ShadowFilter(named(&SHADOW_FILTERS, v).ok_or_else(|| bad(v))?),
-            "backend" if v == "cpu" => KnobValue::Backend,
+            "backend" => KnobValue::Backend(BackendChoice::from_name(v).ok_or_else(|| bad(v))?),
             _ => return Err(bad(v)),
         };
         values.push((v.to_string(), value));

@@ -155,6 +155,11 @@ struct Rendered {
 
 fn render_setting(config: &SweepConfig, renderer: Renderer, setting: &[(String, KnobValue)]) -> Result<Rendered> {
     let crate::SceneCamera { mut engine, camera } = load(config)?;
+    for (_, v) in setting {
+        if let KnobValue::Backend(choice) = *v {
+            crate::use_backend(&mut engine, Some(choice), config.threads)?;
+        }
+    }
     let (exposure, tonemap) = {
         let c = engine.world().get::<Camera>(camera).expect("camera");
         (c.exposure, c.tonemap)

@@ -141,14 +141,7 @@ impl GpuPost {
         }
         let (w, h) = (inputs.film.width(), inputs.film.height());
         let count = w as u64 * h as u64;
-        let limit =
-            (gpu.device.limits().max_storage_buffer_binding_size as u64).min(gpu.device.limits().max_buffer_size);
-        if count * 16 > limit {
-            return Err(GpuError::Unsupported {
-                adapter: gpu.summary.to_string(),
-                what: format!("hold a {w}×{h} film in one storage buffer ({} bytes; at most {limit})", count * 16),
-            });
-        }
+        gpu.check_buffer(&format!("a {w}×{h} film"), count * 16)?;
         let staging = gpu.scoped("post", || {
             let device = &gpu.device;
             let mut params = GpuBytes::new();

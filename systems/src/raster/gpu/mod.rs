@@ -100,19 +100,6 @@ impl GpuRaster {
         self.gpu.buffer_with(label, wgpu::BufferUsages::STORAGE, &data)
     }
 
-    /// Checks a buffer against the device's limits before it is allocated.
-    fn check_size(&self, what: &str, bytes: u64) -> Result<(), GpuError> {
-        let limits = self.gpu.device.limits();
-        let max = (limits.max_storage_buffer_binding_size as u64).min(limits.max_buffer_size);
-        if bytes > max {
-            return Err(GpuError::Unsupported {
-                adapter: self.gpu.summary.to_string(),
-                what: format!("hold {what} ({bytes} bytes; its largest storage buffer is {max} bytes)"),
-            });
-        }
-        Ok(())
-    }
-
     fn upload_mesh(&mut self, index: usize, mesh: &Mesh, uploads: &mut Uploads) -> Result<(), GpuError> {
         if self.meshes.contains_key(&index) {
             return Ok(());
@@ -130,8 +117,8 @@ impl GpuRaster {
         for t in mesh.triangles() {
             indices.u32s(t);
         }
-        self.check_size("a mesh's positions", positions.len() as u64)?;
-        self.check_size("a mesh's indices", indices.len() as u64)?;
+        self.gpu.check_buffer("a mesh's positions", positions.len() as u64)?;
+        self.gpu.check_buffer("a mesh's indices", indices.len() as u64)?;
         let buffers = [
             self.storage("positions", &positions, 12, uploads),
             self.storage("normals", &normals, 12, uploads),
@@ -385,7 +372,7 @@ impl GpuRaster {
             }
             first += tris.len() as u32;
         }
-        self.check_size("the shadow maps", shadows.depths.len() as u64)?;
+        self.gpu.check_buffer("the shadow maps", shadows.depths.len() as u64)?;
         let (eye, eye_w) = match view.eye {
             Eye::Point(p) => (p, 1.0),
             Eye::Direction(d) => (d, 0.0),

@@ -164,14 +164,7 @@ impl GpuShadows {
             self.upload(c);
         }
         let bytes = res as u64 * res as u64 * 4;
-        let limit =
-            (gpu.device.limits().max_storage_buffer_binding_size as u64).min(gpu.device.limits().max_buffer_size);
-        if bytes > limit {
-            return Err(GpuError::Unsupported {
-                adapter: gpu.summary.to_string(),
-                what: format!("hold a {res}² shadow map ({bytes} bytes; its largest storage buffer is {limit})"),
-            });
-        }
+        gpu.check_buffer(&format!("a {res}² shadow map"), bytes)?;
         let staging = gpu.scoped("shadow", || self.encode(&view, casters, bytes))?;
         let words = gpu.read_buffer(&staging)?;
         // 0: no caster; else 0xffffffff − bits(t) (see depth.wgsl).
