@@ -4,6 +4,7 @@
 pub mod gpu;
 pub mod hard;
 pub mod reference;
+pub mod shadow_cases;
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};

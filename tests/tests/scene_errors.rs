@@ -83,3 +83,20 @@ fn a_missing_scene_file_is_an_io_error_naming_it() {
     let error = candela_systems::engine_for_scene_file(&path).unwrap_err().to_string();
     assert!(error.contains("no_such_scene.ron") && error.contains("cannot read"), "{error}");
 }
+
+#[test]
+fn a_scene_names_its_backend_and_a_wrong_one_is_an_error_at_its_line() {
+    use candela_engine::backend::BackendChoice;
+    use candela_engine::scene::SceneSettings;
+    let scene = |backend: &str| {
+        format!(
+            "Scene(\n    settings: (backend: {backend}),\n    entities: [(name: \"c\", camera: (projection: Perspective(fov: Vertical(40), near: 0.1, far: 10), width: 8, height: 8))],\n)"
+        )
+    };
+    let e = candela_tests::engine_from_ron(&scene("Wgpu")).expect("loads");
+    assert_eq!(e.world().resource::<SceneSettings>().backend, BackendChoice::Wgpu);
+    let e = candela_tests::engine_from_ron(&scene("Auto")).expect("loads");
+    assert_eq!(e.world().resource::<SceneSettings>().backend, BackendChoice::Auto);
+    let error = candela_tests::engine_from_ron(&scene("Vulkan")).expect_err("no such backend").to_string();
+    assert!(error.contains("scene.ron:2:") && error.contains("Vulkan"), "{error}");
+}

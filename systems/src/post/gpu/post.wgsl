@@ -50,23 +50,19 @@ fn sample_luma(p: vec2<f32>) -> f32 {
     return top * (1.0 - f.y) + bottom * f.y;
 }
 
-fn sample_film(p: vec2<f32>) -> vec3<f32> {
+// `Image::sample` of the film, or with `from_history` of TAA's history.
+fn sample_rgb(p: vec2<f32>, from_history: bool) -> vec3<f32> {
     let q = p - 0.5;
     let f = q - floor(q);
     let x0 = i32(floor(q.x));
     let y0 = i32(floor(q.y));
-    let top = film[clamped(x0, y0)].rgb * (1.0 - f.x) + film[clamped(x0 + 1, y0)].rgb * f.x;
-    let bottom = film[clamped(x0, y0 + 1)].rgb * (1.0 - f.x) + film[clamped(x0 + 1, y0 + 1)].rgb * f.x;
-    return top * (1.0 - f.y) + bottom * f.y;
-}
-
-fn sample_history(p: vec2<f32>) -> vec3<f32> {
-    let q = p - 0.5;
-    let f = q - floor(q);
-    let x0 = i32(floor(q.x));
-    let y0 = i32(floor(q.y));
-    let top = history[clamped(x0, y0)].rgb * (1.0 - f.x) + history[clamped(x0 + 1, y0)].rgb * f.x;
-    let bottom = history[clamped(x0, y0 + 1)].rgb * (1.0 - f.x) + history[clamped(x0 + 1, y0 + 1)].rgb * f.x;
+    let corners = array<u32, 4>(clamped(x0, y0), clamped(x0 + 1, y0), clamped(x0, y0 + 1), clamped(x0 + 1, y0 + 1));
+    var c: array<vec3<f32>, 4>;
+    for (var k = 0u; k < 4u; k++) {
+        c[k] = select(film[corners[k]].rgb, history[corners[k]].rgb, from_history);
+    }
+    let top = c[0] * (1.0 - f.x) + c[1] * f.x;
+    let bottom = c[2] * (1.0 - f.x) + c[3] * f.x;
     return top * (1.0 - f.y) + bottom * f.y;
 }
 
@@ -172,7 +168,7 @@ fn fxaa_main(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgrou
         edge_offset = 0.5 - nearer.distance / (negative.distance + positive.distance);
     }
     let offset = max(edge_offset, sub);
-    out[i] = vec4<f32>(sample_film(centre + across * offset), 0.0);
+    out[i] = vec4<f32>(sample_rgb(centre + across * offset, false), 0.0);
 }
 
 // `taa::resolve`.
@@ -200,6 +196,6 @@ fn taa_main(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroup
             hi = max(hi, n);
         }
     }
-    let remembered = clamp(sample_history(prev), lo, hi);
+    let remembered = clamp(sample_rgb(prev, true), lo, hi);
     out[i] = vec4<f32>(remembered + (c - remembered) * alpha, 0.0);
 }

@@ -256,34 +256,10 @@ impl GpuRaster {
         }
         uploads.bytes += draw_bytes.len() as u64;
         let draw_buffer = self.gpu.buffer_with("draws", wgpu::BufferUsages::UNIFORM, &draw_bytes.0);
-        let draw_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("draw"),
-            layout: &self.layouts.draw,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                    buffer: &draw_buffer,
-                    offset: 0,
-                    size: wgpu::BufferSize::new(DRAW_UNIFORM_SIZE),
-                }),
-            }],
-        });
-        let size = wgpu::Extent3d { width: view.width, height: view.height, depth_or_array_layers: 1 };
+        let draw_group = self.gpu.dynamic_uniform_group("draw", &self.layouts.draw, &draw_buffer, DRAW_UNIFORM_SIZE);
         let texture = |label: &str, format: wgpu::TextureFormat, samples: u32, copy: bool| {
-            let mut usage = wgpu::TextureUsages::RENDER_ATTACHMENT;
-            if copy {
-                usage |= wgpu::TextureUsages::COPY_SRC;
-            }
-            device.create_texture(&wgpu::TextureDescriptor {
-                label: Some(label),
-                size,
-                mip_level_count: 1,
-                sample_count: samples,
-                dimension: wgpu::TextureDimension::D2,
-                format,
-                usage,
-                view_formats: &[],
-            })
+            let usage = if copy { wgpu::TextureUsages::COPY_SRC } else { wgpu::TextureUsages::empty() };
+            self.gpu.render_target(label, (view.width, view.height), format, samples, usage)
         };
         let multisampled = target.samples > 1;
         let color = texture("color", target.format(), target.samples, !multisampled);

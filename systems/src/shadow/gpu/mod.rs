@@ -213,32 +213,14 @@ impl GpuShadows {
                 wgpu::BindGroupEntry { binding: 1, resource: depths.as_entire_binding() },
             ],
         });
-        let caster_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("shadow casters"),
-            layout: &self.pipeline.caster,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                    buffer: &transforms,
-                    offset: 0,
-                    size: wgpu::BufferSize::new(64),
-                }),
-            }],
-        });
-        let extent = wgpu::Extent3d { width: view.resolution, height: view.resolution, depth_or_array_layers: 1 };
-        let texture = |label, format, usage| {
-            device.create_texture(&wgpu::TextureDescriptor {
-                label: Some(label),
-                size: extent,
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format,
-                usage,
-                view_formats: &[],
-            })
-        };
-        let depth = texture("shadow z", wgpu::TextureFormat::Depth32Float, wgpu::TextureUsages::RENDER_ATTACHMENT);
+        let caster_group = self.gpu.dynamic_uniform_group("shadow casters", &self.pipeline.caster, &transforms, 64);
+        let depth = self.gpu.render_target(
+            "shadow z",
+            (view.resolution, view.resolution),
+            wgpu::TextureFormat::Depth32Float,
+            1,
+            wgpu::TextureUsages::empty(),
+        );
         let depth_view = depth.create_view(&Default::default());
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("shadow") });
         encoder.clear_buffer(&depths, 0, None);
