@@ -386,7 +386,6 @@ mod tests {
             println!("adapter: {summary}");
             let gpu = GpuContext::new(adapter).unwrap_or_else(|e| panic!("{summary}: {e}"));
             println!("  rgba16float MSAA: {:?}", gpu.sample_counts(wgpu::TextureFormat::Rgba16Float));
-            println!("  r32float MSAA: {:?}", gpu.sample_counts(wgpu::TextureFormat::R32Float));
             assert!(gpu.lost().is_none());
         }
     }

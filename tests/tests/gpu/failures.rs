@@ -53,3 +53,54 @@ fn the_same_adapter_gives_the_same_bits_run_to_run() {
         assert!(a.pixels() == b.pixels(), "two runs on {} differ", gpu.summary);
     });
 }
+
+#[test]
+fn an_msaa_count_the_adapter_lacks_is_an_error_or_under_auto_the_nearest_it_has() {
+    on_every_adapter("msaa support", |shared| {
+        let counts = shared.sample_counts(wgpu::TextureFormat::Rgba16Float);
+        let Some(&missing) = [2u32, 8, 16].iter().find(|n| !counts.contains(n)) else {
+            return println!("  every MSAA count is supported: nothing to refuse");
+        };
+        let scene = |e: &mut candela_engine::Engine| {
+            let camera = e.cameras()[0];
+            e.world_mut().get_mut::<candela_engine::components::Camera>(camera).expect("camera").msaa = missing;
+        };
+        let mut strict = engine(&scene_path());
+        scene(&mut strict);
+        use_gpu(&mut strict, shared);
+        let report = strict.run_frame();
+        assert!(report.errors.iter().any(|m| m.contains(&format!("MSAA {missing}"))), "{:?}", report.errors);
+        // Under `auto` (a context that adapts), the nearest count the adapter has, reported.
+        let adapter = gpu::adapters()
+            .into_iter()
+            .find(|a| a.get_info().backend.to_str() == shared.summary.api)
+            .expect("the same adapter");
+        let mut adapting = GpuContext::new(adapter).expect("a device");
+        adapting.adapts = true;
+        let mut e = engine(&scene_path());
+        scene(&mut e);
+        use_gpu(&mut e, &std::sync::Arc::new(adapting));
+        let report = e.run_frame();
+        assert!(report.errors.is_empty(), "{:?}", report.errors);
+        let raster = report.pass(PassId::Raster).expect("raster ran");
+        assert!(raster.skipped_parts.iter().any(|p| p.what == format!("MSAA {missing}")), "{raster:?}");
+    });
+}
+
+#[test]
+fn auto_takes_a_hardware_gpu_or_else_the_cpu_with_a_note() {
+    use candela_engine::backend::{Backend, BackendChoice};
+    let chosen = Backend::choose(BackendChoice::Auto, 0).expect("auto always gives a backend");
+    let hardware = gpu::adapters().iter().any(|a| candela_engine::backend::AdapterSummary::of(a).is_hardware());
+    if hardware {
+        assert_eq!(chosen.backend.kind(), BackendKind::Wgpu);
+        assert!(chosen.backend.gpu().expect("a device").summary.is_hardware());
+    } else {
+        assert_eq!(chosen.backend.kind(), BackendKind::Cpu);
+        assert!(chosen.note.expect("the fallback is said").contains("no hardware GPU"));
+    }
+}
+
+fn scene_path() -> std::path::PathBuf {
+    scene("cornell_box.ron")
+}
