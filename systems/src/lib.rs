@@ -21,6 +21,7 @@ pub mod shadow;
 pub mod sweep;
 pub mod trace;
 pub mod transform;
+mod wgsl;
 
 use std::path::Path;
 

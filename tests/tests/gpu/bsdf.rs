@@ -1,7 +1,7 @@
-//! `bsdf.wgsl` and `lights.wgsl` against their Rust twins on random inputs, grazing angles
-//! included: `Surface::eval`, `Surface::glossy_eval`, `ambient_albedo`, the Fresnel terms,
-//! `PunctualLight::incident` and `polygon_projected_solid_angle`, 16k inputs each, on every
-//! adapter.
+//! `bsdf.wgsl`, `lights.wgsl` and `tonemap.wgsl` against their Rust twins on random inputs,
+//! grazing angles included: `Surface::eval`, `Surface::glossy_eval`, `ambient_albedo`, the
+//! Fresnel terms, `PunctualLight::incident`, `polygon_projected_solid_angle`, `display_rgb` and
+//! `srgb_encode`, 16k inputs each, on every adapter.
 //!
 //! Bounds are relative plus absolute, per function. WGSL lets `pow`, `atan2`, `sqrt` and
 //! division differ from IEEE by a few ULP and lets the compiler contract a·b + c into an FMA;
@@ -231,6 +231,50 @@ fn the_wgsl_lights_match_the_rust_ones() {
         // one division.
         let (e, at) = worst_error(&cpu, &out, 1e-4, 1e-5);
         println!("lights on {}: {:.0}% of the bound (cpu {}, gpu {})", gpu.summary, e * 100.0, cpu[at], out[at]);
+        assert!(e <= 1.0, "output {at}: cpu {} gpu {}", cpu[at], out[at]);
+    });
+}
+
+const TONEMAP_KERNEL: &str = r#"
+@group(0) @binding(0) var<storage, read> queries: array<vec4<f32>>;
+@group(0) @binding(1) var<storage, read_write> out: array<vec4<f32>>;
+
+@compute @workgroup_size(64)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let i = id.x;
+    if i >= arrayLength(&out) {
+        return;
+    }
+    let q = queries[i];
+    let tonemap = select(TONEMAP_NONE, TONEMAP_ACES, (i & 1u) == 0u);
+    let display = display_rgb(q.rgb, q.w, tonemap);
+    out[i] = vec4<f32>(display, srgb_encode(luminance(display)));
+}
+"#;
+
+#[test]
+fn the_wgsl_display_mapping_matches_the_rust_one() {
+    use candela_engine::components::Tonemap;
+    use candela_engine::image::{TONEMAP_WGSL, display_rgb, luminance, srgb_encode};
+    let mut r = Random::new(13);
+    let (mut queries, mut cpu) = (GpuBytes::new(), Vec::new());
+    for i in 0..N {
+        // Radiance over nine decades (and zero), exposures of ±6 stops, both curves.
+        let c = Vec3::new(r.unit(), r.unit(), r.unit()) * 10f32.powf(r.range(-6.0, 3.0));
+        let c = if i % 97 == 0 { Vec3::ZERO } else { c };
+        let exposure = r.range(-6.0, 6.0);
+        let tonemap = if i % 2 == 0 { Tonemap::Aces } else { Tonemap::None };
+        queries.f32s(&[c.x, c.y, c.z, exposure]);
+        let d = display_rgb(c, exposure, tonemap);
+        cpu.extend([d.x, d.y, d.z, srgb_encode(luminance(d))]);
+    }
+    let source = [BSDF_WGSL, TONEMAP_WGSL, TONEMAP_KERNEL].join("\n");
+    on_every_adapter("display mapping", |gpu| {
+        let out = f32s(&run_compute(gpu, &source, &[&queries.0], N as u32, (N * 16) as u64));
+        // Relative 1e-4 plus 1e-6 (display values are in [0, 1]): exp2 and pow are a few ULP
+        // off in WGSL, and sRGB's pow(x, 1/2.4) amplifies a relative error by at most 1/2.4.
+        let (e, at) = worst_error(&cpu, &out, 1e-4, 1e-6);
+        println!("display on {}: {:.0}% of the bound (cpu {}, gpu {})", gpu.summary, e * 100.0, cpu[at], out[at]);
         assert!(e <= 1.0, "output {at}: cpu {} gpu {}", cpu[at], out[at]);
     });
 }

@@ -200,3 +200,12 @@ impl GpuPost {
         Ok(film)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    /// The post module parses and validates with naga, with no adapter.
+    #[test]
+    fn the_post_shader_validates() {
+        crate::wgsl::validate(&[super::BSDF_WGSL, super::TONEMAP_WGSL, super::POST_WGSL].join("\n"));
+    }
+}

@@ -18,8 +18,7 @@ mod tests {
     use super::*;
 
     fn module() -> naga::Module {
-        let source = raster_source();
-        naga::front::wgsl::parse_str(&source).unwrap_or_else(|e| panic!("{}", e.emit_to_string(&source)))
+        crate::wgsl::validate(&raster_source())
     }
 
     /// The records the host writes byte by byte have the sizes naga lays their WGSL structs out
@@ -50,13 +49,9 @@ mod tests {
         }
     }
 
-    /// Every WGSL module parses and validates with naga, with no adapter: shader errors show up
-    /// wherever the tests run, GPU or not.
+    /// The raster module parses and validates with naga, with no adapter.
     #[test]
     fn the_raster_shader_validates() {
-        let source = raster_source();
-        naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::empty())
-            .validate(&module())
-            .unwrap_or_else(|e| panic!("{}", e.emit_to_string(&source)));
+        module();
     }
 }

@@ -254,3 +254,12 @@ impl GpuShadows {
         staging
     }
 }
+
+#[cfg(test)]
+mod tests {
+    /// `depth.wgsl` parses and validates with naga, with no adapter.
+    #[test]
+    fn the_depth_shader_validates() {
+        crate::wgsl::validate(super::DEPTH_WGSL);
+    }
+}

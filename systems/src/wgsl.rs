@@ -1,0 +1,13 @@
+//! Shader checks that need no GPU: every WGSL module the passes build is parsed and validated by
+//! naga in a unit test, so shader errors surface wherever the tests run.
+
+/// Parses and validates `source` as one WGSL module, panicking with naga's report (file, line
+/// and the offending span) if it is not valid. Returns the module for layout checks.
+#[cfg(test)]
+pub fn validate(source: &str) -> naga::Module {
+    let module = naga::front::wgsl::parse_str(source).unwrap_or_else(|e| panic!("{}", e.emit_to_string(source)));
+    naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::empty())
+        .validate(&module)
+        .unwrap_or_else(|e| panic!("{}", e.emit_to_string(source)));
+    module
+}
