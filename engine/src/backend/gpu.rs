@@ -103,6 +103,18 @@ pub fn adapters() -> Vec<Adapter> {
     found
 }
 
+/// The adapters in order of preference: hardware before software, then native APIs before GL
+/// (wgpu's GL backend remaps clip depth to [−1, 1], which costs reversed Z its precision, and
+/// llvmpipe's GL renders into no 32-bit float target).
+fn preferred() -> Vec<Adapter> {
+    let mut all = adapters();
+    all.sort_by_key(|a| {
+        let summary = AdapterSummary::of(a);
+        (!summary.is_hardware(), summary.api == "gl")
+    });
+    all
+}
+
 fn instance() -> wgpu::Instance {
     // Environment variables (WGPU_BACKEND, …) still narrow the choice, as wgpu documents.
     wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env())
@@ -169,16 +181,14 @@ impl GpuContext {
         })
     }
 
-    /// The first hardware GPU, if any.
+    /// The preferred hardware GPU, if any.
     pub fn hardware() -> Option<Result<GpuContext, GpuError>> {
-        adapters().into_iter().find(|a| AdapterSummary::of(a).is_hardware()).map(GpuContext::new)
+        preferred().into_iter().find(|a| AdapterSummary::of(a).is_hardware()).map(GpuContext::new)
     }
 
-    /// The preferred adapter of any kind (hardware first, then software).
+    /// The preferred adapter of any kind.
     pub fn any() -> Result<GpuContext, GpuError> {
-        let mut all = adapters();
-        all.sort_by_key(|a| !AdapterSummary::of(a).is_hardware());
-        all.into_iter().next().map_or(Err(GpuError::NoAdapter), GpuContext::new)
+        preferred().into_iter().next().map_or(Err(GpuError::NoAdapter), GpuContext::new)
     }
 
     /// This device's one `T`, made by `make` on first use (a failed `make` is tried again next
