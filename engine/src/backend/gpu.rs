@@ -331,20 +331,26 @@ impl GpuContext {
         })
     }
 
-    /// Maps a submitted `MAP_READ` buffer, waits for it and returns its little-endian u32s.
-    pub fn read_buffer(&self, buffer: &wgpu::Buffer) -> Result<Vec<u32>, GpuError> {
+    /// Maps a submitted `MAP_READ` buffer for reading and waits until it is: the bytes are then
+    /// `buffer.slice(..).get_mapped_range()` (unmap after).
+    pub fn map_for_reading(&self, buffer: &wgpu::Buffer) -> Result<wgpu::BufferView, GpuError> {
         let slice = buffer.slice(..);
         let (sender, receiver) = std::sync::mpsc::channel();
         slice.map_async(wgpu::MapMode::Read, move |r| {
             let _ = sender.send(r);
         });
         self.wait()?;
+        let failed = |why: String| GpuError::Lost(format!("reading a buffer back: {why}"));
         match receiver.recv() {
-            Ok(Ok(())) => {}
-            Ok(Err(e)) => return Err(GpuError::Lost(format!("reading a buffer back: {e}"))),
-            Err(_) => return Err(GpuError::Lost("reading a buffer back: the map never completed".into())),
+            Ok(Ok(())) => slice.get_mapped_range().map_err(|e| failed(e.to_string())),
+            Ok(Err(e)) => Err(failed(e.to_string())),
+            Err(_) => Err(failed("the map never completed".into())),
         }
-        let mapped = slice.get_mapped_range().map_err(|e| GpuError::Lost(format!("reading a buffer back: {e}")))?;
+    }
+
+    /// Maps a submitted `MAP_READ` buffer, waits for it and returns its little-endian u32s.
+    pub fn read_buffer(&self, buffer: &wgpu::Buffer) -> Result<Vec<u32>, GpuError> {
+        let mapped = self.map_for_reading(buffer)?;
         let words = mapped.chunks_exact(4).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect();
         drop(mapped);
         buffer.unmap();

@@ -60,19 +60,8 @@ impl Readback {
     /// After the copy was submitted: maps the buffer, waits, and returns the texels as f32
     /// channels, row-major, rows unpadded.
     pub fn finish(self, gpu: &GpuContext) -> Result<Vec<f32>, GpuError> {
-        let slice = self.buffer.slice(..);
-        let (sender, receiver) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |r| {
-            let _ = sender.send(r);
-        });
-        gpu.wait()?;
-        match receiver.recv() {
-            Ok(Ok(())) => {}
-            Ok(Err(e)) => return Err(GpuError::Lost(format!("reading the frame back: {e}"))),
-            Err(_) => return Err(GpuError::Lost("reading the frame back: the map never completed".into())),
-        }
         let (bytes, channels) = texel(self.format);
-        let mapped = slice.get_mapped_range().map_err(|e| GpuError::Lost(format!("reading the frame back: {e}")))?;
+        let mapped = gpu.map_for_reading(&self.buffer)?;
         let mut out = Vec::with_capacity(self.width as usize * self.height as usize * channels);
         for row in 0..self.height as usize {
             let start = row * self.padded_row as usize;
