@@ -169,6 +169,7 @@ impl Layouts {
             ("SHADOWS", flag(features.shadows)),
             ("AREA_LIGHTS", flag(features.area_lights)),
             ("VERTEX_LIGHTING", flag(features.vertex_lighting)),
+            ("MOTION", flag(features.motion)),
         ];
         let options = wgpu::PipelineCompilationOptions { constants: &constants, ..Default::default() };
         let color =

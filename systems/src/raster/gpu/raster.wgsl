@@ -14,6 +14,8 @@ override SHADOWS: bool = true;
 override AREA_LIGHTS: bool = true;
 // Whether any draw lights per vertex (Gouraud) or per triangle (flat).
 override VERTEX_LIGHTING: bool = true;
+// Whether the frame writes TAA's motion vectors.
+override MOTION: bool = true;
 
 struct View {
     clip_from_world: mat4x4<f32>,
@@ -149,16 +151,20 @@ fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
     );
     let id = ids[corner];
     let m = materials[draw.material];
-    let world = placed(id);
+    let corners = array<vec3<f32>, 3>(placed(ids[0]), placed(ids[1]), placed(ids[2]));
+    let a = corners[0];
+    let b = corners[1];
+    let c = corners[2];
+    let world = corners[corner];
     let normal = normalize_or_zero(draw.normal_matrix * mesh_normal(id));
     var out: VertexOut;
     out.clip = view.clip_from_world * vec4<f32>(world, 1.0);
     out.world = world;
     out.normal = normal;
-    out.prev_world = (draw.prev_world_from_local * vec4<f32>(mesh_position(id), 1.0)).xyz;
-    let a = placed(ids[0]);
-    let b = placed(ids[1]);
-    let c = placed(ids[2]);
+    out.prev_world = world;
+    if MOTION {
+        out.prev_world = (draw.prev_world_from_local * vec4<f32>(mesh_position(id), 1.0)).xyz;
+    }
     let plane = normalize_or_zero(cross(b - a, c - a));
     out.geometric_normal = plane;
     out.centroid = (a + b + c) / 3.0;
