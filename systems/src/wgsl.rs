@@ -11,3 +11,12 @@ pub fn validate(source: &str) -> naga::Module {
         .unwrap_or_else(|e| panic!("{}", e.emit_to_string(source)));
     module
 }
+
+#[cfg(test)]
+mod tests {
+    /// The engine's WGSL twins that no pass shader includes yet parse and validate on their own.
+    #[test]
+    fn the_engine_modules_validate() {
+        super::validate(candela_engine::sampling::RNG_WGSL);
+    }
+}

@@ -12,6 +12,8 @@ mod parity;
 mod post;
 #[path = "gpu/random.rs"]
 mod random;
+#[path = "gpu/rng.rs"]
+mod rng;
 #[path = "gpu/shadow_cases.rs"]
 mod shadow_cases;
 #[path = "gpu/shadow_filter.rs"]

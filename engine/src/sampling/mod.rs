@@ -9,5 +9,5 @@ mod sampler;
 pub mod warp;
 
 pub use alias::AliasTable;
-pub use rng::{hash_key, unit_float};
+pub use rng::{RNG_WGSL, hash_key, unit_float};
 pub use sampler::{PixelSampler, SamplerKind};

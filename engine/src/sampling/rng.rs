@@ -1,6 +1,9 @@
 //! A counter-based generator: a random number is a pure function of its key, not of a stream's
 //! history, so any sample of any pixel can be computed alone and in any order.
 
+/// The WGSL twin of `hash_key` and `unit_float` (`rng.wgsl`), bit for bit.
+pub const RNG_WGSL: &str = include_str!("rng.wgsl");
+
 /// A 64-bit finaliser with full avalanche (Pelle Evensen's "moremur", a stronger variant of
 /// SplitMix64's): every input bit affects every output bit with probability ≈ ½.
 fn mix(mut x: u64) -> u64 {
