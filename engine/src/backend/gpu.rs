@@ -247,6 +247,13 @@ impl GpuContext {
         if let Some(why) = self.lost() {
             return Err(GpuError::Lost(why));
         }
+        // Errors no scope caught (raised on another thread, whose scope stack is its own) are
+        // this pass's too: the device's other users report theirs inside their own scopes.
+        let stray = self.take_uncaptured();
+        if !stray.is_empty() {
+            let message = format!("(outside the error scopes) {}", stray.join("\n"));
+            return Err(GpuError::Validation { pass: pass.into(), message });
+        }
         Ok(result)
     }
 

@@ -42,14 +42,6 @@ impl BackendChoice {
             _ => None,
         }
     }
-
-    pub const fn name(self) -> &'static str {
-        match self {
-            BackendChoice::Cpu => "cpu",
-            BackendChoice::Wgpu => "wgpu",
-            BackendChoice::Auto => "auto",
-        }
-    }
 }
 
 /// A backend made for a choice, and what the choice came to (for `auto`: the fallback, said).
