@@ -18,5 +18,7 @@ mod tests {
     #[test]
     fn the_engine_modules_validate() {
         super::validate(candela_engine::sampling::RNG_WGSL);
+        let warp = [candela_engine::material::gpu::BSDF_WGSL, candela_engine::sampling::warp::WARP_WGSL];
+        super::validate(&warp.join("\n"));
     }
 }

@@ -20,3 +20,5 @@ mod shadow_cases;
 mod shadow_filter;
 #[path = "gpu/shadow_maps.rs"]
 mod shadow_maps;
+#[path = "gpu/warp.rs"]
+mod warp;

@@ -4,6 +4,9 @@
 
 use std::f32::consts::{FRAC_1_PI, PI, TAU};
 
+/// The WGSL twin of these warps (`warp.wgsl`); it needs `BSDF_WGSL` before it.
+pub const WARP_WGSL: &str = include_str!("warp.wgsl");
+
 use glam::{Vec2, Vec3};
 
 /// Shirley–Chiu concentric map: area-preserving, low distortion.
