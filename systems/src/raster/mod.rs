@@ -24,7 +24,7 @@ use glam::Mat4;
 
 use self::cpu::shade::{AreaEmitter, Eye, Lighting, PunctualSource};
 use self::cpu::{Draw, MotionView, RasterStats, View, rasterize};
-use self::gpu::{GpuLights, GpuRaster, Uploads};
+use self::gpu::{GpuRaster, Uploads};
 
 #[derive(Debug, Clone, Copy, Default)]
 pub struct RasterPlugin;
@@ -87,19 +87,6 @@ impl LightSources<'_> {
         // radiance: exact for the diffuse part of convex objects (the white furnace).
         let environment = lights.environment.unwrap_or(glam::Vec3::ZERO);
         Lighting { punctual, area, ambient: lights.ambient + environment }
-    }
-
-    /// The frame's lights for the GPU, with the shadow maps `camera` sees: the same lights, in
-    /// the same order, as `collect` and `with_shadows` give the CPU.
-    pub fn for_gpu(&self, camera: Entity) -> GpuLights<'_> {
-        let ran = self.plan.runs(PassId::Shadow);
-        let shadow = |light: Entity| if ran { self.shadows.get(light, camera) } else { None };
-        let lights = &self.lights;
-        GpuLights {
-            punctual: lights.punctual.iter().map(|p| (&p.light, shadow(p.entity))).collect(),
-            emitters: lights.emitters.iter().map(|e| (e.emissive_triangles().collect(), shadow(e.entity))).collect(),
-            ambient: lights.ambient + lights.environment.unwrap_or(glam::Vec3::ZERO),
-        }
     }
 
     /// Gives `lighting` the shadow maps `camera` sees this frame (cascades are per camera), or
@@ -271,11 +258,13 @@ fn draw_raster_frames_on_gpu(
     let table: Vec<Material> = materials.iter().map(|(_, m)| *m).collect();
     let mut uploads = Uploads::default();
     let (mut views, mut triangles) = (0, 0);
+    // As on the CPU: lights gathered once, their shadow maps per camera.
+    let mut lighting = lights.collect();
     for (entity, camera, global, visible, mut film, history) in &mut cameras {
+        lights.with_shadows(&mut lighting, entity);
         let (draws, mesh_ids) = camera_draws(visible, &drawables, &meshes, &origin);
         let view = camera_view(camera, global, history, &origin);
-        let gpu_lights = lights.for_gpu(entity);
-        match raster.render(&view, &draws, &mesh_ids, &table, &gpu_lights, &mut uploads) {
+        match raster.render(&view, &draws, &mesh_ids, &table, &lighting, &mut uploads) {
             Ok(output) => {
                 if output.samples != camera.msaa {
                     let what = format!("MSAA {}", camera.msaa);

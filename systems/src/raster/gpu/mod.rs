@@ -28,7 +28,7 @@ use candela_engine::shadow::gpu::{GPU_SHADOW_LIGHT_SIZE, GPU_SHADOW_MAP_SIZE, Sh
 use glam::{Mat3, Vec2, Vec3};
 
 use self::pipeline::{DEPTH_FORMAT, Features, Layouts, Target};
-use super::cpu::shade::Eye;
+use super::cpu::shade::{Eye, Lighting};
 use super::cpu::{Draw, View};
 
 /// Bytes of the WGSL `Draw` uniform (two mat4, a mat3x3 of three 16-byte columns, two u32,
@@ -36,14 +36,6 @@ use super::cpu::{Draw, View};
 const DRAW_UNIFORM_SIZE: u64 = 192;
 /// Bytes of the WGSL `View` uniform: three mat4 and three vec4.
 const VIEW_UNIFORM_SIZE: usize = 240;
-
-/// The lights of one view as the GPU reads them, with each light's shadow maps (if any).
-#[derive(Debug, Default)]
-pub struct GpuLights<'a> {
-    pub punctual: Vec<(&'a candela_engine::light::PunctualLight, Option<Arc<LightShadow>>)>,
-    pub emitters: Vec<(Vec<candela_engine::light::EmissiveTriangle>, Option<Arc<LightShadow>>)>,
-    pub ambient: Vec3,
-}
 
 /// One uploaded mesh.
 #[derive(Debug)]
@@ -159,7 +151,7 @@ impl GpuRaster {
         draws: &[Draw],
         mesh_ids: &[usize],
         materials: &[Material],
-        lights: &GpuLights,
+        lights: &Lighting,
         uploads: &mut Uploads,
     ) -> Result<GpuOutput, GpuError> {
         let gpu = self.gpu.clone();
@@ -183,9 +175,9 @@ impl GpuRaster {
         let max_emission = materials.iter().map(|m| m.emission.max_element()).fold(0.0, f32::max);
         let output_scale = target.output_scale(max_emission);
         let features = Features {
-            shadows: lights.punctual.iter().any(|(_, s)| s.is_some())
-                || lights.emitters.iter().any(|(_, s)| s.is_some()),
-            area_lights: !lights.emitters.is_empty(),
+            shadows: lights.punctual.iter().any(|p| p.shadow.is_some())
+                || lights.area.iter().any(|a| a.shadow.is_some()),
+            area_lights: !lights.area.is_empty(),
             vertex_lighting: draws.iter().any(|d| materials[d.material as usize].shading != ShadingFrequency::Phong),
             motion: view.motion.is_some(),
         };
@@ -233,7 +225,7 @@ impl GpuRaster {
         view: &View,
         draws: &[Draw],
         mesh_ids: &[usize],
-        lights: &GpuLights,
+        lights: &Lighting,
         (target, output_scale): (Target, f32),
         pipeline: &wgpu::RenderPipeline,
         uploads: &mut Uploads,
@@ -329,20 +321,21 @@ impl GpuRaster {
     fn view_bind_group(
         &self,
         view: &View,
-        lights: &GpuLights,
+        lights: &Lighting,
         output_scale: f32,
         uploads: &mut Uploads,
     ) -> Result<wgpu::BindGroup, GpuError> {
         let mut shadows = ShadowTables::default();
         let mut shadow_index = |s: &Option<Arc<LightShadow>>| s.as_ref().map_or(NO_SHADOW, |s| shadows.index_of(s));
         let mut punctual = GpuBytes::new();
-        for (light, shadow) in &lights.punctual {
-            write_punctual(&mut punctual, light, shadow_index(shadow));
+        for source in &lights.punctual {
+            write_punctual(&mut punctual, &source.light, shadow_index(&source.shadow));
         }
         let (mut emitters, mut triangles) = (GpuBytes::new(), GpuBytes::new());
         let mut first = 0u32;
-        for (tris, shadow) in &lights.emitters {
-            write_emitter(&mut emitters, first, tris.len() as u32, shadow_index(shadow));
+        for emitter in &lights.area {
+            let tris = &emitter.triangles;
+            write_emitter(&mut emitters, first, tris.len() as u32, shadow_index(&emitter.shadow));
             for t in tris {
                 write_emissive_triangle(&mut triangles, t);
             }
@@ -361,7 +354,7 @@ impl GpuRaster {
         uniform.f32s(&[eye.x, eye.y, eye.z, eye_w]);
         let a = lights.ambient;
         uniform.f32s(&[a.x, a.y, a.z, output_scale]);
-        uniform.u32s(&[lights.punctual.len() as u32, lights.emitters.len() as u32, view.width, view.height]);
+        uniform.u32s(&[lights.punctual.len() as u32, lights.area.len() as u32, view.width, view.height]);
         debug_assert_eq!(uniform.len(), VIEW_UNIFORM_SIZE);
         let device = &self.gpu.device;
         let uniform = self.gpu.buffer_with("view", wgpu::BufferUsages::UNIFORM, &uniform.0);
