@@ -364,6 +364,32 @@ impl GpuContext {
         Ok(words)
     }
 
+    /// A storage buffer holding `bytes`, at least `element` long: a runtime-sized array binding
+    /// holds at least one element, so an empty table binds one of zeros.
+    pub fn storage_with(&self, label: &str, bytes: &[u8], element: usize) -> wgpu::Buffer {
+        if bytes.len() >= element {
+            return self.buffer_with(label, wgpu::BufferUsages::STORAGE, bytes);
+        }
+        let mut padded = bytes.to_vec();
+        padded.resize(element, 0);
+        self.buffer_with(label, wgpu::BufferUsages::STORAGE, &padded)
+    }
+
+    /// A bind group whose binding i is all of `buffers[i]`.
+    pub fn bind_buffers(
+        &self,
+        label: &str,
+        layout: &wgpu::BindGroupLayout,
+        buffers: &[&wgpu::Buffer],
+    ) -> wgpu::BindGroup {
+        let entries: Vec<wgpu::BindGroupEntry> = buffers
+            .iter()
+            .enumerate()
+            .map(|(i, b)| wgpu::BindGroupEntry { binding: i as u32, resource: b.as_entire_binding() })
+            .collect();
+        self.device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some(label), layout, entries: &entries })
+    }
+
     /// Waits until the queue has finished everything submitted.
     pub fn wait(&self) -> Result<(), GpuError> {
         self.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| GpuError::Lost(e.to_string()))?;
@@ -377,6 +403,22 @@ impl GpuContext {
     pub fn sample_counts(&self, format: wgpu::TextureFormat) -> Vec<u32> {
         let flags = self.adapter.get_texture_format_features(format).flags;
         [1, 2, 4, 8, 16].into_iter().filter(|&n| n == 1 || flags.sample_count_supported(n)).collect()
+    }
+}
+
+/// A bind-group-layout entry for a buffer at `binding`, seen by `visibility`; `dynamic` for
+/// per-draw offsets into one uniform buffer.
+pub fn buffer_entry(
+    binding: u32,
+    visibility: wgpu::ShaderStages,
+    ty: wgpu::BufferBindingType,
+    dynamic: bool,
+) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility,
+        ty: wgpu::BindingType::Buffer { ty, has_dynamic_offset: dynamic, min_binding_size: None },
+        count: None,
     }
 }
 

@@ -1,5 +1,6 @@
 //! Triangle meshes: the data, the built-in primitives and the file loaders.
 
+pub mod gpu;
 mod load;
 mod obj_lines;
 mod primitives;

@@ -4,6 +4,7 @@
 
 use std::sync::Arc;
 
+use candela_engine::backend::gpu::buffer_entry;
 use candela_engine::backend::{GpuContext, GpuError};
 use candela_engine::components::Tonemap;
 use candela_engine::gpu_bytes::GpuBytes;
@@ -26,12 +27,7 @@ impl Pipelines {
     fn new(gpu: &GpuContext) -> Result<Pipelines, GpuError> {
         let device = &gpu.device;
         gpu.scoped("post", || {
-            let buffer = |binding, ty| wgpu::BindGroupLayoutEntry {
-                binding,
-                visibility: wgpu::ShaderStages::COMPUTE,
-                ty: wgpu::BindingType::Buffer { ty, has_dynamic_offset: false, min_binding_size: None },
-                count: None,
-            };
+            let buffer = |binding, ty| buffer_entry(binding, wgpu::ShaderStages::COMPUTE, ty, false);
             let read = wgpu::BufferBindingType::Storage { read_only: true };
             let write = wgpu::BufferBindingType::Storage { read_only: false };
             let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -168,16 +164,8 @@ impl GpuPost {
             let out = buffer("post out", count * 16, storage | wgpu::BufferUsages::COPY_SRC);
             let staging =
                 buffer("post readback", count * 16, wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ);
-            let entries: Vec<wgpu::BindGroupEntry> = [&params, &film, &lumas, &history, &motion, &out]
-                .iter()
-                .enumerate()
-                .map(|(i, b)| wgpu::BindGroupEntry { binding: i as u32, resource: b.as_entire_binding() })
-                .collect();
-            let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("post"),
-                layout: &self.pipelines.layout,
-                entries: &entries,
-            });
+            let group =
+                gpu.bind_buffers("post", &self.pipelines.layout, &[&params, &film, &lumas, &history, &motion, &out]);
             let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("post") });
             for pipeline in passes {
                 let mut pass = encoder.begin_compute_pass(&Default::default());

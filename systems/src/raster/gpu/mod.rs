@@ -23,6 +23,7 @@ use candela_engine::light::gpu::{
 use candela_engine::material::gpu::GPU_MATERIAL_SIZE;
 use candela_engine::material::{Material, ShadingFrequency};
 use candela_engine::mesh::Mesh;
+use candela_engine::mesh::gpu::GPU_TRIPLE_SIZE;
 use candela_engine::shadow::LightShadow;
 use candela_engine::shadow::gpu::{GPU_SHADOW_LIGHT_SIZE, GPU_SHADOW_MAP_SIZE, ShadowTables};
 use glam::{Mat3, Vec2, Vec3};
@@ -83,48 +84,23 @@ impl GpuRaster {
     }
 
     fn storage(&self, label: &str, bytes: &GpuBytes, element: usize, uploads: &mut Uploads) -> wgpu::Buffer {
-        // A runtime-sized array binding holds at least one element; empty tables bind zeros.
-        let mut data = bytes.0.clone();
-        if data.len() < element {
-            data.resize(element, 0);
-        }
-        uploads.bytes += data.len() as u64;
-        self.gpu.buffer_with(label, wgpu::BufferUsages::STORAGE, &data)
+        uploads.bytes += bytes.len().max(element) as u64;
+        self.gpu.storage_with(label, &bytes.0, element)
     }
 
     fn upload_mesh(&mut self, index: usize, mesh: &Mesh, uploads: &mut Uploads) -> Result<(), GpuError> {
         if self.meshes.contains_key(&index) {
             return Ok(());
         }
-        let floats = |v: &[Vec3]| {
-            let mut out = GpuBytes::with_capacity(v.len() * 12);
-            for p in v {
-                out.f32s(&[p.x, p.y, p.z]);
-            }
-            out
-        };
-        let positions = floats(mesh.positions());
-        let normals = floats(mesh.normals());
-        let mut indices = GpuBytes::with_capacity(mesh.triangles().len() * 12);
-        for t in mesh.triangles() {
-            indices.u32s(t);
-        }
+        let (positions, normals, indices) = (mesh.gpu_positions(), mesh.gpu_normals(), mesh.gpu_indices());
         self.gpu.check_buffer("a mesh's positions", positions.len() as u64)?;
         self.gpu.check_buffer("a mesh's indices", indices.len() as u64)?;
         let buffers = [
-            self.storage("positions", &positions, 12, uploads),
-            self.storage("normals", &normals, 12, uploads),
-            self.storage("indices", &indices, 12, uploads),
+            self.storage("positions", &positions, GPU_TRIPLE_SIZE, uploads),
+            self.storage("normals", &normals, GPU_TRIPLE_SIZE, uploads),
+            self.storage("indices", &indices, GPU_TRIPLE_SIZE, uploads),
         ];
-        let bind_group = self.gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("mesh"),
-            layout: &self.layouts.mesh,
-            entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: buffers[0].as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 1, resource: buffers[1].as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 2, resource: buffers[2].as_entire_binding() },
-            ],
-        });
+        let bind_group = self.gpu.bind_buffers("mesh", &self.layouts.mesh, &[&buffers[0], &buffers[1], &buffers[2]]);
         uploads.meshes += 1;
         self.meshes.insert(index, GpuMesh { bind_group, triangles: mesh.triangles().len() as u32 });
         Ok(())
@@ -356,7 +332,6 @@ impl GpuRaster {
         uniform.f32s(&[a.x, a.y, a.z, output_scale]);
         uniform.u32s(&[lights.punctual.len() as u32, lights.area.len() as u32, view.width, view.height]);
         debug_assert_eq!(uniform.len(), VIEW_UNIFORM_SIZE);
-        let device = &self.gpu.device;
         let uniform = self.gpu.buffer_with("view", wgpu::BufferUsages::UNIFORM, &uniform.0);
         let buffers = [
             self.storage("punctual lights", &punctual, GPU_PUNCTUAL_SIZE, uploads),
@@ -368,17 +343,7 @@ impl GpuRaster {
             self.storage("shadow pattern", &shadows.pattern, 8, uploads),
         ];
         let (_, materials) = self.materials.as_ref().expect("materials are uploaded before views");
-        let mut entries = vec![
-            wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() },
-            wgpu::BindGroupEntry { binding: 1, resource: materials.as_entire_binding() },
-        ];
-        for (i, b) in buffers.iter().enumerate() {
-            entries.push(wgpu::BindGroupEntry { binding: 2 + i as u32, resource: b.as_entire_binding() });
-        }
-        Ok(device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("view"),
-            layout: &self.layouts.view,
-            entries: &entries,
-        }))
+        let bound: Vec<&wgpu::Buffer> = [&uniform, materials].into_iter().chain(&buffers).collect();
+        Ok(self.gpu.bind_buffers("view", &self.layouts.view, &bound))
     }
 }

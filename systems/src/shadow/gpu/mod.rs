@@ -7,8 +7,10 @@
 use std::collections::HashMap;
 use std::sync::Arc;
 
+use candela_engine::backend::gpu::buffer_entry;
 use candela_engine::backend::{GpuContext, GpuError};
 use candela_engine::gpu_bytes::GpuBytes;
+use candela_engine::mesh::gpu::GPU_TRIPLE_SIZE;
 use candela_engine::shadow::{DepthMap, ShadowProjection, ShadowView};
 
 use super::cpu::Caster;
@@ -25,12 +27,7 @@ struct Pipeline {
 }
 
 fn entry(binding: u32, ty: wgpu::BufferBindingType, dynamic: bool) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-        ty: wgpu::BindingType::Buffer { ty, has_dynamic_offset: dynamic, min_binding_size: None },
-        count: None,
-    }
+    buffer_entry(binding, wgpu::ShaderStages::VERTEX_FRAGMENT, ty, dynamic)
 }
 
 impl Pipeline {
@@ -44,8 +41,7 @@ impl Pipeline {
             let depths = wgpu::BufferBindingType::Storage { read_only: false };
             // The depths are written by the fragment stage only (vertex-stage writes are an
             // optional feature).
-            let depths =
-                wgpu::BindGroupLayoutEntry { visibility: wgpu::ShaderStages::FRAGMENT, ..entry(1, depths, false) };
+            let depths = buffer_entry(1, wgpu::ShaderStages::FRAGMENT, depths, false);
             let view = layout("shadow view", &[entry(0, wgpu::BufferBindingType::Uniform, false), depths]);
             let mesh = layout("shadow mesh", &[entry(0, storage, false), entry(1, storage, false)]);
             let caster = layout("shadow caster", &[entry(0, wgpu::BufferBindingType::Uniform, true)]);
@@ -117,33 +113,20 @@ impl GpuShadows {
         std::mem::take(&mut self.uploaded)
     }
 
-    fn upload(&mut self, caster: &Caster) {
+    fn upload(&mut self, caster: &Caster) -> Result<(), GpuError> {
         if self.meshes.contains_key(&caster.mesh_id) {
-            return;
+            return Ok(());
         }
         let mesh = caster.mesh;
-        let mut positions = GpuBytes::with_capacity(mesh.positions().len() * 12);
-        for p in mesh.positions() {
-            positions.f32s(&[p.x, p.y, p.z]);
-        }
-        let mut indices = GpuBytes::with_capacity(mesh.triangles().len() * 12);
-        for t in mesh.triangles() {
-            indices.u32s(t);
-        }
-        let (positions, indices) = (positions.pad_to(12), indices.pad_to(12));
-        let grow = |b: &GpuBytes| if b.is_empty() { vec![0; 12] } else { b.0.clone() };
-        let positions = self.gpu.buffer_with("shadow positions", wgpu::BufferUsages::STORAGE, &grow(positions));
-        let indices = self.gpu.buffer_with("shadow indices", wgpu::BufferUsages::STORAGE, &grow(indices));
-        let group = self.gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("shadow mesh"),
-            layout: &self.pipeline.mesh,
-            entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: positions.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 1, resource: indices.as_entire_binding() },
-            ],
-        });
+        let (positions, indices) = (mesh.gpu_positions(), mesh.gpu_indices());
+        self.gpu.check_buffer("a caster's positions", positions.len() as u64)?;
+        self.gpu.check_buffer("a caster's indices", indices.len() as u64)?;
+        let positions = self.gpu.storage_with("shadow positions", &positions.0, GPU_TRIPLE_SIZE);
+        let indices = self.gpu.storage_with("shadow indices", &indices.0, GPU_TRIPLE_SIZE);
+        let group = self.gpu.bind_buffers("shadow mesh", &self.pipeline.mesh, &[&positions, &indices]);
         self.meshes.insert(caster.mesh_id, (group, mesh.triangles().len() as u32));
         self.uploaded += 1;
+        Ok(())
     }
 
     /// `view`'s depth map of `casters`, read back.
@@ -161,7 +144,7 @@ impl GpuShadows {
             });
         }
         for c in casters {
-            self.upload(c);
+            self.upload(c)?;
         }
         let bytes = res as u64 * res as u64 * 4;
         gpu.check_buffer(&format!("a {res}² shadow map"), bytes)?;
@@ -205,14 +188,7 @@ impl GpuShadows {
             usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
             mapped_at_creation: false,
         });
-        let view_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("shadow view"),
-            layout: &self.pipeline.view,
-            entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 1, resource: depths.as_entire_binding() },
-            ],
-        });
+        let view_group = self.gpu.bind_buffers("shadow view", &self.pipeline.view, &[&uniform, &depths]);
         let caster_group = self.gpu.dynamic_uniform_group("shadow casters", &self.pipeline.caster, &transforms, 64);
         let depth = self.gpu.render_target(
             "shadow z",
