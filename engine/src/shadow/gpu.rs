@@ -21,44 +21,30 @@ pub const GPU_SHADOW_MAP_SIZE: usize = 176;
 /// (cascades; zero for the others).
 type MapsWithRanges<'a> = Vec<(Option<&'a DepthMap>, [f32; 2])>;
 
-/// One view's shadow tables, built light by light.
+/// One view's shadow tables: record i of `lights` is the i-th light's maps and filter.
 #[derive(Debug, Default)]
 pub struct ShadowTables {
     pub lights: GpuBytes,
     pub maps: GpuBytes,
     pub depths: GpuBytes,
     pub pattern: GpuBytes,
-    /// The lights added, in index order (their identity, for reuse between frames).
-    sources: Vec<Arc<LightShadow>>,
+    light_count: usize,
     map_count: u32,
     depth_count: u32,
     tap_count: u32,
 }
 
 impl ShadowTables {
-    /// The index of `shadow`'s record, adding it if this view has not yet.
-    pub fn index_of(&mut self, shadow: &Arc<LightShadow>) -> u32 {
-        if let Some(i) = self.sources.iter().position(|s| Arc::ptr_eq(s, shadow)) {
-            return i as u32;
+    /// The tables of `shadows`, in order.
+    pub fn new(shadows: &[Arc<LightShadow>]) -> ShadowTables {
+        let mut tables = ShadowTables::default();
+        for shadow in shadows {
+            tables.add(shadow);
         }
-        self.add(shadow)
+        tables
     }
 
-    /// Whether these tables were built from exactly `others`' lights, in order.
-    pub fn same_sources(&self, others: &[Arc<LightShadow>]) -> bool {
-        self.sources.len() == others.len() && self.sources.iter().zip(others).all(|(a, b)| Arc::ptr_eq(a, b))
-    }
-
-    pub fn sources(&self) -> &[Arc<LightShadow>] {
-        &self.sources
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.sources.is_empty()
-    }
-
-    fn add(&mut self, shadow: &Arc<LightShadow>) -> u32 {
-        let index = self.sources.len() as u32;
+    fn add(&mut self, shadow: &LightShadow) {
         let (layout, origin, eye, forward, blend, maps): (u32, _, _, _, f32, MapsWithRanges) = match &shadow.layout {
             MapLayout::Spot { position, map } => {
                 (0, *position, glam::Vec3::ZERO, glam::Vec3::ZERO, 0.0, vec![(map.as_ref(), [0.0; 2])])
@@ -100,10 +86,9 @@ impl ShadowTables {
         for (map, range) in maps {
             self.write_map(map, range);
         }
-        self.sources.push(shadow.clone());
-        debug_assert_eq!(self.lights.len(), self.sources.len() * GPU_SHADOW_LIGHT_SIZE);
+        self.light_count += 1;
+        debug_assert_eq!(self.lights.len(), self.light_count * GPU_SHADOW_LIGHT_SIZE);
         debug_assert_eq!(self.maps.len(), self.map_count as usize * GPU_SHADOW_MAP_SIZE);
-        index
     }
 
     fn write_map(&mut self, map: Option<&DepthMap>, range: [f32; 2]) {

@@ -255,6 +255,7 @@ fn draw_raster_frames_on_gpu(
         }
     }
     let raster = state.as_mut().expect("just made");
+    raster.begin_frame();
     let table: Vec<Material> = materials.iter().map(|(_, m)| *m).collect();
     let mut uploads = Uploads::default();
     let (mut views, mut triangles) = (0, 0);
@@ -292,6 +293,7 @@ fn draw_raster_frames_on_gpu(
             ("triangles", triangles),
             ("meshes_uploaded", uploads.meshes),
             ("materials_uploaded", uploads.materials),
+            ("shadow_tables_reused", uploads.shadow_tables_reused),
             ("bytes_uploaded", uploads.bytes),
         ],
     );

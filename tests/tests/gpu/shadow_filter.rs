@@ -64,8 +64,7 @@ fn the_wgsl_filters_match_the_rust_ones() {
     assert!(cases.len() >= 12, "spot, cube, cascades and area maps under three filters: {}", cases.len());
     on_every_adapter("shadow filters", |gpu| {
         for (scene, shadow) in &cases {
-            let mut tables = ShadowTables::default();
-            tables.index_of(shadow);
+            let tables = ShadowTables::new(std::slice::from_ref(shadow));
             // Receivers around the scenes' objects: random points and normals in a box that
             // holds the floor and the casters.
             let mut random = Random::new(17);

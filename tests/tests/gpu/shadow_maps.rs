@@ -63,3 +63,21 @@ fn gpu_shadow_maps_match_the_cpu_ones() {
         }
     });
 }
+
+#[test]
+fn unchanged_shadow_maps_stay_on_the_device_between_frames() {
+    on_every_adapter("shadow table reuse", |gpu| {
+        let mut e = engine(&repo_root().join("scenes/shadows_spot.ron"));
+        use_gpu(&mut e, gpu);
+        let count = |r: &candela_engine::frame::FrameReport, key: &str| {
+            r.pass(PassId::Raster).and_then(|p| p.counts.get(key).copied()).unwrap_or(0)
+        };
+        let first = e.run_frame();
+        let second = e.run_frame();
+        assert_eq!(count(&first, "shadow_tables_reused"), 0);
+        // The static scene's maps are reused by the shadow pass, so the raster pass uploads
+        // nothing of them again: the second frame's bytes are the lights and transforms only.
+        assert_eq!(count(&second, "shadow_tables_reused"), 1);
+        assert!(count(&second, "bytes_uploaded") < count(&first, "bytes_uploaded") / 100, "{second:?}");
+    });
+}

@@ -3,9 +3,9 @@
 //! camera's film.
 //!
 //! What stays on the device between frames: meshes (uploaded once per mesh asset, which never
-//! change), the material table (re-uploaded when materials are added) and the pipelines.
-//! Lights, shadow maps and per-draw transforms are written each frame; the report counts every
-//! upload.
+//! change), the material table (re-uploaded when materials are added), the shadow tables of
+//! last frame's views (reused while the shadow pass reuses its maps) and the pipelines. Lights
+//! and per-draw transforms are written each frame; the report counts every upload.
 
 mod pipeline;
 pub mod shader;
@@ -50,7 +50,41 @@ struct GpuMesh {
 pub struct Uploads {
     pub meshes: u64,
     pub materials: u64,
+    /// Views whose shadow tables were already on the device.
+    pub shadow_tables_reused: u64,
     pub bytes: u64,
+}
+
+/// A view's shadow tables on the device (`shadow_lights`, `shadow_maps`, `shadow_depths`,
+/// `shadow_pattern`), with the maps they hold, in record order.
+#[derive(Debug)]
+struct ShadowBuffers {
+    sources: Vec<Arc<LightShadow>>,
+    buffers: [wgpu::Buffer; 4],
+}
+
+impl ShadowBuffers {
+    fn holds(&self, sources: &[Arc<LightShadow>]) -> bool {
+        self.sources.len() == sources.len() && self.sources.iter().zip(sources).all(|(a, b)| Arc::ptr_eq(a, b))
+    }
+}
+
+/// Every distinct shadow-map set `lights` uses, in the order of their records (punctual lights,
+/// then emitters).
+fn shadow_sources(lights: &Lighting) -> Vec<Arc<LightShadow>> {
+    let mut sources: Vec<Arc<LightShadow>> = Vec::new();
+    let used = lights.punctual.iter().map(|p| &p.shadow).chain(lights.area.iter().map(|a| &a.shadow));
+    for shadow in used.flatten() {
+        if !sources.iter().any(|s| Arc::ptr_eq(s, shadow)) {
+            sources.push(shadow.clone());
+        }
+    }
+    sources
+}
+
+/// The record index of a light's maps among `sources` (`NO_SHADOW` for none).
+fn shadow_record(sources: &[Arc<LightShadow>], shadow: &Option<Arc<LightShadow>>) -> u32 {
+    shadow.as_ref().map_or(NO_SHADOW, |s| sources.iter().position(|x| Arc::ptr_eq(x, s)).expect("listed") as u32)
 }
 
 /// What the GPU raster pass keeps between frames, for one device.
@@ -61,6 +95,9 @@ pub struct GpuRaster {
     meshes: HashMap<usize, GpuMesh>,
     /// The material table and how many materials it holds.
     materials: Option<(usize, wgpu::Buffer)>,
+    /// Shadow tables used last frame, and this frame so far.
+    shadows_before: Vec<Arc<ShadowBuffers>>,
+    shadows_now: Vec<Arc<ShadowBuffers>>,
 }
 
 /// A drawn view read back.
@@ -75,12 +112,52 @@ pub struct GpuOutput {
 impl GpuRaster {
     pub fn new(gpu: Arc<GpuContext>) -> Result<GpuRaster, GpuError> {
         let layouts = gpu.shared(|| Layouts::new(&gpu))?;
-        Ok(GpuRaster { gpu, layouts, meshes: HashMap::new(), materials: None })
+        Ok(GpuRaster {
+            gpu,
+            layouts,
+            meshes: HashMap::new(),
+            materials: None,
+            shadows_before: Vec::new(),
+            shadows_now: Vec::new(),
+        })
     }
 
     /// Whether this state belongs to `gpu`'s device.
     pub fn is_on(&self, gpu: &Arc<GpuContext>) -> bool {
         Arc::ptr_eq(&self.gpu, gpu)
+    }
+
+    /// Starts a frame: last frame's shadow tables stay candidates for reuse, older ones go.
+    pub fn begin_frame(&mut self) {
+        self.shadows_before = std::mem::take(&mut self.shadows_now);
+    }
+
+    /// The device's tables of `sources`: last frame's (or an earlier view's) when they hold the
+    /// same maps, else uploaded.
+    fn shadow_buffers(
+        &mut self,
+        sources: Vec<Arc<LightShadow>>,
+        uploads: &mut Uploads,
+    ) -> Result<Arc<ShadowBuffers>, GpuError> {
+        if let Some(found) = self.shadows_now.iter().chain(&self.shadows_before).find(|b| b.holds(&sources)) {
+            let found = found.clone();
+            uploads.shadow_tables_reused += 1;
+            if !self.shadows_now.iter().any(|b| Arc::ptr_eq(b, &found)) {
+                self.shadows_now.push(found.clone());
+            }
+            return Ok(found);
+        }
+        let tables = ShadowTables::new(&sources);
+        self.gpu.check_buffer("the shadow maps", tables.depths.len() as u64)?;
+        let buffers = [
+            self.storage("shadow lights", &tables.lights, GPU_SHADOW_LIGHT_SIZE, uploads),
+            self.storage("shadow maps", &tables.maps, GPU_SHADOW_MAP_SIZE, uploads),
+            self.storage("shadow depths", &tables.depths, 4, uploads),
+            self.storage("shadow pattern", &tables.pattern, 8, uploads),
+        ];
+        let made = Arc::new(ShadowBuffers { sources, buffers });
+        self.shadows_now.push(made.clone());
+        Ok(made)
     }
 
     fn storage(&self, label: &str, bytes: &GpuBytes, element: usize, uploads: &mut Uploads) -> wgpu::Buffer {
@@ -158,8 +235,10 @@ impl GpuRaster {
             motion: view.motion.is_some(),
         };
         let pipeline = self.layouts.pipeline(&gpu, target, features)?;
+        let sources = shadow_sources(lights);
+        let shadows = gpu.scoped("raster", || self.shadow_buffers(sources, uploads))??;
         let result = gpu.scoped("raster", || {
-            self.encode(view, draws, mesh_ids, lights, (target, output_scale), &pipeline, uploads)
+            self.encode(view, draws, mesh_ids, (lights, &shadows), (target, output_scale), &pipeline, uploads)
         });
         let (readbacks, motion_readback) = result??;
         let pixels = readbacks.finish(&gpu)?;
@@ -201,13 +280,13 @@ impl GpuRaster {
         view: &View,
         draws: &[Draw],
         mesh_ids: &[usize],
-        lights: &Lighting,
+        (lights, shadows): (&Lighting, &ShadowBuffers),
         (target, output_scale): (Target, f32),
         pipeline: &wgpu::RenderPipeline,
         uploads: &mut Uploads,
     ) -> Result<(Readback, Option<Readback>), GpuError> {
         let device = &self.gpu.device;
-        let view_group = self.view_bind_group(view, lights, output_scale, uploads)?;
+        let view_group = self.view_bind_group(view, lights, shadows, output_scale, uploads);
         let stride = DRAW_UNIFORM_SIZE.next_multiple_of(device.limits().min_uniform_buffer_offset_alignment as u64);
         let mut draw_bytes = GpuBytes::with_capacity(draws.len() * stride as usize);
         for d in draws {
@@ -298,11 +377,11 @@ impl GpuRaster {
         &self,
         view: &View,
         lights: &Lighting,
+        shadows: &ShadowBuffers,
         output_scale: f32,
         uploads: &mut Uploads,
-    ) -> Result<wgpu::BindGroup, GpuError> {
-        let mut shadows = ShadowTables::default();
-        let mut shadow_index = |s: &Option<Arc<LightShadow>>| s.as_ref().map_or(NO_SHADOW, |s| shadows.index_of(s));
+    ) -> wgpu::BindGroup {
+        let shadow_index = |s: &Option<Arc<LightShadow>>| shadow_record(&shadows.sources, s);
         let mut punctual = GpuBytes::new();
         for source in &lights.punctual {
             write_punctual(&mut punctual, &source.light, shadow_index(&source.shadow));
@@ -317,7 +396,6 @@ impl GpuRaster {
             }
             first += tris.len() as u32;
         }
-        self.gpu.check_buffer("the shadow maps", shadows.depths.len() as u64)?;
         let (eye, eye_w) = match view.eye {
             Eye::Point(p) => (p, 1.0),
             Eye::Direction(d) => (d, 0.0),
@@ -337,13 +415,10 @@ impl GpuRaster {
             self.storage("punctual lights", &punctual, GPU_PUNCTUAL_SIZE, uploads),
             self.storage("emitters", &emitters, GPU_EMITTER_SIZE, uploads),
             self.storage("emissive triangles", &triangles, GPU_EMISSIVE_TRIANGLE_SIZE, uploads),
-            self.storage("shadow lights", &shadows.lights, GPU_SHADOW_LIGHT_SIZE, uploads),
-            self.storage("shadow maps", &shadows.maps, GPU_SHADOW_MAP_SIZE, uploads),
-            self.storage("shadow depths", &shadows.depths, 4, uploads),
-            self.storage("shadow pattern", &shadows.pattern, 8, uploads),
         ];
         let (_, materials) = self.materials.as_ref().expect("materials are uploaded before views");
-        let bound: Vec<&wgpu::Buffer> = [&uniform, materials].into_iter().chain(&buffers).collect();
-        Ok(self.gpu.bind_buffers("view", &self.layouts.view, &bound))
+        let bound: Vec<&wgpu::Buffer> =
+            [&uniform, materials].into_iter().chain(&buffers).chain(&shadows.buffers).collect();
+        self.gpu.bind_buffers("view", &self.layouts.view, &bound)
     }
 }
