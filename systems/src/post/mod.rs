@@ -66,51 +66,21 @@ type AntiAliasedViews<'w, 's> = Query<
     ),
 >;
 
-/// The two filters, on one backend or the other.
-trait Filters {
-    fn fxaa(&mut self, film: &Film, exposure: f32, tonemap: Tonemap) -> Result<Film, GpuError>;
-    fn taa(
-        &mut self,
-        current: &Film,
-        motion: &[Vec2],
-        history: &Film,
-        frames: u32,
-        blend: f32,
-    ) -> Result<Film, GpuError>;
+/// The two filters, on one backend or the other (`CpuFilters`, `gpu::GpuPost`).
+pub trait Filters {
+    fn fxaa(&self, film: &Film, exposure: f32, tonemap: Tonemap) -> Result<Film, GpuError>;
+    fn taa(&self, current: &Film, motion: &[Vec2], history: &Film, frames: u32, blend: f32) -> Result<Film, GpuError>;
 }
 
 /// The CPU filters, on the backend's thread pool.
 struct CpuFilters<'a>(&'a Backend);
 
 impl Filters for CpuFilters<'_> {
-    fn fxaa(&mut self, film: &Film, exposure: f32, tonemap: Tonemap) -> Result<Film, GpuError> {
+    fn fxaa(&self, film: &Film, exposure: f32, tonemap: Tonemap) -> Result<Film, GpuError> {
         Ok(self.0.install(|| fxaa::fxaa(film, exposure, tonemap)))
     }
-    fn taa(
-        &mut self,
-        current: &Film,
-        motion: &[Vec2],
-        history: &Film,
-        frames: u32,
-        blend: f32,
-    ) -> Result<Film, GpuError> {
+    fn taa(&self, current: &Film, motion: &[Vec2], history: &Film, frames: u32, blend: f32) -> Result<Film, GpuError> {
         Ok(self.0.install(|| taa::resolve(current, motion, history, frames, blend)))
-    }
-}
-
-impl Filters for gpu::GpuPost {
-    fn fxaa(&mut self, film: &Film, exposure: f32, tonemap: Tonemap) -> Result<Film, GpuError> {
-        gpu::GpuPost::fxaa(self, film, exposure, tonemap)
-    }
-    fn taa(
-        &mut self,
-        current: &Film,
-        motion: &[Vec2],
-        history: &Film,
-        frames: u32,
-        blend: f32,
-    ) -> Result<Film, GpuError> {
-        gpu::GpuPost::taa(self, current, motion, history, frames, blend)
     }
 }
 
@@ -121,7 +91,7 @@ fn resolve_anti_aliasing(
     commands: Commands,
     report: ResMut<FrameReport>,
 ) {
-    resolve_with(&mut CpuFilters(&backend), cameras, &origin, commands, report);
+    resolve_with(&CpuFilters(&backend), cameras, &origin, commands, report);
 }
 
 /// The post pass on wgpu: the same resolve, its filters run by `gpu::GpuPost`. A failure is
@@ -141,11 +111,11 @@ fn resolve_anti_aliasing_on_gpu(
             Err(e) => return report.failed(PassId::Post, &e.to_string()),
         }
     }
-    resolve_with(state.as_mut().expect("just made"), cameras, &origin, commands, report);
+    resolve_with(state.as_ref().expect("just made"), cameras, &origin, commands, report);
 }
 
 fn resolve_with(
-    filters: &mut impl Filters,
+    filters: &impl Filters,
     mut cameras: AntiAliasedViews,
     origin: &RenderOrigin,
     mut commands: Commands,

@@ -3,6 +3,7 @@
 
 use candela_engine::components::Tonemap;
 use candela_engine::image::Film;
+use candela_systems::post::Filters;
 use candela_systems::post::gpu::GpuPost;
 use candela_systems::post::{fxaa, taa};
 use candela_tests::gpu::on_every_adapter;

@@ -6,6 +6,8 @@ use std::sync::Arc;
 
 use candela_engine::backend::gpu::buffer_entry;
 use candela_engine::backend::{GpuContext, GpuError};
+
+use super::Filters;
 use candela_engine::components::Tonemap;
 use candela_engine::gpu_bytes::GpuBytes;
 use candela_engine::image::{Film, TONEMAP_WGSL, tonemap_gpu_code};
@@ -102,33 +104,6 @@ impl GpuPost {
         Arc::ptr_eq(&self.gpu, gpu)
     }
 
-    /// `fxaa::fxaa` on the GPU.
-    pub fn fxaa(&self, film: &Film, exposure: f32, tonemap: Tonemap) -> Result<Film, GpuError> {
-        let inputs = Inputs { film, history: None, motion: None, exposure, tonemap, frames: 0, blend: 0.0 };
-        self.run(&inputs, &[&self.pipelines.luma, &self.pipelines.fxaa])
-    }
-
-    /// `taa::resolve` on the GPU.
-    pub fn taa(
-        &self,
-        current: &Film,
-        motion: &[Vec2],
-        history: &Film,
-        frames: u32,
-        blend: f32,
-    ) -> Result<Film, GpuError> {
-        let inputs = Inputs {
-            film: current,
-            history: Some(history),
-            motion: Some(motion),
-            exposure: 0.0,
-            tonemap: Tonemap::None,
-            frames,
-            blend,
-        };
-        self.run(&inputs, &[&self.pipelines.taa])
-    }
-
     /// Uploads `inputs`, runs `passes` in order over every pixel, reads the output back.
     fn run(&self, inputs: &Inputs, passes: &[&wgpu::ComputePipeline]) -> Result<Film, GpuError> {
         let gpu = &self.gpu;
@@ -186,6 +161,29 @@ impl GpuPost {
             *p = Vec3::new(f32::from_bits(v[0]), f32::from_bits(v[1]), f32::from_bits(v[2]));
         }
         Ok(film)
+    }
+}
+
+/// FXAA and TAA on the GPU, the twins of `fxaa::fxaa` and `taa::resolve`.
+impl Filters for GpuPost {
+    /// `fxaa::fxaa` on the GPU.
+    fn fxaa(&self, film: &Film, exposure: f32, tonemap: Tonemap) -> Result<Film, GpuError> {
+        let inputs = Inputs { film, history: None, motion: None, exposure, tonemap, frames: 0, blend: 0.0 };
+        self.run(&inputs, &[&self.pipelines.luma, &self.pipelines.fxaa])
+    }
+
+    /// `taa::resolve` on the GPU.
+    fn taa(&self, current: &Film, motion: &[Vec2], history: &Film, frames: u32, blend: f32) -> Result<Film, GpuError> {
+        let inputs = Inputs {
+            film: current,
+            history: Some(history),
+            motion: Some(motion),
+            exposure: 0.0,
+            tonemap: Tonemap::None,
+            frames,
+            blend,
+        };
+        self.run(&inputs, &[&self.pipelines.taa])
     }
 }
 
