@@ -406,6 +406,29 @@ impl GpuContext {
     }
 }
 
+/// A pass's GPU state for one device (pipelines, uploaded meshes), kept in the pass system's
+/// `Local` between frames and made again when the backend's device changes.
+#[derive(Debug)]
+pub struct DeviceState<T> {
+    gpu: Arc<GpuContext>,
+    state: T,
+}
+
+impl<T> DeviceState<T> {
+    /// The state in `slot` for `gpu`, made by `make` if the slot is empty or holds another
+    /// device's.
+    pub fn for_device<'a>(
+        slot: &'a mut Option<DeviceState<T>>,
+        gpu: &Arc<GpuContext>,
+        make: impl FnOnce(Arc<GpuContext>) -> Result<T, GpuError>,
+    ) -> Result<&'a mut T, GpuError> {
+        if !slot.as_ref().is_some_and(|s| Arc::ptr_eq(&s.gpu, gpu)) {
+            *slot = Some(DeviceState { gpu: gpu.clone(), state: make(gpu.clone())? });
+        }
+        Ok(&mut slot.as_mut().expect("just made").state)
+    }
+}
+
 /// A bind-group-layout entry for a buffer at `binding`, seen by `visibility`; `dynamic` for
 /// per-draw offsets into one uniform buffer.
 pub fn buffer_entry(

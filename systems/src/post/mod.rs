@@ -12,7 +12,7 @@ mod pixels;
 pub mod taa;
 
 use bevy_ecs::prelude::*;
-use candela_engine::backend::{Backend, BackendKind, GpuError};
+use candela_engine::backend::{Backend, BackendKind, DeviceState, GpuError};
 use candela_engine::components::Tonemap;
 use candela_engine::components::{
     AntiAliasing, Camera, CameraFilm, GlobalTransform, Mesh3d, MotionVectors, PreviousTransform, RenderOrigin,
@@ -102,16 +102,13 @@ fn resolve_anti_aliasing_on_gpu(
     origin: Res<RenderOrigin>,
     commands: Commands,
     mut report: ResMut<FrameReport>,
-    mut state: Local<Option<gpu::GpuPost>>,
+    mut state: Local<Option<DeviceState<gpu::GpuPost>>>,
 ) {
     let Some(device) = backend.gpu() else { return };
-    if !state.as_ref().is_some_and(|s| s.is_on(device)) {
-        match gpu::GpuPost::new(device.clone()) {
-            Ok(s) => *state = Some(s),
-            Err(e) => return report.failed(PassId::Post, &e.to_string()),
-        }
+    match DeviceState::for_device(&mut state, device, gpu::GpuPost::new) {
+        Ok(post) => resolve_with(post, cameras, &origin, commands, report),
+        Err(e) => report.failed(PassId::Post, &e.to_string()),
     }
-    resolve_with(state.as_ref().expect("just made"), cameras, &origin, commands, report);
 }
 
 fn resolve_with(

@@ -8,7 +8,7 @@ pub mod gpu;
 
 use bevy_ecs::prelude::*;
 use candela_engine::assets::Assets;
-use candela_engine::backend::{Backend, BackendKind};
+use candela_engine::backend::{Backend, BackendKind, DeviceState};
 use candela_engine::components::{
     AntiAliasing, Camera, CameraFilm, GlobalTransform, Mesh3d, MeshMaterial, MotionVectors, PreviousTransform,
     Projection, RenderOrigin, TaaHistory, VisibleEntities,
@@ -244,17 +244,14 @@ fn draw_raster_frames_on_gpu(
     backend: Res<Backend>,
     origin: Res<RenderOrigin>,
     mut report: ResMut<FrameReport>,
-    mut state: Local<Option<GpuRaster>>,
+    mut state: Local<Option<DeviceState<GpuRaster>>>,
 ) {
     let timer = PassTimer::start();
     let Some(gpu) = backend.gpu() else { return };
-    if !state.as_ref().is_some_and(|s| s.is_on(gpu)) {
-        match GpuRaster::new(gpu.clone()) {
-            Ok(s) => *state = Some(s),
-            Err(e) => return report.failed(PassId::Raster, &e.to_string()),
-        }
-    }
-    let raster = state.as_mut().expect("just made");
+    let raster = match DeviceState::for_device(&mut state, gpu, GpuRaster::new) {
+        Ok(raster) => raster,
+        Err(e) => return report.failed(PassId::Raster, &e.to_string()),
+    };
     raster.begin_frame();
     let table: Vec<Material> = materials.iter().map(|(_, m)| *m).collect();
     let mut uploads = Uploads::default();

@@ -19,7 +19,7 @@ use std::sync::Arc;
 
 use bevy_ecs::prelude::*;
 use candela_engine::assets::Assets;
-use candela_engine::backend::{Backend, BackendKind};
+use candela_engine::backend::{Backend, BackendKind, DeviceState};
 use candela_engine::components::{
     Camera, Fov, GlobalTransform, Mesh3d, Name, NotShadowCaster, Projection, RenderOrigin, ShadowFilter,
     ShadowSettings, WorldAabb, entity_label,
@@ -201,15 +201,12 @@ fn render_shadow_maps(mut inputs: ShadowInputs) {
 
 /// The shadow pass on wgpu: the same maps, their depth rendered by `gpu::GpuShadows`. A
 /// failure is recorded in the report (naming the pass) and leaves that map out.
-fn render_shadow_maps_on_gpu(mut inputs: ShadowInputs, mut state: Local<Option<gpu::GpuShadows>>) {
+fn render_shadow_maps_on_gpu(mut inputs: ShadowInputs, mut state: Local<Option<DeviceState<gpu::GpuShadows>>>) {
     let Some(device) = inputs.backend.gpu().cloned() else { return };
-    if !state.as_ref().is_some_and(|s| s.is_on(&device)) {
-        match gpu::GpuShadows::new(device) {
-            Ok(s) => *state = Some(s),
-            Err(e) => return inputs.report.failed(PassId::Shadow, &e.to_string()),
-        }
-    }
-    let shadows = state.as_mut().expect("just made");
+    let shadows = match DeviceState::for_device(&mut state, &device, gpu::GpuShadows::new) {
+        Ok(shadows) => shadows,
+        Err(e) => return inputs.report.failed(PassId::Shadow, &e.to_string()),
+    };
     let mut errors = Vec::new();
     make_shadow_maps(&mut inputs, &mut |view, casters| {
         shadows.render_depth(view, casters).map_err(|e| errors.push(e.to_string())).ok()

@@ -100,10 +100,6 @@ impl GpuPost {
         Ok(GpuPost { gpu, pipelines })
     }
 
-    pub fn is_on(&self, gpu: &Arc<GpuContext>) -> bool {
-        Arc::ptr_eq(&self.gpu, gpu)
-    }
-
     /// Uploads `inputs`, runs `passes` in order over every pixel, reads the output back.
     fn run(&self, inputs: &Inputs, passes: &[&wgpu::ComputePipeline]) -> Result<Film, GpuError> {
         let gpu = &self.gpu;

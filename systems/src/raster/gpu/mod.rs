@@ -122,11 +122,6 @@ impl GpuRaster {
         })
     }
 
-    /// Whether this state belongs to `gpu`'s device.
-    pub fn is_on(&self, gpu: &Arc<GpuContext>) -> bool {
-        Arc::ptr_eq(&self.gpu, gpu)
-    }
-
     /// Starts a frame: last frame's shadow tables stay candidates for reuse, older ones go.
     pub fn begin_frame(&mut self) {
         self.shadows_before = std::mem::take(&mut self.shadows_now);

@@ -104,10 +104,6 @@ impl GpuShadows {
         Ok(GpuShadows { gpu, pipeline, meshes: HashMap::new(), uploaded: 0 })
     }
 
-    pub fn is_on(&self, gpu: &Arc<GpuContext>) -> bool {
-        Arc::ptr_eq(&self.gpu, gpu)
-    }
-
     /// Meshes uploaded since the last call.
     pub fn take_uploads(&mut self) -> u64 {
         std::mem::take(&mut self.uploaded)
