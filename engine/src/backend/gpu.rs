@@ -271,6 +271,19 @@ impl GpuContext {
         Ok(())
     }
 
+    /// Checks a texture of `width`×`height` against the device's limits before it is
+    /// allocated; the error names `what` it was for.
+    pub fn check_texture(&self, what: &str, width: u32, height: u32) -> Result<(), GpuError> {
+        let max = self.device.limits().max_texture_dimension_2d;
+        if width > max || height > max {
+            return Err(GpuError::Unsupported {
+                adapter: self.summary.to_string(),
+                what: format!("hold {what} of {width}×{height} (its largest texture side is {max})"),
+            });
+        }
+        Ok(())
+    }
+
     /// A buffer holding `bytes`, written through the queue. (wgpu's `create_buffer_init` maps
     /// the buffer at creation and panics when the device is gone; this records the error
     /// instead, for the pass's error scope.)

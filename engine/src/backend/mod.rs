@@ -66,21 +66,19 @@ impl Backend {
     /// The backend `choice` names: `wgpu` on the preferred adapter (hardware first) or an error,
     /// `auto` on a hardware GPU or else the CPU with a note.
     pub fn choose(choice: BackendChoice, threads: usize) -> Result<ChosenBackend, BackendError> {
-        let cpu = || Backend::cpu(threads).map_err(|e| BackendError::Threads(e.to_string()));
+        let threads_failed = |e: rayon::ThreadPoolBuildError| BackendError::Threads(e.to_string());
+        let cpu = || Backend::cpu(threads).map_err(threads_failed);
+        let on = |gpu: GpuContext| {
+            let backend = Backend::wgpu(threads, Arc::new(gpu)).map_err(threads_failed)?;
+            Ok(ChosenBackend { backend, note: None })
+        };
         match choice {
             BackendChoice::Cpu => Ok(ChosenBackend { backend: cpu()?, note: None }),
-            BackendChoice::Wgpu => {
-                let gpu = GpuContext::any()?;
-                let backend =
-                    Backend::wgpu(threads, Arc::new(gpu)).map_err(|e| BackendError::Threads(e.to_string()))?;
-                Ok(ChosenBackend { backend, note: None })
-            }
+            BackendChoice::Wgpu => on(GpuContext::any()?),
             BackendChoice::Auto => match GpuContext::hardware() {
                 Some(Ok(mut gpu)) => {
                     gpu.adapts = true;
-                    let backend =
-                        Backend::wgpu(threads, Arc::new(gpu)).map_err(|e| BackendError::Threads(e.to_string()))?;
-                    Ok(ChosenBackend { backend, note: None })
+                    on(gpu)
                 }
                 Some(Err(e)) => Ok(ChosenBackend {
                     backend: cpu()?,

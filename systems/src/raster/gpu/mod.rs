@@ -209,13 +209,7 @@ impl GpuRaster {
         let samples = self.sample_count(view.msaa)?;
         let view = &View { msaa: samples, ..*view };
         let target = Target::new(&gpu, samples);
-        let max_side = gpu.device.limits().max_texture_dimension_2d;
-        if view.width > max_side || view.height > max_side {
-            return Err(GpuError::Unsupported {
-                adapter: gpu.summary.to_string(),
-                what: format!("draw a {}×{} frame (its largest texture side is {max_side})", view.width, view.height),
-            });
-        }
+        gpu.check_texture("a frame", view.width, view.height)?;
         for (draw, &id) in draws.iter().zip(mesh_ids) {
             self.upload_mesh(id, draw.mesh, uploads)?;
         }
@@ -293,9 +287,8 @@ impl GpuRaster {
             let mirrored = candela_engine::math::mirrors(&d.world_from_local);
             draw_bytes.u32s(&[d.material, mirrored as u32]).pad_to(stride as usize);
         }
-        if draw_bytes.is_empty() {
-            draw_bytes.pad_to(16).0.resize(stride as usize, 0);
-        }
+        // A view with no draws still binds one draw's worth.
+        draw_bytes.0.resize(draw_bytes.len().max(stride as usize), 0);
         uploads.bytes += draw_bytes.len() as u64;
         let draw_buffer = self.gpu.buffer_with("draws", wgpu::BufferUsages::UNIFORM, &draw_bytes.0);
         let draw_group = self.gpu.dynamic_uniform_group("draw", &self.layouts.draw, &draw_buffer, DRAW_UNIFORM_SIZE);

@@ -132,13 +132,7 @@ impl GpuShadows {
             return Err(GpuError::Lost(why));
         }
         let res = view.resolution;
-        let max_side = gpu.device.limits().max_texture_dimension_2d;
-        if res > max_side {
-            return Err(GpuError::Unsupported {
-                adapter: gpu.summary.to_string(),
-                what: format!("render a {res}² shadow map (its largest texture side is {max_side})"),
-            });
-        }
+        gpu.check_texture("a shadow map", res, res)?;
         for c in casters {
             self.upload(c)?;
         }
