@@ -157,6 +157,18 @@ fn camera_view(camera: &Camera, global: &GlobalTransform, history: Option<&TaaHi
     if matches!(camera.aa, AntiAliasing::Taa { .. }) { taa_view(view, history, origin) } else { view }
 }
 
+/// The lights' part of the pass's report, the same on both backends: emissive triangles,
+/// punctual lights, and the lights with shadow maps (for the last camera drawn).
+fn light_counts(lighting: &Lighting) -> [(&'static str, u64); 3] {
+    let shadowed = lighting.punctual.iter().filter(|p| p.shadow.is_some()).count()
+        + lighting.area.iter().filter(|a| a.shadow.is_some()).count();
+    [
+        ("area_light_triangles", lighting.area.iter().map(|a| a.triangles.len() as u64).sum()),
+        ("punctual_lights", lighting.punctual.len() as u64),
+        ("shadowed_lights", shadowed as u64),
+    ]
+}
+
 /// Cameras with what drawing them reads and writes.
 type RasterViews<'w, 's> = Query<
     'w,
@@ -187,15 +199,10 @@ fn draw_raster_frames(
     let table: Vec<Material> = materials.iter().map(|(_, m)| *m).collect();
     let mut total = RasterStats::default();
     let mut views = 0;
-    let mut shadowed_lights = 0;
     // Lights are gathered once; only their shadow maps differ between cameras.
     let mut lighting = lights.collect();
-    let area_triangles: u64 = lighting.area.iter().map(|a| a.triangles.len() as u64).sum();
-    let punctual_lights = lighting.punctual.len() as u64;
     for (entity, camera, global, visible, mut film, history) in &mut cameras {
         lights.with_shadows(&mut lighting, entity);
-        shadowed_lights = lighting.punctual.iter().filter(|p| p.shadow.is_some()).count() as u64
-            + lighting.area.iter().filter(|a| a.shadow.is_some()).count() as u64;
         let (draws, _) = camera_draws(visible, &drawables, &meshes, &origin);
         let view = camera_view(camera, global, history, &origin);
         let output = backend.install(|| rasterize(&view, &draws, &table, &lighting));
@@ -223,11 +230,9 @@ fn draw_raster_frames(
             ("triangles_backface_culled", total.triangles_backface_culled),
             ("fragments", total.fragments),
             ("samples", total.samples),
-            ("area_light_triangles", area_triangles),
-            ("punctual_lights", punctual_lights),
-            ("shadowed_lights", shadowed_lights),
         ],
     );
+    report.ran(PassId::Raster, 0.0, &light_counts(&lighting));
 }
 
 /// The raster pass on wgpu: the CPU system's inputs, drawn by `gpu::GpuRaster`. A failure is
@@ -294,4 +299,5 @@ fn draw_raster_frames_on_gpu(
             ("bytes_uploaded", uploads.bytes),
         ],
     );
+    report.ran(PassId::Raster, 0.0, &light_counts(&lighting));
 }
