@@ -20,5 +20,7 @@ mod shadow_cases;
 mod shadow_filter;
 #[path = "gpu/shadow_maps.rs"]
 mod shadow_maps;
+#[path = "gpu/trace.rs"]
+mod trace;
 #[path = "gpu/warp.rs"]
 mod warp;

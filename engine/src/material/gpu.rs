@@ -11,6 +11,10 @@ use crate::gpu_bytes::GpuBytes;
 /// The WGSL source of the BRDFs (`bsdf.wgsl`), to be prepended to shaders that shade.
 pub const BSDF_WGSL: &str = include_str!("bsdf.wgsl");
 
+/// The WGSL source of BSDF sampling for the tracer (`scatter.wgsl`); it needs `BSDF_WGSL` and
+/// `sampling::warp::WARP_WGSL` before it.
+pub const SCATTER_WGSL: &str = include_str!("scatter.wgsl");
+
 /// Bytes per material record.
 pub const GPU_MATERIAL_SIZE: usize = 64;
 

@@ -40,6 +40,12 @@ impl AliasTable {
         self.bins.is_empty()
     }
 
+    /// Bin `index` as (probability of keeping it, its alias, its pmf): the table as the GPU
+    /// reads it.
+    pub fn bin(&self, index: usize) -> (f32, u32, f32) {
+        self.bins[index]
+    }
+
     pub fn pmf(&self, index: usize) -> f32 {
         self.bins[index].2
     }

@@ -10,4 +10,4 @@ pub mod warp;
 
 pub use alias::AliasTable;
 pub use rng::{RNG_WGSL, hash_key, unit_float};
-pub use sampler::{PixelSampler, SamplerKind};
+pub use sampler::{PixelSampler, SAMPLER_WGSL, SamplerKind};

@@ -44,12 +44,18 @@ fn mix64(v: vec2<u32>) -> vec2<u32> {
     return x ^ shr64(x, 27u);
 }
 
-// `rng::hash_key` for a 64-bit seed and 32-bit pixel, sample and dimension.
-fn hash_key(seed: vec2<u32>, pixel: u32, sample: u32, dimension: u32) -> vec2<u32> {
+// `rng::hash_key` for a 64-bit seed and sample and 32-bit pixel and dimension (the samplers'
+// salts use the whole 64 bits of the sample slot).
+fn hash_key_wide(seed: vec2<u32>, pixel: u32, sample: vec2<u32>, dimension: u32) -> vec2<u32> {
     var h = mix64(seed ^ vec2<u32>(0x7F4A7C15u, 0x9E3779B9u));
     h = mix64(h ^ vec2<u32>(pixel, 0u));
-    h = mix64(h ^ mul64(vec2<u32>(sample, 0u), vec2<u32>(0xD192ED03u, 0xD1B54A32u)));
+    h = mix64(h ^ mul64(sample, vec2<u32>(0xD192ED03u, 0xD1B54A32u)));
     return mix64(h ^ mul64(vec2<u32>(dimension, 0u), vec2<u32>(0xFB8FAC03u, 0xABC98388u)));
+}
+
+// `rng::hash_key` for a 64-bit seed and 32-bit pixel, sample and dimension.
+fn hash_key(seed: vec2<u32>, pixel: u32, sample: u32, dimension: u32) -> vec2<u32> {
+    return hash_key_wide(seed, pixel, vec2<u32>(sample, 0u), dimension);
 }
 
 // `rng::unit_float`: the top 24 bits as a float in [0, 1).

@@ -7,6 +7,9 @@ use glam::Vec2;
 
 use super::rng::{hash_key, unit_float};
 
+/// The WGSL twin of `PixelSampler` (`sampler.wgsl`), bit for bit; it needs `RNG_WGSL` before it.
+pub const SAMPLER_WGSL: &str = include_str!("sampler.wgsl");
+
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum SamplerKind {
     #[default]

@@ -8,13 +8,13 @@ use super::intersect::Ray;
 
 #[derive(Clone, Copy, Debug)]
 pub struct TraceCamera {
-    origin: Vec3,
-    right: Vec3,
-    up: Vec3,
-    forward: Vec3,
+    pub(super) origin: Vec3,
+    pub(super) right: Vec3,
+    pub(super) up: Vec3,
+    pub(super) forward: Vec3,
     /// Perspective: tan of the half angles; orthographic: half extents in metres.
-    half: Vec2,
-    orthographic: bool,
+    pub(super) half: Vec2,
+    pub(super) orthographic: bool,
 }
 
 impl TraceCamera {

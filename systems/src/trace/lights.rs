@@ -87,6 +87,21 @@ impl LightSet {
         self.table.is_none()
     }
 
+    /// The power-weighted alias table over `lights` (`None` without lights).
+    pub fn table(&self) -> Option<&AliasTable> {
+        self.table.as_ref()
+    }
+
+    /// Every emitter primitive that light sampling draws: ((instance, primitive), light index).
+    pub fn emitter_lights(&self) -> impl Iterator<Item = ((u32, u32), u32)> + '_ {
+        self.emitters.iter().map(|(&key, &light)| (key, light))
+    }
+
+    /// The index of the environment light, if there is one.
+    pub fn environment_index(&self) -> Option<u32> {
+        self.environment
+    }
+
     pub fn environment_radiance(&self) -> Option<Vec3> {
         self.environment.map(|i| match self.lights[i as usize] {
             Light::Environment { radiance } => radiance,

@@ -11,6 +11,7 @@
 pub mod bvh;
 pub mod camera;
 pub mod extract;
+pub mod gpu;
 pub mod integrators;
 pub mod intersect;
 pub mod lights;
@@ -21,7 +22,7 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 use bevy_ecs::prelude::*;
-use candela_engine::backend::Backend;
+use candela_engine::backend::{Backend, BackendKind, DeviceState};
 use candela_engine::components::{Camera, GlobalTransform, Reference, RenderOrigin};
 use candela_engine::frame::{
     BvhBuild, FrameReport, PassId, PassInfo, PassTimer, RenderMode, SceneFeatures, TraceOptions,
@@ -49,7 +50,8 @@ impl Plugin for TracePlugin {
         world.init_resource::<BvhBuild>();
         world.init_resource::<TraceControl>();
         engine.add_pass(PassInfo::cpu(PassId::Prepare, trace_needed), prepare_trace_scene);
-        engine.add_pass(PassInfo::cpu(PassId::Trace, trace_needed), trace_cameras);
+        engine.add_pass(PassInfo::cpu_and_wgpu(PassId::Trace, trace_needed), trace_cameras);
+        engine.add_pass_on(PassId::Trace, BackendKind::Wgpu, trace_cameras_on_gpu);
     }
 }
 
@@ -80,6 +82,69 @@ type TracedCameras<'w, 's> = Query<
     (Entity, &'static Camera, &'static GlobalTransform, Option<&'static Reference>, Option<&'static mut TraceFilm>),
 >;
 
+/// Per-camera sample counts of one frame of the pass, for the report.
+#[derive(Debug, Default)]
+struct TracedViews {
+    views: u64,
+    samples: u64,
+    spp: u64,
+}
+
+/// Adds each traced camera's samples to its film with `add` (the CPU's `trace_into` or the
+/// GPU's), resetting films whose scene, camera or options changed. Stops at the first error.
+fn trace_views(
+    commands: &mut Commands,
+    cameras: &mut TracedCameras,
+    mode: Option<&RenderMode>,
+    prepared: &PreparedScene,
+    origin: &RenderOrigin,
+    mut add: impl FnMut(&mut TraceFilm, &TraceCamera, &TraceOptions, &mut u64) -> Result<(), String>,
+) -> Result<TracedViews, (TracedViews, String)> {
+    let mut counts = TracedViews::default();
+    for (entity, camera, global, reference, film) in cameras.iter_mut() {
+        let options = match (mode.and_then(|m| m.trace), reference) {
+            (Some(o), _) => o,
+            (None, Some(r)) => {
+                TraceOptions { spp: r.spp, max_depth: r.max_depth, integrator: r.integrator, ..TraceOptions::default() }
+            }
+            (None, None) => continue,
+        };
+        let world_from_view = origin.relative(global);
+        let key = FilmKey { options, scene_version: prepared.version, camera: camera_signature(camera, global) };
+        let trace_camera = TraceCamera::new(camera, &world_from_view);
+        let mut accumulate = |film: &mut TraceFilm, samples: &mut u64| {
+            if film.key != Some(key) {
+                *film = TraceFilm::new(camera.width, camera.height);
+                film.key = Some(key);
+            }
+            add(film, &trace_camera, &options, samples).map(|()| film.spp)
+        };
+        counts.views += 1;
+        let done = match film {
+            Some(mut film) => accumulate(&mut film, &mut counts.samples),
+            None => {
+                let mut film = TraceFilm::default();
+                let done = accumulate(&mut film, &mut counts.samples);
+                commands.entity(entity).insert(film);
+                done
+            }
+        };
+        match done {
+            Ok(spp) => counts.spp = counts.spp.max(spp),
+            Err(e) => return Err((counts, e)),
+        }
+    }
+    Ok(counts)
+}
+
+fn report_traced(report: &mut FrameReport, timer: PassTimer, counts: &TracedViews) {
+    report.ran(
+        PassId::Trace,
+        timer.ms(),
+        &[("views", counts.views), ("samples", counts.samples), ("spp_accumulated", counts.spp)],
+    );
+}
+
 #[allow(clippy::too_many_arguments)] // A system's parameters are its dependency list.
 fn trace_cameras(
     mut commands: Commands,
@@ -92,38 +157,68 @@ fn trace_cameras(
     mut report: ResMut<FrameReport>,
 ) {
     let timer = PassTimer::start();
-    let (mut samples, mut views, mut spp) = (0u64, 0u64, 0u64);
-    for (entity, camera, global, reference, film) in &mut cameras {
-        let options = match (mode.as_ref().and_then(|m| m.trace), reference) {
-            (Some(o), _) => o,
-            (None, Some(r)) => {
-                TraceOptions { spp: r.spp, max_depth: r.max_depth, integrator: r.integrator, ..TraceOptions::default() }
-            }
-            (None, None) => continue,
-        };
-        let world_from_view = origin.relative(global);
-        let key = FilmKey { options, scene_version: prepared.version, camera: camera_signature(camera, global) };
-        let trace_camera = TraceCamera::new(camera, &world_from_view);
-        let mut accumulate = |film: &mut TraceFilm| {
-            if film.key != Some(key) {
-                *film = TraceFilm::new(camera.width, camera.height);
-                film.key = Some(key);
-            }
-            trace_into(film, &prepared.scene, &trace_camera, &options, &control, &backend, &mut samples);
-            film.spp
-        };
-        views += 1;
-        spp = spp.max(match film {
-            Some(mut film) => accumulate(&mut film),
-            None => {
-                let mut film = TraceFilm::default();
-                let n = accumulate(&mut film);
-                commands.entity(entity).insert(film);
-                n
-            }
-        });
+    let traced = trace_views(
+        &mut commands,
+        &mut cameras,
+        mode.as_deref(),
+        &prepared,
+        &origin,
+        |film, camera, options, samples| {
+            trace_into(film, &prepared.scene, camera, options, &control, &backend, samples);
+            Ok(())
+        },
+    );
+    match traced {
+        Ok(counts) => report_traced(&mut report, timer, &counts),
+        Err((counts, e)) => {
+            report_traced(&mut report, timer, &counts);
+            report.failed(PassId::Trace, &e);
+        }
     }
-    report.ran(PassId::Trace, timer.ms(), &[("views", views), ("samples", samples), ("spp_accumulated", spp)]);
+}
+
+/// The trace pass on wgpu (`gpu::GpuTracer`): the same films, keys and sample streams as the
+/// CPU twin. A failure is recorded in the report; a lost device moves the run to the CPU from
+/// the next frame.
+#[allow(clippy::too_many_arguments)] // A system's parameters are its dependency list.
+fn trace_cameras_on_gpu(
+    mut commands: Commands,
+    mut cameras: TracedCameras,
+    mode: Option<Res<RenderMode>>,
+    prepared: Res<PreparedScene>,
+    control: Res<TraceControl>,
+    backend: Res<Backend>,
+    origin: Res<RenderOrigin>,
+    mut report: ResMut<FrameReport>,
+    mut state: Local<Option<DeviceState<gpu::GpuTracer>>>,
+) {
+    let timer = PassTimer::start();
+    let Some(device) = backend.gpu() else { return };
+    let tracer = match DeviceState::for_device(&mut state, device, gpu::GpuTracer::new) {
+        Ok(tracer) => tracer,
+        Err(e) => return report.failed(PassId::Trace, &e.to_string()),
+    };
+    let mut uploads = gpu::TraceUploads::default();
+    let traced = trace_views(
+        &mut commands,
+        &mut cameras,
+        mode.as_deref(),
+        &prepared,
+        &origin,
+        |film, camera, options, samples| {
+            tracer.upload(&prepared.scene, &mut uploads).map_err(|e| e.to_string())?;
+            tracer.trace_into(film, camera, options, &control, samples).map_err(|e| e.to_string())
+        },
+    );
+    let uploaded = [("scenes_uploaded", uploads.scenes), ("bytes_uploaded", uploads.bytes)];
+    match traced {
+        Ok(counts) => report_traced(&mut report, timer, &counts),
+        Err((counts, e)) => {
+            report_traced(&mut report, timer, &counts);
+            report.failed(PassId::Trace, &e);
+        }
+    }
+    report.ran(PassId::Trace, 0.0, &uploaded);
 }
 
 fn camera_signature(camera: &Camera, global: &GlobalTransform) -> u64 {

@@ -23,6 +23,21 @@ const TRAVERSAL_COST: f32 = 2.0;
 // Leaf sizes are stored in a byte.
 const _: () = assert!(MAX_SAH_LEAF <= u8::MAX as usize && MAX_LEAF <= MAX_SAH_LEAF);
 
+/// The deepest a leaf may sit (the root at depth 0). The GPU walks the binary tree with a fixed
+/// stack of `MAX_DEPTH` entries and pushes at most one node per level, so a deeper tree would
+/// overflow it and silently lose hits; the CPU's walk spills, but shares the bound.
+pub const MAX_DEPTH: usize = 63;
+
+/// Levels that halving `n` primitives into leaves of at most `MAX_LEAF` takes (`forced_leaves`).
+fn halving_levels(n: usize) -> usize {
+    let (mut n, mut levels) = (n, 0);
+    while n > MAX_LEAF {
+        n = n.div_ceil(2);
+        levels += 1;
+    }
+    levels
+}
+
 /// Copies each leaf's primitives to the next multiple of LEAF_ALIGN and points the leaf there.
 pub(super) fn align_leaves(nodes: &mut [Node], order: &[u32]) -> Vec<u32> {
     let mut aligned = Vec::with_capacity(order.len() + order.len() / 2);
@@ -91,7 +106,11 @@ impl Builder<'_> {
         }
     }
 
-    pub(super) fn build(&self, prims: &mut [u32], first: usize) -> Vec<Node> {
+    /// Builds the subtree over `prims` at `depth`. Invariant: `depth + halving_levels(n) ≤
+    /// MAX_DEPTH`, so halving can always finish within the cap; where one more SAH level would
+    /// break it (a degenerate mesh whose splits peel off a few primitives at a time), the rest is
+    /// halved instead. Every SAH child is smaller than its parent, so the invariant carries down.
+    pub(super) fn build(&self, prims: &mut [u32], first: usize, depth: usize) -> Vec<Node> {
         let (bounds, centroid_bounds) = self.measure(prims);
         let leaf = |prims: &[u32]| Node {
             min: bounds.min,
@@ -103,6 +122,9 @@ impl Builder<'_> {
         if prims.len() <= MAX_LEAF {
             return vec![leaf(prims)];
         }
+        if depth + halving_levels(prims.len()) >= MAX_DEPTH {
+            return self.forced_leaves(prims, first, bounds);
+        }
         let (axis, mid) = match self.split(prims, &bounds, &centroid_bounds) {
             Split::At(axis, mid) => (axis, mid),
             Split::Leaf => return vec![leaf(prims)],
@@ -110,9 +132,9 @@ impl Builder<'_> {
         };
         let (left, right) = prims.split_at_mut(mid);
         let (left_nodes, right_nodes) = if left.len() + right.len() > PARALLEL_THRESHOLD {
-            rayon::join(|| self.build(left, first), || self.build(right, first + mid))
+            rayon::join(|| self.build(left, first, depth + 1), || self.build(right, first + mid, depth + 1))
         } else {
-            (self.build(left, first), self.build(right, first + mid))
+            (self.build(left, first, depth + 1), self.build(right, first + mid, depth + 1))
         };
         let mut nodes = Vec::with_capacity(1 + left_nodes.len() + right_nodes.len());
         let right_start = 1 + left_nodes.len();

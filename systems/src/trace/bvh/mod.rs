@@ -11,6 +11,7 @@ use candela_engine::frame::BvhBuild;
 use candela_engine::math::Aabb;
 use glam::Vec3;
 
+pub use self::build::MAX_DEPTH;
 use self::build::{Builder, align_leaves};
 pub use self::wide::{WIDTH, WideNode};
 use self::wide::{collapse, collapse_leaf_root};
@@ -63,7 +64,7 @@ impl Bvh {
             }
             nodes
         } else {
-            ctx.build(&mut order, 0)
+            ctx.build(&mut order, 0, 0)
         };
         let order = align_leaves(&mut nodes, &order);
         let mut wide = Vec::with_capacity(nodes.len() / 2 + 1);
@@ -74,6 +75,15 @@ impl Bvh {
             collapse(&nodes, 0, &mut wide);
         }
         Bvh { nodes, wide, order }
+    }
+
+    /// The depth of the deepest leaf (the root at 0).
+    pub fn depth(&self) -> usize {
+        fn below(nodes: &[Node], i: usize) -> usize {
+            let n = &nodes[i];
+            if n.count > 0 { 0 } else { 1 + below(nodes, i + 1).max(below(nodes, n.offset as usize)) }
+        }
+        if self.nodes.is_empty() { 0 } else { below(&self.nodes, 0) }
     }
 
     pub fn bounds(&self) -> Aabb {
@@ -224,6 +234,25 @@ mod tests {
             leaves.iter().map(|n| (n.count as usize).next_multiple_of(LEAF_ALIGN) - n.count as usize).sum();
         assert_eq!(padding, slack);
         assert_eq!(bvh.order.len(), 1000 + padding);
+    }
+
+    /// Nested boxes shrinking by 5% each: SAH peels one or two off per split, a chain as deep
+    /// as the list is long without the cap.
+    #[test]
+    fn a_degenerate_list_builds_no_deeper_than_the_gpu_stack() {
+        let b: Vec<Aabb> = (0..3000)
+            .map(|i| {
+                let s = 0.95f32.powi(i);
+                Aabb { min: Vec3::splat(s * 0.5), max: Vec3::splat(s) }
+            })
+            .collect();
+        let bvh = Bvh::build(&b, BvhBuild::Sah);
+        let depth = bvh.depth();
+        // Near the cap: the list is a hard case, not one SAH balances anyway.
+        assert!((MAX_DEPTH - 8..=MAX_DEPTH).contains(&depth), "depth {depth}");
+        let total: usize = bvh.nodes.iter().filter(|n| n.count > 0).map(|n| n.count as usize).sum();
+        assert_eq!(total, b.len());
+        assert!(Bvh::build(&boxes(100_000), BvhBuild::Sah).depth() < 40, "ordinary trees are far from the cap");
     }
 
     #[test]

@@ -1,0 +1,174 @@
+// Light sampling for next-event estimation: the WGSL twin of `trace/lights.rs` (`LightSet`).
+// One alias table over every light by power, then per light: emissive triangles uniformly by
+// area, spheres by the cone they subtend, delta lights directly, a constant environment
+// uniformly over the sphere. Needs `lights.wgsl` (punctual arrival) and `warp.wgsl`.
+
+const LIGHT_TRIANGLE: u32 = 0u;
+const LIGHT_SPHERE: u32 = 1u;
+const LIGHT_PUNCTUAL: u32 = 2u;
+const LIGHT_ENVIRONMENT: u32 = 3u;
+const UNIFORM_SPHERE_PDF: f32 = 0.0795774715459477;
+
+// 112 bytes (`trace::gpu::scene::write_light`). By kind:
+//   triangle:    a, b, c the vertices (a.w = 1: two-sided), d radiance, e unit normal
+//   sphere:      a centre and radius, d radiance
+//   punctual:    a position and cos inner, b direction and cos outer, c power; header.w its kind
+//   environment: d radiance
+struct TraceLight {
+    // kind, unused, alias bin, punctual kind
+    header: vec4<u32>,
+    // probability of keeping this bin, pmf of this light, area (triangles), unused
+    table: vec4<f32>,
+    a: vec4<f32>,
+    b: vec4<f32>,
+    c: vec4<f32>,
+    d: vec4<f32>,
+    e: vec4<f32>,
+}
+
+struct LightSample {
+    ok: bool,
+    wi: vec3<f32>,
+    // T_FAR for directional and environment light.
+    distance: f32,
+    radiance: vec3<f32>,
+    pdf: f32,
+    delta: bool,
+}
+
+fn no_light_sample() -> LightSample {
+    return LightSample(false, vec3<f32>(0.0), 0.0, vec3<f32>(0.0), 0.0, false);
+}
+
+// `cone`: (cos θmax, 1 − cos θmax) of the cone a sphere subtends from p; not ok from inside or
+// on the sphere (see `lights.rs` for the 10⁻⁵ band).
+struct Cone {
+    ok: bool,
+    cos_max: f32,
+    one_minus_cos: f32,
+}
+
+fn sphere_cone(p: vec3<f32>, center: vec3<f32>, radius: f32) -> Cone {
+    let d = center - p;
+    let sin2 = radius * radius / dot(d, d);
+    if sin2 >= 1.0 - 1e-5 {
+        return Cone(false, 0.0, 0.0);
+    }
+    let cos_max = sqrt(1.0 - sin2);
+    return Cone(true, cos_max, sin2 / (1.0 + cos_max));
+}
+
+// `LightSet::sample_light`: a point or direction on light `index` seen from p (pdf without the
+// light's selection).
+fn sample_light(index: u32, p: vec3<f32>, u: vec2<f32>) -> LightSample {
+    let l = lights[index];
+    switch l.header.x {
+        case LIGHT_TRIANGLE: {
+            let b = square_to_triangle(u);
+            let q = (1.0 - b.x - b.y) * l.a.xyz + b.x * l.b.xyz + b.y * l.c.xyz;
+            let d = q - p;
+            let dist2 = dot(d, d);
+            let distance = sqrt(dist2);
+            if distance == 0.0 {
+                return no_light_sample();
+            }
+            let wi = d / distance;
+            let cos_light = -dot(wi, l.e.xyz);
+            if (l.a.w == 0.0 && cos_light <= 0.0) || cos_light == 0.0 {
+                return no_light_sample();
+            }
+            let pdf = dist2 / (abs(cos_light) * l.table.z);
+            if pdf > 3.0e38 {
+                return no_light_sample();
+            }
+            return LightSample(true, wi, distance, l.d.rgb, pdf, false);
+        }
+        case LIGHT_SPHERE: {
+            let center = l.a.xyz;
+            let radius = l.a.w;
+            let cone = sphere_cone(p, center, radius);
+            if !cone.ok {
+                return no_light_sample();
+            }
+            let frame = frame_from_normal(normalize(center - p));
+            let z = 1.0 - u.x * cone.one_minus_cos;
+            let r = sqrt(max(1.0 - z * z, 0.0));
+            let phi = 2.0 * PI * u.y;
+            let wi = to_world(frame, vec3<f32>(r * cos(phi), r * sin(phi), z));
+            var distance = intersect_sphere(Ray(p, wi), center, radius, 0.0, T_FAR);
+            if distance < 0.0 {
+                distance = length(center - p);
+            }
+            return LightSample(true, wi, distance, l.d.rgb, 1.0 / (2.0 * PI * cone.one_minus_cos), false);
+        }
+        case LIGHT_PUNCTUAL: {
+            let punctual = Punctual(l.header.w, NO_SHADOW, 0u, 0u, l.a, l.b, l.c);
+            let incident = punctual_incident(punctual, p);
+            if !incident.ok {
+                return no_light_sample();
+            }
+            var distance = T_FAR;
+            if l.header.w != LIGHT_DIRECTIONAL {
+                distance = length(l.a.xyz - p);
+            }
+            return LightSample(true, incident.wi, distance, incident.irradiance, 1.0, true);
+        }
+        default: {
+            return LightSample(true, square_to_uniform_sphere(u), T_FAR, l.d.rgb, UNIFORM_SPHERE_PDF, false);
+        }
+    }
+}
+
+// `LightSet::sample`: draws a light by the alias table, then a point on it.
+fn sample_lights(p: vec3<f32>, u_light: f32, u: vec2<f32>) -> LightSample {
+    let n = params.lights;
+    if n == 0u {
+        return no_light_sample();
+    }
+    let scaled = u_light * f32(n);
+    let bin = min(u32(scaled), n - 1u);
+    let rest = scaled - f32(bin);
+    var index = bin;
+    if rest >= lights[bin].table.x {
+        index = lights[bin].header.z;
+    }
+    var s = sample_light(index, p, u);
+    s.pdf *= lights[index].table.y;
+    return s;
+}
+
+// `LightSet::pdf_emitter`: the density with which light sampling picks point q (normal n) of
+// the hit triangle or sphere from p; 0 where that surface is not a sampled light.
+fn pdf_emitter(instance: u32, prim: u32, p: vec3<f32>, q: vec3<f32>, n: vec3<f32>) -> f32 {
+    let base = instances[instance].emitters;
+    if base == NONE {
+        return 0.0;
+    }
+    let index = lookup[base + prim];
+    if index == NONE {
+        return 0.0;
+    }
+    let l = lights[index];
+    let pmf = l.table.y;
+    if l.header.x == LIGHT_TRIANGLE {
+        let d = q - p;
+        let c = abs(dot(normalize_or_zero(d), n));
+        if c == 0.0 {
+            return 0.0;
+        }
+        return pmf * dot(d, d) / (c * l.table.z);
+    }
+    let cone = sphere_cone(p, l.a.xyz, l.a.w);
+    if !cone.ok {
+        return 0.0;
+    }
+    return pmf / (2.0 * PI * cone.one_minus_cos);
+}
+
+// `LightSet::pdf_environment`.
+fn pdf_environment() -> f32 {
+    if params.environment == NONE {
+        return 0.0;
+    }
+    return lights[params.environment].table.y * UNIFORM_SPHERE_PDF;
+}

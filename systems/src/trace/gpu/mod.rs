@@ -1,0 +1,380 @@
+//! The trace pass on wgpu: the prepared `TraceScene` flattened into storage buffers (`scene`),
+//! walked and shaded by `path.wgsl` (with `geometry.wgsl`, `traverse.wgsl`,
+//! `light_sampling.wgsl` and the engine's BSDF, sampling and light twins), one sample per pixel
+//! per dispatch so no dispatch runs long enough to meet a driver's watchdog.
+//!
+//! Accumulation: the GPU adds each sample into per-pixel f32 sums for a batch of at most
+//! `BATCH` samples; the host folds each batch into the camera's f64 `TraceFilm`, so precision
+//! does not fall with the sample count, and the variance image comes from the same sums as on
+//! the CPU. A stop request (Ctrl-C) ends the run after the sample in flight; what was
+//! accumulated is kept, every pixel with the same count.
+
+mod scene;
+
+use std::sync::Arc;
+use std::sync::atomic::Ordering;
+
+use candela_engine::backend::{GpuContext, GpuError};
+use candela_engine::components::Integrator;
+use candela_engine::frame::TraceOptions;
+use candela_engine::gpu_bytes::GpuBytes;
+use candela_engine::image::TraceFilm;
+use candela_engine::light::gpu::LIGHTS_WGSL;
+use candela_engine::material::gpu::{BSDF_WGSL, SCATTER_WGSL};
+use candela_engine::sampling::warp::WARP_WGSL;
+use candela_engine::sampling::{RNG_WGSL, SAMPLER_WGSL, SamplerKind};
+use glam::DVec3;
+
+pub use self::scene::GpuScene;
+use super::TraceControl;
+use super::camera::TraceCamera;
+use super::intersect::Ray;
+use super::scene::TraceScene;
+
+/// The tracer's own WGSL, in the order it is assembled after the engine's twins.
+const TRACE_SOURCES: [&str; 4] = [
+    include_str!("geometry.wgsl"),
+    include_str!("traverse.wgsl"),
+    include_str!("light_sampling.wgsl"),
+    include_str!("path.wgsl"),
+];
+
+/// Samples summed in f32 on the GPU before the host folds them into its f64 film: 16 values
+/// of similar size lose at most ~4 bits of the sum's 24, far below a sample's noise.
+const BATCH: u32 = 16;
+/// Bytes of `Params` in `path.wgsl`.
+const PARAMS_SIZE: usize = 144;
+/// Film bytes per pixel: Σ L and Σ L² as two vec4.
+const FILM_PIXEL_SIZE: u64 = 32;
+/// The compute shader's workgroup side (8×8 pixels).
+const TILE: u32 = 8;
+
+/// The whole shader: the engine's twins, then the tracer's files.
+pub fn trace_shader_source() -> String {
+    let engine = [BSDF_WGSL, WARP_WGSL, SCATTER_WGSL, RNG_WGSL, SAMPLER_WGSL, LIGHTS_WGSL];
+    engine.iter().chain(TRACE_SOURCES.iter()).copied().collect::<Vec<_>>().join("\n")
+}
+
+/// The two entry points, per device (`GpuContext::shared`).
+#[derive(Debug)]
+struct Pipelines {
+    trace: wgpu::ComputePipeline,
+    probe: wgpu::ComputePipeline,
+}
+
+impl Pipelines {
+    fn new(gpu: &GpuContext) -> Result<Pipelines, GpuError> {
+        gpu.scoped("trace", || {
+            let source = trace_shader_source();
+            let module = gpu.device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some("trace"),
+                source: wgpu::ShaderSource::Wgsl(source.into()),
+            });
+            let pipeline = |entry: &str| {
+                gpu.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                    label: Some(entry),
+                    layout: None,
+                    module: &module,
+                    entry_point: Some(entry),
+                    compilation_options: Default::default(),
+                    cache: None,
+                })
+            };
+            Pipelines { trace: pipeline("trace_sample"), probe: pipeline("probe") }
+        })
+    }
+}
+
+/// A scene on the device: its buffers and what the parameters say of it.
+#[derive(Debug)]
+struct Uploaded {
+    /// The scene these buffers hold (compared by address: a re-extracted scene is a new Arc).
+    source: Arc<TraceScene>,
+    /// nodes, triangles, instances, lookup, materials, lights: bindings 1–6.
+    buffers: [wgpu::Buffer; 6],
+    tlas_root: u32,
+    instances: u32,
+    lights: u32,
+    environment: u32,
+}
+
+/// What one frame of the pass uploaded and traced, for the report.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct TraceUploads {
+    pub scenes: u64,
+    pub bytes: u64,
+}
+
+/// One ray query's answer (`GpuTracer::probe`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ProbeHit {
+    /// The closest hit before t_max: (t, instance, triangle index), or none.
+    pub closest: Option<(f32, u32, u32)>,
+    /// Whether anything blocks the ray before t_max (the occlusion walk, separately).
+    pub occluded: bool,
+}
+
+/// The GPU tracer of one device: its pipelines and the last scene uploaded.
+#[derive(Debug)]
+pub struct GpuTracer {
+    gpu: Arc<GpuContext>,
+    pipelines: Arc<Pipelines>,
+    scene: Option<Uploaded>,
+}
+
+impl GpuTracer {
+    pub fn new(gpu: Arc<GpuContext>) -> Result<GpuTracer, GpuError> {
+        let pipelines = gpu.shared(|| Pipelines::new(&gpu))?;
+        Ok(GpuTracer { gpu, pipelines, scene: None })
+    }
+
+    /// Puts `scene` on the device unless it is already there.
+    pub fn upload(&mut self, scene: &Arc<TraceScene>, uploads: &mut TraceUploads) -> Result<(), GpuError> {
+        if self.scene.as_ref().is_some_and(|s| Arc::ptr_eq(&s.source, scene)) {
+            return Ok(());
+        }
+        let gpu = &self.gpu;
+        let flat = GpuScene::new(scene).map_err(|what| GpuError::Unsupported {
+            adapter: gpu.summary.to_string(),
+            what: format!("trace: {what}"),
+        })?;
+        let parts = [
+            ("BVH nodes", &flat.nodes, scene::GPU_NODE_SIZE),
+            ("leaf triangles", &flat.triangles, scene::GPU_LEAF_TRIANGLE_SIZE),
+            ("instances", &flat.instances, scene::GPU_INSTANCE_SIZE),
+            ("lookups", &flat.lookup, 4),
+            ("materials", &flat.materials, candela_engine::material::gpu::GPU_MATERIAL_SIZE),
+            ("lights", &flat.lights, scene::GPU_LIGHT_SIZE),
+        ];
+        for (what, bytes, _) in &parts {
+            gpu.check_buffer(&format!("the traced scene's {what}"), bytes.len() as u64)?;
+        }
+        let buffers =
+            gpu.scoped("trace", || parts.map(|(what, bytes, element)| gpu.storage_with(what, &bytes.0, element)))?;
+        uploads.scenes += 1;
+        uploads.bytes += flat.bytes() as u64;
+        self.scene = Some(Uploaded {
+            source: scene.clone(),
+            buffers,
+            tlas_root: flat.tlas_root,
+            instances: flat.instance_count,
+            lights: flat.light_count,
+            environment: flat.environment,
+        });
+        Ok(())
+    }
+
+    fn uploaded(&self) -> Result<&Uploaded, GpuError> {
+        self.scene.as_ref().ok_or_else(|| GpuError::Lost("the trace pass ran before its scene was uploaded".into()))
+    }
+
+    /// The `Params` record: the camera, the film, the sample and the options.
+    fn params(&self, camera: &TraceCamera, size: (u32, u32), sample: u32, options: &TraceOptions) -> GpuBytes {
+        let scene = self.scene.as_ref().expect("uploaded before tracing");
+        let mut p = GpuBytes::with_capacity(PARAMS_SIZE);
+        for v in [camera.origin, camera.right, camera.up, camera.forward] {
+            p.f32s(&[v.x, v.y, v.z, 0.0]);
+        }
+        let integrator = if options.integrator == Integrator::Direct { 1 } else { 0 };
+        p.f32s(&camera.half.to_array()).u32s(&[camera.orthographic as u32, integrator]);
+        p.u32s(&[size.0, size.1, sample, options.spp]);
+        let sampler = match options.sampler {
+            SamplerKind::Independent => 0,
+            SamplerKind::Stratified => 1,
+            SamplerKind::Sobol => 2,
+        };
+        p.u32s(&[options.seed as u32, (options.seed >> 32) as u32, sampler, options.max_depth as u32]);
+        p.u32s(&[options.rr_depth, scene.lights, scene.environment, scene.instances]);
+        p.u32s(&[scene.tlas_root, 0, 0, 0]);
+        debug_assert_eq!(p.len(), PARAMS_SIZE);
+        p
+    }
+
+    /// Adds `options.spp` samples per pixel to `film` (as `trace::trace_into` does on the CPU),
+    /// from sample index `film.spp` on, so a film accumulated over frames continues its streams.
+    pub fn trace_into(
+        &mut self,
+        film: &mut TraceFilm,
+        camera: &TraceCamera,
+        options: &TraceOptions,
+        control: &TraceControl,
+        samples: &mut u64,
+    ) -> Result<(), GpuError> {
+        let gpu = self.gpu.clone();
+        if options.integrator == Integrator::Whitted {
+            return Err(GpuError::Unsupported {
+                adapter: gpu.summary.to_string(),
+                what: "trace with the Whitted integrator on wgpu (path and direct run there; use --backend cpu)".into(),
+            });
+        }
+        if let Some(why) = gpu.lost() {
+            return Err(GpuError::Lost(why));
+        }
+        let (w, h) = (film.width, film.height);
+        let pixels = w as u64 * h as u64;
+        gpu.check_buffer("the traced film", pixels * FILM_PIXEL_SIZE)?;
+        let scene = self.uploaded()?;
+        let device = &gpu.device;
+        let (sums, staging, params, group) = gpu.scoped("trace", || {
+            let buffer = |label, usage| {
+                device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some(label),
+                    size: pixels * FILM_PIXEL_SIZE,
+                    usage,
+                    mapped_at_creation: false,
+                })
+            };
+            use wgpu::BufferUsages as U;
+            let sums = buffer("trace sums", U::STORAGE | U::COPY_SRC | U::COPY_DST);
+            let staging = buffer("trace readback", U::MAP_READ | U::COPY_DST);
+            let params = gpu.buffer_with("trace params", U::UNIFORM, &[0; PARAMS_SIZE]);
+            let [nodes, triangles, instances, lookup, materials, lights] = &scene.buffers;
+            let layout = self.pipelines.trace.get_bind_group_layout(0);
+            let group = gpu.bind_buffers(
+                "trace",
+                &layout,
+                &[&params, nodes, triangles, instances, lookup, materials, lights, &sums],
+            );
+            (sums, staging, params, group)
+        })?;
+        let mut in_batch = 0u32;
+        let mut fold = |film: &mut TraceFilm, in_batch: &mut u32| -> Result<(), GpuError> {
+            let words = gpu.read_buffer(&staging)?;
+            for (i, pixel) in words.chunks_exact(8).enumerate() {
+                let v = |k: usize| f32::from_bits(pixel[k]) as f64;
+                film.sum[i] += DVec3::new(v(0), v(1), v(2));
+                film.sum_sq[i] += DVec3::new(v(4), v(5), v(6));
+            }
+            film.spp += *in_batch as u64;
+            *samples += pixels * *in_batch as u64;
+            control.samples.fetch_add(pixels * *in_batch as u64, Ordering::Relaxed);
+            *in_batch = 0;
+            Ok(())
+        };
+        for k in 0..options.spp {
+            let stop = control.stop.load(Ordering::Relaxed);
+            if !stop {
+                let sample = (film.spp + in_batch as u64) as u32;
+                gpu.queue.write_buffer(&params, 0, &self.params(camera, (w, h), sample, options).0);
+            }
+            let last = stop || k + 1 == options.spp || in_batch + 1 == BATCH;
+            gpu.scoped("trace", || {
+                let mut encoder = device.create_command_encoder(&Default::default());
+                if !stop {
+                    let mut pass = encoder.begin_compute_pass(&Default::default());
+                    pass.set_pipeline(&self.pipelines.trace);
+                    pass.set_bind_group(0, &group, &[]);
+                    pass.dispatch_workgroups(w.div_ceil(TILE), h.div_ceil(TILE), 1);
+                }
+                if last {
+                    encoder.copy_buffer_to_buffer(&sums, 0, &staging, 0, pixels * FILM_PIXEL_SIZE);
+                    encoder.clear_buffer(&sums, 0, None);
+                }
+                gpu.queue.submit([encoder.finish()]);
+            })?;
+            if !stop {
+                in_batch += 1;
+            }
+            if last {
+                fold(film, &mut in_batch)?;
+            }
+            if stop {
+                break;
+            }
+        }
+        Ok(())
+    }
+
+    /// The closest hit and the occlusion of each (ray, t_max) in the uploaded scene, walked by
+    /// the same WGSL the trace pass uses: the GPU's answers for the ray-level tests.
+    pub fn probe(&self, rays: &[(Ray, f32)]) -> Result<Vec<ProbeHit>, GpuError> {
+        let gpu = &self.gpu;
+        let scene = self.uploaded()?;
+        let mut bytes = GpuBytes::with_capacity(rays.len() * 32);
+        for (ray, t_max) in rays {
+            bytes.f32s(&[ray.origin.x, ray.origin.y, ray.origin.z, t_max.min(1e30)]);
+            bytes.f32s(&[ray.dir.x, ray.dir.y, ray.dir.z, 0.0]);
+        }
+        let n = rays.len().max(1) as u64;
+        let (hits, staging) = gpu.scoped("trace", || {
+            use wgpu::BufferUsages as U;
+            let mut params = GpuBytes::with_capacity(PARAMS_SIZE);
+            params.f32s(&[0.0; 28]).u32s(&[0, 0, 0, scene.instances, scene.tlas_root, 0, 0, 0]);
+            let params = gpu.buffer_with("probe params", U::UNIFORM, &params.0);
+            let input = gpu.storage_with("probe rays", &bytes.0, 32);
+            let buffer = |label, usage| {
+                gpu.device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some(label),
+                    size: n * 16,
+                    usage,
+                    mapped_at_creation: false,
+                })
+            };
+            let hits = buffer("probe hits", U::STORAGE | U::COPY_SRC);
+            let staging = buffer("probe readback", U::MAP_READ | U::COPY_DST);
+            let [nodes, triangles, instances, lookup, ..] = &scene.buffers;
+            let layout = self.pipelines.probe.get_bind_group_layout(0);
+            let bindings =
+                [(0, &params), (1, nodes), (2, triangles), (3, instances), (4, lookup), (8, &input), (9, &hits)];
+            let entries: Vec<wgpu::BindGroupEntry> = bindings
+                .iter()
+                .map(|&(binding, b)| wgpu::BindGroupEntry { binding, resource: b.as_entire_binding() })
+                .collect();
+            let group = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("probe"),
+                layout: &layout,
+                entries: &entries,
+            });
+            let mut encoder = gpu.device.create_command_encoder(&Default::default());
+            {
+                let mut pass = encoder.begin_compute_pass(&Default::default());
+                pass.set_pipeline(&self.pipelines.probe);
+                pass.set_bind_group(0, &group, &[]);
+                // Rows of at most 65535 workgroups of 64.
+                let groups = (n as u32).div_ceil(64);
+                pass.dispatch_workgroups(groups.min(65535), groups.div_ceil(65535), 1);
+            }
+            encoder.copy_buffer_to_buffer(&hits, 0, &staging, 0, n * 16);
+            gpu.queue.submit([encoder.finish()]);
+            (hits, staging)
+        })?;
+        let words = gpu.read_buffer(&staging)?;
+        drop(hits);
+        Ok(words
+            .chunks_exact(4)
+            .take(rays.len())
+            .map(|w| {
+                let t = f32::from_bits(w[0]);
+                ProbeHit { closest: (t >= 0.0).then_some((t, w[1], w[2])), occluded: w[3] != 0 }
+            })
+            .collect())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The trace module parses and validates with naga, with no adapter, and the records the
+    /// host writes byte by byte have the sizes naga lays their WGSL structs out with.
+    #[test]
+    fn the_trace_shader_validates_and_its_records_match_the_host() {
+        let module = crate::wgsl::validate(&trace_shader_source());
+        let mut layouter = naga::proc::Layouter::default();
+        layouter.update(module.to_ctx()).expect("layouts");
+        let size_of = |name: &str| {
+            let (handle, _) = module.types.iter().find(|(_, t)| t.name.as_deref() == Some(name)).expect(name);
+            layouter[handle].size as usize
+        };
+        for (name, host) in [
+            ("Params", PARAMS_SIZE),
+            ("Node", scene::GPU_NODE_SIZE),
+            ("LeafTriangle", scene::GPU_LEAF_TRIANGLE_SIZE),
+            ("Instance", scene::GPU_INSTANCE_SIZE),
+            ("TraceLight", scene::GPU_LIGHT_SIZE),
+            ("Material", candela_engine::material::gpu::GPU_MATERIAL_SIZE),
+        ] {
+            assert_eq!(size_of(name), host, "{name}");
+        }
+    }
+}

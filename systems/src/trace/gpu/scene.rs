@@ -1,0 +1,201 @@
+//! The traced scene flattened for the GPU (`traverse.wgsl`, `light_sampling.wgsl`): every
+//! mesh's binary BVH (the tree as built, before the CPU collapses it to 8-wide nodes, which are
+//! no GPU format) and the top level over the instances in one node array; the leaves'
+//! triangles with their vertex normals in leaf order; instances; the light table with its alias
+//! bins; and the lookups (top-level leaf order, emitter light indices). Records are written
+//! value by value (`GpuBytes`), their sizes checked against naga's layout in a test.
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use candela_engine::gpu_bytes::GpuBytes;
+use candela_engine::light::PunctualLight;
+use glam::Vec3;
+
+use super::super::bvh::{Bvh, MAX_DEPTH, PADDING};
+use super::super::lights::Light;
+use super::super::scene::{TraceMesh, TraceScene};
+
+pub const GPU_NODE_SIZE: usize = 32;
+pub const GPU_LEAF_TRIANGLE_SIZE: usize = 96;
+pub const GPU_INSTANCE_SIZE: usize = 240;
+pub const GPU_LIGHT_SIZE: usize = 112;
+/// `NONE` in the shaders.
+pub const NONE: u32 = u32::MAX;
+
+/// The scene's buffers' contents, ready to upload.
+#[derive(Debug, Default)]
+pub struct GpuScene {
+    pub nodes: GpuBytes,
+    pub triangles: GpuBytes,
+    pub instances: GpuBytes,
+    pub lookup: GpuBytes,
+    pub materials: GpuBytes,
+    pub lights: GpuBytes,
+    pub tlas_root: u32,
+    pub instance_count: u32,
+    pub light_count: u32,
+    pub environment: u32,
+}
+
+impl GpuScene {
+    /// Flattens `scene`; an error names what the GPU walk could not hold (a tree deeper than its
+    /// stack, which the builder's cap rules out).
+    pub fn new(scene: &TraceScene) -> Result<GpuScene, String> {
+        let mut out = GpuScene { environment: NONE, ..GpuScene::default() };
+        let (mut node_count, mut slot_count) = (0u32, 0u32);
+        let mut roots: HashMap<*const TraceMesh, u32> = HashMap::new();
+        let mut lookup: Vec<u32> = Vec::new();
+
+        // The top level first: its leaves index `lookup`, which starts with its order.
+        if !scene.tlas.nodes.is_empty() {
+            check_depth(&scene.tlas, "the top level")?;
+            out.tlas_root = node_count;
+            node_count += write_nodes(&mut out.nodes, &scene.tlas, node_count, 0);
+            lookup.extend(scene.tlas.order.iter().map(|&i| if i == PADDING { NONE } else { i }));
+        }
+        // Each emitting instance's triangles' light indices, NONE where not drawn.
+        let mut emitters: HashMap<u32, Vec<(u32, u32)>> = HashMap::new();
+        for ((instance, prim), light) in scene.lights.emitter_lights() {
+            emitters.entry(instance).or_default().push((prim, light));
+        }
+        for (index, inst) in scene.instances.iter().enumerate() {
+            let mesh = &inst.mesh;
+            let root = if mesh.sphere.is_some() || mesh.bvh.nodes.is_empty() {
+                NONE
+            } else {
+                match roots.get(&Arc::as_ptr(mesh)) {
+                    Some(&root) => root,
+                    None => {
+                        check_depth(&mesh.bvh, "a mesh")?;
+                        let root = node_count;
+                        node_count += write_nodes(&mut out.nodes, &mesh.bvh, node_count, slot_count);
+                        slot_count += write_leaf_triangles(&mut out.triangles, mesh);
+                        roots.insert(Arc::as_ptr(mesh), root);
+                        root
+                    }
+                }
+            };
+            let emitter_base = match emitters.get(&(index as u32)) {
+                Some(list) => {
+                    let base = lookup.len();
+                    let prims = if mesh.sphere.is_some() { 1 } else { mesh.triangles.len() };
+                    lookup.resize(base + prims, NONE);
+                    for &(prim, light) in list {
+                        lookup[base + prim as usize] = light;
+                    }
+                    base as u32
+                }
+                None => NONE,
+            };
+            let o = &mut out.instances;
+            o.mat4(&inst.world_from_object).mat4(&inst.object_from_world);
+            for column in inst.normal_matrix.to_cols_array_2d() {
+                o.f32s(&column).f32s(&[0.0]);
+            }
+            let sphere = mesh.sphere.map_or([0.0; 4], |s| [s.center.x, s.center.y, s.center.z, s.radius]);
+            o.u32s(&[root, inst.material, emitter_base, mesh.sphere.is_some() as u32]);
+            o.f32s(&sphere);
+            o.f32s(&xyz0(inst.world_bounds.min)).f32s(&xyz0(inst.world_bounds.max));
+        }
+        out.instance_count = scene.instances.len() as u32;
+        out.lookup.u32s(&lookup);
+        for m in &scene.materials {
+            m.write_gpu(&mut out.materials);
+        }
+        if let Some(table) = scene.lights.table() {
+            for (i, light) in scene.lights.lights.iter().enumerate() {
+                write_light(&mut out.lights, light, table.bin(i));
+            }
+            out.light_count = scene.lights.lights.len() as u32;
+        }
+        out.environment = scene.lights.environment_index().unwrap_or(NONE);
+        Ok(out)
+    }
+
+    /// Bytes to upload in all.
+    pub fn bytes(&self) -> usize {
+        [&self.nodes, &self.triangles, &self.instances, &self.lookup, &self.materials, &self.lights]
+            .iter()
+            .map(|b| b.len())
+            .sum()
+    }
+}
+
+fn check_depth(bvh: &Bvh, what: &str) -> Result<(), String> {
+    let depth = bvh.depth();
+    if depth > MAX_DEPTH {
+        return Err(format!("{what}'s BVH is {depth} levels deep, past the GPU walk's stack of {MAX_DEPTH}"));
+    }
+    Ok(())
+}
+
+fn xyz0(v: Vec3) -> [f32; 4] {
+    [v.x, v.y, v.z, 0.0]
+}
+
+/// Appends `bvh`'s nodes with interior offsets moved by `node_base` and leaf offsets by
+/// `slot_base`; returns how many.
+fn write_nodes(out: &mut GpuBytes, bvh: &Bvh, node_base: u32, slot_base: u32) -> u32 {
+    for n in &bvh.nodes {
+        let offset = if n.count > 0 { n.offset + slot_base } else { n.offset + node_base };
+        out.f32s(&n.min.to_array()).u32s(&[offset]);
+        out.f32s(&n.max.to_array()).u32s(&[n.count as u32 | (n.axis as u32) << 16]);
+    }
+    bvh.nodes.len() as u32
+}
+
+/// Appends one `LeafTriangle` per entry of the mesh's leaf order (padding as zeros, which no
+/// leaf's count reaches); returns how many.
+fn write_leaf_triangles(out: &mut GpuBytes, mesh: &TraceMesh) -> u32 {
+    for &t in &mesh.bvh.order {
+        if t == PADDING {
+            out.f32s(&[0.0; 24]);
+            continue;
+        }
+        let tri = mesh.triangles[t as usize];
+        for (k, &v) in tri.iter().enumerate() {
+            // v0.w carries the triangle's index, as bits.
+            out.f32s(&mesh.positions[v as usize].to_array()).u32s(&[if k == 0 { t } else { 0 }]);
+        }
+        for &v in &tri {
+            out.f32s(&xyz0(mesh.normals[v as usize]));
+        }
+    }
+    mesh.bvh.order.len() as u32
+}
+
+/// Appends one `TraceLight` with its alias bin (keep probability, alias, pmf).
+fn write_light(out: &mut GpuBytes, light: &Light, (keep, alias, pmf): (f32, u32, f32)) {
+    let zero = [0.0f32; 4];
+    let (kind, punctual_kind, area, slots): (u32, u32, f32, [[f32; 4]; 5]) = match *light {
+        Light::Triangle { emitter, area } => {
+            let [a, b, c] = emitter.vertices;
+            let two_sided = if emitter.two_sided { 1.0 } else { 0.0 };
+            (0, 0, area, [[a.x, a.y, a.z, two_sided], xyz0(b), xyz0(c), xyz0(emitter.radiance), xyz0(emitter.normal)])
+        }
+        Light::Sphere { center, radius, radiance } => {
+            (1, 0, 0.0, [[center.x, center.y, center.z, radius], zero, zero, xyz0(radiance), zero])
+        }
+        Light::Punctual(p) => {
+            let (punctual_kind, position, direction, power, cos_inner, cos_outer) = match p {
+                PunctualLight::Point { position, intensity } => (0, position, Vec3::ZERO, intensity, 0.0, 0.0),
+                PunctualLight::Spot { position, direction, intensity, cos_inner, cos_outer } => {
+                    (1, position, direction, intensity, cos_inner, cos_outer)
+                }
+                PunctualLight::Directional { direction, irradiance } => {
+                    (2, Vec3::ZERO, direction, irradiance, 0.0, 0.0)
+                }
+            };
+            let a = [position.x, position.y, position.z, cos_inner];
+            let b = [direction.x, direction.y, direction.z, cos_outer];
+            (2, punctual_kind, 0.0, [a, b, xyz0(power), zero, zero])
+        }
+        Light::Environment { radiance } => (3, 0, 0.0, [zero, zero, zero, xyz0(radiance), zero]),
+    };
+    out.u32s(&[kind, 0, alias, punctual_kind]);
+    out.f32s(&[keep, pmf, area, 0.0]);
+    for slot in slots {
+        out.f32s(&slot);
+    }
+}

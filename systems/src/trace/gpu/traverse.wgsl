@@ -1,0 +1,217 @@
+// The two-level walk of the traced scene: a binary BVH over the instances' world boxes, and in
+// each instance a binary BVH over its triangles (or one exact sphere). Nearest child first for
+// closest hits; the first hit ends an occlusion query. The twin of `TraceScene::{intersect,
+// occluded}` (which walk the same trees collapsed to 8-wide nodes on the CPU).
+//
+// The stack: one private array per level, `STACK_SIZE` entries. A walk pushes at most one node
+// per level of the tree and the builder caps every tree's depth at `bvh::MAX_DEPTH` (63), so it
+// cannot overflow (an overflow would silently drop hits); the host refuses a deeper tree.
+
+const STACK_SIZE: u32 = 64u;
+const NONE: u32 = 0xffffffffu;
+
+// 32 bytes (`bvh::Node`): interior: left child at index + 1, right at `offset`; leaf (count
+// in the low 16 bits of `count_axis` > 0): primitives `offset .. offset + count`.
+struct Node {
+    lo: vec3<f32>,
+    offset: u32,
+    hi: vec3<f32>,
+    count_axis: u32,
+}
+
+// 96 bytes: one triangle of a leaf, in the mesh's frame, with its vertex normals; v0.w holds
+// the triangle's index in its mesh (bits).
+struct LeafTriangle {
+    v0: vec4<f32>,
+    v1: vec4<f32>,
+    v2: vec4<f32>,
+    n0: vec4<f32>,
+    n1: vec4<f32>,
+    n2: vec4<f32>,
+}
+
+// 240 bytes (`trace::gpu::scene`).
+struct Instance {
+    world_from_object: mat4x4<f32>,
+    object_from_world: mat4x4<f32>,
+    normal_matrix: mat3x3<f32>,
+    // The mesh's root node (NONE for a sphere), its material, and where its triangles' light
+    // indices start in `lookup` (NONE: it emits nothing that light sampling draws).
+    root: u32,
+    material: u32,
+    emitters: u32,
+    is_sphere: u32,
+    // xyz centre, w radius (spheres).
+    sphere: vec4<f32>,
+    bounds_lo: vec4<f32>,
+    bounds_hi: vec4<f32>,
+}
+
+// A closest hit: `slot` indexes `triangles` (0 for a sphere).
+struct Hit {
+    ok: bool,
+    t: f32,
+    instance: u32,
+    slot: u32,
+    b: vec3<f32>,
+}
+
+fn no_hit() -> Hit {
+    return Hit(false, 0.0, 0u, 0u, vec3<f32>(0.0));
+}
+
+fn leaf_count(n: Node) -> u32 {
+    return n.count_axis & 0xffffu;
+}
+
+// Which children of interior node `index` the ray enters before t_max, nearest first: (first,
+// second), NONE where absent.
+fn children_entered(index: u32, origin: vec3<f32>, inv_dir: vec3<f32>, t_max: f32) -> vec2<u32> {
+    let left = index + 1u;
+    let right = nodes[index].offset;
+    let tl = intersect_aabb(origin, inv_dir, nodes[left].lo, nodes[left].hi, t_max);
+    let tr = intersect_aabb(origin, inv_dir, nodes[right].lo, nodes[right].hi, t_max);
+    if tl >= 0.0 && tr >= 0.0 {
+        if tr < tl {
+            return vec2<u32>(right, left);
+        }
+        return vec2<u32>(left, right);
+    }
+    if tl >= 0.0 {
+        return vec2<u32>(left, NONE);
+    }
+    if tr >= 0.0 {
+        return vec2<u32>(right, NONE);
+    }
+    return vec2<u32>(NONE, NONE);
+}
+
+// The ray in instance `index`'s frame. (Records are read field by field here and below: a
+// whole `Instance` or `LeafTriangle` copied per test costs llvmpipe a third of its time.)
+fn local_ray(index: u32, ray: Ray) -> Ray {
+    let m = instances[index].object_from_world;
+    return Ray((m * vec4<f32>(ray.origin, 1.0)).xyz, (m * vec4<f32>(ray.dir, 0.0)).xyz);
+}
+
+// The closest hit in one instance before t_max (with `any_hit`, the first found); `instance`
+// is left for the caller.
+fn hit_in_instance(index: u32, ray: Ray, t_max_in: f32, any_hit: bool) -> Hit {
+    let local = local_ray(index, ray);
+    if instances[index].is_sphere != 0u {
+        let sphere = instances[index].sphere;
+        let t = intersect_sphere(local, sphere.xyz, sphere.w, 0.0, t_max_in);
+        if t < 0.0 {
+            return no_hit();
+        }
+        return Hit(true, t, index, 0u, vec3<f32>(0.0));
+    }
+    let root = instances[index].root;
+    if root == NONE {
+        return no_hit(); // A mesh without triangles.
+    }
+    let sh = ray_shear(local.dir);
+    let inv_dir = safe_recip(local.dir);
+    var t_max = t_max_in;
+    var best = no_hit();
+    var stack: array<u32, STACK_SIZE>;
+    var top = 0u;
+    var node = root;
+    if intersect_aabb(local.origin, inv_dir, nodes[node].lo, nodes[node].hi, t_max) < 0.0 {
+        return best;
+    }
+    loop {
+        let n = nodes[node];
+        let count = leaf_count(n);
+        var next = NONE;
+        if count > 0u {
+            for (var i = 0u; i < count; i++) {
+                let slot = n.offset + i;
+                let h = intersect_triangle(local, sh, triangles[slot].v0.xyz, triangles[slot].v1.xyz, triangles[slot].v2.xyz, t_max);
+                if h.ok {
+                    t_max = h.t;
+                    best = Hit(true, h.t, index, slot, h.b);
+                    if any_hit {
+                        return best;
+                    }
+                }
+            }
+        } else {
+            let entered = children_entered(node, local.origin, inv_dir, t_max);
+            next = entered.x;
+            if entered.y != NONE {
+                stack[top] = entered.y;
+                top += 1u;
+            }
+        }
+        if next == NONE {
+            if top == 0u {
+                break;
+            }
+            top -= 1u;
+            next = stack[top];
+        }
+        node = next;
+    }
+    return best;
+}
+
+// The walk over the instances' boxes; `any_hit` stops at the first hit.
+fn walk_scene(ray: Ray, t_max_in: f32, any_hit: bool) -> Hit {
+    if params.instances == 0u {
+        return no_hit();
+    }
+    let inv_dir = safe_recip(ray.dir);
+    var t_max = t_max_in;
+    var best = no_hit();
+    var stack: array<u32, STACK_SIZE>;
+    var top = 0u;
+    var node = params.tlas_root;
+    if intersect_aabb(ray.origin, inv_dir, nodes[node].lo, nodes[node].hi, t_max) < 0.0 {
+        return best;
+    }
+    loop {
+        let n = nodes[node];
+        let count = leaf_count(n);
+        var next = NONE;
+        if count > 0u {
+            for (var i = 0u; i < count; i++) {
+                let index = lookup[n.offset + i];
+                if intersect_aabb(ray.origin, inv_dir, instances[index].bounds_lo.xyz, instances[index].bounds_hi.xyz, t_max) < 0.0 {
+                    continue;
+                }
+                let h = hit_in_instance(index, ray, t_max, any_hit);
+                if h.ok {
+                    t_max = h.t;
+                    best = h;
+                    if any_hit {
+                        return best;
+                    }
+                }
+            }
+        } else {
+            let entered = children_entered(node, ray.origin, inv_dir, t_max);
+            next = entered.x;
+            if entered.y != NONE {
+                stack[top] = entered.y;
+                top += 1u;
+            }
+        }
+        if next == NONE {
+            if top == 0u {
+                break;
+            }
+            top -= 1u;
+            next = stack[top];
+        }
+        node = next;
+    }
+    return best;
+}
+
+fn scene_intersect(ray: Ray, t_max: f32) -> Hit {
+    return walk_scene(ray, t_max, false);
+}
+
+fn scene_occluded(ray: Ray, t_max: f32) -> bool {
+    return walk_scene(ray, t_max, true).ok;
+}
