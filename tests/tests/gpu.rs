@@ -14,6 +14,8 @@ mod post;
 mod random;
 #[path = "gpu/rng.rs"]
 mod rng;
+#[path = "gpu/scatter.rs"]
+mod scatter;
 #[path = "gpu/shadow_cases.rs"]
 mod shadow_cases;
 #[path = "gpu/shadow_filter.rs"]

@@ -30,7 +30,7 @@ fn worst_error(cpu: &[f32], gpu: &[f32], relative: f32, absolute: f32) -> (f32, 
     })
 }
 
-fn random_material(r: &mut Random) -> Material {
+pub fn random_material(r: &mut Random) -> Material {
     let rgb = |r: &mut Random| Vec3::new(r.unit(), r.unit(), r.unit());
     // Roughness spans smooth (α < 1e-4, a delta lobe) to fully rough.
     let alpha = |r: &mut Random| 10f32.powf(r.range(-4.5, 0.0));
