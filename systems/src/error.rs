@@ -31,6 +31,10 @@ pub enum Error {
     /// A pass whose result was asked for did not run (the scene or the mode skips it).
     #[error("the {0} pass did not run")]
     PassDidNotRun(PassId),
+    /// Passes of a frame failed (each message names its pass and what failed, e.g. a feature
+    /// the chosen backend lacks): the frame is incomplete, so nothing is reported as its result.
+    #[error("{}", .0.join("\n"))]
+    Passes(Vec<String>),
     /// A frame's output pass failed to write some files (each message names its file).
     #[error("{}", .0.join("\n"))]
     Output(Vec<String>),
@@ -55,5 +59,12 @@ impl Error {
     /// For `map_err`: an I/O failure on `path`.
     pub fn io(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
         move |source| Error::Io { path: path.to_path_buf(), source }
+    }
+}
+
+impl Error {
+    /// `Err(Passes)` if any pass of the frame `report` describes failed.
+    pub fn from_report(report: &candela_engine::frame::FrameReport) -> Result<(), Error> {
+        if report.errors.is_empty() { Ok(()) } else { Err(Error::Passes(report.errors.clone())) }
     }
 }

@@ -257,7 +257,12 @@ impl Render {
             }
             let report = self.engine.run_frame();
             after_frame(&report);
+            let passes = Error::from_report(&report);
             reports.push(report);
+            if let Err(e) = passes {
+                failure = Some(e);
+                break;
+            }
             let errors = std::mem::take(&mut self.engine.world_mut().resource_mut::<OutputErrors>().0);
             if !errors.is_empty() {
                 failure = Some(Error::Output(errors));

@@ -27,6 +27,8 @@ pub struct TraceBenchResult {
     pub height: u32,
     pub spp: u32,
     pub threads: usize,
+    /// Where the trace pass ran (the backend, with its adapter).
+    pub backend: String,
     pub runs: usize,
     pub prepare_ms: f64,
     pub trace_ms: f64,
@@ -43,6 +45,7 @@ pub fn run_trace_bench(config: &TraceBench) -> Result<TraceBenchResult, Error> {
     let warm = TraceOptions { spp: 1, ..TraceOptions::default() };
     engine.world_mut().insert_resource(RenderMode { raster: false, trace: Some(warm) });
     let first = engine.run_frame();
+    Error::from_report(&first)?;
     let prepare_ms = first.pass(PassId::Prepare).and_then(|p| p.ms).unwrap_or(0.0);
     // New options reset the film, so the first timed frame traces exactly `spp` samples; each
     // further frame of the static scene adds `spp` more to the same film, the same work.
@@ -53,6 +56,7 @@ pub fn run_trace_bench(config: &TraceBench) -> Result<TraceBenchResult, Error> {
     let mut trace_ms = f64::INFINITY;
     for _ in 0..runs {
         let report = engine.run_frame();
+        Error::from_report(&report)?;
         trace_ms =
             trace_ms.min(report.pass(PassId::Trace).and_then(|p| p.ms).ok_or(Error::PassDidNotRun(PassId::Trace))?);
     }
@@ -62,6 +66,7 @@ pub fn run_trace_bench(config: &TraceBench) -> Result<TraceBenchResult, Error> {
         height,
         spp: config.spp,
         threads: engine.world().resource::<candela_engine::backend::Backend>().threads(),
+        backend: engine.world().resource::<candela_engine::backend::Backend>().to_string(),
         runs,
         prepare_ms,
         trace_ms,

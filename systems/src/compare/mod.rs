@@ -59,6 +59,7 @@ pub fn run_compare(config: &CompareConfig) -> Result<CompareResult, Error> {
     };
     engine.world_mut().insert_resource(RenderMode { raster: true, trace: Some(config.trace) });
     let report = engine.run_frame();
+    Error::from_report(&report)?;
     let raster = engine.frame(camera).ok_or(Error::PassDidNotRun(PassId::Raster))?.clone();
     let traced = engine.world().get::<TraceFilm>(camera).ok_or(Error::PassDidNotRun(PassId::Trace))?.mean();
     let Comparison { metrics, flip } = compare_with_flip(&traced, &raster, exposure, tonemap);

@@ -228,6 +228,7 @@ fn render_setting(config: &SweepConfig, renderer: Renderer, setting: &[(String, 
     let mut times = Vec::new();
     for frame in 0..frames {
         let report = engine.run_frame();
+        Error::from_report(&report)?;
         // TAA: every frame counts (each one is the same work); otherwise frame 0 warms up.
         if taa || frame > 0 {
             times.push(report.ms_of(&PassId::RASTER_FRAME));

@@ -283,6 +283,7 @@ pub struct TracedFrame {
 pub fn trace_frame(engine: &mut Engine, camera: Entity, options: TraceOptions) -> Result<TracedFrame, crate::Error> {
     engine.world_mut().insert_resource(RenderMode { raster: false, trace: Some(options) });
     let report = engine.run_frame();
+    crate::Error::from_report(&report)?;
     let trace_ms = report.pass(PassId::Trace).and_then(|p| p.ms).ok_or(crate::Error::PassDidNotRun(PassId::Trace))?;
     let film = engine.world().get::<TraceFilm>(camera).ok_or(crate::Error::PassDidNotRun(PassId::Trace))?.mean();
     Ok(TracedFrame { film, trace_ms })

@@ -128,11 +128,12 @@ pub fn run(command: BenchCommand) -> Result<(), Error> {
                 println!("{}", serde_json::to_string(&r).expect("serialises"));
             } else {
                 println!(
-                    "{}: {}×{} at {} spp on {} thread(s): {:.0} ms, {:.3} M samples/s (prepare {:.1} ms{})",
+                    "{}: {}×{} at {} spp on {} ({} CPU thread(s)): {:.0} ms, {:.3} M samples/s (prepare {:.1} ms{})",
                     r.scene,
                     r.width,
                     r.height,
                     r.spp,
+                    r.backend,
                     r.threads,
                     r.trace_ms,
                     r.samples_per_s / 1e6,
