@@ -105,8 +105,9 @@ fn fresnel_schlick(cos_i: f32, f0: vec3<f32>) -> vec3<f32> {
     return f0 + (vec3<f32>(1.0) - f0) * m;
 }
 
-// F of a dielectric interface; `eta` = η_inside/η_outside, cos_i < 0 from inside.
-fn fresnel_dielectric(cos_i: f32, eta: f32) -> f32 {
+// `fresnel_dielectric` whole: (F, cos θt signed opposite to cos_i, η of this crossing); `eta` =
+// η_inside/η_outside, cos_i < 0 from inside; F = 1 under total internal reflection.
+fn fresnel_dielectric_crossing(cos_i: f32, eta: f32) -> vec3<f32> {
     var c = cos_i;
     var e = eta;
     if cos_i < 0.0 {
@@ -115,12 +116,17 @@ fn fresnel_dielectric(cos_i: f32, eta: f32) -> f32 {
     }
     let sin2_t = max(1.0 - c * c, 0.0) / (e * e);
     if sin2_t >= 1.0 {
-        return 1.0;
+        return vec3<f32>(1.0, 0.0, e);
     }
     let cos_t = sqrt(1.0 - sin2_t);
     let rs = (c - e * cos_t) / (c + e * cos_t);
     let rp = (e * c - cos_t) / (e * c + cos_t);
-    return 0.5 * (rs * rs + rp * rp);
+    return vec3<f32>(0.5 * (rs * rs + rp * rp), select(cos_t, -cos_t, cos_i >= 0.0), e);
+}
+
+// F of a dielectric interface.
+fn fresnel_dielectric(cos_i: f32, eta: f32) -> f32 {
+    return fresnel_dielectric_crossing(cos_i, eta).x;
 }
 
 // One channel of the conductor Fresnel term with complex index η + ik. Rust computes it in f64;
@@ -224,6 +230,35 @@ fn conductor_eval(m: Material, wo: vec3<f32>, wi: vec3<f32>) -> vec3<f32> {
     return f * (ggx_d(g, h.v) * ggx_g1(g, wo, h.v) * ggx_g1(g, wi, h.v) / (4.0 * wo.z * wi.z));
 }
 
+// `Dielectric::half_vector`: the generalised half vector of a pair of directions, or not ok.
+struct HalfVector {
+    ok: bool,
+    wm: vec3<f32>,
+    etap: f32,
+    reflection: bool,
+}
+
+fn dielectric_half_vector(ior: f32, wo: vec3<f32>, wi: vec3<f32>) -> HalfVector {
+    let reflection = wo.z * wi.z > 0.0;
+    var etap = 1.0;
+    if !reflection {
+        etap = select(1.0 / ior, ior, wo.z > 0.0);
+    }
+    let sum = wi * etap + wo;
+    if wi.z == 0.0 || wo.z == 0.0 || dot(sum, sum) == 0.0 {
+        return HalfVector(false, vec3<f32>(0.0), 1.0, false);
+    }
+    var wm = normalize(sum);
+    if wm.z < 0.0 {
+        wm = -wm;
+    }
+    // Micro-normals seen from behind by either direction contribute nothing.
+    if dot(wm, wi) * wi.z < 0.0 || dot(wm, wo) * wo.z < 0.0 {
+        return HalfVector(false, vec3<f32>(0.0), 1.0, false);
+    }
+    return HalfVector(true, wm, etap, reflection);
+}
+
 // `Dielectric::eval`, both sides: the rough reflection and transmission lobes (delta
 // interfaces scatter nothing a light direction can hit).
 fn dielectric_eval(m: Material, wo: vec3<f32>, wi: vec3<f32>) -> vec3<f32> {
@@ -232,32 +267,21 @@ fn dielectric_eval(m: Material, wo: vec3<f32>, wi: vec3<f32>) -> vec3<f32> {
     if ggx_is_smooth(g) || ior == 1.0 {
         return vec3<f32>(0.0);
     }
-    let is_reflection = wo.z * wi.z > 0.0;
-    var etap = 1.0;
-    if !is_reflection {
-        etap = select(1.0 / ior, ior, wo.z > 0.0);
-    }
-    let sum = wi * etap + wo;
-    if wi.z == 0.0 || wo.z == 0.0 || dot(sum, sum) == 0.0 {
+    let hv = dielectric_half_vector(ior, wo, wi);
+    if !hv.ok {
         return vec3<f32>(0.0);
     }
-    var wm = normalize(sum);
-    if wm.z < 0.0 {
-        wm = -wm;
-    }
-    if dot(wm, wi) * wi.z < 0.0 || dot(wm, wo) * wo.z < 0.0 {
-        return vec3<f32>(0.0);
-    }
+    let wm = hv.wm;
     let f = fresnel_dielectric(dot(wo, wm), ior);
     let d = ggx_d(g, wm);
     let gg = ggx_smith_g1(g, wo) * ggx_smith_g1(g, wi);
-    if is_reflection {
+    if hv.reflection {
         return vec3<f32>(d * gg * f / abs(4.0 * wi.z * wo.z));
     }
-    let s = dot(wi, wm) + dot(wo, wm) / etap;
+    let s = dot(wi, wm) + dot(wo, wm) / hv.etap;
     let denom = s * s * wi.z * wo.z;
     let ft = d * (1.0 - f) * gg * abs(dot(wi, wm) * dot(wo, wm) / denom);
-    return vec3<f32>(ft / (etap * etap));
+    return vec3<f32>(ft / (hv.etap * hv.etap));
 }
 
 fn pbr_ggx(m: Material) -> Ggx {

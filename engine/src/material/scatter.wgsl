@@ -151,50 +151,6 @@ fn dielectric_is_specular(m: Material) -> bool {
     return ggx_is_smooth(Ggx(m.a.y, m.a.z)) || m.a.x == 1.0;
 }
 
-// `fresnel_dielectric`'s other results: (cos θt signed opposite to cos_i, η of the crossing).
-fn dielectric_crossing(cos_i: f32, eta: f32) -> vec2<f32> {
-    var c = cos_i;
-    var e = eta;
-    if cos_i < 0.0 {
-        c = -cos_i;
-        e = 1.0 / eta;
-    }
-    let sin2_t = max(1.0 - c * c, 0.0) / (e * e);
-    if sin2_t >= 1.0 {
-        return vec2<f32>(0.0, e);
-    }
-    let cos_t = sqrt(1.0 - sin2_t);
-    return vec2<f32>(select(cos_t, -cos_t, cos_i >= 0.0), e);
-}
-
-// `Dielectric::half_vector`: the generalised half vector, or not ok.
-struct HalfVector {
-    ok: bool,
-    wm: vec3<f32>,
-    etap: f32,
-    reflection: bool,
-}
-
-fn dielectric_half_vector(ior: f32, wo: vec3<f32>, wi: vec3<f32>) -> HalfVector {
-    let reflection = wo.z * wi.z > 0.0;
-    var etap = 1.0;
-    if !reflection {
-        etap = select(1.0 / ior, ior, wo.z > 0.0);
-    }
-    let sum = wi * etap + wo;
-    if wi.z == 0.0 || wo.z == 0.0 || dot(sum, sum) == 0.0 {
-        return HalfVector(false, vec3<f32>(0.0), 1.0, false);
-    }
-    var wm = normalize(sum);
-    if wm.z < 0.0 {
-        wm = -wm;
-    }
-    if dot(wm, wi) * wi.z < 0.0 || dot(wm, wo) * wo.z < 0.0 {
-        return HalfVector(false, vec3<f32>(0.0), 1.0, false);
-    }
-    return HalfVector(true, wm, etap, reflection);
-}
-
 fn dielectric_pdf(m: Material, wo: vec3<f32>, wi: vec3<f32>) -> f32 {
     if dielectric_is_specular(m) {
         return 0.0;
@@ -232,14 +188,14 @@ fn dielectric_sample(m: Material, wo: vec3<f32>, u1: f32, u: vec2<f32>) -> BsdfS
     }
     let ior = m.a.x;
     if dielectric_is_specular(m) {
-        let f = fresnel_dielectric(wo.z, ior);
+        let crossing = fresnel_dielectric_crossing(wo.z, ior);
+        let f = crossing.x;
         if u1 < f {
             return BsdfSample(true, vec3<f32>(-wo.x, -wo.y, wo.z), vec3<f32>(1.0), f, true, 1.0);
         }
-        let crossing = dielectric_crossing(wo.z, ior);
-        let s = 1.0 / crossing.y;
-        let wi = vec3<f32>(-wo.x * s, -wo.y * s, crossing.x);
-        return BsdfSample(true, wi, vec3<f32>(s * s), 1.0 - f, true, crossing.y);
+        let s = 1.0 / crossing.z;
+        let wi = vec3<f32>(-wo.x * s, -wo.y * s, crossing.y);
+        return BsdfSample(true, wi, vec3<f32>(s * s), 1.0 - f, true, crossing.z);
     }
     let g = Ggx(m.a.y, m.a.z);
     let up = select(wo, -wo, wo.z < 0.0);
