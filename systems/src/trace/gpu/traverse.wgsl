@@ -64,30 +64,44 @@ fn leaf_count(n: Node) -> u32 {
     return n.count_axis & 0xffffu;
 }
 
-// Which children of interior node `index` the ray enters before t_max, nearest first: (first,
-// second), NONE where absent.
-fn children_entered(index: u32, origin: vec3<f32>, inv_dir: vec3<f32>, t_max: f32) -> vec2<u32> {
+// The nodes still to visit.
+struct NodeStack {
+    entries: array<u32, STACK_SIZE>,
+    top: u32,
+}
+
+fn pop(stack: ptr<function, NodeStack>) -> u32 {
+    if (*stack).top == 0u {
+        return NONE;
+    }
+    (*stack).top -= 1u;
+    return (*stack).entries[(*stack).top];
+}
+
+// The walk's next node after interior node `index`: the nearer child the ray enters before
+// t_max (the farther one pushed, if entered too), else the next node popped; NONE when done.
+fn descend(index: u32, origin: vec3<f32>, inv_dir: vec3<f32>, t_max: f32, stack: ptr<function, NodeStack>) -> u32 {
     let left = index + 1u;
     let right = nodes[index].offset;
     let tl = intersect_aabb(origin, inv_dir, nodes[left].lo, nodes[left].hi, t_max);
     let tr = intersect_aabb(origin, inv_dir, nodes[right].lo, nodes[right].hi, t_max);
     if tl >= 0.0 && tr >= 0.0 {
-        if tr < tl {
-            return vec2<u32>(right, left);
-        }
-        return vec2<u32>(left, right);
+        let near_is_left = tl <= tr;
+        (*stack).entries[(*stack).top] = select(left, right, near_is_left);
+        (*stack).top += 1u;
+        return select(right, left, near_is_left);
     }
     if tl >= 0.0 {
-        return vec2<u32>(left, NONE);
+        return left;
     }
     if tr >= 0.0 {
-        return vec2<u32>(right, NONE);
+        return right;
     }
-    return vec2<u32>(NONE, NONE);
+    return pop(stack);
 }
 
-// The ray in instance `index`'s frame. (Records are read field by field here and below: a
-// whole `Instance` or `LeafTriangle` copied per test costs llvmpipe a third of its time.)
+// The ray in instance `index`'s frame. (Records are read field by field here and below, only
+// what a test needs.)
 fn local_ray(index: u32, ray: Ray) -> Ray {
     let m = instances[index].object_from_world;
     return Ray((m * vec4<f32>(ray.origin, 1.0)).xyz, (m * vec4<f32>(ray.dir, 0.0)).xyz);
@@ -113,8 +127,7 @@ fn hit_in_instance(index: u32, ray: Ray, t_max_in: f32, any_hit: bool) -> Hit {
     let inv_dir = safe_recip(local.dir);
     var t_max = t_max_in;
     var best = no_hit();
-    var stack: array<u32, STACK_SIZE>;
-    var top = 0u;
+    var stack = NodeStack();
     var node = root;
     if intersect_aabb(local.origin, inv_dir, nodes[node].lo, nodes[node].hi, t_max) < 0.0 {
         return best;
@@ -122,8 +135,9 @@ fn hit_in_instance(index: u32, ray: Ray, t_max_in: f32, any_hit: bool) -> Hit {
     loop {
         let n = nodes[node];
         let count = leaf_count(n);
-        var next = NONE;
-        if count > 0u {
+        if count == 0u {
+            node = descend(node, local.origin, inv_dir, t_max, &stack);
+        } else {
             for (var i = 0u; i < count; i++) {
                 let slot = n.offset + i;
                 let h = intersect_triangle(local, sh, triangles[slot].v0.xyz, triangles[slot].v1.xyz, triangles[slot].v2.xyz, t_max);
@@ -135,22 +149,11 @@ fn hit_in_instance(index: u32, ray: Ray, t_max_in: f32, any_hit: bool) -> Hit {
                     }
                 }
             }
-        } else {
-            let entered = children_entered(node, local.origin, inv_dir, t_max);
-            next = entered.x;
-            if entered.y != NONE {
-                stack[top] = entered.y;
-                top += 1u;
-            }
+            node = pop(&stack);
         }
-        if next == NONE {
-            if top == 0u {
-                break;
-            }
-            top -= 1u;
-            next = stack[top];
+        if node == NONE {
+            break;
         }
-        node = next;
     }
     return best;
 }
@@ -163,8 +166,7 @@ fn walk_scene(ray: Ray, t_max_in: f32, any_hit: bool) -> Hit {
     let inv_dir = safe_recip(ray.dir);
     var t_max = t_max_in;
     var best = no_hit();
-    var stack: array<u32, STACK_SIZE>;
-    var top = 0u;
+    var stack = NodeStack();
     var node = params.tlas_root;
     if intersect_aabb(ray.origin, inv_dir, nodes[node].lo, nodes[node].hi, t_max) < 0.0 {
         return best;
@@ -172,8 +174,9 @@ fn walk_scene(ray: Ray, t_max_in: f32, any_hit: bool) -> Hit {
     loop {
         let n = nodes[node];
         let count = leaf_count(n);
-        var next = NONE;
-        if count > 0u {
+        if count == 0u {
+            node = descend(node, ray.origin, inv_dir, t_max, &stack);
+        } else {
             for (var i = 0u; i < count; i++) {
                 let index = lookup[n.offset + i];
                 if intersect_aabb(ray.origin, inv_dir, instances[index].bounds_lo.xyz, instances[index].bounds_hi.xyz, t_max) < 0.0 {
@@ -188,22 +191,11 @@ fn walk_scene(ray: Ray, t_max_in: f32, any_hit: bool) -> Hit {
                     }
                 }
             }
-        } else {
-            let entered = children_entered(node, ray.origin, inv_dir, t_max);
-            next = entered.x;
-            if entered.y != NONE {
-                stack[top] = entered.y;
-                top += 1u;
-            }
+            node = pop(&stack);
         }
-        if next == NONE {
-            if top == 0u {
-                break;
-            }
-            top -= 1u;
-            next = stack[top];
+        if node == NONE {
+            break;
         }
-        node = next;
     }
     return best;
 }
