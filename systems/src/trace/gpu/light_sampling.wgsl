@@ -9,13 +9,15 @@ const LIGHT_PUNCTUAL: u32 = 2u;
 const LIGHT_ENVIRONMENT: u32 = 3u;
 const UNIFORM_SPHERE_PDF: f32 = 0.0795774715459477;
 
-// 112 bytes (`trace::gpu::scene::write_light`). By kind:
-//   triangle:    a, b, c the vertices (a.w = 1: two-sided), d radiance, e unit normal
+// 112 bytes (`trace::gpu::scene::write_light`). The slots by kind:
+//   triangle:    an `EmissiveTriangle`: a, b, c the vertices (a.w = 1: two-sided), d radiance,
+//                e unit normal
 //   sphere:      a centre and radius, d radiance
-//   punctual:    a position and cos inner, b direction and cos outer, c power; header.w its kind
+//   punctual:    a `Punctual`: a its kind (bits), b position and cos inner, c direction and
+//                cos outer, d power
 //   environment: d radiance
 struct TraceLight {
-    // kind, unused, alias bin, punctual kind
+    // kind, unused, alias bin, unused
     header: vec4<u32>,
     // probability of keeping this bin, pmf of this light, area (triangles), unused
     table: vec4<f32>,
@@ -102,14 +104,14 @@ fn sample_light(index: u32, p: vec3<f32>, u: vec2<f32>) -> LightSample {
             return LightSample(true, wi, distance, l.d.rgb, 1.0 / (2.0 * PI * cone.one_minus_cos), false);
         }
         case LIGHT_PUNCTUAL: {
-            let punctual = Punctual(l.header.w, NO_SHADOW, 0u, 0u, l.a, l.b, l.c);
+            let punctual = Punctual(bitcast<u32>(l.a.x), NO_SHADOW, 0u, 0u, l.b, l.c, l.d);
             let incident = punctual_incident(punctual, p);
             if !incident.ok {
                 return no_light_sample();
             }
             var distance = T_FAR;
-            if l.header.w != LIGHT_DIRECTIONAL {
-                distance = length(l.a.xyz - p);
+            if punctual.kind != LIGHT_DIRECTIONAL {
+                distance = length(punctual.position.xyz - p);
             }
             return LightSample(true, incident.wi, distance, incident.irradiance, 1.0, true);
         }

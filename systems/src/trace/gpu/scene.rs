@@ -9,7 +9,7 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 use candela_engine::gpu_bytes::GpuBytes;
-use candela_engine::light::PunctualLight;
+use candela_engine::light::gpu::{NO_SHADOW, write_emissive_triangle, write_punctual};
 use glam::Vec3;
 
 use super::super::bvh::{Bvh, MAX_DEPTH, PADDING};
@@ -165,37 +165,29 @@ fn write_leaf_triangles(out: &mut GpuBytes, mesh: &TraceMesh) -> u32 {
     mesh.bvh.order.len() as u32
 }
 
-/// Appends one `TraceLight` with its alias bin (keep probability, alias, pmf).
+/// Appends one `TraceLight` with its alias bin (keep probability, alias, pmf): a header, the
+/// bin, then five slots holding the raster's own record for triangles and punctual lights
+/// (`write_emissive_triangle`, `write_punctual`), so both passes read lights one way.
 fn write_light(out: &mut GpuBytes, light: &Light, (keep, alias, pmf): (f32, u32, f32)) {
-    let zero = [0.0f32; 4];
-    let (kind, punctual_kind, area, slots): (u32, u32, f32, [[f32; 4]; 5]) = match *light {
-        Light::Triangle { emitter, area } => {
-            let [a, b, c] = emitter.vertices;
-            let two_sided = if emitter.two_sided { 1.0 } else { 0.0 };
-            (0, 0, area, [[a.x, a.y, a.z, two_sided], xyz0(b), xyz0(c), xyz0(emitter.radiance), xyz0(emitter.normal)])
-        }
-        Light::Sphere { center, radius, radiance } => {
-            (1, 0, 0.0, [[center.x, center.y, center.z, radius], zero, zero, xyz0(radiance), zero])
-        }
-        Light::Punctual(p) => {
-            let (punctual_kind, position, direction, power, cos_inner, cos_outer) = match p {
-                PunctualLight::Point { position, intensity } => (0, position, Vec3::ZERO, intensity, 0.0, 0.0),
-                PunctualLight::Spot { position, direction, intensity, cos_inner, cos_outer } => {
-                    (1, position, direction, intensity, cos_inner, cos_outer)
-                }
-                PunctualLight::Directional { direction, irradiance } => {
-                    (2, Vec3::ZERO, direction, irradiance, 0.0, 0.0)
-                }
-            };
-            let a = [position.x, position.y, position.z, cos_inner];
-            let b = [direction.x, direction.y, direction.z, cos_outer];
-            (2, punctual_kind, 0.0, [a, b, xyz0(power), zero, zero])
-        }
-        Light::Environment { radiance } => (3, 0, 0.0, [zero, zero, zero, xyz0(radiance), zero]),
+    let (kind, area) = match *light {
+        Light::Triangle { area, .. } => (0, area),
+        Light::Sphere { .. } => (1, 0.0),
+        Light::Punctual(_) => (2, 0.0),
+        Light::Environment { .. } => (3, 0.0),
     };
-    out.u32s(&[kind, 0, alias, punctual_kind]);
+    out.u32s(&[kind, 0, alias, 0]);
     out.f32s(&[keep, pmf, area, 0.0]);
-    for slot in slots {
-        out.f32s(&slot);
+    let start = out.len();
+    match *light {
+        Light::Triangle { emitter, .. } => write_emissive_triangle(out, &emitter),
+        Light::Sphere { center, radius, radiance } => {
+            out.f32s(&[center.x, center.y, center.z, radius]).f32s(&[0.0; 8]).f32s(&xyz0(radiance));
+        }
+        Light::Punctual(p) => write_punctual(out, &p, NO_SHADOW),
+        Light::Environment { radiance } => {
+            out.f32s(&[0.0; 12]).f32s(&xyz0(radiance));
+        }
     }
+    debug_assert!(out.len() <= start + 80, "a light's slots overflow their 80 bytes");
+    out.0.resize(start + 80, 0);
 }
