@@ -99,7 +99,7 @@ fn trace_views(
     prepared: &PreparedScene,
     origin: &RenderOrigin,
     mut add: impl FnMut(&mut TraceFilm, &TraceCamera, &TraceOptions, &mut u64) -> Result<(), String>,
-) -> Result<TracedViews, (TracedViews, String)> {
+) -> (TracedViews, Result<(), String>) {
     let mut counts = TracedViews::default();
     for (entity, camera, global, reference, film) in cameras.iter_mut() {
         let options = match (mode.and_then(|m| m.trace), reference) {
@@ -131,18 +131,22 @@ fn trace_views(
         };
         match done {
             Ok(spp) => counts.spp = counts.spp.max(spp),
-            Err(e) => return Err((counts, e)),
+            Err(e) => return (counts, Err(e)),
         }
     }
-    Ok(counts)
+    (counts, Ok(()))
 }
 
-fn report_traced(report: &mut FrameReport, timer: PassTimer, counts: &TracedViews) {
+/// Reports what `trace_views` traced, and its error if it stopped at one.
+fn report_traced(report: &mut FrameReport, timer: PassTimer, (counts, result): (TracedViews, Result<(), String>)) {
     report.ran(
         PassId::Trace,
         timer.ms(),
         &[("views", counts.views), ("samples", counts.samples), ("spp_accumulated", counts.spp)],
     );
+    if let Err(e) = result {
+        report.failed(PassId::Trace, &e);
+    }
 }
 
 #[allow(clippy::too_many_arguments)] // A system's parameters are its dependency list.
@@ -168,13 +172,7 @@ fn trace_cameras(
             Ok(())
         },
     );
-    match traced {
-        Ok(counts) => report_traced(&mut report, timer, &counts),
-        Err((counts, e)) => {
-            report_traced(&mut report, timer, &counts);
-            report.failed(PassId::Trace, &e);
-        }
-    }
+    report_traced(&mut report, timer, traced);
 }
 
 /// The trace pass on wgpu (`gpu::GpuTracer`): the same films, keys and sample streams as the
@@ -211,13 +209,7 @@ fn trace_cameras_on_gpu(
         },
     );
     let uploaded = [("scenes_uploaded", uploads.scenes), ("bytes_uploaded", uploads.bytes)];
-    match traced {
-        Ok(counts) => report_traced(&mut report, timer, &counts),
-        Err((counts, e)) => {
-            report_traced(&mut report, timer, &counts);
-            report.failed(PassId::Trace, &e);
-        }
-    }
+    report_traced(&mut report, timer, traced);
     report.ran(PassId::Trace, 0.0, &uploaded);
 }
 
