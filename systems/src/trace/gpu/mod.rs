@@ -237,50 +237,55 @@ impl GpuTracer {
             );
             (sums, staging, params, group)
         })?;
-        let mut in_batch = 0u32;
-        let mut fold = |film: &mut TraceFilm, in_batch: &mut u32| -> Result<(), GpuError> {
+        // Adds a batch's sums (of `taken` samples) into the film.
+        let mut fold = |film: &mut TraceFilm, taken: u32| -> Result<(), GpuError> {
             let words = gpu.read_buffer(&staging)?;
             for (i, pixel) in words.chunks_exact(8).enumerate() {
                 let v = |k: usize| f32::from_bits(pixel[k]) as f64;
                 film.sum[i] += DVec3::new(v(0), v(1), v(2));
                 film.sum_sq[i] += DVec3::new(v(4), v(5), v(6));
             }
-            film.spp += *in_batch as u64;
-            *samples += pixels * *in_batch as u64;
-            control.samples.fetch_add(pixels * *in_batch as u64, Ordering::Relaxed);
-            *in_batch = 0;
+            film.spp += taken as u64;
+            *samples += pixels * taken as u64;
+            control.samples.fetch_add(pixels * taken as u64, Ordering::Relaxed);
             Ok(())
         };
-        for k in 0..options.spp {
-            let stop = control.stop.load(Ordering::Relaxed);
-            if !stop {
-                let sample = (film.spp + in_batch as u64) as u32;
+        let stopped = || control.stop.load(Ordering::Relaxed);
+        let mut remaining = options.spp;
+        while remaining > 0 {
+            // One batch: up to BATCH samples, one dispatch each (fewer on a stop request).
+            let mut taken = 0u32;
+            while taken < remaining.min(BATCH) && !stopped() {
+                let sample = (film.spp + taken as u64) as u32;
                 gpu.queue.write_buffer(&params, 0, &self.params(camera, (w, h), sample, options).0);
+                gpu.scoped("trace", || {
+                    let mut encoder = device.create_command_encoder(&Default::default());
+                    {
+                        let mut pass = encoder.begin_compute_pass(&Default::default());
+                        pass.set_pipeline(&self.pipelines.trace);
+                        pass.set_bind_group(0, &group, &[]);
+                        pass.dispatch_workgroups(w.div_ceil(TILE), h.div_ceil(TILE), 1);
+                    }
+                    gpu.queue.submit([encoder.finish()]);
+                })?;
+                // Each sample is waited for: on GL, wgpu holds the adapter's context while it
+                // waits, and another thread's call that cannot take it within 6 s panics inside
+                // wgpu (a batch of 16 samples on llvmpipe, beside other GPU work, took longer).
+                // One sample's wait is short, and a stop request is seen after it.
+                gpu.wait()?;
+                taken += 1;
             }
-            let last = stop || k + 1 == options.spp || in_batch + 1 == BATCH;
-            gpu.scoped("trace", || {
-                let mut encoder = device.create_command_encoder(&Default::default());
-                if !stop {
-                    let mut pass = encoder.begin_compute_pass(&Default::default());
-                    pass.set_pipeline(&self.pipelines.trace);
-                    pass.set_bind_group(0, &group, &[]);
-                    pass.dispatch_workgroups(w.div_ceil(TILE), h.div_ceil(TILE), 1);
-                }
-                if last {
-                    encoder.copy_buffer_to_buffer(&sums, 0, &staging, 0, pixels * FILM_PIXEL_SIZE);
-                    encoder.clear_buffer(&sums, 0, None);
-                }
-                gpu.queue.submit([encoder.finish()]);
-            })?;
-            if !stop {
-                in_batch += 1;
-            }
-            if last {
-                fold(film, &mut in_batch)?;
-            }
-            if stop {
+            if taken == 0 {
                 break;
             }
+            gpu.scoped("trace", || {
+                let mut encoder = device.create_command_encoder(&Default::default());
+                encoder.copy_buffer_to_buffer(&sums, 0, &staging, 0, pixels * FILM_PIXEL_SIZE);
+                encoder.clear_buffer(&sums, 0, None);
+                gpu.queue.submit([encoder.finish()]);
+            })?;
+            fold(film, taken)?;
+            remaining -= taken;
         }
         Ok(())
     }
