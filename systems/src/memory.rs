@@ -11,7 +11,7 @@
 //! | a traced mesh's BVH | triangles·`BVH_BYTES_PER_TRIANGLE` (once per mesh: instances share it) | a simpler mesh |
 //!
 //! The per-triangle figures are upper estimates of the structures' sizes (the test
-//! `the_estimate_bounds_a_measured_render` compares the total with a measured peak).
+//! `tests/tests/hard_many_instances.rs` holds a measured render's peak under the total).
 
 use std::collections::HashSet;
 

@@ -50,6 +50,23 @@ fn info_prints_entities_and_the_same_plan_the_engine_reports() {
     assert!(stdout.contains("numerical warnings:\n  none\n"), "{stdout}");
 }
 
+/// On a headless machine (no `XDG_RUNTIME_DIR`) listing the GPU adapters prints no driver
+/// message: Mesa's device-select layer would make libwayland print a false "error:" twice.
+#[test]
+fn info_on_a_headless_machine_prints_no_false_error() {
+    let out = Command::new(env!("CARGO_BIN_EXE_candela"))
+        .args(["info", "scenes/cornell_box.ron"])
+        .current_dir(repo())
+        .env_remove("XDG_RUNTIME_DIR")
+        .env_remove("NODEVICE_SELECT")
+        .output()
+        .expect("candela runs");
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let stderr = text(&out.stderr);
+    assert!(!stderr.contains("error"), "stderr: {stderr}");
+    assert!(text(&out.stdout).contains("GPU adapters:"), "the adapters were listed");
+}
+
 /// `info` lists numerical warnings with counts before any frame runs, and `render` prints the
 /// frame report's: the same kinds and numbers.
 #[test]

@@ -50,6 +50,9 @@ pub fn on_every_adapter(name: &str, mut test: impl FnMut(&Arc<GpuContext>)) {
     }
     for gpu in devices {
         println!("{name}: on {}", gpu.summary);
+        // The test threads share each device: on GL one test at a time uses it, as wgpu's GL
+        // backend panics when its context lock is held past 6 s by another thread.
+        let _exclusive = gpu.exclusive();
         test(gpu);
     }
 }

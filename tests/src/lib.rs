@@ -10,7 +10,9 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use candela_engine::Engine;
+use candela_engine::backend::BackendKind;
 use candela_engine::components::{Camera, GlobalTransform, RenderOrigin};
+use candela_engine::frame::{FrameReport, PassId};
 use candela_engine::image::Film;
 use candela_engine::scene::SceneError;
 
@@ -22,6 +24,20 @@ pub fn repo_root() -> PathBuf {
 /// `scenes/<name>` in the repository.
 pub fn scene(name: &str) -> PathBuf {
     repo_root().join("scenes").join(name)
+}
+
+/// `../shared/assets/<relative>` beside the checkout: test data (Khronos glTF samples, the
+/// Stanford meshes) that a user's clone does not have. `None` with the reason printed when it
+/// is absent, so the test skips; with `CANDELA_REQUIRE_ASSETS=1` (CI) absence fails instead.
+pub fn shared_asset(test: &str, relative: &str) -> Option<PathBuf> {
+    let path = repo_root().join("../shared/assets").join(relative);
+    if path.exists() {
+        return Some(path);
+    }
+    let required = std::env::var("CANDELA_REQUIRE_ASSETS").is_ok_and(|v| v == "1");
+    assert!(!required, "{test}: CANDELA_REQUIRE_ASSETS=1 but {} does not exist", path.display());
+    println!("{test}: skipped, {} does not exist (the shared assets beside the checkout)", path.display());
+    None
 }
 
 /// A fresh directory under the system temp dir, unique per call.
@@ -44,6 +60,20 @@ pub fn engine_from_ron(ron: &str) -> Result<Engine, SceneError> {
     let path = dir.join("scene.ron");
     std::fs::write(&path, ron).expect("write scene");
     candela_systems::engine_for_scene_file(&path)
+}
+
+/// Runs one frame and checks where it ran: no pass failed, and every pass of `passes` ran, on
+/// `backend`. A GPU test uses it so that a pass the plan sent to the CPU (a pass falls back
+/// when it does not list the backend) cannot pass as CPU against CPU.
+pub fn frame_on(engine: &mut Engine, backend: BackendKind, passes: &[PassId]) -> FrameReport {
+    let report = engine.run_frame();
+    assert!(report.errors.is_empty(), "frame {}: {:?}", report.index, report.errors);
+    for &pass in passes {
+        let record = report.pass(pass).unwrap_or_else(|| panic!("the {pass} pass is not in the report"));
+        assert!(record.ran, "the {pass} pass did not run: {record:?}");
+        assert_eq!(record.backend, Some(backend), "the {pass} pass ran on {:?}, not {backend:?}", record.backend);
+    }
+    report
 }
 
 /// Runs one frame and returns the first camera's film.

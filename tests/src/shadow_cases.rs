@@ -1,13 +1,17 @@
 //! The shadow maps' failure modes as test bodies, run on the CPU by `tests/shadow.rs` and on
 //! every GPU adapter by `tests/gpu.rs`: acne at grazing incidence in every cascade,
 //! peter-panning at a contact line, cascade coverage of the view frustum, cracks along cube-map
-//! edges. `on` puts each engine on the backend under test before its first frame; `depth`
-//! renders one map's depth (`shadow::render_depth` or the GPU's).
+//! edges. `on` puts each engine on the backend under test before its first frame, and every
+//! frame checks that the shadow and raster passes ran there; `depth` renders one map's depth
+//! (`shadow::render_depth` or the GPU's).
 
 use std::f32::consts::FRAC_PI_2;
+use std::sync::Arc;
 
 use candela_engine::Engine;
+use candela_engine::backend::{BackendKind, GpuContext};
 use candela_engine::components::{Camera, RenderOrigin, ShadowBias, ShadowFilter};
+use candela_engine::frame::PassId;
 use candela_engine::math::Aabb;
 use candela_engine::mesh;
 use candela_engine::shadow::{DepthMap, LightShadow, MapLayout, ShadowMaps, ShadowView};
@@ -15,7 +19,41 @@ use candela_systems::shadow::Caster;
 use candela_systems::shadow::fit::{CameraFrustum, cube_views};
 use glam::{Mat4, Vec2, Vec3};
 
-use crate::{engine_from_ron, luminance, render};
+use crate::{engine_from_ron, frame_on, luminance};
+
+/// The backend a case runs on.
+#[derive(Clone, Copy, Debug)]
+pub enum On<'a> {
+    Cpu,
+    Wgpu(&'a Arc<GpuContext>),
+}
+
+impl On<'_> {
+    fn backend(&self) -> BackendKind {
+        match self {
+            On::Cpu => BackendKind::Cpu,
+            On::Wgpu(_) => BackendKind::Wgpu,
+        }
+    }
+
+    /// An engine for `ron` on this backend.
+    fn engine(&self, ron: &str) -> Engine {
+        let mut e = engine_from_ron(ron).unwrap();
+        if let On::Wgpu(gpu) = self {
+            crate::gpu::use_gpu(&mut e, gpu);
+        }
+        e
+    }
+
+    /// One frame, whose raster pass (and shadow pass, where a light casts shadows) ran here;
+    /// the first camera's film.
+    fn frame(&self, e: &mut Engine, shadows: bool) -> candela_engine::image::Film {
+        let passes: &[PassId] = if shadows { &[PassId::Shadow, PassId::Raster] } else { &[PassId::Raster] };
+        frame_on(e, self.backend(), passes);
+        let camera = e.cameras()[0];
+        e.frame(camera).expect("the camera has a film").clone()
+    }
+}
 
 /// Renders one shadow map's depth.
 pub type DepthRenderer<'a> = &'a mut dyn FnMut(ShadowView, &[Caster]) -> DepthMap;
@@ -59,7 +97,7 @@ pub const FLOOR_AND_CAMERA: &str = r#"
         (name: "floor", transform: Trs(rotation: Euler((-90, 0, 0)), scale: 50), mesh: Quad, material: "white"),
 "#;
 
-pub fn a_plane_at_80_degrees_incidence_has_no_acne_in_any_cascade(on: &dyn Fn(&mut Engine)) {
+pub fn a_plane_at_80_degrees_incidence_has_no_acne_in_any_cascade(on: &On) {
     // The sun 10° above the horizon over a 100 m floor; the camera looks along the floor so all
     // four cascades cover part of the image. A pixel is falsely shadowed if it is darker than the
     // same pixel with shadows off.
@@ -77,12 +115,9 @@ pub fn a_plane_at_80_degrees_incidence_has_no_acne_in_any_cascade(on: &dyn Fn(&m
             settings = if shadows { ", shadow: (max_distance: 40)" } else { "" },
         )
     };
-    let mut lit = engine_from_ron(&scene(false)).unwrap();
-    on(&mut lit);
-    let reference = render(&mut lit);
-    let mut e = engine_from_ron(&scene(true)).unwrap();
-    on(&mut e);
-    let shadowed = render(&mut e);
+    let reference = on.frame(&mut on.engine(&scene(false)), false);
+    let mut e = on.engine(&scene(true));
+    let shadowed = on.frame(&mut e, true);
     let shadow = shadow_of(&mut e, "sun");
     let MapLayout::Cascades { splits, .. } = &shadow.layout else { panic!("cascades") };
     assert_eq!(splits.len(), 5);
@@ -116,9 +151,9 @@ pub fn a_plane_at_80_degrees_incidence_has_no_acne_in_any_cascade(on: &dyn Fn(&m
     }
 }
 
-pub fn a_box_on_a_plane_casts_a_shadow_from_its_contact_line(on: &dyn Fn(&mut Engine)) {
+pub fn a_box_on_a_plane_casts_a_shadow_from_its_contact_line(on: &On) {
     for filter in ["Hard", "Pcf()"] {
-        let mut e = engine_from_ron(&format!(
+        let mut e = on.engine(&format!(
             r#"Scene(materials: {{"white": Diffuse(albedo: 0.8)}}, entities: [
         (name: "camera", transform: LookAt(eye: (-3, 3, 4), target: (0, 0, 0)),
          camera: (projection: Perspective(fov: Vertical(40), near: 0.1, far: 50), width: 64, height: 64)),
@@ -127,10 +162,8 @@ pub fn a_box_on_a_plane_casts_a_shadow_from_its_contact_line(on: &dyn Fn(&mut En
         (name: "sun", transform: LookAt(eye: (0, 0, 0), target: (-1, -1, 0)),
          light: Directional(irradiance: 3, shadows: true, shadow: (filter: {filter}))),
     ])"#
-        ))
-        .unwrap();
-        on(&mut e);
-        e.run_frame();
+        ));
+        on.frame(&mut e, true);
         let shadow = shadow_of(&mut e, "sun");
         // The box's −x face meets the floor at x = −0.5; its shadow covers x ∈ (−1.5, −0.5).
         let contact = Vec3::new(-0.5, 0.0, 0.1);
@@ -149,9 +182,9 @@ pub fn a_box_on_a_plane_casts_a_shadow_from_its_contact_line(on: &dyn Fn(&mut En
     }
 }
 
-pub fn cascades_cover_the_view_frustum_up_to_the_shadow_distance(on: &dyn Fn(&mut Engine)) {
+pub fn cascades_cover_the_view_frustum_up_to_the_shadow_distance(on: &On) {
     for (count, lambda) in [(1, 0.5), (3, 0.0), (4, 0.75), (4, 1.0)] {
-        let mut e = engine_from_ron(&format!(
+        let mut e = on.engine(&format!(
             r#"Scene(materials: {{"white": Diffuse(albedo: 0.8)}}, entities: [
         (name: "camera", transform: LookAt(eye: (2, 4, 9), target: (0, 0, -10)),
          camera: (projection: Perspective(fov: Horizontal(70), near: 0.2, far: 80), width: 160, height: 90)),
@@ -159,10 +192,8 @@ pub fn cascades_cover_the_view_frustum_up_to_the_shadow_distance(on: &dyn Fn(&mu
         (name: "sun", transform: LookAt(eye: (0, 0, 0), target: (-0.3, -1, -0.5)),
          light: Directional(irradiance: 3, shadows: true, shadow: (cascades: {count}, split_lambda: {lambda}, max_distance: 60))),
     ])"#
-        ))
-        .unwrap();
-        on(&mut e);
-        e.run_frame();
+        ));
+        on.frame(&mut e, true);
         let shadow = shadow_of(&mut e, "sun");
         let MapLayout::Cascades { splits, maps, .. } = &shadow.layout else { panic!("cascades") };
         let camera_entity = e.cameras()[0];

@@ -192,11 +192,11 @@ fn scaled(e: &mut Engine, s: f32) {
 
 /// 1e-4 and 1e4 times the size give the frame of metre scale, shadows of every light type
 /// included: bias, offsets, near planes and cascade fits must follow the scene. Raster bound:
-/// relative RMSE ≤ 1e-3 — every length scales exactly by a power-of-ten factor, so only
+/// relative RMSE ≤ 5e-6 — every length scales exactly by a power-of-ten factor, so only
 /// rounding differs; shadow depths compared in texels (a scale-free unit) give the same
-/// decisions except at a few texels that rounding tips. Traced bound: 1e-2 at 16 spp, same
-/// seeds, as for large coordinates (rounding sends a few paths elsewhere). A shadow that
-/// vanished or an absolute offset that swallowed the scene is the whole shadow, 0.1 or more.
+/// decisions (measured 1.2e-6 at 1e-4, 4.6e-7 at 1e4). Traced bound: 1e-2 at 16 spp, same
+/// seeds: rounding sends a few paths elsewhere (measured 5.8e-3 at 1e-4, 7e-7 at 1e4). A shadow
+/// that vanished or an absolute offset that swallowed the scene is the whole shadow, 0.1 or more.
 #[test]
 fn a_scene_scaled_by_ten_thousand_either_way_gives_the_same_frame() {
     let frame = |s: f32| {
@@ -210,8 +210,40 @@ fn a_scene_scaled_by_ten_thousand_either_way_gives_the_same_frame() {
         let (r, t) = frame(s);
         let (raster_error, traced_error) = (relative_rmse(&raster, &r), relative_rmse(&traced, &t));
         eprintln!("scale {s:e}: raster relative RMSE {raster_error:.2e}, traced {traced_error:.2e}");
-        if raster_error > 1e-3 || traced_error > 1e-2 {
+        if raster_error > 5e-6 || traced_error > 1e-2 {
             failures.push(format!("scale {s:e}: raster {raster_error:.2e}, traced {traced_error:.2e}"));
+        }
+    }
+    assert!(failures.is_empty(), "{failures:?}");
+}
+
+/// `scaled_root_tiny.ron` and `scaled_root_huge.ron`: a scene under a root scaled by 10^∓4 (the
+/// camera and both shadowed lights inside it; the bulb's intensity times the scale squared)
+/// gives the frames of the same scene with the root at scale 1. Only rounding differs: bounds
+/// at 3× the measured (both scales alike): raster relative RMSE 5e-5 (measured 1.74e-5), mean
+/// FLIP 5e-6 (1.58e-6); traced relative RMSE at 16 spp, same seeds, 3e-5 (9.0e-6). An absolute
+/// length left in the shadow path takes the shadows away: before cascades and light sizes
+/// followed the camera's and the lights' scale, raster RMSE 0.100 and 0.077, FLIP 0.026 and
+/// 0.011.
+#[test]
+fn a_scene_under_a_scaled_root_gives_the_frame_of_the_unscaled_scene() {
+    let frames = |e: &mut Engine| (raster_frame(e), traced_frame(e, Integrator::Path, 16));
+    let mut failures = Vec::new();
+    for (name, s) in [("scaled_root_tiny.ron", 1e-4f32), ("scaled_root_huge.ron", 1e4)] {
+        let mut scaled = engine(&hard(name));
+        let (raster, traced) = frames(&mut scaled);
+        let mut unscaled = engine(&hard(name));
+        set_transform(&mut unscaled, "world", |t| t.scale = glam::Vec3::ONE);
+        let bulb = unscaled.entity_by_name("bulb").expect("the bulb");
+        unscaled.world_mut().get_mut::<PointLight>(bulb).expect("a point light").intensity /= s * s;
+        let (raster_1, traced_1) = frames(&mut unscaled);
+        let camera = unscaled.cameras()[0];
+        let lens = unscaled.world().get::<Camera>(camera).expect("a camera").clone();
+        let flip = candela_engine::image::flip(&raster_1, &raster, lens.exposure, lens.tonemap).mean;
+        let (raster_error, traced_error) = (relative_rmse(&raster_1, &raster), relative_rmse(&traced_1, &traced));
+        eprintln!("{name}: raster relative RMSE {raster_error:.2e}, mean FLIP {flip:.2e}; traced {traced_error:.2e}");
+        if raster_error > 5e-5 || flip > 5e-6 || traced_error > 3e-5 {
+            failures.push(format!("{name}: raster {raster_error:.2e} (FLIP {flip:.2e}), traced {traced_error:.2e}"));
         }
     }
     assert!(failures.is_empty(), "{failures:?}");

@@ -161,3 +161,30 @@ fn malformed_meshes_are_errors_naming_the_file() {
         let _: &MeshLoadError = &error;
     }
 }
+
+/// The Stanford meshes of `../shared/assets/meshes/` (real scanner output, binary PLY) load
+/// with the counts and bounds their manifest (`meshes.json`, written when they were prepared)
+/// gives, zero-area triangles included: kept, counted, never drawn. Skips where the shared
+/// assets are absent (a user's clone), unless CI requires them.
+#[test]
+fn the_shared_meshes_load_with_their_manifests_counts_and_bounds() {
+    let Some(dir) = candela_tests::shared_asset("shared meshes", "meshes") else { return };
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("meshes.json")).expect("meshes.json")).expect("json");
+    let meshes = manifest.as_object().expect("an object of meshes");
+    assert!(meshes.len() >= 5, "bunny, teapot and three dragons");
+    for (name, expected) in meshes {
+        let mesh = load_mesh_file(&dir.join(format!("{name}.ply"))).unwrap_or_else(|e| panic!("{e}"));
+        let count = |key: &str| expected[key].as_u64().unwrap_or_else(|| panic!("{name}: {key}"));
+        let corner = |key: &str| {
+            let v: Vec<f32> = expected[key].as_array().expect(key).iter().map(|x| x.as_f64().unwrap() as f32).collect();
+            Vec3::new(v[0], v[1], v[2])
+        };
+        assert_eq!(mesh.positions().len() as u64, count("vertices"), "{name}: vertices");
+        assert_eq!(mesh.triangles().len() as u64, count("triangles"), "{name}: triangles");
+        assert_eq!(mesh.repairs().zero_area_triangles, count("degenerate_zero_area"), "{name}: zero-area triangles");
+        // The manifest's bounds are the file's f32 coordinates printed in full: equal exactly.
+        let bounds = mesh.aabb();
+        assert_eq!((bounds.min, bounds.max), (corner("bbox_min"), corner("bbox_max")), "{name}: bounds");
+    }
+}

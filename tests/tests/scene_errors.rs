@@ -8,7 +8,10 @@ use candela_tests::repo_root;
 const CASES: &[(&str, &[&str])] = &[
     ("syntax_error.ron", &["syntax_error.ron:3:55:", "Expected comma"]),
     ("unknown_field.ron", &["unknown_field.ron:3:26:", "`colour`", "expected one of `name`, `parent`, `transform`"]),
-    ("unknown_mesh_kind.ron", &["unknown_mesh_kind.ron:4:31:", "`Torus`", "`Quad`, `Cube`, `Sphere`, or `File`"]),
+    (
+        "unknown_mesh_kind.ron",
+        &["unknown_mesh_kind.ron:4:31:", "`Torus`", "`Quad`, `Cube`, `Sphere`, `Icosphere`, or `File`"],
+    ),
     ("missing_required_field.ron", &["missing_required_field.ron:5:", "missing field named `width` in `Camera`"]),
     ("wrong_type.ron", &["wrong_type.ron:5:92:", "Expected integer"]),
     ("nan_intensity.ron", &["entity 'lamp', field `light.intensity`", "finite", "NaN"]),

@@ -71,17 +71,17 @@ fn cornell_box_area_light_with_pcss_matches_traced_direct_lighting() {
 
 #[test]
 fn a_plane_at_80_degrees_incidence_has_no_acne_in_any_cascade() {
-    shadow_cases::a_plane_at_80_degrees_incidence_has_no_acne_in_any_cascade(&|_| {});
+    shadow_cases::a_plane_at_80_degrees_incidence_has_no_acne_in_any_cascade(&shadow_cases::On::Cpu);
 }
 
 #[test]
 fn a_box_on_a_plane_casts_a_shadow_from_its_contact_line() {
-    shadow_cases::a_box_on_a_plane_casts_a_shadow_from_its_contact_line(&|_| {});
+    shadow_cases::a_box_on_a_plane_casts_a_shadow_from_its_contact_line(&shadow_cases::On::Cpu);
 }
 
 #[test]
 fn cascades_cover_the_view_frustum_up_to_the_shadow_distance() {
-    shadow_cases::cascades_cover_the_view_frustum_up_to_the_shadow_distance(&|_| {});
+    shadow_cases::cascades_cover_the_view_frustum_up_to_the_shadow_distance(&shadow_cases::On::Cpu);
 }
 
 #[test]

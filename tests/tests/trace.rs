@@ -2,7 +2,7 @@
 //! pbrt's emitting sphere, convergence order, determinism, the plan.
 
 use candela_engine::Engine;
-use candela_engine::components::Camera;
+use candela_engine::components::{Camera, Integrator};
 use candela_engine::frame::{PassId, RenderMode, TraceOptions};
 use candela_engine::image::{Film, TraceFilm};
 use candela_engine::sampling::SamplerKind;
@@ -290,4 +290,124 @@ fn next_event_estimation_with_unequal_lights_matches_the_closed_form() {
     // 0.5%. A missing or squared 1/pmf is off by ~99% or ~1%, far outside.
     assert!(worst < 0.05, "worst pixel off by {worst}");
     assert!(((sum_traced - sum_exact) / sum_exact).abs() < 0.01, "{sum_traced} vs {sum_exact}");
+}
+
+/// The unpolarised Fresnel reflectance of a conductor of complex index n + ik at incidence θ,
+/// written from the textbook formula (Born & Wolf; pbrt-v3's `FrConductor` derivation), not
+/// the renderer's: the closed form the mirror tests compare with.
+fn conductor_reflectance(cos: f64, n: f64, k: f64) -> f64 {
+    let (c2, s2) = (cos * cos, 1.0 - cos * cos);
+    let t0 = n * n - k * k - s2;
+    let a2b2 = (t0 * t0 + 4.0 * n * n * k * k).sqrt();
+    let a = (0.5 * (a2b2 + t0)).sqrt();
+    let rs = (a2b2 + c2 - 2.0 * a * cos) / (a2b2 + c2 + 2.0 * a * cos);
+    let rp = rs * (a2b2 * c2 + s2 * s2 - 2.0 * a * cos * s2) / (a2b2 * c2 + s2 * s2 + 2.0 * a * cos * s2);
+    0.5 * (rs + rp)
+}
+
+/// A periscope of `k` smooth conductor mirrors at 45° (a staircase: each turns the ray by 90°)
+/// and an emitter of radiance (1, 2, 3) after the last, seen by an orthographic camera.
+fn periscope(k: usize) -> Engine {
+    let mut entities = String::new();
+    let (mut at, mut heading_x) = (Vec3::ZERO, false);
+    for i in 0..k {
+        // Facing a ray along −z the mirror's normal is (1, 0, 1)/√2 (it sends the ray to +x);
+        // facing one along +x it is (−1, 0, −1)/√2 (back to −z).
+        let yaw = if heading_x { -135 } else { 45 };
+        entities += &format!(
+            "(name: \"mirror_{i}\", transform: Trs(translation: ({}, 0, {}), rotation: Euler((0, {yaw}, 0)), scale: 0.3), mesh: Quad, material: \"mirror\"),\n",
+            at.x, at.z
+        );
+        heading_x = !heading_x;
+        at += if heading_x { Vec3::X } else { Vec3::NEG_Z };
+    }
+    // The emitter one metre on, facing back along the ray.
+    let yaw = if heading_x { -90 } else { 0 };
+    entities += &format!(
+        "(name: \"panel\", transform: Trs(translation: ({}, 0, {}), rotation: Euler((0, {yaw}, 0)), scale: 0.5), mesh: Quad, material: \"panel\"),\n",
+        at.x, at.z
+    );
+    engine_from_ron(&format!(
+        r#"Scene(
+            materials: {{
+                "mirror": Conductor(eta: (0.2, 0.9, 1.5), k: (3.0, 2.5, 2.0)),
+                "panel": Emissive(radiance: (1, 2, 3)),
+            }},
+            entities: [
+                (name: "cam", transform: LookAt(eye: (0, 0, 2), target: (0, 0, 0)),
+                 camera: (projection: Orthographic(height: 0.2, near: 0.1, far: 10), width: 8, height: 8)),
+                {entities}
+            ],
+        )"#
+    ))
+    .unwrap()
+}
+
+/// Whitted (and the path tracer) against a closed form: an emitter of radiance L seen through
+/// k smooth mirrors at 45° has radiance F(45°)^k · L, F the conductor's Fresnel reflectance
+/// from the textbook formula; one segment fewer than the chain needs shows nothing, as
+/// `max_depth` counts segments for both (k mirrors: k + 1 segments). Bound 1e-6 relative: every
+/// camera ray takes the one deterministic path, so only f32 rounding of the Fresnel terms
+/// differs (a few ulps a bounce; measured ≤ 1.5e-7). A wrong Fresnel (Schlick, a swapped n and k, F at the wrong angle) is off by 1% or
+/// more in some channel.
+#[test]
+fn mirrors_seen_through_k_bounces_give_the_closed_form() {
+    let (eta, k_abs) = ([0.2, 0.9, 1.5], [3.0, 2.5, 2.0]);
+    let f45 = |c: usize| conductor_reflectance(std::f64::consts::FRAC_1_SQRT_2, eta[c], k_abs[c]);
+    for k in 1..=3usize {
+        let expected = Vec3::from_array([0, 1, 2].map(|c| ((c + 1) as f64 * f45(c).powi(k as i32)) as f32));
+        for integrator in [Integrator::Whitted, Integrator::Path] {
+            let segments = k as i32 + 1;
+            let film = trace(
+                &mut periscope(k),
+                8,
+                8,
+                TraceOptions { spp: 1, max_depth: segments, integrator, ..options(1, 1) },
+            );
+            let centre = film.mean_over(2, 2, 6, 6);
+            let error = ((centre - expected) / expected).abs().max_element();
+            eprintln!("{k} mirrors, {integrator:?}: {centre} vs F^k·L = {expected} (relative {error:.1e})");
+            assert!(error <= 1e-6, "{k} mirrors, {integrator:?}: {centre} vs {expected}");
+            let short = trace(
+                &mut periscope(k),
+                8,
+                8,
+                TraceOptions { spp: 1, max_depth: segments - 1, integrator, ..options(1, 1) },
+            );
+            assert_eq!(
+                short.mean_over(2, 2, 6, 6),
+                Vec3::ZERO,
+                "{k} mirrors, {integrator:?}, max_depth {}",
+                segments - 1
+            );
+        }
+    }
+}
+
+/// `direct` and every finite `max_depth` against the emitting shell's closed form: with Le =
+/// 0.5 and ρ = 0.5 a path of at most d segments gathers Le·Σ_{i<d} ρ^i = 1 − 2^−d (d = 1 the
+/// shell itself, 2 its direct light, …); `direct` is d = 2. Bound: 4σ of each frame's image
+/// mean from its own variance image (16² × 256 spp per depth; roulette is off below depth 5).
+#[test]
+fn every_finite_max_depth_and_direct_give_the_emitting_shells_closed_form() {
+    let cases = (1..=6).map(|d| (Integrator::Path, d, 1.0 - 0.5f64.powi(d))).chain([(Integrator::Direct, -1, 0.75)]);
+    for (integrator, max_depth, expected) in cases {
+        let mut e = engine_from_ron(EMITTING_SHELL).unwrap();
+        let film = trace(
+            &mut e,
+            16,
+            16,
+            TraceOptions { spp: 256, seed: (20 + max_depth) as u64, max_depth, integrator, ..TraceOptions::default() },
+        );
+        let camera = e.cameras()[0];
+        let traced = e.world().get::<TraceFilm>(camera).unwrap();
+        let n = (traced.width * traced.height) as f64;
+        let sigma = (traced.variance().pixels().iter().map(|v| v.x as f64).sum::<f64>() / (n * n)).sqrt();
+        let mean = film.mean().x as f64;
+        eprintln!("{integrator:?} max_depth {max_depth}: mean {mean:.6} vs {expected:.6} (σ {sigma:.1e})");
+        assert!(
+            (mean - expected).abs() <= 4.0 * sigma.max(1e-7),
+            "{integrator:?} max_depth {max_depth}: {mean} vs {expected}, σ {sigma}"
+        );
+    }
 }

@@ -6,11 +6,22 @@
 //! naming the pass. A lost device (driver reset, `Device::destroy`, out of memory) is recorded by
 //! the device-lost callback and read by the frame loop, which moves the run to the CPU from the
 //! next frame (`Engine::run_frame`).
+//!
+//! **GL from several threads.** wgpu's GL backend serialises every call on an adapter through
+//! one context lock, which it waits for at most 6 s and then panics ("Could not lock adapter
+//! context"); llvmpipe holds it longer than that while compiling a large pipeline or running a
+//! long dispatch. So GL work on one device is serialised by our own lock first, which waits as
+//! long as it takes: `GpuContext::exclusive`, held by `Engine::run_frame` for the whole frame
+//! and by `Engine`'s drop (dropping a wgpu object is a GL call too). A lock rather than one
+//! thread owning the GL device because the passes call wgpu directly, and GL gives no
+//! parallelism to lose (wgpu-hal serialises it anyway); on Vulkan, Metal and DX12, which are
+//! thread-safe, the lock is not taken.
 
 use std::any::{Any, TypeId};
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 
+use parking_lot::{ReentrantMutex, ReentrantMutexGuard};
 use wgpu::{Adapter, Device, Queue};
 
 /// What an adapter is, as `candela info` lists it and reports record it.
@@ -137,7 +148,15 @@ pub struct GpuContext {
     /// Chosen by `--backend auto`: what the adapter lacks (an MSAA count) is replaced by the
     /// nearest it has, and reported, instead of failing.
     pub adapts: bool,
+    /// On GL only: serialises this device's users (see the module's doc). Reentrant, so a
+    /// holder may call code that takes it again.
+    gl_lock: Option<ReentrantMutex<()>>,
 }
+
+/// Exclusive use of a GL device by this thread, until dropped (nothing on other APIs).
+#[derive(Debug)]
+#[must_use = "the device is exclusive only while this is held"]
+pub struct GpuExclusive<'a>(#[allow(dead_code)] Option<ReentrantMutexGuard<'a, ()>>);
 
 impl std::fmt::Debug for GpuContext {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -150,6 +169,7 @@ impl GpuContext {
     /// where the adapter has them.
     pub fn new(adapter: Adapter) -> Result<GpuContext, GpuError> {
         let summary = AdapterSummary::of(&adapter);
+        let gl_lock = (adapter.get_info().backend == wgpu::Backend::Gl).then(|| ReentrantMutex::new(()));
         let descriptor = wgpu::DeviceDescriptor {
             label: Some("candela"),
             required_features: adapter.features() & optional_features(),
@@ -178,7 +198,17 @@ impl GpuContext {
             uncaptured,
             shared: Mutex::new(HashMap::new()),
             adapts: false,
+            gl_lock,
         })
+    }
+
+    /// Waits until no other thread uses this device, and keeps it so until the result is
+    /// dropped: on GL, whose driver lock panics after 6 s (see the module's doc). Hold it
+    /// around GPU work done outside `Engine::run_frame` on a device that other threads share
+    /// (the tests' devices). Take it on the thread that drives the work, never inside a pass:
+    /// the frame already holds it.
+    pub fn exclusive(&self) -> GpuExclusive<'_> {
+        GpuExclusive(self.gl_lock.as_ref().map(|l| l.lock()))
     }
 
     /// The preferred hardware GPU, if any.

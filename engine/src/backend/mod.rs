@@ -13,7 +13,7 @@ use std::sync::Arc;
 use bevy_ecs::resource::Resource;
 
 pub use cpu::CpuBackend;
-pub use gpu::{AdapterSummary, DeviceState, GpuContext, GpuError};
+pub use gpu::{AdapterSummary, DeviceState, GpuContext, GpuError, GpuExclusive};
 pub use readback::Readback;
 
 /// The backend the frame's passes run on.

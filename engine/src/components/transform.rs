@@ -100,6 +100,14 @@ impl GlobalTransform {
         self.0.matrix3.as_mat3()
     }
 
+    /// How much longer a length is in the world than in the entity's own frame: the geometric
+    /// mean of the axes' stretches, |det|^(1/3) (exact for a uniform scale). A component's
+    /// lengths (a light's size, its shadows' reach) are in its entity's frame and are brought
+    /// to the world by this; 0 for a flattened entity.
+    pub fn length_scale(&self) -> f32 {
+        self.0.matrix3.determinant().abs().cbrt() as f32
+    }
+
     /// The local −Z axis in world space (the way a camera or light points), normalised.
     pub fn forward(&self) -> Vec3 {
         (-self.0.matrix3.z_axis).normalize_or_zero().as_vec3()

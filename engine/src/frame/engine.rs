@@ -38,6 +38,17 @@ impl std::fmt::Debug for Engine {
     }
 }
 
+impl Drop for Engine {
+    /// Releases the passes' GPU objects under the device's lock: dropping a wgpu object is a
+    /// GL call, which must not meet another thread's frame on the same device.
+    fn drop(&mut self) {
+        let gpu = self.world.get_resource::<Backend>().and_then(|b| b.gpu().cloned());
+        let _exclusive = gpu.as_ref().map(|g| g.exclusive());
+        drop(std::mem::replace(&mut self.schedule, Schedule::new(FrameSchedule)));
+        drop(std::mem::take(&mut self.world));
+    }
+}
+
 impl Default for Engine {
     fn default() -> Self {
         Engine::new()
@@ -162,6 +173,10 @@ impl Engine {
     /// Runs one frame through every stage and returns its report.
     pub fn run_frame(&mut self) -> FrameReport {
         let fallback = self.fall_back_if_device_lost();
+        // Every GPU call of the frame happens under the device's lock (on GL: another engine on
+        // the same device waits for this frame instead of tripping wgpu's 6 s lock timeout).
+        let gpu = self.world.resource::<Backend>().gpu().cloned();
+        let _exclusive = gpu.as_ref().map(|g| g.exclusive());
         self.refresh_plan();
         let index = self.world.resource::<SimulationClock>().frame;
         *self.world.resource_mut::<FrameReport>() = FrameReport { index, fallback, ..FrameReport::default() };

@@ -3,6 +3,7 @@
 //! sampling routine against its pdf.
 
 use glam::{Vec2, Vec3};
+use rayon::prelude::*;
 
 use super::microfacet::Ggx;
 use super::*;
@@ -80,8 +81,10 @@ fn every_sampling_routine_passes_chi2_with_sidak_correction() {
         })
         .collect();
     let alpha = sidak(0.01, cases.len());
+    // The cases are independent (each seeds its own samples): one per core, the suite's
+    // longest test otherwise.
     let failures: Vec<String> = cases
-        .iter()
+        .par_iter()
         .filter_map(|(name, s, wo)| {
             let r =
                 sphere_test(&bsdf_chi2(), |u1, u| s.sample_local(*wo, u1, u).map(|b| b.wi), |wi| s.pdf_local(*wo, wi));

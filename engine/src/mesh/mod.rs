@@ -7,5 +7,5 @@ mod primitives;
 mod triangle_mesh;
 
 pub use load::{MeshLoadError, load_mesh_file, read_mesh};
-pub use primitives::{cube, quad, sphere};
+pub use primitives::{MAX_ICOSPHERE_LEVELS, cube, icosphere, quad, sphere};
 pub use triangle_mesh::{AnalyticSphere, Mesh, MeshError, MeshRepairs};

@@ -1,5 +1,7 @@
 //! Built-in shapes, matching Mitsuba's conventions where it has them.
 
+use std::collections::HashMap;
+
 use glam::{Vec2, Vec3};
 
 use super::Mesh;
@@ -84,6 +86,59 @@ pub fn sphere(center: Vec3, radius: f32, subdivisions: u32) -> Mesh {
         .with_analytic_sphere(super::AnalyticSphere { center, radius })
 }
 
+/// The most levels `icosphere` takes: 20·4⁹ = 5.2 M triangles.
+pub const MAX_ICOSPHERE_LEVELS: u32 = 9;
+
+/// A geodesic sphere of `radius` about the origin: the icosahedron with every face split into
+/// four `levels` times (20·4^levels triangles), the new vertices pushed out onto the sphere.
+/// Vertices are shared, so the mesh is closed (watertight); normals are exact (position /
+/// radius) and uvs zero. Unlike `sphere` it stays triangles in the tracer: a dense generated
+/// mesh (the many-instances hard case, watertightness tests).
+pub fn icosphere(radius: f32, levels: u32) -> Mesh {
+    debug_assert!(levels <= MAX_ICOSPHERE_LEVELS, "{levels} levels");
+    let t = (1.0 + 5f32.sqrt()) / 2.0;
+    let corners = [
+        (-1.0, t, 0.0),
+        (1.0, t, 0.0),
+        (-1.0, -t, 0.0),
+        (1.0, -t, 0.0),
+        (0.0, -1.0, t),
+        (0.0, 1.0, t),
+        (0.0, -1.0, -t),
+        (0.0, 1.0, -t),
+        (t, 0.0, -1.0),
+        (t, 0.0, 1.0),
+        (-t, 0.0, -1.0),
+        (-t, 0.0, 1.0),
+    ];
+    let mut directions: Vec<Vec3> = corners.iter().map(|&(x, y, z)| Vec3::new(x, y, z).normalize()).collect();
+    #[rustfmt::skip]
+    let mut faces: Vec<[u32; 3]> = vec![
+        [0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11],
+        [1, 5, 9], [5, 11, 4], [11, 10, 2], [10, 7, 6], [7, 1, 8],
+        [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8], [3, 8, 9],
+        [4, 9, 5], [2, 4, 11], [6, 2, 10], [8, 6, 7], [9, 8, 1],
+    ];
+    for _ in 0..levels.min(MAX_ICOSPHERE_LEVELS) {
+        // One midpoint per edge, shared by the edge's two faces.
+        let mut midpoints: HashMap<(u32, u32), u32> = HashMap::with_capacity(faces.len() * 3 / 2);
+        let mut split = Vec::with_capacity(faces.len() * 4);
+        for [a, b, c] in faces {
+            let mut midpoint = |i: u32, j: u32| {
+                *midpoints.entry((i.min(j), i.max(j))).or_insert_with(|| {
+                    directions.push((directions[i as usize] + directions[j as usize]).normalize());
+                    directions.len() as u32 - 1
+                })
+            };
+            let (ab, bc, ca) = (midpoint(a, b), midpoint(b, c), midpoint(c, a));
+            split.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
+        }
+        faces = split;
+    }
+    let positions = directions.iter().map(|&n| n * radius).collect();
+    Mesh::new(positions, Some(directions), None, faces).expect("the icosphere is a valid mesh")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -106,6 +161,12 @@ mod tests {
         assert_winding_matches_normals(&s);
         assert_eq!(cube().positions().len(), 24);
         assert!((s.aabb().max - Vec3::splat(2.0)).abs().max_element() < 1e-5);
+        let ico = icosphere(2.0, 3);
+        assert_winding_matches_normals(&ico);
+        assert_eq!(ico.triangles().len(), 20 * 4usize.pow(3));
+        // Euler's formula for a closed genus-0 mesh: V − E + F = 2, E = 3F/2.
+        assert_eq!(ico.positions().len(), 2 + ico.triangles().len() / 2);
+        assert!(ico.analytic_sphere().is_none(), "traced as triangles");
     }
 
     #[test]

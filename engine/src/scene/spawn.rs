@@ -49,6 +49,7 @@ pub fn spawn(world: &mut World, scene: &ValidScene) -> Result<Vec<Entity>, Scene
                 f32::from_bits(*radius_bits),
                 *subdivisions,
             ),
+            MeshSource::Icosphere { radius_bits, levels } => mesh::icosphere(f32::from_bits(*radius_bits), *levels),
             MeshSource::File(path) => mesh::load_mesh_file(path).map_err(|err| {
                 SceneError::invalid(&scene.path, format!("entity '{}'", e.name), "mesh", err.to_string())
             })?,

@@ -12,9 +12,15 @@ use glam::{Mat4, Vec2, Vec3};
 const NEAR_FRACTION: f32 = 1e-5;
 
 /// The far distance that holds every caster: the farthest corner of their bounds, plus 1%.
+/// Casters that shrink to the light's own position would give an empty projection: the floor
+/// is relative to the scene (a thousandth of the casters' size, 64 ulps of the position), so a
+/// scene 10⁻⁴ the size gets the same map; `MIN_POSITIVE.sqrt()` only keeps near and far
+/// normal floats when everything is a point at the origin.
 fn far_for(position: Vec3, casters: &Aabb) -> f32 {
     let far = casters.corners().iter().map(|c| c.distance(position)).fold(0.0, f32::max) * 1.01;
-    far.max(1e-3)
+    let size = (casters.max - casters.min).length();
+    let floor = (1e-3 * size).max(64.0 * f32::EPSILON * position.abs().max_element());
+    far.max(if floor.is_finite() { floor } else { 0.0 }).max(f32::MIN_POSITIVE.sqrt())
 }
 
 /// An up vector not parallel to `forward`.
@@ -57,18 +63,30 @@ pub enum FrustumShape {
 }
 
 impl CameraFrustum {
-    /// The frustum of `camera` placed by `world_from_view` (render space).
+    /// The frustum of `camera` placed by `world_from_view` (render space). The clip planes and
+    /// an orthographic height are lengths in the camera's own frame (its view matrix inverts
+    /// the whole placement, scale included), so in render space they stretch with the
+    /// placement's axes: a camera under a root scaled by 10⁻⁴ sees the same frustum, 10⁻⁴ the
+    /// size.
     pub fn new(camera: &Camera, world_from_view: &Mat4) -> CameraFrustum {
+        let m = world_from_view;
+        let stretch = |axis: glam::Vec4| axis.truncate().length();
+        let (sx, sy, sz) = (stretch(m.x_axis), stretch(m.y_axis), stretch(m.z_axis));
         let (near, far, shape) = match camera.projection {
             Projection::Perspective { near, far, .. } => {
                 let tan_y = (0.5 * camera.fov_y().unwrap_or(1.0)).tan();
-                (near, far, FrustumShape::Perspective { tan_x: tan_y * camera.aspect(), tan_y })
+                let shape =
+                    FrustumShape::Perspective { tan_x: tan_y * camera.aspect() * sx / sz, tan_y: tan_y * sy / sz };
+                (near * sz, far * sz, shape)
             }
             Projection::Orthographic { height, near, far } => {
-                (near, far, FrustumShape::Orthographic { half_x: 0.5 * height * camera.aspect(), half_y: 0.5 * height })
+                let shape = FrustumShape::Orthographic {
+                    half_x: 0.5 * height * camera.aspect() * sx,
+                    half_y: 0.5 * height * sy,
+                };
+                (near * sz, far * sz, shape)
             }
         };
-        let m = world_from_view;
         CameraFrustum {
             eye: m.w_axis.truncate(),
             forward: (-m.z_axis.truncate()).normalize_or_zero(),
@@ -160,8 +178,8 @@ pub fn cascade_view(
     ShadowView::looking(origin, direction, up_hint(direction), projection, resolution)
 }
 
-/// The default reach of a directional light's shadows for a camera: as configured, or to the
-/// farthest mesh.
+/// The reach of a directional light's shadows for a camera: as configured (in world lengths),
+/// or to the farthest mesh.
 pub fn shadow_distance(frustum: &CameraFrustum, settings: &CascadeSettings, scene: &Aabb) -> f32 {
     settings.max_distance.map(|d| d.clamp(frustum.near * 1.001, frustum.far)).unwrap_or_else(|| frustum.farthest(scene))
 }

@@ -171,8 +171,9 @@ struct ShadowStats {
     reused: u64,
 }
 
-/// A shadowed light's own settings and name.
-type ShadowedLights<'w, 's> = Query<'w, 's, (Option<&'static ShadowSettings>, Option<&'static Name>)>;
+/// A shadowed light's own settings, name and placement (its settings' lengths are in its frame).
+type ShadowedLights<'w, 's> =
+    Query<'w, 's, (Option<&'static ShadowSettings>, Option<&'static Name>, Option<&'static GlobalTransform>)>;
 
 /// What the shadow pass reads and writes, on either backend.
 #[derive(bevy_ecs::system::SystemParam)]
@@ -238,9 +239,12 @@ fn make_shadow_maps(inputs: &mut ShadowInputs, depth: &mut DepthRenderer) {
     let mut skipped: Vec<(String, String)> = Vec::new();
     let mut frame =
         MapsOfFrame { previous: maps.begin_frame(), maps, stats: ShadowStats::default(), casters: set.signature };
+    // A light's settings with their lengths (a PCSS light size, a cascade reach) brought from
+    // the light's frame to the world, and its name.
     let settings_and_name = |entity: Entity| {
-        let (settings, name) = shadowed.get(entity).unwrap_or((None, None));
-        (settings.copied().unwrap_or_default(), name)
+        let (settings, name, global) = shadowed.get(entity).unwrap_or((None, None, None));
+        let scale = global.map_or(1.0, GlobalTransform::length_scale);
+        (in_world_lengths(settings.copied().unwrap_or_default(), scale), name)
     };
     let punctual = || lights.punctual.iter().filter(|p| p.shadows);
 
@@ -402,6 +406,17 @@ impl MapsOfFrame<'_> {
             None => false,
         }
     }
+}
+
+/// `settings` with its lengths (given in the light's frame) times the light's `length_scale`:
+/// under a root scaled by 10⁻⁴ a bulb's PCSS size and a sun's shadow reach shrink with the
+/// scene, so its shadows look the same.
+fn in_world_lengths(mut settings: ShadowSettings, length_scale: f32) -> ShadowSettings {
+    if let ShadowFilter::Pcss { light_size: Some(size), taps } = settings.filter {
+        settings.filter = ShadowFilter::Pcss { light_size: Some(size * length_scale), taps };
+    }
+    settings.cascades.max_distance = settings.cascades.max_distance.map(|d| d * length_scale);
+    settings
 }
 
 /// A positional light's maps, unless none of them sees a caster.

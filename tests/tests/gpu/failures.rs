@@ -5,7 +5,7 @@
 use candela_engine::backend::{BackendKind, GpuContext, gpu};
 use candela_engine::frame::PassId;
 use candela_tests::gpu::{on_every_adapter, use_gpu};
-use candela_tests::{engine, render, scene};
+use candela_tests::{engine, frame_on, render, scene};
 
 #[test]
 fn a_lost_device_moves_the_run_to_the_cpu_from_the_next_frame() {
@@ -47,7 +47,9 @@ fn the_same_adapter_gives_the_same_bits_run_to_run() {
         let frame = || {
             let mut e = engine(&scene("shadows_point.ron"));
             use_gpu(&mut e, gpu);
-            render(&mut e)
+            frame_on(&mut e, BackendKind::Wgpu, &[PassId::Shadow, PassId::Raster]);
+            let camera = e.cameras()[0];
+            e.frame(camera).expect("a film").clone()
         };
         let (a, b) = (frame(), frame());
         assert!(a.pixels() == b.pixels(), "two runs on {} differ", gpu.summary);

@@ -9,25 +9,51 @@ use candela_engine::components::Camera;
 use candela_engine::frame::PassId;
 use candela_engine::image::{Film, flip};
 use candela_tests::gpu::{on_every_adapter, use_gpu};
-use candela_tests::{engine, repo_root};
+use candela_tests::{engine, frame_on, repo_root};
 
+/// One raster frame, whose raster pass (and shadow pass where the scene has shadows) ran on the
+/// engine's backend.
 fn frame_of(e: &mut candela_engine::Engine) -> Film {
     e.world_mut().insert_resource(candela_engine::frame::RenderMode::default());
-    let report = e.run_frame();
-    assert!(report.errors.is_empty(), "{:?}", report.errors);
+    let backend = e.backend().kind();
+    let shadows = e.refresh_plan().runs(PassId::Shadow);
+    let passes: &[PassId] = if shadows { &[PassId::Shadow, PassId::Raster] } else { &[PassId::Raster] };
+    frame_on(e, backend, passes);
     let camera = e.cameras()[0];
     e.frame(camera).expect("a film").clone()
 }
 
+/// `many_instances.ron` at a size a software adapter draws in seconds: the thirty-two
+/// instances keep sharing one mesh, a 4-level icosphere (5120 triangles) instead of 7 levels.
+fn coarse_instances(e: &mut candela_engine::Engine) {
+    use candela_engine::components::{Mesh3d, Name};
+    let world = e.world_mut();
+    let coarse = world
+        .resource_mut::<candela_engine::assets::Assets<candela_engine::mesh::Mesh>>()
+        .add(candela_engine::mesh::icosphere(1.0, 4));
+    for (name, mut mesh) in world.query::<(&Name, &mut Mesh3d)>().iter_mut(world) {
+        if name.as_str().starts_with("ball_") {
+            mesh.0 = coarse;
+        }
+    }
+}
+
 fn mean_flip(scene: &str, gpu: &std::sync::Arc<candela_engine::backend::GpuContext>) -> f32 {
     let path = repo_root().join(scene);
-    let mut cpu = engine(&path);
+    let shrink = scene.ends_with("many_instances.ron") && !gpu.summary.is_hardware();
+    let load = || {
+        let mut e = engine(&path);
+        if shrink {
+            coarse_instances(&mut e);
+        }
+        e
+    };
+    let mut cpu = load();
     let reference = frame_of(&mut cpu);
-    let mut on_gpu = engine(&path);
+    let mut on_gpu = load();
     use_gpu(&mut on_gpu, gpu);
+    assert_eq!(on_gpu.backend().kind(), candela_engine::backend::BackendKind::Wgpu);
     let test = frame_of(&mut on_gpu);
-    let report = on_gpu.run_frame();
-    assert_eq!(report.pass(PassId::Raster).and_then(|r| r.backend), Some(candela_engine::backend::BackendKind::Wgpu));
     let first = on_gpu.cameras()[0];
     let camera = on_gpu.world().get::<Camera>(first).expect("a camera").clone();
     flip(&reference, &test, camera.exposure, camera.tonemap).mean
@@ -52,12 +78,6 @@ fn raster_scenes() -> Vec<String> {
 fn raster_scenes_match_the_cpu() {
     on_every_adapter("raster parity", |gpu| {
         for scene in raster_scenes() {
-            if scene.ends_with("many_instances.ron") && !gpu.summary.is_hardware() {
-                // 10⁷ instanced triangles take two minutes a frame on a software rasterizer
-                // (measured: FLIP 0.0020 on both); a hardware GPU draws them in milliseconds.
-                println!("  {scene}: not on a software adapter (two minutes a frame)");
-                continue;
-            }
             let start = std::time::Instant::now();
             let f = mean_flip(&scene, gpu);
             println!("  {scene}: mean FLIP {f:.4} ({:.1} s)", start.elapsed().as_secs_f32());

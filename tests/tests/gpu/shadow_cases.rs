@@ -3,27 +3,27 @@
 //! hold too.
 
 use candela_systems::shadow::gpu::GpuShadows;
-use candela_tests::gpu::{on_every_adapter, use_gpu};
-use candela_tests::shadow_cases;
+use candela_tests::gpu::on_every_adapter;
+use candela_tests::shadow_cases::{self, On};
 
 #[test]
 fn gpu_shadow_maps_have_no_acne_at_grazing_incidence() {
     on_every_adapter("acne", |gpu| {
-        shadow_cases::a_plane_at_80_degrees_incidence_has_no_acne_in_any_cascade(&|e| use_gpu(e, gpu));
+        shadow_cases::a_plane_at_80_degrees_incidence_has_no_acne_in_any_cascade(&On::Wgpu(gpu));
     });
 }
 
 #[test]
 fn gpu_shadows_start_at_the_contact_line() {
     on_every_adapter("contact line", |gpu| {
-        shadow_cases::a_box_on_a_plane_casts_a_shadow_from_its_contact_line(&|e| use_gpu(e, gpu));
+        shadow_cases::a_box_on_a_plane_casts_a_shadow_from_its_contact_line(&On::Wgpu(gpu));
     });
 }
 
 #[test]
 fn gpu_cascades_cover_the_view_frustum() {
     on_every_adapter("cascade coverage", |gpu| {
-        shadow_cases::cascades_cover_the_view_frustum_up_to_the_shadow_distance(&|e| use_gpu(e, gpu));
+        shadow_cases::cascades_cover_the_view_frustum_up_to_the_shadow_distance(&On::Wgpu(gpu));
     });
 }
 

@@ -20,7 +20,7 @@ use candela_systems::trace::gpu::{GpuTracer, ProbeHit};
 use candela_systems::trace::intersect::Ray;
 use candela_systems::trace::scene::{TraceMesh, TraceScene};
 use candela_tests::gpu::{on_every_adapter, use_gpu};
-use candela_tests::{engine, repo_root, scene};
+use candela_tests::{engine, frame_on, repo_root, scene};
 use glam::{DVec3, Mat4, Vec2, Vec3};
 
 /// Traces the first camera with `options` at `side` pixels on its longer side (aspect kept);
@@ -34,9 +34,10 @@ fn traced(e: &mut Engine, side: u32, options: TraceOptions) -> TraceFilm {
         c.height = ((c.height as f32 * scale).round() as u32).max(8);
     }
     e.world_mut().insert_resource(RenderMode { raster: false, trace: Some(options) });
-    let report = e.run_frame();
-    let trace = report.pass(PassId::Trace).expect("the trace pass is planned");
-    assert!(trace.ran && report.errors.is_empty(), "the trace pass failed: {:?}", report.errors);
+    // On the engine's own backend: a GPU engine whose trace pass the plan sent to the CPU
+    // would otherwise compare the CPU with itself.
+    let backend = e.backend().kind();
+    frame_on(e, backend, &[PassId::Trace]);
     e.world().get::<TraceFilm>(camera).unwrap().clone()
 }
 

@@ -24,6 +24,14 @@ pub(super) fn mesh(at: &At, m: &MeshDesc, scene_dir: &Path) -> Result<MeshSource
                 subdivisions: *subdivisions,
             }
         }
+        MeshDesc::Icosphere { radius, levels } => {
+            let radius = at.positive("mesh.radius", *radius)?;
+            if *levels > crate::mesh::MAX_ICOSPHERE_LEVELS {
+                let max = crate::mesh::MAX_ICOSPHERE_LEVELS;
+                return Err(at.err("mesh.levels", format!("must be 0…{max}, got {levels}")));
+            }
+            MeshSource::Icosphere { radius_bits: radius.to_bits(), levels: *levels }
+        }
         MeshDesc::File(file) => {
             let full = scene_dir.join(file);
             if !full.is_file() {

@@ -84,6 +84,10 @@ pub enum MeshSource {
         radius_bits: u32,
         subdivisions: u32,
     },
+    Icosphere {
+        radius_bits: u32,
+        levels: u32,
+    },
     File(PathBuf),
 }
 

@@ -48,6 +48,7 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    quiet_headless_vulkan_probe();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Render(args) => render::run(args),
@@ -62,5 +63,21 @@ fn main() -> ExitCode {
             eprintln!("error: {error}");
             ExitCode::FAILURE
         }
+    }
+}
+
+/// Mesa's Vulkan device-select layer (installed with lavapipe) asks Wayland for the default
+/// GPU while adapters are listed; with no valid `XDG_RUNTIME_DIR` (a headless machine)
+/// libwayland prints "error: XDG_RUNTIME_DIR is invalid or not set in the environment." twice,
+/// a false error in our output. Candela lists and orders adapters itself, so on such a machine
+/// the layer is switched off (`NODEVICE_SELECT=1`, the layer's own switch); a desktop session
+/// with a runtime directory keeps it.
+#[allow(unsafe_code)]
+fn quiet_headless_vulkan_probe() {
+    let runtime_dir_valid = std::env::var_os("XDG_RUNTIME_DIR").is_some_and(|d| std::path::Path::new(&d).is_dir());
+    if !runtime_dir_valid && std::env::var_os("NODEVICE_SELECT").is_none() {
+        // SAFETY: the first statement of `main`, before any thread exists (the Ctrl-C handler's
+        // and rayon's come later), so nothing reads the environment concurrently.
+        unsafe { std::env::set_var("NODEVICE_SELECT", "1") };
     }
 }

@@ -26,7 +26,7 @@ pub fn radiance(scene: &TraceScene, ray: Ray, sampler: &mut PixelSampler, option
             };
             path::radiance(scene, ray, sampler, &direct)
         }
-        Integrator::Whitted => whitted::radiance(scene, ray, sampler, options, 1),
+        Integrator::Whitted => whitted::radiance(scene, ray, sampler, options, 0),
     };
     // A sample that went numerically wrong counts as zero rather than poisoning the pixel's
     // mean forever (the furnace and analytic tests would show the bias if it happened often).
