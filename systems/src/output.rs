@@ -87,6 +87,13 @@ fn write_outputs(
     mut report: ResMut<FrameReport>,
 ) {
     let timer = PassTimer::start();
+    if !report.errors.is_empty() {
+        // A pass failed this frame: its films are not the frame asked for, and an image under
+        // the requested name would pass for one. (The render fails with the pass's error.)
+        report.ran(PassId::Output, timer.ms(), &[("images_written", 0)]);
+        report.skip_part(PassId::Output, "every image", "a pass failed this frame");
+        return;
+    }
     let mut written = 0;
     for target in &targets.0 {
         let result = frame_path(&target.pattern, clock.frame).and_then(|path| {

@@ -7,17 +7,34 @@ fn candela(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_candela")).args(args).current_dir(repo()).output().expect("candela runs")
 }
 
-/// Starts `candela` with `args`, sends `signal` after `after`, and returns what it printed.
-fn interrupted(args: &[&str], signal: &str, after: std::time::Duration) -> Output {
-    let child = Command::new(env!("CARGO_BIN_EXE_candela"))
+/// Starts `candela` with `args`, sends `signal` once it has reported progress (its first
+/// `candela: N of M …` line: samples or frames are done, however slow the machine), and
+/// returns what it printed. (No sleep: a slow machine only makes the wait longer.)
+fn interrupted(args: &[&str], signal: &str) -> Output {
+    use std::io::BufRead;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_candela"))
         .args(args)
         .current_dir(repo())
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    std::thread::sleep(after);
+    let mut stderr = std::io::BufReader::new(child.stderr.take().unwrap());
+    let mut printed = String::new();
+    loop {
+        let mut line = String::new();
+        if stderr.read_line(&mut line).unwrap() == 0 {
+            panic!("candela ended before reporting progress: {printed}");
+        }
+        printed += &line;
+        if line.starts_with("candela: ") && line.contains(" of ") {
+            break;
+        }
+    }
     assert!(Command::new("kill").args([signal, &child.id().to_string()]).status().unwrap().success());
-    child.wait_with_output().unwrap()
+    let mut rest = String::new();
+    std::io::Read::read_to_string(&mut stderr, &mut rest).unwrap();
+    let status = child.wait().unwrap();
+    Output { status, stdout: Vec::new(), stderr: (printed + &rest).into_bytes() }
 }
 
 fn repo() -> PathBuf {
@@ -206,7 +223,7 @@ fn ctrl_c_stops_a_traced_render_and_keeps_the_samples_taken() {
     let exr = dir.join("cornell.exr");
     let args =
         ["render", "scenes/cornell_box.ron", "--mode", "trace", "--spp", "100000", "--out", exr.to_str().unwrap()];
-    let out = interrupted(&args, "-INT", std::time::Duration::from_millis(2500));
+    let out = interrupted(&args, "-INT");
     let stderr = text(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("interrupted"), "{stderr}");
@@ -385,7 +402,7 @@ fn sigterm_stops_renders_and_keeps_what_was_done() {
     let exr = dir.join("traced.exr");
     let args =
         ["render", "scenes/cornell_box.ron", "--mode", "trace", "--spp", "100000", "--out", exr.to_str().unwrap()];
-    let out = interrupted(&args, "-TERM", std::time::Duration::from_millis(2500));
+    let out = interrupted(&args, "-TERM");
     let stderr = text(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("interrupted"), "{stderr}");
@@ -406,7 +423,7 @@ fn sigterm_stops_renders_and_keeps_what_was_done() {
         "--out",
         pattern.to_str().unwrap(),
     ];
-    let out = interrupted(&args, "-TERM", std::time::Duration::from_millis(2000));
+    let out = interrupted(&args, "-TERM");
     let stderr = text(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{stderr}");
     let written = std::fs::read_dir(&dir)
@@ -495,4 +512,95 @@ fn render_refuses_a_render_over_the_memory_limit() {
     let stderr = text(&out.stderr);
     assert!(stderr.contains("this render needs about") && stderr.contains("lower"), "{stderr}");
     assert!(!png.exists());
+}
+
+/// Whether a wgpu adapter exists for the `--backend wgpu` tests; without one they print why and
+/// pass, unless `CANDELA_REQUIRE_GPU` asks for one (CI).
+fn gpu_present(test: &str) -> bool {
+    let present = !candela_engine::backend::gpu::adapters().is_empty();
+    let required = std::env::var("CANDELA_REQUIRE_GPU").is_ok_and(|v| !v.is_empty() && v != "0");
+    assert!(present || !required, "{test}: CANDELA_REQUIRE_GPU is set but wgpu found no adapter");
+    if !present {
+        println!("{test}: skipped, wgpu found no adapter");
+    }
+    present
+}
+
+/// `--backend wgpu` from the command line: the raster frame's passes run on wgpu (the report
+/// says so), a traced render stopped by SIGTERM mid-trace keeps a film of whole sample passes
+/// (the sidecar's count, every pixel finite and lit), and a pass wgpu cannot run (Whitted)
+/// fails the command with a non-zero exit that names it.
+#[test]
+fn the_wgpu_backend_from_the_command_line_runs_stops_and_fails_cleanly() {
+    if !gpu_present("wgpu cli") {
+        return;
+    }
+    let dir = out_dir("wgpu");
+    let (png, report) = (dir.join("box.png"), dir.join("report.json"));
+    let out = candela(&[
+        "render",
+        "scenes/shadows_spot.ron",
+        "--backend",
+        "wgpu",
+        "--out",
+        png.to_str().unwrap(),
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    let passes = report["frames"][0]["passes"].as_array().unwrap();
+    for name in ["shadow", "raster"] {
+        let pass = passes.iter().find(|p| p["name"] == name).unwrap_or_else(|| panic!("{name} in {report}"));
+        assert_eq!(pass["backend"], "wgpu", "{name}: {pass}");
+    }
+
+    let exr = dir.join("traced.exr");
+    let args = [
+        "render",
+        "scenes/cornell_box.ron",
+        "--backend",
+        "wgpu",
+        "--mode",
+        "trace",
+        "--width",
+        "64",
+        "--height",
+        "64",
+        "--spp",
+        "100000",
+        "--out",
+        exr.to_str().unwrap(),
+    ];
+    let out = interrupted(&args, "-TERM");
+    let stderr = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("interrupted"), "{stderr}");
+    let sidecar: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("traced.exr.json")).unwrap()).unwrap();
+    let spp = sidecar["spp"].as_u64().unwrap();
+    assert!(spp > 0 && spp < 100_000, "{spp} samples were kept");
+    let image = image::open(&exr).unwrap().into_rgb32f();
+    assert!(image.as_raw().iter().all(|v| v.is_finite()), "every pixel finite");
+    let lit = image.pixels().filter(|p| p.0.iter().any(|&v| v > 0.0)).count();
+    assert!(lit > 64 * 64 / 2, "most pixels hold samples: {lit}");
+
+    let out = candela(&[
+        "render",
+        "scenes/cornell_box.ron",
+        "--backend",
+        "wgpu",
+        "--mode",
+        "trace",
+        "--integrator",
+        "whitted",
+        "--spp",
+        "1",
+        "--out",
+        dir.join("w.exr").to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(1), "a failed pass fails the command");
+    let stderr = text(&out.stderr);
+    assert!(stderr.contains("Whitted") && stderr.contains("--backend cpu"), "{stderr}");
+    assert!(!dir.join("w.exr").exists(), "no image of a frame the backend could not finish");
 }

@@ -5,6 +5,7 @@ pub mod gpu;
 pub mod hard;
 pub mod reference;
 pub mod shadow_cases;
+pub mod stats;
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -84,6 +85,53 @@ pub fn render(engine: &mut Engine) -> Film {
 }
 
 pub use candela_engine::image::luminance;
+
+/// A perspective camera as a hand-derived pinhole, the projection tests' oracle (written from
+/// the conventions in DESIGN.md, not from the engine's matrices): placed at `eye` looking at
+/// `target` with `up` ≈ up, a vertical field of view `fov_y_degrees`, `width`×`height` pixels.
+#[derive(Clone, Copy, Debug)]
+pub struct Pinhole {
+    pub eye: glam::Vec3,
+    pub target: glam::Vec3,
+    pub up: glam::Vec3,
+    pub fov_y_degrees: f32,
+    pub width: u32,
+    pub height: u32,
+}
+
+impl Pinhole {
+    /// The view basis: forward f = (target − eye)/|…|, right r = f × up/|…|, true up u = r × f.
+    fn basis(&self) -> (glam::Vec3, glam::Vec3, glam::Vec3) {
+        let f = (self.target - self.eye).normalize();
+        let r = f.cross(self.up).normalize();
+        (f, r, r.cross(f))
+    }
+
+    /// tan of the half fields of view (x, y); x is y's times the aspect.
+    fn half_tans(&self) -> (f32, f32) {
+        let ty = (0.5 * self.fov_y_degrees.to_radians()).tan();
+        (ty * self.width as f32 / self.height as f32, ty)
+    }
+
+    /// Where `p` lands in pixel coordinates (x right, y down; pixel (0, 0) covers [0, 1)²): the
+    /// perspective divide by the depth along f, then [−1, 1] across the view to pixels.
+    pub fn pixel(&self, p: glam::Vec3) -> glam::Vec2 {
+        let (f, r, u) = self.basis();
+        let (tx, ty) = self.half_tans();
+        let d = p - self.eye;
+        let (x, y) = (d.dot(r) / (d.dot(f) * tx), d.dot(u) / (d.dot(f) * ty));
+        glam::Vec2::new((x + 1.0) * 0.5 * self.width as f32, (1.0 - y) * 0.5 * self.height as f32)
+    }
+
+    /// The unit direction of the ray through pixel coordinates `pixel` (the inverse of `pixel`).
+    pub fn ray(&self, pixel: glam::Vec2) -> glam::Vec3 {
+        let (f, r, u) = self.basis();
+        let (tx, ty) = self.half_tans();
+        let x = 2.0 * pixel.x / self.width as f32 - 1.0;
+        let y = 1.0 - 2.0 * pixel.y / self.height as f32;
+        (f + r * (x * tx) + u * (y * ty)).normalize()
+    }
+}
 
 /// A camera's world-from-view placement in f32 *world* coordinates (test scenes sit near the
 /// world's origin; passes see the same camera in render space, `render_from_view`).

@@ -2,8 +2,8 @@
 //! interpolation, near-plane clipping, depth precision, MSAA coverage, back-face culling.
 
 use candela_engine::frame::PassId;
-use candela_tests::{engine_from_ron, render, temp_dir};
-use glam::{Vec3, Vec4};
+use candela_tests::{Pinhole, engine_from_ron, render, temp_dir};
+use glam::Vec3;
 
 /// Writes an OBJ file and returns its path.
 fn obj(name: &str, vertices: &[Vec3], faces: &[[usize; 3]]) -> std::path::PathBuf {
@@ -44,16 +44,17 @@ fn a_fan_of_triangles_has_no_cracks() {
     ))
     .unwrap();
     let film = render(&mut e);
-    let camera = e.cameras()[0];
-    let clip_from_world = candela_tests::clip_from_world(&e, camera);
-    // Rim vertices projected to pixels; a pixel is inside when its four corners are.
-    let rim: Vec<[f32; 2]> = v[1..]
-        .iter()
-        .map(|p| {
-            let c = clip_from_world * p.extend(1.0);
-            [(c.x / c.w + 1.0) * 0.5 * 97.0, (1.0 - c.y / c.w) * 0.5 * 97.0]
-        })
-        .collect();
+    // Rim vertices projected to pixels by the hand-derived pinhole (not the engine's matrix, so
+    // a wrong projection cannot agree with itself); a pixel is inside when its four corners are.
+    let pinhole = Pinhole {
+        eye: Vec3::new(0.0, 0.0, 3.0),
+        target: Vec3::ZERO,
+        up: Vec3::Y,
+        fov_y_degrees: 40.0,
+        width: 97,
+        height: 97,
+    };
+    let rim: Vec<[f32; 2]> = v[1..].iter().map(|p| pinhole.pixel(*p).to_array()).collect();
     // The rim is convex: a point is inside when it lies on the same side of every rim edge.
     let inside = |x: f32, y: f32| {
         let sides: Vec<f32> = (0..n)
@@ -101,15 +102,15 @@ fn interpolation_is_perspective_correct_on_a_receding_plane() {
     );
     let camera = e.cameras()[0];
     let film = e.frame(camera).unwrap().clone();
-    let world_from_clip = candela_tests::clip_from_world(&e, camera).inverse();
     let eye = Vec3::new(0.0, 1.0, 0.0);
+    // Pixel centres' rays from the hand-derived pinhole, not the engine's inverse matrix.
+    let pinhole =
+        Pinhole { eye, target: Vec3::new(0.0, 0.0, -4.0), up: Vec3::Y, fov_y_degrees: 60.0, width: 64, height: 64 };
     let light = Vec3::new(0.5, 3.0, -6.0);
     let mut worst: f32 = 0.0;
     for y in 32..64 {
         for x in 0..64 {
-            let ndc = Vec4::new((x as f32 + 0.5) / 32.0 - 1.0, 1.0 - (y as f32 + 0.5) / 32.0, 1.0, 1.0);
-            let near = world_from_clip * ndc;
-            let dir = (near.truncate() / near.w - eye).normalize();
+            let dir = pinhole.ray(glam::Vec2::new(x as f32 + 0.5, y as f32 + 0.5));
             let t = -eye.y / dir.y;
             let p = eye + t * dir;
             let to_light = light - p;
@@ -289,11 +290,32 @@ fn msaa_coverage_equals_the_exact_count_of_standard_sample_positions() {
 
     const SIZE: u32 = 32;
     // Standard sample positions in 1/16 pixel from the centre, +y down (Vulkan §25.3 table).
-    let patterns: [(u32, &[(i64, i64)]); 4] = [
+    let patterns: [(u32, &[(i64, i64)]); 5] = [
         (1, &[(0, 0)]),
         (2, &[(4, 4), (-4, -4)]),
         (4, &[(-2, -6), (6, -2), (-6, 2), (2, 6)]),
         (8, &[(1, -3), (-1, 3), (5, 1), (-3, -5), (-5, 5), (-7, -1), (3, 7), (7, -7)]),
+        (
+            16,
+            &[
+                (1, 1),
+                (-1, -3),
+                (-3, 2),
+                (4, -1),
+                (-5, -2),
+                (2, 5),
+                (5, 3),
+                (3, -5),
+                (-2, 6),
+                (0, -7),
+                (-4, -6),
+                (-6, 4),
+                (-8, 0),
+                (7, -4),
+                (6, 7),
+                (-7, -8),
+            ],
+        ),
     ];
     // World (x, y) in pixels, y down → clip space; z constant, in the reversed-Z range.
     let clip_from_world = Mat4::from_cols(

@@ -6,11 +6,11 @@ use candela_engine::components::{Camera, Integrator};
 use candela_engine::frame::{PassId, RenderMode, TraceOptions};
 use candela_engine::image::{Film, TraceFilm};
 use candela_engine::sampling::SamplerKind;
-use candela_tests::{engine, engine_from_ron, reference, scene};
+use candela_tests::{engine, engine_from_ron, reference, scene, stats};
 use glam::Vec3;
 
-/// Traces the first camera at a chosen resolution and returns the mean film.
-fn trace(e: &mut Engine, width: u32, height: u32, options: TraceOptions) -> Film {
+/// Traces the first camera at a chosen resolution and returns its film (mean and variance).
+fn trace_film(e: &mut Engine, width: u32, height: u32, options: TraceOptions) -> TraceFilm {
     let camera = e.cameras()[0];
     {
         let mut c = e.world_mut().get_mut::<Camera>(camera).unwrap();
@@ -20,22 +20,33 @@ fn trace(e: &mut Engine, width: u32, height: u32, options: TraceOptions) -> Film
     e.world_mut().insert_resource(RenderMode { raster: false, trace: Some(options) });
     let report = e.run_frame();
     assert!(report.pass(PassId::Trace).unwrap().ran);
-    e.world().get::<TraceFilm>(camera).unwrap().mean()
+    e.world().get::<TraceFilm>(camera).unwrap().clone()
+}
+
+/// Traces the first camera at a chosen resolution and returns the mean film.
+fn trace(e: &mut Engine, width: u32, height: u32, options: TraceOptions) -> Film {
+    trace_film(e, width, height, options).mean()
 }
 
 fn options(spp: u32, seed: u64) -> TraceOptions {
     TraceOptions { spp, seed, ..TraceOptions::default() }
 }
 
+/// The Cornell box's image mean against Mitsuba 3.9's (path, unbounded depth, box filter, 256² ×
+/// 16384 spp: its own error ~0.003%): a z-test per channel with the film's standard error
+/// (`stats::mean_matches`, α = 0.01 over the channels). The image mean of a box-filtered film
+/// does not depend on the resolution, so 64² × 256 spp (10⁶ paths; a relative standard
+/// error of 0.2–0.3% per channel, measured) tests the same integral as 256² × 1024 spp. The
+/// negative control: the same mean biased by 1% is rejected (the test detects 0.7%).
 #[test]
-fn cornell_box_mean_matches_mitsuba_within_half_a_percent() {
-    // Mitsuba 3.9, path, unbounded depth, box filter, 16384 spp: image mean linear RGB.
-    let mitsuba = Vec3::new(0.244420, 0.141436, 0.060006);
-    // The image mean of a box-filtered film does not depend on the resolution, so 64² × 256 spp
-    // (10⁶ paths; relative standard error ≈ 0.1%) tests the same integral as 256² × 1024 spp.
-    let mean = trace(&mut engine(&scene("cornell_box.ron")), 64, 64, options(256, 7)).mean();
-    let relative = (mean - mitsuba) / mitsuba;
-    assert!(relative.abs().max_element() < 5e-3, "mean {mean} vs Mitsuba {mitsuba}: {relative}");
+fn cornell_box_mean_matches_mitsuba() {
+    let mitsuba = glam::DVec3::new(0.244420, 0.141436, 0.060006);
+    let film = trace_film(&mut engine(&scene("cornell_box.ron")), 64, 64, options(256, 7));
+    let (mean, variance) = stats::image_mean(&film);
+    let (relative, z) = stats::mean_matches(mean, variance, mitsuba).unwrap_or_else(|e| panic!("{e}"));
+    eprintln!("relative to Mitsuba {relative:.5}, z {z:.2}");
+    assert!(stats::mean_matches(mean * 1.01, variance * 1.01 * 1.01, mitsuba).is_err(), "a 1% bias passed");
+    eprintln!("smallest bias detected: {:.2}%", 100.0 * stats::smallest_detected_mean_bias(mean, variance, mitsuba));
 }
 
 #[test]
@@ -222,13 +233,8 @@ fn russian_roulette_changes_noise_not_the_mean() {
     let mean_and_sigma = |rr_depth: u32| {
         let mut e = engine(&scene("cornell_box.ron"));
         let options = TraceOptions { spp: 64, seed: 11 + rr_depth as u64, rr_depth, ..TraceOptions::default() };
-        trace(&mut e, 32, 32, options);
-        let camera = e.cameras()[0];
-        let film = e.world().get::<TraceFilm>(camera).unwrap();
-        let n = (film.width * film.height) as f64;
-        // The image mean's variance: the pixel means' variances summed, over n².
-        let var: f64 = film.variance().pixels().iter().map(|v| v.x as f64).sum::<f64>() / (n * n);
-        (film.mean().mean().x as f64, var)
+        let (mean, variance) = stats::image_mean(&trace_film(&mut e, 32, 32, options));
+        (mean.x, variance.x)
     };
     let (early, var_early) = mean_and_sigma(1);
     let (late, var_late) = mean_and_sigma(64);
@@ -393,17 +399,10 @@ fn every_finite_max_depth_and_direct_give_the_emitting_shells_closed_form() {
     let cases = (1..=6).map(|d| (Integrator::Path, d, 1.0 - 0.5f64.powi(d))).chain([(Integrator::Direct, -1, 0.75)]);
     for (integrator, max_depth, expected) in cases {
         let mut e = engine_from_ron(EMITTING_SHELL).unwrap();
-        let film = trace(
-            &mut e,
-            16,
-            16,
-            TraceOptions { spp: 256, seed: (20 + max_depth) as u64, max_depth, integrator, ..TraceOptions::default() },
-        );
-        let camera = e.cameras()[0];
-        let traced = e.world().get::<TraceFilm>(camera).unwrap();
-        let n = (traced.width * traced.height) as f64;
-        let sigma = (traced.variance().pixels().iter().map(|v| v.x as f64).sum::<f64>() / (n * n)).sqrt();
-        let mean = film.mean().x as f64;
+        let options =
+            TraceOptions { spp: 256, seed: (20 + max_depth) as u64, max_depth, integrator, ..TraceOptions::default() };
+        let (mean, variance) = stats::image_mean(&trace_film(&mut e, 16, 16, options));
+        let (mean, sigma) = (mean.x, variance.x.sqrt());
         eprintln!("{integrator:?} max_depth {max_depth}: mean {mean:.6} vs {expected:.6} (σ {sigma:.1e})");
         assert!(
             (mean - expected).abs() <= 4.0 * sigma.max(1e-7),

@@ -241,46 +241,82 @@ mod tests {
         assert!(cone(outside, center, radius).is_some_and(|(cos_max, _)| cos_max < 0.05));
     }
 
+    /// The triangle light's and the sphere light's samplers against densities derived here, not
+    /// the light set's own `pdf_emitter`: uniform on the triangle's area is, in solid angle,
+    /// t² / (A |cos θ_l|) where the direction meets the triangle (A by the cross product, t the
+    /// distance, θ_l against the triangle's plane); uniform in the cone the sphere subtends is
+    /// 1 / (2π (1 − cos θ_max)) inside it, cos θ_max = √(1 − r²/d²). Their integrals are the
+    /// checks' own: the χ² expects n × ∫ pdf, which is n only when the density is normalised —
+    /// the triangle's, over its solid angle Ω (Van Oosterom–Strackee), and the cone's, over 2π(1 −
+    /// cos θ_max). The negative controls at the same α: the density of a triangle 1% larger
+    /// about its centroid, and the density uniform in the triangle's solid angle, are rejected.
     #[test]
-    fn area_and_sphere_light_sampling_pass_chi2() {
+    fn area_and_sphere_light_sampling_pass_chi2_against_independent_densities() {
         let p = Vec3::new(0.1, -0.2, 0.05);
-        let emitter = EmissiveTriangle::new(
-            [Vec3::new(-0.5, 1.0, -0.4), Vec3::new(0.6, 1.2, -0.3), Vec3::new(0.0, 0.9, 0.7)],
-            Vec3::ONE,
-            true,
-        )
-        .unwrap();
+        let v = [Vec3::new(-0.5, 1.0, -0.4), Vec3::new(0.6, 1.2, -0.3), Vec3::new(0.0, 0.9, 0.7)];
+        let emitter = EmissiveTriangle::new(v, Vec3::ONE, true).unwrap();
         let tri = Light::Triangle { area: emitter.area(), emitter };
-        let sphere = Light::Sphere { center: Vec3::new(0.3, 0.8, -1.5), radius: 0.4, radiance: Vec3::ONE };
-        let tests = 2;
-        let alpha = sidak(0.01, tests);
-        for (i, light) in [tri, sphere].into_iter().enumerate() {
+        let (center, radius) = (Vec3::new(0.3, 0.8, -1.5), 0.4f32);
+        let sphere = Light::Sphere { center, radius, radiance: Vec3::ONE };
+        // Uniform-area density of the triangle `t` in solid angle at p (0 off it): the ray's
+        // hit by the barycentric solve, written out.
+        let area_density = |t: [Vec3; 3]| {
+            move |w: Vec3| -> f32 {
+                let (e1, e2) = (t[1] - t[0], t[2] - t[0]);
+                let n = e1.cross(e2);
+                let area = 0.5 * n.length();
+                let denom = w.dot(n);
+                if denom.abs() < 1e-12 {
+                    return 0.0;
+                }
+                let dist = (t[0] - p).dot(n) / denom;
+                let q = p + dist * w - t[0];
+                let (d11, d12, d22) = (e1.dot(e1), e1.dot(e2), e2.dot(e2));
+                let (q1, q2) = (q.dot(e1), q.dot(e2));
+                let det = d11 * d22 - d12 * d12;
+                let (b1, b2) = ((d22 * q1 - d12 * q2) / det, (d11 * q2 - d12 * q1) / det);
+                if dist <= 0.0 || b1 < 0.0 || b2 < 0.0 || b1 + b2 > 1.0 {
+                    return 0.0;
+                }
+                let cos_l = (denom / n.length()).abs();
+                dist * dist / (area * cos_l)
+            }
+        };
+        let cone_density = |w: Vec3| -> f32 {
+            let axis = center - p;
+            let cos_max = (1.0 - radius * radius / axis.length_squared()).sqrt();
+            if w.dot(axis.normalize()) >= cos_max { 1.0 / (2.0 * PI * (1.0 - cos_max)) } else { 0.0 }
+        };
+        // The triangle's solid angle (Van Oosterom & Strackee 1983), for the normalisation check.
+        let [a, b, c] = v.map(|x| x - p);
+        let (la, lb, lc) = (a.length(), b.length(), c.length());
+        let omega = 2.0 * a.dot(b.cross(c)).abs().atan2(la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la);
+        let centroid = (v[0] + v[1] + v[2]) / 3.0;
+        let larger = v.map(|x| centroid + (x - centroid) * 1.01);
+        let config = Chi2Config::default();
+        let alpha = sidak(0.01, 2);
+        let set_of = |light: Light| {
             let mut emitters = HashMap::new();
             emitters.insert((0, 0), 0);
-            let set = LightSet::new(vec![light], emitters, Aabb { min: Vec3::splat(-2.0), max: Vec3::splat(2.0) });
-            let pdf = |w: Vec3| -> f32 {
-                match light {
-                    Light::Triangle { emitter: EmissiveTriangle { vertices: v, normal, .. }, .. } => {
-                        let ray = Ray { origin: p, dir: w };
-                        let shear = super::super::intersect::RayShear::new(w);
-                        match super::super::intersect::intersect_triangle(&ray, &shear, v, f32::INFINITY) {
-                            Some(h) => set.pdf_emitter(0, 0, p, p + h.t * w, normal),
-                            None => 0.0,
-                        }
-                    }
-                    Light::Sphere { center, radius, .. } => {
-                        let ray = Ray { origin: p, dir: w };
-                        if intersect_sphere(&ray, center, radius, 0.0, f32::INFINITY).is_some() {
-                            set.pdf_emitter(0, 0, p, Vec3::ZERO, Vec3::ZERO)
-                        } else {
-                            0.0
-                        }
-                    }
-                    _ => 0.0,
-                }
-            };
-            let r = sphere_test(&Chi2Config::default(), |u1, u| set.sample(p, u1, u).map(|s| s.wi), pdf);
-            assert!(r.passes(alpha), "light {i}: {r:?}");
-        }
+            LightSet::new(vec![light], emitters, Aabb { min: Vec3::splat(-2.0), max: Vec3::splat(2.0) })
+        };
+        let (tri_set, sphere_set) = (set_of(tri), set_of(sphere));
+        let tri_samples = |u1, u| tri_set.sample(p, u1, u).map(|s| s.wi);
+        let r = sphere_test(&config, tri_samples, area_density(v));
+        assert!(r.passes(alpha), "triangle: {r:?}");
+        let normalised = (r.expected_valid / config.samples as f64 - 1.0).abs();
+        assert!(normalised < 1e-3, "∫ t²/(A cos) dω over Ω = {omega} sr is 1: off by {normalised}");
+        let r = sphere_test(&config, |u1, u| sphere_set.sample(p, u1, u).map(|s| s.wi), cone_density);
+        assert!(r.passes(alpha), "sphere: {r:?}");
+        assert!((r.expected_valid / config.samples as f64 - 1.0).abs() < 1e-3, "the cone's density is normalised");
+        let control = sphere_test(&config, tri_samples, area_density(larger));
+        assert!(!control.passes(alpha), "the density of a 1% larger triangle passed: {control:?}");
+        // Uniform in the triangle's solid angle, 1/Ω on it: normalised only if Ω is right, and
+        // not what area sampling gives (a second control: near and oblique, they differ).
+        let on_triangle = area_density(v);
+        let uniform = |w: Vec3| if on_triangle(w) > 0.0 { 1.0 / omega } else { 0.0 };
+        let r = sphere_test(&config, tri_samples, uniform);
+        assert!((r.expected_valid / config.samples as f64 - 1.0).abs() < 1e-3, "Ω = {omega}: {r:?}");
+        assert!(!r.passes(alpha), "area samples passed as uniform in solid angle: {r:?}");
     }
 }

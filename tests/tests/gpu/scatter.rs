@@ -158,15 +158,23 @@ fn the_wgsl_bsdf_sampling_matches_the_rust_one() {
     });
 }
 
+/// The GPU's samples against the Rust densities, at the CPU suite's configuration (2·10⁶
+/// samples: `material::tests::bsdf_chi2`), α = 0.01 over the cases (Šidák). The negative
+/// control, as the CPU suite's: the same samples against the density of the lobe with α 1%
+/// larger must be rejected at the same per-test α (only the shape differs).
 #[test]
 fn gpu_samples_of_the_rough_conductor_and_dielectric_pass_chi2() {
-    let rough = Ggx { alpha_x: 0.3, alpha_y: 0.3 };
+    let ggx = |a: f32| Ggx { alpha_x: a, alpha_y: a };
     let conductor =
-        Surface::Conductor(Conductor { eta: Vec3::new(0.2, 0.9, 1.1), k: Vec3::new(3.9, 2.4, 2.2), ggx: rough });
-    let dielectric = Surface::Dielectric(Dielectric { ior: 1.5, ggx: rough });
+        |a| Surface::Conductor(Conductor { eta: Vec3::new(0.2, 0.9, 1.1), k: Vec3::new(3.9, 2.4, 2.2), ggx: ggx(a) });
+    let dielectric = |a| Surface::Dielectric(Dielectric { ior: 1.5, ggx: ggx(a) });
     let up = Vec3::new(0.6f32.sin(), 0.0, 0.6f32.cos());
-    let cases = [(conductor, up), (dielectric, up), (dielectric, -up)];
-    let config = Chi2Config { samples: 300_000, ..Chi2Config::default() };
+    let cases = [
+        (conductor(0.3), conductor(0.303), up),
+        (dielectric(0.3), dielectric(0.303), up),
+        (dielectric(0.3), dielectric(0.303), -up),
+    ];
+    let config = Chi2Config { samples: 2_000_000, ..Chi2Config::default() };
     let alpha = sidak(0.01, cases.len());
     // The uniforms `sphere_test` draws, in its order, so the GPU's samples can stand in for it.
     let uniforms: Vec<(f32, Vec2)> = (0..config.samples as u64)
@@ -176,31 +184,31 @@ fn gpu_samples_of_the_rough_conductor_and_dielectric_pass_chi2() {
         })
         .collect();
     on_every_adapter("scatter chi2", |gpu| {
-        for (k, (surface, wo)) in cases.iter().enumerate() {
+        for (k, (surface, wider, wo)) in cases.iter().enumerate() {
             let material = Material::reflective(*surface, false, ShadingFrequency::Phong);
-            let (mut materials, mut queries) = (GpuBytes::new(), GpuBytes::new());
+            let mut materials = GpuBytes::new();
             material.write_gpu(&mut materials);
-            for (u1, u) in &uniforms {
-                queries.f32s(&[wo.x, wo.y, wo.z, 0.0]).f32s(&[0.0, 0.0, 1.0, 0.0]).f32s(&[*u1, u.x, u.y, 0.0]);
-            }
-            let n = uniforms.len();
-            let out =
-                f32s(&run_compute(gpu, &scatter_source(), &[&materials.0, &queries.0], n as u32, (n * 64) as u64));
-            let samples: HashMap<[u32; 3], Option<Vec3>> = uniforms
-                .iter()
-                .enumerate()
-                .map(|(i, (u1, u))| {
+            let mut samples: HashMap<[u32; 3], Option<Vec3>> = HashMap::with_capacity(uniforms.len());
+            // In dispatches of 2¹⁸ samples: each buffer stays far under any adapter's binding limit.
+            for chunk in uniforms.chunks(1 << 18) {
+                let mut queries = GpuBytes::new();
+                for (u1, u) in chunk {
+                    queries.f32s(&[wo.x, wo.y, wo.z, 0.0]).f32s(&[0.0, 0.0, 1.0, 0.0]).f32s(&[*u1, u.x, u.y, 0.0]);
+                }
+                let n = chunk.len();
+                let out =
+                    f32s(&run_compute(gpu, &scatter_source(), &[&materials.0, &queries.0], n as u32, (n * 64) as u64));
+                samples.extend(chunk.iter().enumerate().map(|(i, (u1, u))| {
                     let o = &out[16 * i..16 * i + 4];
                     ([u1.to_bits(), u.x.to_bits(), u.y.to_bits()], (o[3] != 0.0).then(|| Vec3::new(o[0], o[1], o[2])))
-                })
-                .collect();
-            let result = sphere_test(
-                &config,
-                |u1, u| samples[&[u1.to_bits(), u.x.to_bits(), u.y.to_bits()]],
-                |wi| surface.pdf_local(*wo, wi),
-            );
-            println!("  case {k}: p = {:.3}", result.p_value);
+                }));
+            }
+            let sampled = |u1: f32, u: Vec2| samples[&[u1.to_bits(), u.x.to_bits(), u.y.to_bits()]];
+            let result = sphere_test(&config, sampled, |wi| surface.pdf_local(*wo, wi));
+            let control = sphere_test(&config, sampled, |wi| wider.pdf_local(*wo, wi));
+            println!("  case {k}: p = {:.3}; against α × 1.01: p = {:.1e}", result.p_value, control.p_value);
             assert!(result.passes(alpha), "case {k} on {}: {result:?}", gpu.summary);
+            assert!(!control.passes(alpha), "case {k} on {}: a 1% wider lobe passed: {control:?}", gpu.summary);
         }
     });
 }

@@ -13,13 +13,13 @@ use candela_engine::frame::{BvhBuild, PassId, RenderMode, TraceOptions};
 use candela_engine::image::TraceFilm;
 use candela_engine::material::{Diffuse, Material, ShadingFrequency, Surface};
 use candela_engine::mesh::Mesh;
-use candela_engine::sampling::chi2::sidak;
 use candela_engine::sampling::warp::square_to_uniform_sphere;
 use candela_engine::sampling::{hash_key, unit_float};
 use candela_systems::trace::gpu::{GpuTracer, ProbeHit};
 use candela_systems::trace::intersect::Ray;
 use candela_systems::trace::scene::{TraceMesh, TraceScene};
 use candela_tests::gpu::{on_every_adapter, use_gpu};
+use candela_tests::stats::{self, SceneComparison, Verdict};
 use candela_tests::{engine, frame_on, repo_root, scene};
 use glam::{DVec3, Mat4, Vec2, Vec3};
 
@@ -41,81 +41,6 @@ fn traced(e: &mut Engine, side: u32, options: TraceOptions) -> TraceFilm {
     e.world().get::<TraceFilm>(camera).unwrap().clone()
 }
 
-/// erfc(x) for x ≥ 0 (Numerical Recipes' Chebyshev fit, relative error < 1.2·10⁻⁷).
-fn erfc(x: f64) -> f64 {
-    let t = 1.0 / (1.0 + 0.5 * x);
-    let poly = -x * x - 1.265_512_23
-        + t * (1.000_023_68
-            + t * (0.374_091_96
-                + t * (0.096_784_18
-                    + t * (-0.186_288_06
-                        + t * (0.278_868_07
-                            + t * (-1.135_203_98 + t * (1.488_515_87 + t * (-0.822_152_23 + t * 0.170_872_77))))))));
-    t * poly.exp()
-}
-
-/// The two-sided p-value of a standard normal z.
-fn p_value(z: f64) -> f64 {
-    erfc(z.abs() / std::f64::consts::SQRT_2)
-}
-
-/// Block means of 8×8 pixels per channel and the variance of each (from the films' variance of
-/// the pixel means; pixels are independent).
-fn blocks(film: &TraceFilm) -> Vec<(DVec3, DVec3)> {
-    const B: u32 = 8;
-    let (mean, variance) = (film.mean(), film.variance());
-    let mut out = Vec::new();
-    for by in 0..film.height.div_ceil(B) {
-        for bx in 0..film.width.div_ceil(B) {
-            let (mut m, mut v, mut n) = (DVec3::ZERO, DVec3::ZERO, 0.0);
-            for y in by * B..((by + 1) * B).min(film.height) {
-                for x in bx * B..((bx + 1) * B).min(film.width) {
-                    m += mean.get(x, y).as_dvec3();
-                    v += variance.get(x, y).as_dvec3();
-                    n += 1.0;
-                }
-            }
-            out.push((m / n, v / (n * n)));
-        }
-    }
-    out
-}
-
-/// The z-test of two films' block means: the smallest p-value over blocks and channels, and
-/// how many tests it is one of. Blocks with no variance on either side must agree exactly.
-fn block_test(a: &TraceFilm, b: &TraceFilm) -> (f64, usize, String) {
-    let (mut worst, mut tests, mut at) = (1.0f64, 0usize, String::new());
-    for (i, ((ma, va), (mb, vb))) in blocks(a).into_iter().zip(blocks(b)).enumerate() {
-        for c in 0..3 {
-            let (d, var) = (ma[c] - mb[c], va[c] + vb[c]);
-            let p = if var > 0.0 {
-                p_value(d / var.sqrt())
-            } else if d.abs() < 1e-6 {
-                1.0
-            } else {
-                0.0
-            };
-            tests += 1;
-            if p < worst {
-                (worst, at) = (p, format!("block {i} channel {c}: {} vs {} (σ {})", ma[c], mb[c], var.sqrt()));
-            }
-        }
-    }
-    (worst, tests, at)
-}
-
-/// The image means and the standard deviation of their difference.
-fn image_means(a: &TraceFilm, b: &TraceFilm) -> (DVec3, DVec3, DVec3) {
-    let stats = |f: &TraceFilm| {
-        let n = (f.width * f.height) as f64;
-        let mean = f.mean().pixels().iter().map(|p| p.as_dvec3()).sum::<DVec3>() / n;
-        let var = f.variance().pixels().iter().map(|p| p.as_dvec3()).sum::<DVec3>() / (n * n);
-        (mean, var)
-    };
-    let ((ma, va), (mb, vb)) = (stats(a), stats(b));
-    (ma, mb, (va + vb).max(DVec3::splat(0.0)).map(f64::sqrt))
-}
-
 fn equality_scenes() -> Vec<PathBuf> {
     let mut hard: Vec<PathBuf> = std::fs::read_dir(repo_root().join("scenes/hard"))
         .expect("scenes/hard exists")
@@ -128,47 +53,80 @@ fn equality_scenes() -> Vec<PathBuf> {
     scenes
 }
 
+/// The GPU tracer against the CPU's on every scene of `equality_scenes`, independent seeds:
+/// one family per adapter (`candela_tests::stats`: blocks, image means and Stouffer's Z, α =
+/// 0.01 over the whole run). The negative control, in the same run at the same α: the GPU's
+/// films with their means scaled by 0.98 must be rejected; the smallest bias the run detects
+/// is printed (measured: see `docs/testing.md`).
 #[test]
 fn the_gpu_tracer_is_statistically_equal_to_the_cpu_tracer() {
-    // 32 px on the long side × 64 spp per backend, independent seeds: 4096 paths per block.
+    // 32 px on the long side × 64 spp per backend: 4096 paths per 8×8 block.
     const SIDE: u32 = 32;
     let cpu_options = TraceOptions { spp: 64, seed: 1, ..TraceOptions::default() };
     let gpu_options = TraceOptions { seed: 2, ..cpu_options };
     let scenes = equality_scenes();
     let cpu: Vec<TraceFilm> = scenes.iter().map(|s| traced(&mut engine(s), SIDE, cpu_options)).collect();
     on_every_adapter("trace equality", |gpu| {
-        for (path, cpu) in scenes.iter().zip(&cpu) {
-            let name = path.file_name().unwrap().to_string_lossy();
-            let mut e = engine(path);
-            use_gpu(&mut e, gpu);
-            let ours = traced(&mut e, SIDE, gpu_options);
-            let (p, tests, at) = block_test(cpu, &ours);
-            let (mc, mg, sigma) = image_means(cpu, &ours);
+        let pairs: Vec<(String, TraceFilm, TraceFilm)> = scenes
+            .iter()
+            .zip(&cpu)
+            .map(|(path, cpu)| {
+                let mut e = engine(path);
+                use_gpu(&mut e, gpu);
+                (
+                    path.file_name().unwrap().to_string_lossy().into_owned(),
+                    cpu.clone(),
+                    traced(&mut e, SIDE, gpu_options),
+                )
+            })
+            .collect();
+        let compare = |k: f64| -> Vec<SceneComparison> {
+            pairs.iter().map(|(name, a, b)| SceneComparison::new(name, a, &stats::scaled(b, k))).collect()
+        };
+        let comparisons = compare(1.0);
+        for c in &comparisons {
+            let worst = c.block_z.iter().fold(0.0f64, |m, z| m.max(z.abs()));
             println!(
-                "  {name}: smallest block p {p:.2e} of {tests}; means cpu {mc:.5} gpu {mg:.5} (σ {:.1e})",
-                sigma.max_element()
+                "  {}: {} blocks × channels, largest |z| {worst:.2}; image-mean z {:.2?}",
+                c.name,
+                c.block_z.len(),
+                c.mean_z
             );
-            // α = 0.01 over the blocks and channels of a scene (Šidák).
-            assert!(p >= sidak(0.01, tests), "{name} on {}: {at}, p = {p:.2e}", gpu.summary);
-            let off = (mc - mg).abs() - 3.0 * sigma;
-            assert!(off.max_element() <= 1e-9, "{name}: image means {mc} vs {mg}, σ {sigma}");
         }
+        let verdict = Verdict::of(&comparisons);
+        println!(
+            "  {} block tests, smallest p {:.2e}; smallest image-mean p {:.2e}; Stouffer's Z {:.2}",
+            verdict.blocks, verdict.smallest_block_p, verdict.smallest_mean_p, verdict.stouffer_z
+        );
+        assert!(verdict.rejected.is_none(), "on {}: {:?}", gpu.summary, verdict.rejected);
+        let control = Verdict::of(&compare(0.98));
+        assert!(control.rejected.is_some(), "a 2% bias passed on {}: {control:?}", gpu.summary);
+        println!("  control (mean × 0.98) rejected: {}", control.rejected.unwrap());
+        println!("  smallest bias detected: {:.2}%", 100.0 * stats::smallest_detected_bias(&pairs));
     });
 }
 
+/// The Cornell box's image mean on the GPU against Mitsuba 3.9's (path, unbounded depth, box
+/// filter, 256² × 16384 spp, whose own error is ~0.003%): a z-test per channel with the film's
+/// standard error (`stats::mean_matches`, α = 0.01 over the channels). 64² × 256 spp is 10⁶
+/// paths, a relative standard error of 0.2–0.3% per channel. The negative control: the same
+/// mean biased by 1% is rejected.
 #[test]
-fn the_gpu_cornell_box_mean_matches_mitsuba_within_half_a_percent() {
-    // Mitsuba 3.9, path, unbounded depth, box filter, 16384 spp (as `trace.rs` for the CPU):
-    // 64² × 256 spp is 10⁶ paths, a relative standard error of about 0.1%.
-    let mitsuba = Vec3::new(0.244420, 0.141436, 0.060006);
+fn the_gpu_cornell_box_mean_matches_mitsuba() {
+    let mitsuba = DVec3::new(0.244420, 0.141436, 0.060006);
     on_every_adapter("trace mitsuba", |gpu| {
         let mut e = engine(&scene("cornell_box.ron"));
         use_gpu(&mut e, gpu);
         let film = traced(&mut e, 64, TraceOptions { spp: 256, seed: 7, ..TraceOptions::default() });
-        let mean = film.mean().mean();
-        let relative = (mean - mitsuba) / mitsuba;
-        println!("  mean {mean} vs Mitsuba {mitsuba}: {relative}");
-        assert!(relative.abs().max_element() < 5e-3, "mean {mean} vs Mitsuba {mitsuba}: {relative}");
+        let (mean, variance) = stats::image_mean(&film);
+        let (relative, z) =
+            stats::mean_matches(mean, variance, mitsuba).unwrap_or_else(|e| panic!("on {}: {e}", gpu.summary));
+        println!("  relative to Mitsuba {relative:.5}, z {z:.2}");
+        assert!(stats::mean_matches(mean * 1.01, variance * 1.01 * 1.01, mitsuba).is_err(), "a 1% bias passed");
+        println!(
+            "  smallest bias detected: {:.2}%",
+            100.0 * stats::smallest_detected_mean_bias(mean, variance, mitsuba)
+        );
     });
 }
 
@@ -176,8 +134,10 @@ fn the_gpu_cornell_box_mean_matches_mitsuba_within_half_a_percent() {
 fn the_same_sample_streams_give_the_same_paths() {
     // Same seed on both backends: every random number is the same, so a pixel differs only
     // where float rounding sends a path another way (a roulette draw or a lobe choice right at
-    // its threshold, an edge hit). Bound: 1e-3 relative per pixel for 95% of the pixels, per
-    // sampler (Sobol and stratified exercise the GPU's twin of each stream).
+    // its threshold, an edge hit). Bound: 1e-3 relative per pixel for 99% of the pixels, per
+    // sampler (Sobol and stratified exercise the GPU's twin of each stream). Measured: 100%
+    // for every sampler on lavapipe and llvmpipe (Mesa 22.3.6); one pixel of the 1024 taking
+    // another path leaves 99.9%.
     for sampler in [
         candela_engine::sampling::SamplerKind::Independent,
         candela_engine::sampling::SamplerKind::Stratified,
@@ -197,7 +157,7 @@ fn the_same_sample_streams_give_the_same_paths() {
                 .count();
             let share = close as f64 / cpu.pixels().len() as f64;
             println!("  {sampler:?}: {:.1}% of pixels agree within 1e-3", 100.0 * share);
-            assert!(share >= 0.95, "{sampler:?}: only {:.1}% of pixels agree", 100.0 * share);
+            assert!(share >= 0.99, "{sampler:?}: only {:.1}% of pixels agree", 100.0 * share);
         });
     }
 }

@@ -1,0 +1,211 @@
+//! The statistics behind the traced-frame tests: is film B the same estimator as film A (the
+//! CPU tracer against the GPU's, independent seeds), and is a film's mean a reference value?
+//!
+//! Both films carry the variance of each pixel's mean (`TraceFilm::variance`), so every
+//! comparison is a z-test with a known standard error. One run compares many scenes, each in
+//! many 8×8 blocks and three channels, so the family-wise error is controlled over the whole
+//! run, and three statistics look at it (each at a third of the family's α, Bonferroni):
+//!
+//! | statistic | sees | correction |
+//! |---|---|---|
+//! | smallest p over every block × channel × scene | a local difference (one wrong material, an edge) | Šidák over all of them |
+//! | smallest p over every scene's image mean × channel | a scene-wide bias | Šidák over scenes × channels |
+//! | Stouffer's Z over every scene's image-mean z | a bias shared by all scenes, too small for any one (a uniform 2%) | none (one test) |
+//!
+//! Pixels are independent (each has its own samples), so a block's or an image's mean has the
+//! variance Σ var / n²; the z of a difference adds both films' variances. Blocks where neither
+//! film has variance (a black background, a constant emitter) are no statistical question: they
+//! must agree to 1e-6, and are counted apart.
+
+use candela_engine::image::TraceFilm;
+use glam::DVec3;
+use statrs::distribution::{ContinuousCDF, Normal};
+
+/// The family-wise significance of one run's comparison.
+pub const FAMILY_ALPHA: f64 = 0.01;
+
+/// The two-sided p-value of a standard normal z.
+pub fn p_value(z: f64) -> f64 {
+    2.0 * Normal::standard().sf(z.abs())
+}
+
+/// Šidák correction: the per-test significance that keeps the family-wise rate at `alpha` over
+/// `tests` independent tests.
+pub fn sidak(alpha: f64, tests: usize) -> f64 {
+    candela_engine::sampling::chi2::sidak(alpha, tests)
+}
+
+/// The mean of each `side`×`side` block of a film (per channel) and that mean's variance.
+pub fn block_means(film: &TraceFilm, side: u32) -> Vec<(DVec3, DVec3)> {
+    let (mean, variance) = (film.mean(), film.variance());
+    let mut out = Vec::new();
+    for by in 0..film.height.div_ceil(side) {
+        for bx in 0..film.width.div_ceil(side) {
+            let (mut m, mut v, mut n) = (DVec3::ZERO, DVec3::ZERO, 0.0);
+            for y in by * side..((by + 1) * side).min(film.height) {
+                for x in bx * side..((bx + 1) * side).min(film.width) {
+                    m += mean.get(x, y).as_dvec3();
+                    v += variance.get(x, y).as_dvec3();
+                    n += 1.0;
+                }
+            }
+            out.push((m / n, v / (n * n)));
+        }
+    }
+    out
+}
+
+/// The film's image mean and its variance.
+pub fn image_mean(film: &TraceFilm) -> (DVec3, DVec3) {
+    let n = (film.width * film.height) as f64;
+    let mean = film.mean().pixels().iter().map(|p| p.as_dvec3()).sum::<DVec3>() / n;
+    let var = film.variance().pixels().iter().map(|p| p.as_dvec3()).sum::<DVec3>() / (n * n);
+    (mean, var)
+}
+
+/// A film's mean scaled by `k` (its variance by k²): a copy with a known bias, the negative
+/// control of every comparison, made without rendering again.
+pub fn scaled(film: &TraceFilm, k: f64) -> TraceFilm {
+    let mut out = film.clone();
+    out.sum.iter_mut().for_each(|s| *s *= k);
+    out.sum_sq.iter_mut().for_each(|s| *s *= k * k);
+    out
+}
+
+/// One scene's comparison: the z of every block × channel, and of the image mean per channel.
+#[derive(Clone, Debug)]
+pub struct SceneComparison {
+    pub name: String,
+    pub block_z: Vec<f64>,
+    pub mean_z: [f64; 3],
+    /// Blocks with no variance in either film that differ by more than 1e-6 (none may).
+    pub exact_mismatches: usize,
+    /// Worst block, for the failure message.
+    pub worst: String,
+}
+
+impl SceneComparison {
+    pub fn new(name: &str, a: &TraceFilm, b: &TraceFilm) -> SceneComparison {
+        let (mut block_z, mut exact_mismatches, mut worst, mut worst_z) = (Vec::new(), 0, String::new(), 0.0f64);
+        for (i, ((ma, va), (mb, vb))) in block_means(a, 8).into_iter().zip(block_means(b, 8)).enumerate() {
+            for c in 0..3 {
+                let (d, var) = (ma[c] - mb[c], va[c] + vb[c]);
+                if var > 0.0 {
+                    let z = d / var.sqrt();
+                    if z.abs() > worst_z.abs() {
+                        (worst_z, worst) =
+                            (z, format!("block {i} channel {c}: {} vs {} (σ {:.2e})", ma[c], mb[c], var.sqrt()));
+                    }
+                    block_z.push(z);
+                } else if d.abs() > 1e-6 {
+                    exact_mismatches += 1;
+                    worst = format!("block {i} channel {c}: {} vs {} with no variance", ma[c], mb[c]);
+                }
+            }
+        }
+        let ((ma, va), (mb, vb)) = (image_mean(a), image_mean(b));
+        let mean_z = [0, 1, 2].map(|c| {
+            let var = va[c] + vb[c];
+            if var > 0.0 { (ma[c] - mb[c]) / var.sqrt() } else { 0.0 }
+        });
+        SceneComparison { name: name.into(), block_z, mean_z, exact_mismatches, worst }
+    }
+}
+
+/// The verdict on a whole run of scene comparisons.
+#[derive(Clone, Debug)]
+pub struct Verdict {
+    pub blocks: usize,
+    pub smallest_block_p: f64,
+    pub smallest_mean_p: f64,
+    pub stouffer_z: f64,
+    pub exact_mismatches: usize,
+    /// Why the films differ, if they do.
+    pub rejected: Option<String>,
+}
+
+impl Verdict {
+    /// The three statistics of the module's table at `FAMILY_ALPHA`.
+    pub fn of(scenes: &[SceneComparison]) -> Verdict {
+        let alpha = FAMILY_ALPHA / 3.0;
+        let blocks: usize = scenes.iter().map(|s| s.block_z.len()).sum();
+        let (smallest_block_p, block_scene) =
+            smallest_p(scenes.iter().flat_map(|s| s.block_z.iter().map(move |&z| (z, s))));
+        let (smallest_mean_p, mean_scene) =
+            smallest_p(scenes.iter().flat_map(|s| s.mean_z.iter().map(move |&z| (z, s))));
+        let means = 3 * scenes.len();
+        let stouffer_z = scenes.iter().flat_map(|s| s.mean_z).sum::<f64>() / (means as f64).sqrt();
+        let exact_mismatches = scenes.iter().map(|s| s.exact_mismatches).sum();
+        let rejected = if exact_mismatches > 0 {
+            let s = scenes.iter().find(|s| s.exact_mismatches > 0).expect("one");
+            Some(format!("{}: {} blocks without variance differ ({})", s.name, s.exact_mismatches, s.worst))
+        } else if smallest_block_p < sidak(alpha, blocks) {
+            let s = block_scene.expect("a block");
+            Some(format!("{}: block p {smallest_block_p:.2e} < {:.2e} ({})", s.name, sidak(alpha, blocks), s.worst))
+        } else if smallest_mean_p < sidak(alpha, means) {
+            let s = mean_scene.expect("a mean");
+            Some(format!(
+                "{}: image mean p {smallest_mean_p:.2e} < {:.2e} (z {:?})",
+                s.name,
+                sidak(alpha, means),
+                s.mean_z
+            ))
+        } else if p_value(stouffer_z) < alpha {
+            Some(format!("Stouffer's Z over {means} image means {stouffer_z:.2} (p {:.2e})", p_value(stouffer_z)))
+        } else {
+            None
+        };
+        Verdict { blocks, smallest_block_p, smallest_mean_p, stouffer_z, exact_mismatches, rejected }
+    }
+}
+
+/// The smallest p-value of the z's, and whose it is.
+fn smallest_p<'a>(zs: impl Iterator<Item = (f64, &'a SceneComparison)>) -> (f64, Option<&'a SceneComparison>) {
+    zs.map(|(z, s)| (p_value(z), s)).fold((1.0, None), |acc, (p, s)| if p < acc.0 { (p, Some(s)) } else { acc })
+}
+
+/// The smallest relative bias of film B's mean (scaling it by 1 − b and by 1 + b) that the
+/// comparison rejects, to 1e-4, searched up to 20%: how much power the test has.
+pub fn smallest_detected_bias(pairs: &[(String, TraceFilm, TraceFilm)]) -> f64 {
+    let rejects = |k: f64| {
+        let scenes: Vec<SceneComparison> =
+            pairs.iter().map(|(name, a, b)| SceneComparison::new(name, a, &scaled(b, k))).collect();
+        Verdict::of(&scenes).rejected.is_some()
+    };
+    let (mut lo, mut hi) = (0.0, 0.2);
+    if !(rejects(1.0 - hi) && rejects(1.0 + hi)) {
+        return f64::INFINITY;
+    }
+    while hi - lo > 1e-4 {
+        let b = 0.5 * (lo + hi);
+        if rejects(1.0 - b) && rejects(1.0 + b) { hi = b } else { lo = b }
+    }
+    hi
+}
+
+/// Whether a film's image mean is `reference` (a converged render of another renderer, whose
+/// own error is negligible): per channel a z-test with the film's standard error, Šidák over
+/// the three channels at `FAMILY_ALPHA`. Returns the relative offsets and z's, or why not.
+pub fn mean_matches(film_mean: DVec3, film_variance: DVec3, reference: DVec3) -> Result<(DVec3, DVec3), String> {
+    let sigma = film_variance.map(f64::sqrt);
+    let z = (film_mean - reference) / sigma;
+    let relative = (film_mean - reference) / reference;
+    let alpha = sidak(FAMILY_ALPHA, 3);
+    let worst = p_value(z.abs().max_element());
+    if worst < alpha {
+        Err(format!(
+            "mean {film_mean} vs reference {reference}: relative {relative}, z {z} (p {worst:.2e} < {alpha:.2e})"
+        ))
+    } else {
+        Ok((relative, z))
+    }
+}
+
+/// The smallest relative bias of a film's mean that `mean_matches` rejects (the worse of the
+/// two directions): z_crit·σ/mean plus the offset already there.
+pub fn smallest_detected_mean_bias(film_mean: DVec3, film_variance: DVec3, reference: DVec3) -> f64 {
+    let z_crit = Normal::standard().inverse_cdf(1.0 - 0.5 * sidak(FAMILY_ALPHA, 3));
+    let sigma = film_variance.map(f64::sqrt) / reference;
+    let offset = ((film_mean - reference) / reference).abs();
+    (z_crit * sigma + offset).min_element()
+}
