@@ -57,6 +57,15 @@ pub fn on_every_adapter(name: &str, mut test: impl FnMut(&Arc<GpuContext>)) {
     }
 }
 
+/// A device of its own on `shared`'s adapter (for a test that destroys it, or that needs
+/// smaller `limits` than the adapter's), from a fresh wgpu instance.
+pub fn own_device(shared: &GpuContext, limits: Option<wgpu::Limits>) -> Arc<GpuContext> {
+    let adapter =
+        gpu::adapters().into_iter().find(|a| AdapterSummary::of(a) == shared.summary).expect("the same adapter");
+    let limits = limits.unwrap_or_else(|| adapter.limits());
+    Arc::new(GpuContext::with_limits(adapter, limits).expect("a second device"))
+}
+
 /// Moves `engine` onto `gpu` (all cores for what stays on the CPU).
 pub fn use_gpu(engine: &mut Engine, gpu: &Arc<GpuContext>) {
     engine.set_backend(Backend::wgpu(0, gpu.clone()).expect("the thread pool builds"));

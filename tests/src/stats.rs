@@ -10,10 +10,12 @@
 //! |---|---|---|
 //! | smallest p over every block × channel × scene | a local difference (one wrong material, an edge) | Šidák over all of them |
 //! | smallest p over every scene's image mean × channel | a scene-wide bias | Šidák over scenes × channels |
-//! | Stouffer's Z over every scene's image-mean z | a bias shared by all scenes, too small for any one (a uniform 2%) | none (one test) |
+//! | Stouffer's Z per channel over the scenes' image-mean z | a bias shared by all scenes, too small for any one (a uniform 2%) | Šidák over the 3 channels |
 //!
 //! Pixels are independent (each has its own samples), so a block's or an image's mean has the
-//! variance Σ var / n²; the z of a difference adds both films' variances. Blocks where neither
+//! variance Σ var / n²; the z of a difference adds both films' variances. A scene's three
+//! channels come from the same paths and are correlated, so Stouffer's sum runs over scenes
+//! (independent renders) one channel at a time; Šidák over correlated tests is conservative. Blocks where neither
 //! film has variance (a black background, a constant emitter) are no statistical question: they
 //! must agree to 1e-6, and are counted apart.
 
@@ -118,10 +120,16 @@ pub struct Verdict {
     pub blocks: usize,
     pub smallest_block_p: f64,
     pub smallest_mean_p: f64,
-    pub stouffer_z: f64,
+    /// Per channel, over the scenes.
+    pub stouffer_z: [f64; 3],
     pub exact_mismatches: usize,
-    /// Why the films differ, if they do.
+    /// Why the films differ, if they do: blocks without variance that differ, or one of the
+    /// three statistics.
     pub rejected: Option<String>,
+    /// The statistics' verdict alone (blocks without variance left out): what the power of the
+    /// test is measured on, since a bias that spares constant regions (the environment seen
+    /// directly) passes them.
+    pub rejected_statistically: Option<String>,
 }
 
 impl Verdict {
@@ -134,12 +142,11 @@ impl Verdict {
         let (smallest_mean_p, mean_scene) =
             smallest_p(scenes.iter().flat_map(|s| s.mean_z.iter().map(move |&z| (z, s))));
         let means = 3 * scenes.len();
-        let stouffer_z = scenes.iter().flat_map(|s| s.mean_z).sum::<f64>() / (means as f64).sqrt();
+        let stouffer_z =
+            [0, 1, 2].map(|c| scenes.iter().map(|s| s.mean_z[c]).sum::<f64>() / (scenes.len() as f64).sqrt());
+        let stouffer_p = stouffer_z.iter().map(|&z| p_value(z)).fold(1.0, f64::min);
         let exact_mismatches = scenes.iter().map(|s| s.exact_mismatches).sum();
-        let rejected = if exact_mismatches > 0 {
-            let s = scenes.iter().find(|s| s.exact_mismatches > 0).expect("one");
-            Some(format!("{}: {} blocks without variance differ ({})", s.name, s.exact_mismatches, s.worst))
-        } else if smallest_block_p < sidak(alpha, blocks) {
+        let rejected_statistically = if smallest_block_p < sidak(alpha, blocks) {
             let s = block_scene.expect("a block");
             Some(format!("{}: block p {smallest_block_p:.2e} < {:.2e} ({})", s.name, sidak(alpha, blocks), s.worst))
         } else if smallest_mean_p < sidak(alpha, means) {
@@ -150,12 +157,25 @@ impl Verdict {
                 sidak(alpha, means),
                 s.mean_z
             ))
-        } else if p_value(stouffer_z) < alpha {
-            Some(format!("Stouffer's Z over {means} image means {stouffer_z:.2} (p {:.2e})", p_value(stouffer_z)))
+        } else if stouffer_p < sidak(alpha, 3) {
+            let n = scenes.len();
+            Some(format!("Stouffer's Z per channel over {n} scenes {stouffer_z:.2?} (p {stouffer_p:.2e})"))
         } else {
             None
         };
-        Verdict { blocks, smallest_block_p, smallest_mean_p, stouffer_z, exact_mismatches, rejected }
+        let rejected = match scenes.iter().find(|s| s.exact_mismatches > 0) {
+            Some(s) => Some(format!("{}: {} blocks without variance differ ({})", s.name, s.exact_mismatches, s.worst)),
+            None => rejected_statistically.clone(),
+        };
+        Verdict {
+            blocks,
+            smallest_block_p,
+            smallest_mean_p,
+            stouffer_z,
+            exact_mismatches,
+            rejected,
+            rejected_statistically,
+        }
     }
 }
 
@@ -165,12 +185,12 @@ fn smallest_p<'a>(zs: impl Iterator<Item = (f64, &'a SceneComparison)>) -> (f64,
 }
 
 /// The smallest relative bias of film B's mean (scaling it by 1 − b and by 1 + b) that the
-/// comparison rejects, to 1e-4, searched up to 20%: how much power the test has.
+/// comparison's statistics reject, to 1e-4, searched up to 20%: how much power the test has.
 pub fn smallest_detected_bias(pairs: &[(String, TraceFilm, TraceFilm)]) -> f64 {
     let rejects = |k: f64| {
         let scenes: Vec<SceneComparison> =
             pairs.iter().map(|(name, a, b)| SceneComparison::new(name, a, &scaled(b, k))).collect();
-        Verdict::of(&scenes).rejected.is_some()
+        Verdict::of(&scenes).rejected_statistically.is_some()
     };
     let (mut lo, mut hi) = (0.0, 0.2);
     if !(rejects(1.0 - hi) && rejects(1.0 + hi)) {
@@ -183,11 +203,19 @@ pub fn smallest_detected_bias(pairs: &[(String, TraceFilm, TraceFilm)]) -> f64 {
     hi
 }
 
-/// Whether a film's image mean is `reference` (a converged render of another renderer, whose
-/// own error is negligible): per channel a z-test with the film's standard error, Šidák over
-/// the three channels at `FAMILY_ALPHA`. Returns the relative offsets and z's, or why not.
-pub fn mean_matches(film_mean: DVec3, film_variance: DVec3, reference: DVec3) -> Result<(DVec3, DVec3), String> {
-    let sigma = film_variance.map(f64::sqrt);
+/// A reference image mean (another renderer's converged render) and its standard error.
+#[derive(Clone, Copy, Debug)]
+pub struct Reference {
+    pub mean: DVec3,
+    pub standard_error: DVec3,
+}
+
+/// Whether a film's image mean is the `reference`'s: per channel a z-test with both standard
+/// errors, Šidák over the three channels at `FAMILY_ALPHA`. Returns the relative offsets and
+/// z's, or why not.
+pub fn mean_matches(film_mean: DVec3, film_variance: DVec3, reference: Reference) -> Result<(DVec3, DVec3), String> {
+    let Reference { mean: reference, standard_error } = reference;
+    let sigma = (film_variance + standard_error * standard_error).map(f64::sqrt);
     let z = (film_mean - reference) / sigma;
     let relative = (film_mean - reference) / reference;
     let alpha = sidak(FAMILY_ALPHA, 3);
@@ -203,9 +231,20 @@ pub fn mean_matches(film_mean: DVec3, film_variance: DVec3, reference: DVec3) ->
 
 /// The smallest relative bias of a film's mean that `mean_matches` rejects (the worse of the
 /// two directions): z_crit·σ/mean plus the offset already there.
-pub fn smallest_detected_mean_bias(film_mean: DVec3, film_variance: DVec3, reference: DVec3) -> f64 {
+pub fn smallest_detected_mean_bias(film_mean: DVec3, film_variance: DVec3, reference: Reference) -> f64 {
+    let Reference { mean: reference, standard_error } = reference;
     let z_crit = Normal::standard().inverse_cdf(1.0 - 0.5 * sidak(FAMILY_ALPHA, 3));
-    let sigma = film_variance.map(f64::sqrt) / reference;
+    let sigma = (film_variance + standard_error * standard_error).map(f64::sqrt) / reference;
     let offset = ((film_mean - reference) / reference).abs();
     (z_crit * sigma + offset).min_element()
 }
+
+/// Mitsuba 3.9's image means (`scalar_rgb`, path, unbounded depth, box filter, 256²): the
+/// Cornell box at 16384 spp (1.07·10⁹ paths; its standard error estimated from our own
+/// variance at 10⁶ paths, 0.21–0.31%, scaled by √1070), and `cornell_spheres` at 2048 spp in 16
+/// independent batches, its error from their spread (`docs/mitsuba/cornell_spheres_mean.py`
+/// on the hand-written `cornell_spheres.xml`).
+pub const MITSUBA_CORNELL_BOX: Reference =
+    Reference { mean: DVec3::new(0.244420, 0.141436, 0.060006), standard_error: DVec3::new(1.6e-5, 1.2e-5, 5.7e-6) };
+pub const MITSUBA_CORNELL_SPHERES: Reference =
+    Reference { mean: DVec3::new(0.265786, 0.152097, 0.063765), standard_error: DVec3::new(4.7e-5, 2.1e-5, 9.4e-6) };

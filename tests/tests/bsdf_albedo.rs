@@ -56,14 +56,24 @@ fn check(name: &str, s: &Surface, wo: DVec3, transmits: bool, reference: impl Fn
         f
     });
     assert_eq!(negative, 0, "{name}: eval or pdf negative or non-finite somewhere");
-    // eval in f32 against the f64 formula on the same grid: f32 rounding only (1e-4 relative,
-    // plus 1e-5 for albedos near 0).
+    let (mean, se) = sampled_albedo(s, wo32, 200_000);
+    eprintln!(
+        "{name} θ={:.0}: eval off by {:.1e} (relative), samples off by {:.2} σ ({:.1e})",
+        wo.z.acos().to_degrees(),
+        (renderer_albedo - reference_albedo).abs() / reference_albedo.max(1e-12),
+        (mean - reference_albedo).abs() / se.max(1e-300),
+        (mean - reference_albedo).abs()
+    );
+    // eval in f32 against the f64 formula on the same grid: f32 rounding only, which mostly
+    // averages out over the grid's 10⁶ cells. Bound 3e-6 relative (measured ≤ 7.5e-7, Blinn-Phong
+    // n = 200 at normal incidence; most models ≤ 1e-7), plus 1e-9 for albedos near 0.
     assert!(
-        (renderer_albedo - reference_albedo).abs() <= 1e-4 * reference_albedo + 1e-5,
+        (renderer_albedo - reference_albedo).abs() <= 3e-6 * reference_albedo + 1e-9,
         "{name}: eval integrates to {renderer_albedo:.6}, the published formula to {reference_albedo:.6}"
     );
-    let (mean, se) = sampled_albedo(s, wo32, 200_000);
-    // Monte Carlo: 4 standard errors, plus 2e-3 for the quadrature of the narrowest lobes.
+    // Monte Carlo: 4 standard errors, plus 2e-3 for the quadrature of the narrowest lobes
+    // (measured: within 1.4σ everywhere but at 80–88°, where the glossy lobes meet the horizon:
+    // 2.2σ to 7.1σ, at most 2.7e-3 absolute, the glTF metal at r = 0.3 and 88°).
     assert!(
         (mean - reference_albedo).abs() <= 4.0 * se + 2e-3,
         "{name}: sampled albedo {mean:.5} ± {se:.5}, reference {reference_albedo:.5}"
@@ -109,19 +119,23 @@ fn rough_dielectric_albedo_matches_the_published_formula_and_transmission_is_rec
                 let wo = incident(theta, inside);
                 let name = format!("rough glass α={alpha} θ={theta} inside={inside}");
                 check(&name, &s, wo, true, |wo, wi| reference::rough_dielectric(&mf, ior, wo, wi));
-                // Energy: R + T with the radiance factor undone stays ≤ 1 (+ quadrature error).
+                // Energy: R + T with the radiance factor undone stays ≤ 1, plus the quadrature's
+                // error (below 1e-4, `reference::quadrature`). Measured at most 0.9950.
                 let energy = reference::quadrature(true, |wi| {
                     let f = reference::rough_dielectric(&mf, ior, wo, wi);
                     let (eta_o, eta_i) = if wo.z > 0.0 { (1.0, ior) } else { (ior, 1.0) };
                     if wo.z * wi.z < 0.0 { f * (eta_i * eta_i) / (eta_o * eta_o) } else { f }
                 });
-                assert!(energy <= 1.0 + 1e-3, "{name}: energy albedo {energy}");
+                eprintln!("{name}: energy albedo {energy:.6}");
+                assert!(energy <= 1.0 + 1e-4, "{name}: energy albedo {energy}");
             }
         }
         // Generalised reciprocity of the renderer's BTDF: f(a, b)/η_a² = f(b, a)/η_b², with η
         // the index on each direction's side. Bound: 1e-4 relative (f32 evaluation of the same
         // expression from either side), plus 1e-5 absolute for the lobe's far tail, where 1 − F
-        // and D's tail are f32 values of order 1e-6 (against a lobe of order 0.01–10).
+        // and D's tail are f32 values of order 1e-6 (against a lobe of order 0.01–10): measured
+        // at most 6.3e-6 absolute, in that tail.
+        let (mut worst_relative, mut worst_absolute) = (0.0f64, 0.0f64);
         for i in 0..2000u64 {
             let u = |dim| unit_float(hash_key(9, i, 0, dim)) as f64;
             let a = DVec3::new(u(0) - 0.5, u(1) - 0.5, 0.05 + u(2)).normalize();
@@ -130,7 +144,10 @@ fn rough_dielectric_albedo_matches_the_published_formula_and_transmission_is_rec
             let (eta_a, eta_b) = (1.0, ior);
             let (lhs, rhs) = (fab / (eta_a * eta_a), fba / (eta_b * eta_b));
             assert!((lhs - rhs).abs() <= 1e-4 * lhs.max(rhs) + 1e-5, "α={alpha}: {lhs} vs {rhs} at {a} {b}");
+            worst_relative = worst_relative.max((lhs - rhs).abs() / lhs.max(rhs).max(1e-30));
+            worst_absolute = worst_absolute.max((lhs - rhs).abs());
         }
+        eprintln!("α={alpha}: reciprocity worst relative {worst_relative:.1e}, absolute {worst_absolute:.1e}");
     }
 }
 
@@ -201,10 +218,10 @@ fn reflected_and_transmitted(s: &Surface, wo: Vec3, n: u64) -> (f64, f64) {
 /// As α → 0 the rough models approach the smooth ones continuously: the mean weight a sample
 /// carries (reflected and transmitted apart) tends to the smooth model's — the Fresnel
 /// reflectance for a conductor; Fresnel's split of the crossing for glass — with no jump where
-/// the renderer switches to the delta model (α < `SMOOTH_ALPHA` = 1e-4). Bound: within 1e-2 at
-/// α = 2e-4 and shrinking: the rough lobe at α loses ~α of its energy to masking and spreads
-/// over ~α radians, so the error is O(α) plus the estimate's noise (2·10⁵ samples of weights
-/// ≤ 1 with the same random numbers for every α: ~2e-3).
+/// the renderer switches to the delta model (α < `SMOOTH_ALPHA` = 1e-4). Bound: within 5e-5 at
+/// α = 2e-4, and closer than at α = 0.1: the rough lobe at α loses O(α) of its energy to masking,
+/// and every α uses the same random numbers, so the noise cancels in the difference. Measured at
+/// α = 2e-4: at most 1.4e-5 (glass at 45°), ≤ 5e-8 elsewhere; at α = 0.1, 7.6e-4 to 7.3e-2.
 #[test]
 fn rough_models_approach_the_smooth_ones_continuously_as_alpha_goes_to_zero() {
     let n = 200_000;
@@ -228,8 +245,8 @@ fn rough_models_approach_the_smooth_ones_continuously_as_alpha_goes_to_zero() {
             let listed: Vec<String> = errors.iter().map(|(e, a)| format!("α {a}: {e:.1e}")).collect();
             eprintln!("{name} θ={theta}: smooth ({r0:.4}, {t0:.4}); |Δ| {}", listed.join(", "));
             let last = errors.last().unwrap().0;
-            assert!(last <= 1e-2, "{name} θ={theta}: {last} from the smooth model at α = 2e-4");
-            assert!(last <= errors[0].0 + 2e-3, "{name} θ={theta}: no closer at α = 2e-4 than at 0.1: {errors:?}");
+            assert!(last <= 5e-5, "{name} θ={theta}: {last} from the smooth model at α = 2e-4");
+            assert!(last < errors[0].0, "{name} θ={theta}: no closer at α = 2e-4 than at 0.1: {errors:?}");
         }
     }
 }

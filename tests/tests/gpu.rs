@@ -6,6 +6,8 @@
 mod bsdf;
 #[path = "gpu/failures.rs"]
 mod failures;
+#[path = "gpu/frames.rs"]
+mod frames;
 #[path = "gpu/parity.rs"]
 mod parity;
 #[path = "gpu/post.rs"]

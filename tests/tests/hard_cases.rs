@@ -126,10 +126,10 @@ fn a_light_sealed_in_a_box_lights_nothing_outside() {
 }
 
 /// Index-matched dielectrics are invisible in a white furnace: the mean over each ball's central
-/// 5×5 pixels is the environment's radiance, 1. Bounds: 1e-5 for the smooth balls and the rough
-/// one at η = 1 (each path carries exactly weight 1; f32 rounding only); 1% for the rough ones at
-/// η = 1 ± 1e-4, whose single-scattering GGX lobe loses energy to masking (α ≤ 0.5: under 1%,
-/// measured 0.27% and 0.77%). Before the fix a rough interface at η = 1 rendered black (its
+/// 5×5 pixels is the environment's radiance, 1. Bounds: 2e-7 for the smooth balls and the rough
+/// one at η = 1 (each path carries exactly weight 1; f32 rounding only: measured 0 and 6e-8, one
+/// ulp below 1); 1% for the rough ones at η = 1 ± 1e-4, whose single-scattering GGX lobe loses
+/// energy to masking (derived: under 1% at α ≤ 0.5; measured 0.27% and 0.77%). Before the fix a rough interface at η = 1 rendered black (its
 /// half vector is zero in the straight-through direction).
 #[test]
 fn index_matched_dielectrics_are_invisible_in_a_white_furnace() {
@@ -137,10 +137,10 @@ fn index_matched_dielectrics_are_invisible_in_a_white_furnace() {
     let film = traced_frame(&mut e, Integrator::Path, 64);
     // Ball centres in pixels: 1 m at the balls' plane is 64 / (2·6·tan 22.5°) = 12.9 px.
     let balls = [
-        ("matched", 27, 22, 1e-5),
-        ("above", 48, 22, 1e-5),
-        ("below", 69, 22, 1e-5),
-        ("rough_matched", 27, 42, 1e-5),
+        ("matched", 27, 22, 2e-7),
+        ("above", 48, 22, 2e-7),
+        ("below", 69, 22, 2e-7),
+        ("rough_matched", 27, 42, 2e-7),
         ("rough_above", 48, 42, 0.01),
         ("rough_below", 69, 42, 0.01),
     ];
@@ -184,9 +184,11 @@ fn lights_without_power_give_exact_black_and_a_one_sided_emitter_is_dark_from_be
 
 /// Degenerate geometry stays finite, and a triangle whose vertex normals are unusable (zero or
 /// NaN) still shades as its plane: at a point on each of the quad's two triangles the frame
-/// matches the same scene with an ordinary quad there. Bounds: raster 1e-4 relative (the same
-/// lighting arithmetic from a normal that differs by rounding); traced 3% (256 spp per pixel,
-/// two independent renders of a pixel whose noise is ~1%).
+/// matches the same scene with an ordinary quad there. Bounds: raster 4e-5 relative (the same
+/// lighting arithmetic from a normal that differs by rounding; measured 3.4e-6 and 1.3e-5);
+/// traced 1.2e-2 relative: both renders use the same seed, so the same samples, but the
+/// replaced normals differ from the quad's by rounding and the quad's copies differ in
+/// triangulation, so some paths go elsewhere (measured 1.5e-3 and 4.0e-3 at 256 spp).
 #[test]
 fn triangles_with_zero_or_nan_normals_shade_as_their_plane() {
     let path = hard("degenerate_geometry.ron");
@@ -209,16 +211,16 @@ fn triangles_with_zero_or_nan_normals_shade_as_their_plane() {
     for point in [glam::Vec3::new(0.75, 0.0, -0.25), glam::Vec3::new(-0.75, 0.0, 0.25)] {
         let (x, y) = pixel_of(&mut good, point);
         let (b, g) = (bad_raster.get(x, y).x, good_raster.get(x, y).x);
-        assert!((b - g).abs() <= 1e-4 * g && g > 0.05, "raster at {point}: {b} vs {g}");
+        assert!((b - g).abs() <= 4e-5 * g && g > 0.05, "raster at {point}: {b} vs {g}");
         let (b, g) = (bad_traced.get(x, y).x, good_traced.get(x, y).x);
-        assert!((b - g).abs() <= 0.03 * g, "traced at {point}: {b} vs {g}");
+        assert!((b - g).abs() <= 1.2e-2 * g, "traced at {point}: {b} vs {g}");
     }
 }
 
 /// Near 1e-6 and far 1e9 give the frame of near 0.01 and far 100: reversed-Z float depth keeps
-/// the precision at any ratio. Bound 1e-3 relative RMSE: the same triangles cover the same
-/// samples; only depth values differ, and no two surfaces here are within depth precision of
-/// each other.
+/// the precision at any ratio. Bound: the same frame, bit for bit — the same triangles cover the
+/// same samples, only depth values differ, and no two surfaces here are within depth precision
+/// of each other (measured: identical).
 #[test]
 fn extreme_clip_planes_give_the_ordinary_frame() {
     let path = hard("clip_extremes.ron");
@@ -228,16 +230,17 @@ fn extreme_clip_planes_give_the_ordinary_frame() {
     let extreme = raster_frame(&mut engine(&path));
     let usual = raster_frame(&mut candela_tests::engine_from_ron(&ordinary).unwrap());
     let error = relative_rmse(&usual, &extreme);
-    assert!(error <= 1e-3, "relative RMSE {error}");
+    assert_eq!(error, 0.0, "relative RMSE {error}");
 }
 
 /// An orthographic view 1e-3 high and the same scene scaled by 1e7 (a view 1e4 high) show the
 /// same picture: nothing in it (a directional light, an environment) depends on the scale.
-/// Raster bound 1e-3 relative RMSE (the same coverage; lighting from normals equal to rounding).
-/// Traced bound 1e-3 relative RMSE at 64 spp: both are rendered with the same seeds, so a
-/// scale-independent tracer takes the same paths, and f32 rounding of positions 1e7 apart in
-/// scale can only send a few paths elsewhere (one changes its pixel by ~1/64 of a sample, an
-/// RMSE over 4096 pixels of ~2e-4). Measured 1.6e-7.
+/// Raster: the same frame, bit for bit (measured: identical; the lengths scale by a power of
+/// ten, the coverage and the normals are the same). Traced bound 5e-7 relative RMSE at 64 spp:
+/// both are rendered with the same seeds, so a scale-independent tracer takes the same paths,
+/// and only f32 rounding of positions 1e7 apart in scale differs (measured 1.8e-7); one path
+/// sent elsewhere would change its pixel by ~1/64 of a sample, an RMSE over 4096 pixels of
+/// ~2e-4.
 #[test]
 fn orthographic_views_a_millimetre_and_ten_kilometres_high_show_the_same_picture() {
     let path = hard("orthographic_extremes.ron");
@@ -249,17 +252,18 @@ fn orthographic_views_a_millimetre_and_ten_kilometres_high_show_the_same_picture
     let mut small = engine(&path);
     let mut large = candela_tests::engine_from_ron(&large_text).unwrap();
     let error = relative_rmse(&raster_frame(&mut large), &raster_frame(&mut small));
-    assert!(error <= 1e-3, "raster: relative RMSE {error}");
+    assert_eq!(error, 0.0, "raster: relative RMSE {error}");
     let (a, b) = (traced_frame(&mut large, Integrator::Path, 64), traced_frame(&mut small, Integrator::Path, 64));
     let error = relative_rmse(&a, &b);
-    assert!(error <= 1e-3, "traced: relative RMSE {error}");
+    eprintln!("orthographic: traced relative RMSE {error:.2e}");
+    assert!(error <= 5e-7, "traced: relative RMSE {error}");
 }
 
 /// A stack of smooth glass slabs in a white furnace, seen at 70°: total internal reflection
 /// keeps paths bouncing inside and between the slabs, and glass absorbs nothing, so the stack
-/// vanishes — the traced frame's mean is 1. Bound 1%: Russian roulette is unbiased, the depth is
-/// unlimited, and the mean of 3072 pixels × 64 spp has a standard error of ~0.1% here (each
-/// path carries exactly 1 until roulette rescales it). A path lost to a wrong 1/η² on
+/// vanishes — the traced frame's mean is 1. Bound 1e-3: Russian roulette is unbiased, the depth
+/// is unlimited, and the mean of 3072 pixels × 64 spp (a fixed seed) has a standard error of
+/// ~0.1% here (each path carries exactly 1 until roulette rescales it); measured 2.4e-4 low. A path lost to a wrong 1/η² on
 /// crossing, to a TIR branch that absorbs, or to a self-intersection inside a slab darkens the
 /// slabs (a quarter of the frame) by tens of percent.
 #[test]
@@ -268,15 +272,16 @@ fn a_stack_of_glass_slabs_vanishes_in_a_white_furnace() {
     let film = traced_frame(&mut e, Integrator::Path, 64);
     let mean = film.mean();
     eprintln!("glass slab stack: traced mean {mean}");
-    assert!((mean - glam::Vec3::ONE).abs().max_element() <= 1e-2, "{mean}");
+    assert!((mean - glam::Vec3::ONE).abs().max_element() <= 1e-3, "{mean}");
 }
 
 /// Albedo 1 everywhere (two-sided diffuse surfaces facing each other, and glass) in a white
-/// furnace: nothing absorbs, so the traced frame is 1 everywhere. Bound: frame mean within 1%,
-/// and every 8×8 block's mean within 5% — Russian roulette is unbiased and the depth unlimited;
-/// the block means of 64 pixels × 64 spp have a few percent of noise where paths bounce between
-/// the cube, the ball and the floor many times (their weights stay 1 until roulette rescales
-/// them). A surface that lost energy (a wrong cosine, a pdf mismatch) shows as a dark block.
+/// furnace: nothing absorbs, so the traced frame is 1 everywhere. Bounds (a fixed seed, about
+/// 3× the measured): frame mean within 5e-4 (measured 1.6e-4 high), every 8×8 block's mean
+/// within 3% (measured 0.98% at worst) — Russian roulette is unbiased and the depth unlimited;
+/// the block means of 64 pixels × 64 spp have about a percent of noise where paths bounce
+/// between the cube, the ball and the floor many times (their weights stay 1 until roulette
+/// rescales them). A surface that lost energy (a wrong cosine, a pdf mismatch) shows as a dark block.
 #[test]
 fn albedo_one_everywhere_in_a_white_furnace_gives_one_everywhere() {
     let mut e = engine(&hard("white_furnace.ron"));
@@ -290,6 +295,6 @@ fn albedo_one_everywhere_in_a_white_furnace_gives_one_everywhere() {
         }
     }
     eprintln!("white furnace, albedo 1: mean {mean}, worst 8×8 block off by {worst:.4}");
-    assert!((mean - glam::Vec3::ONE).abs().max_element() <= 1e-2, "{mean}");
-    assert!(worst <= 5e-2, "an 8×8 block is off by {worst}");
+    assert!((mean - glam::Vec3::ONE).abs().max_element() <= 5e-4, "{mean}");
+    assert!(worst <= 3e-2, "an 8×8 block is off by {worst}");
 }

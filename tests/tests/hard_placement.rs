@@ -52,17 +52,15 @@ fn the_far_scene_has_detail_that_f32_world_coordinates_lose() {
     assert_eq!(first as f32, last as f32, "f32 tells the comb's ends apart: the scene is not far enough");
 }
 
-/// 10⁵ and 10⁷ from the origin give the origin's frame. Raster bound: relative RMSE ≤ 1e-3
-/// with the sun's cascades off. Render-space positions are differences taken in f64, and
-/// f64's step at 10⁷ (1.9e-9 m) is about one f32 step of a coordinate 3 cm from the camera; a
-/// vertex one ulp elsewhere can move an MSAA sample across an edge, a few of them per frame,
-/// each 1/4 of a pixel. With the cascades on: ≤ 5e-3 — their texel grid is anchored to the
-/// world (so shadows hold still as the camera moves), and moving the scene by 10⁵ or 10⁷ shifts
-/// the scene against that grid by a fraction of a texel: the sun's PCF edges move by < 1
-/// texel (0.2 mm here), a few percent of the edge pixels. Traced bound: relative RMSE ≤ 1e-2 at
-/// 16 spp with the same seeds: a path whose hit moves by an ulp takes the same samples, but one
-/// in many can cross an edge or a shadow boundary and change its pixel by up to 1/16 of its
-/// value.
+/// 10⁵ and 10⁷ from the origin give the origin's frame. With the sun's cascades off, raster and
+/// traced (16 spp, same seeds): bit for bit. Render-space positions are differences taken in
+/// f64, and for this scene's coordinates (decimals of a few digits, moved by powers of ten)
+/// they come out the same at every site (measured: identical at both). An f32 world position
+/// anywhere in a pass breaks this at once (0.94 relative RMSE at 10⁵). With the cascades on:
+/// relative RMSE ≤ 5e-3 — their texel grid is anchored to the world (so shadows hold still as
+/// the camera moves), and moving the scene by 10⁵ or 10⁷ shifts the scene against that grid by
+/// a fraction of a texel: the sun's PCF edges move by < 1 texel (0.2 mm here), a few percent of
+/// the edge pixels (measured 1.7e-3 and 1.6e-3).
 #[test]
 fn far_from_the_origin_both_passes_give_the_frame_of_the_origin() {
     let sun_shadows = |e: &mut Engine, on: bool| {
@@ -71,7 +69,7 @@ fn far_from_the_origin_both_passes_give_the_frame_of_the_origin() {
             sun.shadows = on;
         }
     };
-    for (cascades, bound) in [(false, 1e-3), (true, 5e-3)] {
+    for (cascades, bound) in [(false, 0.0), (true, 5e-3)] {
         let mut origin = far_scene_at(0.0);
         sun_shadows(&mut origin, cascades);
         let raster_at_origin = raster_frame(&mut origin);
@@ -89,7 +87,7 @@ fn far_from_the_origin_both_passes_give_the_frame_of_the_origin() {
             let traced = traced_frame(&mut e, Integrator::Path, 16);
             let error = relative_rmse(&traced_at_origin, &traced);
             eprintln!("at {site:e}: traced relative RMSE {error:.2e}");
-            assert!(error <= 1e-2, "traced at {site:e}: relative RMSE {error}");
+            assert_eq!(error, 0.0, "traced at {site:e}: relative RMSE {error}");
         }
     }
 }
@@ -256,8 +254,8 @@ fn set_transform(e: &mut Engine, name: &str, change: impl FnOnce(&mut Transform)
 
 /// A one-sided cube mirrored on x is the cube itself, seen the same: windings come out
 /// clockwise under a mirror, and back-face culling takes them reversed. Bound: raster relative
-/// RMSE ≤ 1e-3, traced ≤ 1e-2 (16 spp, same seeds) — the same solid; only which triangle owns
-/// a sample on a face's diagonal differs. Without the reversal the raster pass culls the
+/// RMSE ≤ 2e-5, traced ≤ 1e-7 (16 spp, same seeds) — the same solid; only which triangle owns
+/// a sample on a face's diagonal, and rounding, differ (measured 5.5e-6 and 2.1e-8). Without the reversal the raster pass culls the
 /// cube's front faces and shows its inside: the whole block, ~0.1 of the frame.
 #[test]
 fn a_mirrored_cube_looks_like_the_cube() {
@@ -270,7 +268,7 @@ fn a_mirrored_cube_looks_like_the_cube() {
         &traced_frame(&mut mirrored, Integrator::Path, 16),
     );
     eprintln!("mirrored cube: raster relative RMSE {raster_error:.2e}, traced {traced_error:.2e}");
-    assert!(raster_error <= 1e-3 && traced_error <= 1e-2, "raster {raster_error}, traced {traced_error}");
+    assert!(raster_error <= 2e-5 && traced_error <= 1e-7, "raster {raster_error}, traced {traced_error}");
 }
 
 /// A one-sided emitting panel mirrored in z shines towards −z, as the same square turned half

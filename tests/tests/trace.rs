@@ -32,21 +32,28 @@ fn options(spp: u32, seed: u64) -> TraceOptions {
     TraceOptions { spp, seed, ..TraceOptions::default() }
 }
 
-/// The Cornell box's image mean against Mitsuba 3.9's (path, unbounded depth, box filter, 256² ×
-/// 16384 spp: its own error ~0.003%): a z-test per channel with the film's standard error
-/// (`stats::mean_matches`, α = 0.01 over the channels). The image mean of a box-filtered film
-/// does not depend on the resolution, so 64² × 256 spp (10⁶ paths; a relative standard
+/// The Cornell box's and the sphere scene's image means against Mitsuba 3.9's
+/// (`stats::MITSUBA_*`: path, unbounded depth, box filter; the glass and gold spheres from the
+/// hand-written `docs/mitsuba/cornell_spheres.xml`): a z-test per channel with both standard
+/// errors (`stats::mean_matches`, α = 0.01 over the channels). The image mean of a box-filtered
+/// film does not depend on the resolution, so 64² × 256 spp (10⁶ paths; a relative standard
 /// error of 0.2–0.3% per channel, measured) tests the same integral as 256² × 1024 spp. The
 /// negative control: the same mean biased by 1% is rejected (the test detects 0.7%).
 #[test]
-fn cornell_box_mean_matches_mitsuba() {
-    let mitsuba = glam::DVec3::new(0.244420, 0.141436, 0.060006);
-    let film = trace_film(&mut engine(&scene("cornell_box.ron")), 64, 64, options(256, 7));
-    let (mean, variance) = stats::image_mean(&film);
-    let (relative, z) = stats::mean_matches(mean, variance, mitsuba).unwrap_or_else(|e| panic!("{e}"));
-    eprintln!("relative to Mitsuba {relative:.5}, z {z:.2}");
-    assert!(stats::mean_matches(mean * 1.01, variance * 1.01 * 1.01, mitsuba).is_err(), "a 1% bias passed");
-    eprintln!("smallest bias detected: {:.2}%", 100.0 * stats::smallest_detected_mean_bias(mean, variance, mitsuba));
+fn the_cornell_scenes_means_match_mitsuba() {
+    for (name, mitsuba) in
+        [("cornell_box.ron", stats::MITSUBA_CORNELL_BOX), ("cornell_spheres.ron", stats::MITSUBA_CORNELL_SPHERES)]
+    {
+        let film = trace_film(&mut engine(&scene(name)), 64, 64, options(256, 7));
+        let (mean, variance) = stats::image_mean(&film);
+        let (relative, z) = stats::mean_matches(mean, variance, mitsuba).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let detected = stats::smallest_detected_mean_bias(mean, variance, mitsuba);
+        eprintln!(
+            "{name}: relative to Mitsuba {relative:.5}, z {z:.2}; smallest bias detected {:.2}%",
+            100.0 * detected
+        );
+        assert!(stats::mean_matches(mean * 1.01, variance * 1.01 * 1.01, mitsuba).is_err(), "{name}: a 1% bias passed");
+    }
 }
 
 #[test]

@@ -168,12 +168,19 @@ impl GpuContext {
     /// A device on `adapter`, with the adapter's full limits and the features the passes use
     /// where the adapter has them.
     pub fn new(adapter: Adapter) -> Result<GpuContext, GpuError> {
+        let limits = adapter.limits();
+        GpuContext::with_limits(adapter, limits)
+    }
+
+    /// A device on `adapter` with `limits` (at most the adapter's): a smaller device, as tests of
+    /// the limit checks make one.
+    pub fn with_limits(adapter: Adapter, limits: wgpu::Limits) -> Result<GpuContext, GpuError> {
         let summary = AdapterSummary::of(&adapter);
         let gl_lock = (adapter.get_info().backend == wgpu::Backend::Gl).then(|| ReentrantMutex::new(()));
         let descriptor = wgpu::DeviceDescriptor {
             label: Some("candela"),
             required_features: adapter.features() & optional_features(),
-            required_limits: adapter.limits(),
+            required_limits: limits,
             ..Default::default()
         };
         let (device, queue) = pollster::block_on(adapter.request_device(&descriptor))

@@ -2,20 +2,16 @@
 //! the next frame (said in the report), and frames are bit-identical run to run on one
 //! adapter.
 
-use candela_engine::backend::{BackendKind, GpuContext, gpu};
+use candela_engine::backend::{AdapterSummary, BackendKind, GpuContext, gpu};
 use candela_engine::frame::PassId;
-use candela_tests::gpu::{on_every_adapter, use_gpu};
+use candela_tests::gpu::{on_every_adapter, own_device, use_gpu};
 use candela_tests::{engine, frame_on, render, scene};
 
 #[test]
 fn a_lost_device_moves_the_run_to_the_cpu_from_the_next_frame() {
     on_every_adapter("device loss", |shared| {
         // A device of its own: destroying the shared one would break the other tests.
-        let adapter = gpu::adapters()
-            .into_iter()
-            .find(|a| a.get_info().backend.to_str() == shared.summary.api)
-            .expect("the same adapter");
-        let own = std::sync::Arc::new(GpuContext::new(adapter).expect("a second device"));
+        let own = own_device(shared, None);
         let mut e = engine(&scene("cornell_box.ron"));
         use_gpu(&mut e, &own);
         let first = e.run_frame();
@@ -73,10 +69,8 @@ fn an_msaa_count_the_adapter_lacks_is_an_error_or_under_auto_the_nearest_it_has(
         let report = strict.run_frame();
         assert!(report.errors.iter().any(|m| m.contains(&format!("MSAA {missing}"))), "{:?}", report.errors);
         // Under `auto` (a context that adapts), the nearest count the adapter has, reported.
-        let adapter = gpu::adapters()
-            .into_iter()
-            .find(|a| a.get_info().backend.to_str() == shared.summary.api)
-            .expect("the same adapter");
+        let adapter =
+            gpu::adapters().into_iter().find(|a| AdapterSummary::of(a) == shared.summary).expect("the adapter");
         let mut adapting = GpuContext::new(adapter).expect("a device");
         adapting.adapts = true;
         let mut e = engine(&scene_path());
@@ -105,4 +99,84 @@ fn auto_takes_a_hardware_gpu_or_else_the_cpu_with_a_note() {
 
 fn scene_path() -> std::path::PathBuf {
     scene("cornell_box.ron")
+}
+
+/// The trace pass's device lost mid-run: the frame in flight fails and says so (its samples are
+/// not added: the film keeps the count it had), and the run goes on on the CPU, accumulating
+/// into the same film.
+#[test]
+fn a_lost_device_moves_the_trace_pass_to_the_cpu_and_keeps_the_film() {
+    use candela_engine::frame::{RenderMode, TraceOptions};
+    use candela_engine::image::TraceFilm;
+    on_every_adapter("trace device loss", |shared| {
+        let own = own_device(shared, None);
+        let mut e = engine(&scene("cornell_box.ron"));
+        let camera = e.cameras()[0];
+        {
+            let mut c = e.world_mut().get_mut::<candela_engine::components::Camera>(camera).unwrap();
+            (c.width, c.height) = (32, 32);
+        }
+        e.world_mut().insert_resource(RenderMode {
+            raster: false,
+            trace: Some(TraceOptions { spp: 4, seed: 3, ..TraceOptions::default() }),
+        });
+        use_gpu(&mut e, &own);
+        let first = e.run_frame();
+        assert!(first.errors.is_empty(), "{:?}", first.errors);
+        assert_eq!(first.pass(PassId::Trace).and_then(|p| p.backend), Some(BackendKind::Wgpu));
+        let spp = |e: &candela_engine::Engine| e.world().get::<TraceFilm>(camera).expect("a film").spp;
+        assert_eq!(spp(&e), 4);
+        own.device.destroy();
+        let lost = e.run_frame();
+        let trace_errors = lost.errors.iter().filter(|m| m.starts_with("trace")).count();
+        assert!(trace_errors > 0 || lost.fallback.is_some(), "{lost:?}");
+        if trace_errors > 0 {
+            assert_eq!(spp(&e), 4, "the failed frame added no samples");
+        }
+        let after = e.run_frame();
+        assert!(after.errors.is_empty(), "{:?}", after.errors);
+        assert_eq!(after.pass(PassId::Trace).and_then(|p| p.backend), Some(BackendKind::Cpu));
+        let film = e.world().get::<TraceFilm>(camera).expect("a film");
+        assert!(film.spp == 8 || film.spp == 12, "the CPU's samples join the GPU's: {}", film.spp);
+        assert!(film.mean().all_finite() && film.mean().mean().x > 0.01);
+    });
+}
+
+/// Work over the device's limits is refused before allocation with the figure, never a
+/// validation panic: on a device limited to 1024-texel sides and 64 KiB storage buffers, a
+/// 2048-wide frame names its size and the limit, and a traced scene whose BVH needs more than
+/// 64 KiB names the buffer and the limit.
+#[test]
+fn work_over_the_device_limits_is_refused_with_the_figures() {
+    use candela_engine::frame::{RenderMode, TraceOptions};
+    on_every_adapter("limits", |shared| {
+        let limits = wgpu::Limits {
+            max_texture_dimension_2d: 1024,
+            max_storage_buffer_binding_size: 1 << 16,
+            ..shared.adapter.limits()
+        };
+        let small = own_device(shared, Some(limits));
+        let mut wide = engine(&scene("cornell_box.ron"));
+        let camera = wide.cameras()[0];
+        wide.world_mut().get_mut::<candela_engine::components::Camera>(camera).unwrap().width = 2048;
+        use_gpu(&mut wide, &small);
+        let report = wide.run_frame();
+        let message = report.errors.join("\n");
+        assert!(message.contains("2048×256") && message.contains("1024"), "{message}");
+
+        let mut bunny = engine(&scene("bunny.ron"));
+        let camera = bunny.cameras()[0];
+        {
+            let mut c = bunny.world_mut().get_mut::<candela_engine::components::Camera>(camera).unwrap();
+            (c.width, c.height) = (16, 16);
+        }
+        bunny.world_mut().insert_resource(RenderMode {
+            raster: false,
+            trace: Some(TraceOptions { spp: 1, ..TraceOptions::default() }),
+        });
+        use_gpu(&mut bunny, &small);
+        let report = bunny.run_frame();
+        let message = report.errors.join("\n");
+        assert!(message.contains("the traced scene's") && message.contains("65536 bytes"), "{message}");
+    });
 }

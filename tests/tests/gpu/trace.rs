@@ -21,7 +21,7 @@ use candela_systems::trace::scene::{TraceMesh, TraceScene};
 use candela_tests::gpu::{on_every_adapter, use_gpu};
 use candela_tests::stats::{self, SceneComparison, Verdict};
 use candela_tests::{engine, frame_on, repo_root, scene};
-use glam::{DVec3, Mat4, Vec2, Vec3};
+use glam::{Mat4, Vec2, Vec3};
 
 /// Traces the first camera with `options` at `side` pixels on its longer side (aspect kept);
 /// returns its film (mean and variance).
@@ -60,24 +60,24 @@ fn equality_scenes() -> Vec<PathBuf> {
 /// is printed (measured: see `docs/testing.md`).
 #[test]
 fn the_gpu_tracer_is_statistically_equal_to_the_cpu_tracer() {
-    // 32 px on the long side × 64 spp per backend: 4096 paths per 8×8 block.
+    // 32 px on the long side × 64 spp per backend: 4096 paths per 8×8 block. Every film has its
+    // own seed, so the renders are independent (two scenes that are the same picture at two
+    // scales would otherwise give the same z twice).
     const SIDE: u32 = 32;
-    let cpu_options = TraceOptions { spp: 64, seed: 1, ..TraceOptions::default() };
-    let gpu_options = TraceOptions { seed: 2, ..cpu_options };
+    let options = |seed: u64| TraceOptions { spp: 64, seed, ..TraceOptions::default() };
     let scenes = equality_scenes();
-    let cpu: Vec<TraceFilm> = scenes.iter().map(|s| traced(&mut engine(s), SIDE, cpu_options)).collect();
+    let cpu: Vec<TraceFilm> =
+        scenes.iter().enumerate().map(|(i, s)| traced(&mut engine(s), SIDE, options(2 * i as u64 + 1))).collect();
     on_every_adapter("trace equality", |gpu| {
         let pairs: Vec<(String, TraceFilm, TraceFilm)> = scenes
             .iter()
             .zip(&cpu)
-            .map(|(path, cpu)| {
+            .enumerate()
+            .map(|(i, (path, cpu))| {
                 let mut e = engine(path);
                 use_gpu(&mut e, gpu);
-                (
-                    path.file_name().unwrap().to_string_lossy().into_owned(),
-                    cpu.clone(),
-                    traced(&mut e, SIDE, gpu_options),
-                )
+                let ours = traced(&mut e, SIDE, options(2 * i as u64 + 2));
+                (path.file_name().unwrap().to_string_lossy().into_owned(), cpu.clone(), ours)
             })
             .collect();
         let compare = |k: f64| -> Vec<SceneComparison> {
@@ -95,38 +95,45 @@ fn the_gpu_tracer_is_statistically_equal_to_the_cpu_tracer() {
         }
         let verdict = Verdict::of(&comparisons);
         println!(
-            "  {} block tests, smallest p {:.2e}; smallest image-mean p {:.2e}; Stouffer's Z {:.2}",
+            "  {} block tests, smallest p {:.2e}; smallest image-mean p {:.2e}; Stouffer's Z per channel {:.2?}",
             verdict.blocks, verdict.smallest_block_p, verdict.smallest_mean_p, verdict.stouffer_z
         );
         assert!(verdict.rejected.is_none(), "on {}: {:?}", gpu.summary, verdict.rejected);
+        // The control must fall to the statistics, not only to the constant regions.
         let control = Verdict::of(&compare(0.98));
-        assert!(control.rejected.is_some(), "a 2% bias passed on {}: {control:?}", gpu.summary);
-        println!("  control (mean × 0.98) rejected: {}", control.rejected.unwrap());
+        assert!(control.rejected_statistically.is_some(), "a 2% bias passed on {}: {control:?}", gpu.summary);
+        println!("  control (mean × 0.98) rejected: {}", control.rejected_statistically.unwrap());
         println!("  smallest bias detected: {:.2}%", 100.0 * stats::smallest_detected_bias(&pairs));
     });
 }
 
-/// The Cornell box's image mean on the GPU against Mitsuba 3.9's (path, unbounded depth, box
-/// filter, 256² × 16384 spp, whose own error is ~0.003%): a z-test per channel with the film's
-/// standard error (`stats::mean_matches`, α = 0.01 over the channels). 64² × 256 spp is 10⁶
-/// paths, a relative standard error of 0.2–0.3% per channel. The negative control: the same
-/// mean biased by 1% is rejected.
+/// The Cornell box's and the sphere scene's image means on the GPU against Mitsuba 3.9's
+/// (`stats::MITSUBA_*`, as `trace.rs` holds the CPU's): a z-test per channel with both standard
+/// errors (`stats::mean_matches`, α = 0.01 over the channels). 64² × 256 spp is 10⁶ paths, a
+/// relative standard error of 0.2–0.3% per channel. The negative control: the same mean biased
+/// by 1% is rejected.
 #[test]
-fn the_gpu_cornell_box_mean_matches_mitsuba() {
-    let mitsuba = DVec3::new(0.244420, 0.141436, 0.060006);
+fn the_gpu_cornell_scenes_means_match_mitsuba() {
+    let scenes =
+        [("cornell_box.ron", stats::MITSUBA_CORNELL_BOX), ("cornell_spheres.ron", stats::MITSUBA_CORNELL_SPHERES)];
     on_every_adapter("trace mitsuba", |gpu| {
-        let mut e = engine(&scene("cornell_box.ron"));
-        use_gpu(&mut e, gpu);
-        let film = traced(&mut e, 64, TraceOptions { spp: 256, seed: 7, ..TraceOptions::default() });
-        let (mean, variance) = stats::image_mean(&film);
-        let (relative, z) =
-            stats::mean_matches(mean, variance, mitsuba).unwrap_or_else(|e| panic!("on {}: {e}", gpu.summary));
-        println!("  relative to Mitsuba {relative:.5}, z {z:.2}");
-        assert!(stats::mean_matches(mean * 1.01, variance * 1.01 * 1.01, mitsuba).is_err(), "a 1% bias passed");
-        println!(
-            "  smallest bias detected: {:.2}%",
-            100.0 * stats::smallest_detected_mean_bias(mean, variance, mitsuba)
-        );
+        for (name, mitsuba) in scenes {
+            let mut e = engine(&scene(name));
+            use_gpu(&mut e, gpu);
+            let film = traced(&mut e, 64, TraceOptions { spp: 256, seed: 7, ..TraceOptions::default() });
+            let (mean, variance) = stats::image_mean(&film);
+            let (relative, z) = stats::mean_matches(mean, variance, mitsuba)
+                .unwrap_or_else(|e| panic!("{name} on {}: {e}", gpu.summary));
+            let detected = stats::smallest_detected_mean_bias(mean, variance, mitsuba);
+            println!(
+                "  {name}: relative to Mitsuba {relative:.5}, z {z:.2}; smallest bias detected {:.2}%",
+                100.0 * detected
+            );
+            assert!(
+                stats::mean_matches(mean * 1.01, variance * 1.01 * 1.01, mitsuba).is_err(),
+                "{name}: a 1% bias passed"
+            );
+        }
     });
 }
 
