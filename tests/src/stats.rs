@@ -4,7 +4,8 @@
 //! Both films carry the variance of each pixel's mean (`TraceFilm::variance`), so every
 //! comparison is a z-test with a known standard error. One run compares many scenes, each in
 //! many 8×8 blocks and three channels, so the family-wise error is controlled over the whole
-//! run, and three statistics look at it (each at a third of the family's α, Bonferroni):
+//! run, and three statistics look at it (each at a third of the family's α, Bonferroni), after
+//! the blocks without noise (a constant region: σ ≤ 1e-6 of the value) are compared exactly:
 //!
 //! | statistic | sees | correction |
 //! |---|---|---|
@@ -15,9 +16,9 @@
 //! Pixels are independent (each has its own samples), so a block's or an image's mean has the
 //! variance Σ var / n²; the z of a difference adds both films' variances. A scene's three
 //! channels come from the same paths and are correlated, so Stouffer's sum runs over scenes
-//! (independent renders) one channel at a time; Šidák over correlated tests is conservative. Blocks where neither
-//! film has variance (a black background, a constant emitter) are no statistical question: they
-//! must agree to 1e-6, and are counted apart.
+//! (independent renders) one channel at a time; Šidák over correlated tests is conservative.
+//! Constant blocks (a black background, the environment seen directly) are no statistical
+//! question: they must agree to 1e-6 relative, and are counted apart.
 
 use candela_engine::image::TraceFilm;
 use glam::DVec3;
@@ -92,14 +93,18 @@ impl SceneComparison {
         for (i, ((ma, va), (mb, vb))) in block_means(a, 8).into_iter().zip(block_means(b, 8)).enumerate() {
             for c in 0..3 {
                 let (d, var) = (ma[c] - mb[c], va[c] + vb[c]);
-                if var > 0.0 {
+                // Constant regions (the environment seen directly, glass of index 1 in a
+                // furnace) carry only f32 rounding, ~1e-7 relative: there a z would divide by
+                // rounding, so they are compared exactly instead (to 1e-6 relative).
+                let scale = ma[c].abs().max(mb[c].abs());
+                if var.sqrt() > 1e-6 * scale + 1e-12 {
                     let z = d / var.sqrt();
                     if z.abs() > worst_z.abs() {
                         (worst_z, worst) =
                             (z, format!("block {i} channel {c}: {} vs {} (σ {:.2e})", ma[c], mb[c], var.sqrt()));
                     }
                     block_z.push(z);
-                } else if d.abs() > 1e-6 {
+                } else if d.abs() > 1e-6 * scale + 1e-9 {
                     exact_mismatches += 1;
                     worst = format!("block {i} channel {c}: {} vs {} with no variance", ma[c], mb[c]);
                 }
@@ -211,14 +216,19 @@ pub struct Reference {
 }
 
 /// Whether a film's image mean is the `reference`'s: per channel a z-test with both standard
-/// errors, Šidák over the three channels at `FAMILY_ALPHA`. Returns the relative offsets and
-/// z's, or why not.
-pub fn mean_matches(film_mean: DVec3, film_variance: DVec3, reference: Reference) -> Result<(DVec3, DVec3), String> {
+/// errors, Šidák over the three channels of each of the `family` references a run checks, at
+/// `FAMILY_ALPHA`. Returns the relative offsets and z's, or why not.
+pub fn mean_matches(
+    film_mean: DVec3,
+    film_variance: DVec3,
+    reference: Reference,
+    family: usize,
+) -> Result<(DVec3, DVec3), String> {
     let Reference { mean: reference, standard_error } = reference;
     let sigma = (film_variance + standard_error * standard_error).map(f64::sqrt);
     let z = (film_mean - reference) / sigma;
     let relative = (film_mean - reference) / reference;
-    let alpha = sidak(FAMILY_ALPHA, 3);
+    let alpha = sidak(FAMILY_ALPHA, 3 * family);
     let worst = p_value(z.abs().max_element());
     if worst < alpha {
         Err(format!(
@@ -231,9 +241,9 @@ pub fn mean_matches(film_mean: DVec3, film_variance: DVec3, reference: Reference
 
 /// The smallest relative bias of a film's mean that `mean_matches` rejects (the worse of the
 /// two directions): z_crit·σ/mean plus the offset already there.
-pub fn smallest_detected_mean_bias(film_mean: DVec3, film_variance: DVec3, reference: Reference) -> f64 {
+pub fn smallest_detected_mean_bias(film_mean: DVec3, film_variance: DVec3, reference: Reference, family: usize) -> f64 {
     let Reference { mean: reference, standard_error } = reference;
-    let z_crit = Normal::standard().inverse_cdf(1.0 - 0.5 * sidak(FAMILY_ALPHA, 3));
+    let z_crit = Normal::standard().inverse_cdf(1.0 - 0.5 * sidak(FAMILY_ALPHA, 3 * family));
     let sigma = (film_variance + standard_error * standard_error).map(f64::sqrt) / reference;
     let offset = ((film_mean - reference) / reference).abs();
     (z_crit * sigma + offset).min_element()

@@ -120,9 +120,9 @@ fn interpolation_is_perspective_correct_on_a_receding_plane() {
             worst = worst.max((got - expected).abs() / expected);
         }
     }
-    // Tolerance: vertex snapping (1/256 px) and f32 interpolation; affine (not
-    // perspective-correct) interpolation errs by tens of percent here.
-    assert!(worst < 2e-3, "worst relative error {worst}");
+    // Tolerance: vertex snapping (1/256 px) and f32 interpolation (measured 1.1e-4); affine
+    // (not perspective-correct) interpolation errs by tens of percent here.
+    assert!(worst < 4e-4, "worst relative error {worst}");
 }
 
 #[test]

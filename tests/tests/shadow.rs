@@ -220,9 +220,9 @@ fn static_shadow_maps_are_rendered_once_and_redone_when_something_moves() {
 /// diameter L at height H over the floor, a thin plate at height h whose edge lies under the
 /// light, gives a penumbra w = L·h/(H − h) wide on the floor, whose visibility ramps like the
 /// fraction of a disk of diameter w past a line. Its 10–90 % width is that of the disk profile,
-/// c·w with c computed below (≈ 0.66). Bound: 15% — one blocker depth makes PCSS's blocker
-/// average exact, leaving the filter's 64 Vogel taps (steps of 1/64 in the ramp) and the cube
-/// map's texels (≤ 4 mm here, 3% of the narrower penumbra). The plank test above cannot be
+/// c·w with c computed below (≈ 0.66). Bound: 5% — one blocker depth makes PCSS's blocker
+/// average exact, leaving the filter's 64 Vogel taps (steps of 1/64 in the ramp, 1.6%) and the
+/// cube map's texels (≤ 4 mm here, 3% of the narrower penumbra); measured 1.5% and 1.3%. The plank test above cannot be
 /// this tight: its blockers span many depths.
 #[test]
 fn pcss_penumbra_width_follows_similar_triangles() {
@@ -256,6 +256,6 @@ fn pcss_penumbra_width_follows_similar_triangles() {
         let measured = first(0.9) - first(0.1);
         let expected = c * light_size * h / (height - h);
         eprintln!("plate at {h} m: 10–90 % penumbra {measured:.4} m, similar triangles {expected:.4} m (c = {c:.3})");
-        assert!((measured / expected - 1.0).abs() <= 0.15, "plate at {h}: {measured} vs {expected}");
+        assert!((measured / expected - 1.0).abs() <= 0.05, "plate at {h}: {measured} vs {expected}");
     }
 }

@@ -35,24 +35,28 @@ fn options(spp: u32, seed: u64) -> TraceOptions {
 /// The Cornell box's and the sphere scene's image means against Mitsuba 3.9's
 /// (`stats::MITSUBA_*`: path, unbounded depth, box filter; the glass and gold spheres from the
 /// hand-written `docs/mitsuba/cornell_spheres.xml`): a z-test per channel with both standard
-/// errors (`stats::mean_matches`, α = 0.01 over the channels). The image mean of a box-filtered
+/// errors (`stats::mean_matches`, α = 0.01 over both scenes' channels). The image mean of a box-filtered
 /// film does not depend on the resolution, so 64² × 256 spp (10⁶ paths; a relative standard
 /// error of 0.2–0.3% per channel, measured) tests the same integral as 256² × 1024 spp. The
 /// negative control: the same mean biased by 1% is rejected (the test detects 0.7%).
 #[test]
 fn the_cornell_scenes_means_match_mitsuba() {
-    for (name, mitsuba) in
-        [("cornell_box.ron", stats::MITSUBA_CORNELL_BOX), ("cornell_spheres.ron", stats::MITSUBA_CORNELL_SPHERES)]
-    {
+    let scenes =
+        [("cornell_box.ron", stats::MITSUBA_CORNELL_BOX), ("cornell_spheres.ron", stats::MITSUBA_CORNELL_SPHERES)];
+    for (name, mitsuba) in scenes {
         let film = trace_film(&mut engine(&scene(name)), 64, 64, options(256, 7));
         let (mean, variance) = stats::image_mean(&film);
-        let (relative, z) = stats::mean_matches(mean, variance, mitsuba).unwrap_or_else(|e| panic!("{name}: {e}"));
-        let detected = stats::smallest_detected_mean_bias(mean, variance, mitsuba);
+        let (relative, z) =
+            stats::mean_matches(mean, variance, mitsuba, scenes.len()).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let detected = stats::smallest_detected_mean_bias(mean, variance, mitsuba, scenes.len());
         eprintln!(
             "{name}: relative to Mitsuba {relative:.5}, z {z:.2}; smallest bias detected {:.2}%",
             100.0 * detected
         );
-        assert!(stats::mean_matches(mean * 1.01, variance * 1.01 * 1.01, mitsuba).is_err(), "{name}: a 1% bias passed");
+        assert!(
+            stats::mean_matches(mean * 1.01, variance * 1.01 * 1.01, mitsuba, scenes.len()).is_err(),
+            "{name}: a 1% bias passed"
+        );
     }
 }
 
@@ -73,22 +77,25 @@ fn white_furnace_diffuse_sphere_shows_its_albedo_and_glass_disappears() {
             )"#
         ))
         .unwrap();
-        let film = trace(&mut e, 32, 32, options(64, 3));
+        let traced = trace_film(&mut e, 32, 32, options(64, 3));
+        let (film, variance) = (traced.mean(), traced.variance());
         // Pixels well inside the sphere's silhouette (radius ≈ 11.5 px around the centre).
-        let mut sum = 0.0;
-        let mut n = 0;
+        let (mut sum, mut var, mut n) = (0.0f64, 0.0f64, 0.0f64);
         for y in 0..32 {
             for x in 0..32 {
                 let (dx, dy) = (x as f32 + 0.5 - 16.0, y as f32 + 0.5 - 16.0);
                 if dx * dx + dy * dy < 64.0 {
-                    sum += film.get(x, y).x;
-                    n += 1;
+                    sum += film.get(x, y).x as f64;
+                    var += variance.get(x, y).x as f64;
+                    n += 1.0;
                 }
             }
         }
-        let mean = sum / n as f32;
-        // Tolerance 1% of the expected value (≈ 13k paths of low variance).
-        assert!((mean - expected).abs() < 0.01 * expected, "{material}: {mean} vs {expected}");
+        let (mean, sigma) = (sum / n, var.sqrt() / n);
+        let z = (mean - expected as f64) / sigma.max(1e-12);
+        eprintln!("furnace {material}: {mean} vs {expected}, z {z:.2} (σ {sigma:.1e})");
+        // Bound: 4σ of the region's mean, from its own variance image.
+        assert!(z.abs() <= 4.0, "{material}: {mean} vs {expected}, z {z:.2}");
         assert_eq!(film.get(0, 0), Vec3::ONE, "{material}: the background is the environment");
     }
 }
@@ -121,8 +128,8 @@ fn white_furnace_rough_conductor_with_unit_fresnel_shows_its_single_scattering_a
     let albedo = Vec3::splat(albedo as f32);
     let centre = film.mean_over(15, 15, 17, 17);
     // The four centre pixels span incidence angles up to ≈ 5°, where the albedo changes by
-    // < 0.1%; tolerance 2% for the Monte Carlo noise of 1024 paths.
-    assert!(((centre - albedo) / albedo).abs().max_element() < 0.02, "{centre} vs quadrature {albedo}");
+    // < 0.1%; tolerance 1.2% for the Monte Carlo noise of 1024 paths (3× the measured 0.37%).
+    assert!(((centre - albedo) / albedo).abs().max_element() < 0.012, "{centre} vs quadrature {albedo}");
     assert!(albedo.x < 0.97, "α = 0.7 loses energy to multiple scattering: {albedo}");
 }
 
@@ -142,9 +149,9 @@ fn inside_an_emitting_diffuse_sphere_radiance_is_one() {
     let film = trace(&mut e, 16, 16, options(256, 11));
     let mean = film.mean();
     // 65k paths, each bounce cosine-sampled under uniform radiance: only Russian roulette adds
-    // noise (measured 1e-5 off). Tolerance 0.2%. (It was 1.5% while points on the shell drew
+    // noise (measured 7.6e-6 off, a fixed seed). Tolerance 3e-5. (It was 1.5% while points on the shell drew
     // light samples towards themselves and lost 3%: `trace::lights::cone`.)
-    assert!((mean - Vec3::ONE).abs().max_element() < 2e-3, "{mean}");
+    assert!((mean - Vec3::ONE).abs().max_element() < 3e-5, "{mean}");
     assert!(film.all_finite());
 }
 
@@ -246,6 +253,7 @@ fn russian_roulette_changes_noise_not_the_mean() {
     let (early, var_early) = mean_and_sigma(1);
     let (late, var_late) = mean_and_sigma(64);
     let sigma = (var_early + var_late).sqrt();
+    eprintln!("roulette: means {early:.5} and {late:.5}, σ of the difference {sigma:.1e}");
     assert!((early - late).abs() <= 3.0 * sigma, "rr from 1: {early}, from 64: {late}, σ {sigma}");
     assert!(var_early > var_late, "roulette from depth 1 is noisier");
 }
@@ -300,9 +308,10 @@ fn next_event_estimation_with_unequal_lights_matches_the_closed_form() {
     // Per pixel the noise is which light is picked: the dim one has pmf ≈ 1%, so at 4096 samples
     // it is drawn ~40 times and its share (≤ 6% of a pixel) is known to ~16%, ≤ 1% of the pixel:
     // 5% is over 4σ for the worst of 256 pixels. The pixel footprint's curvature error is under
-    // 0.5%. A missing or squared 1/pmf is off by ~99% or ~1%, far outside.
+    // 0.5% (measured: worst pixel 2.4%). The image sum: 2e-3 (measured 6.5e-4, a fixed seed). A
+    // missing or squared 1/pmf is off by ~99% or ~1%, far outside.
     assert!(worst < 0.05, "worst pixel off by {worst}");
-    assert!(((sum_traced - sum_exact) / sum_exact).abs() < 0.01, "{sum_traced} vs {sum_exact}");
+    assert!(((sum_traced - sum_exact) / sum_exact).abs() < 2e-3, "{sum_traced} vs {sum_exact}");
 }
 
 /// The unpolarised Fresnel reflectance of a conductor of complex index n + ik at incidence θ,

@@ -64,18 +64,23 @@ pub fn square_to_triangle(u: Vec2) -> Vec2 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sampling::chi2::{Chi2Config, sphere_test};
+    use crate::sampling::chi2::{Chi2Config, sidak, sphere_test};
+
+    /// The warps' family: three χ² tests at α = 0.01 together (Šidák).
+    fn alpha() -> f64 {
+        sidak(0.01, 3)
+    }
 
     #[test]
     fn cosine_hemisphere_passes_chi2() {
         let r = sphere_test(&Chi2Config::default(), |_, u| Some(square_to_cosine_hemisphere(u)), cosine_hemisphere_pdf);
-        assert!(r.passes(0.01), "{r:?}");
+        assert!(r.passes(alpha()), "{r:?}");
     }
 
     #[test]
     fn uniform_sphere_and_cone_pass_chi2() {
         let r = sphere_test(&Chi2Config::default(), |_, u| Some(square_to_uniform_sphere(u)), |_| UNIFORM_SPHERE_PDF);
-        assert!(r.passes(0.01), "{r:?}");
+        assert!(r.passes(alpha()), "{r:?}");
         let cos_max = 0.9;
         let r = sphere_test(
             &Chi2Config::default(),
@@ -84,12 +89,15 @@ mod tests {
                 if w.z >= cos_max { uniform_cone_pdf(cos_max) } else { 0.0 }
             },
         );
-        assert!(r.passes(0.01), "{r:?}");
+        assert!(r.passes(alpha()), "{r:?}");
     }
 
+    /// The family's negative controls, at its α: uniform hemisphere samples against the cosine
+    /// density (a gross error), and cosine samples against the density of cos^1.04 — a lobe 4%
+    /// sharper, which the default 10⁶ samples reject (measured p = 3e-23; at 2%, p = 0.03
+    /// passes: the smallest exponent change this family detects is about 3%).
     #[test]
     fn wrong_pdfs_fail_chi2() {
-        // The oracle must be able to fail: uniform hemisphere samples against the cosine pdf.
         let r = sphere_test(
             &Chi2Config::default(),
             |_, u| {
@@ -98,7 +106,11 @@ mod tests {
             },
             cosine_hemisphere_pdf,
         );
-        assert!(!r.passes(0.01), "{r:?}");
+        assert!(!r.passes(alpha()), "{r:?}");
+        // cos^n over the hemisphere integrates to 2π/(n + 1).
+        let sharper = |w: Vec3| if w.z > 0.0 { w.z.powf(1.04) * 2.04 / (2.0 * std::f32::consts::PI) } else { 0.0 };
+        let r = sphere_test(&Chi2Config::default(), |_, u| Some(square_to_cosine_hemisphere(u)), sharper);
+        assert!(!r.passes(alpha()), "cos^1.04 passed: {r:?}");
     }
 
     #[test]

@@ -103,13 +103,19 @@ fn the_gpu_tracer_is_statistically_equal_to_the_cpu_tracer() {
         let control = Verdict::of(&compare(0.98));
         assert!(control.rejected_statistically.is_some(), "a 2% bias passed on {}: {control:?}", gpu.summary);
         println!("  control (mean × 0.98) rejected: {}", control.rejected_statistically.unwrap());
-        println!("  smallest bias detected: {:.2}%", 100.0 * stats::smallest_detected_bias(&pairs));
+        // Power against a uniform scale: over the whole run (the furnaces' near-noiseless
+        // regions dominate), and on the Cornell box alone (noise everywhere).
+        println!(
+            "  smallest bias detected: {:.3}% over every scene, {:.2}% on the Cornell box alone",
+            100.0 * stats::smallest_detected_bias(&pairs),
+            100.0 * stats::smallest_detected_bias(&pairs[..1])
+        );
     });
 }
 
 /// The Cornell box's and the sphere scene's image means on the GPU against Mitsuba 3.9's
 /// (`stats::MITSUBA_*`, as `trace.rs` holds the CPU's): a z-test per channel with both standard
-/// errors (`stats::mean_matches`, α = 0.01 over the channels). 64² × 256 spp is 10⁶ paths, a
+/// errors (`stats::mean_matches`, α = 0.01 over both scenes' channels). 64² × 256 spp is 10⁶ paths, a
 /// relative standard error of 0.2–0.3% per channel. The negative control: the same mean biased
 /// by 1% is rejected.
 #[test]
@@ -122,15 +128,15 @@ fn the_gpu_cornell_scenes_means_match_mitsuba() {
             use_gpu(&mut e, gpu);
             let film = traced(&mut e, 64, TraceOptions { spp: 256, seed: 7, ..TraceOptions::default() });
             let (mean, variance) = stats::image_mean(&film);
-            let (relative, z) = stats::mean_matches(mean, variance, mitsuba)
+            let (relative, z) = stats::mean_matches(mean, variance, mitsuba, scenes.len())
                 .unwrap_or_else(|e| panic!("{name} on {}: {e}", gpu.summary));
-            let detected = stats::smallest_detected_mean_bias(mean, variance, mitsuba);
+            let detected = stats::smallest_detected_mean_bias(mean, variance, mitsuba, scenes.len());
             println!(
                 "  {name}: relative to Mitsuba {relative:.5}, z {z:.2}; smallest bias detected {:.2}%",
                 100.0 * detected
             );
             assert!(
-                stats::mean_matches(mean * 1.01, variance * 1.01 * 1.01, mitsuba).is_err(),
+                stats::mean_matches(mean * 1.01, variance * 1.01 * 1.01, mitsuba, scenes.len()).is_err(),
                 "{name}: a 1% bias passed"
             );
         }
