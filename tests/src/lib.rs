@@ -1,6 +1,7 @@
 //! Helpers for Candela's headless integration tests: locate the repository's scenes, build
 //! engines from RON text, and read films back.
 
+pub mod closed_form;
 pub mod gpu;
 pub mod hard;
 pub mod reference;

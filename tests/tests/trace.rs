@@ -6,6 +6,9 @@ use candela_engine::components::{Camera, Integrator};
 use candela_engine::frame::{PassId, RenderMode, TraceOptions};
 use candela_engine::image::{Film, TraceFilm};
 use candela_engine::sampling::SamplerKind;
+use candela_tests::closed_form::{
+    EMITTING_SHELL, PERISCOPE_ETA, PERISCOPE_K, conductor_reflectance, periscope, shell_radiance,
+};
 use candela_tests::{engine, engine_from_ron, reference, scene, stats};
 use glam::Vec3;
 
@@ -132,16 +135,6 @@ fn white_furnace_rough_conductor_with_unit_fresnel_shows_its_single_scattering_a
     assert!(((centre - albedo) / albedo).abs().max_element() < 0.012, "{centre} vs quadrature {albedo}");
     assert!(albedo.x < 0.97, "α = 0.7 loses energy to multiple scattering: {albedo}");
 }
-
-/// pbrt's analytic case: L = Le + ρ·L with Le = 0.5, ρ = 0.5 gives L = 1 everywhere inside.
-const EMITTING_SHELL: &str = r#"Scene(
-    materials: { "glow": Emissive(radiance: 0.5, surface: Diffuse(albedo: 0.5), two_sided: true) },
-    entities: [
-        (name: "cam", transform: LookAt(eye: (0.1, -0.2, 0.3), target: (1, 0.5, -2)),
-         camera: (projection: Perspective(fov: Vertical(70), near: 0.01, far: 100), width: 16, height: 16)),
-        (name: "shell", mesh: Sphere(radius: 2), material: "glow"),
-    ],
-)"#;
 
 #[test]
 fn inside_an_emitting_diffuse_sphere_radiance_is_one() {
@@ -314,57 +307,6 @@ fn next_event_estimation_with_unequal_lights_matches_the_closed_form() {
     assert!(((sum_traced - sum_exact) / sum_exact).abs() < 2e-3, "{sum_traced} vs {sum_exact}");
 }
 
-/// The unpolarised Fresnel reflectance of a conductor of complex index n + ik at incidence θ,
-/// written from the textbook formula (Born & Wolf; pbrt-v3's `FrConductor` derivation), not
-/// the renderer's: the closed form the mirror tests compare with.
-fn conductor_reflectance(cos: f64, n: f64, k: f64) -> f64 {
-    let (c2, s2) = (cos * cos, 1.0 - cos * cos);
-    let t0 = n * n - k * k - s2;
-    let a2b2 = (t0 * t0 + 4.0 * n * n * k * k).sqrt();
-    let a = (0.5 * (a2b2 + t0)).sqrt();
-    let rs = (a2b2 + c2 - 2.0 * a * cos) / (a2b2 + c2 + 2.0 * a * cos);
-    let rp = rs * (a2b2 * c2 + s2 * s2 - 2.0 * a * cos * s2) / (a2b2 * c2 + s2 * s2 + 2.0 * a * cos * s2);
-    0.5 * (rs + rp)
-}
-
-/// A periscope of `k` smooth conductor mirrors at 45° (a staircase: each turns the ray by 90°)
-/// and an emitter of radiance (1, 2, 3) after the last, seen by an orthographic camera.
-fn periscope(k: usize) -> Engine {
-    let mut entities = String::new();
-    let (mut at, mut heading_x) = (Vec3::ZERO, false);
-    for i in 0..k {
-        // Facing a ray along −z the mirror's normal is (1, 0, 1)/√2 (it sends the ray to +x);
-        // facing one along +x it is (−1, 0, −1)/√2 (back to −z).
-        let yaw = if heading_x { -135 } else { 45 };
-        entities += &format!(
-            "(name: \"mirror_{i}\", transform: Trs(translation: ({}, 0, {}), rotation: Euler((0, {yaw}, 0)), scale: 0.3), mesh: Quad, material: \"mirror\"),\n",
-            at.x, at.z
-        );
-        heading_x = !heading_x;
-        at += if heading_x { Vec3::X } else { Vec3::NEG_Z };
-    }
-    // The emitter one metre on, facing back along the ray.
-    let yaw = if heading_x { -90 } else { 0 };
-    entities += &format!(
-        "(name: \"panel\", transform: Trs(translation: ({}, 0, {}), rotation: Euler((0, {yaw}, 0)), scale: 0.5), mesh: Quad, material: \"panel\"),\n",
-        at.x, at.z
-    );
-    engine_from_ron(&format!(
-        r#"Scene(
-            materials: {{
-                "mirror": Conductor(eta: (0.2, 0.9, 1.5), k: (3.0, 2.5, 2.0)),
-                "panel": Emissive(radiance: (1, 2, 3)),
-            }},
-            entities: [
-                (name: "cam", transform: LookAt(eye: (0, 0, 2), target: (0, 0, 0)),
-                 camera: (projection: Orthographic(height: 0.2, near: 0.1, far: 10), width: 8, height: 8)),
-                {entities}
-            ],
-        )"#
-    ))
-    .unwrap()
-}
-
 /// Whitted (and the path tracer) against a closed form: an emitter of radiance L seen through
 /// k smooth mirrors at 45° has radiance F(45°)^k · L, F the conductor's Fresnel reflectance
 /// from the textbook formula; one segment fewer than the chain needs shows nothing, as
@@ -374,8 +316,7 @@ fn periscope(k: usize) -> Engine {
 /// more in some channel.
 #[test]
 fn mirrors_seen_through_k_bounces_give_the_closed_form() {
-    let (eta, k_abs) = ([0.2, 0.9, 1.5], [3.0, 2.5, 2.0]);
-    let f45 = |c: usize| conductor_reflectance(std::f64::consts::FRAC_1_SQRT_2, eta[c], k_abs[c]);
+    let f45 = |c: usize| conductor_reflectance(std::f64::consts::FRAC_1_SQRT_2, PERISCOPE_ETA[c], PERISCOPE_K[c]);
     for k in 1..=3usize {
         let expected = Vec3::from_array([0, 1, 2].map(|c| ((c + 1) as f64 * f45(c).powi(k as i32)) as f32));
         for integrator in [Integrator::Whitted, Integrator::Path] {
@@ -412,7 +353,7 @@ fn mirrors_seen_through_k_bounces_give_the_closed_form() {
 /// mean from its own variance image (16² × 256 spp per depth; roulette is off below depth 5).
 #[test]
 fn every_finite_max_depth_and_direct_give_the_emitting_shells_closed_form() {
-    let cases = (1..=6).map(|d| (Integrator::Path, d, 1.0 - 0.5f64.powi(d))).chain([(Integrator::Direct, -1, 0.75)]);
+    let cases = (1..=6).map(|d| (Integrator::Path, d, shell_radiance(d))).chain([(Integrator::Direct, -1, 0.75)]);
     for (integrator, max_depth, expected) in cases {
         let mut e = engine_from_ron(EMITTING_SHELL).unwrap();
         let options =

@@ -265,3 +265,49 @@ fn whitted_is_a_clear_error_on_wgpu() {
         assert!(message.contains("Whitted") && message.contains("--backend cpu"), "{message}");
     });
 }
+
+/// The GPU tracer against the closed forms the CPU's meets (`trace.rs`): the emitting shell at
+/// every finite `max_depth` 1…6 and `direct` gathers 1 − 2^−d (4σ of the image mean from its
+/// own variance image; the depths without roulette are noiseless, hence exact), and an emitter
+/// seen through k = 1…3 mirrors at 45° has F(45°)^k · L, one segment fewer shows nothing (7e-6
+/// relative: f32 Fresnel on the GPU, a few ulps a bounce; measured ≤ 2.4e-6 on both adapters).
+#[test]
+fn the_gpu_tracer_meets_the_shell_and_mirror_closed_forms() {
+    use candela_tests::closed_form::{
+        EMITTING_SHELL, PERISCOPE_ETA, PERISCOPE_K, conductor_reflectance, periscope, shell_radiance,
+    };
+    on_every_adapter("trace closed forms", |gpu| {
+        let cases = (1..=6).map(|d| (Integrator::Path, d, shell_radiance(d))).chain([(Integrator::Direct, -1, 0.75)]);
+        for (integrator, max_depth, expected) in cases {
+            let mut e = candela_tests::engine_from_ron(EMITTING_SHELL).unwrap();
+            use_gpu(&mut e, gpu);
+            // 64 spp: the GPU waits for every sample's dispatch, so samples are its cost here.
+            let options = TraceOptions { spp: 64, seed: 3, max_depth, integrator, ..TraceOptions::default() };
+            let (mean, variance) = stats::image_mean(&traced(&mut e, 16, options));
+            let (mean, sigma) = (mean.x, variance.x.sqrt());
+            println!("  shell, {integrator:?} max_depth {max_depth}: {mean:.6} vs {expected:.6} (σ {sigma:.1e})");
+            assert!(
+                (mean - expected).abs() <= 4.0 * sigma.max(1e-7),
+                "{integrator:?} {max_depth}: {mean} vs {expected}"
+            );
+        }
+        let f45 = |c: usize| conductor_reflectance(std::f64::consts::FRAC_1_SQRT_2, PERISCOPE_ETA[c], PERISCOPE_K[c]);
+        for k in 1..=3usize {
+            let expected = Vec3::from_array([0, 1, 2].map(|c| ((c + 1) as f64 * f45(c).powi(k as i32)) as f32));
+            let segments = k as i32 + 1;
+            for (max_depth, sees) in [(segments, true), (segments - 1, false)] {
+                let mut e = periscope(k);
+                use_gpu(&mut e, gpu);
+                let film = traced(&mut e, 8, TraceOptions { spp: 1, max_depth, ..TraceOptions::default() }).mean();
+                let centre = film.mean_over(2, 2, 6, 6);
+                if sees {
+                    let error = ((centre - expected) / expected).abs().max_element();
+                    println!("  {k} mirrors: {centre} vs {expected} ({error:.1e})");
+                    assert!(error <= 7e-6, "{k} mirrors: {centre} vs {expected}");
+                } else {
+                    assert_eq!(centre, Vec3::ZERO, "{k} mirrors, max_depth {max_depth}");
+                }
+            }
+        }
+    });
+}
