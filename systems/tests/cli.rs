@@ -37,6 +37,25 @@ fn interrupted(args: &[&str], signal: &str) -> Output {
     Output { status, stdout: Vec::new(), stderr: (printed + &rest).into_bytes() }
 }
 
+/// A traced render of 100,000 spp stopped by a signal: the command failed (exit 1) saying it was
+/// interrupted, and `exr` holds whole sample passes — its sidecar's count between 1 and the
+/// total, every pixel finite, most of them lit. Returns the count.
+fn kept_the_samples_taken(out: &Output, exr: &Path) -> u64 {
+    let stderr = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("interrupted"), "{stderr}");
+    let mut sidecar = exr.as_os_str().to_owned();
+    sidecar.push(".json");
+    let sidecar: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(sidecar).unwrap()).unwrap();
+    let spp = sidecar["spp"].as_u64().unwrap();
+    assert!(spp > 0 && spp < 100_000, "{spp} samples were kept");
+    let image = image::open(exr).unwrap().into_rgb32f();
+    assert!(image.as_raw().iter().all(|v| v.is_finite()), "every pixel finite");
+    let lit = image.pixels().filter(|p| p.0.iter().any(|&v| v > 0.0)).count();
+    assert!(lit > image.pixels().len() / 2, "most pixels hold samples: {lit}");
+    spp
+}
+
 fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_owned()
 }
@@ -223,16 +242,7 @@ fn ctrl_c_stops_a_traced_render_and_keeps_the_samples_taken() {
     let exr = dir.join("cornell.exr");
     let args =
         ["render", "scenes/cornell_box.ron", "--mode", "trace", "--spp", "100000", "--out", exr.to_str().unwrap()];
-    let out = interrupted(&args, "-INT");
-    let stderr = text(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{stderr}");
-    assert!(stderr.contains("interrupted"), "{stderr}");
-    let sidecar: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("cornell.exr.json")).unwrap()).unwrap();
-    let spp = sidecar["spp"].as_u64().unwrap();
-    assert!(spp > 0 && spp < 100_000, "{spp} samples were kept");
-    let image = image::open(&exr).unwrap().into_rgb32f();
-    assert!(image.as_raw().iter().all(|v| v.is_finite()) && image.as_raw().iter().any(|&v| v > 0.0));
+    kept_the_samples_taken(&interrupted(&args, "-INT"), &exr);
 }
 
 #[test]
@@ -402,13 +412,7 @@ fn sigterm_stops_renders_and_keeps_what_was_done() {
     let exr = dir.join("traced.exr");
     let args =
         ["render", "scenes/cornell_box.ron", "--mode", "trace", "--spp", "100000", "--out", exr.to_str().unwrap()];
-    let out = interrupted(&args, "-TERM");
-    let stderr = text(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{stderr}");
-    assert!(stderr.contains("interrupted"), "{stderr}");
-    let sidecar: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("traced.exr.json")).unwrap()).unwrap();
-    assert!(sidecar["spp"].as_u64().unwrap() > 0);
+    kept_the_samples_taken(&interrupted(&args, "-TERM"), &exr);
 
     let pattern = dir.join("frame_{:06}.png");
     let args = [
@@ -572,18 +576,7 @@ fn the_wgpu_backend_from_the_command_line_runs_stops_and_fails_cleanly() {
         "--out",
         exr.to_str().unwrap(),
     ];
-    let out = interrupted(&args, "-TERM");
-    let stderr = text(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{stderr}");
-    assert!(stderr.contains("interrupted"), "{stderr}");
-    let sidecar: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("traced.exr.json")).unwrap()).unwrap();
-    let spp = sidecar["spp"].as_u64().unwrap();
-    assert!(spp > 0 && spp < 100_000, "{spp} samples were kept");
-    let image = image::open(&exr).unwrap().into_rgb32f();
-    assert!(image.as_raw().iter().all(|v| v.is_finite()), "every pixel finite");
-    let lit = image.pixels().filter(|p| p.0.iter().any(|&v| v > 0.0)).count();
-    assert!(lit > 64 * 64 / 2, "most pixels hold samples: {lit}");
+    kept_the_samples_taken(&interrupted(&args, "-TERM"), &exr);
 
     let out = candela(&[
         "render",

@@ -83,13 +83,16 @@ pub struct SceneComparison {
     pub mean_z: [f64; 3],
     /// Blocks with no variance in either film that differ by more than 1e-6 (none may).
     pub exact_mismatches: usize,
-    /// Worst block, for the failure message.
+    /// The block of the largest |z|, for the failure message.
     pub worst: String,
+    /// The first constant block that differs, for the failure message.
+    pub mismatch: String,
 }
 
 impl SceneComparison {
     pub fn new(name: &str, a: &TraceFilm, b: &TraceFilm) -> SceneComparison {
         let (mut block_z, mut exact_mismatches, mut worst, mut worst_z) = (Vec::new(), 0, String::new(), 0.0f64);
+        let mut mismatch = String::new();
         for (i, ((ma, va), (mb, vb))) in block_means(a, 8).into_iter().zip(block_means(b, 8)).enumerate() {
             for c in 0..3 {
                 let (d, var) = (ma[c] - mb[c], va[c] + vb[c]);
@@ -105,8 +108,10 @@ impl SceneComparison {
                     }
                     block_z.push(z);
                 } else if d.abs() > 1e-6 * scale + 1e-9 {
+                    if exact_mismatches == 0 {
+                        mismatch = format!("block {i} channel {c}: {} vs {} with no noise", ma[c], mb[c]);
+                    }
                     exact_mismatches += 1;
-                    worst = format!("block {i} channel {c}: {} vs {} with no variance", ma[c], mb[c]);
                 }
             }
         }
@@ -115,7 +120,7 @@ impl SceneComparison {
             let var = va[c] + vb[c];
             if var > 0.0 { (ma[c] - mb[c]) / var.sqrt() } else { 0.0 }
         });
-        SceneComparison { name: name.into(), block_z, mean_z, exact_mismatches, worst }
+        SceneComparison { name: name.into(), block_z, mean_z, exact_mismatches, worst, mismatch }
     }
 }
 
@@ -169,7 +174,7 @@ impl Verdict {
             None
         };
         let rejected = match scenes.iter().find(|s| s.exact_mismatches > 0) {
-            Some(s) => Some(format!("{}: {} blocks without variance differ ({})", s.name, s.exact_mismatches, s.worst)),
+            Some(s) => Some(format!("{}: {} blocks without noise differ ({})", s.name, s.exact_mismatches, s.mismatch)),
             None => rejected_statistically.clone(),
         };
         Verdict {
@@ -258,3 +263,19 @@ pub const MITSUBA_CORNELL_BOX: Reference =
     Reference { mean: DVec3::new(0.244420, 0.141436, 0.060006), standard_error: DVec3::new(1.6e-5, 1.2e-5, 5.7e-6) };
 pub const MITSUBA_CORNELL_SPHERES: Reference =
     Reference { mean: DVec3::new(0.265786, 0.152097, 0.063765), standard_error: DVec3::new(4.7e-5, 2.1e-5, 9.4e-6) };
+
+/// The Mitsuba scenes a run checks, with their references.
+pub const MITSUBA_SCENES: [(&str, Reference); 2] =
+    [("cornell_box.ron", MITSUBA_CORNELL_BOX), ("cornell_spheres.ron", MITSUBA_CORNELL_SPHERES)];
+
+/// `film`'s image mean is `reference`'s (`mean_matches` over a family of `family` scenes) and
+/// the negative control fails: the same mean biased by 1%. Panics naming `what` otherwise;
+/// returns the line a test prints (offsets, z's, the smallest bias detected).
+pub fn assert_mean_matches_with_control(what: &str, film: &TraceFilm, reference: Reference, family: usize) -> String {
+    let (mean, variance) = image_mean(film);
+    let (relative, z) = mean_matches(mean, variance, reference, family).unwrap_or_else(|e| panic!("{what}: {e}"));
+    let biased = mean_matches(mean * 1.01, variance * 1.01 * 1.01, reference, family);
+    assert!(biased.is_err(), "{what}: the mean biased by 1% passed");
+    let detected = smallest_detected_mean_bias(mean, variance, reference, family);
+    format!("{what}: relative {relative:.5}, z {z:.2}; smallest bias detected {:.2}%", 100.0 * detected)
+}

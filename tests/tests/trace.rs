@@ -44,22 +44,9 @@ fn options(spp: u32, seed: u64) -> TraceOptions {
 /// negative control: the same mean biased by 1% is rejected (the test detects 0.7%).
 #[test]
 fn the_cornell_scenes_means_match_mitsuba() {
-    let scenes =
-        [("cornell_box.ron", stats::MITSUBA_CORNELL_BOX), ("cornell_spheres.ron", stats::MITSUBA_CORNELL_SPHERES)];
-    for (name, mitsuba) in scenes {
+    for (name, mitsuba) in stats::MITSUBA_SCENES {
         let film = trace_film(&mut engine(&scene(name)), 64, 64, options(256, 7));
-        let (mean, variance) = stats::image_mean(&film);
-        let (relative, z) =
-            stats::mean_matches(mean, variance, mitsuba, scenes.len()).unwrap_or_else(|e| panic!("{name}: {e}"));
-        let detected = stats::smallest_detected_mean_bias(mean, variance, mitsuba, scenes.len());
-        eprintln!(
-            "{name}: relative to Mitsuba {relative:.5}, z {z:.2}; smallest bias detected {:.2}%",
-            100.0 * detected
-        );
-        assert!(
-            stats::mean_matches(mean * 1.01, variance * 1.01 * 1.01, mitsuba, scenes.len()).is_err(),
-            "{name}: a 1% bias passed"
-        );
+        eprintln!("{}", stats::assert_mean_matches_with_control(name, &film, mitsuba, stats::MITSUBA_SCENES.len()));
     }
 }
 

@@ -339,8 +339,6 @@ impl TraceScene {
 
 #[cfg(test)]
 mod tests {
-    use std::collections::HashMap;
-
     use super::*;
     use crate::trace::intersect::offset_origin;
     use candela_engine::sampling::warp::square_to_uniform_sphere;
@@ -348,63 +346,14 @@ mod tests {
 
     /// A closed icosphere with shared vertices, each pushed in or out radially by up to 10%.
     fn perturbed_sphere(levels: u32) -> Mesh {
-        let t = (1.0 + 5f32.sqrt()) / 2.0;
-        let mut v: Vec<Vec3> = [
-            (-1.0, t, 0.0),
-            (1.0, t, 0.0),
-            (-1.0, -t, 0.0),
-            (1.0, -t, 0.0),
-            (0.0, -1.0, t),
-            (0.0, 1.0, t),
-            (0.0, -1.0, -t),
-            (0.0, 1.0, -t),
-            (t, 0.0, -1.0),
-            (t, 0.0, 1.0),
-            (-t, 0.0, -1.0),
-            (-t, 0.0, 1.0),
-        ]
-        .iter()
-        .map(|&(x, y, z)| Vec3::new(x, y, z).normalize())
-        .collect();
-        let mut f: Vec<[u32; 3]> = vec![
-            [0, 11, 5],
-            [0, 5, 1],
-            [0, 1, 7],
-            [0, 7, 10],
-            [0, 10, 11],
-            [1, 5, 9],
-            [5, 11, 4],
-            [11, 10, 2],
-            [10, 7, 6],
-            [7, 1, 8],
-            [3, 9, 4],
-            [3, 4, 2],
-            [3, 2, 6],
-            [3, 6, 8],
-            [3, 8, 9],
-            [4, 9, 5],
-            [2, 4, 11],
-            [6, 2, 10],
-            [8, 6, 7],
-            [9, 8, 1],
-        ];
-        for _ in 0..levels {
-            let mut mid = HashMap::new();
-            let mut next = Vec::new();
-            for [a, b, c] in f {
-                let mut m = |i: u32, j: u32| {
-                    *mid.entry((i.min(j), i.max(j))).or_insert_with(|| {
-                        v.push((v[i as usize] + v[j as usize]).normalize());
-                        v.len() as u32 - 1
-                    })
-                };
-                let (ab, bc, ca) = (m(a, b), m(b, c), m(c, a));
-                next.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
-            }
-            f = next;
-        }
-        let v = v.iter().enumerate().map(|(i, p)| *p * (0.9 + 0.2 * unit_float(hash_key(3, i as u64, 0, 0)))).collect();
-        Mesh::new(v, None, None, f).unwrap()
+        let sphere = candela_engine::mesh::icosphere(1.0, levels);
+        let v = sphere
+            .positions()
+            .iter()
+            .enumerate()
+            .map(|(i, p)| *p * (0.9 + 0.2 * unit_float(hash_key(3, i as u64, 0, 0))))
+            .collect();
+        Mesh::new(v, None, None, sphere.triangles().to_vec()).unwrap()
     }
 
     #[test]

@@ -120,24 +120,15 @@ fn the_gpu_tracer_is_statistically_equal_to_the_cpu_tracer() {
 /// by 1% is rejected.
 #[test]
 fn the_gpu_cornell_scenes_means_match_mitsuba() {
-    let scenes =
-        [("cornell_box.ron", stats::MITSUBA_CORNELL_BOX), ("cornell_spheres.ron", stats::MITSUBA_CORNELL_SPHERES)];
     on_every_adapter("trace mitsuba", |gpu| {
-        for (name, mitsuba) in scenes {
+        for (name, mitsuba) in stats::MITSUBA_SCENES {
             let mut e = engine(&scene(name));
             use_gpu(&mut e, gpu);
             let film = traced(&mut e, 64, TraceOptions { spp: 256, seed: 7, ..TraceOptions::default() });
-            let (mean, variance) = stats::image_mean(&film);
-            let (relative, z) = stats::mean_matches(mean, variance, mitsuba, scenes.len())
-                .unwrap_or_else(|e| panic!("{name} on {}: {e}", gpu.summary));
-            let detected = stats::smallest_detected_mean_bias(mean, variance, mitsuba, scenes.len());
+            let what = format!("{name} on {}", gpu.summary);
             println!(
-                "  {name}: relative to Mitsuba {relative:.5}, z {z:.2}; smallest bias detected {:.2}%",
-                100.0 * detected
-            );
-            assert!(
-                stats::mean_matches(mean * 1.01, variance * 1.01 * 1.01, mitsuba, scenes.len()).is_err(),
-                "{name}: a 1% bias passed"
+                "  {}",
+                stats::assert_mean_matches_with_control(&what, &film, mitsuba, stats::MITSUBA_SCENES.len())
             );
         }
     });
