@@ -56,9 +56,9 @@ pub enum ShadowFilter {
     Pcf { taps: u32, radius: f32 },
     /// Percentage-closer soft shadows (Fernando 2005): a blocker search, a penumbra width from
     /// the receiver and average blocker depths, then PCF of that width — penumbrae widen away
-    /// from contact. `light_size` is the light's diameter in its entity's frame (metres at
-    /// scale 1; point and spot lights; area lights default to the diameter of the disk of their
-    /// area) or, for directional
+    /// from contact. `light_size` is the light's diameter in the frame the light is placed in
+    /// (its parent's; metres at scale 1; point and spot lights; area lights default to the
+    /// diameter of the disk of their area) or, for directional
     /// lights, its angular diameter in degrees (the sun: 0.53).
     Pcss { light_size: Option<f32>, taps: u32 },
 }
@@ -122,8 +122,9 @@ pub struct CascadeSettings {
     /// The practical split scheme (Zhang et al. 2006): split i of n lies at
     /// λ·near·(far/near)^(i/n) + (1 − λ)·(near + (far − near)·i/n). 0 uniform, 1 logarithmic.
     pub split_lambda: f32,
-    /// How far from the camera shadows reach, in the light's frame (metres at scale 1);
-    /// default: the farthest point of the scene's meshes, within the camera's far plane.
+    /// How far from the camera shadows reach, in the frame the light is placed in (metres at
+    /// scale 1); default: the farthest point of the scene's meshes, within the camera's far
+    /// plane.
     pub max_distance: Option<f32>,
     /// Fraction of each cascade's depth range over which it fades into the next: 0…0.5.
     pub blend: f32,

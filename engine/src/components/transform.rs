@@ -101,9 +101,9 @@ impl GlobalTransform {
     }
 
     /// How much longer a length is in the world than in the entity's own frame: the geometric
-    /// mean of the axes' stretches, |det|^(1/3) (exact for a uniform scale). A component's
-    /// lengths (a light's size, its shadows' reach) are in its entity's frame and are brought
-    /// to the world by this; 0 for a flattened entity.
+    /// mean of the axes' stretches, |det|^(1/3) (exact for a uniform scale); 0 for a flattened
+    /// entity. The shadow pass brings a light's lengths (its PCSS size, its shadows' reach) to
+    /// the world with its parent frame's.
     pub fn length_scale(&self) -> f32 {
         self.0.matrix3.determinant().abs().cbrt() as f32
     }

@@ -250,8 +250,8 @@ pub struct ShadowDesc {
     pub cascades: Option<u32>,
     /// Directional lights: practical split scheme λ in [0, 1]. Default 0.75.
     pub split_lambda: Option<f32>,
-    /// Directional lights: how far from the camera shadows reach, in the light's frame (metres
-    /// at scale 1). Default: to the farthest mesh.
+    /// Directional lights: how far from the camera shadows reach, in the frame the light is
+    /// placed in (its parent's; metres at scale 1). Default: to the farthest mesh.
     pub max_distance: Option<f32>,
     /// Directional lights: fraction of a cascade blended into the next, [0, 0.5]. Default 0.1.
     pub blend: Option<f32>,
@@ -268,8 +268,8 @@ pub enum ShadowFilterDesc {
         #[serde(default)]
         radius: Option<f32>,
     },
-    /// `light_size`: diameter in the light's frame (metres at scale 1; degrees for directional
-    /// lights); required except on
+    /// `light_size`: diameter in the frame the light is placed in (its parent's; metres at scale
+    /// 1; degrees for directional lights); required except on
     /// area lights. `taps` per step, 1…64 (default 16).
     Pcss {
         #[serde(default)]

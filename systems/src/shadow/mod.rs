@@ -22,7 +22,7 @@ use candela_engine::assets::Assets;
 use candela_engine::backend::{Backend, BackendKind, DeviceState};
 use candela_engine::components::{
     Camera, Fov, GlobalTransform, Mesh3d, Name, NotShadowCaster, Projection, RenderOrigin, ShadowFilter,
-    ShadowSettings, WorldAabb, entity_label,
+    ShadowSettings, Transform, WorldAabb, entity_label,
 };
 use candela_engine::frame::{FrameReport, PassId, PassInfo, PassTimer, RenderMode, SceneFeatures};
 use candela_engine::light::{PunctualLight, SceneLights};
@@ -171,9 +171,18 @@ struct ShadowStats {
     reused: u64,
 }
 
-/// A shadowed light's own settings, name and placement (its settings' lengths are in its frame).
-type ShadowedLights<'w, 's> =
-    Query<'w, 's, (Option<&'static ShadowSettings>, Option<&'static Name>, Option<&'static GlobalTransform>)>;
+/// A shadowed light's own settings, name and placement (its settings' lengths are in the frame
+/// it is placed in).
+type ShadowedLights<'w, 's> = Query<
+    'w,
+    's,
+    (
+        Option<&'static ShadowSettings>,
+        Option<&'static Name>,
+        Option<&'static GlobalTransform>,
+        Option<&'static Transform>,
+    ),
+>;
 
 /// What the shadow pass reads and writes, on either backend.
 #[derive(bevy_ecs::system::SystemParam)]
@@ -240,10 +249,13 @@ fn make_shadow_maps(inputs: &mut ShadowInputs, depth: &mut DepthRenderer) {
     let mut frame =
         MapsOfFrame { previous: maps.begin_frame(), maps, stats: ShadowStats::default(), casters: set.signature };
     // A light's settings with their lengths (a PCSS light size, a cascade reach) brought from
-    // the light's frame to the world, and its name.
+    // the frame the light is placed in — its parent's: an area light's own scale sizes its
+    // mesh, not its settings — to the world, and its name.
     let settings_and_name = |entity: Entity| {
-        let (settings, name, global) = shadowed.get(entity).unwrap_or((None, None, None));
-        let scale = global.map_or(1.0, GlobalTransform::length_scale);
+        let (settings, name, global, local) = shadowed.get(entity).unwrap_or((None, None, None, None));
+        let own = local.map_or(1.0, |t| t.scale.x.abs() * t.scale.y.abs() * t.scale.z.abs()).cbrt();
+        let placed = global.map_or(1.0, GlobalTransform::length_scale);
+        let scale = if own > 0.0 { placed / own } else { 0.0 };
         (in_world_lengths(settings.copied().unwrap_or_default(), scale), name)
     };
     let punctual = || lights.punctual.iter().filter(|p| p.shadows);
@@ -408,9 +420,9 @@ impl MapsOfFrame<'_> {
     }
 }
 
-/// `settings` with its lengths (given in the light's frame) times the light's `length_scale`:
-/// under a root scaled by 10⁻⁴ a bulb's PCSS size and a sun's shadow reach shrink with the
-/// scene, so its shadows look the same.
+/// `settings` with its lengths (given in the frame the light is placed in) times that frame's
+/// scale: under a root scaled by 10⁻⁴ a bulb's PCSS size and a sun's shadow reach shrink with
+/// the scene, so its shadows look the same.
 fn in_world_lengths(mut settings: ShadowSettings, length_scale: f32) -> ShadowSettings {
     if let ShadowFilter::Pcss { light_size: Some(size), taps } = settings.filter {
         settings.filter = ShadowFilter::Pcss { light_size: Some(size * length_scale), taps };
