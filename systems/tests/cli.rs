@@ -125,24 +125,24 @@ fn info_and_render_list_numerical_warnings_with_counts() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// Renders `scene` with `extra` options into a PNG in a fresh folder with a `--report`, which
+/// must succeed; returns the PNG's path and the passes of the report's first frame.
+fn render_with_report(tag: &str, scene: &str, extra: &[&str]) -> (PathBuf, Vec<serde_json::Value>) {
+    let dir = out_dir(tag);
+    let (png, report) = (dir.join("frame.png"), dir.join("report.json"));
+    let mut args = vec!["render", scene, "--out", png.to_str().unwrap(), "--report", report.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    let out = candela(&args);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    (png, json["frames"][0]["passes"].as_array().unwrap().clone())
+}
+
 #[test]
 fn render_writes_the_png_and_a_report() {
-    let dir = out_dir("render");
-    let png = dir.join("cornell.png");
-    let report = dir.join("report.json");
-    let out = candela(&[
-        "render",
-        "scenes/cornell_box.ron",
-        "--out",
-        png.to_str().unwrap(),
-        "--report",
-        report.to_str().unwrap(),
-    ]);
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    let (png, passes) = render_with_report("render", "scenes/cornell_box.ron", &[]);
     let image = image::open(&png).unwrap();
     assert_eq!((image.width(), image.height()), (256, 256));
-    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
-    let passes = json["frames"][0]["passes"].as_array().unwrap();
     let shadow = passes.iter().find(|p| p["name"] == "shadow").unwrap();
     assert_eq!(shadow["ran"], true);
     assert_eq!(shadow["counts"]["lights"], 1, "the area light's cube map");
@@ -539,26 +539,13 @@ fn the_wgpu_backend_from_the_command_line_runs_stops_and_fails_cleanly() {
     if !gpu_present("wgpu cli") {
         return;
     }
-    let dir = out_dir("wgpu");
-    let (png, report) = (dir.join("box.png"), dir.join("report.json"));
-    let out = candela(&[
-        "render",
-        "scenes/shadows_spot.ron",
-        "--backend",
-        "wgpu",
-        "--out",
-        png.to_str().unwrap(),
-        "--report",
-        report.to_str().unwrap(),
-    ]);
-    assert!(out.status.success(), "{}", text(&out.stderr));
-    let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
-    let passes = report["frames"][0]["passes"].as_array().unwrap();
+    let (_, passes) = render_with_report("wgpu", "scenes/shadows_spot.ron", &["--backend", "wgpu"]);
     for name in ["shadow", "raster"] {
-        let pass = passes.iter().find(|p| p["name"] == name).unwrap_or_else(|| panic!("{name} in {report}"));
+        let pass = passes.iter().find(|p| p["name"] == name).unwrap_or_else(|| panic!("{name} in {passes:?}"));
         assert_eq!(pass["backend"], "wgpu", "{name}: {pass}");
     }
 
+    let dir = out_dir("wgpu");
     let exr = dir.join("traced.exr");
     let args = [
         "render",

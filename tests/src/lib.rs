@@ -9,13 +9,14 @@ pub mod shadow_cases;
 pub mod stats;
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use candela_engine::Engine;
-use candela_engine::backend::BackendKind;
+use candela_engine::backend::{BackendKind, GpuContext};
 use candela_engine::components::{Camera, GlobalTransform, RenderOrigin};
-use candela_engine::frame::{FrameReport, PassId};
-use candela_engine::image::Film;
+use candela_engine::frame::{FrameReport, PassId, RenderMode, TraceOptions};
+use candela_engine::image::{Film, TraceFilm};
 use candela_engine::scene::SceneError;
 
 /// The repository root (the workspace directory).
@@ -76,6 +77,66 @@ pub fn frame_on(engine: &mut Engine, backend: BackendKind, passes: &[PassId]) ->
         assert_eq!(record.backend, Some(backend), "the {pass} pass ran on {:?}, not {backend:?}", record.backend);
     }
     report
+}
+
+/// The backend a shared test body runs on: the CPU tests pass `On::Cpu`, the GPU tests
+/// `On::Wgpu` for each adapter (`gpu::on_every_adapter`).
+#[derive(Clone, Copy, Debug)]
+pub enum On<'a> {
+    Cpu,
+    Wgpu(&'a Arc<GpuContext>),
+}
+
+impl On<'_> {
+    pub fn backend(&self) -> BackendKind {
+        match self {
+            On::Cpu => BackendKind::Cpu,
+            On::Wgpu(_) => BackendKind::Wgpu,
+        }
+    }
+
+    /// `e`, moved onto this backend.
+    pub fn place(&self, mut e: Engine) -> Engine {
+        if let On::Wgpu(gpu) = self {
+            gpu::use_gpu(&mut e, gpu);
+        }
+        e
+    }
+
+    /// An engine for the scene `ron` on this backend.
+    pub fn engine(&self, ron: &str) -> Engine {
+        self.place(engine_from_ron(ron).unwrap_or_else(|e| panic!("{e}")))
+    }
+
+    /// Traces one frame of the first camera at `width`×`height` with `options` (`trace_only`),
+    /// checking that the trace pass ran here (`frame_on`); its film, mean and variance.
+    pub fn trace(&self, e: &mut Engine, width: u32, height: u32, options: TraceOptions) -> TraceFilm {
+        trace_only(e, width, height, options);
+        frame_on(e, self.backend(), &[PassId::Trace]);
+        let camera = e.cameras()[0];
+        e.world().get::<TraceFilm>(camera).expect("a traced film").clone()
+    }
+}
+
+/// Sets the first camera to `width`×`height` and the frames to trace it with `options`, no
+/// raster frame. What is already so is left untouched, so a static scene's film goes on
+/// accumulating when this is called again before each frame.
+pub fn trace_only(e: &mut Engine, width: u32, height: u32, options: TraceOptions) {
+    let camera = e.cameras()[0];
+    if e.world().get::<Camera>(camera).map(|c| (c.width, c.height)) != Some((width, height)) {
+        let mut c = e.world_mut().get_mut::<Camera>(camera).expect("a camera");
+        (c.width, c.height) = (width, height);
+    }
+    let mode = RenderMode { raster: false, trace: Some(options) };
+    if e.world().get_resource::<RenderMode>() != Some(&mode) {
+        e.world_mut().insert_resource(mode);
+    }
+}
+
+/// Changes the first camera with `f`.
+pub fn set_first_camera(e: &mut Engine, f: impl FnOnce(&mut Camera)) {
+    let camera = e.cameras()[0];
+    f(&mut e.world_mut().get_mut::<Camera>(camera).expect("a camera"));
 }
 
 /// Runs one frame and returns the first camera's film.

@@ -6,10 +6,8 @@
 //! (`shadow::render_depth` or the GPU's).
 
 use std::f32::consts::FRAC_PI_2;
-use std::sync::Arc;
 
 use candela_engine::Engine;
-use candela_engine::backend::{BackendKind, GpuContext};
 use candela_engine::components::{Camera, RenderOrigin, ShadowBias, ShadowFilter};
 use candela_engine::frame::PassId;
 use candela_engine::math::Aabb;
@@ -19,40 +17,15 @@ use candela_systems::shadow::Caster;
 use candela_systems::shadow::fit::{CameraFrustum, cube_views};
 use glam::{Mat4, Vec2, Vec3};
 
-use crate::{engine_from_ron, frame_on, luminance};
+use crate::{On, frame_on, luminance};
 
-/// The backend a case runs on.
-#[derive(Clone, Copy, Debug)]
-pub enum On<'a> {
-    Cpu,
-    Wgpu(&'a Arc<GpuContext>),
-}
-
-impl On<'_> {
-    fn backend(&self) -> BackendKind {
-        match self {
-            On::Cpu => BackendKind::Cpu,
-            On::Wgpu(_) => BackendKind::Wgpu,
-        }
-    }
-
-    /// An engine for `ron` on this backend.
-    fn engine(&self, ron: &str) -> Engine {
-        let mut e = engine_from_ron(ron).unwrap();
-        if let On::Wgpu(gpu) = self {
-            crate::gpu::use_gpu(&mut e, gpu);
-        }
-        e
-    }
-
-    /// One frame, whose raster pass (and shadow pass, where a light casts shadows) ran here;
-    /// the first camera's film.
-    fn frame(&self, e: &mut Engine, shadows: bool) -> candela_engine::image::Film {
-        let passes: &[PassId] = if shadows { &[PassId::Shadow, PassId::Raster] } else { &[PassId::Raster] };
-        frame_on(e, self.backend(), passes);
-        let camera = e.cameras()[0];
-        e.frame(camera).expect("the camera has a film").clone()
-    }
+/// One frame on `on`, whose raster pass (and shadow pass, where a light casts shadows) ran
+/// there; the first camera's film.
+fn frame(on: &On, e: &mut Engine, shadows: bool) -> candela_engine::image::Film {
+    let passes: &[PassId] = if shadows { &[PassId::Shadow, PassId::Raster] } else { &[PassId::Raster] };
+    frame_on(e, on.backend(), passes);
+    let camera = e.cameras()[0];
+    e.frame(camera).expect("the camera has a film").clone()
 }
 
 /// Renders one shadow map's depth.
@@ -115,9 +88,9 @@ pub fn a_plane_at_80_degrees_incidence_has_no_acne_in_any_cascade(on: &On) {
             settings = if shadows { ", shadow: (max_distance: 40)" } else { "" },
         )
     };
-    let reference = on.frame(&mut on.engine(&scene(false)), false);
+    let reference = frame(on, &mut on.engine(&scene(false)), false);
     let mut e = on.engine(&scene(true));
-    let shadowed = on.frame(&mut e, true);
+    let shadowed = frame(on, &mut e, true);
     let shadow = shadow_of(&mut e, "sun");
     let MapLayout::Cascades { splits, .. } = &shadow.layout else { panic!("cascades") };
     assert_eq!(splits.len(), 5);
@@ -163,7 +136,7 @@ pub fn a_box_on_a_plane_casts_a_shadow_from_its_contact_line(on: &On) {
          light: Directional(irradiance: 3, shadows: true, shadow: (filter: {filter}))),
     ])"#
         ));
-        on.frame(&mut e, true);
+        frame(on, &mut e, true);
         let shadow = shadow_of(&mut e, "sun");
         // The box's −x face meets the floor at x = −0.5; its shadow covers x ∈ (−1.5, −0.5).
         let contact = Vec3::new(-0.5, 0.0, 0.1);
@@ -193,7 +166,7 @@ pub fn cascades_cover_the_view_frustum_up_to_the_shadow_distance(on: &On) {
          light: Directional(irradiance: 3, shadows: true, shadow: (cascades: {count}, split_lambda: {lambda}, max_distance: 60))),
     ])"#
         ));
-        on.frame(&mut e, true);
+        frame(on, &mut e, true);
         let shadow = shadow_of(&mut e, "sun");
         let MapLayout::Cascades { splits, maps, .. } = &shadow.layout else { panic!("cascades") };
         let camera_entity = e.cameras()[0];

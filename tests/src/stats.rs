@@ -21,6 +21,7 @@
 //! question: they must agree to 1e-6 relative, and are counted apart.
 
 use candela_engine::image::TraceFilm;
+pub use candela_engine::sampling::chi2::sidak;
 use glam::DVec3;
 use statrs::distribution::{ContinuousCDF, Normal};
 
@@ -32,47 +33,64 @@ pub fn p_value(z: f64) -> f64 {
     2.0 * Normal::standard().sf(z.abs())
 }
 
-/// Šidák correction: the per-test significance that keeps the family-wise rate at `alpha` over
-/// `tests` independent tests.
-pub fn sidak(alpha: f64, tests: usize) -> f64 {
-    candela_engine::sampling::chi2::sidak(alpha, tests)
+/// What the comparisons read of a film, computed once: its 8×8 block means and image mean per
+/// channel, each with its variance. A film with a known bias (the negative controls) is these
+/// figures scaled (`scaled`), without rendering or resolving the film again.
+#[derive(Clone, Debug)]
+pub struct FilmStats {
+    /// (mean, variance of the mean) of every block, row by row.
+    pub blocks: Vec<(DVec3, DVec3)>,
+    pub mean: DVec3,
+    pub variance: DVec3,
 }
 
-/// The mean of each `side`×`side` block of a film (per channel) and that mean's variance.
-pub fn block_means(film: &TraceFilm, side: u32) -> Vec<(DVec3, DVec3)> {
-    let (mean, variance) = (film.mean(), film.variance());
-    let mut out = Vec::new();
-    for by in 0..film.height.div_ceil(side) {
-        for bx in 0..film.width.div_ceil(side) {
-            let (mut m, mut v, mut n) = (DVec3::ZERO, DVec3::ZERO, 0.0);
-            for y in by * side..((by + 1) * side).min(film.height) {
-                for x in bx * side..((bx + 1) * side).min(film.width) {
+/// The side of a block, in pixels.
+const BLOCK: u32 = 8;
+
+impl FilmStats {
+    pub fn of(film: &TraceFilm) -> FilmStats {
+        let (mean, variance) = (film.mean(), film.variance());
+        // Σ of the pixel means and of their variances over [x0, x1) × [y0, y1), and the count.
+        let sums = |x0: u32, x1: u32, y0: u32, y1: u32| {
+            let (mut m, mut v) = (DVec3::ZERO, DVec3::ZERO);
+            for y in y0..y1 {
+                for x in x0..x1 {
                     m += mean.get(x, y).as_dvec3();
                     v += variance.get(x, y).as_dvec3();
-                    n += 1.0;
                 }
             }
-            out.push((m / n, v / (n * n)));
+            (m, v, ((x1 - x0) * (y1 - y0)) as f64)
+        };
+        let mut blocks = Vec::new();
+        for by in 0..film.height.div_ceil(BLOCK) {
+            for bx in 0..film.width.div_ceil(BLOCK) {
+                let (m, v, n) = sums(
+                    bx * BLOCK,
+                    ((bx + 1) * BLOCK).min(film.width),
+                    by * BLOCK,
+                    ((by + 1) * BLOCK).min(film.height),
+                );
+                blocks.push((m / n, v / (n * n)));
+            }
+        }
+        let (m, v, n) = sums(0, film.width, 0, film.height);
+        FilmStats { blocks, mean: m / n, variance: v / (n * n) }
+    }
+
+    /// The figures of the same film with its mean scaled by `k` (its variances by k²).
+    pub fn scaled(&self, k: f64) -> FilmStats {
+        FilmStats {
+            blocks: self.blocks.iter().map(|&(m, v)| (m * k, v * k * k)).collect(),
+            mean: self.mean * k,
+            variance: self.variance * k * k,
         }
     }
-    out
 }
 
 /// The film's image mean and its variance.
 pub fn image_mean(film: &TraceFilm) -> (DVec3, DVec3) {
-    let n = (film.width * film.height) as f64;
-    let mean = film.mean().pixels().iter().map(|p| p.as_dvec3()).sum::<DVec3>() / n;
-    let var = film.variance().pixels().iter().map(|p| p.as_dvec3()).sum::<DVec3>() / (n * n);
-    (mean, var)
-}
-
-/// A film's mean scaled by `k` (its variance by k²): a copy with a known bias, the negative
-/// control of every comparison, made without rendering again.
-pub fn scaled(film: &TraceFilm, k: f64) -> TraceFilm {
-    let mut out = film.clone();
-    out.sum.iter_mut().for_each(|s| *s *= k);
-    out.sum_sq.iter_mut().for_each(|s| *s *= k * k);
-    out
+    let stats = FilmStats::of(film);
+    (stats.mean, stats.variance)
 }
 
 /// One scene's comparison: the z of every block × channel, and of the image mean per channel.
@@ -90,10 +108,10 @@ pub struct SceneComparison {
 }
 
 impl SceneComparison {
-    pub fn new(name: &str, a: &TraceFilm, b: &TraceFilm) -> SceneComparison {
+    pub fn new(name: &str, a: &FilmStats, b: &FilmStats) -> SceneComparison {
         let (mut block_z, mut exact_mismatches, mut worst, mut worst_z) = (Vec::new(), 0, String::new(), 0.0f64);
         let mut mismatch = String::new();
-        for (i, ((ma, va), (mb, vb))) in block_means(a, 8).into_iter().zip(block_means(b, 8)).enumerate() {
+        for (i, (&(ma, va), &(mb, vb))) in a.blocks.iter().zip(&b.blocks).enumerate() {
             for c in 0..3 {
                 let (d, var) = (ma[c] - mb[c], va[c] + vb[c]);
                 // Constant regions (the environment seen directly, glass of index 1 in a
@@ -115,10 +133,9 @@ impl SceneComparison {
                 }
             }
         }
-        let ((ma, va), (mb, vb)) = (image_mean(a), image_mean(b));
         let mean_z = [0, 1, 2].map(|c| {
-            let var = va[c] + vb[c];
-            if var > 0.0 { (ma[c] - mb[c]) / var.sqrt() } else { 0.0 }
+            let var = a.variance[c] + b.variance[c];
+            if var > 0.0 { (a.mean[c] - b.mean[c]) / var.sqrt() } else { 0.0 }
         });
         SceneComparison { name: name.into(), block_z, mean_z, exact_mismatches, worst, mismatch }
     }
@@ -196,10 +213,10 @@ fn smallest_p<'a>(zs: impl Iterator<Item = (f64, &'a SceneComparison)>) -> (f64,
 
 /// The smallest relative bias of film B's mean (scaling it by 1 − b and by 1 + b) that the
 /// comparison's statistics reject, to 1e-4, searched up to 20%: how much power the test has.
-pub fn smallest_detected_bias(pairs: &[(String, TraceFilm, TraceFilm)]) -> f64 {
+pub fn smallest_detected_bias(pairs: &[(String, FilmStats, FilmStats)]) -> f64 {
     let rejects = |k: f64| {
         let scenes: Vec<SceneComparison> =
-            pairs.iter().map(|(name, a, b)| SceneComparison::new(name, a, &scaled(b, k))).collect();
+            pairs.iter().map(|(name, a, b)| SceneComparison::new(name, a, &b.scaled(k))).collect();
         Verdict::of(&scenes).rejected_statistically.is_some()
     };
     let (mut lo, mut hi) = (0.0, 0.2);

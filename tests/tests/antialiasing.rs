@@ -1,16 +1,15 @@
 //! Anti-aliasing ranked against a 64-sample supersampled reference, and TAA's behaviour on
 //! moving objects.
 
-use candela_engine::Engine;
-use candela_engine::components::{AntiAliasing, Camera, Transform};
+use candela_engine::components::{AntiAliasing, Transform};
 use candela_engine::image::{Film, rmse};
-use candela_tests::{engine, engine_from_ron, luminance, render, scene};
+use candela_tests::{engine, engine_from_ron, luminance, render, scene, set_first_camera};
 use glam::Vec3;
 
 /// The first camera's frame after `frames` frames with `msaa` and `aa`.
 fn frame_with(msaa: u32, aa: AntiAliasing, frames: usize) -> Film {
     let mut e = engine(&scene("aa_edges.ron"));
-    set_camera(&mut e, |c| {
+    set_first_camera(&mut e, |c| {
         c.msaa = msaa;
         c.aa = aa;
     });
@@ -20,15 +19,10 @@ fn frame_with(msaa: u32, aa: AntiAliasing, frames: usize) -> Film {
     render(&mut e)
 }
 
-fn set_camera(e: &mut Engine, f: impl FnOnce(&mut Camera)) {
-    let camera = e.cameras()[0];
-    f(&mut e.world_mut().get_mut::<Camera>(camera).unwrap());
-}
-
 /// The scene at 8× the resolution, box-filtered down: 64 regularly placed samples per pixel.
 fn supersampled() -> Film {
     let mut e = engine(&scene("aa_edges.ron"));
-    set_camera(&mut e, |c| {
+    set_first_camera(&mut e, |c| {
         c.width *= 8;
         c.height *= 8;
     });

@@ -211,8 +211,10 @@ fn triangles_with_zero_or_nan_normals_shade_as_their_plane() {
     for point in [glam::Vec3::new(0.75, 0.0, -0.25), glam::Vec3::new(-0.75, 0.0, 0.25)] {
         let (x, y) = pixel_of(&mut good, point);
         let (b, g) = (bad_raster.get(x, y).x, good_raster.get(x, y).x);
+        // 4e-5: 3× the measured 1.3e-5 (rounding of the replaced normals); lit: > 0.05.
         assert!((b - g).abs() <= 4e-5 * g && g > 0.05, "raster at {point}: {b} vs {g}");
         let (b, g) = (bad_traced.get(x, y).x, good_traced.get(x, y).x);
+        // 1.2e-2: 3× the measured 4.0e-3 (same seed; a few paths go elsewhere).
         assert!((b - g).abs() <= 1.2e-2 * g, "traced at {point}: {b} vs {g}");
     }
 }

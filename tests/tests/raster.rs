@@ -289,7 +289,9 @@ fn msaa_coverage_equals_the_exact_count_of_standard_sample_positions() {
     use glam::{Mat4, Vec3, Vec4};
 
     const SIZE: u32 = 32;
-    // Standard sample positions in 1/16 pixel from the centre, +y down (Vulkan §25.3 table).
+    // Standard sample positions in 1/16 pixel from the centre, +y down (Vulkan §25.3 table),
+    // typed from the specification here rather than read from `rasterize::msaa`: the oracle
+    // must not share the table it checks.
     let patterns: [(u32, &[(i64, i64)]); 5] = [
         (1, &[(0, 0)]),
         (2, &[(4, 4), (-4, -4)]),

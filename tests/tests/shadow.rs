@@ -8,7 +8,7 @@ use candela_engine::image::{flip, rmse};
 use candela_engine::shadow::MapLayout;
 use candela_systems::shadow::render_depth;
 use candela_tests::shadow_cases::{self, FLOOR_AND_CAMERA, shadow_of};
-use candela_tests::{engine, engine_from_ron, raster_and_traced, render, scene};
+use candela_tests::{On, engine, engine_from_ron, raster_and_traced, render, scene};
 use glam::Vec3;
 
 fn direct(spp: u32) -> TraceOptions {
@@ -71,17 +71,17 @@ fn cornell_box_area_light_with_pcss_matches_traced_direct_lighting() {
 
 #[test]
 fn a_plane_at_80_degrees_incidence_has_no_acne_in_any_cascade() {
-    shadow_cases::a_plane_at_80_degrees_incidence_has_no_acne_in_any_cascade(&shadow_cases::On::Cpu);
+    shadow_cases::a_plane_at_80_degrees_incidence_has_no_acne_in_any_cascade(&On::Cpu);
 }
 
 #[test]
 fn a_box_on_a_plane_casts_a_shadow_from_its_contact_line() {
-    shadow_cases::a_box_on_a_plane_casts_a_shadow_from_its_contact_line(&shadow_cases::On::Cpu);
+    shadow_cases::a_box_on_a_plane_casts_a_shadow_from_its_contact_line(&On::Cpu);
 }
 
 #[test]
 fn cascades_cover_the_view_frustum_up_to_the_shadow_distance() {
-    shadow_cases::cascades_cover_the_view_frustum_up_to_the_shadow_distance(&shadow_cases::On::Cpu);
+    shadow_cases::cascades_cover_the_view_frustum_up_to_the_shadow_distance(&On::Cpu);
 }
 
 #[test]

@@ -3,32 +3,16 @@
 
 use candela_engine::Engine;
 use candela_engine::components::{Camera, Integrator};
-use candela_engine::frame::{PassId, RenderMode, TraceOptions};
+use candela_engine::frame::{PassId, TraceOptions};
 use candela_engine::image::{Film, TraceFilm};
 use candela_engine::sampling::SamplerKind;
-use candela_tests::closed_form::{
-    EMITTING_SHELL, PERISCOPE_ETA, PERISCOPE_K, conductor_reflectance, periscope, shell_radiance,
-};
-use candela_tests::{engine, engine_from_ron, reference, scene, stats};
+use candela_tests::closed_form::{self, EMITTING_SHELL};
+use candela_tests::{On, engine, engine_from_ron, reference, scene, stats};
 use glam::Vec3;
-
-/// Traces the first camera at a chosen resolution and returns its film (mean and variance).
-fn trace_film(e: &mut Engine, width: u32, height: u32, options: TraceOptions) -> TraceFilm {
-    let camera = e.cameras()[0];
-    {
-        let mut c = e.world_mut().get_mut::<Camera>(camera).unwrap();
-        c.width = width;
-        c.height = height;
-    }
-    e.world_mut().insert_resource(RenderMode { raster: false, trace: Some(options) });
-    let report = e.run_frame();
-    assert!(report.pass(PassId::Trace).unwrap().ran);
-    e.world().get::<TraceFilm>(camera).unwrap().clone()
-}
 
 /// Traces the first camera at a chosen resolution and returns the mean film.
 fn trace(e: &mut Engine, width: u32, height: u32, options: TraceOptions) -> Film {
-    trace_film(e, width, height, options).mean()
+    On::Cpu.trace(e, width, height, options).mean()
 }
 
 fn options(spp: u32, seed: u64) -> TraceOptions {
@@ -45,7 +29,7 @@ fn options(spp: u32, seed: u64) -> TraceOptions {
 #[test]
 fn the_cornell_scenes_means_match_mitsuba() {
     for (name, mitsuba) in stats::MITSUBA_SCENES {
-        let film = trace_film(&mut engine(&scene(name)), 64, 64, options(256, 7));
+        let film = On::Cpu.trace(&mut engine(&scene(name)), 64, 64, options(256, 7));
         eprintln!("{}", stats::assert_mean_matches_with_control(name, &film, mitsuba, stats::MITSUBA_SCENES.len()));
     }
 }
@@ -67,7 +51,7 @@ fn white_furnace_diffuse_sphere_shows_its_albedo_and_glass_disappears() {
             )"#
         ))
         .unwrap();
-        let traced = trace_film(&mut e, 32, 32, options(64, 3));
+        let traced = On::Cpu.trace(&mut e, 32, 32, options(64, 3));
         let (film, variance) = (traced.mean(), traced.variance());
         // Pixels well inside the sphere's silhouette (radius ≈ 11.5 px around the centre).
         let (mut sum, mut var, mut n) = (0.0f64, 0.0f64, 0.0f64);
@@ -227,7 +211,7 @@ fn russian_roulette_changes_noise_not_the_mean() {
     let mean_and_sigma = |rr_depth: u32| {
         let mut e = engine(&scene("cornell_box.ron"));
         let options = TraceOptions { spp: 64, seed: 11 + rr_depth as u64, rr_depth, ..TraceOptions::default() };
-        let (mean, variance) = stats::image_mean(&trace_film(&mut e, 32, 32, options));
+        let (mean, variance) = stats::image_mean(&On::Cpu.trace(&mut e, 32, 32, options));
         (mean.x, variance.x)
     };
     let (early, var_early) = mean_and_sigma(1);
@@ -303,35 +287,7 @@ fn next_event_estimation_with_unequal_lights_matches_the_closed_form() {
 /// more in some channel.
 #[test]
 fn mirrors_seen_through_k_bounces_give_the_closed_form() {
-    let f45 = |c: usize| conductor_reflectance(std::f64::consts::FRAC_1_SQRT_2, PERISCOPE_ETA[c], PERISCOPE_K[c]);
-    for k in 1..=3usize {
-        let expected = Vec3::from_array([0, 1, 2].map(|c| ((c + 1) as f64 * f45(c).powi(k as i32)) as f32));
-        for integrator in [Integrator::Whitted, Integrator::Path] {
-            let segments = k as i32 + 1;
-            let film = trace(
-                &mut periscope(k),
-                8,
-                8,
-                TraceOptions { spp: 1, max_depth: segments, integrator, ..options(1, 1) },
-            );
-            let centre = film.mean_over(2, 2, 6, 6);
-            let error = ((centre - expected) / expected).abs().max_element();
-            eprintln!("{k} mirrors, {integrator:?}: {centre} vs F^k·L = {expected} (relative {error:.1e})");
-            assert!(error <= 1e-6, "{k} mirrors, {integrator:?}: {centre} vs {expected}");
-            let short = trace(
-                &mut periscope(k),
-                8,
-                8,
-                TraceOptions { spp: 1, max_depth: segments - 1, integrator, ..options(1, 1) },
-            );
-            assert_eq!(
-                short.mean_over(2, 2, 6, 6),
-                Vec3::ZERO,
-                "{k} mirrors, {integrator:?}, max_depth {}",
-                segments - 1
-            );
-        }
-    }
+    closed_form::periscope_gives_fresnel_to_the_k(&On::Cpu, &[Integrator::Whitted, Integrator::Path], 1e-6);
 }
 
 /// `direct` and every finite `max_depth` against the emitting shell's closed form: with Le =
@@ -340,17 +296,5 @@ fn mirrors_seen_through_k_bounces_give_the_closed_form() {
 /// mean from its own variance image (16² × 256 spp per depth; roulette is off below depth 5).
 #[test]
 fn every_finite_max_depth_and_direct_give_the_emitting_shells_closed_form() {
-    let cases = (1..=6).map(|d| (Integrator::Path, d, shell_radiance(d))).chain([(Integrator::Direct, -1, 0.75)]);
-    for (integrator, max_depth, expected) in cases {
-        let mut e = engine_from_ron(EMITTING_SHELL).unwrap();
-        let options =
-            TraceOptions { spp: 256, seed: (20 + max_depth) as u64, max_depth, integrator, ..TraceOptions::default() };
-        let (mean, variance) = stats::image_mean(&trace_film(&mut e, 16, 16, options));
-        let (mean, sigma) = (mean.x, variance.x.sqrt());
-        eprintln!("{integrator:?} max_depth {max_depth}: mean {mean:.6} vs {expected:.6} (σ {sigma:.1e})");
-        assert!(
-            (mean - expected).abs() <= 4.0 * sigma.max(1e-7),
-            "{integrator:?} max_depth {max_depth}: {mean} vs {expected}, σ {sigma}"
-        );
-    }
+    closed_form::shell_gives_its_closed_form_at_every_depth(&On::Cpu, 256);
 }

@@ -156,7 +156,9 @@ pub struct GpuContext {
 /// Exclusive use of a GL device by this thread, until dropped (nothing on other APIs).
 #[derive(Debug)]
 #[must_use = "the device is exclusive only while this is held"]
-pub struct GpuExclusive<'a>(#[allow(dead_code)] Option<ReentrantMutexGuard<'a, ()>>);
+pub struct GpuExclusive<'a> {
+    _held: Option<ReentrantMutexGuard<'a, ()>>,
+}
 
 impl std::fmt::Debug for GpuContext {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -215,7 +217,7 @@ impl GpuContext {
     /// (the tests' devices). Take it on the thread that drives the work, never inside a pass:
     /// the frame already holds it.
     pub fn exclusive(&self) -> GpuExclusive<'_> {
-        GpuExclusive(self.gl_lock.as_ref().map(|l| l.lock()))
+        GpuExclusive { _held: self.gl_lock.as_ref().map(|l| l.lock()) }
     }
 
     /// The preferred hardware GPU, if any.

@@ -38,6 +38,12 @@ impl Transform {
         Transform { translation, ..Transform::IDENTITY }
     }
 
+    /// How much longer a length is in the parent's frame than in this entity's: the geometric
+    /// mean of the scale's axes, |sx·sy·sz|^(1/3); 0 when a scale is 0.
+    pub fn length_scale(&self) -> f32 {
+        self.scale.abs().element_product().cbrt()
+    }
+
     /// Parent-from-local, in f64.
     pub fn to_affine(&self) -> DAffine3 {
         DAffine3::from_scale_rotation_translation(self.scale.as_dvec3(), self.rotation.as_dquat(), self.translation)

@@ -15,12 +15,11 @@ const NEAR_FRACTION: f32 = 1e-5;
 /// Casters that shrink to the light's own position would give an empty projection: the floor
 /// is relative to the scene (a thousandth of the casters' size, 64 ulps of the position), so a
 /// scene 10⁻⁴ the size gets the same map; `MIN_POSITIVE.sqrt()` only keeps near and far
-/// normal floats when everything is a point at the origin.
+/// normal floats when everything is a point at the origin. (Empty bounds give ∞ either way.)
 fn far_for(position: Vec3, casters: &Aabb) -> f32 {
     let far = casters.corners().iter().map(|c| c.distance(position)).fold(0.0, f32::max) * 1.01;
-    let size = (casters.max - casters.min).length();
-    let floor = (1e-3 * size).max(64.0 * f32::EPSILON * position.abs().max_element());
-    far.max(if floor.is_finite() { floor } else { 0.0 }).max(f32::MIN_POSITIVE.sqrt())
+    let floor = (1e-3 * (casters.max - casters.min).length()).max(64.0 * f32::EPSILON * position.abs().max_element());
+    far.max(floor).max(f32::MIN_POSITIVE.sqrt())
 }
 
 /// An up vector not parallel to `forward`.

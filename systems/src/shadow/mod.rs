@@ -253,7 +253,7 @@ fn make_shadow_maps(inputs: &mut ShadowInputs, depth: &mut DepthRenderer) {
     // mesh, not its settings — to the world, and its name.
     let settings_and_name = |entity: Entity| {
         let (settings, name, global, local) = shadowed.get(entity).unwrap_or((None, None, None, None));
-        let own = local.map_or(1.0, |t| t.scale.x.abs() * t.scale.y.abs() * t.scale.z.abs()).cbrt();
+        let own = local.map_or(1.0, Transform::length_scale);
         let placed = global.map_or(1.0, GlobalTransform::length_scale);
         let scale = if own > 0.0 { placed / own } else { 0.0 };
         (in_world_lengths(settings.copied().unwrap_or_default(), scale), name)

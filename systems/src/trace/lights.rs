@@ -261,19 +261,21 @@ mod tests {
         // Uniform-area density of the triangle `t` in solid angle at p (0 off it): the ray's
         // hit by the barycentric solve, written out.
         let area_density = |t: [Vec3; 3]| {
+            // What depends on the triangle alone, once (the χ² integrates the density millions
+            // of times).
+            let (e1, e2) = (t[1] - t[0], t[2] - t[0]);
+            let n = e1.cross(e2);
+            let area = 0.5 * n.length();
+            let (d11, d12, d22) = (e1.dot(e1), e1.dot(e2), e2.dot(e2));
+            let det = d11 * d22 - d12 * d12;
             move |w: Vec3| -> f32 {
-                let (e1, e2) = (t[1] - t[0], t[2] - t[0]);
-                let n = e1.cross(e2);
-                let area = 0.5 * n.length();
                 let denom = w.dot(n);
                 if denom.abs() < 1e-12 {
                     return 0.0;
                 }
                 let dist = (t[0] - p).dot(n) / denom;
                 let q = p + dist * w - t[0];
-                let (d11, d12, d22) = (e1.dot(e1), e1.dot(e2), e2.dot(e2));
                 let (q1, q2) = (q.dot(e1), q.dot(e2));
-                let det = d11 * d22 - d12 * d12;
                 let (b1, b2) = ((d22 * q1 - d12 * q2) / det, (d11 * q2 - d12 * q1) / det);
                 if dist <= 0.0 || b1 < 0.0 || b2 < 0.0 || b1 + b2 > 1.0 {
                     return 0.0;

@@ -5,7 +5,7 @@
 use candela_engine::backend::{AdapterSummary, BackendKind, GpuContext, gpu};
 use candela_engine::frame::PassId;
 use candela_tests::gpu::{on_every_adapter, own_device, use_gpu};
-use candela_tests::{engine, frame_on, render, scene};
+use candela_tests::{On, engine, frame_on, render, scene, set_first_camera, trace_only};
 
 #[test]
 fn a_lost_device_moves_the_run_to_the_cpu_from_the_next_frame() {
@@ -106,26 +106,16 @@ fn scene_path() -> std::path::PathBuf {
 /// into the same film.
 #[test]
 fn a_lost_device_moves_the_trace_pass_to_the_cpu_and_keeps_the_film() {
-    use candela_engine::frame::{RenderMode, TraceOptions};
+    use candela_engine::frame::TraceOptions;
     use candela_engine::image::TraceFilm;
     on_every_adapter("trace device loss", |shared| {
         let own = own_device(shared, None);
-        let mut e = engine(&scene("cornell_box.ron"));
+        let on = On::Wgpu(&own);
+        let mut e = on.place(engine(&scene("cornell_box.ron")));
+        let options = TraceOptions { spp: 4, seed: 3, ..TraceOptions::default() };
+        assert_eq!(on.trace(&mut e, 32, 32, options).spp, 4);
         let camera = e.cameras()[0];
-        {
-            let mut c = e.world_mut().get_mut::<candela_engine::components::Camera>(camera).unwrap();
-            (c.width, c.height) = (32, 32);
-        }
-        e.world_mut().insert_resource(RenderMode {
-            raster: false,
-            trace: Some(TraceOptions { spp: 4, seed: 3, ..TraceOptions::default() }),
-        });
-        use_gpu(&mut e, &own);
-        let first = e.run_frame();
-        assert!(first.errors.is_empty(), "{:?}", first.errors);
-        assert_eq!(first.pass(PassId::Trace).and_then(|p| p.backend), Some(BackendKind::Wgpu));
         let spp = |e: &candela_engine::Engine| e.world().get::<TraceFilm>(camera).expect("a film").spp;
-        assert_eq!(spp(&e), 4);
         own.device.destroy();
         let lost = e.run_frame();
         let trace_errors = lost.errors.iter().filter(|m| m.starts_with("trace")).count();
@@ -138,6 +128,8 @@ fn a_lost_device_moves_the_trace_pass_to_the_cpu_and_keeps_the_film() {
         assert_eq!(after.pass(PassId::Trace).and_then(|p| p.backend), Some(BackendKind::Cpu));
         let film = e.world().get::<TraceFilm>(camera).expect("a film");
         assert!(film.spp == 8 || film.spp == 12, "the CPU's samples join the GPU's: {}", film.spp);
+        // Lit and finite: the Cornell box's mean is about 0.24 (`trace.rs`); a film of lost or
+        // zeroed samples would be 0 or not finite.
         assert!(film.mean().all_finite() && film.mean().mean().x > 0.01);
     });
 }
@@ -148,7 +140,7 @@ fn a_lost_device_moves_the_trace_pass_to_the_cpu_and_keeps_the_film() {
 /// 64 KiB names the buffer and the limit.
 #[test]
 fn work_over_the_device_limits_is_refused_with_the_figures() {
-    use candela_engine::frame::{RenderMode, TraceOptions};
+    use candela_engine::frame::TraceOptions;
     on_every_adapter("limits", |shared| {
         let limits = wgpu::Limits {
             max_texture_dimension_2d: 1024,
@@ -156,25 +148,14 @@ fn work_over_the_device_limits_is_refused_with_the_figures() {
             ..shared.adapter.limits()
         };
         let small = own_device(shared, Some(limits));
-        let mut wide = engine(&scene("cornell_box.ron"));
-        let camera = wide.cameras()[0];
-        wide.world_mut().get_mut::<candela_engine::components::Camera>(camera).unwrap().width = 2048;
-        use_gpu(&mut wide, &small);
+        let mut wide = On::Wgpu(&small).place(engine(&scene("cornell_box.ron")));
+        set_first_camera(&mut wide, |c| c.width = 2048);
         let report = wide.run_frame();
         let message = report.errors.join("\n");
         assert!(message.contains("2048×256") && message.contains("1024"), "{message}");
 
-        let mut bunny = engine(&scene("bunny.ron"));
-        let camera = bunny.cameras()[0];
-        {
-            let mut c = bunny.world_mut().get_mut::<candela_engine::components::Camera>(camera).unwrap();
-            (c.width, c.height) = (16, 16);
-        }
-        bunny.world_mut().insert_resource(RenderMode {
-            raster: false,
-            trace: Some(TraceOptions { spp: 1, ..TraceOptions::default() }),
-        });
-        use_gpu(&mut bunny, &small);
+        let mut bunny = On::Wgpu(&small).place(engine(&scene("bunny.ron")));
+        trace_only(&mut bunny, 16, 16, TraceOptions { spp: 1, ..TraceOptions::default() });
         let report = bunny.run_frame();
         let message = report.errors.join("\n");
         assert!(message.contains("the traced scene's") && message.contains("65536 bytes"), "{message}");

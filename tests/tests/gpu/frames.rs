@@ -4,20 +4,14 @@
 //! CPU's frame; a scene 10⁷ m from the origin gives the frame it gives at the origin.
 
 use bevy_ecs::prelude::*;
-use candela_engine::Engine;
 use candela_engine::backend::BackendKind;
 use candela_engine::components::{AntiAliasing, Camera, Transform};
-use candela_engine::frame::{PassId, RenderMode, TraceOptions};
+use candela_engine::frame::{PassId, TraceOptions};
 use candela_engine::image::{Film, TraceFilm, flip};
-use candela_tests::gpu::{on_every_adapter, use_gpu};
+use candela_tests::gpu::on_every_adapter;
 use candela_tests::hard::{hard, relative_rmse};
-use candela_tests::{engine, frame_on, scene};
+use candela_tests::{On, engine, frame_on, scene, set_first_camera};
 use glam::DVec3;
-
-fn set_camera(e: &mut Engine, f: impl FnOnce(&mut Camera)) {
-    let camera = e.cameras()[0];
-    f(&mut e.world_mut().get_mut::<Camera>(camera).unwrap());
-}
 
 /// Two GPU frames of 64 spp on a static scene are one render of 128: the second frame continues
 /// the first one's sample streams (sample indices 64…127 of the same seed), so the film equals
@@ -28,24 +22,20 @@ fn set_camera(e: &mut Engine, f: impl FnOnce(&mut Camera)) {
 /// repeated the first frame's samples, is off by the whole noise.
 #[test]
 fn gpu_frames_accumulate_into_one_render_with_the_sum_of_their_samples() {
-    let film_after = |e: &mut Engine, spp: u32, frames: usize| -> TraceFilm {
-        set_camera(e, |c| (c.width, c.height) = (32, 32));
-        let options = TraceOptions { spp, seed: 9, ..TraceOptions::default() };
-        e.world_mut().insert_resource(RenderMode { raster: false, trace: Some(options) });
-        for _ in 0..frames {
-            frame_on(e, BackendKind::Wgpu, &[PassId::Trace]);
-        }
-        let camera = e.cameras()[0];
-        e.world().get::<TraceFilm>(camera).expect("a traced film").clone()
-    };
     on_every_adapter("trace accumulation", |gpu| {
+        let on = On::Wgpu(gpu);
+        // The film after `frames` frames of `spp` each (a static scene accumulates).
+        let film_after = |name: &str, spp: u32, frames: usize| -> TraceFilm {
+            let mut e = on.place(engine(&scene(name)));
+            let options = TraceOptions { spp, seed: 9, ..TraceOptions::default() };
+            let mut film = on.trace(&mut e, 32, 32, options);
+            for _ in 1..frames {
+                film = on.trace(&mut e, 32, 32, options);
+            }
+            film
+        };
         for name in ["cornell_box.ron", "cornell_spheres.ron"] {
-            let on_gpu = || {
-                let mut e = engine(&scene(name));
-                use_gpu(&mut e, gpu);
-                e
-            };
-            let (two, one) = (film_after(&mut on_gpu(), 64, 2), film_after(&mut on_gpu(), 128, 1));
+            let (two, one) = (film_after(name, 64, 2), film_after(name, 128, 1));
             assert_eq!(two.spp, 128, "{name}: 2 × 64 samples");
             let worst = two
                 .mean()
@@ -61,31 +51,30 @@ fn gpu_frames_accumulate_into_one_render_with_the_sum_of_their_samples() {
 }
 
 /// TAA end to end: 8 frames of `aa_edges.ron` with the camera stepping sideways, on the GPU and
-/// on the CPU, give the same resolved frame. Bound: mean FLIP 0.01 — each frame's raster
-/// differs from the CPU's by the parity suite's ≤ 0.004 (`parity.rs`), and the history carries
-/// those differences forward, blended by 0.1 a frame; a history that is not reprojected (the
-/// camera moves 0.4 px a frame) or not clamped smears every edge, FLIP 0.05 or more.
+/// on the CPU, give the same resolved frame. A history that is not reprojected (the camera
+/// moves 0.4 px a frame) or not clamped smears every edge, FLIP 0.05 or more.
 #[test]
 fn taa_on_the_gpu_resolves_to_the_cpus_frame() {
-    let run = |setup: &dyn Fn(&mut Engine), expected: BackendKind| -> (Film, Camera) {
-        let mut e = engine(&scene("aa_edges.ron"));
-        setup(&mut e);
-        set_camera(&mut e, |c| c.aa = AntiAliasing::Taa { blend: 0.1 });
+    let run = |on: On| -> (Film, Camera) {
+        let mut e = on.place(engine(&scene("aa_edges.ron")));
+        set_first_camera(&mut e, |c| c.aa = AntiAliasing::Taa { blend: 0.1 });
         let camera = e.cameras()[0];
         for _ in 0..8 {
-            frame_on(&mut e, expected, &[PassId::Raster, PassId::Post]);
+            frame_on(&mut e, on.backend(), &[PassId::Raster, PassId::Post]);
             e.world_mut().get_mut::<Transform>(camera).unwrap().translation.x += 0.004;
         }
-        frame_on(&mut e, expected, &[PassId::Raster, PassId::Post]);
+        frame_on(&mut e, on.backend(), &[PassId::Raster, PassId::Post]);
         let lens = e.world().get::<Camera>(camera).unwrap().clone();
         (e.frame(camera).expect("a film").clone(), lens)
     };
-    let (cpu, lens) = run(&|_| {}, BackendKind::Cpu);
+    let (cpu, lens) = run(On::Cpu);
     on_every_adapter("taa end to end", |gpu| {
-        let (ours, _) = run(&|e| use_gpu(e, gpu), BackendKind::Wgpu);
+        let (ours, _) = run(On::Wgpu(gpu));
         let f = flip(&cpu, &ours, lens.exposure, lens.tonemap).mean;
-        println!("  mean FLIP {f:.4} against the CPU's TAA frame");
-        assert!(f <= 0.01, "on {}: mean FLIP {f}", gpu.summary);
+        println!("  mean FLIP {f:.2e} against the CPU's TAA frame");
+        // 4e-4: 3× the measured 1.24e-4 on llvmpipe GL, whose frames go through
+        // Rgba16Float (`parity.rs`; lavapipe: 0, identical frames; Mesa 22.3.6).
+        assert!(f <= 4e-4, "on {}: mean FLIP {f}", gpu.summary);
     });
 }
 
@@ -105,7 +94,7 @@ fn far_from_the_origin_the_gpu_gives_the_frame_of_the_origin() {
         for mut t in roots.iter_mut(world) {
             t.translation += DVec3::splat(site - FAR);
         }
-        use_gpu(&mut e, gpu);
+        let mut e = On::Wgpu(gpu).place(e);
         frame_on(&mut e, BackendKind::Wgpu, &[PassId::Shadow, PassId::Raster]);
         let camera = e.cameras()[0];
         e.frame(camera).expect("a film").clone()

@@ -3,8 +3,9 @@
 //! hold too.
 
 use candela_systems::shadow::gpu::GpuShadows;
+use candela_tests::On;
 use candela_tests::gpu::on_every_adapter;
-use candela_tests::shadow_cases::{self, On};
+use candela_tests::shadow_cases;
 
 #[test]
 fn gpu_shadow_maps_have_no_acne_at_grazing_incidence() {

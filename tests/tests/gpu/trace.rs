@@ -9,7 +9,7 @@ use std::sync::Arc;
 
 use candela_engine::Engine;
 use candela_engine::components::{Camera, Integrator};
-use candela_engine::frame::{BvhBuild, PassId, RenderMode, TraceOptions};
+use candela_engine::frame::{BvhBuild, RenderMode, TraceOptions};
 use candela_engine::image::TraceFilm;
 use candela_engine::material::{Diffuse, Material, ShadingFrequency, Surface};
 use candela_engine::mesh::Mesh;
@@ -19,26 +19,19 @@ use candela_systems::trace::gpu::{GpuTracer, ProbeHit};
 use candela_systems::trace::intersect::Ray;
 use candela_systems::trace::scene::{TraceMesh, TraceScene};
 use candela_tests::gpu::{on_every_adapter, use_gpu};
-use candela_tests::stats::{self, SceneComparison, Verdict};
-use candela_tests::{engine, frame_on, repo_root, scene};
+use candela_tests::stats::{self, FilmStats, SceneComparison, Verdict};
+use candela_tests::{On, closed_form, engine, repo_root, scene};
 use glam::{Mat4, Vec2, Vec3};
 
-/// Traces the first camera with `options` at `side` pixels on its longer side (aspect kept);
-/// returns its film (mean and variance).
-fn traced(e: &mut Engine, side: u32, options: TraceOptions) -> TraceFilm {
+/// Traces the first camera on `on` with `options` at `side` pixels on its longer side (aspect
+/// kept); returns its film (mean and variance).
+fn traced(on: &On, e: &mut Engine, side: u32, options: TraceOptions) -> TraceFilm {
     let camera = e.cameras()[0];
-    {
-        let mut c = e.world_mut().get_mut::<Camera>(camera).unwrap();
-        let scale = side as f32 / c.width.max(c.height) as f32;
-        c.width = ((c.width as f32 * scale).round() as u32).max(8);
-        c.height = ((c.height as f32 * scale).round() as u32).max(8);
-    }
-    e.world_mut().insert_resource(RenderMode { raster: false, trace: Some(options) });
-    // On the engine's own backend: a GPU engine whose trace pass the plan sent to the CPU
-    // would otherwise compare the CPU with itself.
-    let backend = e.backend().kind();
-    frame_on(e, backend, &[PassId::Trace]);
-    e.world().get::<TraceFilm>(camera).unwrap().clone()
+    let c = e.world().get::<Camera>(camera).unwrap();
+    let scale = side as f32 / c.width.max(c.height) as f32;
+    let size = |n: u32| ((n as f32 * scale).round() as u32).max(8);
+    let (width, height) = (size(c.width), size(c.height));
+    on.trace(e, width, height, options)
 }
 
 fn equality_scenes() -> Vec<PathBuf> {
@@ -66,22 +59,24 @@ fn the_gpu_tracer_is_statistically_equal_to_the_cpu_tracer() {
     const SIDE: u32 = 32;
     let options = |seed: u64| TraceOptions { spp: 64, seed, ..TraceOptions::default() };
     let scenes = equality_scenes();
-    let cpu: Vec<TraceFilm> =
-        scenes.iter().enumerate().map(|(i, s)| traced(&mut engine(s), SIDE, options(2 * i as u64 + 1))).collect();
+    let cpu: Vec<FilmStats> = scenes
+        .iter()
+        .enumerate()
+        .map(|(i, s)| FilmStats::of(&traced(&On::Cpu, &mut engine(s), SIDE, options(2 * i as u64 + 1))))
+        .collect();
     on_every_adapter("trace equality", |gpu| {
-        let pairs: Vec<(String, TraceFilm, TraceFilm)> = scenes
+        let pairs: Vec<(String, FilmStats, FilmStats)> = scenes
             .iter()
             .zip(&cpu)
             .enumerate()
             .map(|(i, (path, cpu))| {
-                let mut e = engine(path);
-                use_gpu(&mut e, gpu);
-                let ours = traced(&mut e, SIDE, options(2 * i as u64 + 2));
-                (path.file_name().unwrap().to_string_lossy().into_owned(), cpu.clone(), ours)
+                let on = On::Wgpu(gpu);
+                let ours = traced(&on, &mut on.place(engine(path)), SIDE, options(2 * i as u64 + 2));
+                (path.file_name().unwrap().to_string_lossy().into_owned(), cpu.clone(), FilmStats::of(&ours))
             })
             .collect();
         let compare = |k: f64| -> Vec<SceneComparison> {
-            pairs.iter().map(|(name, a, b)| SceneComparison::new(name, a, &stats::scaled(b, k))).collect()
+            pairs.iter().map(|(name, a, b)| SceneComparison::new(name, a, &b.scaled(k))).collect()
         };
         let comparisons = compare(1.0);
         for c in &comparisons {
@@ -122,9 +117,13 @@ fn the_gpu_tracer_is_statistically_equal_to_the_cpu_tracer() {
 fn the_gpu_cornell_scenes_means_match_mitsuba() {
     on_every_adapter("trace mitsuba", |gpu| {
         for (name, mitsuba) in stats::MITSUBA_SCENES {
-            let mut e = engine(&scene(name));
-            use_gpu(&mut e, gpu);
-            let film = traced(&mut e, 64, TraceOptions { spp: 256, seed: 7, ..TraceOptions::default() });
+            let on = On::Wgpu(gpu);
+            let film = traced(
+                &on,
+                &mut on.place(engine(&scene(name))),
+                64,
+                TraceOptions { spp: 256, seed: 7, ..TraceOptions::default() },
+            );
             let what = format!("{name} on {}", gpu.summary);
             println!(
                 "  {}",
@@ -148,11 +147,10 @@ fn the_same_sample_streams_give_the_same_paths() {
         candela_engine::sampling::SamplerKind::Sobol,
     ] {
         let options = TraceOptions { spp: 4, seed: 5, sampler, ..TraceOptions::default() };
-        let cpu = traced(&mut engine(&scene("cornell_spheres.ron")), 32, options).mean();
+        let cpu = traced(&On::Cpu, &mut engine(&scene("cornell_spheres.ron")), 32, options).mean();
         on_every_adapter("trace streams", |gpu| {
-            let mut e = engine(&scene("cornell_spheres.ron"));
-            use_gpu(&mut e, gpu);
-            let ours = traced(&mut e, 32, options).mean();
+            let on = On::Wgpu(gpu);
+            let ours = traced(&on, &mut on.place(engine(&scene("cornell_spheres.ron"))), 32, options).mean();
             let close = cpu
                 .pixels()
                 .iter()
@@ -161,6 +159,7 @@ fn the_same_sample_streams_give_the_same_paths() {
                 .count();
             let share = close as f64 / cpu.pixels().len() as f64;
             println!("  {sampler:?}: {:.1}% of pixels agree within 1e-3", 100.0 * share);
+            // ≥ 99%: measured 100% (see above); one pixel in 100 may take another path.
             assert!(share >= 0.99, "{sampler:?}: only {:.1}% of pixels agree", 100.0 * share);
         });
     }
@@ -264,41 +263,9 @@ fn whitted_is_a_clear_error_on_wgpu() {
 /// relative: f32 Fresnel on the GPU, a few ulps a bounce; measured ≤ 2.4e-6 on both adapters).
 #[test]
 fn the_gpu_tracer_meets_the_shell_and_mirror_closed_forms() {
-    use candela_tests::closed_form::{
-        EMITTING_SHELL, PERISCOPE_ETA, PERISCOPE_K, conductor_reflectance, periscope, shell_radiance,
-    };
     on_every_adapter("trace closed forms", |gpu| {
-        let cases = (1..=6).map(|d| (Integrator::Path, d, shell_radiance(d))).chain([(Integrator::Direct, -1, 0.75)]);
-        for (integrator, max_depth, expected) in cases {
-            let mut e = candela_tests::engine_from_ron(EMITTING_SHELL).unwrap();
-            use_gpu(&mut e, gpu);
-            // 64 spp: the GPU waits for every sample's dispatch, so samples are its cost here.
-            let options = TraceOptions { spp: 64, seed: 3, max_depth, integrator, ..TraceOptions::default() };
-            let (mean, variance) = stats::image_mean(&traced(&mut e, 16, options));
-            let (mean, sigma) = (mean.x, variance.x.sqrt());
-            println!("  shell, {integrator:?} max_depth {max_depth}: {mean:.6} vs {expected:.6} (σ {sigma:.1e})");
-            assert!(
-                (mean - expected).abs() <= 4.0 * sigma.max(1e-7),
-                "{integrator:?} {max_depth}: {mean} vs {expected}"
-            );
-        }
-        let f45 = |c: usize| conductor_reflectance(std::f64::consts::FRAC_1_SQRT_2, PERISCOPE_ETA[c], PERISCOPE_K[c]);
-        for k in 1..=3usize {
-            let expected = Vec3::from_array([0, 1, 2].map(|c| ((c + 1) as f64 * f45(c).powi(k as i32)) as f32));
-            let segments = k as i32 + 1;
-            for (max_depth, sees) in [(segments, true), (segments - 1, false)] {
-                let mut e = periscope(k);
-                use_gpu(&mut e, gpu);
-                let film = traced(&mut e, 8, TraceOptions { spp: 1, max_depth, ..TraceOptions::default() }).mean();
-                let centre = film.mean_over(2, 2, 6, 6);
-                if sees {
-                    let error = ((centre - expected) / expected).abs().max_element();
-                    println!("  {k} mirrors: {centre} vs {expected} ({error:.1e})");
-                    assert!(error <= 7e-6, "{k} mirrors: {centre} vs {expected}");
-                } else {
-                    assert_eq!(centre, Vec3::ZERO, "{k} mirrors, max_depth {max_depth}");
-                }
-            }
-        }
+        // 64 spp: the GPU waits for every sample's dispatch, so samples are its cost here.
+        closed_form::shell_gives_its_closed_form_at_every_depth(&On::Wgpu(gpu), 64);
+        closed_form::periscope_gives_fresnel_to_the_k(&On::Wgpu(gpu), &[Integrator::Path], 7e-6);
     });
 }

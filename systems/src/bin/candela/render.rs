@@ -159,22 +159,17 @@ pub fn run(args: RenderArgs) -> Result<(), Error> {
     });
     // Not a terminal (a log, a pipe): a plain line as soon as the first samples or frame are
     // done, then at most every 5 s, so a long render is seen to progress (and a script can
-    // wait for work to have been done before it signals).
-    let frames_done = std::sync::Arc::new(std::sync::atomic::AtomicU64::new(0));
-    let finished = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    // wait for work to have been done before it signals). The frame bar, hidden there, still
+    // counts the frames.
     let plain_progress = (!terminal).then(|| {
-        let (samples, frames_done, finished) = (control.samples.clone(), frames_done.clone(), finished.clone());
-        std::thread::spawn(move || plain_progress_lines(traced_samples, frames, &samples, &frames_done, &finished))
+        let (frame_bar, samples) = (frame_bar.clone(), control.samples.clone());
+        std::thread::spawn(move || plain_progress_lines(traced_samples, frames, &samples, &frame_bar))
     });
-    let outcome = render.run(|_| {
-        frame_bar.inc(1);
-        frames_done.fetch_add(1, Ordering::Relaxed);
-    });
-    finished.store(true, Ordering::Relaxed);
+    let outcome = render.run(|_| frame_bar.inc(1));
+    frame_bar.finish_and_clear();
     if let Some(thread) = plain_progress {
         let _ = thread.join();
     }
-    frame_bar.finish_and_clear();
     if let Some(bar) = sample_bar {
         bar.finish_and_clear();
     }
@@ -195,21 +190,20 @@ pub fn run(args: RenderArgs) -> Result<(), Error> {
 }
 
 /// The progress lines of a render whose stderr is not a terminal: `candela: 65536 of 6553600
-/// samples` (traced) or `candela: 3 of 100 frames` (raster), first as soon as there is any,
-/// then every 5 s, until `finished`.
+/// samples` (traced) or `candela: 3 of 100 frames` (raster, counted by `frame_bar`), first as
+/// soon as there is any, then every 5 s, until `frame_bar` is finished.
 fn plain_progress_lines(
     traced_samples: Option<u64>,
     frames: u64,
     samples: &std::sync::atomic::AtomicU64,
-    frames_done: &std::sync::atomic::AtomicU64,
-    finished: &std::sync::atomic::AtomicBool,
+    frame_bar: &ProgressBar,
 ) {
     const EVERY: std::time::Duration = std::time::Duration::from_secs(5);
     let mut last: Option<(std::time::Instant, u64)> = None;
-    while !finished.load(Ordering::Relaxed) {
+    while !frame_bar.is_finished() {
         let done = match traced_samples {
             Some(_) => samples.load(Ordering::Relaxed),
-            None => frames_done.load(Ordering::Relaxed),
+            None => frame_bar.position(),
         };
         let due = match last {
             None => done > 0,
