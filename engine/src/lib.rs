@@ -22,5 +22,6 @@ pub mod mesh;
 pub mod sampling;
 pub mod scene;
 pub mod shadow;
+pub mod texture;
 
 pub use frame::{Engine, FrameReport, FrameSet, Plugin, SceneFeatures};
