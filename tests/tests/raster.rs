@@ -365,7 +365,7 @@ fn msaa_coverage_equals_the_exact_count_of_standard_sample_positions() {
                 world_from_local: Mat4::IDENTITY,
                 prev_world_from_local: Mat4::IDENTITY,
             };
-            let film = rasterize(&view, &[draw], &[emitter], &Lighting::default()).film;
+            let film = rasterize(&view, &[draw], &[emitter], &Default::default(), &Lighting::default()).film;
             for y in 0..SIZE {
                 for x in 0..SIZE {
                     let centre = [x as i64 * 16 + 8, y as i64 * 16 + 8];

@@ -69,6 +69,7 @@ impl Engine {
         world.init_resource::<Seed>();
         world.init_resource::<crate::assets::Assets<crate::mesh::Mesh>>();
         world.init_resource::<crate::assets::Assets<crate::material::Material>>();
+        world.init_resource::<crate::assets::Assets<crate::texture::Texture>>();
         world.insert_resource(Backend::cpu(0).expect("the default rayon pool builds"));
         let mut schedule = Schedule::new(FrameSchedule);
         schedule.set_executor(SingleThreadedExecutor::new());

@@ -14,6 +14,7 @@ pub mod microfacet;
 mod pbr;
 #[cfg(test)]
 mod tests;
+mod textures;
 
 use glam::{Vec2, Vec3};
 
@@ -22,6 +23,7 @@ pub use conductor::Conductor;
 pub use dielectric::Dielectric;
 pub use diffuse::Diffuse;
 pub use pbr::Pbr;
+pub use textures::{ColorSlot, MaterialTextures, SurfaceUv};
 
 use crate::math::ShadingFrame;
 
@@ -71,12 +73,14 @@ pub struct Material {
     /// One-sided surfaces are back-face culled in raster and emit only from their front.
     pub two_sided: bool,
     pub shading: ShadingFrequency,
+    /// Textures multiplying the colour parameters (none for a constant material).
+    pub textures: MaterialTextures,
 }
 
 impl Material {
-    /// A non-emitting material.
+    /// A non-emitting, untextured material.
     pub fn reflective(surface: Surface, two_sided: bool, shading: ShadingFrequency) -> Material {
-        Material { surface, emission: Vec3::ZERO, two_sided, shading }
+        Material { surface, emission: Vec3::ZERO, two_sided, shading, textures: MaterialTextures::default() }
     }
 
     pub fn is_emissive(&self) -> bool {

@@ -6,7 +6,9 @@ use glam::{Vec2, Vec3};
 
 use super::Mesh;
 
-/// The square [−1, 1]² in the plane z = 0, front normal +z (Mitsuba's "rectangle").
+/// The square [−1, 1]² in the plane z = 0, front normal +z (Mitsuba's "rectangle"). uv (0, 0)
+/// at (−1, 1), u along +x and v down −y, so an image (row 0 at the top, glTF's convention)
+/// stands upright on it.
 pub fn quad() -> Mesh {
     let positions = vec![
         Vec3::new(-1.0, -1.0, 0.0),
@@ -14,12 +16,13 @@ pub fn quad() -> Mesh {
         Vec3::new(1.0, 1.0, 0.0),
         Vec3::new(-1.0, 1.0, 0.0),
     ];
-    let uvs = vec![Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), Vec2::new(1.0, 1.0), Vec2::new(0.0, 1.0)];
+    let uvs = vec![Vec2::new(0.0, 1.0), Vec2::new(1.0, 1.0), Vec2::new(1.0, 0.0), Vec2::new(0.0, 0.0)];
     Mesh::new(positions, Some(vec![Vec3::Z; 4]), Some(uvs), vec![[0, 1, 2], [0, 2, 3]])
         .expect("the quad is a valid mesh")
 }
 
-/// The cube [−1, 1]³: 24 vertices (4 per face) so each face has its flat outward normal.
+/// The cube [−1, 1]³: 24 vertices (4 per face) so each face has its flat outward normal; each
+/// face's uv covers [0, 1]² with v running against the face's second tangent (as `quad`).
 pub fn cube() -> Mesh {
     let mut positions = Vec::with_capacity(24);
     let mut normals = Vec::with_capacity(24);
@@ -37,7 +40,7 @@ pub fn cube() -> Mesh {
             for (a, b) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
                 positions.push(n + a * u + b * v);
                 normals.push(n);
-                uvs.push(Vec2::new(0.5 * (a + 1.0), 0.5 * (b + 1.0)));
+                uvs.push(Vec2::new(0.5 * (a + 1.0), 0.5 * (1.0 - b)));
             }
             triangles.push([base, base + 1, base + 2]);
             triangles.push([base, base + 2, base + 3]);
@@ -48,7 +51,9 @@ pub fn cube() -> Mesh {
 
 /// A UV sphere of the given radius centred at `center`, with `subdivisions` controlling the
 /// tessellation: 4·2^s segments around and 2·2^s rings (s = 0 gives 4×2, s = 4 gives 64×32).
-/// Normals are exact (position / radius); uv = (longitude, latitude) in [0, 1]².
+/// Normals are exact (position / radius); uv = (longitude φ/2π, colatitude θ/π) with v = 0 at
+/// the +y pole and φ turning from +x towards −z: an equirectangular image wraps it upright,
+/// and the tracer's analytic sphere has the same uv.
 pub fn sphere(center: Vec3, radius: f32, subdivisions: u32) -> Mesh {
     let segments = 4u32 << subdivisions.min(8);
     let rings = segments / 2;
@@ -64,7 +69,7 @@ pub fn sphere(center: Vec3, radius: f32, subdivisions: u32) -> Mesh {
             let n = Vec3::new(theta.sin() * phi.cos(), theta.cos(), -theta.sin() * phi.sin());
             positions.push(center + radius * n);
             normals.push(n);
-            uvs.push(Vec2::new(u, 1.0 - v));
+            uvs.push(Vec2::new(u, v));
         }
     }
     let row = segments + 1;

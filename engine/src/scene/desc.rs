@@ -11,6 +11,7 @@ use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use crate::backend::BackendChoice;
 use crate::components::Tonemap;
 use crate::material::ShadingFrequency;
+use crate::texture::{TextureFilter, Wrap};
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, rename = "Scene")]
@@ -320,15 +321,15 @@ fn four() -> u32 {
 #[serde(deny_unknown_fields, rename = "Material")]
 pub enum MaterialDesc {
     Diffuse {
-        albedo: Rgb,
+        albedo: ColorDesc,
         #[serde(default)]
         two_sided: bool,
         #[serde(default)]
         shading: ShadingFrequency,
     },
     BlinnPhong {
-        diffuse: Rgb,
-        specular: Rgb,
+        diffuse: ColorDesc,
+        specular: ColorDesc,
         shininess: f32,
         #[serde(default)]
         two_sided: bool,
@@ -362,7 +363,7 @@ pub enum MaterialDesc {
     },
     /// glTF metallic-roughness.
     Pbr {
-        base_color: Rgb,
+        base_color: ColorDesc,
         metallic: f32,
         roughness: f32,
         #[serde(default)]
@@ -373,12 +374,87 @@ pub enum MaterialDesc {
     /// Emits `radiance` (W·sr⁻¹·m⁻²) from its front side (both with `two_sided`), and reflects
     /// like `surface` (default: nothing).
     Emissive {
-        radiance: Rgb,
+        radiance: ColorDesc,
         #[serde(default)]
         surface: Option<Box<MaterialDesc>>,
         #[serde(default)]
         two_sided: bool,
     },
+}
+
+/// A colour parameter: a constant `(r, g, b)` (or one number), or a texture,
+/// `Texture(file: "checker.png", …)`, whose linear texels multiply `factor`.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ColorDesc {
+    Constant(Rgb),
+    Texture(TextureDesc),
+}
+
+/// A texture reference. Only `file` is required.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, rename = "Texture")]
+pub struct TextureDesc {
+    /// An image (PNG, JPEG, HDR, EXR), relative to the scene file.
+    pub file: String,
+    /// Multiplies the texels. Default 1.
+    #[serde(default)]
+    pub factor: Option<Rgb>,
+    /// Default `Trilinear`; a sweep's `texture_filter` knob overrides it.
+    #[serde(default)]
+    pub filter: Option<TextureFilter>,
+    /// Per axis, `(u: Repeat, v: Clamp)`; default `Repeat` both.
+    #[serde(default)]
+    pub wrap: Option<Wrap>,
+    /// `Anisotropic` probes and `Ewa`'s axis ratio at most. Default 16.
+    #[serde(default)]
+    pub max_anisotropy: Option<f32>,
+    /// The mesh uv set read: 0 (default) or 1.
+    #[serde(default)]
+    pub uv_set: Option<u32>,
+    /// uv' = offset + R(rotation) (scale ⊙ uv), as glTF's `KHR_texture_transform`.
+    #[serde(default)]
+    pub transform: Option<UvTransformDesc>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, rename = "UvTransform")]
+pub struct UvTransformDesc {
+    #[serde(default)]
+    pub offset: Option<Floats<2>>,
+    /// Degrees, turning +u towards +v.
+    #[serde(default)]
+    pub rotation: Option<f32>,
+    #[serde(default)]
+    pub scale: Option<Floats<2>>,
+}
+
+impl<'de> Deserialize<'de> for ColorDesc {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct ColorVisitor;
+        impl<'de> Visitor<'de> for ColorVisitor {
+            type Value = ColorDesc;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a colour: a number, (r, g, b), or Texture(file: …)")
+            }
+            fn visit_f64<E: de::Error>(self, v: f64) -> Result<ColorDesc, E> {
+                Ok(ColorDesc::Constant(Rgb([v as f32; 3])))
+            }
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<ColorDesc, E> {
+                self.visit_f64(v as f64)
+            }
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<ColorDesc, E> {
+                self.visit_f64(v as f64)
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<ColorDesc, A::Error> {
+                let v = FloatsVisitor::<3> { allow_scalar: true }.visit_seq(seq)?;
+                Ok(ColorDesc::Constant(Rgb(v.map(|c| c as f32))))
+            }
+            fn visit_map<A: de::MapAccess<'de>>(self, map: A) -> Result<ColorDesc, A::Error> {
+                TextureDesc::deserialize(de::value::MapAccessDeserializer::new(map)).map(ColorDesc::Texture)
+            }
+        }
+        d.deserialize_any(ColorVisitor)
+    }
 }
 
 #[derive(Debug, Clone, Deserialize)]

@@ -9,12 +9,13 @@ use bevy_ecs::world::World;
 use glam::Vec3;
 
 use super::SceneError;
-use super::validate::{MeshSource, ValidLight, ValidScene};
-use crate::assets::{Assets, Handle};
+use super::validate::{MeshSource, TextureSource, ValidLight, ValidScene};
+use crate::assets::{AssetSource, Assets, Handle};
 use crate::backend::BackendChoice;
 use crate::components::{ChildOf, Mesh3d, MeshMaterial, Name, NoFrustumCulling, NotShadowCaster};
 use crate::material::Material;
 use crate::mesh::{self, Mesh};
+use crate::texture::{Texture, TextureRef, load_texture};
 
 /// Scene-wide settings from the file.
 #[derive(Resource, Clone, Debug, PartialEq)]
@@ -56,9 +57,30 @@ pub fn spawn(world: &mut World, scene: &ValidScene) -> Result<Vec<Entity>, Scene
         };
         loaded.insert(source, mesh);
     }
+    // Textures in first-use order (materials in file order, slots in field order).
+    let mut textures: Vec<(&TextureSource, Texture)> = Vec::new();
+    for (name, m) in &scene.materials {
+        for (_, t) in &m.textures {
+            if textures.iter().any(|(s, _)| *s == &t.source) {
+                continue;
+            }
+            let texture = load_texture(&t.source.path, t.source.color_space).map_err(|err| {
+                SceneError::invalid(&scene.path, format!("material '{name}'"), t.field, err.to_string())
+            })?;
+            textures.push((&t.source, texture));
+        }
+    }
 
     world.init_resource::<Assets<Mesh>>();
     world.init_resource::<Assets<Material>>();
+    world.init_resource::<Assets<Texture>>();
+    let texture_handles: HashMap<&TextureSource, Handle<Texture>> = {
+        let mut assets = world.resource_mut::<Assets<Texture>>();
+        textures
+            .into_iter()
+            .map(|(source, texture)| (source, assets.add_from(texture, AssetSource::File(source.path.clone()))))
+            .collect()
+    };
     let mut mesh_handles: HashMap<&MeshSource, Handle<Mesh>> = HashMap::new();
     {
         let mut meshes = world.resource_mut::<Assets<Mesh>>();
@@ -68,13 +90,27 @@ pub fn spawn(world: &mut World, scene: &ValidScene) -> Result<Vec<Entity>, Scene
                 && !mesh_handles.contains_key(source)
             {
                 let mesh = loaded.remove(source).expect("loaded above");
-                mesh_handles.insert(source, meshes.add(mesh));
+                mesh_handles.insert(source, meshes.add_from(mesh, mesh_source(source)));
             }
         }
     }
     let material_handles: Vec<Handle<Material>> = {
         let mut materials = world.resource_mut::<Assets<Material>>();
-        scene.materials.iter().map(|(_, m)| materials.add(*m)).collect()
+        scene
+            .materials
+            .iter()
+            .map(|(name, m)| {
+                let mut material = m.material;
+                for (slot, t) in &m.textures {
+                    let texture = texture_handles[&t.source];
+                    material.textures.set(
+                        *slot,
+                        TextureRef { texture, uv_set: t.uv_set, transform: t.transform, sampler: t.sampler },
+                    );
+                }
+                materials.add_from(material, AssetSource::Description(format!("material '{name}'")))
+            })
+            .collect()
     };
     world.insert_resource(SceneSettings { time_step: scene.time_step, ambient: scene.ambient, backend: scene.backend });
 
@@ -131,4 +167,20 @@ pub fn spawn(world: &mut World, scene: &ValidScene) -> Result<Vec<Entity>, Scene
         }
     }
     Ok(entities)
+}
+
+/// Where a scene's mesh comes from, as the scene wrote it.
+fn mesh_source(source: &MeshSource) -> AssetSource {
+    let f = f32::from_bits;
+    AssetSource::Description(match source {
+        MeshSource::File(path) => return AssetSource::File(path.clone()),
+        MeshSource::Quad => "Quad".into(),
+        MeshSource::Cube => "Cube".into(),
+        MeshSource::Sphere { center_bits, radius_bits, subdivisions } => format!(
+            "Sphere(radius: {}, center: {:?}, subdivisions: {subdivisions})",
+            f(*radius_bits),
+            center_bits.map(f)
+        ),
+        MeshSource::Icosphere { radius_bits, levels } => format!("Icosphere(radius: {}, levels: {levels})", f(*radius_bits)),
+    })
 }

@@ -33,6 +33,7 @@ impl WrapMode {
 
 /// The wrap modes of both axes (u across, v down).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct Wrap {
     pub u: WrapMode,
     pub v: WrapMode,

@@ -19,6 +19,7 @@ use candela_engine::material::Material;
 use candela_engine::math::{flattens, jitter, jittered};
 use candela_engine::mesh::Mesh;
 use candela_engine::shadow::ShadowMaps;
+use candela_engine::texture::Texture;
 use candela_engine::{Engine, Plugin};
 use glam::Mat4;
 
@@ -191,6 +192,7 @@ fn draw_raster_frames(
     lights: LightSources,
     meshes: Res<Assets<Mesh>>,
     materials: Res<Assets<Material>>,
+    textures: Res<Assets<Texture>>,
     backend: Res<Backend>,
     origin: Res<RenderOrigin>,
     mut report: ResMut<FrameReport>,
@@ -205,7 +207,7 @@ fn draw_raster_frames(
         lights.with_shadows(&mut lighting, entity);
         let (draws, _) = camera_draws(visible, &drawables, &meshes, &origin);
         let view = camera_view(camera, global, history, &origin);
-        let output = backend.install(|| rasterize(&view, &draws, &table, &lighting));
+        let output = backend.install(|| rasterize(&view, &draws, &table, &textures, &lighting));
         let stats = output.stats;
         film.0 = output.film;
         if let Some(motion) = output.motion {

@@ -15,6 +15,8 @@ pub struct TraceCamera {
     /// Perspective: tan of the half angles; orthographic: half extents in metres.
     pub(super) half: Vec2,
     pub(super) orthographic: bool,
+    /// One pixel's step in film coordinates: (1/width, 1/height).
+    pub(super) pixel: Vec2,
 }
 
 impl TraceCamera {
@@ -32,7 +34,23 @@ impl TraceCamera {
             }
             Projection::Orthographic { height, .. } => (Vec2::new(0.5 * height * aspect, 0.5 * height), true),
         };
-        TraceCamera { origin: m.w_axis.truncate(), right, up, forward, half, orthographic }
+        let pixel = Vec2::new(1.0 / camera.width as f32, 1.0 / camera.height as f32);
+        TraceCamera { origin: m.w_axis.truncate(), right, up, forward, half, orthographic, pixel }
+    }
+
+    /// The film position (u, v) whose ray passes through `p` (None behind a pinhole).
+    pub fn film_position(&self, p: Vec3) -> Option<Vec2> {
+        let d = p - self.origin;
+        let (x, y) = if self.orthographic {
+            (d.dot(self.right), d.dot(self.up))
+        } else {
+            let z = d.dot(self.forward);
+            if z <= 0.0 {
+                return None;
+            }
+            (d.dot(self.right) / z, d.dot(self.up) / z)
+        };
+        Some(Vec2::new(0.5 + 0.5 * x / self.half.x, 0.5 - 0.5 * y / self.half.y))
     }
 
     /// The ray through film position (u, v) ∈ [0, 1]², v down.

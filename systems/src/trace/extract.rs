@@ -15,6 +15,7 @@ use candela_engine::light::{Emitter, EmitterSphere, SceneLights};
 use candela_engine::material::Material;
 use candela_engine::math::flattens;
 use candela_engine::mesh::Mesh;
+use candela_engine::texture::Texture;
 use glam::Mat4;
 
 use super::lights::{Light, LightSet};
@@ -43,6 +44,7 @@ pub struct SceneInputs<'a> {
     pub drawables: Vec<Drawable>,
     pub meshes: &'a Assets<Mesh>,
     pub materials: &'a Assets<Material>,
+    pub textures: &'a Assets<Texture>,
     pub lights: &'a SceneLights,
 }
 
@@ -97,7 +99,7 @@ impl TraceScene {
             lights.push(Light::Environment { radiance });
         }
         let lights = LightSet::new(lights, emitters, bounds);
-        TraceScene { instances, tlas, materials, lights, bounds }
+        TraceScene { instances, tlas, materials, textures: inputs.textures.clone(), lights, bounds }
     }
 }
 
@@ -126,6 +128,7 @@ pub(super) fn prepare_trace_scene(
     method: Res<BvhBuild>,
     meshes: Res<Assets<Mesh>>,
     materials: Res<Assets<Material>>,
+    textures: Res<Assets<Texture>>,
     mut cache: ResMut<BlasCache>,
     mut prepared: ResMut<PreparedScene>,
     backend: Res<Backend>,
@@ -140,6 +143,7 @@ pub(super) fn prepare_trace_scene(
         || lights.is_changed()
         || method.is_changed()
         || materials.is_changed()
+        || textures.is_changed()
         || origin.is_changed();
     if !stale {
         report.ran(PassId::Prepare, timer.ms(), &[("rebuilt", 0)]);
@@ -158,7 +162,8 @@ pub(super) fn prepare_trace_scene(
         .filter(|d| !flattens(&d.world_from_local))
         .collect();
     placed.sort_by_key(|d| d.entity);
-    let inputs = SceneInputs { drawables: placed, meshes: &meshes, materials: &materials, lights: &lights };
+    let inputs =
+        SceneInputs { drawables: placed, meshes: &meshes, materials: &materials, textures: &textures, lights: &lights };
     let scene = backend.install(|| TraceScene::extract(&inputs, &mut cache, *method));
     let counts = [
         ("rebuilt", 1),

@@ -10,6 +10,7 @@
 
 pub mod bvh;
 pub mod camera;
+pub mod footprint;
 pub mod extract;
 pub mod gpu;
 pub mod integrators;
@@ -34,6 +35,7 @@ use glam::Vec2;
 use rayon::prelude::*;
 
 use self::camera::TraceCamera;
+use self::footprint::FootprintModel;
 pub use self::extract::PreparedScene;
 use self::extract::{BlasCache, prepare_trace_scene};
 use self::integrators::radiance;
@@ -234,6 +236,7 @@ pub fn trace_into(
     samples: &mut u64,
 ) {
     let (w, h) = (film.width as usize, film.height as usize);
+    let footprint = FootprintModel::new(camera, options.spp);
     for _ in 0..options.spp {
         if control.stop.load(Ordering::Relaxed) {
             break;
@@ -252,7 +255,7 @@ pub fn trace_into(
                     accumulate(
                         &mut sum[x],
                         &mut sum_sq[x],
-                        radiance(scene, camera.ray(film_pos), &mut sampler, options),
+                        radiance(scene, camera.ray(film_pos), &mut sampler, options, &footprint),
                     );
                 }
             })

@@ -4,8 +4,10 @@
 
 use std::sync::Arc;
 
+use candela_engine::assets::Assets;
 use candela_engine::frame::BvhBuild;
 use candela_engine::material::Material;
+use candela_engine::texture::Texture;
 use candela_engine::math::Aabb;
 use candela_engine::mesh::{AnalyticSphere, Mesh};
 use glam::{Mat3, Mat4, Vec2, Vec3};
@@ -15,6 +17,7 @@ use super::intersect::{
     PACKET_LANES, Ray, RayShear, TrianglePacket, gamma, intersect_aabb, intersect_sphere, intersect_triangle,
     safe_recip, sphere_point, transform_error, triangle_packets,
 };
+use super::footprint::FootprintModel;
 use super::lights::LightSet;
 
 /// A mesh in its own frame with its BVH, or an exact sphere.
@@ -137,6 +140,8 @@ pub struct TraceScene {
     pub instances: Vec<Instance>,
     pub tlas: Bvh,
     pub materials: Vec<Material>,
+    /// The textures materials read (a copy of the asset store; texels are shared, not copied).
+    pub textures: Assets<Texture>,
     pub lights: LightSet,
     pub bounds: Aabb,
 }
@@ -291,6 +296,45 @@ impl TraceScene {
         best
     }
 
+    /// The hit's material, its textures (if any) read at the hit's footprint.
+    pub fn material_at(&self, si: &Interaction, footprint: &FootprintModel) -> Material {
+        let material = &self.materials[si.material as usize];
+        if material.is_textured() { material.at(&self.textures, &footprint.surface_uv(self, si)) } else { *material }
+    }
+
+    /// How the hit's uv changes when its point moves by `dp` (world, along the surface): on a
+    /// triangle, dp written in its edges e₁, e₂ (least squares, the 2×2 normal equations) moves
+    /// uv by the same combination of its uv edges; on an analytic sphere, the derivative of
+    /// `sphere_uv`. Zero for degenerate triangles and at the sphere's poles, where uv has none.
+    pub fn uv_differential(&self, si: &Interaction, dp: Vec3) -> Vec2 {
+        let inst = &self.instances[si.instance as usize];
+        let mesh = &inst.mesh;
+        if let Some(s) = mesh.sphere {
+            let n = (inst.object_from_world.transform_point3(si.p) - s.center) / s.radius;
+            let dn = inst.object_from_world.transform_vector3(dp) / s.radius;
+            let around = n.x * n.x + n.z * n.z;
+            if around < 1e-12 {
+                return Vec2::ZERO;
+            }
+            // u = atan2(−n.z, n.x)/2π and v = acos(n.y)/π, differentiated.
+            let du = (n.z * dn.x - n.x * dn.z) / (around * std::f32::consts::TAU);
+            let dv = -dn.y / (around.sqrt() * std::f32::consts::PI);
+            return Vec2::new(du, dv);
+        }
+        let tri = mesh.triangles[si.prim as usize];
+        let [p0, p1, p2] = tri.map(|i| inst.world_from_object.transform_point3(mesh.positions[i as usize]));
+        let [t0, t1, t2] = tri.map(|i| mesh.uvs[i as usize]);
+        let (e1, e2) = (p1 - p0, p2 - p0);
+        let (a, b, c) = (e1.dot(e1), e1.dot(e2), e2.dot(e2));
+        let det = a * c - b * b;
+        if det <= 0.0 {
+            return Vec2::ZERO;
+        }
+        let (r1, r2) = (e1.dot(dp), e2.dot(dp));
+        let (s, t) = ((c * r1 - b * r2) / det, (a * r2 - b * r1) / det);
+        (t1 - t0) * s + (t2 - t0) * t
+    }
+
     /// The surface at a hit, with world-space error bounds for spawning rays.
     pub fn interaction(&self, ray: &Ray, hit: &Hit) -> Interaction {
         let inst = &self.instances[hit.instance as usize];
@@ -303,10 +347,7 @@ impl TraceScene {
                 };
                 let (p, err) = sphere_point(&local, hit.t, s.center, s.radius);
                 let n = (p - s.center) / s.radius;
-                let uv = Vec2::new(
-                    0.5 + n.z.atan2(n.x) / std::f32::consts::TAU,
-                    n.y.clamp(-1.0, 1.0).acos() / std::f32::consts::PI,
-                );
+                let uv = sphere_uv(n);
                 (p, err, n, n, uv)
             }
             None => {
@@ -337,6 +378,13 @@ impl TraceScene {
     }
 }
 
+/// The uv of the unit-sphere direction `n`, as `mesh::sphere` lays it out: u = φ/2π with φ
+/// from +x towards −z in [0, 2π), v = θ/π from the +y pole.
+pub fn sphere_uv(n: Vec3) -> Vec2 {
+    let phi = (-n.z).atan2(n.x).rem_euclid(std::f32::consts::TAU);
+    Vec2::new(phi / std::f32::consts::TAU, n.y.clamp(-1.0, 1.0).acos() / std::f32::consts::PI)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -354,6 +402,19 @@ mod tests {
             .map(|(i, p)| *p * (0.9 + 0.2 * unit_float(hash_key(3, i as u64, 0, 0))))
             .collect();
         Mesh::new(v, None, None, sphere.triangles().to_vec()).unwrap()
+    }
+
+    /// The analytic sphere's uv is the tessellated one's: every vertex away from the seam and the
+    /// poles (where u is any value) reads its own uv (1e-5: f32 trigonometry).
+    #[test]
+    fn the_analytic_sphere_has_the_meshs_uv() {
+        let mesh = candela_engine::mesh::sphere(Vec3::ZERO, 1.0, 3);
+        for (n, uv) in mesh.normals().iter().zip(mesh.uvs()) {
+            if uv.x == 0.0 || uv.x == 1.0 || uv.y == 0.0 || uv.y == 1.0 {
+                continue;
+            }
+            assert!(sphere_uv(*n).abs_diff_eq(*uv, 1e-5), "{n}: {} vs {uv}", sphere_uv(*n));
+        }
     }
 
     #[test]

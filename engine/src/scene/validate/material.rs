@@ -1,27 +1,127 @@
 //! Materials: albedos in [0, 1], positive roughness and indices of refraction, emission only
 //! where a scene may emit.
 
+use std::path::PathBuf;
+
+use glam::{Vec2, Vec3};
+
 use super::At;
 use crate::material::microfacet::Ggx;
-use crate::material::{BlinnPhong, Conductor, Dielectric, Diffuse, Material, Pbr, ShadingFrequency, Surface};
+use crate::material::{BlinnPhong, ColorSlot, Conductor, Dielectric, Diffuse, Material, Pbr, ShadingFrequency, Surface};
 use crate::scene::SceneError;
 use crate::scene::desc::*;
+use crate::texture::{ColorSpace, Sampler, TextureFilter, UvSet, UvTransform, Wrap};
+
+/// A texture file as loaded: one asset per (file, colour space).
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct TextureSource {
+    pub path: PathBuf,
+    pub color_space: ColorSpace,
+}
+
+/// A checked texture reference, before its file is loaded.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ValidTexture {
+    pub source: TextureSource,
+    pub uv_set: UvSet,
+    pub transform: UvTransform,
+    pub sampler: Sampler,
+    /// The field it came from, for load errors.
+    pub field: &'static str,
+}
+
+/// A checked material and the textures its colour slots read.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ValidMaterial {
+    pub material: Material,
+    pub textures: Vec<(ColorSlot, ValidTexture)>,
+}
+
+impl At<'_> {
+    /// A colour parameter: its constant (a texture's factor) and, for a texture, the reference.
+    fn color(
+        &self,
+        field: &'static str,
+        desc: &ColorDesc,
+        slot: ColorSlot,
+        textures: &mut Vec<(ColorSlot, ValidTexture)>,
+    ) -> Result<Vec3, SceneError> {
+        let t = match desc {
+            ColorDesc::Constant(c) => return self.non_negative_rgb(field, *c),
+            ColorDesc::Texture(t) => t,
+        };
+        if t.file.is_empty() {
+            return Err(self.err(field, "a texture needs a `file`"));
+        }
+        let uv_set = match t.uv_set.unwrap_or(0) {
+            0 => UvSet::Uv0,
+            // The type has the second set (glTF's TEXCOORD_1); meshes do not carry one yet.
+            1 => return Err(self.err(field, "uv_set 1: Candela's meshes have one uv set so far")),
+            n => return Err(self.err(field, format!("uv_set is {n}; meshes have uv sets 0 and 1"))),
+        };
+        let max_anisotropy = match t.max_anisotropy {
+            Some(a) if !(a.is_finite() && a >= 1.0) => {
+                return Err(self.err(field, format!("max_anisotropy is {a}; it must be at least 1")));
+            }
+            a => a.unwrap_or(crate::texture::DEFAULT_MAX_ANISOTROPY),
+        };
+        let transform = match &t.transform {
+            None => UvTransform::IDENTITY,
+            Some(d) => {
+                let pair = |name: &str, v: Option<Floats<2>>, default: f32| -> Result<Vec2, SceneError> {
+                    let v = v.map_or([default; 2], |f| f.0.map(|x| x as f32));
+                    if v.iter().any(|x| !x.is_finite()) {
+                        return Err(self.err(field, format!("transform {name} {v:?} is not finite")));
+                    }
+                    Ok(Vec2::from_array(v))
+                };
+                let rotation = self.finite(field, d.rotation.unwrap_or(0.0))?.to_radians();
+                UvTransform { offset: pair("offset", d.offset, 0.0)?, rotation, scale: pair("scale", d.scale, 1.0)? }
+            }
+        };
+        // Colour slots hold sRGB-encoded 8-bit images (float images are linear regardless).
+        let dir = self.path.parent().unwrap_or(std::path::Path::new("."));
+        let source = TextureSource { path: dir.join(&t.file), color_space: ColorSpace::Srgb };
+        let sampler = Sampler {
+            filter: t.filter.unwrap_or(TextureFilter::default()),
+            wrap: t.wrap.unwrap_or(Wrap::default()),
+            max_anisotropy,
+        };
+        textures.push((slot, ValidTexture { source, uv_set, transform, sampler, field }));
+        match t.factor {
+            Some(f) => self.non_negative_rgb(field, f),
+            None => Ok(Vec3::ONE),
+        }
+    }
+}
 
 fn iso(alpha: f32) -> Ggx {
     Ggx { alpha_x: alpha, alpha_y: alpha }
 }
 
-pub(super) fn material(at: &At, m: &MaterialDesc, allow_emission: bool) -> Result<Material, SceneError> {
+pub(super) fn material(at: &At, m: &MaterialDesc) -> Result<ValidMaterial, SceneError> {
+    let mut textures = Vec::new();
+    // The material's texture slots stay empty until `spawn` loads the files and has handles.
+    let material = material_of(at, m, true, &mut textures)?;
+    Ok(ValidMaterial { material, textures })
+}
+
+fn material_of(
+    at: &At,
+    m: &MaterialDesc,
+    allow_emission: bool,
+    textures: &mut Vec<(ColorSlot, ValidTexture)>,
+) -> Result<Material, SceneError> {
     Ok(match m {
         MaterialDesc::Diffuse { albedo, two_sided, shading } => Material::reflective(
-            Surface::Diffuse(Diffuse { albedo: at.non_negative_rgb("albedo", *albedo)? }),
+            Surface::Diffuse(Diffuse { albedo: at.color("albedo", albedo, ColorSlot::Base, textures)? }),
             *two_sided,
             *shading,
         ),
         MaterialDesc::BlinnPhong { diffuse, specular, shininess, two_sided, shading } => Material::reflective(
             Surface::BlinnPhong(BlinnPhong {
-                diffuse: at.non_negative_rgb("diffuse", *diffuse)?,
-                specular: at.non_negative_rgb("specular", *specular)?,
+                diffuse: at.color("diffuse", diffuse, ColorSlot::Base, textures)?,
+                specular: at.color("specular", specular, ColorSlot::Specular, textures)?,
                 shininess: at.positive("shininess", *shininess)?,
             }),
             *two_sided,
@@ -62,7 +162,7 @@ pub(super) fn material(at: &At, m: &MaterialDesc, allow_emission: bool) -> Resul
         }
         MaterialDesc::Pbr { base_color, metallic, roughness, two_sided, shading } => Material::reflective(
             Surface::Pbr(Pbr {
-                base_color: at.non_negative_rgb("base_color", *base_color)?,
+                base_color: at.color("base_color", base_color, ColorSlot::Base, textures)?,
                 metallic: at.unit("metallic", *metallic)?,
                 roughness: at.unit("roughness", *roughness)?,
             }),
@@ -74,11 +174,18 @@ pub(super) fn material(at: &At, m: &MaterialDesc, allow_emission: bool) -> Resul
                 return Err(at.err("surface", "an Emissive material cannot be the surface of another"));
             }
             let base = match surface {
-                Some(s) => material(at, s, false)?,
+                Some(s) => material_of(at, s, false, textures)?,
                 None => Material::reflective(Surface::Black, false, ShadingFrequency::default()),
             };
             Material {
-                emission: at.non_negative_rgb("radiance", *radiance)?,
+                emission: match radiance {
+                    // Light sampling (the tracer's and the raster's area lights) reads an
+                    // emitter's radiance as a constant per triangle so far.
+                    ColorDesc::Texture(_) => {
+                        return Err(at.err("radiance", "emission textures are not supported yet; give a constant"));
+                    }
+                    ColorDesc::Constant(c) => at.non_negative_rgb("radiance", *c)?,
+                },
                 two_sided: *two_sided || base.two_sided,
                 ..base
             }

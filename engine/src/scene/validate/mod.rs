@@ -21,6 +21,7 @@ use glam::{DVec3, Vec3};
 use self::camera::{camera, reference};
 use self::light::light;
 use self::material::material;
+pub use self::material::{TextureSource, ValidMaterial};
 use self::mesh::mesh;
 use self::transform::{spin, transform};
 use super::SceneError;
@@ -30,7 +31,6 @@ use crate::components::{
     AreaLight, Camera, DirectionalLight, EnvironmentLight, PointLight, Reference, ShadowSettings, Spin, SpotLight,
     Transform,
 };
-use crate::material::Material;
 
 /// The largest image side accepted: the rasterizer's fixed-point range is sized for it.
 pub const MAX_RESOLUTION: u32 = 16384;
@@ -41,7 +41,7 @@ pub struct ValidScene {
     pub time_step: f32,
     pub ambient: Vec3,
     pub backend: BackendChoice,
-    pub materials: Vec<(String, Material)>,
+    pub materials: Vec<(String, ValidMaterial)>,
     pub entities: Vec<ValidEntity>,
 }
 
@@ -162,7 +162,7 @@ pub fn validate(path: &Path, desc: &SceneDesc) -> Result<ValidScene, SceneError>
     let mut materials = Vec::with_capacity(desc.materials.len());
     for (name, m) in &desc.materials {
         let at = At { path, location: format!("material '{name}'") };
-        materials.push((name.clone(), material(&at, m, true)?));
+        materials.push((name.clone(), material(&at, m)?));
     }
     let material_index: HashMap<&str, usize> =
         materials.iter().enumerate().map(|(i, (n, _))| (n.as_str(), i)).collect();
@@ -218,7 +218,7 @@ pub fn validate(path: &Path, desc: &SceneDesc) -> Result<ValidScene, SceneError>
         let (light, shadow) = match &e.light {
             Some(l) => {
                 let (light, shadow) = light(&at, l)?;
-                if matches!(light, ValidLight::Area(_)) && !material.is_some_and(|m| materials[m].1.is_emissive()) {
+                if matches!(light, ValidLight::Area(_)) && !material.is_some_and(|m| materials[m].1.material.is_emissive()) {
                     return Err(at.err("light", "an Area light needs a mesh with an emissive material"));
                 }
                 (Some(light), shadow)

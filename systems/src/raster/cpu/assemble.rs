@@ -2,9 +2,11 @@
 //! into screen tiles. Work is split into fixed-size chunks of triangles (never by thread count),
 //! and chunk outputs keep submission order, so the frame is identical on any number of threads.
 
-use candela_engine::material::{Material, ShadingFrequency};
+use candela_engine::assets::Assets;
+use candela_engine::material::{Material, ShadingFrequency, SurfaceUv};
+use candela_engine::texture::Texture;
 use candela_engine::math::{mirrors, placed_winding};
-use glam::{Vec3, Vec4};
+use glam::{Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 
 use super::vertex::VertexOut;
@@ -57,12 +59,19 @@ impl Chunk {
     }
 }
 
+/// The unclipped triangle's world positions and uvs (flat shading reads its centroid).
+struct Original {
+    world: [Vec3; 3],
+    uv: [Vec2; 3],
+}
+
 pub struct Assembly<'a> {
     pub view: &'a View,
     pub draws: &'a [Draw<'a>],
     pub vertices: &'a [VertexOut],
     pub offsets: &'a [u32],
     pub materials: &'a [Material],
+    pub textures: &'a Assets<Texture>,
     pub lighting: &'a Lighting,
     pub grid: &'a TileGrid,
     /// Smallest and largest sample offset from the pixel centre, per axis, in fixed-point units.
@@ -94,8 +103,9 @@ impl Assembly<'_> {
                 continue; // Wholly outside one plane.
             }
             let world = verts.map(|v| v.world);
+            let original = Original { world, uv: verts.map(|v| v.uv) };
             if codes[0] | codes[1] | codes[2] == 0 {
-                self.emit(&mut chunk, draw.material, material, verts.map(|v| v.clip), idx, &world);
+                self.emit(&mut chunk, draw.material, material, verts.map(|v| v.clip), idx, &original);
                 continue;
             }
             chunk.clipped += 1;
@@ -113,7 +123,7 @@ impl Assembly<'_> {
                     material,
                     [polygon[0].clip, polygon[k].clip, polygon[k + 1].clip],
                     local,
-                    &world,
+                    &original,
                 );
             }
         }
@@ -127,7 +137,7 @@ impl Assembly<'_> {
         material: &Material,
         clip: [Vec4; 3],
         mut idx: [u32; 3],
-        original: &[Vec3; 3],
+        original: &Original,
     ) {
         let (w, h) = (self.view.width as f32, self.view.height as f32);
         let mut inv_w = [0.0; 3];
@@ -176,11 +186,16 @@ impl Assembly<'_> {
             return;
         }
         let flat = if material.shading == ShadingFrequency::Flat {
-            let normal = (original[1] - original[0]).cross(original[2] - original[0]).normalize_or_zero();
-            let centroid = (original[0] + original[1] + original[2]) / 3.0;
+            let p = &original.world;
+            let normal = (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero();
+            let centroid = (p[0] + p[1] + p[2]) / 3.0;
             let normal = if front { normal } else { -normal };
             let at = SurfacePoint { position: centroid, normal, geometric_normal: normal };
-            self.lighting.radiance(material, at, self.view.eye)
+            // One colour per triangle: textures are read once too, at the centroid (a point
+            // lookup), where the lighting is.
+            let uv = (original.uv[0] + original.uv[1] + original.uv[2]) / 3.0;
+            let here = material.at(self.textures, &SurfaceUv { uv, ..SurfaceUv::default() });
+            self.lighting.radiance(&here, at, self.view.eye)
         } else {
             Vec3::ZERO
         };

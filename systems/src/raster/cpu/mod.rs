@@ -6,9 +6,11 @@ pub mod shade;
 mod tile;
 mod vertex;
 
+use candela_engine::assets::Assets;
 use candela_engine::image::Film;
 use candela_engine::material::Material;
 use candela_engine::mesh::Mesh;
+use candela_engine::texture::Texture;
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 
@@ -110,9 +112,15 @@ impl TileGrid {
 }
 
 /// Draws `draws` into a new film. Runs on the current rayon pool (install the backend's first).
-pub fn rasterize(view: &View, draws: &[Draw], materials: &[Material], lighting: &Lighting) -> RasterOutput {
+pub fn rasterize(
+    view: &View,
+    draws: &[Draw],
+    materials: &[Material],
+    textures: &Assets<Texture>,
+    lighting: &Lighting,
+) -> RasterOutput {
     let grid = TileGrid::new(view.width, view.height);
-    let (vertices, offsets) = vertex::transform_vertices(view, draws, materials, lighting);
+    let (vertices, offsets) = vertex::transform_vertices(view, draws, materials, textures, lighting);
     // 1/16-pixel sample offsets in the 1/256 fixed-point grid.
     let sample_offsets: Vec<[i64; 2]> =
         sample_offsets(view.msaa).iter().map(|&(x, y)| [x as i64 * SUBPIXEL / 16, y as i64 * SUBPIXEL / 16]).collect();
@@ -123,9 +131,9 @@ pub fn rasterize(view: &View, draws: &[Draw], materials: &[Material], lighting: 
     let ((x_lo, x_hi), (y_lo, y_hi)) = (span(0), span(1));
     let sample_span = [[x_lo, y_lo], [x_hi, y_hi]];
     let chunks =
-        Assembly { view, draws, vertices: &vertices, offsets: &offsets, materials, lighting, grid: &grid, sample_span }
+        Assembly { view, draws, vertices: &vertices, offsets: &offsets, materials, textures, lighting, grid: &grid, sample_span }
             .run();
-    let context = TileContext { view, chunks: &chunks, vertices: &vertices, materials, lighting, sample_offsets };
+    let context = TileContext { view, chunks: &chunks, vertices: &vertices, materials, textures, lighting, sample_offsets };
     let tiles: Vec<_> = (0..grid.count())
         .into_par_iter()
         .map_init(TileScratch::default, |scratch, t| {

@@ -2,8 +2,10 @@
 //! per sample, shading once per pixel and triangle (MSAA), then the box-filter resolve. A tile's
 //! samples live in a small buffer that stays in cache, as on a tiled GPU.
 
-use candela_engine::material::{Material, ShadingFrequency};
-use glam::Vec3;
+use candela_engine::assets::Assets;
+use candela_engine::material::{Material, ShadingFrequency, SurfaceUv};
+use candela_engine::texture::Texture;
+use glam::{Vec2, Vec3};
 
 use super::assemble::{Chunk, Tri};
 use super::shade::{Lighting, SurfacePoint};
@@ -33,6 +35,7 @@ pub struct TileContext<'a> {
     pub chunks: &'a [Chunk],
     pub vertices: &'a [VertexOut],
     pub materials: &'a [Material],
+    pub textures: &'a Assets<Texture>,
     pub lighting: &'a Lighting,
     /// Per sample, its offset from the pixel centre in fixed-point units.
     pub sample_offsets: Vec<[i64; 2]>,
@@ -204,8 +207,30 @@ impl TileContext<'_> {
         if tri.back_facing {
             n = -n;
         }
-        self.lighting.radiance(material, SurfacePoint { position: p, normal: n, geometric_normal }, self.view.eye)
+        let here = if material.is_textured() {
+            material.at(self.textures, &surface_uv(tri, &vs.map(|v| v.uv), e, edges))
+        } else {
+            *material
+        };
+        self.lighting.radiance(&here, SurfacePoint { position: p, normal: n, geometric_normal }, self.view.eye)
     }
+}
+
+/// The uv at biased edge values `e` and its exact derivatives per pixel step, from the
+/// triangle's analytic gradients: with aᵢ = Eᵢ·(1/wᵢ), q = Σ aᵢ and P = Σ aᵢ uvᵢ, uv = P/q, and
+/// since each Eᵢ is affine in screen space (∂Eᵢ/∂x = dxᵢ per subpixel step),
+/// ∂uv/∂x = (∂P/∂x − uv ∂q/∂x)/q; the same in y. The triangle's area cancels.
+fn surface_uv(tri: &Tri, uvs: &[Vec2; 3], e: [i64; 3], edges: &Edges) -> SurfaceUv {
+    let a: [f32; 3] = std::array::from_fn(|i| (e[i] - edges.bias[i]) as f32 * tri.inv_w[i]);
+    let q = a[0] + a[1] + a[2];
+    let uv = (uvs[0] * a[0] + uvs[1] * a[1] + uvs[2] * a[2]) / q;
+    let derivative = |per_step: [i64; 3]| {
+        let da: [f32; 3] = std::array::from_fn(|i| (per_step[i] * SUBPIXEL) as f32 * tri.inv_w[i]);
+        let dq = da[0] + da[1] + da[2];
+        let dp = uvs[0] * da[0] + uvs[1] * da[1] + uvs[2] * da[2];
+        (dp - uv * dq) / q
+    };
+    SurfaceUv { uv, duv_dx: derivative(edges.dx), duv_dy: derivative(edges.dy) }
 }
 
 /// Screen-space barycentrics λᵢ = Eᵢ/area are affine in screen space; attributes are affine in

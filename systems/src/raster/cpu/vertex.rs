@@ -1,7 +1,9 @@
 //! The vertex stage: model → world → clip space, world-space normals, and per-vertex lighting
 //! for Gouraud materials.
 
-use candela_engine::material::{Material, ShadingFrequency};
+use candela_engine::assets::Assets;
+use candela_engine::material::{Material, ShadingFrequency, SurfaceUv};
+use candela_engine::texture::Texture;
 use glam::{Mat3, Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 
@@ -48,6 +50,7 @@ pub fn transform_vertices(
     view: &View,
     draws: &[Draw],
     materials: &[Material],
+    textures: &Assets<Texture>,
     lighting: &Lighting,
 ) -> (Vec<VertexOut>, Vec<u32>) {
     let mut offsets = Vec::with_capacity(draws.len());
@@ -82,9 +85,11 @@ pub fn transform_vertices(
                 let prev_world = if view.motion.is_some() { prev.transform_point3(local) } else { world };
                 let normal = (normal_matrix * mesh.normals()[i]).normalize_or_zero();
                 // Per-vertex lighting knows no face: the vertex normal stands in for the plane.
+                // Textures are read where lighting is computed, at the vertex (a point lookup).
                 let color = if gouraud {
                     let at = SurfacePoint { position: world, normal, geometric_normal: normal };
-                    lighting.radiance(material, at, view.eye)
+                    let here = material.at(textures, &SurfaceUv { uv: mesh.uvs()[i], ..SurfaceUv::default() });
+                    lighting.radiance(&here, at, view.eye)
                 } else {
                     Vec3::ZERO
                 };

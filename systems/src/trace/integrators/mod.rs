@@ -12,21 +12,28 @@ use candela_engine::math::ShadingFrame;
 use candela_engine::sampling::PixelSampler;
 use glam::Vec3;
 
+use super::footprint::FootprintModel;
 use super::intersect::{Ray, offset_origin};
 use super::scene::{Interaction, TraceScene};
 
 /// Radiance arriving along a camera ray.
-pub fn radiance(scene: &TraceScene, ray: Ray, sampler: &mut PixelSampler, options: &TraceOptions) -> Vec3 {
+pub fn radiance(
+    scene: &TraceScene,
+    ray: Ray,
+    sampler: &mut PixelSampler,
+    options: &TraceOptions,
+    footprint: &FootprintModel,
+) -> Vec3 {
     let l = match options.integrator {
-        Integrator::Path => path::radiance(scene, ray, sampler, options),
+        Integrator::Path => path::radiance(scene, ray, sampler, options, footprint),
         Integrator::Direct => {
             let direct = TraceOptions {
                 max_depth: if options.max_depth < 0 { 2 } else { options.max_depth.min(2) },
                 ..*options
             };
-            path::radiance(scene, ray, sampler, &direct)
+            path::radiance(scene, ray, sampler, &direct, footprint)
         }
-        Integrator::Whitted => whitted::radiance(scene, ray, sampler, options, 0),
+        Integrator::Whitted => whitted::radiance(scene, ray, sampler, options, footprint, 0),
     };
     // A sample that went numerically wrong counts as zero rather than poisoning the pixel's
     // mean forever (the furnace and analytic tests would show the bias if it happened often).

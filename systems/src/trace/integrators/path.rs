@@ -12,9 +12,16 @@ use glam::Vec3;
 
 use super::{TraceOptions, emitted, power_heuristic, shading_frame, shadow_ray, spawn};
 use crate::trace::intersect::Ray;
+use crate::trace::footprint::FootprintModel;
 use crate::trace::scene::TraceScene;
 
-pub fn radiance(scene: &TraceScene, mut ray: Ray, sampler: &mut PixelSampler, options: &TraceOptions) -> Vec3 {
+pub fn radiance(
+    scene: &TraceScene,
+    mut ray: Ray,
+    sampler: &mut PixelSampler,
+    options: &TraceOptions,
+    footprint: &FootprintModel,
+) -> Vec3 {
     let mut l = Vec3::ZERO;
     let mut beta = Vec3::ONE;
     // Density of the BSDF sample that produced `ray` (for MIS when it hits an emitter), and
@@ -34,7 +41,7 @@ pub fn radiance(scene: &TraceScene, mut ray: Ray, sampler: &mut PixelSampler, op
             break;
         };
         let si = scene.interaction(&ray, &hit);
-        let material = &scene.materials[si.material as usize];
+        let material = &scene.material_at(&si, footprint);
         let wo = -ray.dir.normalize();
 
         let le = emitted(&si, material, wo);

@@ -13,17 +13,25 @@ use glam::Vec3;
 
 use super::{TraceOptions, emitted, shading_frame, shadow_ray, spawn};
 use crate::trace::intersect::Ray;
+use crate::trace::footprint::FootprintModel;
 use crate::trace::scene::TraceScene;
 
 const UNBOUNDED_DEPTH: u32 = 16;
 
 /// Radiance along `ray`, which follows `depth` earlier segments (0 for a camera ray).
-pub fn radiance(scene: &TraceScene, ray: Ray, sampler: &mut PixelSampler, options: &TraceOptions, depth: u32) -> Vec3 {
+pub fn radiance(
+    scene: &TraceScene,
+    ray: Ray,
+    sampler: &mut PixelSampler,
+    options: &TraceOptions,
+    footprint: &FootprintModel,
+    depth: u32,
+) -> Vec3 {
     let Some(hit) = scene.intersect(&ray, f32::INFINITY) else {
         return scene.lights.environment_radiance().unwrap_or(Vec3::ZERO);
     };
     let si = scene.interaction(&ray, &hit);
-    let material = &scene.materials[si.material as usize];
+    let material = &scene.material_at(&si, footprint);
     let wo = -ray.dir.normalize();
     let mut l = emitted(&si, material, wo);
     let Some((frame, ng)) = shading_frame(&si, material, wo) else { return l };
@@ -36,16 +44,16 @@ pub fn radiance(scene: &TraceScene, ray: Ray, sampler: &mut PixelSampler, option
         Surface::Dielectric(d) if d.is_specular() => {
             let (f, cos_t, eta) = fresnel_dielectric(wo_local.z, d.ior);
             let reflected = frame.to_world(glam::Vec3::new(-wo_local.x, -wo_local.y, wo_local.z));
-            l += f * radiance(scene, spawn(&si, reflected), sampler, options, depth + 1);
+            l += f * radiance(scene, spawn(&si, reflected), sampler, options, footprint, depth + 1);
             if f < 1.0 {
                 let s = 1.0 / eta;
                 let refracted = frame.to_world(Vec3::new(-wo_local.x * s, -wo_local.y * s, cos_t));
-                l += (1.0 - f) * s * s * radiance(scene, spawn(&si, refracted), sampler, options, depth + 1);
+                l += (1.0 - f) * s * s * radiance(scene, spawn(&si, refracted), sampler, options, footprint, depth + 1);
             }
         }
         Surface::Conductor(c) if c.ggx.is_smooth() => {
             if let Some(bs) = material.surface.sample_local(wo_local, 0.5, glam::Vec2::splat(0.5)) {
-                l += bs.weight * radiance(scene, spawn(&si, frame.to_world(bs.wi)), sampler, options, depth + 1);
+                l += bs.weight * radiance(scene, spawn(&si, frame.to_world(bs.wi)), sampler, options, footprint, depth + 1);
             }
         }
         _ => {

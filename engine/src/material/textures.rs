@@ -1,0 +1,110 @@
+//! A material's colour textures: each colour parameter (the base colour — `Diffuse` albedo,
+//! `BlinnPhong` kd, `Pbr` base colour —, `BlinnPhong` ks, and emission) is a constant or a
+//! texture times that constant (glTF's factor × texture). A renderer resolves them at a shading
+//! point into a constant material (`Material::at`), so every BSDF stays texture-free and each
+//! renderer looks textures up the one way `texture::sample` defines.
+
+use glam::{Vec2, Vec3};
+
+use super::{Material, Surface};
+use crate::assets::Assets;
+use crate::texture::{Texture, TextureRef};
+
+/// Which colour parameter a texture feeds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ColorSlot {
+    /// `Diffuse` albedo, `BlinnPhong` diffuse, `Pbr` base colour.
+    Base,
+    /// `BlinnPhong` specular.
+    Specular,
+    Emission,
+}
+
+/// The textures of a material's colour slots (`None`: the constant alone).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MaterialTextures {
+    pub base: Option<TextureRef>,
+    pub specular: Option<TextureRef>,
+    pub emission: Option<TextureRef>,
+}
+
+impl MaterialTextures {
+    pub fn get(&self, slot: ColorSlot) -> Option<&TextureRef> {
+        match slot {
+            ColorSlot::Base => self.base.as_ref(),
+            ColorSlot::Specular => self.specular.as_ref(),
+            ColorSlot::Emission => self.emission.as_ref(),
+        }
+    }
+
+    pub fn set(&mut self, slot: ColorSlot, texture: TextureRef) {
+        *match slot {
+            ColorSlot::Base => &mut self.base,
+            ColorSlot::Specular => &mut self.specular,
+            ColorSlot::Emission => &mut self.emission,
+        } = Some(texture);
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.base.is_none() && self.specular.is_none() && self.emission.is_none()
+    }
+
+    /// Every texture used, with its slot.
+    pub fn iter(&self) -> impl Iterator<Item = (ColorSlot, &TextureRef)> {
+        [(ColorSlot::Base, &self.base), (ColorSlot::Specular, &self.specular), (ColorSlot::Emission, &self.emission)]
+            .into_iter()
+            .filter_map(|(slot, t)| t.as_ref().map(|t| (slot, t)))
+    }
+}
+
+/// Where on a surface a material is resolved: the mesh's uv and its derivatives per pixel step
+/// (zero for a point lookup).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SurfaceUv {
+    pub uv: Vec2,
+    pub duv_dx: Vec2,
+    pub duv_dy: Vec2,
+}
+
+impl Material {
+    pub fn is_textured(&self) -> bool {
+        !self.textures.is_empty()
+    }
+
+    /// The constant material this one is at `at`: each textured colour multiplied by its
+    /// filtered texel (RGB; alpha is the textured-materials issue's). Untextured materials come
+    /// back unchanged.
+    pub fn at(&self, textures: &Assets<Texture>, at: &SurfaceUv) -> Material {
+        if !self.is_textured() {
+            return *self;
+        }
+        let look = |t: &TextureRef| t.lookup(textures, at.uv, at.duv_dx, at.duv_dy).truncate();
+        let mut out = *self;
+        out.textures = MaterialTextures::default();
+        if let Some(t) = &self.textures.base {
+            let c = look(t);
+            match &mut out.surface {
+                Surface::Diffuse(d) => d.albedo *= c,
+                Surface::BlinnPhong(b) => b.diffuse *= c,
+                Surface::Pbr(p) => p.base_color *= c,
+                Surface::Black | Surface::Conductor(_) | Surface::Dielectric(_) => {}
+            }
+        }
+        if let (Some(t), Surface::BlinnPhong(b)) = (&self.textures.specular, &mut out.surface) {
+            b.specular *= look(t);
+        }
+        if let Some(t) = &self.textures.emission {
+            out.emission *= look(t);
+        }
+        out
+    }
+
+    /// The most this material can emit anywhere: its emission factor (textures of 8-bit colour
+    /// are at most 1; float ones may exceed it, which `max_texel` accounts for).
+    pub fn max_emission(&self, textures: &Assets<Texture>) -> Vec3 {
+        match &self.textures.emission {
+            Some(t) => self.emission * textures.get(t.texture).max_texel().truncate(),
+            None => self.emission,
+        }
+    }
+}
