@@ -4,6 +4,7 @@
 use candela_engine::components::{AntiAliasing, Integrator, ShadowFilter};
 use candela_engine::frame::BvhBuild;
 use candela_engine::sampling::SamplerKind;
+use candela_engine::texture::TextureFilter;
 
 pub const INTEGRATORS: [(&str, Integrator); 3] =
     [("path", Integrator::Path), ("whitted", Integrator::Whitted), ("direct", Integrator::Direct)];
@@ -25,6 +26,15 @@ pub const BVH_BUILDS: [(&str, BvhBuild); 3] =
 /// `pcss` takes the light's size from the scene, or `shadow::overrides`' fallbacks.
 pub const SHADOW_FILTERS: [(&str, ShadowFilter); 3] =
     [("hard", ShadowFilter::Hard), ("pcf", ShadowFilter::DEFAULT_PCF), ("pcss", ShadowFilter::DEFAULT_PCSS)];
+
+/// The notes' progression, in order.
+pub const TEXTURE_FILTERS: [(&str, TextureFilter); 5] = [
+    ("nearest", TextureFilter::Nearest),
+    ("bilinear", TextureFilter::Bilinear),
+    ("trilinear", TextureFilter::Trilinear),
+    ("anisotropic", TextureFilter::Anisotropic),
+    ("ewa", TextureFilter::Ewa),
+];
 
 /// The value `name` stands for in `table`.
 pub fn named<T: Copy>(table: &[(&str, T)], name: &str) -> Option<T> {

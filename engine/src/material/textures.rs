@@ -8,7 +8,7 @@ use glam::{Vec2, Vec3};
 
 use super::{Material, Surface};
 use crate::assets::Assets;
-use crate::texture::{Texture, TextureRef};
+use crate::texture::{Texture, TextureFilter, TextureRef};
 
 /// Which colour parameter a texture feeds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -43,6 +43,13 @@ impl MaterialTextures {
             ColorSlot::Specular => &mut self.specular,
             ColorSlot::Emission => &mut self.emission,
         } = Some(texture);
+    }
+
+    /// Makes every texture read through `filter`.
+    pub fn set_filter(&mut self, filter: TextureFilter) {
+        for t in [&mut self.base, &mut self.specular, &mut self.emission].into_iter().flatten() {
+            t.sampler.filter = filter;
+        }
     }
 
     pub fn is_empty(&self) -> bool {

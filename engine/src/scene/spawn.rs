@@ -181,6 +181,8 @@ fn mesh_source(source: &MeshSource) -> AssetSource {
             f(*radius_bits),
             center_bits.map(f)
         ),
-        MeshSource::Icosphere { radius_bits, levels } => format!("Icosphere(radius: {}, levels: {levels})", f(*radius_bits)),
+        MeshSource::Icosphere { radius_bits, levels } => {
+            format!("Icosphere(radius: {}, levels: {levels})", f(*radius_bits))
+        }
     })
 }

@@ -153,8 +153,7 @@ pub fn anisotropic(texture: &Texture, wrap: Wrap, footprint: &Footprint, max_ani
     let size = level_size(texture, 0);
     let (dx, dy) = footprint.in_texels(size);
     let (lx, ly) = (dx.length(), dy.length());
-    let (major_uv, major, minor) =
-        if lx >= ly { (footprint.duv_dx, lx, ly) } else { (footprint.duv_dy, ly, lx) };
+    let (major_uv, major, minor) = if lx >= ly { (footprint.duv_dx, lx, ly) } else { (footprint.duv_dy, ly, lx) };
     let limit = max_anisotropy.max(1.0);
     let probes = if minor > 0.0 { (major / minor).ceil().min(limit) } else { limit };
     let probes = if major > 0.0 { probes.max(1.0) as u32 } else { 1 };

@@ -27,14 +27,18 @@ pub fn load_texture(path: &Path, color_space: ColorSpace) -> Result<Texture, Tex
         .map_err(|e| TextureLoadError::Decode { path: path.to_owned(), message: e.to_string() })?
         .decode()
         .map_err(|e| TextureLoadError::Decode { path: path.to_owned(), message: e.to_string() })?;
-    texture_from_image(decoded, color_space).map_err(|source| TextureLoadError::Invalid { path: path.to_owned(), source })
+    texture_from_image(decoded, color_space)
+        .map_err(|source| TextureLoadError::Invalid { path: path.to_owned(), source })
 }
 
 /// A decoded image as a texture (see the module doc for which storage each kind gets).
 pub fn texture_from_image(decoded: DynamicImage, color_space: ColorSpace) -> Result<Texture, TextureError> {
     let (width, height) = (decoded.width(), decoded.height());
     match decoded {
-        DynamicImage::ImageLuma8(_) | DynamicImage::ImageLumaA8(_) | DynamicImage::ImageRgb8(_) | DynamicImage::ImageRgba8(_) => {
+        DynamicImage::ImageLuma8(_)
+        | DynamicImage::ImageLumaA8(_)
+        | DynamicImage::ImageRgb8(_)
+        | DynamicImage::ImageRgba8(_) => {
             let texels = decoded.into_rgba8().pixels().map(|p| p.0).collect();
             Texture::from_rgba8(width, height, texels, color_space)
         }

@@ -127,7 +127,8 @@ fn repeat_is_periodic_and_mirror_reflects() {
             assert!(sample(&t, &s, &f).abs_diff_eq(sample(&t, &s, &shifted), 1e-5), "{filter} {f:?}");
         }
     }
-    let m = Sampler { filter: TextureFilter::Nearest, wrap: Wrap::both(WrapMode::MirroredRepeat), ..Sampler::default() };
+    let m =
+        Sampler { filter: TextureFilter::Nearest, wrap: Wrap::both(WrapMode::MirroredRepeat), ..Sampler::default() };
     for x in 0..8 {
         let inside = Footprint::point(Vec2::new((x as f32 + 0.5) / 8.0, 0.1));
         let mirrored = Footprint::point(Vec2::new(2.0 - (x as f32 + 0.5) / 8.0, 0.1));
@@ -171,12 +172,9 @@ fn rms_errors(t: &Texture, seed: u64) -> Vec<(TextureFilter, f32)> {
         .into_iter()
         .map(|filter| {
             let s = sampler(filter);
-            let mse: f32 = footprints
-                .iter()
-                .zip(&references)
-                .map(|(f, r)| (sample(t, &s, f).x - r.x).powi(2))
-                .sum::<f32>()
-                / footprints.len() as f32;
+            let mse: f32 =
+                footprints.iter().zip(&references).map(|(f, r)| (sample(t, &s, f).x - r.x).powi(2)).sum::<f32>()
+                    / footprints.len() as f32;
             (filter, mse.sqrt())
         })
         .collect()

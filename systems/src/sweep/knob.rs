@@ -12,15 +12,17 @@
 //! | `taa_frames` | raster | frames TAA accumulates before the image is measured, ≥ 1 (default 16) |
 //! | `shadow_res` | raster | 256…8192 |
 //! | `shadow_filter` | raster | `hard`, `pcf` (16 taps, 1.5 texels), `pcss` (16 taps) |
+//! | `texture_filter` | either | `nearest`, `bilinear`, `trilinear`, `anisotropic`, `ewa` (every texture of the scene) |
 //! | `backend` | either | `cpu`, `wgpu`, `auto` (the tracer runs on the CPU on every backend) |
 
 use candela_engine::backend::BackendChoice;
 use candela_engine::components::{AntiAliasing, Integrator, ShadowFilter, ShadowSettings};
 use candela_engine::frame::BvhBuild;
 use candela_engine::sampling::SamplerKind;
+use candela_engine::texture::TextureFilter;
 
 use crate::error::Error;
-use crate::names::{ANTI_ALIASING, BVH_BUILDS, INTEGRATORS, SAMPLERS, SHADOW_FILTERS, named, names};
+use crate::names::{ANTI_ALIASING, BVH_BUILDS, INTEGRATORS, SAMPLERS, SHADOW_FILTERS, TEXTURE_FILTERS, named, names};
 
 /// Which renderer a knob belongs to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -43,6 +45,7 @@ pub enum KnobValue {
     TaaFrames(u32),
     ShadowRes(u32),
     ShadowFilter(ShadowFilter),
+    TextureFilter(TextureFilter),
     Backend(BackendChoice),
 }
 
@@ -71,6 +74,7 @@ pub const KNOBS: &[(&str, Renderer, ValidValues)] = &[
         format!("{}…{}", ShadowSettings::RESOLUTIONS.start(), ShadowSettings::RESOLUTIONS.end())
     }),
     ("shadow_filter", Renderer::Raster, || names(&SHADOW_FILTERS).join(", ")),
+    ("texture_filter", Renderer::Either, || names(&TEXTURE_FILTERS).join(", ")),
     ("backend", Renderer::Either, || "cpu, wgpu, auto".into()),
 ];
 
@@ -123,6 +127,7 @@ fn parse(spec: &str) -> Result<Knob, String> {
                     .ok_or_else(|| bad(v))?,
             ),
             "shadow_filter" => KnobValue::ShadowFilter(named(&SHADOW_FILTERS, v).ok_or_else(|| bad(v))?),
+            "texture_filter" => KnobValue::TextureFilter(named(&TEXTURE_FILTERS, v).ok_or_else(|| bad(v))?),
             "backend" => KnobValue::Backend(BackendChoice::from_name(v).ok_or_else(|| bad(v))?),
             _ => return Err(bad(v)),
         };

@@ -12,8 +12,12 @@ mod summary;
 
 use std::path::{Path, PathBuf};
 
+use bevy_ecs::world::World;
+use candela_engine::assets::Assets;
 use candela_engine::components::{AntiAliasing, Camera, Integrator, Tonemap};
 use candela_engine::image::{Film, Metrics, compare_displayed, read_image, write_exr};
+use candela_engine::material::Material;
+use candela_engine::texture::TextureFilter;
 
 use crate::error::{Error, Result};
 
@@ -103,6 +107,17 @@ fn load(config: &SweepConfig) -> Result<crate::SceneCamera> {
     Ok(crate::SceneCamera { engine, camera })
 }
 
+/// Makes every texture of every material read through `filter`; returns how many materials have
+/// textures.
+fn set_texture_filter(world: &mut World, filter: TextureFilter) -> usize {
+    let mut materials = world.resource_mut::<Assets<Material>>();
+    let textured: Vec<_> = materials.iter().filter(|(_, m)| m.is_textured()).map(|(h, _)| h).collect();
+    for &h in &textured {
+        materials.get_mut(h).textures.set_filter(filter);
+    }
+    textured.len()
+}
+
 /// What the sweep measures against, and a note on where it came from.
 struct Reference {
     film: Film,
@@ -120,19 +135,24 @@ fn reference(config: &SweepConfig, renderer: Renderer) -> Result<Reference> {
         _ => Integrator::Path,
     });
     let crate::SceneCamera { mut engine, camera } = load(config)?;
+    // The pixel integral of the textures, not a filtered image of them (which the renders
+    // would be measured against blurred twice): every lookup a point lookup on level 0.
+    let textured = set_texture_filter(engine.world_mut(), TextureFilter::Nearest) > 0;
     let (w, h) = {
         let c = engine.world().get::<Camera>(camera).expect("camera");
         (c.width, c.height)
     };
     let key = format!(
-        "{} {w}x{h} {integrator:?} {} spp (modified {:?})",
+        "{} {w}x{h} {integrator:?} {} spp{} (modified {:?})",
         config.scene.display(),
         config.reference_spp,
+        if textured { ", textures by point lookups" } else { "" },
         std::fs::metadata(&config.scene).and_then(|m| m.modified()).ok()
     );
     let (exr, record) = (config.out.join("reference.exr"), config.out.join("reference.txt"));
-    let note =
-        format!("traced `{integrator:?}` at {} spp, cached in `reference.exr`", config.reference_spp).to_lowercase();
+    let points = if textured { ", textures by point lookups" } else { "" };
+    let note = format!("traced `{integrator:?}` at {} spp{points}, cached in `reference.exr`", config.reference_spp)
+        .to_lowercase();
     if std::fs::read_to_string(&record).ok().as_deref() == Some(key.as_str())
         && let Ok(film) = read_image(&exr)
     {
@@ -164,6 +184,16 @@ fn render_setting(config: &SweepConfig, renderer: Renderer, setting: &[(String, 
         let c = engine.world().get::<Camera>(camera).expect("camera");
         (c.exposure, c.tonemap)
     };
+    for (_, v) in setting {
+        if let KnobValue::TextureFilter(filter) = *v
+            && set_texture_filter(engine.world_mut(), filter) == 0
+        {
+            return Err(Error::Invalid(format!(
+                "{}: a texture_filter knob, but no material has a texture",
+                config.scene.display()
+            )));
+        }
+    }
     let runs = config.runs.max(1);
     if renderer == Renderer::Trace {
         let mut options = TraceOptions::default();

@@ -60,3 +60,66 @@ impl<'a> FootprintModel<'a> {
         SurfaceUv { uv: si.uv, duv_dx, duv_dy }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::trace::scene::TraceMesh;
+    use candela_engine::components::{AntiAliasing, Camera, Fov, Projection, Tonemap};
+    use candela_engine::frame::BvhBuild;
+    use candela_engine::material::{Diffuse, Material, ShadingFrequency, Surface};
+    use glam::Mat4;
+    use std::sync::Arc;
+
+    fn camera(width: u32, height: u32) -> TraceCamera {
+        let camera = Camera {
+            projection: Projection::Perspective { fov: Fov::Vertical(90f32.to_radians()), near: 0.1, far: 100.0 },
+            width,
+            height,
+            exposure: 0.0,
+            tonemap: Tonemap::None,
+            msaa: 1,
+            aa: AntiAliasing::None,
+        };
+        TraceCamera::new(&camera, &Mat4::IDENTITY)
+    }
+
+    /// A pinhole at the origin, 90° vertical field, 64×32 pixels, sees a plane facing it at
+    /// distance d through pixels 2d/32 m square (square pixels: the width holds twice the
+    /// height's field). 4 spp scale the footprint by ½.
+    #[test]
+    fn a_facing_plane_has_the_pixels_own_footprint() {
+        let c = camera(64, 32);
+        let model = FootprintModel::new(&c, 4);
+        for (d, film) in [(2.0f32, Vec2::splat(0.5)), (5.0, Vec2::new(0.2, 0.7))] {
+            let p = c.ray(film).dir * (d / c.ray(film).dir.dot(-Vec3::Z));
+            let (dx, dy) = model.position_derivatives(p, Vec3::Z);
+            let pixel = 2.0 * d / 32.0;
+            // 1e-5 relative: f32 ray-plane intersections.
+            assert!(dx.abs_diff_eq(Vec3::X * pixel * 0.5, 1e-5 * d), "{dx}");
+            assert!(dy.abs_diff_eq(-Vec3::Y * pixel * 0.5, 1e-5 * d), "{dy}");
+        }
+        // Past 64 spp the scale stops at 1/8 (pbrt-v4's floor).
+        let fine = FootprintModel::new(&c, 1 << 20);
+        let (dx, _) = fine.position_derivatives(-2.0 * Vec3::Z, Vec3::Z);
+        assert!((dx.length() - 2.0 * 2.0 / 32.0 / 8.0).abs() < 1e-6);
+    }
+
+    /// On a quad scaled to 16 m facing the camera at 2 m, a pixel (2·2/32 m) moves uv by
+    /// (1/128, 1/128), v growing down the image (the quad's uv runs down −y).
+    #[test]
+    fn the_quads_uv_follows_the_footprint() {
+        let quad = Arc::new(TraceMesh::new(&candela_engine::mesh::quad(), BvhBuild::Sah));
+        let placement = Mat4::from_translation(-2.0 * Vec3::Z) * Mat4::from_scale(Vec3::splat(8.0));
+        let material =
+            Material::reflective(Surface::Diffuse(Diffuse { albedo: Vec3::ONE }), false, ShadingFrequency::Phong);
+        let scene = TraceScene::single_mesh(quad, placement, material);
+        let c = camera(32, 32);
+        let model = FootprintModel::new(&c, 1);
+        let ray = c.ray(Vec2::new(0.3, 0.6));
+        let hit = scene.intersect(&ray, f32::INFINITY).expect("the quad fills the view");
+        let at = model.surface_uv(&scene, &scene.interaction(&ray, &hit));
+        assert!(at.duv_dx.abs_diff_eq(Vec2::new(1.0 / 128.0, 0.0), 1e-6), "{}", at.duv_dx);
+        assert!(at.duv_dy.abs_diff_eq(Vec2::new(0.0, 1.0 / 128.0), 1e-6), "{}", at.duv_dy);
+    }
+}

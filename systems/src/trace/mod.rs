@@ -10,8 +10,8 @@
 
 pub mod bvh;
 pub mod camera;
-pub mod footprint;
 pub mod extract;
+pub mod footprint;
 pub mod gpu;
 pub mod integrators;
 pub mod intersect;
@@ -35,9 +35,9 @@ use glam::Vec2;
 use rayon::prelude::*;
 
 use self::camera::TraceCamera;
-use self::footprint::FootprintModel;
 pub use self::extract::PreparedScene;
 use self::extract::{BlasCache, prepare_trace_scene};
+use self::footprint::FootprintModel;
 use self::integrators::radiance;
 use self::scene::TraceScene;
 

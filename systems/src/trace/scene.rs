@@ -7,17 +7,17 @@ use std::sync::Arc;
 use candela_engine::assets::Assets;
 use candela_engine::frame::BvhBuild;
 use candela_engine::material::Material;
-use candela_engine::texture::Texture;
 use candela_engine::math::Aabb;
 use candela_engine::mesh::{AnalyticSphere, Mesh};
+use candela_engine::texture::Texture;
 use glam::{Mat3, Mat4, Vec2, Vec3};
 
 use super::bvh::{Bvh, MAX_LEAF_PRIMITIVES, PADDING};
+use super::footprint::FootprintModel;
 use super::intersect::{
     PACKET_LANES, Ray, RayShear, TrianglePacket, gamma, intersect_aabb, intersect_sphere, intersect_triangle,
     safe_recip, sphere_point, transform_error, triangle_packets,
 };
-use super::footprint::FootprintModel;
 use super::lights::LightSet;
 
 /// A mesh in its own frame with its BVH, or an exact sphere.

@@ -7,7 +7,9 @@ use glam::{Vec2, Vec3};
 
 use super::At;
 use crate::material::microfacet::Ggx;
-use crate::material::{BlinnPhong, ColorSlot, Conductor, Dielectric, Diffuse, Material, Pbr, ShadingFrequency, Surface};
+use crate::material::{
+    BlinnPhong, ColorSlot, Conductor, Dielectric, Diffuse, Material, Pbr, ShadingFrequency, Surface,
+};
 use crate::scene::SceneError;
 use crate::scene::desc::*;
 use crate::texture::{ColorSpace, Sampler, TextureFilter, UvSet, UvTransform, Wrap};

@@ -218,7 +218,9 @@ pub fn validate(path: &Path, desc: &SceneDesc) -> Result<ValidScene, SceneError>
         let (light, shadow) = match &e.light {
             Some(l) => {
                 let (light, shadow) = light(&at, l)?;
-                if matches!(light, ValidLight::Area(_)) && !material.is_some_and(|m| materials[m].1.material.is_emissive()) {
+                if matches!(light, ValidLight::Area(_))
+                    && !material.is_some_and(|m| materials[m].1.material.is_emissive())
+                {
                     return Err(at.err("light", "an Area light needs a mesh with an emissive material"));
                 }
                 (Some(light), shadow)

@@ -13,7 +13,8 @@ use crate::options::{BackendArg, CompareIntegrator};
 pub struct SweepArgs {
     scene: PathBuf,
     /// NAME=V1,V2,… (repeatable). Trace knobs: spp, integrator, sampler, max_depth, bvh;
-    /// raster knobs: msaa, aa, taa_frames, shadow_res, shadow_filter; either: backend.
+    /// raster knobs: msaa, aa, taa_frames, shadow_res, shadow_filter; either: texture_filter,
+    /// backend.
     #[arg(long = "knob", required = true)]
     knobs: Vec<String>,
     /// A linear EXR to measure against; default: a traced render, made once and cached in --out.

@@ -4,8 +4,8 @@
 
 use candela_engine::assets::Assets;
 use candela_engine::material::{Material, ShadingFrequency, SurfaceUv};
-use candela_engine::texture::Texture;
 use candela_engine::math::{mirrors, placed_winding};
+use candela_engine::texture::Texture;
 use glam::{Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 

@@ -130,10 +130,20 @@ pub fn rasterize(
     };
     let ((x_lo, x_hi), (y_lo, y_hi)) = (span(0), span(1));
     let sample_span = [[x_lo, y_lo], [x_hi, y_hi]];
-    let chunks =
-        Assembly { view, draws, vertices: &vertices, offsets: &offsets, materials, textures, lighting, grid: &grid, sample_span }
-            .run();
-    let context = TileContext { view, chunks: &chunks, vertices: &vertices, materials, textures, lighting, sample_offsets };
+    let chunks = Assembly {
+        view,
+        draws,
+        vertices: &vertices,
+        offsets: &offsets,
+        materials,
+        textures,
+        lighting,
+        grid: &grid,
+        sample_span,
+    }
+    .run();
+    let context =
+        TileContext { view, chunks: &chunks, vertices: &vertices, materials, textures, lighting, sample_offsets };
     let tiles: Vec<_> = (0..grid.count())
         .into_par_iter()
         .map_init(TileScratch::default, |scratch, t| {

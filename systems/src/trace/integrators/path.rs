@@ -11,8 +11,8 @@ use candela_engine::sampling::PixelSampler;
 use glam::Vec3;
 
 use super::{TraceOptions, emitted, power_heuristic, shading_frame, shadow_ray, spawn};
-use crate::trace::intersect::Ray;
 use crate::trace::footprint::FootprintModel;
+use crate::trace::intersect::Ray;
 use crate::trace::scene::TraceScene;
 
 pub fn radiance(

@@ -12,8 +12,8 @@ use candela_engine::sampling::PixelSampler;
 use glam::Vec3;
 
 use super::{TraceOptions, emitted, shading_frame, shadow_ray, spawn};
-use crate::trace::intersect::Ray;
 use crate::trace::footprint::FootprintModel;
+use crate::trace::intersect::Ray;
 use crate::trace::scene::TraceScene;
 
 const UNBOUNDED_DEPTH: u32 = 16;
@@ -53,7 +53,8 @@ pub fn radiance(
         }
         Surface::Conductor(c) if c.ggx.is_smooth() => {
             if let Some(bs) = material.surface.sample_local(wo_local, 0.5, glam::Vec2::splat(0.5)) {
-                l += bs.weight * radiance(scene, spawn(&si, frame.to_world(bs.wi)), sampler, options, footprint, depth + 1);
+                l += bs.weight
+                    * radiance(scene, spawn(&si, frame.to_world(bs.wi)), sampler, options, footprint, depth + 1);
             }
         }
         _ => {
