@@ -26,7 +26,17 @@ const SHADING_FLAT: u32 = 0u;
 const SHADING_GOURAUD: u32 = 1u;
 const SHADING_PHONG: u32 = 2u;
 
-// One material, 64 bytes (`material::gpu::GpuMaterial`). Parameters by surface:
+// A colour slot's texture (`texture/gpu.rs`' `write_texture_ref`), 48 bytes: info = (the word
+// of its level-0 record in the texture pool or TEXTURE_NONE, level count, filter, wraps u | v << 4);
+// offset = (uv offset, max anisotropy, 0); linear = the uv transform's 2×2 matrix by columns.
+// The filters that read it are in texture.wgsl.
+struct TextureRef {
+    info: vec4<u32>,
+    offset: vec4<f32>,
+    linear: vec4<f32>,
+}
+
+// One material, 160 bytes (`material::gpu`). Parameters by surface:
 //   Diffuse:     a.rgb albedo
 //   BlinnPhong:  a.rgb diffuse, a.w shininess, b.rgb specular
 //   Conductor:   a.rgb η, a.w αx, b.rgb k, b.w αy
@@ -40,6 +50,10 @@ struct Material {
     emission: vec4<f32>,
     a: vec4<f32>,
     b: vec4<f32>,
+    // Textures of the base colour (a.rgb of Diffuse, BlinnPhong, Pbr) and of BlinnPhong's
+    // specular (b.rgb): `material_at` in texture.wgsl multiplies them in.
+    base_texture: TextureRef,
+    specular_texture: TextureRef,
 }
 
 fn luminance(c: vec3<f32>) -> f32 {

@@ -1,5 +1,5 @@
-//! Materials as the GPU reads them: the 64-byte `Material` record of `bsdf.wgsl`, written field
-//! by field in little-endian order (a hand-checked layout: bytemuck's derives emit `unsafe impl`,
+//! Materials as the GPU reads them: the 160-byte `Material` record of `bsdf.wgsl` (64 bytes of
+//! parameters, then the base and specular colour slots' `TextureRef`s), written field by field in little-endian order (a hand-checked layout: bytemuck's derives emit `unsafe impl`,
 //! which this crate forbids). `gpu_layout` tests check the sizes against naga's own layout of
 //! the WGSL struct.
 
@@ -7,6 +7,7 @@ use glam::Vec3;
 
 use super::{Material, ShadingFrequency, Surface};
 use crate::gpu_bytes::GpuBytes;
+use crate::texture::gpu::{GPU_TEXTURE_REF_SIZE, TextureLayout, write_texture_ref};
 
 /// The WGSL source of the BRDFs (`bsdf.wgsl`), to be prepended to shaders that shade.
 pub const BSDF_WGSL: &str = include_str!("bsdf.wgsl");
@@ -16,11 +17,12 @@ pub const BSDF_WGSL: &str = include_str!("bsdf.wgsl");
 pub const SCATTER_WGSL: &str = include_str!("scatter.wgsl");
 
 /// Bytes per material record.
-pub const GPU_MATERIAL_SIZE: usize = 64;
+pub const GPU_MATERIAL_SIZE: usize = 64 + 2 * GPU_TEXTURE_REF_SIZE;
 
 impl Material {
-    /// Appends this material's `Material` record (see `bsdf.wgsl` for the fields by surface).
-    pub fn write_gpu(&self, out: &mut GpuBytes) {
+    /// Appends this material's `Material` record (see `bsdf.wgsl` for the fields by surface);
+    /// `textures` places its textures in the pool (empty for an untextured material).
+    pub fn write_gpu(&self, out: &mut GpuBytes, textures: &TextureLayout) {
         let (kind, a, b) = match self.surface {
             Surface::Black => (0, [0.0; 4], [0.0; 4]),
             Surface::Diffuse(d) => (1, rgb(d.albedo, 0.0), [0.0; 4]),
@@ -38,6 +40,10 @@ impl Material {
         out.f32s(&rgb(self.emission, 0.0));
         out.f32s(&a);
         out.f32s(&b);
+        // The emission slot has no texture on the GPU yet: scenes cannot give one (validation).
+        debug_assert!(self.textures.emission.is_none(), "emission textures are refused when scenes load");
+        write_texture_ref(out, self.textures.base.as_ref(), textures);
+        write_texture_ref(out, self.textures.specular.as_ref(), textures);
     }
 }
 

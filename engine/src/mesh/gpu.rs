@@ -1,6 +1,6 @@
-//! A mesh as the GPU passes read it: positions and normals as packed xyz f32 triples and
-//! indices three u32 per triangle (the `positions`, `normals` and `indices` storage buffers of
-//! the raster and shadow shaders, which pull vertices by index).
+//! A mesh as the GPU passes read it: positions and normals as packed xyz f32 triples, uvs as
+//! packed pairs, and indices three u32 per triangle (the `positions`, `normals`, `uvs` and
+//! `indices` storage buffers of the raster and shadow shaders, which pull vertices by index).
 
 use glam::Vec3;
 
@@ -26,6 +26,14 @@ impl Mesh {
 
     pub fn gpu_normals(&self) -> GpuBytes {
         triples(self.normals())
+    }
+
+    pub fn gpu_uvs(&self) -> GpuBytes {
+        let mut out = GpuBytes::with_capacity(self.uvs().len() * 8);
+        for uv in self.uvs() {
+            out.f32s(&[uv.x, uv.y]);
+        }
+        out
     }
 
     pub fn gpu_indices(&self) -> GpuBytes {

@@ -105,11 +105,12 @@ pub fn wrapped_texel(texture: &Texture, level: usize, wrap: Wrap, x: i64, y: i64
     texture.texel(level, wrap.u.resolve(x, l.width), wrap.v.resolve(y, l.height))
 }
 
-/// Texel coordinates are clamped to ±2^40 before conversion, so a uv of any size (a repeat far
-/// from the origin, an infinity) gives a defined texel rather than saturating casts meeting in
-/// the wrap arithmetic; every such coordinate is far past f32's integer precision anyway.
+/// Texel coordinates are clamped to ±2^30 before conversion, so a uv of any size (a repeat far
+/// from the origin, an infinity) gives a defined texel, the same one the GPU twin's i32
+/// arithmetic finds (2^30 leaves room for the ±1 of a bilinear footprint); every such
+/// coordinate is far past f32's integer precision anyway.
 fn texel_index(x: f32) -> i64 {
-    const LIMIT: f32 = (1u64 << 40) as f32;
+    const LIMIT: f32 = (1u64 << 30) as f32;
     if x.is_nan() { 0 } else { x.clamp(-LIMIT, LIMIT) as i64 }
 }
 

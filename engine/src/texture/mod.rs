@@ -15,6 +15,7 @@ mod color_space;
 mod ewa;
 mod filter;
 mod footprint;
+pub mod gpu;
 mod image;
 mod load;
 pub mod mip;

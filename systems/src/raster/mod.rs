@@ -20,12 +20,13 @@ use candela_engine::math::{flattens, jitter, jittered};
 use candela_engine::mesh::Mesh;
 use candela_engine::shadow::ShadowMaps;
 use candela_engine::texture::Texture;
+use candela_engine::texture::gpu::{GpuTextures, texture_layout};
 use candela_engine::{Engine, Plugin};
 use glam::Mat4;
 
 use self::cpu::shade::{AreaEmitter, Eye, Lighting, PunctualSource};
 use self::cpu::{Draw, MotionView, RasterStats, View, rasterize};
-use self::gpu::{GpuRaster, Uploads};
+use self::gpu::{GpuRaster, MaterialsVersion, Surfaces, Uploads};
 
 #[derive(Debug, Clone, Copy, Default)]
 pub struct RasterPlugin;
@@ -247,7 +248,7 @@ fn draw_raster_frames_on_gpu(
     mut commands: Commands,
     lights: LightSources,
     meshes: Res<Assets<Mesh>>,
-    materials: Res<Assets<Material>>,
+    (materials, textures, mut pool): (Res<Assets<Material>>, Res<Assets<Texture>>, ResMut<GpuTextures>),
     backend: Res<Backend>,
     origin: Res<RenderOrigin>,
     mut report: ResMut<FrameReport>,
@@ -260,7 +261,15 @@ fn draw_raster_frames_on_gpu(
         Err(e) => return report.failed(PassId::Raster, &e.to_string()),
     };
     raster.begin_frame();
+    let texture_bytes = match pool.sync(gpu, &textures) {
+        Ok(bytes) => bytes,
+        Err(e) => return report.failed(PassId::Raster, &e.to_string()),
+    };
+    let (texture_pool, _) = pool.current().expect("synced");
     let table: Vec<Material> = materials.iter().map(|(_, m)| *m).collect();
+    let version =
+        MaterialsVersion { tick: materials.change_tick(), count: table.len(), layout: texture_layout(&textures) };
+    let surfaces = Surfaces { materials: &table, version: &version, texture_pool };
     let mut uploads = Uploads::default();
     let (mut views, mut triangles) = (0, 0);
     // As on the CPU: lights gathered once, their shadow maps per camera.
@@ -269,7 +278,7 @@ fn draw_raster_frames_on_gpu(
         lights.with_shadows(&mut lighting, entity);
         let (draws, mesh_ids) = camera_draws(visible, &drawables, &meshes, &origin);
         let view = camera_view(camera, global, history, &origin);
-        match raster.render(&view, &draws, &mesh_ids, &table, &lighting, &mut uploads) {
+        match raster.render(&view, &draws, &mesh_ids, &surfaces, &lighting, &mut uploads) {
             Ok(output) => {
                 if output.samples != camera.msaa {
                     let what = format!("MSAA {}", camera.msaa);
@@ -299,6 +308,7 @@ fn draw_raster_frames_on_gpu(
             ("materials_uploaded", uploads.materials),
             ("shadow_tables_reused", uploads.shadow_tables_reused),
             ("bytes_uploaded", uploads.bytes),
+            ("texture_bytes_uploaded", texture_bytes),
         ],
     );
     report.ran(PassId::Raster, 0.0, &light_counts(&lighting));

@@ -23,6 +23,7 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 use bevy_ecs::prelude::*;
+use candela_engine::assets::Assets;
 use candela_engine::backend::{Backend, BackendKind, DeviceState};
 use candela_engine::components::{Camera, GlobalTransform, Reference, RenderOrigin};
 use candela_engine::frame::{
@@ -30,6 +31,8 @@ use candela_engine::frame::{
 };
 use candela_engine::image::{Film, FilmKey, TraceFilm, accumulate};
 use candela_engine::sampling::PixelSampler;
+use candela_engine::texture::Texture;
+use candela_engine::texture::gpu::GpuTextures;
 use candela_engine::{Engine, Plugin};
 use glam::Vec2;
 use rayon::prelude::*;
@@ -189,6 +192,7 @@ fn trace_cameras_on_gpu(
     control: Res<TraceControl>,
     backend: Res<Backend>,
     origin: Res<RenderOrigin>,
+    (textures, mut pool): (Res<Assets<Texture>>, ResMut<GpuTextures>),
     mut report: ResMut<FrameReport>,
     mut state: Local<Option<DeviceState<gpu::GpuTracer>>>,
 ) {
@@ -198,6 +202,12 @@ fn trace_cameras_on_gpu(
         Ok(tracer) => tracer,
         Err(e) => return report.failed(PassId::Trace, &e.to_string()),
     };
+    // The texture pool is the raster pass's too: whichever runs first in a frame uploads it.
+    let texture_bytes = match pool.sync(device, &textures) {
+        Ok(bytes) => bytes,
+        Err(e) => return report.failed(PassId::Trace, &e.to_string()),
+    };
+    let (texture_pool, layout) = pool.current().expect("synced");
     let mut uploads = gpu::TraceUploads::default();
     let traced = trace_views(
         &mut commands,
@@ -206,11 +216,15 @@ fn trace_cameras_on_gpu(
         &prepared,
         &origin,
         |film, camera, options, samples| {
-            tracer.upload(&prepared.scene, &mut uploads).map_err(|e| e.to_string())?;
-            tracer.trace_into(film, camera, options, &control, samples).map_err(|e| e.to_string())
+            tracer.upload(&prepared.scene, layout, &mut uploads).map_err(|e| e.to_string())?;
+            tracer.trace_into(film, camera, options, &control, texture_pool, samples).map_err(|e| e.to_string())
         },
     );
-    let uploaded = [("scenes_uploaded", uploads.scenes), ("bytes_uploaded", uploads.bytes)];
+    let uploaded = [
+        ("scenes_uploaded", uploads.scenes),
+        ("bytes_uploaded", uploads.bytes),
+        ("texture_bytes_uploaded", texture_bytes),
+    ];
     report_traced(&mut report, timer, traced);
     report.ran(PassId::Trace, 0.0, &uploaded);
 }

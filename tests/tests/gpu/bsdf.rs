@@ -92,7 +92,7 @@ fn the_wgsl_brdfs_match_the_rust_ones() {
         let m = random_material(&mut r);
         let n = r.unit_vector();
         let (wo, wi) = (above(&mut r, n), above(&mut r, n));
-        m.write_gpu(&mut materials);
+        m.write_gpu(&mut materials, &Default::default());
         for v in [n, wo, wi] {
             queries.f32s(&[v.x, v.y, v.z, 0.0]);
         }

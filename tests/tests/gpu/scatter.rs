@@ -114,7 +114,7 @@ fn the_wgsl_bsdf_sampling_matches_the_rust_one() {
         };
         let (wo, wi) = (grazing(&mut r), grazing(&mut r));
         let (u1, u) = (r.unit(), Vec2::new(r.unit(), r.unit()));
-        m.write_gpu(&mut materials);
+        m.write_gpu(&mut materials, &Default::default());
         queries.f32s(&[wo.x, wo.y, wo.z, 0.0]).f32s(&[wi.x, wi.y, wi.z, 0.0]).f32s(&[u1, u.x, u.y, 0.0]);
         cases.push((m, wo, wi, u1, u));
     }
@@ -187,7 +187,7 @@ fn gpu_samples_of_the_rough_conductor_and_dielectric_pass_chi2() {
         for (k, (surface, wider, wo)) in cases.iter().enumerate() {
             let material = Material::reflective(*surface, false, ShadingFrequency::Phong);
             let mut materials = GpuBytes::new();
-            material.write_gpu(&mut materials);
+            material.write_gpu(&mut materials, &Default::default());
             let mut samples: HashMap<[u32; 3], Option<Vec3>> = HashMap::with_capacity(uniforms.len());
             // In dispatches of 2¹⁸ samples: each buffer stays far under any adapter's binding limit.
             for chunk in uniforms.chunks(1 << 18) {

@@ -3,9 +3,10 @@
 //! camera's film.
 //!
 //! What stays on the device between frames: meshes (uploaded once per mesh asset, which never
-//! change), the material table (re-uploaded when materials are added), the shadow tables of
-//! last frame's views (reused while the shadow pass reuses its maps) and the pipelines. Lights
-//! and per-draw transforms are written each frame; the report counts every upload.
+//! change), the material table (re-uploaded when a material changes), the shadow tables of
+//! last frame's views (reused while the shadow pass reuses its maps) and the pipelines; the
+//! texture pool is the engine's (`GpuTextures`), shared with the tracer. Lights and per-draw
+//! transforms are written each frame; the report counts every upload.
 
 mod pipeline;
 pub mod shader;
@@ -26,6 +27,7 @@ use candela_engine::mesh::Mesh;
 use candela_engine::mesh::gpu::GPU_TRIPLE_SIZE;
 use candela_engine::shadow::LightShadow;
 use candela_engine::shadow::gpu::{GPU_SHADOW_LIGHT_SIZE, GPU_SHADOW_MAP_SIZE, ShadowTables};
+use candela_engine::texture::gpu::TextureLayout;
 use glam::{Mat3, Vec2, Vec3};
 
 use self::pipeline::{DEPTH_FORMAT, Features, Layouts, Target};
@@ -93,11 +95,28 @@ pub struct GpuRaster {
     gpu: Arc<GpuContext>,
     layouts: Arc<Layouts>,
     meshes: HashMap<usize, GpuMesh>,
-    /// The material table and how many materials it holds.
-    materials: Option<(usize, wgpu::Buffer)>,
+    /// The material table and the version of the materials and texture layout it holds.
+    materials: Option<(MaterialsVersion, wgpu::Buffer)>,
     /// Shadow tables used last frame, and this frame so far.
     shadows_before: Vec<Arc<ShadowBuffers>>,
     shadows_now: Vec<Arc<ShadowBuffers>>,
+}
+
+/// What the frame's materials are: `Assets<Material>`'s change tick and length, and where the
+/// textures they name lie in the pool.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MaterialsVersion {
+    pub tick: u64,
+    pub count: usize,
+    pub layout: TextureLayout,
+}
+
+/// The frame's materials and the texture pool they read.
+#[derive(Debug, Clone, Copy)]
+pub struct Surfaces<'a> {
+    pub materials: &'a [Material],
+    pub version: &'a MaterialsVersion,
+    pub texture_pool: &'a wgpu::Buffer,
 }
 
 /// A drawn view read back.
@@ -165,30 +184,33 @@ impl GpuRaster {
             return Ok(());
         }
         let (positions, normals, indices) = (mesh.gpu_positions(), mesh.gpu_normals(), mesh.gpu_indices());
+        let uvs = mesh.gpu_uvs();
         self.gpu.check_buffer("a mesh's positions", positions.len() as u64)?;
         self.gpu.check_buffer("a mesh's indices", indices.len() as u64)?;
         let buffers = [
             self.storage("positions", &positions, GPU_TRIPLE_SIZE, uploads),
             self.storage("normals", &normals, GPU_TRIPLE_SIZE, uploads),
             self.storage("indices", &indices, GPU_TRIPLE_SIZE, uploads),
+            self.storage("uvs", &uvs, 8, uploads),
         ];
-        let bind_group = self.gpu.bind_buffers("mesh", &self.layouts.mesh, &[&buffers[0], &buffers[1], &buffers[2]]);
+        let bound: Vec<&wgpu::Buffer> = buffers.iter().collect();
+        let bind_group = self.gpu.bind_buffers("mesh", &self.layouts.mesh, &bound);
         uploads.meshes += 1;
         self.meshes.insert(index, GpuMesh { bind_group, triangles: mesh.triangles().len() as u32 });
         Ok(())
     }
 
-    fn upload_materials(&mut self, materials: &[Material], uploads: &mut Uploads) {
-        if self.materials.as_ref().is_some_and(|(n, _)| *n == materials.len()) {
+    fn upload_materials(&mut self, surfaces: &Surfaces, uploads: &mut Uploads) {
+        if self.materials.as_ref().is_some_and(|(v, _)| v == surfaces.version) {
             return;
         }
-        let mut bytes = GpuBytes::with_capacity(materials.len() * GPU_MATERIAL_SIZE);
-        for m in materials {
-            m.write_gpu(&mut bytes);
+        let mut bytes = GpuBytes::with_capacity(surfaces.materials.len() * GPU_MATERIAL_SIZE);
+        for m in surfaces.materials {
+            m.write_gpu(&mut bytes, &surfaces.version.layout);
         }
         let buffer = self.storage("materials", &bytes, GPU_MATERIAL_SIZE, uploads);
-        uploads.materials += materials.len() as u64;
-        self.materials = Some((materials.len(), buffer));
+        uploads.materials += surfaces.materials.len() as u64;
+        self.materials = Some((surfaces.version.clone(), buffer));
     }
 
     /// Draws `view` on the GPU and reads the film (and motion vectors, if asked) back.
@@ -198,10 +220,11 @@ impl GpuRaster {
         view: &View,
         draws: &[Draw],
         mesh_ids: &[usize],
-        materials: &[Material],
+        surfaces: &Surfaces,
         lights: &Lighting,
         uploads: &mut Uploads,
     ) -> Result<GpuOutput, GpuError> {
+        let materials = surfaces.materials;
         let gpu = self.gpu.clone();
         if let Some(why) = gpu.lost() {
             return Err(GpuError::Lost(why));
@@ -213,7 +236,7 @@ impl GpuRaster {
         for (draw, &id) in draws.iter().zip(mesh_ids) {
             self.upload_mesh(id, draw.mesh, uploads)?;
         }
-        self.upload_materials(materials, uploads);
+        self.upload_materials(surfaces, uploads);
         let max_emission = materials.iter().map(|m| m.emission.max_element()).fold(0.0, f32::max);
         let output_scale = target.output_scale(max_emission);
         let features = Features {
@@ -222,12 +245,14 @@ impl GpuRaster {
             area_lights: !lights.area.is_empty(),
             vertex_lighting: draws.iter().any(|d| materials[d.material as usize].shading != ShadingFrequency::Phong),
             motion: view.motion.is_some(),
+            textures: draws.iter().any(|d| materials[d.material as usize].is_textured()),
         };
         let pipeline = self.layouts.pipeline(&gpu, target, features)?;
         let sources = shadow_sources(lights);
         let shadows = gpu.scoped("raster", || self.shadow_buffers(sources, uploads))??;
         let result = gpu.scoped("raster", || {
-            self.encode(view, draws, mesh_ids, (lights, &shadows), (target, output_scale), &pipeline, uploads)
+            let inputs = (lights, shadows.as_ref(), surfaces.texture_pool);
+            self.encode(view, draws, mesh_ids, inputs, (target, output_scale), &pipeline, uploads)
         });
         let (readbacks, motion_readback) = result??;
         let pixels = readbacks.finish(&gpu)?;
@@ -269,13 +294,13 @@ impl GpuRaster {
         view: &View,
         draws: &[Draw],
         mesh_ids: &[usize],
-        (lights, shadows): (&Lighting, &ShadowBuffers),
+        (lights, shadows, texture_pool): (&Lighting, &ShadowBuffers, &wgpu::Buffer),
         (target, output_scale): (Target, f32),
         pipeline: &wgpu::RenderPipeline,
         uploads: &mut Uploads,
     ) -> Result<(Readback, Option<Readback>), GpuError> {
         let device = &self.gpu.device;
-        let view_group = self.view_bind_group(view, lights, shadows, output_scale, uploads);
+        let view_group = self.view_bind_group(view, (lights, shadows, texture_pool), output_scale, uploads);
         let stride = DRAW_UNIFORM_SIZE.next_multiple_of(device.limits().min_uniform_buffer_offset_alignment as u64);
         let mut draw_bytes = GpuBytes::with_capacity(draws.len() * stride as usize);
         for d in draws {
@@ -360,12 +385,12 @@ impl GpuRaster {
         Ok((film, motion))
     }
 
-    /// Group 0: the view uniform, the materials, the lights and their shadow tables.
+    /// Group 0: the view uniform, the materials, the lights and their shadow tables, the texture
+    /// pool.
     fn view_bind_group(
         &self,
         view: &View,
-        lights: &Lighting,
-        shadows: &ShadowBuffers,
+        (lights, shadows, texture_pool): (&Lighting, &ShadowBuffers, &wgpu::Buffer),
         output_scale: f32,
         uploads: &mut Uploads,
     ) -> wgpu::BindGroup {
@@ -406,7 +431,7 @@ impl GpuRaster {
         ];
         let (_, materials) = self.materials.as_ref().expect("materials are uploaded before views");
         let bound: Vec<&wgpu::Buffer> =
-            [&uniform, materials].into_iter().chain(&buffers).chain(&shadows.buffers).collect();
+            [&uniform, materials].into_iter().chain(&buffers).chain(&shadows.buffers).chain([texture_pool]).collect();
         self.gpu.bind_buffers("view", &self.layouts.view, &bound)
     }
 }

@@ -61,9 +61,11 @@ pub struct Features {
     pub area_lights: bool,
     pub vertex_lighting: bool,
     pub motion: bool,
+    pub textures: bool,
 }
 
-/// Bind group layouts: 0 the view (uniforms, materials, lights, shadows), 1 a mesh, 2 a draw.
+/// Bind group layouts: 0 the view (uniforms, materials, lights, shadows, the texture pool), 1 a
+/// mesh, 2 a draw.
 #[derive(Debug)]
 pub struct Layouts {
     pub view: wgpu::BindGroupLayout,
@@ -86,7 +88,7 @@ fn uniform(binding: u32, dynamic: bool) -> wgpu::BindGroupLayoutEntry {
 impl Layouts {
     pub fn new(gpu: &GpuContext) -> Result<Layouts, GpuError> {
         let device = &gpu.device;
-        let needed = 11; // storage buffers the vertex stage binds (Gouraud lighting reads them all)
+        let needed = 13; // storage buffers the vertex stage binds (Gouraud lighting reads them all)
         let have = device.limits().max_storage_buffers_per_shader_stage;
         if have < needed {
             return Err(GpuError::Unsupported {
@@ -107,11 +109,12 @@ impl Layouts {
                     storage(6),
                     storage(7),
                     storage(8),
+                    storage(9),
                 ],
             });
             let mesh = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
                 label: Some("raster mesh"),
-                entries: &[storage(0), storage(1), storage(2)],
+                entries: &[storage(0), storage(1), storage(2), storage(3)],
             });
             let draw = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
                 label: Some("raster draw"),
@@ -154,6 +157,7 @@ impl Layouts {
             ("AREA_LIGHTS", flag(features.area_lights)),
             ("VERTEX_LIGHTING", flag(features.vertex_lighting)),
             ("MOTION", flag(features.motion)),
+            ("TEXTURES", flag(features.textures)),
         ];
         let options = wgpu::PipelineCompilationOptions { constants: &constants, ..Default::default() };
         let color =

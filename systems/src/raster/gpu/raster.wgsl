@@ -1,6 +1,6 @@
 // The raster pass on the GPU: the twin of `raster/cpu` (vertex.rs, assemble.rs' flat colour,
 // tile.rs' shading, shade.rs' lighting). Prepended at build time: bsdf.wgsl, lights.wgsl,
-// filter.wgsl (see `gpu/shader.rs`).
+// filter.wgsl, texture.wgsl (see `gpu/shader.rs`).
 //
 // Vertices are pulled from storage buffers by index rather than fed as vertex attributes, so
 // each vertex knows its whole triangle: the flat colour (lit at the centroid with the plane's
@@ -16,6 +16,8 @@ override AREA_LIGHTS: bool = true;
 override VERTEX_LIGHTING: bool = true;
 // Whether the frame writes TAA's motion vectors.
 override MOTION: bool = true;
+// Whether any drawn material has a texture.
+override TEXTURES: bool = true;
 
 struct View {
     clip_from_world: mat4x4<f32>,
@@ -49,16 +51,23 @@ struct Draw {
 @group(0) @binding(6) var<storage, read> shadow_maps: array<ShadowMap>;
 @group(0) @binding(7) var<storage, read> shadow_depths: array<f32>;
 @group(0) @binding(8) var<storage, read> shadow_pattern: array<vec2<f32>>;
+@group(0) @binding(9) var<storage, read> texture_pool: array<u32>;
 
-// One mesh: positions and normals as packed xyz triples, indices three per triangle.
+// One mesh: positions and normals as packed xyz triples, indices three per triangle, uvs as
+// packed pairs.
 @group(1) @binding(0) var<storage, read> positions: array<f32>;
 @group(1) @binding(1) var<storage, read> normals: array<f32>;
 @group(1) @binding(2) var<storage, read> indices: array<u32>;
+@group(1) @binding(3) var<storage, read> uvs: array<f32>;
 
 @group(2) @binding(0) var<uniform> draw: Draw;
 
 fn mesh_position(i: u32) -> vec3<f32> {
     return vec3<f32>(positions[3u * i], positions[3u * i + 1u], positions[3u * i + 2u]);
+}
+
+fn mesh_uv(i: u32) -> vec2<f32> {
+    return vec2<f32>(uvs[2u * i], uvs[2u * i + 1u]);
 }
 
 fn mesh_normal(i: u32) -> vec3<f32> {
@@ -130,6 +139,10 @@ struct VertexOut {
     @location(5) @interpolate(flat) geometric_normal: vec3<f32>,
     // The triangle's centroid: a point of its plane, and where flat shading lights it.
     @location(6) @interpolate(flat) centroid: vec3<f32>,
+    // The uv, at the pixel centre like `clip` (the footprint's derivatives need both there),
+    // and the centroid's (flat shading reads textures once, there).
+    @location(7) uv: vec2<f32>,
+    @location(8) @interpolate(flat) centroid_uv: vec2<f32>,
 }
 
 fn placed(i: u32) -> vec3<f32> {
@@ -168,6 +181,8 @@ fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
     let plane = normalize_or_zero(cross(b - a, c - a));
     out.geometric_normal = plane;
     out.centroid = (a + b + c) / 3.0;
+    out.uv = mesh_uv(id);
+    out.centroid_uv = (mesh_uv(ids[0]) + mesh_uv(ids[1]) + mesh_uv(ids[2])) / 3.0;
     out.color = vec3<f32>(0.0);
     out.flat_color = vec3<f32>(0.0);
     // One call of `radiance` per stage: llvmpipe inlines every call site, and each one costs
@@ -178,11 +193,19 @@ fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
         // assembly does (a two-sided back face is lit in the fragment stage).
         var at = world;
         var n = normal;
+        var uv = out.uv;
         if m.shading == SHADING_FLAT {
             at = out.centroid;
             n = plane;
+            uv = out.centroid_uv;
         }
-        let lit = radiance(m, at, n, n);
+        // Textures are read where the lighting is: at the vertex, or the centroid (point
+        // lookups, as the CPU's vertex stage and assembly).
+        var here = m;
+        if TEXTURES && is_textured(m) {
+            here = material_at(m, uv, vec2<f32>(0.0), vec2<f32>(0.0));
+        }
+        let lit = radiance(here, at, n, n);
         out.color = lit;
         out.flat_color = lit;
     }
@@ -201,7 +224,14 @@ fn to_pixels(clip: vec4<f32>) -> vec2<f32> {
 
 @fragment
 fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> FragmentOut {
-    let m = materials[draw.material];
+    // The uv footprint from the triangle's analytic gradients, as `tile.rs`' `surface_uv`:
+    // q = 1/w and uv·q are affine in screen space, so their differences across the pixel quad
+    // are their exact derivatives, and ∂uv/∂x = (∂(uv q)/∂x − uv ∂q/∂x)/q. Taken first, in
+    // uniform control flow, as derivatives must be.
+    let q = in.clip.w;
+    let duv_dx = (dpdxFine(in.uv * q) - in.uv * dpdxFine(q)) / q;
+    let duv_dy = (dpdyFine(in.uv * q) - in.uv * dpdyFine(q)) / q;
+    var m = materials[draw.material];
     if !front && m.two_sided == 0u {
         discard;
     }
@@ -221,13 +251,22 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> FragmentOut {
         let interpolated = try_normalize(in.normal);
         var n = select(ng, interpolated.v, interpolated.ok);
         var g = ng;
+        var uv = in.uv;
+        var dx = duv_dx;
+        var dy = duv_dy;
         if m.shading == SHADING_FLAT {
             // A two-sided flat triangle seen from behind: lit at its centroid, facing the eye.
             p = in.centroid;
             n = -ng;
             g = -ng;
+            uv = in.centroid_uv;
+            dx = vec2<f32>(0.0);
+            dy = vec2<f32>(0.0);
         } else if !front {
             n = -n;
+        }
+        if TEXTURES && is_textured(m) {
+            m = material_at(m, uv, dx, dy);
         }
         color = radiance(m, p, n, g);
     }

@@ -1,16 +1,17 @@
-//! The raster shader as one WGSL module: the engine's shared BRDF, light and shadow-filter
-//! sources, then `raster.wgsl` (WGSL has no includes; the parts are concatenated in this order,
+//! The raster shader as one WGSL module: the engine's shared BRDF, light, shadow-filter and
+//! texture-filter sources, then `raster.wgsl` (WGSL has no includes; the parts are concatenated in this order,
 //! each declaring what the later ones use).
 
 use candela_engine::light::gpu::LIGHTS_WGSL;
 use candela_engine::material::gpu::BSDF_WGSL;
 use candela_engine::shadow::gpu::SHADOW_FILTER_WGSL;
+use candela_engine::texture::gpu::TEXTURE_WGSL;
 
 pub const RASTER_WGSL: &str = include_str!("raster.wgsl");
 
 /// The whole raster module's source.
 pub fn raster_source() -> String {
-    [BSDF_WGSL, LIGHTS_WGSL, SHADOW_FILTER_WGSL, RASTER_WGSL].join("\n")
+    [BSDF_WGSL, LIGHTS_WGSL, SHADOW_FILTER_WGSL, TEXTURE_WGSL, RASTER_WGSL].join("\n")
 }
 
 #[cfg(test)]
@@ -37,6 +38,7 @@ mod tests {
         };
         for (name, host) in [
             ("Material", GPU_MATERIAL_SIZE),
+            ("TextureRef", candela_engine::texture::gpu::GPU_TEXTURE_REF_SIZE),
             ("Punctual", GPU_PUNCTUAL_SIZE),
             ("EmissiveTriangle", GPU_EMISSIVE_TRIANGLE_SIZE),
             ("Emitter", GPU_EMITTER_SIZE),

@@ -23,6 +23,7 @@ use candela_engine::light::gpu::LIGHTS_WGSL;
 use candela_engine::material::gpu::{BSDF_WGSL, SCATTER_WGSL};
 use candela_engine::sampling::warp::WARP_WGSL;
 use candela_engine::sampling::{RNG_WGSL, SAMPLER_WGSL, SamplerKind};
+use candela_engine::texture::gpu::{TEXTURE_WGSL, TextureLayout};
 use glam::DVec3;
 
 pub use self::scene::GpuScene;
@@ -32,11 +33,12 @@ use super::intersect::Ray;
 use super::scene::TraceScene;
 
 /// The tracer's own WGSL, in the order it is assembled after the engine's twins.
-const TRACE_SOURCES: [&str; 4] = [
+const TRACE_SOURCES: [&str; 5] = [
     include_str!("geometry.wgsl"),
     include_str!("traverse.wgsl"),
     include_str!("light_sampling.wgsl"),
     include_str!("path.wgsl"),
+    include_str!("footprint.wgsl"),
 ];
 
 /// Samples summed in f32 on the GPU before the host folds them into its f64 film: 16 values
@@ -51,7 +53,7 @@ const TILE: u32 = 8;
 
 /// The whole shader: the engine's twins, then the tracer's files.
 pub fn trace_shader_source() -> String {
-    let engine = [BSDF_WGSL, WARP_WGSL, SCATTER_WGSL, RNG_WGSL, SAMPLER_WGSL, LIGHTS_WGSL];
+    let engine = [BSDF_WGSL, WARP_WGSL, SCATTER_WGSL, RNG_WGSL, SAMPLER_WGSL, LIGHTS_WGSL, TEXTURE_WGSL];
     engine.iter().chain(TRACE_SOURCES.iter()).copied().collect::<Vec<_>>().join("\n")
 }
 
@@ -90,8 +92,8 @@ impl Pipelines {
 struct Uploaded {
     /// The scene these buffers hold (compared by address: a re-extracted scene is a new Arc).
     source: Arc<TraceScene>,
-    /// nodes, triangles, instances, lookup, materials, lights: bindings 1–6.
-    buffers: [wgpu::Buffer; 6],
+    /// nodes, triangles, instances, lookup, materials, lights: bindings 1–6; leaf uvs: 9.
+    buffers: [wgpu::Buffer; 7],
     tlas_root: u32,
     instances: u32,
     lights: u32,
@@ -128,13 +130,19 @@ impl GpuTracer {
         Ok(GpuTracer { gpu, pipelines, scene: None })
     }
 
-    /// Puts `scene` on the device unless it is already there.
-    pub fn upload(&mut self, scene: &Arc<TraceScene>, uploads: &mut TraceUploads) -> Result<(), GpuError> {
+    /// Puts `scene` on the device unless it is already there; `textures` places its
+    /// materials' textures in the engine's texture pool.
+    pub fn upload(
+        &mut self,
+        scene: &Arc<TraceScene>,
+        textures: &TextureLayout,
+        uploads: &mut TraceUploads,
+    ) -> Result<(), GpuError> {
         if self.scene.as_ref().is_some_and(|s| Arc::ptr_eq(&s.source, scene)) {
             return Ok(());
         }
         let gpu = &self.gpu;
-        let flat = GpuScene::new(scene).map_err(|what| GpuError::Unsupported {
+        let flat = GpuScene::new(scene, textures).map_err(|what| GpuError::Unsupported {
             adapter: gpu.summary.to_string(),
             what: format!("trace: {what}"),
         })?;
@@ -145,6 +153,7 @@ impl GpuTracer {
             ("lookups", &flat.lookup, 4),
             ("materials", &flat.materials, candela_engine::material::gpu::GPU_MATERIAL_SIZE),
             ("lights", &flat.lights, scene::GPU_LIGHT_SIZE),
+            ("leaf uvs", &flat.leaf_uvs, 8),
         ];
         for (what, bytes, _) in &parts {
             gpu.check_buffer(&format!("the traced scene's {what}"), bytes.len() as u64)?;
@@ -198,6 +207,7 @@ impl GpuTracer {
         camera: &TraceCamera,
         options: &TraceOptions,
         control: &TraceControl,
+        texture_pool: &wgpu::Buffer,
         samples: &mut u64,
     ) -> Result<(), GpuError> {
         let gpu = self.gpu.clone();
@@ -228,12 +238,12 @@ impl GpuTracer {
             let sums = buffer("trace sums", U::STORAGE | U::COPY_SRC | U::COPY_DST);
             let staging = buffer("trace readback", U::MAP_READ | U::COPY_DST);
             let params = gpu.buffer_with("trace params", U::UNIFORM, &[0; PARAMS_SIZE]);
-            let [nodes, triangles, instances, lookup, materials, lights] = &scene.buffers;
+            let [nodes, triangles, instances, lookup, materials, lights, leaf_uvs] = &scene.buffers;
             let layout = self.pipelines.trace.get_bind_group_layout(0);
             let group = gpu.bind_buffers(
                 "trace",
                 &layout,
-                &[&params, nodes, triangles, instances, lookup, materials, lights, &sums],
+                &[&params, nodes, triangles, instances, lookup, materials, lights, &sums, texture_pool, leaf_uvs],
             );
             (sums, staging, params, group)
         })?;
@@ -320,7 +330,7 @@ impl GpuTracer {
             let [nodes, triangles, instances, lookup, ..] = &scene.buffers;
             let layout = self.pipelines.probe.get_bind_group_layout(0);
             let bindings =
-                [(0, &params), (1, nodes), (2, triangles), (3, instances), (4, lookup), (8, &input), (9, &hits)];
+                [(0, &params), (1, nodes), (2, triangles), (3, instances), (4, lookup), (10, &input), (11, &hits)];
             let entries: Vec<wgpu::BindGroupEntry> = bindings
                 .iter()
                 .map(|&(binding, b)| wgpu::BindGroupEntry { binding, resource: b.as_entire_binding() })

@@ -47,6 +47,9 @@ struct Params {
 @group(0) @binding(6) var<storage, read> lights: array<TraceLight>;
 // Per pixel: the batch's Σ L (xyz) and Σ L² (xyz).
 @group(0) @binding(7) var<storage, read_write> film: array<vec4<f32>>;
+// The engine's texture pool (`texture/gpu.rs`), and each leaf slot's three vertex uvs.
+@group(0) @binding(8) var<storage, read> texture_pool: array<u32>;
+@group(0) @binding(9) var<storage, read> leaf_uvs: array<vec2<f32>>;
 
 // --- Hit points (`TraceScene::interaction`) ---
 
@@ -55,9 +58,12 @@ struct Interaction {
     p_error: vec3<f32>,
     ng: vec3<f32>,
     ns: vec3<f32>,
+    uv: vec2<f32>,
     material: u32,
     instance: u32,
     prim: u32,
+    // The leaf slot of a triangle hit (its vertices and uvs).
+    slot: u32,
 }
 
 fn interaction(ray: Ray, hit: Hit) -> Interaction {
@@ -65,6 +71,7 @@ fn interaction(ray: Ray, hit: Hit) -> Interaction {
     var err_obj = vec3<f32>(0.0);
     var n_obj = vec3<f32>(0.0);
     var ns_obj = vec3<f32>(0.0);
+    var uv = vec2<f32>(0.0);
     var prim = 0u;
     if instances[hit.instance].is_sphere != 0u {
         let sphere = instances[hit.instance].sphere;
@@ -73,6 +80,7 @@ fn interaction(ray: Ray, hit: Hit) -> Interaction {
         err_obj = sp.error;
         n_obj = (sp.p - sphere.xyz) / sphere.w;
         ns_obj = n_obj;
+        uv = sphere_uv(n_obj);
     } else {
         let tri = triangles[hit.slot];
         let b = hit.b;
@@ -82,6 +90,7 @@ fn interaction(ray: Ray, hit: Hit) -> Interaction {
         n_obj = cross(tri.v1.xyz - tri.v0.xyz, tri.v2.xyz - tri.v0.xyz);
         ns_obj = b.x * tri.n0.xyz + b.y * tri.n1.xyz + b.z * tri.n2.xyz;
         prim = bitcast<u32>(tri.v0.w);
+        uv = b.x * leaf_uvs[3u * hit.slot] + b.y * leaf_uvs[3u * hit.slot + 1u] + b.z * leaf_uvs[3u * hit.slot + 2u];
     }
     let m = instances[hit.instance].world_from_object;
     let normal_matrix = instances[hit.instance].normal_matrix;
@@ -94,7 +103,7 @@ fn interaction(ray: Ray, hit: Hit) -> Interaction {
     if dot(ns, ng) < 0.0 {
         ns = -ns;
     }
-    return Interaction(p, p_error, ng, ns, instances[hit.instance].material, hit.instance, prim);
+    return Interaction(p, p_error, ng, ns, uv, instances[hit.instance].material, hit.instance, prim, hit.slot);
 }
 
 // --- The integrator's helpers (`integrators/mod.rs`) ---
@@ -169,7 +178,7 @@ fn path_radiance(first: Ray, sampler: ptr<function, PixelSampler>, max_depth: i3
             break;
         }
         let si = interaction(ray, hit);
-        let m = materials[si.material];
+        let m = material_at_hit(si);
         let wo = -normalize(ray.dir);
 
         let le = emitted(si, m, wo);
@@ -290,9 +299,9 @@ fn trace_sample(@builtin(global_invocation_id) id: vec3<u32>) {
 // --- Ray queries for tests and benchmarks: closest hit and occlusion of given rays ---
 
 // Per ray: origin and t_max, then direction.
-@group(0) @binding(8) var<storage, read> probe_rays: array<vec4<f32>>;
+@group(0) @binding(10) var<storage, read> probe_rays: array<vec4<f32>>;
 // Per ray: the bits of t (of −1: no hit), instance, triangle index, occluded before t_max (1/0).
-@group(0) @binding(9) var<storage, read_write> probe_hits: array<vec4<u32>>;
+@group(0) @binding(11) var<storage, read_write> probe_hits: array<vec4<u32>>;
 
 @compute @workgroup_size(64)
 fn probe(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {

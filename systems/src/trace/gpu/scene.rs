@@ -10,6 +10,7 @@ use std::sync::Arc;
 
 use candela_engine::gpu_bytes::GpuBytes;
 use candela_engine::light::gpu::{NO_SHADOW, write_emissive_triangle, write_punctual};
+use candela_engine::texture::gpu::TextureLayout;
 use glam::Vec3;
 
 use super::super::bvh::{Bvh, MAX_DEPTH, PADDING};
@@ -32,6 +33,8 @@ pub struct GpuScene {
     pub lookup: GpuBytes,
     pub materials: GpuBytes,
     pub lights: GpuBytes,
+    /// Per leaf slot, its triangle's three vertex uvs (zero for padding), in `triangles`' order.
+    pub leaf_uvs: GpuBytes,
     pub tlas_root: u32,
     pub instance_count: u32,
     pub light_count: u32,
@@ -41,7 +44,7 @@ pub struct GpuScene {
 impl GpuScene {
     /// Flattens `scene`; an error names what the GPU walk could not hold (a tree deeper than its
     /// stack, which the builder's cap rules out).
-    pub fn new(scene: &TraceScene) -> Result<GpuScene, String> {
+    pub fn new(scene: &TraceScene, textures: &TextureLayout) -> Result<GpuScene, String> {
         let mut out = GpuScene { environment: NONE, ..GpuScene::default() };
         let (mut node_count, mut slot_count) = (0u32, 0u32);
         let mut roots: HashMap<*const TraceMesh, u32> = HashMap::new();
@@ -70,7 +73,7 @@ impl GpuScene {
                         check_depth(&mesh.bvh, "a mesh")?;
                         let root = node_count;
                         node_count += write_nodes(&mut out.nodes, &mesh.bvh, node_count, slot_count);
-                        slot_count += write_leaf_triangles(&mut out.triangles, mesh);
+                        slot_count += write_leaf_triangles(&mut out.triangles, &mut out.leaf_uvs, mesh);
                         roots.insert(Arc::as_ptr(mesh), root);
                         root
                     }
@@ -101,7 +104,7 @@ impl GpuScene {
         out.instance_count = scene.instances.len() as u32;
         out.lookup.u32s(&lookup);
         for m in &scene.materials {
-            m.write_gpu(&mut out.materials);
+            m.write_gpu(&mut out.materials, textures);
         }
         if let Some(table) = scene.lights.table() {
             for (i, light) in scene.lights.lights.iter().enumerate() {
@@ -115,7 +118,7 @@ impl GpuScene {
 
     /// Bytes to upload in all.
     pub fn bytes(&self) -> usize {
-        [&self.nodes, &self.triangles, &self.instances, &self.lookup, &self.materials, &self.lights]
+        [&self.nodes, &self.triangles, &self.instances, &self.lookup, &self.materials, &self.lights, &self.leaf_uvs]
             .iter()
             .map(|b| b.len())
             .sum()
@@ -147,13 +150,17 @@ fn write_nodes(out: &mut GpuBytes, bvh: &Bvh, node_base: u32, slot_base: u32) ->
 
 /// Appends one `LeafTriangle` per entry of the mesh's leaf order (padding as zeros, which no
 /// leaf's count reaches); returns how many.
-fn write_leaf_triangles(out: &mut GpuBytes, mesh: &TraceMesh) -> u32 {
+fn write_leaf_triangles(out: &mut GpuBytes, uvs: &mut GpuBytes, mesh: &TraceMesh) -> u32 {
     for &t in &mesh.bvh.order {
         if t == PADDING {
             out.f32s(&[0.0; 24]);
+            uvs.f32s(&[0.0; 6]);
             continue;
         }
         let tri = mesh.triangles[t as usize];
+        for &v in &tri {
+            uvs.f32s(&mesh.uvs[v as usize].to_array());
+        }
         for (k, &v) in tri.iter().enumerate() {
             // v0.w carries the triangle's index, as bits.
             out.f32s(&mesh.positions[v as usize].to_array()).u32s(&[if k == 0 { t } else { 0 }]);

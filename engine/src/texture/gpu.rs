@@ -1,0 +1,219 @@
+//! Textures as the GPU reads them: every texture of a scene in one storage buffer of u32 words,
+//! the *texture pool*, filtered by `texture.wgsl` — the WGSL twin of `filter.rs` and `ewa.rs`
+//! — in our own code rather than by hardware samplers, so compute shaders (which have no
+//! implicit derivatives) and GL (which has no binding arrays) read textures the same way.
+//!
+//! Pool layout (words):
+//!
+//! | words | what |
+//! |---|---|
+//! | 0‥256 | the sRGB decoding table (`ColorSpace::decode8_table`, f32 bits): the GPU decodes a code with the very numbers Rust does |
+//! | per texture, per level | a level record: first texel word, width, height, flags (bit 0 float texels, bit 1 sRGB) |
+//! | then | the texels: 8-bit RGBA one word each (r in the low byte), float RGBA four words each |
+//!
+//! A texture reference on the GPU (`TextureRef` in `bsdf.wgsl`, 48 bytes) names its texture
+//! by the word of its level-0 record and its level count, with its filter, wraps, anisotropy
+//! and uv transform.
+
+use bevy_ecs::resource::Resource;
+
+use super::color_space::ColorSpace;
+use super::filter::TextureFilter;
+use super::image::{Texels, Texture};
+use super::reference::TextureRef;
+use super::wrap::WrapMode;
+use crate::assets::{Assets, Handle};
+use crate::backend::{GpuContext, GpuError};
+use crate::gpu_bytes::GpuBytes;
+
+/// The WGSL twin of the filters; it reads a `texture_pool: array<u32>` that the including
+/// shader declares (binding numbers are the shader's).
+pub const TEXTURE_WGSL: &str = include_str!("texture.wgsl");
+
+/// Bytes of one `TextureRef` record.
+pub const GPU_TEXTURE_REF_SIZE: usize = 48;
+/// `TEXTURE_NONE`: a colour slot with no texture.
+pub const NO_TEXTURE: u32 = u32::MAX;
+/// Words before the first level record (the sRGB table).
+const HEADER_WORDS: usize = 256;
+
+/// Where each texture's level records start in the pool, and how many levels it has, by
+/// handle index.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct TextureLayout(pub Vec<(u32, u32)>);
+
+impl TextureLayout {
+    pub fn of(&self, handle: Handle<Texture>) -> (u32, u32) {
+        self.0[handle.index()]
+    }
+}
+
+/// Where `pool_bytes` puts each texture's level records.
+pub fn texture_layout(textures: &Assets<Texture>) -> TextureLayout {
+    let mut word = HEADER_WORDS as u32;
+    TextureLayout(
+        textures
+            .iter()
+            .map(|(_, t)| {
+                let levels = t.levels().len() as u32;
+                word += 4 * levels;
+                (word - 4 * levels, levels)
+            })
+            .collect(),
+    )
+}
+
+/// The pool's words for `textures` (all of them, in handle order) and its layout.
+pub fn pool_bytes(textures: &Assets<Texture>) -> (GpuBytes, TextureLayout) {
+    let mut out = GpuBytes::new();
+    out.f32s(&ColorSpace::Srgb.decode8_table());
+    let layout = texture_layout(textures);
+    let records: usize = textures.iter().map(|(_, t)| 4 * t.levels().len()).sum();
+    let mut texel_word = (HEADER_WORDS + records) as u32;
+    for (_, t) in textures.iter() {
+        for level in t.levels() {
+            let (float, words) = match &level.texels {
+                Texels::Rgba8(v) => (0, v.len() as u32),
+                Texels::RgbaF32(v) => (1, 4 * v.len() as u32),
+            };
+            let srgb = (t.color_space() == ColorSpace::Srgb) as u32;
+            out.u32s(&[texel_word, level.width, level.height, float | srgb << 1]);
+            texel_word += words;
+        }
+    }
+    for (_, t) in textures.iter() {
+        for level in t.levels() {
+            match &level.texels {
+                Texels::Rgba8(v) => {
+                    for texel in v {
+                        out.u32s(&[u32::from_le_bytes(*texel)]);
+                    }
+                }
+                Texels::RgbaF32(v) => {
+                    for texel in v {
+                        out.f32s(&texel.to_array());
+                    }
+                }
+            }
+        }
+    }
+    debug_assert_eq!(out.len() / 4, texel_word as usize);
+    (out, layout)
+}
+
+fn filter_code(filter: TextureFilter) -> u32 {
+    match filter {
+        TextureFilter::Nearest => 0,
+        TextureFilter::Bilinear => 1,
+        TextureFilter::Trilinear => 2,
+        TextureFilter::Anisotropic => 3,
+        TextureFilter::Ewa => 4,
+    }
+}
+
+fn wrap_code(mode: WrapMode) -> u32 {
+    match mode {
+        WrapMode::Repeat => 0,
+        WrapMode::Clamp => 1,
+        WrapMode::MirroredRepeat => 2,
+    }
+}
+
+/// Appends a `TextureRef` record for `reference` (or an empty slot for `None`).
+pub fn write_texture_ref(out: &mut GpuBytes, reference: Option<&TextureRef>, layout: &TextureLayout) {
+    let Some(r) = reference else {
+        out.u32s(&[NO_TEXTURE, 0, 0, 0]).f32s(&[0.0; 8]);
+        return;
+    };
+    let (first, levels) = layout.of(r.texture);
+    let s = &r.sampler;
+    out.u32s(&[first, levels, filter_code(s.filter), wrap_code(s.wrap.u) | wrap_code(s.wrap.v) << 4]);
+    let t = &r.transform;
+    out.f32s(&[t.offset.x, t.offset.y, s.max_anisotropy, 0.0]);
+    out.f32s(&t.linear().to_cols_array());
+}
+
+/// The texture pool on one device, kept current with the scene's `Assets<Texture>`: uploaded
+/// when a texture is added or changed (its change tick), shared by every pass that reads
+/// textures (raster and trace), never per pass.
+#[derive(Resource, Debug, Default)]
+pub struct GpuTextures {
+    current: Option<Uploaded>,
+}
+
+#[derive(Debug)]
+struct Uploaded {
+    gpu: std::sync::Arc<GpuContext>,
+    /// `Assets::change_tick` and length when uploaded.
+    version: (u64, usize),
+    buffer: wgpu::Buffer,
+    layout: TextureLayout,
+}
+
+impl GpuTextures {
+    /// Makes the pool current on `gpu`; returns the bytes uploaded (0 when it already was).
+    pub fn sync(&mut self, gpu: &std::sync::Arc<GpuContext>, textures: &Assets<Texture>) -> Result<u64, GpuError> {
+        let version = (textures.change_tick(), textures.len());
+        if self.current.as_ref().is_some_and(|u| std::sync::Arc::ptr_eq(&u.gpu, gpu) && u.version == version) {
+            return Ok(0);
+        }
+        let (bytes, layout) = pool_bytes(textures);
+        gpu.check_buffer("the texture pool", bytes.len() as u64)?;
+        let buffer = gpu.storage_with("texture pool", &bytes.0, 4);
+        self.current = Some(Uploaded { gpu: gpu.clone(), version, buffer, layout });
+        Ok(bytes.len() as u64)
+    }
+
+    /// The pool's buffer and layout (after `sync`).
+    pub fn current(&self) -> Option<(&wgpu::Buffer, &TextureLayout)> {
+        self.current.as_ref().map(|u| (&u.buffer, &u.layout))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::Vec4;
+
+    use super::*;
+
+    /// Reads texel (x, y) of `level` back from the pool's words as `texture.wgsl` does.
+    fn pool_texel(words: &[u32], first: u32, level: u32, x: u32, y: u32) -> Vec4 {
+        let r = &words[(first + 4 * level) as usize..][..4];
+        let i = (y * r[1] + x) as usize;
+        if r[3] & 1 != 0 {
+            let w = r[0] as usize + 4 * i;
+            return Vec4::from_array(std::array::from_fn(|k| f32::from_bits(words[w + k])));
+        }
+        let code = words[r[0] as usize + i].to_le_bytes();
+        let decode = |c: u8| if r[3] & 2 != 0 { f32::from_bits(words[c as usize]) } else { c as f32 / 255.0 };
+        Vec4::new(decode(code[0]), decode(code[1]), decode(code[2]), code[3] as f32 / 255.0)
+    }
+
+    #[test]
+    fn the_pool_holds_every_level_of_every_texture() {
+        let mut textures = Assets::default();
+        let codes = (0..5 * 3).map(|i| [i as u8 * 17, 255 - i as u8, 3, i as u8]).collect();
+        textures.add(Texture::from_rgba8(5, 3, codes, ColorSpace::Srgb).unwrap());
+        let floats = (0..4).map(|i| Vec4::new(i as f32, 0.5, 2.0, 1.0)).collect();
+        textures.add(Texture::from_rgba_f32(2, 2, floats).unwrap());
+        let linear = vec![[10, 20, 30, 40]; 4];
+        textures.add(Texture::from_rgba8(4, 1, linear, ColorSpace::Linear).unwrap());
+        let (bytes, layout) = pool_bytes(&textures);
+        let words: Vec<u32> = bytes.0.chunks_exact(4).map(|b| u32::from_le_bytes(b.try_into().unwrap())).collect();
+        for (h, t) in textures.iter() {
+            let (first, levels) = layout.of(h);
+            assert_eq!(levels as usize, t.levels().len());
+            for (l, level) in t.levels().iter().enumerate() {
+                for y in 0..level.height {
+                    for x in 0..level.width {
+                        assert_eq!(
+                            pool_texel(&words, first, l as u32, x, y),
+                            t.texel(l, x, y),
+                            "{h:?} level {l} ({x}, {y})"
+                        );
+                    }
+                }
+            }
+        }
+    }
+}

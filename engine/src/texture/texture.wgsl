@@ -1,0 +1,268 @@
+// Texture filtering: the WGSL twin of `texture/filter.rs` and `texture/ewa.rs`, function for
+// function, reading the texture pool (`texture/gpu.rs` documents its layout) that the including
+// shader declares as `texture_pool: array<u32>`. `TextureRef` is declared in bsdf.wgsl, with
+// the material records that hold it. Tests compare every filter against Rust on random
+// footprints.
+
+const TEXTURE_NONE: u32 = 0xffffffffu;
+const FILTER_NEAREST: u32 = 0u;
+const FILTER_BILINEAR: u32 = 1u;
+const FILTER_TRILINEAR: u32 = 2u;
+const FILTER_ANISOTROPIC: u32 = 3u;
+const FILTER_EWA: u32 = 4u;
+const WRAP_REPEAT: u32 = 0u;
+const WRAP_CLAMP: u32 = 1u;
+// `filter.rs`' texel_index clamp, 2^30.
+const TEXEL_INDEX_LIMIT: f32 = 1073741824.0;
+const TEXTURE_MIN_POSITIVE: f32 = 1.17549435e-38;
+// `ewa.rs`' ALPHA, AXIS_SCALE and DISC.
+const EWA_ALPHA: f32 = 2.0;
+const EWA_AXIS_SCALE: f32 = 0.7825;
+const EWA_DISC: f32 = 0.55;
+
+// A level record: first texel word, width, height, flags (1: float texels, 2: sRGB codes).
+fn texture_level(first: u32, level: u32) -> vec4<u32> {
+    let w = first + 4u * level;
+    return vec4<u32>(texture_pool[w], texture_pool[w + 1u], texture_pool[w + 2u], texture_pool[w + 3u]);
+}
+
+fn texture_level_size(first: u32, level: u32) -> vec2<f32> {
+    let r = texture_level(first, level);
+    return vec2<f32>(f32(r.y), f32(r.z));
+}
+
+// `Texture::texel`: texel (x, y) of a level as linear RGBA.
+fn texture_texel(record: vec4<u32>, x: u32, y: u32) -> vec4<f32> {
+    let i = y * record.y + x;
+    if (record.w & 1u) != 0u {
+        let w = record.x + 4u * i;
+        return vec4<f32>(
+            bitcast<f32>(texture_pool[w]),
+            bitcast<f32>(texture_pool[w + 1u]),
+            bitcast<f32>(texture_pool[w + 2u]),
+            bitcast<f32>(texture_pool[w + 3u]),
+        );
+    }
+    let word = texture_pool[record.x + i];
+    let codes = vec4<u32>(word & 0xffu, (word >> 8u) & 0xffu, (word >> 16u) & 0xffu, word >> 24u);
+    var rgb = vec3<f32>(codes.xyz) / 255.0;
+    if (record.w & 2u) != 0u {
+        // The sRGB table heads the pool.
+        rgb = vec3<f32>(
+            bitcast<f32>(texture_pool[codes.x]),
+            bitcast<f32>(texture_pool[codes.y]),
+            bitcast<f32>(texture_pool[codes.z]),
+        );
+    }
+    return vec4<f32>(rgb, f32(codes.w) / 255.0);
+}
+
+// `WrapMode::resolve`.
+fn texture_wrap(mode: u32, i: i32, n: u32) -> u32 {
+    let m = i32(n);
+    if mode == WRAP_REPEAT {
+        return u32(((i % m) + m) % m);
+    }
+    if mode == WRAP_CLAMP {
+        return u32(clamp(i, 0, m - 1));
+    }
+    let period = 2 * m;
+    let k = ((i % period) + period) % period;
+    return u32(select(period - 1 - k, k, k < m));
+}
+
+fn texel_index(x: f32) -> i32 {
+    return i32(clamp(x, -TEXEL_INDEX_LIMIT, TEXEL_INDEX_LIMIT));
+}
+
+// `wrapped_texel`: wrap holds the u mode in bits 0–3 and the v mode in bits 4–7.
+fn texture_wrapped(first: u32, level: u32, wrap: u32, x: i32, y: i32) -> vec4<f32> {
+    let r = texture_level(first, level);
+    return texture_texel(r, texture_wrap(wrap & 15u, x, r.y), texture_wrap(wrap >> 4u, y, r.z));
+}
+
+fn texture_nearest(first: u32, level: u32, wrap: u32, uv: vec2<f32>) -> vec4<f32> {
+    let p = uv * texture_level_size(first, level);
+    return texture_wrapped(first, level, wrap, texel_index(floor(p.x)), texel_index(floor(p.y)));
+}
+
+fn texture_bilinear(first: u32, level: u32, wrap: u32, uv: vec2<f32>) -> vec4<f32> {
+    let p = uv * texture_level_size(first, level) - 0.5;
+    let base = floor(p);
+    let f = p - base;
+    let x = texel_index(base.x);
+    let y = texel_index(base.y);
+    let top = texture_wrapped(first, level, wrap, x, y) * (1.0 - f.x) + texture_wrapped(first, level, wrap, x + 1, y) * f.x;
+    let bottom = texture_wrapped(first, level, wrap, x, y + 1) * (1.0 - f.x)
+        + texture_wrapped(first, level, wrap, x + 1, y + 1) * f.x;
+    return top * (1.0 - f.y) + bottom * f.y;
+}
+
+fn texture_trilinear(first: u32, levels: u32, wrap: u32, uv: vec2<f32>, lambda: f32) -> vec4<f32> {
+    let l = clamp(lambda, 0.0, f32(levels - 1u));
+    let below = floor(l);
+    let t = l - below;
+    let fine = texture_bilinear(first, u32(below), wrap, uv);
+    if t == 0.0 {
+        return fine;
+    }
+    return fine * (1.0 - t) + texture_bilinear(first, u32(below) + 1u, wrap, uv) * t;
+}
+
+fn texture_anisotropic(first: u32, levels: u32, wrap: u32, uv: vec2<f32>, duv_dx: vec2<f32>, duv_dy: vec2<f32>, max_anisotropy: f32) -> vec4<f32> {
+    let size = texture_level_size(first, 0u);
+    let lx = length(duv_dx * size);
+    let ly = length(duv_dy * size);
+    var major_uv = duv_dy;
+    var major = ly;
+    var minor = lx;
+    if lx >= ly {
+        major_uv = duv_dx;
+        major = lx;
+        minor = ly;
+    }
+    let limit = max(max_anisotropy, 1.0);
+    var probes_f = limit;
+    if minor > 0.0 {
+        probes_f = min(ceil(major / minor), limit);
+    }
+    var probes = 1u;
+    if major > 0.0 {
+        probes = u32(max(probes_f, 1.0));
+    }
+    let lambda = log2(max(major / f32(probes), TEXTURE_MIN_POSITIVE));
+    var sum = vec4<f32>(0.0);
+    for (var i = 0u; i < probes; i++) {
+        let offset = (f32(i) + 0.5) / f32(probes) - 0.5;
+        sum += texture_trilinear(first, levels, wrap, uv + major_uv * offset, lambda);
+    }
+    return sum / f32(probes);
+}
+
+fn texture_ewa_level(first: u32, level: u32, wrap: u32, uv: vec2<f32>, d0_uv: vec2<f32>, d1_uv: vec2<f32>) -> vec4<f32> {
+    let size = texture_level_size(first, level);
+    let centre = uv * size - 0.5;
+    let d0 = d0_uv * size;
+    let d1 = d1_uv * size;
+    var a = d0.y * d0.y + d1.y * d1.y + EWA_DISC;
+    var b = -2.0 * (d0.x * d0.y + d1.x * d1.y);
+    var c = d0.x * d0.x + d1.x * d1.x + EWA_DISC;
+    let inv_f = 1.0 / (a * c - b * b * 0.25);
+    a *= inv_f;
+    b *= inv_f;
+    c *= inv_f;
+    let det = 4.0 * a * c - b * b;
+    let half_s = sqrt(4.0 * c / det);
+    let half_t = sqrt(4.0 * a / det);
+    let s0 = i32(ceil(centre.x - half_s));
+    let s1 = i32(floor(centre.x + half_s));
+    let t0 = i32(ceil(centre.y - half_t));
+    let t1 = i32(floor(centre.y + half_t));
+    let floor_weight = exp(-EWA_ALPHA);
+    var sum = vec4<f32>(0.0);
+    var weights = 0.0;
+    for (var t = t0; t <= t1; t++) {
+        let tt = f32(t) - centre.y;
+        for (var s = s0; s <= s1; s++) {
+            let ss = f32(s) - centre.x;
+            let r2 = a * ss * ss + b * ss * tt + c * tt * tt;
+            if r2 < 1.0 {
+                let w = exp(-EWA_ALPHA * r2) - floor_weight;
+                sum += texture_wrapped(first, level, wrap, s, t) * w;
+                weights += w;
+            }
+        }
+    }
+    return sum / weights;
+}
+
+fn texture_ewa(first: u32, levels: u32, wrap: u32, uv: vec2<f32>, duv_dx: vec2<f32>, duv_dy: vec2<f32>, max_anisotropy: f32) -> vec4<f32> {
+    let size = texture_level_size(first, 0u);
+    var major = duv_dx * EWA_AXIS_SCALE;
+    var minor = duv_dy * EWA_AXIS_SCALE;
+    if dot(minor * size, minor * size) > dot(major * size, major * size) {
+        let swap = major;
+        major = minor;
+        minor = swap;
+    }
+    let major_len = length(major * size);
+    var minor_len = length(minor * size);
+    if minor_len == 0.0 {
+        return texture_bilinear(first, 0u, wrap, uv);
+    }
+    let limit = max(max_anisotropy, 1.0);
+    if minor_len * limit < major_len {
+        let scale = major_len / (minor_len * limit);
+        minor *= scale;
+        minor_len *= scale;
+    }
+    let top = levels - 1u;
+    let lod = max(log2(minor_len), 0.0);
+    if lod >= f32(top) {
+        return texture_texel(texture_level(first, top), 0u, 0u);
+    }
+    let below = u32(floor(lod));
+    let t = lod - f32(below);
+    let fine = texture_ewa_level(first, below, wrap, uv, major, minor);
+    if t == 0.0 {
+        return fine;
+    }
+    return fine * (1.0 - t) + texture_ewa_level(first, below + 1u, wrap, uv, major, minor) * t;
+}
+
+// `filter::sample` after `TextureRef::footprint`: the filtered texel at mesh uv `uv` with uv
+// derivatives per pixel step `duv_dx`, `duv_dy`.
+fn texture_sample(r: TextureRef, uv_mesh: vec2<f32>, dx_mesh: vec2<f32>, dy_mesh: vec2<f32>) -> vec4<f32> {
+    let linear = mat2x2<f32>(r.linear.xy, r.linear.zw);
+    let uv = r.offset.xy + linear * uv_mesh;
+    let duv_dx = linear * dx_mesh;
+    let duv_dy = linear * dy_mesh;
+    let first = r.info.x;
+    let levels = r.info.y;
+    let wrap = r.info.w;
+    switch r.info.z {
+        case FILTER_NEAREST: {
+            return texture_nearest(first, 0u, wrap, uv);
+        }
+        case FILTER_BILINEAR: {
+            return texture_bilinear(first, 0u, wrap, uv);
+        }
+        case FILTER_TRILINEAR: {
+            let size = texture_level_size(first, 0u);
+            let rho = max(max(length(duv_dx * size), length(duv_dy * size)), TEXTURE_MIN_POSITIVE);
+            return texture_trilinear(first, levels, wrap, uv, log2(rho));
+        }
+        case FILTER_ANISOTROPIC: {
+            return texture_anisotropic(first, levels, wrap, uv, duv_dx, duv_dy, r.offset.z);
+        }
+        default: {
+            return texture_ewa(first, levels, wrap, uv, duv_dx, duv_dy, r.offset.z);
+        }
+    }
+}
+
+// `Material::at`: the material with its textured colours multiplied by their texels, both slots
+// read through one call site (llvmpipe inlines each).
+fn material_at(m: Material, uv: vec2<f32>, duv_dx: vec2<f32>, duv_dy: vec2<f32>) -> Material {
+    var out = m;
+    let slots = array<TextureRef, 2>(m.base_texture, m.specular_texture);
+    for (var s = 0u; s < 2u; s++) {
+        let r = slots[s];
+        if r.info.x == TEXTURE_NONE {
+            continue;
+        }
+        let c = texture_sample(r, uv, duv_dx, duv_dy).rgb;
+        if s == 0u && (m.surface == SURFACE_DIFFUSE || m.surface == SURFACE_BLINN_PHONG || m.surface == SURFACE_PBR) {
+            out.a = vec4<f32>(m.a.rgb * c, m.a.w);
+        } else if s == 1u && m.surface == SURFACE_BLINN_PHONG {
+            out.b = vec4<f32>(m.b.rgb * c, m.b.w);
+        }
+    }
+    out.base_texture.info.x = TEXTURE_NONE;
+    out.specular_texture.info.x = TEXTURE_NONE;
+    return out;
+}
+
+fn is_textured(m: Material) -> bool {
+    return m.base_texture.info.x != TEXTURE_NONE || m.specular_texture.info.x != TEXTURE_NONE;
+}
