@@ -24,6 +24,8 @@ mod shadow_cases;
 mod shadow_filter;
 #[path = "gpu/shadow_maps.rs"]
 mod shadow_maps;
+#[path = "gpu/textures.rs"]
+mod textures;
 #[path = "gpu/trace.rs"]
 mod trace;
 #[path = "gpu/warp.rs"]

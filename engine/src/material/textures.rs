@@ -64,6 +64,17 @@ impl MaterialTextures {
     }
 }
 
+/// Makes every texture of every material read through `filter` (what the sweep's
+/// `texture_filter` knob and its point-lookup reference do); returns how many materials have
+/// textures.
+pub fn set_texture_filter(materials: &mut Assets<Material>, filter: TextureFilter) -> usize {
+    let textured: Vec<_> = materials.iter().filter(|(_, m)| m.is_textured()).map(|(h, _)| h).collect();
+    for &h in &textured {
+        materials.get_mut(h).textures.set_filter(filter);
+    }
+    textured.len()
+}
+
 /// Where on a surface a material is resolved: the mesh's uv and its derivatives per pixel step
 /// (zero for a point lookup).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

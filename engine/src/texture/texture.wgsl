@@ -57,18 +57,26 @@ fn texture_texel(record: vec4<u32>, x: u32, y: u32) -> vec4<f32> {
     return vec4<f32>(rgb, f32(codes.w) / 255.0);
 }
 
+// i mod m in [0, m) (Rust's rem_euclid) with `%` on non-negative operands only: GLSL leaves
+// `%` undefined when an operand is negative, and naga's GL output passes it through.
+fn rem_euclid(i: i32, m: i32) -> i32 {
+    if i >= 0 {
+        return i % m;
+    }
+    return (m - 1) - ((-i - 1) % m);
+}
+
 // `WrapMode::resolve`.
 fn texture_wrap(mode: u32, i: i32, n: u32) -> u32 {
     let m = i32(n);
     if mode == WRAP_REPEAT {
-        return u32(((i % m) + m) % m);
+        return u32(rem_euclid(i, m));
     }
     if mode == WRAP_CLAMP {
         return u32(clamp(i, 0, m - 1));
     }
-    let period = 2 * m;
-    let k = ((i % period) + period) % period;
-    return u32(select(period - 1 - k, k, k < m));
+    let k = rem_euclid(i, 2 * m);
+    return u32(select(2 * m - 1 - k, k, k < m));
 }
 
 fn texel_index(x: f32) -> i32 {

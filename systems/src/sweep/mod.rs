@@ -107,15 +107,9 @@ fn load(config: &SweepConfig) -> Result<crate::SceneCamera> {
     Ok(crate::SceneCamera { engine, camera })
 }
 
-/// Makes every texture of every material read through `filter`; returns how many materials have
-/// textures.
+/// Every texture of the scene read through `filter`; how many materials have textures.
 fn set_texture_filter(world: &mut World, filter: TextureFilter) -> usize {
-    let mut materials = world.resource_mut::<Assets<Material>>();
-    let textured: Vec<_> = materials.iter().filter(|(_, m)| m.is_textured()).map(|(h, _)| h).collect();
-    for &h in &textured {
-        materials.get_mut(h).textures.set_filter(filter);
-    }
-    textured.len()
+    candela_engine::material::set_texture_filter(&mut world.resource_mut::<Assets<Material>>(), filter)
 }
 
 /// What the sweep measures against, and a note on where it came from.

@@ -97,6 +97,7 @@ const BOUNDS: &[(&str, f32, f32)] = &[
     ("scenes/shadows_point.ron", 0.0113, 0.094),              // 0.00377, 0.0312
     ("scenes/shadows_spot.ron", 0.0098, 0.085),               // 0.00326, 0.0281
     ("scenes/spinning_hierarchy.ron", 0.0056, 0.059),         // 0.00184, 0.0194
+    ("scenes/textured.ron", 0.0029, 0.033),                   // 0.00095, 0.0110 (gpu::textures)
     ("scenes/hard/camera_inside_box.ron", 0.00075, 0.021),    // 0.00025, 0.0068
     ("scenes/hard/clip_extremes.ron", 0.0103, 0.185),         // 0.00343, 0.0616
     ("scenes/hard/dark_lights.ron", 0.00093, 0.023),          // 0.00031, 0.0074

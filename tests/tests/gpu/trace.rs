@@ -41,7 +41,8 @@ fn equality_scenes() -> Vec<PathBuf> {
         .filter(|p| p.extension().is_some_and(|x| x == "ron"))
         .collect();
     hard.sort();
-    let mut scenes = vec![scene("cornell_box.ron"), scene("cornell_spheres.ron"), scene("furnace.ron")];
+    let mut scenes =
+        vec![scene("cornell_box.ron"), scene("cornell_spheres.ron"), scene("furnace.ron"), scene("textured.ron")];
     scenes.extend(hard);
     scenes
 }

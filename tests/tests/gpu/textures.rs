@@ -1,0 +1,208 @@
+//! Textures on wgpu: `texture.wgsl` against `texture::sample` on random references and
+//! footprints (every filter, wrap mode, transform and texel kind), and the textured scene on
+//! both backends in each filter mode (raster FLIP; the traced films join the tracer's equality
+//! family in `trace.rs`); the texture pool uploaded once for a static scene, shared by raster
+//! and trace.
+
+use candela_engine::assets::Assets;
+use candela_engine::frame::{PassId, RenderMode, TraceOptions};
+use candela_engine::gpu_bytes::GpuBytes;
+use candela_engine::image::flip;
+use candela_engine::material::gpu::BSDF_WGSL;
+use candela_engine::material::{Material, set_texture_filter};
+use candela_engine::texture::gpu::{TEXTURE_WGSL, pool_bytes, write_texture_ref};
+use candela_engine::texture::{
+    ColorSpace, Sampler, Texture, TextureFilter, TextureRef, UvSet, UvTransform, Wrap, WrapMode, sample,
+};
+use candela_tests::gpu::{f32s, on_every_adapter, use_gpu};
+use candela_tests::{engine, frame_on, scene};
+use glam::{Vec2, Vec4};
+
+use super::random::Random;
+
+const N: usize = 8192;
+
+const KERNEL: &str = r#"
+@group(0) @binding(0) var<storage, read> texture_pool: array<u32>;
+@group(0) @binding(1) var<storage, read> refs: array<TextureRef>;
+@group(0) @binding(2) var<storage, read> queries: array<vec4<f32>>;
+@group(0) @binding(3) var<storage, read_write> out: array<vec4<f32>>;
+
+@compute @workgroup_size(64)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let i = id.x;
+    if i >= arrayLength(&refs) {
+        return;
+    }
+    let a = queries[2u * i];
+    let b = queries[2u * i + 1u];
+    out[i] = texture_sample(refs[i], a.xy, a.zw, b.xy);
+}
+"#;
+
+/// Three textures of the pool's three kinds: sRGB 8-bit of odd size, linear 8-bit, float.
+fn textures(r: &mut Random) -> Assets<Texture> {
+    let mut out = Assets::default();
+    let codes = |n: usize, r: &mut Random| -> Vec<[u8; 4]> {
+        (0..n).map(|_| std::array::from_fn(|_| (r.next_u64() % 256) as u8)).collect()
+    };
+    out.add(Texture::from_rgba8(37, 19, codes(37 * 19, r), ColorSpace::Srgb).unwrap());
+    out.add(Texture::from_rgba8(64, 64, codes(64 * 64, r), ColorSpace::Linear).unwrap());
+    let floats = (0..16 * 8).map(|_| Vec4::new(r.range(0.0, 4.0), r.unit(), r.unit(), 1.0)).collect();
+    out.add(Texture::from_rgba_f32(16, 8, floats).unwrap());
+    out
+}
+
+/// Filters whose output jumps somewhere (nearest at texel edges, anisotropic where its probe
+/// count changes): a lookup next to such a jump may land on either side on the two backends.
+fn has_jumps(filter: TextureFilter) -> bool {
+    matches!(filter, TextureFilter::Nearest | TextureFilter::Anisotropic)
+}
+
+/// The bound is 1e-4 + 1e-4·|x|, and 0.5% of the jumpy filters' lookups may miss it. Measured on
+/// lavapipe and llvmpipe GL: the continuous filters within 54% of it (f32 rounding, FMA
+/// contraction, WGSL's exp/log2/sqrt within a few ULP), no jumpy lookup outside it. (This test
+/// found GL's `%` undefined for negative operands: `rem_euclid` in texture.wgsl.)
+#[test]
+fn the_wgsl_filters_match_the_rust_ones() {
+    let mut r = Random::new(29);
+    let pool = textures(&mut r);
+    let handles: Vec<_> = pool.iter().map(|(h, _)| h).collect();
+    let (words, layout) = pool_bytes(&pool);
+    let modes = [WrapMode::Repeat, WrapMode::Clamp, WrapMode::MirroredRepeat];
+    let (mut refs, mut queries, mut cpu, mut jumpy) = (GpuBytes::new(), GpuBytes::new(), Vec::new(), Vec::new());
+    let mut described = Vec::new();
+    for i in 0..N {
+        let filter = TextureFilter::ALL[i % 5];
+        let wrap = Wrap { u: modes[(r.next_u64() % 3) as usize], v: modes[(r.next_u64() % 3) as usize] };
+        let transform = if i % 2 == 0 {
+            UvTransform::IDENTITY
+        } else {
+            UvTransform {
+                offset: Vec2::new(r.range(-2.0, 2.0), r.range(-2.0, 2.0)),
+                rotation: r.range(-3.0, 3.0),
+                scale: Vec2::new(r.range(0.2, 4.0), r.range(0.2, 4.0)),
+            }
+        };
+        let sampler = Sampler { filter, wrap, max_anisotropy: [1.0, 4.0, 16.0][(r.next_u64() % 3) as usize] };
+        let reference =
+            TextureRef { texture: handles[(r.next_u64() % 3) as usize], uv_set: UvSet::Uv0, transform, sampler };
+        // Footprints from a thousandth of a texel to the whole texture, anisotropic to 1:100.
+        let uv = Vec2::new(r.range(-3.0, 3.0), r.range(-3.0, 3.0));
+        let size = 10f32.powf(r.range(-4.5, 0.0));
+        let angle = r.range(0.0, std::f32::consts::TAU);
+        let stretch = 10f32.powf(r.range(-2.0, 0.0));
+        let dx = Vec2::from_angle(angle) * size;
+        let dy = Vec2::from_angle(angle + r.range(0.5, 2.6)) * size * stretch;
+        write_texture_ref(&mut refs, Some(&reference), &layout);
+        queries.f32s(&[uv.x, uv.y, dx.x, dx.y, dy.x, dy.y, 0.0, 0.0]);
+        let footprint = reference.footprint(uv, dx, dy);
+        cpu.push(sample(pool.get(reference.texture), &sampler, &footprint));
+        jumpy.push(has_jumps(filter));
+        described.push(format!("{reference:?} uv {uv} dx {dx} dy {dy}"));
+    }
+    let source = [BSDF_WGSL, TEXTURE_WGSL, KERNEL].join("\n");
+    on_every_adapter("texture filters", |gpu| {
+        let out = f32s(&candela_tests::gpu::run_compute(
+            gpu,
+            &source,
+            &[&words.0, &refs.0, &queries.0],
+            N as u32,
+            (N * 16) as u64,
+        ));
+        let (mut worst_continuous, mut misses, mut jumpy_count) = (0.0f32, 0usize, 0usize);
+        for (i, c) in cpu.iter().enumerate() {
+            let g = Vec4::from_slice(&out[4 * i..4 * i + 4]);
+            let share = ((g - *c).abs() / (Vec4::splat(1e-4) + c.abs() * 1e-4)).max_element();
+            if jumpy[i] {
+                jumpy_count += 1;
+                misses += (share > 1.0) as usize;
+            } else {
+                assert!(share <= 1.0, "lookup {i} ({}): cpu {c} gpu {g}", described[i]);
+                worst_continuous = worst_continuous.max(share);
+            }
+        }
+        println!(
+            "texture filters on {}: continuous filters at {:.0}% of the bound; {misses} of {jumpy_count} jumpy lookups outside it",
+            gpu.summary,
+            100.0 * worst_continuous
+        );
+        assert!(misses * 200 <= jumpy_count, "{misses} of {jumpy_count} nearest/anisotropic lookups differ");
+    });
+}
+
+/// One raster frame of `textured.ron` with every texture read through `filter`.
+fn textured_frame(e: &mut candela_engine::Engine, filter: TextureFilter) -> candela_engine::image::Film {
+    set_texture_filter(&mut e.world_mut().resource_mut::<Assets<Material>>(), filter);
+    e.world_mut().insert_resource(RenderMode::default());
+    let backend = e.backend().kind();
+    frame_on(e, backend, &[PassId::Shadow, PassId::Raster]);
+    let camera = e.cameras()[0];
+    e.frame(camera).expect("a film").clone()
+}
+
+/// (filter, mean FLIP bound, 99th-percentile bound): 3× the larger adapter's measurement (in
+/// comments; llvmpipe GL each time). The unfiltered modes alias: a uv a few ULP apart on the
+/// two backends can pick another checker cell, which bilinear's percentile shows.
+#[rustfmt::skip]
+const RASTER_BOUNDS: [(TextureFilter, f32, f32); 5] = [
+    (TextureFilter::Nearest, 0.0016, 0.020),     // 0.00053, 0.0067
+    (TextureFilter::Bilinear, 0.0048, 0.078),    // 0.00159, 0.0261 (Vulkan)
+    (TextureFilter::Trilinear, 0.0029, 0.033),   // 0.00095, 0.0110 (Vulkan)
+    (TextureFilter::Anisotropic, 0.0034, 0.041), // 0.00113, 0.0135
+    (TextureFilter::Ewa, 0.0033, 0.030),         // 0.00109, 0.0099
+];
+
+#[test]
+fn the_textured_scene_rasterizes_alike_in_every_filter_mode() {
+    let mut cpu = engine(&scene("textured.ron"));
+    let references: Vec<_> = TextureFilter::ALL.iter().map(|&f| textured_frame(&mut cpu, f)).collect();
+    on_every_adapter("textured raster parity", |gpu| {
+        let mut e = engine(&scene("textured.ron"));
+        use_gpu(&mut e, gpu);
+        for (&(filter, mean_bound, p99_bound), reference) in RASTER_BOUNDS.iter().zip(&references) {
+            let ours = textured_frame(&mut e, filter);
+            let error = flip(reference, &ours, 0.0, candela_engine::components::Tonemap::Aces);
+            let mut v = error.per_pixel.clone();
+            v.sort_by(f32::total_cmp);
+            let p99 = v[((v.len() - 1) as f64 * 0.99).round() as usize];
+            println!("  {filter}: mean FLIP {:.5}, 99th percentile {p99:.4}", error.mean);
+            assert!(
+                error.mean <= mean_bound && p99 <= p99_bound,
+                "{filter} on {}: {} / {p99}",
+                gpu.summary,
+                error.mean
+            );
+        }
+    });
+}
+
+/// A static textured scene uploads its texture pool once over ten frames of raster and trace
+/// together (the pool is shared: the tracer finds it current), and a camera move uploads none.
+#[test]
+fn a_static_textured_scene_uploads_its_textures_once() {
+    on_every_adapter("texture uploads", |gpu| {
+        let mut e = engine(&scene("textured.ron"));
+        use_gpu(&mut e, gpu);
+        candela_tests::set_first_camera(&mut e, |c| (c.width, c.height) = (32, 24));
+        let options = TraceOptions { spp: 1, ..TraceOptions::default() };
+        e.world_mut().insert_resource(RenderMode { raster: true, trace: Some(options) });
+        let uploaded = |report: &candela_engine::FrameReport, pass: PassId| {
+            report.pass(pass).and_then(|p| p.counts.get("texture_bytes_uploaded").copied()).unwrap_or(0)
+        };
+        let mut totals = Vec::new();
+        for frame in 0..10 {
+            if frame == 5 {
+                // A camera move: the pool (and the materials) stay as they are.
+                let camera = e.cameras()[0];
+                let mut t = e.world_mut().get_mut::<candela_engine::components::Transform>(camera).unwrap();
+                t.translation.x += 0.1;
+            }
+            let report = frame_on(&mut e, candela_engine::backend::BackendKind::Wgpu, &[PassId::Raster, PassId::Trace]);
+            totals.push(uploaded(&report, PassId::Raster) + uploaded(&report, PassId::Trace));
+        }
+        let pool = totals[0];
+        assert!(pool > 256 * 256 * 4, "frame 0 uploaded {pool} texture bytes");
+        assert!(totals[1..].iter().all(|&b| b == 0), "texture bytes per frame: {totals:?}");
+    });
+}
