@@ -9,6 +9,7 @@
 //! | the rasterizer's per-frame vertices and triangles | Σ over mesh entities: vertices·`size_of::<VertexOut>()` + triangles·`TRIANGLE_BYTES` | fewer or simpler meshes |
 //! | a light's shadow maps | resolution²·4 per map: 6 (point, area), 1 (spot), cascades × cameras (directional) | the light's `shadow.resolution` |
 //! | a traced mesh's BVH | triangles·`BVH_BYTES_PER_TRIANGLE` (once per mesh: instances share it) | a simpler mesh |
+//! | the textures | every level's texels (4 bytes each at 8 bits, 16 as float): `Texture::bytes`, once (raster and trace share them; on wgpu the pool is the same size again on the device) | smaller images |
 //!
 //! The per-triangle figures are upper estimates of the structures' sizes (the test
 //! `tests/tests/hard_many_instances.rs` holds a measured render's peak under the total).
@@ -23,6 +24,7 @@ use candela_engine::components::{
 };
 use candela_engine::frame::RenderMode;
 use candela_engine::mesh::Mesh;
+use candela_engine::texture::Texture;
 
 /// The rasterizer's setup of one triangle (screen positions, edge functions, bins), bytes.
 pub const TRIANGLE_BYTES: u64 = 96;
@@ -103,6 +105,8 @@ impl MemoryEstimate {
         if tracing {
             item("traced meshes' BVHs (one per mesh)".into(), bvh, "simpler meshes");
         }
+        let texels: u64 = world.resource::<Assets<Texture>>().iter().map(|(_, t)| t.bytes()).sum();
+        item("textures with their mip levels".into(), texels, "smaller texture images");
         let map = |settings: Option<&ShadowSettings>| {
             let resolution = settings.map_or(ShadowSettings::default().resolution, |s| s.resolution) as u64;
             resolution * resolution * 4

@@ -24,6 +24,8 @@ pub struct SceneFeatures {
     pub shadow_casting_lights: usize,
     /// Mesh entities with an emissive material (area lights).
     pub emissive_meshes: usize,
+    /// Mesh entities whose material reads a texture.
+    pub textured_meshes: usize,
     /// Entities with an animation component.
     pub animated: usize,
     pub ambient: bool,
@@ -45,13 +47,14 @@ impl SceneFeatures {
         let animated = world.query::<&Spin>().iter(world).count();
         let environment_lights = world.query::<&EnvironmentLight>().iter(world).count();
         let references = world.query::<&Reference>().iter(world).count();
-        let emissive_meshes = match world.get_resource::<Assets<Material>>() {
+        let (emissive_meshes, textured_meshes) = match world.get_resource::<Assets<Material>>() {
             Some(_) => {
                 let handles: Vec<_> = world.query::<(&Mesh3d, &MeshMaterial)>().iter(world).map(|(_, m)| m.0).collect();
                 let materials = world.resource::<Assets<Material>>();
-                handles.into_iter().filter(|&h| materials.get(h).is_emissive()).count()
+                let count = |f: fn(&Material) -> bool| handles.iter().filter(|&&h| f(materials.get(h))).count();
+                (count(Material::is_emissive), count(Material::is_textured))
             }
-            None => 0,
+            None => (0, 0),
         };
         let ambient = world.get_resource::<SceneSettings>().is_some_and(|s| s.ambient.max_element() > 0.0);
         SceneFeatures {
@@ -63,6 +66,7 @@ impl SceneFeatures {
             directional_lights: dirs.len(),
             shadow_casting_lights: points.iter().chain(&spots).chain(&dirs).chain(&areas).filter(|&&s| s).count(),
             emissive_meshes,
+            textured_meshes,
             animated,
             ambient,
             environment_lights,

@@ -75,6 +75,16 @@ pub fn set_texture_filter(materials: &mut Assets<Material>, filter: TextureFilte
     textured.len()
 }
 
+/// Takes every texture off every material, leaving their constants (the benchmarks' untextured
+/// baseline of a textured scene); returns how many materials had textures.
+pub fn strip_textures(materials: &mut Assets<Material>) -> usize {
+    let textured: Vec<_> = materials.iter().filter(|(_, m)| m.is_textured()).map(|(h, _)| h).collect();
+    for &h in &textured {
+        materials.get_mut(h).textures = MaterialTextures::default();
+    }
+    textured.len()
+}
+
 /// Where on a surface a material is resolved: the mesh's uv and its derivatives per pixel step
 /// (zero for a point lookup).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

@@ -7,6 +7,10 @@
 //! from normalize(−0.6, 1, 0.5); Blinn-Phong per pixel from interpolated smooth vertex normals
 //! (diffuse 0.8 grey, specular 0.2, shininess 32, ambient 0.05); depth test; no back-face
 //! culling. A frame is timed from the start of the raster pass to the resolved linear film.
+//!
+//! Given a scene (`.ron`) instead of a mesh, the scene's first camera is drawn as the scene
+//! describes it, at `res` pixels wide (its aspect kept) and `msaa`, and `untextured` takes the
+//! scene's textures off first: the textured scene against itself untextured.
 
 use std::path::PathBuf;
 
@@ -31,13 +35,17 @@ pub struct RasterBench {
     pub threads: usize,
     pub backend: candela_engine::backend::BackendChoice,
     pub frames: usize,
+    /// For a scene: draw it with its materials' textures removed.
+    pub untextured: bool,
 }
 
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct RasterBenchResult {
     pub mesh: String,
     pub triangles: usize,
+    /// The image's width (and for a mesh its height), and its height.
     pub res: u32,
+    pub height: u32,
     pub msaa: u32,
     pub threads: usize,
     /// The backend that drew the frames (`cpu`, or `wgpu` and the adapter).
@@ -84,6 +92,9 @@ pub fn bench_camera(bounds: &Aabb, fov_y: f32) -> BenchCamera {
 }
 
 pub fn run_raster_bench(config: &RasterBench) -> Result<RasterBenchResult, Error> {
+    if config.mesh.extension().is_some_and(|e| e == "ron") {
+        return run_scene_raster_bench(config);
+    }
     let mesh = load_mesh_file(&config.mesh)?;
     let triangles = mesh.triangles().len();
     let bounds = mesh.aabb();
@@ -115,8 +126,36 @@ pub fn run_raster_bench(config: &RasterBench) -> Result<RasterBenchResult, Error
     let light = Transform::try_look_at(glam::DVec3::ZERO, -towards_light.as_dvec3(), Vec3::Y).expect("not vertical");
     world.spawn((light, DirectionalLight { irradiance: Vec3::splat(3.0), shadows: false }));
 
-    // One warm-up frame, then the timed ones.
-    engine.run_frame();
+    timed_frames(&mut engine, config, triangles, config.res)
+}
+
+/// A scene's first camera, drawn as the scene describes it (see the module doc).
+fn run_scene_raster_bench(config: &RasterBench) -> Result<RasterBenchResult, Error> {
+    let crate::SceneCamera { mut engine, camera } =
+        crate::engine_and_first_camera(&config.mesh, config.threads, Some(config.backend))?;
+    let world = engine.world_mut();
+    if config.untextured {
+        candela_engine::material::strip_textures(&mut world.resource_mut::<Assets<Material>>());
+    }
+    let mut c = world.get_mut::<Camera>(camera).expect("camera");
+    let height = ((config.res as u64 * c.height as u64) / c.width as u64).max(1) as u32;
+    (c.width, c.height, c.msaa) = (config.res, height, config.msaa);
+    world.insert_resource(candela_engine::frame::RenderMode::default());
+    let handles: Vec<_> = world.query::<&Mesh3d>().iter(world).map(|m| m.0).collect();
+    let meshes = world.resource::<Assets<Mesh>>();
+    let triangles = handles.iter().map(|&h| meshes.get(h).triangles().len()).sum();
+    timed_frames(&mut engine, config, triangles, height)
+}
+
+/// One warm-up frame, then `config.frames` timed ones.
+fn timed_frames(
+    engine: &mut candela_engine::Engine,
+    config: &RasterBench,
+    triangles: usize,
+    height: u32,
+) -> Result<RasterBenchResult, Error> {
+    let first = engine.run_frame();
+    Error::from_report(&first)?;
     let mut times: Vec<f64> = (0..config.frames.max(1))
         .map(|_| engine.run_frame().pass(PassId::Raster).and_then(|p| p.ms).ok_or(Error::PassDidNotRun(PassId::Raster)))
         .collect::<Result<_, _>>()?;
@@ -125,6 +164,7 @@ pub fn run_raster_bench(config: &RasterBench) -> Result<RasterBenchResult, Error
         mesh: super::display_name(&config.mesh),
         triangles,
         res: config.res,
+        height,
         msaa: config.msaa,
         threads: engine.world().resource::<candela_engine::backend::Backend>().threads(),
         backend: engine.backend().to_string(),

@@ -18,6 +18,8 @@ pub struct TraceBench {
     pub backend: Option<candela_engine::backend::BackendChoice>,
     /// Timed frames; the fastest is reported (0 counts as 1).
     pub runs: usize,
+    /// Trace the scene with its materials' textures removed.
+    pub untextured: bool,
 }
 
 #[derive(Clone, Debug, serde::Serialize)]
@@ -38,6 +40,13 @@ pub struct TraceBenchResult {
 pub fn run_trace_bench(config: &TraceBench) -> Result<TraceBenchResult, Error> {
     let crate::SceneCamera { mut engine, camera } =
         crate::engine_and_first_camera(&config.scene, config.threads, config.backend)?;
+    if config.untextured {
+        candela_engine::material::strip_textures(
+            &mut engine
+                .world_mut()
+                .resource_mut::<candela_engine::assets::Assets<candela_engine::material::Material>>(),
+        );
+    }
     let (width, height) = {
         let c = engine.world().get::<Camera>(camera).expect("camera");
         (c.width, c.height)

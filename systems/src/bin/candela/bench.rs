@@ -17,9 +17,13 @@ use crate::options::{BackendArg, from_table};
 
 #[derive(Subcommand, Debug)]
 pub enum BenchCommand {
-    /// Rasterize a mesh with the fixed benchmark camera and light (see `candela_systems::bench`).
+    /// Rasterize a mesh with the fixed benchmark camera and light, or a scene (`.ron`) as it
+    /// describes itself (see `candela_systems::bench`).
     Raster {
         mesh: PathBuf,
+        /// With a scene: remove its textures first (the untextured baseline).
+        #[arg(long)]
+        untextured: bool,
         #[arg(long, default_value_t = 1024, value_parser = clap::value_parser!(u32).range(1..=MAX_RESOLUTION as i64))]
         res: u32,
         #[arg(long, default_value = "1", value_parser = ["1", "2", "4", "8", "16"])]
@@ -82,6 +86,9 @@ pub enum BenchCommand {
     /// Path-traced samples per second on a scene.
     Trace {
         scene: PathBuf,
+        /// Remove the scene's textures first (the untextured baseline).
+        #[arg(long)]
+        untextured: bool,
         #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u32).range(1..))]
         spp: u32,
         #[arg(long, default_value_t = 0)]
@@ -100,9 +107,10 @@ pub enum BenchCommand {
 
 pub fn run(command: BenchCommand) -> Result<(), Error> {
     match command {
-    BenchCommand::Raster { mesh, res, msaa, threads, backend, frames, json } => {
+    BenchCommand::Raster { mesh, untextured, res, msaa, threads, backend, frames, json } => {
         let backend = backend.map_or(BackendChoice::Cpu, BackendChoice::from);
-        bench_raster(RasterBench { mesh, res, msaa: msaa.parse().expect("clap checked"), threads, backend, frames }, json)
+        let msaa = msaa.parse().expect("clap checked");
+        bench_raster(RasterBench { mesh, res, msaa, threads, backend, frames, untextured }, json)
     }
     BenchCommand::Rays { mesh, res, threads, json, runs, export } => {
         run_rays_bench(&RaysBench { mesh, res, threads, runs: runs as usize, export }).map(|r| {
@@ -121,9 +129,9 @@ pub fn run(command: BenchCommand) -> Result<(), Error> {
         run_shadow_bench(&ShadowBench { scene, spp, resolutions: res, filters, runs, threads, backend })
             .map(|r| print_shadow_bench(&r, json))
     }
-    BenchCommand::Trace { scene, spp, threads, backend, runs, json } => {
+    BenchCommand::Trace { scene, untextured, spp, threads, backend, runs, json } => {
         let backend = backend.map(BackendChoice::from);
-        run_trace_bench(&TraceBench { scene, spp, threads, backend, runs: runs as usize }).map(|r| {
+        run_trace_bench(&TraceBench { scene, spp, threads, backend, runs: runs as usize, untextured }).map(|r| {
             if json {
                 println!("{}", serde_json::to_string(&r).expect("serialises"));
             } else {
@@ -172,10 +180,11 @@ fn bench_raster(config: RasterBench, json: bool) -> Result<(), Error> {
         println!("{}", serde_json::to_string(&r).expect("serialises"));
     } else {
         println!(
-            "{}: {} triangles at {}² msaa {} on {} thread(s): {:.1} ms median ({:.1}–{:.1}), {:.1} Mtris/s",
+            "{}: {} triangles at {}×{} msaa {} on {} thread(s): {:.1} ms median ({:.1}–{:.1}), {:.1} Mtris/s",
             r.mesh,
             r.triangles,
             r.res,
+            r.height,
             r.msaa,
             r.threads,
             r.frame_ms_median,

@@ -35,6 +35,8 @@ pub fn run(scene: &Path, backend: Option<BackendChoice>) -> Result<(), Error> {
     let features = world.resource::<candela_engine::SceneFeatures>().clone();
     println!("  area lights         {} emissive mesh(es)", features.emissive_meshes);
     println!("  casting shadows     {} light(s)", features.shadow_casting_lights);
+    let textures = world.resource::<Assets<candela_engine::texture::Texture>>().len();
+    println!("  textures            {textures} ({} textured mesh(es))", features.textured_meshes);
     println!("  animated            {animated}");
     println!("numerical warnings:");
     let warnings = candela_systems::transform::placement_warnings(engine.world_mut()).map_err(Error::Invalid)?;
