@@ -223,6 +223,7 @@ fn trace_cameras_on_gpu(
     let uploaded = [
         ("scenes_uploaded", uploads.scenes),
         ("bytes_uploaded", uploads.bytes),
+        ("geometry_bytes_uploaded", uploads.geometry_bytes),
         ("texture_bytes_uploaded", texture_bytes),
     ];
     report_traced(&mut report, timer, traced);

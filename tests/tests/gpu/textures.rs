@@ -178,19 +178,24 @@ fn the_textured_scene_rasterizes_alike_in_every_filter_mode() {
 }
 
 /// A static textured scene uploads its texture pool once over ten frames of raster and trace
-/// together (the pool is shared: the tracer finds it current), and a camera move uploads none.
+/// together (the pool is shared: the tracer finds it current) and its geometry once per pass;
+/// a camera move (frame 5) uploads no texture and no geometry: the raster and shadow passes keep
+/// their meshes, the tracer its meshes' nodes and leaves, rewriting only the top level,
+/// instances, materials and lights of the scene it re-extracts in the new render space.
 #[test]
-fn a_static_textured_scene_uploads_its_textures_once() {
+fn a_static_textured_scene_uploads_its_textures_and_geometry_once() {
     on_every_adapter("texture uploads", |gpu| {
         let mut e = engine(&scene("textured.ron"));
         use_gpu(&mut e, gpu);
         candela_tests::set_first_camera(&mut e, |c| (c.width, c.height) = (32, 24));
         let options = TraceOptions { spp: 1, ..TraceOptions::default() };
         e.world_mut().insert_resource(RenderMode { raster: true, trace: Some(options) });
-        let uploaded = |report: &candela_engine::FrameReport, pass: PassId| {
-            report.pass(pass).and_then(|p| p.counts.get("texture_bytes_uploaded").copied()).unwrap_or(0)
+        let count = |report: &candela_engine::FrameReport, pass: PassId, name: &str| {
+            report.pass(pass).and_then(|p| p.counts.get(name).copied()).unwrap_or(0)
         };
-        let mut totals = Vec::new();
+        let uploaded =
+            |report: &candela_engine::FrameReport, pass: PassId| count(report, pass, "texture_bytes_uploaded");
+        let (mut totals, mut geometry) = (Vec::new(), Vec::new());
         for frame in 0..10 {
             if frame == 5 {
                 // A camera move: the pool (and the materials) stay as they are.
@@ -200,9 +205,22 @@ fn a_static_textured_scene_uploads_its_textures_once() {
             }
             let report = frame_on(&mut e, candela_engine::backend::BackendKind::Wgpu, &[PassId::Raster, PassId::Trace]);
             totals.push(uploaded(&report, PassId::Raster) + uploaded(&report, PassId::Trace));
+            geometry.push([
+                count(&report, PassId::Raster, "meshes_uploaded"),
+                count(&report, PassId::Shadow, "meshes_uploaded"),
+                count(&report, PassId::Trace, "geometry_bytes_uploaded"),
+                count(&report, PassId::Trace, "scenes_uploaded"),
+            ]);
         }
         let pool = totals[0];
         assert!(pool > 256 * 256 * 4, "frame 0 uploaded {pool} texture bytes");
         assert!(totals[1..].iter().all(|&b| b == 0), "texture bytes per frame: {totals:?}");
+        // Frame 0 uploads both meshes to raster and trace, and the shadow pass its casters.
+        assert!(geometry[0][0] == 2 && geometry[0][1] >= 1 && geometry[0][2] > 0, "frame 0: {:?}", geometry[0]);
+        for (frame, g) in geometry.iter().enumerate().skip(1) {
+            assert_eq!(g[..3], [0, 0, 0], "frame {frame} uploaded geometry (raster, shadow meshes; traced bytes)");
+            // The static frames upload no traced scene at all; the move re-extracts one.
+            assert_eq!(g[3], (frame == 5) as u64, "frame {frame}: traced scenes uploaded");
+        }
     });
 }

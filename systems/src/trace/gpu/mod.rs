@@ -94,6 +94,10 @@ struct Uploaded {
     source: Arc<TraceScene>,
     /// nodes, triangles, instances, lookup, materials, lights: bindings 1–6; leaf uvs: 9.
     buffers: [wgpu::Buffer; 7],
+    /// The meshes whose nodes and leaves the buffers hold (`GpuScene::meshes`), and how many
+    /// bytes the node buffer has room for.
+    meshes: Vec<usize>,
+    node_capacity: usize,
     tlas_root: u32,
     instances: u32,
     lights: u32,
@@ -105,6 +109,9 @@ struct Uploaded {
 pub struct TraceUploads {
     pub scenes: u64,
     pub bytes: u64,
+    /// Of `bytes`, the meshes' nodes, leaf triangles and uvs (none when only instances,
+    /// materials or lights changed, as on a camera move).
+    pub geometry_bytes: u64,
 }
 
 /// One ray query's answer (`GpuTracer::probe`).
@@ -131,7 +138,9 @@ impl GpuTracer {
     }
 
     /// Puts `scene` on the device unless it is already there; `textures` places its
-    /// materials' textures in the engine's texture pool.
+    /// materials' textures in the engine's texture pool. When the meshes are those already
+    /// uploaded (instances moved, materials or lights changed) their part stays: only the top
+    /// level's nodes are written after it, and the instances, lookups, materials and lights.
     pub fn upload(
         &mut self,
         scene: &Arc<TraceScene>,
@@ -158,13 +167,27 @@ impl GpuTracer {
         for (what, bytes, _) in &parts {
             gpu.check_buffer(&format!("the traced scene's {what}"), bytes.len() as u64)?;
         }
-        let buffers =
-            gpu.scoped("trace", || parts.map(|(what, bytes, element)| gpu.storage_with(what, &bytes.0, element)))?;
+        let kept = self.scene.take().filter(|s| s.meshes == flat.meshes && s.node_capacity >= flat.nodes.len());
+        let buffers = gpu.scoped("trace", || match &kept {
+            Some(old) => {
+                let [nodes, triangles, _, _, _, _, leaf_uvs] = &old.buffers;
+                let geometry = flat.geometry_nodes as usize * scene::GPU_NODE_SIZE;
+                gpu.queue.write_buffer(nodes, geometry as u64, &flat.nodes.0[geometry..]);
+                let fresh = |i: usize| gpu.storage_with(parts[i].0, &parts[i].1.0, parts[i].2);
+                [nodes.clone(), triangles.clone(), fresh(2), fresh(3), fresh(4), fresh(5), leaf_uvs.clone()]
+            }
+            None => parts.map(|(what, bytes, element)| gpu.storage_with(what, &bytes.0, element)),
+        })?;
         uploads.scenes += 1;
-        uploads.bytes += flat.bytes() as u64;
+        let geometry = if kept.is_some() { 0 } else { flat.geometry_bytes() as u64 };
+        uploads.bytes += flat.bytes() as u64 - (flat.geometry_bytes() as u64 - geometry);
+        uploads.geometry_bytes += geometry;
+        let node_capacity = kept.as_ref().map_or(flat.nodes.len(), |k| k.node_capacity);
         self.scene = Some(Uploaded {
             source: scene.clone(),
             buffers,
+            meshes: flat.meshes,
+            node_capacity,
             tlas_root: flat.tlas_root,
             instances: flat.instance_count,
             lights: flat.light_count,

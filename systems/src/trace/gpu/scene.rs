@@ -1,6 +1,8 @@
 //! The traced scene flattened for the GPU (`traverse.wgsl`, `light_sampling.wgsl`): every
 //! mesh's binary BVH (the tree as built, before the CPU collapses it to 8-wide nodes, which are
-//! no GPU format) and the top level over the instances in one node array; the leaves'
+//! no GPU format) and then the top level over the instances, in one node array — the meshes'
+//! part first, so a scene whose instances moved (a camera move: the scene is in render space)
+//! rewrites only the top level's nodes after them; the leaves'
 //! triangles with their vertex normals in leaf order; instances; the light table with its alias
 //! bins; and the lookups (top-level leaf order, emitter light indices). Records are written
 //! value by value (`GpuBytes`), their sizes checked against naga's layout in a test.
@@ -27,7 +29,12 @@ pub const NONE: u32 = u32::MAX;
 /// The scene's buffers' contents, ready to upload.
 #[derive(Debug, Default)]
 pub struct GpuScene {
+    /// The meshes' nodes (`geometry_nodes` of them), then the top level's.
     pub nodes: GpuBytes,
+    pub geometry_nodes: u32,
+    /// The meshes in the order their nodes and leaf triangles are laid out (by address): the
+    /// geometry is the same as another flattening's when this list is.
+    pub meshes: Vec<usize>,
     pub triangles: GpuBytes,
     pub instances: GpuBytes,
     pub lookup: GpuBytes,
@@ -50,13 +57,8 @@ impl GpuScene {
         let mut roots: HashMap<*const TraceMesh, u32> = HashMap::new();
         let mut lookup: Vec<u32> = Vec::new();
 
-        // The top level first: its leaves index `lookup`, which starts with its order.
-        if !scene.tlas.nodes.is_empty() {
-            check_depth(&scene.tlas, "the top level")?;
-            out.tlas_root = node_count;
-            node_count += write_nodes(&mut out.nodes, &scene.tlas, node_count, 0);
-            lookup.extend(scene.tlas.order.iter().map(|&i| if i == PADDING { NONE } else { i }));
-        }
+        // The top level's leaves index `lookup`, which starts with its order.
+        lookup.extend(scene.tlas.order.iter().map(|&i| if i == PADDING { NONE } else { i }));
         // Each emitting instance's triangles' light indices, NONE where not drawn.
         let mut emitters: HashMap<u32, Vec<(u32, u32)>> = HashMap::new();
         for ((instance, prim), light) in scene.lights.emitter_lights() {
@@ -75,6 +77,7 @@ impl GpuScene {
                         node_count += write_nodes(&mut out.nodes, &mesh.bvh, node_count, slot_count);
                         slot_count += write_leaf_triangles(&mut out.triangles, &mut out.leaf_uvs, mesh);
                         roots.insert(Arc::as_ptr(mesh), root);
+                        out.meshes.push(Arc::as_ptr(mesh) as usize);
                         root
                     }
                 }
@@ -101,6 +104,12 @@ impl GpuScene {
             o.f32s(&sphere);
             o.f32s(&xyz0(inst.world_bounds.min)).f32s(&xyz0(inst.world_bounds.max));
         }
+        out.geometry_nodes = node_count;
+        if !scene.tlas.nodes.is_empty() {
+            check_depth(&scene.tlas, "the top level")?;
+            out.tlas_root = node_count;
+            write_nodes(&mut out.nodes, &scene.tlas, node_count, 0);
+        }
         out.instance_count = scene.instances.len() as u32;
         out.lookup.u32s(&lookup);
         for m in &scene.materials {
@@ -114,6 +123,11 @@ impl GpuScene {
         }
         out.environment = scene.lights.environment_index().unwrap_or(NONE);
         Ok(out)
+    }
+
+    /// Bytes of the meshes' part: their nodes, leaf triangles and uvs.
+    pub fn geometry_bytes(&self) -> usize {
+        self.geometry_nodes as usize * GPU_NODE_SIZE + self.triangles.len() + self.leaf_uvs.len()
     }
 
     /// Bytes to upload in all.
