@@ -284,8 +284,8 @@ fn msaa_coverage_equals_the_exact_count_of_standard_sample_positions() {
     use candela_engine::material::{Material, ShadingFrequency, Surface};
     use candela_engine::mesh::Mesh;
     use candela_engine::sampling::{hash_key, unit_float};
-    use candela_systems::raster::cpu::shade::{Eye, Lighting};
-    use candela_systems::raster::cpu::{Draw, View, rasterize};
+    use candela_systems::raster::cpu::rasterize;
+    use candela_systems::raster::{Draw, Eye, Lighting, View};
     use glam::{Mat4, Vec3, Vec4};
 
     const SIZE: u32 = 32;

@@ -5,6 +5,8 @@
 
 pub mod cpu;
 pub mod gpu;
+mod lighting;
+mod view;
 
 use bevy_ecs::prelude::*;
 use candela_engine::assets::Assets;
@@ -24,9 +26,10 @@ use candela_engine::texture::gpu::{GpuTextures, texture_layout};
 use candela_engine::{Engine, Plugin};
 use glam::Mat4;
 
-use self::cpu::shade::{AreaEmitter, Eye, Lighting, PunctualSource};
-use self::cpu::{Draw, MotionView, RasterStats, View, rasterize};
+use self::cpu::{RasterStats, rasterize};
 use self::gpu::{GpuRaster, MaterialsVersion, Surfaces, Uploads};
+pub use self::lighting::{AreaEmitter, Lighting, PunctualSource};
+pub use self::view::{Draw, Eye, MotionView, View};
 
 #[derive(Debug, Clone, Copy, Default)]
 pub struct RasterPlugin;
@@ -185,131 +188,182 @@ type RasterViews<'w, 's> = Query<
     ),
 >;
 
-#[allow(clippy::too_many_arguments)] // A system's parameters are its dependency list.
-fn draw_raster_frames(
-    mut cameras: RasterViews,
-    drawables: Drawables,
-    mut commands: Commands,
-    lights: LightSources,
-    meshes: Res<Assets<Mesh>>,
-    materials: Res<Assets<Material>>,
-    textures: Res<Assets<Texture>>,
-    backend: Res<Backend>,
-    origin: Res<RenderOrigin>,
-    mut report: ResMut<FrameReport>,
-) {
-    let timer = PassTimer::start();
-    let table: Vec<Material> = materials.iter().map(|(_, m)| *m).collect();
-    let mut total = RasterStats::default();
-    let mut views = 0;
-    // Lights are gathered once; only their shadow maps differ between cameras.
-    let mut lighting = lights.collect();
-    for (entity, camera, global, visible, mut film, history) in &mut cameras {
-        lights.with_shadows(&mut lighting, entity);
-        let (draws, _) = camera_draws(visible, &drawables, &meshes, &origin);
-        let view = camera_view(camera, global, history, &origin);
-        let output = backend.install(|| rasterize(&view, &draws, &table, &textures, &lighting));
-        let stats = output.stats;
-        film.0 = output.film;
-        if let Some(motion) = output.motion {
-            commands.entity(entity).insert(MotionVectors(motion));
-        }
-        views += 1;
-        total.triangles_submitted += stats.triangles_submitted;
-        total.triangles_rasterized += stats.triangles_rasterized;
-        total.triangles_clipped += stats.triangles_clipped;
-        total.triangles_backface_culled += stats.triangles_backface_culled;
-        total.fragments += stats.fragments;
-        total.samples += stats.samples;
-    }
-    report.ran(
-        PassId::Raster,
-        timer.ms(),
-        &[
-            ("views", views),
-            ("triangles", total.triangles_submitted),
-            ("triangles_rasterized", total.triangles_rasterized),
-            ("triangles_clipped", total.triangles_clipped),
-            ("triangles_backface_culled", total.triangles_backface_culled),
-            ("fragments", total.fragments),
-            ("samples", total.samples),
-        ],
-    );
-    report.ran(PassId::Raster, 0.0, &light_counts(&lighting));
+/// What the raster pass reads and writes, on either backend: one system parameter.
+#[derive(bevy_ecs::system::SystemParam)]
+#[allow(missing_debug_implementations)] // Queries and resources have no useful Debug.
+pub struct RasterInputs<'w, 's> {
+    cameras: RasterViews<'w, 's>,
+    drawables: Drawables<'w, 's>,
+    commands: Commands<'w, 's>,
+    lights: LightSources<'w>,
+    meshes: Res<'w, Assets<Mesh>>,
+    origin: Res<'w, RenderOrigin>,
+    report: ResMut<'w, FrameReport>,
 }
 
-/// The raster pass on wgpu: the CPU system's inputs, drawn by `gpu::GpuRaster`. A failure is
-/// recorded in the report (naming the pass) and leaves the camera's last film; a lost device
-/// moves the run to the CPU from the next frame.
-#[allow(clippy::too_many_arguments)] // A system's parameters are its dependency list.
-fn draw_raster_frames_on_gpu(
-    mut cameras: RasterViews,
-    drawables: Drawables,
-    mut commands: Commands,
-    lights: LightSources,
-    meshes: Res<Assets<Mesh>>,
-    (materials, textures, mut pool): (Res<Assets<Material>>, Res<Assets<Texture>>, ResMut<GpuTextures>),
-    backend: Res<Backend>,
-    origin: Res<RenderOrigin>,
-    mut report: ResMut<FrameReport>,
-    mut state: Local<Option<DeviceState<GpuRaster>>>,
-) {
-    let timer = PassTimer::start();
-    let Some(gpu) = backend.gpu() else { return };
-    let raster = match DeviceState::for_device(&mut state, gpu, GpuRaster::new) {
-        Ok(raster) => raster,
-        Err(e) => return report.failed(PassId::Raster, &e.to_string()),
-    };
-    raster.begin_frame();
-    let texture_bytes = match pool.sync(gpu, &textures) {
-        Ok(bytes) => bytes,
-        Err(e) => return report.failed(PassId::Raster, &e.to_string()),
-    };
-    let (texture_pool, _) = pool.current().expect("synced");
-    let table: Vec<Material> = materials.iter().map(|(_, m)| *m).collect();
-    let version =
-        MaterialsVersion { tick: materials.change_tick(), count: table.len(), layout: texture_layout(&textures) };
-    let surfaces = Surfaces { materials: &table, version: &version, texture_pool };
-    let mut uploads = Uploads::default();
+/// One view as a backend drew it.
+#[derive(Debug)]
+pub struct DrawnView {
+    pub film: candela_engine::image::Film,
+    pub motion: Option<Vec<glam::Vec2>>,
+    /// The MSAA count drawn with (the camera's, or under `--backend auto` the nearest the
+    /// adapter has).
+    pub samples: u32,
+}
+
+/// The raster pass's backend: the CPU rasterizer (`cpu`) or the GPU's (`gpu::GpuRaster`),
+/// drawing one view at a time and counting its own work for the report.
+pub trait Rasterizer {
+    fn draw(
+        &mut self,
+        view: &View,
+        draws: &[Draw],
+        mesh_ids: &[usize],
+        lighting: &Lighting,
+    ) -> Result<DrawnView, String>;
+    /// The backend's own counts for the frame, after every view.
+    fn counts(&self) -> Vec<(&'static str, u64)>;
+}
+
+/// Draws every camera's visible meshes with `rasterizer` and reports the pass: one loop for
+/// both backends. A failure is recorded in the report (naming the pass) and leaves that
+/// camera's last film and the later cameras undrawn.
+fn draw_views(inputs: &mut RasterInputs, rasterizer: &mut dyn Rasterizer, timer: PassTimer) {
+    let RasterInputs { cameras, drawables, commands, lights, meshes, origin, report } = inputs;
     let (mut views, mut triangles) = (0, 0);
-    // As on the CPU: lights gathered once, their shadow maps per camera.
+    // Lights are gathered once; only their shadow maps differ between cameras.
     let mut lighting = lights.collect();
-    for (entity, camera, global, visible, mut film, history) in &mut cameras {
+    for (entity, camera, global, visible, mut film, history) in cameras.iter_mut() {
         lights.with_shadows(&mut lighting, entity);
-        let (draws, mesh_ids) = camera_draws(visible, &drawables, &meshes, &origin);
-        let view = camera_view(camera, global, history, &origin);
-        match raster.render(&view, &draws, &mesh_ids, &surfaces, &lighting, &mut uploads) {
-            Ok(output) => {
-                if output.samples != camera.msaa {
+        let (draws, mesh_ids) = camera_draws(visible, drawables, meshes, origin);
+        let view = camera_view(camera, global, history, origin);
+        match rasterizer.draw(&view, &draws, &mesh_ids, &lighting) {
+            Ok(drawn) => {
+                if drawn.samples != camera.msaa {
                     let what = format!("MSAA {}", camera.msaa);
-                    let why = format!("--backend auto: the adapter lacks it; drew with MSAA {}", output.samples);
+                    let why = format!("--backend auto: the adapter lacks it; drew with MSAA {}", drawn.samples);
                     report.skip_part(PassId::Raster, &what, &why);
                 }
-                film.0 = output.film;
-                if let Some(motion) = output.motion {
+                film.0 = drawn.film;
+                if let Some(motion) = drawn.motion {
                     commands.entity(entity).insert(MotionVectors(motion));
                 }
                 views += 1;
                 triangles += draws.iter().map(|d| d.mesh.triangles().len() as u64).sum::<u64>();
             }
             Err(e) => {
-                report.failed(PassId::Raster, &e.to_string());
+                report.failed(PassId::Raster, &e);
                 break;
             }
         }
     }
-    report.ran(
-        PassId::Raster,
-        timer.ms(),
-        &[
-            ("views", views),
-            ("triangles", triangles),
-            ("meshes_uploaded", uploads.meshes),
-            ("materials_uploaded", uploads.materials),
-            ("shadow_tables_reused", uploads.shadow_tables_reused),
-            ("bytes_uploaded", uploads.bytes),
-            ("texture_bytes_uploaded", texture_bytes),
-        ],
-    );
+    let mut counts = vec![("views", views), ("triangles", triangles)];
+    counts.extend(rasterizer.counts());
+    report.ran(PassId::Raster, timer.ms(), &counts);
     report.ran(PassId::Raster, 0.0, &light_counts(&lighting));
+}
+
+/// The CPU rasterizer over the frame's material table and textures, on the backend's pool.
+struct CpuRasterizer<'a> {
+    backend: &'a Backend,
+    materials: Vec<Material>,
+    textures: &'a Assets<Texture>,
+    total: RasterStats,
+}
+
+impl Rasterizer for CpuRasterizer<'_> {
+    fn draw(&mut self, view: &View, draws: &[Draw], _: &[usize], lighting: &Lighting) -> Result<DrawnView, String> {
+        let output = self.backend.install(|| rasterize(view, draws, &self.materials, self.textures, lighting));
+        let (t, s) = (&mut self.total, output.stats);
+        t.triangles_rasterized += s.triangles_rasterized;
+        t.triangles_clipped += s.triangles_clipped;
+        t.triangles_backface_culled += s.triangles_backface_culled;
+        t.fragments += s.fragments;
+        t.samples += s.samples;
+        Ok(DrawnView { film: output.film, motion: output.motion, samples: view.msaa })
+    }
+
+    fn counts(&self) -> Vec<(&'static str, u64)> {
+        let t = &self.total;
+        vec![
+            ("triangles_rasterized", t.triangles_rasterized),
+            ("triangles_clipped", t.triangles_clipped),
+            ("triangles_backface_culled", t.triangles_backface_culled),
+            ("fragments", t.fragments),
+            ("samples", t.samples),
+        ]
+    }
+}
+
+/// The surfaces the pass reads: materials and their textures.
+type SurfaceAssets<'w> = (Res<'w, Assets<Material>>, Res<'w, Assets<Texture>>);
+
+fn draw_raster_frames(mut inputs: RasterInputs, (materials, textures): SurfaceAssets, backend: Res<Backend>) {
+    let timer = PassTimer::start();
+    let materials = materials.iter().map(|(_, m)| *m).collect();
+    let mut rasterizer =
+        CpuRasterizer { backend: &backend, materials, textures: &textures, total: RasterStats::default() };
+    draw_views(&mut inputs, &mut rasterizer, timer);
+}
+
+/// `gpu::GpuRaster` over the frame's materials and the engine's texture pool, with its uploads.
+struct GpuRasterizer<'a> {
+    raster: &'a mut GpuRaster,
+    surfaces: Surfaces<'a>,
+    uploads: Uploads,
+    texture_bytes: u64,
+}
+
+impl Rasterizer for GpuRasterizer<'_> {
+    fn draw(
+        &mut self,
+        view: &View,
+        draws: &[Draw],
+        mesh_ids: &[usize],
+        lighting: &Lighting,
+    ) -> Result<DrawnView, String> {
+        self.raster
+            .render(view, draws, mesh_ids, &self.surfaces, lighting, &mut self.uploads)
+            .map_err(|e| e.to_string())
+    }
+
+    fn counts(&self) -> Vec<(&'static str, u64)> {
+        let u = &self.uploads;
+        vec![
+            ("meshes_uploaded", u.meshes),
+            ("materials_uploaded", u.materials),
+            ("shadow_tables_reused", u.shadow_tables_reused),
+            ("bytes_uploaded", u.bytes),
+            ("texture_bytes_uploaded", self.texture_bytes),
+        ]
+    }
+}
+
+/// The raster pass on wgpu: the CPU system's loop, drawn by `gpu::GpuRaster`. A lost device
+/// moves the run to the CPU from the next frame.
+fn draw_raster_frames_on_gpu(
+    mut inputs: RasterInputs,
+    (materials, textures): SurfaceAssets,
+    backend: Res<Backend>,
+    mut pool: ResMut<GpuTextures>,
+    mut state: Local<Option<DeviceState<GpuRaster>>>,
+) {
+    let timer = PassTimer::start();
+    let Some(gpu) = backend.gpu() else { return };
+    let raster = match DeviceState::for_device(&mut state, gpu, GpuRaster::new) {
+        Ok(raster) => raster,
+        Err(e) => return inputs.report.failed(PassId::Raster, &e.to_string()),
+    };
+    raster.begin_frame();
+    let texture_bytes = match pool.sync(gpu, &textures) {
+        Ok(bytes) => bytes,
+        Err(e) => return inputs.report.failed(PassId::Raster, &e.to_string()),
+    };
+    let (texture_pool, _) = pool.current().expect("synced");
+    let table: Vec<Material> = materials.iter().map(|(_, m)| *m).collect();
+    let version =
+        MaterialsVersion { tick: materials.change_tick(), count: table.len(), layout: texture_layout(&textures) };
+    let surfaces = Surfaces { materials: &table, version: &version, texture_pool };
+    let mut rasterizer = GpuRasterizer { raster, surfaces, uploads: Uploads::default(), texture_bytes };
+    draw_views(&mut inputs, &mut rasterizer, timer);
 }

@@ -8,26 +8,17 @@
 //! the receiver's plane along the same ray, so a flat surface compared with itself matches to
 //! rounding, at any angle.
 
-use candela_engine::mesh::Mesh;
 use candela_engine::shadow::{DepthMap, ShadowView};
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 
+use super::Caster;
 use crate::rasterize::chunk::triangle_chunks;
 use crate::rasterize::clip::{MAX_CLIPPED, clip_triangle, outcode};
 use crate::rasterize::edge::{Edges, SUBPIXEL, signed_area, to_fixed};
 
 /// Rows per band; bands are filled in parallel.
 const BAND: usize = 32;
-
-/// A mesh instance that casts shadows.
-#[derive(Clone, Copy, Debug)]
-pub struct Caster<'a> {
-    pub mesh: &'a Mesh,
-    /// The mesh's asset index (the GPU twin keeps meshes uploaded by it).
-    pub mesh_id: usize,
-    pub world_from_local: Mat4,
-}
 
 /// A triangle ready for coverage: positively oriented fixed-point texel coordinates, its
 /// inclusive texel bounds, and its plane in view space (n, c) with n·q = c.

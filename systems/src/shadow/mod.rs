@@ -32,7 +32,7 @@ use candela_engine::shadow::{DepthMap, LightShadow, MapKey, MapLayout, ShadowMap
 use candela_engine::{Engine, Plugin};
 use glam::{Mat4, Vec3};
 
-pub use self::cpu::{Caster, render_depth};
+pub use self::cpu::render_depth;
 use self::fit::{CameraFrustum, cascade_splits, cascade_view, cube_views, shadow_distance, spot_view};
 pub use self::overrides::ShadowLights;
 
@@ -106,6 +106,15 @@ fn settings_bits(s: &ShadowSettings) -> impl Hash {
 
 /// Renders one map's depth: `cpu::render_depth`, or the GPU's (`None` where it failed; the
 /// failure is reported by the system that owns the GPU state).
+/// A mesh instance that casts shadows.
+#[derive(Clone, Copy, Debug)]
+pub struct Caster<'a> {
+    pub mesh: &'a Mesh,
+    /// The mesh's asset index (the GPU twin keeps meshes uploaded by it).
+    pub mesh_id: usize,
+    pub world_from_local: Mat4,
+}
+
 type DepthRenderer<'a> = dyn FnMut(ShadowView, &[Caster]) -> Option<DepthMap> + Send + 'a;
 
 /// Every shadow caster of the frame, in spawn order.

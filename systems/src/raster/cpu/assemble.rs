@@ -11,7 +11,8 @@ use rayon::prelude::*;
 
 use super::vertex::VertexOut;
 use super::{Draw, TileGrid, View};
-use crate::raster::cpu::shade::{Lighting, SurfacePoint};
+use crate::raster::Lighting;
+use crate::raster::cpu::shade::SurfacePoint;
 use crate::rasterize::chunk::triangle_chunks;
 use crate::rasterize::clip::{MAX_CLIPPED, clip_triangle, outcode};
 use crate::rasterize::edge::{SUBPIXEL, signed_area, to_fixed};

@@ -2,20 +2,11 @@
 //! every area light, through the materials' shared BRDF `eval`, each light attenuated by its
 //! shadow maps where it has them.
 
-use std::sync::Arc;
-
-use candela_engine::light::{EmissiveTriangle, PunctualLight, polygon_projected_solid_angle};
+use candela_engine::light::polygon_projected_solid_angle;
 use candela_engine::material::Material;
-use candela_engine::shadow::LightShadow;
 use glam::Vec3;
 
-/// Where the viewer is, for the outgoing direction wo.
-#[derive(Clone, Copy, Debug)]
-pub enum Eye {
-    Point(Vec3),
-    /// Orthographic: wo is the same everywhere (towards the camera).
-    Direction(Vec3),
-}
+use crate::raster::{Eye, Lighting, PunctualSource};
 
 /// A surface point to shade, in world space.
 #[derive(Clone, Copy, Debug)]
@@ -25,28 +16,6 @@ pub struct SurfacePoint {
     pub normal: Vec3,
     /// Unit normal of the surface's plane (the triangle's), for shadow lookups.
     pub geometric_normal: Vec3,
-}
-
-/// A point, spot or directional light with its shadow maps if it casts shadows.
-#[derive(Debug)]
-pub struct PunctualSource {
-    pub light: PunctualLight,
-    pub shadow: Option<Arc<LightShadow>>,
-}
-
-/// One emissive mesh as an area light.
-#[derive(Debug, Default)]
-pub struct AreaEmitter {
-    pub triangles: Vec<EmissiveTriangle>,
-    pub shadow: Option<Arc<LightShadow>>,
-}
-
-/// The lights of one view in world space.
-#[derive(Debug, Default)]
-pub struct Lighting {
-    pub punctual: Vec<PunctualSource>,
-    pub area: Vec<AreaEmitter>,
-    pub ambient: Vec3,
 }
 
 impl Lighting {

@@ -8,9 +8,10 @@ use candela_engine::texture::Texture;
 use glam::{Vec2, Vec3};
 
 use super::assemble::{Chunk, Tri};
-use super::shade::{Lighting, SurfacePoint};
+use super::shade::SurfacePoint;
 use super::vertex::VertexOut;
 use super::{TILE, View};
+use crate::raster::Lighting;
 use crate::rasterize::edge::{Edges, SUBPIXEL};
 
 /// Per-thread sample storage, reused across tiles.

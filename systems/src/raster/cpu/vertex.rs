@@ -8,7 +8,8 @@ use glam::{Mat3, Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 
 use super::{Draw, View};
-use crate::raster::cpu::shade::{Lighting, SurfacePoint};
+use crate::raster::Lighting;
+use crate::raster::cpu::shade::SurfacePoint;
 use crate::rasterize::clip::ClipVertex;
 
 /// A transformed vertex: everything the later stages interpolate.

@@ -31,8 +31,7 @@ use candela_engine::texture::gpu::TextureLayout;
 use glam::{Mat3, Vec2, Vec3};
 
 use self::pipeline::{DEPTH_FORMAT, Features, Layouts, Target};
-use super::cpu::shade::{Eye, Lighting};
-use super::cpu::{Draw, View};
+use super::{Draw, DrawnView, Eye, Lighting, View};
 
 /// Bytes of the WGSL `Draw` uniform (two mat4, a mat3x3 of three 16-byte columns, two u32,
 /// rounded up to the struct's 16-byte alignment).
@@ -117,15 +116,6 @@ pub struct Surfaces<'a> {
     pub materials: &'a [Material],
     pub version: &'a MaterialsVersion,
     pub texture_pool: &'a wgpu::Buffer,
-}
-
-/// A drawn view read back.
-#[derive(Debug)]
-pub struct GpuOutput {
-    pub film: Film,
-    pub motion: Option<Vec<Vec2>>,
-    /// The MSAA count drawn with (the camera's, or under `auto` the nearest the adapter has).
-    pub samples: u32,
 }
 
 impl GpuRaster {
@@ -223,7 +213,7 @@ impl GpuRaster {
         surfaces: &Surfaces,
         lights: &Lighting,
         uploads: &mut Uploads,
-    ) -> Result<GpuOutput, GpuError> {
+    ) -> Result<DrawnView, GpuError> {
         let materials = surfaces.materials;
         let gpu = self.gpu.clone();
         if let Some(why) = gpu.lost() {
@@ -268,7 +258,7 @@ impl GpuRaster {
                 .map(|v| if v.is_finite() { v } else { Vec2::ZERO })
                 .collect()
         });
-        Ok(GpuOutput { film, motion, samples })
+        Ok(DrawnView { film, motion, samples })
     }
 
     /// The MSAA count to draw `asked` with: itself where the adapter has it; else an error, or

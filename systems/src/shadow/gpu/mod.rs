@@ -13,7 +13,7 @@ use candela_engine::gpu_bytes::GpuBytes;
 use candela_engine::mesh::gpu::GPU_TRIPLE_SIZE;
 use candela_engine::shadow::{DepthMap, ShadowProjection, ShadowView};
 
-use super::cpu::Caster;
+use super::Caster;
 
 pub const DEPTH_WGSL: &str = include_str!("depth.wgsl");
 
