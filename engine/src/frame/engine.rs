@@ -71,6 +71,7 @@ impl Engine {
         world.init_resource::<crate::assets::Assets<crate::material::Material>>();
         world.init_resource::<crate::assets::Assets<crate::texture::Texture>>();
         world.init_resource::<crate::texture::gpu::GpuTextures>();
+        world.init_resource::<crate::mesh::gpu::GpuMeshes>();
         world.insert_resource(Backend::cpu(0).expect("the default rayon pool builds"));
         let mut schedule = Schedule::new(FrameSchedule);
         schedule.set_executor(SingleThreadedExecutor::new());

@@ -10,6 +10,8 @@ mod view;
 
 use bevy_ecs::prelude::*;
 use candela_engine::assets::Assets;
+use candela_engine::assets::Handle;
+use candela_engine::backend::GpuContext;
 use candela_engine::backend::{Backend, BackendKind, DeviceState};
 use candela_engine::components::{
     AntiAliasing, Camera, CameraFilm, GlobalTransform, Mesh3d, MeshMaterial, MotionVectors, PreviousTransform,
@@ -20,11 +22,13 @@ use candela_engine::light::SceneLights;
 use candela_engine::material::Material;
 use candela_engine::math::{flattens, jitter, jittered};
 use candela_engine::mesh::Mesh;
+use candela_engine::mesh::gpu::{GpuMeshes, MeshUploads};
 use candela_engine::shadow::ShadowMaps;
 use candela_engine::texture::Texture;
 use candela_engine::texture::gpu::{GpuTextures, texture_layout};
 use candela_engine::{Engine, Plugin};
 use glam::Mat4;
+use std::sync::Arc;
 
 use self::cpu::{RasterStats, rasterize};
 use self::gpu::{GpuRaster, MaterialsVersion, Surfaces, Uploads};
@@ -131,13 +135,13 @@ type Drawables<'w, 's> = Query<
     (&'static Mesh3d, &'static MeshMaterial, &'static GlobalTransform, Option<&'static PreviousTransform>),
 >;
 
-/// What one camera draws, in render space, and each draw's mesh asset index.
+/// What one camera draws, in render space, and each draw's mesh asset.
 fn camera_draws<'a>(
     visible: &VisibleEntities,
     drawables: &'a Drawables,
     meshes: &'a Assets<Mesh>,
     origin: &RenderOrigin,
-) -> (Vec<Draw<'a>>, Vec<usize>) {
+) -> (Vec<Draw<'a>>, Vec<Handle<Mesh>>) {
     visible
         .entities
         .iter()
@@ -149,7 +153,7 @@ fn camera_draws<'a>(
                 world_from_local: origin.relative(g),
                 prev_world_from_local: origin.relative_affine(&prev.map_or(g.0, |p| p.0)),
             };
-            (draw, mesh.0.index())
+            (draw, mesh.0)
         })
         // A zero scale leaves nothing to draw (and no inverse transpose for normals).
         .filter(|(d, _)| !flattens(&d.world_from_local))
@@ -218,7 +222,7 @@ pub trait Rasterizer {
         &mut self,
         view: &View,
         draws: &[Draw],
-        mesh_ids: &[usize],
+        meshes: &[Handle<Mesh>],
         lighting: &Lighting,
     ) -> Result<DrawnView, String>;
     /// The backend's own counts for the frame, after every view.
@@ -235,9 +239,9 @@ fn draw_views(inputs: &mut RasterInputs, rasterizer: &mut dyn Rasterizer, timer:
     let mut lighting = lights.collect();
     for (entity, camera, global, visible, mut film, history) in cameras.iter_mut() {
         lights.with_shadows(&mut lighting, entity);
-        let (draws, mesh_ids) = camera_draws(visible, drawables, meshes, origin);
+        let (draws, handles) = camera_draws(visible, drawables, meshes, origin);
         let view = camera_view(camera, global, history, origin);
-        match rasterizer.draw(&view, &draws, &mesh_ids, &lighting) {
+        match rasterizer.draw(&view, &draws, &handles, &lighting) {
             Ok(drawn) => {
                 if drawn.samples != camera.msaa {
                     let what = format!("MSAA {}", camera.msaa);
@@ -272,7 +276,13 @@ struct CpuRasterizer<'a> {
 }
 
 impl Rasterizer for CpuRasterizer<'_> {
-    fn draw(&mut self, view: &View, draws: &[Draw], _: &[usize], lighting: &Lighting) -> Result<DrawnView, String> {
+    fn draw(
+        &mut self,
+        view: &View,
+        draws: &[Draw],
+        _: &[Handle<Mesh>],
+        lighting: &Lighting,
+    ) -> Result<DrawnView, String> {
         let output = self.backend.install(|| rasterize(view, draws, &self.materials, self.textures, lighting));
         let (t, s) = (&mut self.total, output.stats);
         t.triangles_rasterized += s.triangles_rasterized;
@@ -306,11 +316,15 @@ fn draw_raster_frames(mut inputs: RasterInputs, (materials, textures): SurfaceAs
     draw_views(&mut inputs, &mut rasterizer, timer);
 }
 
-/// `gpu::GpuRaster` over the frame's materials and the engine's texture pool, with its uploads.
+/// `gpu::GpuRaster` over the frame's materials, the engine's shared meshes and texture pool,
+/// with its uploads.
 struct GpuRasterizer<'a> {
     raster: &'a mut GpuRaster,
+    gpu: &'a Arc<GpuContext>,
+    meshes: (&'a Assets<Mesh>, &'a mut GpuMeshes),
     surfaces: Surfaces<'a>,
     uploads: Uploads,
+    mesh_uploads: MeshUploads,
     texture_bytes: u64,
 }
 
@@ -319,21 +333,28 @@ impl Rasterizer for GpuRasterizer<'_> {
         &mut self,
         view: &View,
         draws: &[Draw],
-        mesh_ids: &[usize],
+        meshes: &[Handle<Mesh>],
         lighting: &Lighting,
     ) -> Result<DrawnView, String> {
+        let (assets, shared) = &mut self.meshes;
+        let on_device = meshes
+            .iter()
+            .map(|&h| shared.get(self.gpu, assets, h, &mut self.mesh_uploads))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| e.to_string())?;
         self.raster
-            .render(view, draws, mesh_ids, &self.surfaces, lighting, &mut self.uploads)
+            .render(view, draws, &on_device, &self.surfaces, lighting, &mut self.uploads)
             .map_err(|e| e.to_string())
     }
 
     fn counts(&self) -> Vec<(&'static str, u64)> {
         let u = &self.uploads;
         vec![
-            ("meshes_uploaded", u.meshes),
+            // Meshes this pass was the first to need on the device (the shadow pass shares them).
+            ("meshes_uploaded", self.mesh_uploads.meshes),
             ("materials_uploaded", u.materials),
             ("shadow_tables_reused", u.shadow_tables_reused),
-            ("bytes_uploaded", u.bytes),
+            ("bytes_uploaded", u.bytes + self.mesh_uploads.bytes),
             ("texture_bytes_uploaded", self.texture_bytes),
         ]
     }
@@ -345,6 +366,7 @@ fn draw_raster_frames_on_gpu(
     mut inputs: RasterInputs,
     (materials, textures): SurfaceAssets,
     backend: Res<Backend>,
+    (meshes, mut shared_meshes): (Res<Assets<Mesh>>, ResMut<GpuMeshes>),
     mut pool: ResMut<GpuTextures>,
     mut state: Local<Option<DeviceState<GpuRaster>>>,
 ) {
@@ -364,6 +386,14 @@ fn draw_raster_frames_on_gpu(
     let version =
         MaterialsVersion { tick: materials.change_tick(), count: table.len(), layout: texture_layout(&textures) };
     let surfaces = Surfaces { materials: &table, version: &version, texture_pool };
-    let mut rasterizer = GpuRasterizer { raster, surfaces, uploads: Uploads::default(), texture_bytes };
+    let mut rasterizer = GpuRasterizer {
+        raster,
+        gpu,
+        meshes: (&meshes, &mut shared_meshes),
+        surfaces,
+        uploads: Uploads::default(),
+        mesh_uploads: MeshUploads::default(),
+        texture_bytes,
+    };
     draw_views(&mut inputs, &mut rasterizer, timer);
 }

@@ -28,6 +28,7 @@ use candela_engine::frame::{FrameReport, PassId, PassInfo, PassTimer, RenderMode
 use candela_engine::light::{PunctualLight, SceneLights};
 use candela_engine::math::{Aabb, Frustum, flattens};
 use candela_engine::mesh::Mesh;
+use candela_engine::mesh::gpu::{GpuMeshes, MeshUploads};
 use candela_engine::shadow::{DepthMap, LightShadow, MapKey, MapLayout, ShadowMaps, ShadowView};
 use candela_engine::{Engine, Plugin};
 use glam::{Mat4, Vec3};
@@ -220,18 +221,31 @@ fn render_shadow_maps(mut inputs: ShadowInputs) {
 
 /// The shadow pass on wgpu: the same maps, their depth rendered by `gpu::GpuShadows`. A
 /// failure is recorded in the report (naming the pass) and leaves that map out.
-fn render_shadow_maps_on_gpu(mut inputs: ShadowInputs, mut state: Local<Option<DeviceState<gpu::GpuShadows>>>) {
+fn render_shadow_maps_on_gpu(
+    mut inputs: ShadowInputs,
+    (meshes, mut shared): (Res<Assets<Mesh>>, ResMut<GpuMeshes>),
+    mut state: Local<Option<DeviceState<gpu::GpuShadows>>>,
+) {
     let Some(device) = inputs.backend.gpu().cloned() else { return };
     let shadows = match DeviceState::for_device(&mut state, &device, gpu::GpuShadows::new) {
         Ok(shadows) => shadows,
         Err(e) => return inputs.report.failed(PassId::Shadow, &e.to_string()),
     };
+    shadows.begin_frame();
     let mut errors = Vec::new();
+    let mut uploads = MeshUploads::default();
     make_shadow_maps(&mut inputs, &mut |view, casters| {
-        shadows.render_depth(view, casters).map_err(|e| errors.push(e.to_string())).ok()
+        // The casters' meshes as the engine shares them (the raster pass binds the same).
+        let on_device: Result<Vec<_>, _> = casters
+            .iter()
+            .map(|c| {
+                let handle = meshes.handle_at(c.mesh_id).expect("casters name meshes of the scene");
+                shared.get(&device, &meshes, handle, &mut uploads)
+            })
+            .collect();
+        on_device.and_then(|m| shadows.render_depth_of(view, casters, &m)).map_err(|e| errors.push(e.to_string())).ok()
     });
-    let uploaded = shadows.take_uploads();
-    inputs.report.ran(PassId::Shadow, 0.0, &[("meshes_uploaded", uploaded)]);
+    inputs.report.ran(PassId::Shadow, 0.0, &[("meshes_uploaded", uploads.meshes), ("bytes_uploaded", uploads.bytes)]);
     if let Some(first) = errors.first() {
         inputs.report.failed(PassId::Shadow, first);
     }

@@ -178,9 +178,10 @@ fn the_textured_scene_rasterizes_alike_in_every_filter_mode() {
 }
 
 /// A static textured scene uploads its texture pool once over ten frames of raster and trace
-/// together (the pool is shared: the tracer finds it current) and its geometry once per pass;
-/// a camera move (frame 5) uploads no texture and no geometry: the raster and shadow passes keep
-/// their meshes, the tracer its meshes' nodes and leaves, rewriting only the top level,
+/// together (the pool is shared: the tracer finds it current), and each mesh once for the
+/// raster and shadow passes together (they share `GpuMeshes`: the shadow pass, first in the
+/// frame, uploads, the raster pass finds them there); a camera move (frame 5) uploads no texture
+/// and no geometry: the tracer keeps its meshes' nodes and leaves, rewriting only the top level,
 /// instances, materials and lights of the scene it re-extracts in the new render space.
 #[test]
 fn a_static_textured_scene_uploads_its_textures_and_geometry_once() {
@@ -215,8 +216,8 @@ fn a_static_textured_scene_uploads_its_textures_and_geometry_once() {
         let pool = totals[0];
         assert!(pool > 256 * 256 * 4, "frame 0 uploaded {pool} texture bytes");
         assert!(totals[1..].iter().all(|&b| b == 0), "texture bytes per frame: {totals:?}");
-        // Frame 0 uploads both meshes to raster and trace, and the shadow pass its casters.
-        assert!(geometry[0][0] == 2 && geometry[0][1] >= 1 && geometry[0][2] > 0, "frame 0: {:?}", geometry[0]);
+        // Frame 0: the plane and the ball, once for raster and shadow together; the tracer's own.
+        assert!(geometry[0][0] + geometry[0][1] == 2 && geometry[0][2] > 0, "frame 0: {:?}", geometry[0]);
         for (frame, g) in geometry.iter().enumerate().skip(1) {
             assert_eq!(g[..3], [0, 0, 0], "frame {frame} uploaded geometry (raster, shadow meshes; traced bytes)");
             // The static frames upload no traced scene at all; the move re-extracts one.

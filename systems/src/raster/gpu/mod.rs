@@ -23,8 +23,7 @@ use candela_engine::light::gpu::{
 };
 use candela_engine::material::gpu::GPU_MATERIAL_SIZE;
 use candela_engine::material::{Material, ShadingFrequency};
-use candela_engine::mesh::Mesh;
-use candela_engine::mesh::gpu::GPU_TRIPLE_SIZE;
+use candela_engine::mesh::gpu::GpuMesh;
 use candela_engine::shadow::LightShadow;
 use candela_engine::shadow::gpu::{GPU_SHADOW_LIGHT_SIZE, GPU_SHADOW_MAP_SIZE, ShadowTables};
 use candela_engine::texture::gpu::TextureLayout;
@@ -39,17 +38,9 @@ const DRAW_UNIFORM_SIZE: u64 = 192;
 /// Bytes of the WGSL `View` uniform: three mat4 and three vec4.
 const VIEW_UNIFORM_SIZE: usize = 240;
 
-/// One uploaded mesh.
-#[derive(Debug)]
-struct GpuMesh {
-    bind_group: wgpu::BindGroup,
-    triangles: u32,
-}
-
 /// Upload counts of one frame, for the report.
 #[derive(Debug, Default, Clone, Copy)]
 pub struct Uploads {
-    pub meshes: u64,
     pub materials: u64,
     /// Views whose shadow tables were already on the device.
     pub shadow_tables_reused: u64,
@@ -93,7 +84,8 @@ fn shadow_record(sources: &[Arc<LightShadow>], shadow: &Option<Arc<LightShadow>>
 pub struct GpuRaster {
     gpu: Arc<GpuContext>,
     layouts: Arc<Layouts>,
-    meshes: HashMap<usize, GpuMesh>,
+    /// Bind groups of the shared meshes (`GpuMeshes`), by the mesh's address, holding it.
+    mesh_groups: HashMap<usize, (Arc<GpuMesh>, wgpu::BindGroup)>,
     /// The material table and the version of the materials and texture layout it holds.
     materials: Option<(MaterialsVersion, wgpu::Buffer)>,
     /// Shadow tables used last frame, and this frame so far.
@@ -124,16 +116,18 @@ impl GpuRaster {
         Ok(GpuRaster {
             gpu,
             layouts,
-            meshes: HashMap::new(),
+            mesh_groups: HashMap::new(),
             materials: None,
             shadows_before: Vec::new(),
             shadows_now: Vec::new(),
         })
     }
 
-    /// Starts a frame: last frame's shadow tables stay candidates for reuse, older ones go.
+    /// Starts a frame: last frame's shadow tables stay candidates for reuse, older ones go, as
+    /// do the bind groups of meshes no longer shared (re-uploaded or gone).
     pub fn begin_frame(&mut self) {
         self.shadows_before = std::mem::take(&mut self.shadows_now);
+        self.mesh_groups.retain(|_, (mesh, _)| Arc::strong_count(mesh) > 1);
     }
 
     /// The device's tables of `sources`: last frame's (or an earlier view's) when they hold the
@@ -169,25 +163,17 @@ impl GpuRaster {
         self.gpu.storage_with(label, &bytes.0, element)
     }
 
-    fn upload_mesh(&mut self, index: usize, mesh: &Mesh, uploads: &mut Uploads) -> Result<(), GpuError> {
-        if self.meshes.contains_key(&index) {
-            return Ok(());
+    /// The bind group of `mesh`'s buffers, made on first use (keyed by the shared buffers'
+    /// address: a re-uploaded mesh is a new `GpuMesh`).
+    fn mesh_group(&mut self, mesh: &Arc<GpuMesh>) -> wgpu::BindGroup {
+        let key = Arc::as_ptr(mesh) as usize;
+        if let Some((_, group)) = self.mesh_groups.get(&key) {
+            return group.clone();
         }
-        let (positions, normals, indices) = (mesh.gpu_positions(), mesh.gpu_normals(), mesh.gpu_indices());
-        let uvs = mesh.gpu_uvs();
-        self.gpu.check_buffer("a mesh's positions", positions.len() as u64)?;
-        self.gpu.check_buffer("a mesh's indices", indices.len() as u64)?;
-        let buffers = [
-            self.storage("positions", &positions, GPU_TRIPLE_SIZE, uploads),
-            self.storage("normals", &normals, GPU_TRIPLE_SIZE, uploads),
-            self.storage("indices", &indices, GPU_TRIPLE_SIZE, uploads),
-            self.storage("uvs", &uvs, 8, uploads),
-        ];
-        let bound: Vec<&wgpu::Buffer> = buffers.iter().collect();
-        let bind_group = self.gpu.bind_buffers("mesh", &self.layouts.mesh, &bound);
-        uploads.meshes += 1;
-        self.meshes.insert(index, GpuMesh { bind_group, triangles: mesh.triangles().len() as u32 });
-        Ok(())
+        let bound = [&mesh.positions, &mesh.normals, &mesh.indices, &mesh.uvs];
+        let group = self.gpu.bind_buffers("mesh", &self.layouts.mesh, &bound);
+        self.mesh_groups.insert(key, (mesh.clone(), group.clone()));
+        group
     }
 
     fn upload_materials(&mut self, surfaces: &Surfaces, uploads: &mut Uploads) {
@@ -204,12 +190,12 @@ impl GpuRaster {
     }
 
     /// Draws `view` on the GPU and reads the film (and motion vectors, if asked) back.
-    /// `mesh_ids[d]` is the asset index of `draws[d]`'s mesh (the key of the mesh cache).
+    /// `meshes[d]` is `draws[d]`'s mesh on the device (`GpuMeshes`).
     pub fn render(
         &mut self,
         view: &View,
         draws: &[Draw],
-        mesh_ids: &[usize],
+        meshes: &[Arc<GpuMesh>],
         surfaces: &Surfaces,
         lights: &Lighting,
         uploads: &mut Uploads,
@@ -223,9 +209,7 @@ impl GpuRaster {
         let view = &View { msaa: samples, ..*view };
         let target = Target::new(&gpu, samples);
         gpu.check_texture("a frame", view.width, view.height)?;
-        for (draw, &id) in draws.iter().zip(mesh_ids) {
-            self.upload_mesh(id, draw.mesh, uploads)?;
-        }
+        let groups: Vec<(wgpu::BindGroup, u32)> = meshes.iter().map(|m| (self.mesh_group(m), m.triangles)).collect();
         self.upload_materials(surfaces, uploads);
         let max_emission = materials.iter().map(|m| m.emission.max_element()).fold(0.0, f32::max);
         let output_scale = target.output_scale(max_emission);
@@ -242,7 +226,7 @@ impl GpuRaster {
         let shadows = gpu.scoped("raster", || self.shadow_buffers(sources, uploads))??;
         let result = gpu.scoped("raster", || {
             let inputs = (lights, shadows.as_ref(), surfaces.texture_pool);
-            self.encode(view, draws, mesh_ids, inputs, (target, output_scale), &pipeline, uploads)
+            self.encode(view, draws, &groups, inputs, (target, output_scale), &pipeline, uploads)
         });
         let (readbacks, motion_readback) = result??;
         let pixels = readbacks.finish(&gpu)?;
@@ -283,7 +267,7 @@ impl GpuRaster {
         &self,
         view: &View,
         draws: &[Draw],
-        mesh_ids: &[usize],
+        meshes: &[(wgpu::BindGroup, u32)],
         (lights, shadows, texture_pool): (&Lighting, &ShadowBuffers, &wgpu::Buffer),
         (target, output_scale): (Target, f32),
         pipeline: &wgpu::RenderPipeline,
@@ -355,14 +339,13 @@ impl GpuRaster {
             });
             pass.set_pipeline(pipeline);
             pass.set_bind_group(0, &view_group, &[]);
-            for (d, id) in mesh_ids.iter().enumerate() {
-                let mesh = &self.meshes[id];
-                if mesh.triangles == 0 {
+            for (d, (group, triangles)) in meshes.iter().enumerate() {
+                if *triangles == 0 {
                     continue;
                 }
-                pass.set_bind_group(1, &mesh.bind_group, &[]);
+                pass.set_bind_group(1, group, &[]);
                 pass.set_bind_group(2, &draw_group, &[(d as u64 * stride) as u32]);
-                pass.draw(0..3 * mesh.triangles, 0..1);
+                pass.draw(0..3 * triangles, 0..1);
             }
         }
         let film_source = resolved.as_ref().unwrap_or(&color);

@@ -10,7 +10,7 @@ use std::sync::Arc;
 use candela_engine::backend::gpu::buffer_entry;
 use candela_engine::backend::{GpuContext, GpuError};
 use candela_engine::gpu_bytes::GpuBytes;
-use candela_engine::mesh::gpu::GPU_TRIPLE_SIZE;
+use candela_engine::mesh::gpu::{GpuMesh, MeshUploads};
 use candela_engine::shadow::{DepthMap, ShadowProjection, ShadowView};
 
 use super::Caster;
@@ -87,58 +87,72 @@ impl Pipeline {
     }
 }
 
-/// The GPU shadow renderer's state for one device: the pipeline and the casters' meshes.
+/// The GPU shadow renderer's state for one device: the pipeline and the bind groups of the
+/// casters' meshes, which are the engine's shared ones (`GpuMeshes`, the raster pass's too).
 #[derive(Debug)]
 pub struct GpuShadows {
     gpu: Arc<GpuContext>,
     pipeline: Arc<Pipeline>,
-    /// Mesh asset index → (bind group, triangle count).
-    meshes: HashMap<usize, (wgpu::BindGroup, u32)>,
-    /// Meshes uploaded since the last `take_uploads`.
-    uploaded: u64,
+    /// Bind groups by the shared mesh's address, holding it.
+    groups: HashMap<usize, (Arc<GpuMesh>, wgpu::BindGroup)>,
+    /// Meshes of casters given without shared ones (`render_depth`), by `Caster::mesh_id`.
+    own: HashMap<usize, Arc<GpuMesh>>,
 }
 
 impl GpuShadows {
     pub fn new(gpu: Arc<GpuContext>) -> Result<GpuShadows, GpuError> {
         let pipeline = gpu.shared(|| Pipeline::new(&gpu))?;
-        Ok(GpuShadows { gpu, pipeline, meshes: HashMap::new(), uploaded: 0 })
+        Ok(GpuShadows { gpu, pipeline, groups: HashMap::new(), own: HashMap::new() })
     }
 
-    /// Meshes uploaded since the last call.
-    pub fn take_uploads(&mut self) -> u64 {
-        std::mem::take(&mut self.uploaded)
+    /// Forgets the bind groups of meshes no longer shared (re-uploaded or gone).
+    pub fn begin_frame(&mut self) {
+        self.groups.retain(|_, (mesh, _)| Arc::strong_count(mesh) > 1);
     }
 
-    fn upload(&mut self, caster: &Caster) -> Result<(), GpuError> {
-        if self.meshes.contains_key(&caster.mesh_id) {
-            return Ok(());
+    fn group(&mut self, mesh: &Arc<GpuMesh>) -> (wgpu::BindGroup, u32) {
+        let key = Arc::as_ptr(mesh) as usize;
+        if let Some((_, group)) = self.groups.get(&key) {
+            return (group.clone(), mesh.triangles);
         }
-        let mesh = caster.mesh;
-        let (positions, indices) = (mesh.gpu_positions(), mesh.gpu_indices());
-        self.gpu.check_buffer("a caster's positions", positions.len() as u64)?;
-        self.gpu.check_buffer("a caster's indices", indices.len() as u64)?;
-        let positions = self.gpu.storage_with("shadow positions", &positions.0, GPU_TRIPLE_SIZE);
-        let indices = self.gpu.storage_with("shadow indices", &indices.0, GPU_TRIPLE_SIZE);
-        let group = self.gpu.bind_buffers("shadow mesh", &self.pipeline.mesh, &[&positions, &indices]);
-        self.meshes.insert(caster.mesh_id, (group, mesh.triangles().len() as u32));
-        self.uploaded += 1;
-        Ok(())
+        let group = self.gpu.bind_buffers("shadow mesh", &self.pipeline.mesh, &[&mesh.positions, &mesh.indices]);
+        self.groups.insert(key, (mesh.clone(), group.clone()));
+        (group, mesh.triangles)
     }
 
-    /// `view`'s depth map of `casters`, read back.
+    /// `view`'s depth map of `casters`, read back, each caster's mesh uploaded by this renderer
+    /// (once per `mesh_id`): for callers without the engine's shared meshes (tests).
     pub fn render_depth(&mut self, view: ShadowView, casters: &[Caster]) -> Result<DepthMap, GpuError> {
+        let mut meshes = Vec::with_capacity(casters.len());
+        for c in casters {
+            let mesh = match self.own.get(&c.mesh_id) {
+                Some(m) => m.clone(),
+                None => Arc::new(GpuMesh::new(&self.gpu, c.mesh, &mut MeshUploads::default())?),
+            };
+            self.own.insert(c.mesh_id, mesh.clone());
+            meshes.push(mesh);
+        }
+        self.render_depth_of(view, casters, &meshes)
+    }
+
+    /// `view`'s depth map of `casters`, read back; `meshes[c]` is caster c's mesh on the
+    /// device.
+    pub fn render_depth_of(
+        &mut self,
+        view: ShadowView,
+        casters: &[Caster],
+        meshes: &[Arc<GpuMesh>],
+    ) -> Result<DepthMap, GpuError> {
         let gpu = self.gpu.clone();
         if let Some(why) = gpu.lost() {
             return Err(GpuError::Lost(why));
         }
         let res = view.resolution;
         gpu.check_texture("a shadow map", res, res)?;
-        for c in casters {
-            self.upload(c)?;
-        }
+        let groups: Vec<(wgpu::BindGroup, u32)> = meshes.iter().map(|m| self.group(m)).collect();
         let bytes = res as u64 * res as u64 * 4;
         gpu.check_buffer(&format!("a {res}² shadow map"), bytes)?;
-        let staging = gpu.scoped("shadow", || self.encode(&view, casters, bytes))?;
+        let staging = gpu.scoped("shadow", || self.encode(&view, &groups, casters, bytes))?;
         let words = gpu.read_buffer(&staging)?;
         // 0: no caster; else 0xffffffff − bits(t) (see depth.wgsl).
         let depth: Vec<f32> =
@@ -149,7 +163,13 @@ impl GpuShadows {
     }
 
     /// Records and submits the map's draws; returns the staging buffer the depths land in.
-    fn encode(&self, view: &ShadowView, casters: &[Caster], bytes: u64) -> wgpu::Buffer {
+    fn encode(
+        &self,
+        view: &ShadowView,
+        meshes: &[(wgpu::BindGroup, u32)],
+        casters: &[Caster],
+        bytes: u64,
+    ) -> wgpu::Buffer {
         let device = &self.gpu.device;
         let (size, perspective) = match view.projection {
             ShadowProjection::Orthographic { half_size, .. } => (half_size, 0.0),
@@ -205,8 +225,7 @@ impl GpuShadows {
             });
             pass.set_pipeline(&self.pipeline.pipeline);
             pass.set_bind_group(0, &view_group, &[]);
-            for (i, c) in casters.iter().enumerate() {
-                let (group, triangles) = &self.meshes[&c.mesh_id];
+            for (i, (group, triangles)) in meshes.iter().enumerate() {
                 if *triangles == 0 {
                     continue;
                 }
