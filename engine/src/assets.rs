@@ -103,7 +103,7 @@ impl<T: Send + Sync + 'static> Assets<T> {
 
     /// The handle of the `index`-th item added (`Handle::index`'s inverse), if there is one.
     pub fn handle_at(&self, index: usize) -> Option<Handle<T>> {
-        (index < self.entries.len()).then(|| Handle { index: index as u32, marker: PhantomData })
+        (index < self.entries.len()).then_some(Handle { index: index as u32, marker: PhantomData })
     }
 
     pub fn get(&self, handle: Handle<T>) -> &T {

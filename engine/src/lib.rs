@@ -23,5 +23,6 @@ pub mod sampling;
 pub mod scene;
 pub mod shadow;
 pub mod texture;
+pub mod wgsl;
 
 pub use frame::{Engine, FrameReport, FrameSet, Plugin, SceneFeatures};

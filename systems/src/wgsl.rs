@@ -14,11 +14,14 @@ pub fn validate(source: &str) -> naga::Module {
 
 #[cfg(test)]
 mod tests {
-    /// The engine's WGSL twins that no pass shader includes yet parse and validate on their own.
+    /// Every engine WGSL module validates with what it names as its needs alone (the shadow and
+    /// texture filters read globals the shader declares, and are validated in the passes'
+    /// shaders), so a module that uses something it does not name fails here.
     #[test]
     fn the_engine_modules_validate() {
-        super::validate(candela_engine::sampling::RNG_WGSL);
-        let warp = [candela_engine::material::gpu::BSDF_WGSL, candela_engine::sampling::warp::WARP_WGSL];
-        super::validate(&warp.join("\n"));
+        use candela_engine::wgsl::*;
+        for module in [&PRELUDE, &BSDF, &WARP, &SCATTER, &RNG, &SAMPLER, &LIGHTS, &TONEMAP] {
+            super::validate(&assemble(&[module], &[]));
+        }
     }
 }

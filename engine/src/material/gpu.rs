@@ -16,6 +16,18 @@ pub const BSDF_WGSL: &str = include_str!("bsdf.wgsl");
 /// `sampling::warp::WARP_WGSL` before it.
 pub const SCATTER_WGSL: &str = include_str!("scatter.wgsl");
 
+/// The surface tags of `bsdf.wgsl` (`SURFACE_*`), in `Surface`'s order.
+pub const SURFACE_TAGS: [(&str, u32); 6] = [
+    ("SURFACE_BLACK", 0),
+    ("SURFACE_DIFFUSE", 1),
+    ("SURFACE_BLINN_PHONG", 2),
+    ("SURFACE_CONDUCTOR", 3),
+    ("SURFACE_DIELECTRIC", 4),
+    ("SURFACE_PBR", 5),
+];
+/// The shading-frequency tags of `bsdf.wgsl` (`SHADING_*`): flat, Gouraud, Phong.
+pub const SHADING_TAGS: [(&str, u32); 3] = [("SHADING_FLAT", 0), ("SHADING_GOURAUD", 1), ("SHADING_PHONG", 2)];
+
 /// Bytes per material record.
 pub const GPU_MATERIAL_SIZE: usize = 64 + 2 * GPU_TEXTURE_REF_SIZE;
 
@@ -23,7 +35,7 @@ impl Material {
     /// Appends this material's `Material` record (see `bsdf.wgsl` for the fields by surface);
     /// `textures` places its textures in the pool (empty for an untextured material).
     pub fn write_gpu(&self, out: &mut GpuBytes, textures: &TextureLayout) {
-        let (kind, a, b) = match self.surface {
+        let (surface, a, b) = match self.surface {
             Surface::Black => (0, [0.0; 4], [0.0; 4]),
             Surface::Diffuse(d) => (1, rgb(d.albedo, 0.0), [0.0; 4]),
             Surface::BlinnPhong(p) => (2, rgb(p.diffuse, p.shininess), rgb(p.specular, 0.0)),
@@ -31,11 +43,13 @@ impl Material {
             Surface::Dielectric(d) => (4, [d.ior, d.ggx.alpha_x, d.ggx.alpha_y, 0.0], [0.0; 4]),
             Surface::Pbr(p) => (5, rgb(p.base_color, p.metallic), [p.roughness, 0.0, 0.0, 0.0]),
         };
-        let shading = match self.shading {
+        let kind = SURFACE_TAGS[surface].1;
+        let shading = SHADING_TAGS[match self.shading {
             ShadingFrequency::Flat => 0,
             ShadingFrequency::Gouraud => 1,
             ShadingFrequency::Phong => 2,
-        };
+        }]
+        .1;
         out.u32s(&[kind, shading, self.two_sided as u32, 0]);
         out.f32s(&rgb(self.emission, 0.0));
         out.f32s(&a);
@@ -49,4 +63,19 @@ impl Material {
 
 fn rgb(c: Vec3, w: f32) -> [f32; 4] {
     [c.x, c.y, c.z, w]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The tags `write_gpu` writes are the constants `bsdf.wgsl` compares with (read by naga).
+    #[test]
+    fn the_tags_are_the_wgsl_ones() {
+        let wgsl = crate::wgsl::constants(&crate::wgsl::BSDF, "");
+        for (name, tag) in SURFACE_TAGS.iter().chain(&SHADING_TAGS) {
+            assert_eq!(wgsl.get(*name).copied(), Some(*tag as f64), "{name}");
+        }
+        assert_eq!(wgsl["SMOOTH_ALPHA"], super::super::microfacet::SMOOTH_ALPHA as f64);
+    }
 }

@@ -20,19 +20,19 @@ use super::image::Texture;
 use super::wrap::Wrap;
 
 /// pbrt's Gaussian falloff α.
-const ALPHA: f32 = 2.0;
+pub(crate) const ALPHA: f32 = 2.0;
 
 /// The semi-axes are the derivatives times this. pbrt uses the derivatives themselves (1.0),
 /// which makes the weight's second moment along an axis 0.136·d² (the truncated Gaussian on the
 /// unit disc: E[x²] = ∫r³w / 2∫r w), 1.63× a pixel box's d²/12; against the box-filtered pixel
 /// integral (our reference) that is blur. √((1/12)/0.136) = 0.7825 matches the moments.
-const AXIS_SCALE: f32 = 0.7825;
+pub(crate) const AXIS_SCALE: f32 = 0.7825;
 
 /// The squared radius (texels) of the reconstruction disc added to the ellipse. The nearest
 /// texel centre is at most (½, ½) away, |p|² ≤ ½, and the disc alone gives it r² ≤ |p|²/DISC,
 /// so any DISC > ½ keeps it inside (r² < 1, weight > 0). pbrt's 1 doubles that margin; on the
 /// footprint test (`texture::tests`) 0.55 lowered EWA's error from 0.034 to 0.029.
-const DISC: f32 = 0.55;
+pub(crate) const DISC: f32 = 0.55;
 
 /// The EWA lookup at `footprint`; see the module doc.
 pub fn ewa(texture: &Texture, wrap: Wrap, footprint: &Footprint, max_anisotropy: f32) -> Vec4 {

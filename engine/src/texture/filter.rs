@@ -110,9 +110,11 @@ pub fn wrapped_texel(texture: &Texture, level: usize, wrap: Wrap, x: i64, y: i64
 /// arithmetic finds (2^30 leaves room for the ±1 of a bilinear footprint); every such
 /// coordinate is far past f32's integer precision anyway.
 fn texel_index(x: f32) -> i64 {
-    const LIMIT: f32 = (1u64 << 30) as f32;
-    if x.is_nan() { 0 } else { x.clamp(-LIMIT, LIMIT) as i64 }
+    if x.is_nan() { 0 } else { x.clamp(-TEXEL_INDEX_LIMIT, TEXEL_INDEX_LIMIT) as i64 }
 }
+
+/// `texel_index`'s clamp, 2^30.
+pub(crate) const TEXEL_INDEX_LIMIT: f32 = (1u64 << 30) as f32;
 
 /// The texel of `level` that contains `uv`.
 pub fn nearest(texture: &Texture, level: usize, wrap: Wrap, uv: Vec2) -> Vec4 {

@@ -176,6 +176,31 @@ mod tests {
 
     use super::*;
 
+    /// The codes and constants Rust writes and filters with are those `texture.wgsl` reads
+    /// (read by naga from the assembled module).
+    #[test]
+    fn the_codes_and_constants_are_the_wgsl_ones() {
+        use crate::texture::WrapMode;
+        let pool = "@group(0) @binding(0) var<storage, read> texture_pool: array<u32>;";
+        let wgsl = crate::wgsl::constants(&crate::wgsl::TEXTURE, pool);
+        assert_eq!(wgsl["TEXTURE_NONE"], NO_TEXTURE as f64);
+        for (filter, name) in
+            TextureFilter::ALL.into_iter().zip(["NEAREST", "BILINEAR", "TRILINEAR", "ANISOTROPIC", "EWA"])
+        {
+            assert_eq!(wgsl[&format!("FILTER_{name}")], filter_code(filter) as f64, "{filter}");
+        }
+        assert_eq!(wgsl["WRAP_REPEAT"], wrap_code(WrapMode::Repeat) as f64);
+        assert_eq!(wgsl["WRAP_CLAMP"], wrap_code(WrapMode::Clamp) as f64);
+        // texture.wgsl takes every other mode for mirrored repeat.
+        assert!(![wgsl["WRAP_REPEAT"], wgsl["WRAP_CLAMP"]].contains(&(wrap_code(WrapMode::MirroredRepeat) as f64)));
+        use crate::texture::ewa::{ALPHA, AXIS_SCALE, DISC};
+        for (name, rust) in [("EWA_ALPHA", ALPHA), ("EWA_AXIS_SCALE", AXIS_SCALE), ("EWA_DISC", DISC)] {
+            assert_eq!(wgsl[name], rust as f64, "{name}");
+        }
+        assert_eq!(wgsl["TEXEL_INDEX_LIMIT"], crate::texture::filter::TEXEL_INDEX_LIMIT as f64);
+        assert_eq!(wgsl["TEXTURE_MIN_POSITIVE"], f32::MIN_POSITIVE as f64);
+    }
+
     /// Reads texel (x, y) of `level` back from the pool's words as `texture.wgsl` does.
     fn pool_texel(words: &[u32], first: u32, level: u32, x: u32, y: u32) -> Vec4 {
         let r = &words[(first + 4 * level) as usize..][..4];

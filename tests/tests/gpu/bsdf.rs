@@ -8,12 +8,12 @@
 //! the bounds are set a little above the error measured on lavapipe and llvmpipe (printed).
 
 use candela_engine::gpu_bytes::GpuBytes;
-use candela_engine::light::gpu::{LIGHTS_WGSL, write_emissive_triangle, write_punctual};
+use candela_engine::light::gpu::{write_emissive_triangle, write_punctual};
 use candela_engine::light::{EmissiveTriangle, PunctualLight, polygon_projected_solid_angle};
 use candela_engine::material::fresnel::{fresnel_conductor, fresnel_dielectric, fresnel_schlick};
-use candela_engine::material::gpu::BSDF_WGSL;
 use candela_engine::material::microfacet::Ggx;
 use candela_engine::material::{BlinnPhong, Conductor, Dielectric, Diffuse, Material, Pbr, ShadingFrequency, Surface};
+use candela_engine::wgsl::{BSDF, LIGHTS, TONEMAP, assemble};
 use candela_tests::gpu::{f32s, on_every_adapter, run_compute};
 use glam::Vec3;
 
@@ -100,7 +100,7 @@ fn the_wgsl_brdfs_match_the_rust_ones() {
             cpu.extend([v.x, v.y, v.z, 0.0]);
         }
     }
-    let source = [BSDF_WGSL, BSDF_KERNEL].join("\n");
+    let source = assemble(&[&BSDF], &[BSDF_KERNEL]);
     on_every_adapter("brdfs", |gpu| {
         let out = f32s(&run_compute(gpu, &source, &[&materials.0, &queries.0], N as u32, (N * 48) as u64));
         // Relative 2e-3 plus 1e-4 sr⁻¹: GGX peaks reach 10⁷ sr⁻¹ at α = 10⁻⁴·⁵,
@@ -146,7 +146,7 @@ fn the_wgsl_fresnel_terms_match_the_rust_ones() {
         cpu.extend([conductor.x, conductor.y, conductor.z, 0.0]);
         cpu.extend([0.0; 4]);
     }
-    let source = [BSDF_WGSL, FRESNEL_KERNEL].join("\n");
+    let source = assemble(&[&BSDF], &[FRESNEL_KERNEL]);
     on_every_adapter("fresnel", |gpu| {
         let out = f32s(&run_compute(gpu, &source, &[&queries.0], N as u32, (N * 48) as u64));
         // Relative 1e-4 plus 1e-6: the conductor term is f64 in Rust and f32 here; its
@@ -222,7 +222,7 @@ fn the_wgsl_lights_match_the_rust_ones() {
             0.0,
         ]);
     }
-    let source = [BSDF_WGSL, LIGHTS_WGSL, LIGHTS_KERNEL].join("\n");
+    let source = assemble(&[&BSDF, &LIGHTS], &[LIGHTS_KERNEL]);
     on_every_adapter("lights", |gpu| {
         let out = f32s(&run_compute(gpu, &source, &[&lights.0, &triangles.0, &queries.0], N as u32, (N * 48) as u64));
         // Relative 1e-4 plus 1e-5 (W·m⁻² or sr): Lambert's formula sums atan2 terms of
@@ -255,7 +255,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
 #[test]
 fn the_wgsl_display_mapping_matches_the_rust_one() {
     use candela_engine::components::Tonemap;
-    use candela_engine::image::{TONEMAP_WGSL, display_rgb, luminance, srgb_encode};
+    use candela_engine::image::{display_rgb, luminance, srgb_encode};
     let mut r = Random::new(13);
     let (mut queries, mut cpu) = (GpuBytes::new(), Vec::new());
     for i in 0..N {
@@ -268,7 +268,7 @@ fn the_wgsl_display_mapping_matches_the_rust_one() {
         let d = display_rgb(c, exposure, tonemap);
         cpu.extend([d.x, d.y, d.z, srgb_encode(luminance(d))]);
     }
-    let source = [BSDF_WGSL, TONEMAP_WGSL, TONEMAP_KERNEL].join("\n");
+    let source = assemble(&[&TONEMAP], &[TONEMAP_KERNEL]);
     on_every_adapter("display mapping", |gpu| {
         let out = f32s(&run_compute(gpu, &source, &[&queries.0], N as u32, (N * 16) as u64));
         // Relative 1e-4 plus 1e-6 (display values are in [0, 1]): exp2 and pow are a few ULP

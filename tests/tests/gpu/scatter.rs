@@ -7,12 +7,11 @@
 use std::collections::HashMap;
 
 use candela_engine::gpu_bytes::GpuBytes;
-use candela_engine::material::gpu::{BSDF_WGSL, SCATTER_WGSL};
 use candela_engine::material::microfacet::Ggx;
 use candela_engine::material::{Conductor, Dielectric, Material, ShadingFrequency, Surface};
 use candela_engine::sampling::chi2::{Chi2Config, sidak, sphere_test};
-use candela_engine::sampling::warp::WARP_WGSL;
-use candela_engine::sampling::{PixelSampler, RNG_WGSL, SAMPLER_WGSL, SamplerKind, hash_key, unit_float};
+use candela_engine::sampling::{PixelSampler, SamplerKind, hash_key, unit_float};
+use candela_engine::wgsl::{SAMPLER, SCATTER, assemble};
 use candela_tests::gpu::{f32s, on_every_adapter, run_compute};
 use glam::{Vec2, Vec3};
 
@@ -57,7 +56,7 @@ fn the_wgsl_sample_streams_give_the_same_bits_as_the_rust_ones() {
         let (a, b, c) = (s.next_1d(), s.next_2d(), s.next_1d());
         expected.extend([a, b.x, b.y, c].map(f32::to_bits));
     }
-    let source = [RNG_WGSL, SAMPLER_WGSL, SAMPLER_KERNEL].join("\n");
+    let source = assemble(&[&SAMPLER], &[SAMPLER_KERNEL]);
     on_every_adapter("sampler", |gpu| {
         let out = run_compute(gpu, &source, &[&keys.0, &spps.0], N as u32, (N * 16) as u64);
         let words: Vec<u32> = f32s(&out).into_iter().map(f32::to_bits).collect();
@@ -91,7 +90,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) g
 "#;
 
 fn scatter_source() -> String {
-    [BSDF_WGSL, WARP_WGSL, SCATTER_WGSL, SCATTER_KERNEL].join("\n")
+    assemble(&[&SCATTER], &[SCATTER_KERNEL])
 }
 
 /// |gpu − cpu| ≤ relative·|cpu| + absolute.

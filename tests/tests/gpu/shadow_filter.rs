@@ -5,9 +5,9 @@ use std::sync::Arc;
 
 use candela_engine::components::ShadowFilter;
 use candela_engine::gpu_bytes::GpuBytes;
-use candela_engine::material::gpu::BSDF_WGSL;
-use candela_engine::shadow::gpu::{SHADOW_FILTER_WGSL, ShadowTables};
+use candela_engine::shadow::gpu::ShadowTables;
 use candela_engine::shadow::{LightShadow, ShadowMaps};
+use candela_engine::wgsl::{SHADOW_FILTER, assemble};
 use candela_tests::gpu::{f32s, on_every_adapter, run_compute};
 use candela_tests::{engine, repo_root};
 use glam::Vec3;
@@ -54,7 +54,7 @@ fn with_every_filter(shadow: &LightShadow) -> Vec<LightShadow> {
 
 #[test]
 fn the_wgsl_filters_match_the_rust_ones() {
-    let source = [BSDF_WGSL, SHADOW_FILTER_WGSL, KERNEL].join("\n");
+    let source = assemble(&[&SHADOW_FILTER], &[KERNEL]);
     let mut cases = Vec::new();
     for scene in ["scenes/shadows_spot.ron", "scenes/shadows_point.ron", "scenes/hard/scaled_shadows.ron"] {
         for shadow in light_shadows(scene) {

@@ -8,12 +8,12 @@ use candela_engine::assets::Assets;
 use candela_engine::frame::{PassId, RenderMode, TraceOptions};
 use candela_engine::gpu_bytes::GpuBytes;
 use candela_engine::image::flip;
-use candela_engine::material::gpu::BSDF_WGSL;
 use candela_engine::material::{Material, set_texture_filter};
-use candela_engine::texture::gpu::{TEXTURE_WGSL, pool_bytes, write_texture_ref};
+use candela_engine::texture::gpu::{pool_bytes, write_texture_ref};
 use candela_engine::texture::{
     ColorSpace, Sampler, Texture, TextureFilter, TextureRef, UvSet, UvTransform, Wrap, WrapMode, sample,
 };
+use candela_engine::wgsl::{TEXTURE, assemble};
 use candela_tests::gpu::{f32s, on_every_adapter, use_gpu};
 use candela_tests::{engine, frame_on, scene};
 use glam::{Vec2, Vec4};
@@ -101,7 +101,7 @@ fn the_wgsl_filters_match_the_rust_ones() {
         jumpy.push(has_jumps(filter));
         described.push(format!("{reference:?} uv {uv} dx {dx} dy {dy}"));
     }
-    let source = [BSDF_WGSL, TEXTURE_WGSL, KERNEL].join("\n");
+    let source = assemble(&[&TEXTURE], &[KERNEL]);
     on_every_adapter("texture filters", |gpu| {
         let out = f32s(&candela_tests::gpu::run_compute(
             gpu,

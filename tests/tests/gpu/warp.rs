@@ -2,8 +2,8 @@
 //! centre included), on every adapter.
 
 use candela_engine::gpu_bytes::GpuBytes;
-use candela_engine::material::gpu::BSDF_WGSL;
 use candela_engine::sampling::warp::*;
+use candela_engine::wgsl::{WARP, assemble};
 use candela_tests::gpu::{f32s, on_every_adapter, run_compute};
 use glam::Vec2;
 
@@ -45,7 +45,7 @@ fn the_wgsl_warps_match_the_rust_ones() {
         cpu.extend([h.x, h.y, h.z, cosine_hemisphere_pdf(h), s.x, s.y, s.z, 0.0]);
         cpu.extend([c.x, c.y, c.z, uniform_cone_pdf(cos_max), d.x, d.y, t.x, t.y]);
     }
-    let source = [BSDF_WGSL, WARP_WGSL, KERNEL].join("\n");
+    let source = assemble(&[&WARP], &[KERNEL]);
     on_every_adapter("warps", |gpu| {
         let mut out = f32s(&run_compute(gpu, &source, &[&queries.0], N as u32, (N * 64) as u64));
         // The hemisphere's z = √(1 − r²) turns an ULP of r² at the disk's rim into 2·10⁻⁴ of z

@@ -10,11 +10,16 @@ use candela_engine::backend::{GpuContext, GpuError};
 use super::Filters;
 use candela_engine::components::Tonemap;
 use candela_engine::gpu_bytes::GpuBytes;
-use candela_engine::image::{Film, TONEMAP_WGSL, tonemap_gpu_code};
-use candela_engine::material::gpu::BSDF_WGSL;
+use candela_engine::image::{Film, tonemap_gpu_code};
 use glam::{Vec2, Vec3};
 
 pub const POST_WGSL: &str = include_str!("post.wgsl");
+
+/// The post shader: the display mapping's twin, then `post.wgsl`.
+fn post_source() -> String {
+    use candela_engine::wgsl::{TONEMAP, assemble};
+    assemble(&[&TONEMAP], &[POST_WGSL])
+}
 
 /// The three entry points and their shared layout, per device (`GpuContext::shared`).
 #[derive(Debug)]
@@ -48,7 +53,7 @@ impl Pipelines {
                 bind_group_layouts: &[Some(&layout)],
                 immediate_size: 0,
             });
-            let source = [BSDF_WGSL, TONEMAP_WGSL, POST_WGSL].join("\n");
+            let source = post_source();
             let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some("post.wgsl"),
                 source: wgpu::ShaderSource::Wgsl(source.into()),
@@ -188,6 +193,6 @@ mod tests {
     /// The post module parses and validates with naga, with no adapter.
     #[test]
     fn the_post_shader_validates() {
-        crate::wgsl::validate(&[super::BSDF_WGSL, super::TONEMAP_WGSL, super::POST_WGSL].join("\n"));
+        crate::wgsl::validate(&super::post_source());
     }
 }

@@ -2,16 +2,13 @@
 //! texture-filter sources, then `raster.wgsl` (WGSL has no includes; the parts are concatenated in this order,
 //! each declaring what the later ones use).
 
-use candela_engine::light::gpu::LIGHTS_WGSL;
-use candela_engine::material::gpu::BSDF_WGSL;
-use candela_engine::shadow::gpu::SHADOW_FILTER_WGSL;
-use candela_engine::texture::gpu::TEXTURE_WGSL;
+use candela_engine::wgsl::{BSDF, LIGHTS, SHADOW_FILTER, TEXTURE, assemble};
 
 pub const RASTER_WGSL: &str = include_str!("raster.wgsl");
 
 /// The whole raster module's source.
 pub fn raster_source() -> String {
-    [BSDF_WGSL, LIGHTS_WGSL, SHADOW_FILTER_WGSL, TEXTURE_WGSL, RASTER_WGSL].join("\n")
+    assemble(&[&BSDF, &LIGHTS, &SHADOW_FILTER, &TEXTURE], &[RASTER_WGSL])
 }
 
 #[cfg(test)]

@@ -19,11 +19,8 @@ use candela_engine::components::Integrator;
 use candela_engine::frame::TraceOptions;
 use candela_engine::gpu_bytes::GpuBytes;
 use candela_engine::image::TraceFilm;
-use candela_engine::light::gpu::LIGHTS_WGSL;
-use candela_engine::material::gpu::{BSDF_WGSL, SCATTER_WGSL};
-use candela_engine::sampling::warp::WARP_WGSL;
-use candela_engine::sampling::{RNG_WGSL, SAMPLER_WGSL, SamplerKind};
-use candela_engine::texture::gpu::{TEXTURE_WGSL, TextureLayout};
+use candela_engine::sampling::SamplerKind;
+use candela_engine::texture::gpu::TextureLayout;
 use glam::DVec3;
 
 pub use self::scene::GpuScene;
@@ -53,8 +50,8 @@ const TILE: u32 = 8;
 
 /// The whole shader: the engine's twins, then the tracer's files.
 pub fn trace_shader_source() -> String {
-    let engine = [BSDF_WGSL, WARP_WGSL, SCATTER_WGSL, RNG_WGSL, SAMPLER_WGSL, LIGHTS_WGSL, TEXTURE_WGSL];
-    engine.iter().chain(TRACE_SOURCES.iter()).copied().collect::<Vec<_>>().join("\n")
+    use candela_engine::wgsl::{BSDF, LIGHTS, SAMPLER, SCATTER, TEXTURE, assemble};
+    assemble(&[&BSDF, &SCATTER, &SAMPLER, &LIGHTS, &TEXTURE], &TRACE_SOURCES)
 }
 
 /// The two entry points, per device (`GpuContext::shared`).

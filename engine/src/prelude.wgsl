@@ -1,0 +1,69 @@
+// The prelude every Candela shader starts with (`engine::wgsl::PRELUDE`): constants and helpers
+// that mirror glam and std (`try_normalize`, `powi`, Rec.709 luminance, the shading frame of
+// `math::ShadingFrame`), shared by the BSDFs, lights, shadows, textures, tone mapping and the
+// passes.
+//
+// WGSL may assume no infinities or NaNs: where Rust relies on `try_normalize` rejecting a zero
+// or denormal length, this code asks for a length above TINY_LENGTH instead (1/TINY_LENGTH is
+// finite), and powers of zero are returned as zero before `pow` (which is exp2·log2) sees them.
+
+const PI: f32 = 3.14159265358979;
+const FRAC_1_PI: f32 = 0.318309886183791;
+const TINY_LENGTH: f32 = 1e-30;
+
+fn luminance(c: vec3<f32>) -> f32 {
+    return dot(c, vec3<f32>(0.2126, 0.7152, 0.0722));
+}
+
+// glam's `try_normalize`, as (ok, unit vector).
+struct Unit {
+    ok: bool,
+    v: vec3<f32>,
+}
+
+fn try_normalize(v: vec3<f32>) -> Unit {
+    let len = length(v);
+    if len > TINY_LENGTH {
+        return Unit(true, v / len);
+    }
+    return Unit(false, vec3<f32>(0.0));
+}
+
+fn normalize_or_zero(v: vec3<f32>) -> vec3<f32> {
+    return try_normalize(v).v;
+}
+
+// x^n for a small integer n by repeated products, as Rust's `powi`.
+fn pow5(x: f32) -> f32 {
+    let x2 = x * x;
+    return x2 * x2 * x;
+}
+
+fn pow_nonnegative(x: f32, p: f32) -> f32 {
+    if x <= 0.0 {
+        return 0.0;
+    }
+    return pow(x, p);
+}
+
+// `math::ShadingFrame::from_normal` (Duff et al. 2017); the sign of n.z is read from its bits so
+// that −0 picks the same branch as Rust's `copysign`.
+struct Frame {
+    s: vec3<f32>,
+    t: vec3<f32>,
+    n: vec3<f32>,
+}
+
+fn frame_from_normal(n: vec3<f32>) -> Frame {
+    let sign = select(1.0, -1.0, (bitcast<u32>(n.z) & 0x80000000u) != 0u);
+    let a = -1.0 / (sign + n.z);
+    let b = n.x * n.y * a;
+    let s = vec3<f32>(1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x);
+    let t = vec3<f32>(b, sign + n.y * n.y * a, -n.y);
+    return Frame(s, t, n);
+}
+
+fn to_local(f: Frame, v: vec3<f32>) -> vec3<f32> {
+    return vec3<f32>(dot(v, f.s), dot(v, f.t), dot(v, f.n));
+}
+
