@@ -4,7 +4,7 @@
 //! point into a constant material (`Material::at`), so every BSDF stays texture-free and each
 //! renderer looks textures up the one way `texture::sample` defines.
 
-use glam::{Vec2, Vec3};
+use glam::Vec2;
 
 use super::{Material, Surface};
 use crate::assets::Assets;
@@ -29,14 +29,6 @@ pub struct MaterialTextures {
 }
 
 impl MaterialTextures {
-    pub fn get(&self, slot: ColorSlot) -> Option<&TextureRef> {
-        match slot {
-            ColorSlot::Base => self.base.as_ref(),
-            ColorSlot::Specular => self.specular.as_ref(),
-            ColorSlot::Emission => self.emission.as_ref(),
-        }
-    }
-
     pub fn set(&mut self, slot: ColorSlot, texture: TextureRef) {
         *match slot {
             ColorSlot::Base => &mut self.base,
@@ -54,13 +46,6 @@ impl MaterialTextures {
 
     pub fn is_empty(&self) -> bool {
         self.base.is_none() && self.specular.is_none() && self.emission.is_none()
-    }
-
-    /// Every texture used, with its slot.
-    pub fn iter(&self) -> impl Iterator<Item = (ColorSlot, &TextureRef)> {
-        [(ColorSlot::Base, &self.base), (ColorSlot::Specular, &self.specular), (ColorSlot::Emission, &self.emission)]
-            .into_iter()
-            .filter_map(|(slot, t)| t.as_ref().map(|t| (slot, t)))
     }
 }
 
@@ -125,14 +110,5 @@ impl Material {
             out.emission *= look(t);
         }
         out
-    }
-
-    /// The most this material can emit anywhere: its emission factor (textures of 8-bit colour
-    /// are at most 1; float ones may exceed it, which `max_texel` accounts for).
-    pub fn max_emission(&self, textures: &Assets<Texture>) -> Vec3 {
-        match &self.textures.emission {
-            Some(t) => self.emission * textures.get(t.texture).max_texel().truncate(),
-            None => self.emission,
-        }
     }
 }

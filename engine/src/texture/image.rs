@@ -34,8 +34,6 @@ pub struct Texture {
     /// Shared, so a copy of the texture (a tracer's scene, a GPU upload) costs a pointer.
     levels: std::sync::Arc<[MipLevel]>,
     color_space: ColorSpace,
-    /// Each channel's largest linear value on level 0 (bounds an emission texture's power).
-    max_texel: Vec4,
 }
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -73,11 +71,10 @@ impl Texture {
     ) -> Result<Texture, TextureError> {
         check_size(width, height, texels.len())?;
         let linear: Vec<Vec4> = texels.iter().map(|&t| decode8(t, color_space)).collect();
-        let max_texel = linear.iter().copied().fold(Vec4::ZERO, Vec4::max);
         let mut levels = vec![MipLevel { width, height, texels: Texels::Rgba8(texels) }];
         let quantise = |values: Vec<Vec4>| Texels::Rgba8(values.into_iter().map(|v| encode8(v, color_space)).collect());
         build_levels(&mut levels, linear, quantise);
-        Ok(Texture { levels: levels.into(), color_space, max_texel })
+        Ok(Texture { levels: levels.into(), color_space })
     }
 
     /// A float texture (linear values; HDR radiance may exceed 1).
@@ -86,10 +83,9 @@ impl Texture {
         if let Some(i) = texels.iter().position(|t| !t.is_finite()) {
             return Err(TextureError::NonFinite { x: i as u32 % width, y: i as u32 / width });
         }
-        let max_texel = texels.iter().copied().fold(Vec4::ZERO, Vec4::max);
         let mut levels = vec![MipLevel { width, height, texels: Texels::RgbaF32(texels.clone()) }];
         build_levels(&mut levels, texels, Texels::RgbaF32);
-        Ok(Texture { levels: levels.into(), color_space: ColorSpace::Linear, max_texel })
+        Ok(Texture { levels: levels.into(), color_space: ColorSpace::Linear })
     }
 
     pub fn width(&self) -> u32 {
@@ -102,11 +98,6 @@ impl Texture {
 
     pub fn color_space(&self) -> ColorSpace {
         self.color_space
-    }
-
-    /// Each channel's largest linear value on level 0 (no filter returns more).
-    pub fn max_texel(&self) -> Vec4 {
-        self.max_texel
     }
 
     /// The pyramid, level 0 first, down to 1×1.

@@ -28,10 +28,6 @@ pub struct TextureRef {
 }
 
 impl TextureRef {
-    pub fn new(texture: Handle<Texture>) -> TextureRef {
-        TextureRef { texture, uv_set: UvSet::Uv0, transform: UvTransform::IDENTITY, sampler: Sampler::default() }
-    }
-
     /// The footprint in the texture's uv space of a surface point with mesh uv `uv` and uv
     /// derivatives per pixel step `duv_dx`, `duv_dy`.
     pub fn footprint(&self, uv: Vec2, duv_dx: Vec2, duv_dy: Vec2) -> Footprint {

@@ -38,10 +38,6 @@ impl UvTransform {
     pub fn apply_vector(&self, duv: Vec2) -> Vec2 {
         self.linear() * duv
     }
-
-    pub fn is_identity(&self) -> bool {
-        *self == UvTransform::IDENTITY
-    }
 }
 
 #[cfg(test)]
