@@ -72,6 +72,7 @@ impl Engine {
         world.init_resource::<crate::assets::Assets<crate::texture::Texture>>();
         world.init_resource::<crate::texture::gpu::GpuTextures>();
         world.init_resource::<crate::mesh::gpu::GpuMeshes>();
+        world.init_resource::<crate::material::gpu::GpuMaterials>();
         world.insert_resource(Backend::cpu(0).expect("the default rayon pool builds"));
         let mut schedule = Schedule::new(FrameSchedule);
         schedule.set_executor(SingleThreadedExecutor::new());

@@ -61,6 +61,49 @@ impl Material {
     }
 }
 
+/// The material table on one device, shared by the raster and trace passes: uploaded when a
+/// material changes (`Assets<Material>`'s change tick) or the textures move in the pool.
+#[derive(bevy_ecs::resource::Resource, Debug, Default)]
+pub struct GpuMaterials {
+    current: Option<UploadedTable>,
+}
+
+#[derive(Debug)]
+struct UploadedTable {
+    gpu: std::sync::Arc<crate::backend::GpuContext>,
+    /// `Assets::change_tick` and length, and the texture layout, when uploaded.
+    version: (u64, usize, TextureLayout),
+    buffer: wgpu::Buffer,
+}
+
+impl GpuMaterials {
+    /// Makes the table current on `gpu`; returns how many materials it uploaded (0 when it
+    /// already was).
+    pub fn sync(
+        &mut self,
+        gpu: &std::sync::Arc<crate::backend::GpuContext>,
+        materials: &crate::assets::Assets<Material>,
+        textures: &TextureLayout,
+    ) -> u64 {
+        let version = (materials.change_tick(), materials.len(), textures.clone());
+        if self.current.as_ref().is_some_and(|u| std::sync::Arc::ptr_eq(&u.gpu, gpu) && u.version == version) {
+            return 0;
+        }
+        let mut bytes = GpuBytes::with_capacity(materials.len() * GPU_MATERIAL_SIZE);
+        for (_, m) in materials.iter() {
+            m.write_gpu(&mut bytes, textures);
+        }
+        let buffer = gpu.storage_with("materials", &bytes.0, GPU_MATERIAL_SIZE);
+        self.current = Some(UploadedTable { gpu: gpu.clone(), version, buffer });
+        materials.len() as u64
+    }
+
+    /// The table (after `sync`).
+    pub fn buffer(&self) -> Option<&wgpu::Buffer> {
+        self.current.as_ref().map(|u| &u.buffer)
+    }
+}
+
 fn rgb(c: Vec3, w: f32) -> [f32; 4] {
     [c.x, c.y, c.z, w]
 }

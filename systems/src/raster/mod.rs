@@ -20,18 +20,19 @@ use candela_engine::components::{
 use candela_engine::frame::{FramePlan, FrameReport, PassId, PassInfo, PassTimer, RenderMode, SceneFeatures};
 use candela_engine::light::SceneLights;
 use candela_engine::material::Material;
+use candela_engine::material::gpu::GpuMaterials;
 use candela_engine::math::{flattens, jitter, jittered};
 use candela_engine::mesh::Mesh;
 use candela_engine::mesh::gpu::{GpuMeshes, MeshUploads};
 use candela_engine::shadow::ShadowMaps;
 use candela_engine::texture::Texture;
-use candela_engine::texture::gpu::{GpuTextures, texture_layout};
+use candela_engine::texture::gpu::GpuTextures;
 use candela_engine::{Engine, Plugin};
 use glam::Mat4;
 use std::sync::Arc;
 
 use self::cpu::{RasterStats, rasterize};
-use self::gpu::{GpuRaster, MaterialsVersion, Surfaces, Uploads};
+use self::gpu::{GpuRaster, Surfaces, Uploads};
 pub use self::lighting::{AreaEmitter, Lighting, PunctualSource};
 pub use self::view::{Draw, Eye, MotionView, View};
 
@@ -325,6 +326,8 @@ struct GpuRasterizer<'a> {
     surfaces: Surfaces<'a>,
     uploads: Uploads,
     mesh_uploads: MeshUploads,
+    /// Materials and texture bytes this pass uploaded to the engine's shared tables.
+    materials_uploaded: u64,
     texture_bytes: u64,
 }
 
@@ -352,7 +355,7 @@ impl Rasterizer for GpuRasterizer<'_> {
         vec![
             // Meshes this pass was the first to need on the device (the shadow pass shares them).
             ("meshes_uploaded", self.mesh_uploads.meshes),
-            ("materials_uploaded", u.materials),
+            ("materials_uploaded", self.materials_uploaded),
             ("shadow_tables_reused", u.shadow_tables_reused),
             ("bytes_uploaded", u.bytes + self.mesh_uploads.bytes),
             ("texture_bytes_uploaded", self.texture_bytes),
@@ -367,7 +370,7 @@ fn draw_raster_frames_on_gpu(
     (materials, textures): SurfaceAssets,
     backend: Res<Backend>,
     (meshes, mut shared_meshes): (Res<Assets<Mesh>>, ResMut<GpuMeshes>),
-    mut pool: ResMut<GpuTextures>,
+    (mut pool, mut table): (ResMut<GpuTextures>, ResMut<GpuMaterials>),
     mut state: Local<Option<DeviceState<GpuRaster>>>,
 ) {
     let timer = PassTimer::start();
@@ -381,11 +384,11 @@ fn draw_raster_frames_on_gpu(
         Ok(bytes) => bytes,
         Err(e) => return inputs.report.failed(PassId::Raster, &e.to_string()),
     };
-    let (texture_pool, _) = pool.current().expect("synced");
-    let table: Vec<Material> = materials.iter().map(|(_, m)| *m).collect();
-    let version =
-        MaterialsVersion { tick: materials.change_tick(), count: table.len(), layout: texture_layout(&textures) };
-    let surfaces = Surfaces { materials: &table, version: &version, texture_pool };
+    let (texture_pool, layout) = pool.current().expect("synced");
+    let materials_uploaded = table.sync(gpu, &materials, layout);
+    let all: Vec<Material> = materials.iter().map(|(_, m)| *m).collect();
+    let material_table = table.buffer().expect("synced");
+    let surfaces = Surfaces { materials: &all, material_table, texture_pool };
     let mut rasterizer = GpuRasterizer {
         raster,
         gpu,
@@ -393,6 +396,7 @@ fn draw_raster_frames_on_gpu(
         surfaces,
         uploads: Uploads::default(),
         mesh_uploads: MeshUploads::default(),
+        materials_uploaded,
         texture_bytes,
     };
     draw_views(&mut inputs, &mut rasterizer, timer);

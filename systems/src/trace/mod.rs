@@ -30,6 +30,8 @@ use candela_engine::frame::{
     BvhBuild, FrameReport, PassId, PassInfo, PassTimer, RenderMode, SceneFeatures, TraceOptions,
 };
 use candela_engine::image::{Film, FilmKey, TraceFilm, accumulate};
+use candela_engine::material::Material;
+use candela_engine::material::gpu::GpuMaterials;
 use candela_engine::sampling::PixelSampler;
 use candela_engine::texture::Texture;
 use candela_engine::texture::gpu::GpuTextures;
@@ -192,7 +194,8 @@ fn trace_cameras_on_gpu(
     control: Res<TraceControl>,
     backend: Res<Backend>,
     origin: Res<RenderOrigin>,
-    (textures, mut pool): (Res<Assets<Texture>>, ResMut<GpuTextures>),
+    (materials, textures): (Res<Assets<Material>>, Res<Assets<Texture>>),
+    (mut pool, mut table): (ResMut<GpuTextures>, ResMut<GpuMaterials>),
     mut report: ResMut<FrameReport>,
     mut state: Local<Option<DeviceState<gpu::GpuTracer>>>,
 ) {
@@ -208,6 +211,9 @@ fn trace_cameras_on_gpu(
         Err(e) => return report.failed(PassId::Trace, &e.to_string()),
     };
     let (texture_pool, layout) = pool.current().expect("synced");
+    // The material table is the raster pass's too, as the pool is.
+    let materials_uploaded = table.sync(device, &materials, layout);
+    let material_table = table.buffer().expect("synced");
     let mut uploads = gpu::TraceUploads::default();
     let traced = trace_views(
         &mut commands,
@@ -216,14 +222,16 @@ fn trace_cameras_on_gpu(
         &prepared,
         &origin,
         |film, camera, options, samples| {
-            tracer.upload(&prepared.scene, layout, &mut uploads).map_err(|e| e.to_string())?;
-            tracer.trace_into(film, camera, options, &control, texture_pool, samples).map_err(|e| e.to_string())
+            tracer.upload(&prepared.scene, &mut uploads).map_err(|e| e.to_string())?;
+            let tables = (material_table, texture_pool);
+            tracer.trace_into(film, camera, options, &control, tables, samples).map_err(|e| e.to_string())
         },
     );
     let uploaded = [
         ("scenes_uploaded", uploads.scenes),
         ("bytes_uploaded", uploads.bytes),
         ("geometry_bytes_uploaded", uploads.geometry_bytes),
+        ("materials_uploaded", materials_uploaded),
         ("texture_bytes_uploaded", texture_bytes),
     ];
     report_traced(&mut report, timer, traced);

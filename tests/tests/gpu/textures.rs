@@ -177,8 +177,9 @@ fn the_textured_scene_rasterizes_alike_in_every_filter_mode() {
     });
 }
 
-/// A static textured scene uploads its texture pool once over ten frames of raster and trace
-/// together (the pool is shared: the tracer finds it current), and each mesh once for the
+/// A static textured scene uploads its texture pool and its material table once over ten frames
+/// of raster and trace together (both are shared: the second pass finds them current), and each
+/// mesh once for the
 /// raster and shadow passes together (they share `GpuMeshes`: the shadow pass, first in the
 /// frame, uploads, the raster pass finds them there); a camera move (frame 5) uploads no texture
 /// and no geometry: the tracer keeps its meshes' nodes and leaves, rewriting only the top level,
@@ -196,7 +197,7 @@ fn a_static_textured_scene_uploads_its_textures_and_geometry_once() {
         };
         let uploaded =
             |report: &candela_engine::FrameReport, pass: PassId| count(report, pass, "texture_bytes_uploaded");
-        let (mut totals, mut geometry) = (Vec::new(), Vec::new());
+        let (mut totals, mut geometry, mut material_counts) = (Vec::new(), Vec::new(), Vec::new());
         for frame in 0..10 {
             if frame == 5 {
                 // A camera move: the pool (and the materials) stay as they are.
@@ -206,6 +207,8 @@ fn a_static_textured_scene_uploads_its_textures_and_geometry_once() {
             }
             let report = frame_on(&mut e, candela_engine::backend::BackendKind::Wgpu, &[PassId::Raster, PassId::Trace]);
             totals.push(uploaded(&report, PassId::Raster) + uploaded(&report, PassId::Trace));
+            let materials = |pass| count(&report, pass, "materials_uploaded");
+            material_counts.push(materials(PassId::Raster) + materials(PassId::Trace));
             geometry.push([
                 count(&report, PassId::Raster, "meshes_uploaded"),
                 count(&report, PassId::Shadow, "meshes_uploaded"),
@@ -216,6 +219,9 @@ fn a_static_textured_scene_uploads_its_textures_and_geometry_once() {
         let pool = totals[0];
         assert!(pool > 256 * 256 * 4, "frame 0 uploaded {pool} texture bytes");
         assert!(totals[1..].iter().all(|&b| b == 0), "texture bytes per frame: {totals:?}");
+        // The board and the globe, once for both passes.
+        assert_eq!(material_counts[0], 2, "materials per frame: {material_counts:?}");
+        assert!(material_counts[1..].iter().all(|&m| m == 0), "materials per frame: {material_counts:?}");
         // Frame 0: the plane and the ball, once for raster and shadow together; the tracer's own.
         assert!(geometry[0][0] + geometry[0][1] == 2 && geometry[0][2] > 0, "frame 0: {:?}", geometry[0]);
         for (frame, g) in geometry.iter().enumerate().skip(1) {

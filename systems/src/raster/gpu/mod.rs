@@ -21,12 +21,10 @@ use candela_engine::light::gpu::{
     GPU_EMISSIVE_TRIANGLE_SIZE, GPU_EMITTER_SIZE, GPU_PUNCTUAL_SIZE, NO_SHADOW, write_emissive_triangle, write_emitter,
     write_punctual,
 };
-use candela_engine::material::gpu::GPU_MATERIAL_SIZE;
 use candela_engine::material::{Material, ShadingFrequency};
 use candela_engine::mesh::gpu::GpuMesh;
 use candela_engine::shadow::LightShadow;
 use candela_engine::shadow::gpu::{GPU_SHADOW_LIGHT_SIZE, GPU_SHADOW_MAP_SIZE, ShadowTables};
-use candela_engine::texture::gpu::TextureLayout;
 use glam::{Mat3, Vec2, Vec3};
 
 use self::pipeline::{DEPTH_FORMAT, Features, Layouts, Target};
@@ -41,7 +39,6 @@ const VIEW_UNIFORM_SIZE: usize = 240;
 /// Upload counts of one frame, for the report.
 #[derive(Debug, Default, Clone, Copy)]
 pub struct Uploads {
-    pub materials: u64,
     /// Views whose shadow tables were already on the device.
     pub shadow_tables_reused: u64,
     pub bytes: u64,
@@ -86,41 +83,23 @@ pub struct GpuRaster {
     layouts: Arc<Layouts>,
     /// Bind groups of the shared meshes (`GpuMeshes`), by the mesh's address, holding it.
     mesh_groups: HashMap<usize, (Arc<GpuMesh>, wgpu::BindGroup)>,
-    /// The material table and the version of the materials and texture layout it holds.
-    materials: Option<(MaterialsVersion, wgpu::Buffer)>,
     /// Shadow tables used last frame, and this frame so far.
     shadows_before: Vec<Arc<ShadowBuffers>>,
     shadows_now: Vec<Arc<ShadowBuffers>>,
 }
 
-/// What the frame's materials are: `Assets<Material>`'s change tick and length, and where the
-/// textures they name lie in the pool.
-#[derive(Debug, Clone, PartialEq)]
-pub struct MaterialsVersion {
-    pub tick: u64,
-    pub count: usize,
-    pub layout: TextureLayout,
-}
-
-/// The frame's materials and the texture pool they read.
+/// The frame's materials, and the engine's material table and texture pool on the device.
 #[derive(Debug, Clone, Copy)]
 pub struct Surfaces<'a> {
     pub materials: &'a [Material],
-    pub version: &'a MaterialsVersion,
+    pub material_table: &'a wgpu::Buffer,
     pub texture_pool: &'a wgpu::Buffer,
 }
 
 impl GpuRaster {
     pub fn new(gpu: Arc<GpuContext>) -> Result<GpuRaster, GpuError> {
         let layouts = gpu.shared(|| Layouts::new(&gpu))?;
-        Ok(GpuRaster {
-            gpu,
-            layouts,
-            mesh_groups: HashMap::new(),
-            materials: None,
-            shadows_before: Vec::new(),
-            shadows_now: Vec::new(),
-        })
+        Ok(GpuRaster { gpu, layouts, mesh_groups: HashMap::new(), shadows_before: Vec::new(), shadows_now: Vec::new() })
     }
 
     /// Starts a frame: last frame's shadow tables stay candidates for reuse, older ones go, as
@@ -176,19 +155,6 @@ impl GpuRaster {
         group
     }
 
-    fn upload_materials(&mut self, surfaces: &Surfaces, uploads: &mut Uploads) {
-        if self.materials.as_ref().is_some_and(|(v, _)| v == surfaces.version) {
-            return;
-        }
-        let mut bytes = GpuBytes::with_capacity(surfaces.materials.len() * GPU_MATERIAL_SIZE);
-        for m in surfaces.materials {
-            m.write_gpu(&mut bytes, &surfaces.version.layout);
-        }
-        let buffer = self.storage("materials", &bytes, GPU_MATERIAL_SIZE, uploads);
-        uploads.materials += surfaces.materials.len() as u64;
-        self.materials = Some((surfaces.version.clone(), buffer));
-    }
-
     /// Draws `view` on the GPU and reads the film (and motion vectors, if asked) back.
     /// `meshes[d]` is `draws[d]`'s mesh on the device (`GpuMeshes`).
     pub fn render(
@@ -210,7 +176,6 @@ impl GpuRaster {
         let target = Target::new(&gpu, samples);
         gpu.check_texture("a frame", view.width, view.height)?;
         let groups: Vec<(wgpu::BindGroup, u32)> = meshes.iter().map(|m| (self.mesh_group(m), m.triangles)).collect();
-        self.upload_materials(surfaces, uploads);
         let max_emission = materials.iter().map(|m| m.emission.max_element()).fold(0.0, f32::max);
         let output_scale = target.output_scale(max_emission);
         let features = Features {
@@ -225,7 +190,7 @@ impl GpuRaster {
         let sources = shadow_sources(lights);
         let shadows = gpu.scoped("raster", || self.shadow_buffers(sources, uploads))??;
         let result = gpu.scoped("raster", || {
-            let inputs = (lights, shadows.as_ref(), surfaces.texture_pool);
+            let inputs = (lights, shadows.as_ref(), surfaces);
             self.encode(view, draws, &groups, inputs, (target, output_scale), &pipeline, uploads)
         });
         let (readbacks, motion_readback) = result??;
@@ -268,13 +233,13 @@ impl GpuRaster {
         view: &View,
         draws: &[Draw],
         meshes: &[(wgpu::BindGroup, u32)],
-        (lights, shadows, texture_pool): (&Lighting, &ShadowBuffers, &wgpu::Buffer),
+        (lights, shadows, surfaces): (&Lighting, &ShadowBuffers, &Surfaces),
         (target, output_scale): (Target, f32),
         pipeline: &wgpu::RenderPipeline,
         uploads: &mut Uploads,
     ) -> Result<(Readback, Option<Readback>), GpuError> {
         let device = &self.gpu.device;
-        let view_group = self.view_bind_group(view, (lights, shadows, texture_pool), output_scale, uploads);
+        let view_group = self.view_bind_group(view, (lights, shadows, surfaces), output_scale, uploads);
         let stride = DRAW_UNIFORM_SIZE.next_multiple_of(device.limits().min_uniform_buffer_offset_alignment as u64);
         let mut draw_bytes = GpuBytes::with_capacity(draws.len() * stride as usize);
         for d in draws {
@@ -363,7 +328,7 @@ impl GpuRaster {
     fn view_bind_group(
         &self,
         view: &View,
-        (lights, shadows, texture_pool): (&Lighting, &ShadowBuffers, &wgpu::Buffer),
+        (lights, shadows, surfaces): (&Lighting, &ShadowBuffers, &Surfaces),
         output_scale: f32,
         uploads: &mut Uploads,
     ) -> wgpu::BindGroup {
@@ -402,9 +367,12 @@ impl GpuRaster {
             self.storage("emitters", &emitters, GPU_EMITTER_SIZE, uploads),
             self.storage("emissive triangles", &triangles, GPU_EMISSIVE_TRIANGLE_SIZE, uploads),
         ];
-        let (_, materials) = self.materials.as_ref().expect("materials are uploaded before views");
-        let bound: Vec<&wgpu::Buffer> =
-            [&uniform, materials].into_iter().chain(&buffers).chain(&shadows.buffers).chain([texture_pool]).collect();
+        let bound: Vec<&wgpu::Buffer> = [&uniform, surfaces.material_table]
+            .into_iter()
+            .chain(&buffers)
+            .chain(&shadows.buffers)
+            .chain([surfaces.texture_pool])
+            .collect();
         self.gpu.bind_buffers("view", &self.layouts.view, &bound)
     }
 }

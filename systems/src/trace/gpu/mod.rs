@@ -20,7 +20,6 @@ use candela_engine::frame::TraceOptions;
 use candela_engine::gpu_bytes::GpuBytes;
 use candela_engine::image::TraceFilm;
 use candela_engine::sampling::SamplerKind;
-use candela_engine::texture::gpu::TextureLayout;
 use glam::DVec3;
 
 pub use self::scene::GpuScene;
@@ -89,8 +88,9 @@ impl Pipelines {
 struct Uploaded {
     /// The scene these buffers hold (compared by address: a re-extracted scene is a new Arc).
     source: Arc<TraceScene>,
-    /// nodes, triangles, instances, lookup, materials, lights: bindings 1–6; leaf uvs: 9.
-    buffers: [wgpu::Buffer; 7],
+    /// nodes, triangles, instances, lookup, lights, leaf uvs: bindings 1–4, 6 and 9 (5, the
+    /// materials, and 8, the texture pool, are the engine's shared tables, bound per trace).
+    buffers: [wgpu::Buffer; 6],
     /// The meshes whose nodes and leaves the buffers hold (`GpuScene::meshes`), and how many
     /// bytes the node buffer has room for.
     meshes: Vec<usize>,
@@ -134,21 +134,15 @@ impl GpuTracer {
         Ok(GpuTracer { gpu, pipelines, scene: None })
     }
 
-    /// Puts `scene` on the device unless it is already there; `textures` places its
-    /// materials' textures in the engine's texture pool. When the meshes are those already
+    /// Puts `scene` on the device unless it is already there. When the meshes are those already
     /// uploaded (instances moved, materials or lights changed) their part stays: only the top
-    /// level's nodes are written after it, and the instances, lookups, materials and lights.
-    pub fn upload(
-        &mut self,
-        scene: &Arc<TraceScene>,
-        textures: &TextureLayout,
-        uploads: &mut TraceUploads,
-    ) -> Result<(), GpuError> {
+    /// level's nodes are written after it, and the instances, lookups and lights.
+    pub fn upload(&mut self, scene: &Arc<TraceScene>, uploads: &mut TraceUploads) -> Result<(), GpuError> {
         if self.scene.as_ref().is_some_and(|s| Arc::ptr_eq(&s.source, scene)) {
             return Ok(());
         }
         let gpu = &self.gpu;
-        let flat = GpuScene::new(scene, textures).map_err(|what| GpuError::Unsupported {
+        let flat = GpuScene::new(scene).map_err(|what| GpuError::Unsupported {
             adapter: gpu.summary.to_string(),
             what: format!("trace: {what}"),
         })?;
@@ -157,7 +151,6 @@ impl GpuTracer {
             ("leaf triangles", &flat.triangles, scene::GPU_LEAF_TRIANGLE_SIZE),
             ("instances", &flat.instances, scene::GPU_INSTANCE_SIZE),
             ("lookups", &flat.lookup, 4),
-            ("materials", &flat.materials, candela_engine::material::gpu::GPU_MATERIAL_SIZE),
             ("lights", &flat.lights, scene::GPU_LIGHT_SIZE),
             ("leaf uvs", &flat.leaf_uvs, 8),
         ];
@@ -167,11 +160,11 @@ impl GpuTracer {
         let kept = self.scene.take().filter(|s| s.meshes == flat.meshes && s.node_capacity >= flat.nodes.len());
         let buffers = gpu.scoped("trace", || match &kept {
             Some(old) => {
-                let [nodes, triangles, _, _, _, _, leaf_uvs] = &old.buffers;
+                let [nodes, triangles, _, _, _, leaf_uvs] = &old.buffers;
                 let geometry = flat.geometry_nodes as usize * scene::GPU_NODE_SIZE;
                 gpu.queue.write_buffer(nodes, geometry as u64, &flat.nodes.0[geometry..]);
                 let fresh = |i: usize| gpu.storage_with(parts[i].0, &parts[i].1.0, parts[i].2);
-                [nodes.clone(), triangles.clone(), fresh(2), fresh(3), fresh(4), fresh(5), leaf_uvs.clone()]
+                [nodes.clone(), triangles.clone(), fresh(2), fresh(3), fresh(4), leaf_uvs.clone()]
             }
             None => parts.map(|(what, bytes, element)| gpu.storage_with(what, &bytes.0, element)),
         })?;
@@ -227,7 +220,7 @@ impl GpuTracer {
         camera: &TraceCamera,
         options: &TraceOptions,
         control: &TraceControl,
-        texture_pool: &wgpu::Buffer,
+        (material_table, texture_pool): (&wgpu::Buffer, &wgpu::Buffer),
         samples: &mut u64,
     ) -> Result<(), GpuError> {
         let gpu = self.gpu.clone();
@@ -258,12 +251,12 @@ impl GpuTracer {
             let sums = buffer("trace sums", U::STORAGE | U::COPY_SRC | U::COPY_DST);
             let staging = buffer("trace readback", U::MAP_READ | U::COPY_DST);
             let params = gpu.buffer_with("trace params", U::UNIFORM, &[0; PARAMS_SIZE]);
-            let [nodes, triangles, instances, lookup, materials, lights, leaf_uvs] = &scene.buffers;
+            let [nodes, triangles, instances, lookup, lights, leaf_uvs] = &scene.buffers;
             let layout = self.pipelines.trace.get_bind_group_layout(0);
             let group = gpu.bind_buffers(
                 "trace",
                 &layout,
-                &[&params, nodes, triangles, instances, lookup, materials, lights, &sums, texture_pool, leaf_uvs],
+                &[&params, nodes, triangles, instances, lookup, material_table, lights, &sums, texture_pool, leaf_uvs],
             );
             (sums, staging, params, group)
         })?;

@@ -12,7 +12,6 @@ use std::sync::Arc;
 
 use candela_engine::gpu_bytes::GpuBytes;
 use candela_engine::light::gpu::{NO_SHADOW, write_emissive_triangle, write_punctual};
-use candela_engine::texture::gpu::TextureLayout;
 use glam::Vec3;
 
 use super::super::bvh::{Bvh, MAX_DEPTH, PADDING};
@@ -38,7 +37,6 @@ pub struct GpuScene {
     pub triangles: GpuBytes,
     pub instances: GpuBytes,
     pub lookup: GpuBytes,
-    pub materials: GpuBytes,
     pub lights: GpuBytes,
     /// Per leaf slot, its triangle's three vertex uvs (zero for padding), in `triangles`' order.
     pub leaf_uvs: GpuBytes,
@@ -51,7 +49,7 @@ pub struct GpuScene {
 impl GpuScene {
     /// Flattens `scene`; an error names what the GPU walk could not hold (a tree deeper than its
     /// stack, which the builder's cap rules out).
-    pub fn new(scene: &TraceScene, textures: &TextureLayout) -> Result<GpuScene, String> {
+    pub fn new(scene: &TraceScene) -> Result<GpuScene, String> {
         let mut out = GpuScene { environment: NONE, ..GpuScene::default() };
         let (mut node_count, mut slot_count) = (0u32, 0u32);
         let mut roots: HashMap<*const TraceMesh, u32> = HashMap::new();
@@ -112,9 +110,6 @@ impl GpuScene {
         }
         out.instance_count = scene.instances.len() as u32;
         out.lookup.u32s(&lookup);
-        for m in &scene.materials {
-            m.write_gpu(&mut out.materials, textures);
-        }
         if let Some(table) = scene.lights.table() {
             for (i, light) in scene.lights.lights.iter().enumerate() {
                 write_light(&mut out.lights, light, table.bin(i));
@@ -132,7 +127,7 @@ impl GpuScene {
 
     /// Bytes to upload in all.
     pub fn bytes(&self) -> usize {
-        [&self.nodes, &self.triangles, &self.instances, &self.lookup, &self.materials, &self.lights, &self.leaf_uvs]
+        [&self.nodes, &self.triangles, &self.instances, &self.lookup, &self.lights, &self.leaf_uvs]
             .iter()
             .map(|b| b.len())
             .sum()
