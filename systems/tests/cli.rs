@@ -221,6 +221,24 @@ fn bench_raster_prints_the_documented_json() {
     assert_eq!(json["res"], 128);
 }
 
+/// A scene instead of a mesh: its first camera, `--res` wide with its aspect (320×240 → 64×48),
+/// with and without its textures.
+#[test]
+fn bench_raster_draws_a_scene_with_and_without_its_textures() {
+    for untextured in [false, true] {
+        let mut args = vec!["bench", "raster", "scenes/textured.ron", "--res", "64", "--frames", "1", "--json"];
+        if untextured {
+            args.push("--untextured");
+        }
+        let out = candela(&args);
+        assert!(out.status.success(), "{}", text(&out.stderr));
+        let json: serde_json::Value = serde_json::from_str(text(&out.stdout).trim()).unwrap();
+        assert_eq!((json["res"].as_u64(), json["height"].as_u64()), (Some(64), Some(48)), "{json}");
+        // The plane (2 triangles) and the 64×32-facet sphere (3968).
+        assert_eq!(json["triangles"], 3970);
+    }
+}
+
 #[test]
 fn bench_trace_prints_the_documented_json_with_its_runs() {
     let out = candela(&["bench", "trace", "scenes/cornell_box.ron", "--spp", "1", "--runs", "2", "--json"]);

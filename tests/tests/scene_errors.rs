@@ -40,6 +40,11 @@ const CASES: &[(&str, &[&str])] = &[
     ("too_many_cascades.ron", &["entity 'sun', field `light.shadow.cascades`", "1…4", "6"]),
     ("area_light_without_emitter.ron", &["entity 'panel', field `light`", "emissive material"]),
     ("unknown_shadow_filter.ron", &["unknown_shadow_filter.ron:2:", "`Vsm`", "`Hard`, `Pcf`, or `Pcss`"]),
+    ("missing_texture_file.ron", &["material 'board', field `albedo`", "does_not_exist.png"]),
+    ("corrupt_texture_file.ron", &["material 'board', field `base_color`", "corrupt.jpg"]),
+    ("texture_uv_set_1.ron", &["material 'board', field `albedo`", "uv_set 1"]),
+    ("emission_texture.ron", &["material 'screen', field `radiance`", "emission textures"]),
+    ("unknown_texture_filter.ron", &["unknown_texture_filter.ron:2:", "`Box`", "`Nearest`"]),
 ];
 
 #[test]

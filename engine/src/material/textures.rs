@@ -112,3 +112,55 @@ impl Material {
         out
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use glam::Vec3;
+
+    use super::*;
+    use crate::material::microfacet::Ggx;
+    use crate::material::{BlinnPhong, Conductor, Diffuse, Pbr, ShadingFrequency};
+    use crate::texture::{ColorSpace, Sampler, UvSet, UvTransform};
+
+    /// Each slot multiplies exactly its colour: base into Diffuse albedo, BlinnPhong diffuse and
+    /// Pbr base colour; specular into BlinnPhong's; metals and glass have no base colour. The
+    /// resolved material is constant (no textures left).
+    #[test]
+    fn slots_multiply_their_own_colours() {
+        let mut textures = Assets::default();
+        // One linear texel (0.2, 0.4, 0.6): a point lookup reads it anywhere.
+        let texture = textures.add(Texture::from_rgba8(1, 1, vec![[51, 102, 153, 255]], ColorSpace::Linear).unwrap());
+        let texel = Vec3::new(0.2, 0.4, 0.6);
+        let reference =
+            TextureRef { texture, uv_set: UvSet::Uv0, transform: UvTransform::IDENTITY, sampler: Sampler::default() };
+        let with = |surface, base: bool, specular: bool| {
+            let mut m = Material::reflective(surface, false, ShadingFrequency::Phong);
+            if base {
+                m.textures.set(ColorSlot::Base, reference);
+            }
+            if specular {
+                m.textures.set(ColorSlot::Specular, reference);
+            }
+            m.at(&textures, &SurfaceUv::default())
+        };
+        let close = |a: Vec3, b: Vec3| a.abs_diff_eq(b, 1e-6);
+        let Surface::Diffuse(d) = with(Surface::Diffuse(Diffuse { albedo: Vec3::splat(0.5) }), true, false).surface
+        else {
+            unreachable!()
+        };
+        assert!(close(d.albedo, 0.5 * texel), "{}", d.albedo);
+        let plastic = BlinnPhong { diffuse: Vec3::ONE, specular: Vec3::splat(0.5), shininess: 20.0 };
+        let resolved = with(Surface::BlinnPhong(plastic), true, true);
+        let Surface::BlinnPhong(b) = resolved.surface else { unreachable!() };
+        assert!(close(b.diffuse, texel) && close(b.specular, 0.5 * texel) && b.shininess == 20.0);
+        assert!(!resolved.is_textured());
+        let Surface::Pbr(p) =
+            with(Surface::Pbr(Pbr { base_color: Vec3::ONE, metallic: 0.3, roughness: 0.7 }), true, false).surface
+        else {
+            unreachable!()
+        };
+        assert!(close(p.base_color, texel) && p.metallic == 0.3 && p.roughness == 0.7);
+        let gold = Conductor { eta: Vec3::ONE, k: Vec3::ONE, ggx: Ggx { alpha_x: 0.1, alpha_y: 0.1 } };
+        assert_eq!(with(Surface::Conductor(gold), true, false).surface, Surface::Conductor(gold));
+    }
+}
