@@ -28,13 +28,13 @@ pub const SHADOW_FILTERS: [(&str, ShadowFilter); 3] =
     [("hard", ShadowFilter::Hard), ("pcf", ShadowFilter::DEFAULT_PCF), ("pcss", ShadowFilter::DEFAULT_PCSS)];
 
 /// The notes' progression, in order.
-pub const TEXTURE_FILTERS: [(&str, TextureFilter); 5] = [
-    ("nearest", TextureFilter::Nearest),
-    ("bilinear", TextureFilter::Bilinear),
-    ("trilinear", TextureFilter::Trilinear),
-    ("anisotropic", TextureFilter::Anisotropic),
-    ("ewa", TextureFilter::Ewa),
-];
+pub const TEXTURE_FILTERS: [(&str, TextureFilter); 5] = {
+    const fn entry(f: TextureFilter) -> (&'static str, TextureFilter) {
+        (f.name(), f)
+    }
+    use TextureFilter::*;
+    [entry(Nearest), entry(Bilinear), entry(Trilinear), entry(Anisotropic), entry(Ewa)]
+};
 
 /// The value `name` stands for in `table`.
 pub fn named<T: Copy>(table: &[(&str, T)], name: &str) -> Option<T> {

@@ -256,6 +256,7 @@ fn pcss_penumbra_width_follows_similar_triangles() {
         let measured = first(0.9) - first(0.1);
         let expected = c * light_size * h / (height - h);
         eprintln!("plate at {h} m: 10–90 % penumbra {measured:.4} m, similar triangles {expected:.4} m (c = {c:.3})");
+        // Derived above: 1.6% (taps) + 3% (texels); measured 1.5% and 1.3%.
         assert!((measured / expected - 1.0).abs() <= 0.05, "plate at {h}: {measured} vs {expected}");
     }
 }

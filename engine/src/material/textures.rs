@@ -4,6 +4,8 @@
 //! point into a constant material (`Material::at`), so every BSDF stays texture-free and each
 //! renderer looks textures up the one way `texture::sample` defines.
 
+use std::borrow::Cow;
+
 use glam::Vec2;
 
 use super::{Material, Surface};
@@ -53,9 +55,15 @@ impl MaterialTextures {
 /// `texture_filter` knob and its point-lookup reference do); returns how many materials have
 /// textures.
 pub fn set_texture_filter(materials: &mut Assets<Material>, filter: TextureFilter) -> usize {
+    change_textured(materials, |t| t.set_filter(filter))
+}
+
+/// Applies `change` to the textures of every textured material (only those count as changed);
+/// returns how many there were.
+fn change_textured(materials: &mut Assets<Material>, change: impl Fn(&mut MaterialTextures)) -> usize {
     let textured: Vec<_> = materials.iter().filter(|(_, m)| m.is_textured()).map(|(h, _)| h).collect();
     for &h in &textured {
-        materials.get_mut(h).textures.set_filter(filter);
+        change(&mut materials.get_mut(h).textures);
     }
     textured.len()
 }
@@ -63,11 +71,7 @@ pub fn set_texture_filter(materials: &mut Assets<Material>, filter: TextureFilte
 /// Takes every texture off every material, leaving their constants (the benchmarks' untextured
 /// baseline of a textured scene); returns how many materials had textures.
 pub fn strip_textures(materials: &mut Assets<Material>) -> usize {
-    let textured: Vec<_> = materials.iter().filter(|(_, m)| m.is_textured()).map(|(h, _)| h).collect();
-    for &h in &textured {
-        materials.get_mut(h).textures = MaterialTextures::default();
-    }
-    textured.len()
+    change_textured(materials, |t| *t = MaterialTextures::default())
 }
 
 /// Where on a surface a material is resolved: the mesh's uv and its derivatives per pixel step
@@ -86,10 +90,10 @@ impl Material {
 
     /// The constant material this one is at `at`: each textured colour multiplied by its
     /// filtered texel (RGB; alpha is the textured-materials issue's). Untextured materials come
-    /// back unchanged.
-    pub fn at(&self, textures: &Assets<Texture>, at: &SurfaceUv) -> Material {
+    /// back borrowed, uncopied: renderers call this per hit and per pixel.
+    pub fn at(&self, textures: &Assets<Texture>, at: &SurfaceUv) -> Cow<'_, Material> {
         if !self.is_textured() {
-            return *self;
+            return Cow::Borrowed(self);
         }
         let look = |t: &TextureRef| t.lookup(textures, at.uv, at.duv_dx, at.duv_dy).truncate();
         let mut out = *self;
@@ -109,7 +113,7 @@ impl Material {
         if let Some(t) = &self.textures.emission {
             out.emission *= look(t);
         }
-        out
+        Cow::Owned(out)
     }
 }
 
@@ -141,7 +145,7 @@ mod tests {
             if specular {
                 m.textures.set(ColorSlot::Specular, reference);
             }
-            m.at(&textures, &SurfaceUv::default())
+            m.at(&textures, &SurfaceUv::default()).into_owned()
         };
         let close = |a: Vec3, b: Vec3| a.abs_diff_eq(b, 1e-6);
         let Surface::Diffuse(d) = with(Surface::Diffuse(Diffuse { albedo: Vec3::splat(0.5) }), true, false).surface

@@ -15,7 +15,6 @@
 //! the bottom-right of the last, so texel (i, j) covers uv [i/w, (i+1)/w) × [j/h, (j+1)/h).
 
 use std::fmt;
-use std::str::FromStr;
 
 use glam::{Vec2, Vec4};
 use serde::{Deserialize, Serialize};
@@ -49,8 +48,8 @@ impl TextureFilter {
         TextureFilter::Ewa,
     ];
 
-    /// The name the sweep knob and the CLI use.
-    pub fn name(self) -> &'static str {
+    /// The name the sweep knob and the CLI use (`names::TEXTURE_FILTERS` is built from it).
+    pub const fn name(self) -> &'static str {
         match self {
             TextureFilter::Nearest => "nearest",
             TextureFilter::Bilinear => "bilinear",
@@ -64,16 +63,6 @@ impl TextureFilter {
 impl fmt::Display for TextureFilter {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())
-    }
-}
-
-impl FromStr for TextureFilter {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        TextureFilter::ALL.into_iter().find(|f| f.name() == s).ok_or_else(|| {
-            let names: Vec<&str> = TextureFilter::ALL.iter().map(|f| f.name()).collect();
-            format!("unknown texture filter `{s}` (expected one of {})", names.join(", "))
-        })
     }
 }
 

@@ -176,11 +176,13 @@ mod tests {
         let t = Texture::from_rgba8(8, 8, texels, ColorSpace::Srgb).unwrap();
         assert_eq!(t.levels().len(), 4);
         let top = t.texel(3, 0, 0);
+        // Derived: half an sRGB code step at linear 0.5 (0.006 / 2, see above).
         assert!((top.x - 0.5).abs() < 0.003, "{top}");
         assert_eq!(top.w, 1.0);
         // The same codes read as data average to code 128 (0.502).
         let data = (0..64).map(|i| if (i % 8 + i / 8) % 2 == 0 { [0, 0, 0, 255] } else { [255; 4] }).collect();
         let d = Texture::from_rgba8(8, 8, data, ColorSpace::Linear).unwrap();
+        // Derived: code 128 reads 0.50196, half a linear step (1/510 = 0.002) from 0.5; 0.003 as above.
         assert!((d.texel(3, 0, 0).x - 0.5).abs() < 0.003);
     }
 

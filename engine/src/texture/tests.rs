@@ -106,6 +106,8 @@ fn a_minified_srgb_checker_reads_half_in_linear() {
     let whole = Footprint { uv: Vec2::splat(0.5), duv_dx: Vec2::new(1.0, 0.0), duv_dy: Vec2::new(0.0, 1.0) };
     for filter in [TextureFilter::Trilinear, TextureFilter::Anisotropic, TextureFilter::Ewa] {
         let got = sample(&t, &sampler(filter), &whole);
+        // Derived: the 1×1 level reads the stored sRGB code nearest 0.5, at most half a code
+        // step (0.006 / 2 at linear 0.5) away.
         assert!((got.x - 0.5).abs() < 0.003, "{filter}: {got}");
     }
     // Nearest reads one texel: black or white, never grey.
@@ -192,5 +194,7 @@ fn filters_approach_the_footprint_average_in_order() {
     let e: Vec<f32> = errors.iter().map(|&(_, e)| e).collect();
     let [nearest, bilinear, trilinear, anisotropic, ewa] = e[..] else { unreachable!() };
     assert!(nearest > bilinear && bilinear > trilinear && trilinear > anisotropic, "{errors:?}");
+    // Measured: ewa 1.16× anisotropic (0.042 / 0.036); 1.5 is ~1.3× that ratio, and
+    // trilinear (0.098) is 2.3× ewa.
     assert!(ewa < trilinear && ewa <= 1.5 * anisotropic, "{errors:?}");
 }

@@ -2,6 +2,7 @@
 //! top-level BVH over them, materials and the light table; and the queries on it: the closest
 //! hit, occlusion, and the interaction at a hit. Built by `extract`; knows nothing of the World.
 
+use std::borrow::Cow;
 use std::sync::Arc;
 
 use candela_engine::assets::Assets;
@@ -297,9 +298,14 @@ impl TraceScene {
     }
 
     /// The hit's material, its textures (if any) read at the hit's footprint.
-    pub fn material_at(&self, si: &Interaction, footprint: &FootprintModel) -> Material {
+    pub fn material_at(&self, si: &Interaction, footprint: &FootprintModel) -> Cow<'_, Material> {
         let material = &self.materials[si.material as usize];
-        if material.is_textured() { material.at(&self.textures, &footprint.surface_uv(self, si)) } else { *material }
+        // The footprint costs two ray-plane intersections: only textured materials need it.
+        if material.is_textured() {
+            material.at(&self.textures, &footprint.surface_uv(self, si))
+        } else {
+            Cow::Borrowed(material)
+        }
     }
 
     /// How the hit's uv changes when its point moves by `dp` (world, along the surface): on a
@@ -322,9 +328,11 @@ impl TraceScene {
             return Vec2::new(du, dv);
         }
         let tri = mesh.triangles[si.prim as usize];
-        let [p0, p1, p2] = tri.map(|i| inst.world_from_object.transform_point3(mesh.positions[i as usize]));
+        let [p0, p1, p2] = tri.map(|i| mesh.positions[i as usize]);
         let [t0, t1, t2] = tri.map(|i| mesh.uvs[i as usize]);
-        let (e1, e2) = (p1 - p0, p2 - p0);
+        // The edges placed in the world (as footprint.wgsl does).
+        let m = &inst.world_from_object;
+        let (e1, e2) = (m.transform_vector3(p1 - p0), m.transform_vector3(p2 - p0));
         let (a, b, c) = (e1.dot(e1), e1.dot(e2), e2.dot(e2));
         let det = a * c - b * b;
         if det <= 0.0 {

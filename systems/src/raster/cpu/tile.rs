@@ -208,10 +208,11 @@ impl TileContext<'_> {
         if tri.back_facing {
             n = -n;
         }
+        // The footprint is only worth its arithmetic for a textured material.
         let here = if material.is_textured() {
             material.at(self.textures, &surface_uv(tri, &vs.map(|v| v.uv), e, edges))
         } else {
-            *material
+            std::borrow::Cow::Borrowed(material)
         };
         self.lighting.radiance(&here, SurfacePoint { position: p, normal: n, geometric_normal }, self.view.eye)
     }

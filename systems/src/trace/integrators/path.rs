@@ -41,7 +41,8 @@ pub fn radiance(
             break;
         };
         let si = scene.interaction(&ray, &hit);
-        let material = &scene.material_at(&si, footprint);
+        let material = scene.material_at(&si, footprint);
+        let material = &*material;
         let wo = -ray.dir.normalize();
 
         let le = emitted(&si, material, wo);

@@ -31,7 +31,8 @@ pub fn radiance(
         return scene.lights.environment_radiance().unwrap_or(Vec3::ZERO);
     };
     let si = scene.interaction(&ray, &hit);
-    let material = &scene.material_at(&si, footprint);
+    let material = scene.material_at(&si, footprint);
+    let material = &*material;
     let wo = -ray.dir.normalize();
     let mut l = emitted(&si, material, wo);
     let Some((frame, ng)) = shading_frame(&si, material, wo) else { return l };
