@@ -78,6 +78,8 @@ pub fn use_gpu(engine: &mut Engine, gpu: &Arc<GpuContext>) {
 pub fn run_compute(gpu: &GpuContext, source: &str, inputs: &[&[u8]], invocations: u32, output_bytes: u64) -> Vec<u8> {
     use wgpu::util::DeviceExt;
     let device = &gpu.device;
+    let earlier = gpu.take_uncaptured();
+    assert!(earlier.is_empty(), "errors before the harness ran: {earlier:?}");
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some("harness"),
         source: wgpu::ShaderSource::Wgsl(source.into()),
@@ -139,6 +141,9 @@ pub fn run_compute(gpu: &GpuContext, source: &str, inputs: &[&[u8]], invocations
     gpu.wait().expect("the device finishes");
     let bytes = slice.get_mapped_range().expect("mapped").to_vec();
     staging.unmap();
+    // An invalid kernel would otherwise leave the output zeroed, silently.
+    let errors = gpu.take_uncaptured();
+    assert!(errors.is_empty(), "the harness's kernel failed: {errors:?}");
     bytes
 }
 

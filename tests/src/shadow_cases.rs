@@ -214,7 +214,7 @@ fn cube_shadow(casters: &[Caster], filter: ShadowFilter, depth: DepthRenderer) -
     let bounds = Aabb { min: Vec3::splat(-3.0), max: Vec3::splat(3.0) };
     let faces = cube_views(Vec3::ZERO, &bounds, 256).map(|view| {
         let map = depth(view, casters);
-        map.nearest.is_finite().then_some(map)
+        map.nearest().is_finite().then_some(map)
     });
     let layout = MapLayout::Cube { position: Vec3::ZERO, faces: Box::new(faces) };
     LightShadow::new(layout, filter, ShadowBias::default(), 0.2)

@@ -8,6 +8,8 @@ mod bsdf;
 mod failures;
 #[path = "gpu/frames.rs"]
 mod frames;
+#[path = "gpu/light_kernels.rs"]
+mod light_kernels;
 #[path = "gpu/parity.rs"]
 mod parity;
 #[path = "gpu/post.rs"]

@@ -17,10 +17,6 @@ fn no_sample() -> BsdfSample {
     return BsdfSample(false, vec3<f32>(0.0), vec3<f32>(0.0), 0.0, false, 1.0);
 }
 
-fn to_world(f: Frame, v: vec3<f32>) -> vec3<f32> {
-    return f.s * v.x + f.t * v.y + f.n * v.z;
-}
-
 fn reflect_about(w: vec3<f32>, h: vec3<f32>) -> vec3<f32> {
     return 2.0 * dot(w, h) * h - w;
 }

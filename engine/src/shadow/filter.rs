@@ -198,7 +198,7 @@ impl LightShadow {
                 let perspective = matches!(view.projection, ShadowProjection::Perspective { .. });
                 // Blockers can sit anywhere between the map's nearest caster and the receiver;
                 // the search covers where such a blocker still hides part of the light.
-                let nearest = home.nearest.max(view.near());
+                let nearest = home.nearest().max(view.near());
                 let search_m = if perspective {
                     0.5 * self.light_size * (depth - nearest).max(0.0) / nearest
                 } else {

@@ -1,10 +1,11 @@
 // Shadow-map lookups: the WGSL twin of `shadow/filter.rs` and `shadow/view.rs` — the same
 // receiver-plane method, Hard/PCF/PCSS filters, bias model, cube-face continuation and cascade
 // blending. The maps hold linear depth (metres along the map's view axis), not z/w, in one
-// storage buffer; a lookup reads texels with plain loads and compares them itself, so nothing
-// here depends on a depth buffer's format or a comparison sampler. `shadow/gpu.rs` writes the
-// tables. Needs `bsdf.wgsl` before it, and storage globals named `shadow_lights`,
-// `shadow_maps`, `shadow_depths` (f32) and `shadow_pattern` (vec2) from the shader using it.
+// storage buffer, as the words of `encode_depth` (each map's texels, then its nearest depth);
+// a lookup reads texels with plain loads and compares them itself, so nothing here depends on
+// a depth buffer's format or a comparison sampler. `shadow/gpu.rs` writes the tables. Needs
+// `bsdf.wgsl` before it, and storage globals named `shadow_lights`, `shadow_maps`,
+// `shadow_depths` (u32) and `shadow_pattern` (vec2) from the shader using it.
 
 const LAYOUT_SPOT: u32 = 0u;
 const LAYOUT_CUBE: u32 = 1u;
@@ -13,6 +14,8 @@ const FILTER_HARD: u32 = 0u;
 const FILTER_PCF: u32 = 1u;
 const FILTER_PCSS: u32 = 2u;
 const PROJECTION_ORTHOGRAPHIC: u32 = 0u;
+// The depth a texel without a caster reads as: the largest finite f32.
+const NO_CASTER_DEPTH: f32 = 3.40282347e38;
 // `filter::MAX_SLOPE`.
 const MAX_SLOPE: f32 = 10.0;
 
@@ -46,7 +49,7 @@ struct ShadowMap {
     projection: u32,
     view_from_world: mat4x4<f32>,
     world_from_view: mat4x4<f32>,
-    // half size (orthographic) or tan of the half field of view; near; far; nearest depth.
+    // half size (orthographic) or tan of the half field of view; near; far; unused.
     params: vec4<f32>,
     // Cascades: the view depths this cascade covers, x .. y.
     range: vec4<f32>,
@@ -158,8 +161,21 @@ fn map_texel_world(m: ShadowMap, depth: f32) -> f32 {
     return 2.0 * depth * m.params.x / f32(m.resolution);
 }
 
+// `map::decode_depth`, with "no caster" as the largest finite float.
+fn decode_depth(word: u32) -> f32 {
+    if word == 0u {
+        return NO_CASTER_DEPTH;
+    }
+    return bitcast<f32>(0xffffffffu - word);
+}
+
 fn map_at(m: ShadowMap, i: u32, j: u32) -> f32 {
-    return shadow_depths[m.offset + j * m.resolution + i];
+    return decode_depth(shadow_depths[m.offset + j * m.resolution + i]);
+}
+
+// The smallest depth the map holds (`DepthMap::nearest`), stored after its texels.
+fn map_nearest(m: ShadowMap) -> f32 {
+    return decode_depth(shadow_depths[m.offset + m.resolution * m.resolution]);
 }
 
 struct Plane {
@@ -345,7 +361,7 @@ fn shadow_filtered(light_index: u32, home: u32, p_in: vec3<f32>, ng: vec3<f32>, 
     let max_texels = f32(m.resolution) / 8.0;
     let perspective = m.projection != PROJECTION_ORTHOGRAPHIC;
     let light_size = light.bias.w;
-    let nearest = max(m.params.w, m.params.y);
+    let nearest = max(map_nearest(m), m.params.y);
     var search_m = max(projected.depth - nearest, 0.0) * light_size;
     if perspective {
         search_m = 0.5 * light_size * max(projected.depth - nearest, 0.0) / nearest;

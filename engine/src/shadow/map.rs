@@ -1,30 +1,141 @@
 //! Shadow maps as the shadow pass leaves them for the passes that shade: rendered depth
-//! (`DepthMap`) and every light's maps of the frame (`ShadowMaps`). Plain data: any backend
-//! that renders depth fills them, and the lookups in `filter` read them.
+//! (`DepthMap`) and every light's maps of the frame (`ShadowMaps`). A map lives where it was
+//! rendered: in host memory (the CPU's), or on the device (wgpu's), where the GPU raster pass
+//! copies it into its tables without a round trip through the host. The CPU lookups in
+//! `filter` read host depths; a device map is read back for them once, on first use.
 
 use std::collections::HashMap;
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 use bevy_ecs::entity::Entity;
 use bevy_ecs::resource::Resource;
 
 use super::filter::LightShadow;
 use super::view::ShadowView;
+use crate::backend::GpuContext;
 
 /// A rendered shadow map.
 #[derive(Clone, Debug)]
 pub struct DepthMap {
     pub view: ShadowView,
-    /// Row-major; `f32::INFINITY` where no caster is.
-    pub depth: Vec<f32>,
-    /// The smallest depth stored (∞ if none): where the nearest blocker can be, for PCSS.
-    pub nearest: f32,
+    texels: Texels,
     pub triangles: u64,
 }
 
+#[derive(Clone, Debug)]
+enum Texels {
+    Host(Arc<HostDepth>),
+    Device(Arc<DeviceDepth>),
+}
+
+/// A map's depths in host memory.
+#[derive(Debug)]
+struct HostDepth {
+    /// Row-major; `f32::INFINITY` where no caster is.
+    depth: Vec<f32>,
+    /// The smallest depth stored (∞ if none): where the nearest blocker can be, for PCSS.
+    nearest: f32,
+}
+
+/// A map's depths on a device: `resolution² + 1` words in `encode_depth`'s form, row-major,
+/// then the nearest depth.
+#[derive(Debug)]
+pub struct DeviceDepth {
+    pub gpu: Arc<GpuContext>,
+    pub buffer: wgpu::Buffer,
+    /// Read back on the first host lookup.
+    host: OnceLock<HostDepth>,
+}
+
+/// A depth as maps on the device store it: 0 where no caster is, else `u32::MAX − bits(t)`.
+/// Non-negative floats order as their bits do, so an atomic maximum of these words keeps the
+/// nearest depth exactly (`depth.wgsl`), and one more maximum over a map gives its nearest.
+pub fn encode_depth(t: f32) -> u32 {
+    if t.is_finite() { u32::MAX - t.max(0.0).to_bits() } else { 0 }
+}
+
+/// `encode_depth`'s inverse (its WGSL twin is `decode_depth` in `filter.wgsl`).
+pub fn decode_depth(word: u32) -> f32 {
+    if word == 0 { f32::INFINITY } else { f32::from_bits(u32::MAX - word) }
+}
+
 impl DepthMap {
+    /// A map rendered into host memory; `nearest` is `depth`'s minimum.
+    pub fn in_host_memory(view: ShadowView, depth: Vec<f32>, nearest: f32, triangles: u64) -> DepthMap {
+        assert_eq!(depth.len(), view.resolution as usize * view.resolution as usize, "one depth per texel");
+        DepthMap { view, texels: Texels::Host(Arc::new(HostDepth { depth, nearest })), triangles }
+    }
+
+    /// A map rendered on `gpu` into `buffer` (`DeviceDepth`'s layout).
+    pub fn on_device(view: ShadowView, gpu: Arc<GpuContext>, buffer: wgpu::Buffer, triangles: u64) -> DepthMap {
+        let depth = DeviceDepth { gpu, buffer, host: OnceLock::new() };
+        DepthMap { view, texels: Texels::Device(Arc::new(depth)), triangles }
+    }
+
+    /// The device copy, for maps rendered on one.
+    pub fn device(&self) -> Option<&DeviceDepth> {
+        match &self.texels {
+            Texels::Device(d) => Some(d),
+            Texels::Host(_) => None,
+        }
+    }
+
+    fn host(&self) -> &HostDepth {
+        match &self.texels {
+            Texels::Host(h) => h,
+            Texels::Device(d) => d.host.get_or_init(|| d.read_back(self.view.resolution)),
+        }
+    }
+
+    /// Row-major depths (`f32::INFINITY` where no caster is), read back from the device on
+    /// first use.
+    pub fn depths(&self) -> &[f32] {
+        &self.host().depth
+    }
+
+    /// The smallest depth stored (∞ if none).
+    pub fn nearest(&self) -> f32 {
+        self.host().nearest
+    }
+
     pub fn at(&self, i: u32, j: u32) -> f32 {
-        self.depth[j as usize * self.view.resolution as usize + i as usize]
+        self.depths()[j as usize * self.view.resolution as usize + i as usize]
+    }
+
+    /// Texels per map.
+    pub fn texels(&self) -> u64 {
+        self.view.resolution as u64 * self.view.resolution as u64
+    }
+}
+
+impl DeviceDepth {
+    /// Whether the depths were brought to the host (by a host lookup).
+    pub fn was_read_back(&self) -> bool {
+        self.host.get().is_some()
+    }
+
+    /// The depths in host memory. A device lost meanwhile leaves no depths to read: the map
+    /// then reads as holding no caster. (The engine's passes never meet this: a map is reused
+    /// only on the backend that rendered it, see `ShadowMaps`, so only tools read maps back.)
+    fn read_back(&self, resolution: u32) -> HostDepth {
+        let texels = resolution as usize * resolution as usize;
+        let staging = self.gpu.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("shadow readback"),
+            size: self.buffer.size(),
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
+        encoder.copy_buffer_to_buffer(&self.buffer, 0, &staging, 0, self.buffer.size());
+        self.gpu.queue.submit([encoder.finish()]);
+        let words = self.gpu.read_buffer(&staging).unwrap_or_default();
+        if words.len() <= texels {
+            return HostDepth { depth: vec![f32::INFINITY; texels], nearest: f32::INFINITY };
+        }
+        HostDepth {
+            depth: words[..texels].iter().map(|&w| decode_depth(w)).collect(),
+            nearest: decode_depth(words[texels]),
+        }
     }
 }
 
@@ -35,7 +146,8 @@ pub type MapKey = (Entity, Option<Entity>);
 /// directional lights one per camera (cascades follow the view). Each set keeps the signature
 /// of what it was rendered from — the light, its settings, every caster's mesh and transform,
 /// and for cascades the camera — and is reused while that does not change, so a static scene
-/// renders its shadow maps once.
+/// renders its shadow maps once. (The shadow pass signs where a map lives too — host memory or
+/// which device — so a backend never reuses maps another rendered.)
 #[derive(Resource, Debug)]
 pub struct ShadowMaps {
     maps: HashMap<MapKey, (u64, Arc<LightShadow>)>,

@@ -10,5 +10,5 @@ mod map;
 mod view;
 
 pub use filter::{LightShadow, MapLayout, cube_face};
-pub use map::{DepthMap, MapKey, ShadowMaps};
+pub use map::{DepthMap, DeviceDepth, MapKey, ShadowMaps, decode_depth, encode_depth};
 pub use view::{ShadowProjection, ShadowView};

@@ -5,7 +5,7 @@
 
 pub mod cpu;
 pub mod gpu;
-mod lighting;
+pub mod lighting;
 mod view;
 
 use bevy_ecs::prelude::*;
@@ -33,7 +33,7 @@ use std::sync::Arc;
 
 use self::cpu::{RasterStats, rasterize};
 use self::gpu::{GpuRaster, Surfaces, Uploads};
-pub use self::lighting::{AreaEmitter, Lighting, PunctualSource};
+pub use self::lighting::{AreaEmitter, Lighting, PunctualSource, area_reflected, punctual_reflected};
 pub use self::view::{Draw, Eye, MotionView, View};
 
 #[derive(Debug, Clone, Copy, Default)]
@@ -358,6 +358,8 @@ impl Rasterizer for GpuRasterizer<'_> {
             ("materials_uploaded", self.materials_uploaded),
             ("shadow_tables_reused", u.shadow_tables_reused),
             ("bytes_uploaded", u.bytes + self.mesh_uploads.bytes),
+            ("shadow_depth_bytes_uploaded", u.shadow_depth_bytes),
+            ("shadow_depth_bytes_copied_on_device", u.shadow_depth_bytes_copied),
             ("texture_bytes_uploaded", self.texture_bytes),
         ]
     }

@@ -58,7 +58,7 @@ pub fn render_depth(view: ShadowView, casters: &[Caster]) -> DepthMap {
     });
     let nearest = depth.par_iter().copied().reduce(|| f32::INFINITY, f32::min);
     let triangles = chunks.iter().map(|c| c.tris.len() as u64).sum();
-    DepthMap { view, depth, nearest, triangles }
+    DepthMap::in_host_memory(view, depth, nearest, triangles)
 }
 
 fn assemble(

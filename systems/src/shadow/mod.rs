@@ -149,7 +149,7 @@ impl CasterSet<'_, '_> {
         let mut depth = self.depth.lock().unwrap_or_else(|p| p.into_inner());
         let map = depth(view, &casters)?;
         stats.maps += 1;
-        stats.texels += map.depth.len() as u64;
+        stats.texels += map.texels();
         stats.triangles += map.triangles;
         Some(map)
     }
@@ -269,8 +269,14 @@ fn make_shadow_maps(inputs: &mut ShadowInputs, depth: &mut DepthRenderer) {
     let set = CasterSet { list, bounds, signature: casters_signature, depth: std::sync::Mutex::new(depth) };
     let scene_bounds = scene_meshes.iter().fold(Aabb::EMPTY, |acc, b| acc.union(origin.aabb(b)));
     let mut skipped: Vec<(String, String)> = Vec::new();
-    let mut frame =
-        MapsOfFrame { previous: maps.begin_frame(), maps, stats: ShadowStats::default(), casters: set.signature };
+    // Where the maps live is part of what they are: a backend reuses only its own.
+    let residency = backend.gpu().map_or(0, |gpu| Arc::as_ptr(gpu) as usize);
+    let mut frame = MapsOfFrame {
+        previous: maps.begin_frame(),
+        maps,
+        stats: ShadowStats::default(),
+        casters: signature((set.signature, residency)),
+    };
     // A light's settings with their lengths (a PCSS light size, a cascade reach) brought from
     // the frame the light is placed in — its parent's: an area light's own scale sizes its
     // mesh, not its settings — to the world, and its name.
@@ -413,7 +419,8 @@ struct MapsOfFrame<'a> {
     previous: ShadowMaps,
     maps: &'a mut ShadowMaps,
     stats: ShadowStats,
-    /// Of the caster set, part of every map's signature.
+    /// Of the caster set and of where maps live (host memory or which device), part of every
+    /// map's signature.
     casters: u64,
 }
 

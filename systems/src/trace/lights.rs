@@ -48,6 +48,66 @@ pub struct LightSample {
     pub delta: bool,
 }
 
+impl Light {
+    /// A point or direction on this light as seen from `p`, by the unit-square sample `u`
+    /// (its WGSL twin, `sample_light`, takes the light's record: neither reads a table).
+    pub fn sample(&self, p: Vec3, u: Vec2) -> Option<LightSample> {
+        let sample = match *self {
+            Light::Triangle { emitter: EmissiveTriangle { vertices: v, normal, radiance, two_sided }, area } => {
+                let b = square_to_triangle(u);
+                let q = (1.0 - b.x - b.y) * v[0] + b.x * v[1] + b.y * v[2];
+                let d = q - p;
+                let dist2 = d.length_squared();
+                let distance = dist2.sqrt();
+                let wi = d / distance;
+                let cos_light = -wi.dot(normal);
+                if distance == 0.0 || (!two_sided && cos_light <= 0.0) || cos_light == 0.0 {
+                    return None;
+                }
+                LightSample { wi, distance, radiance, pdf: dist2 / (cos_light.abs() * area), delta: false }
+            }
+            Light::Sphere { center, radius, radiance } => {
+                // From inside the sphere there is no cone to sample: such points are lit by
+                // BSDF sampling alone (the emitter's pdf_emitter is 0 there too, so MIS agrees).
+                let (wi, pdf) = sample_sphere_cone(p, center, radius, u)?;
+                let ray = Ray { origin: p, dir: wi };
+                let distance =
+                    intersect_sphere(&ray, center, radius, 0.0, f32::INFINITY).unwrap_or((center - p).length());
+                LightSample { wi, distance, radiance, pdf, delta: false }
+            }
+            Light::Punctual(light) => {
+                let incident = light.incident(p)?;
+                LightSample {
+                    wi: incident.wi,
+                    distance: incident.distance,
+                    radiance: incident.irradiance,
+                    pdf: 1.0,
+                    delta: true,
+                }
+            }
+            Light::Environment { radiance } => {
+                let wi = square_to_uniform_sphere(u);
+                LightSample { wi, distance: f32::INFINITY, radiance, pdf: UNIFORM_SPHERE_PDF, delta: false }
+            }
+        };
+        sample.pdf.is_finite().then_some(sample)
+    }
+
+    /// Solid-angle density with which `sample` picks the point `q` (normal `n`) of this
+    /// emitter from `p` (0 for lights no ray can hit).
+    pub fn pdf_point(&self, p: Vec3, q: Vec3, n: Vec3) -> f32 {
+        match *self {
+            Light::Triangle { area, .. } => {
+                let d = q - p;
+                let cos = d.normalize_or_zero().dot(n).abs();
+                if cos == 0.0 { 0.0 } else { d.length_squared() / (cos * area) }
+            }
+            Light::Sphere { center, radius, .. } => cone_pdf(p, center, radius).unwrap_or(0.0),
+            _ => 0.0,
+        }
+    }
+}
+
 #[derive(Clone, Debug, Default)]
 pub struct LightSet {
     pub lights: Vec<Light>,
@@ -118,45 +178,7 @@ impl LightSet {
 
     /// A point or direction on light `index` as seen from `p`; the pdf excludes selection.
     pub fn sample_light(&self, index: usize, p: Vec3, u: Vec2) -> Option<LightSample> {
-        let sample = match self.lights[index] {
-            Light::Triangle { emitter: EmissiveTriangle { vertices: v, normal, radiance, two_sided }, area } => {
-                let b = square_to_triangle(u);
-                let q = (1.0 - b.x - b.y) * v[0] + b.x * v[1] + b.y * v[2];
-                let d = q - p;
-                let dist2 = d.length_squared();
-                let distance = dist2.sqrt();
-                let wi = d / distance;
-                let cos_light = -wi.dot(normal);
-                if distance == 0.0 || (!two_sided && cos_light <= 0.0) || cos_light == 0.0 {
-                    return None;
-                }
-                LightSample { wi, distance, radiance, pdf: dist2 / (cos_light.abs() * area), delta: false }
-            }
-            Light::Sphere { center, radius, radiance } => {
-                // From inside the sphere there is no cone to sample: such points are lit by
-                // BSDF sampling alone (the emitter's pdf_emitter is 0 there too, so MIS agrees).
-                let (wi, pdf) = sample_sphere_cone(p, center, radius, u)?;
-                let ray = Ray { origin: p, dir: wi };
-                let distance =
-                    intersect_sphere(&ray, center, radius, 0.0, f32::INFINITY).unwrap_or((center - p).length());
-                LightSample { wi, distance, radiance, pdf, delta: false }
-            }
-            Light::Punctual(light) => {
-                let incident = light.incident(p)?;
-                LightSample {
-                    wi: incident.wi,
-                    distance: incident.distance,
-                    radiance: incident.irradiance,
-                    pdf: 1.0,
-                    delta: true,
-                }
-            }
-            Light::Environment { radiance } => {
-                let wi = square_to_uniform_sphere(u);
-                LightSample { wi, distance: f32::INFINITY, radiance, pdf: UNIFORM_SPHERE_PDF, delta: false }
-            }
-        };
-        sample.pdf.is_finite().then_some(sample)
+        self.lights[index].sample(p, u)
     }
 
     /// Solid-angle density with which `sample` would pick the emitter point `q` (normal `n`)
@@ -165,16 +187,7 @@ impl LightSet {
         let (Some(table), Some(&index)) = (self.table.as_ref(), self.emitters.get(&(instance, prim))) else {
             return 0.0;
         };
-        let pmf = table.pmf(index as usize);
-        match self.lights[index as usize] {
-            Light::Triangle { area, .. } => {
-                let d = q - p;
-                let cos = d.normalize_or_zero().dot(n).abs();
-                if cos == 0.0 { 0.0 } else { pmf * d.length_squared() / (cos * area) }
-            }
-            Light::Sphere { center, radius, .. } => cone_pdf(p, center, radius).map_or(0.0, |c| pmf * c),
-            _ => 0.0,
-        }
+        table.pmf(index as usize) * self.lights[index as usize].pdf_point(p, q, n)
     }
 
     /// Density of sampling direction `wi` from the environment (0 without one).

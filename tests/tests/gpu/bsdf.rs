@@ -23,7 +23,7 @@ const N: usize = 16_384;
 
 /// The bound |gpu − cpu| ≤ relative·|cpu| + absolute: the largest share of it used over the
 /// outputs (at most 1 passes), and where.
-fn worst_error(cpu: &[f32], gpu: &[f32], relative: f32, absolute: f32) -> (f32, usize) {
+pub fn worst_error(cpu: &[f32], gpu: &[f32], relative: f32, absolute: f32) -> (f32, usize) {
     cpu.iter().zip(gpu).enumerate().fold((0.0, 0), |(worst, at), (i, (c, g))| {
         let e = (c - g).abs() / (relative * c.abs() + absolute);
         if e > worst { (e, i) } else { (worst, at) }
@@ -52,7 +52,7 @@ pub fn random_material(r: &mut Random) -> Material {
 }
 
 /// A direction above n, a quarter of them within 0.1° of its horizon.
-fn above(r: &mut Random, n: Vec3) -> Vec3 {
+pub fn above(r: &mut Random, n: Vec3) -> Vec3 {
     let d = r.unit_vector();
     let d = if d.dot(n) < 0.0 { -d } else { d };
     if r.unit() < 0.25 {

@@ -17,7 +17,7 @@ use super::random::Random;
 const KERNEL: &str = r#"
 @group(0) @binding(0) var<storage, read> shadow_lights: array<ShadowLight>;
 @group(0) @binding(1) var<storage, read> shadow_maps: array<ShadowMap>;
-@group(0) @binding(2) var<storage, read> shadow_depths: array<f32>;
+@group(0) @binding(2) var<storage, read> shadow_depths: array<u32>;
 @group(0) @binding(3) var<storage, read> shadow_pattern: array<vec2<f32>>;
 @group(0) @binding(4) var<storage, read> queries: array<vec4<f32>>;
 @group(0) @binding(5) var<storage, read_write> out: array<f32>;
@@ -64,7 +64,7 @@ fn the_wgsl_filters_match_the_rust_ones() {
     assert!(cases.len() >= 12, "spot, cube, cascades and area maps under three filters: {}", cases.len());
     on_every_adapter("shadow filters", |gpu| {
         for (scene, shadow) in &cases {
-            let tables = ShadowTables::new(std::slice::from_ref(shadow));
+            let tables = ShadowTables::new(std::slice::from_ref(shadow), None);
             // Receivers around the scenes' objects: random points and normals in a box that
             // holds the floor and the casters.
             let mut random = Random::new(17);
@@ -77,7 +77,8 @@ fn the_wgsl_filters_match_the_rust_ones() {
                 queries.f32s(&[p.x, p.y, p.z, 0.0, ng.x, ng.y, ng.z, 0.0]);
                 points.push((p, ng));
             }
-            let inputs = [&tables.lights.0[..], &tables.maps.0, &tables.depths.0, &tables.pattern.0, &queries.0];
+            let depths = tables.host_depths().expect("a CPU frame's maps are in host memory");
+            let inputs = [&tables.lights.0[..], &tables.maps.0, &depths.0, &tables.pattern.0, &queries.0];
             let gpu_values = f32s(&run_compute(gpu, &source, &inputs, n as u32, 4 * n as u64));
             let mut differ = 0;
             let mut worst = 0.0f32;

@@ -36,7 +36,12 @@ fn gpu_shadow_maps_match_the_cpu_ones() {
             let (mut texels, mut coverage_differs, mut worst) = (0usize, 0usize, 0f32);
             for (m, n) in a.iter().zip(&b) {
                 assert_eq!(m.view, n.view, "{scene}: the same views");
-                for (d, e) in m.depth.iter().zip(&n.depth) {
+                assert!(n.device().is_some(), "{scene}: the GPU's maps stay on the device");
+                // The nearest depth is reduced on the device from the same words: exactly the
+                // texels' minimum.
+                let least = n.depths().iter().copied().fold(f32::INFINITY, f32::min);
+                assert_eq!(n.nearest().to_bits(), least.to_bits(), "{scene}: the device's nearest depth");
+                for (d, e) in m.depths().iter().zip(n.depths()) {
                     texels += 1;
                     match (d.is_finite(), e.is_finite()) {
                         // More than 0.1% apart: a silhouette texel one rasterizer gives to the
@@ -75,9 +80,37 @@ fn unchanged_shadow_maps_stay_on_the_device_between_frames() {
         let first = e.run_frame();
         let second = e.run_frame();
         assert_eq!(count(&first, "shadow_tables_reused"), 0);
-        // The static scene's maps are reused by the shadow pass, so the raster pass uploads
-        // nothing of them again: the second frame's bytes are the lights and transforms only.
+        assert!(count(&first, "shadow_depth_bytes_copied_on_device") > 0, "{first:?}");
+        // The static scene's maps are reused by the shadow pass, so the raster pass copies
+        // nothing of them again: the second frame's bytes are the lights and transforms only
+        // (928 bytes measured).
         assert_eq!(count(&second, "shadow_tables_reused"), 1);
-        assert!(count(&second, "bytes_uploaded") < count(&first, "bytes_uploaded") / 100, "{second:?}");
+        assert_eq!(count(&second, "shadow_depth_bytes_copied_on_device"), 0, "{second:?}");
+        assert!(count(&second, "bytes_uploaded") < 2048, "{second:?}");
+    });
+}
+
+#[test]
+fn shadow_maps_the_gpu_renders_never_cross_the_host() {
+    on_every_adapter("device-resident shadow maps", |gpu| {
+        let mut e = engine(&repo_root().join("scenes/shadows_spot.ron"));
+        use_gpu(&mut e, gpu);
+        // Every frame renders its maps anew, as under a moving caster.
+        e.world_mut().resource_mut::<ShadowMaps>().reuse = false;
+        for frame in 0..3 {
+            let report = e.run_frame();
+            assert!(report.errors.is_empty(), "{:?}", report.errors);
+            let raster = report.pass(PassId::Raster).expect("the raster pass ran");
+            let count = |key: &str| raster.counts.get(key).copied().unwrap_or(0);
+            assert_eq!(count("shadow_depth_bytes_uploaded"), 0, "frame {frame}: {raster:?}");
+            // The 2048² spot map and its nearest depth, at least, copied on the device.
+            assert!(count("shadow_depth_bytes_copied_on_device") >= 4 * (2048 * 2048 + 1), "frame {frame}: {raster:?}");
+        }
+        let maps = maps_of(&mut e);
+        assert!(!maps.is_empty());
+        for map in &maps {
+            let on_device = map.device().expect("rendered on the device");
+            assert!(!on_device.was_read_back(), "no pass read a map back");
+        }
     });
 }

@@ -24,7 +24,7 @@ use candela_engine::light::gpu::{
 use candela_engine::material::{Material, ShadingFrequency};
 use candela_engine::mesh::gpu::GpuMesh;
 use candela_engine::shadow::LightShadow;
-use candela_engine::shadow::gpu::{GPU_SHADOW_LIGHT_SIZE, GPU_SHADOW_MAP_SIZE, ShadowTables};
+use candela_engine::shadow::gpu::{DepthWords, GPU_SHADOW_LIGHT_SIZE, GPU_SHADOW_MAP_SIZE, ShadowTables};
 use glam::{Mat3, Vec2, Vec3};
 
 use self::pipeline::{DEPTH_FORMAT, Features, Layouts, Target};
@@ -42,6 +42,10 @@ pub struct Uploads {
     /// Views whose shadow tables were already on the device.
     pub shadow_tables_reused: u64,
     pub bytes: u64,
+    /// Of `bytes`: the depths of shadow maps in host memory (those the CPU rendered).
+    pub shadow_depth_bytes: u64,
+    /// Depths of maps the GPU shadow pass rendered, copied into the tables on the device.
+    pub shadow_depth_bytes_copied: u64,
 }
 
 /// A view's shadow tables on the device (`shadow_lights`, `shadow_maps`, `shadow_depths`,
@@ -124,17 +128,47 @@ impl GpuRaster {
             }
             return Ok(found);
         }
-        let tables = ShadowTables::new(&sources);
-        self.gpu.check_buffer("the shadow maps", tables.depths.len() as u64)?;
+        let tables = ShadowTables::new(&sources, Some(&self.gpu));
+        self.gpu.check_buffer("the shadow maps", tables.depth_words() as u64 * 4)?;
         let buffers = [
             self.storage("shadow lights", &tables.lights, GPU_SHADOW_LIGHT_SIZE, uploads),
             self.storage("shadow maps", &tables.maps, GPU_SHADOW_MAP_SIZE, uploads),
-            self.storage("shadow depths", &tables.depths, 4, uploads),
+            self.depth_array(&tables, uploads),
             self.storage("shadow pattern", &tables.pattern, 8, uploads),
         ];
         let made = Arc::new(ShadowBuffers { sources, buffers });
         self.shadows_now.push(made.clone());
         Ok(made)
+    }
+
+    /// The depth array of `tables` on the device: the words of host maps written, those of
+    /// device maps copied there.
+    fn depth_array(&self, tables: &ShadowTables, uploads: &mut Uploads) -> wgpu::Buffer {
+        let device = &self.gpu.device;
+        let array = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("shadow depths"),
+            size: tables.depth_words().max(1) as u64 * 4,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let mut encoder =
+            device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("shadow depths") });
+        for (first, words) in &tables.depths {
+            let offset = *first as u64 * 4;
+            match words {
+                DepthWords::Host(bytes) => {
+                    self.gpu.queue.write_buffer(&array, offset, &bytes.0);
+                    uploads.bytes += bytes.len() as u64;
+                    uploads.shadow_depth_bytes += bytes.len() as u64;
+                }
+                DepthWords::Device(map) => {
+                    encoder.copy_buffer_to_buffer(map, 0, &array, offset, map.size());
+                    uploads.shadow_depth_bytes_copied += map.size();
+                }
+            }
+        }
+        self.gpu.queue.submit([encoder.finish()]);
+        array
     }
 
     fn storage(&self, label: &str, bytes: &GpuBytes, element: usize, uploads: &mut Uploads) -> wgpu::Buffer {

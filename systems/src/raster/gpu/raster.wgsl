@@ -1,6 +1,7 @@
 // The raster pass on the GPU: the twin of `raster/cpu` (vertex.rs, assemble.rs' flat colour,
 // tile.rs' shading, shade.rs' lighting). Prepended at build time: bsdf.wgsl, lights.wgsl,
-// filter.wgsl, texture.wgsl (see `gpu/shader.rs`).
+// filter.wgsl, texture.wgsl and the per-light kernels of `raster/lighting.wgsl` (see
+// `gpu/shader.rs`).
 //
 // Vertices are pulled from storage buffers by index rather than fed as vertex attributes, so
 // each vertex knows its whole triangle: the flat colour (lit at the centroid with the plane's
@@ -49,7 +50,7 @@ struct Draw {
 @group(0) @binding(4) var<storage, read> emissive: array<EmissiveTriangle>;
 @group(0) @binding(5) var<storage, read> shadow_lights: array<ShadowLight>;
 @group(0) @binding(6) var<storage, read> shadow_maps: array<ShadowMap>;
-@group(0) @binding(7) var<storage, read> shadow_depths: array<f32>;
+@group(0) @binding(7) var<storage, read> shadow_depths: array<u32>;
 @group(0) @binding(8) var<storage, read> shadow_pattern: array<vec2<f32>>;
 @group(0) @binding(9) var<storage, read> texture_pool: array<u32>;
 
@@ -88,18 +89,13 @@ fn radiance(m: Material, p: vec3<f32>, n: vec3<f32>, ng: vec3<f32>) -> vec3<f32>
     var l = m.emission.rgb + view.ambient.rgb * ambient_albedo(m);
     for (var i = 0u; i < view.counts.x; i++) {
         let light = punctual[i];
-        let incident = punctual_incident(light, p);
-        if incident.ok {
-            let cos_i = dot(n, incident.wi);
-            if cos_i > 0.0 {
-                var visible = 1.0;
-                if SHADOWS {
-                    visible = shadow_visibility(light.shadow, p, ng);
-                }
-                if visible > 0.0 {
-                    l += surface_eval(m, n, wo, incident.wi) * incident.irradiance * (cos_i * visible);
-                }
+        let reflected = punctual_reflected(m, p, n, wo, light);
+        if any(reflected != vec3<f32>(0.0)) {
+            var visible = 1.0;
+            if SHADOWS {
+                visible = shadow_visibility(light.shadow, p, ng);
             }
+            l += reflected * visible;
         }
     }
     if AREA_LIGHTS && dot(n, wo) > 0.0 {
@@ -107,15 +103,7 @@ fn radiance(m: Material, p: vec3<f32>, n: vec3<f32>, ng: vec3<f32>) -> vec3<f32>
             let emitter = emitters[e];
             var unoccluded = vec3<f32>(0.0);
             for (var t = emitter.first; t < emitter.first + emitter.count; t++) {
-                let tri = emissive[t];
-                if !emitter_faces(tri, p) {
-                    continue;
-                }
-                let projected = polygon_projected_solid_angle(p, n, tri);
-                if projected.ok {
-                    let f = diffuse_brdf(m) + glossy_eval(m, n, wo, projected.wi);
-                    unoccluded += f * tri.radiance.rgb * projected.value;
-                }
+                unoccluded += area_reflected(m, p, n, wo, emissive[t]);
             }
             if any(unoccluded != vec3<f32>(0.0)) {
                 var visible = 1.0;

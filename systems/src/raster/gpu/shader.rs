@@ -1,14 +1,22 @@
 //! The raster shader as one WGSL module: the engine's shared BRDF, light, shadow-filter and
-//! texture-filter sources, then `raster.wgsl` (WGSL has no includes; the parts are concatenated in this order,
-//! each declaring what the later ones use).
+//! texture-filter modules, the pass's per-light kernels (`raster/lighting.wgsl`), then
+//! `raster.wgsl`.
 
 use candela_engine::wgsl::{BSDF, LIGHTS, SHADOW_FILTER, TEXTURE, assemble};
+
+use crate::raster::lighting::LIGHTING_WGSL;
 
 pub const RASTER_WGSL: &str = include_str!("raster.wgsl");
 
 /// The whole raster module's source.
 pub fn raster_source() -> String {
-    assemble(&[&BSDF, &LIGHTS, &SHADOW_FILTER, &TEXTURE], &[RASTER_WGSL])
+    assemble(&[&BSDF, &LIGHTS, &SHADOW_FILTER, &TEXTURE], &[LIGHTING_WGSL, RASTER_WGSL])
+}
+
+/// The per-light kernels with what they need, then `kernel`: for tests that run them against
+/// `punctual_reflected` and `area_reflected`.
+pub fn lighting_source(kernel: &str) -> String {
+    assemble(&[&BSDF, &LIGHTS], &[LIGHTING_WGSL, kernel])
 }
 
 #[cfg(test)]
@@ -46,6 +54,12 @@ mod tests {
         ] {
             assert_eq!(size_of(name), host, "{name}");
         }
+    }
+
+    /// The per-light kernels validate alone: they read no binding.
+    #[test]
+    fn the_light_kernels_need_no_binding() {
+        crate::wgsl::validate(&lighting_source(""));
     }
 
     /// The raster module parses and validates with naga, with no adapter.

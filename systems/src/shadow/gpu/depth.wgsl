@@ -6,9 +6,10 @@
 //
 // The nearest depth per texel is kept by an atomic maximum on 0xffffffff − bits(t) in a storage
 // buffer: positive floats order as their bit patterns do, so this is the exact minimum of t,
-// with 0 (the cleared buffer) meaning no caster. No float render target is needed, which
-// llvmpipe's GL lacks; the hardware depth test (reversed Z) only spares work behind nearer
-// casters.
+// with 0 (the cleared buffer) meaning no caster (`shadow::encode_depth`). No float render
+// target is needed, which llvmpipe's GL lacks; the hardware depth test (reversed Z) only spares
+// work behind nearer casters. `nearest_depth` then keeps the map's nearest depth in the word
+// after its texels, where `filter.wgsl` reads it: the map never leaves the device.
 
 struct ShadowView {
     clip_from_world: mat4x4<f32>,
@@ -79,4 +80,28 @@ fn fs_main(in: VertexOut) {
     }
     let texel = u32(in.clip.y) * u32(res) + u32(in.clip.x);
     atomicMax(&depths[texel], 0xffffffffu - bitcast<u32>(t));
+}
+
+var<workgroup> group_nearest: atomic<u32>;
+
+// The map's nearest depth: the maximum word over the texels, into word resolution². Each
+// invocation folds a strided run of words, each workgroup its invocations, then one atomic per
+// workgroup.
+@compute @workgroup_size(256)
+fn nearest_depth(
+    @builtin(global_invocation_id) id: vec3<u32>,
+    @builtin(local_invocation_index) local: u32,
+    @builtin(num_workgroups) groups: vec3<u32>,
+) {
+    let texels = u32(view.params.z) * u32(view.params.z);
+    let stride = groups.x * 256u;
+    var best = 0u;
+    for (var i = id.x; i < texels; i += stride) {
+        best = max(best, atomicLoad(&depths[i]));
+    }
+    atomicMax(&group_nearest, best);
+    workgroupBarrier();
+    if local == 0u {
+        atomicMax(&depths[texels], atomicLoad(&group_nearest));
+    }
 }

@@ -1,8 +1,9 @@
 //! Shadow depth maps on wgpu: the twin of `shadow/cpu.rs`, behind the same call
 //! (`render_depth(view, casters) → DepthMap`), so the pass's fitting, culling, reuse and
 //! reporting are the same code on both backends. `depth.wgsl` stores linear depth along each
-//! texel's ray, as the CPU does; the map is read back into host memory, where the raster pass on
-//! either backend reads it.
+//! texel's ray, as the CPU does, and the map's nearest depth after its texels. The map stays on
+//! the device (`DepthMap::on_device`): the GPU raster pass copies it into its tables there, and
+//! only a tool that looks at the depths on the host reads it back.
 
 use std::collections::HashMap;
 use std::sync::Arc;
@@ -24,7 +25,13 @@ struct Pipeline {
     mesh: wgpu::BindGroupLayout,
     caster: wgpu::BindGroupLayout,
     pipeline: wgpu::RenderPipeline,
+    nearest: wgpu::ComputePipeline,
 }
+
+/// Invocations of `nearest_depth` per workgroup (its `@workgroup_size`).
+const NEAREST_GROUP: u32 = 256;
+/// Words each `nearest_depth` invocation folds (at most; the grid is capped).
+const NEAREST_RUN: u32 = 64;
 
 fn entry(binding: u32, ty: wgpu::BufferBindingType, dynamic: bool) -> wgpu::BindGroupLayoutEntry {
     buffer_entry(binding, wgpu::ShaderStages::VERTEX_FRAGMENT, ty, dynamic)
@@ -41,8 +48,14 @@ impl Pipeline {
             let depths = wgpu::BufferBindingType::Storage { read_only: false };
             // The depths are written by the fragment stage only (vertex-stage writes are an
             // optional feature).
-            let depths = buffer_entry(1, wgpu::ShaderStages::FRAGMENT, depths, false);
-            let view = layout("shadow view", &[entry(0, wgpu::BufferBindingType::Uniform, false), depths]);
+            let depths = buffer_entry(1, wgpu::ShaderStages::FRAGMENT | wgpu::ShaderStages::COMPUTE, depths, false);
+            let uniform = buffer_entry(
+                0,
+                wgpu::ShaderStages::VERTEX_FRAGMENT | wgpu::ShaderStages::COMPUTE,
+                wgpu::BufferBindingType::Uniform,
+                false,
+            );
+            let view = layout("shadow view", &[uniform, depths]);
             let mesh = layout("shadow mesh", &[entry(0, storage, false), entry(1, storage, false)]);
             let caster = layout("shadow caster", &[entry(0, wgpu::BufferBindingType::Uniform, true)]);
             let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
@@ -82,7 +95,20 @@ impl Pipeline {
                 multiview_mask: None,
                 cache: None,
             });
-            Pipeline { view, mesh, caster, pipeline }
+            let nearest_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("shadow nearest"),
+                bind_group_layouts: &[Some(&view)],
+                immediate_size: 0,
+            });
+            let nearest = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some("shadow nearest"),
+                layout: Some(&nearest_layout),
+                module: &module,
+                entry_point: Some("nearest_depth"),
+                compilation_options: Default::default(),
+                cache: None,
+            });
+            Pipeline { view, mesh, caster, pipeline, nearest }
         })
     }
 }
@@ -120,8 +146,8 @@ impl GpuShadows {
         (group, mesh.triangles)
     }
 
-    /// `view`'s depth map of `casters`, read back, each caster's mesh uploaded by this renderer
-    /// (once per `mesh_id`): for callers without the engine's shared meshes (tests).
+    /// `view`'s depth map of `casters`, each caster's mesh uploaded by this renderer (once per
+    /// `mesh_id`): for callers without the engine's shared meshes (tests).
     pub fn render_depth(&mut self, view: ShadowView, casters: &[Caster]) -> Result<DepthMap, GpuError> {
         let mut meshes = Vec::with_capacity(casters.len());
         for c in casters {
@@ -135,8 +161,7 @@ impl GpuShadows {
         self.render_depth_of(view, casters, &meshes)
     }
 
-    /// `view`'s depth map of `casters`, read back; `meshes[c]` is caster c's mesh on the
-    /// device.
+    /// `view`'s depth map of `casters`, on the device; `meshes[c]` is caster c's mesh there.
     pub fn render_depth_of(
         &mut self,
         view: ShadowView,
@@ -150,19 +175,16 @@ impl GpuShadows {
         let res = view.resolution;
         gpu.check_texture("a shadow map", res, res)?;
         let groups: Vec<(wgpu::BindGroup, u32)> = meshes.iter().map(|m| self.group(m)).collect();
-        let bytes = res as u64 * res as u64 * 4;
+        // The texels and the nearest depth after them.
+        let bytes = (res as u64 * res as u64 + 1) * 4;
         gpu.check_buffer(&format!("a {res}² shadow map"), bytes)?;
-        let staging = gpu.scoped("shadow", || self.encode(&view, &groups, casters, bytes))?;
-        let words = gpu.read_buffer(&staging)?;
-        // 0: no caster; else 0xffffffff − bits(t) (see depth.wgsl).
-        let depth: Vec<f32> =
-            words.into_iter().map(|v| if v == 0 { f32::INFINITY } else { f32::from_bits(u32::MAX - v) }).collect();
-        let nearest = depth.iter().copied().fold(f32::INFINITY, f32::min);
+        let depths = gpu.scoped("shadow", || self.encode(&view, &groups, casters, bytes))?;
         let triangles = casters.iter().map(|c| c.mesh.triangles().len() as u64).sum();
-        Ok(DepthMap { view, depth, nearest, triangles })
+        Ok(DepthMap::on_device(view, gpu, depths, triangles))
     }
 
-    /// Records and submits the map's draws; returns the staging buffer the depths land in.
+    /// Records and submits the map's draws and its nearest-depth reduction; returns the buffer
+    /// the map is in (`DeviceDepth`'s layout).
     fn encode(
         &self,
         view: &ShadowView,
@@ -190,12 +212,6 @@ impl GpuShadows {
             label: Some("shadow depths"),
             size: bytes,
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let staging = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("shadow readback"),
-            size: bytes,
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
             mapped_at_creation: false,
         });
         let view_group = self.gpu.bind_buffers("shadow view", &self.pipeline.view, &[&uniform, &depths]);
@@ -234,9 +250,21 @@ impl GpuShadows {
                 pass.draw(0..3 * triangles, 0..1);
             }
         }
-        encoder.copy_buffer_to_buffer(&depths, 0, &staging, 0, bytes);
+        {
+            let texels = view.resolution * view.resolution;
+            let groups = texels
+                .div_ceil(NEAREST_GROUP * NEAREST_RUN)
+                .clamp(1, device.limits().max_compute_workgroups_per_dimension);
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("shadow nearest"),
+                timestamp_writes: None,
+            });
+            pass.set_pipeline(&self.pipeline.nearest);
+            pass.set_bind_group(0, &view_group, &[]);
+            pass.dispatch_workgroups(groups, 1, 1);
+        }
         self.gpu.queue.submit([encoder.finish()]);
-        staging
+        depths
     }
 }
 

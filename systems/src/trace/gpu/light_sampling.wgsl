@@ -1,7 +1,8 @@
-// Light sampling for next-event estimation: the WGSL twin of `trace/lights.rs` (`LightSet`).
-// One alias table over every light by power, then per light: emissive triangles uniformly by
-// area, spheres by the cone they subtend, delta lights directly, a constant environment
-// uniformly over the sphere. Needs `lights.wgsl` (punctual arrival) and `warp.wgsl`.
+// Sampling one light for next-event estimation: the WGSL twin of `trace/lights.rs`' `Light`.
+// Emissive triangles uniformly by area, spheres by the cone they subtend, delta lights
+// directly, a constant environment uniformly over the sphere. Reads no binding (the scene's
+// table over the lights is `light_table.wgsl`'s). Needs `lights.wgsl` (punctual arrival),
+// `warp.wgsl` and `geometry.wgsl` (the sphere's intersection).
 
 const LIGHT_TRIANGLE: u32 = 0u;
 const LIGHT_SPHERE: u32 = 1u;
@@ -60,10 +61,9 @@ fn sphere_cone(p: vec3<f32>, center: vec3<f32>, radius: f32) -> Cone {
     return Cone(true, cos_max, sin2 / (1.0 + cos_max));
 }
 
-// `LightSet::sample_light`: a point or direction on light `index` seen from p (pdf without the
-// light's selection).
-fn sample_light(index: u32, p: vec3<f32>, u: vec2<f32>) -> LightSample {
-    let l = lights[index];
+// `Light::sample`: a point or direction on light `l` seen from p (pdf without the light's
+// selection). Reads no binding, so it is tested against Rust on random lights.
+fn sample_light(l: TraceLight, p: vec3<f32>, u: vec2<f32>) -> LightSample {
     switch l.header.x {
         case LIGHT_TRIANGLE: {
             let b = square_to_triangle(u);
@@ -121,56 +121,22 @@ fn sample_light(index: u32, p: vec3<f32>, u: vec2<f32>) -> LightSample {
     }
 }
 
-// `LightSet::sample`: draws a light by the alias table, then a point on it.
-fn sample_lights(p: vec3<f32>, u_light: f32, u: vec2<f32>) -> LightSample {
-    let n = params.lights;
-    if n == 0u {
-        return no_light_sample();
-    }
-    let scaled = u_light * f32(n);
-    let bin = min(u32(scaled), n - 1u);
-    let rest = scaled - f32(bin);
-    var index = bin;
-    if rest >= lights[bin].table.x {
-        index = lights[bin].header.z;
-    }
-    var s = sample_light(index, p, u);
-    s.pdf *= lights[index].table.y;
-    return s;
-}
-
-// `LightSet::pdf_emitter`: the density with which light sampling picks point q (normal n) of
-// the hit triangle or sphere from p; 0 where that surface is not a sampled light.
-fn pdf_emitter(instance: u32, prim: u32, p: vec3<f32>, q: vec3<f32>, n: vec3<f32>) -> f32 {
-    let base = instances[instance].emitters;
-    if base == NONE {
-        return 0.0;
-    }
-    let index = lookup[base + prim];
-    if index == NONE {
-        return 0.0;
-    }
-    let l = lights[index];
-    let pmf = l.table.y;
+// `Light::pdf_point`: the density with which `sample_light` picks point q (normal n) of
+// emitter `l` from p.
+fn light_pdf_point(l: TraceLight, p: vec3<f32>, q: vec3<f32>, n: vec3<f32>) -> f32 {
     if l.header.x == LIGHT_TRIANGLE {
         let d = q - p;
         let c = abs(dot(normalize_or_zero(d), n));
         if c == 0.0 {
             return 0.0;
         }
-        return pmf * dot(d, d) / (c * l.table.z);
+        return dot(d, d) / (c * l.table.z);
     }
-    let cone = sphere_cone(p, l.a.xyz, l.a.w);
-    if !cone.ok {
-        return 0.0;
+    if l.header.x == LIGHT_SPHERE {
+        let cone = sphere_cone(p, l.a.xyz, l.a.w);
+        if cone.ok {
+            return 1.0 / (2.0 * PI * cone.one_minus_cos);
+        }
     }
-    return pmf / (2.0 * PI * cone.one_minus_cos);
-}
-
-// `LightSet::pdf_environment`.
-fn pdf_environment() -> f32 {
-    if params.environment == NONE {
-        return 0.0;
-    }
-    return lights[params.environment].table.y * UNIFORM_SPHERE_PDF;
+    return 0.0;
 }

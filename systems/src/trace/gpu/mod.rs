@@ -9,7 +9,7 @@
 //! the CPU. A stop request (Ctrl-C) ends the run after the sample in flight; what was
 //! accumulated is kept, every pixel with the same count.
 
-mod scene;
+pub mod scene;
 
 use std::sync::Arc;
 use std::sync::atomic::Ordering;
@@ -28,11 +28,15 @@ use super::camera::TraceCamera;
 use super::intersect::Ray;
 use super::scene::TraceScene;
 
+const GEOMETRY_WGSL: &str = include_str!("geometry.wgsl");
+const LIGHT_SAMPLING_WGSL: &str = include_str!("light_sampling.wgsl");
+
 /// The tracer's own WGSL, in the order it is assembled after the engine's twins.
-const TRACE_SOURCES: [&str; 5] = [
-    include_str!("geometry.wgsl"),
+const TRACE_SOURCES: [&str; 6] = [
+    GEOMETRY_WGSL,
     include_str!("traverse.wgsl"),
-    include_str!("light_sampling.wgsl"),
+    LIGHT_SAMPLING_WGSL,
+    include_str!("light_table.wgsl"),
     include_str!("path.wgsl"),
     include_str!("footprint.wgsl"),
 ];
@@ -51,6 +55,13 @@ const TILE: u32 = 8;
 pub fn trace_shader_source() -> String {
     use candela_engine::wgsl::{BSDF, LIGHTS, SAMPLER, SCATTER, TEXTURE, assemble};
     assemble(&[&BSDF, &SCATTER, &SAMPLER, &LIGHTS, &TEXTURE], &TRACE_SOURCES)
+}
+
+/// The binding-free light sampler (`sample_light`, `light_pdf_point`) with what it needs, for
+/// tests that run it against `Light::sample` and `Light::pdf_point`.
+pub fn light_sampler_source(kernel: &str) -> String {
+    use candela_engine::wgsl::{LIGHTS, WARP, assemble};
+    assemble(&[&LIGHTS, &WARP], &[GEOMETRY_WGSL, LIGHT_SAMPLING_WGSL, kernel])
 }
 
 /// The two entry points, per device (`GpuContext::shared`).
@@ -382,6 +393,12 @@ impl GpuTracer {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The light sampler validates alone: it reads no binding.
+    #[test]
+    fn the_light_sampler_needs_no_binding() {
+        crate::wgsl::validate(&light_sampler_source(""));
+    }
 
     /// The trace module parses and validates with naga, with no adapter, and the records the
     /// host writes byte by byte have the sizes naga lays their WGSL structs out with.

@@ -184,7 +184,7 @@ fn write_leaf_triangles(out: &mut GpuBytes, uvs: &mut GpuBytes, mesh: &TraceMesh
 /// Appends one `TraceLight` with its alias bin (keep probability, alias, pmf): a header, the
 /// bin, then five slots holding the raster's own record for triangles and punctual lights
 /// (`write_emissive_triangle`, `write_punctual`), so both passes read lights one way.
-fn write_light(out: &mut GpuBytes, light: &Light, (keep, alias, pmf): (f32, u32, f32)) {
+pub fn write_light(out: &mut GpuBytes, light: &Light, (keep, alias, pmf): (f32, u32, f32)) {
     let (kind, area) = match *light {
         Light::Triangle { area, .. } => (0, area),
         Light::Sphere { .. } => (1, 0.0),

@@ -1,0 +1,45 @@
+// The scene's lights as next-event estimation draws them: the WGSL twin of `trace/lights.rs`'
+// `LightSet`. One alias table over every light by power (`lights`, in `path.wgsl`), then a
+// point on the light drawn (`light_sampling.wgsl`).
+
+// `LightSet::sample`: draws a light by the alias table, then a point on it.
+fn sample_lights(p: vec3<f32>, u_light: f32, u: vec2<f32>) -> LightSample {
+    let n = params.lights;
+    if n == 0u {
+        return no_light_sample();
+    }
+    let scaled = u_light * f32(n);
+    let bin = min(u32(scaled), n - 1u);
+    let rest = scaled - f32(bin);
+    var index = bin;
+    if rest >= lights[bin].table.x {
+        index = lights[bin].header.z;
+    }
+    let l = lights[index];
+    var s = sample_light(l, p, u);
+    s.pdf *= l.table.y;
+    return s;
+}
+
+// `LightSet::pdf_emitter`: the density with which light sampling picks point q (normal n) of
+// the hit triangle or sphere from p; 0 where that surface is not a sampled light.
+fn pdf_emitter(instance: u32, prim: u32, p: vec3<f32>, q: vec3<f32>, n: vec3<f32>) -> f32 {
+    let base = instances[instance].emitters;
+    if base == NONE {
+        return 0.0;
+    }
+    let index = lookup[base + prim];
+    if index == NONE {
+        return 0.0;
+    }
+    let l = lights[index];
+    return l.table.y * light_pdf_point(l, p, q, n);
+}
+
+// `LightSet::pdf_environment`.
+fn pdf_environment() -> f32 {
+    if params.environment == NONE {
+        return 0.0;
+    }
+    return lights[params.environment].table.y * UNIFORM_SPHERE_PDF;
+}
