@@ -30,5 +30,7 @@ mod shadow_maps;
 mod textures;
 #[path = "gpu/trace.rs"]
 mod trace;
+#[path = "gpu/vertex_pool.rs"]
+mod vertex_pool;
 #[path = "gpu/warp.rs"]
 mod warp;

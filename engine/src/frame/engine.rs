@@ -78,6 +78,7 @@ impl Engine {
         schedule.set_executor(SingleThreadedExecutor::new());
         use FrameSet::*;
         schedule.configure_sets((Simulate, Propagate, Prepare, Cull, Shadow, Draw, Post, Output).chain());
+        schedule.add_systems(crate::mesh::gpu::compact_vertex_pool.in_set(Prepare));
         Engine { world, schedule }
     }
 

@@ -345,8 +345,9 @@ impl Rasterizer for GpuRasterizer<'_> {
             .map(|&h| shared.get(self.gpu, assets, h, &mut self.mesh_uploads))
             .collect::<Result<Vec<_>, _>>()
             .map_err(|e| e.to_string())?;
+        let pool = shared.pool_on(self.gpu, &mut self.mesh_uploads).map_err(|e| e.to_string())?;
         self.raster
-            .render(view, draws, &on_device, &self.surfaces, lighting, &mut self.uploads)
+            .render(view, draws, (&pool, &on_device), &self.surfaces, lighting, &mut self.uploads)
             .map_err(|e| e.to_string())
     }
 

@@ -231,11 +231,10 @@ fn render_shadow_maps_on_gpu(
         Ok(shadows) => shadows,
         Err(e) => return inputs.report.failed(PassId::Shadow, &e.to_string()),
     };
-    shadows.begin_frame();
     let mut errors = Vec::new();
     let mut uploads = MeshUploads::default();
     make_shadow_maps(&mut inputs, &mut |view, casters| {
-        // The casters' meshes as the engine shares them (the raster pass binds the same).
+        // The casters' meshes in the engine's vertex pool (the raster and trace passes bind it).
         let on_device: Result<Vec<_>, _> = casters
             .iter()
             .map(|c| {
@@ -243,7 +242,11 @@ fn render_shadow_maps_on_gpu(
                 shared.get(&device, &meshes, handle, &mut uploads)
             })
             .collect();
-        on_device.and_then(|m| shadows.render_depth_of(view, casters, &m)).map_err(|e| errors.push(e.to_string())).ok()
+        on_device
+            .and_then(|slices| Ok((shared.pool_on(&device, &mut uploads)?, slices)))
+            .and_then(|(pool, slices)| shadows.render_depth_of(view, casters, (&pool, &slices)))
+            .map_err(|e| errors.push(e.to_string()))
+            .ok()
     });
     inputs.report.ran(PassId::Shadow, 0.0, &[("meshes_uploaded", uploads.meshes), ("bytes_uploaded", uploads.bytes)]);
     if let Some(first) = errors.first() {

@@ -54,11 +54,15 @@ impl TraceScene {
         let mut instances = Vec::with_capacity(inputs.drawables.len());
         for d in &inputs.drawables {
             let key = (d.mesh.index(), method);
-            let trace_mesh = match cache.meshes.get(&key) {
+            let tick = inputs.meshes.changed_at(d.mesh);
+            // A mesh asset that changed since its BVH was built is built again.
+            let cached = cache.meshes.get(&key).filter(|m| m.source.is_some_and(|(_, t)| t == tick));
+            let trace_mesh = match cached {
                 Some(m) => m.clone(),
                 None => {
                     cache.built_last_frame += 1;
-                    let built = Arc::new(TraceMesh::new(inputs.meshes.get(d.mesh), method));
+                    let built =
+                        Arc::new(TraceMesh::new(inputs.meshes.get(d.mesh), method).from_asset(d.mesh.index(), tick));
                     cache.meshes.insert(key, built.clone());
                     built
                 }

@@ -32,6 +32,7 @@ use candela_engine::frame::{
 use candela_engine::image::{Film, FilmKey, TraceFilm, accumulate};
 use candela_engine::material::Material;
 use candela_engine::material::gpu::GpuMaterials;
+use candela_engine::mesh::gpu::GpuMeshes;
 use candela_engine::sampling::PixelSampler;
 use candela_engine::texture::Texture;
 use candela_engine::texture::gpu::GpuTextures;
@@ -195,7 +196,7 @@ fn trace_cameras_on_gpu(
     backend: Res<Backend>,
     origin: Res<RenderOrigin>,
     (materials, textures): (Res<Assets<Material>>, Res<Assets<Texture>>),
-    (mut pool, mut table): (ResMut<GpuTextures>, ResMut<GpuMaterials>),
+    (mut pool, mut table, mut meshes): (ResMut<GpuTextures>, ResMut<GpuMaterials>, ResMut<GpuMeshes>),
     mut report: ResMut<FrameReport>,
     mut state: Local<Option<DeviceState<gpu::GpuTracer>>>,
 ) {
@@ -222,7 +223,7 @@ fn trace_cameras_on_gpu(
         &prepared,
         &origin,
         |film, camera, options, samples| {
-            tracer.upload(&prepared.scene, &mut uploads).map_err(|e| e.to_string())?;
+            tracer.upload(&prepared.scene, &mut meshes, &mut uploads).map_err(|e| e.to_string())?;
             let tables = (material_table, texture_pool);
             tracer.trace_into(film, camera, options, &control, tables, samples).map_err(|e| e.to_string())
         },

@@ -33,6 +33,10 @@ pub struct TraceMesh {
     /// lane i % 4 of packet i / 4): a leaf's tests read contiguous memory, four at a time.
     leaf_packets: Vec<TrianglePacket>,
     pub sphere: Option<AnalyticSphere>,
+    /// The mesh asset it was made from and the asset's change tick then (`None` for a mesh
+    /// made without assets): the GPU tracer shares that asset's slice of the engine's vertex
+    /// pool with the raster and shadow passes.
+    pub source: Option<(usize, u64)>,
 }
 
 impl TraceMesh {
@@ -61,7 +65,14 @@ impl TraceMesh {
             triangles: mesh.triangles().to_vec(),
             bvh,
             sphere,
+            source: None,
         }
+    }
+
+    /// This mesh as made from `asset` at change tick `tick`.
+    pub fn from_asset(mut self, asset: usize, tick: u64) -> TraceMesh {
+        self.source = Some((asset, tick));
+        self
     }
 
     fn local_bounds(&self) -> Aabb {

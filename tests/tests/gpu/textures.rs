@@ -179,11 +179,11 @@ fn the_textured_scene_rasterizes_alike_in_every_filter_mode() {
 
 /// A static textured scene uploads its texture pool and its material table once over ten frames
 /// of raster and trace together (both are shared: the second pass finds them current), and each
-/// mesh once for the
-/// raster and shadow passes together (they share `GpuMeshes`: the shadow pass, first in the
-/// frame, uploads, the raster pass finds them there); a camera move (frame 5) uploads no texture
-/// and no geometry: the tracer keeps its meshes' nodes and leaves, rewriting only the top level,
-/// instances, materials and lights of the scene it re-extracts in the new render space.
+/// mesh once into the vertex pool the raster, shadow and trace passes share (`GpuMeshes`: the
+/// shadow pass, first in the frame, uploads, the others find them there); a camera move
+/// (frame 5) uploads no texture and no geometry: the tracer keeps its meshes' nodes and leaves,
+/// rewriting only the top level, instances, materials and lights of the scene it re-extracts
+/// in the new render space.
 #[test]
 fn a_static_textured_scene_uploads_its_textures_and_geometry_once() {
     on_every_adapter("texture uploads", |gpu| {
@@ -222,12 +222,18 @@ fn a_static_textured_scene_uploads_its_textures_and_geometry_once() {
         // The board and the globe, once for both passes.
         assert_eq!(material_counts[0], 2, "materials per frame: {material_counts:?}");
         assert!(material_counts[1..].iter().all(|&m| m == 0), "materials per frame: {material_counts:?}");
-        // Frame 0: the plane and the ball, once for raster and shadow together; the tracer's own.
+        // Frame 0: the plane and the ball, once for raster and shadow together; the tracer's
+        // BVH nodes and leaves.
         assert!(geometry[0][0] + geometry[0][1] == 2 && geometry[0][2] > 0, "frame 0: {:?}", geometry[0]);
         for (frame, g) in geometry.iter().enumerate().skip(1) {
             assert_eq!(g[..3], [0, 0, 0], "frame {frame} uploaded geometry (raster, shadow meshes; traced bytes)");
             // The static frames upload no traced scene at all; the move re-extracts one.
             assert_eq!(g[3], (frame == 5) as u64, "frame {frame}: traced scenes uploaded");
         }
+        // One vertex pool holds each mesh once for the three passes.
+        let meshes = e.world().resource::<Assets<candela_engine::mesh::Mesh>>();
+        let vertices: usize = meshes.iter().map(|(_, m)| m.positions().len()).sum();
+        let (used, dead) = e.world().resource::<candela_engine::mesh::gpu::GpuMeshes>().occupancy();
+        assert_eq!((used.0 as usize, dead), (vertices, (0, 0)), "the pool holds every mesh once");
     });
 }

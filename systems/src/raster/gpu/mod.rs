@@ -2,16 +2,15 @@
 //! (`raster/cpu`), drawn by the GPU's rasterizer with `raster.wgsl`, read back into the
 //! camera's film.
 //!
-//! What stays on the device between frames: meshes (uploaded once per mesh asset, which never
-//! change), the material table (re-uploaded when a material changes), the shadow tables of
-//! last frame's views (reused while the shadow pass reuses its maps) and the pipelines; the
-//! texture pool is the engine's (`GpuTextures`), shared with the tracer. Lights and per-draw
-//! transforms are written each frame; the report counts every upload.
+//! What stays on the device between frames: the shadow tables of last frame's views (reused
+//! while the shadow pass reuses its maps) and the pipelines; the vertex pool (`GpuMeshes`), the
+//! material table (`GpuMaterials`) and the texture pool (`GpuTextures`) are the engine's,
+//! shared with the shadow and trace passes. Lights and per-draw transforms are written each
+//! frame; the report counts every upload.
 
 mod pipeline;
 pub mod shader;
 
-use std::collections::HashMap;
 use std::sync::Arc;
 
 use candela_engine::backend::{GpuContext, GpuError, Readback};
@@ -22,7 +21,7 @@ use candela_engine::light::gpu::{
     write_punctual,
 };
 use candela_engine::material::{Material, ShadingFrequency};
-use candela_engine::mesh::gpu::GpuMesh;
+use candela_engine::mesh::gpu::{MeshSlice, VertexPool};
 use candela_engine::shadow::LightShadow;
 use candela_engine::shadow::gpu::{DepthWords, GPU_SHADOW_LIGHT_SIZE, GPU_SHADOW_MAP_SIZE, ShadowTables};
 use glam::{Mat3, Vec2, Vec3};
@@ -85,8 +84,9 @@ fn shadow_record(sources: &[Arc<LightShadow>], shadow: &Option<Arc<LightShadow>>
 pub struct GpuRaster {
     gpu: Arc<GpuContext>,
     layouts: Arc<Layouts>,
-    /// Bind groups of the shared meshes (`GpuMeshes`), by the mesh's address, holding it.
-    mesh_groups: HashMap<usize, (Arc<GpuMesh>, wgpu::BindGroup)>,
+    /// The bind group of the engine's vertex pool, with the pool it was made of (a grown pool
+    /// is a new one).
+    pool_group: Option<(Arc<VertexPool>, wgpu::BindGroup)>,
     /// Shadow tables used last frame, and this frame so far.
     shadows_before: Vec<Arc<ShadowBuffers>>,
     shadows_now: Vec<Arc<ShadowBuffers>>,
@@ -103,14 +103,12 @@ pub struct Surfaces<'a> {
 impl GpuRaster {
     pub fn new(gpu: Arc<GpuContext>) -> Result<GpuRaster, GpuError> {
         let layouts = gpu.shared(|| Layouts::new(&gpu))?;
-        Ok(GpuRaster { gpu, layouts, mesh_groups: HashMap::new(), shadows_before: Vec::new(), shadows_now: Vec::new() })
+        Ok(GpuRaster { gpu, layouts, pool_group: None, shadows_before: Vec::new(), shadows_now: Vec::new() })
     }
 
-    /// Starts a frame: last frame's shadow tables stay candidates for reuse, older ones go, as
-    /// do the bind groups of meshes no longer shared (re-uploaded or gone).
+    /// Starts a frame: last frame's shadow tables stay candidates for reuse, older ones go.
     pub fn begin_frame(&mut self) {
         self.shadows_before = std::mem::take(&mut self.shadows_now);
-        self.mesh_groups.retain(|_, (mesh, _)| Arc::strong_count(mesh) > 1);
     }
 
     /// The device's tables of `sources`: last frame's (or an earlier view's) when they hold the
@@ -176,26 +174,25 @@ impl GpuRaster {
         self.gpu.storage_with(label, &bytes.0, element)
     }
 
-    /// The bind group of `mesh`'s buffers, made on first use (keyed by the shared buffers'
-    /// address: a re-uploaded mesh is a new `GpuMesh`).
-    fn mesh_group(&mut self, mesh: &Arc<GpuMesh>) -> wgpu::BindGroup {
-        let key = Arc::as_ptr(mesh) as usize;
-        if let Some((_, group)) = self.mesh_groups.get(&key) {
+    /// The bind group of `pool`, made when the pool is new.
+    fn pool_group(&mut self, pool: &Arc<VertexPool>) -> wgpu::BindGroup {
+        if let Some((bound, group)) = &self.pool_group
+            && Arc::ptr_eq(bound, pool)
+        {
             return group.clone();
         }
-        let bound = [&mesh.positions, &mesh.normals, &mesh.indices, &mesh.uvs];
-        let group = self.gpu.bind_buffers("mesh", &self.layouts.mesh, &bound);
-        self.mesh_groups.insert(key, (mesh.clone(), group.clone()));
+        let group = self.gpu.bind_buffers("vertex pool", &self.layouts.mesh, &pool.buffers());
+        self.pool_group = Some((pool.clone(), group.clone()));
         group
     }
 
     /// Draws `view` on the GPU and reads the film (and motion vectors, if asked) back.
-    /// `meshes[d]` is `draws[d]`'s mesh on the device (`GpuMeshes`).
+    /// `meshes[d]` is `draws[d]`'s slice of the engine's vertex `pool` (`GpuMeshes`).
     pub fn render(
         &mut self,
         view: &View,
         draws: &[Draw],
-        meshes: &[Arc<GpuMesh>],
+        (pool, meshes): (&Arc<VertexPool>, &[MeshSlice]),
         surfaces: &Surfaces,
         lights: &Lighting,
         uploads: &mut Uploads,
@@ -209,7 +206,7 @@ impl GpuRaster {
         let view = &View { msaa: samples, ..*view };
         let target = Target::new(&gpu, samples);
         gpu.check_texture("a frame", view.width, view.height)?;
-        let groups: Vec<(wgpu::BindGroup, u32)> = meshes.iter().map(|m| (self.mesh_group(m), m.triangles)).collect();
+        let pool_group = self.pool_group(pool);
         let max_emission = materials.iter().map(|m| m.emission.max_element()).fold(0.0, f32::max);
         let output_scale = target.output_scale(max_emission);
         let features = Features {
@@ -225,7 +222,7 @@ impl GpuRaster {
         let shadows = gpu.scoped("raster", || self.shadow_buffers(sources, uploads))??;
         let result = gpu.scoped("raster", || {
             let inputs = (lights, shadows.as_ref(), surfaces);
-            self.encode(view, draws, &groups, inputs, (target, output_scale), &pipeline, uploads)
+            self.encode(view, (draws, &pool_group, meshes), inputs, (target, output_scale), &pipeline, uploads)
         });
         let (readbacks, motion_readback) = result??;
         let pixels = readbacks.finish(&gpu)?;
@@ -265,8 +262,7 @@ impl GpuRaster {
     fn encode(
         &self,
         view: &View,
-        draws: &[Draw],
-        meshes: &[(wgpu::BindGroup, u32)],
+        (draws, pool_group, meshes): (&[Draw], &wgpu::BindGroup, &[MeshSlice]),
         (lights, shadows, surfaces): (&Lighting, &ShadowBuffers, &Surfaces),
         (target, output_scale): (Target, f32),
         pipeline: &wgpu::RenderPipeline,
@@ -338,13 +334,13 @@ impl GpuRaster {
             });
             pass.set_pipeline(pipeline);
             pass.set_bind_group(0, &view_group, &[]);
-            for (d, (group, triangles)) in meshes.iter().enumerate() {
-                if *triangles == 0 {
+            pass.set_bind_group(1, pool_group, &[]);
+            for (d, slice) in meshes.iter().enumerate() {
+                if slice.triangles == 0 {
                     continue;
                 }
-                pass.set_bind_group(1, group, &[]);
                 pass.set_bind_group(2, &draw_group, &[(d as u64 * stride) as u32]);
-                pass.draw(0..3 * triangles, 0..1);
+                pass.draw(slice.vertex_range(), 0..1);
             }
         }
         let film_source = resolved.as_ref().unwrap_or(&color);

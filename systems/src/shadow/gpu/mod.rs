@@ -5,13 +5,12 @@
 //! the device (`DepthMap::on_device`): the GPU raster pass copies it into its tables there, and
 //! only a tool that looks at the depths on the host reads it back.
 
-use std::collections::HashMap;
 use std::sync::Arc;
 
 use candela_engine::backend::gpu::buffer_entry;
 use candela_engine::backend::{GpuContext, GpuError};
 use candela_engine::gpu_bytes::GpuBytes;
-use candela_engine::mesh::gpu::{GpuMesh, MeshUploads};
+use candela_engine::mesh::gpu::{GpuMeshes, MeshData, MeshKey, MeshSlice, MeshUploads, VertexPool};
 use candela_engine::shadow::{DepthMap, ShadowProjection, ShadowView};
 
 use super::Caster;
@@ -113,60 +112,55 @@ impl Pipeline {
     }
 }
 
-/// The GPU shadow renderer's state for one device: the pipeline and the bind groups of the
-/// casters' meshes, which are the engine's shared ones (`GpuMeshes`, the raster pass's too).
+/// The GPU shadow renderer's state for one device: the pipeline and the bind group of the
+/// engine's vertex pool (`GpuMeshes`, the raster and trace passes' too).
 #[derive(Debug)]
 pub struct GpuShadows {
     gpu: Arc<GpuContext>,
     pipeline: Arc<Pipeline>,
-    /// Bind groups by the shared mesh's address, holding it.
-    groups: HashMap<usize, (Arc<GpuMesh>, wgpu::BindGroup)>,
-    /// Meshes of casters given without shared ones (`render_depth`), by `Caster::mesh_id`.
-    own: HashMap<usize, Arc<GpuMesh>>,
+    /// The pool's bind group, with the pool it was made of (a grown pool is a new one).
+    pool_group: Option<(Arc<VertexPool>, wgpu::BindGroup)>,
+    /// A pool of its own for casters given without the engine's (`render_depth`), keyed by
+    /// `Caster::mesh_id`.
+    own: GpuMeshes,
 }
 
 impl GpuShadows {
     pub fn new(gpu: Arc<GpuContext>) -> Result<GpuShadows, GpuError> {
         let pipeline = gpu.shared(|| Pipeline::new(&gpu))?;
-        Ok(GpuShadows { gpu, pipeline, groups: HashMap::new(), own: HashMap::new() })
+        Ok(GpuShadows { gpu, pipeline, pool_group: None, own: GpuMeshes::default() })
     }
 
-    /// Forgets the bind groups of meshes no longer shared (re-uploaded or gone).
-    pub fn begin_frame(&mut self) {
-        self.groups.retain(|_, (mesh, _)| Arc::strong_count(mesh) > 1);
-    }
-
-    fn group(&mut self, mesh: &Arc<GpuMesh>) -> (wgpu::BindGroup, u32) {
-        let key = Arc::as_ptr(mesh) as usize;
-        if let Some((_, group)) = self.groups.get(&key) {
-            return (group.clone(), mesh.triangles);
+    fn pool_group(&mut self, pool: &Arc<VertexPool>) -> wgpu::BindGroup {
+        if let Some((bound, group)) = &self.pool_group
+            && Arc::ptr_eq(bound, pool)
+        {
+            return group.clone();
         }
-        let group = self.gpu.bind_buffers("shadow mesh", &self.pipeline.mesh, &[&mesh.positions, &mesh.indices]);
-        self.groups.insert(key, (mesh.clone(), group.clone()));
-        (group, mesh.triangles)
+        let group = self.gpu.bind_buffers("shadow pool", &self.pipeline.mesh, &[&pool.positions, &pool.indices]);
+        self.pool_group = Some((pool.clone(), group.clone()));
+        group
     }
 
-    /// `view`'s depth map of `casters`, each caster's mesh uploaded by this renderer (once per
-    /// `mesh_id`): for callers without the engine's shared meshes (tests).
+    /// `view`'s depth map of `casters`, each caster's mesh put in this renderer's own pool
+    /// (once per `mesh_id`): for callers without the engine's (tests).
     pub fn render_depth(&mut self, view: ShadowView, casters: &[Caster]) -> Result<DepthMap, GpuError> {
-        let mut meshes = Vec::with_capacity(casters.len());
-        for c in casters {
-            let mesh = match self.own.get(&c.mesh_id) {
-                Some(m) => m.clone(),
-                None => Arc::new(GpuMesh::new(&self.gpu, c.mesh, &mut MeshUploads::default())?),
-            };
-            self.own.insert(c.mesh_id, mesh.clone());
-            meshes.push(mesh);
-        }
-        self.render_depth_of(view, casters, &meshes)
+        let mut uploads = MeshUploads::default();
+        let slices = casters
+            .iter()
+            .map(|c| self.own.slice_of(&self.gpu, MeshKey::Own(c.mesh_id), 0, MeshData::of(c.mesh), &mut uploads))
+            .collect::<Result<Vec<_>, _>>()?;
+        let pool = self.own.pool_on(&self.gpu, &mut uploads)?;
+        self.render_depth_of(view, casters, (&pool, &slices))
     }
 
-    /// `view`'s depth map of `casters`, on the device; `meshes[c]` is caster c's mesh there.
+    /// `view`'s depth map of `casters`, on the device; `slices[c]` is caster c's mesh in
+    /// `pool`.
     pub fn render_depth_of(
         &mut self,
         view: ShadowView,
         casters: &[Caster],
-        meshes: &[Arc<GpuMesh>],
+        (pool, slices): (&Arc<VertexPool>, &[MeshSlice]),
     ) -> Result<DepthMap, GpuError> {
         let gpu = self.gpu.clone();
         if let Some(why) = gpu.lost() {
@@ -174,11 +168,11 @@ impl GpuShadows {
         }
         let res = view.resolution;
         gpu.check_texture("a shadow map", res, res)?;
-        let groups: Vec<(wgpu::BindGroup, u32)> = meshes.iter().map(|m| self.group(m)).collect();
+        let group = self.pool_group(pool);
         // The texels and the nearest depth after them.
         let bytes = (res as u64 * res as u64 + 1) * 4;
         gpu.check_buffer(&format!("a {res}² shadow map"), bytes)?;
-        let depths = gpu.scoped("shadow", || self.encode(&view, &groups, casters, bytes))?;
+        let depths = gpu.scoped("shadow", || self.encode(&view, (&group, slices), casters, bytes))?;
         let triangles = casters.iter().map(|c| c.mesh.triangles().len() as u64).sum();
         Ok(DepthMap::on_device(view, gpu, depths, triangles))
     }
@@ -188,7 +182,7 @@ impl GpuShadows {
     fn encode(
         &self,
         view: &ShadowView,
-        meshes: &[(wgpu::BindGroup, u32)],
+        (pool_group, slices): (&wgpu::BindGroup, &[MeshSlice]),
         casters: &[Caster],
         bytes: u64,
     ) -> wgpu::Buffer {
@@ -241,13 +235,13 @@ impl GpuShadows {
             });
             pass.set_pipeline(&self.pipeline.pipeline);
             pass.set_bind_group(0, &view_group, &[]);
-            for (i, (group, triangles)) in meshes.iter().enumerate() {
-                if *triangles == 0 {
+            pass.set_bind_group(1, pool_group, &[]);
+            for (i, slice) in slices.iter().enumerate() {
+                if slice.triangles == 0 {
                     continue;
                 }
-                pass.set_bind_group(1, group, &[]);
                 pass.set_bind_group(2, &caster_group, &[(i as u64 * stride) as u32]);
-                pass.draw(0..3 * triangles, 0..1);
+                pass.draw(slice.vertex_range(), 0..1);
             }
         }
         {

@@ -64,8 +64,9 @@ fn uv_differential(si: Interaction, dp: vec3<f32>) -> vec2<f32> {
     let r2 = dot(e2, dp);
     let s = (c * r1 - b * r2) / det;
     let t = (a * r2 - b * r1) / det;
-    let uv0 = leaf_uvs[3u * si.slot];
-    return (leaf_uvs[3u * si.slot + 1u] - uv0) * s + (leaf_uvs[3u * si.slot + 2u] - uv0) * t;
+    let v = pool_triangle(si.instance, si.prim);
+    let uv0 = pool_uv(v.x);
+    return (pool_uv(v.y) - uv0) * s + (pool_uv(v.z) - uv0) * t;
 }
 
 // `Material::at` through `TraceScene::material_at`: the hit's material with its textures read

@@ -11,6 +11,7 @@
 
 pub mod scene;
 
+use std::collections::HashMap;
 use std::sync::Arc;
 use std::sync::atomic::Ordering;
 
@@ -19,6 +20,7 @@ use candela_engine::components::Integrator;
 use candela_engine::frame::TraceOptions;
 use candela_engine::gpu_bytes::GpuBytes;
 use candela_engine::image::TraceFilm;
+use candela_engine::mesh::gpu::{GpuMeshes, MeshData, MeshKey, MeshSlice, MeshUploads, VertexPool};
 use candela_engine::sampling::SamplerKind;
 use glam::DVec3;
 
@@ -99,9 +101,13 @@ impl Pipelines {
 struct Uploaded {
     /// The scene these buffers hold (compared by address: a re-extracted scene is a new Arc).
     source: Arc<TraceScene>,
-    /// nodes, triangles, instances, lookup, lights, leaf uvs: bindings 1–4, 6 and 9 (5, the
-    /// materials, and 8, the texture pool, are the engine's shared tables, bound per trace).
-    buffers: [wgpu::Buffer; 6],
+    /// nodes, triangles, instances, lookup, lights: bindings 1–4 and 6 (5, the materials, 8,
+    /// the texture pool, and 9–11, the vertex pool, are the engine's shared tables).
+    buffers: [wgpu::Buffer; 5],
+    /// Where each mesh (by address) lies in the vertex pool, as the instances say, and the
+    /// pool to bind.
+    slices: HashMap<usize, MeshSlice>,
+    pool: Arc<VertexPool>,
     /// The meshes whose nodes and leaves the buffers hold (`GpuScene::meshes`), and how many
     /// bytes the node buffer has room for.
     meshes: Vec<usize>,
@@ -145,15 +151,45 @@ impl GpuTracer {
         Ok(GpuTracer { gpu, pipelines, scene: None })
     }
 
-    /// Puts `scene` on the device unless it is already there. When the meshes are those already
-    /// uploaded (instances moved, materials or lights changed) their part stays: only the top
-    /// level's nodes are written after it, and the instances, lookups and lights.
-    pub fn upload(&mut self, scene: &Arc<TraceScene>, uploads: &mut TraceUploads) -> Result<(), GpuError> {
-        if self.scene.as_ref().is_some_and(|s| Arc::ptr_eq(&s.source, scene)) {
+    /// Puts `scene` on the device unless it is already there, its meshes in the engine's
+    /// vertex pool `meshes` (shared with the raster and shadow passes: a mesh they stored is not
+    /// stored again). When the meshes are those already uploaded (instances moved, materials or
+    /// lights changed) their part stays: only the top level's nodes are written after it, and
+    /// the instances, lookups and lights.
+    pub fn upload(
+        &mut self,
+        scene: &Arc<TraceScene>,
+        meshes: &mut GpuMeshes,
+        uploads: &mut TraceUploads,
+    ) -> Result<(), GpuError> {
+        let gpu = self.gpu.clone();
+        let mut pooled = MeshUploads::default();
+        let mut slices = HashMap::new();
+        for mesh in scene.instances.iter().map(|i| &i.mesh).filter(|m| m.sphere.is_none()) {
+            let address = Arc::as_ptr(mesh) as usize;
+            if slices.contains_key(&address) {
+                continue;
+            }
+            let (key, tick) = match mesh.source {
+                Some((asset, tick)) => (MeshKey::Asset(asset), tick),
+                None => (MeshKey::Own(address), 0),
+            };
+            let data = MeshData {
+                positions: &mesh.positions,
+                normals: &mesh.normals,
+                uvs: &mesh.uvs,
+                triangles: &mesh.triangles,
+            };
+            slices.insert(address, meshes.slice_of(&gpu, key, tick, data, &mut pooled)?);
+        }
+        let pool = meshes.pool_on(&gpu, &mut pooled)?;
+        uploads.bytes += pooled.bytes;
+        uploads.geometry_bytes += pooled.bytes;
+        if let Some(current) = self.scene.as_mut().filter(|s| Arc::ptr_eq(&s.source, scene) && s.slices == slices) {
+            current.pool = pool;
             return Ok(());
         }
-        let gpu = &self.gpu;
-        let flat = GpuScene::new(scene).map_err(|what| GpuError::Unsupported {
+        let flat = GpuScene::new(scene, &slices).map_err(|what| GpuError::Unsupported {
             adapter: gpu.summary.to_string(),
             what: format!("trace: {what}"),
         })?;
@@ -163,7 +199,6 @@ impl GpuTracer {
             ("instances", &flat.instances, scene::GPU_INSTANCE_SIZE),
             ("lookups", &flat.lookup, 4),
             ("lights", &flat.lights, scene::GPU_LIGHT_SIZE),
-            ("leaf uvs", &flat.leaf_uvs, 8),
         ];
         for (what, bytes, _) in &parts {
             gpu.check_buffer(&format!("the traced scene's {what}"), bytes.len() as u64)?;
@@ -171,11 +206,11 @@ impl GpuTracer {
         let kept = self.scene.take().filter(|s| s.meshes == flat.meshes && s.node_capacity >= flat.nodes.len());
         let buffers = gpu.scoped("trace", || match &kept {
             Some(old) => {
-                let [nodes, triangles, _, _, _, leaf_uvs] = &old.buffers;
+                let [nodes, triangles, ..] = &old.buffers;
                 let geometry = flat.geometry_nodes as usize * scene::GPU_NODE_SIZE;
                 gpu.queue.write_buffer(nodes, geometry as u64, &flat.nodes.0[geometry..]);
                 let fresh = |i: usize| gpu.storage_with(parts[i].0, &parts[i].1.0, parts[i].2);
-                [nodes.clone(), triangles.clone(), fresh(2), fresh(3), fresh(4), leaf_uvs.clone()]
+                [nodes.clone(), triangles.clone(), fresh(2), fresh(3), fresh(4)]
             }
             None => parts.map(|(what, bytes, element)| gpu.storage_with(what, &bytes.0, element)),
         })?;
@@ -187,6 +222,8 @@ impl GpuTracer {
         self.scene = Some(Uploaded {
             source: scene.clone(),
             buffers,
+            slices,
+            pool,
             meshes: flat.meshes,
             node_capacity,
             tlas_root: flat.tlas_root,
@@ -262,12 +299,26 @@ impl GpuTracer {
             let sums = buffer("trace sums", U::STORAGE | U::COPY_SRC | U::COPY_DST);
             let staging = buffer("trace readback", U::MAP_READ | U::COPY_DST);
             let params = gpu.buffer_with("trace params", U::UNIFORM, &[0; PARAMS_SIZE]);
-            let [nodes, triangles, instances, lookup, lights, leaf_uvs] = &scene.buffers;
+            let [nodes, triangles, instances, lookup, lights] = &scene.buffers;
             let layout = self.pipelines.trace.get_bind_group_layout(0);
+            let pool = &scene.pool;
             let group = gpu.bind_buffers(
                 "trace",
                 &layout,
-                &[&params, nodes, triangles, instances, lookup, material_table, lights, &sums, texture_pool, leaf_uvs],
+                &[
+                    &params,
+                    nodes,
+                    triangles,
+                    instances,
+                    lookup,
+                    material_table,
+                    lights,
+                    &sums,
+                    texture_pool,
+                    &pool.indices,
+                    &pool.normals,
+                    &pool.uvs,
+                ],
             );
             (sums, staging, params, group)
         })?;
@@ -354,7 +405,7 @@ impl GpuTracer {
             let [nodes, triangles, instances, lookup, ..] = &scene.buffers;
             let layout = self.pipelines.probe.get_bind_group_layout(0);
             let bindings =
-                [(0, &params), (1, nodes), (2, triangles), (3, instances), (4, lookup), (10, &input), (11, &hits)];
+                [(0, &params), (1, nodes), (2, triangles), (3, instances), (4, lookup), (12, &input), (13, &hits)];
             let entries: Vec<wgpu::BindGroupEntry> = bindings
                 .iter()
                 .map(|&(binding, b)| wgpu::BindGroupEntry { binding, resource: b.as_entire_binding() })

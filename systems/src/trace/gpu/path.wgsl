@@ -47,9 +47,27 @@ struct Params {
 @group(0) @binding(6) var<storage, read> lights: array<TraceLight>;
 // Per pixel: the batch's Σ L (xyz) and Σ L² (xyz).
 @group(0) @binding(7) var<storage, read_write> film: array<vec4<f32>>;
-// The engine's texture pool (`texture/gpu.rs`), and each leaf slot's three vertex uvs.
+// The engine's texture pool (`texture/gpu.rs`).
 @group(0) @binding(8) var<storage, read> texture_pool: array<u32>;
-@group(0) @binding(9) var<storage, read> leaf_uvs: array<vec2<f32>>;
+// The engine's vertex pool (`mesh/gpu.rs`), shared with the raster and shadow passes: indices
+// (three per triangle, naming pool vertices), normals (xyz triples) and uvs (pairs).
+@group(0) @binding(9) var<storage, read> pool_indices: array<u32>;
+@group(0) @binding(10) var<storage, read> pool_normals: array<f32>;
+@group(0) @binding(11) var<storage, read> pool_uvs: array<f32>;
+
+// The pool's vertices of triangle `prim` of an instance's mesh.
+fn pool_triangle(instance: u32, prim: u32) -> vec3<u32> {
+    let t = instances[instance].pool.x + prim;
+    return vec3<u32>(pool_indices[3u * t], pool_indices[3u * t + 1u], pool_indices[3u * t + 2u]);
+}
+
+fn pool_normal(v: u32) -> vec3<f32> {
+    return vec3<f32>(pool_normals[3u * v], pool_normals[3u * v + 1u], pool_normals[3u * v + 2u]);
+}
+
+fn pool_uv(v: u32) -> vec2<f32> {
+    return vec2<f32>(pool_uvs[2u * v], pool_uvs[2u * v + 1u]);
+}
 
 // --- Hit points (`TraceScene::interaction`) ---
 
@@ -62,7 +80,7 @@ struct Interaction {
     material: u32,
     instance: u32,
     prim: u32,
-    // The leaf slot of a triangle hit (its vertices and uvs).
+    // The leaf slot of a triangle hit (its vertices).
     slot: u32,
 }
 
@@ -88,9 +106,10 @@ fn interaction(ray: Ray, hit: Hit) -> Interaction {
         // pbrt-v4 §6.8.6: barycentric reconstruction error.
         err_obj = gamma(7.0) * (abs(b.x * tri.v0.xyz) + abs(b.y * tri.v1.xyz) + abs(b.z * tri.v2.xyz));
         n_obj = cross(tri.v1.xyz - tri.v0.xyz, tri.v2.xyz - tri.v0.xyz);
-        ns_obj = b.x * tri.n0.xyz + b.y * tri.n1.xyz + b.z * tri.n2.xyz;
         prim = bitcast<u32>(tri.v0.w);
-        uv = b.x * leaf_uvs[3u * hit.slot] + b.y * leaf_uvs[3u * hit.slot + 1u] + b.z * leaf_uvs[3u * hit.slot + 2u];
+        let v = pool_triangle(hit.instance, prim);
+        ns_obj = b.x * pool_normal(v.x) + b.y * pool_normal(v.y) + b.z * pool_normal(v.z);
+        uv = b.x * pool_uv(v.x) + b.y * pool_uv(v.y) + b.z * pool_uv(v.z);
     }
     let m = instances[hit.instance].world_from_object;
     let normal_matrix = instances[hit.instance].normal_matrix;
@@ -299,9 +318,9 @@ fn trace_sample(@builtin(global_invocation_id) id: vec3<u32>) {
 // --- Ray queries for tests and benchmarks: closest hit and occlusion of given rays ---
 
 // Per ray: origin and t_max, then direction.
-@group(0) @binding(10) var<storage, read> probe_rays: array<vec4<f32>>;
+@group(0) @binding(12) var<storage, read> probe_rays: array<vec4<f32>>;
 // Per ray: the bits of t (of −1: no hit), instance, triangle index, occluded before t_max (1/0).
-@group(0) @binding(11) var<storage, read_write> probe_hits: array<vec4<u32>>;
+@group(0) @binding(13) var<storage, read_write> probe_hits: array<vec4<u32>>;
 
 @compute @workgroup_size(64)
 fn probe(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {

@@ -2,16 +2,18 @@
 //! mesh's binary BVH (the tree as built, before the CPU collapses it to 8-wide nodes, which are
 //! no GPU format) and then the top level over the instances, in one node array — the meshes'
 //! part first, so a scene whose instances moved (a camera move: the scene is in render space)
-//! rewrites only the top level's nodes after them; the leaves'
-//! triangles with their vertex normals in leaf order; instances; the light table with its alias
-//! bins; and the lookups (top-level leaf order, emitter light indices). Records are written
-//! value by value (`GpuBytes`), their sizes checked against naga's layout in a test.
+//! rewrites only the top level's nodes after them; the leaves' triangles (positions only, what
+//! the walk reads) in leaf order; instances, each with where its mesh's triangles start in the
+//! engine's vertex pool, from which a hit reads its normals and uvs; the light table with its
+//! alias bins; and the lookups (top-level leaf order, emitter light indices). Records are
+//! written value by value (`GpuBytes`), their sizes checked against naga's layout in a test.
 
 use std::collections::HashMap;
 use std::sync::Arc;
 
 use candela_engine::gpu_bytes::GpuBytes;
 use candela_engine::light::gpu::{NO_SHADOW, write_emissive_triangle, write_punctual};
+use candela_engine::mesh::gpu::MeshSlice;
 use glam::Vec3;
 
 use super::super::bvh::{Bvh, MAX_DEPTH, PADDING};
@@ -19,8 +21,8 @@ use super::super::lights::Light;
 use super::super::scene::{TraceMesh, TraceScene};
 
 pub const GPU_NODE_SIZE: usize = 32;
-pub const GPU_LEAF_TRIANGLE_SIZE: usize = 96;
-pub const GPU_INSTANCE_SIZE: usize = 240;
+pub const GPU_LEAF_TRIANGLE_SIZE: usize = 48;
+pub const GPU_INSTANCE_SIZE: usize = 256;
 pub const GPU_LIGHT_SIZE: usize = 112;
 /// `NONE` in the shaders.
 pub const NONE: u32 = u32::MAX;
@@ -38,8 +40,6 @@ pub struct GpuScene {
     pub instances: GpuBytes,
     pub lookup: GpuBytes,
     pub lights: GpuBytes,
-    /// Per leaf slot, its triangle's three vertex uvs (zero for padding), in `triangles`' order.
-    pub leaf_uvs: GpuBytes,
     pub tlas_root: u32,
     pub instance_count: u32,
     pub light_count: u32,
@@ -47,9 +47,10 @@ pub struct GpuScene {
 }
 
 impl GpuScene {
-    /// Flattens `scene`; an error names what the GPU walk could not hold (a tree deeper than its
-    /// stack, which the builder's cap rules out).
-    pub fn new(scene: &TraceScene) -> Result<GpuScene, String> {
+    /// Flattens `scene`, whose meshes lie in the vertex pool at `slices` (by the mesh's
+    /// address; spheres need none); an error names what the GPU walk could not hold (a tree
+    /// deeper than its stack, which the builder's cap rules out).
+    pub fn new(scene: &TraceScene, slices: &HashMap<usize, MeshSlice>) -> Result<GpuScene, String> {
         let mut out = GpuScene { environment: NONE, ..GpuScene::default() };
         let (mut node_count, mut slot_count) = (0u32, 0u32);
         let mut roots: HashMap<*const TraceMesh, u32> = HashMap::new();
@@ -73,7 +74,7 @@ impl GpuScene {
                         check_depth(&mesh.bvh, "a mesh")?;
                         let root = node_count;
                         node_count += write_nodes(&mut out.nodes, &mesh.bvh, node_count, slot_count);
-                        slot_count += write_leaf_triangles(&mut out.triangles, &mut out.leaf_uvs, mesh);
+                        slot_count += write_leaf_triangles(&mut out.triangles, mesh);
                         roots.insert(Arc::as_ptr(mesh), root);
                         out.meshes.push(Arc::as_ptr(mesh) as usize);
                         root
@@ -101,6 +102,8 @@ impl GpuScene {
             o.u32s(&[root, inst.material, emitter_base, mesh.sphere.is_some() as u32]);
             o.f32s(&sphere);
             o.f32s(&xyz0(inst.world_bounds.min)).f32s(&xyz0(inst.world_bounds.max));
+            let first_triangle = slices.get(&(Arc::as_ptr(mesh) as usize)).map_or(0, |s| s.first_triangle);
+            o.u32s(&[first_triangle, 0, 0, 0]);
         }
         out.geometry_nodes = node_count;
         if !scene.tlas.nodes.is_empty() {
@@ -120,17 +123,14 @@ impl GpuScene {
         Ok(out)
     }
 
-    /// Bytes of the meshes' part: their nodes, leaf triangles and uvs.
+    /// Bytes of the meshes' part: their nodes and leaf triangles.
     pub fn geometry_bytes(&self) -> usize {
-        self.geometry_nodes as usize * GPU_NODE_SIZE + self.triangles.len() + self.leaf_uvs.len()
+        self.geometry_nodes as usize * GPU_NODE_SIZE + self.triangles.len()
     }
 
     /// Bytes to upload in all.
     pub fn bytes(&self) -> usize {
-        [&self.nodes, &self.triangles, &self.instances, &self.lookup, &self.lights, &self.leaf_uvs]
-            .iter()
-            .map(|b| b.len())
-            .sum()
+        [&self.nodes, &self.triangles, &self.instances, &self.lookup, &self.lights].iter().map(|b| b.len()).sum()
     }
 }
 
@@ -159,23 +159,16 @@ fn write_nodes(out: &mut GpuBytes, bvh: &Bvh, node_base: u32, slot_base: u32) ->
 
 /// Appends one `LeafTriangle` per entry of the mesh's leaf order (padding as zeros, which no
 /// leaf's count reaches); returns how many.
-fn write_leaf_triangles(out: &mut GpuBytes, uvs: &mut GpuBytes, mesh: &TraceMesh) -> u32 {
+fn write_leaf_triangles(out: &mut GpuBytes, mesh: &TraceMesh) -> u32 {
     for &t in &mesh.bvh.order {
         if t == PADDING {
-            out.f32s(&[0.0; 24]);
-            uvs.f32s(&[0.0; 6]);
+            out.f32s(&[0.0; 12]);
             continue;
         }
         let tri = mesh.triangles[t as usize];
-        for &v in &tri {
-            uvs.f32s(&mesh.uvs[v as usize].to_array());
-        }
         for (k, &v) in tri.iter().enumerate() {
-            // v0.w carries the triangle's index, as bits.
+            // v0.w carries the triangle's index in its mesh, as bits.
             out.f32s(&mesh.positions[v as usize].to_array()).u32s(&[if k == 0 { t } else { 0 }]);
-        }
-        for &v in &tri {
-            out.f32s(&xyz0(mesh.normals[v as usize]));
         }
     }
     mesh.bvh.order.len() as u32

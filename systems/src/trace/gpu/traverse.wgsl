@@ -19,18 +19,16 @@ struct Node {
     count_axis: u32,
 }
 
-// 96 bytes: one triangle of a leaf, in the mesh's frame, with its vertex normals; v0.w holds
-// the triangle's index in its mesh (bits).
+// 48 bytes: one triangle of a leaf, in the mesh's frame (the walk reads positions only; a
+// hit's normals and uvs come from the vertex pool); v0.w holds the triangle's index in its
+// mesh (bits).
 struct LeafTriangle {
     v0: vec4<f32>,
     v1: vec4<f32>,
     v2: vec4<f32>,
-    n0: vec4<f32>,
-    n1: vec4<f32>,
-    n2: vec4<f32>,
 }
 
-// 240 bytes (`trace::gpu::scene`).
+// 256 bytes (`trace::gpu::scene`).
 struct Instance {
     world_from_object: mat4x4<f32>,
     object_from_world: mat4x4<f32>,
@@ -45,6 +43,8 @@ struct Instance {
     sphere: vec4<f32>,
     bounds_lo: vec4<f32>,
     bounds_hi: vec4<f32>,
+    // x: where the mesh's triangles start in the vertex pool (`pool_indices`).
+    pool: vec4<u32>,
 }
 
 // A closest hit: `slot` indexes `triangles` (0 for a sphere).
