@@ -76,6 +76,17 @@ pub fn use_gpu(engine: &mut Engine, gpu: &Arc<GpuContext>) {
 /// output buffer of `output_bytes` after them; returns the output. The harness through which
 /// WGSL that mirrors Rust is compared with it.
 pub fn run_compute(gpu: &GpuContext, source: &str, inputs: &[&[u8]], invocations: u32, output_bytes: u64) -> Vec<u8> {
+    run_compute_with(gpu, (source, &[]), inputs, invocations, output_bytes)
+}
+
+/// `run_compute` with the shader's pipeline-overridable `constants` set.
+pub fn run_compute_with(
+    gpu: &GpuContext,
+    (source, constants): (&str, &[(&str, f64)]),
+    inputs: &[&[u8]],
+    invocations: u32,
+    output_bytes: u64,
+) -> Vec<u8> {
     use wgpu::util::DeviceExt;
     let device = &gpu.device;
     let earlier = gpu.take_uncaptured();
@@ -89,7 +100,7 @@ pub fn run_compute(gpu: &GpuContext, source: &str, inputs: &[&[u8]], invocations
         layout: None,
         module: &module,
         entry_point: Some("main"),
-        compilation_options: Default::default(),
+        compilation_options: wgpu::PipelineCompilationOptions { constants, ..Default::default() },
         cache: None,
     });
     let buffers: Vec<wgpu::Buffer> = inputs
@@ -150,4 +161,19 @@ pub fn run_compute(gpu: &GpuContext, source: &str, inputs: &[&[u8]], invocations
 /// Little-endian f32s of a byte buffer.
 pub fn f32s(bytes: &[u8]) -> Vec<f32> {
     bytes.chunks_exact(4).map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect()
+}
+
+/// A buffer's words, copied to a staging buffer and read back (for tests that check what the
+/// engine put on the device).
+pub fn read_words(gpu: &GpuContext, buffer: &wgpu::Buffer) -> Vec<u32> {
+    let staging = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("test readback"),
+        size: buffer.size(),
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let mut encoder = gpu.device.create_command_encoder(&Default::default());
+    encoder.copy_buffer_to_buffer(buffer, 0, &staging, 0, buffer.size());
+    gpu.queue.submit([encoder.finish()]);
+    gpu.read_buffer(&staging).expect("the buffer reads back")
 }

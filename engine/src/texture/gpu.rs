@@ -14,6 +14,12 @@
 //! A texture reference on the GPU (`TextureRef` in `bsdf.wgsl`, 48 bytes) names its texture
 //! by the word of its level-0 record and its level count, with its filter, wraps, anisotropy
 //! and uv transform.
+//!
+//! One storage binding holds at most `max_storage_buffer_binding_size` bytes (128 MiB on
+//! Mesa's adapters and WebGPU's defaults: one 4096² texture with its mips is 85 MiB), so the
+//! pool is split into `TEXTURE_POOL_PARTS` bindings of 2^`part_shift` words each; word i is
+//! word i mod 2^shift of part i >> shift (`texture_word` in `texture.wgsl`). A pool over all
+//! parts is refused with the figures.
 
 use bevy_ecs::resource::Resource;
 
@@ -26,9 +32,72 @@ use crate::assets::{Assets, Handle};
 use crate::backend::{GpuContext, GpuError};
 use crate::gpu_bytes::GpuBytes;
 
-/// The WGSL twin of the filters; it reads a `texture_pool: array<u32>` that the including
-/// shader declares (binding numbers are the shader's).
+/// The WGSL twin of the filters; it reads the pool's parts `texture_pool0` … `texture_pool3`,
+/// which the including shader declares (`pool_declarations`: binding numbers are the
+/// shader's).
 pub const TEXTURE_WGSL: &str = include_str!("texture.wgsl");
+
+/// Storage bindings the pool is split across (GL's 16 storage buffers per stage leave the
+/// raster's vertex stage room for four).
+pub const TEXTURE_POOL_PARTS: usize = 4;
+/// The largest part: 2^30 words (4 GiB), past which a binding's byte size leaves u32.
+const MAX_PART_SHIFT: u32 = 30;
+
+/// The WGSL declarations of the pool's parts in `group` at `bindings`.
+pub fn pool_declarations(group: u32, bindings: [u32; TEXTURE_POOL_PARTS]) -> String {
+    bindings
+        .iter()
+        .enumerate()
+        .map(|(part, b)| format!("@group({group}) @binding({b}) var<storage, read> texture_pool{part}: array<u32>;\n"))
+        .collect()
+}
+
+/// log2 of the words of one pool part on `gpu`: the most a binding there holds.
+pub fn part_shift(gpu: &GpuContext) -> u32 {
+    let limits = gpu.device.limits();
+    let words = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size) / 4;
+    words.max(1).ilog2().min(MAX_PART_SHIFT)
+}
+
+/// The pool on a device: its parts (unused ones bind the first, never read) and the part size.
+#[derive(Debug)]
+pub struct TexturePool {
+    pub parts: [wgpu::Buffer; TEXTURE_POOL_PARTS],
+    pub part_shift: u32,
+    /// Whether it takes more than one part (`TEXTURE_POOL_SPLIT`: shaders for an unsplit pool
+    /// read part 0 directly).
+    pub split: bool,
+}
+
+impl TexturePool {
+    /// `words` uploaded to `gpu` in parts of 2^`shift` words; refused with the figures when
+    /// they need more parts than there are.
+    pub fn new(gpu: &GpuContext, words: &GpuBytes, shift: u32) -> Result<TexturePool, GpuError> {
+        let part_bytes = 4usize << shift;
+        let needed = words.len().div_ceil(part_bytes).max(1);
+        if needed > TEXTURE_POOL_PARTS {
+            let mib = |bytes: usize| bytes as f64 / (1u64 << 20) as f64;
+            return Err(GpuError::Unsupported {
+                adapter: gpu.summary.to_string(),
+                what: format!(
+                    "hold a texture pool of {:.2} MiB: {TEXTURE_POOL_PARTS} bindings of {:.2} MiB hold {:.2} MiB",
+                    mib(words.len()),
+                    mib(part_bytes),
+                    mib(TEXTURE_POOL_PARTS * part_bytes)
+                ),
+            });
+        }
+        // (Copyable, so tests can read the parts back.)
+        let usage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC;
+        let mut uploaded: Vec<wgpu::Buffer> =
+            words.0.chunks(part_bytes).map(|part| gpu.buffer_with("texture pool", usage, part)).collect();
+        if uploaded.is_empty() {
+            uploaded.push(gpu.buffer_with("texture pool", usage, &[0; 4]));
+        }
+        let parts = std::array::from_fn(|i| uploaded.get(i).unwrap_or(&uploaded[0]).clone());
+        Ok(TexturePool { parts, part_shift: shift, split: uploaded.len() > 1 })
+    }
+}
 
 /// Bytes of one `TextureRef` record.
 pub const GPU_TEXTURE_REF_SIZE: usize = 48;
@@ -146,7 +215,7 @@ struct Uploaded {
     gpu: std::sync::Arc<GpuContext>,
     /// `Assets::change_tick` and length when uploaded.
     version: (u64, usize),
-    buffer: wgpu::Buffer,
+    pool: TexturePool,
     layout: TextureLayout,
 }
 
@@ -158,15 +227,14 @@ impl GpuTextures {
             return Ok(0);
         }
         let (bytes, layout) = pool_bytes(textures);
-        gpu.check_buffer("the texture pool", bytes.len() as u64)?;
-        let buffer = gpu.storage_with("texture pool", &bytes.0, 4);
-        self.current = Some(Uploaded { gpu: gpu.clone(), version, buffer, layout });
+        let pool = TexturePool::new(gpu, &bytes, part_shift(gpu))?;
+        self.current = Some(Uploaded { gpu: gpu.clone(), version, pool, layout });
         Ok(bytes.len() as u64)
     }
 
-    /// The pool's buffer and layout (after `sync`).
-    pub fn current(&self) -> Option<(&wgpu::Buffer, &TextureLayout)> {
-        self.current.as_ref().map(|u| (&u.buffer, &u.layout))
+    /// The pool and its layout (after `sync`).
+    pub fn current(&self) -> Option<(&TexturePool, &TextureLayout)> {
+        self.current.as_ref().map(|u| (&u.pool, &u.layout))
     }
 }
 
@@ -181,8 +249,8 @@ mod tests {
     #[test]
     fn the_codes_and_constants_are_the_wgsl_ones() {
         use crate::texture::WrapMode;
-        let pool = "@group(0) @binding(0) var<storage, read> texture_pool: array<u32>;";
-        let wgsl = crate::wgsl::constants(&crate::wgsl::TEXTURE, pool);
+        let pool = pool_declarations(0, [0, 1, 2, 3]);
+        let wgsl = crate::wgsl::constants(&crate::wgsl::TEXTURE, &pool);
         assert_eq!(wgsl["TEXTURE_NONE"], NO_TEXTURE as f64);
         for (filter, name) in
             TextureFilter::ALL.into_iter().zip(["NEAREST", "BILINEAR", "TRILINEAR", "ANISOTROPIC", "EWA"])

@@ -1,8 +1,10 @@
 // Texture filtering: the WGSL twin of `texture/filter.rs` and `texture/ewa.rs`, function for
-// function, reading the texture pool (`texture/gpu.rs` documents its layout) that the including
-// shader declares as `texture_pool: array<u32>`. `TextureRef` is declared in bsdf.wgsl, with
-// the material records that hold it. Tests compare every filter against Rust on random
-// footprints.
+// function, reading the texture pool (`texture/gpu.rs` documents its layout) through
+// `texture_word`: the pool is split across `TEXTURE_POOL_PARTS` storage bindings of 2^shift
+// words each (one binding holds at most the adapter's `max_storage_buffer_binding_size`), which
+// the including shader declares as `texture_pool0` … `texture_pool3` (`pool_declarations`
+// writes them). `TextureRef` is declared in bsdf.wgsl, with the material records that hold it.
+// Tests compare every filter against Rust on random footprints, on a pool split at small parts.
 
 const TEXTURE_NONE: u32 = 0xffffffffu;
 const FILTER_NEAREST: u32 = 0u;
@@ -20,10 +22,37 @@ const EWA_ALPHA: f32 = 2.0;
 const EWA_AXIS_SCALE: f32 = 0.7825;
 const EWA_DISC: f32 = 0.55;
 
+// log2 of the words in one part of the pool (`TexturePool::part_shift`), set per device when the
+// pipeline is made.
+override TEXTURE_PART_SHIFT: u32 = 25u;
+// Whether the pool takes more than one part (`TexturePool::split`). A pipeline for an unsplit
+// pool compiles the part selection out: llvmpipe inlines every call, so a selection at every
+// word read costs compile and run time in every filter.
+override TEXTURE_POOL_SPLIT: bool = true;
+
+// Word i of the pool.
+fn texture_word(i: u32) -> u32 {
+    if !TEXTURE_POOL_SPLIT {
+        return texture_pool0[i];
+    }
+    let part = i >> TEXTURE_PART_SHIFT;
+    let j = i & ((1u << TEXTURE_PART_SHIFT) - 1u);
+    if part == 0u {
+        return texture_pool0[j];
+    }
+    if part == 1u {
+        return texture_pool1[j];
+    }
+    if part == 2u {
+        return texture_pool2[j];
+    }
+    return texture_pool3[j];
+}
+
 // A level record: first texel word, width, height, flags (1: float texels, 2: sRGB codes).
 fn texture_level(first: u32, level: u32) -> vec4<u32> {
     let w = first + 4u * level;
-    return vec4<u32>(texture_pool[w], texture_pool[w + 1u], texture_pool[w + 2u], texture_pool[w + 3u]);
+    return vec4<u32>(texture_word(w), texture_word(w + 1u), texture_word(w + 2u), texture_word(w + 3u));
 }
 
 fn texture_level_size(first: u32, level: u32) -> vec2<f32> {
@@ -37,21 +66,21 @@ fn texture_texel(record: vec4<u32>, x: u32, y: u32) -> vec4<f32> {
     if (record.w & 1u) != 0u {
         let w = record.x + 4u * i;
         return vec4<f32>(
-            bitcast<f32>(texture_pool[w]),
-            bitcast<f32>(texture_pool[w + 1u]),
-            bitcast<f32>(texture_pool[w + 2u]),
-            bitcast<f32>(texture_pool[w + 3u]),
+            bitcast<f32>(texture_word(w)),
+            bitcast<f32>(texture_word(w + 1u)),
+            bitcast<f32>(texture_word(w + 2u)),
+            bitcast<f32>(texture_word(w + 3u)),
         );
     }
-    let word = texture_pool[record.x + i];
+    let word = texture_word(record.x + i);
     let codes = vec4<u32>(word & 0xffu, (word >> 8u) & 0xffu, (word >> 16u) & 0xffu, word >> 24u);
     var rgb = vec3<f32>(codes.xyz) / 255.0;
     if (record.w & 2u) != 0u {
         // The sRGB table heads the pool.
         rgb = vec3<f32>(
-            bitcast<f32>(texture_pool[codes.x]),
-            bitcast<f32>(texture_pool[codes.y]),
-            bitcast<f32>(texture_pool[codes.z]),
+            bitcast<f32>(texture_word(codes.x)),
+            bitcast<f32>(texture_word(codes.y)),
+            bitcast<f32>(texture_word(codes.z)),
         );
     }
     return vec4<f32>(rgb, f32(codes.w) / 255.0);

@@ -2,8 +2,11 @@
 //! the next frame (said in the report), and frames are bit-identical run to run on one
 //! adapter.
 
+use candela_engine::assets::Assets;
 use candela_engine::backend::{AdapterSummary, BackendKind, GpuContext, gpu};
 use candela_engine::frame::PassId;
+use candela_engine::texture::Texture;
+use candela_engine::texture::gpu::{GpuTextures, pool_bytes};
 use candela_tests::gpu::{on_every_adapter, own_device, use_gpu};
 use candela_tests::{On, engine, frame_on, render, scene, set_first_camera, trace_only};
 
@@ -136,8 +139,9 @@ fn a_lost_device_moves_the_trace_pass_to_the_cpu_and_keeps_the_film() {
 
 /// Work over the device's limits is refused before allocation with the figure, never a
 /// validation panic: on a device limited to 1024-texel sides and 64 KiB storage buffers, a
-/// 2048-wide frame names its size and the limit, and a traced scene whose BVH needs more than
-/// 64 KiB names the buffer and the limit.
+/// 2048-wide frame names its size and the limit, a traced scene whose BVH needs more than
+/// 64 KiB names the buffer and the limit, and a texture pool over its four bindings names its
+/// size and theirs.
 #[test]
 fn work_over_the_device_limits_is_refused_with_the_figures() {
     use candela_engine::frame::TraceOptions;
@@ -159,5 +163,55 @@ fn work_over_the_device_limits_is_refused_with_the_figures() {
         let report = bunny.run_frame();
         let message = report.errors.join("\n");
         assert!(message.contains("the traced scene's") && message.contains("65536 bytes"), "{message}");
+
+        let textured = engine(&scene("textured.ron"));
+        let textures = textured.world().resource::<Assets<Texture>>();
+        let refused = GpuTextures::default().sync(&small, textures).expect_err("over four bindings of 64 KiB");
+        assert!(refused.to_string().contains("4 bindings of 0.06 MiB hold 0.25 MiB"), "{refused}");
+    });
+}
+
+/// A texture pool larger than one binding is split across several: on a device whose bindings
+/// hold a third of `textured.ron`'s pool, the pool takes two or three parts of the largest power
+/// of two words that fit, each a buffer of its own, whose contents are the pool's words; and
+/// the scene's raster frame there (a pipeline that picks each word's part) is the unlimited
+/// device's (one part), bit for bit. (The tracer reads the pool with the same `texture_word`,
+/// which `the_wgsl_filters_match_the_rust_ones` runs split in a compute shader; a traced frame
+/// here would compile the tracer once more, minutes on llvmpipe without a shader cache.)
+#[test]
+fn a_texture_pool_over_one_binding_is_split_across_several() {
+    on_every_adapter("texture pool parts", |shared| {
+        let textured = engine(&scene("textured.ron"));
+        let textures = textured.world().resource::<Assets<Texture>>();
+        let (words, _) = pool_bytes(textures);
+        let part = (words.len() as u64 / 3).next_power_of_two();
+        let limits = wgpu::Limits { max_storage_buffer_binding_size: part, ..shared.adapter.limits() };
+        let small = own_device(shared, Some(limits));
+        let mut pool = GpuTextures::default();
+        assert_eq!(pool.sync(&small, textures).expect("the pool fits four parts"), words.len() as u64);
+        let (parts, _) = pool.current().expect("synced");
+        assert_eq!(4u64 << parts.part_shift, part, "parts of the largest power of two that fits");
+        let used = words.len().div_ceil(part as usize);
+        assert!((2..=4).contains(&used), "{used} parts");
+        let mut read = Vec::new();
+        for buffer in &parts.parts[..used] {
+            read.extend(candela_tests::gpu::read_words(&small, buffer));
+        }
+        let expected: Vec<u32> =
+            words.0.chunks_exact(4).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect();
+        assert_eq!(&read[..expected.len()], &expected[..], "the parts hold the pool's words in order");
+
+        let frames = |gpu: &std::sync::Arc<GpuContext>| {
+            let mut e = engine(&scene("textured.ron"));
+            // Shadow maps that fit the small bindings too.
+            let lights = candela_systems::shadow::ShadowLights::find(e.world_mut());
+            lights.apply(e.world_mut(), Some((Some(64), None)));
+            set_first_camera(&mut e, |c| (c.width, c.height) = (48, 36));
+            use_gpu(&mut e, gpu);
+            frame_on(&mut e, BackendKind::Wgpu, &[PassId::Raster]);
+            let camera = e.cameras()[0];
+            e.frame(camera).expect("a film").clone()
+        };
+        assert!(frames(&small).pixels() == frames(shared).pixels(), "the raster frame differs with a split pool");
     });
 }

@@ -9,7 +9,7 @@ use candela_engine::frame::{PassId, RenderMode, TraceOptions};
 use candela_engine::gpu_bytes::GpuBytes;
 use candela_engine::image::flip;
 use candela_engine::material::{Material, set_texture_filter};
-use candela_engine::texture::gpu::{pool_bytes, write_texture_ref};
+use candela_engine::texture::gpu::{TEXTURE_POOL_PARTS, pool_bytes, pool_declarations, write_texture_ref};
 use candela_engine::texture::{
     ColorSpace, Sampler, Texture, TextureFilter, TextureRef, UvSet, UvTransform, Wrap, WrapMode, sample,
 };
@@ -22,11 +22,11 @@ use super::random::Random;
 
 const N: usize = 8192;
 
+/// Bindings 0–3 are the pool's parts (`pool_declarations`).
 const KERNEL: &str = r#"
-@group(0) @binding(0) var<storage, read> texture_pool: array<u32>;
-@group(0) @binding(1) var<storage, read> refs: array<TextureRef>;
-@group(0) @binding(2) var<storage, read> queries: array<vec4<f32>>;
-@group(0) @binding(3) var<storage, read_write> out: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read> refs: array<TextureRef>;
+@group(0) @binding(5) var<storage, read> queries: array<vec4<f32>>;
+@group(0) @binding(6) var<storage, read_write> out: array<vec4<f32>>;
 
 @compute @workgroup_size(64)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
@@ -59,6 +59,8 @@ fn has_jumps(filter: TextureFilter) -> bool {
     matches!(filter, TextureFilter::Nearest | TextureFilter::Anisotropic)
 }
 
+/// The pool is split across all four of its bindings here (parts of 2^shift words, the least
+/// shift that fits), so lookups cross parts as they do in a scene of several hundred MiB.
 /// The bound is 1e-4 + 1e-4·|x|, and 0.5% of the jumpy filters' lookups may miss it. Measured on
 /// lavapipe and llvmpipe GL: the continuous filters within 54% of it (f32 rounding, FMA
 /// contraction, WGSL's exp/log2/sqrt within a few ULP), no jumpy lookup outside it. (This test
@@ -101,12 +103,17 @@ fn the_wgsl_filters_match_the_rust_ones() {
         jumpy.push(has_jumps(filter));
         described.push(format!("{reference:?} uv {uv} dx {dx} dy {dy}"));
     }
-    let source = assemble(&[&TEXTURE], &[KERNEL]);
+    let declarations = pool_declarations(0, [0, 1, 2, 3]);
+    let source = assemble(&[&TEXTURE], &[&declarations, KERNEL]);
+    let part_words = (words.len() / 4).div_ceil(TEXTURE_POOL_PARTS).next_power_of_two();
+    let parts: Vec<&[u8]> = words.0.chunks(4 * part_words).collect();
+    assert_eq!(parts.len(), TEXTURE_POOL_PARTS, "the pool spans every part");
+    let constants = [("TEXTURE_PART_SHIFT", part_words.ilog2() as f64), ("TEXTURE_POOL_SPLIT", 1.0)];
     on_every_adapter("texture filters", |gpu| {
-        let out = f32s(&candela_tests::gpu::run_compute(
+        let out = f32s(&candela_tests::gpu::run_compute_with(
             gpu,
-            &source,
-            &[&words.0, &refs.0, &queries.0],
+            (&source, &constants),
+            &[parts[0], parts[1], parts[2], parts[3], &refs.0, &queries.0],
             N as u32,
             (N * 16) as u64,
         ));

@@ -7,22 +7,8 @@ use candela_engine::assets::Assets;
 use candela_engine::backend::GpuContext;
 use candela_engine::mesh::gpu::{GpuMeshes, MeshSlice, MeshUploads, VertexPool};
 use candela_engine::mesh::{Mesh, cube, quad, sphere};
-use candela_tests::gpu::on_every_adapter;
+use candela_tests::gpu::{on_every_adapter, read_words as words};
 use glam::Vec3;
-
-/// One of the pool's buffers, read back as words.
-fn words(gpu: &GpuContext, buffer: &wgpu::Buffer) -> Vec<u32> {
-    let staging = gpu.device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("pool readback"),
-        size: buffer.size(),
-        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-        mapped_at_creation: false,
-    });
-    let mut encoder = gpu.device.create_command_encoder(&Default::default());
-    encoder.copy_buffer_to_buffer(buffer, 0, &staging, 0, buffer.size());
-    gpu.queue.submit([encoder.finish()]);
-    gpu.read_buffer(&staging).expect("the pool reads back")
-}
 
 /// Whether `pool` holds `mesh` at `slice`: its positions, normals and uvs at the slice's
 /// vertices, and its triangles as pool vertices (each index moved by the first vertex).

@@ -24,6 +24,7 @@ use candela_engine::material::{Material, ShadingFrequency};
 use candela_engine::mesh::gpu::{MeshSlice, VertexPool};
 use candela_engine::shadow::LightShadow;
 use candela_engine::shadow::gpu::{DepthWords, GPU_SHADOW_LIGHT_SIZE, GPU_SHADOW_MAP_SIZE, ShadowTables};
+use candela_engine::texture::gpu::TexturePool;
 use glam::{Mat3, Vec2, Vec3};
 
 use self::pipeline::{DEPTH_FORMAT, Features, Layouts, Target};
@@ -97,7 +98,7 @@ pub struct GpuRaster {
 pub struct Surfaces<'a> {
     pub materials: &'a [Material],
     pub material_table: &'a wgpu::Buffer,
-    pub texture_pool: &'a wgpu::Buffer,
+    pub texture_pool: &'a TexturePool,
 }
 
 impl GpuRaster {
@@ -216,6 +217,7 @@ impl GpuRaster {
             vertex_lighting: draws.iter().any(|d| materials[d.material as usize].shading != ShadingFrequency::Phong),
             motion: view.motion.is_some(),
             textures: draws.iter().any(|d| materials[d.material as usize].is_textured()),
+            split_texture_pool: surfaces.texture_pool.split,
         };
         let pipeline = self.layouts.pipeline(&gpu, target, features)?;
         let sources = shadow_sources(lights);
@@ -401,7 +403,7 @@ impl GpuRaster {
             .into_iter()
             .chain(&buffers)
             .chain(&shadows.buffers)
-            .chain([surfaces.texture_pool])
+            .chain(&surfaces.texture_pool.parts)
             .collect();
         self.gpu.bind_buffers("view", &self.layouts.view, &bound)
     }

@@ -62,10 +62,12 @@ pub struct Features {
     pub vertex_lighting: bool,
     pub motion: bool,
     pub textures: bool,
+    /// The texture pool takes more than one binding.
+    pub split_texture_pool: bool,
 }
 
-/// Bind group layouts: 0 the view (uniforms, materials, lights, shadows, the texture pool), 1 a
-/// mesh, 2 a draw.
+/// Bind group layouts: 0 the view (uniforms, materials, lights, shadows, the texture pool's
+/// parts), 1 the vertex pool, 2 a draw.
 #[derive(Debug)]
 pub struct Layouts {
     pub view: wgpu::BindGroupLayout,
@@ -88,7 +90,9 @@ fn uniform(binding: u32, dynamic: bool) -> wgpu::BindGroupLayoutEntry {
 impl Layouts {
     pub fn new(gpu: &GpuContext) -> Result<Layouts, GpuError> {
         let device = &gpu.device;
-        let needed = 13; // storage buffers the vertex stage binds (Gouraud lighting reads them all)
+        // Storage buffers the vertex stage binds (Gouraud lighting reads them all): the tables of
+        // group 0 with the texture pool's parts, and the vertex pool's four.
+        let needed = 12 + candela_engine::texture::gpu::TEXTURE_POOL_PARTS as u32;
         let have = device.limits().max_storage_buffers_per_shader_stage;
         if have < needed {
             return Err(GpuError::Unsupported {
@@ -110,6 +114,9 @@ impl Layouts {
                     storage(7),
                     storage(8),
                     storage(9),
+                    storage(10),
+                    storage(11),
+                    storage(12),
                 ],
             });
             let mesh = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -158,6 +165,8 @@ impl Layouts {
             ("VERTEX_LIGHTING", flag(features.vertex_lighting)),
             ("MOTION", flag(features.motion)),
             ("TEXTURES", flag(features.textures)),
+            ("TEXTURE_PART_SHIFT", candela_engine::texture::gpu::part_shift(gpu) as f64),
+            ("TEXTURE_POOL_SPLIT", flag(features.split_texture_pool)),
         ];
         let options = wgpu::PipelineCompilationOptions { constants: &constants, ..Default::default() };
         let color =

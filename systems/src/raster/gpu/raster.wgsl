@@ -52,7 +52,7 @@ struct Draw {
 @group(0) @binding(6) var<storage, read> shadow_maps: array<ShadowMap>;
 @group(0) @binding(7) var<storage, read> shadow_depths: array<u32>;
 @group(0) @binding(8) var<storage, read> shadow_pattern: array<vec2<f32>>;
-@group(0) @binding(9) var<storage, read> texture_pool: array<u32>;
+// Bindings 9–12: the texture pool's parts (`texture::gpu::pool_declarations`).
 
 // One mesh: positions and normals as packed xyz triples, indices three per triangle, uvs as
 // packed pairs.

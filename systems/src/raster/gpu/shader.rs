@@ -2,6 +2,7 @@
 //! texture-filter modules, the pass's per-light kernels (`raster/lighting.wgsl`), then
 //! `raster.wgsl`.
 
+use candela_engine::texture::gpu::pool_declarations;
 use candela_engine::wgsl::{BSDF, LIGHTS, SHADOW_FILTER, TEXTURE, assemble};
 
 use crate::raster::lighting::LIGHTING_WGSL;
@@ -10,7 +11,8 @@ pub const RASTER_WGSL: &str = include_str!("raster.wgsl");
 
 /// The whole raster module's source.
 pub fn raster_source() -> String {
-    assemble(&[&BSDF, &LIGHTS, &SHADOW_FILTER, &TEXTURE], &[LIGHTING_WGSL, RASTER_WGSL])
+    let pool = pool_declarations(0, [9, 10, 11, 12]);
+    assemble(&[&BSDF, &LIGHTS, &SHADOW_FILTER, &TEXTURE], &[&pool, LIGHTING_WGSL, RASTER_WGSL])
 }
 
 /// The per-light kernels with what they need, then `kernel`: for tests that run them against

@@ -22,6 +22,7 @@ use candela_engine::gpu_bytes::GpuBytes;
 use candela_engine::image::TraceFilm;
 use candela_engine::mesh::gpu::{GpuMeshes, MeshData, MeshKey, MeshSlice, MeshUploads, VertexPool};
 use candela_engine::sampling::SamplerKind;
+use candela_engine::texture::gpu::TexturePool;
 use glam::DVec3;
 
 pub use self::scene::GpuScene;
@@ -56,7 +57,9 @@ const TILE: u32 = 8;
 /// The whole shader: the engine's twins, then the tracer's files.
 pub fn trace_shader_source() -> String {
     use candela_engine::wgsl::{BSDF, LIGHTS, SAMPLER, SCATTER, TEXTURE, assemble};
-    assemble(&[&BSDF, &SCATTER, &SAMPLER, &LIGHTS, &TEXTURE], &TRACE_SOURCES)
+    let pool = candela_engine::texture::gpu::pool_declarations(0, [8, 12, 13, 14]);
+    let sources: Vec<&str> = std::iter::once(pool.as_str()).chain(TRACE_SOURCES).collect();
+    assemble(&[&BSDF, &SCATTER, &SAMPLER, &LIGHTS, &TEXTURE], &sources)
 }
 
 /// The binding-free light sampler (`sample_light`, `light_pdf_point`) with what it needs, for
@@ -66,10 +69,12 @@ pub fn light_sampler_source(kernel: &str) -> String {
     assemble(&[&LIGHTS, &WARP], &[GEOMETRY_WGSL, LIGHT_SAMPLING_WGSL, kernel])
 }
 
-/// The two entry points, per device (`GpuContext::shared`).
+/// The two entry points, per device (`GpuContext::shared`): `probe`, and `trace_sample` for an
+/// unsplit and a split texture pool (`TEXTURE_POOL_SPLIT`), each made when first needed.
 #[derive(Debug)]
 struct Pipelines {
-    trace: wgpu::ComputePipeline,
+    module: wgpu::ShaderModule,
+    trace: [std::sync::Mutex<Option<wgpu::ComputePipeline>>; 2],
     probe: wgpu::ComputePipeline,
 }
 
@@ -81,18 +86,35 @@ impl Pipelines {
                 label: Some("trace"),
                 source: wgpu::ShaderSource::Wgsl(source.into()),
             });
-            let pipeline = |entry: &str| {
-                gpu.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                    label: Some(entry),
-                    layout: None,
-                    module: &module,
-                    entry_point: Some(entry),
-                    compilation_options: Default::default(),
-                    cache: None,
-                })
-            };
-            Pipelines { trace: pipeline("trace_sample"), probe: pipeline("probe") }
+            let probe = Pipelines::build(gpu, &module, "probe", false);
+            Pipelines { module, trace: Default::default(), probe }
         })
+    }
+
+    fn build(gpu: &GpuContext, module: &wgpu::ShaderModule, entry: &str, split: bool) -> wgpu::ComputePipeline {
+        let constants = [
+            ("TEXTURE_PART_SHIFT", candela_engine::texture::gpu::part_shift(gpu) as f64),
+            ("TEXTURE_POOL_SPLIT", split as u32 as f64),
+        ];
+        gpu.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some(entry),
+            layout: None,
+            module,
+            entry_point: Some(entry),
+            compilation_options: wgpu::PipelineCompilationOptions { constants: &constants, ..Default::default() },
+            cache: None,
+        })
+    }
+
+    /// The trace entry point for a texture pool that is `split` or not.
+    fn trace(&self, gpu: &GpuContext, split: bool) -> Result<wgpu::ComputePipeline, GpuError> {
+        let mut slot = self.trace[split as usize].lock().unwrap_or_else(|p| p.into_inner());
+        if let Some(pipeline) = slot.as_ref() {
+            return Ok(pipeline.clone());
+        }
+        let pipeline = gpu.scoped("trace", || Pipelines::build(gpu, &self.module, "trace_sample", split))?;
+        *slot = Some(pipeline.clone());
+        Ok(pipeline)
     }
 }
 
@@ -268,7 +290,7 @@ impl GpuTracer {
         camera: &TraceCamera,
         options: &TraceOptions,
         control: &TraceControl,
-        (material_table, texture_pool): (&wgpu::Buffer, &wgpu::Buffer),
+        (material_table, texture_pool): (&wgpu::Buffer, &TexturePool),
         samples: &mut u64,
     ) -> Result<(), GpuError> {
         let gpu = self.gpu.clone();
@@ -286,6 +308,7 @@ impl GpuTracer {
         gpu.check_buffer("the traced film", pixels * FILM_PIXEL_SIZE)?;
         let scene = self.uploaded()?;
         let device = &gpu.device;
+        let pipeline = self.pipelines.trace(&gpu, texture_pool.split)?;
         let (sums, staging, params, group) = gpu.scoped("trace", || {
             let buffer = |label, usage| {
                 device.create_buffer(&wgpu::BufferDescriptor {
@@ -300,7 +323,7 @@ impl GpuTracer {
             let staging = buffer("trace readback", U::MAP_READ | U::COPY_DST);
             let params = gpu.buffer_with("trace params", U::UNIFORM, &[0; PARAMS_SIZE]);
             let [nodes, triangles, instances, lookup, lights] = &scene.buffers;
-            let layout = self.pipelines.trace.get_bind_group_layout(0);
+            let layout = pipeline.get_bind_group_layout(0);
             let pool = &scene.pool;
             let group = gpu.bind_buffers(
                 "trace",
@@ -314,10 +337,13 @@ impl GpuTracer {
                     material_table,
                     lights,
                     &sums,
-                    texture_pool,
+                    &texture_pool.parts[0],
                     &pool.indices,
                     &pool.normals,
                     &pool.uvs,
+                    &texture_pool.parts[1],
+                    &texture_pool.parts[2],
+                    &texture_pool.parts[3],
                 ],
             );
             (sums, staging, params, group)
@@ -347,7 +373,7 @@ impl GpuTracer {
                     let mut encoder = device.create_command_encoder(&Default::default());
                     {
                         let mut pass = encoder.begin_compute_pass(&Default::default());
-                        pass.set_pipeline(&self.pipelines.trace);
+                        pass.set_pipeline(&pipeline);
                         pass.set_bind_group(0, &group, &[]);
                         pass.dispatch_workgroups(w.div_ceil(TILE), h.div_ceil(TILE), 1);
                     }
@@ -405,7 +431,7 @@ impl GpuTracer {
             let [nodes, triangles, instances, lookup, ..] = &scene.buffers;
             let layout = self.pipelines.probe.get_bind_group_layout(0);
             let bindings =
-                [(0, &params), (1, nodes), (2, triangles), (3, instances), (4, lookup), (12, &input), (13, &hits)];
+                [(0, &params), (1, nodes), (2, triangles), (3, instances), (4, lookup), (15, &input), (16, &hits)];
             let entries: Vec<wgpu::BindGroupEntry> = bindings
                 .iter()
                 .map(|&(binding, b)| wgpu::BindGroupEntry { binding, resource: b.as_entire_binding() })

@@ -47,8 +47,7 @@ struct Params {
 @group(0) @binding(6) var<storage, read> lights: array<TraceLight>;
 // Per pixel: the batch's Σ L (xyz) and Σ L² (xyz).
 @group(0) @binding(7) var<storage, read_write> film: array<vec4<f32>>;
-// The engine's texture pool (`texture/gpu.rs`).
-@group(0) @binding(8) var<storage, read> texture_pool: array<u32>;
+// Bindings 8 and 12–14: the engine's texture pool's parts (`texture::gpu::pool_declarations`).
 // The engine's vertex pool (`mesh/gpu.rs`), shared with the raster and shadow passes: indices
 // (three per triangle, naming pool vertices), normals (xyz triples) and uvs (pairs).
 @group(0) @binding(9) var<storage, read> pool_indices: array<u32>;
@@ -318,9 +317,9 @@ fn trace_sample(@builtin(global_invocation_id) id: vec3<u32>) {
 // --- Ray queries for tests and benchmarks: closest hit and occlusion of given rays ---
 
 // Per ray: origin and t_max, then direction.
-@group(0) @binding(12) var<storage, read> probe_rays: array<vec4<f32>>;
+@group(0) @binding(15) var<storage, read> probe_rays: array<vec4<f32>>;
 // Per ray: the bits of t (of −1: no hit), instance, triangle index, occluded before t_max (1/0).
-@group(0) @binding(13) var<storage, read_write> probe_hits: array<vec4<u32>>;
+@group(0) @binding(16) var<storage, read_write> probe_hits: array<vec4<u32>>;
 
 @compute @workgroup_size(64)
 fn probe(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
