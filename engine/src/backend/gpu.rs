@@ -416,6 +416,20 @@ impl GpuContext {
         Ok(words)
     }
 
+    /// The words of `buffer` (made with `COPY_SRC`), copied to a staging buffer and read back.
+    pub fn copy_and_read(&self, buffer: &wgpu::Buffer) -> Result<Vec<u32>, GpuError> {
+        let staging = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: buffer.size(),
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        let mut encoder = self.device.create_command_encoder(&Default::default());
+        encoder.copy_buffer_to_buffer(buffer, 0, &staging, 0, buffer.size());
+        self.queue.submit([encoder.finish()]);
+        self.read_buffer(&staging)
+    }
+
     /// A storage buffer holding `bytes`, at least `element` long: a runtime-sized array binding
     /// holds at least one element, so an empty table binds one of zeros.
     pub fn storage_with(&self, label: &str, bytes: &[u8], element: usize) -> wgpu::Buffer {

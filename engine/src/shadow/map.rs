@@ -119,16 +119,7 @@ impl DeviceDepth {
     /// only on the backend that rendered it, see `ShadowMaps`, so only tools read maps back.)
     fn read_back(&self, resolution: u32) -> HostDepth {
         let texels = resolution as usize * resolution as usize;
-        let staging = self.gpu.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("shadow readback"),
-            size: self.buffer.size(),
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
-        });
-        let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
-        encoder.copy_buffer_to_buffer(&self.buffer, 0, &staging, 0, self.buffer.size());
-        self.gpu.queue.submit([encoder.finish()]);
-        let words = self.gpu.read_buffer(&staging).unwrap_or_default();
+        let words = self.gpu.copy_and_read(&self.buffer).unwrap_or_default();
         if words.len() <= texels {
             return HostDepth { depth: vec![f32::INFINITY; texels], nearest: f32::INFINITY };
         }

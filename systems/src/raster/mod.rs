@@ -359,6 +359,8 @@ impl Rasterizer for GpuRasterizer<'_> {
             ("materials_uploaded", self.materials_uploaded),
             ("shadow_tables_reused", u.shadow_tables_reused),
             ("bytes_uploaded", u.bytes + self.mesh_uploads.bytes),
+            // The vertex pool's growth, moved on the device.
+            ("pool_bytes_copied_on_device", self.mesh_uploads.bytes_copied_on_device),
             ("shadow_depth_bytes_uploaded", u.shadow_depth_bytes),
             ("shadow_depth_bytes_copied_on_device", u.shadow_depth_bytes_copied),
             ("texture_bytes_uploaded", self.texture_bytes),

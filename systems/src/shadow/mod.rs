@@ -248,7 +248,12 @@ fn render_shadow_maps_on_gpu(
             .map_err(|e| errors.push(e.to_string()))
             .ok()
     });
-    inputs.report.ran(PassId::Shadow, 0.0, &[("meshes_uploaded", uploads.meshes), ("bytes_uploaded", uploads.bytes)]);
+    let counts = [
+        ("meshes_uploaded", uploads.meshes),
+        ("bytes_uploaded", uploads.bytes),
+        ("pool_bytes_copied_on_device", uploads.bytes_copied_on_device),
+    ];
+    inputs.report.ran(PassId::Shadow, 0.0, &counts);
     if let Some(first) = errors.first() {
         inputs.report.failed(PassId::Shadow, first);
     }

@@ -232,6 +232,7 @@ fn trace_cameras_on_gpu(
         ("scenes_uploaded", uploads.scenes),
         ("bytes_uploaded", uploads.bytes),
         ("geometry_bytes_uploaded", uploads.geometry_bytes),
+        ("pool_bytes_copied_on_device", uploads.pool_bytes_copied_on_device),
         ("materials_uploaded", materials_uploaded),
         ("texture_bytes_uploaded", texture_bytes),
     ];

@@ -9,7 +9,7 @@
 
 use candela_engine::gpu_bytes::GpuBytes;
 use candela_engine::light::gpu::{write_emissive_triangle, write_punctual};
-use candela_engine::light::{EmissiveTriangle, PunctualLight, polygon_projected_solid_angle};
+use candela_engine::light::polygon_projected_solid_angle;
 use candela_engine::material::fresnel::{fresnel_conductor, fresnel_dielectric, fresnel_schlick};
 use candela_engine::material::microfacet::Ggx;
 use candela_engine::material::{BlinnPhong, Conductor, Dielectric, Diffuse, Material, Pbr, ShadingFrequency, Surface};
@@ -17,7 +17,7 @@ use candela_engine::wgsl::{BSDF, LIGHTS, TONEMAP, assemble};
 use candela_tests::gpu::{f32s, on_every_adapter, run_compute};
 use glam::Vec3;
 
-use super::random::Random;
+use super::random::{Random, point, random_punctual, random_triangle};
 
 const N: usize = 16_384;
 
@@ -184,29 +184,10 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
 fn the_wgsl_lights_match_the_rust_ones() {
     let mut r = Random::new(11);
     let (mut lights, mut triangles, mut queries, mut cpu) = (GpuBytes::new(), GpuBytes::new(), GpuBytes::new(), vec![]);
-    let point = |r: &mut Random| Vec3::new(r.range(-2.0, 2.0), r.range(-2.0, 2.0), r.range(-2.0, 2.0));
     for i in 0..N {
-        let power = Vec3::new(r.range(0.0, 10.0), r.range(0.0, 10.0), r.range(0.0, 10.0));
-        let inner = r.range(1.0, 60.0).to_radians();
-        let light = match i % 3 {
-            0 => PunctualLight::Point { position: point(&mut r), intensity: power },
-            1 => PunctualLight::Spot {
-                position: point(&mut r),
-                direction: r.unit_vector(),
-                intensity: power,
-                cos_inner: inner.cos(),
-                cos_outer: (inner + r.range(0.0, 0.3)).cos(),
-            },
-            _ => PunctualLight::Directional { direction: r.unit_vector(), irradiance: power },
-        };
+        let light = random_punctual(&mut r, i);
         let (p, n) = (point(&mut r), r.unit_vector());
-        let vertices = [point(&mut r), point(&mut r), point(&mut r)];
-        let emitter = EmissiveTriangle::new(vertices, power, i % 2 == 0).unwrap_or(EmissiveTriangle {
-            vertices,
-            radiance: power,
-            normal: Vec3::Z,
-            two_sided: true,
-        });
+        let emitter = random_triangle(&mut r, i % 2 == 0);
         write_punctual(&mut lights, &light, u32::MAX);
         write_emissive_triangle(&mut triangles, &emitter);
         queries.f32s(&[p.x, p.y, p.z, 0.0, n.x, n.y, n.z, 0.0]);

@@ -195,7 +195,7 @@ fn a_texture_pool_over_one_binding_is_split_across_several() {
         assert!((2..=4).contains(&used), "{used} parts");
         let mut read = Vec::new();
         for buffer in &parts.parts[..used] {
-            read.extend(candela_tests::gpu::read_words(&small, buffer));
+            read.extend(small.copy_and_read(buffer).expect("the part reads back"));
         }
         let expected: Vec<u32> =
             words.0.chunks_exact(4).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect();

@@ -6,7 +6,6 @@
 
 use candela_engine::gpu_bytes::GpuBytes;
 use candela_engine::light::gpu::{write_emissive_triangle, write_punctual};
-use candela_engine::light::{EmissiveTriangle, PunctualLight};
 use candela_systems::raster::gpu::shader::lighting_source;
 use candela_systems::raster::{area_reflected, punctual_reflected};
 use candela_systems::trace::gpu::light_sampler_source;
@@ -16,40 +15,9 @@ use candela_tests::gpu::{f32s, on_every_adapter, run_compute};
 use glam::{Vec2, Vec3};
 
 use super::bsdf::{above, random_material, worst_error};
-use super::random::Random;
+use super::random::{Random, point, random_punctual, random_triangle};
 
 const N: usize = 16_384;
-
-fn point(r: &mut Random) -> Vec3 {
-    Vec3::new(r.range(-2.0, 2.0), r.range(-2.0, 2.0), r.range(-2.0, 2.0))
-}
-
-fn random_punctual(r: &mut Random, i: usize) -> PunctualLight {
-    let power = Vec3::new(r.range(0.0, 10.0), r.range(0.0, 10.0), r.range(0.0, 10.0));
-    let inner = r.range(1.0, 60.0).to_radians();
-    match i % 3 {
-        0 => PunctualLight::Point { position: point(r), intensity: power },
-        1 => PunctualLight::Spot {
-            position: point(r),
-            direction: r.unit_vector(),
-            intensity: power,
-            cos_inner: inner.cos(),
-            cos_outer: (inner + r.range(0.0, 0.3)).cos(),
-        },
-        _ => PunctualLight::Directional { direction: r.unit_vector(), irradiance: power },
-    }
-}
-
-fn random_triangle(r: &mut Random, two_sided: bool) -> EmissiveTriangle {
-    let radiance = Vec3::new(r.range(0.0, 10.0), r.range(0.0, 10.0), r.range(0.0, 10.0));
-    let vertices = [point(r), point(r), point(r)];
-    EmissiveTriangle::new(vertices, radiance, two_sided).unwrap_or(EmissiveTriangle {
-        vertices,
-        radiance,
-        normal: Vec3::Z,
-        two_sided: true,
-    })
-}
 
 const SHADING_KERNEL: &str = r#"
 @group(0) @binding(0) var<storage, read> materials: array<Material>;

@@ -1,6 +1,7 @@
 //! A small seeded generator for the WGSL-against-Rust tests (SplitMix64): the same inputs every
 //! run.
 
+use candela_engine::light::{EmissiveTriangle, PunctualLight};
 use glam::Vec3;
 
 #[derive(Debug)]
@@ -35,4 +36,38 @@ impl Random {
         let r = (1.0 - z * z).max(0.0).sqrt();
         Vec3::new(r * phi.cos(), r * phi.sin(), z)
     }
+}
+
+/// A point in the cube [−2, 2]³.
+pub fn point(r: &mut Random) -> Vec3 {
+    Vec3::new(r.range(-2.0, 2.0), r.range(-2.0, 2.0), r.range(-2.0, 2.0))
+}
+
+/// A point, spot or directional light (by `i` mod 3) of random placement and power.
+pub fn random_punctual(r: &mut Random, i: usize) -> PunctualLight {
+    let power = Vec3::new(r.range(0.0, 10.0), r.range(0.0, 10.0), r.range(0.0, 10.0));
+    let inner = r.range(1.0, 60.0).to_radians();
+    match i % 3 {
+        0 => PunctualLight::Point { position: point(r), intensity: power },
+        1 => PunctualLight::Spot {
+            position: point(r),
+            direction: r.unit_vector(),
+            intensity: power,
+            cos_inner: inner.cos(),
+            cos_outer: (inner + r.range(0.0, 0.3)).cos(),
+        },
+        _ => PunctualLight::Directional { direction: r.unit_vector(), irradiance: power },
+    }
+}
+
+/// An emissive triangle in `point`'s cube (a degenerate one keeps +z as its normal).
+pub fn random_triangle(r: &mut Random, two_sided: bool) -> EmissiveTriangle {
+    let radiance = Vec3::new(r.range(0.0, 10.0), r.range(0.0, 10.0), r.range(0.0, 10.0));
+    let vertices = [point(r), point(r), point(r)];
+    EmissiveTriangle::new(vertices, radiance, two_sided).unwrap_or(EmissiveTriangle {
+        vertices,
+        radiance,
+        normal: Vec3::Z,
+        two_sided: true,
+    })
 }

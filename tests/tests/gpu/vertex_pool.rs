@@ -7,14 +7,15 @@ use candela_engine::assets::Assets;
 use candela_engine::backend::GpuContext;
 use candela_engine::mesh::gpu::{GpuMeshes, MeshSlice, MeshUploads, VertexPool};
 use candela_engine::mesh::{Mesh, cube, quad, sphere};
-use candela_tests::gpu::{on_every_adapter, read_words as words};
+use candela_tests::gpu::on_every_adapter;
 use glam::Vec3;
 
 /// Whether `pool` holds `mesh` at `slice`: its positions, normals and uvs at the slice's
 /// vertices, and its triangles as pool vertices (each index moved by the first vertex).
 fn holds(gpu: &GpuContext, pool: &VertexPool, slice: MeshSlice, mesh: &Mesh) -> Result<(), String> {
+    let words = |buffer| gpu.copy_and_read(buffer).expect("the pool reads back");
     let (positions, normals, uvs, indices) =
-        (words(gpu, &pool.positions), words(gpu, &pool.normals), words(gpu, &pool.uvs), words(gpu, &pool.indices));
+        (words(&pool.positions), words(&pool.normals), words(&pool.uvs), words(&pool.indices));
     let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<u32>>();
     let v = slice.first_vertex as usize;
     let n = mesh.positions().len();

@@ -145,9 +145,12 @@ struct Uploaded {
 pub struct TraceUploads {
     pub scenes: u64,
     pub bytes: u64,
-    /// Of `bytes`, the meshes' nodes, leaf triangles and uvs (none when only instances,
-    /// materials or lights changed, as on a camera move).
+    /// Of `bytes`, the meshes' nodes and leaf triangles, and what this pass was the first to
+    /// put in the vertex pool (none when only instances, materials or lights changed, as on a
+    /// camera move).
     pub geometry_bytes: u64,
+    /// The vertex pool's growth, moved on the device.
+    pub pool_bytes_copied_on_device: u64,
 }
 
 /// One ray query's answer (`GpuTracer::probe`).
@@ -207,6 +210,7 @@ impl GpuTracer {
         let pool = meshes.pool_on(&gpu, &mut pooled)?;
         uploads.bytes += pooled.bytes;
         uploads.geometry_bytes += pooled.bytes;
+        uploads.pool_bytes_copied_on_device += pooled.bytes_copied_on_device;
         if let Some(current) = self.scene.as_mut().filter(|s| Arc::ptr_eq(&s.source, scene) && s.slices == slices) {
             current.pool = pool;
             return Ok(());
