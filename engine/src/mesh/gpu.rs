@@ -34,6 +34,11 @@ const TRIANGLE_SIZE: u64 = 12;
 /// The smallest pool, in vertices and triangles: small scenes never grow it.
 const MIN_CAPACITY: u32 = 1 << 12;
 
+/// Bytes `vertices` and `triangles` take in the pool's buffers.
+fn pool_bytes(vertices: u32, triangles: u32) -> u64 {
+    vertices as u64 * (POSITION_SIZE + NORMAL_SIZE + UV_SIZE) + triangles as u64 * TRIANGLE_SIZE
+}
+
 /// Where one mesh lies in the pool.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct MeshSlice {
@@ -70,8 +75,7 @@ impl<'a> MeshData<'a> {
     }
 
     fn bytes(&self) -> u64 {
-        self.positions.len() as u64 * (POSITION_SIZE + NORMAL_SIZE + UV_SIZE)
-            + self.triangles.len() as u64 * TRIANGLE_SIZE
+        pool_bytes(self.vertices(), self.triangles.len() as u32)
     }
 }
 
@@ -170,6 +174,25 @@ impl VertexPool {
     }
 }
 
+/// A pass's bind group of the pool, made again only when the pool is a new one (it grew, or
+/// the device changed): the raster and shadow passes keep one each, of their own layouts.
+#[derive(Debug, Default)]
+pub struct PoolBindGroup(Option<(Arc<VertexPool>, wgpu::BindGroup)>);
+
+impl PoolBindGroup {
+    /// The group of `pool`, made by `make` when the one kept is of another pool.
+    pub fn of(&mut self, pool: &Arc<VertexPool>, make: impl FnOnce(&VertexPool) -> wgpu::BindGroup) -> wgpu::BindGroup {
+        if let Some((bound, group)) = &self.0
+            && Arc::ptr_eq(bound, pool)
+        {
+            return group.clone();
+        }
+        let group = make(pool);
+        self.0 = Some((pool.clone(), group.clone()));
+        group
+    }
+}
+
 /// What the pool uploaded for a pass, for its report.
 #[derive(Debug, Default, Clone, Copy)]
 pub struct MeshUploads {
@@ -265,8 +288,7 @@ impl GpuMeshes {
         let grown = VertexPool::new(gpu, room(needed.0, POSITION_SIZE), room(needed.1, TRIANGLE_SIZE))?;
         if let Some(old) = &self.pool {
             old.copy_into(gpu, &grown, self.used.0, self.used.1);
-            uploads.bytes_copied_on_device +=
-                self.used.0 as u64 * (POSITION_SIZE + NORMAL_SIZE + UV_SIZE) + self.used.1 as u64 * TRIANGLE_SIZE;
+            uploads.bytes_copied_on_device += pool_bytes(self.used.0, self.used.1);
         }
         self.pool = Some(Arc::new(grown));
         Ok(())
@@ -310,22 +332,23 @@ impl GpuMeshes {
     ) -> Result<(), GpuError> {
         let live = (self.used.0 - self.dead.0, self.used.1 - self.dead.1);
         let wasteful = self.dead.0 > 0 && (self.dead.0 >= live.0 || self.dead.1 >= live.1);
-        if !wasteful || self.slices.keys().any(|k| matches!(k, MeshKey::Own(_))) {
-            return Ok(());
-        }
-        let mut keys: Vec<MeshKey> = self.slices.keys().copied().collect();
-        keys.sort_by_key(|k| match k {
-            MeshKey::Asset(i) | MeshKey::Own(i) => *i,
-        });
+        let stored: Option<Vec<usize>> = self
+            .slices
+            .keys()
+            .map(|k| match k {
+                MeshKey::Asset(index) => Some(*index),
+                MeshKey::Own(_) => None,
+            })
+            .collect();
+        let Some(mut stored) = stored.filter(|_| wasteful) else { return Ok(()) };
+        stored.sort_unstable();
         self.pool = None;
         self.used = (0, 0);
         self.dead = (0, 0);
         self.slices.clear();
         self.layout += 1;
         self.grow(gpu, live, uploads)?;
-        for key in keys {
-            let MeshKey::Asset(index) = key else { continue };
-            let Some(handle) = assets.handle_at(index) else { continue };
+        for handle in stored.into_iter().filter_map(|index| assets.handle_at(index)) {
             self.get(gpu, assets, handle, uploads)?;
         }
         Ok(())

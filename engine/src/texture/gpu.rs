@@ -70,9 +70,11 @@ pub struct TexturePool {
 }
 
 impl TexturePool {
-    /// `words` uploaded to `gpu` in parts of 2^`shift` words; refused with the figures when
-    /// they need more parts than there are.
-    pub fn new(gpu: &GpuContext, words: &GpuBytes, shift: u32) -> Result<TexturePool, GpuError> {
+    /// `words` uploaded to `gpu` in parts of 2^`part_shift(gpu)` words (the shift the passes'
+    /// pipelines are made with); refused with the figures when they need more parts than there
+    /// are.
+    pub fn new(gpu: &GpuContext, words: &GpuBytes) -> Result<TexturePool, GpuError> {
+        let shift = part_shift(gpu);
         let part_bytes = 4usize << shift;
         let needed = words.len().div_ceil(part_bytes).max(1);
         if needed > TEXTURE_POOL_PARTS {
@@ -227,7 +229,7 @@ impl GpuTextures {
             return Ok(0);
         }
         let (bytes, layout) = pool_bytes(textures);
-        let pool = TexturePool::new(gpu, &bytes, part_shift(gpu))?;
+        let pool = TexturePool::new(gpu, &bytes)?;
         self.current = Some(Uploaded { gpu: gpu.clone(), version, pool, layout });
         Ok(bytes.len() as u64)
     }

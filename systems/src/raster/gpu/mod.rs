@@ -21,7 +21,7 @@ use candela_engine::light::gpu::{
     write_punctual,
 };
 use candela_engine::material::{Material, ShadingFrequency};
-use candela_engine::mesh::gpu::{MeshSlice, VertexPool};
+use candela_engine::mesh::gpu::{MeshSlice, PoolBindGroup, VertexPool};
 use candela_engine::shadow::LightShadow;
 use candela_engine::shadow::gpu::{DepthWords, GPU_SHADOW_LIGHT_SIZE, GPU_SHADOW_MAP_SIZE, ShadowTables};
 use candela_engine::texture::gpu::TexturePool;
@@ -85,9 +85,8 @@ fn shadow_record(sources: &[Arc<LightShadow>], shadow: &Option<Arc<LightShadow>>
 pub struct GpuRaster {
     gpu: Arc<GpuContext>,
     layouts: Arc<Layouts>,
-    /// The bind group of the engine's vertex pool, with the pool it was made of (a grown pool
-    /// is a new one).
-    pool_group: Option<(Arc<VertexPool>, wgpu::BindGroup)>,
+    /// The bind group of the engine's vertex pool.
+    pool_group: PoolBindGroup,
     /// Shadow tables used last frame, and this frame so far.
     shadows_before: Vec<Arc<ShadowBuffers>>,
     shadows_now: Vec<Arc<ShadowBuffers>>,
@@ -104,7 +103,13 @@ pub struct Surfaces<'a> {
 impl GpuRaster {
     pub fn new(gpu: Arc<GpuContext>) -> Result<GpuRaster, GpuError> {
         let layouts = gpu.shared(|| Layouts::new(&gpu))?;
-        Ok(GpuRaster { gpu, layouts, pool_group: None, shadows_before: Vec::new(), shadows_now: Vec::new() })
+        Ok(GpuRaster {
+            gpu,
+            layouts,
+            pool_group: PoolBindGroup::default(),
+            shadows_before: Vec::new(),
+            shadows_now: Vec::new(),
+        })
     }
 
     /// Starts a frame: last frame's shadow tables stay candidates for reuse, older ones go.
@@ -175,18 +180,6 @@ impl GpuRaster {
         self.gpu.storage_with(label, &bytes.0, element)
     }
 
-    /// The bind group of `pool`, made when the pool is new.
-    fn pool_group(&mut self, pool: &Arc<VertexPool>) -> wgpu::BindGroup {
-        if let Some((bound, group)) = &self.pool_group
-            && Arc::ptr_eq(bound, pool)
-        {
-            return group.clone();
-        }
-        let group = self.gpu.bind_buffers("vertex pool", &self.layouts.mesh, &pool.buffers());
-        self.pool_group = Some((pool.clone(), group.clone()));
-        group
-    }
-
     /// Draws `view` on the GPU and reads the film (and motion vectors, if asked) back.
     /// `meshes[d]` is `draws[d]`'s slice of the engine's vertex `pool` (`GpuMeshes`).
     pub fn render(
@@ -207,7 +200,8 @@ impl GpuRaster {
         let view = &View { msaa: samples, ..*view };
         let target = Target::new(&gpu, samples);
         gpu.check_texture("a frame", view.width, view.height)?;
-        let pool_group = self.pool_group(pool);
+        let pool_group =
+            self.pool_group.of(pool, |p| gpu.bind_buffers("vertex pool", &self.layouts.mesh, &p.buffers()));
         let max_emission = materials.iter().map(|m| m.emission.max_element()).fold(0.0, f32::max);
         let output_scale = target.output_scale(max_emission);
         let features = Features {

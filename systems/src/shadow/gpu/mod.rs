@@ -10,7 +10,7 @@ use std::sync::Arc;
 use candela_engine::backend::gpu::buffer_entry;
 use candela_engine::backend::{GpuContext, GpuError};
 use candela_engine::gpu_bytes::GpuBytes;
-use candela_engine::mesh::gpu::{GpuMeshes, MeshData, MeshKey, MeshSlice, MeshUploads, VertexPool};
+use candela_engine::mesh::gpu::{GpuMeshes, MeshData, MeshKey, MeshSlice, MeshUploads, PoolBindGroup, VertexPool};
 use candela_engine::shadow::{DepthMap, ShadowProjection, ShadowView};
 
 use super::Caster;
@@ -118,8 +118,8 @@ impl Pipeline {
 pub struct GpuShadows {
     gpu: Arc<GpuContext>,
     pipeline: Arc<Pipeline>,
-    /// The pool's bind group, with the pool it was made of (a grown pool is a new one).
-    pool_group: Option<(Arc<VertexPool>, wgpu::BindGroup)>,
+    /// The bind group of the pool it draws from.
+    pool_group: PoolBindGroup,
     /// A pool of its own for casters given without the engine's (`render_depth`), keyed by
     /// `Caster::mesh_id`.
     own: GpuMeshes,
@@ -128,18 +128,7 @@ pub struct GpuShadows {
 impl GpuShadows {
     pub fn new(gpu: Arc<GpuContext>) -> Result<GpuShadows, GpuError> {
         let pipeline = gpu.shared(|| Pipeline::new(&gpu))?;
-        Ok(GpuShadows { gpu, pipeline, pool_group: None, own: GpuMeshes::default() })
-    }
-
-    fn pool_group(&mut self, pool: &Arc<VertexPool>) -> wgpu::BindGroup {
-        if let Some((bound, group)) = &self.pool_group
-            && Arc::ptr_eq(bound, pool)
-        {
-            return group.clone();
-        }
-        let group = self.gpu.bind_buffers("shadow pool", &self.pipeline.mesh, &[&pool.positions, &pool.indices]);
-        self.pool_group = Some((pool.clone(), group.clone()));
-        group
+        Ok(GpuShadows { gpu, pipeline, pool_group: PoolBindGroup::default(), own: GpuMeshes::default() })
     }
 
     /// `view`'s depth map of `casters`, each caster's mesh put in this renderer's own pool
@@ -168,7 +157,8 @@ impl GpuShadows {
         }
         let res = view.resolution;
         gpu.check_texture("a shadow map", res, res)?;
-        let group = self.pool_group(pool);
+        let layout = &self.pipeline.mesh;
+        let group = self.pool_group.of(pool, |p| gpu.bind_buffers("shadow pool", layout, &[&p.positions, &p.indices]));
         // The texels and the nearest depth after them.
         let bytes = (res as u64 * res as u64 + 1) * 4;
         gpu.check_buffer(&format!("a {res}² shadow map"), bytes)?;
