@@ -85,10 +85,15 @@ impl GpuMaterials {
         materials: &crate::assets::Assets<Material>,
         textures: &TextureLayout,
     ) -> u64 {
-        let version = (materials.change_tick(), materials.len(), textures.clone());
-        if self.current.as_ref().is_some_and(|u| std::sync::Arc::ptr_eq(&u.gpu, gpu) && u.version == version) {
+        let tick = (materials.change_tick(), materials.len());
+        let current = |u: &UploadedTable| {
+            std::sync::Arc::ptr_eq(&u.gpu, gpu) && (u.version.0, u.version.1) == tick && u.version.2 == *textures
+        };
+        // Compared in place: the layout is cloned only for a table uploaded anew.
+        if self.current.as_ref().is_some_and(current) {
             return 0;
         }
+        let version = (tick.0, tick.1, textures.clone());
         let mut bytes = GpuBytes::with_capacity(materials.len() * GPU_MATERIAL_SIZE);
         for (_, m) in materials.iter() {
             m.write_gpu(&mut bytes, textures);
