@@ -7,6 +7,7 @@ pub mod hard;
 pub mod reference;
 pub mod shadow_cases;
 pub mod stats;
+pub mod uv_sets;
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;

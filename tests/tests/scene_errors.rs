@@ -42,7 +42,7 @@ const CASES: &[(&str, &[&str])] = &[
     ("unknown_shadow_filter.ron", &["unknown_shadow_filter.ron:2:", "`Vsm`", "`Hard`, `Pcf`, or `Pcss`"]),
     ("missing_texture_file.ron", &["material 'board', field `albedo`", "does_not_exist.png"]),
     ("corrupt_texture_file.ron", &["material 'board', field `base_color`", "corrupt.jpg"]),
-    ("texture_uv_set_1.ron", &["material 'board', field `albedo`", "uv_set 1"]),
+    ("texture_uv_set_1.ron", &["entity 'floor', field `material`", "'board'", "`albedo`", "uv set 1", "one uv set"]),
     ("emission_texture.ron", &["material 'screen', field `radiance`", "emission textures"]),
     ("unknown_texture_filter.ron", &["unknown_texture_filter.ron:2:", "`Box`", "`Nearest`"]),
 ];

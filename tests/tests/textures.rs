@@ -123,3 +123,9 @@ fn filters_order_by_error_against_the_pixel_integral() {
     assert!(nearest > bilinear && bilinear > trilinear && trilinear > anisotropic, "{rmse:?}");
     assert!(ewa <= 1.3 * anisotropic, "ewa {ewa} against anisotropic {anisotropic}");
 }
+
+/// Uv set 1 on the CPU raster and tracer (`uv_sets.rs` says how).
+#[test]
+fn uv_set_1_reads_the_meshes_second_set() {
+    candela_tests::uv_sets::uv_set_1_reads_the_meshes_second_set(&candela_tests::On::Cpu);
+}

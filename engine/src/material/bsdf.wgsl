@@ -21,7 +21,8 @@ const SHADING_GOURAUD: u32 = 1u;
 const SHADING_PHONG: u32 = 2u;
 
 // A colour slot's texture (`texture/gpu.rs`' `write_texture_ref`), 48 bytes: info = (the word
-// of its level-0 record in the texture pool or TEXTURE_NONE, level count, filter, wraps u | v << 4);
+// of its level-0 record in the texture pool or TEXTURE_NONE, level count, filter,
+// wraps u | v << 4 | uv set << 8);
 // offset = (uv offset, max anisotropy, 0); linear = the uv transform's 2×2 matrix by columns.
 // The filters that read it are in texture.wgsl.
 struct TextureRef {

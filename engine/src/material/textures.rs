@@ -6,7 +6,7 @@
 
 use std::borrow::Cow;
 
-use glam::Vec2;
+use glam::{Vec2, Vec4};
 
 use super::{Material, Surface};
 use crate::assets::Assets;
@@ -74,13 +74,20 @@ pub fn strip_textures(materials: &mut Assets<Material>) -> usize {
     change_textured(materials, |t| *t = MaterialTextures::default())
 }
 
-/// Where on a surface a material is resolved: the mesh's uv and its derivatives per pixel step
-/// (zero for a point lookup).
+/// Where on a surface a material is resolved: the mesh's two uv sets (`mesh::uv_pair`: set 0
+/// in xy, set 1 in zw) and their derivatives per pixel step (zero for a point lookup).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct SurfaceUv {
-    pub uv: Vec2,
-    pub duv_dx: Vec2,
-    pub duv_dy: Vec2,
+    pub uv: Vec4,
+    pub duv_dx: Vec4,
+    pub duv_dy: Vec4,
+}
+
+impl SurfaceUv {
+    /// A point lookup at uv set 0 `uv` (set 1 the same).
+    pub fn point(uv: Vec2) -> SurfaceUv {
+        SurfaceUv { uv: Vec4::new(uv.x, uv.y, uv.x, uv.y), ..SurfaceUv::default() }
+    }
 }
 
 impl Material {
@@ -95,7 +102,7 @@ impl Material {
         if !self.is_textured() {
             return Cow::Borrowed(self);
         }
-        let look = |t: &TextureRef| t.lookup(textures, at.uv, at.duv_dx, at.duv_dy).truncate();
+        let look = |t: &TextureRef| t.lookup(textures, at).truncate();
         let mut out = *self;
         out.textures = MaterialTextures::default();
         if let Some(t) = &self.textures.base {

@@ -8,4 +8,4 @@ mod triangle_mesh;
 
 pub use load::{MeshLoadError, load_mesh_file, read_mesh};
 pub use primitives::{MAX_ICOSPHERE_LEVELS, cube, icosphere, quad, sphere};
-pub use triangle_mesh::{AnalyticSphere, Mesh, MeshError, MeshRepairs};
+pub use triangle_mesh::{AnalyticSphere, Mesh, MeshError, MeshRepairs, uv_pair};

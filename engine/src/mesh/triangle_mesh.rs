@@ -1,15 +1,18 @@
-use glam::{Vec2, Vec3};
+use glam::{Vec2, Vec3, Vec4};
 
 use crate::math::Aabb;
 
 /// An indexed triangle mesh in its local frame. Front faces wind counter-clockwise seen from the
-/// side their normal points to. Invariants (checked by `Mesh::new`): one normal and one uv per
-/// position, every index in range, every position finite.
+/// side their normal points to. Invariants (checked by `Mesh::new` and `with_uv1`): one normal
+/// and one uv of each set per position, every index in range, every position finite.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Mesh {
     positions: Vec<Vec3>,
     normals: Vec<Vec3>,
     uvs: Vec<Vec2>,
+    /// The second uv set (glTF's `TEXCOORD_1`, often a lightmap or occlusion atlas), if the
+    /// source has one.
+    uvs1: Option<Vec<Vec2>>,
     triangles: Vec<[u32; 3]>,
     aabb: Aabb,
     /// The exact sphere this mesh tessellates, if any: the tracer intersects it analytically.
@@ -112,7 +115,24 @@ impl Mesh {
             None => vec![Vec2::ZERO; n],
         };
         let aabb = Aabb::from_points(positions.iter().copied());
-        Ok(Mesh { positions, normals, uvs, triangles, aabb, analytic_sphere: None, repairs })
+        Ok(Mesh { positions, normals, uvs, uvs1: None, triangles, aabb, analytic_sphere: None, repairs })
+    }
+
+    /// This mesh with a second uv set, one uv per position. A second set is data of the
+    /// vertices, which an exact sphere's hits have none of: the mesh stops being traced as its
+    /// analytic sphere (and its bounds become its vertices' again).
+    pub fn with_uv1(mut self, uvs1: Vec<Vec2>) -> Result<Mesh, MeshError> {
+        if uvs1.len() != self.positions.len() {
+            return Err(MeshError::LengthMismatch {
+                what: "uv set 1",
+                got: uvs1.len(),
+                positions: self.positions.len(),
+            });
+        }
+        self.uvs1 = Some(uvs1);
+        self.analytic_sphere = None;
+        self.aabb = Aabb::from_points(self.positions.iter().copied());
+        Ok(self)
     }
 
     pub fn positions(&self) -> &[Vec3] {
@@ -121,8 +141,17 @@ impl Mesh {
     pub fn normals(&self) -> &[Vec3] {
         &self.normals
     }
+    /// Uv set 0.
     pub fn uvs(&self) -> &[Vec2] {
         &self.uvs
+    }
+    /// Uv set 1, if the mesh has one.
+    pub fn uvs1(&self) -> Option<&[Vec2]> {
+        self.uvs1.as_deref()
+    }
+    /// Both uv sets of vertex `i` as renderers interpolate them (`uv_pair`).
+    pub fn uv_pair(&self, i: usize) -> Vec4 {
+        uv_pair(&self.uvs, self.uvs1.as_deref(), i)
     }
     pub fn triangles(&self) -> &[[u32; 3]] {
         &self.triangles
@@ -147,6 +176,14 @@ impl Mesh {
     }
 }
 
+/// Both uv sets of vertex `i`, (set 0, set 1) in xy and zw: what every renderer interpolates
+/// across a triangle. Without a second set the first is repeated (a material reading set 1 of
+/// such a mesh is refused when a scene spawns; code that builds worlds itself gets set 0).
+pub fn uv_pair(uvs: &[Vec2], uvs1: Option<&[Vec2]>, i: usize) -> Vec4 {
+    let (a, b) = (uvs[i], uvs1.map_or(uvs[i], |s| s[i]));
+    Vec4::new(a.x, a.y, b.x, b.y)
+}
+
 /// Area-weighted vertex normals: the unnormalised face cross product is twice the area times
 /// the unit normal, so summing it weights each face by its area.
 fn smooth_normals(positions: &[Vec3], triangles: &[[u32; 3]]) -> Vec<Vec3> {
@@ -163,6 +200,8 @@ fn smooth_normals(positions: &[Vec3], triangles: &[[u32; 3]]) -> Vec<Vec3> {
 
 #[cfg(test)]
 mod tests {
+    use glam::Vec4Swizzles;
+
     use super::*;
 
     #[test]
@@ -179,5 +218,26 @@ mod tests {
         ));
         let m = Mesh::new(p, None, None, vec![[0, 1, 2]]).unwrap();
         assert_eq!(m.normals()[0], Vec3::Z, "counter-clockwise in xy faces +z");
+        assert!(matches!(
+            m.clone().with_uv1(vec![Vec2::ZERO]),
+            Err(MeshError::LengthMismatch { what: "uv set 1", .. })
+        ));
+    }
+
+    /// A second uv set sits in zw beside the first; without one, the first is repeated. It ends
+    /// the analytic sphere: the set is vertex data, which a sphere's exact hits have none of.
+    #[test]
+    fn the_second_uv_set_pairs_with_the_first() {
+        let sphere = crate::mesh::sphere(Vec3::ZERO, 1.0, 1);
+        let n = sphere.positions().len();
+        assert_eq!(
+            sphere.uv_pair(3),
+            Vec4::new(sphere.uvs()[3].x, sphere.uvs()[3].y, sphere.uvs()[3].x, sphere.uvs()[3].y)
+        );
+        let second: Vec<Vec2> = (0..n).map(|i| Vec2::new(i as f32, -1.0)).collect();
+        let two = sphere.clone().with_uv1(second).unwrap();
+        assert_eq!(two.uv_pair(3).zw(), Vec2::new(3.0, -1.0));
+        assert_eq!(two.uv_pair(3).xy(), sphere.uvs()[3]);
+        assert!(sphere.analytic_sphere().is_some() && two.analytic_sphere().is_none());
     }
 }

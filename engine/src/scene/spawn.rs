@@ -15,7 +15,7 @@ use crate::backend::BackendChoice;
 use crate::components::{ChildOf, Mesh3d, MeshMaterial, Name, NoFrustumCulling, NotShadowCaster};
 use crate::material::Material;
 use crate::mesh::{self, Mesh};
-use crate::texture::{Texture, TextureRef, load_texture};
+use crate::texture::{Texture, TextureRef, UvSet, load_texture};
 
 /// Scene-wide settings from the file.
 #[derive(Resource, Clone, Debug, PartialEq)]
@@ -56,6 +56,25 @@ pub fn spawn(world: &mut World, scene: &ValidScene) -> Result<Vec<Entity>, Scene
             })?,
         };
         loaded.insert(source, mesh);
+    }
+    // A texture read through uv set 1 needs a mesh that has one.
+    for e in &scene.entities {
+        let (Some(source), Some(m)) = (&e.mesh, e.material) else { continue };
+        let (name, material) = &scene.materials[m];
+        let second = material.textures.iter().find(|(_, t)| t.uv_set == UvSet::Uv1);
+        if let Some((_, t)) = second
+            && loaded[source].uvs1().is_none()
+        {
+            return Err(SceneError::invalid(
+                &scene.path,
+                format!("entity '{}'", e.name),
+                "material",
+                format!(
+                    "material '{name}' reads field `{}` through uv set 1, but the entity's mesh has one uv set",
+                    t.field
+                ),
+            ));
+        }
     }
     // Textures in first-use order (materials in file order, slots in field order).
     let mut textures: Vec<(&TextureSource, Texture)> = Vec::new();

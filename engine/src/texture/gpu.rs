@@ -26,7 +26,7 @@ use bevy_ecs::resource::Resource;
 use super::color_space::ColorSpace;
 use super::filter::TextureFilter;
 use super::image::{Texels, Texture};
-use super::reference::TextureRef;
+use super::reference::{TextureRef, UvSet};
 use super::wrap::WrapMode;
 use crate::assets::{Assets, Handle};
 use crate::backend::{GpuContext, GpuError};
@@ -182,6 +182,10 @@ fn filter_code(filter: TextureFilter) -> u32 {
     }
 }
 
+/// The bit of a `TextureRef` record's info.w that selects uv set 1 (`TEXTURE_UV_SET_BIT`);
+/// the wrap codes take bits 0–7 below it.
+const UV_SET_BIT: u32 = 1 << 8;
+
 fn wrap_code(mode: WrapMode) -> u32 {
     match mode {
         WrapMode::Repeat => 0,
@@ -198,7 +202,11 @@ pub fn write_texture_ref(out: &mut GpuBytes, reference: Option<&TextureRef>, lay
     };
     let (first, levels) = layout.of(r.texture);
     let s = &r.sampler;
-    out.u32s(&[first, levels, filter_code(s.filter), wrap_code(s.wrap.u) | wrap_code(s.wrap.v) << 4]);
+    let uv_set = match r.uv_set {
+        UvSet::Uv0 => 0,
+        UvSet::Uv1 => UV_SET_BIT,
+    };
+    out.u32s(&[first, levels, filter_code(s.filter), wrap_code(s.wrap.u) | wrap_code(s.wrap.v) << 4 | uv_set]);
     let t = &r.transform;
     out.f32s(&[t.offset.x, t.offset.y, s.max_anisotropy, 0.0]);
     out.f32s(&t.linear().to_cols_array());
@@ -261,6 +269,8 @@ mod tests {
         }
         assert_eq!(wgsl["WRAP_REPEAT"], wrap_code(WrapMode::Repeat) as f64);
         assert_eq!(wgsl["WRAP_CLAMP"], wrap_code(WrapMode::Clamp) as f64);
+        assert_eq!(wgsl["TEXTURE_UV_SET_BIT"], UV_SET_BIT as f64);
+        assert_eq!(wgsl["TEXTURE_WRAP_BITS"], (UV_SET_BIT - 1) as f64);
         // texture.wgsl takes every other mode for mirrored repeat.
         assert!(![wgsl["WRAP_REPEAT"], wgsl["WRAP_CLAMP"]].contains(&(wrap_code(WrapMode::MirroredRepeat) as f64)));
         use crate::texture::ewa::{ALPHA, AXIS_SCALE, DISC};

@@ -2,7 +2,7 @@
 //! sampler. Lookups turn a surface's uv and its screen (or ray) derivatives into the texture's
 //! own footprint here, in one place for every renderer.
 
-use glam::{Vec2, Vec4};
+use glam::{Vec2, Vec4, Vec4Swizzles};
 use serde::{Deserialize, Serialize};
 
 use super::filter::{Sampler, sample};
@@ -10,6 +10,7 @@ use super::footprint::Footprint;
 use super::image::Texture;
 use super::uv_transform::UvTransform;
 use crate::assets::{Assets, Handle};
+use crate::material::SurfaceUv;
 
 /// A mesh's uv set (glTF `TEXCOORD_0` / `TEXCOORD_1`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -35,8 +36,13 @@ impl TextureRef {
         Footprint { uv: t.apply(uv), duv_dx: t.apply_vector(duv_dx), duv_dy: t.apply_vector(duv_dy) }
     }
 
-    /// The filtered texel (linear RGBA) at that surface point.
-    pub fn lookup(&self, textures: &Assets<Texture>, uv: Vec2, duv_dx: Vec2, duv_dy: Vec2) -> Vec4 {
-        sample(textures.get(self.texture), &self.sampler, &self.footprint(uv, duv_dx, duv_dy))
+    /// The filtered texel (linear RGBA) at a surface point, read through this reference's uv set.
+    pub fn lookup(&self, textures: &Assets<Texture>, at: &SurfaceUv) -> Vec4 {
+        let set = |v: Vec4| match self.uv_set {
+            UvSet::Uv0 => v.xy(),
+            UvSet::Uv1 => v.zw(),
+        };
+        let footprint = self.footprint(set(at.uv), set(at.duv_dx), set(at.duv_dy));
+        sample(textures.get(self.texture), &self.sampler, &footprint)
     }
 }

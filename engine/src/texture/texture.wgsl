@@ -14,6 +14,9 @@ const FILTER_ANISOTROPIC: u32 = 3u;
 const FILTER_EWA: u32 = 4u;
 const WRAP_REPEAT: u32 = 0u;
 const WRAP_CLAMP: u32 = 1u;
+// A `TextureRef`'s info.w: the wrap modes in bits 0–7, the uv set in bit 8.
+const TEXTURE_WRAP_BITS: u32 = 0xffu;
+const TEXTURE_UV_SET_BIT: u32 = 0x100u;
 // `filter.rs`' texel_index clamp, 2^30.
 const TEXEL_INDEX_LIMIT: f32 = 1073741824.0;
 const TEXTURE_MIN_POSITIVE: f32 = 1.17549435e-38;
@@ -247,16 +250,21 @@ fn texture_ewa(first: u32, levels: u32, wrap: u32, uv: vec2<f32>, duv_dx: vec2<f
     return fine * (1.0 - t) + texture_ewa_level(first, below + 1u, wrap, uv, major, minor) * t;
 }
 
-// `filter::sample` after `TextureRef::footprint`: the filtered texel at mesh uv `uv` with uv
-// derivatives per pixel step `duv_dx`, `duv_dy`.
-fn texture_sample(r: TextureRef, uv_mesh: vec2<f32>, dx_mesh: vec2<f32>, dy_mesh: vec2<f32>) -> vec4<f32> {
+// `TextureRef::lookup`: the filtered texel at a surface point, from the mesh's two uv sets
+// (`uv_pair`: set 0 in xy, set 1 in zw) and their derivatives per pixel step, read through the
+// reference's uv set.
+fn texture_sample(r: TextureRef, uvs: vec4<f32>, dx_uvs: vec4<f32>, dy_uvs: vec4<f32>) -> vec4<f32> {
+    let second = (r.info.w & TEXTURE_UV_SET_BIT) != 0u;
+    let uv_mesh = select(uvs.xy, uvs.zw, second);
+    let dx_mesh = select(dx_uvs.xy, dx_uvs.zw, second);
+    let dy_mesh = select(dy_uvs.xy, dy_uvs.zw, second);
     let linear = mat2x2<f32>(r.linear.xy, r.linear.zw);
     let uv = r.offset.xy + linear * uv_mesh;
     let duv_dx = linear * dx_mesh;
     let duv_dy = linear * dy_mesh;
     let first = r.info.x;
     let levels = r.info.y;
-    let wrap = r.info.w;
+    let wrap = r.info.w & TEXTURE_WRAP_BITS;
     switch r.info.z {
         case FILTER_NEAREST: {
             return texture_nearest(first, 0u, wrap, uv);
@@ -280,7 +288,7 @@ fn texture_sample(r: TextureRef, uv_mesh: vec2<f32>, dx_mesh: vec2<f32>, dy_mesh
 
 // `Material::at`: the material with its textured colours multiplied by their texels, both slots
 // read through one call site (llvmpipe inlines each).
-fn material_at(m: Material, uv: vec2<f32>, duv_dx: vec2<f32>, duv_dy: vec2<f32>) -> Material {
+fn material_at(m: Material, uv: vec4<f32>, duv_dx: vec4<f32>, duv_dy: vec4<f32>) -> Material {
     var out = m;
     let slots = array<TextureRef, 2>(m.base_texture, m.specular_texture);
     for (var s = 0u; s < 2u; s++) {

@@ -119,7 +119,7 @@ mod tests {
         let ray = c.ray(Vec2::new(0.3, 0.6));
         let hit = scene.intersect(&ray, f32::INFINITY).expect("the quad fills the view");
         let at = model.surface_uv(&scene, &scene.interaction(&ray, &hit));
-        assert!(at.duv_dx.abs_diff_eq(Vec2::new(1.0 / 128.0, 0.0), 1e-6), "{}", at.duv_dx);
-        assert!(at.duv_dy.abs_diff_eq(Vec2::new(0.0, 1.0 / 128.0), 1e-6), "{}", at.duv_dy);
+        assert!(at.duv_dx.abs_diff_eq(glam::Vec4::new(1.0 / 128.0, 0.0, 1.0 / 128.0, 0.0), 1e-6), "{}", at.duv_dx);
+        assert!(at.duv_dy.abs_diff_eq(glam::Vec4::new(0.0, 1.0 / 128.0, 0.0, 1.0 / 128.0), 1e-6), "{}", at.duv_dy);
     }
 }

@@ -9,9 +9,9 @@ use candela_engine::assets::Assets;
 use candela_engine::frame::BvhBuild;
 use candela_engine::material::Material;
 use candela_engine::math::Aabb;
-use candela_engine::mesh::{AnalyticSphere, Mesh};
+use candela_engine::mesh::{AnalyticSphere, Mesh, uv_pair};
 use candela_engine::texture::Texture;
-use glam::{Mat3, Mat4, Vec2, Vec3};
+use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 
 use super::bvh::{Bvh, MAX_LEAF_PRIMITIVES, PADDING};
 use super::footprint::FootprintModel;
@@ -27,6 +27,7 @@ pub struct TraceMesh {
     pub positions: Vec<Vec3>,
     pub normals: Vec<Vec3>,
     pub uvs: Vec<Vec2>,
+    pub uvs1: Option<Vec<Vec2>>,
     pub triangles: Vec<[u32; 3]>,
     pub bvh: Bvh,
     /// Each triangle's vertices in BVH leaf order (`bvh.order`), in packets of four (entry i is
@@ -62,6 +63,7 @@ impl TraceMesh {
             positions: mesh.positions().to_vec(),
             normals: mesh.normals().to_vec(),
             uvs: mesh.uvs().to_vec(),
+            uvs1: mesh.uvs1().map(<[Vec2]>::to_vec),
             triangles: mesh.triangles().to_vec(),
             bvh,
             sphere,
@@ -73,6 +75,11 @@ impl TraceMesh {
     pub fn from_asset(mut self, asset: usize, tick: u64) -> TraceMesh {
         self.source = Some((asset, tick));
         self
+    }
+
+    /// Both uv sets of vertex `i` (`mesh::uv_pair`).
+    pub fn uv_pair(&self, i: usize) -> Vec4 {
+        uv_pair(&self.uvs, self.uvs1.as_deref(), i)
     }
 
     fn local_bounds(&self) -> Aabb {
@@ -141,7 +148,8 @@ pub struct Interaction {
     pub ng: Vec3,
     /// Interpolated shading normal (unit), on the same side as `ng`.
     pub ns: Vec3,
-    pub uv: Vec2,
+    /// Both uv sets (`mesh::uv_pair`): set 0 in xy, set 1 in zw.
+    pub uv: Vec4,
     pub material: u32,
     pub instance: u32,
     pub prim: u32,
@@ -319,11 +327,12 @@ impl TraceScene {
         }
     }
 
-    /// How the hit's uv changes when its point moves by `dp` (world, along the surface): on a
-    /// triangle, dp written in its edges e₁, e₂ (least squares, the 2×2 normal equations) moves
-    /// uv by the same combination of its uv edges; on an analytic sphere, the derivative of
-    /// `sphere_uv`. Zero for degenerate triangles and at the sphere's poles, where uv has none.
-    pub fn uv_differential(&self, si: &Interaction, dp: Vec3) -> Vec2 {
+    /// How the hit's uvs (both sets) change when its point moves by `dp` (world, along the
+    /// surface): on a triangle, dp written in its edges e₁, e₂ (least squares, the 2×2 normal
+    /// equations) moves uv by the same combination of its uv edges; on an analytic sphere, the
+    /// derivative of `sphere_uv`. Zero for degenerate triangles and at the sphere's poles, where
+    /// uv has none.
+    pub fn uv_differential(&self, si: &Interaction, dp: Vec3) -> Vec4 {
         let inst = &self.instances[si.instance as usize];
         let mesh = &inst.mesh;
         if let Some(s) = mesh.sphere {
@@ -331,23 +340,23 @@ impl TraceScene {
             let dn = inst.object_from_world.transform_vector3(dp) / s.radius;
             let around = n.x * n.x + n.z * n.z;
             if around < 1e-12 {
-                return Vec2::ZERO;
+                return Vec4::ZERO;
             }
             // u = atan2(−n.z, n.x)/2π and v = acos(n.y)/π, differentiated.
             let du = (n.z * dn.x - n.x * dn.z) / (around * std::f32::consts::TAU);
             let dv = -dn.y / (around.sqrt() * std::f32::consts::PI);
-            return Vec2::new(du, dv);
+            return Vec4::new(du, dv, du, dv);
         }
         let tri = mesh.triangles[si.prim as usize];
         let [p0, p1, p2] = tri.map(|i| mesh.positions[i as usize]);
-        let [t0, t1, t2] = tri.map(|i| mesh.uvs[i as usize]);
+        let [t0, t1, t2] = tri.map(|i| mesh.uv_pair(i as usize));
         // The edges placed in the world (as footprint.wgsl does).
         let m = &inst.world_from_object;
         let (e1, e2) = (m.transform_vector3(p1 - p0), m.transform_vector3(p2 - p0));
         let (a, b, c) = (e1.dot(e1), e1.dot(e2), e2.dot(e2));
         let det = a * c - b * b;
         if det <= 0.0 {
-            return Vec2::ZERO;
+            return Vec4::ZERO;
         }
         let (r1, r2) = (e1.dot(dp), e2.dot(dp));
         let (s, t) = ((c * r1 - b * r2) / det, (a * r2 - b * r1) / det);
@@ -367,7 +376,8 @@ impl TraceScene {
                 let (p, err) = sphere_point(&local, hit.t, s.center, s.radius);
                 let n = (p - s.center) / s.radius;
                 let uv = sphere_uv(n);
-                (p, err, n, n, uv)
+                // An analytic sphere's two uv sets are its one parameterization.
+                (p, err, n, n, Vec4::new(uv.x, uv.y, uv.x, uv.y))
             }
             None => {
                 let mesh = &inst.mesh;
@@ -381,9 +391,9 @@ impl TraceScene {
                 let ns = b[0] * mesh.normals[tri[0] as usize]
                     + b[1] * mesh.normals[tri[1] as usize]
                     + b[2] * mesh.normals[tri[2] as usize];
-                let uv = b[0] * mesh.uvs[tri[0] as usize]
-                    + b[1] * mesh.uvs[tri[1] as usize]
-                    + b[2] * mesh.uvs[tri[2] as usize];
+                let uv = b[0] * mesh.uv_pair(tri[0] as usize)
+                    + b[1] * mesh.uv_pair(tri[1] as usize)
+                    + b[2] * mesh.uv_pair(tri[2] as usize);
                 (point, err, n, ns, uv)
             }
         };

@@ -1,5 +1,5 @@
-//! Textures on wgpu: `texture.wgsl` against `texture::sample` on random references and
-//! footprints (every filter, wrap mode, transform and texel kind), and the textured scene on
+//! Textures on wgpu: `texture.wgsl` against `TextureRef::lookup` on random references and
+//! footprints (every filter, wrap mode, transform, uv set and texel kind), and the textured scene on
 //! both backends in each filter mode (raster FLIP; the traced films join the tracer's equality
 //! family in `trace.rs`); the texture pool uploaded once for a static scene, shared by raster
 //! and trace.
@@ -8,10 +8,10 @@ use candela_engine::assets::Assets;
 use candela_engine::frame::{PassId, RenderMode, TraceOptions};
 use candela_engine::gpu_bytes::GpuBytes;
 use candela_engine::image::flip;
-use candela_engine::material::{Material, set_texture_filter};
+use candela_engine::material::{Material, SurfaceUv, set_texture_filter};
 use candela_engine::texture::gpu::{TEXTURE_POOL_PARTS, pool_bytes, pool_declarations, write_texture_ref};
 use candela_engine::texture::{
-    ColorSpace, Sampler, Texture, TextureFilter, TextureRef, UvSet, UvTransform, Wrap, WrapMode, sample,
+    ColorSpace, Sampler, Texture, TextureFilter, TextureRef, UvSet, UvTransform, Wrap, WrapMode,
 };
 use candela_engine::wgsl::{TEXTURE, assemble};
 use candela_tests::gpu::{f32s, on_every_adapter, use_gpu};
@@ -34,9 +34,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     if i >= arrayLength(&refs) {
         return;
     }
-    let a = queries[2u * i];
-    let b = queries[2u * i + 1u];
-    out[i] = texture_sample(refs[i], a.xy, a.zw, b.xy);
+    out[i] = texture_sample(refs[i], queries[3u * i], queries[3u * i + 1u], queries[3u * i + 2u]);
 }
 "#;
 
@@ -61,12 +59,18 @@ fn has_jumps(filter: TextureFilter) -> bool {
 
 /// The pool is split across all four of its bindings here (parts of 2^shift words, the least
 /// shift that fits), so lookups cross parts as they do in a scene of several hundred MiB.
-/// The bound is 1e-4 + 1e-4·|x|, and 0.5% of the jumpy filters' lookups may miss it. Measured on
-/// lavapipe and llvmpipe GL: the continuous filters within 54% of it (f32 rounding, FMA
-/// contraction, WGSL's exp/log2/sqrt within a few ULP), no jumpy lookup outside it. (This test
-/// found GL's `%` undefined for negative operands: `rem_euclid` in texture.wgsl.)
+/// The bound is 1e-4 + 1e-4·|x| + Δ, and 0.5% of the jumpy filters' lookups may miss it. Δ is
+/// how much the Rust lookup moves when its uv moves by `UV_ROUNDING`: the backends round the
+/// transformed uv differently by about that much, and a lookup can be steep there (EWA on a
+/// footprint under a texel weighs one to three texels near its rim: this test met one moving by
+/// 1.4e-3 per 1e-6 of uv, 2.9× the bound without Δ on both adapters). Measured on lavapipe and
+/// llvmpipe GL: the continuous filters within 29% of it (f32 rounding, FMA contraction, WGSL's
+/// exp/log2/sqrt within a few ULP), no jumpy lookup outside it. (This test found GL's `%`
+/// undefined for negative operands: `rem_euclid` in texture.wgsl.)
 #[test]
 fn the_wgsl_filters_match_the_rust_ones() {
+    // One ULP of the largest transformed uvs here (|uv| < 16: ±3 scaled by up to 4, offset ±2).
+    const UV_ROUNDING: f32 = 1.0 / (1 << 20) as f32;
     let mut r = Random::new(29);
     let pool = textures(&mut r);
     let handles: Vec<_> = pool.iter().map(|(h, _)| h).collect();
@@ -87,21 +91,38 @@ fn the_wgsl_filters_match_the_rust_ones() {
             }
         };
         let sampler = Sampler { filter, wrap, max_anisotropy: [1.0, 4.0, 16.0][(r.next_u64() % 3) as usize] };
-        let reference =
-            TextureRef { texture: handles[(r.next_u64() % 3) as usize], uv_set: UvSet::Uv0, transform, sampler };
-        // Footprints from a thousandth of a texel to the whole texture, anisotropic to 1:100.
-        let uv = Vec2::new(r.range(-3.0, 3.0), r.range(-3.0, 3.0));
-        let size = 10f32.powf(r.range(-4.5, 0.0));
-        let angle = r.range(0.0, std::f32::consts::TAU);
-        let stretch = 10f32.powf(r.range(-2.0, 0.0));
-        let dx = Vec2::from_angle(angle) * size;
-        let dy = Vec2::from_angle(angle + r.range(0.5, 2.6)) * size * stretch;
+        let uv_set = [UvSet::Uv0, UvSet::Uv1][(r.next_u64() % 2) as usize];
+        let reference = TextureRef { texture: handles[(r.next_u64() % 3) as usize], uv_set, transform, sampler };
+        // Footprints from a thousandth of a texel to the whole texture, anisotropic to 1:100;
+        // the two uv sets independent, so reading the wrong one shows.
+        let mut footprint = || {
+            let uv = Vec2::new(r.range(-3.0, 3.0), r.range(-3.0, 3.0));
+            let size = 10f32.powf(r.range(-4.5, 0.0));
+            let angle = r.range(0.0, std::f32::consts::TAU);
+            let stretch = 10f32.powf(r.range(-2.0, 0.0));
+            let dx = Vec2::from_angle(angle) * size;
+            let dy = Vec2::from_angle(angle + r.range(0.5, 2.6)) * size * stretch;
+            [uv, dx, dy]
+        };
+        let (set0, set1) = (footprint(), footprint());
+        let pair = |k: usize| Vec4::new(set0[k].x, set0[k].y, set1[k].x, set1[k].y);
+        let at = SurfaceUv { uv: pair(0), duv_dx: pair(1), duv_dy: pair(2) };
         write_texture_ref(&mut refs, Some(&reference), &layout);
-        queries.f32s(&[uv.x, uv.y, dx.x, dx.y, dy.x, dy.y, 0.0, 0.0]);
-        let footprint = reference.footprint(uv, dx, dy);
-        cpu.push(sample(pool.get(reference.texture), &sampler, &footprint));
+        for v in [at.uv, at.duv_dx, at.duv_dy] {
+            queries.f32s(&v.to_array());
+        }
+        let here = reference.lookup(&pool, &at);
+        let steepness = [Vec4::new(1.0, 0.0, 1.0, 0.0), Vec4::new(0.0, 1.0, 0.0, 1.0)]
+            .map(|axis| {
+                let moved = |sign: f32| SurfaceUv { uv: at.uv + axis * (sign * UV_ROUNDING), ..at };
+                ((reference.lookup(&pool, &moved(1.0)) - here).abs())
+                    .max((reference.lookup(&pool, &moved(-1.0)) - here).abs())
+            })
+            .into_iter()
+            .fold(Vec4::ZERO, Vec4::max);
+        cpu.push((here, steepness));
         jumpy.push(has_jumps(filter));
-        described.push(format!("{reference:?} uv {uv} dx {dx} dy {dy}"));
+        described.push(format!("{reference:?} at {at:?}"));
     }
     let declarations = pool_declarations(0, [0, 1, 2, 3]);
     let source = assemble(&[&TEXTURE], &[&declarations, KERNEL]);
@@ -118,9 +139,9 @@ fn the_wgsl_filters_match_the_rust_ones() {
             (N * 16) as u64,
         ));
         let (mut worst_continuous, mut misses, mut jumpy_count) = (0.0f32, 0usize, 0usize);
-        for (i, c) in cpu.iter().enumerate() {
+        for (i, (c, steepness)) in cpu.iter().enumerate() {
             let g = Vec4::from_slice(&out[4 * i..4 * i + 4]);
-            let share = ((g - *c).abs() / (Vec4::splat(1e-4) + c.abs() * 1e-4)).max_element();
+            let share = ((g - *c).abs() / (Vec4::splat(1e-4) + c.abs() * 1e-4 + *steepness)).max_element();
             if jumpy[i] {
                 jumpy_count += 1;
                 misses += (share > 1.0) as usize;
@@ -242,5 +263,13 @@ fn a_static_textured_scene_uploads_its_textures_and_geometry_once() {
         let vertices: usize = meshes.iter().map(|(_, m)| m.positions().len()).sum();
         let (used, dead) = e.world().resource::<candela_engine::mesh::gpu::GpuMeshes>().occupancy();
         assert_eq!((used.0 as usize, dead), (vertices, (0, 0)), "the pool holds every mesh once");
+    });
+}
+
+/// Uv set 1 on the wgpu raster and tracer (`uv_sets.rs` says how).
+#[test]
+fn uv_set_1_reads_the_meshes_second_set() {
+    on_every_adapter("uv set 1", |gpu| {
+        candela_tests::uv_sets::uv_set_1_reads_the_meshes_second_set(&candela_tests::On::Wgpu(gpu));
     });
 }

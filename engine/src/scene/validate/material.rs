@@ -55,10 +55,10 @@ impl At<'_> {
         if t.file.is_empty() {
             return Err(self.err(field, "a texture needs a `file`"));
         }
+        // Whether the entities' meshes have set 1 is checked when they are loaded (`spawn`).
         let uv_set = match t.uv_set.unwrap_or(0) {
             0 => UvSet::Uv0,
-            // The type has the second set (glTF's TEXCOORD_1); meshes do not carry one yet.
-            1 => return Err(self.err(field, "uv_set 1: Candela's meshes have one uv set so far")),
+            1 => UvSet::Uv1,
             n => return Err(self.err(field, format!("uv_set is {n}; meshes have uv sets 0 and 1"))),
         };
         let max_anisotropy = match t.max_anisotropy {

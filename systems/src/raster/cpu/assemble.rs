@@ -6,7 +6,7 @@ use candela_engine::assets::Assets;
 use candela_engine::material::{Material, ShadingFrequency, SurfaceUv};
 use candela_engine::math::{mirrors, placed_winding};
 use candela_engine::texture::Texture;
-use glam::{Vec2, Vec3, Vec4};
+use glam::{Vec3, Vec4};
 use rayon::prelude::*;
 
 use super::vertex::VertexOut;
@@ -63,7 +63,7 @@ impl Chunk {
 /// The unclipped triangle's world positions and uvs (flat shading reads its centroid).
 struct Original {
     world: [Vec3; 3],
-    uv: [Vec2; 3],
+    uv: [Vec4; 3],
 }
 
 pub struct Assembly<'a> {

@@ -5,7 +5,7 @@
 use candela_engine::assets::Assets;
 use candela_engine::material::{Material, ShadingFrequency, SurfaceUv};
 use candela_engine::texture::Texture;
-use glam::{Vec2, Vec3};
+use glam::{Vec3, Vec4};
 
 use super::assemble::{Chunk, Tri};
 use super::shade::SurfacePoint;
@@ -222,7 +222,7 @@ impl TileContext<'_> {
 /// triangle's analytic gradients: with aᵢ = Eᵢ·(1/wᵢ), q = Σ aᵢ and P = Σ aᵢ uvᵢ, uv = P/q, and
 /// since each Eᵢ is affine in screen space (∂Eᵢ/∂x = dxᵢ per subpixel step),
 /// ∂uv/∂x = (∂P/∂x − uv ∂q/∂x)/q; the same in y. The triangle's area cancels.
-fn surface_uv(tri: &Tri, uvs: &[Vec2; 3], e: [i64; 3], edges: &Edges) -> SurfaceUv {
+fn surface_uv(tri: &Tri, uvs: &[Vec4; 3], e: [i64; 3], edges: &Edges) -> SurfaceUv {
     let a: [f32; 3] = std::array::from_fn(|i| (e[i] - edges.bias[i]) as f32 * tri.inv_w[i]);
     let q = a[0] + a[1] + a[2];
     let uv = (uvs[0] * a[0] + uvs[1] * a[1] + uvs[2] * a[2]) / q;

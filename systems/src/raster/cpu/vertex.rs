@@ -4,7 +4,7 @@
 use candela_engine::assets::Assets;
 use candela_engine::material::{Material, ShadingFrequency, SurfaceUv};
 use candela_engine::texture::Texture;
-use glam::{Mat3, Vec2, Vec3, Vec4};
+use glam::{Mat3, Vec3, Vec4};
 use rayon::prelude::*;
 
 use super::{Draw, View};
@@ -20,7 +20,8 @@ pub struct VertexOut {
     /// The same point last frame (motion vectors).
     pub prev_world: Vec3,
     pub normal: Vec3,
-    pub uv: Vec2,
+    /// Both uv sets (`mesh::uv_pair`).
+    pub uv: Vec4,
     /// Lit colour (Gouraud materials only; zero otherwise).
     pub color: Vec3,
 }
@@ -89,7 +90,7 @@ pub fn transform_vertices(
                 // Textures are read where lighting is computed, at the vertex (a point lookup).
                 let color = if gouraud {
                     let at = SurfacePoint { position: world, normal, geometric_normal: normal };
-                    let here = material.at(textures, &SurfaceUv { uv: mesh.uvs()[i], ..SurfaceUv::default() });
+                    let here = material.at(textures, &SurfaceUv { uv: mesh.uv_pair(i), ..SurfaceUv::default() });
                     lighting.radiance(&here, at, view.eye)
                 } else {
                     Vec3::ZERO
@@ -99,7 +100,7 @@ pub fn transform_vertices(
                     world,
                     prev_world,
                     normal,
-                    uv: mesh.uvs()[i],
+                    uv: mesh.uv_pair(i),
                     color,
                 };
             }

@@ -55,11 +55,11 @@ struct Draw {
 // Bindings 9–12: the texture pool's parts (`texture::gpu::pool_declarations`).
 
 // One mesh: positions and normals as packed xyz triples, indices three per triangle, uvs as
-// packed pairs.
+// both sets of a vertex (`mesh::uv_pair`: set 0 in xy, set 1 in zw).
 @group(1) @binding(0) var<storage, read> positions: array<f32>;
 @group(1) @binding(1) var<storage, read> normals: array<f32>;
 @group(1) @binding(2) var<storage, read> indices: array<u32>;
-@group(1) @binding(3) var<storage, read> uvs: array<f32>;
+@group(1) @binding(3) var<storage, read> uvs: array<vec4<f32>>;
 
 @group(2) @binding(0) var<uniform> draw: Draw;
 
@@ -67,8 +67,8 @@ fn mesh_position(i: u32) -> vec3<f32> {
     return vec3<f32>(positions[3u * i], positions[3u * i + 1u], positions[3u * i + 2u]);
 }
 
-fn mesh_uv(i: u32) -> vec2<f32> {
-    return vec2<f32>(uvs[2u * i], uvs[2u * i + 1u]);
+fn mesh_uv(i: u32) -> vec4<f32> {
+    return uvs[i];
 }
 
 fn mesh_normal(i: u32) -> vec3<f32> {
@@ -129,8 +129,8 @@ struct VertexOut {
     @location(6) @interpolate(flat) centroid: vec3<f32>,
     // The uv, at the pixel centre like `clip` (the footprint's derivatives need both there),
     // and the centroid's (flat shading reads textures once, there).
-    @location(7) uv: vec2<f32>,
-    @location(8) @interpolate(flat) centroid_uv: vec2<f32>,
+    @location(7) uv: vec4<f32>,
+    @location(8) @interpolate(flat) centroid_uv: vec4<f32>,
 }
 
 fn placed(i: u32) -> vec3<f32> {
@@ -191,7 +191,7 @@ fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
         // lookups, as the CPU's vertex stage and assembly).
         var here = m;
         if TEXTURES && is_textured(m) {
-            here = material_at(m, uv, vec2<f32>(0.0), vec2<f32>(0.0));
+            here = material_at(m, uv, vec4<f32>(0.0), vec4<f32>(0.0));
         }
         let lit = radiance(here, at, n, n);
         out.color = lit;
@@ -248,8 +248,8 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> FragmentOut {
             n = -ng;
             g = -ng;
             uv = in.centroid_uv;
-            dx = vec2<f32>(0.0);
-            dy = vec2<f32>(0.0);
+            dx = vec4<f32>(0.0);
+            dy = vec4<f32>(0.0);
         } else if !front {
             n = -n;
         }

@@ -35,8 +35,8 @@ fn footprint_step(film: vec2<f32>, offset: vec2<f32>, p: vec3<f32>, n: vec3<f32>
     return (ray.origin + ray.dir * t - p) * scale;
 }
 
-// `TraceScene::uv_differential`: how the hit's uv moves when its point moves by dp.
-fn uv_differential(si: Interaction, dp: vec3<f32>) -> vec2<f32> {
+// `TraceScene::uv_differential`: how the hit's uvs (both sets) move when its point moves by dp.
+fn uv_differential(si: Interaction, dp: vec3<f32>) -> vec4<f32> {
     let inst = instances[si.instance];
     if inst.is_sphere != 0u {
         let s = inst.sphere;
@@ -44,11 +44,11 @@ fn uv_differential(si: Interaction, dp: vec3<f32>) -> vec2<f32> {
         let dn = (inst.object_from_world * vec4<f32>(dp, 0.0)).xyz / s.w;
         let around = n.x * n.x + n.z * n.z;
         if around < 1e-12 {
-            return vec2<f32>(0.0);
+            return vec4<f32>(0.0);
         }
         let du = (n.z * dn.x - n.x * dn.z) / (around * 6.28318530717959);
         let dv = -dn.y / (sqrt(around) * PI);
-        return vec2<f32>(du, dv);
+        return vec4<f32>(du, dv, du, dv);
     }
     let tri = triangles[si.slot];
     let e1 = (inst.world_from_object * vec4<f32>(tri.v1.xyz - tri.v0.xyz, 0.0)).xyz;
@@ -58,7 +58,7 @@ fn uv_differential(si: Interaction, dp: vec3<f32>) -> vec2<f32> {
     let c = dot(e2, e2);
     let det = a * c - b * b;
     if det <= 0.0 {
-        return vec2<f32>(0.0);
+        return vec4<f32>(0.0);
     }
     let r1 = dot(e1, dp);
     let r2 = dot(e2, dp);

@@ -203,6 +203,7 @@ impl GpuTracer {
                 positions: &mesh.positions,
                 normals: &mesh.normals,
                 uvs: &mesh.uvs,
+                uvs1: mesh.uvs1.as_deref(),
                 triangles: &mesh.triangles,
             };
             slices.insert(address, meshes.slice_of(&gpu, key, tick, data, &mut pooled)?);

@@ -49,10 +49,10 @@ struct Params {
 @group(0) @binding(7) var<storage, read_write> film: array<vec4<f32>>;
 // Bindings 8 and 12–14: the engine's texture pool's parts (`texture::gpu::pool_declarations`).
 // The engine's vertex pool (`mesh/gpu.rs`), shared with the raster and shadow passes: indices
-// (three per triangle, naming pool vertices), normals (xyz triples) and uvs (pairs).
+// (three per triangle, naming pool vertices), normals (xyz triples) and uvs (both sets, `uv_pair`).
 @group(0) @binding(9) var<storage, read> pool_indices: array<u32>;
 @group(0) @binding(10) var<storage, read> pool_normals: array<f32>;
-@group(0) @binding(11) var<storage, read> pool_uvs: array<f32>;
+@group(0) @binding(11) var<storage, read> pool_uvs: array<vec4<f32>>;
 
 // The pool's vertices of triangle `prim` of an instance's mesh.
 fn pool_triangle(instance: u32, prim: u32) -> vec3<u32> {
@@ -64,8 +64,8 @@ fn pool_normal(v: u32) -> vec3<f32> {
     return vec3<f32>(pool_normals[3u * v], pool_normals[3u * v + 1u], pool_normals[3u * v + 2u]);
 }
 
-fn pool_uv(v: u32) -> vec2<f32> {
-    return vec2<f32>(pool_uvs[2u * v], pool_uvs[2u * v + 1u]);
+fn pool_uv(v: u32) -> vec4<f32> {
+    return pool_uvs[v];
 }
 
 // --- Hit points (`TraceScene::interaction`) ---
@@ -75,7 +75,7 @@ struct Interaction {
     p_error: vec3<f32>,
     ng: vec3<f32>,
     ns: vec3<f32>,
-    uv: vec2<f32>,
+    uv: vec4<f32>,
     material: u32,
     instance: u32,
     prim: u32,
@@ -88,7 +88,7 @@ fn interaction(ray: Ray, hit: Hit) -> Interaction {
     var err_obj = vec3<f32>(0.0);
     var n_obj = vec3<f32>(0.0);
     var ns_obj = vec3<f32>(0.0);
-    var uv = vec2<f32>(0.0);
+    var uv = vec4<f32>(0.0);
     var prim = 0u;
     if instances[hit.instance].is_sphere != 0u {
         let sphere = instances[hit.instance].sphere;
@@ -97,7 +97,7 @@ fn interaction(ray: Ray, hit: Hit) -> Interaction {
         err_obj = sp.error;
         n_obj = (sp.p - sphere.xyz) / sphere.w;
         ns_obj = n_obj;
-        uv = sphere_uv(n_obj);
+        uv = sphere_uv(n_obj).xyxy;
     } else {
         let tri = triangles[hit.slot];
         let b = hit.b;
