@@ -12,13 +12,16 @@ use candela_engine::components::{
 };
 use candela_engine::frame::{FrameReport, PassId, PassTimer};
 use candela_engine::light::{
-    EmissiveTriangle, Emitter, EmitterSphere, EmitterTriangle, PunctualEntry, PunctualLight, SceneLights,
+    EmissiveTriangle, Emitter, EmitterSphere, EmitterTriangle, PunctualEntry, PunctualLight, SceneLights, mean_emission,
 };
 use candela_engine::material::Material;
 use candela_engine::math::{flattens, mirrors, placed_winding};
 use candela_engine::mesh::Mesh;
 use candela_engine::scene::SceneSettings;
+use candela_engine::texture::Texture;
 use glam::{Mat4, Vec3};
+use std::collections::HashMap;
+use std::sync::Arc;
 
 /// Relative tolerance on a sphere's three axis scales for it to count as uniformly scaled (cone
 /// sampling needs a true sphere): above f32 rounding of a composed transform, far below any
@@ -37,13 +40,36 @@ pub struct LightQueries<'w, 's> {
     environments: Query<'w, 's, &'static EnvironmentLight>,
     meshes: Res<'w, Assets<Mesh>>,
     materials: Res<'w, Assets<Material>>,
+    textures: Res<'w, Assets<Texture>>,
     settings: Res<'w, SceneSettings>,
     origin: Res<'w, RenderOrigin>,
 }
 
-pub fn extract_lights(queries: LightQueries, mut lights: ResMut<SceneLights>, mut report: ResMut<FrameReport>) {
+/// The mean radiance of every triangle of textured emitters, per (mesh, material) and kept
+/// while neither they nor the textures change: a quadrature of up to a thousand lookups a
+/// triangle (`mean_emission`) is not redone every frame.
+#[derive(Debug, Default)]
+pub struct EmissionMeans {
+    /// (mesh index, material index) → the means and what they were computed from.
+    means: HashMap<(usize, usize), TriangleMeans>,
+}
+
+/// The mesh's and the material's change ticks and the textures' (`Assets::change_tick`), and
+/// the mean radiance of each triangle then.
+#[derive(Debug)]
+struct TriangleMeans {
+    version: (u64, u64, u64),
+    means: Arc<Vec<Vec3>>,
+}
+
+pub fn extract_lights(
+    queries: LightQueries,
+    mut means: Local<EmissionMeans>,
+    mut lights: ResMut<SceneLights>,
+    mut report: ResMut<FrameReport>,
+) {
     let timer = PassTimer::start();
-    let changed = lights.set_if_neq(queries.extract());
+    let changed = lights.set_if_neq(queries.extract(&mut means));
     let counts = [
         ("punctual_lights", lights.punctual.len() as u64),
         ("emitters", lights.emitters.len() as u64),
@@ -53,7 +79,7 @@ pub fn extract_lights(queries: LightQueries, mut lights: ResMut<SceneLights>, mu
 }
 
 impl LightQueries<'_, '_> {
-    fn extract(&self) -> SceneLights {
+    fn extract(&self, cache: &mut EmissionMeans) -> SceneLights {
         let mut punctual = Vec::new();
         let placed = |g: &GlobalTransform| self.origin.relative(g);
         for (entity, l, g) in &self.points {
@@ -76,12 +102,38 @@ impl LightQueries<'_, '_> {
             .emitters
             .iter()
             .filter_map(|(entity, mesh, material, global)| {
-                let material = self.materials.get(material.0);
+                let handle = material.0;
+                let material = self.materials.get(handle);
                 let shadows = self.areas.get(entity).is_ok_and(|a| a.shadows);
                 let m = placed(global);
                 // A flattened emitter has no area to shine from (and is drawn by no pass).
-                (material.is_emissive() && !flattens(&m))
-                    .then(|| emitter(entity, self.meshes.get(mesh.0), material, m, shadows))
+                if !material.is_emissive() || flattens(&m) {
+                    return None;
+                }
+                let means = material.textures.emission.is_some().then(|| {
+                    let key = (mesh.0.index(), handle.index());
+                    let version = (
+                        self.meshes.changed_at(mesh.0),
+                        self.materials.changed_at(handle),
+                        self.textures.change_tick(),
+                    );
+                    match cache.means.get(&key) {
+                        Some(t) if t.version == version => t.means.clone(),
+                        _ => {
+                            let means = Arc::new(triangle_means(self.meshes.get(mesh.0), material, &self.textures));
+                            cache.means.insert(key, TriangleMeans { version, means: means.clone() });
+                            means
+                        }
+                    }
+                });
+                Some(emitter(
+                    entity,
+                    self.meshes.get(mesh.0),
+                    material,
+                    means.as_deref().map(Vec::as_slice),
+                    m,
+                    shadows,
+                ))
             })
             .collect();
         let environment = self.environments.iter().map(|e| e.radiance).reduce(|a, b| a + b);
@@ -89,9 +141,22 @@ impl LightQueries<'_, '_> {
     }
 }
 
+/// The mean radiance of each triangle of `mesh` under `material`'s textured emission.
+fn triangle_means(mesh: &Mesh, material: &Material, textures: &Assets<Texture>) -> Vec<Vec3> {
+    let uvs = |tri: &[u32; 3]| tri.map(|i| mesh.uv_pair(i as usize));
+    mesh.triangles().iter().map(|tri| mean_emission(material, textures, uvs(tri))).collect()
+}
+
 /// An emissive mesh placed by `world_from_local`: its emitting triangles, and its sphere if the
-/// mesh is an exact one.
-fn emitter(entity: Entity, mesh: &Mesh, material: &Material, world_from_local: Mat4, shadows: bool) -> Emitter {
+/// mesh is an exact one. `means` holds each triangle's mean radiance for textured emission.
+fn emitter(
+    entity: Entity,
+    mesh: &Mesh,
+    material: &Material,
+    means: Option<&[Vec3]>,
+    world_from_local: Mat4,
+    shadows: bool,
+) -> Emitter {
     let m = world_from_local;
     let mirrored = mirrors(&m);
     let triangles = mesh
@@ -100,12 +165,18 @@ fn emitter(entity: Entity, mesh: &Mesh, material: &Material, world_from_local: M
         .enumerate()
         .filter_map(|(index, &tri)| {
             // The emitting side follows the winding, which a mirror turns around.
-            let vertices = placed_winding(tri, mirrored).map(|i| m.transform_point3(mesh.positions()[i as usize]));
-            let triangle = EmissiveTriangle::new(vertices, material.emission, material.two_sided)?;
-            Some(EmitterTriangle { index: index as u32, triangle })
+            let corners = placed_winding(tri, mirrored);
+            let vertices = corners.map(|i| m.transform_point3(mesh.positions()[i as usize]));
+            let radiance = means.map_or(material.emission, |means| means[index]);
+            let triangle = EmissiveTriangle::new(vertices, radiance, material.two_sided)?;
+            let uvs = means.map(|_| corners.map(|i| mesh.uv_pair(i as usize)));
+            Some(EmitterTriangle { index: index as u32, triangle, uvs })
         })
         .collect();
     let sphere = mesh.analytic_sphere().map(|sphere| {
+        if means.is_some() {
+            return EmitterSphere::Unsampled;
+        }
         let scales =
             Vec3::new(m.x_axis.truncate().length(), m.y_axis.truncate().length(), m.z_axis.truncate().length());
         if (scales.max_element() - scales.min_element()).abs() <= UNIFORM_SCALE_TOLERANCE * scales.max_element() {
@@ -115,7 +186,7 @@ fn emitter(entity: Entity, mesh: &Mesh, material: &Material, world_from_local: M
                 radiance: material.emission,
             }
         } else {
-            EmitterSphere::Stretched
+            EmitterSphere::Unsampled
         }
     });
     Emitter { entity, world_from_local, two_sided: material.two_sided, shadows, triangles, sphere }

@@ -2,6 +2,7 @@
 //! engines from RON text, and read films back.
 
 pub mod closed_form;
+pub mod emission_textures;
 pub mod gpu;
 pub mod hard;
 pub mod reference;

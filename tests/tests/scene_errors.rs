@@ -43,7 +43,6 @@ const CASES: &[(&str, &[&str])] = &[
     ("missing_texture_file.ron", &["material 'board', field `albedo`", "does_not_exist.png"]),
     ("corrupt_texture_file.ron", &["material 'board', field `base_color`", "corrupt.jpg"]),
     ("texture_uv_set_1.ron", &["entity 'floor', field `material`", "'board'", "`albedo`", "uv set 1", "one uv set"]),
-    ("emission_texture.ron", &["material 'screen', field `radiance`", "emission textures"]),
     ("unknown_texture_filter.ron", &["unknown_texture_filter.ron:2:", "`Box`", "`Nearest`"]),
 ];
 

@@ -129,3 +129,15 @@ fn filters_order_by_error_against_the_pixel_integral() {
 fn uv_set_1_reads_the_meshes_second_set() {
     candela_tests::uv_sets::uv_set_1_reads_the_meshes_second_set(&candela_tests::On::Cpu);
 }
+
+/// Textured emission in the CPU tracer (`emission_textures.rs` says how).
+#[test]
+fn a_half_black_emission_texture_shines_as_the_white_half() {
+    candela_tests::emission_textures::a_half_black_emission_texture_shines_as_the_white_half(&candela_tests::On::Cpu);
+}
+
+/// Textured emission in the CPU rasterizer (`emission_textures.rs` says how).
+#[test]
+fn a_grey_emission_texture_rasterizes_as_its_constant() {
+    candela_tests::emission_textures::a_grey_emission_texture_rasterizes_as_its_constant(&candela_tests::On::Cpu);
+}

@@ -3,10 +3,12 @@
 //! raster pass, the shadow pass and the tracer.
 
 mod area;
+mod emission;
 pub mod gpu;
 mod punctual;
 mod scene_lights;
 
 pub use area::{EmissiveTriangle, polygon_projected_solid_angle};
+pub use emission::{MAX_SUBDIVISIONS, mean_emission};
 pub use punctual::{Incident, PunctualLight};
 pub use scene_lights::{Emitter, EmitterSphere, EmitterTriangle, PunctualEntry, SceneLights};

@@ -5,7 +5,7 @@
 
 use bevy_ecs::entity::Entity;
 use bevy_ecs::resource::Resource;
-use glam::{Mat4, Vec3};
+use glam::{Mat4, Vec3, Vec4};
 
 use super::{EmissiveTriangle, PunctualLight};
 
@@ -52,7 +52,11 @@ pub struct Emitter {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EmitterTriangle {
     pub index: u32,
+    /// For textured emission, the triangle's mean radiance (`mean_emission`).
     pub triangle: EmissiveTriangle,
+    /// For textured emission, the corners' uv sets (`mesh::uv_pair`, in the triangle's vertex
+    /// order): light sampling reads the texture at the sampled point.
+    pub uvs: Option<[Vec4; 3]>,
 }
 
 /// An exact emissive sphere in world space.
@@ -63,9 +67,10 @@ pub enum EmitterSphere {
         radius: f32,
         radiance: Vec3,
     },
-    /// Under a non-uniform scale the sphere is an ellipsoid, which the cone sampling cannot
-    /// handle: rays still hit it, but it is not sampled as a light.
-    Stretched,
+    /// A sphere that cone sampling cannot stand for: under a non-uniform scale (an ellipsoid),
+    /// or with textured emission (a cone sample knows no point on the sphere to read the texture
+    /// at). Rays still hit it, and MIS gives them full weight, but it is not sampled as a light.
+    Unsampled,
 }
 
 impl Emitter {

@@ -1,5 +1,5 @@
-//! Materials as the GPU reads them: the 160-byte `Material` record of `bsdf.wgsl` (64 bytes of
-//! parameters, then the base and specular colour slots' `TextureRef`s), written field by field in little-endian order (a hand-checked layout: bytemuck's derives emit `unsafe impl`,
+//! Materials as the GPU reads them: the 208-byte `Material` record of `bsdf.wgsl` (64 bytes of
+//! parameters, then the base, specular and emission colour slots' `TextureRef`s), written field by field in little-endian order (a hand-checked layout: bytemuck's derives emit `unsafe impl`,
 //! which this crate forbids). `gpu_layout` tests check the sizes against naga's own layout of
 //! the WGSL struct.
 
@@ -29,7 +29,7 @@ pub const SURFACE_TAGS: [(&str, u32); 6] = [
 pub const SHADING_TAGS: [(&str, u32); 3] = [("SHADING_FLAT", 0), ("SHADING_GOURAUD", 1), ("SHADING_PHONG", 2)];
 
 /// Bytes per material record.
-pub const GPU_MATERIAL_SIZE: usize = 64 + 2 * GPU_TEXTURE_REF_SIZE;
+pub const GPU_MATERIAL_SIZE: usize = 64 + 3 * GPU_TEXTURE_REF_SIZE;
 
 impl Material {
     /// Appends this material's `Material` record (see `bsdf.wgsl` for the fields by surface);
@@ -54,10 +54,9 @@ impl Material {
         out.f32s(&rgb(self.emission, 0.0));
         out.f32s(&a);
         out.f32s(&b);
-        // The emission slot has no texture on the GPU yet: scenes cannot give one (validation).
-        debug_assert!(self.textures.emission.is_none(), "emission textures are refused when scenes load");
-        write_texture_ref(out, self.textures.base.as_ref(), textures);
-        write_texture_ref(out, self.textures.specular.as_ref(), textures);
+        for slot in [&self.textures.base, &self.textures.specular, &self.textures.emission] {
+            write_texture_ref(out, slot.as_ref(), textures);
+        }
     }
 }
 

@@ -6,7 +6,7 @@
 
 use std::borrow::Cow;
 
-use glam::{Vec2, Vec4};
+use glam::{Vec2, Vec3, Vec4};
 
 use super::{Material, Surface};
 use crate::assets::Assets;
@@ -93,6 +93,17 @@ impl SurfaceUv {
 impl Material {
     pub fn is_textured(&self) -> bool {
         !self.textures.is_empty()
+    }
+
+    /// The emitted radiance at a point with uv sets `uv` (`mesh::uv_pair`): the emission times
+    /// its texture's point lookup. What light sampling reads at a sampled point, which has no
+    /// footprint (pbrt-v4's `DiffuseAreaLight` reads its image by point lookups too); a hit
+    /// resolves emission with the other colours in `at`, filtered by the hit's footprint.
+    pub fn emission_at(&self, textures: &Assets<Texture>, uv: Vec4) -> Vec3 {
+        match &self.textures.emission {
+            None => self.emission,
+            Some(t) => self.emission * t.lookup(textures, &SurfaceUv { uv, ..SurfaceUv::default() }).truncate(),
+        }
     }
 
     /// The constant material this one is at `at`: each textured colour multiplied by its

@@ -286,12 +286,12 @@ fn texture_sample(r: TextureRef, uvs: vec4<f32>, dx_uvs: vec4<f32>, dy_uvs: vec4
     }
 }
 
-// `Material::at`: the material with its textured colours multiplied by their texels, both slots
+// `Material::at`: the material with its textured colours multiplied by their texels, every slot
 // read through one call site (llvmpipe inlines each).
 fn material_at(m: Material, uv: vec4<f32>, duv_dx: vec4<f32>, duv_dy: vec4<f32>) -> Material {
     var out = m;
-    let slots = array<TextureRef, 2>(m.base_texture, m.specular_texture);
-    for (var s = 0u; s < 2u; s++) {
+    let slots = array<TextureRef, 3>(m.base_texture, m.specular_texture, m.emission_texture);
+    for (var s = 0u; s < 3u; s++) {
         let r = slots[s];
         if r.info.x == TEXTURE_NONE {
             continue;
@@ -301,13 +301,26 @@ fn material_at(m: Material, uv: vec4<f32>, duv_dx: vec4<f32>, duv_dy: vec4<f32>)
             out.a = vec4<f32>(m.a.rgb * c, m.a.w);
         } else if s == 1u && m.surface == SURFACE_BLINN_PHONG {
             out.b = vec4<f32>(m.b.rgb * c, m.b.w);
+        } else if s == 2u {
+            out.emission = vec4<f32>(m.emission.rgb * c, m.emission.w);
         }
     }
     out.base_texture.info.x = TEXTURE_NONE;
     out.specular_texture.info.x = TEXTURE_NONE;
+    out.emission_texture.info.x = TEXTURE_NONE;
     return out;
 }
 
 fn is_textured(m: Material) -> bool {
-    return m.base_texture.info.x != TEXTURE_NONE || m.specular_texture.info.x != TEXTURE_NONE;
+    return m.base_texture.info.x != TEXTURE_NONE || m.specular_texture.info.x != TEXTURE_NONE
+        || m.emission_texture.info.x != TEXTURE_NONE;
+}
+
+// `Material::emission_at`: the emitted radiance at a light sample's point, a point lookup (a
+// light point has no footprint).
+fn emission_at(m: Material, uv: vec4<f32>) -> vec3<f32> {
+    if m.emission_texture.info.x == TEXTURE_NONE {
+        return m.emission.rgb;
+    }
+    return m.emission.rgb * texture_sample(m.emission_texture, uv, vec4<f32>(0.0), vec4<f32>(0.0)).rgb;
 }

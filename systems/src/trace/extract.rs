@@ -18,7 +18,7 @@ use candela_engine::mesh::Mesh;
 use candela_engine::texture::Texture;
 use glam::Mat4;
 
-use super::lights::{Light, LightSet};
+use super::lights::{EmissionTexture, Light, LightSet};
 use super::scene::{Instance, TraceMesh, TraceScene, top_level};
 
 /// Per-asset BLAS cache: meshes are immutable once loaded, so each is built once.
@@ -87,13 +87,15 @@ impl TraceScene {
                     emitters.insert((index, 0), lights.len() as u32);
                     lights.push(Light::Sphere { center, radius, radiance });
                 }
-                // A stretched emissive sphere is still hit by BSDF rays (with pdf_light = 0, so
-                // MIS gives them full weight), but cone sampling needs a true sphere.
-                Some(EmitterSphere::Stretched) => {}
+                // A stretched or textured emissive sphere is still hit by BSDF rays (with
+                // pdf_light = 0, so MIS gives them full weight), but it is not cone sampled.
+                Some(EmitterSphere::Unsampled) => {}
                 None => {
+                    let material = instances[index as usize].material;
                     for t in &emitter.triangles {
                         emitters.insert((index, t.index), lights.len() as u32);
-                        lights.push(Light::Triangle { area: t.triangle.area(), emitter: t.triangle });
+                        let texture = t.uvs.map(|uvs| EmissionTexture { material, uvs });
+                        lights.push(Light::Triangle { area: t.triangle.area(), emitter: t.triangle, texture });
                     }
                 }
             }

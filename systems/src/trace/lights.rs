@@ -11,16 +11,19 @@ use candela_engine::light::{EmissiveTriangle, PunctualLight};
 use candela_engine::math::{Aabb, ShadingFrame};
 use candela_engine::sampling::AliasTable;
 use candela_engine::sampling::warp::{UNIFORM_SPHERE_PDF, square_to_triangle, square_to_uniform_sphere};
-use glam::{Vec2, Vec3};
+use glam::{Vec2, Vec3, Vec4};
 
 use super::intersect::{Ray, intersect_sphere};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Light {
     /// The shared emitter description (raster lights with the same one), with its area cached.
+    /// With textured emission, `emitter.radiance` is the triangle's mean (what selection weighs
+    /// it by) and a sample's radiance is read from `texture` at the sampled point.
     Triangle {
         emitter: EmissiveTriangle,
         area: f32,
+        texture: Option<EmissionTexture>,
     },
     Sphere {
         center: Vec3,
@@ -31,6 +34,14 @@ pub enum Light {
     Environment {
         radiance: Vec3,
     },
+}
+
+/// Where a textured emitter's radiance comes from: its material (the scene's index) and the uv
+/// sets of its corners (`mesh::uv_pair`, in the emitter's vertex order).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EmissionTexture {
+    pub material: u32,
+    pub uvs: [Vec4; 3],
 }
 
 /// Light arriving at a reference point from one sampled light point or direction.
@@ -46,6 +57,9 @@ pub struct LightSample {
     /// probability alone).
     pub pdf: f32,
     pub delta: bool,
+    /// On a textured emitter, its material and the uv sets at the sampled point: the radiance
+    /// is that material's `emission_at` there (`TraceScene::light_radiance`), not `radiance`.
+    pub emission: Option<(u32, Vec4)>,
 }
 
 impl Light {
@@ -53,7 +67,11 @@ impl Light {
     /// (its WGSL twin, `sample_light`, takes the light's record: neither reads a table).
     pub fn sample(&self, p: Vec3, u: Vec2) -> Option<LightSample> {
         let sample = match *self {
-            Light::Triangle { emitter: EmissiveTriangle { vertices: v, normal, radiance, two_sided }, area } => {
+            Light::Triangle {
+                emitter: EmissiveTriangle { vertices: v, normal, radiance, two_sided },
+                area,
+                texture,
+            } => {
                 let b = square_to_triangle(u);
                 let q = (1.0 - b.x - b.y) * v[0] + b.x * v[1] + b.y * v[2];
                 let d = q - p;
@@ -64,7 +82,9 @@ impl Light {
                 if distance == 0.0 || (!two_sided && cos_light <= 0.0) || cos_light == 0.0 {
                     return None;
                 }
-                LightSample { wi, distance, radiance, pdf: dist2 / (cos_light.abs() * area), delta: false }
+                let emission =
+                    texture.map(|t| (t.material, (1.0 - b.x - b.y) * t.uvs[0] + b.x * t.uvs[1] + b.y * t.uvs[2]));
+                LightSample { wi, distance, radiance, pdf: dist2 / (cos_light.abs() * area), delta: false, emission }
             }
             Light::Sphere { center, radius, radiance } => {
                 // From inside the sphere there is no cone to sample: such points are lit by
@@ -73,7 +93,7 @@ impl Light {
                 let ray = Ray { origin: p, dir: wi };
                 let distance =
                     intersect_sphere(&ray, center, radius, 0.0, f32::INFINITY).unwrap_or((center - p).length());
-                LightSample { wi, distance, radiance, pdf, delta: false }
+                LightSample { wi, distance, radiance, pdf, delta: false, emission: None }
             }
             Light::Punctual(light) => {
                 let incident = light.incident(p)?;
@@ -83,11 +103,19 @@ impl Light {
                     radiance: incident.irradiance,
                     pdf: 1.0,
                     delta: true,
+                    emission: None,
                 }
             }
             Light::Environment { radiance } => {
                 let wi = square_to_uniform_sphere(u);
-                LightSample { wi, distance: f32::INFINITY, radiance, pdf: UNIFORM_SPHERE_PDF, delta: false }
+                LightSample {
+                    wi,
+                    distance: f32::INFINITY,
+                    radiance,
+                    pdf: UNIFORM_SPHERE_PDF,
+                    delta: false,
+                    emission: None,
+                }
             }
         };
         sample.pdf.is_finite().then_some(sample)
@@ -124,7 +152,7 @@ impl LightSet {
             .iter()
             .map(|l| {
                 (match *l {
-                    Light::Triangle { emitter, area } => {
+                    Light::Triangle { emitter, area, .. } => {
                         luminance(emitter.radiance) * area * PI * if emitter.two_sided { 2.0 } else { 1.0 }
                     }
                     Light::Sphere { radius, radiance, .. } => luminance(radiance) * 4.0 * PI * PI * radius * radius,
@@ -268,7 +296,7 @@ mod tests {
         let p = Vec3::new(0.1, -0.2, 0.05);
         let v = [Vec3::new(-0.5, 1.0, -0.4), Vec3::new(0.6, 1.2, -0.3), Vec3::new(0.0, 0.9, 0.7)];
         let emitter = EmissiveTriangle::new(v, Vec3::ONE, true).unwrap();
-        let tri = Light::Triangle { area: emitter.area(), emitter };
+        let tri = Light::Triangle { area: emitter.area(), emitter, texture: None };
         let (center, radius) = (Vec3::new(0.3, 0.8, -1.5), 0.4f32);
         let sphere = Light::Sphere { center, radius, radiance: Vec3::ONE };
         // Uniform-area density of the triangle `t` in solid angle at p (0 off it): the ray's

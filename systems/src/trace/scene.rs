@@ -19,7 +19,7 @@ use super::intersect::{
     PACKET_LANES, Ray, RayShear, TrianglePacket, gamma, intersect_aabb, intersect_sphere, intersect_triangle,
     safe_recip, sphere_point, transform_error, triangle_packets,
 };
-use super::lights::LightSet;
+use super::lights::{LightSample, LightSet};
 
 /// A mesh in its own frame with its BVH, or an exact sphere.
 #[derive(Debug)]
@@ -324,6 +324,15 @@ impl TraceScene {
             material.at(&self.textures, &footprint.surface_uv(self, si))
         } else {
             Cow::Borrowed(material)
+        }
+    }
+
+    /// The radiance a light sample carries: its own, or for a textured emitter the emission
+    /// read at the sampled point (`Material::emission_at`).
+    pub fn light_radiance(&self, sample: &LightSample) -> Vec3 {
+        match sample.emission {
+            None => sample.radiance,
+            Some((material, uv)) => self.materials[material as usize].emission_at(&self.textures, uv),
         }
     }
 

@@ -10,9 +10,9 @@ use candela_systems::raster::gpu::shader::lighting_source;
 use candela_systems::raster::{area_reflected, punctual_reflected};
 use candela_systems::trace::gpu::light_sampler_source;
 use candela_systems::trace::gpu::scene::write_light;
-use candela_systems::trace::lights::Light;
+use candela_systems::trace::lights::{EmissionTexture, Light};
 use candela_tests::gpu::{f32s, on_every_adapter, run_compute};
-use glam::{Vec2, Vec3};
+use glam::{Vec2, Vec3, Vec4};
 
 use super::bsdf::{above, random_material, worst_error};
 use super::random::{Random, point, random_punctual, random_triangle};
@@ -108,9 +108,10 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let q = queries[3u * i + 1u].xyz;
     let n = queries[3u * i + 2u].xyz;
     let s = sample_light(l, p, u);
-    out[3u * i] = vec4<f32>(s.wi, s.distance);
-    out[3u * i + 1u] = vec4<f32>(s.radiance, s.pdf);
-    out[3u * i + 2u] = vec4<f32>(select(0.0, 1.0, s.ok), select(0.0, 1.0, s.delta), light_pdf_point(l, p, q, n), 0.0);
+    out[4u * i] = vec4<f32>(s.wi, s.distance);
+    out[4u * i + 1u] = vec4<f32>(s.radiance, s.pdf);
+    out[4u * i + 2u] = vec4<f32>(select(0.0, 1.0, s.ok), select(0.0, 1.0, s.delta), light_pdf_point(l, p, q, n), 0.0);
+    out[4u * i + 3u] = select(vec4<f32>(0.0), s.uv, l.header.y != 0xffffffffu);
 }
 "#;
 
@@ -121,7 +122,12 @@ fn random_light(r: &mut Random, i: usize) -> (Light, Vec3) {
     match i % 4 {
         0 => {
             let emitter = random_triangle(r, i.is_multiple_of(8));
-            (Light::Triangle { area: emitter.area(), emitter }, p)
+            // Every other triangle textured: the sample carries the uv sets at its point.
+            let texture = i.is_multiple_of(8).then(|| EmissionTexture {
+                material: (i / 8) as u32,
+                uvs: std::array::from_fn(|_| Vec4::new(r.unit(), r.unit(), r.range(-2.0, 2.0), r.range(-2.0, 2.0))),
+            });
+            (Light::Triangle { area: emitter.area(), emitter, texture }, p)
         }
         1 => {
             let (center, radius) = (point(r), r.range(0.05, 1.0));
@@ -137,7 +143,7 @@ fn random_light(r: &mut Random, i: usize) -> (Light, Vec3) {
 #[test]
 fn the_wgsl_light_sampler_matches_the_rust_one() {
     let mut r = Random::new(29);
-    let (mut lights, mut queries, mut cpu) = (GpuBytes::new(), GpuBytes::new(), Vec::with_capacity(12 * N));
+    let (mut lights, mut queries, mut cpu) = (GpuBytes::new(), GpuBytes::new(), Vec::with_capacity(16 * N));
     for i in 0..N {
         let (light, p) = random_light(&mut r, i);
         let u = Vec2::new(r.unit(), r.unit());
@@ -162,19 +168,20 @@ fn the_wgsl_light_sampler_matches_the_rust_one() {
                 let distance = if s.distance.is_finite() { s.distance } else { 1e30 };
                 cpu.extend([s.wi.x, s.wi.y, s.wi.z, distance, s.radiance.x, s.radiance.y, s.radiance.z, s.pdf]);
                 cpu.extend([1.0, s.delta as u32 as f32, pdf_point, 0.0]);
+                cpu.extend(s.emission.map_or([0.0; 4], |(_, uv)| uv.to_array()));
             }
-            None => cpu.extend([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, pdf_point, 0.0]),
+            None => cpu.extend([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, pdf_point, 0.0, 0.0, 0.0, 0.0, 0.0]),
         }
     }
     let source = light_sampler_source(SAMPLER_KERNEL);
     on_every_adapter("light sampler", |gpu| {
-        let out = f32s(&run_compute(gpu, &source, &[&lights.0, &queries.0], N as u32, (N * 48) as u64));
-        let differ = (0..N).filter(|i| cpu[12 * i + 8] != out[12 * i + 8]).count();
+        let out = f32s(&run_compute(gpu, &source, &[&lights.0, &queries.0], N as u32, (N * 64) as u64));
+        let differ = (0..N).filter(|i| cpu[16 * i + 8] != out[16 * i + 8]).count();
         // Both draw the same point from the same u; their acceptance differs only where the
         // light's cosine or the sphere band rounds across its threshold (0 of 16384 measured).
         assert!(differ <= N / 1000, "{differ} samples accepted by one twin only");
-        let agreeing: Vec<usize> = (0..N).filter(|i| cpu[12 * i + 8] == out[12 * i + 8]).collect();
-        let pick = |v: &[f32]| agreeing.iter().flat_map(|i| v[12 * i..12 * i + 12].to_vec()).collect::<Vec<f32>>();
+        let agreeing: Vec<usize> = (0..N).filter(|i| cpu[16 * i + 8] == out[16 * i + 8]).collect();
+        let pick = |v: &[f32]| agreeing.iter().flat_map(|i| v[16 * i..16 * i + 16].to_vec()).collect::<Vec<f32>>();
         let (cpu_kept, gpu_kept) = (pick(&cpu), pick(&out));
         // Relative 1e-4 plus 1e-6: a triangle's pdf d²/(|cos|·A) and a cone's 1/(2π(1 − cos))
         // divide by terms that lose a few ULP; distances to a sphere come from its

@@ -273,3 +273,32 @@ fn uv_set_1_reads_the_meshes_second_set() {
         candela_tests::uv_sets::uv_set_1_reads_the_meshes_second_set(&candela_tests::On::Wgpu(gpu));
     });
 }
+
+/// Textured emission in the wgpu tracer (`emission_textures.rs` says how).
+#[test]
+fn a_half_black_emission_texture_shines_as_the_white_half() {
+    on_every_adapter("emission texture", |gpu| {
+        candela_tests::emission_textures::a_half_black_emission_texture_shines_as_the_white_half(
+            &candela_tests::On::Wgpu(gpu),
+        );
+    });
+}
+
+/// Textured emission in the wgpu rasterizer: a grey texture as its constant
+/// (`emission_textures.rs`), and the half-black panel as the CPU rasterizes it (FLIP; the
+/// bound is 3× the larger adapter's measurement, 0.00097 on llvmpipe GL, 0.00025 on lavapipe:
+/// the panel's black half drawn white would cost over 0.05).
+#[test]
+fn textured_emission_rasterizes_as_on_the_cpu() {
+    use candela_tests::emission_textures::{a_grey_emission_texture_rasterizes_as_its_constant, raster, scenes};
+    let [textured, ..] = scenes();
+    let reference = raster(&candela_tests::On::Cpu, &textured);
+    on_every_adapter("emission texture raster", |gpu| {
+        let on = candela_tests::On::Wgpu(gpu);
+        a_grey_emission_texture_rasterizes_as_its_constant(&on);
+        let ours = raster(&on, &textured);
+        let error = flip(&reference, &ours, 0.0, candela_engine::components::Tonemap::Aces);
+        println!("  half-black panel: mean FLIP {:.5}", error.mean);
+        assert!(error.mean <= 0.003, "{}", error.mean);
+    });
+}

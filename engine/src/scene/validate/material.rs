@@ -180,14 +180,7 @@ fn material_of(
                 None => Material::reflective(Surface::Black, false, ShadingFrequency::default()),
             };
             Material {
-                emission: match radiance {
-                    // Light sampling (the tracer's and the raster's area lights) reads an
-                    // emitter's radiance as a constant per triangle so far.
-                    ColorDesc::Texture(_) => {
-                        return Err(at.err("radiance", "emission textures are not supported yet; give a constant"));
-                    }
-                    ColorDesc::Constant(c) => at.non_negative_rgb("radiance", *c)?,
-                },
+                emission: at.color("radiance", radiance, ColorSlot::Emission, textures)?,
                 two_sided: *two_sided || base.two_sided,
                 ..base
             }

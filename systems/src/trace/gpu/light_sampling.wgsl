@@ -10,15 +10,16 @@ const LIGHT_PUNCTUAL: u32 = 2u;
 const LIGHT_ENVIRONMENT: u32 = 3u;
 const UNIFORM_SPHERE_PDF: f32 = 0.0795774715459477;
 
-// 112 bytes (`trace::gpu::scene::write_light`). The slots by kind:
+// 160 bytes (`trace::gpu::scene::write_light`). The slots by kind:
 //   triangle:    an `EmissiveTriangle`: a, b, c the vertices (a.w = 1: two-sided), d radiance,
 //                e unit normal
 //   sphere:      a centre and radius, d radiance
 //   punctual:    a `Punctual`: a its kind (bits), b position and cos inner, c direction and
 //                cos outer, d power
 //   environment: d radiance
+// uvs: a textured emitter triangle's corner uv sets (`mesh::uv_pair`), in a, b, c's order.
 struct TraceLight {
-    // kind, unused, alias bin, unused
+    // kind, a textured emitter's material (else NONE), alias bin, unused
     header: vec4<u32>,
     // probability of keeping this bin, pmf of this light, area (triangles), unused
     table: vec4<f32>,
@@ -27,6 +28,7 @@ struct TraceLight {
     c: vec4<f32>,
     d: vec4<f32>,
     e: vec4<f32>,
+    uvs: array<vec4<f32>, 3>,
 }
 
 struct LightSample {
@@ -37,10 +39,13 @@ struct LightSample {
     radiance: vec3<f32>,
     pdf: f32,
     delta: bool,
+    // On a textured emitter (header.y ≠ NONE): the uv sets at the sampled point, where the
+    // emission is read (`sample_lights`); radiance is the triangle's mean until then.
+    uv: vec4<f32>,
 }
 
 fn no_light_sample() -> LightSample {
-    return LightSample(false, vec3<f32>(0.0), 0.0, vec3<f32>(0.0), 0.0, false);
+    return LightSample(false, vec3<f32>(0.0), 0.0, vec3<f32>(0.0), 0.0, false, vec4<f32>(0.0));
 }
 
 // `cone`: (cos θmax, 1 − cos θmax) of the cone a sphere subtends from p; not ok from inside or
@@ -83,7 +88,8 @@ fn sample_light(l: TraceLight, p: vec3<f32>, u: vec2<f32>) -> LightSample {
             if pdf > 3.0e38 {
                 return no_light_sample();
             }
-            return LightSample(true, wi, distance, l.d.rgb, pdf, false);
+            let uv = (1.0 - b.x - b.y) * l.uvs[0] + b.x * l.uvs[1] + b.y * l.uvs[2];
+            return LightSample(true, wi, distance, l.d.rgb, pdf, false, uv);
         }
         case LIGHT_SPHERE: {
             let center = l.a.xyz;
@@ -101,7 +107,7 @@ fn sample_light(l: TraceLight, p: vec3<f32>, u: vec2<f32>) -> LightSample {
             if distance < 0.0 {
                 distance = length(center - p);
             }
-            return LightSample(true, wi, distance, l.d.rgb, 1.0 / (2.0 * PI * cone.one_minus_cos), false);
+            return LightSample(true, wi, distance, l.d.rgb, 1.0 / (2.0 * PI * cone.one_minus_cos), false, vec4<f32>(0.0));
         }
         case LIGHT_PUNCTUAL: {
             let punctual = Punctual(bitcast<u32>(l.a.x), NO_SHADOW, 0u, 0u, l.b, l.c, l.d);
@@ -113,10 +119,10 @@ fn sample_light(l: TraceLight, p: vec3<f32>, u: vec2<f32>) -> LightSample {
             if punctual.kind != LIGHT_DIRECTIONAL {
                 distance = length(punctual.position.xyz - p);
             }
-            return LightSample(true, incident.wi, distance, incident.irradiance, 1.0, true);
+            return LightSample(true, incident.wi, distance, incident.irradiance, 1.0, true, vec4<f32>(0.0));
         }
         default: {
-            return LightSample(true, square_to_uniform_sphere(u), T_FAR, l.d.rgb, UNIFORM_SPHERE_PDF, false);
+            return LightSample(true, square_to_uniform_sphere(u), T_FAR, l.d.rgb, UNIFORM_SPHERE_PDF, false, vec4<f32>(0.0));
         }
     }
 }

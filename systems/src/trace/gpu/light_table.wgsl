@@ -2,7 +2,8 @@
 // `LightSet`. One alias table over every light by power (`lights`, in `path.wgsl`), then a
 // point on the light drawn (`light_sampling.wgsl`).
 
-// `LightSet::sample`: draws a light by the alias table, then a point on it.
+// `LightSet::sample` and `TraceScene::light_radiance`: draws a light by the alias table, then a
+// point on it; a textured emitter's radiance is its emission there (a point lookup).
 fn sample_lights(p: vec3<f32>, u_light: f32, u: vec2<f32>) -> LightSample {
     let n = params.lights;
     if n == 0u {
@@ -18,6 +19,9 @@ fn sample_lights(p: vec3<f32>, u_light: f32, u: vec2<f32>) -> LightSample {
     let l = lights[index];
     var s = sample_light(l, p, u);
     s.pdf *= l.table.y;
+    if s.ok && l.header.y != NONE {
+        s.radiance = emission_at(materials[l.header.y], s.uv);
+    }
     return s;
 }
 

@@ -14,7 +14,7 @@ use std::sync::Arc;
 use candela_engine::gpu_bytes::GpuBytes;
 use candela_engine::light::gpu::{NO_SHADOW, write_emissive_triangle, write_punctual};
 use candela_engine::mesh::gpu::MeshSlice;
-use glam::Vec3;
+use glam::{Vec3, Vec4};
 
 use super::super::bvh::{Bvh, MAX_DEPTH, PADDING};
 use super::super::lights::Light;
@@ -23,7 +23,7 @@ use super::super::scene::{TraceMesh, TraceScene};
 pub const GPU_NODE_SIZE: usize = 32;
 pub const GPU_LEAF_TRIANGLE_SIZE: usize = 48;
 pub const GPU_INSTANCE_SIZE: usize = 256;
-pub const GPU_LIGHT_SIZE: usize = 112;
+pub const GPU_LIGHT_SIZE: usize = 160;
 /// `NONE` in the shaders.
 pub const NONE: u32 = u32::MAX;
 
@@ -176,15 +176,16 @@ fn write_leaf_triangles(out: &mut GpuBytes, mesh: &TraceMesh) -> u32 {
 
 /// Appends one `TraceLight` with its alias bin (keep probability, alias, pmf): a header, the
 /// bin, then five slots holding the raster's own record for triangles and punctual lights
-/// (`write_emissive_triangle`, `write_punctual`), so both passes read lights one way.
+/// (`write_emissive_triangle`, `write_punctual`), so both passes read lights one way, then a
+/// textured emitter's corner uvs.
 pub fn write_light(out: &mut GpuBytes, light: &Light, (keep, alias, pmf): (f32, u32, f32)) {
-    let (kind, area) = match *light {
-        Light::Triangle { area, .. } => (0, area),
-        Light::Sphere { .. } => (1, 0.0),
-        Light::Punctual(_) => (2, 0.0),
-        Light::Environment { .. } => (3, 0.0),
+    let (kind, area, texture) = match *light {
+        Light::Triangle { area, texture, .. } => (0, area, texture),
+        Light::Sphere { .. } => (1, 0.0, None),
+        Light::Punctual(_) => (2, 0.0, None),
+        Light::Environment { .. } => (3, 0.0, None),
     };
-    out.u32s(&[kind, 0, alias, 0]);
+    out.u32s(&[kind, texture.map_or(NONE, |t| t.material), alias, 0]);
     out.f32s(&[keep, pmf, area, 0.0]);
     let start = out.len();
     match *light {
@@ -199,4 +200,7 @@ pub fn write_light(out: &mut GpuBytes, light: &Light, (keep, alias, pmf): (f32, 
     }
     debug_assert!(out.len() <= start + 80, "a light's slots overflow their 80 bytes");
     out.0.resize(start + 80, 0);
+    for uv in texture.map_or([Vec4::ZERO; 3], |t| t.uvs) {
+        out.f32s(&uv.to_array());
+    }
 }

@@ -72,7 +72,7 @@ pub fn radiance(
                 let (shadow, t_max) = shadow_ray(&si, ls.wi, ls.distance);
                 if !scene.occluded(&shadow, t_max) {
                     let w = if ls.delta { 1.0 } else { power_heuristic(ls.pdf, surface.pdf_local(wo_local, wi_local)) };
-                    l += beta * f * ls.radiance * (w / ls.pdf);
+                    l += beta * f * scene.light_radiance(&ls) * (w / ls.pdf);
                 }
             }
         }

@@ -68,7 +68,7 @@ pub fn radiance(
                 }
                 let (shadow, t_max) = shadow_ray(&si, ls.wi, ls.distance);
                 if !scene.occluded(&shadow, t_max) {
-                    l += f * ls.radiance / ls.pdf;
+                    l += f * scene.light_radiance(&ls) / ls.pdf;
                 }
             }
         }
