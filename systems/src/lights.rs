@@ -14,7 +14,7 @@ use candela_engine::frame::{FrameReport, PassId, PassTimer};
 use candela_engine::light::{
     EmissiveTriangle, Emitter, EmitterSphere, EmitterTriangle, PunctualEntry, PunctualLight, SceneLights, mean_emission,
 };
-use candela_engine::material::Material;
+use candela_engine::material::{Material, TextureSlot};
 use candela_engine::math::{flattens, mirrors, placed_winding};
 use candela_engine::mesh::Mesh;
 use candela_engine::scene::SceneSettings;
@@ -110,7 +110,7 @@ impl LightQueries<'_, '_> {
                 if !material.is_emissive() || flattens(&m) {
                     return None;
                 }
-                let means = material.textures.emission.is_some().then(|| {
+                let means = material.textures.get(TextureSlot::Emission).is_some().then(|| {
                     let key = (mesh.0.index(), handle.index());
                     let version = (
                         self.meshes.changed_at(mesh.0),

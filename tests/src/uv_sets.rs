@@ -39,7 +39,7 @@ fn give_two_uv_sets(e: &mut Engine, swapped: bool, read: UvSet) {
     let handles: Vec<_> = materials.iter().map(|(h, _)| h).collect();
     for h in handles {
         let t = &mut materials.get_mut(h).textures;
-        for r in [&mut t.base, &mut t.specular, &mut t.emission].into_iter().flatten() {
+        for r in t.iter_mut() {
             r.uv_set = read;
         }
     }

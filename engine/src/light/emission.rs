@@ -11,7 +11,7 @@
 use glam::{Vec2, Vec3, Vec4, Vec4Swizzles};
 
 use crate::assets::Assets;
-use crate::material::Material;
+use crate::material::{Material, TextureSlot};
 use crate::texture::{Texture, UvSet};
 
 /// Sub-triangles per edge at most: 1024 lookups a triangle.
@@ -20,7 +20,7 @@ pub const MAX_SUBDIVISIONS: u32 = 32;
 /// The mean emitted radiance of `material` over a triangle whose corners have uv sets `uvs`
 /// (`mesh::uv_pair`). The constant emission for an untextured material.
 pub fn mean_emission(material: &Material, textures: &Assets<Texture>, uvs: [Vec4; 3]) -> Vec3 {
-    let Some(t) = &material.textures.emission else { return material.emission };
+    let Some(t) = material.textures.get(TextureSlot::Emission) else { return material.emission };
     let set = |v: Vec4| match t.uv_set {
         UvSet::Uv0 => v.xy(),
         UvSet::Uv1 => v.zw(),
@@ -59,8 +59,8 @@ fn sub_triangle_centroids(n: u32) -> impl Iterator<Item = (f32, f32)> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::material::{ColorSlot, ShadingFrequency, Surface};
-    use crate::texture::{ColorSpace, Sampler, TextureFilter, TextureRef, UvTransform};
+    use crate::material::{ShadingFrequency, Surface, TextureSlot};
+    use crate::texture::{ColorSpace, Sampler, TextureFilter, TextureRef};
 
     /// n² centroids, each inside the triangle, with their mean at the triangle's centroid (equal
     /// areas: the quadrature integrates linear functions exactly).
@@ -86,15 +86,12 @@ mod tests {
         let sampler = Sampler { filter: TextureFilter::Nearest, ..Sampler::default() };
         let mut m = Material::reflective(Surface::Black, false, ShadingFrequency::default());
         m.emission = Vec3::new(2.0, 4.0, 6.0);
-        m.textures.set(
-            ColorSlot::Emission,
-            TextureRef { texture, uv_set: UvSet::Uv0, transform: UvTransform::IDENTITY, sampler },
-        );
+        m.textures.set(TextureSlot::Emission, TextureRef { sampler, ..TextureRef::new(texture) });
         let uvs = [Vec4::new(0.0, 0.0, 0.0, 0.0), Vec4::new(1.0, 0.0, 0.0, 0.0), Vec4::new(1.0, 1.0, 0.0, 0.0)];
         let mean = mean_emission(&m, &textures, uvs);
         assert!((mean - 0.75 * m.emission).abs().cmple(m.emission / 32.0).all(), "{mean}");
         // Read through uv set 1, which is 0 everywhere: the black texel alone.
-        m.textures.emission.as_mut().unwrap().uv_set = UvSet::Uv1;
+        m.textures.get_mut(TextureSlot::Emission).unwrap().uv_set = UvSet::Uv1;
         assert_eq!(mean_emission(&m, &textures, uvs), Vec3::ZERO);
     }
 }

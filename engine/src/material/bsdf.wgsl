@@ -31,7 +31,7 @@ struct TextureRef {
     linear: vec4<f32>,
 }
 
-// One material, 208 bytes (`material::gpu`). Parameters by surface:
+// One material, 352 bytes (`material::gpu`). Parameters by surface:
 //   Diffuse:     a.rgb albedo
 //   BlinnPhong:  a.rgb diffuse, a.w shininess, b.rgb specular
 //   Conductor:   a.rgb η, a.w αx, b.rgb k, b.w αy
@@ -45,11 +45,11 @@ struct Material {
     emission: vec4<f32>,
     a: vec4<f32>,
     b: vec4<f32>,
-    // Textures of the base colour (a.rgb of Diffuse, BlinnPhong, Pbr), of BlinnPhong's
-    // specular (b.rgb) and of the emission: `material_at` in texture.wgsl multiplies them in.
-    base_texture: TextureRef,
-    specular_texture: TextureRef,
-    emission_texture: TextureRef,
+    // A texture per slot (`TextureSlot::ALL`): the base colour (a.rgb of Diffuse, BlinnPhong,
+    // Pbr), BlinnPhong's specular (b.rgb), the emission, roughness (Pbr's b.x; a Conductor's or
+    // Dielectric's α scaled by t²), Pbr's metallic (a.w), BlinnPhong's shininess (a.w):
+    // `material_at` in texture.wgsl multiplies them in.
+    textures: array<TextureRef, 6>,
 }
 
 // --- Fresnel (`material/fresnel.rs`) ---

@@ -1,11 +1,11 @@
-//! Materials as the GPU reads them: the 208-byte `Material` record of `bsdf.wgsl` (64 bytes of
-//! parameters, then the base, specular and emission colour slots' `TextureRef`s), written field by field in little-endian order (a hand-checked layout: bytemuck's derives emit `unsafe impl`,
+//! Materials as the GPU reads them: the 352-byte `Material` record of `bsdf.wgsl` (64 bytes of
+//! parameters, then a `TextureRef` for each slot of `TextureSlot::ALL`), written field by field in little-endian order (a hand-checked layout: bytemuck's derives emit `unsafe impl`,
 //! which this crate forbids). `gpu_layout` tests check the sizes against naga's own layout of
 //! the WGSL struct.
 
 use glam::Vec3;
 
-use super::{Material, ShadingFrequency, Surface};
+use super::{Material, ShadingFrequency, Surface, TextureSlot};
 use crate::gpu_bytes::GpuBytes;
 use crate::texture::gpu::{GPU_TEXTURE_REF_SIZE, TextureLayout, write_texture_ref};
 
@@ -29,7 +29,7 @@ pub const SURFACE_TAGS: [(&str, u32); 6] = [
 pub const SHADING_TAGS: [(&str, u32); 3] = [("SHADING_FLAT", 0), ("SHADING_GOURAUD", 1), ("SHADING_PHONG", 2)];
 
 /// Bytes per material record.
-pub const GPU_MATERIAL_SIZE: usize = 64 + 3 * GPU_TEXTURE_REF_SIZE;
+pub const GPU_MATERIAL_SIZE: usize = 64 + TextureSlot::ALL.len() * GPU_TEXTURE_REF_SIZE;
 
 impl Material {
     /// Appends this material's `Material` record (see `bsdf.wgsl` for the fields by surface);
@@ -54,7 +54,7 @@ impl Material {
         out.f32s(&rgb(self.emission, 0.0));
         out.f32s(&a);
         out.f32s(&b);
-        for slot in [&self.textures.base, &self.textures.specular, &self.textures.emission] {
+        for slot in self.textures.slots() {
             write_texture_ref(out, slot.as_ref(), textures);
         }
     }

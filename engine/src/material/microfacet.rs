@@ -17,6 +17,11 @@ pub struct Ggx {
 pub const SMOOTH_ALPHA: f32 = 1e-4;
 
 impl Ggx {
+    /// Both α times `k` (a roughness texture's t² on α = r²).
+    pub fn scaled(self, k: f32) -> Ggx {
+        Ggx { alpha_x: self.alpha_x * k, alpha_y: self.alpha_y * k }
+    }
+
     pub fn is_smooth(&self) -> bool {
         self.alpha_x.max(self.alpha_y) < SMOOTH_ALPHA
     }

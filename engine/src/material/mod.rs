@@ -23,7 +23,7 @@ pub use conductor::Conductor;
 pub use dielectric::Dielectric;
 pub use diffuse::Diffuse;
 pub use pbr::Pbr;
-pub use textures::{ColorSlot, MaterialTextures, SurfaceUv, set_texture_filter, strip_textures};
+pub use textures::{MaterialTextures, SurfaceUv, TextureSlot, set_texture_filter, strip_textures};
 
 use crate::math::ShadingFrame;
 

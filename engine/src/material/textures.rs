@@ -1,8 +1,10 @@
-//! A material's colour textures: each colour parameter (the base colour — `Diffuse` albedo,
-//! `BlinnPhong` kd, `Pbr` base colour —, `BlinnPhong` ks, and emission) is a constant or a
-//! texture times that constant (glTF's factor × texture). A renderer resolves them at a shading
-//! point into a constant material (`Material::at`), so every BSDF stays texture-free and each
-//! renderer looks textures up the one way `texture::sample` defines.
+//! A material's textures: each colour parameter (the base colour — `Diffuse` albedo,
+//! `BlinnPhong` kd, `Pbr` base colour —, `BlinnPhong` ks, and emission) and each scalar one
+//! (roughness, metallic, shininess) is a constant or a texture times that constant (glTF's
+//! factor × texture; a scalar reads one channel of its texture, as glTF packs roughness in G and
+//! metallic in B). A renderer resolves them at a shading point into a constant material
+//! (`Material::at`), so every BSDF stays texture-free and each renderer looks textures up the
+//! one way `texture::sample` defines.
 
 use std::borrow::Cow;
 
@@ -12,42 +14,79 @@ use super::{Material, Surface};
 use crate::assets::Assets;
 use crate::texture::{Texture, TextureFilter, TextureRef};
 
-/// Which colour parameter a texture feeds.
+/// Which parameter a texture feeds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum ColorSlot {
-    /// `Diffuse` albedo, `BlinnPhong` diffuse, `Pbr` base colour.
+pub enum TextureSlot {
+    /// `Diffuse` albedo, `BlinnPhong` diffuse, `Pbr` base colour (RGB).
     Base,
-    /// `BlinnPhong` specular.
+    /// `BlinnPhong` specular (RGB).
     Specular,
+    /// Emitted radiance (RGB).
     Emission,
+    /// Perceptual roughness r: `Pbr`'s own; a `Conductor`'s or `Dielectric`'s α = r², so the
+    /// texel t scales α by t² (one channel).
+    Roughness,
+    /// `Pbr` metallic (one channel).
+    Metallic,
+    /// `BlinnPhong` shininess (one channel).
+    Shininess,
 }
 
-/// The textures of a material's colour slots (`None`: the constant alone).
+impl TextureSlot {
+    pub const ALL: [TextureSlot; 6] = [
+        TextureSlot::Base,
+        TextureSlot::Specular,
+        TextureSlot::Emission,
+        TextureSlot::Roughness,
+        TextureSlot::Metallic,
+        TextureSlot::Shininess,
+    ];
+
+    /// Whether the slot reads one channel (else RGB).
+    pub fn is_scalar(self) -> bool {
+        matches!(self, TextureSlot::Roughness | TextureSlot::Metallic | TextureSlot::Shininess)
+    }
+}
+
+/// The textures of a material's slots (`None`: the constant alone), in `TextureSlot::ALL`'s
+/// order (the GPU record's too).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct MaterialTextures {
-    pub base: Option<TextureRef>,
-    pub specular: Option<TextureRef>,
-    pub emission: Option<TextureRef>,
+    slots: [Option<TextureRef>; 6],
 }
 
 impl MaterialTextures {
-    pub fn set(&mut self, slot: ColorSlot, texture: TextureRef) {
-        *match slot {
-            ColorSlot::Base => &mut self.base,
-            ColorSlot::Specular => &mut self.specular,
-            ColorSlot::Emission => &mut self.emission,
-        } = Some(texture);
+    pub fn get(&self, slot: TextureSlot) -> Option<&TextureRef> {
+        self.slots[slot as usize].as_ref()
+    }
+
+    pub fn get_mut(&mut self, slot: TextureSlot) -> Option<&mut TextureRef> {
+        self.slots[slot as usize].as_mut()
+    }
+
+    pub fn set(&mut self, slot: TextureSlot, texture: TextureRef) {
+        self.slots[slot as usize] = Some(texture);
+    }
+
+    /// Every slot in `TextureSlot::ALL`'s order.
+    pub fn slots(&self) -> &[Option<TextureRef>; 6] {
+        &self.slots
+    }
+
+    /// The textures present.
+    pub fn iter_mut(&mut self) -> impl Iterator<Item = &mut TextureRef> {
+        self.slots.iter_mut().flatten()
     }
 
     /// Makes every texture read through `filter`.
     pub fn set_filter(&mut self, filter: TextureFilter) {
-        for t in [&mut self.base, &mut self.specular, &mut self.emission].into_iter().flatten() {
+        for t in self.iter_mut() {
             t.sampler.filter = filter;
         }
     }
 
     pub fn is_empty(&self) -> bool {
-        self.base.is_none() && self.specular.is_none() && self.emission.is_none()
+        self.slots.iter().all(Option::is_none)
     }
 }
 
@@ -100,38 +139,48 @@ impl Material {
     /// footprint (pbrt-v4's `DiffuseAreaLight` reads its image by point lookups too); a hit
     /// resolves emission with the other colours in `at`, filtered by the hit's footprint.
     pub fn emission_at(&self, textures: &Assets<Texture>, uv: Vec4) -> Vec3 {
-        match &self.textures.emission {
+        match self.textures.get(TextureSlot::Emission) {
             None => self.emission,
             Some(t) => self.emission * t.lookup(textures, &SurfaceUv { uv, ..SurfaceUv::default() }).truncate(),
         }
     }
 
     /// The constant material this one is at `at`: each textured colour multiplied by its
-    /// filtered texel (RGB; alpha is the textured-materials issue's). Untextured materials come
-    /// back borrowed, uncopied: renderers call this per hit and per pixel.
+    /// filtered texel (RGB; alpha is a later cut-out's), each textured scalar by its texel's
+    /// channel (roughness as the slot says). Untextured materials come back borrowed, uncopied:
+    /// renderers call this per hit and per pixel.
     pub fn at(&self, textures: &Assets<Texture>, at: &SurfaceUv) -> Cow<'_, Material> {
         if !self.is_textured() {
             return Cow::Borrowed(self);
         }
-        let look = |t: &TextureRef| t.lookup(textures, at).truncate();
         let mut out = *self;
         out.textures = MaterialTextures::default();
-        if let Some(t) = &self.textures.base {
-            let c = look(t);
-            match &mut out.surface {
-                Surface::Diffuse(d) => d.albedo *= c,
-                Surface::BlinnPhong(b) => b.diffuse *= c,
-                Surface::Pbr(p) => p.base_color *= c,
-                Surface::Black | Surface::Conductor(_) | Surface::Dielectric(_) => {}
+        for (slot, t) in TextureSlot::ALL.into_iter().zip(&self.textures.slots) {
+            if let Some(t) = t {
+                out.apply(slot, t.lookup(textures, at), t);
             }
         }
-        if let (Some(t), Surface::BlinnPhong(b)) = (&self.textures.specular, &mut out.surface) {
-            b.specular *= look(t);
-        }
-        if let Some(t) = &self.textures.emission {
-            out.emission *= look(t);
-        }
         Cow::Owned(out)
+    }
+
+    /// Multiplies the parameter `slot` feeds by `texel` (its RGB, or `reference`'s channel).
+    fn apply(&mut self, slot: TextureSlot, texel: Vec4, reference: &TextureRef) {
+        let c = texel.truncate();
+        let x = texel[reference.channel as usize];
+        match (slot, &mut self.surface) {
+            (TextureSlot::Emission, _) => self.emission *= c,
+            (TextureSlot::Base, Surface::Diffuse(d)) => d.albedo *= c,
+            (TextureSlot::Base, Surface::BlinnPhong(b)) => b.diffuse *= c,
+            (TextureSlot::Base, Surface::Pbr(p)) => p.base_color *= c,
+            (TextureSlot::Specular, Surface::BlinnPhong(b)) => b.specular *= c,
+            (TextureSlot::Shininess, Surface::BlinnPhong(b)) => b.shininess *= x,
+            (TextureSlot::Roughness, Surface::Pbr(p)) => p.roughness *= x,
+            (TextureSlot::Metallic, Surface::Pbr(p)) => p.metallic *= x,
+            (TextureSlot::Roughness, Surface::Conductor(c)) => c.ggx = c.ggx.scaled(x * x),
+            (TextureSlot::Roughness, Surface::Dielectric(d)) => d.ggx = d.ggx.scaled(x * x),
+            // Validation gives a surface only the slots it has.
+            _ => {}
+        }
     }
 }
 
@@ -142,7 +191,7 @@ mod tests {
     use super::*;
     use crate::material::microfacet::Ggx;
     use crate::material::{BlinnPhong, Conductor, Diffuse, Pbr, ShadingFrequency};
-    use crate::texture::{ColorSpace, Sampler, UvSet, UvTransform};
+    use crate::texture::ColorSpace;
 
     /// Each slot multiplies exactly its colour: base into Diffuse albedo, BlinnPhong diffuse and
     /// Pbr base colour; specular into BlinnPhong's; metals and glass have no base colour. The
@@ -153,15 +202,14 @@ mod tests {
         // One linear texel (0.2, 0.4, 0.6): a point lookup reads it anywhere.
         let texture = textures.add(Texture::from_rgba8(1, 1, vec![[51, 102, 153, 255]], ColorSpace::Linear).unwrap());
         let texel = Vec3::new(0.2, 0.4, 0.6);
-        let reference =
-            TextureRef { texture, uv_set: UvSet::Uv0, transform: UvTransform::IDENTITY, sampler: Sampler::default() };
+        let reference = TextureRef::new(texture);
         let with = |surface, base: bool, specular: bool| {
             let mut m = Material::reflective(surface, false, ShadingFrequency::Phong);
             if base {
-                m.textures.set(ColorSlot::Base, reference);
+                m.textures.set(TextureSlot::Base, reference);
             }
             if specular {
-                m.textures.set(ColorSlot::Specular, reference);
+                m.textures.set(TextureSlot::Specular, reference);
             }
             m.at(&textures, &SurfaceUv::default()).into_owned()
         };

@@ -11,7 +11,7 @@ use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use crate::backend::BackendChoice;
 use crate::components::Tonemap;
 use crate::material::ShadingFrequency;
-use crate::texture::{TextureFilter, Wrap};
+use crate::texture::{Channel, TextureFilter, Wrap};
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, rename = "Scene")]
@@ -330,7 +330,7 @@ pub enum MaterialDesc {
     BlinnPhong {
         diffuse: ColorDesc,
         specular: ColorDesc,
-        shininess: f32,
+        shininess: ScalarDesc,
         #[serde(default)]
         two_sided: bool,
         #[serde(default)]
@@ -344,7 +344,7 @@ pub enum MaterialDesc {
         #[serde(default)]
         alpha: Option<f32>,
         #[serde(default)]
-        roughness: Option<f32>,
+        roughness: Option<ScalarDesc>,
         #[serde(default)]
         alpha_x: Option<f32>,
         #[serde(default)]
@@ -359,13 +359,13 @@ pub enum MaterialDesc {
         #[serde(default)]
         alpha: Option<f32>,
         #[serde(default)]
-        roughness: Option<f32>,
+        roughness: Option<ScalarDesc>,
     },
     /// glTF metallic-roughness.
     Pbr {
         base_color: ColorDesc,
-        metallic: f32,
-        roughness: f32,
+        metallic: ScalarDesc,
+        roughness: ScalarDesc,
         #[serde(default)]
         two_sided: bool,
         #[serde(default)]
@@ -390,6 +390,14 @@ pub enum ColorDesc {
     Texture(TextureDesc),
 }
 
+/// A scalar parameter: a number, or a texture, `Texture(file: "mr.png", channel: G, …)`, whose
+/// linear texels' `channel` (default R) multiplies `factor` (one number).
+#[derive(Debug, Clone, PartialEq)]
+pub enum ScalarDesc {
+    Constant(f32),
+    Texture(TextureDesc),
+}
+
 /// A texture reference. Only `file` is required.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, rename = "Texture")]
@@ -411,6 +419,9 @@ pub struct TextureDesc {
     /// The mesh uv set read: 0 (default) or 1.
     #[serde(default)]
     pub uv_set: Option<u32>,
+    /// The channel a scalar parameter reads: `R` (default), `G`, `B` or `A`.
+    #[serde(default)]
+    pub channel: Option<Channel>,
     /// uv' = offset + R(rotation) (scale ⊙ uv), as glTF's `KHR_texture_transform`.
     #[serde(default)]
     pub transform: Option<UvTransformDesc>,
@@ -454,6 +465,31 @@ impl<'de> Deserialize<'de> for ColorDesc {
             }
         }
         d.deserialize_any(ColorVisitor)
+    }
+}
+
+impl<'de> Deserialize<'de> for ScalarDesc {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct ScalarVisitor;
+        impl<'de> Visitor<'de> for ScalarVisitor {
+            type Value = ScalarDesc;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a number or Texture(file: …)")
+            }
+            fn visit_f64<E: de::Error>(self, v: f64) -> Result<ScalarDesc, E> {
+                Ok(ScalarDesc::Constant(v as f32))
+            }
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<ScalarDesc, E> {
+                self.visit_f64(v as f64)
+            }
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<ScalarDesc, E> {
+                self.visit_f64(v as f64)
+            }
+            fn visit_map<A: de::MapAccess<'de>>(self, map: A) -> Result<ScalarDesc, A::Error> {
+                TextureDesc::deserialize(de::value::MapAccessDeserializer::new(map)).map(ScalarDesc::Texture)
+            }
+        }
+        d.deserialize_any(ScalarVisitor)
     }
 }
 

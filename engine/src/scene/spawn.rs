@@ -124,7 +124,13 @@ pub fn spawn(world: &mut World, scene: &ValidScene) -> Result<Vec<Entity>, Scene
                     let texture = texture_handles[&t.source];
                     material.textures.set(
                         *slot,
-                        TextureRef { texture, uv_set: t.uv_set, transform: t.transform, sampler: t.sampler },
+                        TextureRef {
+                            texture,
+                            uv_set: t.uv_set,
+                            transform: t.transform,
+                            sampler: t.sampler,
+                            channel: t.channel,
+                        },
                     );
                 }
                 materials.add_from(material, AssetSource::Description(format!("material '{name}'")))

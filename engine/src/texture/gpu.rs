@@ -183,8 +183,10 @@ fn filter_code(filter: TextureFilter) -> u32 {
 }
 
 /// The bit of a `TextureRef` record's info.w that selects uv set 1 (`TEXTURE_UV_SET_BIT`);
-/// the wrap codes take bits 0–7 below it.
+/// the wrap codes take bits 0–7 below it, the channel bits 9–10 above it
+/// (`TEXTURE_CHANNEL_SHIFT`).
 const UV_SET_BIT: u32 = 1 << 8;
+const CHANNEL_SHIFT: u32 = 9;
 
 fn wrap_code(mode: WrapMode) -> u32 {
     match mode {
@@ -206,7 +208,8 @@ pub fn write_texture_ref(out: &mut GpuBytes, reference: Option<&TextureRef>, lay
         UvSet::Uv0 => 0,
         UvSet::Uv1 => UV_SET_BIT,
     };
-    out.u32s(&[first, levels, filter_code(s.filter), wrap_code(s.wrap.u) | wrap_code(s.wrap.v) << 4 | uv_set]);
+    let wrap = wrap_code(s.wrap.u) | wrap_code(s.wrap.v) << 4;
+    out.u32s(&[first, levels, filter_code(s.filter), wrap | uv_set | (r.channel as u32) << CHANNEL_SHIFT]);
     let t = &r.transform;
     out.f32s(&[t.offset.x, t.offset.y, s.max_anisotropy, 0.0]);
     out.f32s(&t.linear().to_cols_array());
@@ -270,6 +273,12 @@ mod tests {
         assert_eq!(wgsl["WRAP_REPEAT"], wrap_code(WrapMode::Repeat) as f64);
         assert_eq!(wgsl["WRAP_CLAMP"], wrap_code(WrapMode::Clamp) as f64);
         assert_eq!(wgsl["TEXTURE_UV_SET_BIT"], UV_SET_BIT as f64);
+        assert_eq!(wgsl["TEXTURE_CHANNEL_SHIFT"], CHANNEL_SHIFT as f64);
+        use crate::material::TextureSlot;
+        let names = ["BASE", "SPECULAR", "EMISSION", "ROUGHNESS", "METALLIC", "SHININESS"];
+        for (slot, name) in TextureSlot::ALL.into_iter().zip(names) {
+            assert_eq!(wgsl[&format!("SLOT_{name}")], slot as usize as f64, "{slot:?}");
+        }
         assert_eq!(wgsl["TEXTURE_WRAP_BITS"], (UV_SET_BIT - 1) as f64);
         // texture.wgsl takes every other mode for mirrored repeat.
         assert!(![wgsl["WRAP_REPEAT"], wgsl["WRAP_CLAMP"]].contains(&(wrap_code(WrapMode::MirroredRepeat) as f64)));

@@ -35,6 +35,6 @@ pub use filter::{
 pub use footprint::Footprint;
 pub use image::{MAX_TEXTURE_SIZE, MipLevel, Texels, Texture, TextureError};
 pub use load::{TextureLoadError, load_texture, texture_from_image};
-pub use reference::{TextureRef, UvSet};
+pub use reference::{Channel, TextureRef, UvSet};
 pub use uv_transform::UvTransform;
 pub use wrap::{Wrap, WrapMode};

@@ -20,12 +20,37 @@ pub enum UvSet {
     Uv1,
 }
 
+/// The channel a scalar parameter reads (glTF packs occlusion in R, roughness in G, metallic
+/// in B); colour parameters read RGB and ignore it.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Channel {
+    #[default]
+    R,
+    G,
+    B,
+    A,
+}
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TextureRef {
     pub texture: Handle<Texture>,
     pub uv_set: UvSet,
     pub transform: UvTransform,
     pub sampler: Sampler,
+    pub channel: Channel,
+}
+
+impl TextureRef {
+    /// `texture` through uv set 0, untransformed, with the default sampler and channel R.
+    pub fn new(texture: Handle<Texture>) -> TextureRef {
+        TextureRef {
+            texture,
+            uv_set: UvSet::Uv0,
+            transform: UvTransform::IDENTITY,
+            sampler: Sampler::default(),
+            channel: Channel::R,
+        }
+    }
 }
 
 impl TextureRef {

@@ -14,9 +14,11 @@ const FILTER_ANISOTROPIC: u32 = 3u;
 const FILTER_EWA: u32 = 4u;
 const WRAP_REPEAT: u32 = 0u;
 const WRAP_CLAMP: u32 = 1u;
-// A `TextureRef`'s info.w: the wrap modes in bits 0–7, the uv set in bit 8.
+// A `TextureRef`'s info.w: the wrap modes in bits 0–7, the uv set in bit 8, a scalar slot's
+// channel (R, G, B, A) in bits 9–10.
 const TEXTURE_WRAP_BITS: u32 = 0xffu;
 const TEXTURE_UV_SET_BIT: u32 = 0x100u;
+const TEXTURE_CHANNEL_SHIFT: u32 = 9u;
 // `filter.rs`' texel_index clamp, 2^30.
 const TEXEL_INDEX_LIMIT: f32 = 1073741824.0;
 const TEXTURE_MIN_POSITIVE: f32 = 1.17549435e-38;
@@ -286,41 +288,64 @@ fn texture_sample(r: TextureRef, uvs: vec4<f32>, dx_uvs: vec4<f32>, dy_uvs: vec4
     }
 }
 
-// `Material::at`: the material with its textured colours multiplied by their texels, every slot
-// read through one call site (llvmpipe inlines each).
+// The slots of a material's `textures` (`TextureSlot::ALL`).
+const SLOT_BASE: u32 = 0u;
+const SLOT_SPECULAR: u32 = 1u;
+const SLOT_EMISSION: u32 = 2u;
+const SLOT_ROUGHNESS: u32 = 3u;
+const SLOT_METALLIC: u32 = 4u;
+const SLOT_SHININESS: u32 = 5u;
+
+// `Material::at`: the material with each textured parameter multiplied by its texel (a colour by
+// its RGB, a scalar by its channel), every slot read through one call site (llvmpipe inlines
+// each).
 fn material_at(m: Material, uv: vec4<f32>, duv_dx: vec4<f32>, duv_dy: vec4<f32>) -> Material {
     var out = m;
-    let slots = array<TextureRef, 3>(m.base_texture, m.specular_texture, m.emission_texture);
-    for (var s = 0u; s < 3u; s++) {
-        let r = slots[s];
+    for (var s = 0u; s < 6u; s++) {
+        let r = m.textures[s];
         if r.info.x == TEXTURE_NONE {
             continue;
         }
-        let c = texture_sample(r, uv, duv_dx, duv_dy).rgb;
-        if s == 0u && (m.surface == SURFACE_DIFFUSE || m.surface == SURFACE_BLINN_PHONG || m.surface == SURFACE_PBR) {
-            out.a = vec4<f32>(m.a.rgb * c, m.a.w);
-        } else if s == 1u && m.surface == SURFACE_BLINN_PHONG {
-            out.b = vec4<f32>(m.b.rgb * c, m.b.w);
-        } else if s == 2u {
-            out.emission = vec4<f32>(m.emission.rgb * c, m.emission.w);
+        let texel = texture_sample(r, uv, duv_dx, duv_dy);
+        let c = texel.rgb;
+        let x = texel[(r.info.w >> TEXTURE_CHANNEL_SHIFT) & 3u];
+        let kind = m.surface;
+        if s == SLOT_EMISSION {
+            out.emission = vec4<f32>(out.emission.rgb * c, out.emission.w);
+        } else if s == SLOT_BASE && (kind == SURFACE_DIFFUSE || kind == SURFACE_BLINN_PHONG || kind == SURFACE_PBR) {
+            out.a = vec4<f32>(out.a.rgb * c, out.a.w);
+        } else if s == SLOT_SPECULAR && kind == SURFACE_BLINN_PHONG {
+            out.b = vec4<f32>(out.b.rgb * c, out.b.w);
+        } else if (s == SLOT_SHININESS && kind == SURFACE_BLINN_PHONG) || (s == SLOT_METALLIC && kind == SURFACE_PBR) {
+            out.a.w *= x;
+        } else if s == SLOT_ROUGHNESS && kind == SURFACE_PBR {
+            out.b.x *= x;
+        } else if s == SLOT_ROUGHNESS && kind == SURFACE_CONDUCTOR {
+            out.a.w *= x * x;
+            out.b.w *= x * x;
+        } else if s == SLOT_ROUGHNESS && kind == SURFACE_DIELECTRIC {
+            out.a.y *= x * x;
+            out.a.z *= x * x;
         }
+        out.textures[s].info.x = TEXTURE_NONE;
     }
-    out.base_texture.info.x = TEXTURE_NONE;
-    out.specular_texture.info.x = TEXTURE_NONE;
-    out.emission_texture.info.x = TEXTURE_NONE;
     return out;
 }
 
 fn is_textured(m: Material) -> bool {
-    return m.base_texture.info.x != TEXTURE_NONE || m.specular_texture.info.x != TEXTURE_NONE
-        || m.emission_texture.info.x != TEXTURE_NONE;
+    var any = false;
+    for (var s = 0u; s < 6u; s++) {
+        any = any || m.textures[s].info.x != TEXTURE_NONE;
+    }
+    return any;
 }
 
 // `Material::emission_at`: the emitted radiance at a light sample's point, a point lookup (a
 // light point has no footprint).
 fn emission_at(m: Material, uv: vec4<f32>) -> vec3<f32> {
-    if m.emission_texture.info.x == TEXTURE_NONE {
+    let r = m.textures[SLOT_EMISSION];
+    if r.info.x == TEXTURE_NONE {
         return m.emission.rgb;
     }
-    return m.emission.rgb * texture_sample(m.emission_texture, uv, vec4<f32>(0.0), vec4<f32>(0.0)).rgb;
+    return m.emission.rgb * texture_sample(r, uv, vec4<f32>(0.0), vec4<f32>(0.0)).rgb;
 }

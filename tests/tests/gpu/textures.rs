@@ -8,15 +8,15 @@ use candela_engine::assets::Assets;
 use candela_engine::frame::{PassId, RenderMode, TraceOptions};
 use candela_engine::gpu_bytes::GpuBytes;
 use candela_engine::image::flip;
-use candela_engine::material::{Material, SurfaceUv, set_texture_filter};
+use candela_engine::material::{Material, SurfaceUv, TextureSlot, set_texture_filter};
 use candela_engine::texture::gpu::{TEXTURE_POOL_PARTS, pool_bytes, pool_declarations, write_texture_ref};
 use candela_engine::texture::{
-    ColorSpace, Sampler, Texture, TextureFilter, TextureRef, UvSet, UvTransform, Wrap, WrapMode,
+    Channel, ColorSpace, Sampler, Texture, TextureFilter, TextureRef, UvSet, UvTransform, Wrap, WrapMode,
 };
 use candela_engine::wgsl::{TEXTURE, assemble};
 use candela_tests::gpu::{f32s, on_every_adapter, use_gpu};
 use candela_tests::{engine, frame_on, scene};
-use glam::{Vec2, Vec4};
+use glam::{Vec2, Vec3, Vec4};
 
 use super::random::Random;
 
@@ -92,7 +92,8 @@ fn the_wgsl_filters_match_the_rust_ones() {
         };
         let sampler = Sampler { filter, wrap, max_anisotropy: [1.0, 4.0, 16.0][(r.next_u64() % 3) as usize] };
         let uv_set = [UvSet::Uv0, UvSet::Uv1][(r.next_u64() % 2) as usize];
-        let reference = TextureRef { texture: handles[(r.next_u64() % 3) as usize], uv_set, transform, sampler };
+        let texture = handles[(r.next_u64() % 3) as usize];
+        let reference = TextureRef { texture, uv_set, transform, sampler, channel: Channel::R };
         // Footprints from a thousandth of a texel to the whole texture, anisotropic to 1:100;
         // the two uv sets independent, so reading the wrong one shows.
         let mut footprint = || {
@@ -156,6 +157,90 @@ fn the_wgsl_filters_match_the_rust_ones() {
             100.0 * worst_continuous
         );
         assert!(misses * 200 <= jumpy_count, "{misses} of {jumpy_count} nearest/anisotropic lookups differ");
+    });
+}
+
+/// Bindings 0–3 are the pool's parts.
+const RESOLVER_KERNEL: &str = r#"
+@group(0) @binding(4) var<storage, read> materials: array<Material>;
+@group(0) @binding(5) var<storage, read> queries: array<vec4<f32>>;
+@group(0) @binding(6) var<storage, read_write> out: array<vec4<f32>>;
+
+@compute @workgroup_size(64)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let i = id.x;
+    if i >= arrayLength(&materials) {
+        return;
+    }
+    let m = material_at(materials[i], queries[3u * i], queries[3u * i + 1u], queries[3u * i + 2u]);
+    out[3u * i] = m.emission;
+    out[3u * i + 1u] = m.a;
+    out[3u * i + 2u] = m.b;
+}
+"#;
+
+/// `material_at` against `Material::at` on random materials of every surface, each slot
+/// textured with probability ½ (a random texture, channel, uv set and filter), at random uvs
+/// and footprints of about a texel: the resolved records' parameters within 1e-4·|x| + 1e-5
+/// (the filter test's bound, a factor times a texel; measured 2% of it on both adapters). A slot
+/// feeding the wrong parameter, channel or surface moves a parameter by its whole value (reading
+/// every scalar from R instead of its channel: over 10⁵ times the bound).
+#[test]
+fn the_wgsl_material_resolver_matches_the_rust_one() {
+    const M: usize = 4096;
+    let mut r = Random::new(31);
+    let pool = textures(&mut r);
+    let handles: Vec<_> = pool.iter().map(|(h, _)| h).collect();
+    let (words, layout) = pool_bytes(&pool);
+    let (mut records, mut queries, mut cpu) = (GpuBytes::new(), GpuBytes::new(), Vec::new());
+    for _ in 0..M {
+        let mut m = super::bsdf::random_material(&mut r);
+        m.emission = Vec3::new(r.unit(), r.unit(), r.unit()) * 4.0;
+        for slot in TextureSlot::ALL {
+            if r.unit() < 0.5 {
+                // Continuous filters only: a jump's two sides would be the filter test's question.
+                let sampler = Sampler {
+                    filter: [TextureFilter::Bilinear, TextureFilter::Trilinear, TextureFilter::Ewa]
+                        [(r.next_u64() % 3) as usize],
+                    ..Sampler::default()
+                };
+                let channel = [Channel::R, Channel::G, Channel::B, Channel::A][(r.next_u64() % 4) as usize];
+                let uv_set = [UvSet::Uv0, UvSet::Uv1][(r.next_u64() % 2) as usize];
+                let texture = handles[(r.next_u64() % 3) as usize];
+                m.textures.set(slot, TextureRef { sampler, channel, uv_set, ..TextureRef::new(texture) });
+            }
+        }
+        let v = |r: &mut Random, scale: f32| Vec4::new(r.unit(), r.unit(), r.unit(), r.unit()) * scale;
+        let at = SurfaceUv { uv: v(&mut r, 2.0), duv_dx: v(&mut r, 0.01), duv_dy: v(&mut r, 0.01) };
+        m.write_gpu(&mut records, &layout);
+        for q in [at.uv, at.duv_dx, at.duv_dy] {
+            queries.f32s(&q.to_array());
+        }
+        let mut resolved = GpuBytes::new();
+        m.at(&pool, &at).write_gpu(&mut resolved, &layout);
+        // The record's emission, a and b: bytes 16..64.
+        cpu.extend(f32s(&resolved.0[16..64]));
+    }
+    let declarations = pool_declarations(0, [0, 1, 2, 3]);
+    let source = assemble(&[&TEXTURE], &[&declarations, RESOLVER_KERNEL]);
+    let empty = [0u8; 4];
+    on_every_adapter("material resolver", |gpu| {
+        let out = f32s(&candela_tests::gpu::run_compute(
+            gpu,
+            &source,
+            &[&words.0, &empty, &empty, &empty, &records.0, &queries.0],
+            M as u32,
+            (M * 48) as u64,
+        ));
+        let (e, at) = super::bsdf::worst_error(&cpu, &out, 1e-4, 1e-5);
+        println!(
+            "material resolver on {}: {:.2}% of the bound (cpu {}, gpu {})",
+            gpu.summary,
+            e * 100.0,
+            cpu[at],
+            out[at]
+        );
+        assert!(e <= 1.0, "parameter {at} (material {}): cpu {} gpu {}", at / 12, cpu[at], out[at]);
     });
 }
 

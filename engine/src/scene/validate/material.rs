@@ -1,5 +1,5 @@
 //! Materials: albedos in [0, 1], positive roughness and indices of refraction, emission only
-//! where a scene may emit.
+//! where a scene may emit; any colour or scalar parameter a constant or a texture times it.
 
 use std::path::PathBuf;
 
@@ -8,11 +8,11 @@ use glam::{Vec2, Vec3};
 use super::At;
 use crate::material::microfacet::Ggx;
 use crate::material::{
-    BlinnPhong, ColorSlot, Conductor, Dielectric, Diffuse, Material, Pbr, ShadingFrequency, Surface,
+    BlinnPhong, Conductor, Dielectric, Diffuse, Material, Pbr, ShadingFrequency, Surface, TextureSlot,
 };
 use crate::scene::SceneError;
 use crate::scene::desc::*;
-use crate::texture::{ColorSpace, Sampler, TextureFilter, UvSet, UvTransform, Wrap};
+use crate::texture::{Channel, ColorSpace, Sampler, UvSet, UvTransform};
 
 /// A texture file as loaded: one asset per (file, colour space).
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
@@ -28,16 +28,19 @@ pub struct ValidTexture {
     pub uv_set: UvSet,
     pub transform: UvTransform,
     pub sampler: Sampler,
+    pub channel: Channel,
     /// The field it came from, for load errors.
     pub field: &'static str,
 }
 
-/// A checked material and the textures its colour slots read.
+/// A checked material and the textures its slots read.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ValidMaterial {
     pub material: Material,
-    pub textures: Vec<(ColorSlot, ValidTexture)>,
+    pub textures: Vec<(TextureSlot, ValidTexture)>,
 }
+
+type Textures = Vec<(TextureSlot, ValidTexture)>;
 
 impl At<'_> {
     /// A colour parameter: its constant (a texture's factor) and, for a texture, the reference.
@@ -45,13 +48,53 @@ impl At<'_> {
         &self,
         field: &'static str,
         desc: &ColorDesc,
-        slot: ColorSlot,
-        textures: &mut Vec<(ColorSlot, ValidTexture)>,
+        slot: TextureSlot,
+        textures: &mut Textures,
     ) -> Result<Vec3, SceneError> {
         let t = match desc {
             ColorDesc::Constant(c) => return self.non_negative_rgb(field, *c),
             ColorDesc::Texture(t) => t,
         };
+        if t.channel.is_some() {
+            return Err(self.err(field, "`channel` is for scalar parameters (roughness, metallic, shininess)"));
+        }
+        self.texture(field, t, slot, textures)?;
+        match t.factor {
+            Some(f) => self.non_negative_rgb(field, f),
+            None => Ok(Vec3::ONE),
+        }
+    }
+
+    /// A scalar parameter: its constant (a texture's factor, one number), checked by `check`,
+    /// and for a texture the reference (linear: a data texture).
+    fn scalar(
+        &self,
+        field: &'static str,
+        desc: &ScalarDesc,
+        slot: TextureSlot,
+        textures: &mut Textures,
+        check: impl Fn(&str, f32) -> Result<f32, SceneError>,
+    ) -> Result<f32, SceneError> {
+        let t = match desc {
+            ScalarDesc::Constant(c) => return check(field, *c),
+            ScalarDesc::Texture(t) => t,
+        };
+        self.texture(field, t, slot, textures)?;
+        match t.factor {
+            None => Ok(1.0),
+            Some(Rgb([f, g, b])) if f == g && g == b => check(field, f),
+            Some(f) => Err(self.err(field, format!("a scalar texture's factor is one number, got {:?}", f.0))),
+        }
+    }
+
+    /// Checks a texture reference and adds it for `slot`.
+    fn texture(
+        &self,
+        field: &'static str,
+        t: &TextureDesc,
+        slot: TextureSlot,
+        textures: &mut Textures,
+    ) -> Result<(), SceneError> {
         if t.file.is_empty() {
             return Err(self.err(field, "a texture needs a `file`"));
         }
@@ -81,19 +124,19 @@ impl At<'_> {
                 UvTransform { offset: pair("offset", d.offset, 0.0)?, rotation, scale: pair("scale", d.scale, 1.0)? }
             }
         };
-        // Colour slots hold sRGB-encoded 8-bit images (float images are linear regardless).
+        // Colour slots hold sRGB-encoded 8-bit images, scalar ones data (float images are
+        // linear regardless).
+        let color_space = if slot.is_scalar() { ColorSpace::Linear } else { ColorSpace::Srgb };
         let dir = self.path.parent().unwrap_or(std::path::Path::new("."));
-        let source = TextureSource { path: dir.join(&t.file), color_space: ColorSpace::Srgb };
+        let source = TextureSource { path: dir.join(&t.file), color_space };
         let sampler = Sampler {
-            filter: t.filter.unwrap_or(TextureFilter::default()),
-            wrap: t.wrap.unwrap_or(Wrap::default()),
+            filter: t.filter.unwrap_or_default(),
+            wrap: t.wrap.unwrap_or_default(),
             max_anisotropy,
         };
-        textures.push((slot, ValidTexture { source, uv_set, transform, sampler, field }));
-        match t.factor {
-            Some(f) => self.non_negative_rgb(field, f),
-            None => Ok(Vec3::ONE),
-        }
+        let channel = t.channel.unwrap_or_default();
+        textures.push((slot, ValidTexture { source, uv_set, transform, sampler, channel, field }));
+        Ok(())
     }
 }
 
@@ -112,19 +155,20 @@ fn material_of(
     at: &At,
     m: &MaterialDesc,
     allow_emission: bool,
-    textures: &mut Vec<(ColorSlot, ValidTexture)>,
+    textures: &mut Textures,
 ) -> Result<Material, SceneError> {
     Ok(match m {
         MaterialDesc::Diffuse { albedo, two_sided, shading } => Material::reflective(
-            Surface::Diffuse(Diffuse { albedo: at.color("albedo", albedo, ColorSlot::Base, textures)? }),
+            Surface::Diffuse(Diffuse { albedo: at.color("albedo", albedo, TextureSlot::Base, textures)? }),
             *two_sided,
             *shading,
         ),
         MaterialDesc::BlinnPhong { diffuse, specular, shininess, two_sided, shading } => Material::reflective(
             Surface::BlinnPhong(BlinnPhong {
-                diffuse: at.color("diffuse", diffuse, ColorSlot::Base, textures)?,
-                specular: at.color("specular", specular, ColorSlot::Specular, textures)?,
-                shininess: at.positive("shininess", *shininess)?,
+                diffuse: at.color("diffuse", diffuse, TextureSlot::Base, textures)?,
+                specular: at.color("specular", specular, TextureSlot::Specular, textures)?,
+                shininess: at
+                    .scalar("shininess", shininess, TextureSlot::Shininess, textures, |f, v| at.positive(f, v))?,
             }),
             *two_sided,
             *shading,
@@ -133,7 +177,9 @@ fn material_of(
             let ggx = match (alpha, roughness, alpha_x, alpha_y) {
                 (None, None, None, None) => Ggx { alpha_x: 0.0, alpha_y: 0.0 },
                 (Some(a), None, None, None) => iso(at.unit("alpha", *a)?),
-                (None, Some(r), None, None) => iso(at.unit("roughness", *r)?.powi(2)),
+                (None, Some(r), None, None) => {
+                    iso(at.scalar("roughness", r, TextureSlot::Roughness, textures, |f, v| at.unit(f, v))?.powi(2))
+                }
                 (None, None, Some(x), Some(y)) => {
                     Ggx { alpha_x: at.unit("alpha_x", *x)?, alpha_y: at.unit("alpha_y", *y)? }
                 }
@@ -153,7 +199,9 @@ fn material_of(
             let ggx = match (alpha, roughness) {
                 (None, None) => iso(0.0),
                 (Some(a), None) => iso(at.unit("alpha", *a)?),
-                (None, Some(r)) => iso(at.unit("roughness", *r)?.powi(2)),
+                (None, Some(r)) => {
+                    iso(at.scalar("roughness", r, TextureSlot::Roughness, textures, |f, v| at.unit(f, v))?.powi(2))
+                }
                 _ => return Err(at.err("alpha", "give `alpha` or `roughness`, not both")),
             };
             Material::reflective(
@@ -164,9 +212,9 @@ fn material_of(
         }
         MaterialDesc::Pbr { base_color, metallic, roughness, two_sided, shading } => Material::reflective(
             Surface::Pbr(Pbr {
-                base_color: at.color("base_color", base_color, ColorSlot::Base, textures)?,
-                metallic: at.unit("metallic", *metallic)?,
-                roughness: at.unit("roughness", *roughness)?,
+                base_color: at.color("base_color", base_color, TextureSlot::Base, textures)?,
+                metallic: at.scalar("metallic", metallic, TextureSlot::Metallic, textures, |f, v| at.unit(f, v))?,
+                roughness: at.scalar("roughness", roughness, TextureSlot::Roughness, textures, |f, v| at.unit(f, v))?,
             }),
             *two_sided,
             *shading,
@@ -180,7 +228,7 @@ fn material_of(
                 None => Material::reflective(Surface::Black, false, ShadingFrequency::default()),
             };
             Material {
-                emission: at.color("radiance", radiance, ColorSlot::Emission, textures)?,
+                emission: at.color("radiance", radiance, TextureSlot::Emission, textures)?,
                 two_sided: *two_sided || base.two_sided,
                 ..base
             }
