@@ -8,6 +8,7 @@ pub mod hard;
 pub mod reference;
 pub mod shadow_cases;
 pub mod stats;
+pub mod textured_parameters;
 pub mod uv_sets;
 
 use std::path::{Path, PathBuf};

@@ -43,6 +43,8 @@ const CASES: &[(&str, &[&str])] = &[
     ("missing_texture_file.ron", &["material 'board', field `albedo`", "does_not_exist.png"]),
     ("corrupt_texture_file.ron", &["material 'board', field `base_color`", "corrupt.jpg"]),
     ("texture_uv_set_1.ron", &["entity 'floor', field `material`", "'board'", "`albedo`", "uv set 1", "one uv set"]),
+    ("texture_channel_on_a_colour.ron", &["material 'board', field `albedo`", "`channel` is for scalar"]),
+    ("scalar_texture_factor_rgb.ron", &["material 'metal', field `roughness`", "one number"]),
     ("unknown_texture_filter.ron", &["unknown_texture_filter.ron:2:", "`Box`", "`Nearest`"]),
 ];
 

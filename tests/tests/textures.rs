@@ -141,3 +141,10 @@ fn a_half_black_emission_texture_shines_as_the_white_half() {
 fn a_grey_emission_texture_rasterizes_as_its_constant() {
     candela_tests::emission_textures::a_grey_emission_texture_rasterizes_as_its_constant(&candela_tests::On::Cpu);
 }
+
+/// Every scalar parameter from a texture in the CPU rasterizer and tracer
+/// (`textured_parameters.rs` says how).
+#[test]
+fn every_scalar_parameter_reads_its_texture() {
+    candela_tests::textured_parameters::every_scalar_parameter_reads_its_texture(&candela_tests::On::Cpu);
+}

@@ -387,3 +387,12 @@ fn textured_emission_rasterizes_as_on_the_cpu() {
         assert!(error.mean <= 0.003, "{}", error.mean);
     });
 }
+
+/// Every scalar parameter from a texture in the wgpu rasterizer and tracer
+/// (`textured_parameters.rs` says how).
+#[test]
+fn every_scalar_parameter_reads_its_texture() {
+    on_every_adapter("textured parameters", |gpu| {
+        candela_tests::textured_parameters::every_scalar_parameter_reads_its_texture(&candela_tests::On::Wgpu(gpu));
+    });
+}

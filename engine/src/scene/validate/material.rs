@@ -129,11 +129,8 @@ impl At<'_> {
         let color_space = if slot.is_scalar() { ColorSpace::Linear } else { ColorSpace::Srgb };
         let dir = self.path.parent().unwrap_or(std::path::Path::new("."));
         let source = TextureSource { path: dir.join(&t.file), color_space };
-        let sampler = Sampler {
-            filter: t.filter.unwrap_or_default(),
-            wrap: t.wrap.unwrap_or_default(),
-            max_anisotropy,
-        };
+        let sampler =
+            Sampler { filter: t.filter.unwrap_or_default(), wrap: t.wrap.unwrap_or_default(), max_anisotropy };
         let channel = t.channel.unwrap_or_default();
         textures.push((slot, ValidTexture { source, uv_set, transform, sampler, channel, field }));
         Ok(())
