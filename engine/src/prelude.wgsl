@@ -71,3 +71,25 @@ fn to_world(f: Frame, v: vec3<f32>) -> vec3<f32> {
     return f.s * v.x + f.t * v.y + f.n * v.z;
 }
 
+
+// `math::mapped_normal`: the shading normal for a normal map's tangent-space direction `mapped`
+// at a point with interpolated unit normal n, vertex tangent (xyz, bitangent sign) and unit
+// geometric normal ng on n's side; never within HORIZON_COSINE of ng's horizon.
+const HORIZON_COSINE: f32 = 0.01;
+
+fn mapped_normal(n: vec3<f32>, tangent: vec4<f32>, ng: vec3<f32>, mapped: vec3<f32>) -> vec3<f32> {
+    let along = try_normalize(tangent.xyz - n * dot(n, tangent.xyz));
+    let t = select(frame_from_normal(n).t, along.v, along.ok);
+    let b = select(1.0, -1.0, tangent.w < 0.0) * cross(n, t);
+    let lean = try_normalize(t * mapped.x + b * mapped.y + n * mapped.z);
+    let m = select(n, lean.v, lean.ok);
+    let height = dot(m, ng);
+    if height >= HORIZON_COSINE {
+        return m;
+    }
+    let side = try_normalize(m - ng * height);
+    if !side.ok {
+        return ng;
+    }
+    return side.v * sqrt(1.0 - HORIZON_COSINE * HORIZON_COSINE) + ng * HORIZON_COSINE;
+}

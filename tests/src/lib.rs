@@ -5,6 +5,7 @@ pub mod closed_form;
 pub mod emission_textures;
 pub mod gpu;
 pub mod hard;
+pub mod normal_maps;
 pub mod reference;
 pub mod shadow_cases;
 pub mod stats;

@@ -148,3 +148,14 @@ fn a_grey_emission_texture_rasterizes_as_its_constant() {
 fn every_scalar_parameter_reads_its_texture() {
     candela_tests::textured_parameters::every_scalar_parameter_reads_its_texture(&candela_tests::On::Cpu);
 }
+
+/// Normal maps in the CPU rasterizer and tracer (`normal_maps.rs` says how).
+#[test]
+fn a_constant_normal_map_shades_as_the_normal_it_gives() {
+    candela_tests::normal_maps::a_constant_normal_map_shades_as_the_normal_it_gives(&candela_tests::On::Cpu);
+}
+
+#[test]
+fn a_normal_map_under_the_surface_leaks_no_light() {
+    candela_tests::normal_maps::a_normal_map_under_the_surface_leaks_no_light(&candela_tests::On::Cpu);
+}

@@ -1,4 +1,4 @@
-//! Materials as the GPU reads them: the 352-byte `Material` record of `bsdf.wgsl` (64 bytes of
+//! Materials as the GPU reads them: the 400-byte `Material` record of `bsdf.wgsl` (64 bytes of
 //! parameters, then a `TextureRef` for each slot of `TextureSlot::ALL`), written field by field in little-endian order (a hand-checked layout: bytemuck's derives emit `unsafe impl`,
 //! which this crate forbids). `gpu_layout` tests check the sizes against naga's own layout of
 //! the WGSL struct.
@@ -50,7 +50,7 @@ impl Material {
             ShadingFrequency::Phong => 2,
         }]
         .1;
-        out.u32s(&[kind, shading, self.two_sided as u32, 0]);
+        out.u32s(&[kind, shading, self.two_sided as u32, self.textures.normal_scale.to_bits()]);
         out.f32s(&rgb(self.emission, 0.0));
         out.f32s(&a);
         out.f32s(&b);

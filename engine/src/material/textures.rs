@@ -30,29 +30,47 @@ pub enum TextureSlot {
     Metallic,
     /// `BlinnPhong` shininess (one channel).
     Shininess,
+    /// A tangent-space normal map (RGB, linear: (2·texel − 1) scaled in x and y by the
+    /// material's `normal_scale`, as glTF's `normalTexture`); not a parameter but the shading
+    /// normal (`Material::normal_at`, then `math::mapped_normal`).
+    Normal,
 }
 
 impl TextureSlot {
-    pub const ALL: [TextureSlot; 6] = [
+    pub const ALL: [TextureSlot; 7] = [
         TextureSlot::Base,
         TextureSlot::Specular,
         TextureSlot::Emission,
         TextureSlot::Roughness,
         TextureSlot::Metallic,
         TextureSlot::Shininess,
+        TextureSlot::Normal,
     ];
 
     /// Whether the slot reads one channel (else RGB).
     pub fn is_scalar(self) -> bool {
         matches!(self, TextureSlot::Roughness | TextureSlot::Metallic | TextureSlot::Shininess)
     }
+
+    /// Whether the slot holds data (linear images), not colour (sRGB ones).
+    pub fn is_data(self) -> bool {
+        self.is_scalar() || self == TextureSlot::Normal
+    }
 }
 
 /// The textures of a material's slots (`None`: the constant alone), in `TextureSlot::ALL`'s
 /// order (the GPU record's too).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MaterialTextures {
-    slots: [Option<TextureRef>; 6],
+    slots: [Option<TextureRef>; 7],
+    /// The normal map's x and y scale (glTF's `normalTexture.scale`).
+    pub normal_scale: f32,
+}
+
+impl Default for MaterialTextures {
+    fn default() -> MaterialTextures {
+        MaterialTextures { slots: [None; 7], normal_scale: 1.0 }
+    }
 }
 
 impl MaterialTextures {
@@ -69,7 +87,7 @@ impl MaterialTextures {
     }
 
     /// Every slot in `TextureSlot::ALL`'s order.
-    pub fn slots(&self) -> &[Option<TextureRef>; 6] {
+    pub fn slots(&self) -> &[Option<TextureRef>; 7] {
         &self.slots
     }
 
@@ -134,6 +152,20 @@ impl Material {
         !self.textures.is_empty()
     }
 
+    /// The normal map's tangent-space direction at `at` (unit; `None` without a map): the
+    /// filtered texel's (2·rgb − 1) with x and y times `normal_scale`, as glTF decodes it.
+    pub fn normal_at(&self, textures: &Assets<Texture>, at: &SurfaceUv) -> Option<Vec3> {
+        let t = self.textures.get(TextureSlot::Normal)?;
+        let s = self.textures.normal_scale;
+        let m = (t.lookup(textures, at).truncate() * 2.0 - Vec3::ONE) * Vec3::new(s, s, 1.0);
+        Some(m.try_normalize().unwrap_or(Vec3::Z))
+    }
+
+    /// Whether the shading normal comes from a normal map.
+    pub fn has_normal_map(&self) -> bool {
+        self.textures.get(TextureSlot::Normal).is_some()
+    }
+
     /// The emitted radiance at a point with uv sets `uv` (`mesh::uv_pair`): the emission times
     /// its texture's point lookup. What light sampling reads at a sampled point, which has no
     /// footprint (pbrt-v4's `DiffuseAreaLight` reads its image by point lookups too); a hit
@@ -154,6 +186,7 @@ impl Material {
             return Cow::Borrowed(self);
         }
         let mut out = *self;
+        // The normal map is not a parameter: renderers read it from this material (`normal_at`).
         out.textures = MaterialTextures::default();
         for (slot, t) in TextureSlot::ALL.into_iter().zip(&self.textures.slots) {
             if let Some(t) = t {

@@ -4,6 +4,7 @@ mod aabb;
 mod frame;
 mod frustum;
 mod jitter;
+mod normal_map;
 mod placement;
 mod projection;
 
@@ -11,5 +12,6 @@ pub use aabb::Aabb;
 pub use frame::ShadingFrame;
 pub use frustum::Frustum;
 pub use jitter::{JITTER_PERIOD, halton, jitter, jittered};
+pub use normal_map::{HORIZON_COSINE, mapped_normal};
 pub use placement::{flattens, mirrors, placed_winding};
 pub use projection::{orthographic_reversed_z, perspective_reversed_z};

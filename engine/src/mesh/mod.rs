@@ -4,6 +4,7 @@ pub mod gpu;
 mod load;
 mod obj_lines;
 mod primitives;
+mod tangents;
 mod triangle_mesh;
 
 pub use load::{MeshLoadError, load_mesh_file, read_mesh};

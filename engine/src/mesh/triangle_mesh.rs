@@ -1,5 +1,8 @@
+use std::sync::OnceLock;
+
 use glam::{Vec2, Vec3, Vec4};
 
+use super::tangents::{fallback_tangents, mikktspace_tangents};
 use crate::math::Aabb;
 
 /// An indexed triangle mesh in its local frame. Front faces wind counter-clockwise seen from the
@@ -13,11 +16,28 @@ pub struct Mesh {
     /// The second uv set (glTF's `TEXCOORD_1`, often a lightmap or occlusion atlas), if the
     /// source has one.
     uvs1: Option<Vec<Vec2>>,
+    /// Whether uvs were given (else they are zero, and tangents cannot follow them).
+    has_uvs: bool,
+    /// Vertex tangents (`mesh::tangents`) the source gave.
+    given_tangents: Option<Vec<Vec4>>,
+    /// Else, made by MikkTSpace when first asked for (only normal maps need them).
+    made_tangents: MadeTangents,
     triangles: Vec<[u32; 3]>,
     aabb: Aabb,
     /// The exact sphere this mesh tessellates, if any: the tracer intersects it analytically.
     analytic_sphere: Option<AnalyticSphere>,
     repairs: MeshRepairs,
+}
+
+/// Tangents made from the mesh's own data when first needed: a cache, so not part of what the
+/// mesh is (two meshes are equal whether or not either has made them yet).
+#[derive(Clone, Debug, Default)]
+struct MadeTangents(OnceLock<Vec<Vec4>>);
+
+impl PartialEq for MadeTangents {
+    fn eq(&self, _: &MadeTangents) -> bool {
+        true
+    }
 }
 
 /// What `Mesh::new` found wrong in its input and worked around, for the numerical warnings of
@@ -107,6 +127,7 @@ impl Mesh {
             }
             None => smooth_normals(&positions, &triangles),
         };
+        let has_uvs = uvs.is_some();
         let uvs = match uvs {
             Some(uvs) if uvs.len() != n => {
                 return Err(MeshError::LengthMismatch { what: "uvs", got: uvs.len(), positions: n });
@@ -115,7 +136,19 @@ impl Mesh {
             None => vec![Vec2::ZERO; n],
         };
         let aabb = Aabb::from_points(positions.iter().copied());
-        Ok(Mesh { positions, normals, uvs, uvs1: None, triangles, aabb, analytic_sphere: None, repairs })
+        Ok(Mesh {
+            positions,
+            normals,
+            uvs,
+            uvs1: None,
+            has_uvs,
+            given_tangents: None,
+            made_tangents: MadeTangents::default(),
+            triangles,
+            aabb,
+            analytic_sphere: None,
+            repairs,
+        })
     }
 
     /// This mesh with a second uv set, one uv per position. A second set is data of the
@@ -141,6 +174,45 @@ impl Mesh {
     pub fn normals(&self) -> &[Vec3] {
         &self.normals
     }
+    /// This mesh with the source's own tangents (xyz and the bitangent's sign, `mesh::tangents`),
+    /// one per position; each is made perpendicular to its normal and unit.
+    pub fn with_tangents(mut self, tangents: Vec<Vec4>) -> Result<Mesh, MeshError> {
+        if tangents.len() != self.positions.len() {
+            return Err(MeshError::LengthMismatch {
+                what: "tangents",
+                got: tangents.len(),
+                positions: self.positions.len(),
+            });
+        }
+        let fallback = fallback_tangents(&self.normals);
+        let tangents = tangents
+            .iter()
+            .zip(&self.normals)
+            .zip(fallback)
+            .map(|((t, n), f)| {
+                let along = (t.truncate() - *n * n.dot(t.truncate())).try_normalize();
+                along.map_or(f, |a| a.extend(if t.w < 0.0 { -1.0 } else { 1.0 }))
+            })
+            .collect();
+        self.given_tangents = Some(tangents);
+        Ok(self)
+    }
+
+    /// The vertex tangents: the source's, else MikkTSpace's from uv set 0 (made on first call),
+    /// else for a mesh without uvs any perpendicular.
+    pub fn tangents(&self) -> &[Vec4] {
+        if let Some(t) = &self.given_tangents {
+            return t;
+        }
+        self.made_tangents.0.get_or_init(|| {
+            if self.has_uvs {
+                mikktspace_tangents(&self.positions, &self.normals, &self.uvs, &self.triangles)
+            } else {
+                fallback_tangents(&self.normals)
+            }
+        })
+    }
+
     /// Uv set 0.
     pub fn uvs(&self) -> &[Vec2] {
         &self.uvs

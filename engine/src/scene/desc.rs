@@ -322,6 +322,10 @@ fn four() -> u32 {
 pub enum MaterialDesc {
     Diffuse {
         albedo: ColorDesc,
+        /// A tangent-space normal map (linear), `factor` its x and y scale (glTF's
+        /// `normalTexture.scale`, default 1).
+        #[serde(default)]
+        normal: Option<TextureDesc>,
         #[serde(default)]
         two_sided: bool,
         #[serde(default)]
@@ -331,6 +335,10 @@ pub enum MaterialDesc {
         diffuse: ColorDesc,
         specular: ColorDesc,
         shininess: ScalarDesc,
+        /// A tangent-space normal map (linear), `factor` its x and y scale (glTF's
+        /// `normalTexture.scale`, default 1).
+        #[serde(default)]
+        normal: Option<TextureDesc>,
         #[serde(default)]
         two_sided: bool,
         #[serde(default)]
@@ -349,6 +357,10 @@ pub enum MaterialDesc {
         alpha_x: Option<f32>,
         #[serde(default)]
         alpha_y: Option<f32>,
+        /// A tangent-space normal map (linear), `factor` its x and y scale (glTF's
+        /// `normalTexture.scale`, default 1).
+        #[serde(default)]
+        normal: Option<TextureDesc>,
         #[serde(default)]
         two_sided: bool,
     },
@@ -360,12 +372,20 @@ pub enum MaterialDesc {
         alpha: Option<f32>,
         #[serde(default)]
         roughness: Option<ScalarDesc>,
+        /// A tangent-space normal map (linear), `factor` its x and y scale (glTF's
+        /// `normalTexture.scale`, default 1).
+        #[serde(default)]
+        normal: Option<TextureDesc>,
     },
     /// glTF metallic-roughness.
     Pbr {
         base_color: ColorDesc,
         metallic: ScalarDesc,
         roughness: ScalarDesc,
+        /// A tangent-space normal map (linear), `factor` its x and y scale (glTF's
+        /// `normalTexture.scale`, default 1).
+        #[serde(default)]
+        normal: Option<TextureDesc>,
         #[serde(default)]
         two_sided: bool,
         #[serde(default)]

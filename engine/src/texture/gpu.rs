@@ -275,10 +275,11 @@ mod tests {
         assert_eq!(wgsl["TEXTURE_UV_SET_BIT"], UV_SET_BIT as f64);
         assert_eq!(wgsl["TEXTURE_CHANNEL_SHIFT"], CHANNEL_SHIFT as f64);
         use crate::material::TextureSlot;
-        let names = ["BASE", "SPECULAR", "EMISSION", "ROUGHNESS", "METALLIC", "SHININESS"];
+        let names = ["BASE", "SPECULAR", "EMISSION", "ROUGHNESS", "METALLIC", "SHININESS", "NORMAL"];
         for (slot, name) in TextureSlot::ALL.into_iter().zip(names) {
             assert_eq!(wgsl[&format!("SLOT_{name}")], slot as usize as f64, "{slot:?}");
         }
+        assert_eq!(wgsl["SLOTS"], TextureSlot::ALL.len() as f64);
         assert_eq!(wgsl["TEXTURE_WRAP_BITS"], (UV_SET_BIT - 1) as f64);
         // texture.wgsl takes every other mode for mirrored repeat.
         assert!(![wgsl["WRAP_REPEAT"], wgsl["WRAP_CLAMP"]].contains(&(wrap_code(WrapMode::MirroredRepeat) as f64)));

@@ -295,13 +295,16 @@ const SLOT_EMISSION: u32 = 2u;
 const SLOT_ROUGHNESS: u32 = 3u;
 const SLOT_METALLIC: u32 = 4u;
 const SLOT_SHININESS: u32 = 5u;
+const SLOT_NORMAL: u32 = 6u;
+const SLOTS: u32 = 7u;
 
 // `Material::at`: the material with each textured parameter multiplied by its texel (a colour by
 // its RGB, a scalar by its channel), every slot read through one call site (llvmpipe inlines
-// each).
+// each). The normal map's direction (`Material::normal_at`) is left in its slot's `linear`,
+// w = 1, for `mapped_direction`.
 fn material_at(m: Material, uv: vec4<f32>, duv_dx: vec4<f32>, duv_dy: vec4<f32>) -> Material {
     var out = m;
-    for (var s = 0u; s < 6u; s++) {
+    for (var s = 0u; s < SLOTS; s++) {
         let r = m.textures[s];
         if r.info.x == TEXTURE_NONE {
             continue;
@@ -328,13 +331,23 @@ fn material_at(m: Material, uv: vec4<f32>, duv_dx: vec4<f32>, duv_dy: vec4<f32>)
             out.a.z *= x * x;
         }
         out.textures[s].info.x = TEXTURE_NONE;
+        if s == SLOT_NORMAL {
+            let d = (c * 2.0 - vec3<f32>(1.0)) * vec3<f32>(m.normal_scale, m.normal_scale, 1.0);
+            let unit = try_normalize(d);
+            out.textures[s].linear = vec4<f32>(select(vec3<f32>(0.0, 0.0, 1.0), unit.v, unit.ok), 1.0);
+        }
     }
     return out;
 }
 
+// The normal map's tangent-space direction a resolved material carries (w = 1), or w = 0.
+fn mapped_direction(resolved: Material) -> vec4<f32> {
+    return resolved.textures[SLOT_NORMAL].linear;
+}
+
 fn is_textured(m: Material) -> bool {
     var any = false;
-    for (var s = 0u; s < 6u; s++) {
+    for (var s = 0u; s < SLOTS; s++) {
         any = any || m.textures[s].info.x != TEXTURE_NONE;
     }
     return any;

@@ -9,6 +9,7 @@ use candela_engine::assets::Assets;
 use candela_engine::frame::BvhBuild;
 use candela_engine::material::Material;
 use candela_engine::math::Aabb;
+use candela_engine::math::mapped_normal;
 use candela_engine::mesh::{AnalyticSphere, Mesh, uv_pair};
 use candela_engine::texture::Texture;
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
@@ -28,6 +29,8 @@ pub struct TraceMesh {
     pub normals: Vec<Vec3>,
     pub uvs: Vec<Vec2>,
     pub uvs1: Option<Vec<Vec2>>,
+    /// The mesh's tangents, for meshes a normal-mapped material is drawn with.
+    pub tangents: Option<Vec<Vec4>>,
     pub triangles: Vec<[u32; 3]>,
     pub bvh: Bvh,
     /// Each triangle's vertices in BVH leaf order (`bvh.order`), in packets of four (entry i is
@@ -64,11 +67,18 @@ impl TraceMesh {
             normals: mesh.normals().to_vec(),
             uvs: mesh.uvs().to_vec(),
             uvs1: mesh.uvs1().map(<[Vec2]>::to_vec),
+            tangents: None,
             triangles: mesh.triangles().to_vec(),
             bvh,
             sphere,
             source: None,
         }
+    }
+
+    /// This mesh with `mesh`'s tangents (made by MikkTSpace if it has none yet).
+    pub fn with_tangents(mut self, mesh: &Mesh) -> TraceMesh {
+        self.tangents = Some(mesh.tangents().to_vec());
+        self
     }
 
     /// This mesh as made from `asset` at change tick `tick`.
@@ -150,6 +160,9 @@ pub struct Interaction {
     pub ns: Vec3,
     /// Both uv sets (`mesh::uv_pair`): set 0 in xy, set 1 in zw.
     pub uv: Vec4,
+    /// The world-space tangent and bitangent sign (`mesh::tangents`; zero for a mesh traced
+    /// without them, which no normal-mapped material uses).
+    pub tangent: Vec4,
     pub material: u32,
     pub instance: u32,
     pub prim: u32,
@@ -316,15 +329,19 @@ impl TraceScene {
         best
     }
 
-    /// The hit's material, its textures (if any) read at the hit's footprint.
-    pub fn material_at(&self, si: &Interaction, footprint: &FootprintModel) -> Cow<'_, Material> {
+    /// The hit's material, its textures (if any) read at the hit's footprint; a normal map
+    /// bends the hit's shading normal (`math::mapped_normal`).
+    pub fn material_at(&self, si: &mut Interaction, footprint: &FootprintModel) -> Cow<'_, Material> {
         let material = &self.materials[si.material as usize];
         // The footprint costs two ray-plane intersections: only textured materials need it.
-        if material.is_textured() {
-            material.at(&self.textures, &footprint.surface_uv(self, si))
-        } else {
-            Cow::Borrowed(material)
+        if !material.is_textured() {
+            return Cow::Borrowed(material);
         }
+        let at = footprint.surface_uv(self, si);
+        if let Some(mapped) = material.normal_at(&self.textures, &at) {
+            si.ns = mapped_normal(si.ns, si.tangent, si.ng, mapped);
+        }
+        material.at(&self.textures, &at)
     }
 
     /// The radiance a light sample carries: its own, or for a textured emitter the emission
@@ -376,7 +393,7 @@ impl TraceScene {
     pub fn interaction(&self, ray: &Ray, hit: &Hit) -> Interaction {
         let inst = &self.instances[hit.instance as usize];
         let m = &inst.world_from_object;
-        let (p_obj, err_obj, n_obj, ns_obj, uv) = match inst.mesh.sphere {
+        let (p_obj, err_obj, n_obj, ns_obj, uv, t_obj) = match inst.mesh.sphere {
             Some(s) => {
                 let local = Ray {
                     origin: inst.object_from_world.transform_point3(ray.origin),
@@ -385,8 +402,10 @@ impl TraceScene {
                 let (p, err) = sphere_point(&local, hit.t, s.center, s.radius);
                 let n = (p - s.center) / s.radius;
                 let uv = sphere_uv(n);
-                // An analytic sphere's two uv sets are its one parameterization.
-                (p, err, n, n, Vec4::new(uv.x, uv.y, uv.x, uv.y))
+                // An analytic sphere's two uv sets are its one parameterization, and its tangent
+                // runs along +u (∂n/∂φ ∝ (n.z, 0, −n.x)), the bitangent up the image (w = 1).
+                let t = Vec3::new(n.z, 0.0, -n.x).normalize_or(Vec3::X).extend(1.0);
+                (p, err, n, n, Vec4::new(uv.x, uv.y, uv.x, uv.y), t)
             }
             None => {
                 let mesh = &inst.mesh;
@@ -403,7 +422,10 @@ impl TraceScene {
                 let uv = b[0] * mesh.uv_pair(tri[0] as usize)
                     + b[1] * mesh.uv_pair(tri[1] as usize)
                     + b[2] * mesh.uv_pair(tri[2] as usize);
-                (point, err, n, ns, uv)
+                let t = mesh.tangents.as_ref().map_or(Vec4::ZERO, |t| {
+                    b[0] * t[tri[0] as usize] + b[1] * t[tri[1] as usize] + b[2] * t[tri[2] as usize]
+                });
+                (point, err, n, ns, uv, t)
             }
         };
         let p = m.transform_point3(p_obj);
@@ -412,7 +434,11 @@ impl TraceScene {
         let ns = (inst.normal_matrix * ns_obj).try_normalize().unwrap_or(ng);
         // Shading normals point to the geometric normal's side.
         let ns = if ns.dot(ng) < 0.0 { -ns } else { ns };
-        Interaction { p, p_error, ng, ns, uv, material: inst.material, instance: hit.instance, prim: hit.prim }
+        // A tangent runs along the surface (it transforms as the mesh's edges do); a mirroring
+        // placement turns the bitangent around, which the sign turns back.
+        let handedness = if m.determinant() < 0.0 { -1.0 } else { 1.0 };
+        let tangent = m.transform_vector3(t_obj.truncate()).normalize_or_zero().extend(t_obj.w * handedness);
+        Interaction { p, p_error, ng, ns, uv, tangent, material: inst.material, instance: hit.instance, prim: hit.prim }
     }
 }
 

@@ -87,6 +87,22 @@ impl At<'_> {
         }
     }
 
+    /// A normal map: adds it, and returns its scale (the factor, one number; default 1).
+    fn normal_map(&self, desc: &Option<TextureDesc>, textures: &mut Textures) -> Result<f32, SceneError> {
+        let Some(t) = desc else { return Ok(1.0) };
+        if t.channel.is_some() {
+            return Err(self.err("normal", "`channel` is for scalar parameters; a normal map reads RGB"));
+        }
+        self.texture("normal", t, TextureSlot::Normal, textures)?;
+        match t.factor {
+            None => Ok(1.0),
+            Some(Rgb([f, g, b])) if f == g && g == b => self.finite("normal", f),
+            Some(f) => {
+                Err(self.err("normal", format!("a normal map's factor (its scale) is one number, got {:?}", f.0)))
+            }
+        }
+    }
+
     /// Checks a texture reference and adds it for `slot`.
     fn texture(
         &self,
@@ -126,7 +142,7 @@ impl At<'_> {
         };
         // Colour slots hold sRGB-encoded 8-bit images, scalar ones data (float images are
         // linear regardless).
-        let color_space = if slot.is_scalar() { ColorSpace::Linear } else { ColorSpace::Srgb };
+        let color_space = if slot.is_data() { ColorSpace::Linear } else { ColorSpace::Srgb };
         let dir = self.path.parent().unwrap_or(std::path::Path::new("."));
         let source = TextureSource { path: dir.join(&t.file), color_space };
         let sampler =
@@ -154,23 +170,36 @@ fn material_of(
     allow_emission: bool,
     textures: &mut Textures,
 ) -> Result<Material, SceneError> {
+    // A reflective surface with its normal map, whose scale the material keeps.
+    let mapped = |mut material: Material, normal: &Option<TextureDesc>, textures: &mut Textures| {
+        material.textures.normal_scale = at.normal_map(normal, textures)?;
+        Ok::<Material, SceneError>(material)
+    };
     Ok(match m {
-        MaterialDesc::Diffuse { albedo, two_sided, shading } => Material::reflective(
-            Surface::Diffuse(Diffuse { albedo: at.color("albedo", albedo, TextureSlot::Base, textures)? }),
-            *two_sided,
-            *shading,
-        ),
-        MaterialDesc::BlinnPhong { diffuse, specular, shininess, two_sided, shading } => Material::reflective(
-            Surface::BlinnPhong(BlinnPhong {
-                diffuse: at.color("diffuse", diffuse, TextureSlot::Base, textures)?,
-                specular: at.color("specular", specular, TextureSlot::Specular, textures)?,
-                shininess: at
-                    .scalar("shininess", shininess, TextureSlot::Shininess, textures, |f, v| at.positive(f, v))?,
-            }),
-            *two_sided,
-            *shading,
-        ),
-        MaterialDesc::Conductor { eta, k, alpha, roughness, alpha_x, alpha_y, two_sided } => {
+        MaterialDesc::Diffuse { albedo, normal, two_sided, shading } => mapped(
+            Material::reflective(
+                Surface::Diffuse(Diffuse { albedo: at.color("albedo", albedo, TextureSlot::Base, textures)? }),
+                *two_sided,
+                *shading,
+            ),
+            normal,
+            textures,
+        )?,
+        MaterialDesc::BlinnPhong { diffuse, specular, shininess, normal, two_sided, shading } => mapped(
+            Material::reflective(
+                Surface::BlinnPhong(BlinnPhong {
+                    diffuse: at.color("diffuse", diffuse, TextureSlot::Base, textures)?,
+                    specular: at.color("specular", specular, TextureSlot::Specular, textures)?,
+                    shininess: at
+                        .scalar("shininess", shininess, TextureSlot::Shininess, textures, |f, v| at.positive(f, v))?,
+                }),
+                *two_sided,
+                *shading,
+            ),
+            normal,
+            textures,
+        )?,
+        MaterialDesc::Conductor { eta, k, alpha, roughness, alpha_x, alpha_y, normal, two_sided } => {
             let ggx = match (alpha, roughness, alpha_x, alpha_y) {
                 (None, None, None, None) => Ggx { alpha_x: 0.0, alpha_y: 0.0 },
                 (Some(a), None, None, None) => iso(at.unit("alpha", *a)?),
@@ -182,17 +211,14 @@ fn material_of(
                 }
                 _ => return Err(at.err("alpha", "give one of `alpha`, `roughness`, or both `alpha_x` and `alpha_y`")),
             };
-            Material::reflective(
-                Surface::Conductor(Conductor {
-                    eta: at.non_negative_rgb("eta", *eta)?,
-                    k: at.non_negative_rgb("k", *k)?,
-                    ggx,
-                }),
-                *two_sided,
-                ShadingFrequency::Phong,
-            )
+            let surface = Surface::Conductor(Conductor {
+                eta: at.non_negative_rgb("eta", *eta)?,
+                k: at.non_negative_rgb("k", *k)?,
+                ggx,
+            });
+            mapped(Material::reflective(surface, *two_sided, ShadingFrequency::Phong), normal, textures)?
         }
-        MaterialDesc::Dielectric { ior, alpha, roughness } => {
+        MaterialDesc::Dielectric { ior, alpha, roughness, normal } => {
             let ggx = match (alpha, roughness) {
                 (None, None) => iso(0.0),
                 (Some(a), None) => iso(at.unit("alpha", *a)?),
@@ -201,21 +227,23 @@ fn material_of(
                 }
                 _ => return Err(at.err("alpha", "give `alpha` or `roughness`, not both")),
             };
-            Material::reflective(
-                Surface::Dielectric(Dielectric { ior: at.positive("ior", *ior)?, ggx }),
-                true,
-                ShadingFrequency::Phong,
-            )
+            let surface = Surface::Dielectric(Dielectric { ior: at.positive("ior", *ior)?, ggx });
+            mapped(Material::reflective(surface, true, ShadingFrequency::Phong), normal, textures)?
         }
-        MaterialDesc::Pbr { base_color, metallic, roughness, two_sided, shading } => Material::reflective(
-            Surface::Pbr(Pbr {
-                base_color: at.color("base_color", base_color, TextureSlot::Base, textures)?,
-                metallic: at.scalar("metallic", metallic, TextureSlot::Metallic, textures, |f, v| at.unit(f, v))?,
-                roughness: at.scalar("roughness", roughness, TextureSlot::Roughness, textures, |f, v| at.unit(f, v))?,
-            }),
-            *two_sided,
-            *shading,
-        ),
+        MaterialDesc::Pbr { base_color, metallic, roughness, normal, two_sided, shading } => mapped(
+            Material::reflective(
+                Surface::Pbr(Pbr {
+                    base_color: at.color("base_color", base_color, TextureSlot::Base, textures)?,
+                    metallic: at.scalar("metallic", metallic, TextureSlot::Metallic, textures, |f, v| at.unit(f, v))?,
+                    roughness: at
+                        .scalar("roughness", roughness, TextureSlot::Roughness, textures, |f, v| at.unit(f, v))?,
+                }),
+                *two_sided,
+                *shading,
+            ),
+            normal,
+            textures,
+        )?,
         MaterialDesc::Emissive { radiance, surface, two_sided } => {
             if !allow_emission {
                 return Err(at.err("surface", "an Emissive material cannot be the surface of another"));

@@ -4,6 +4,7 @@
 
 use candela_engine::assets::Assets;
 use candela_engine::material::{Material, ShadingFrequency, SurfaceUv};
+use candela_engine::math::mapped_normal;
 use candela_engine::texture::Texture;
 use glam::{Vec3, Vec4};
 
@@ -210,7 +211,13 @@ impl TileContext<'_> {
         }
         // The footprint is only worth its arithmetic for a textured material.
         let here = if material.is_textured() {
-            material.at(self.textures, &surface_uv(tri, &vs.map(|v| v.uv), e, edges))
+            let at = surface_uv(tri, &vs.map(|v| v.uv), e, edges);
+            if let Some(mapped) = material.normal_at(self.textures, &at) {
+                let tangent = vs[0].tangent * b[0] + vs[1].tangent * b[1] + vs[2].tangent * b[2];
+                let side = if geometric_normal.dot(n) < 0.0 { -geometric_normal } else { geometric_normal };
+                n = mapped_normal(n, tangent, side, mapped);
+            }
+            material.at(self.textures, &at)
         } else {
             std::borrow::Cow::Borrowed(material)
         };

@@ -20,6 +20,9 @@ pub struct VertexOut {
     /// The same point last frame (motion vectors).
     pub prev_world: Vec3,
     pub normal: Vec3,
+    /// The world-space tangent and bitangent sign (`mesh::tangents`; zero unless the material
+    /// has a normal map).
+    pub tangent: Vec4,
     /// Both uv sets (`mesh::uv_pair`).
     pub uv: Vec4,
     /// Lit colour (Gouraud materials only; zero otherwise).
@@ -39,6 +42,7 @@ impl ClipVertex for VertexOut {
             world: self.world.lerp(o.world, t),
             prev_world: self.prev_world.lerp(o.prev_world, t),
             normal: self.normal.lerp(o.normal, t),
+            tangent: self.tangent.lerp(o.tangent, t),
             uv: self.uv.lerp(o.uv, t),
             color: self.color.lerp(o.color, t),
         }
@@ -46,6 +50,13 @@ impl ClipVertex for VertexOut {
 }
 
 const VERTEX_BATCH: usize = 4096;
+
+/// A tangent placed by `m`: it runs along the surface, so it transforms as positions' differences
+/// do; a mirroring placement turns the bitangent the normal and tangent give around, which the
+/// sign (times `handedness`, the sign of m's determinant) turns back.
+pub fn world_tangent(m: &glam::Mat4, tangent: Vec4, handedness: f32) -> Vec4 {
+    m.transform_vector3(tangent.truncate()).normalize_or_zero().extend(tangent.w * handedness)
+}
 
 /// Transforms every draw's vertices into one array; `offsets[d]` is draw d's first vertex.
 pub fn transform_vertices(
@@ -78,6 +89,11 @@ pub fn transform_vertices(
         let material = &materials[draw.material as usize];
         let gouraud = material.shading == ShadingFrequency::Gouraud;
         let mesh = draw.mesh;
+        // Tangents only for per-pixel normal mapping (flat and Gouraud shading light with the
+        // face's and the vertices' own normals).
+        let tangents =
+            (material.has_normal_map() && material.shading == ShadingFrequency::Phong).then(|| mesh.tangents());
+        let handedness = if m.determinant() < 0.0 { -1.0 } else { 1.0 };
         slice.par_chunks_mut(VERTEX_BATCH).enumerate().for_each(|(batch, chunk)| {
             let first = batch * VERTEX_BATCH;
             for (k, v) in chunk.iter_mut().enumerate() {
@@ -100,6 +116,7 @@ pub fn transform_vertices(
                     world,
                     prev_world,
                     normal,
+                    tangent: tangents.map_or(Vec4::ZERO, |t| world_tangent(&m, t[i], handedness)),
                     uv: mesh.uv_pair(i),
                     color,
                 };

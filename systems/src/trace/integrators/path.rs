@@ -40,8 +40,8 @@ pub fn radiance(
             }
             break;
         };
-        let si = scene.interaction(&ray, &hit);
-        let material = scene.material_at(&si, footprint);
+        let mut si = scene.interaction(&ray, &hit);
+        let material = scene.material_at(&mut si, footprint);
         let material = &*material;
         let wo = -ray.dir.normalize();
 

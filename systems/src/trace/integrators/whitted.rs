@@ -30,8 +30,8 @@ pub fn radiance(
     let Some(hit) = scene.intersect(&ray, f32::INFINITY) else {
         return scene.lights.environment_radiance().unwrap_or(Vec3::ZERO);
     };
-    let si = scene.interaction(&ray, &hit);
-    let material = scene.material_at(&si, footprint);
+    let mut si = scene.interaction(&ray, &hit);
+    let material = scene.material_at(&mut si, footprint);
     let material = &*material;
     let wo = -ray.dir.normalize();
     let mut l = emitted(&si, material, wo);
