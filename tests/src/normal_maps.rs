@@ -105,7 +105,7 @@ pub fn a_constant_normal_map_shades_as_the_normal_it_gives(on: &On) {
         let mapped = films(on, &scene(&dir, &format!("mapped{i}"), Some(&map), false), mirrored, None);
         let tilted = films(on, &flat, mirrored, Some(normal));
         // The map's f32 texel (m + 1)/2 decodes to m within 2 ULP, and the frame is rebuilt
-        // from the tangent: measured at most 3.6e-7 relative on the CPU (raster and trace).
+        // from the tangent: measured at most 3.6e-7 relative on the CPU, lavapipe and llvmpipe GL.
         for (pass, a, b) in [("raster", &mapped.0, &tilted.0), ("trace", &mapped.1, &tilted.1)] {
             let worst = worst_relative(a, b);
             println!("{what} ({pass}): {worst:.1e} relative to the tilted normal");

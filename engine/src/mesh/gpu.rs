@@ -1,6 +1,7 @@
 //! Meshes as the GPU passes read them: one vertex pool per device (`GpuMeshes`), shared by the
 //! raster, shadow and trace passes. Every mesh is a slice of the same storage buffers —
-//! positions and normals as packed xyz f32 triples, uvs as vec4s (sets 0 and 1, `uv_pair`), and indices three u32
+//! positions as packed xyz f32 triples, normals as frames (two vec4s a vertex: the normal, then the
+//! tangent and bitangent sign of `mesh::tangents`), uvs as vec4s (sets 0 and 1, `uv_pair`), and indices three u32
 //! per triangle that name vertices of the whole pool (a slice's own indices plus its first
 //! vertex) — so a pass binds the pool once and draws a mesh as the vertex range of its
 //! triangles (`MeshSlice::vertex_range`), and the tracer reads a hit's normals and uvs from
@@ -19,7 +20,7 @@ use std::collections::HashMap;
 use std::ops::Range;
 use std::sync::Arc;
 
-use glam::{Vec2, Vec3};
+use glam::{Vec2, Vec3, Vec4};
 
 use super::{Mesh, uv_pair};
 use crate::assets::{Assets, Handle};
@@ -28,7 +29,7 @@ use crate::gpu_bytes::GpuBytes;
 
 /// Bytes of a vertex in each attribute buffer, and of a triangle's indices.
 const POSITION_SIZE: u64 = 12;
-const NORMAL_SIZE: u64 = 12;
+const NORMAL_SIZE: u64 = 32;
 const UV_SIZE: u64 = 16;
 const TRIANGLE_SIZE: u64 = 12;
 /// The smallest pool, in vertices and triangles: small scenes never grow it.
@@ -63,6 +64,7 @@ pub struct MeshData<'a> {
     pub normals: &'a [Vec3],
     pub uvs: &'a [Vec2],
     pub uvs1: Option<&'a [Vec2]>,
+    pub tangents: &'a [Vec4],
     pub triangles: &'a [[u32; 3]],
 }
 
@@ -73,6 +75,7 @@ impl<'a> MeshData<'a> {
             normals: mesh.normals(),
             uvs: mesh.uvs(),
             uvs1: mesh.uvs1(),
+            tangents: mesh.tangents(),
             triangles: mesh.triangles(),
         }
     }
@@ -139,9 +142,9 @@ impl VertexPool {
         let mut positions = GpuBytes::with_capacity(mesh.positions.len() * POSITION_SIZE as usize);
         let mut normals = GpuBytes::with_capacity(mesh.normals.len() * NORMAL_SIZE as usize);
         let mut uvs = GpuBytes::with_capacity(mesh.uvs.len() * UV_SIZE as usize);
-        for (i, (p, n)) in mesh.positions.iter().zip(mesh.normals).enumerate() {
+        for (i, ((p, n), t)) in mesh.positions.iter().zip(mesh.normals).zip(mesh.tangents).enumerate() {
             positions.f32s(&p.to_array());
-            normals.f32s(&n.to_array());
+            normals.f32s(&n.extend(0.0).to_array()).f32s(&t.to_array());
             uvs.f32s(&uv_pair(mesh.uvs, mesh.uvs1, i).to_array());
         }
         let mut indices = GpuBytes::with_capacity(mesh.triangles.len() * TRIANGLE_SIZE as usize);

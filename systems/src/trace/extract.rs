@@ -55,20 +55,14 @@ impl TraceScene {
         for d in &inputs.drawables {
             let key = (d.mesh.index(), method);
             let tick = inputs.meshes.changed_at(d.mesh);
-            let tangents = inputs.materials.get(d.material).has_normal_map();
-            // A mesh asset that changed since its BVH was built is built again, and so is one
-            // built without the tangents a normal-mapped material now needs.
-            let cached = cache
-                .meshes
-                .get(&key)
-                .filter(|m| m.source.is_some_and(|(_, t)| t == tick) && (m.tangents.is_some() || !tangents));
+            // A mesh asset that changed since its BVH was built is built again.
+            let cached = cache.meshes.get(&key).filter(|m| m.source.is_some_and(|(_, t)| t == tick));
             let trace_mesh = match cached {
                 Some(m) => m.clone(),
                 None => {
                     cache.built_last_frame += 1;
-                    let mesh = inputs.meshes.get(d.mesh);
-                    let built = TraceMesh::new(mesh, method).from_asset(d.mesh.index(), tick);
-                    let built = Arc::new(if tangents { built.with_tangents(mesh) } else { built });
+                    let built =
+                        Arc::new(TraceMesh::new(inputs.meshes.get(d.mesh), method).from_asset(d.mesh.index(), tick));
                     cache.meshes.insert(key, built.clone());
                     built
                 }

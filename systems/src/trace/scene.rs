@@ -29,8 +29,8 @@ pub struct TraceMesh {
     pub normals: Vec<Vec3>,
     pub uvs: Vec<Vec2>,
     pub uvs1: Option<Vec<Vec2>>,
-    /// The mesh's tangents, for meshes a normal-mapped material is drawn with.
-    pub tangents: Option<Vec<Vec4>>,
+    /// The mesh's tangents (`Mesh::tangents`: MikkTSpace's, made once per mesh asset).
+    pub tangents: Vec<Vec4>,
     pub triangles: Vec<[u32; 3]>,
     pub bvh: Bvh,
     /// Each triangle's vertices in BVH leaf order (`bvh.order`), in packets of four (entry i is
@@ -67,18 +67,12 @@ impl TraceMesh {
             normals: mesh.normals().to_vec(),
             uvs: mesh.uvs().to_vec(),
             uvs1: mesh.uvs1().map(<[Vec2]>::to_vec),
-            tangents: None,
+            tangents: mesh.tangents().to_vec(),
             triangles: mesh.triangles().to_vec(),
             bvh,
             sphere,
             source: None,
         }
-    }
-
-    /// This mesh with `mesh`'s tangents (made by MikkTSpace if it has none yet).
-    pub fn with_tangents(mut self, mesh: &Mesh) -> TraceMesh {
-        self.tangents = Some(mesh.tangents().to_vec());
-        self
     }
 
     /// This mesh as made from `asset` at change tick `tick`.
@@ -160,8 +154,7 @@ pub struct Interaction {
     pub ns: Vec3,
     /// Both uv sets (`mesh::uv_pair`): set 0 in xy, set 1 in zw.
     pub uv: Vec4,
-    /// The world-space tangent and bitangent sign (`mesh::tangents`; zero for a mesh traced
-    /// without them, which no normal-mapped material uses).
+    /// The world-space tangent and bitangent sign (`mesh::tangents`).
     pub tangent: Vec4,
     pub material: u32,
     pub instance: u32,
@@ -422,9 +415,8 @@ impl TraceScene {
                 let uv = b[0] * mesh.uv_pair(tri[0] as usize)
                     + b[1] * mesh.uv_pair(tri[1] as usize)
                     + b[2] * mesh.uv_pair(tri[2] as usize);
-                let t = mesh.tangents.as_ref().map_or(Vec4::ZERO, |t| {
-                    b[0] * t[tri[0] as usize] + b[1] * t[tri[1] as usize] + b[2] * t[tri[2] as usize]
-                });
+                let t = &mesh.tangents;
+                let t = b[0] * t[tri[0] as usize] + b[1] * t[tri[1] as usize] + b[2] * t[tri[2] as usize];
                 (point, err, n, ns, uv, t)
             }
         };

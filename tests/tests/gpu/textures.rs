@@ -173,13 +173,15 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         return;
     }
     let m = material_at(materials[i], queries[3u * i], queries[3u * i + 1u], queries[3u * i + 2u]);
-    out[3u * i] = m.emission;
-    out[3u * i + 1u] = m.a;
-    out[3u * i + 2u] = m.b;
+    out[4u * i] = m.emission;
+    out[4u * i + 1u] = m.a;
+    out[4u * i + 2u] = m.b;
+    out[4u * i + 3u] = mapped_direction(m);
 }
 "#;
 
-/// `material_at` against `Material::at` on random materials of every surface, each slot
+/// `material_at` against `Material::at` (and the normal map's direction, `normal_at`) on random
+/// materials of every surface, each slot
 /// textured with probability ½ (a random texture, channel, uv set and filter), at random uvs
 /// and footprints of about a texel: the resolved records' parameters within 1e-4·|x| + 1e-5
 /// (the filter test's bound, a factor times a texel; measured 2% of it on both adapters). A slot
@@ -196,6 +198,7 @@ fn the_wgsl_material_resolver_matches_the_rust_one() {
     for _ in 0..M {
         let mut m = super::bsdf::random_material(&mut r);
         m.emission = Vec3::new(r.unit(), r.unit(), r.unit()) * 4.0;
+        m.textures.normal_scale = r.range(0.0, 2.0);
         for slot in TextureSlot::ALL {
             if r.unit() < 0.5 {
                 // Continuous filters only: a jump's two sides would be the filter test's question.
@@ -218,8 +221,9 @@ fn the_wgsl_material_resolver_matches_the_rust_one() {
         }
         let mut resolved = GpuBytes::new();
         m.at(&pool, &at).write_gpu(&mut resolved, &layout);
-        // The record's emission, a and b: bytes 16..64.
+        // The record's emission, a and b: bytes 16..64; then the normal map's direction.
         cpu.extend(f32s(&resolved.0[16..64]));
+        cpu.extend(m.normal_at(&pool, &at).map_or([0.0; 4], |d| d.extend(1.0).to_array()));
     }
     let declarations = pool_declarations(0, [0, 1, 2, 3]);
     let source = assemble(&[&TEXTURE], &[&declarations, RESOLVER_KERNEL]);
@@ -230,7 +234,7 @@ fn the_wgsl_material_resolver_matches_the_rust_one() {
             &source,
             &[&words.0, &empty, &empty, &empty, &records.0, &queries.0],
             M as u32,
-            (M * 48) as u64,
+            (M * 64) as u64,
         ));
         let (e, at) = super::bsdf::worst_error(&cpu, &out, 1e-4, 1e-5);
         println!(
@@ -240,7 +244,7 @@ fn the_wgsl_material_resolver_matches_the_rust_one() {
             cpu[at],
             out[at]
         );
-        assert!(e <= 1.0, "parameter {at} (material {}): cpu {} gpu {}", at / 12, cpu[at], out[at]);
+        assert!(e <= 1.0, "parameter {at} (material {}): cpu {} gpu {}", at / 16, cpu[at], out[at]);
     });
 }
 
@@ -394,5 +398,66 @@ fn textured_emission_rasterizes_as_on_the_cpu() {
 fn every_scalar_parameter_reads_its_texture() {
     on_every_adapter("textured parameters", |gpu| {
         candela_tests::textured_parameters::every_scalar_parameter_reads_its_texture(&candela_tests::On::Wgpu(gpu));
+    });
+}
+
+/// Normal maps in the wgpu rasterizer and tracer (`normal_maps.rs` says how).
+#[test]
+fn a_constant_normal_map_shades_as_the_normal_it_gives() {
+    on_every_adapter("normal maps", |gpu| {
+        let on = candela_tests::On::Wgpu(gpu);
+        candela_tests::normal_maps::a_constant_normal_map_shades_as_the_normal_it_gives(&on);
+        candela_tests::normal_maps::a_normal_map_under_the_surface_leaks_no_light(&on);
+    });
+}
+
+const NORMAL_RULE_KERNEL: &str = r#"
+@group(0) @binding(0) var<storage, read> queries: array<vec4<f32>>;
+@group(0) @binding(1) var<storage, read_write> out: array<vec4<f32>>;
+
+@compute @workgroup_size(64)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let i = id.x;
+    if i >= arrayLength(&queries) / 4u {
+        return;
+    }
+    let q = 4u * i;
+    out[i] = vec4<f32>(mapped_normal(queries[q].xyz, queries[q + 1u], queries[q + 2u].xyz, queries[q + 3u].xyz), 0.0);
+}
+"#;
+
+/// `mapped_normal` in WGSL against `math::mapped_normal` on random frames and map directions,
+/// a third of them under the geometric horizon (the rule's other branch), the geometric normal
+/// up to 60° from the interpolated one, tangents off the surface as interpolated ones are: within
+/// 1e-5 per component (unit vectors from a few products and square roots; measured 5.4% of it on
+/// llvmpipe GL, 4.8% on lavapipe).
+#[test]
+fn the_wgsl_normal_rule_matches_the_rust_one() {
+    const M: usize = 8192;
+    let mut r = Random::new(37);
+    let (mut queries, mut cpu) = (GpuBytes::new(), Vec::new());
+    for i in 0..M {
+        let n = r.unit_vector();
+        let ng = (n + r.unit_vector() * 0.8).normalize();
+        let ng = if ng.dot(n) < 0.0 { -ng } else { ng };
+        // Tangents as interpolation leaves them: near the surface, not on it (Gram-Schmidt of one
+        // nearly along n would amplify rounding, which no mesh's tangent asks of it).
+        let along = r.unit_vector();
+        let tangent = (along - n * (0.6 * along.dot(n))).normalize().extend(if r.unit() < 0.5 { -1.0 } else { 1.0 });
+        let mut mapped = r.unit_vector();
+        if i % 3 != 0 {
+            mapped.z = mapped.z.abs();
+        }
+        for v in [n.extend(0.0), tangent, ng.extend(0.0), mapped.extend(0.0)] {
+            queries.f32s(&v.to_array());
+        }
+        cpu.extend(candela_engine::math::mapped_normal(n, tangent, ng, mapped).extend(0.0).to_array());
+    }
+    let source = assemble(&[], &[NORMAL_RULE_KERNEL]);
+    on_every_adapter("normal rule", |gpu| {
+        let out = f32s(&candela_tests::gpu::run_compute(gpu, &source, &[&queries.0], M as u32, (M * 16) as u64));
+        let (e, at) = super::bsdf::worst_error(&cpu, &out, 0.0, 1e-5);
+        println!("normal rule on {}: {:.1}% of the bound (cpu {}, gpu {})", gpu.summary, e * 100.0, cpu[at], out[at]);
+        assert!(e <= 1.0, "component {at}: cpu {} gpu {}", cpu[at], out[at]);
     });
 }

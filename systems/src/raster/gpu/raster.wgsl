@@ -54,10 +54,11 @@ struct Draw {
 @group(0) @binding(8) var<storage, read> shadow_pattern: array<vec2<f32>>;
 // Bindings 9–12: the texture pool's parts (`texture::gpu::pool_declarations`).
 
-// One mesh: positions and normals as packed xyz triples, indices three per triangle, uvs as
-// both sets of a vertex (`mesh::uv_pair`: set 0 in xy, set 1 in zw).
+// One mesh: positions as packed xyz triples, frames (per vertex the normal, then the tangent and
+// bitangent sign), indices three per triangle, uvs as both sets of a vertex (`mesh::uv_pair`:
+// set 0 in xy, set 1 in zw).
 @group(1) @binding(0) var<storage, read> positions: array<f32>;
-@group(1) @binding(1) var<storage, read> normals: array<f32>;
+@group(1) @binding(1) var<storage, read> frames: array<vec4<f32>>;
 @group(1) @binding(2) var<storage, read> indices: array<u32>;
 @group(1) @binding(3) var<storage, read> uvs: array<vec4<f32>>;
 
@@ -72,7 +73,11 @@ fn mesh_uv(i: u32) -> vec4<f32> {
 }
 
 fn mesh_normal(i: u32) -> vec3<f32> {
-    return vec3<f32>(normals[3u * i], normals[3u * i + 1u], normals[3u * i + 2u]);
+    return frames[2u * i].xyz;
+}
+
+fn mesh_tangent(i: u32) -> vec4<f32> {
+    return frames[2u * i + 1u];
 }
 
 // The outgoing direction towards the viewer (`Eye`).
@@ -131,6 +136,8 @@ struct VertexOut {
     // and the centroid's (flat shading reads textures once, there).
     @location(7) uv: vec4<f32>,
     @location(8) @interpolate(flat) centroid_uv: vec4<f32>,
+    // The world-space tangent and bitangent sign, for normal maps (at the pixel centre, as uv).
+    @location(9) tangent: vec4<f32>,
 }
 
 fn placed(i: u32) -> vec3<f32> {
@@ -170,6 +177,11 @@ fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
     out.geometric_normal = plane;
     out.centroid = (a + b + c) / 3.0;
     out.uv = mesh_uv(id);
+    // Tangents run along the surface; a mirroring placement turns the bitangent around, which
+    // the sign turns back (`raster::cpu::vertex::world_tangent`).
+    let t = mesh_tangent(id);
+    let handedness = select(1.0, -1.0, draw.mirrored != 0u);
+    out.tangent = vec4<f32>(normalize_or_zero((draw.world_from_local * vec4<f32>(t.xyz, 0.0)).xyz), t.w * handedness);
     out.centroid_uv = (mesh_uv(ids[0]) + mesh_uv(ids[1]) + mesh_uv(ids[2])) / 3.0;
     out.color = vec3<f32>(0.0);
     out.flat_color = vec3<f32>(0.0);
@@ -255,6 +267,11 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> FragmentOut {
         }
         if TEXTURES && is_textured(m) {
             m = material_at(m, uv, dx, dy);
+            // A normal map bends the per-pixel normal (`tile.rs`' `shade`).
+            let mapped = mapped_direction(m);
+            if mapped.w == 1.0 && m.shading == SHADING_PHONG {
+                n = mapped_normal(n, in.tangent, select(ng, -ng, dot(ng, n) < 0.0), mapped.xyz);
+            }
         }
         color = radiance(m, p, n, g);
     }

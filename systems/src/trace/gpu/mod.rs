@@ -204,6 +204,7 @@ impl GpuTracer {
                 normals: &mesh.normals,
                 uvs: &mesh.uvs,
                 uvs1: mesh.uvs1.as_deref(),
+                tangents: &mesh.tangents,
                 triangles: &mesh.triangles,
             };
             slices.insert(address, meshes.slice_of(&gpu, key, tick, data, &mut pooled)?);

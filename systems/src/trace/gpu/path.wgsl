@@ -49,9 +49,10 @@ struct Params {
 @group(0) @binding(7) var<storage, read_write> film: array<vec4<f32>>;
 // Bindings 8 and 12–14: the engine's texture pool's parts (`texture::gpu::pool_declarations`).
 // The engine's vertex pool (`mesh/gpu.rs`), shared with the raster and shadow passes: indices
-// (three per triangle, naming pool vertices), normals (xyz triples) and uvs (both sets, `uv_pair`).
+// (three per triangle, naming pool vertices), frames (per vertex the normal, then the tangent and
+// bitangent sign) and uvs (both sets, `uv_pair`).
 @group(0) @binding(9) var<storage, read> pool_indices: array<u32>;
-@group(0) @binding(10) var<storage, read> pool_normals: array<f32>;
+@group(0) @binding(10) var<storage, read> pool_frames: array<vec4<f32>>;
 @group(0) @binding(11) var<storage, read> pool_uvs: array<vec4<f32>>;
 
 // The pool's vertices of triangle `prim` of an instance's mesh.
@@ -61,7 +62,11 @@ fn pool_triangle(instance: u32, prim: u32) -> vec3<u32> {
 }
 
 fn pool_normal(v: u32) -> vec3<f32> {
-    return vec3<f32>(pool_normals[3u * v], pool_normals[3u * v + 1u], pool_normals[3u * v + 2u]);
+    return pool_frames[2u * v].xyz;
+}
+
+fn pool_tangent(v: u32) -> vec4<f32> {
+    return pool_frames[2u * v + 1u];
 }
 
 fn pool_uv(v: u32) -> vec4<f32> {
@@ -76,6 +81,8 @@ struct Interaction {
     ng: vec3<f32>,
     ns: vec3<f32>,
     uv: vec4<f32>,
+    // World-space tangent and bitangent sign (`mesh::tangents`).
+    tangent: vec4<f32>,
     material: u32,
     instance: u32,
     prim: u32,
@@ -89,6 +96,7 @@ fn interaction(ray: Ray, hit: Hit) -> Interaction {
     var n_obj = vec3<f32>(0.0);
     var ns_obj = vec3<f32>(0.0);
     var uv = vec4<f32>(0.0);
+    var t_obj = vec4<f32>(0.0);
     var prim = 0u;
     if instances[hit.instance].is_sphere != 0u {
         let sphere = instances[hit.instance].sphere;
@@ -98,6 +106,9 @@ fn interaction(ray: Ray, hit: Hit) -> Interaction {
         n_obj = (sp.p - sphere.xyz) / sphere.w;
         ns_obj = n_obj;
         uv = sphere_uv(n_obj).xyxy;
+        // Along +u (∂n/∂φ), the bitangent up the image, as `TraceScene::interaction`.
+        let along = try_normalize(vec3<f32>(n_obj.z, 0.0, -n_obj.x));
+        t_obj = vec4<f32>(select(vec3<f32>(1.0, 0.0, 0.0), along.v, along.ok), 1.0);
     } else {
         let tri = triangles[hit.slot];
         let b = hit.b;
@@ -109,6 +120,7 @@ fn interaction(ray: Ray, hit: Hit) -> Interaction {
         let v = pool_triangle(hit.instance, prim);
         ns_obj = b.x * pool_normal(v.x) + b.y * pool_normal(v.y) + b.z * pool_normal(v.z);
         uv = b.x * pool_uv(v.x) + b.y * pool_uv(v.y) + b.z * pool_uv(v.z);
+        t_obj = b.x * pool_tangent(v.x) + b.y * pool_tangent(v.y) + b.z * pool_tangent(v.z);
     }
     let m = instances[hit.instance].world_from_object;
     let normal_matrix = instances[hit.instance].normal_matrix;
@@ -121,7 +133,10 @@ fn interaction(ray: Ray, hit: Hit) -> Interaction {
     if dot(ns, ng) < 0.0 {
         ns = -ns;
     }
-    return Interaction(p, p_error, ng, ns, uv, instances[hit.instance].material, hit.instance, prim, hit.slot);
+    // A mirroring placement turns the bitangent around; the sign turns it back.
+    let handedness = select(1.0, -1.0, determinant(mat3x3<f32>(m[0].xyz, m[1].xyz, m[2].xyz)) < 0.0);
+    let tangent = vec4<f32>(normalize_or_zero((m * vec4<f32>(t_obj.xyz, 0.0)).xyz), t_obj.w * handedness);
+    return Interaction(p, p_error, ng, ns, uv, tangent, instances[hit.instance].material, hit.instance, prim, hit.slot);
 }
 
 // --- The integrator's helpers (`integrators/mod.rs`) ---
@@ -195,8 +210,13 @@ fn path_radiance(first: Ray, sampler: ptr<function, PixelSampler>, max_depth: i3
             }
             break;
         }
-        let si = interaction(ray, hit);
+        var si = interaction(ray, hit);
         let m = material_at_hit(si);
+        // A normal map bends the shading normal (`TraceScene::material_at`).
+        let mapped = mapped_direction(m);
+        if mapped.w == 1.0 {
+            si.ns = mapped_normal(si.ns, si.tangent, si.ng, mapped.xyz);
+        }
         let wo = -normalize(ray.dir);
 
         let le = emitted(si, m, wo);
