@@ -6,6 +6,7 @@ pub mod emission_textures;
 pub mod gpu;
 pub mod hard;
 pub mod normal_maps;
+pub mod occlusion_maps;
 pub mod reference;
 pub mod shadow_cases;
 pub mod stats;

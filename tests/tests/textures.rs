@@ -159,3 +159,9 @@ fn a_constant_normal_map_shades_as_the_normal_it_gives() {
 fn a_normal_map_under_the_surface_leaks_no_light() {
     candela_tests::normal_maps::a_normal_map_under_the_surface_leaks_no_light(&candela_tests::On::Cpu);
 }
+
+/// Occlusion maps on the CPU (`occlusion_maps.rs` says how).
+#[test]
+fn an_occlusion_map_darkens_the_raster_ambient_alone() {
+    candela_tests::occlusion_maps::an_occlusion_map_darkens_the_raster_ambient_alone(&candela_tests::On::Cpu);
+}

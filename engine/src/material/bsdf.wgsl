@@ -31,7 +31,7 @@ struct TextureRef {
     linear: vec4<f32>,
 }
 
-// One material, 400 bytes (`material::gpu`). Parameters by surface:
+// One material, 448 bytes (`material::gpu`). Parameters by surface:
 //   Diffuse:     a.rgb albedo
 //   BlinnPhong:  a.rgb diffuse, a.w shininess, b.rgb specular
 //   Conductor:   a.rgb η, a.w αx, b.rgb k, b.w αy
@@ -43,14 +43,16 @@ struct Material {
     two_sided: u32,
     // The normal map's x and y scale (`MaterialTextures::normal_scale`).
     normal_scale: f32,
+    // rgb the emission; w the raster's ambient occlusion (`Material::occlusion`), or with an
+    // occlusion map its strength until `material_at` resolves it.
     emission: vec4<f32>,
     a: vec4<f32>,
     b: vec4<f32>,
     // A texture per slot (`TextureSlot::ALL`): the base colour (a.rgb of Diffuse, BlinnPhong,
     // Pbr), BlinnPhong's specular (b.rgb), the emission, roughness (Pbr's b.x; a Conductor's or
     // Dielectric's α scaled by t²), Pbr's metallic (a.w), BlinnPhong's shininess (a.w):
-    // `material_at` in texture.wgsl multiplies them in; and the normal map.
-    textures: array<TextureRef, 7>,
+    // `material_at` in texture.wgsl multiplies them in; the normal map; the occlusion map.
+    textures: array<TextureRef, 8>,
 }
 
 // --- Fresnel (`material/fresnel.rs`) ---

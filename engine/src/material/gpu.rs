@@ -1,4 +1,4 @@
-//! Materials as the GPU reads them: the 400-byte `Material` record of `bsdf.wgsl` (64 bytes of
+//! Materials as the GPU reads them: the 448-byte `Material` record of `bsdf.wgsl` (64 bytes of
 //! parameters, then a `TextureRef` for each slot of `TextureSlot::ALL`), written field by field in little-endian order (a hand-checked layout: bytemuck's derives emit `unsafe impl`,
 //! which this crate forbids). `gpu_layout` tests check the sizes against naga's own layout of
 //! the WGSL struct.
@@ -51,7 +51,14 @@ impl Material {
         }]
         .1;
         out.u32s(&[kind, shading, self.two_sided as u32, self.textures.normal_scale.to_bits()]);
-        out.f32s(&rgb(self.emission, 0.0));
+        // emission.w: the occlusion, or with an occlusion map the strength `material_at` turns
+        // into it (a textured material is always resolved before the raster reads it).
+        let occlusion = if self.textures.get(TextureSlot::Occlusion).is_some() {
+            self.textures.occlusion_strength
+        } else {
+            self.occlusion
+        };
+        out.f32s(&rgb(self.emission, occlusion));
         out.f32s(&a);
         out.f32s(&b);
         for slot in self.textures.slots() {

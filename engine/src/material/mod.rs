@@ -75,12 +75,23 @@ pub struct Material {
     pub shading: ShadingFrequency,
     /// Textures multiplying the colour parameters (none for a constant material).
     pub textures: MaterialTextures,
+    /// The ambient occlusion an occlusion map gives at a shading point (1: none), resolved by
+    /// `Material::at`. The rasterizer's ambient term alone reads it: the tracer computes
+    /// occlusion itself, by tracing, and ignores the map.
+    pub occlusion: f32,
 }
 
 impl Material {
     /// A non-emitting, untextured material.
     pub fn reflective(surface: Surface, two_sided: bool, shading: ShadingFrequency) -> Material {
-        Material { surface, emission: Vec3::ZERO, two_sided, shading, textures: MaterialTextures::default() }
+        Material {
+            surface,
+            emission: Vec3::ZERO,
+            two_sided,
+            shading,
+            textures: MaterialTextures::default(),
+            occlusion: 1.0,
+        }
     }
 
     pub fn is_emissive(&self) -> bool {

@@ -34,10 +34,13 @@ pub enum TextureSlot {
     /// material's `normal_scale`, as glTF's `normalTexture`); not a parameter but the shading
     /// normal (`Material::normal_at`, then `math::mapped_normal`).
     Normal,
+    /// An ambient-occlusion map (one channel): occlusion = 1 + strength·(texel − 1), as glTF's
+    /// `occlusionTexture`, on the rasterizer's ambient term (`Material::occlusion`).
+    Occlusion,
 }
 
 impl TextureSlot {
-    pub const ALL: [TextureSlot; 7] = [
+    pub const ALL: [TextureSlot; 8] = [
         TextureSlot::Base,
         TextureSlot::Specular,
         TextureSlot::Emission,
@@ -45,11 +48,12 @@ impl TextureSlot {
         TextureSlot::Metallic,
         TextureSlot::Shininess,
         TextureSlot::Normal,
+        TextureSlot::Occlusion,
     ];
 
     /// Whether the slot reads one channel (else RGB).
     pub fn is_scalar(self) -> bool {
-        matches!(self, TextureSlot::Roughness | TextureSlot::Metallic | TextureSlot::Shininess)
+        matches!(self, TextureSlot::Roughness | TextureSlot::Metallic | TextureSlot::Shininess | TextureSlot::Occlusion)
     }
 
     /// Whether the slot holds data (linear images), not colour (sRGB ones).
@@ -62,14 +66,16 @@ impl TextureSlot {
 /// order (the GPU record's too).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MaterialTextures {
-    slots: [Option<TextureRef>; 7],
+    slots: [Option<TextureRef>; 8],
     /// The normal map's x and y scale (glTF's `normalTexture.scale`).
     pub normal_scale: f32,
+    /// How much the occlusion map occludes (glTF's `occlusionTexture.strength`).
+    pub occlusion_strength: f32,
 }
 
 impl Default for MaterialTextures {
     fn default() -> MaterialTextures {
-        MaterialTextures { slots: [None; 7], normal_scale: 1.0 }
+        MaterialTextures { slots: [None; 8], normal_scale: 1.0, occlusion_strength: 1.0 }
     }
 }
 
@@ -87,7 +93,7 @@ impl MaterialTextures {
     }
 
     /// Every slot in `TextureSlot::ALL`'s order.
-    pub fn slots(&self) -> &[Option<TextureRef>; 7] {
+    pub fn slots(&self) -> &[Option<TextureRef>; 8] {
         &self.slots
     }
 
@@ -190,18 +196,19 @@ impl Material {
         out.textures = MaterialTextures::default();
         for (slot, t) in TextureSlot::ALL.into_iter().zip(&self.textures.slots) {
             if let Some(t) = t {
-                out.apply(slot, t.lookup(textures, at), t);
+                out.apply(slot, t.lookup(textures, at), t, self.textures.occlusion_strength);
             }
         }
         Cow::Owned(out)
     }
 
     /// Multiplies the parameter `slot` feeds by `texel` (its RGB, or `reference`'s channel).
-    fn apply(&mut self, slot: TextureSlot, texel: Vec4, reference: &TextureRef) {
+    fn apply(&mut self, slot: TextureSlot, texel: Vec4, reference: &TextureRef, occlusion_strength: f32) {
         let c = texel.truncate();
         let x = texel[reference.channel as usize];
         match (slot, &mut self.surface) {
             (TextureSlot::Emission, _) => self.emission *= c,
+            (TextureSlot::Occlusion, _) => self.occlusion = 1.0 + occlusion_strength * (x - 1.0),
             (TextureSlot::Base, Surface::Diffuse(d)) => d.albedo *= c,
             (TextureSlot::Base, Surface::BlinnPhong(b)) => b.diffuse *= c,
             (TextureSlot::Base, Surface::Pbr(p)) => p.base_color *= c,

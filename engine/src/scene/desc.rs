@@ -326,6 +326,10 @@ pub enum MaterialDesc {
         /// `normalTexture.scale`, default 1).
         #[serde(default)]
         normal: Option<TextureDesc>,
+        /// An ambient-occlusion map for the rasterizer's ambient term (linear; `channel`, R by
+        /// default; `factor` its strength, glTF's `occlusionTexture.strength`, default 1).
+        #[serde(default)]
+        occlusion: Option<TextureDesc>,
         #[serde(default)]
         two_sided: bool,
         #[serde(default)]
@@ -339,6 +343,10 @@ pub enum MaterialDesc {
         /// `normalTexture.scale`, default 1).
         #[serde(default)]
         normal: Option<TextureDesc>,
+        /// An ambient-occlusion map for the rasterizer's ambient term (linear; `channel`, R by
+        /// default; `factor` its strength, glTF's `occlusionTexture.strength`, default 1).
+        #[serde(default)]
+        occlusion: Option<TextureDesc>,
         #[serde(default)]
         two_sided: bool,
         #[serde(default)]
@@ -361,6 +369,10 @@ pub enum MaterialDesc {
         /// `normalTexture.scale`, default 1).
         #[serde(default)]
         normal: Option<TextureDesc>,
+        /// An ambient-occlusion map for the rasterizer's ambient term (linear; `channel`, R by
+        /// default; `factor` its strength, glTF's `occlusionTexture.strength`, default 1).
+        #[serde(default)]
+        occlusion: Option<TextureDesc>,
         #[serde(default)]
         two_sided: bool,
     },
@@ -376,6 +388,10 @@ pub enum MaterialDesc {
         /// `normalTexture.scale`, default 1).
         #[serde(default)]
         normal: Option<TextureDesc>,
+        /// An ambient-occlusion map for the rasterizer's ambient term (linear; `channel`, R by
+        /// default; `factor` its strength, glTF's `occlusionTexture.strength`, default 1).
+        #[serde(default)]
+        occlusion: Option<TextureDesc>,
     },
     /// glTF metallic-roughness.
     Pbr {
@@ -386,6 +402,10 @@ pub enum MaterialDesc {
         /// `normalTexture.scale`, default 1).
         #[serde(default)]
         normal: Option<TextureDesc>,
+        /// An ambient-occlusion map for the rasterizer's ambient term (linear; `channel`, R by
+        /// default; `factor` its strength, glTF's `occlusionTexture.strength`, default 1).
+        #[serde(default)]
+        occlusion: Option<TextureDesc>,
         #[serde(default)]
         two_sided: bool,
         #[serde(default)]

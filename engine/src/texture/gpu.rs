@@ -275,7 +275,7 @@ mod tests {
         assert_eq!(wgsl["TEXTURE_UV_SET_BIT"], UV_SET_BIT as f64);
         assert_eq!(wgsl["TEXTURE_CHANNEL_SHIFT"], CHANNEL_SHIFT as f64);
         use crate::material::TextureSlot;
-        let names = ["BASE", "SPECULAR", "EMISSION", "ROUGHNESS", "METALLIC", "SHININESS", "NORMAL"];
+        let names = ["BASE", "SPECULAR", "EMISSION", "ROUGHNESS", "METALLIC", "SHININESS", "NORMAL", "OCCLUSION"];
         for (slot, name) in TextureSlot::ALL.into_iter().zip(names) {
             assert_eq!(wgsl[&format!("SLOT_{name}")], slot as usize as f64, "{slot:?}");
         }

@@ -296,7 +296,8 @@ const SLOT_ROUGHNESS: u32 = 3u;
 const SLOT_METALLIC: u32 = 4u;
 const SLOT_SHININESS: u32 = 5u;
 const SLOT_NORMAL: u32 = 6u;
-const SLOTS: u32 = 7u;
+const SLOT_OCCLUSION: u32 = 7u;
+const SLOTS: u32 = 8u;
 
 // `Material::at`: the material with each textured parameter multiplied by its texel (a colour by
 // its RGB, a scalar by its channel), every slot read through one call site (llvmpipe inlines
@@ -315,6 +316,8 @@ fn material_at(m: Material, uv: vec4<f32>, duv_dx: vec4<f32>, duv_dy: vec4<f32>)
         let kind = m.surface;
         if s == SLOT_EMISSION {
             out.emission = vec4<f32>(out.emission.rgb * c, out.emission.w);
+        } else if s == SLOT_OCCLUSION {
+            out.emission.w = 1.0 + m.emission.w * (x - 1.0);
         } else if s == SLOT_BASE && (kind == SURFACE_DIFFUSE || kind == SURFACE_BLINN_PHONG || kind == SURFACE_PBR) {
             out.a = vec4<f32>(out.a.rgb * c, out.a.w);
         } else if s == SLOT_SPECULAR && kind == SURFACE_BLINN_PHONG {

@@ -461,3 +461,11 @@ fn the_wgsl_normal_rule_matches_the_rust_one() {
         assert!(e <= 1.0, "component {at}: cpu {} gpu {}", cpu[at], out[at]);
     });
 }
+
+/// Occlusion maps on wgpu (`occlusion_maps.rs` says how).
+#[test]
+fn an_occlusion_map_darkens_the_raster_ambient_alone() {
+    on_every_adapter("occlusion maps", |gpu| {
+        candela_tests::occlusion_maps::an_occlusion_map_darkens_the_raster_ambient_alone(&candela_tests::On::Wgpu(gpu));
+    });
+}

@@ -103,6 +103,21 @@ impl At<'_> {
         }
     }
 
+    /// An occlusion map: adds it, and returns its strength (the factor, one number in [0, 1];
+    /// default 1).
+    fn occlusion_map(&self, desc: &Option<TextureDesc>, textures: &mut Textures) -> Result<f32, SceneError> {
+        let Some(t) = desc else { return Ok(1.0) };
+        self.texture("occlusion", t, TextureSlot::Occlusion, textures)?;
+        match t.factor {
+            None => Ok(1.0),
+            Some(Rgb([f, g, b])) if f == g && g == b => self.unit("occlusion", f),
+            Some(f) => {
+                Err(self
+                    .err("occlusion", format!("an occlusion map's factor (its strength) is one number, got {:?}", f.0)))
+            }
+        }
+    }
+
     /// Checks a texture reference and adds it for `slot`.
     fn texture(
         &self,
@@ -170,22 +185,26 @@ fn material_of(
     allow_emission: bool,
     textures: &mut Textures,
 ) -> Result<Material, SceneError> {
-    // A reflective surface with its normal map, whose scale the material keeps.
-    let mapped = |mut material: Material, normal: &Option<TextureDesc>, textures: &mut Textures| {
+    // A reflective surface with its normal and occlusion maps, whose scale and strength the
+    // material keeps.
+    let mapped = |mut material: Material,
+                  (normal, occlusion): (&Option<TextureDesc>, &Option<TextureDesc>),
+                  textures: &mut Textures| {
         material.textures.normal_scale = at.normal_map(normal, textures)?;
+        material.textures.occlusion_strength = at.occlusion_map(occlusion, textures)?;
         Ok::<Material, SceneError>(material)
     };
     Ok(match m {
-        MaterialDesc::Diffuse { albedo, normal, two_sided, shading } => mapped(
+        MaterialDesc::Diffuse { albedo, normal, occlusion, two_sided, shading } => mapped(
             Material::reflective(
                 Surface::Diffuse(Diffuse { albedo: at.color("albedo", albedo, TextureSlot::Base, textures)? }),
                 *two_sided,
                 *shading,
             ),
-            normal,
+            (normal, occlusion),
             textures,
         )?,
-        MaterialDesc::BlinnPhong { diffuse, specular, shininess, normal, two_sided, shading } => mapped(
+        MaterialDesc::BlinnPhong { diffuse, specular, shininess, normal, occlusion, two_sided, shading } => mapped(
             Material::reflective(
                 Surface::BlinnPhong(BlinnPhong {
                     diffuse: at.color("diffuse", diffuse, TextureSlot::Base, textures)?,
@@ -196,10 +215,10 @@ fn material_of(
                 *two_sided,
                 *shading,
             ),
-            normal,
+            (normal, occlusion),
             textures,
         )?,
-        MaterialDesc::Conductor { eta, k, alpha, roughness, alpha_x, alpha_y, normal, two_sided } => {
+        MaterialDesc::Conductor { eta, k, alpha, roughness, alpha_x, alpha_y, normal, occlusion, two_sided } => {
             let ggx = match (alpha, roughness, alpha_x, alpha_y) {
                 (None, None, None, None) => Ggx { alpha_x: 0.0, alpha_y: 0.0 },
                 (Some(a), None, None, None) => iso(at.unit("alpha", *a)?),
@@ -216,9 +235,9 @@ fn material_of(
                 k: at.non_negative_rgb("k", *k)?,
                 ggx,
             });
-            mapped(Material::reflective(surface, *two_sided, ShadingFrequency::Phong), normal, textures)?
+            mapped(Material::reflective(surface, *two_sided, ShadingFrequency::Phong), (normal, occlusion), textures)?
         }
-        MaterialDesc::Dielectric { ior, alpha, roughness, normal } => {
+        MaterialDesc::Dielectric { ior, alpha, roughness, normal, occlusion } => {
             let ggx = match (alpha, roughness) {
                 (None, None) => iso(0.0),
                 (Some(a), None) => iso(at.unit("alpha", *a)?),
@@ -228,9 +247,9 @@ fn material_of(
                 _ => return Err(at.err("alpha", "give `alpha` or `roughness`, not both")),
             };
             let surface = Surface::Dielectric(Dielectric { ior: at.positive("ior", *ior)?, ggx });
-            mapped(Material::reflective(surface, true, ShadingFrequency::Phong), normal, textures)?
+            mapped(Material::reflective(surface, true, ShadingFrequency::Phong), (normal, occlusion), textures)?
         }
-        MaterialDesc::Pbr { base_color, metallic, roughness, normal, two_sided, shading } => mapped(
+        MaterialDesc::Pbr { base_color, metallic, roughness, normal, occlusion, two_sided, shading } => mapped(
             Material::reflective(
                 Surface::Pbr(Pbr {
                     base_color: at.color("base_color", base_color, TextureSlot::Base, textures)?,
@@ -241,7 +260,7 @@ fn material_of(
                 *two_sided,
                 *shading,
             ),
-            normal,
+            (normal, occlusion),
             textures,
         )?,
         MaterialDesc::Emissive { radiance, surface, two_sided } => {

@@ -31,7 +31,7 @@ impl Lighting {
             Eye::Direction(d) => d,
         };
         let surface = &material.surface;
-        let mut radiance = material.emission + self.ambient * surface.ambient_albedo();
+        let mut radiance = material.emission + self.ambient * surface.ambient_albedo() * material.occlusion;
         for PunctualSource { light, shadow } in &self.punctual {
             let reflected = punctual_reflected(surface, p, n, wo, light);
             if reflected != Vec3::ZERO {

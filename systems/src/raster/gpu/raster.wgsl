@@ -91,7 +91,7 @@ fn towards_eye(p: vec3<f32>) -> vec3<f32> {
 // `Lighting::radiance`: outgoing radiance at p (unit shading normal n, plane normal ng).
 fn radiance(m: Material, p: vec3<f32>, n: vec3<f32>, ng: vec3<f32>) -> vec3<f32> {
     let wo = towards_eye(p);
-    var l = m.emission.rgb + view.ambient.rgb * ambient_albedo(m);
+    var l = m.emission.rgb + view.ambient.rgb * ambient_albedo(m) * m.emission.w;
     for (var i = 0u; i < view.counts.x; i++) {
         let light = punctual[i];
         let reflected = punctual_reflected(m, p, n, wo, light);
