@@ -5,7 +5,16 @@ checker.png  256×256 RGB, an 8×8 board of 32-texel cells, codes 0 and 255: the
              test (a minified board must read linear 0.5, sRGB code 188).
 globe.png    256×128 RGB, equirectangular: hue along u (longitude), value along v, dark grid
              lines every 1/16 in u and 1/8 in v; row 0 is the +y pole.
+bumps_normal.png  128×128 RGB, a tangent-space normal map of a 4×4 grid of round bumps
+             (height h = cos² of the distance to a cell's centre inside radius 0.4 of a cell,
+             0.35 cells high): n = normalize(−∂h/∂x, −∂h/∂y_up, 1), encoded (n + 1)/2, green up
+             the image as glTF's maps are.
+bumps_ao.png 128×128 RGB, the bumps' ambient occlusion in R: 1 on a bump's top, down to 0.45
+             at its foot and 0.7 on the flat between them.
+worn_mr.png  128×128 RGB, glTF's metallic-roughness packing: roughness in G (vertical stripes,
+             0.15 to 0.85), metallic in B (1 on the left half, 0 on the right).
 """
+import math
 import colorsys
 import struct
 import zlib
@@ -48,6 +57,52 @@ def globe():
     write_png("globe.png", w, h, rows)
 
 
+def bump_height(x, y, n):
+    """The bumps' height at texel (x, y) of an n×n map, in cells."""
+    cell = n / 4
+    cx, cy = (x % cell) / cell - 0.5, (y % cell) / cell - 0.5
+    r = math.hypot(cx, cy) / 0.4
+    return 0.35 * math.cos(0.5 * math.pi * r) ** 2 if r < 1 else 0.0
+
+
+def bumps():
+    n = 128
+    normal_rows, ao_rows = [], []
+    for y in range(n):
+        normal_row, ao_row = [], []
+        for x in range(n):
+            # Central differences in cells per cell (a cell is n/4 texels).
+            step = 4 / n
+            dx = (bump_height(x + 0.5, y, n) - bump_height(x - 0.5, y, n)) / step
+            dy_down = (bump_height(x, y + 0.5, n) - bump_height(x, y - 0.5, n)) / step
+            nx, ny, nz = -dx, dy_down, 1.0  # y up the image: -dh/dy_up = +dh/dy_down
+            length = math.sqrt(nx * nx + ny * ny + nz * nz)
+            normal_row += [round(255 * (c / length + 1) / 2) for c in (nx, ny, nz)]
+            h = bump_height(x, y, n) / 0.35
+            foot = h > 0 or bump_height(x + 3, y, n) > 0 or bump_height(x - 3, y, n) > 0
+            ao = 0.45 + 0.55 * h if foot else 0.7
+            ao_row += [round(255 * ao), 0, 0]
+        normal_rows.append(normal_row)
+        ao_rows.append(ao_row)
+    write_png("bumps_normal.png", n, n, normal_rows)
+    write_png("bumps_ao.png", n, n, ao_rows)
+
+
+def worn():
+    n = 128
+    rows = []
+    for y in range(n):
+        row = []
+        for x in range(n):
+            roughness = 0.15 + 0.7 * ((x // 16) % 8) / 7
+            metallic = 1.0 if x < n // 2 else 0.0
+            row += [0, round(255 * roughness), round(255 * metallic)]
+        rows.append(row)
+    write_png("worn_mr.png", n, n, rows)
+
+
 if __name__ == "__main__":
     checker()
     globe()
+    bumps()
+    worn()

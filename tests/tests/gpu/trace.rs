@@ -41,8 +41,13 @@ fn equality_scenes() -> Vec<PathBuf> {
         .filter(|p| p.extension().is_some_and(|x| x == "ron"))
         .collect();
     hard.sort();
-    let mut scenes =
-        vec![scene("cornell_box.ron"), scene("cornell_spheres.ron"), scene("furnace.ron"), scene("textured.ron")];
+    let mut scenes = vec![
+        scene("cornell_box.ron"),
+        scene("cornell_spheres.ron"),
+        scene("furnace.ron"),
+        scene("textured.ron"),
+        scene("materials_textured.ron"),
+    ];
     scenes.extend(hard);
     scenes
 }
