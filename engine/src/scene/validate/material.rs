@@ -80,11 +80,7 @@ impl At<'_> {
             ScalarDesc::Texture(t) => t,
         };
         self.texture(field, t, slot, textures)?;
-        match t.factor {
-            None => Ok(1.0),
-            Some(Rgb([f, g, b])) if f == g && g == b => check(field, f),
-            Some(f) => Err(self.err(field, format!("a scalar texture's factor is one number, got {:?}", f.0))),
-        }
+        self.single_factor(field, t, "a scalar texture's factor", check)
     }
 
     /// A normal map: adds it, and returns its scale (the factor, one number; default 1).
@@ -94,13 +90,7 @@ impl At<'_> {
             return Err(self.err("normal", "`channel` is for scalar parameters; a normal map reads RGB"));
         }
         self.texture("normal", t, TextureSlot::Normal, textures)?;
-        match t.factor {
-            None => Ok(1.0),
-            Some(Rgb([f, g, b])) if f == g && g == b => self.finite("normal", f),
-            Some(f) => {
-                Err(self.err("normal", format!("a normal map's factor (its scale) is one number, got {:?}", f.0)))
-            }
-        }
+        self.single_factor("normal", t, "a normal map's factor (its scale)", |f, v| self.finite(f, v))
     }
 
     /// An occlusion map: adds it, and returns its strength (the factor, one number in [0, 1];
@@ -108,13 +98,22 @@ impl At<'_> {
     fn occlusion_map(&self, desc: &Option<TextureDesc>, textures: &mut Textures) -> Result<f32, SceneError> {
         let Some(t) = desc else { return Ok(1.0) };
         self.texture("occlusion", t, TextureSlot::Occlusion, textures)?;
+        self.single_factor("occlusion", t, "an occlusion map's factor (its strength)", |f, v| self.unit(f, v))
+    }
+
+    /// A texture's factor that must be one number (`what` names it in the error), checked by
+    /// `check`; 1 when it is not given.
+    fn single_factor(
+        &self,
+        field: &'static str,
+        t: &TextureDesc,
+        what: &str,
+        check: impl Fn(&str, f32) -> Result<f32, SceneError>,
+    ) -> Result<f32, SceneError> {
         match t.factor {
             None => Ok(1.0),
-            Some(Rgb([f, g, b])) if f == g && g == b => self.unit("occlusion", f),
-            Some(f) => {
-                Err(self
-                    .err("occlusion", format!("an occlusion map's factor (its strength) is one number, got {:?}", f.0)))
-            }
+            Some(Rgb([f, g, b])) if f == g && g == b => check(field, f),
+            Some(f) => Err(self.err(field, format!("{what} is one number, got {:?}", f.0))),
         }
     }
 
