@@ -12,6 +12,7 @@ pub mod shadow_cases;
 pub mod stats;
 pub mod textured_parameters;
 pub mod uv_sets;
+pub mod vertex_colors;
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;

@@ -165,3 +165,9 @@ fn a_normal_map_under_the_surface_leaks_no_light() {
 fn an_occlusion_map_darkens_the_raster_ambient_alone() {
     candela_tests::occlusion_maps::an_occlusion_map_darkens_the_raster_ambient_alone(&candela_tests::On::Cpu);
 }
+
+/// Vertex colours on the CPU (`vertex_colors.rs` says how).
+#[test]
+fn vertex_colors_multiply_the_base_color() {
+    candela_tests::vertex_colors::vertex_colors_multiply_the_base_color(&candela_tests::On::Cpu);
+}

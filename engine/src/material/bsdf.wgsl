@@ -55,6 +55,15 @@ struct Material {
     textures: array<TextureRef, 8>,
 }
 
+// `Material::tinted`: the base colour times a vertex colour's RGB.
+fn tinted(m: Material, color: vec4<f32>) -> Material {
+    var out = m;
+    if m.surface == SURFACE_DIFFUSE || m.surface == SURFACE_BLINN_PHONG || m.surface == SURFACE_PBR {
+        out.a = vec4<f32>(m.a.rgb * color.rgb, m.a.w);
+    }
+    return out;
+}
+
 // --- Fresnel (`material/fresnel.rs`) ---
 
 fn fresnel_schlick(cos_i: f32, f0: vec3<f32>) -> vec3<f32> {

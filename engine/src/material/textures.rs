@@ -138,12 +138,20 @@ pub fn strip_textures(materials: &mut Assets<Material>) -> usize {
 }
 
 /// Where on a surface a material is resolved: the mesh's two uv sets (`mesh::uv_pair`: set 0
-/// in xy, set 1 in zw) and their derivatives per pixel step (zero for a point lookup).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// in xy, set 1 in zw), their derivatives per pixel step (zero for a point lookup), and the
+/// vertex colour there (white for a mesh without colours).
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SurfaceUv {
     pub uv: Vec4,
     pub duv_dx: Vec4,
     pub duv_dy: Vec4,
+    pub color: Vec4,
+}
+
+impl Default for SurfaceUv {
+    fn default() -> SurfaceUv {
+        SurfaceUv { uv: Vec4::ZERO, duv_dx: Vec4::ZERO, duv_dy: Vec4::ZERO, color: Vec4::ONE }
+    }
 }
 
 impl SurfaceUv {
@@ -188,7 +196,8 @@ impl Material {
     /// channel (roughness as the slot says). Untextured materials come back borrowed, uncopied:
     /// renderers call this per hit and per pixel.
     pub fn at(&self, textures: &Assets<Texture>, at: &SurfaceUv) -> Cow<'_, Material> {
-        if !self.is_textured() {
+        let white = at.color.truncate() == Vec3::ONE;
+        if !self.is_textured() && white {
             return Cow::Borrowed(self);
         }
         let mut out = *self;
@@ -199,7 +208,26 @@ impl Material {
                 out.apply(slot, t.lookup(textures, at), t, self.textures.occlusion_strength);
             }
         }
-        Cow::Owned(out)
+        // After the textures, as the GPU's `material_at` then `tinted`.
+        Cow::Owned(if white { out } else { out.tinted(at.color) })
+    }
+
+    /// This material under a vertex colour: the base colour times its RGB (glTF's `COLOR_0`;
+    /// alpha is a later cut-out's). WGSL twin `tinted` in bsdf.wgsl.
+    pub fn tinted(mut self, color: Vec4) -> Material {
+        let c = color.truncate();
+        match &mut self.surface {
+            Surface::Diffuse(d) => d.albedo *= c,
+            Surface::BlinnPhong(b) => b.diffuse *= c,
+            Surface::Pbr(p) => p.base_color *= c,
+            Surface::Black | Surface::Conductor(_) | Surface::Dielectric(_) => {}
+        }
+        self
+    }
+
+    /// Whether `at` needs resolving for this material: textures, or a vertex colour.
+    pub fn varies(&self, color: Vec4) -> bool {
+        self.is_textured() || color.truncate() != Vec3::ONE
     }
 
     /// Multiplies the parameter `slot` feeds by `texel` (its RGB, or `reference`'s channel).

@@ -1,7 +1,8 @@
 //! Meshes as the GPU passes read them: one vertex pool per device (`GpuMeshes`), shared by the
 //! raster, shadow and trace passes. Every mesh is a slice of the same storage buffers —
 //! positions as packed xyz f32 triples, normals as frames (two vec4s a vertex: the normal, then the
-//! tangent and bitangent sign of `mesh::tangents`), uvs as vec4s (sets 0 and 1, `uv_pair`), and indices three u32
+//! tangent and bitangent sign of `mesh::tangents`), uvs as two vec4s a vertex (sets 0 and 1,
+//! `uv_pair`, then the vertex colour, white without), and indices three u32
 //! per triangle that name vertices of the whole pool (a slice's own indices plus its first
 //! vertex) — so a pass binds the pool once and draws a mesh as the vertex range of its
 //! triangles (`MeshSlice::vertex_range`), and the tracer reads a hit's normals and uvs from
@@ -30,7 +31,7 @@ use crate::gpu_bytes::GpuBytes;
 /// Bytes of a vertex in each attribute buffer, and of a triangle's indices.
 const POSITION_SIZE: u64 = 12;
 const NORMAL_SIZE: u64 = 32;
-const UV_SIZE: u64 = 16;
+const UV_SIZE: u64 = 32;
 const TRIANGLE_SIZE: u64 = 12;
 /// The smallest pool, in vertices and triangles: small scenes never grow it.
 const MIN_CAPACITY: u32 = 1 << 12;
@@ -65,6 +66,7 @@ pub struct MeshData<'a> {
     pub uvs: &'a [Vec2],
     pub uvs1: Option<&'a [Vec2]>,
     pub tangents: &'a [Vec4],
+    pub colors: Option<&'a [Vec4]>,
     pub triangles: &'a [[u32; 3]],
 }
 
@@ -76,6 +78,7 @@ impl<'a> MeshData<'a> {
             uvs: mesh.uvs(),
             uvs1: mesh.uvs1(),
             tangents: mesh.tangents(),
+            colors: mesh.colors(),
             triangles: mesh.triangles(),
         }
     }
@@ -145,7 +148,8 @@ impl VertexPool {
         for (i, ((p, n), t)) in mesh.positions.iter().zip(mesh.normals).zip(mesh.tangents).enumerate() {
             positions.f32s(&p.to_array());
             normals.f32s(&n.extend(0.0).to_array()).f32s(&t.to_array());
-            uvs.f32s(&uv_pair(mesh.uvs, mesh.uvs1, i).to_array());
+            let color = mesh.colors.map_or(Vec4::ONE, |c| c[i]);
+            uvs.f32s(&uv_pair(mesh.uvs, mesh.uvs1, i).to_array()).f32s(&color.to_array());
         }
         let mut indices = GpuBytes::with_capacity(mesh.triangles.len() * TRIANGLE_SIZE as usize);
         for t in mesh.triangles {

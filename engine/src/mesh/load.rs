@@ -3,11 +3,12 @@
 
 use std::path::{Path, PathBuf};
 
-use glam::{Vec2, Vec3};
+use glam::{Vec2, Vec3, Vec4};
 use ply_rs_bw::parser::{Parser, Reader};
 use ply_rs_bw::ply::{Property, PropertyAccess, PropertyAccessResult};
 
 use super::{Mesh, MeshError};
+use crate::texture::ColorSpace;
 
 #[derive(Debug, thiserror::Error)]
 pub enum MeshLoadError {
@@ -58,8 +59,13 @@ struct PlyVertex {
     position: Vec3,
     normal: Vec3,
     uv: Vec2,
+    /// RGBA as read: RGB as 8-bit codes (display values, sRGB-decoded below) or floats (linear);
+    /// alpha in [0, 1] (8-bit codes divided by 255 here).
+    color: Vec4,
+    color_bytes: bool,
     has_normal: bool,
     has_uv: bool,
+    has_color: bool,
 }
 
 fn scalar(p: &Property) -> Option<f32> {
@@ -98,6 +104,16 @@ impl PropertyAccess for PlyVertex {
             }
             "u" | "s" | "texture_u" => (self.uv.x, self.has_uv) = (v, true),
             "v" | "t" | "texture_v" => (self.uv.y, self.has_uv) = (v, true),
+            "red" | "green" | "blue" | "alpha" => {
+                let channel = ["red", "green", "blue", "alpha"].iter().position(|c| *c == name).expect("a colour");
+                if !self.has_color {
+                    self.color = Vec4::new(0.0, 0.0, 0.0, 1.0);
+                }
+                let bytes = matches!(property, Property::UChar(_));
+                self.color[channel] = if channel == 3 && bytes { v / 255.0 } else { v };
+                self.color_bytes = bytes;
+                self.has_color = true;
+            }
             _ => return PropertyAccessResult::Ignored,
         }
         PropertyAccessResult::Set
@@ -181,8 +197,20 @@ fn read_ply(path: &Path, bytes: &[u8]) -> Result<Mesh, MeshLoadError> {
     let normals = vertices.iter().all(|v| v.has_normal).then(|| vertices.iter().map(|v| v.normal).collect());
     let uvs = vertices.iter().all(|v| v.has_uv).then(|| vertices.iter().map(|v| v.uv).collect());
     let positions = vertices.iter().map(|v| v.position).collect();
-    Mesh::new(positions, normals, uvs, triangles)
-        .map_err(|source| MeshLoadError::Invalid { path: path.to_owned(), source })
+    let invalid = |source| MeshLoadError::Invalid { path: path.to_owned(), source };
+    let mesh = Mesh::new(positions, normals, uvs, triangles).map_err(invalid)?;
+    if !vertices.iter().all(|v| v.has_color) {
+        return Ok(mesh);
+    }
+    // 8-bit colours are display (sRGB) values, as PLY writers store them; alpha is linear.
+    let linear = |v: &PlyVertex| {
+        if !v.color_bytes {
+            return v.color;
+        }
+        let code = |x: f32| ColorSpace::Srgb.decode8(x as u8);
+        Vec4::new(code(v.color.x), code(v.color.y), code(v.color.z), v.color.w)
+    };
+    mesh.with_colors(vertices.iter().map(linear).collect()).map_err(invalid)
 }
 
 fn read_obj(path: &Path, bytes: &[u8]) -> Result<Mesh, MeshLoadError> {
@@ -251,5 +279,35 @@ mod tests {
             .unwrap();
         assert!(matches!(load_mesh_file(&bad), Err(MeshLoadError::Ply { .. })));
         assert!(matches!(load_mesh_file(&dir.join("x.stl")), Err(MeshLoadError::UnknownFormat { .. })));
+    }
+
+    /// PLY's 8-bit colours are display values (sRGB-decoded: 188 reads 0.5029), alpha codes
+    /// over 255; float colours are linear as they are; a mesh without them is white.
+    #[test]
+    fn ply_vertex_colours_are_read_linear() {
+        let dir = std::env::temp_dir().join(format!("candela-mesh-colour-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let header = |kind: &str, alpha: bool| {
+            format!(
+                "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n\
+                 property {kind} red\nproperty {kind} green\nproperty {kind} blue\n{}\
+                 element face 1\nproperty list uchar int vertex_indices\nend_header\n",
+                if alpha { format!("property {kind} alpha\n") } else { String::new() }
+            )
+        };
+        let bytes = dir.join("bytes.ply");
+        std::fs::write(
+            &bytes,
+            header("uchar", true) + "0 0 0 188 0 255 51\n1 0 0 0 0 0 255\n0 1 0 255 255 255 0\n3 0 1 2\n",
+        )
+        .unwrap();
+        let m = load_mesh_file(&bytes).unwrap();
+        let c = m.colors().expect("colours");
+        assert!((c[0].x - 0.502886).abs() < 1e-5 && c[0].y == 0.0 && c[0].z == 1.0 && c[0].w == 0.2, "{}", c[0]);
+        let floats = dir.join("floats.ply");
+        std::fs::write(&floats, header("float", false) + "0 0 0 0.25 0.5 2\n1 0 0 0 0 0\n0 1 0 1 1 1\n3 0 1 2\n")
+            .unwrap();
+        assert_eq!(load_mesh_file(&floats).unwrap().color(0), Vec4::new(0.25, 0.5, 2.0, 1.0));
+        assert_eq!(crate::mesh::quad().color(2), Vec4::ONE);
     }
 }

@@ -18,6 +18,9 @@ pub struct Mesh {
     uvs1: Option<Vec<Vec2>>,
     /// Whether uvs were given (else they are zero, and tangents cannot follow them).
     has_uvs: bool,
+    /// Linear RGBA per vertex (glTF's `COLOR_0`, PLY's red, green, blue): they multiply the base
+    /// colour.
+    colors: Option<Vec<Vec4>>,
     /// Vertex tangents (`mesh::tangents`) the source gave.
     given_tangents: Option<Vec<Vec4>>,
     /// Else, made by MikkTSpace when first asked for (only normal maps need them).
@@ -142,6 +145,7 @@ impl Mesh {
             uvs,
             uvs1: None,
             has_uvs,
+            colors: None,
             given_tangents: None,
             made_tangents: MadeTangents::default(),
             triangles,
@@ -196,6 +200,29 @@ impl Mesh {
             .collect();
         self.given_tangents = Some(tangents);
         Ok(self)
+    }
+
+    /// This mesh with vertex colours (linear RGBA), one per position.
+    pub fn with_colors(mut self, colors: Vec<Vec4>) -> Result<Mesh, MeshError> {
+        if colors.len() != self.positions.len() {
+            return Err(MeshError::LengthMismatch {
+                what: "colours",
+                got: colors.len(),
+                positions: self.positions.len(),
+            });
+        }
+        self.colors = Some(colors);
+        Ok(self)
+    }
+
+    /// The vertex colours, if the mesh has them.
+    pub fn colors(&self) -> Option<&[Vec4]> {
+        self.colors.as_deref()
+    }
+
+    /// Vertex `i`'s colour: white without colours.
+    pub fn color(&self, i: usize) -> Vec4 {
+        self.colors.as_ref().map_or(Vec4::ONE, |c| c[i])
     }
 
     /// The vertex tangents: the source's, else MikkTSpace's from uv set 0 (made on first call),

@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use candela_engine::assets::Assets;
 use candela_engine::frame::BvhBuild;
-use candela_engine::material::Material;
+use candela_engine::material::{Material, SurfaceUv};
 use candela_engine::math::Aabb;
 use candela_engine::math::mapped_normal;
 use candela_engine::mesh::{AnalyticSphere, Mesh, uv_pair};
@@ -31,6 +31,8 @@ pub struct TraceMesh {
     pub uvs1: Option<Vec<Vec2>>,
     /// The mesh's tangents (`Mesh::tangents`: MikkTSpace's, made once per mesh asset).
     pub tangents: Vec<Vec4>,
+    /// The mesh's vertex colours, if it has them.
+    pub colors: Option<Vec<Vec4>>,
     pub triangles: Vec<[u32; 3]>,
     pub bvh: Bvh,
     /// Each triangle's vertices in BVH leaf order (`bvh.order`), in packets of four (entry i is
@@ -68,6 +70,7 @@ impl TraceMesh {
             uvs: mesh.uvs().to_vec(),
             uvs1: mesh.uvs1().map(<[Vec2]>::to_vec),
             tangents: mesh.tangents().to_vec(),
+            colors: mesh.colors().map(<[Vec4]>::to_vec),
             triangles: mesh.triangles().to_vec(),
             bvh,
             sphere,
@@ -156,6 +159,8 @@ pub struct Interaction {
     pub uv: Vec4,
     /// The world-space tangent and bitangent sign (`mesh::tangents`).
     pub tangent: Vec4,
+    /// The vertex colour (white for a mesh without colours).
+    pub color: Vec4,
     pub material: u32,
     pub instance: u32,
     pub prim: u32,
@@ -328,7 +333,7 @@ impl TraceScene {
         let material = &self.materials[si.material as usize];
         // The footprint costs two ray-plane intersections: only textured materials need it.
         if !material.is_textured() {
-            return Cow::Borrowed(material);
+            return material.at(&self.textures, &SurfaceUv { color: si.color, ..SurfaceUv::default() });
         }
         let at = footprint.surface_uv(self, si);
         if let Some(mapped) = material.normal_at(&self.textures, &at) {
@@ -386,7 +391,7 @@ impl TraceScene {
     pub fn interaction(&self, ray: &Ray, hit: &Hit) -> Interaction {
         let inst = &self.instances[hit.instance as usize];
         let m = &inst.world_from_object;
-        let (p_obj, err_obj, n_obj, ns_obj, uv, t_obj) = match inst.mesh.sphere {
+        let (p_obj, err_obj, n_obj, ns_obj, uv, t_obj, color) = match inst.mesh.sphere {
             Some(s) => {
                 let local = Ray {
                     origin: inst.object_from_world.transform_point3(ray.origin),
@@ -398,7 +403,7 @@ impl TraceScene {
                 // An analytic sphere's two uv sets are its one parameterization, and its tangent
                 // runs along +u (∂n/∂φ ∝ (n.z, 0, −n.x)), the bitangent up the image (w = 1).
                 let t = Vec3::new(n.z, 0.0, -n.x).normalize_or(Vec3::X).extend(1.0);
-                (p, err, n, n, Vec4::new(uv.x, uv.y, uv.x, uv.y), t)
+                (p, err, n, n, Vec4::new(uv.x, uv.y, uv.x, uv.y), t, Vec4::ONE)
             }
             None => {
                 let mesh = &inst.mesh;
@@ -417,7 +422,10 @@ impl TraceScene {
                     + b[2] * mesh.uv_pair(tri[2] as usize);
                 let t = &mesh.tangents;
                 let t = b[0] * t[tri[0] as usize] + b[1] * t[tri[1] as usize] + b[2] * t[tri[2] as usize];
-                (point, err, n, ns, uv, t)
+                let color = mesh.colors.as_ref().map_or(Vec4::ONE, |c| {
+                    b[0] * c[tri[0] as usize] + b[1] * c[tri[1] as usize] + b[2] * c[tri[2] as usize]
+                });
+                (point, err, n, ns, uv, t, color)
             }
         };
         let p = m.transform_point3(p_obj);
@@ -430,7 +438,18 @@ impl TraceScene {
         // placement turns the bitangent around, which the sign turns back.
         let handedness = if m.determinant() < 0.0 { -1.0 } else { 1.0 };
         let tangent = m.transform_vector3(t_obj.truncate()).normalize_or_zero().extend(t_obj.w * handedness);
-        Interaction { p, p_error, ng, ns, uv, tangent, material: inst.material, instance: hit.instance, prim: hit.prim }
+        Interaction {
+            p,
+            p_error,
+            ng,
+            ns,
+            uv,
+            tangent,
+            color,
+            material: inst.material,
+            instance: hit.instance,
+            prim: hit.prim,
+        }
     }
 }
 

@@ -107,7 +107,7 @@ fn the_wgsl_filters_match_the_rust_ones() {
         };
         let (set0, set1) = (footprint(), footprint());
         let pair = |k: usize| Vec4::new(set0[k].x, set0[k].y, set1[k].x, set1[k].y);
-        let at = SurfaceUv { uv: pair(0), duv_dx: pair(1), duv_dy: pair(2) };
+        let at = SurfaceUv { uv: pair(0), duv_dx: pair(1), duv_dy: pair(2), ..SurfaceUv::default() };
         write_texture_ref(&mut refs, Some(&reference), &layout);
         for v in [at.uv, at.duv_dx, at.duv_dy] {
             queries.f32s(&v.to_array());
@@ -172,7 +172,8 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     if i >= arrayLength(&materials) {
         return;
     }
-    let m = material_at(materials[i], queries[3u * i], queries[3u * i + 1u], queries[3u * i + 2u]);
+    let q = 4u * i;
+    let m = tinted(material_at(materials[i], queries[q], queries[q + 1u], queries[q + 2u]), queries[q + 3u]);
     out[4u * i] = m.emission;
     out[4u * i + 1u] = m.a;
     out[4u * i + 2u] = m.b;
@@ -180,11 +181,11 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
 }
 "#;
 
-/// `material_at` against `Material::at` (and the normal map's direction, `normal_at`) on random
-/// materials of every surface, each slot
+/// `material_at` then `tinted` against `Material::at` (and the normal map's direction,
+/// `normal_at`) on random materials of every surface, half of them under a vertex colour, each slot
 /// textured with probability ½ (a random texture, channel, uv set and filter), at random uvs
 /// and footprints of about a texel: the resolved records' parameters within 1e-4·|x| + 1e-5
-/// (the filter test's bound, a factor times a texel; measured 2% of it on both adapters). A slot
+/// (the filter test's bound, a factor times a texel; measured 13% of it on both adapters). A slot
 /// feeding the wrong parameter, channel or surface moves a parameter by its whole value (reading
 /// every scalar from R instead of its channel: over 10⁵ times the bound).
 #[test]
@@ -214,9 +215,11 @@ fn the_wgsl_material_resolver_matches_the_rust_one() {
             }
         }
         let v = |r: &mut Random, scale: f32| Vec4::new(r.unit(), r.unit(), r.unit(), r.unit()) * scale;
-        let at = SurfaceUv { uv: v(&mut r, 2.0), duv_dx: v(&mut r, 0.01), duv_dy: v(&mut r, 0.01) };
+        // Half the points with a vertex colour.
+        let color = if r.unit() < 0.5 { v(&mut r, 1.0) } else { Vec4::ONE };
+        let at = SurfaceUv { uv: v(&mut r, 2.0), duv_dx: v(&mut r, 0.01), duv_dy: v(&mut r, 0.01), color };
         m.write_gpu(&mut records, &layout);
-        for q in [at.uv, at.duv_dx, at.duv_dy] {
+        for q in [at.uv, at.duv_dx, at.duv_dy, at.color] {
             queries.f32s(&q.to_array());
         }
         let mut resolved = GpuBytes::new();
@@ -467,5 +470,13 @@ fn the_wgsl_normal_rule_matches_the_rust_one() {
 fn an_occlusion_map_darkens_the_raster_ambient_alone() {
     on_every_adapter("occlusion maps", |gpu| {
         candela_tests::occlusion_maps::an_occlusion_map_darkens_the_raster_ambient_alone(&candela_tests::On::Wgpu(gpu));
+    });
+}
+
+/// Vertex colours on wgpu (`vertex_colors.rs` says how).
+#[test]
+fn vertex_colors_multiply_the_base_color() {
+    on_every_adapter("vertex colours", |gpu| {
+        candela_tests::vertex_colors::vertex_colors_multiply_the_base_color(&candela_tests::On::Wgpu(gpu));
     });
 }

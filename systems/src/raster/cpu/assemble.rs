@@ -64,6 +64,7 @@ impl Chunk {
 struct Original {
     world: [Vec3; 3],
     uv: [Vec4; 3],
+    tint: [Vec4; 3],
 }
 
 pub struct Assembly<'a> {
@@ -104,7 +105,7 @@ impl Assembly<'_> {
                 continue; // Wholly outside one plane.
             }
             let world = verts.map(|v| v.world);
-            let original = Original { world, uv: verts.map(|v| v.uv) };
+            let original = Original { world, uv: verts.map(|v| v.uv), tint: verts.map(|v| v.tint) };
             if codes[0] | codes[1] | codes[2] == 0 {
                 self.emit(&mut chunk, draw.material, material, verts.map(|v| v.clip), idx, &original);
                 continue;
@@ -195,7 +196,8 @@ impl Assembly<'_> {
             // One colour per triangle: textures are read once too, at the centroid (a point
             // lookup), where the lighting is.
             let uv = (original.uv[0] + original.uv[1] + original.uv[2]) / 3.0;
-            let here = material.at(self.textures, &SurfaceUv { uv, ..SurfaceUv::default() });
+            let color = (original.tint[0] + original.tint[1] + original.tint[2]) / 3.0;
+            let here = material.at(self.textures, &SurfaceUv { uv, color, ..SurfaceUv::default() });
             self.lighting.radiance(&here, at, self.view.eye)
         } else {
             Vec3::ZERO

@@ -209,9 +209,10 @@ impl TileContext<'_> {
         if tri.back_facing {
             n = -n;
         }
+        let tint = vs[0].tint * b[0] + vs[1].tint * b[1] + vs[2].tint * b[2];
         // The footprint is only worth its arithmetic for a textured material.
         let here = if material.is_textured() {
-            let at = surface_uv(tri, &vs.map(|v| v.uv), e, edges);
+            let at = SurfaceUv { color: tint, ..surface_uv(tri, &vs.map(|v| v.uv), e, edges) };
             if let Some(mapped) = material.normal_at(self.textures, &at) {
                 let tangent = vs[0].tangent * b[0] + vs[1].tangent * b[1] + vs[2].tangent * b[2];
                 let side = if geometric_normal.dot(n) < 0.0 { -geometric_normal } else { geometric_normal };
@@ -219,7 +220,7 @@ impl TileContext<'_> {
             }
             material.at(self.textures, &at)
         } else {
-            std::borrow::Cow::Borrowed(material)
+            material.at(self.textures, &SurfaceUv { color: tint, ..SurfaceUv::default() })
         };
         self.lighting.radiance(&here, SurfacePoint { position: p, normal: n, geometric_normal }, self.view.eye)
     }
@@ -239,7 +240,7 @@ fn surface_uv(tri: &Tri, uvs: &[Vec4; 3], e: [i64; 3], edges: &Edges) -> Surface
         let dp = uvs[0] * da[0] + uvs[1] * da[1] + uvs[2] * da[2];
         (dp - uv * dq) / q
     };
-    SurfaceUv { uv, duv_dx: derivative(edges.dx), duv_dy: derivative(edges.dy) }
+    SurfaceUv { uv, duv_dx: derivative(edges.dx), duv_dy: derivative(edges.dy), ..SurfaceUv::default() }
 }
 
 /// Screen-space barycentrics λᵢ = Eᵢ/area are affine in screen space; attributes are affine in

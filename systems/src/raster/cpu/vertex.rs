@@ -25,6 +25,8 @@ pub struct VertexOut {
     pub tangent: Vec4,
     /// Both uv sets (`mesh::uv_pair`).
     pub uv: Vec4,
+    /// The vertex colour (white without).
+    pub tint: Vec4,
     /// Lit colour (Gouraud materials only; zero otherwise).
     pub color: Vec3,
 }
@@ -44,6 +46,7 @@ impl ClipVertex for VertexOut {
             normal: self.normal.lerp(o.normal, t),
             tangent: self.tangent.lerp(o.tangent, t),
             uv: self.uv.lerp(o.uv, t),
+            tint: self.tint.lerp(o.tint, t),
             color: self.color.lerp(o.color, t),
         }
     }
@@ -106,7 +109,8 @@ pub fn transform_vertices(
                 // Textures are read where lighting is computed, at the vertex (a point lookup).
                 let color = if gouraud {
                     let at = SurfacePoint { position: world, normal, geometric_normal: normal };
-                    let here = material.at(textures, &SurfaceUv { uv: mesh.uv_pair(i), ..SurfaceUv::default() });
+                    let point = SurfaceUv { uv: mesh.uv_pair(i), color: mesh.color(i), ..SurfaceUv::default() };
+                    let here = material.at(textures, &point);
                     lighting.radiance(&here, at, view.eye)
                 } else {
                     Vec3::ZERO
@@ -118,6 +122,7 @@ pub fn transform_vertices(
                     normal,
                     tangent: tangents.map_or(Vec4::ZERO, |t| world_tangent(&m, t[i], handedness)),
                     uv: mesh.uv_pair(i),
+                    tint: mesh.color(i),
                     color,
                 };
             }

@@ -55,8 +55,8 @@ struct Draw {
 // Bindings 9–12: the texture pool's parts (`texture::gpu::pool_declarations`).
 
 // One mesh: positions as packed xyz triples, frames (per vertex the normal, then the tangent and
-// bitangent sign), indices three per triangle, uvs as both sets of a vertex (`mesh::uv_pair`:
-// set 0 in xy, set 1 in zw).
+// bitangent sign), indices three per triangle, uvs as two vec4s a vertex: both sets
+// (`mesh::uv_pair`: set 0 in xy, set 1 in zw), then the vertex colour (white without).
 @group(1) @binding(0) var<storage, read> positions: array<f32>;
 @group(1) @binding(1) var<storage, read> frames: array<vec4<f32>>;
 @group(1) @binding(2) var<storage, read> indices: array<u32>;
@@ -69,7 +69,11 @@ fn mesh_position(i: u32) -> vec3<f32> {
 }
 
 fn mesh_uv(i: u32) -> vec4<f32> {
-    return uvs[i];
+    return uvs[2u * i];
+}
+
+fn mesh_color(i: u32) -> vec4<f32> {
+    return uvs[2u * i + 1u];
 }
 
 fn mesh_normal(i: u32) -> vec3<f32> {
@@ -138,6 +142,9 @@ struct VertexOut {
     @location(8) @interpolate(flat) centroid_uv: vec4<f32>,
     // The world-space tangent and bitangent sign, for normal maps (at the pixel centre, as uv).
     @location(9) tangent: vec4<f32>,
+    // The vertex colour, and the centroid's for flat shading.
+    @location(10) tint: vec4<f32>,
+    @location(11) @interpolate(flat) centroid_tint: vec4<f32>,
 }
 
 fn placed(i: u32) -> vec3<f32> {
@@ -183,6 +190,8 @@ fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
     let handedness = select(1.0, -1.0, draw.mirrored != 0u);
     out.tangent = vec4<f32>(normalize_or_zero((draw.world_from_local * vec4<f32>(t.xyz, 0.0)).xyz), t.w * handedness);
     out.centroid_uv = (mesh_uv(ids[0]) + mesh_uv(ids[1]) + mesh_uv(ids[2])) / 3.0;
+    out.tint = mesh_color(id);
+    out.centroid_tint = (mesh_color(ids[0]) + mesh_color(ids[1]) + mesh_color(ids[2])) / 3.0;
     out.color = vec3<f32>(0.0);
     out.flat_color = vec3<f32>(0.0);
     // One call of `radiance` per stage: llvmpipe inlines every call site, and each one costs
@@ -194,17 +203,20 @@ fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
         var at = world;
         var n = normal;
         var uv = out.uv;
+        var tint = out.tint;
         if m.shading == SHADING_FLAT {
             at = out.centroid;
             n = plane;
             uv = out.centroid_uv;
+            tint = out.centroid_tint;
         }
         // Textures are read where the lighting is: at the vertex, or the centroid (point
-        // lookups, as the CPU's vertex stage and assembly).
+        // lookups, as the CPU's vertex stage and assembly); then the vertex colour.
         var here = m;
         if TEXTURES && is_textured(m) {
             here = material_at(m, uv, vec4<f32>(0.0), vec4<f32>(0.0));
         }
+        here = tinted(here, tint);
         let lit = radiance(here, at, n, n);
         out.color = lit;
         out.flat_color = lit;
@@ -254,12 +266,14 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> FragmentOut {
         var uv = in.uv;
         var dx = duv_dx;
         var dy = duv_dy;
+        var tint = in.tint;
         if m.shading == SHADING_FLAT {
             // A two-sided flat triangle seen from behind: lit at its centroid, facing the eye.
             p = in.centroid;
             n = -ng;
             g = -ng;
             uv = in.centroid_uv;
+            tint = in.centroid_tint;
             dx = vec4<f32>(0.0);
             dy = vec4<f32>(0.0);
         } else if !front {
@@ -273,6 +287,7 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> FragmentOut {
                 n = mapped_normal(n, in.tangent, select(ng, -ng, dot(ng, n) < 0.0), mapped.xyz);
             }
         }
+        m = tinted(m, tint);
         color = radiance(m, p, n, g);
     }
     var out: FragmentOut;

@@ -205,6 +205,7 @@ impl GpuTracer {
                 uvs: &mesh.uvs,
                 uvs1: mesh.uvs1.as_deref(),
                 tangents: &mesh.tangents,
+                colors: mesh.colors.as_deref(),
                 triangles: &mesh.triangles,
             };
             slices.insert(address, meshes.slice_of(&gpu, key, tick, data, &mut pooled)?);

@@ -50,7 +50,7 @@ struct Params {
 // Bindings 8 and 12–14: the engine's texture pool's parts (`texture::gpu::pool_declarations`).
 // The engine's vertex pool (`mesh/gpu.rs`), shared with the raster and shadow passes: indices
 // (three per triangle, naming pool vertices), frames (per vertex the normal, then the tangent and
-// bitangent sign) and uvs (both sets, `uv_pair`).
+// bitangent sign) and uvs (per vertex both sets, `uv_pair`, then the vertex colour).
 @group(0) @binding(9) var<storage, read> pool_indices: array<u32>;
 @group(0) @binding(10) var<storage, read> pool_frames: array<vec4<f32>>;
 @group(0) @binding(11) var<storage, read> pool_uvs: array<vec4<f32>>;
@@ -70,7 +70,11 @@ fn pool_tangent(v: u32) -> vec4<f32> {
 }
 
 fn pool_uv(v: u32) -> vec4<f32> {
-    return pool_uvs[v];
+    return pool_uvs[2u * v];
+}
+
+fn pool_color(v: u32) -> vec4<f32> {
+    return pool_uvs[2u * v + 1u];
 }
 
 // --- Hit points (`TraceScene::interaction`) ---
@@ -83,6 +87,8 @@ struct Interaction {
     uv: vec4<f32>,
     // World-space tangent and bitangent sign (`mesh::tangents`).
     tangent: vec4<f32>,
+    // The vertex colour (white without).
+    color: vec4<f32>,
     material: u32,
     instance: u32,
     prim: u32,
@@ -97,6 +103,7 @@ fn interaction(ray: Ray, hit: Hit) -> Interaction {
     var ns_obj = vec3<f32>(0.0);
     var uv = vec4<f32>(0.0);
     var t_obj = vec4<f32>(0.0);
+    var color = vec4<f32>(1.0);
     var prim = 0u;
     if instances[hit.instance].is_sphere != 0u {
         let sphere = instances[hit.instance].sphere;
@@ -121,6 +128,7 @@ fn interaction(ray: Ray, hit: Hit) -> Interaction {
         ns_obj = b.x * pool_normal(v.x) + b.y * pool_normal(v.y) + b.z * pool_normal(v.z);
         uv = b.x * pool_uv(v.x) + b.y * pool_uv(v.y) + b.z * pool_uv(v.z);
         t_obj = b.x * pool_tangent(v.x) + b.y * pool_tangent(v.y) + b.z * pool_tangent(v.z);
+        color = b.x * pool_color(v.x) + b.y * pool_color(v.y) + b.z * pool_color(v.z);
     }
     let m = instances[hit.instance].world_from_object;
     let normal_matrix = instances[hit.instance].normal_matrix;
@@ -136,7 +144,7 @@ fn interaction(ray: Ray, hit: Hit) -> Interaction {
     // A mirroring placement turns the bitangent around; the sign turns it back.
     let handedness = select(1.0, -1.0, determinant(mat3x3<f32>(m[0].xyz, m[1].xyz, m[2].xyz)) < 0.0);
     let tangent = vec4<f32>(normalize_or_zero((m * vec4<f32>(t_obj.xyz, 0.0)).xyz), t_obj.w * handedness);
-    return Interaction(p, p_error, ng, ns, uv, tangent, instances[hit.instance].material, hit.instance, prim, hit.slot);
+    return Interaction(p, p_error, ng, ns, uv, tangent, color, instances[hit.instance].material, hit.instance, prim, hit.slot);
 }
 
 // --- The integrator's helpers (`integrators/mod.rs`) ---
@@ -211,7 +219,8 @@ fn path_radiance(first: Ray, sampler: ptr<function, PixelSampler>, max_depth: i3
             break;
         }
         var si = interaction(ray, hit);
-        let m = material_at_hit(si);
+        // Textures, then the vertex colour (`Material::at`).
+        let m = tinted(material_at_hit(si), si.color);
         // A normal map bends the shading normal (`TraceScene::material_at`).
         let mapped = mapped_direction(m);
         if mapped.w == 1.0 {
