@@ -225,11 +225,6 @@ impl Material {
         self
     }
 
-    /// Whether `at` needs resolving for this material: textures, or a vertex colour.
-    pub fn varies(&self, color: Vec4) -> bool {
-        self.is_textured() || color.truncate() != Vec3::ONE
-    }
-
     /// Multiplies the parameter `slot` feeds by `texel` (its RGB, or `reference`'s channel).
     fn apply(&mut self, slot: TextureSlot, texel: Vec4, reference: &TextureRef, occlusion_strength: f32) {
         let c = texel.truncate();
