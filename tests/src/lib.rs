@@ -3,6 +3,7 @@
 
 pub mod closed_form;
 pub mod emission_textures;
+pub mod flat_textures;
 pub mod gpu;
 pub mod hard;
 pub mod normal_maps;

@@ -171,3 +171,9 @@ fn an_occlusion_map_darkens_the_raster_ambient_alone() {
 fn vertex_colors_multiply_the_base_color() {
     candela_tests::vertex_colors::vertex_colors_multiply_the_base_color(&candela_tests::On::Cpu);
 }
+
+/// Flat shading reads textures at the centroid, on the CPU (`flat_textures.rs` says how).
+#[test]
+fn flat_shading_reads_textures_at_the_centroid() {
+    candela_tests::flat_textures::flat_shading_reads_textures_at_the_centroid(&candela_tests::On::Cpu);
+}

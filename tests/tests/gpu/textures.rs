@@ -480,3 +480,11 @@ fn vertex_colors_multiply_the_base_color() {
         candela_tests::vertex_colors::vertex_colors_multiply_the_base_color(&candela_tests::On::Wgpu(gpu));
     });
 }
+
+/// Flat shading reads textures at the centroid, on wgpu (`flat_textures.rs` says how).
+#[test]
+fn flat_shading_reads_textures_at_the_centroid() {
+    on_every_adapter("flat textures", |gpu| {
+        candela_tests::flat_textures::flat_shading_reads_textures_at_the_centroid(&candela_tests::On::Wgpu(gpu));
+    });
+}
