@@ -10,7 +10,7 @@ use candela_engine::mesh::{Mesh, cube, quad, sphere};
 use candela_tests::gpu::on_every_adapter;
 use glam::Vec3;
 
-/// Whether `pool` holds `mesh` at `slice`: its positions, normal frames (normal, tangent), both uv sets (a vec4 a
+/// Whether `pool` holds `mesh` at `slice`: its positions, normal frames (normal, tangent), both uv sets and the colour (a vec4 a
 /// vertex, `uv_pair`) at the slice's vertices, and its triangles as pool vertices (each index moved by the first vertex).
 fn holds(gpu: &GpuContext, pool: &VertexPool, slice: MeshSlice, mesh: &Mesh) -> Result<(), String> {
     let words = |buffer| gpu.copy_and_read(buffer).expect("the pool reads back");
@@ -26,14 +26,16 @@ fn holds(gpu: &GpuContext, pool: &VertexPool, slice: MeshSlice, mesh: &Mesh) -> 
         .zip(mesh.tangents())
         .flat_map(|(n, t)| bits(&n.extend(0.0).to_array()).into_iter().chain(bits(&t.to_array())))
         .collect();
-    let expected_uvs: Vec<u32> = (0..n).flat_map(|i| bits(&mesh.uv_pair(i).to_array())).collect();
+    let expected_uvs: Vec<u32> = (0..n)
+        .flat_map(|i| bits(&mesh.uv_pair(i).to_array()).into_iter().chain(bits(&mesh.color(i).to_array())))
+        .collect();
     let t = slice.first_triangle as usize;
     let expected_indices: Vec<u32> =
         mesh.triangles().iter().flat_map(|tri| tri.map(|i| i + slice.first_vertex)).collect();
     for (what, got, expected) in [
         ("positions", &positions[3 * v..3 * (v + n)], &expected_positions),
         ("normal frames", &normals[8 * v..8 * (v + n)], &expected_normals),
-        ("uvs", &uvs[4 * v..4 * (v + n)], &expected_uvs),
+        ("uvs and colours", &uvs[8 * v..8 * (v + n)], &expected_uvs),
         ("indices", &indices[3 * t..3 * t + expected_indices.len()], &expected_indices),
     ] {
         if got != &expected[..] {

@@ -209,7 +209,13 @@ impl TileContext<'_> {
         if tri.back_facing {
             n = -n;
         }
-        let tint = vs[0].tint * b[0] + vs[1].tint * b[1] + vs[2].tint * b[2];
+        // One colour at every corner (white, for a mesh without colours) is that colour exactly:
+        // weights that sum to 1 within a few ULP would move it, and clipping moves the weights.
+        let tint = if vs[0].tint == vs[1].tint && vs[1].tint == vs[2].tint {
+            vs[0].tint
+        } else {
+            vs[0].tint * b[0] + vs[1].tint * b[1] + vs[2].tint * b[2]
+        };
         // The footprint is only worth its arithmetic for a textured material.
         let here = if material.is_textured() {
             let at = SurfaceUv { color: tint, ..surface_uv(tri, &vs.map(|v| v.uv), e, edges) };
