@@ -111,8 +111,11 @@ pub fn a_constant_normal_map_shades_as_the_normal_it_gives(on: &On) {
             println!("{what} ({pass}): {worst:.1e} relative to the tilted normal");
             assert!(worst <= 1e-5, "{what} ({pass}): {worst} relative to the tilted normal");
         }
-        // The negative control: the lean shows (the sun lights the floor unevenly enough).
+        // The negative control: the lean shows. Measured 0.091 (red lean), 0.35 (green), 0.50
+        // (mirrored) relative to the flat floor; an ignored map gives exactly 0, so 0.05, about
+        // half the smallest, separates them.
         let shown = worst_relative(&mapped.0, &flat_raster);
+        println!("{what}: the map changed the floor by {shown:.3}");
         assert!(shown > 0.05, "{what}: the map changed the floor by only {shown}");
     }
 }

@@ -70,7 +70,8 @@ pub fn uv_set_1_reads_the_meshes_second_set(on: &On) {
     assert!(traced.pixels() == traced_swapped.pixels(), "trace: set 1 is not the swapped set 0");
     let (raster_first, traced_first) = frames(on, false, UvSet::Uv0);
     // The checker and the globe move: measured 0.107 (raster) and 0.133 (trace) mean absolute
-    // difference per channel on the CPU; 0.01 is a tenth of either.
+    // difference per channel on the CPU (0.1065 and 0.1334 on both adapters); 0.01 is a tenth
+    // of either.
     for (what, a, b) in [("raster", &raster, &raster_first), ("trace", &traced, &traced_first)] {
         let d = mean_abs_difference(a, b);
         println!("{what}: set 1 against set 0, mean absolute difference {d:.4}");

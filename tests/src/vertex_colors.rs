@@ -81,7 +81,9 @@ pub fn vertex_colors_multiply_the_base_color(on: &On) {
         // the left and blue on the right by the same factor (the sun lights both alike).
         let (l, r) = (left.x / left.z, right.z / right.x);
         println!("gradient ({pass}): {l:.4} on the left, {r:.4} on the right");
-        // (1%: the traced samples' jitter, measured 0.2%; the raster's equal to 5 digits.)
+        // 1.5: the red lead measured 1.72 on every renderer, about 1.5 × 1.15, a bound well below
+        // it and far above the 1.0 of no gradient. 1%: the traced samples' jitter, measured 0.2%
+        // (5× below); the raster's equal to 5 digits.
         assert!(l > 1.5 && (l - r).abs() < 1e-2 * l, "{pass}: left {left}, right {right}");
         let middle = film.mean_over(SIDE / 2 - 1, 0, SIDE / 2 + 1, SIDE);
         assert!(middle.x > 0.0 && middle.z > 0.0 && middle.y == 0.0, "{pass}: middle {middle}");

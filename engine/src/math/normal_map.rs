@@ -53,6 +53,8 @@ mod tests {
         assert!(mapped_normal(n, t, n, up).abs_diff_eq(Vec3::new(0.0, 0.6, 0.8), 1e-6));
         assert!(mapped_normal(n, t.truncate().extend(-1.0), n, up).abs_diff_eq(Vec3::new(0.0, -0.6, 0.8), 1e-6));
         let under = mapped_normal(n, t, n, Vec3::new(0.8, 0.0, -0.6));
+        // 1e-6: a few f32 ULP of the cone's construction (derived: one square root and two
+        // products of unit terms); x > 0.99: the lean keeps its azimuth, so x = √(1 − 0.01²).
         assert!((under.dot(n) - HORIZON_COSINE).abs() < 1e-6 && under.x > 0.99 && under.y == 0.0, "{under}");
         assert_eq!(mapped_normal(n, t, n, -Vec3::Z), n);
     }
