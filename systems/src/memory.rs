@@ -31,7 +31,7 @@ pub const TRIANGLE_BYTES: u64 = 96;
 /// A traced mesh's acceleration structure and triangle packets, bytes per triangle.
 pub const BVH_BYTES_PER_TRIANGLE: u64 = 96;
 /// The rasterizer's transformed vertex, bytes.
-pub const VERTEX_BYTES: u64 = 72;
+pub const VERTEX_BYTES: u64 = crate::raster::cpu::VERTEX_BYTES as u64;
 
 /// One thing the render allocates, and how to make it smaller.
 #[derive(Clone, Debug, PartialEq)]

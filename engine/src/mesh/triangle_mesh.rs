@@ -155,17 +155,17 @@ impl Mesh {
         })
     }
 
+    /// `Ok` when an attribute `what` has `len` entries, one per position.
+    fn per_vertex(&self, what: &'static str, len: usize) -> Result<(), MeshError> {
+        let positions = self.positions.len();
+        if len == positions { Ok(()) } else { Err(MeshError::LengthMismatch { what, got: len, positions }) }
+    }
+
     /// This mesh with a second uv set, one uv per position. A second set is data of the
     /// vertices, which an exact sphere's hits have none of: the mesh stops being traced as its
     /// analytic sphere (and its bounds become its vertices' again).
     pub fn with_uv1(mut self, uvs1: Vec<Vec2>) -> Result<Mesh, MeshError> {
-        if uvs1.len() != self.positions.len() {
-            return Err(MeshError::LengthMismatch {
-                what: "uv set 1",
-                got: uvs1.len(),
-                positions: self.positions.len(),
-            });
-        }
+        self.per_vertex("uv set 1", uvs1.len())?;
         self.uvs1 = Some(uvs1);
         self.analytic_sphere = None;
         self.aabb = Aabb::from_points(self.positions.iter().copied());
@@ -181,13 +181,7 @@ impl Mesh {
     /// This mesh with the source's own tangents (xyz and the bitangent's sign, `mesh::tangents`),
     /// one per position; each is made perpendicular to its normal and unit.
     pub fn with_tangents(mut self, tangents: Vec<Vec4>) -> Result<Mesh, MeshError> {
-        if tangents.len() != self.positions.len() {
-            return Err(MeshError::LengthMismatch {
-                what: "tangents",
-                got: tangents.len(),
-                positions: self.positions.len(),
-            });
-        }
+        self.per_vertex("tangents", tangents.len())?;
         let fallback = fallback_tangents(&self.normals);
         let tangents = tangents
             .iter()
@@ -204,13 +198,7 @@ impl Mesh {
 
     /// This mesh with vertex colours (linear RGBA), one per position.
     pub fn with_colors(mut self, colors: Vec<Vec4>) -> Result<Mesh, MeshError> {
-        if colors.len() != self.positions.len() {
-            return Err(MeshError::LengthMismatch {
-                what: "colours",
-                got: colors.len(),
-                positions: self.positions.len(),
-            });
-        }
+        self.per_vertex("colours", colors.len())?;
         self.colors = Some(colors);
         Ok(self)
     }

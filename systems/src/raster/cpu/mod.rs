@@ -6,6 +6,9 @@ pub mod shade;
 mod tile;
 mod vertex;
 
+/// Bytes of one transformed vertex (the memory estimate's per-vertex figure).
+pub const VERTEX_BYTES: usize = std::mem::size_of::<vertex::VertexOut>();
+
 use candela_engine::assets::Assets;
 use candela_engine::image::Film;
 use candela_engine::material::Material;
