@@ -82,7 +82,11 @@ fn mapped_normal(n: vec3<f32>, tangent: vec4<f32>, ng: vec3<f32>, mapped: vec3<f
     let t = select(frame_from_normal(n).t, along.v, along.ok);
     let b = select(1.0, -1.0, tangent.w < 0.0) * cross(n, t);
     let lean = try_normalize(t * mapped.x + b * mapped.y + n * mapped.z);
-    let m = select(n, lean.v, lean.ok);
+    return above_horizon(select(n, lean.v, lean.ok), ng);
+}
+
+// `math::above_horizon`: the unit shading normal m kept above ng's horizon.
+fn above_horizon(m: vec3<f32>, ng: vec3<f32>) -> vec3<f32> {
     let height = dot(m, ng);
     if height >= HORIZON_COSINE {
         return m;
@@ -92,4 +96,38 @@ fn mapped_normal(n: vec3<f32>, tangent: vec4<f32>, ng: vec3<f32>, mapped: vec3<f
         return ng;
     }
     return side.v * sqrt(1.0 - HORIZON_COSINE * HORIZON_COSINE) + ng * HORIZON_COSINE;
+}
+
+// `math::dual_basis`: g1, g2 in the plane of e1, e2 with gi·ej = δij; ok false where they are
+// parallel.
+struct DualBasis {
+    ok: bool,
+    g1: vec3<f32>,
+    g2: vec3<f32>,
+}
+
+fn dual_basis(e1: vec3<f32>, e2: vec3<f32>) -> DualBasis {
+    let a = dot(e1, e1);
+    let b = dot(e1, e2);
+    let c = dot(e2, e2);
+    let det = a * c - b * b;
+    if !(det > 0.0) {
+        return DualBasis(false, vec3<f32>(0.0), vec3<f32>(0.0));
+    }
+    return DualBasis(true, (e1 * c - e2 * b) / det, (e2 * a - e1 * b) / det);
+}
+
+// `math::plane_gradient`: the gradient in the plane of e1, e2 of a linear function changing by
+// d1 along e1 and d2 along e2 (zero where they are parallel).
+fn plane_gradient(e1: vec3<f32>, e2: vec3<f32>, d1: f32, d2: f32) -> vec3<f32> {
+    let basis = dual_basis(e1, e2);
+    return select(vec3<f32>(0.0), basis.g1 * d1 + basis.g2 * d2, basis.ok);
+}
+
+// `math::bumped_normal`: the shading normal n displaced by a height with surface gradient
+// (times the map's scale) `gradient`, kept above ng's horizon.
+fn bumped_normal(n: vec3<f32>, ng: vec3<f32>, gradient: vec3<f32>) -> vec3<f32> {
+    let along = gradient - n * dot(n, gradient);
+    let bumped = try_normalize(n - along);
+    return above_horizon(select(n, bumped.v, bumped.ok), ng);
 }

@@ -9,6 +9,8 @@ bumps_normal.png  128×128 RGB, a tangent-space normal map of a 4×4 grid of rou
              (height h = cos² of the distance to a cell's centre inside radius 0.4 of a cell,
              0.35 cells high): n = normalize(−∂h/∂x, −∂h/∂y_up, 1), encoded (n + 1)/2, green up
              the image as glTF's maps are.
+bumps_height.png  128×128 RGB, the bumps' height itself (grey, 1 at a bump's top): the same
+             relief as a bump map.
 bumps_ao.png 128×128 RGB, the bumps' ambient occlusion in R: 1 on a bump's top, down to 0.45
              at its foot and 0.7 on the flat between them.
 worn_mr.png  128×128 RGB, glTF's metallic-roughness packing: roughness in G (vertical stripes,
@@ -67,9 +69,9 @@ def bump_height(x, y, n):
 
 def bumps():
     n = 128
-    normal_rows, ao_rows = [], []
+    normal_rows, height_rows, ao_rows = [], [], []
     for y in range(n):
-        normal_row, ao_row = [], []
+        normal_row, height_row, ao_row = [], [], []
         for x in range(n):
             # Central differences in cells per cell (a cell is n/4 texels).
             step = 4 / n
@@ -79,12 +81,15 @@ def bumps():
             length = math.sqrt(nx * nx + ny * ny + nz * nz)
             normal_row += [round(255 * (c / length + 1) / 2) for c in (nx, ny, nz)]
             h = bump_height(x, y, n) / 0.35
+            height_row += [round(255 * h)] * 3
             foot = h > 0 or bump_height(x + 3, y, n) > 0 or bump_height(x - 3, y, n) > 0
             ao = 0.45 + 0.55 * h if foot else 0.7
             ao_row += [round(255 * ao), 0, 0]
         normal_rows.append(normal_row)
+        height_rows.append(height_row)
         ao_rows.append(ao_row)
     write_png("bumps_normal.png", n, n, normal_rows)
+    write_png("bumps_height.png", n, n, height_rows)
     write_png("bumps_ao.png", n, n, ao_rows)
 
 

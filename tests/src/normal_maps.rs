@@ -1,8 +1,9 @@
-//! Normal maps, the same test body on each backend: a flat floor with a constant normal map
-//! shades as the same floor whose vertex normals are the direction the map gives, raster and
+//! Normal and bump maps, the same test body on each backend: a flat floor with a constant normal
+//! map shades as the same floor whose vertex normals are the direction the map gives, raster and
 //! traced (direct light from a sun: a pixel depends on its own normal alone), for a map
 //! leaning along the tangent (red), along the bitangent (green: up the image), and on a copy
-//! whose uvs are mirrored (the lean turns with the image); and a map that points under the
+//! whose uvs are mirrored (the lean turns with the image); a bump map of a height ramp shades as
+//! the floor tilted by the slope `math::bumped_normal` predicts; and a map that points under the
 //! surface lights no more than a white floor can reflect (a furnace).
 
 use std::path::{Path, PathBuf};
@@ -27,11 +28,25 @@ fn normal_map(dir: &Path, name: &str, m: Vec3) -> String {
     file
 }
 
+/// A 16×1 (`along_v`: 1×16) float height map whose texel i holds i.
+fn height_ramp(dir: &Path, name: &str, along_v: bool) -> String {
+    let file = format!("{name}.exr");
+    let texels: Vec<f32> = (0..16).flat_map(|i| [i as f32, 0.0, 0.0]).collect();
+    let (w, h) = if along_v { (1, 16) } else { (16, 1) };
+    image::Rgb32FImage::from_raw(w, h, texels).unwrap().save(dir.join(&file)).unwrap();
+    file
+}
+
+/// A normal map's material field.
+fn normal_field(file: &str) -> String {
+    format!(r#", normal: Texture(file: "{file}", filter: Nearest)"#)
+}
+
 /// A floor (the quad laid flat, its local +x along world +x, +y along −z) under a sun, seen from
-/// above; `normal` its material's normal-map field, if any; a furnace instead of the sun when
-/// `furnace`.
-fn scene(dir: &Path, name: &str, normal: Option<&str>, furnace: bool) -> PathBuf {
-    let normal = normal.map_or(String::new(), |file| format!(r#", normal: Texture(file: "{file}", filter: Nearest)"#));
+/// above; `map` its material's normal- or bump-map field (or nothing); a furnace instead of the
+/// sun when `furnace`.
+fn scene(dir: &Path, name: &str, map: Option<&str>, furnace: bool) -> PathBuf {
+    let normal = map.unwrap_or_default();
     let light = if furnace {
         r#"(name: "sky", light: Environment(radiance: 1))"#
     } else {
@@ -102,7 +117,7 @@ pub fn a_constant_normal_map_shades_as_the_normal_it_gives(on: &On) {
     let (flat_raster, _) = films(on, &flat, false, None);
     for (i, (what, m, mirrored, normal)) in cases.into_iter().enumerate() {
         let map = normal_map(&dir, &format!("map{i}"), m);
-        let mapped = films(on, &scene(&dir, &format!("mapped{i}"), Some(&map), false), mirrored, None);
+        let mapped = films(on, &scene(&dir, &format!("mapped{i}"), Some(&normal_field(&map)), false), mirrored, None);
         let tilted = films(on, &flat, mirrored, Some(normal));
         // The map's f32 texel (m + 1)/2 decodes to m within 2 ULP, and the frame is rebuilt
         // from the tangent: measured at most 3.6e-7 relative on the CPU, lavapipe and llvmpipe GL.
@@ -120,6 +135,38 @@ pub fn a_constant_normal_map_shades_as_the_normal_it_gives(on: &On) {
     }
 }
 
+/// A height ramp h = 16t − ½ across the texture (texel i holds i; bilinear, read through
+/// t = ¼ + ½·uv so the one-texel differences stay inside the ramp) rises by 8 per unit of u or v.
+/// The floor spans 4 world units per unit uv, u along local +x and v along local −y, so a bump
+/// scale of 0.3 is a slope of 8·0.3/4 = 0.6 along +x (the u ramp), −y (the v ramp), or −x (the u
+/// ramp on mirrored uvs), and the bumped normal is the floor's tilted away from the rise:
+/// (−0.6, 0, 1), (0, 0.6, 1), (0.6, 0, 1).
+pub fn a_height_ramp_bumps_as_the_slope_it_gives(on: &On) {
+    let dir = temp_dir("bump-maps");
+    let cases = [
+        ("u ramp", false, false, Vec3::new(-0.6, 0.0, 1.0)),
+        ("v ramp", true, false, Vec3::new(0.0, 0.6, 1.0)),
+        ("u ramp, mirrored uvs", false, true, Vec3::new(0.6, 0.0, 1.0)),
+    ];
+    let flat = scene(&dir, "flat", None, false);
+    for (i, (what, along_v, mirrored, normal)) in cases.into_iter().enumerate() {
+        let ramp = height_ramp(&dir, &format!("ramp{i}"), along_v);
+        let field = format!(
+            r#", bump: Texture(file: "{ramp}", factor: 0.3, filter: Bilinear, transform: (offset: (0.25, 0.25), scale: (0.5, 0.5)))"#
+        );
+        let bumped = films(on, &scene(&dir, &format!("bumped{i}"), Some(&field), false), mirrored, None);
+        let tilted = films(on, &flat, mirrored, Some(normal));
+        for (pass, a, b) in [("raster", &bumped.0, &tilted.0), ("trace", &bumped.1, &tilted.1)] {
+            let worst = worst_relative(a, b);
+            println!("{what} ({pass}): {worst:.1e} relative to the tilted normal");
+            // The ramp's bilinear texels and one-texel differences are exact to a few ULP:
+            // measured at most 8.2e-7 on the CPU, 2.3e-6 on wgpu (whose raster takes the
+            // gradient from screen derivatives).
+            assert!(worst <= 1e-5, "{what} ({pass}): {worst} relative to the tilted normal");
+        }
+    }
+}
+
 /// A white floor in a furnace with a map pointing 27° under its surface: the shading normal is
 /// kept just above the horizon (`math::mapped_normal`) and the integrators refuse directions
 /// the two normals disagree on, so every pixel reflects at most the furnace's 1 (measured 0.26 on
@@ -128,7 +175,7 @@ pub fn a_constant_normal_map_shades_as_the_normal_it_gives(on: &On) {
 pub fn a_normal_map_under_the_surface_leaks_no_light(on: &On) {
     let dir = temp_dir("normal-map-furnace");
     let map = normal_map(&dir, "under", Vec3::new(1.0, 0.0, -0.5));
-    let mut e = on.place(engine(&scene(&dir, "under", Some(&map), true)));
+    let mut e = on.place(engine(&scene(&dir, "under", Some(&normal_field(&map)), true)));
     let film = on.trace(&mut e, SIDE, SIDE, TraceOptions { spp: 64, ..TraceOptions::default() });
     let (mean, variance) = (film.mean(), film.variance());
     let worst = mean

@@ -45,6 +45,7 @@ const CASES: &[(&str, &[&str])] = &[
     ("texture_uv_set_1.ron", &["entity 'floor', field `material`", "'board'", "`albedo`", "uv set 1", "one uv set"]),
     ("texture_channel_on_a_colour.ron", &["material 'board', field `albedo`", "`channel` is for scalar"]),
     ("scalar_texture_factor_rgb.ron", &["material 'metal', field `roughness`", "one number"]),
+    ("normal_and_bump_map.ron", &["material 'wall', field `bump`", "a normal map or a bump map, not both"]),
     ("unknown_texture_filter.ron", &["unknown_texture_filter.ron:2:", "`Box`", "`Nearest`"]),
 ];
 

@@ -149,6 +149,12 @@ fn every_scalar_parameter_reads_its_texture() {
     candela_tests::textured_parameters::every_scalar_parameter_reads_its_texture(&candela_tests::On::Cpu);
 }
 
+/// Bump maps in the CPU rasterizer and tracer (`normal_maps.rs` says how).
+#[test]
+fn a_height_ramp_bumps_as_the_slope_it_gives() {
+    candela_tests::normal_maps::a_height_ramp_bumps_as_the_slope_it_gives(&candela_tests::On::Cpu);
+}
+
 /// Normal maps in the CPU rasterizer and tracer (`normal_maps.rs` says how).
 #[test]
 fn a_constant_normal_map_shades_as_the_normal_it_gives() {

@@ -8,11 +8,11 @@
 //! edge inside a triangle is met to about 1/n of its length. Light selection stays unbiased with
 //! any mean (its pdf is what it samples by); only the raster's area light sees the mean itself.
 
-use glam::{Vec2, Vec3, Vec4, Vec4Swizzles};
+use glam::{Vec2, Vec3, Vec4};
 
 use crate::assets::Assets;
 use crate::material::{Material, TextureSlot};
-use crate::texture::{Texture, UvSet};
+use crate::texture::Texture;
 
 /// Sub-triangles per edge at most: 1024 lookups a triangle.
 pub const MAX_SUBDIVISIONS: u32 = 32;
@@ -21,13 +21,9 @@ pub const MAX_SUBDIVISIONS: u32 = 32;
 /// (`mesh::uv_pair`). The constant emission for an untextured material.
 pub fn mean_emission(material: &Material, textures: &Assets<Texture>, uvs: [Vec4; 3]) -> Vec3 {
     let Some(t) = material.textures.get(TextureSlot::Emission) else { return material.emission };
-    let set = |v: Vec4| match t.uv_set {
-        UvSet::Uv0 => v.xy(),
-        UvSet::Uv1 => v.zw(),
-    };
     let texture = textures.get(t.texture);
     let size = Vec2::new(texture.width() as f32, texture.height() as f32);
-    let corners = uvs.map(|v| t.transform.apply(set(v)) * size);
+    let corners = uvs.map(|v| t.transform.apply(t.uv_set.of(v)) * size);
     let extent = [corners[1] - corners[0], corners[2] - corners[0], corners[2] - corners[1]]
         .iter()
         .map(|e| e.abs().max_element())
@@ -60,7 +56,7 @@ fn sub_triangle_centroids(n: u32) -> impl Iterator<Item = (f32, f32)> {
 mod tests {
     use super::*;
     use crate::material::{ShadingFrequency, Surface, TextureSlot};
-    use crate::texture::{ColorSpace, Sampler, TextureFilter, TextureRef};
+    use crate::texture::{ColorSpace, Sampler, TextureFilter, TextureRef, UvSet};
 
     /// n² centroids, each inside the triangle, with their mean at the triangle's centroid (equal
     /// areas: the quadrature integrates linear functions exactly).

@@ -31,7 +31,7 @@ struct TextureRef {
     linear: vec4<f32>,
 }
 
-// One material, 448 bytes (`material::gpu`). Parameters by surface:
+// One material, 496 bytes (`material::gpu`). Parameters by surface:
 //   Diffuse:     a.rgb albedo
 //   BlinnPhong:  a.rgb diffuse, a.w shininess, b.rgb specular
 //   Conductor:   a.rgb η, a.w αx, b.rgb k, b.w αy
@@ -41,8 +41,9 @@ struct Material {
     surface: u32,
     shading: u32,
     two_sided: u32,
-    // The normal map's x and y scale (`MaterialTextures::normal_scale`).
-    normal_scale: f32,
+    // The normal map's x and y scale (`MaterialTextures::normal_scale`), or the bump map's
+    // height scale (`bump_scale`): a material has one or the other.
+    map_scale: f32,
     // rgb the emission; w the raster's ambient occlusion (`Material::occlusion`), or with an
     // occlusion map its strength until `material_at` resolves it.
     emission: vec4<f32>,
@@ -51,8 +52,9 @@ struct Material {
     // A texture per slot (`TextureSlot::ALL`): the base colour (a.rgb of Diffuse, BlinnPhong,
     // Pbr), BlinnPhong's specular (b.rgb), the emission, roughness (Pbr's b.x; a Conductor's or
     // Dielectric's α scaled by t²), Pbr's metallic (a.w), BlinnPhong's shininess (a.w):
-    // `material_at` in texture.wgsl multiplies them in; the normal map; the occlusion map.
-    textures: array<TextureRef, 8>,
+    // `material_at` in texture.wgsl multiplies them in; the normal map; the occlusion map; the
+    // bump map's height.
+    textures: array<TextureRef, 9>,
 }
 
 // `Material::tinted`: the base colour times a vertex colour's RGB.

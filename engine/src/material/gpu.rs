@@ -1,4 +1,4 @@
-//! Materials as the GPU reads them: the 448-byte `Material` record of `bsdf.wgsl` (64 bytes of
+//! Materials as the GPU reads them: the 496-byte `Material` record of `bsdf.wgsl` (64 bytes of
 //! parameters, then a `TextureRef` for each slot of `TextureSlot::ALL`), written field by field in little-endian order (a hand-checked layout: bytemuck's derives emit `unsafe impl`,
 //! which this crate forbids). `gpu_layout` tests check the sizes against naga's own layout of
 //! the WGSL struct.
@@ -50,7 +50,13 @@ impl Material {
             ShadingFrequency::Phong => 2,
         }]
         .1;
-        out.u32s(&[kind, shading, self.two_sided as u32, self.textures.normal_scale.to_bits()]);
+        // A material has a normal map or a bump map, not both: one word holds the scale of either.
+        let map_scale = if self.textures.get(TextureSlot::Height).is_some() {
+            self.textures.bump_scale
+        } else {
+            self.textures.normal_scale
+        };
+        out.u32s(&[kind, shading, self.two_sided as u32, map_scale.to_bits()]);
         // emission.w: the occlusion, or with an occlusion map the strength `material_at` turns
         // into it (a textured material is always resolved before the raster reads it).
         let occlusion = if self.textures.get(TextureSlot::Occlusion).is_some() {

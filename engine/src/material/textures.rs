@@ -12,7 +12,7 @@ use glam::{Vec2, Vec3, Vec4};
 
 use super::{Material, Surface};
 use crate::assets::Assets;
-use crate::texture::{Texture, TextureFilter, TextureRef};
+use crate::texture::{Texture, TextureFilter, TextureRef, UvSet};
 
 /// Which parameter a texture feeds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -37,10 +37,14 @@ pub enum TextureSlot {
     /// An ambient-occlusion map (one channel): occlusion = 1 + strength·(texel − 1), as glTF's
     /// `occlusionTexture`, on the rasterizer's ambient term (`Material::occlusion`).
     Occlusion,
+    /// A bump map's height (one channel, times the material's `bump_scale` in world units):
+    /// like the normal map, not a parameter but the shading normal (`Material::height_gradient`,
+    /// then `math::bumped_normal`). A material has a normal map or a bump map, not both.
+    Height,
 }
 
 impl TextureSlot {
-    pub const ALL: [TextureSlot; 8] = [
+    pub const ALL: [TextureSlot; 9] = [
         TextureSlot::Base,
         TextureSlot::Specular,
         TextureSlot::Emission,
@@ -49,11 +53,19 @@ impl TextureSlot {
         TextureSlot::Shininess,
         TextureSlot::Normal,
         TextureSlot::Occlusion,
+        TextureSlot::Height,
     ];
 
     /// Whether the slot reads one channel (else RGB).
     pub fn is_scalar(self) -> bool {
-        matches!(self, TextureSlot::Roughness | TextureSlot::Metallic | TextureSlot::Shininess | TextureSlot::Occlusion)
+        matches!(
+            self,
+            TextureSlot::Roughness
+                | TextureSlot::Metallic
+                | TextureSlot::Shininess
+                | TextureSlot::Occlusion
+                | TextureSlot::Height
+        )
     }
 
     /// Whether the slot holds data (linear images), not colour (sRGB ones).
@@ -66,16 +78,18 @@ impl TextureSlot {
 /// order (the GPU record's too).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MaterialTextures {
-    slots: [Option<TextureRef>; 8],
+    slots: [Option<TextureRef>; 9],
     /// The normal map's x and y scale (glTF's `normalTexture.scale`).
     pub normal_scale: f32,
+    /// The bump map's displacement per unit of height, in world units.
+    pub bump_scale: f32,
     /// How much the occlusion map occludes (glTF's `occlusionTexture.strength`).
     pub occlusion_strength: f32,
 }
 
 impl Default for MaterialTextures {
     fn default() -> MaterialTextures {
-        MaterialTextures { slots: [None; 8], normal_scale: 1.0, occlusion_strength: 1.0 }
+        MaterialTextures { slots: [None; 9], normal_scale: 1.0, bump_scale: 1.0, occlusion_strength: 1.0 }
     }
 }
 
@@ -93,7 +107,7 @@ impl MaterialTextures {
     }
 
     /// Every slot in `TextureSlot::ALL`'s order.
-    pub fn slots(&self) -> &[Option<TextureRef>; 8] {
+    pub fn slots(&self) -> &[Option<TextureRef>; 9] {
         &self.slots
     }
 
@@ -180,6 +194,26 @@ impl Material {
         self.textures.get(TextureSlot::Normal).is_some()
     }
 
+    /// The bump map's displacement gradient at `at` in its uv set's coordinates (world units
+    /// per unit of u and of v; `None` without a map), with that set: the height's forward
+    /// differences one texel of the base level apart along u and along v (the notes'
+    /// h(u + 1, v) − h(u, v), per unit uv), read through the same filter and footprint, times
+    /// `bump_scale`. A texel is 1/(width·|sᵤ|) of mesh u under a uv transform scaling u by
+    /// sᵤ (its rotation keeps lengths). WGSL twin: `material_at`'s height slot.
+    pub fn height_gradient(&self, textures: &Assets<Texture>, at: &SurfaceUv) -> Option<(UvSet, Vec2)> {
+        let t = self.textures.get(TextureSlot::Height)?;
+        let linear = t.transform.linear();
+        let image = textures.get(t.texture);
+        let steps = texel_steps([image.width(), image.height()], linear.x_axis.length(), linear.y_axis.length());
+        let height = |shift: Vec2| {
+            t.lookup(textures, &SurfaceUv { uv: at.uv + t.uv_set.shift(shift), ..*at })[t.channel as usize]
+        };
+        let h = height(Vec2::ZERO);
+        let du = if steps.x > 0.0 { (height(Vec2::new(steps.x, 0.0)) - h) / steps.x } else { 0.0 };
+        let dv = if steps.y > 0.0 { (height(Vec2::new(0.0, steps.y)) - h) / steps.y } else { 0.0 };
+        Some((t.uv_set, Vec2::new(du, dv) * self.textures.bump_scale))
+    }
+
     /// The emitted radiance at a point with uv sets `uv` (`mesh::uv_pair`): the emission times
     /// its texture's point lookup. What light sampling reads at a sampled point, which has no
     /// footprint (pbrt-v4's `DiffuseAreaLight` reads its image by point lookups too); a hit
@@ -247,6 +281,13 @@ impl Material {
     }
 }
 
+/// The mesh-uv steps one texel apart along u and v of a `size` texture whose transform scales
+/// u and v by `scale_u`, `scale_v` (0 where a scale is 0: no step, no slope).
+fn texel_steps([width, height]: [u32; 2], scale_u: f32, scale_v: f32) -> Vec2 {
+    let step = |texels: u32, scale: f32| if scale > 0.0 { 1.0 / (texels as f32 * scale) } else { 0.0 };
+    Vec2::new(step(width, scale_u), step(height, scale_v))
+}
+
 #[cfg(test)]
 mod tests {
     use glam::Vec3;
@@ -295,5 +336,30 @@ mod tests {
         assert!(close(p.base_color, texel) && p.metallic == 0.3 && p.roughness == 0.7);
         let gold = Conductor { eta: Vec3::ONE, k: Vec3::ONE, ggx: Ggx { alpha_x: 0.1, alpha_y: 0.1 } };
         assert_eq!(with(Surface::Conductor(gold), true, false).surface, Surface::Conductor(gold));
+    }
+
+    /// A bilinear height ramp h = 16u − ½ (texel i holds i, its centre at (i + ½)/16) read
+    /// through a transform halving u: the gradient is 16·½ = 8 per unit mesh u, times the
+    /// scale, and nothing along v; without a bump map there is none.
+    #[test]
+    fn a_height_ramp_gives_its_slope() {
+        let mut textures = Assets::default();
+        let ramp = (0..16).map(|i| Vec4::new(i as f32, 0.0, 0.0, 1.0)).collect();
+        let ramp = textures.add(Texture::from_rgba_f32(16, 1, ramp).unwrap());
+        let mut m =
+            Material::reflective(Surface::Diffuse(Diffuse { albedo: Vec3::ONE }), false, ShadingFrequency::Phong);
+        assert_eq!(m.height_gradient(&textures, &SurfaceUv::default()), None);
+        let mut reference = TextureRef::new(ramp);
+        reference.sampler.filter = crate::texture::TextureFilter::Bilinear;
+        reference.sampler.wrap = crate::texture::Wrap::both(crate::texture::WrapMode::Clamp);
+        reference.transform = crate::texture::UvTransform { scale: Vec2::new(0.5, 1.0), ..Default::default() };
+        m.textures.set(TextureSlot::Height, reference);
+        m.textures.bump_scale = 0.1;
+        for u in [0.2, 0.5, 0.9] {
+            let (set, g) = m.height_gradient(&textures, &SurfaceUv::point(Vec2::new(u, 0.5))).unwrap();
+            // 1e-5: the one-texel difference of two bilinear lookups of values up to 15 (a few
+            // ULP of 15, divided by the step 1/8).
+            assert!(set == UvSet::Uv0 && g.abs_diff_eq(Vec2::new(0.8, 0.0), 1e-5), "u = {u}: {g}");
+        }
     }
 }

@@ -1,4 +1,4 @@
-//! The one shading-normal rule for normal maps, in every renderer (WGSL twin `mapped_normal` in
+//! The one shading-normal rule for normal maps (and, below the horizon, bump maps: `bump`), in every renderer (WGSL twin `mapped_normal` in
 //! `prelude.wgsl`): a tangent-space direction m from the map becomes m.x·T + m.y·B + m.z·N in
 //! the frame of the interpolated normal N, its tangent T (the vertex tangent made perpendicular
 //! to N) and bitangent B = w·(N × T) (`mesh::tangents`).
@@ -27,7 +27,12 @@ pub fn mapped_normal(n: Vec3, tangent: Vec4, ng: Vec3, mapped: Vec3) -> Vec3 {
     // The sign alone: an interpolated w is less than 1 in size where a triangle's corners
     // disagree (a seam MikkTSpace split one vertex of).
     let b = if tangent.w < 0.0 { -n.cross(t) } else { n.cross(t) };
-    let m = (t * mapped.x + b * mapped.y + n * mapped.z).try_normalize().unwrap_or(n);
+    above_horizon((t * mapped.x + b * mapped.y + n * mapped.z).try_normalize().unwrap_or(n), ng)
+}
+
+/// The unit shading normal `m` kept above the geometric horizon of `ng` (the rule above, for
+/// normal and bump maps alike).
+pub fn above_horizon(m: Vec3, ng: Vec3) -> Vec3 {
     let height = m.dot(ng);
     if height >= HORIZON_COSINE {
         return m;

@@ -326,6 +326,10 @@ pub enum MaterialDesc {
         /// `normalTexture.scale`, default 1).
         #[serde(default)]
         normal: Option<TextureDesc>,
+        /// A bump map: a height texture (linear; `channel`, R by default; `factor` the
+        /// displacement of height 1 in world units, default 1). Not with `normal`.
+        #[serde(default)]
+        bump: Option<TextureDesc>,
         /// An ambient-occlusion map for the rasterizer's ambient term (linear; `channel`, R by
         /// default; `factor` its strength, glTF's `occlusionTexture.strength`, default 1).
         #[serde(default)]
@@ -343,6 +347,10 @@ pub enum MaterialDesc {
         /// `normalTexture.scale`, default 1).
         #[serde(default)]
         normal: Option<TextureDesc>,
+        /// A bump map: a height texture (linear; `channel`, R by default; `factor` the
+        /// displacement of height 1 in world units, default 1). Not with `normal`.
+        #[serde(default)]
+        bump: Option<TextureDesc>,
         /// An ambient-occlusion map for the rasterizer's ambient term (linear; `channel`, R by
         /// default; `factor` its strength, glTF's `occlusionTexture.strength`, default 1).
         #[serde(default)]
@@ -369,6 +377,10 @@ pub enum MaterialDesc {
         /// `normalTexture.scale`, default 1).
         #[serde(default)]
         normal: Option<TextureDesc>,
+        /// A bump map: a height texture (linear; `channel`, R by default; `factor` the
+        /// displacement of height 1 in world units, default 1). Not with `normal`.
+        #[serde(default)]
+        bump: Option<TextureDesc>,
         /// An ambient-occlusion map for the rasterizer's ambient term (linear; `channel`, R by
         /// default; `factor` its strength, glTF's `occlusionTexture.strength`, default 1).
         #[serde(default)]
@@ -388,6 +400,10 @@ pub enum MaterialDesc {
         /// `normalTexture.scale`, default 1).
         #[serde(default)]
         normal: Option<TextureDesc>,
+        /// A bump map: a height texture (linear; `channel`, R by default; `factor` the
+        /// displacement of height 1 in world units, default 1). Not with `normal`.
+        #[serde(default)]
+        bump: Option<TextureDesc>,
         /// An ambient-occlusion map for the rasterizer's ambient term (linear; `channel`, R by
         /// default; `factor` its strength, glTF's `occlusionTexture.strength`, default 1).
         #[serde(default)]
@@ -402,6 +418,10 @@ pub enum MaterialDesc {
         /// `normalTexture.scale`, default 1).
         #[serde(default)]
         normal: Option<TextureDesc>,
+        /// A bump map: a height texture (linear; `channel`, R by default; `factor` the
+        /// displacement of height 1 in world units, default 1). Not with `normal`.
+        #[serde(default)]
+        bump: Option<TextureDesc>,
         /// An ambient-occlusion map for the rasterizer's ambient term (linear; `channel`, R by
         /// default; `factor` its strength, glTF's `occlusionTexture.strength`, default 1).
         #[serde(default)]

@@ -20,6 +20,25 @@ pub enum UvSet {
     Uv1,
 }
 
+impl UvSet {
+    /// This set's uv (or derivative) of a pair written as `mesh::uv_pair` writes it: set 0 in
+    /// xy, set 1 in zw.
+    pub fn of(self, pair: Vec4) -> Vec2 {
+        match self {
+            UvSet::Uv0 => pair.xy(),
+            UvSet::Uv1 => pair.zw(),
+        }
+    }
+
+    /// A uv pair moving this set by `shift` and the other not at all.
+    pub fn shift(self, shift: Vec2) -> Vec4 {
+        match self {
+            UvSet::Uv0 => Vec4::new(shift.x, shift.y, 0.0, 0.0),
+            UvSet::Uv1 => Vec4::new(0.0, 0.0, shift.x, shift.y),
+        }
+    }
+}
+
 /// The channel a scalar parameter reads (glTF packs occlusion in R, roughness in G, metallic
 /// in B); colour parameters read RGB and ignore it.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -63,11 +82,8 @@ impl TextureRef {
 
     /// The filtered texel (linear RGBA) at a surface point, read through this reference's uv set.
     pub fn lookup(&self, textures: &Assets<Texture>, at: &SurfaceUv) -> Vec4 {
-        let set = |v: Vec4| match self.uv_set {
-            UvSet::Uv0 => v.xy(),
-            UvSet::Uv1 => v.zw(),
-        };
-        let footprint = self.footprint(set(at.uv), set(at.duv_dx), set(at.duv_dy));
+        let set = self.uv_set;
+        let footprint = self.footprint(set.of(at.uv), set.of(at.duv_dx), set.of(at.duv_dy));
         sample(textures.get(self.texture), &self.sampler, &footprint)
     }
 }

@@ -297,20 +297,48 @@ const SLOT_METALLIC: u32 = 4u;
 const SLOT_SHININESS: u32 = 5u;
 const SLOT_NORMAL: u32 = 6u;
 const SLOT_OCCLUSION: u32 = 7u;
-const SLOTS: u32 = 8u;
+const SLOT_HEIGHT: u32 = 8u;
+const SLOTS: u32 = 9u;
+// The height slot, last, is read three times (`Material::height_gradient`: at the point, one
+// texel along u, one along v): `material_at`'s loop runs this many iterations past the slots.
+const HEIGHT_SHIFTS: u32 = 2u;
+
+// `texel_steps`: the mesh-uv steps one texel of the base level apart along u and v, through a
+// reference's transform (whose columns' lengths are its scales).
+fn texel_steps(r: TextureRef) -> vec2<f32> {
+    let size = texture_level_size(r.info.x, 0u);
+    let scale = vec2<f32>(length(r.linear.xy), length(r.linear.zw));
+    return select(vec2<f32>(0.0), 1.0 / (size * scale), scale > vec2<f32>(0.0));
+}
 
 // `Material::at`: the material with each textured parameter multiplied by its texel (a colour by
 // its RGB, a scalar by its channel), every slot read through one call site (llvmpipe inlines
 // each). The normal map's direction (`Material::normal_at`) is left in its slot's `linear`,
-// w = 1, for `mapped_direction`.
+// w = 1, for `mapped_direction`; the bump map's gradient (`Material::height_gradient`) in its
+// slot's, for `bump_gradient`.
 fn material_at(m: Material, uv: vec4<f32>, duv_dx: vec4<f32>, duv_dy: vec4<f32>) -> Material {
     var out = m;
-    for (var s = 0u; s < SLOTS; s++) {
+    var heights = vec3<f32>(0.0);
+    var steps = vec2<f32>(0.0);
+    for (var i = 0u; i < SLOTS + HEIGHT_SHIFTS; i++) {
+        let s = min(i, SLOT_HEIGHT);
         let r = m.textures[s];
         if r.info.x == TEXTURE_NONE {
             continue;
         }
-        let texel = texture_sample(r, uv, duv_dx, duv_dy);
+        var at = uv;
+        if s == SLOT_HEIGHT {
+            steps = texel_steps(r);
+            var shift = vec2<f32>(0.0);
+            if i == SLOT_HEIGHT + 1u {
+                shift = vec2<f32>(steps.x, 0.0);
+            } else if i == SLOT_HEIGHT + 2u {
+                shift = vec2<f32>(0.0, steps.y);
+            }
+            let second = (r.info.w & TEXTURE_UV_SET_BIT) != 0u;
+            at = uv + select(vec4<f32>(shift, 0.0, 0.0), vec4<f32>(0.0, 0.0, shift), second);
+        }
+        let texel = texture_sample(r, at, duv_dx, duv_dy);
         let c = texel.rgb;
         let x = texel[(r.info.w >> TEXTURE_CHANNEL_SHIFT) & 3u];
         let kind = m.surface;
@@ -318,6 +346,8 @@ fn material_at(m: Material, uv: vec4<f32>, duv_dx: vec4<f32>, duv_dy: vec4<f32>)
             out.emission = vec4<f32>(out.emission.rgb * c, out.emission.w);
         } else if s == SLOT_OCCLUSION {
             out.emission.w = 1.0 + m.emission.w * (x - 1.0);
+        } else if s == SLOT_HEIGHT {
+            heights[i - SLOT_HEIGHT] = x;
         } else if s == SLOT_BASE && (kind == SURFACE_DIFFUSE || kind == SURFACE_BLINN_PHONG || kind == SURFACE_PBR) {
             out.a = vec4<f32>(out.a.rgb * c, out.a.w);
         } else if s == SLOT_SPECULAR && kind == SURFACE_BLINN_PHONG {
@@ -335,12 +365,25 @@ fn material_at(m: Material, uv: vec4<f32>, duv_dx: vec4<f32>, duv_dy: vec4<f32>)
         }
         out.textures[s].info.x = TEXTURE_NONE;
         if s == SLOT_NORMAL {
-            let d = (c * 2.0 - vec3<f32>(1.0)) * vec3<f32>(m.normal_scale, m.normal_scale, 1.0);
+            let d = (c * 2.0 - vec3<f32>(1.0)) * vec3<f32>(m.map_scale, m.map_scale, 1.0);
             let unit = try_normalize(d);
             out.textures[s].linear = vec4<f32>(select(vec3<f32>(0.0, 0.0, 1.0), unit.v, unit.ok), 1.0);
         }
     }
+    if m.textures[SLOT_HEIGHT].info.x != TEXTURE_NONE {
+        let du = select(0.0, (heights.y - heights.x) / steps.x, steps.x > 0.0);
+        let dv = select(0.0, (heights.z - heights.x) / steps.y, steps.y > 0.0);
+        out.textures[SLOT_HEIGHT].linear = vec4<f32>(vec2<f32>(du, dv) * m.map_scale, 0.0, 1.0);
+    }
     return out;
+}
+
+// The bump map's displacement gradient a resolved material carries, in its uv set's coordinates
+// (xy; z 1 for uv set 1, else 0; w = 1), or w = 0.
+fn bump_gradient(resolved: Material) -> vec4<f32> {
+    let g = resolved.textures[SLOT_HEIGHT];
+    let second = (g.info.w & TEXTURE_UV_SET_BIT) != 0u;
+    return vec4<f32>(g.linear.xy, select(0.0, 1.0, second), g.linear.w);
 }
 
 // The normal map's tangent-space direction a resolved material carries (w = 1), or w = 0.

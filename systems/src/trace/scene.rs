@@ -9,9 +9,9 @@ use candela_engine::assets::Assets;
 use candela_engine::frame::BvhBuild;
 use candela_engine::material::{Material, SurfaceUv};
 use candela_engine::math::Aabb;
-use candela_engine::math::mapped_normal;
+use candela_engine::math::{bumped_normal, dual_basis, mapped_normal};
 use candela_engine::mesh::{AnalyticSphere, Mesh, uv_pair};
-use candela_engine::texture::Texture;
+use candela_engine::texture::{Texture, UvSet};
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 
 use super::bvh::{Bvh, MAX_LEAF_PRIMITIVES, PADDING};
@@ -328,7 +328,8 @@ impl TraceScene {
     }
 
     /// The hit's material, its textures (if any) read at the hit's footprint; a normal map
-    /// bends the hit's shading normal (`math::mapped_normal`).
+    /// (`math::mapped_normal`) or a bump map (`math::bumped_normal`) bends the hit's shading
+    /// normal.
     pub fn material_at(&self, si: &mut Interaction, footprint: &FootprintModel) -> Cow<'_, Material> {
         let material = &self.materials[si.material as usize];
         // The footprint costs two ray-plane intersections: only textured materials need it.
@@ -338,6 +339,9 @@ impl TraceScene {
         let at = footprint.surface_uv(self, si);
         if let Some(mapped) = material.normal_at(&self.textures, &at) {
             si.ns = mapped_normal(si.ns, si.tangent, si.ng, mapped);
+        }
+        if let Some((set, g)) = material.height_gradient(&self.textures, &at) {
+            si.ns = bumped_normal(si.ns, si.ng, self.surface_gradient(si, set, g));
         }
         material.at(&self.textures, &at)
     }
@@ -377,14 +381,18 @@ impl TraceScene {
         // The edges placed in the world (as footprint.wgsl does).
         let m = &inst.world_from_object;
         let (e1, e2) = (m.transform_vector3(p1 - p0), m.transform_vector3(p2 - p0));
-        let (a, b, c) = (e1.dot(e1), e1.dot(e2), e2.dot(e2));
-        let det = a * c - b * b;
-        if det <= 0.0 {
-            return Vec4::ZERO;
-        }
-        let (r1, r2) = (e1.dot(dp), e2.dot(dp));
-        let (s, t) = ((c * r1 - b * r2) / det, (a * r2 - b * r1) / det);
-        (t1 - t0) * s + (t2 - t0) * t
+        let Some([g1, g2]) = dual_basis(e1, e2) else { return Vec4::ZERO };
+        (t1 - t0) * g1.dot(dp) + (t2 - t0) * g2.dot(dp)
+    }
+
+    /// The world gradient along the surface of a function whose gradient in the hit's uv set
+    /// `set` is `g` (a bump map's displacement, `Material::height_gradient`): its change along
+    /// each world axis, through `uv_differential` (triangles and analytic spheres alike; the
+    /// part along the normal, which a sphere's differential does not remove, `bumped_normal`
+    /// does).
+    pub fn surface_gradient(&self, si: &Interaction, set: UvSet, g: Vec2) -> Vec3 {
+        let along = |axis: Vec3| g.dot(set.of(self.uv_differential(si, axis)));
+        Vec3::new(along(Vec3::X), along(Vec3::Y), along(Vec3::Z))
     }
 
     /// The surface at a hit, with world-space error bounds for spawning rays.

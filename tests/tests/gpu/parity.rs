@@ -94,7 +94,7 @@ const BOUNDS: &[(&str, f32, f32)] = &[
     ("scenes/cornell_spheres.ron", 0.0063, 0.031),            // 0.00210, 0.0102
     ("scenes/furnace.ron", 1e-4, 1e-3),                       // 0, 0
     ("scenes/lights.ron", 0.009, 0.068),                      // 0.00300, 0.0226
-    ("scenes/materials_textured.ron", 0.0027, 0.027),         // 0.00089, 0.0088
+    ("scenes/materials_textured.ron", 0.0031, 0.034),         // 0.00104, 0.0113
     ("scenes/shadows_point.ron", 0.0113, 0.094),              // 0.00377, 0.0312
     ("scenes/shadows_spot.ron", 0.0098, 0.085),               // 0.00326, 0.0281
     ("scenes/spinning_hierarchy.ron", 0.0056, 0.059),         // 0.00184, 0.0194

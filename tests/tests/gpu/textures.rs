@@ -174,20 +174,25 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     let q = 4u * i;
     let m = tinted(material_at(materials[i], queries[q], queries[q + 1u], queries[q + 2u]), queries[q + 3u]);
-    out[4u * i] = m.emission;
-    out[4u * i + 1u] = m.a;
-    out[4u * i + 2u] = m.b;
-    out[4u * i + 3u] = mapped_direction(m);
+    out[5u * i] = m.emission;
+    out[5u * i + 1u] = m.a;
+    out[5u * i + 2u] = m.b;
+    out[5u * i + 3u] = mapped_direction(m);
+    out[5u * i + 4u] = bump_gradient(m);
 }
 "#;
 
 /// `material_at` then `tinted` against `Material::at` (and the normal map's direction,
-/// `normal_at`) on random materials of every surface, half of them under a vertex colour, each slot
-/// textured with probability ½ (a random texture, channel, uv set and filter), at random uvs
-/// and footprints of about a texel: the resolved records' parameters within 1e-4·|x| + 1e-5
-/// (the filter test's bound, a factor times a texel; measured 13% of it on both adapters). A slot
-/// feeding the wrong parameter, channel or surface moves a parameter by its whole value (reading
-/// every scalar from R instead of its channel: over 10⁵ times the bound).
+/// `normal_at`, and the bump map's gradient, `height_gradient`) on random materials of every
+/// surface, half of them under a vertex colour, each slot textured with probability ½ (a random
+/// texture, channel, uv set and filter; a normal map or a bump map, never both, as scenes are
+/// validated), at random uvs and footprints of about a texel: the resolved records' parameters
+/// within 1e-4·|x| + 1e-5 (the filter test's bound, a factor times a texel; measured 13% of it
+/// on both adapters). The bump gradient is compared as the height differences it is made of
+/// (the gradient times a texel, over the scale): two lookups of texels up to 4, so within
+/// 2·(4·1e-4 + 1e-5) (measured 0.08% of that). A slot feeding the wrong parameter, channel or surface moves a parameter
+/// by its whole value (reading every scalar from R instead of its channel: over 10⁵ times the
+/// bound).
 #[test]
 fn the_wgsl_material_resolver_matches_the_rust_one() {
     const M: usize = 4096;
@@ -196,12 +201,17 @@ fn the_wgsl_material_resolver_matches_the_rust_one() {
     let handles: Vec<_> = pool.iter().map(|(h, _)| h).collect();
     let (words, layout) = pool_bytes(&pool);
     let (mut records, mut queries, mut cpu) = (GpuBytes::new(), GpuBytes::new(), Vec::new());
+    let (mut cpu_bump, mut texels) = (Vec::new(), Vec::new());
+    // A bump gradient as its height differences one texel apart.
+    let differences = |g: [f32; 4], per_texel: Vec2| [g[0] * per_texel.x, g[1] * per_texel.y, g[2], g[3]];
     for _ in 0..M {
         let mut m = super::bsdf::random_material(&mut r);
         m.emission = Vec3::new(r.unit(), r.unit(), r.unit()) * 4.0;
         m.textures.normal_scale = r.range(0.0, 2.0);
+        m.textures.bump_scale = r.range(0.1, 2.0) * if r.unit() < 0.5 { -1.0 } else { 1.0 };
+        let mut per_texel = Vec2::ZERO;
         for slot in TextureSlot::ALL {
-            if r.unit() < 0.5 {
+            if r.unit() < 0.5 && !(slot == TextureSlot::Height && m.has_normal_map()) {
                 // Continuous filters only: a jump's two sides would be the filter test's question.
                 let sampler = Sampler {
                     filter: [TextureFilter::Bilinear, TextureFilter::Trilinear, TextureFilter::Ewa]
@@ -212,6 +222,11 @@ fn the_wgsl_material_resolver_matches_the_rust_one() {
                 let uv_set = [UvSet::Uv0, UvSet::Uv1][(r.next_u64() % 2) as usize];
                 let texture = handles[(r.next_u64() % 3) as usize];
                 m.textures.set(slot, TextureRef { sampler, channel, uv_set, ..TextureRef::new(texture) });
+                if slot == TextureSlot::Height {
+                    let image = pool.get(texture);
+                    per_texel = Vec2::new(1.0 / image.width() as f32, 1.0 / image.height() as f32)
+                        / m.textures.bump_scale.abs();
+                }
             }
         }
         let v = |r: &mut Random, scale: f32| Vec4::new(r.unit(), r.unit(), r.unit(), r.unit()) * scale;
@@ -227,6 +242,9 @@ fn the_wgsl_material_resolver_matches_the_rust_one() {
         // The record's emission, a and b: bytes 16..64; then the normal map's direction.
         cpu.extend(f32s(&resolved.0[16..64]));
         cpu.extend(m.normal_at(&pool, &at).map_or([0.0; 4], |d| d.extend(1.0).to_array()));
+        let bump = m.height_gradient(&pool, &at).map(|(set, g)| [g.x, g.y, set as u32 as f32, 1.0]);
+        cpu_bump.extend(differences(bump.unwrap_or([0.0; 4]), per_texel));
+        texels.push(per_texel);
     }
     let declarations = pool_declarations(0, [0, 1, 2, 3]);
     let source = assemble(&[&TEXTURE], &[&declarations, RESOLVER_KERNEL]);
@@ -237,17 +255,33 @@ fn the_wgsl_material_resolver_matches_the_rust_one() {
             &source,
             &[&words.0, &empty, &empty, &empty, &records.0, &queries.0],
             M as u32,
-            (M * 64) as u64,
+            (M * 80) as u64,
         ));
-        let (e, at) = super::bsdf::worst_error(&cpu, &out, 1e-4, 1e-5);
+        let (parameters, bumps): (Vec<_>, Vec<_>) = out.chunks(20).map(|c| (&c[..16], &c[16..])).unzip();
+        let parameters: Vec<f32> = parameters.concat();
+        let bumps: Vec<f32> = bumps
+            .iter()
+            .zip(&texels)
+            .flat_map(|(g, &per_texel)| differences([g[0], g[1], g[2], g[3]], per_texel))
+            .collect();
+        let (e, at) = super::bsdf::worst_error(&cpu, &parameters, 1e-4, 1e-5);
+        let (bump_e, bump_at) = super::bsdf::worst_error(&cpu_bump, &bumps, 0.0, 2.0 * (4.0 * 1e-4 + 1e-5));
         println!(
-            "material resolver on {}: {:.2}% of the bound (cpu {}, gpu {})",
+            "material resolver on {}: {:.2}% of the bound (cpu {}, gpu {}); bump gradients {:.2}% of theirs",
             gpu.summary,
             e * 100.0,
             cpu[at],
-            out[at]
+            parameters[at],
+            bump_e * 100.0,
         );
-        assert!(e <= 1.0, "parameter {at} (material {}): cpu {} gpu {}", at / 16, cpu[at], out[at]);
+        assert!(e <= 1.0, "parameter {at} (material {}): cpu {} gpu {}", at / 16, cpu[at], parameters[at]);
+        assert!(
+            bump_e <= 1.0,
+            "bump gradient of material {}: cpu {} gpu {}",
+            bump_at / 4,
+            cpu_bump[bump_at],
+            bumps[bump_at]
+        );
     });
 }
 
@@ -404,13 +438,14 @@ fn every_scalar_parameter_reads_its_texture() {
     });
 }
 
-/// Normal maps in the wgpu rasterizer and tracer (`normal_maps.rs` says how).
+/// Normal and bump maps in the wgpu rasterizer and tracer (`normal_maps.rs` says how).
 #[test]
 fn a_constant_normal_map_shades_as_the_normal_it_gives() {
     on_every_adapter("normal maps", |gpu| {
         let on = candela_tests::On::Wgpu(gpu);
         candela_tests::normal_maps::a_constant_normal_map_shades_as_the_normal_it_gives(&on);
         candela_tests::normal_maps::a_normal_map_under_the_surface_leaks_no_light(&on);
+        candela_tests::normal_maps::a_height_ramp_bumps_as_the_slope_it_gives(&on);
     });
 }
 
@@ -461,6 +496,61 @@ fn the_wgsl_normal_rule_matches_the_rust_one() {
         let out = f32s(&candela_tests::gpu::run_compute(gpu, &source, &[&queries.0], M as u32, (M * 16) as u64));
         let (e, at) = super::bsdf::worst_error(&cpu, &out, 0.0, 1e-5);
         println!("normal rule on {}: {:.1}% of the bound (cpu {}, gpu {})", gpu.summary, e * 100.0, cpu[at], out[at]);
+        assert!(e <= 1.0, "component {at}: cpu {} gpu {}", cpu[at], out[at]);
+    });
+}
+
+const BUMP_RULE_KERNEL: &str = r#"
+@group(0) @binding(0) var<storage, read> queries: array<vec4<f32>>;
+@group(0) @binding(1) var<storage, read_write> out: array<vec4<f32>>;
+
+@compute @workgroup_size(64)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let i = id.x;
+    if i >= arrayLength(&queries) / 4u {
+        return;
+    }
+    let q = 4u * i;
+    let e1 = queries[q + 2u];
+    let e2 = queries[q + 3u];
+    let gradient = plane_gradient(e1.xyz, e2.xyz, e1.w, e2.w);
+    out[i] = vec4<f32>(bumped_normal(queries[q].xyz, queries[q + 1u].xyz, gradient), 0.0);
+}
+"#;
+
+/// `plane_gradient` then `bumped_normal` in WGSL against `math`'s on random normals, geometric
+/// normals up to 60° from them, edge pairs (a triangle's or a pixel's steps, of lengths 0.1 to
+/// 1) and height changes along them of up to 1, so slopes from none to past the horizon: within
+/// 1e-5 per component (the normal rule's bound: a 2×2 solve, then unit vectors from a few
+/// products and square roots; measured 13% of it on llvmpipe GL, 1.2% on lavapipe).
+#[test]
+fn the_wgsl_bump_rule_matches_the_rust_one() {
+    const M: usize = 8192;
+    let mut r = Random::new(41);
+    let (mut queries, mut cpu) = (GpuBytes::new(), Vec::new());
+    for _ in 0..M {
+        let n = r.unit_vector();
+        let ng = (n + r.unit_vector() * 0.8).normalize();
+        let ng = if ng.dot(n) < 0.0 { -ng } else { ng };
+        // Edges in ng's plane, not too close to parallel (a near-degenerate triangle's
+        // gradient is as ill-conditioned on both sides).
+        let frame = candela_engine::math::ShadingFrame::from_normal(ng);
+        let edge = |r: &mut Random, angle: f32| (frame.s * angle.cos() + frame.t * angle.sin()) * r.range(0.1, 1.0);
+        let a = r.range(0.0, std::f32::consts::TAU);
+        let between = r.range(0.3, std::f32::consts::PI - 0.3);
+        let (e1, e2) = (edge(&mut r, a), edge(&mut r, a + between));
+        let (d1, d2) = (r.range(-1.0, 1.0), r.range(-1.0, 1.0));
+        for v in [n.extend(0.0), ng.extend(0.0), e1.extend(d1), e2.extend(d2)] {
+            queries.f32s(&v.to_array());
+        }
+        let gradient = candela_engine::math::plane_gradient(e1, e2, d1, d2);
+        cpu.extend(candela_engine::math::bumped_normal(n, ng, gradient).extend(0.0).to_array());
+    }
+    let source = assemble(&[], &[BUMP_RULE_KERNEL]);
+    on_every_adapter("bump rule", |gpu| {
+        let out = f32s(&candela_tests::gpu::run_compute(gpu, &source, &[&queries.0], M as u32, (M * 16) as u64));
+        let (e, at) = super::bsdf::worst_error(&cpu, &out, 0.0, 1e-5);
+        println!("bump rule on {}: {:.1}% of the bound (cpu {}, gpu {})", gpu.summary, e * 100.0, cpu[at], out[at]);
         assert!(e <= 1.0, "component {at}: cpu {} gpu {}", cpu[at], out[at]);
     });
 }

@@ -93,6 +93,23 @@ impl At<'_> {
         self.single_factor("normal", t, "a normal map's factor (its scale)", |f, v| self.finite(f, v))
     }
 
+    /// A bump map: adds it, and returns its scale (the factor, one number in world units;
+    /// default 1). A material has a normal map or a bump map: both would be two shading
+    /// normals.
+    fn bump_map(
+        &self,
+        desc: &Option<TextureDesc>,
+        normal: &Option<TextureDesc>,
+        textures: &mut Textures,
+    ) -> Result<f32, SceneError> {
+        let Some(t) = desc else { return Ok(1.0) };
+        if normal.is_some() {
+            return Err(self.err("bump", "a material takes a normal map or a bump map, not both"));
+        }
+        self.texture("bump", t, TextureSlot::Height, textures)?;
+        self.single_factor("bump", t, "a bump map's factor (its scale)", |f, v| self.finite(f, v))
+    }
+
     /// An occlusion map: adds it, and returns its strength (the factor, one number in [0, 1];
     /// default 1).
     fn occlusion_map(&self, desc: &Option<TextureDesc>, textures: &mut Textures) -> Result<f32, SceneError> {
@@ -184,40 +201,44 @@ fn material_of(
     allow_emission: bool,
     textures: &mut Textures,
 ) -> Result<Material, SceneError> {
-    // A reflective surface with its normal and occlusion maps, whose scale and strength the
-    // material keeps.
+    // A reflective surface with its normal, bump and occlusion maps, whose scales and strength
+    // the material keeps.
     let mapped = |mut material: Material,
-                  (normal, occlusion): (&Option<TextureDesc>, &Option<TextureDesc>),
+                  (normal, bump, occlusion): (&Option<TextureDesc>, &Option<TextureDesc>, &Option<TextureDesc>),
                   textures: &mut Textures| {
         material.textures.normal_scale = at.normal_map(normal, textures)?;
+        material.textures.bump_scale = at.bump_map(bump, normal, textures)?;
         material.textures.occlusion_strength = at.occlusion_map(occlusion, textures)?;
         Ok::<Material, SceneError>(material)
     };
     Ok(match m {
-        MaterialDesc::Diffuse { albedo, normal, occlusion, two_sided, shading } => mapped(
+        MaterialDesc::Diffuse { albedo, normal, bump, occlusion, two_sided, shading } => mapped(
             Material::reflective(
                 Surface::Diffuse(Diffuse { albedo: at.color("albedo", albedo, TextureSlot::Base, textures)? }),
                 *two_sided,
                 *shading,
             ),
-            (normal, occlusion),
+            (normal, bump, occlusion),
             textures,
         )?,
-        MaterialDesc::BlinnPhong { diffuse, specular, shininess, normal, occlusion, two_sided, shading } => mapped(
-            Material::reflective(
-                Surface::BlinnPhong(BlinnPhong {
-                    diffuse: at.color("diffuse", diffuse, TextureSlot::Base, textures)?,
-                    specular: at.color("specular", specular, TextureSlot::Specular, textures)?,
-                    shininess: at
-                        .scalar("shininess", shininess, TextureSlot::Shininess, textures, |f, v| at.positive(f, v))?,
-                }),
-                *two_sided,
-                *shading,
-            ),
-            (normal, occlusion),
-            textures,
-        )?,
-        MaterialDesc::Conductor { eta, k, alpha, roughness, alpha_x, alpha_y, normal, occlusion, two_sided } => {
+        MaterialDesc::BlinnPhong { diffuse, specular, shininess, normal, bump, occlusion, two_sided, shading } => {
+            mapped(
+                Material::reflective(
+                    Surface::BlinnPhong(BlinnPhong {
+                        diffuse: at.color("diffuse", diffuse, TextureSlot::Base, textures)?,
+                        specular: at.color("specular", specular, TextureSlot::Specular, textures)?,
+                        shininess: at.scalar("shininess", shininess, TextureSlot::Shininess, textures, |f, v| {
+                            at.positive(f, v)
+                        })?,
+                    }),
+                    *two_sided,
+                    *shading,
+                ),
+                (normal, bump, occlusion),
+                textures,
+            )?
+        }
+        MaterialDesc::Conductor { eta, k, alpha, roughness, alpha_x, alpha_y, normal, bump, occlusion, two_sided } => {
             let ggx = match (alpha, roughness, alpha_x, alpha_y) {
                 (None, None, None, None) => Ggx { alpha_x: 0.0, alpha_y: 0.0 },
                 (Some(a), None, None, None) => iso(at.unit("alpha", *a)?),
@@ -234,9 +255,13 @@ fn material_of(
                 k: at.non_negative_rgb("k", *k)?,
                 ggx,
             });
-            mapped(Material::reflective(surface, *two_sided, ShadingFrequency::Phong), (normal, occlusion), textures)?
+            mapped(
+                Material::reflective(surface, *two_sided, ShadingFrequency::Phong),
+                (normal, bump, occlusion),
+                textures,
+            )?
         }
-        MaterialDesc::Dielectric { ior, alpha, roughness, normal, occlusion } => {
+        MaterialDesc::Dielectric { ior, alpha, roughness, normal, bump, occlusion } => {
             let ggx = match (alpha, roughness) {
                 (None, None) => iso(0.0),
                 (Some(a), None) => iso(at.unit("alpha", *a)?),
@@ -246,9 +271,9 @@ fn material_of(
                 _ => return Err(at.err("alpha", "give `alpha` or `roughness`, not both")),
             };
             let surface = Surface::Dielectric(Dielectric { ior: at.positive("ior", *ior)?, ggx });
-            mapped(Material::reflective(surface, true, ShadingFrequency::Phong), (normal, occlusion), textures)?
+            mapped(Material::reflective(surface, true, ShadingFrequency::Phong), (normal, bump, occlusion), textures)?
         }
-        MaterialDesc::Pbr { base_color, metallic, roughness, normal, occlusion, two_sided, shading } => mapped(
+        MaterialDesc::Pbr { base_color, metallic, roughness, normal, bump, occlusion, two_sided, shading } => mapped(
             Material::reflective(
                 Surface::Pbr(Pbr {
                     base_color: at.color("base_color", base_color, TextureSlot::Base, textures)?,
@@ -259,7 +284,7 @@ fn material_of(
                 *two_sided,
                 *shading,
             ),
-            (normal, occlusion),
+            (normal, bump, occlusion),
             textures,
         )?,
         MaterialDesc::Emissive { radiance, surface, two_sided } => {

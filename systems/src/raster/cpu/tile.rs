@@ -4,7 +4,7 @@
 
 use candela_engine::assets::Assets;
 use candela_engine::material::{Material, ShadingFrequency, SurfaceUv};
-use candela_engine::math::mapped_normal;
+use candela_engine::math::{bumped_normal, mapped_normal, plane_gradient};
 use candela_engine::texture::Texture;
 use glam::{Vec3, Vec4};
 
@@ -219,10 +219,17 @@ impl TileContext<'_> {
         // The footprint is only worth its arithmetic for a textured material.
         let here = if material.is_textured() {
             let at = SurfaceUv { color: tint, ..surface_uv(tri, &vs.map(|v| v.uv), e, edges) };
+            // The geometric normal on the shading normal's side, whose horizon maps keep to.
+            let side = if geometric_normal.dot(n) < 0.0 { -geometric_normal } else { geometric_normal };
             if let Some(mapped) = material.normal_at(self.textures, &at) {
                 let tangent = vs[0].tangent * b[0] + vs[1].tangent * b[1] + vs[2].tangent * b[2];
-                let side = if geometric_normal.dot(n) < 0.0 { -geometric_normal } else { geometric_normal };
                 n = mapped_normal(n, tangent, side, mapped);
+            }
+            if let Some((set, g)) = material.height_gradient(self.textures, &at) {
+                // The height's change along the triangle's edges (clipped corners lie on it).
+                let along = |i: usize| g.dot(set.of(vs[i].uv - vs[0].uv));
+                let gradient = plane_gradient(vs[1].world - vs[0].world, vs[2].world - vs[0].world, along(1), along(2));
+                n = bumped_normal(n, side, gradient);
             }
             material.at(self.textures, &at)
         } else {

@@ -243,6 +243,10 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> FragmentOut {
     let q = in.clip.w;
     let duv_dx = (dpdxFine(in.uv * q) - in.uv * dpdxFine(q)) / q;
     let duv_dy = (dpdyFine(in.uv * q) - in.uv * dpdyFine(q)) / q;
+    // The world position's, the same way: with the uv ones, a bump map's gradient along the
+    // surface (`tile.rs` takes it from the triangle's edges; a pixel's steps span its plane too).
+    let dworld_dx = (dpdxFine(in.world * q) - in.world * dpdxFine(q)) / q;
+    let dworld_dy = (dpdyFine(in.world * q) - in.world * dpdyFine(q)) / q;
     var m = materials[draw.material];
     if !front && m.two_sided == 0u {
         discard;
@@ -281,10 +285,18 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> FragmentOut {
         }
         if TEXTURES && is_textured(m) {
             m = material_at(m, uv, dx, dy);
-            // A normal map bends the per-pixel normal (`tile.rs`' `shade`).
+            // A normal or bump map bends the per-pixel normal (`tile.rs`' `shade`).
+            let side = select(ng, -ng, dot(ng, n) < 0.0);
             let mapped = mapped_direction(m);
             if mapped.w == 1.0 && m.shading == SHADING_PHONG {
-                n = mapped_normal(n, in.tangent, select(ng, -ng, dot(ng, n) < 0.0), mapped.xyz);
+                n = mapped_normal(n, in.tangent, side, mapped.xyz);
+            }
+            let bump = bump_gradient(m);
+            if bump.w == 1.0 && m.shading == SHADING_PHONG {
+                let second = bump.z == 1.0;
+                let along_x = dot(bump.xy, select(duv_dx.xy, duv_dx.zw, second));
+                let along_y = dot(bump.xy, select(duv_dy.xy, duv_dy.zw, second));
+                n = bumped_normal(n, side, plane_gradient(dworld_dx, dworld_dy, along_x, along_y));
             }
         }
         m = tinted(m, tint);

@@ -1,6 +1,6 @@
 // Texture footprints for the GPU tracer: the WGSL twin of `trace/footprint.rs` (pbrt-v4's
 // camera-approximated differentials, scaled by max(1/8, 1/√spp)) and of
-// `TraceScene::uv_differential`.
+// `TraceScene::uv_differential` and `surface_gradient`.
 
 // `TraceCamera::film_position`: the film position whose ray passes through p (ok false behind a
 // pinhole).
@@ -53,20 +53,26 @@ fn uv_differential(si: Interaction, dp: vec3<f32>) -> vec4<f32> {
     let tri = triangles[si.slot];
     let e1 = (inst.world_from_object * vec4<f32>(tri.v1.xyz - tri.v0.xyz, 0.0)).xyz;
     let e2 = (inst.world_from_object * vec4<f32>(tri.v2.xyz - tri.v0.xyz, 0.0)).xyz;
-    let a = dot(e1, e1);
-    let b = dot(e1, e2);
-    let c = dot(e2, e2);
-    let det = a * c - b * b;
-    if det <= 0.0 {
+    let basis = dual_basis(e1, e2);
+    if !basis.ok {
         return vec4<f32>(0.0);
     }
-    let r1 = dot(e1, dp);
-    let r2 = dot(e2, dp);
-    let s = (c * r1 - b * r2) / det;
-    let t = (a * r2 - b * r1) / det;
     let v = pool_triangle(si.instance, si.prim);
     let uv0 = pool_uv(v.x);
-    return (pool_uv(v.y) - uv0) * s + (pool_uv(v.z) - uv0) * t;
+    return (pool_uv(v.y) - uv0) * dot(basis.g1, dp) + (pool_uv(v.z) - uv0) * dot(basis.g2, dp);
+}
+
+// `TraceScene::surface_gradient`: the world gradient along the surface of a function whose
+// gradient in uv set 0 (or 1, where `second`) is g.
+fn surface_gradient(si: Interaction, second: bool, g: vec2<f32>) -> vec3<f32> {
+    var out = vec3<f32>(0.0);
+    for (var axis = 0u; axis < 3u; axis++) {
+        var dp = vec3<f32>(0.0);
+        dp[axis] = 1.0;
+        let duv = uv_differential(si, dp);
+        out[axis] = dot(g, select(duv.xy, duv.zw, second));
+    }
+    return out;
 }
 
 // `Material::at` through `TraceScene::material_at`: the hit's material with its textures read

@@ -221,10 +221,14 @@ fn path_radiance(first: Ray, sampler: ptr<function, PixelSampler>, max_depth: i3
         var si = interaction(ray, hit);
         // Textures, then the vertex colour (`Material::at`).
         let m = tinted(material_at_hit(si), si.color);
-        // A normal map bends the shading normal (`TraceScene::material_at`).
+        // A normal or bump map bends the shading normal (`TraceScene::material_at`).
         let mapped = mapped_direction(m);
         if mapped.w == 1.0 {
             si.ns = mapped_normal(si.ns, si.tangent, si.ng, mapped.xyz);
+        }
+        let bump = bump_gradient(m);
+        if bump.w == 1.0 {
+            si.ns = bumped_normal(si.ns, si.ng, surface_gradient(si, bump.z == 1.0, bump.xy));
         }
         let wo = -normalize(ray.dir);
 
