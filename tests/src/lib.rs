@@ -2,6 +2,7 @@
 //! engines from RON text, and read films back.
 
 pub mod closed_form;
+pub mod cutouts;
 pub mod emission_textures;
 pub mod flat_textures;
 pub mod gpu;

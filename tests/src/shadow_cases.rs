@@ -230,13 +230,13 @@ pub fn point_light_cube_maps_have_no_cracks_along_cube_edges(depth: DepthRendere
     // and filter taps that cross from face to face find the box in the next face too.
     let cube = mesh::cube();
     let tilted = Mat4::from_rotation_y(0.5) * Mat4::from_rotation_x(0.35) * Mat4::from_scale(Vec3::splat(0.4));
-    let closed = [Caster { mesh: &cube, mesh_id: 0, world_from_local: tilted }];
+    let closed = [Caster { mesh: &cube, mesh_id: 0, world_from_local: tilted, cutout: None }];
     // A floor below an unenclosed light: every floor point is lit, across the five faces the
     // floor spans.
     let quad = mesh::quad();
     let floor_matrix =
         Mat4::from_translation(Vec3::NEG_Y) * Mat4::from_rotation_x(-FRAC_PI_2) * Mat4::from_scale(Vec3::splat(3.0));
-    let floor = [Caster { mesh: &quad, mesh_id: 1, world_from_local: floor_matrix }];
+    let floor = [Caster { mesh: &quad, mesh_id: 1, world_from_local: floor_matrix, cutout: None }];
     for filter in filters {
         let inside = cube_shadow(&closed, filter, depth);
         let open = cube_shadow(&floor, filter, depth);

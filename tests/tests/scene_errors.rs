@@ -46,6 +46,8 @@ const CASES: &[(&str, &[&str])] = &[
     ("texture_channel_on_a_colour.ron", &["material 'board', field `albedo`", "`channel` is for scalar"]),
     ("scalar_texture_factor_rgb.ron", &["material 'metal', field `roughness`", "one number"]),
     ("normal_and_bump_map.ron", &["material 'wall', field `bump`", "a normal map or a bump map, not both"]),
+    ("cutout_on_an_emitter.ron", &["material 'screen', field `surface`", "cannot have a cut-out"]),
+    ("cutoff_out_of_range.ron", &["material 'leaf', field `cutout.cutoff`", "[0, 1]", "1.5"]),
     ("unknown_texture_filter.ron", &["unknown_texture_filter.ron:2:", "`Box`", "`Nearest`"]),
 ];
 

@@ -149,6 +149,22 @@ fn every_scalar_parameter_reads_its_texture() {
     candela_tests::textured_parameters::every_scalar_parameter_reads_its_texture(&candela_tests::On::Cpu);
 }
 
+/// Alpha cut-outs in the CPU rasterizer, shadow maps and tracer (`cutouts.rs` says how).
+#[test]
+fn rays_and_shadows_pass_through_the_cut() {
+    candela_tests::cutouts::rays_and_shadows_pass_through_the_cut(&candela_tests::On::Cpu);
+}
+
+#[test]
+fn a_fully_cut_surface_casts_no_shadow() {
+    candela_tests::cutouts::a_fully_cut_surface_casts_no_shadow(&candela_tests::On::Cpu);
+}
+
+#[test]
+fn the_raster_and_traced_shadows_of_a_cut_out_agree() {
+    candela_tests::cutouts::the_raster_and_traced_shadows_of_a_cut_out_agree(&candela_tests::On::Cpu);
+}
+
 /// Bump maps in the CPU rasterizer and tracer (`normal_maps.rs` says how).
 #[test]
 fn a_height_ramp_bumps_as_the_slope_it_gives() {

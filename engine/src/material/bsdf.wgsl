@@ -31,7 +31,7 @@ struct TextureRef {
     linear: vec4<f32>,
 }
 
-// One material, 496 bytes (`material::gpu`). Parameters by surface:
+// One material, 512 bytes (`material::gpu`). Parameters by surface:
 //   Diffuse:     a.rgb albedo
 //   BlinnPhong:  a.rgb diffuse, a.w shininess, b.rgb specular
 //   Conductor:   a.rgb η, a.w αx, b.rgb k, b.w αy
@@ -49,6 +49,8 @@ struct Material {
     emission: vec4<f32>,
     a: vec4<f32>,
     b: vec4<f32>,
+    // x the alpha cut-out's cutoff (negative: none), y its alpha factor (`Material::cutout`).
+    cutout: vec4<f32>,
     // A texture per slot (`TextureSlot::ALL`): the base colour (a.rgb of Diffuse, BlinnPhong,
     // Pbr), BlinnPhong's specular (b.rgb), the emission, roughness (Pbr's b.x; a Conductor's or
     // Dielectric's α scaled by t²), Pbr's metallic (a.w), BlinnPhong's shininess (a.w):

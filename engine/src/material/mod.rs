@@ -6,6 +6,7 @@
 
 mod blinn_phong;
 mod conductor;
+mod cutout;
 mod dielectric;
 mod diffuse;
 pub mod fresnel;
@@ -20,6 +21,7 @@ use glam::{Vec2, Vec3};
 
 pub use blinn_phong::BlinnPhong;
 pub use conductor::Conductor;
+pub use cutout::Cutout;
 pub use dielectric::Dielectric;
 pub use diffuse::Diffuse;
 pub use pbr::Pbr;
@@ -79,6 +81,8 @@ pub struct Material {
     /// `Material::at`. The rasterizer's ambient term alone reads it: the tracer computes
     /// occlusion itself, by tracing, and ignores the map.
     pub occlusion: f32,
+    /// An alpha cut-out (`None`: opaque everywhere).
+    pub cutout: Option<Cutout>,
 }
 
 impl Material {
@@ -91,6 +95,7 @@ impl Material {
             shading,
             textures: MaterialTextures::default(),
             occlusion: 1.0,
+            cutout: None,
         }
     }
 

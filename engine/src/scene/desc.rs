@@ -334,6 +334,10 @@ pub enum MaterialDesc {
         /// default; `factor` its strength, glTF's `occlusionTexture.strength`, default 1).
         #[serde(default)]
         occlusion: Option<TextureDesc>,
+        /// An alpha cut-out (glTF's MASK): the surface is absent where its alpha is below the
+        /// cutoff.
+        #[serde(default)]
+        cutout: Option<CutoutDesc>,
         #[serde(default)]
         two_sided: bool,
         #[serde(default)]
@@ -355,6 +359,10 @@ pub enum MaterialDesc {
         /// default; `factor` its strength, glTF's `occlusionTexture.strength`, default 1).
         #[serde(default)]
         occlusion: Option<TextureDesc>,
+        /// An alpha cut-out (glTF's MASK): the surface is absent where its alpha is below the
+        /// cutoff.
+        #[serde(default)]
+        cutout: Option<CutoutDesc>,
         #[serde(default)]
         two_sided: bool,
         #[serde(default)]
@@ -426,6 +434,10 @@ pub enum MaterialDesc {
         /// default; `factor` its strength, glTF's `occlusionTexture.strength`, default 1).
         #[serde(default)]
         occlusion: Option<TextureDesc>,
+        /// An alpha cut-out (glTF's MASK): the surface is absent where its alpha is below the
+        /// cutoff.
+        #[serde(default)]
+        cutout: Option<CutoutDesc>,
         #[serde(default)]
         two_sided: bool,
         #[serde(default)]
@@ -485,6 +497,19 @@ pub struct TextureDesc {
     /// uv' = offset + R(rotation) (scale ⊙ uv), as glTF's `KHR_texture_transform`.
     #[serde(default)]
     pub transform: Option<UvTransformDesc>,
+}
+
+/// An alpha cut-out: alpha = `alpha` × the base colour texture's alpha × the vertex colour's,
+/// the surface cut where it is below `cutoff`.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, rename = "Cutout")]
+pub struct CutoutDesc {
+    /// In [0, 1]; default 0.5 (glTF's `alphaCutoff`).
+    #[serde(default)]
+    pub cutoff: Option<f32>,
+    /// In [0, 1]; default 1 (glTF's `baseColorFactor` alpha).
+    #[serde(default)]
+    pub alpha: Option<f32>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]

@@ -408,3 +408,35 @@ fn emission_at(m: Material, uv: vec4<f32>) -> vec3<f32> {
     }
     return m.emission.rgb * texture_sample(r, uv, vec4<f32>(0.0), vec4<f32>(0.0)).rgb;
 }
+
+// `TextureRef::lookup` at a zero footprint (what `texture_sample` reduces to there, without its
+// other filters inlined): nearest for a nearest-filtered reference, else bilinear at the base
+// level.
+fn texture_point(r: TextureRef, uvs: vec4<f32>) -> vec4<f32> {
+    let second = (r.info.w & TEXTURE_UV_SET_BIT) != 0u;
+    let uv = r.offset.xy + mat2x2<f32>(r.linear.xy, r.linear.zw) * select(uvs.xy, uvs.zw, second);
+    let wrap = r.info.w & TEXTURE_WRAP_BITS;
+    if r.info.z == FILTER_NEAREST {
+        return texture_nearest(r.info.x, 0u, wrap, uv);
+    }
+    return texture_bilinear(r.info.x, 0u, wrap, uv);
+}
+
+// `Material::alpha_at`: the cut-out's alpha factor times the base texture's alpha (a point
+// lookup) times the vertex colour's; 1 without a cut-out.
+fn alpha_at(m: Material, uvs: vec4<f32>, color: vec4<f32>) -> f32 {
+    if m.cutout.x < 0.0 {
+        return 1.0;
+    }
+    var texel = 1.0;
+    let r = m.textures[SLOT_BASE];
+    if r.info.x != TEXTURE_NONE {
+        texel = texture_point(r, uvs).w;
+    }
+    return m.cutout.y * texel * color.w;
+}
+
+// `Material::is_cut`: the surface is absent where its alpha is below the cutoff.
+fn is_cut(m: Material, uvs: vec4<f32>, color: vec4<f32>) -> bool {
+    return m.cutout.x >= 0.0 && alpha_at(m, uvs, color) < m.cutout.x;
+}

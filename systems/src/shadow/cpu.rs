@@ -12,27 +12,55 @@ use candela_engine::shadow::{DepthMap, ShadowView};
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 
-use super::Caster;
+use super::{Caster, CasterCutout};
 use crate::rasterize::chunk::triangle_chunks;
 use crate::rasterize::clip::{MAX_CLIPPED, clip_triangle, outcode};
 use crate::rasterize::edge::{Edges, SUBPIXEL, signed_area, to_fixed};
+use candela_engine::math::dual_basis;
 
 /// Rows per band; bands are filled in parallel.
 const BAND: usize = 32;
 
 /// A triangle ready for coverage: positively oriented fixed-point texel coordinates, its
-/// inclusive texel bounds, and its plane in view space (n, c) with n·q = c.
+/// inclusive texel bounds, its plane in view space (n, c) with n·q = c, and where its caster
+/// has a cut-out, what the alpha test reads (`Chunk::cuts`' index, else `NO_CUT`).
 #[derive(Clone, Copy, Debug)]
 struct DepthTri {
     fixed: [[i64; 2]; 3],
     bbox: [i32; 4],
     normal: Vec3,
     offset: f32,
+    cut: u32,
+}
+
+const NO_CUT: u32 = u32::MAX;
+
+/// A cut-out caster's triangle as the alpha test reads it: a view-space corner q₀ and the dual
+/// basis of its edges (a point's barycentrics are gᵢ·(q − q₀)), the corners' uvs and colours.
+#[derive(Clone, Copy, Debug)]
+struct CutTri<'a> {
+    q0: Vec3,
+    basis: [Vec3; 2],
+    uvs: [Vec4; 3],
+    colors: [Vec4; 3],
+    cutout: CasterCutout<'a>,
+}
+
+impl CutTri<'_> {
+    /// Whether the cut-out removes the triangle at view-space point `q` on it.
+    fn is_cut(&self, q: Vec3) -> bool {
+        let (b1, b2) = (self.basis[0].dot(q - self.q0), self.basis[1].dot(q - self.q0));
+        let b0 = 1.0 - b1 - b2;
+        let uv = self.uvs[0] * b0 + self.uvs[1] * b1 + self.uvs[2] * b2;
+        let color = self.colors[0] * b0 + self.colors[1] * b1 + self.colors[2] * b2;
+        self.cutout.material.is_cut(self.cutout.textures, uv, color)
+    }
 }
 
 #[derive(Default)]
-struct Chunk {
+struct Chunk<'a> {
     tris: Vec<DepthTri>,
+    cuts: Vec<CutTri<'a>>,
     /// Per band, indices into `tris`.
     bins: Vec<Vec<u32>>,
 }
@@ -52,7 +80,8 @@ pub fn render_depth(view: ShadowView, casters: &[Caster]) -> DepthMap {
         let y1 = y0 + (rows.len() / res) as i32 - 1;
         for chunk in &chunks {
             for &t in &chunk.bins[band] {
-                fill(&view, &chunk.tris[t as usize], y0, y1, rows);
+                let tri = &chunk.tris[t as usize];
+                fill(&view, tri, chunk.cuts.get(tri.cut as usize), y0, y1, rows);
             }
         }
     });
@@ -61,15 +90,15 @@ pub fn render_depth(view: ShadowView, casters: &[Caster]) -> DepthMap {
     DepthMap::in_host_memory(view, depth, nearest, triangles)
 }
 
-fn assemble(
+fn assemble<'a>(
     view: &ShadowView,
     clip_from_world: &Mat4,
-    caster: &Caster,
+    caster: &Caster<'a>,
     start: usize,
     end: usize,
     bands: usize,
-) -> Chunk {
-    let mut chunk = Chunk { tris: Vec::new(), bins: vec![Vec::new(); bands] };
+) -> Chunk<'a> {
+    let mut chunk = Chunk { tris: Vec::new(), cuts: Vec::new(), bins: vec![Vec::new(); bands] };
     let view_from_local = Mat4::from(view.view_from_world) * caster.world_from_local;
     let clip_from_local = *clip_from_world * caster.world_from_local;
     let positions = caster.mesh.positions();
@@ -83,6 +112,16 @@ fn assemble(
         }
         let normal = normal.normalize();
         let offset = normal.dot(q[0]);
+        let cut = match (caster.cutout, dual_basis(q[1] - q[0], q[2] - q[0])) {
+            (Some(cutout), Some(basis)) => {
+                let mesh = caster.mesh;
+                let uvs = tri.map(|i| mesh.uv_pair(i as usize));
+                let colors = tri.map(|i| mesh.colors().map_or(Vec4::ONE, |c| c[i as usize]));
+                chunk.cuts.push(CutTri { q0: q[0], basis, uvs, colors, cutout });
+                chunk.cuts.len() as u32 - 1
+            }
+            _ => NO_CUT,
+        };
         let clip = local.map(|p| clip_from_local * p.extend(1.0));
         let codes = clip.map(outcode);
         if codes[0] & codes[1] & codes[2] != 0 {
@@ -95,13 +134,13 @@ fn assemble(
             clip_triangle(clip, codes[0] | codes[1] | codes[2], &mut polygon)
         };
         for k in 1..n.saturating_sub(1) {
-            emit(view, &mut chunk, [polygon[0], polygon[k], polygon[k + 1]], normal, offset);
+            emit(view, &mut chunk, [polygon[0], polygon[k], polygon[k + 1]], (normal, offset), cut);
         }
     }
     chunk
 }
 
-fn emit(view: &ShadowView, chunk: &mut Chunk, clip: [Vec4; 3], normal: Vec3, offset: f32) {
+fn emit(view: &ShadowView, chunk: &mut Chunk, clip: [Vec4; 3], (normal, offset): (Vec3, f32), cut: u32) {
     let res = view.resolution as f32;
     let mut fixed = clip.map(|c| {
         let ndc = c.truncate().truncate() / c.w;
@@ -126,14 +165,15 @@ fn emit(view: &ShadowView, chunk: &mut Chunk, clip: [Vec4; 3], normal: Vec3, off
         return;
     }
     let index = chunk.tris.len() as u32;
-    chunk.tris.push(DepthTri { fixed, bbox, normal, offset });
+    chunk.tris.push(DepthTri { fixed, bbox, normal, offset, cut });
     for band in bbox[1] as usize / BAND..=bbox[3] as usize / BAND {
         chunk.bins[band].push(index);
     }
 }
 
-/// Covers rows y0…y1 (inclusive) of `rows`, which starts at row y0.
-fn fill(view: &ShadowView, tri: &DepthTri, y0: i32, y1: i32, rows: &mut [f32]) {
+/// Covers rows y0…y1 (inclusive) of `rows`, which starts at row y0, except where `cut` (the
+/// triangle's cut-out, if any) removes it: the alpha test at the point each texel stores.
+fn fill(view: &ShadowView, tri: &DepthTri, cut: Option<&CutTri>, y0: i32, y1: i32, rows: &mut [f32]) {
     let Some(edges) = Edges::new(tri.fixed) else { return };
     let res = view.resolution as usize;
     let (ya, yb) = (tri.bbox[1].max(y0), tri.bbox[3].min(y1));
@@ -145,8 +185,14 @@ fn fill(view: &ShadowView, tri: &DepthTri, y0: i32, y1: i32, rows: &mut [f32]) {
             if e[0] >= 0 && e[1] >= 0 && e[2] >= 0 {
                 let xy: Vec2 = view.texel_center(i as u32, j as u32);
                 if let Some(t) = view.depth_on_plane(xy, tri.normal, tri.offset) {
-                    let slot = &mut rows[row + i as usize];
-                    *slot = slot.min(t);
+                    let kept = cut.is_none_or(|c| {
+                        let (o, d) = view.ray(xy);
+                        !c.is_cut(o + d * t)
+                    });
+                    if kept {
+                        let slot = &mut rows[row + i as usize];
+                        *slot = slot.min(t);
+                    }
                 }
             }
             for (v, dx) in e.iter_mut().zip(edges.dx) {
@@ -175,7 +221,7 @@ mod tests {
         );
         let quad = mesh::quad();
         let tilt = Mat4::from_rotation_x(80f32.to_radians());
-        let map = render_depth(view, &[Caster { mesh: &quad, mesh_id: 0, world_from_local: tilt }]);
+        let map = render_depth(view, &[Caster { mesh: &quad, mesh_id: 0, world_from_local: tilt, cutout: None }]);
         let n = view.view_from_world.transform_vector3(tilt.transform_vector3(Vec3::Z)).normalize();
         let c = n.dot(view.view_from_world.transform_point3(Vec3::ZERO));
         let mut covered = 0;
@@ -208,7 +254,8 @@ mod tests {
             300,
         );
         let cube = mesh::cube();
-        let map = render_depth(view, &[Caster { mesh: &cube, mesh_id: 0, world_from_local: Mat4::IDENTITY }]);
+        let map =
+            render_depth(view, &[Caster { mesh: &cube, mesh_id: 0, world_from_local: Mat4::IDENTITY, cutout: None }]);
         let (centre, _) = view.project(view.view_from_world.transform_point3(Vec3::ZERO)).unwrap();
         let inscribed = 1.0 / (48f32.sqrt() * 0.4); // Radius 1 at distance √48, in map units.
         for j in 0..300 {

@@ -178,9 +178,21 @@ pub fn cascade_view(
 }
 
 /// The reach of a directional light's shadows for a camera: as configured (in world lengths),
-/// or to the farthest mesh.
+/// or just past the farthest mesh. The last cascade fades into unshadowed light over its last
+/// `blend` of depth, and that fade must not begin before the farthest receiver (a floor seen
+/// from straight above lies wholly at the farthest depth: it lost every shadow): the reach is
+/// the far end whose fade starts at the farthest mesh. With the splits of the farthest mesh,
+/// the last one at s, that is (farthest − blend·s)/(1 − blend); the splits of that reach lie
+/// no nearer, so its fade starts at or past the farthest mesh.
 pub fn shadow_distance(frustum: &CameraFrustum, settings: &CascadeSettings, scene: &Aabb) -> f32 {
-    settings.max_distance.map(|d| d.clamp(frustum.near * 1.001, frustum.far)).unwrap_or_else(|| frustum.farthest(scene))
+    let limit = |d: f32| d.clamp(frustum.near * 1.001, frustum.far);
+    if let Some(d) = settings.max_distance {
+        return limit(d);
+    }
+    let farthest = frustum.farthest(scene);
+    let splits = cascade_splits(frustum.near, farthest, settings.count, settings.split_lambda);
+    let last = splits[splits.len() - 2];
+    limit((farthest - settings.blend * last) / (1.0 - settings.blend))
 }
 
 #[cfg(test)]
@@ -197,6 +209,36 @@ mod tests {
         assert!((log[2] - 10f32.sqrt()).abs() < 1e-3, "logarithmic midpoint √(0.1·100)");
         assert!((uniform[2] - 50.05).abs() < 1e-3);
         assert!(s.windows(2).all(|w| w[0] < w[1]));
+    }
+
+    /// A floor seen from straight above lies wholly at the farthest mesh depth, 3 m: the
+    /// automatic reach puts the last cascade's fade past it (it used to end there, fading the
+    /// whole floor's shadows out), and a configured reach stays as given.
+    #[test]
+    fn the_last_cascade_fades_past_the_farthest_mesh() {
+        use candela_engine::components::{AntiAliasing, Fov, Tonemap};
+        use glam::Vec4;
+        let camera = Camera {
+            projection: Projection::Perspective { fov: Fov::Vertical(50f32.to_radians()), near: 0.1, far: 10.0 },
+            width: 64,
+            height: 64,
+            exposure: 0.0,
+            tonemap: Tonemap::None,
+            msaa: 1,
+            aa: AntiAliasing::None,
+        };
+        // Looking down −y from 3 m, up −z: the view's x, y and z (back) axes, then the eye.
+        let down = Mat4::from_cols(Vec4::X, Vec4::NEG_Z, Vec4::Y, Vec4::new(0.0, 3.0, 0.0, 1.0));
+        let frustum = CameraFrustum::new(&camera, &down);
+        let floor = Aabb { min: Vec3::new(-1.5, 0.0, -1.5), max: Vec3::new(1.5, 0.0, 1.5) };
+        let settings = CascadeSettings::default();
+        let far = shadow_distance(&frustum, &settings, &floor);
+        let splits = cascade_splits(frustum.near, far, settings.count, settings.split_lambda);
+        let fade_starts = far - settings.blend * (far - splits[splits.len() - 2]);
+        // 1e-5: a few ULP of 3 m through the splits' powers.
+        assert!(fade_starts >= 3.0 - 1e-5 && far < 3.5, "the fade starts at {fade_starts}, the reach is {far}");
+        let fixed = CascadeSettings { max_distance: Some(2.0), ..settings };
+        assert_eq!(shadow_distance(&frustum, &fixed, &floor), 2.0);
     }
 
     #[test]

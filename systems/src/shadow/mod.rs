@@ -21,15 +21,19 @@ use bevy_ecs::prelude::*;
 use candela_engine::assets::Assets;
 use candela_engine::backend::{Backend, BackendKind, DeviceState};
 use candela_engine::components::{
-    Camera, Fov, GlobalTransform, Mesh3d, Name, NotShadowCaster, Projection, RenderOrigin, ShadowFilter,
+    Camera, Fov, GlobalTransform, Mesh3d, MeshMaterial, Name, NotShadowCaster, Projection, RenderOrigin, ShadowFilter,
     ShadowSettings, Transform, WorldAabb, entity_label,
 };
 use candela_engine::frame::{FrameReport, PassId, PassInfo, PassTimer, RenderMode, SceneFeatures};
 use candela_engine::light::{PunctualLight, SceneLights};
+use candela_engine::material::Material;
+use candela_engine::material::gpu::GpuMaterials;
 use candela_engine::math::{Aabb, Frustum, flattens};
 use candela_engine::mesh::Mesh;
 use candela_engine::mesh::gpu::{GpuMeshes, MeshUploads};
 use candela_engine::shadow::{DepthMap, LightShadow, MapKey, MapLayout, ShadowMaps, ShadowView};
+use candela_engine::texture::Texture;
+use candela_engine::texture::gpu::GpuTextures;
 use candela_engine::{Engine, Plugin};
 use glam::{Mat4, Vec3};
 
@@ -114,15 +118,33 @@ pub struct Caster<'a> {
     /// The mesh's asset index (the GPU twin keeps meshes uploaded by it).
     pub mesh_id: usize,
     pub world_from_local: Mat4,
+    /// The caster's material where it has an alpha cut-out (its cuts cast no shadow), with
+    /// its asset index (the GPU's material table's) and the textures it reads.
+    pub cutout: Option<CasterCutout<'a>>,
+}
+
+/// A caster's cut-out: what the depth pass's alpha test reads.
+#[derive(Clone, Copy, Debug)]
+pub struct CasterCutout<'a> {
+    pub material: &'a Material,
+    pub material_id: usize,
+    pub textures: &'a Assets<Texture>,
 }
 
 type DepthRenderer<'a> = dyn FnMut(ShadowView, &[Caster]) -> Option<DepthMap> + Send + 'a;
 
+/// A shadow caster of the frame: its entity, its caster record, its world bounds.
+struct CasterEntry<'a> {
+    entity: Entity,
+    caster: Caster<'a>,
+    bounds: Aabb,
+}
+
 /// Every shadow caster of the frame, in spawn order.
 struct CasterSet<'a, 'r> {
-    list: Vec<(Entity, usize, &'a Mesh, Mat4, Aabb)>,
+    list: Vec<CasterEntry<'a>>,
     bounds: Aabb,
-    /// Of every caster's entity, mesh asset and transform.
+    /// Of every caster's entity, mesh asset and transform, and what its cut-out reads.
     signature: u64,
     depth: std::sync::Mutex<&'r mut DepthRenderer<'r>>,
 }
@@ -134,8 +156,10 @@ impl CasterSet<'_, '_> {
         let frustum = Frustum::from_clip_from_world(&view.clip_from_world());
         self.list
             .iter()
-            .filter(|(e, _, _, _, b)| frustum.intersects_aabb(b) && emitter.is_none_or(|em| em.may_shadow(*e, b)))
-            .map(|&(_, mesh_id, mesh, world_from_local, _)| Caster { mesh, mesh_id, world_from_local })
+            .filter(|c| {
+                frustum.intersects_aabb(&c.bounds) && emitter.is_none_or(|em| em.may_shadow(c.entity, &c.bounds))
+            })
+            .map(|c| c.caster)
             .collect()
     }
 
@@ -204,11 +228,13 @@ struct ShadowInputs<'w, 's> {
     casters: Query<
         'w,
         's,
-        (Entity, &'static Mesh3d, &'static GlobalTransform, &'static WorldAabb),
+        (Entity, &'static Mesh3d, &'static GlobalTransform, &'static WorldAabb, Option<&'static MeshMaterial>),
         Without<NotShadowCaster>,
     >,
     scene_meshes: Query<'w, 's, &'static WorldAabb, With<Mesh3d>>,
     meshes: Res<'w, Assets<Mesh>>,
+    materials: Res<'w, Assets<Material>>,
+    textures: Res<'w, Assets<Texture>>,
     backend: Res<'w, Backend>,
     origin: Res<'w, RenderOrigin>,
     maps: ResMut<'w, ShadowMaps>,
@@ -224,6 +250,7 @@ fn render_shadow_maps(mut inputs: ShadowInputs) {
 fn render_shadow_maps_on_gpu(
     mut inputs: ShadowInputs,
     (meshes, mut shared): (Res<Assets<Mesh>>, ResMut<GpuMeshes>),
+    (mut pool, mut table): (ResMut<GpuTextures>, ResMut<GpuMaterials>),
     mut state: Local<Option<DeviceState<gpu::GpuShadows>>>,
 ) {
     let Some(device) = inputs.backend.gpu().cloned() else { return };
@@ -231,6 +258,23 @@ fn render_shadow_maps_on_gpu(
         Ok(shadows) => shadows,
         Err(e) => return inputs.report.failed(PassId::Shadow, &e.to_string()),
     };
+    // Cut-out casters read the engine's material table and texture pool (the raster and trace
+    // passes' too): brought up to date here only when a caster has a cut-out.
+    let cutouts = inputs.casters.iter().any(|c| c.4.is_some_and(|m| inputs.materials.get(m.0).has_cutout()));
+    let mut texture_bytes = 0;
+    if cutouts {
+        match pool.sync(&device, &inputs.textures) {
+            Ok(bytes) => texture_bytes = bytes,
+            Err(e) => return inputs.report.failed(PassId::Shadow, &e.to_string()),
+        }
+        let (_, layout) = pool.current().expect("synced");
+        table.sync(&device, &inputs.materials, layout);
+    }
+    let surfaces = pool
+        .current()
+        .zip(table.buffer())
+        .filter(|_| cutouts)
+        .map(|((texture_pool, _), material_table)| gpu::CasterSurfaces { material_table, texture_pool });
     let mut errors = Vec::new();
     let mut uploads = MeshUploads::default();
     make_shadow_maps(&mut inputs, &mut |view, casters| {
@@ -244,7 +288,7 @@ fn render_shadow_maps_on_gpu(
             .collect();
         on_device
             .and_then(|slices| Ok((shared.pool_on(&device, &mut uploads)?, slices)))
-            .and_then(|(pool, slices)| shadows.render_depth_of(view, casters, (&pool, &slices)))
+            .and_then(|(pool, slices)| shadows.render_depth_of(view, casters, (&pool, &slices), surfaces))
             .map_err(|e| errors.push(e.to_string()))
             .ok()
     });
@@ -252,6 +296,7 @@ fn render_shadow_maps_on_gpu(
         ("meshes_uploaded", uploads.meshes),
         ("bytes_uploaded", uploads.bytes),
         ("pool_bytes_copied_on_device", uploads.bytes_copied_on_device),
+        ("texture_bytes_uploaded", texture_bytes),
     ];
     inputs.report.ran(PassId::Shadow, 0.0, &counts);
     if let Some(first) = errors.first() {
@@ -260,20 +305,50 @@ fn render_shadow_maps_on_gpu(
 }
 
 fn make_shadow_maps(inputs: &mut ShadowInputs, depth: &mut DepthRenderer) {
-    let ShadowInputs { lights, shadowed, cameras, casters, scene_meshes, meshes, backend, origin, maps, report } =
-        inputs;
+    let ShadowInputs {
+        lights,
+        shadowed,
+        cameras,
+        casters,
+        scene_meshes,
+        meshes,
+        materials,
+        textures,
+        backend,
+        origin,
+        maps,
+        report,
+    } = inputs;
     let timer = PassTimer::start();
     // Maps are rendered in render space; the caster matrices in the signature are too, so a
     // moved origin renders them again.
     let mut list: Vec<_> = casters
         .iter()
-        .map(|(e, m, g, b)| (e, m.0.index(), meshes.get(m.0), origin.relative(g), origin.aabb(b)))
-        .filter(|c| !flattens(&c.3)) // As in the raster pass: a flattened entity is not drawn.
+        .map(|(entity, m, g, b, material)| {
+            let cutout = material
+                .map(|h| (h.0.index(), materials.get(h.0)))
+                .filter(|(_, m)| m.has_cutout())
+                .map(|(material_id, material)| CasterCutout { material, material_id, textures });
+            let caster =
+                Caster { mesh: meshes.get(m.0), mesh_id: m.0.index(), world_from_local: origin.relative(g), cutout };
+            CasterEntry { entity, caster, bounds: origin.aabb(b) }
+        })
+        .filter(|c| !flattens(&c.caster.world_from_local)) // As in the raster pass: a flattened entity is not drawn.
         .collect();
-    list.sort_by_key(|c| c.0);
-    let casters_signature =
-        signature(list.iter().map(|(e, handle, _, m, _)| (e.to_bits(), *handle, matrix_bits(m))).collect::<Vec<_>>());
-    let bounds = list.iter().fold(Aabb::EMPTY, |acc, c| acc.union(c.4));
+    list.sort_by_key(|c| c.entity);
+    // A cut-out's shadow changes with its material and textures too.
+    let cutout_ticks =
+        list.iter().any(|c| c.caster.cutout.is_some()).then(|| (materials.change_tick(), textures.change_tick()));
+    let casters_signature = signature((
+        list.iter()
+            .map(|c| {
+                let cutout = c.caster.cutout.map(|k| k.material_id);
+                (c.entity.to_bits(), c.caster.mesh_id, matrix_bits(&c.caster.world_from_local), cutout)
+            })
+            .collect::<Vec<_>>(),
+        cutout_ticks,
+    ));
+    let bounds = list.iter().fold(Aabb::EMPTY, |acc, c| acc.union(c.bounds));
     let set = CasterSet { list, bounds, signature: casters_signature, depth: std::sync::Mutex::new(depth) };
     let scene_bounds = scene_meshes.iter().fold(Aabb::EMPTY, |acc, b| acc.union(origin.aabb(b)));
     let mut skipped: Vec<(String, String)> = Vec::new();

@@ -89,6 +89,20 @@ impl TraceMesh {
         uv_pair(&self.uvs, self.uvs1.as_deref(), i)
     }
 
+    /// Both uv sets and the vertex colour (white without colours) at barycentrics `b` of
+    /// triangle `prim`.
+    pub fn uv_and_color(&self, prim: usize, b: [f32; 3]) -> (Vec4, Vec4) {
+        let tri = self.triangles[prim];
+        let uv = b[0] * self.uv_pair(tri[0] as usize)
+            + b[1] * self.uv_pair(tri[1] as usize)
+            + b[2] * self.uv_pair(tri[2] as usize);
+        let color = self
+            .colors
+            .as_ref()
+            .map_or(Vec4::ONE, |c| b[0] * c[tri[0] as usize] + b[1] * c[tri[1] as usize] + b[2] * c[tri[2] as usize]);
+        (uv, color)
+    }
+
     fn local_bounds(&self) -> Aabb {
         match self.sphere {
             Some(s) => Aabb { min: s.center - s.radius, max: s.center + s.radius },
@@ -274,12 +288,22 @@ impl TraceScene {
             origin: inst.object_from_world.transform_point3(ray.origin),
             dir: inst.object_from_world.transform_vector3(ray.dir),
         };
+        let material = &self.materials[inst.material as usize];
+        let cutout = material.has_cutout();
         if let Some(s) = inst.mesh.sphere {
-            return intersect_sphere(&local, s.center, s.radius, 0.0, t_max).map(|t| SlotHit {
-                t,
-                slot: 0,
-                b: [0.0; 3],
-            });
+            // Past a cut root, the other root (at most two: each try starts after the last).
+            let mut t_min = 0.0;
+            loop {
+                let t = intersect_sphere(&local, s.center, s.radius, t_min, t_max)?;
+                let cut = cutout && {
+                    let uv = sphere_uv((local.origin + local.dir * t - s.center) / s.radius);
+                    material.is_cut(&self.textures, Vec4::new(uv.x, uv.y, uv.x, uv.y), Vec4::ONE)
+                };
+                if !cut {
+                    return Some(SlotHit { t, slot: 0, b: [0.0; 3] });
+                }
+                t_min = t;
+            }
         }
         let shear = RayShear::new(local.dir);
         let packet_ray = shear.packet_ray(&local);
@@ -307,9 +331,12 @@ impl TraceScene {
                     } else {
                         tested.within(lane, t_max)
                     };
+                    let slot = first + PACKET_LANES * k + lane;
+                    // The any-hit test: a hit where the surface is cut is no hit.
+                    let hit = hit.filter(|h| !cutout || !self.cuts(mesh, mesh.bvh.order[slot] as usize, h.b, material));
                     if let Some(h) = hit {
                         t_max = h.t;
-                        best = Some(SlotHit { t: h.t, slot: first + PACKET_LANES * k + lane, b: h.b });
+                        best = Some(SlotHit { t: h.t, slot, b: h.b });
                         if any_hit {
                             return -1.0;
                         }
@@ -325,6 +352,13 @@ impl TraceScene {
             mesh.bvh.traverse(local.origin, inv_dir, t_max, test_leaf);
         }
         best
+    }
+
+    /// Whether `material`'s cut-out removes the surface of triangle `prim` of `mesh` at
+    /// barycentrics `b`.
+    fn cuts(&self, mesh: &TraceMesh, prim: usize, b: [f32; 3], material: &Material) -> bool {
+        let (uv, color) = mesh.uv_and_color(prim, b);
+        material.is_cut(&self.textures, uv, color)
     }
 
     /// The hit's material, its textures (if any) read at the hit's footprint; a normal map
@@ -425,14 +459,9 @@ impl TraceScene {
                 let ns = b[0] * mesh.normals[tri[0] as usize]
                     + b[1] * mesh.normals[tri[1] as usize]
                     + b[2] * mesh.normals[tri[2] as usize];
-                let uv = b[0] * mesh.uv_pair(tri[0] as usize)
-                    + b[1] * mesh.uv_pair(tri[1] as usize)
-                    + b[2] * mesh.uv_pair(tri[2] as usize);
+                let (uv, color) = mesh.uv_and_color(hit.prim as usize, b);
                 let t = &mesh.tangents;
                 let t = b[0] * t[tri[0] as usize] + b[1] * t[tri[1] as usize] + b[2] * t[tri[2] as usize];
-                let color = mesh.colors.as_ref().map_or(Vec4::ONE, |c| {
-                    b[0] * c[tri[0] as usize] + b[1] * c[tri[1] as usize] + b[2] * c[tri[2] as usize]
-                });
                 (point, err, n, ns, uv, t, color)
             }
         };

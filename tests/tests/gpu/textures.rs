@@ -8,7 +8,7 @@ use candela_engine::assets::Assets;
 use candela_engine::frame::{PassId, RenderMode, TraceOptions};
 use candela_engine::gpu_bytes::GpuBytes;
 use candela_engine::image::flip;
-use candela_engine::material::{Material, SurfaceUv, TextureSlot, set_texture_filter};
+use candela_engine::material::{Cutout, Material, SurfaceUv, TextureSlot, set_texture_filter};
 use candela_engine::texture::gpu::{TEXTURE_POOL_PARTS, pool_bytes, pool_declarations, write_texture_ref};
 use candela_engine::texture::{
     Channel, ColorSpace, Sampler, Texture, TextureFilter, TextureRef, UvSet, UvTransform, Wrap, WrapMode,
@@ -174,11 +174,14 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     let q = 4u * i;
     let m = tinted(material_at(materials[i], queries[q], queries[q + 1u], queries[q + 2u]), queries[q + 3u]);
-    out[5u * i] = m.emission;
-    out[5u * i + 1u] = m.a;
-    out[5u * i + 2u] = m.b;
-    out[5u * i + 3u] = mapped_direction(m);
-    out[5u * i + 4u] = bump_gradient(m);
+    out[6u * i] = m.emission;
+    out[6u * i + 1u] = m.a;
+    out[6u * i + 2u] = m.b;
+    out[6u * i + 3u] = mapped_direction(m);
+    out[6u * i + 4u] = bump_gradient(m);
+    // The cut-out reads the material as it is, before `material_at` resolves its textures.
+    let alpha = alpha_at(materials[i], queries[q], queries[q + 3u]);
+    out[6u * i + 5u] = vec4<f32>(alpha, select(0.0, 1.0, is_cut(materials[i], queries[q], queries[q + 3u])), 0.0, 0.0);
 }
 "#;
 
@@ -186,7 +189,8 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
 /// `normal_at`, and the bump map's gradient, `height_gradient`) on random materials of every
 /// surface, half of them under a vertex colour, each slot textured with probability ½ (a random
 /// texture, channel, uv set and filter; a normal map or a bump map, never both, as scenes are
-/// validated), at random uvs and footprints of about a texel: the resolved records' parameters
+/// validated), half of them with a random cut-out (its alpha, `alpha_at`, and verdict, `is_cut`,
+/// compared too), at random uvs and footprints of about a texel: the resolved records' parameters
 /// within 1e-4·|x| + 1e-5 (the filter test's bound, a factor times a texel; measured 13% of it
 /// on both adapters). The bump gradient is compared as the height differences it is made of
 /// (the gradient times a texel, over the scale): two lookups of texels up to 4, so within
@@ -201,7 +205,7 @@ fn the_wgsl_material_resolver_matches_the_rust_one() {
     let handles: Vec<_> = pool.iter().map(|(h, _)| h).collect();
     let (words, layout) = pool_bytes(&pool);
     let (mut records, mut queries, mut cpu) = (GpuBytes::new(), GpuBytes::new(), Vec::new());
-    let (mut cpu_bump, mut texels) = (Vec::new(), Vec::new());
+    let (mut cpu_bump, mut texels, mut cuts) = (Vec::new(), Vec::new(), Vec::new());
     // A bump gradient as its height differences one texel apart.
     let differences = |g: [f32; 4], per_texel: Vec2| [g[0] * per_texel.x, g[1] * per_texel.y, g[2], g[3]];
     for _ in 0..M {
@@ -209,6 +213,9 @@ fn the_wgsl_material_resolver_matches_the_rust_one() {
         m.emission = Vec3::new(r.unit(), r.unit(), r.unit()) * 4.0;
         m.textures.normal_scale = r.range(0.0, 2.0);
         m.textures.bump_scale = r.range(0.1, 2.0) * if r.unit() < 0.5 { -1.0 } else { 1.0 };
+        if r.unit() < 0.5 {
+            m.cutout = Some(Cutout { cutoff: r.unit(), alpha: r.unit() });
+        }
         let mut per_texel = Vec2::ZERO;
         for slot in TextureSlot::ALL {
             if r.unit() < 0.5 && !(slot == TextureSlot::Height && m.has_normal_map()) {
@@ -245,6 +252,7 @@ fn the_wgsl_material_resolver_matches_the_rust_one() {
         let bump = m.height_gradient(&pool, &at).map(|(set, g)| [g.x, g.y, set as u32 as f32, 1.0]);
         cpu_bump.extend(differences(bump.unwrap_or([0.0; 4]), per_texel));
         texels.push(per_texel);
+        cuts.push((m.alpha_at(&pool, at.uv, at.color), m.is_cut(&pool, at.uv, at.color), m.cutout));
     }
     let declarations = pool_declarations(0, [0, 1, 2, 3]);
     let source = assemble(&[&TEXTURE], &[&declarations, RESOLVER_KERNEL]);
@@ -255,9 +263,19 @@ fn the_wgsl_material_resolver_matches_the_rust_one() {
             &source,
             &[&words.0, &empty, &empty, &empty, &records.0, &queries.0],
             M as u32,
-            (M * 80) as u64,
+            (M * 96) as u64,
         ));
-        let (parameters, bumps): (Vec<_>, Vec<_>) = out.chunks(20).map(|c| (&c[..16], &c[16..])).unzip();
+        let (parameters, bumps): (Vec<_>, Vec<_>) = out.chunks(24).map(|c| (&c[..16], &c[16..20])).unzip();
+        // Alpha: a point lookup's alpha times two factors, within the parameters' bound; the
+        // verdict the same wherever alpha is further than that bound from the cutoff.
+        let mut worst_alpha = 0.0f32;
+        for (i, (c, &(alpha, cut, cutout))) in out.chunks(24).zip(&cuts).enumerate() {
+            let bound = 1e-4 * alpha.abs() + 1e-5;
+            worst_alpha = worst_alpha.max((c[20] - alpha).abs() / bound);
+            let decided = cutout.is_some_and(|k| (alpha - k.cutoff).abs() > bound);
+            assert!(!decided || (c[21] == 1.0) == cut, "material {i}: alpha {alpha} (gpu {}), cut {cut}", c[20]);
+        }
+        assert!(worst_alpha <= 1.0, "alpha: {:.0}% of the bound", 100.0 * worst_alpha);
         let parameters: Vec<f32> = parameters.concat();
         let bumps: Vec<f32> = bumps
             .iter()
@@ -267,12 +285,13 @@ fn the_wgsl_material_resolver_matches_the_rust_one() {
         let (e, at) = super::bsdf::worst_error(&cpu, &parameters, 1e-4, 1e-5);
         let (bump_e, bump_at) = super::bsdf::worst_error(&cpu_bump, &bumps, 0.0, 2.0 * (4.0 * 1e-4 + 1e-5));
         println!(
-            "material resolver on {}: {:.2}% of the bound (cpu {}, gpu {}); bump gradients {:.2}% of theirs",
+            "material resolver on {}: {:.2}% of the bound (cpu {}, gpu {}); bump gradients {:.2}% of theirs; alpha {:.2}%",
             gpu.summary,
             e * 100.0,
             cpu[at],
             parameters[at],
             bump_e * 100.0,
+            worst_alpha * 100.0,
         );
         assert!(e <= 1.0, "parameter {at} (material {}): cpu {} gpu {}", at / 16, cpu[at], parameters[at]);
         assert!(
@@ -435,6 +454,17 @@ fn textured_emission_rasterizes_as_on_the_cpu() {
 fn every_scalar_parameter_reads_its_texture() {
     on_every_adapter("textured parameters", |gpu| {
         candela_tests::textured_parameters::every_scalar_parameter_reads_its_texture(&candela_tests::On::Wgpu(gpu));
+    });
+}
+
+/// Alpha cut-outs in the wgpu rasterizer, shadow maps and tracer (`cutouts.rs` says how).
+#[test]
+fn alpha_cutouts_cut_the_view_the_shadows_and_the_rays() {
+    on_every_adapter("cut-outs", |gpu| {
+        let on = candela_tests::On::Wgpu(gpu);
+        candela_tests::cutouts::rays_and_shadows_pass_through_the_cut(&on);
+        candela_tests::cutouts::a_fully_cut_surface_casts_no_shadow(&on);
+        candela_tests::cutouts::the_raster_and_traced_shadows_of_a_cut_out_agree(&on);
     });
 }
 

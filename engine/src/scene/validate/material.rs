@@ -8,7 +8,7 @@ use glam::{Vec2, Vec3};
 use super::At;
 use crate::material::microfacet::Ggx;
 use crate::material::{
-    BlinnPhong, Conductor, Dielectric, Diffuse, Material, Pbr, ShadingFrequency, Surface, TextureSlot,
+    BlinnPhong, Conductor, Cutout, Dielectric, Diffuse, Material, Pbr, ShadingFrequency, Surface, TextureSlot,
 };
 use crate::scene::SceneError;
 use crate::scene::desc::*;
@@ -110,6 +110,14 @@ impl At<'_> {
         self.single_factor("bump", t, "a bump map's factor (its scale)", |f, v| self.finite(f, v))
     }
 
+    /// A cut-out's cutoff and alpha factor, each in [0, 1].
+    fn cutout(&self, desc: &Option<CutoutDesc>) -> Result<Option<Cutout>, SceneError> {
+        let Some(d) = desc else { return Ok(None) };
+        let cutoff = self.unit("cutout.cutoff", d.cutoff.unwrap_or(0.5))?;
+        let alpha = self.unit("cutout.alpha", d.alpha.unwrap_or(1.0))?;
+        Ok(Some(Cutout { cutoff, alpha }))
+    }
+
     /// An occlusion map: adds it, and returns its strength (the factor, one number in [0, 1];
     /// default 1).
     fn occlusion_map(&self, desc: &Option<TextureDesc>, textures: &mut Textures) -> Result<f32, SceneError> {
@@ -202,42 +210,55 @@ fn material_of(
     textures: &mut Textures,
 ) -> Result<Material, SceneError> {
     // A reflective surface with its normal, bump and occlusion maps, whose scales and strength
-    // the material keeps.
+    // the material keeps, and its cut-out (the surfaces with a base colour have one).
     let mapped = |mut material: Material,
-                  (normal, bump, occlusion): (&Option<TextureDesc>, &Option<TextureDesc>, &Option<TextureDesc>),
+                  (normal, bump, occlusion, cutout): (
+        &Option<TextureDesc>,
+        &Option<TextureDesc>,
+        &Option<TextureDesc>,
+        &Option<CutoutDesc>,
+    ),
                   textures: &mut Textures| {
         material.textures.normal_scale = at.normal_map(normal, textures)?;
         material.textures.bump_scale = at.bump_map(bump, normal, textures)?;
         material.textures.occlusion_strength = at.occlusion_map(occlusion, textures)?;
+        material.cutout = at.cutout(cutout)?;
         Ok::<Material, SceneError>(material)
     };
     Ok(match m {
-        MaterialDesc::Diffuse { albedo, normal, bump, occlusion, two_sided, shading } => mapped(
+        MaterialDesc::Diffuse { albedo, normal, bump, occlusion, cutout, two_sided, shading } => mapped(
             Material::reflective(
                 Surface::Diffuse(Diffuse { albedo: at.color("albedo", albedo, TextureSlot::Base, textures)? }),
                 *two_sided,
                 *shading,
             ),
-            (normal, bump, occlusion),
+            (normal, bump, occlusion, cutout),
             textures,
         )?,
-        MaterialDesc::BlinnPhong { diffuse, specular, shininess, normal, bump, occlusion, two_sided, shading } => {
-            mapped(
-                Material::reflective(
-                    Surface::BlinnPhong(BlinnPhong {
-                        diffuse: at.color("diffuse", diffuse, TextureSlot::Base, textures)?,
-                        specular: at.color("specular", specular, TextureSlot::Specular, textures)?,
-                        shininess: at.scalar("shininess", shininess, TextureSlot::Shininess, textures, |f, v| {
-                            at.positive(f, v)
-                        })?,
-                    }),
-                    *two_sided,
-                    *shading,
-                ),
-                (normal, bump, occlusion),
-                textures,
-            )?
-        }
+        MaterialDesc::BlinnPhong {
+            diffuse,
+            specular,
+            shininess,
+            normal,
+            bump,
+            occlusion,
+            cutout,
+            two_sided,
+            shading,
+        } => mapped(
+            Material::reflective(
+                Surface::BlinnPhong(BlinnPhong {
+                    diffuse: at.color("diffuse", diffuse, TextureSlot::Base, textures)?,
+                    specular: at.color("specular", specular, TextureSlot::Specular, textures)?,
+                    shininess: at
+                        .scalar("shininess", shininess, TextureSlot::Shininess, textures, |f, v| at.positive(f, v))?,
+                }),
+                *two_sided,
+                *shading,
+            ),
+            (normal, bump, occlusion, cutout),
+            textures,
+        )?,
         MaterialDesc::Conductor { eta, k, alpha, roughness, alpha_x, alpha_y, normal, bump, occlusion, two_sided } => {
             let ggx = match (alpha, roughness, alpha_x, alpha_y) {
                 (None, None, None, None) => Ggx { alpha_x: 0.0, alpha_y: 0.0 },
@@ -257,7 +278,7 @@ fn material_of(
             });
             mapped(
                 Material::reflective(surface, *two_sided, ShadingFrequency::Phong),
-                (normal, bump, occlusion),
+                (normal, bump, occlusion, &None),
                 textures,
             )?
         }
@@ -271,22 +292,29 @@ fn material_of(
                 _ => return Err(at.err("alpha", "give `alpha` or `roughness`, not both")),
             };
             let surface = Surface::Dielectric(Dielectric { ior: at.positive("ior", *ior)?, ggx });
-            mapped(Material::reflective(surface, true, ShadingFrequency::Phong), (normal, bump, occlusion), textures)?
+            mapped(
+                Material::reflective(surface, true, ShadingFrequency::Phong),
+                (normal, bump, occlusion, &None),
+                textures,
+            )?
         }
-        MaterialDesc::Pbr { base_color, metallic, roughness, normal, bump, occlusion, two_sided, shading } => mapped(
-            Material::reflective(
-                Surface::Pbr(Pbr {
-                    base_color: at.color("base_color", base_color, TextureSlot::Base, textures)?,
-                    metallic: at.scalar("metallic", metallic, TextureSlot::Metallic, textures, |f, v| at.unit(f, v))?,
-                    roughness: at
-                        .scalar("roughness", roughness, TextureSlot::Roughness, textures, |f, v| at.unit(f, v))?,
-                }),
-                *two_sided,
-                *shading,
-            ),
-            (normal, bump, occlusion),
-            textures,
-        )?,
+        MaterialDesc::Pbr { base_color, metallic, roughness, normal, bump, occlusion, cutout, two_sided, shading } => {
+            mapped(
+                Material::reflective(
+                    Surface::Pbr(Pbr {
+                        base_color: at.color("base_color", base_color, TextureSlot::Base, textures)?,
+                        metallic: at
+                            .scalar("metallic", metallic, TextureSlot::Metallic, textures, |f, v| at.unit(f, v))?,
+                        roughness: at
+                            .scalar("roughness", roughness, TextureSlot::Roughness, textures, |f, v| at.unit(f, v))?,
+                    }),
+                    *two_sided,
+                    *shading,
+                ),
+                (normal, bump, occlusion, cutout),
+                textures,
+            )?
+        }
         MaterialDesc::Emissive { radiance, surface, two_sided } => {
             if !allow_emission {
                 return Err(at.err("surface", "an Emissive material cannot be the surface of another"));
@@ -295,6 +323,10 @@ fn material_of(
                 Some(s) => material_of(at, s, false, textures)?,
                 None => Material::reflective(Surface::Black, false, ShadingFrequency::default()),
             };
+            if base.has_cutout() {
+                // A light's sampled points would fall in its cuts.
+                return Err(at.err("surface", "an Emissive material's surface cannot have a cut-out"));
+            }
             Material {
                 emission: at.color("radiance", radiance, TextureSlot::Emission, textures)?,
                 two_sided: *two_sided || base.two_sided,

@@ -123,6 +123,7 @@ impl TileContext<'_> {
         let dz1 = (tri.z[1] - tri.z[0]) * inv_area;
         let dz2 = (tri.z[2] - tri.z[0]) * inv_area;
         let material = &self.materials[tri.material as usize];
+        let cutout = material.has_cutout();
         let half = SUBPIXEL / 2;
         let step = edges.dx.map(|dx| dx * SUBPIXEL);
         let mut row = edges.biased_at(x0 as i64 * SUBPIXEL + half, y0 as i64 * SUBPIXEL + half);
@@ -133,7 +134,17 @@ impl TileContext<'_> {
                 let base = (line + (px - origin[0]) as usize) * SAMPLES;
                 let mut visible = 0u32;
                 let mut shade_at = None;
-                for (s, delta) in sample_delta.iter().enumerate() {
+                // The alpha test, before any depth is written: once per pixel, at its centre when
+                // the triangle covers it, else at its first covered sample (`material::cutout`).
+                let cut = cutout && {
+                    let inside = |e: &[i64; 3]| e.iter().all(|&x| x >= 0);
+                    let covered = sample_delta.iter().map(|d| [0, 1, 2].map(|i| centre[i] + d[i])).find(inside);
+                    covered.is_some_and(|first| {
+                        let at = if inside(&centre) { centre } else { first };
+                        self.is_cut(chunk, tri, material, at, &edges)
+                    })
+                };
+                for (s, delta) in sample_delta.iter().enumerate().filter(|_| !cut) {
                     let e = [centre[0] + delta[0], centre[1] + delta[1], centre[2] + delta[2]];
                     if e[0] < 0 || e[1] < 0 || e[2] < 0 {
                         continue;
@@ -187,6 +198,15 @@ impl TileContext<'_> {
             vs[0].world * b[0] + vs[1].world * b[1] + vs[2].world * b[2],
             vs[0].prev_world * b[0] + vs[1].prev_world * b[1] + vs[2].prev_world * b[2],
         )
+    }
+
+    /// Whether `material`'s cut-out removes the triangle at biased edge values `e`.
+    fn is_cut(&self, chunk: &Chunk, tri: &Tri, material: &Material, e: [i64; 3], edges: &Edges) -> bool {
+        let b = perspective_barycentrics(tri, e, edges);
+        let vs = tri.v.map(|i| chunk.vertex(self.vertices, i));
+        let uv = vs[0].uv * b[0] + vs[1].uv * b[1] + vs[2].uv * b[2];
+        let tint = vs[0].tint * b[0] + vs[1].tint * b[1] + vs[2].tint * b[2];
+        material.is_cut(self.textures, uv, tint)
     }
 
     /// Perspective-correct interpolation at biased edge values `e`, then lighting.

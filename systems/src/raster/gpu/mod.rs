@@ -211,6 +211,7 @@ impl GpuRaster {
             vertex_lighting: draws.iter().any(|d| materials[d.material as usize].shading != ShadingFrequency::Phong),
             motion: view.motion.is_some(),
             textures: draws.iter().any(|d| materials[d.material as usize].is_textured()),
+            cutouts: draws.iter().any(|d| materials[d.material as usize].has_cutout()),
             split_texture_pool: surfaces.texture_pool.split,
         };
         let pipeline = self.layouts.pipeline(&gpu, target, features)?;

@@ -62,6 +62,8 @@ pub struct Features {
     pub vertex_lighting: bool,
     pub motion: bool,
     pub textures: bool,
+    /// Whether any drawn material has an alpha cut-out.
+    pub cutouts: bool,
     /// The texture pool takes more than one binding.
     pub split_texture_pool: bool,
 }
@@ -165,6 +167,7 @@ impl Layouts {
             ("VERTEX_LIGHTING", flag(features.vertex_lighting)),
             ("MOTION", flag(features.motion)),
             ("TEXTURES", flag(features.textures)),
+            ("CUTOUTS", flag(features.cutouts)),
             ("TEXTURE_PART_SHIFT", candela_engine::texture::gpu::part_shift(gpu) as f64),
             ("TEXTURE_POOL_SPLIT", flag(features.split_texture_pool)),
         ];

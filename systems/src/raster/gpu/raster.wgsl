@@ -19,6 +19,8 @@ override VERTEX_LIGHTING: bool = true;
 override MOTION: bool = true;
 // Whether any drawn material has a texture.
 override TEXTURES: bool = true;
+// Whether any drawn material has an alpha cut-out.
+override CUTOUTS: bool = true;
 
 struct View {
     clip_from_world: mat4x4<f32>,
@@ -249,6 +251,11 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> FragmentOut {
     let dworld_dy = (dpdyFine(in.world * q) - in.world * dpdyFine(q)) / q;
     var m = materials[draw.material];
     if !front && m.two_sided == 0u {
+        discard;
+    }
+    // The alpha test (`material::cutout`), at the pixel centre, before the depth write (a
+    // discarding shader's fragments write depth only if kept).
+    if CUTOUTS && is_cut(m, in.uv, in.tint) {
         discard;
     }
     let ng = in.geometric_normal;

@@ -22,7 +22,12 @@ struct ShadowView {
 @group(0) @binding(0) var<uniform> view: ShadowView;
 @group(1) @binding(0) var<storage, read> positions: array<f32>;
 @group(1) @binding(1) var<storage, read> indices: array<u32>;
-@group(2) @binding(0) var<uniform> world_from_local: mat4x4<f32>;
+// A caster's placement, and its material (x) where it has a cut-out (`cutout.wgsl`).
+struct Caster {
+    world_from_local: mat4x4<f32>,
+    material: vec4<u32>,
+}
+@group(2) @binding(0) var<uniform> caster: Caster;
 @group(0) @binding(1) var<storage, read_write> depths: array<atomic<u32>>;
 
 struct VertexOut {
@@ -34,11 +39,15 @@ struct VertexOut {
 fn corner(triangle: u32, k: u32) -> vec3<f32> {
     let i = indices[3u * triangle + k];
     let local = vec3<f32>(positions[3u * i], positions[3u * i + 1u], positions[3u * i + 2u]);
-    return (world_from_local * vec4<f32>(local, 1.0)).xyz;
+    return (caster.world_from_local * vec4<f32>(local, 1.0)).xyz;
 }
 
 @vertex
 fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
+    return caster_vertex(vertex);
+}
+
+fn caster_vertex(vertex: u32) -> VertexOut {
     let triangle = vertex / 3u;
     let world = corner(triangle, vertex % 3u);
     let q0 = (view.view_from_world * vec4<f32>(corner(triangle, 0u), 1.0)).xyz;
@@ -61,24 +70,29 @@ fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
 
 @fragment
 fn fs_main(in: VertexOut) {
+    store_depth(in.clip, in.plane);
+}
+
+// Keeps the nearest depth where the texel at `clip` meets the caster's `plane`.
+fn store_depth(clip: vec4<f32>, plane: vec4<f32>) {
     // The texel centre's map point (`ShadowView::texel_center`) and its ray.
     let res = view.params.z;
-    let xy = vec2<f32>(in.clip.x / res * 2.0 - 1.0, 1.0 - in.clip.y / res * 2.0);
+    let xy = vec2<f32>(clip.x / res * 2.0 - 1.0, 1.0 - clip.y / res * 2.0);
     var o = vec3<f32>(xy * view.params.x, 0.0);
     var d = vec3<f32>(0.0, 0.0, -1.0);
     if view.params.y != 0.0 {
         o = vec3<f32>(0.0);
         d = vec3<f32>(xy * view.params.x, -1.0);
     }
-    let nd = dot(in.plane.xyz, d);
+    let nd = dot(plane.xyz, d);
     if nd == 0.0 {
         discard;
     }
-    let t = (in.plane.w - dot(in.plane.xyz, o)) / nd;
+    let t = (plane.w - dot(plane.xyz, o)) / nd;
     if t <= 0.0 {
         discard;
     }
-    let texel = u32(in.clip.y) * u32(res) + u32(in.clip.x);
+    let texel = u32(clip.y) * u32(res) + u32(clip.x);
     atomicMax(&depths[texel], 0xffffffffu - bitcast<u32>(t));
 }
 

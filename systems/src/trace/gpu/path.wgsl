@@ -77,6 +77,19 @@ fn pool_color(v: u32) -> vec4<f32> {
     return pool_uvs[2u * v + 1u];
 }
 
+// `TraceMesh::uv_and_color`: both uv sets and the vertex colour at barycentrics b of the
+// triangle with pool vertices v.
+struct UvAndColor {
+    uv: vec4<f32>,
+    color: vec4<f32>,
+}
+
+fn pool_uv_and_color(v: vec3<u32>, b: vec3<f32>) -> UvAndColor {
+    let uv = b.x * pool_uv(v.x) + b.y * pool_uv(v.y) + b.z * pool_uv(v.z);
+    let color = b.x * pool_color(v.x) + b.y * pool_color(v.y) + b.z * pool_color(v.z);
+    return UvAndColor(uv, color);
+}
+
 // --- Hit points (`TraceScene::interaction`) ---
 
 struct Interaction {
@@ -126,9 +139,10 @@ fn interaction(ray: Ray, hit: Hit) -> Interaction {
         prim = bitcast<u32>(tri.v0.w);
         let v = pool_triangle(hit.instance, prim);
         ns_obj = b.x * pool_normal(v.x) + b.y * pool_normal(v.y) + b.z * pool_normal(v.z);
-        uv = b.x * pool_uv(v.x) + b.y * pool_uv(v.y) + b.z * pool_uv(v.z);
+        let at = pool_uv_and_color(v, b);
+        uv = at.uv;
+        color = at.color;
         t_obj = b.x * pool_tangent(v.x) + b.y * pool_tangent(v.y) + b.z * pool_tangent(v.z);
-        color = b.x * pool_color(v.x) + b.y * pool_color(v.y) + b.z * pool_color(v.z);
     }
     let m = instances[hit.instance].world_from_object;
     let normal_matrix = instances[hit.instance].normal_matrix;

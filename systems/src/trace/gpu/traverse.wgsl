@@ -1,7 +1,7 @@
 // The two-level walk of the traced scene: a binary BVH over the instances' world boxes, and in
 // each instance a binary BVH over its triangles (or one exact sphere). Nearest child first for
-// closest hits; the first hit ends an occlusion query. The twin of `TraceScene::{intersect,
-// occluded}` (which walk the same trees collapsed to 8-wide nodes on the CPU).
+// closest hits; the first hit ends an occlusion query; a cut-out's cuts are no hits (the
+// any-hit test, `material::cutout`). The twin of `TraceScene::{intersect, occluded}` (which walk the same trees collapsed to 8-wide nodes on the CPU).
 //
 // The stack: one private array per level, `STACK_SIZE` entries. A walk pushes at most one node
 // per level of the tree and the builder caps every tree's depth at `bvh::MAX_DEPTH` (63), so it
@@ -107,17 +107,35 @@ fn local_ray(index: u32, ray: Ray) -> Ray {
     return Ray((m * vec4<f32>(ray.origin, 1.0)).xyz, (m * vec4<f32>(ray.dir, 0.0)).xyz);
 }
 
+// `TraceScene::cuts`: whether instance `index`'s cut-out removes its triangle `prim` at
+// barycentrics b (the any-hit test).
+fn cuts_triangle(index: u32, prim: u32, b: vec3<f32>) -> bool {
+    let v = pool_triangle(index, prim);
+    let at = pool_uv_and_color(v, b);
+    return is_cut(materials[instances[index].material], at.uv, at.color);
+}
+
 // The closest hit in one instance before t_max (with `any_hit`, the first found); `instance`
-// is left for the caller.
+// is left for the caller. A hit where the instance's material is cut is no hit.
 fn hit_in_instance(index: u32, ray: Ray, t_max_in: f32, any_hit: bool) -> Hit {
     let local = local_ray(index, ray);
+    let cutout = materials[instances[index].material].cutout.x >= 0.0;
     if instances[index].is_sphere != 0u {
         let sphere = instances[index].sphere;
-        let t = intersect_sphere(local, sphere.xyz, sphere.w, 0.0, t_max_in);
-        if t < 0.0 {
-            return no_hit();
+        // Past a cut root, the other root (at most two: each try starts after the last).
+        var t_min = 0.0;
+        for (var root = 0u; root < 2u; root++) {
+            let t = intersect_sphere(local, sphere.xyz, sphere.w, t_min, t_max_in);
+            if t < 0.0 {
+                return no_hit();
+            }
+            let n = (local.origin + local.dir * t - sphere.xyz) / sphere.w;
+            if !cutout || !is_cut(materials[instances[index].material], sphere_uv(n).xyxy, vec4<f32>(1.0)) {
+                return Hit(true, t, index, 0u, vec3<f32>(0.0));
+            }
+            t_min = t;
         }
-        return Hit(true, t, index, 0u, vec3<f32>(0.0));
+        return no_hit();
     }
     let root = instances[index].root;
     if root == NONE {
@@ -141,7 +159,7 @@ fn hit_in_instance(index: u32, ray: Ray, t_max_in: f32, any_hit: bool) -> Hit {
             for (var i = 0u; i < count; i++) {
                 let slot = n.offset + i;
                 let h = intersect_triangle(local, sh, triangles[slot].v0.xyz, triangles[slot].v1.xyz, triangles[slot].v2.xyz, t_max);
-                if h.ok {
+                if h.ok && !(cutout && cuts_triangle(index, bitcast<u32>(triangles[slot].v0.w), h.b)) {
                     t_max = h.t;
                     best = Hit(true, h.t, index, slot, h.b);
                     if any_hit {
