@@ -13,6 +13,9 @@ bumps_height.png  128×128 RGB, the bumps' height itself (grey, 1 at a bump's to
              relief as a bump map.
 bumps_ao.png 128×128 RGB, the bumps' ambient occlusion in R: 1 on a bump's top, down to 0.45
              at its foot and 0.7 on the flat between them.
+leaf.png     128×128 RGBA, a leaf for an alpha cut-out: opaque (alpha 255) inside its outline,
+             |x| < 0.42·(1 − y²)^0.7 about the vertical midrib plus a short stalk, transparent
+             (alpha 0) outside; green, darker along the midrib and six veins.
 worn_mr.png  128×128 RGB, glTF's metallic-roughness packing: roughness in G (vertical stripes,
              0.15 to 0.85), metallic in B (1 on the left half, 0 on the right).
 """
@@ -22,13 +25,13 @@ import struct
 import zlib
 
 
-def write_png(path, width, height, rows):
+def write_png(path, width, height, rows, alpha=False):
     raw = b"".join(b"\x00" + bytes(row) for row in rows)
 
     def chunk(kind, data):
         return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
 
-    header = struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)
+    header = struct.pack(">IIBBBBB", width, height, 8, 6 if alpha else 2, 0, 0, 0)
     with open(path, "wb") as f:
         f.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", header) + chunk(b"IDAT", zlib.compress(raw, 9)) + chunk(b"IEND", b""))
 
@@ -106,8 +109,26 @@ def worn():
     write_png("worn_mr.png", n, n, rows)
 
 
+def leaf():
+    n = 128
+    rows = []
+    for j in range(n):
+        row = []
+        for i in range(n):
+            x, y = 2 * (i + 0.5) / n - 1, 2 * (j + 0.5) / n - 1
+            blade = y < 0.85 and abs(x) < 0.42 * max(0.0, 1 - ((y + 0.1) / 0.95) ** 2) ** 0.7
+            stalk = 0.8 <= y < 0.98 and abs(x) < 0.03
+            vein = abs(x) < 0.02 or any(abs(y + 0.7 * abs(x) - k) < 0.02 for k in (-0.5, -0.1, 0.3))
+            shade = 0.55 if vein else 1.0
+            opaque = blade or stalk
+            row += [round(60 * shade), round(150 * shade), round(40 * shade), 255 if opaque else 0]
+        rows.append(row)
+    write_png("leaf.png", n, n, rows, alpha=True)
+
+
 if __name__ == "__main__":
     checker()
     globe()
     bumps()
     worn()
+    leaf()
