@@ -1,16 +1,23 @@
-//! Textures under flat shading, the same test body on each rasterizer: a flat-shaded triangle
-//! reads its textures once, at its centroid, where it is lit (a point lookup). The floor quad's
-//! two triangles meet on its diagonal; with a texture black on its left half and white on its
-//! right, the lower-right triangle (centroid at u = ⅔) is lit white all over, the left half of
-//! the floor included, and the upper-left one (u = ⅓) black; a Phong-shaded floor shows the
-//! halves instead.
+//! Textures under the vertex- and face-lit shading frequencies, the same test bodies on each
+//! rasterizer. A flat-shaded triangle reads its textures once, at its centroid, where it is lit
+//! (a point lookup): the floor quad's two triangles meet on its diagonal; with a texture black
+//! on its left half and white on its right, the lower-right triangle (centroid at u = ⅔) is lit
+//! white all over, the left half of the floor included, and the upper-left one (u = ⅓) black; a
+//! Phong-shaded floor shows the halves instead. A Gouraud-shaded vertex reads its textures at its
+//! own uv (a point lookup) and the lit colours are interpolated: a floor textured with four
+//! texels, one at each corner, shades as the untextured floor whose vertex colours are those
+//! texels; a Phong-shaded floor shows the four texels as quadrants instead.
 
 use std::path::{Path, PathBuf};
 
+use candela_engine::assets::Assets;
+use candela_engine::frame::{PassId, RenderMode};
 use candela_engine::image::{Film, write_rgb8_png};
+use candela_engine::mesh::Mesh;
+use glam::Vec4;
 
 use crate::emission_textures::raster;
-use crate::{On, temp_dir};
+use crate::{On, engine, frame_on, temp_dir};
 
 const SIDE: u32 = 32;
 
@@ -57,4 +64,52 @@ pub fn flat_shading_reads_textures_at_the_centroid(on: &On) {
     // above the black half's exact 0.
     println!("phong white half: {}", phong.get(x, y).x);
     assert!(phong.get(x, y).x > 0.1, "phong ({x}, {y}): {}", phong.get(x, y));
+}
+
+/// The four texels (linear greys, a float image): (0, 0) 0.2, (1, 0) 0.4, (0, 1) 0.6, (1, 1) 0.8.
+const TEXELS: [f32; 4] = [0.2, 0.4, 0.6, 0.8];
+
+pub fn gouraud_shading_reads_textures_at_the_vertices(on: &On) {
+    let dir = temp_dir("gouraud-textures");
+    let texels: Vec<f32> = TEXELS.iter().flat_map(|&t| [t; 3]).collect();
+    image::Rgb32FImage::from_raw(2, 2, texels).unwrap().save(dir.join("corners.exr")).unwrap();
+    // Clamped, so a corner's uv (0 or 1) reads its own corner texel.
+    let texture = r#"Texture(file: "corners.exr", filter: Nearest, wrap: (u: Clamp, v: Clamp))"#;
+    let gouraud = raster(on, &scene(&dir, "gouraud", texture, "Gouraud"));
+    let phong = raster(on, &scene(&dir, "phong", texture, "Phong"));
+    // The quad's corners and their uvs (`mesh::quad`): (−1, −1) at (0, 1), (1, −1) at (1, 1),
+    // (1, 1) at (1, 0), (−1, 1) at (0, 0): texels (0, 1), (1, 1), (1, 0), (0, 0).
+    let corners = [TEXELS[2], TEXELS[3], TEXELS[1], TEXELS[0]].map(|t| Vec4::new(t, t, t, 1.0));
+    let colored = {
+        let mut e = on.place(engine(&scene(&dir, "colored", "1", "Gouraud")));
+        {
+            let mut meshes = e.world_mut().resource_mut::<Assets<Mesh>>();
+            let handle = meshes.iter().map(|(h, _)| h).next().expect("the floor's quad");
+            *meshes.get_mut(handle) = candela_engine::mesh::quad().with_colors(corners.to_vec()).unwrap();
+        }
+        e.world_mut().insert_resource(RenderMode::default());
+        frame_on(&mut e, on.backend(), &[PassId::Raster]);
+        let camera = e.cameras()[0];
+        e.frame(camera).expect("a film").clone()
+    };
+    // The same vertex colours, lit the same way and interpolated the same way: measured equal to
+    // the bit on the CPU; 1e-6 relative allows a backend's rounding in the texel decode.
+    let worst = gouraud
+        .pixels()
+        .iter()
+        .zip(colored.pixels())
+        .map(|(a, b)| ((*a - *b).abs() / a.max(*b).max(glam::Vec3::splat(1e-3))).max_element())
+        .fold(0.0, f32::max);
+    println!("gouraud with textures against vertex colours: {worst:.1e} relative");
+    assert!(worst <= 1e-6, "gouraud with textures differs from the vertex colours by {worst}");
+    // The negative control: Phong reads the texels per pixel, a quadrant each (measured 0.38
+    // relative to the interpolated floor; an eighth of that separates them).
+    let shown = phong
+        .pixels()
+        .iter()
+        .zip(gouraud.pixels())
+        .map(|(a, b)| ((*a - *b).abs() / a.max(*b).max(glam::Vec3::splat(1e-3))).max_element())
+        .fold(0.0, f32::max);
+    println!("phong against gouraud: {shown:.3}");
+    assert!(shown > 0.05, "phong shading shows no quadrants: {shown}");
 }

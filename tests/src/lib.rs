@@ -11,6 +11,7 @@ pub mod normal_maps;
 pub mod occlusion_maps;
 pub mod reference;
 pub mod shadow_cases;
+pub mod solid_textures;
 pub mod stats;
 pub mod textured_parameters;
 pub mod uv_sets;

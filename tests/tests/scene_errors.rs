@@ -48,6 +48,9 @@ const CASES: &[(&str, &[&str])] = &[
     ("normal_and_bump_map.ron", &["material 'wall', field `bump`", "a normal map or a bump map, not both"]),
     ("cutout_on_an_emitter.ron", &["material 'screen', field `surface`", "cannot have a cut-out"]),
     ("cutoff_out_of_range.ron", &["material 'leaf', field `cutout.cutoff`", "[0, 1]", "1.5"]),
+    ("solid_normal_map.ron", &["material 'wall', field `normal`", "not a normal, bump or emission map"]),
+    ("solid_with_a_transform.ron", &["material 'marble', field `albedo`", "object-space point", "`transform`"]),
+    ("texture_file_and_solid.ron", &["material 'board', field `albedo`", "`file` or `solid`, not both"]),
     ("unknown_texture_filter.ron", &["unknown_texture_filter.ron:2:", "`Box`", "`Nearest`"]),
 ];
 

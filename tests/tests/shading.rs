@@ -49,10 +49,13 @@ fn the_annotated_example_in_scenes_readme_loads_and_renders() {
     let readme = std::fs::read_to_string(candela_tests::scene("README.md")).unwrap();
     let start = readme.find("```ron\n").expect("a ron block") + "```ron\n".len();
     let end = start + readme[start..].find("```").unwrap();
-    // The example's texture, where its path says, beside the scene file.
+    // The example's textures, where its paths say, beside the scene file.
     let dir = candela_tests::temp_dir("readme");
     std::fs::create_dir_all(dir.join("textures")).unwrap();
-    std::fs::copy(candela_tests::scene("textures/checker.png"), dir.join("textures/checker.png")).unwrap();
+    for entry in std::fs::read_dir(candela_tests::scene("textures")).unwrap() {
+        let file = entry.unwrap().path();
+        std::fs::copy(&file, dir.join("textures").join(file.file_name().unwrap())).unwrap();
+    }
     let path = dir.join("example.ron");
     std::fs::write(&path, &readme[start..end]).unwrap();
     let mut e = candela_tests::engine(&path);

@@ -149,6 +149,12 @@ fn every_scalar_parameter_reads_its_texture() {
     candela_tests::textured_parameters::every_scalar_parameter_reads_its_texture(&candela_tests::On::Cpu);
 }
 
+/// Solid textures in the CPU rasterizer and tracer (`solid_textures.rs` says how).
+#[test]
+fn a_solid_checker_shows_the_objects_cells() {
+    candela_tests::solid_textures::a_solid_checker_shows_the_objects_cells(&candela_tests::On::Cpu);
+}
+
 /// Alpha cut-outs in the CPU rasterizer, shadow maps and tracer (`cutouts.rs` says how).
 #[test]
 fn rays_and_shadows_pass_through_the_cut() {
@@ -198,4 +204,10 @@ fn vertex_colors_multiply_the_base_color() {
 #[test]
 fn flat_shading_reads_textures_at_the_centroid() {
     candela_tests::flat_textures::flat_shading_reads_textures_at_the_centroid(&candela_tests::On::Cpu);
+}
+
+/// Textures under Gouraud shading in the CPU rasterizer (`flat_textures.rs` says how).
+#[test]
+fn gouraud_shading_reads_textures_at_the_vertices() {
+    candela_tests::flat_textures::gouraud_shading_reads_textures_at_the_vertices(&candela_tests::On::Cpu);
 }

@@ -21,7 +21,9 @@ pub const MAX_SUBDIVISIONS: u32 = 32;
 /// (`mesh::uv_pair`). The constant emission for an untextured material.
 pub fn mean_emission(material: &Material, textures: &Assets<Texture>, uvs: [Vec4; 3]) -> Vec3 {
     let Some(t) = material.textures.get(TextureSlot::Emission) else { return material.emission };
-    let texture = textures.get(t.texture);
+    // Validation gives emission images only (a light sample knows no object-space point).
+    let Some(image) = t.image() else { return material.emission };
+    let texture = textures.get(image);
     let size = Vec2::new(texture.width() as f32, texture.height() as f32);
     let corners = uvs.map(|v| t.transform.apply(t.uv_set.of(v)) * size);
     let extent = [corners[1] - corners[0], corners[2] - corners[0], corners[2] - corners[1]]

@@ -68,6 +68,13 @@ impl TextureSlot {
         )
     }
 
+    /// Whether a solid texture may feed the slot: a parameter read at a surface point. Not the
+    /// normal or bump map (their slopes are along the surface, and a solid's run through space),
+    /// nor emission (a light sample knows no object-space point).
+    pub fn takes_solid(self) -> bool {
+        !matches!(self, TextureSlot::Normal | TextureSlot::Height | TextureSlot::Emission)
+    }
+
     /// Whether the slot holds data (linear images), not colour (sRGB ones).
     pub fn is_data(self) -> bool {
         self.is_scalar() || self == TextureSlot::Normal
@@ -152,19 +159,21 @@ pub fn strip_textures(materials: &mut Assets<Material>) -> usize {
 }
 
 /// Where on a surface a material is resolved: the mesh's two uv sets (`mesh::uv_pair`: set 0
-/// in xy, set 1 in zw), their derivatives per pixel step (zero for a point lookup), and the
-/// vertex colour there (white for a mesh without colours).
+/// in xy, set 1 in zw), their derivatives per pixel step (zero for a point lookup), the vertex
+/// colour there (white for a mesh without colours), and the object-space point.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SurfaceUv {
     pub uv: Vec4,
     pub duv_dx: Vec4,
     pub duv_dy: Vec4,
     pub color: Vec4,
+    /// The point in its mesh's own frame (object space), where solid textures are read.
+    pub object: Vec3,
 }
 
 impl Default for SurfaceUv {
     fn default() -> SurfaceUv {
-        SurfaceUv { uv: Vec4::ZERO, duv_dx: Vec4::ZERO, duv_dy: Vec4::ZERO, color: Vec4::ONE }
+        SurfaceUv { uv: Vec4::ZERO, duv_dx: Vec4::ZERO, duv_dy: Vec4::ZERO, color: Vec4::ONE, object: Vec3::ZERO }
     }
 }
 
@@ -203,7 +212,8 @@ impl Material {
     pub fn height_gradient(&self, textures: &Assets<Texture>, at: &SurfaceUv) -> Option<(UvSet, Vec2)> {
         let t = self.textures.get(TextureSlot::Height)?;
         let linear = t.transform.linear();
-        let image = textures.get(t.texture);
+        // Validation gives bump maps images only: a solid's slope is along the surface, not uv.
+        let image = textures.get(t.image()?);
         let steps = texel_steps([image.width(), image.height()], linear.x_axis.length(), linear.y_axis.length());
         let height = |shift: Vec2| {
             t.lookup(textures, &SurfaceUv { uv: at.uv + t.uv_set.shift(shift), ..*at })[t.channel as usize]

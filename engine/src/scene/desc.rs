@@ -11,7 +11,7 @@ use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use crate::backend::BackendChoice;
 use crate::components::Tonemap;
 use crate::material::ShadingFrequency;
-use crate::texture::{Channel, TextureFilter, Wrap};
+use crate::texture::{Channel, SolidKind, TextureFilter, Wrap};
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, rename = "Scene")]
@@ -474,8 +474,12 @@ pub enum ScalarDesc {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, rename = "Texture")]
 pub struct TextureDesc {
-    /// An image (PNG, JPEG, HDR, EXR), relative to the scene file.
-    pub file: String,
+    /// An image (PNG, JPEG, HDR, EXR), relative to the scene file; or give `solid`.
+    #[serde(default)]
+    pub file: Option<String>,
+    /// A procedural solid texture instead of an image (`texture::solid`).
+    #[serde(default)]
+    pub solid: Option<SolidDesc>,
     /// Multiplies the texels. Default 1.
     #[serde(default)]
     pub factor: Option<Rgb>,
@@ -497,6 +501,23 @@ pub struct TextureDesc {
     /// uv' = offset + R(rotation) (scale ⊙ uv), as glTF's `KHR_texture_transform`.
     #[serde(default)]
     pub transform: Option<UvTransformDesc>,
+}
+
+/// A solid texture: `kind` Checker or Noise, `frequency` cells (lattice steps) per object-space
+/// unit (default 1), fBm `octaves` for noise (1…8, default 4), and the range its value spans
+/// (`low`, `high`: default 0 and 1).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, rename = "Solid")]
+pub struct SolidDesc {
+    pub kind: SolidKind,
+    #[serde(default)]
+    pub frequency: Option<f32>,
+    #[serde(default)]
+    pub octaves: Option<u32>,
+    #[serde(default)]
+    pub low: Option<f32>,
+    #[serde(default)]
+    pub high: Option<f32>,
 }
 
 /// An alpha cut-out: alpha = `alpha` × the base colour texture's alpha × the vertex colour's,

@@ -9,13 +9,13 @@ use bevy_ecs::world::World;
 use glam::Vec3;
 
 use super::SceneError;
-use super::validate::{MeshSource, TextureSource, ValidLight, ValidScene};
+use super::validate::{MeshSource, TextureFile, ValidLight, ValidScene, ValidSource};
 use crate::assets::{AssetSource, Assets, Handle};
 use crate::backend::BackendChoice;
 use crate::components::{ChildOf, Mesh3d, MeshMaterial, Name, NoFrustumCulling, NotShadowCaster};
 use crate::material::Material;
 use crate::mesh::{self, Mesh};
-use crate::texture::{Texture, TextureRef, UvSet, load_texture};
+use crate::texture::{Texture, TextureRef, TextureSource, UvSet, load_texture};
 
 /// Scene-wide settings from the file.
 #[derive(Resource, Clone, Debug, PartialEq)]
@@ -77,23 +77,24 @@ pub fn spawn(world: &mut World, scene: &ValidScene) -> Result<Vec<Entity>, Scene
         }
     }
     // Textures in first-use order (materials in file order, slots in field order).
-    let mut textures: Vec<(&TextureSource, Texture)> = Vec::new();
+    let mut textures: Vec<(&TextureFile, Texture)> = Vec::new();
     for (name, m) in &scene.materials {
         for (_, t) in &m.textures {
-            if textures.iter().any(|(s, _)| *s == &t.source) {
+            let ValidSource::File(file) = &t.source else { continue };
+            if textures.iter().any(|(s, _)| *s == file) {
                 continue;
             }
-            let texture = load_texture(&t.source.path, t.source.color_space).map_err(|err| {
+            let texture = load_texture(&file.path, file.color_space).map_err(|err| {
                 SceneError::invalid(&scene.path, format!("material '{name}'"), t.field, err.to_string())
             })?;
-            textures.push((&t.source, texture));
+            textures.push((file, texture));
         }
     }
 
     world.init_resource::<Assets<Mesh>>();
     world.init_resource::<Assets<Material>>();
     world.init_resource::<Assets<Texture>>();
-    let texture_handles: HashMap<&TextureSource, Handle<Texture>> = {
+    let texture_handles: HashMap<&TextureFile, Handle<Texture>> = {
         let mut assets = world.resource_mut::<Assets<Texture>>();
         textures
             .into_iter()
@@ -121,11 +122,14 @@ pub fn spawn(world: &mut World, scene: &ValidScene) -> Result<Vec<Entity>, Scene
             .map(|(name, m)| {
                 let mut material = m.material;
                 for (slot, t) in &m.textures {
-                    let texture = texture_handles[&t.source];
+                    let source = match &t.source {
+                        ValidSource::File(file) => TextureSource::Image(texture_handles[file]),
+                        ValidSource::Solid(solid) => TextureSource::Solid(*solid),
+                    };
                     material.textures.set(
                         *slot,
                         TextureRef {
-                            texture,
+                            source,
                             uv_set: t.uv_set,
                             transform: t.transform,
                             sampler: t.sampler,

@@ -26,7 +26,8 @@ use bevy_ecs::resource::Resource;
 use super::color_space::ColorSpace;
 use super::filter::TextureFilter;
 use super::image::{Texels, Texture};
-use super::reference::{TextureRef, UvSet};
+use super::reference::{TextureRef, TextureSource, UvSet};
+use super::solid::SolidKind;
 use super::wrap::WrapMode;
 use crate::assets::{Assets, Handle};
 use crate::backend::{GpuContext, GpuError};
@@ -105,6 +106,8 @@ impl TexturePool {
 pub const GPU_TEXTURE_REF_SIZE: usize = 48;
 /// `TEXTURE_NONE`: a colour slot with no texture.
 pub const NO_TEXTURE: u32 = u32::MAX;
+/// A `TextureRef` record's info.x for a solid texture (`TEXTURE_SOLID`): no image in the pool.
+pub const SOLID_TEXTURE: u32 = u32::MAX - 1;
 /// Words before the first level record (the sRGB table).
 const HEADER_WORDS: usize = 256;
 
@@ -202,14 +205,29 @@ pub fn write_texture_ref(out: &mut GpuBytes, reference: Option<&TextureRef>, lay
         out.u32s(&[NO_TEXTURE, 0, 0, 0]).f32s(&[0.0; 8]);
         return;
     };
-    let (first, levels) = layout.of(r.texture);
+    let channel = (r.channel as u32) << CHANNEL_SHIFT;
+    let image = match r.source {
+        TextureSource::Image(image) => image,
+        TextureSource::Solid(solid) => {
+            // info: the solid tag, its kind, its octaves, the channel; offset: frequency and
+            // range (`solid_value` in texture.wgsl).
+            let kind = match solid.kind {
+                SolidKind::Checker => 0,
+                SolidKind::Noise => 1,
+            };
+            out.u32s(&[SOLID_TEXTURE, kind, solid.octaves, channel]);
+            out.f32s(&[solid.frequency, solid.low, solid.high, 0.0]).f32s(&[0.0; 4]);
+            return;
+        }
+    };
+    let (first, levels) = layout.of(image);
     let s = &r.sampler;
     let uv_set = match r.uv_set {
         UvSet::Uv0 => 0,
         UvSet::Uv1 => UV_SET_BIT,
     };
     let wrap = wrap_code(s.wrap.u) | wrap_code(s.wrap.v) << 4;
-    out.u32s(&[first, levels, filter_code(s.filter), wrap | uv_set | (r.channel as u32) << CHANNEL_SHIFT]);
+    out.u32s(&[first, levels, filter_code(s.filter), wrap | uv_set | channel]);
     let t = &r.transform;
     out.f32s(&[t.offset.x, t.offset.y, s.max_anisotropy, 0.0]);
     out.f32s(&t.linear().to_cols_array());
@@ -265,6 +283,8 @@ mod tests {
         let pool = pool_declarations(0, [0, 1, 2, 3]);
         let wgsl = crate::wgsl::constants(&crate::wgsl::TEXTURE, &pool);
         assert_eq!(wgsl["TEXTURE_NONE"], NO_TEXTURE as f64);
+        assert_eq!(wgsl["TEXTURE_SOLID"], SOLID_TEXTURE as f64);
+        assert_eq!(wgsl["SOLID_MAX_OCTAVES"], crate::texture::solid::MAX_OCTAVES as f64);
         for (filter, name) in
             TextureFilter::ALL.into_iter().zip(["NEAREST", "BILINEAR", "TRILINEAR", "ANISOTROPIC", "EWA"])
         {

@@ -2,7 +2,8 @@
 //! renderer reads them through (`filter`, `ewa`), from a surface's uv and its footprint.
 //!
 //! One Rust definition of each filter lives here; the GPU twin mirrors it and is tested
-//! against it. Colour textures are sRGB-decoded before filtering (`color_space`).
+//! against it. Colour textures are sRGB-decoded before filtering (`color_space`). Solid
+//! textures (`solid`) are functions of the object-space point instead of images.
 //!
 //! A texture reference in a scene (RON):
 //!
@@ -20,6 +21,7 @@ mod image;
 mod load;
 pub mod mip;
 mod reference;
+pub mod solid;
 mod uv_transform;
 mod wrap;
 
@@ -35,6 +37,7 @@ pub use filter::{
 pub use footprint::Footprint;
 pub use image::{MAX_TEXTURE_SIZE, MipLevel, Texels, Texture, TextureError};
 pub use load::{TextureLoadError, load_texture, texture_from_image};
-pub use reference::{Channel, TextureRef, UvSet};
+pub use reference::{Channel, TextureRef, TextureSource, UvSet};
+pub use solid::{SolidKind, SolidTexture};
 pub use uv_transform::UvTransform;
 pub use wrap::{Wrap, WrapMode};

@@ -7,6 +7,11 @@
 // Tests compare every filter against Rust on random footprints, on a pool split at small parts.
 
 const TEXTURE_NONE: u32 = 0xffffffffu;
+// A solid texture's record (`texture::solid`): info.y its kind, info.z its octaves; offset.x
+// its frequency, offset.y and z its range.
+const TEXTURE_SOLID: u32 = 0xfffffffeu;
+const SOLID_CHECKER: u32 = 0u;
+const SOLID_MAX_OCTAVES: u32 = 8u;
 const FILTER_NEAREST: u32 = 0u;
 const FILTER_BILINEAR: u32 = 1u;
 const FILTER_TRILINEAR: u32 = 2u;
@@ -288,6 +293,100 @@ fn texture_sample(r: TextureRef, uvs: vec4<f32>, dx_uvs: vec4<f32>, dy_uvs: vec4
     }
 }
 
+// --- Solid textures (`texture/solid.rs`) ---
+
+// `mix`: the lowbias32 finaliser.
+fn solid_mix(v: u32) -> u32 {
+    var x = v;
+    x ^= x >> 16u;
+    x *= 0x7feb352du;
+    x ^= x >> 15u;
+    x *= 0x846ca68bu;
+    return x ^ (x >> 16u);
+}
+
+// `lattice_hash`.
+fn lattice_hash(cell: vec3<i32>) -> u32 {
+    var h = 0x9e3779b9u;
+    h = solid_mix(h ^ bitcast<u32>(cell.x));
+    h = solid_mix(h ^ bitcast<u32>(cell.y));
+    h = solid_mix(h ^ bitcast<u32>(cell.z));
+    return h;
+}
+
+// `lattice_gradient`: one of the twelve cube-edge directions, in `EDGES`' order.
+fn lattice_gradient(cell: vec3<i32>) -> vec3<f32> {
+    let k = lattice_hash(cell) % 12u;
+    let s = vec2<f32>(select(1.0, -1.0, (k & 1u) != 0u), select(1.0, -1.0, (k & 2u) != 0u));
+    if k < 4u {
+        return vec3<f32>(s.x, s.y, 0.0);
+    }
+    if k < 8u {
+        return vec3<f32>(s.x, 0.0, s.y);
+    }
+    return vec3<f32>(0.0, s.x, s.y);
+}
+
+fn noise_corner(base: vec3<i32>, f: vec3<f32>, d: vec3<i32>) -> f32 {
+    return dot(lattice_gradient(base + d), f - vec3<f32>(d));
+}
+
+// Rust's a + (b − a)·t (WGSL's `mix` rounds differently).
+fn solid_lerp(a: f32, b: f32, t: f32) -> f32 {
+    return a + (b - a) * t;
+}
+
+// `gradient_noise`: Perlin's improved noise.
+fn gradient_noise(p: vec3<f32>) -> f32 {
+    let cell = floor(p);
+    let f = p - cell;
+    let base = vec3<i32>(cell);
+    let fade = f * f * f * (f * (f * 6.0 - 15.0) + 10.0);
+    let x00 = solid_lerp(noise_corner(base, f, vec3<i32>(0, 0, 0)), noise_corner(base, f, vec3<i32>(1, 0, 0)), fade.x);
+    let x10 = solid_lerp(noise_corner(base, f, vec3<i32>(0, 1, 0)), noise_corner(base, f, vec3<i32>(1, 1, 0)), fade.x);
+    let x01 = solid_lerp(noise_corner(base, f, vec3<i32>(0, 0, 1)), noise_corner(base, f, vec3<i32>(1, 0, 1)), fade.x);
+    let x11 = solid_lerp(noise_corner(base, f, vec3<i32>(0, 1, 1)), noise_corner(base, f, vec3<i32>(1, 1, 1)), fade.x);
+    return solid_lerp(solid_lerp(x00, x10, fade.y), solid_lerp(x01, x11, fade.y), fade.z);
+}
+
+// `fbm`.
+fn fbm(p: vec3<f32>, octaves: u32) -> f32 {
+    var sum = 0.0;
+    var weight = 0.0;
+    var amplitude = 1.0;
+    var q = p;
+    for (var o = 0u; o < clamp(octaves, 1u, SOLID_MAX_OCTAVES); o++) {
+        sum += amplitude * gradient_noise(q);
+        weight += amplitude;
+        amplitude *= 0.5;
+        q *= 2.0;
+    }
+    return sum / weight;
+}
+
+// `SolidTexture::value` at object-space point p.
+fn solid_value(r: TextureRef, p: vec3<f32>) -> f32 {
+    let q = p * r.offset.x;
+    var t: f32;
+    if r.info.y == SOLID_CHECKER {
+        let cell = floor(q);
+        let parity = cell.x + cell.y + cell.z;
+        t = select(0.0, 1.0, parity - 2.0 * floor(parity * 0.5) == 1.0);
+    } else {
+        t = clamp(0.5 + 0.5 * fbm(q, r.info.z), 0.0, 1.0);
+    }
+    return r.offset.y + (r.offset.z - r.offset.y) * t;
+}
+
+// A slot's texel at a surface point: its image's filtered texel, or its solid's value at the
+// object-space point `p` (alpha 1).
+fn slot_texel(r: TextureRef, uvs: vec4<f32>, duv_dx: vec4<f32>, duv_dy: vec4<f32>, p: vec3<f32>) -> vec4<f32> {
+    if r.info.x == TEXTURE_SOLID {
+        return vec4<f32>(vec3<f32>(solid_value(r, p)), 1.0);
+    }
+    return texture_sample(r, uvs, duv_dx, duv_dy);
+}
+
 // The slots of a material's `textures` (`TextureSlot::ALL`).
 const SLOT_BASE: u32 = 0u;
 const SLOT_SPECULAR: u32 = 1u;
@@ -313,10 +412,10 @@ fn texel_steps(r: TextureRef) -> vec2<f32> {
 
 // `Material::at`: the material with each textured parameter multiplied by its texel (a colour by
 // its RGB, a scalar by its channel), every slot read through one call site (llvmpipe inlines
-// each). The normal map's direction (`Material::normal_at`) is left in its slot's `linear`,
+// each); p is the object-space point solid textures read. The normal map's direction (`Material::normal_at`) is left in its slot's `linear`,
 // w = 1, for `mapped_direction`; the bump map's gradient (`Material::height_gradient`) in its
 // slot's, for `bump_gradient`.
-fn material_at(m: Material, uv: vec4<f32>, duv_dx: vec4<f32>, duv_dy: vec4<f32>) -> Material {
+fn material_at(m: Material, uv: vec4<f32>, duv_dx: vec4<f32>, duv_dy: vec4<f32>, p: vec3<f32>) -> Material {
     var out = m;
     var heights = vec3<f32>(0.0);
     var steps = vec2<f32>(0.0);
@@ -338,7 +437,7 @@ fn material_at(m: Material, uv: vec4<f32>, duv_dx: vec4<f32>, duv_dy: vec4<f32>)
             let second = (r.info.w & TEXTURE_UV_SET_BIT) != 0u;
             at = uv + select(vec4<f32>(shift, 0.0, 0.0), vec4<f32>(0.0, 0.0, shift), second);
         }
-        let texel = texture_sample(r, at, duv_dx, duv_dy);
+        let texel = slot_texel(r, at, duv_dx, duv_dy, p);
         let c = texel.rgb;
         let x = texel[(r.info.w >> TEXTURE_CHANNEL_SHIFT) & 3u];
         let kind = m.surface;
@@ -430,7 +529,8 @@ fn alpha_at(m: Material, uvs: vec4<f32>, color: vec4<f32>) -> f32 {
     }
     var texel = 1.0;
     let r = m.textures[SLOT_BASE];
-    if r.info.x != TEXTURE_NONE {
+    // A solid's alpha is 1.
+    if r.info.x != TEXTURE_NONE && r.info.x != TEXTURE_SOLID {
         texel = texture_point(r, uvs).w;
     }
     return m.cutout.y * texel * color.w;

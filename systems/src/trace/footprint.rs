@@ -57,7 +57,7 @@ impl<'a> FootprintModel<'a> {
     pub fn surface_uv(&self, scene: &TraceScene, si: &Interaction) -> SurfaceUv {
         let (dpdx, dpdy) = self.position_derivatives(si.p, si.ng);
         let (duv_dx, duv_dy) = (scene.uv_differential(si, dpdx), scene.uv_differential(si, dpdy));
-        SurfaceUv { uv: si.uv, duv_dx, duv_dy, color: si.color }
+        SurfaceUv { uv: si.uv, duv_dx, duv_dy, color: si.color, object: si.p_object }
     }
 }
 

@@ -175,6 +175,8 @@ pub struct Interaction {
     pub tangent: Vec4,
     /// The vertex colour (white for a mesh without colours).
     pub color: Vec4,
+    /// The point in its mesh's own frame, where solid textures are read.
+    pub p_object: Vec3,
     pub material: u32,
     pub instance: u32,
     pub prim: u32,
@@ -483,6 +485,7 @@ impl TraceScene {
             uv,
             tangent,
             color,
+            p_object: p_obj,
             material: inst.material,
             instance: hit.instance,
             prim: hit.prim,

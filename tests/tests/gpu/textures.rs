@@ -11,7 +11,8 @@ use candela_engine::image::flip;
 use candela_engine::material::{Cutout, Material, SurfaceUv, TextureSlot, set_texture_filter};
 use candela_engine::texture::gpu::{TEXTURE_POOL_PARTS, pool_bytes, pool_declarations, write_texture_ref};
 use candela_engine::texture::{
-    Channel, ColorSpace, Sampler, Texture, TextureFilter, TextureRef, UvSet, UvTransform, Wrap, WrapMode,
+    Channel, ColorSpace, Sampler, SolidKind, SolidTexture, Texture, TextureFilter, TextureRef, UvSet, UvTransform,
+    Wrap, WrapMode,
 };
 use candela_engine::wgsl::{TEXTURE, assemble};
 use candela_tests::gpu::{f32s, on_every_adapter, use_gpu};
@@ -93,7 +94,7 @@ fn the_wgsl_filters_match_the_rust_ones() {
         let sampler = Sampler { filter, wrap, max_anisotropy: [1.0, 4.0, 16.0][(r.next_u64() % 3) as usize] };
         let uv_set = [UvSet::Uv0, UvSet::Uv1][(r.next_u64() % 2) as usize];
         let texture = handles[(r.next_u64() % 3) as usize];
-        let reference = TextureRef { texture, uv_set, transform, sampler, channel: Channel::R };
+        let reference = TextureRef { uv_set, transform, sampler, channel: Channel::R, ..TextureRef::new(texture) };
         // Footprints from a thousandth of a texel to the whole texture, anisotropic to 1:100;
         // the two uv sets independent, so reading the wrong one shows.
         let mut footprint = || {
@@ -160,6 +161,61 @@ fn the_wgsl_filters_match_the_rust_ones() {
     });
 }
 
+const SOLID_KERNEL: &str = r#"
+@group(0) @binding(0) var<storage, read> refs: array<TextureRef>;
+@group(0) @binding(1) var<storage, read> points: array<vec4<f32>>;
+@group(0) @binding(2) var<storage, read_write> out: array<f32>;
+
+@compute @workgroup_size(64)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let i = id.x;
+    if i >= arrayLength(&refs) {
+        return;
+    }
+    out[i] = solid_value(refs[i], points[i].xyz);
+}
+"#;
+
+/// `solid_value` in WGSL against `SolidTexture::value` on random checkers and noises (random
+/// frequencies, octaves and ranges) at random points within ±20 of the origin: within 1e-5
+/// (values in [0, 1] from the hash's exact integers, a fade polynomial and up to eight octaves
+/// of trilinear blends: a few ULP each; measured 0 on both adapters). Checker points within
+/// 1e-3 cells of a cell border are left out (the backends may round the scaled point to either
+/// side). A wrong hash, gradient table or fade would move the noise by a good part of its range.
+#[test]
+fn the_wgsl_solid_textures_match_the_rust_ones() {
+    const N: usize = 8192;
+    let mut r = Random::new(43);
+    let (mut refs, mut points, mut cpu, mut kept) = (GpuBytes::new(), GpuBytes::new(), Vec::new(), Vec::new());
+    let layout = pool_bytes(&Assets::default()).1;
+    for i in 0..N {
+        let kind = if i % 2 == 0 { SolidKind::Checker } else { SolidKind::Noise };
+        let solid = random_solid(&mut r, kind);
+        let p = Vec3::new(r.range(-20.0, 20.0), r.range(-20.0, 20.0), r.range(-20.0, 20.0));
+        write_texture_ref(&mut refs, Some(&TextureRef::solid(solid)), &layout);
+        points.f32s(&p.extend(0.0).to_array());
+        cpu.push(solid.value(p));
+        let q = p * solid.frequency;
+        let border = (q - q.round()).abs().min_element() < 1e-3;
+        kept.push(kind == SolidKind::Noise || !border);
+    }
+    // The pool is declared (the filters name it) but unread: solids have no texels.
+    let declarations = pool_declarations(0, [8, 9, 10, 11]);
+    let source = assemble(&[&TEXTURE], &[&declarations, SOLID_KERNEL]);
+    on_every_adapter("solid textures", |gpu| {
+        let out = f32s(&candela_tests::gpu::run_compute(gpu, &source, &[&refs.0, &points.0], N as u32, (N * 4) as u64));
+        let worst = (0..N).filter(|&i| kept[i]).map(|i| (out[i] - cpu[i]).abs()).fold(0.0f32, f32::max);
+        println!("solid textures on {}: worst difference {worst:.1e}", gpu.summary);
+        assert!(worst <= 1e-5, "solid textures differ by {worst}");
+    });
+}
+
+/// A solid of `kind` with a random frequency (0.5…8 per unit), octaves (1…8) and range.
+fn random_solid(r: &mut Random, kind: SolidKind) -> SolidTexture {
+    let octaves = 1 + (r.next_u64() % 8) as u32;
+    SolidTexture { kind, frequency: r.range(0.5, 8.0), octaves, low: r.range(0.0, 0.5), high: r.range(0.5, 1.0) }
+}
+
 /// Bindings 0–3 are the pool's parts.
 const RESOLVER_KERNEL: &str = r#"
 @group(0) @binding(4) var<storage, read> materials: array<Material>;
@@ -172,8 +228,8 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     if i >= arrayLength(&materials) {
         return;
     }
-    let q = 4u * i;
-    let m = tinted(material_at(materials[i], queries[q], queries[q + 1u], queries[q + 2u]), queries[q + 3u]);
+    let q = 5u * i;
+    let m = tinted(material_at(materials[i], queries[q], queries[q + 1u], queries[q + 2u], queries[q + 4u].xyz), queries[q + 3u]);
     out[6u * i] = m.emission;
     out[6u * i + 1u] = m.a;
     out[6u * i + 2u] = m.b;
@@ -229,6 +285,13 @@ fn the_wgsl_material_resolver_matches_the_rust_one() {
                 let uv_set = [UvSet::Uv0, UvSet::Uv1][(r.next_u64() % 2) as usize];
                 let texture = handles[(r.next_u64() % 3) as usize];
                 m.textures.set(slot, TextureRef { sampler, channel, uv_set, ..TextureRef::new(texture) });
+                // A quarter of the parameter slots read noise instead (a solid's slots, as
+                // validation allows them; the checker's cell edges are `solid_textures`' test).
+                if slot.takes_solid() && r.unit() < 0.25 {
+                    let solid = random_solid(&mut r, SolidKind::Noise);
+                    m.textures.set(slot, TextureRef { channel, ..TextureRef::solid(solid) });
+                    continue;
+                }
                 if slot == TextureSlot::Height {
                     let image = pool.get(texture);
                     per_texel = Vec2::new(1.0 / image.width() as f32, 1.0 / image.height() as f32)
@@ -239,9 +302,10 @@ fn the_wgsl_material_resolver_matches_the_rust_one() {
         let v = |r: &mut Random, scale: f32| Vec4::new(r.unit(), r.unit(), r.unit(), r.unit()) * scale;
         // Half the points with a vertex colour.
         let color = if r.unit() < 0.5 { v(&mut r, 1.0) } else { Vec4::ONE };
-        let at = SurfaceUv { uv: v(&mut r, 2.0), duv_dx: v(&mut r, 0.01), duv_dy: v(&mut r, 0.01), color };
+        let object = (v(&mut r, 4.0) - Vec4::splat(2.0)).truncate();
+        let at = SurfaceUv { uv: v(&mut r, 2.0), duv_dx: v(&mut r, 0.01), duv_dy: v(&mut r, 0.01), color, object };
         m.write_gpu(&mut records, &layout);
-        for q in [at.uv, at.duv_dx, at.duv_dy, at.color] {
+        for q in [at.uv, at.duv_dx, at.duv_dy, at.color, object.extend(0.0)] {
             queries.f32s(&q.to_array());
         }
         let mut resolved = GpuBytes::new();
@@ -601,10 +665,13 @@ fn vertex_colors_multiply_the_base_color() {
     });
 }
 
-/// Flat shading reads textures at the centroid, on wgpu (`flat_textures.rs` says how).
+/// Flat shading reads textures at the centroid and Gouraud shading at the vertices, and a solid
+/// checker shows the object's cells, on wgpu (`flat_textures.rs`, `solid_textures.rs` say how).
 #[test]
-fn flat_shading_reads_textures_at_the_centroid() {
+fn flat_and_gouraud_shading_read_textures_where_they_light() {
     on_every_adapter("flat textures", |gpu| {
         candela_tests::flat_textures::flat_shading_reads_textures_at_the_centroid(&candela_tests::On::Wgpu(gpu));
+        candela_tests::flat_textures::gouraud_shading_reads_textures_at_the_vertices(&candela_tests::On::Wgpu(gpu));
+        candela_tests::solid_textures::a_solid_checker_shows_the_objects_cells(&candela_tests::On::Wgpu(gpu));
     });
 }

@@ -12,19 +12,27 @@ use crate::material::{
 };
 use crate::scene::SceneError;
 use crate::scene::desc::*;
-use crate::texture::{Channel, ColorSpace, Sampler, UvSet, UvTransform};
+use crate::texture::solid::MAX_OCTAVES;
+use crate::texture::{Channel, ColorSpace, Sampler, SolidTexture, UvSet, UvTransform};
 
 /// A texture file as loaded: one asset per (file, colour space).
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
-pub struct TextureSource {
+pub struct TextureFile {
     pub path: PathBuf,
     pub color_space: ColorSpace,
+}
+
+/// What a checked texture reference reads: a file still to load, or a solid texture.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ValidSource {
+    File(TextureFile),
+    Solid(SolidTexture),
 }
 
 /// A checked texture reference, before its file is loaded.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ValidTexture {
-    pub source: TextureSource,
+    pub source: ValidSource,
     pub uv_set: UvSet,
     pub transform: UvTransform,
     pub sampler: Sampler,
@@ -150,9 +158,12 @@ impl At<'_> {
         slot: TextureSlot,
         textures: &mut Textures,
     ) -> Result<(), SceneError> {
-        if t.file.is_empty() {
-            return Err(self.err(field, "a texture needs a `file`"));
-        }
+        let file = match (&t.file, &t.solid) {
+            (Some(_), Some(_)) => return Err(self.err(field, "give a texture `file` or `solid`, not both")),
+            (None, Some(solid)) => return self.solid(field, t, solid, slot, textures),
+            (Some(file), None) if !file.is_empty() => file,
+            _ => return Err(self.err(field, "a texture needs a `file` (an image) or `solid` (a procedural texture)")),
+        };
         // Whether the entities' meshes have set 1 is checked when they are loaded (`spawn`).
         let uv_set = match t.uv_set.unwrap_or(0) {
             0 => UvSet::Uv0,
@@ -183,11 +194,54 @@ impl At<'_> {
         // linear regardless).
         let color_space = if slot.is_data() { ColorSpace::Linear } else { ColorSpace::Srgb };
         let dir = self.path.parent().unwrap_or(std::path::Path::new("."));
-        let source = TextureSource { path: dir.join(&t.file), color_space };
+        let source = ValidSource::File(TextureFile { path: dir.join(file), color_space });
         let sampler =
             Sampler { filter: t.filter.unwrap_or_default(), wrap: t.wrap.unwrap_or_default(), max_anisotropy };
         let channel = t.channel.unwrap_or_default();
         textures.push((slot, ValidTexture { source, uv_set, transform, sampler, channel, field }));
+        Ok(())
+    }
+}
+
+impl At<'_> {
+    /// Checks a solid texture reference and adds it for `slot`: a parameter a surface point
+    /// reads (`TextureSlot::takes_solid`), without an image's uv fields.
+    fn solid(
+        &self,
+        field: &'static str,
+        t: &TextureDesc,
+        d: &SolidDesc,
+        slot: TextureSlot,
+        textures: &mut Textures,
+    ) -> Result<(), SceneError> {
+        if !slot.takes_solid() {
+            let why = "a solid texture feeds parameters, not a normal, bump or emission map (their slopes and light samples need uv)";
+            return Err(self.err(field, why));
+        }
+        if t.uv_set.is_some()
+            || t.transform.is_some()
+            || t.filter.is_some()
+            || t.wrap.is_some()
+            || t.max_anisotropy.is_some()
+        {
+            let why = "a solid texture reads the object-space point: `uv_set`, `transform`, `filter`, `wrap` and `max_anisotropy` are an image's";
+            return Err(self.err(field, why));
+        }
+        let frequency = self.positive(&format!("{field}.solid.frequency"), d.frequency.unwrap_or(1.0))?;
+        let octaves = d.octaves.unwrap_or(4);
+        if !(1..=MAX_OCTAVES).contains(&octaves) {
+            return Err(self.err(field, format!("solid octaves is {octaves}; it must be 1…{MAX_OCTAVES}")));
+        }
+        let low = self.finite(field, d.low.unwrap_or(0.0))?;
+        let high = self.finite(field, d.high.unwrap_or(1.0))?;
+        let solid = SolidTexture { kind: d.kind, frequency, octaves, low, high };
+        let channel = t.channel.unwrap_or_default();
+        let sampler = Sampler::default();
+        let source = ValidSource::Solid(solid);
+        textures.push((
+            slot,
+            ValidTexture { source, uv_set: UvSet::Uv0, transform: UvTransform::IDENTITY, sampler, channel, field },
+        ));
         Ok(())
     }
 }

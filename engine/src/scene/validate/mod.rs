@@ -21,7 +21,7 @@ use glam::{DVec3, Vec3};
 use self::camera::{camera, reference};
 use self::light::light;
 use self::material::material;
-pub use self::material::{TextureSource, ValidMaterial};
+pub use self::material::{TextureFile, ValidMaterial, ValidSource};
 use self::mesh::mesh;
 use self::transform::{spin, transform};
 use super::SceneError;

@@ -60,11 +60,13 @@ impl Chunk {
     }
 }
 
-/// The unclipped triangle's world positions and uvs (flat shading reads its centroid).
+/// The unclipped triangle's world positions, uvs, colours and object-space positions (flat
+/// shading reads its centroid).
 struct Original {
     world: [Vec3; 3],
     uv: [Vec4; 3],
     tint: [Vec4; 3],
+    object: [Vec3; 3],
 }
 
 pub struct Assembly<'a> {
@@ -105,7 +107,12 @@ impl Assembly<'_> {
                 continue; // Wholly outside one plane.
             }
             let world = verts.map(|v| v.world);
-            let original = Original { world, uv: verts.map(|v| v.uv), tint: verts.map(|v| v.tint) };
+            let original = Original {
+                world,
+                uv: verts.map(|v| v.uv),
+                tint: verts.map(|v| v.tint),
+                object: verts.map(|v| v.object),
+            };
             if codes[0] | codes[1] | codes[2] == 0 {
                 self.emit(&mut chunk, draw.material, material, verts.map(|v| v.clip), idx, &original);
                 continue;
@@ -197,7 +204,8 @@ impl Assembly<'_> {
             // lookup), where the lighting is.
             let uv = (original.uv[0] + original.uv[1] + original.uv[2]) / 3.0;
             let color = (original.tint[0] + original.tint[1] + original.tint[2]) / 3.0;
-            let here = material.at(self.textures, &SurfaceUv { uv, color, ..SurfaceUv::default() });
+            let object = (original.object[0] + original.object[1] + original.object[2]) / 3.0;
+            let here = material.at(self.textures, &SurfaceUv { uv, color, object, ..SurfaceUv::default() });
             self.lighting.radiance(&here, at, self.view.eye)
         } else {
             Vec3::ZERO

@@ -238,7 +238,8 @@ impl TileContext<'_> {
         };
         // The footprint is only worth its arithmetic for a textured material.
         let here = if material.is_textured() {
-            let at = SurfaceUv { color: tint, ..surface_uv(tri, &vs.map(|v| v.uv), e, edges) };
+            let object = vs[0].object * b[0] + vs[1].object * b[1] + vs[2].object * b[2];
+            let at = SurfaceUv { color: tint, object, ..surface_uv(tri, &vs.map(|v| v.uv), e, edges) };
             // The geometric normal on the shading normal's side, whose horizon maps keep to.
             let side = if geometric_normal.dot(n) < 0.0 { -geometric_normal } else { geometric_normal };
             if let Some(mapped) = material.normal_at(self.textures, &at) {

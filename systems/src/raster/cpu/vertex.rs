@@ -27,6 +27,8 @@ pub struct VertexOut {
     pub uv: Vec4,
     /// The vertex colour (white without).
     pub tint: Vec4,
+    /// The position in the mesh's own frame (solid textures).
+    pub object: Vec3,
     /// Lit colour (Gouraud materials only; zero otherwise).
     pub color: Vec3,
 }
@@ -47,6 +49,7 @@ impl ClipVertex for VertexOut {
             tangent: self.tangent.lerp(o.tangent, t),
             uv: self.uv.lerp(o.uv, t),
             tint: self.tint.lerp(o.tint, t),
+            object: self.object.lerp(o.object, t),
             color: self.color.lerp(o.color, t),
         }
     }
@@ -109,7 +112,8 @@ pub fn transform_vertices(
                 // Textures are read where lighting is computed, at the vertex (a point lookup).
                 let color = if gouraud {
                     let at = SurfacePoint { position: world, normal, geometric_normal: normal };
-                    let point = SurfaceUv { uv: mesh.uv_pair(i), color: mesh.color(i), ..SurfaceUv::default() };
+                    let point =
+                        SurfaceUv { uv: mesh.uv_pair(i), color: mesh.color(i), object: local, ..SurfaceUv::default() };
                     let here = material.at(textures, &point);
                     lighting.radiance(&here, at, view.eye)
                 } else {
@@ -123,6 +127,7 @@ pub fn transform_vertices(
                     tangent: tangents.map_or(Vec4::ZERO, |t| world_tangent(&m, t[i], handedness)),
                     uv: mesh.uv_pair(i),
                     tint: mesh.color(i),
+                    object: local,
                     color,
                 };
             }

@@ -147,6 +147,9 @@ struct VertexOut {
     // The vertex colour, and the centroid's for flat shading.
     @location(10) tint: vec4<f32>,
     @location(11) @interpolate(flat) centroid_tint: vec4<f32>,
+    // The position in the mesh's frame, and the centroid's, for solid textures.
+    @location(12) object: vec3<f32>,
+    @location(13) @interpolate(flat) centroid_object: vec3<f32>,
 }
 
 fn placed(i: u32) -> vec3<f32> {
@@ -194,6 +197,8 @@ fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
     out.centroid_uv = (mesh_uv(ids[0]) + mesh_uv(ids[1]) + mesh_uv(ids[2])) / 3.0;
     out.tint = mesh_color(id);
     out.centroid_tint = (mesh_color(ids[0]) + mesh_color(ids[1]) + mesh_color(ids[2])) / 3.0;
+    out.object = mesh_position(id);
+    out.centroid_object = (mesh_position(ids[0]) + mesh_position(ids[1]) + mesh_position(ids[2])) / 3.0;
     out.color = vec3<f32>(0.0);
     out.flat_color = vec3<f32>(0.0);
     // One call of `radiance` per stage: llvmpipe inlines every call site, and each one costs
@@ -206,17 +211,19 @@ fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
         var n = normal;
         var uv = out.uv;
         var tint = out.tint;
+        var object = out.object;
         if m.shading == SHADING_FLAT {
             at = out.centroid;
             n = plane;
             uv = out.centroid_uv;
             tint = out.centroid_tint;
+            object = out.centroid_object;
         }
         // Textures are read where the lighting is: at the vertex, or the centroid (point
         // lookups, as the CPU's vertex stage and assembly); then the vertex colour.
         var here = m;
         if TEXTURES && is_textured(m) {
-            here = material_at(m, uv, vec4<f32>(0.0), vec4<f32>(0.0));
+            here = material_at(m, uv, vec4<f32>(0.0), vec4<f32>(0.0), object);
         }
         here = tinted(here, tint);
         let lit = radiance(here, at, n, n);
@@ -278,6 +285,7 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> FragmentOut {
         var dx = duv_dx;
         var dy = duv_dy;
         var tint = in.tint;
+        var object = in.object;
         if m.shading == SHADING_FLAT {
             // A two-sided flat triangle seen from behind: lit at its centroid, facing the eye.
             p = in.centroid;
@@ -285,13 +293,14 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> FragmentOut {
             g = -ng;
             uv = in.centroid_uv;
             tint = in.centroid_tint;
+            object = in.centroid_object;
             dx = vec4<f32>(0.0);
             dy = vec4<f32>(0.0);
         } else if !front {
             n = -n;
         }
         if TEXTURES && is_textured(m) {
-            m = material_at(m, uv, dx, dy);
+            m = material_at(m, uv, dx, dy, object);
             // A normal or bump map bends the per-pixel normal (`tile.rs`' `shade`).
             let side = select(ng, -ng, dot(ng, n) < 0.0);
             let mapped = mapped_direction(m);

@@ -87,7 +87,7 @@ fn material_at_hit(si: Interaction) -> Material {
     let pixel = vec2<f32>(1.0 / f32(params.width), 1.0 / f32(params.height));
     let dpdx = footprint_step(film, vec2<f32>(pixel.x, 0.0), si.p, si.ng, scale);
     let dpdy = footprint_step(film, vec2<f32>(0.0, pixel.y), si.p, si.ng, scale);
-    return material_at(m, si.uv, uv_differential(si, dpdx), uv_differential(si, dpdy));
+    return material_at(m, si.uv, uv_differential(si, dpdx), uv_differential(si, dpdy), si.p_object);
 }
 
 // `sphere_uv`: the uv of a unit-sphere direction, as `mesh::sphere` lays it out.

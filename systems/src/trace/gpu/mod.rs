@@ -20,9 +20,10 @@ use candela_engine::components::Integrator;
 use candela_engine::frame::TraceOptions;
 use candela_engine::gpu_bytes::GpuBytes;
 use candela_engine::image::TraceFilm;
+use candela_engine::material::gpu::GPU_MATERIAL_SIZE;
 use candela_engine::mesh::gpu::{GpuMeshes, MeshData, MeshKey, MeshSlice, MeshUploads, VertexPool};
 use candela_engine::sampling::SamplerKind;
-use candela_engine::texture::gpu::TexturePool;
+use candela_engine::texture::gpu::{TexturePool, pool_bytes};
 use glam::DVec3;
 
 pub use self::scene::GpuScene;
@@ -419,6 +420,18 @@ impl GpuTracer {
             bytes.f32s(&[ray.dir.x, ray.dir.y, ray.dir.z, 0.0]);
         }
         let n = rays.len().max(1) as u64;
+        // The walk's any-hit test reads the materials, their textures and the pool's uvs: a
+        // probe brings its scene's own (the trace pass binds the engine's shared tables).
+        let (words, layout) = pool_bytes(&scene.source.textures);
+        let texture_pool = TexturePool::new(gpu, &words)?;
+        if texture_pool.split {
+            let what = "probe a scene whose textures need a split pool (the probe's pipeline reads one part)".into();
+            return Err(GpuError::Unsupported { adapter: gpu.summary.to_string(), what });
+        }
+        let mut records = GpuBytes::new();
+        for m in &scene.source.materials {
+            m.write_gpu(&mut records, &layout);
+        }
         let (hits, staging) = gpu.scoped("trace", || {
             use wgpu::BufferUsages as U;
             let mut params = GpuBytes::with_capacity(PARAMS_SIZE);
@@ -437,8 +450,24 @@ impl GpuTracer {
             let staging = buffer("probe readback", U::MAP_READ | U::COPY_DST);
             let [nodes, triangles, instances, lookup, ..] = &scene.buffers;
             let layout = self.pipelines.probe.get_bind_group_layout(0);
-            let bindings =
-                [(0, &params), (1, nodes), (2, triangles), (3, instances), (4, lookup), (15, &input), (16, &hits)];
+            let materials = gpu.storage_with("probe materials", &records.0, GPU_MATERIAL_SIZE);
+            let parts = &texture_pool.parts;
+            let bindings = [
+                (0, &params),
+                (1, nodes),
+                (2, triangles),
+                (3, instances),
+                (4, lookup),
+                (5, &materials),
+                (8, &parts[0]),
+                (9, &scene.pool.indices),
+                (11, &scene.pool.uvs),
+                (12, &parts[1]),
+                (13, &parts[2]),
+                (14, &parts[3]),
+                (15, &input),
+                (16, &hits),
+            ];
             let entries: Vec<wgpu::BindGroupEntry> = bindings
                 .iter()
                 .map(|&(binding, b)| wgpu::BindGroupEntry { binding, resource: b.as_entire_binding() })

@@ -102,6 +102,8 @@ struct Interaction {
     tangent: vec4<f32>,
     // The vertex colour (white without).
     color: vec4<f32>,
+    // The point in its mesh's frame (solid textures).
+    p_object: vec3<f32>,
     material: u32,
     instance: u32,
     prim: u32,
@@ -158,7 +160,7 @@ fn interaction(ray: Ray, hit: Hit) -> Interaction {
     // A mirroring placement turns the bitangent around; the sign turns it back.
     let handedness = select(1.0, -1.0, determinant(mat3x3<f32>(m[0].xyz, m[1].xyz, m[2].xyz)) < 0.0);
     let tangent = vec4<f32>(normalize_or_zero((m * vec4<f32>(t_obj.xyz, 0.0)).xyz), t_obj.w * handedness);
-    return Interaction(p, p_error, ng, ns, uv, tangent, color, instances[hit.instance].material, hit.instance, prim, hit.slot);
+    return Interaction(p, p_error, ng, ns, uv, tangent, color, p_obj, instances[hit.instance].material, hit.instance, prim, hit.slot);
 }
 
 // --- The integrator's helpers (`integrators/mod.rs`) ---
