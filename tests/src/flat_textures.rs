@@ -17,6 +17,7 @@ use candela_engine::mesh::Mesh;
 use glam::Vec4;
 
 use crate::emission_textures::raster;
+use crate::normal_maps::worst_relative;
 use crate::{On, engine, frame_on, temp_dir};
 
 const SIDE: u32 = 32;
@@ -93,23 +94,13 @@ pub fn gouraud_shading_reads_textures_at_the_vertices(on: &On) {
         e.frame(camera).expect("a film").clone()
     };
     // The same vertex colours, lit the same way and interpolated the same way: measured equal to
-    // the bit on the CPU; 1e-6 relative allows a backend's rounding in the texel decode.
-    let worst = gouraud
-        .pixels()
-        .iter()
-        .zip(colored.pixels())
-        .map(|(a, b)| ((*a - *b).abs() / a.max(*b).max(glam::Vec3::splat(1e-3))).max_element())
-        .fold(0.0, f32::max);
+    // the bit on the CPU, lavapipe and llvmpipe GL; 1e-6 relative allows a backend's rounding.
+    let worst = worst_relative(&gouraud, &colored);
     println!("gouraud with textures against vertex colours: {worst:.1e} relative");
     assert!(worst <= 1e-6, "gouraud with textures differs from the vertex colours by {worst}");
-    // The negative control: Phong reads the texels per pixel, a quadrant each (measured 0.38
-    // relative to the interpolated floor; an eighth of that separates them).
-    let shown = phong
-        .pixels()
-        .iter()
-        .zip(gouraud.pixels())
-        .map(|(a, b)| ((*a - *b).abs() / a.max(*b).max(glam::Vec3::splat(1e-3))).max_element())
-        .fold(0.0, f32::max);
+    // The negative control: Phong reads the texels per pixel, a quadrant each (measured 0.59
+    // relative to the interpolated floor on all three; a tenth of that separates them).
+    let shown = worst_relative(&phong, &gouraud);
     println!("phong against gouraud: {shown:.3}");
     assert!(shown > 0.05, "phong shading shows no quadrants: {shown}");
 }

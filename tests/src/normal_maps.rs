@@ -96,7 +96,7 @@ fn films(on: &On, path: &Path, mirrored: bool, normal: Option<Vec3>) -> (Film, F
 }
 
 /// The largest difference between two films relative to the brighter pixel (floored at 1e-3).
-fn worst_relative(a: &Film, b: &Film) -> f32 {
+pub fn worst_relative(a: &Film, b: &Film) -> f32 {
     a.pixels()
         .iter()
         .zip(b.pixels())

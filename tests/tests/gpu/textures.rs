@@ -543,6 +543,13 @@ fn a_constant_normal_map_shades_as_the_normal_it_gives() {
     });
 }
 
+/// A random unit shading normal and a geometric normal on its side, up to about 60° from it.
+fn normal_pair(r: &mut Random) -> (Vec3, Vec3) {
+    let n = r.unit_vector();
+    let ng = (n + r.unit_vector() * 0.8).normalize();
+    (n, if ng.dot(n) < 0.0 { -ng } else { ng })
+}
+
 const NORMAL_RULE_KERNEL: &str = r#"
 @group(0) @binding(0) var<storage, read> queries: array<vec4<f32>>;
 @group(0) @binding(1) var<storage, read_write> out: array<vec4<f32>>;
@@ -569,9 +576,7 @@ fn the_wgsl_normal_rule_matches_the_rust_one() {
     let mut r = Random::new(37);
     let (mut queries, mut cpu) = (GpuBytes::new(), Vec::new());
     for i in 0..M {
-        let n = r.unit_vector();
-        let ng = (n + r.unit_vector() * 0.8).normalize();
-        let ng = if ng.dot(n) < 0.0 { -ng } else { ng };
+        let (n, ng) = normal_pair(&mut r);
         // Tangents as interpolation leaves them: near the surface, not on it (Gram-Schmidt of one
         // nearly along n would amplify rounding, which no mesh's tangent asks of it).
         let along = r.unit_vector();
@@ -623,9 +628,7 @@ fn the_wgsl_bump_rule_matches_the_rust_one() {
     let mut r = Random::new(41);
     let (mut queries, mut cpu) = (GpuBytes::new(), Vec::new());
     for _ in 0..M {
-        let n = r.unit_vector();
-        let ng = (n + r.unit_vector() * 0.8).normalize();
-        let ng = if ng.dot(n) < 0.0 { -ng } else { ng };
+        let (n, ng) = normal_pair(&mut r);
         // Edges in ng's plane, not too close to parallel (a near-degenerate triangle's
         // gradient is as ill-conditioned on both sides).
         let frame = candela_engine::math::ShadingFrame::from_normal(ng);
