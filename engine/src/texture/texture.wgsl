@@ -422,7 +422,8 @@ fn material_at(m: Material, uv: vec4<f32>, duv_dx: vec4<f32>, duv_dy: vec4<f32>,
     for (var i = 0u; i < SLOTS + HEIGHT_SHIFTS; i++) {
         let s = min(i, SLOT_HEIGHT);
         let r = m.textures[s];
-        if r.info.x == TEXTURE_NONE {
+        // A bump map reads an image (`height_gradient`: validation refuses a solid there).
+        if r.info.x == TEXTURE_NONE || (s == SLOT_HEIGHT && r.info.x == TEXTURE_SOLID) {
             continue;
         }
         var at = uv;
@@ -469,7 +470,7 @@ fn material_at(m: Material, uv: vec4<f32>, duv_dx: vec4<f32>, duv_dy: vec4<f32>,
             out.textures[s].linear = vec4<f32>(select(vec3<f32>(0.0, 0.0, 1.0), unit.v, unit.ok), 1.0);
         }
     }
-    if m.textures[SLOT_HEIGHT].info.x != TEXTURE_NONE {
+    if m.textures[SLOT_HEIGHT].info.x < TEXTURE_SOLID {
         let du = select(0.0, (heights.y - heights.x) / steps.x, steps.x > 0.0);
         let dv = select(0.0, (heights.z - heights.x) / steps.y, steps.y > 0.0);
         out.textures[SLOT_HEIGHT].linear = vec4<f32>(vec2<f32>(du, dv) * m.map_scale, 0.0, 1.0);
@@ -505,7 +506,8 @@ fn emission_at(m: Material, uv: vec4<f32>) -> vec3<f32> {
     if r.info.x == TEXTURE_NONE {
         return m.emission.rgb;
     }
-    return m.emission.rgb * texture_sample(r, uv, vec4<f32>(0.0), vec4<f32>(0.0)).rgb;
+    // A solid here (refused by validation) reads the origin, as Rust's lookup does.
+    return m.emission.rgb * slot_texel(r, uv, vec4<f32>(0.0), vec4<f32>(0.0), vec3<f32>(0.0)).rgb;
 }
 
 // `TextureRef::lookup` at a zero footprint (what `texture_sample` reduces to there, without its
