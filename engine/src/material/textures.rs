@@ -230,8 +230,12 @@ impl Material {
     /// resolves emission with the other colours in `at`, filtered by the hit's footprint.
     pub fn emission_at(&self, textures: &Assets<Texture>, uv: Vec4) -> Vec3 {
         match self.textures.get(TextureSlot::Emission) {
-            None => self.emission,
-            Some(t) => self.emission * t.lookup(textures, &SurfaceUv { uv, ..SurfaceUv::default() }).truncate(),
+            // A light point knows no object-space point: a solid here (validation refuses one)
+            // leaves the constant, as `light::mean_emission` does.
+            Some(t) if t.image().is_some() => {
+                self.emission * t.lookup(textures, &SurfaceUv { uv, ..SurfaceUv::default() }).truncate()
+            }
+            _ => self.emission,
         }
     }
 

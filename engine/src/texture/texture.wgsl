@@ -503,11 +503,11 @@ fn is_textured(m: Material) -> bool {
 // light point has no footprint).
 fn emission_at(m: Material, uv: vec4<f32>) -> vec3<f32> {
     let r = m.textures[SLOT_EMISSION];
-    if r.info.x == TEXTURE_NONE {
+    // A solid here (validation refuses one) leaves the constant, as in Rust.
+    if r.info.x == TEXTURE_NONE || r.info.x == TEXTURE_SOLID {
         return m.emission.rgb;
     }
-    // A solid here (refused by validation) reads the origin, as Rust's lookup does.
-    return m.emission.rgb * slot_texel(r, uv, vec4<f32>(0.0), vec4<f32>(0.0), vec3<f32>(0.0)).rgb;
+    return m.emission.rgb * texture_sample(r, uv, vec4<f32>(0.0), vec4<f32>(0.0)).rgb;
 }
 
 // `TextureRef::lookup` at a zero footprint (what `texture_sample` reduces to there, without its
