@@ -164,6 +164,7 @@ pub fn the_raster_and_traced_shadows_of_a_cut_out_agree(on: &On) {
     // misplaced cell, 36 of the 2304 pixels at full contrast (FLIP about 0.7 each), is ten
     // times that.
     assert!(agree <= 1e-3, "the raster and traced shadows of the cut-out differ: FLIP {agree}");
-    // Measured 0.16: half of it.
+    // Measured 0.16 on the CPU, lavapipe and llvmpipe GL; the bound 0.08 is half of it, and 80
+    // times the agreement bound above.
     assert!(against_uncut >= 0.08, "the uncut leaf's shadow is not told from the cut-out's: FLIP {against_uncut}");
 }

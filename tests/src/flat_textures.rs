@@ -61,8 +61,8 @@ pub fn flat_shading_reads_textures_at_the_centroid(on: &On) {
     assert!(phong.get(x, y) == glam::Vec3::ZERO, "phong ({x}, {y}): {}", phong.get(x, y));
     let (x, y) = upper_left_right_half;
     assert!(same(&flat, &black, x, y), "flat ({x}, {y}): {} against black {}", flat.get(x, y), black.get(x, y));
-    // The white half lit by the sun: measured 0.83 on the CPU; 0.1 is an eighth of it, far
-    // above the black half's exact 0.
+    // The white half lit by the sun: measured 0.83 on the CPU; the bound 0.1 is an eighth of
+    // it, far above the black half's exact 0 (what reading the wrong texel gives).
     println!("phong white half: {}", phong.get(x, y).x);
     assert!(phong.get(x, y).x > 0.1, "phong ({x}, {y}): {}", phong.get(x, y));
 }

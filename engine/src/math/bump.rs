@@ -74,7 +74,9 @@ mod tests {
         // the geometric horizon.
         let lean = Vec3::new(80f32.to_radians().sin(), 0.0, 80f32.to_radians().cos());
         let over = bumped_normal(lean, Vec3::Z, Vec3::new(-50.0, 0.0, 0.0));
-        // 1e-6: the cone construction's rounding, as in `normal_map`'s test.
+        // Derived bounds: 1e-6 is a few f32 ULP of the cone's construction (one square root,
+        // two products of unit terms, as in `normal_map`'s test); x > 0.99 because the lean
+        // keeps its azimuth, so x = √(1 − 0.01²) ≈ 0.99995.
         assert!((over.dot(Vec3::Z) - crate::math::HORIZON_COSINE).abs() < 1e-6 && over.x > 0.99, "{over}");
     }
 }

@@ -158,6 +158,9 @@ mod tests {
             sum2 += (v * v) as f64;
         }
         let sd = (sum2 / n as f64 - (sum / n as f64).powi(2)).sqrt();
+        println!("one octave of noise over {n} points: standard deviation {sd:.3}");
+        // Measured 0.27 (see the print): 0.1 is about a third of it; a hash that ignored a coordinate or
+        // a constant gradient would leave a fraction of that.
         assert!(sd > 0.1, "noise barely varies: standard deviation {sd}");
     }
 

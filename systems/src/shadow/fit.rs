@@ -235,7 +235,9 @@ mod tests {
         let far = shadow_distance(&frustum, &settings, &floor);
         let splits = cascade_splits(frustum.near, far, settings.count, settings.split_lambda);
         let fade_starts = far - settings.blend * (far - splits[splits.len() - 2]);
-        // 1e-5: a few ULP of 3 m through the splits' powers.
+        // Derived bounds: 1e-5 is a few f32 ULP of 3 m through the splits' powers; the reach is
+        // (3 − 0.1·s)/0.9 ≤ 3/0.9 = 3.33 for any last split s ≥ 0, so under 3.5 (the old reach,
+        // 3 exactly, fails the first half).
         assert!(fade_starts >= 3.0 - 1e-5 && far < 3.5, "the fade starts at {fade_starts}, the reach is {far}");
         let fixed = CascadeSettings { max_distance: Some(2.0), ..settings };
         assert_eq!(shadow_distance(&frustum, &fixed, &floor), 2.0);
