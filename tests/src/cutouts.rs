@@ -77,9 +77,7 @@ fn scene(dir: &Path, name: &str, leaf: Leaf, oblique: bool) -> PathBuf {
     ],
 )"#
     );
-    let path = dir.join(format!("{name}.ron"));
-    std::fs::write(&path, ron).unwrap();
-    path
+    crate::write_scene(dir, name, &ron)
 }
 
 /// The raster frame (shadows on) and the direct-lit traced frame (16 spp, seed 7) of `path`.

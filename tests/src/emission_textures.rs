@@ -8,12 +8,12 @@
 
 use std::path::{Path, PathBuf};
 
-use candela_engine::frame::{PassId, RenderMode, TraceOptions};
+use candela_engine::frame::TraceOptions;
 use candela_engine::image::{Film, write_rgb8_png};
 use candela_engine::texture::ColorSpace;
 
 use crate::stats::{FilmStats, SceneComparison, Verdict, smallest_detected_bias};
-use crate::{On, engine, frame_on, temp_dir};
+use crate::{On, engine, temp_dir};
 
 /// The panel's radiance, the floor's albedo.
 const RADIANCE: f32 = 6.0;
@@ -36,9 +36,7 @@ fn scene(dir: &Path, name: &str, materials: &str, panel: &str) -> PathBuf {
     ],
 )"#
     );
-    let path = dir.join(format!("{name}.ron"));
-    std::fs::write(&path, ron).unwrap();
-    path
+    crate::write_scene(dir, name, &ron)
 }
 
 /// The textured panel, the right half alone, and the whole panel shining.
@@ -98,11 +96,7 @@ pub fn a_half_black_emission_texture_shines_as_the_white_half(on: &On) {
 
 /// The raster frame of the scene at `path` on `on`.
 pub fn raster(on: &On, path: &Path) -> Film {
-    let mut e = on.place(engine(path));
-    e.world_mut().insert_resource(RenderMode::default());
-    frame_on(&mut e, on.backend(), &[PassId::Raster]);
-    let camera = e.cameras()[0];
-    e.frame(camera).expect("a film").clone()
+    crate::raster_frame(on, &mut on.place(engine(path)))
 }
 
 /// The panel textured with one grey texel (sRGB code 188) against the panel given that texel's

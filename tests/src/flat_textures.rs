@@ -10,15 +10,13 @@
 
 use std::path::{Path, PathBuf};
 
-use candela_engine::assets::Assets;
-use candela_engine::frame::{PassId, RenderMode};
 use candela_engine::image::{Film, write_rgb8_png};
-use candela_engine::mesh::Mesh;
 use glam::Vec4;
 
 use crate::emission_textures::raster;
 use crate::normal_maps::worst_relative;
-use crate::{On, engine, frame_on, temp_dir};
+use crate::vertex_colors::color_floor;
+use crate::{On, engine, temp_dir};
 
 const SIDE: u32 = 32;
 
@@ -35,9 +33,7 @@ fn scene(dir: &Path, name: &str, albedo: &str, shading: &str) -> PathBuf {
     ],
 )"#
     );
-    let path = dir.join(format!("{name}.ron"));
-    std::fs::write(&path, ron).unwrap();
-    path
+    crate::write_scene(dir, name, &ron)
 }
 
 /// Pixel (x, y) of `film` equals `of`'s.
@@ -83,15 +79,8 @@ pub fn gouraud_shading_reads_textures_at_the_vertices(on: &On) {
     let corners = [TEXELS[2], TEXELS[3], TEXELS[1], TEXELS[0]].map(|t| Vec4::new(t, t, t, 1.0));
     let colored = {
         let mut e = on.place(engine(&scene(&dir, "colored", "1", "Gouraud")));
-        {
-            let mut meshes = e.world_mut().resource_mut::<Assets<Mesh>>();
-            let handle = meshes.iter().map(|(h, _)| h).next().expect("the floor's quad");
-            *meshes.get_mut(handle) = candela_engine::mesh::quad().with_colors(corners.to_vec()).unwrap();
-        }
-        e.world_mut().insert_resource(RenderMode::default());
-        frame_on(&mut e, on.backend(), &[PassId::Raster]);
-        let camera = e.cameras()[0];
-        e.frame(camera).expect("a film").clone()
+        color_floor(&mut e, corners);
+        crate::raster_frame(on, &mut e)
     };
     // The same vertex colours, lit the same way and interpolated the same way: measured equal to
     // the bit on the CPU, lavapipe and llvmpipe GL; 1e-6 relative allows a backend's rounding.

@@ -66,6 +66,21 @@ pub fn engine(path: &Path) -> Engine {
     candela_systems::engine_for_scene_file(path).unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// Writes `ron` to the scene file `dir/name.ron` and returns its path.
+pub fn write_scene(dir: &Path, name: &str, ron: &str) -> PathBuf {
+    let path = dir.join(format!("{name}.ron"));
+    std::fs::write(&path, ron).expect("write scene");
+    path
+}
+
+/// The raster frame (the raster pass alone) of `e`'s first camera on `on`.
+pub fn raster_frame(on: &On, e: &mut Engine) -> Film {
+    e.world_mut().insert_resource(RenderMode::default());
+    frame_on(e, on.backend(), &[PassId::Raster]);
+    let camera = e.cameras()[0];
+    e.frame(camera).expect("a film").clone()
+}
+
 /// Writes `ron` to a temporary scene file (beside any `files` it refers to) and loads it.
 pub fn engine_from_ron(ron: &str) -> Result<Engine, SceneError> {
     let dir = temp_dir("scene");

@@ -16,7 +16,7 @@ use candela_engine::image::Film;
 use candela_engine::mesh::Mesh;
 use glam::{Vec2, Vec3};
 
-use crate::{On, engine, frame_on, temp_dir};
+use crate::{On, engine, temp_dir};
 
 const SIDE: u32 = 24;
 
@@ -64,9 +64,7 @@ fn scene(dir: &Path, name: &str, map: Option<&str>, furnace: bool) -> PathBuf {
 )"#,
         if furnace { "1" } else { "0.8" }
     );
-    let path = dir.join(format!("{name}.ron"));
-    std::fs::write(&path, ron).unwrap();
-    path
+    crate::write_scene(dir, name, &ron)
 }
 
 /// Replaces the floor's quad with one whose uvs are mirrored in u (when `mirrored`) and whose
@@ -85,12 +83,7 @@ fn reshape_floor(e: &mut Engine, mirrored: bool, normal: Option<Vec3>) {
 fn films(on: &On, path: &Path, mirrored: bool, normal: Option<Vec3>) -> (Film, Film) {
     let mut e = on.place(engine(path));
     reshape_floor(&mut e, mirrored, normal);
-    let raster = {
-        e.world_mut().insert_resource(candela_engine::frame::RenderMode::default());
-        frame_on(&mut e, on.backend(), &[candela_engine::frame::PassId::Raster]);
-        let camera = e.cameras()[0];
-        e.frame(camera).expect("a film").clone()
-    };
+    let raster = crate::raster_frame(on, &mut e);
     let direct = TraceOptions { spp: 4, integrator: Integrator::Direct, ..TraceOptions::default() };
     (raster, on.trace(&mut e, SIDE, SIDE, direct).mean())
 }

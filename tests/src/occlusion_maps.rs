@@ -30,9 +30,7 @@ fn scene(dir: &Path, name: &str, occlusion: &str) -> PathBuf {
     ],
 )"#
     );
-    let path = dir.join(format!("{name}.ron"));
-    std::fs::write(&path, ron).unwrap();
-    path
+    crate::write_scene(dir, name, &ron)
 }
 
 /// The largest |a/b − ratio| over columns `columns`.

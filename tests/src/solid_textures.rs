@@ -31,9 +31,7 @@ fn scene(dir: &Path, name: &str, albedo: &str, scale: f32) -> PathBuf {
     ],
 )"#
     );
-    let path = dir.join(format!("{name}.ron"));
-    std::fs::write(&path, ron).unwrap();
-    path
+    crate::write_scene(dir, name, &ron)
 }
 
 /// Whether `film` equals `of` bit for bit over the quadrant `(right, top)`.

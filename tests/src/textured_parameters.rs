@@ -69,9 +69,7 @@ fn scene(dir: &Path, name: &str, material: &str) -> PathBuf {
     ],
 )"#
     );
-    let path = dir.join(format!("{name}.ron"));
-    std::fs::write(&path, ron).unwrap();
-    path
+    crate::write_scene(dir, name, &ron)
 }
 
 /// Which of `constants` equals `film` bit for bit on columns `columns`, if one does.

@@ -31,13 +31,11 @@ fn scene(dir: &Path, name: &str, albedo: &str) -> PathBuf {
     ],
 )"#
     );
-    let path = dir.join(format!("{name}.ron"));
-    std::fs::write(&path, ron).unwrap();
-    path
+    crate::write_scene(dir, name, &ron)
 }
 
 /// Gives the floor's quad the vertex colours `colors`.
-fn color_floor(e: &mut Engine, colors: [Vec4; 4]) {
+pub fn color_floor(e: &mut Engine, colors: [Vec4; 4]) {
     let mut meshes = e.world_mut().resource_mut::<Assets<Mesh>>();
     let handle = meshes.iter().map(|(h, _)| h).next().expect("the floor's quad");
     *meshes.get_mut(handle) = candela_engine::mesh::quad().with_colors(colors.to_vec()).unwrap();
