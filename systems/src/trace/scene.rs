@@ -9,7 +9,7 @@ use candela_engine::assets::Assets;
 use candela_engine::frame::BvhBuild;
 use candela_engine::material::{Material, SurfaceUv};
 use candela_engine::math::Aabb;
-use candela_engine::math::{bumped_normal, dual_basis, mapped_normal};
+use candela_engine::math::{bumped_normal, dual_basis, mapped_normal, plane_gradient};
 use candela_engine::mesh::{AnalyticSphere, Mesh, uv_pair};
 use candela_engine::texture::{Texture, UvSet};
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
@@ -411,24 +411,36 @@ impl TraceScene {
             let dv = -dn.y / (around.sqrt() * std::f32::consts::PI);
             return Vec4::new(du, dv, du, dv);
         }
+        let ([e1, e2], [d1, d2]) = self.hit_edges(si);
+        let Some([g1, g2]) = dual_basis(e1, e2) else { return Vec4::ZERO };
+        d1 * g1.dot(dp) + d2 * g2.dot(dp)
+    }
+
+    /// A triangle hit's edges from its first corner placed in the world (as footprint.wgsl
+    /// does), and the uv pairs' differences along them.
+    fn hit_edges(&self, si: &Interaction) -> ([Vec3; 2], [Vec4; 2]) {
+        let inst = &self.instances[si.instance as usize];
+        let mesh = &inst.mesh;
         let tri = mesh.triangles[si.prim as usize];
         let [p0, p1, p2] = tri.map(|i| mesh.positions[i as usize]);
         let [t0, t1, t2] = tri.map(|i| mesh.uv_pair(i as usize));
-        // The edges placed in the world (as footprint.wgsl does).
         let m = &inst.world_from_object;
-        let (e1, e2) = (m.transform_vector3(p1 - p0), m.transform_vector3(p2 - p0));
-        let Some([g1, g2]) = dual_basis(e1, e2) else { return Vec4::ZERO };
-        (t1 - t0) * g1.dot(dp) + (t2 - t0) * g2.dot(dp)
+        ([m.transform_vector3(p1 - p0), m.transform_vector3(p2 - p0)], [t1 - t0, t2 - t0])
     }
 
     /// The world gradient along the surface of a function whose gradient in the hit's uv set
-    /// `set` is `g` (a bump map's displacement, `Material::height_gradient`): its change along
-    /// each world axis, through `uv_differential` (triangles and analytic spheres alike; the
+    /// `set` is `g` (a bump map's displacement, `Material::height_gradient`). On a triangle,
+    /// `math::plane_gradient` of its change along the edges, as the CPU rasterizer takes it; on
+    /// an analytic sphere, its change along each world axis through `uv_differential` (the
     /// part along the normal, which a sphere's differential does not remove, `bumped_normal`
     /// does).
     pub fn surface_gradient(&self, si: &Interaction, set: UvSet, g: Vec2) -> Vec3 {
-        let along = |axis: Vec3| g.dot(set.of(self.uv_differential(si, axis)));
-        Vec3::new(along(Vec3::X), along(Vec3::Y), along(Vec3::Z))
+        if self.instances[si.instance as usize].mesh.sphere.is_some() {
+            let along = |axis: Vec3| g.dot(set.of(self.uv_differential(si, axis)));
+            return Vec3::new(along(Vec3::X), along(Vec3::Y), along(Vec3::Z));
+        }
+        let ([e1, e2], [d1, d2]) = self.hit_edges(si);
+        plane_gradient(e1, e2, g.dot(set.of(d1)), g.dot(set.of(d2)))
     }
 
     /// The surface at a hit, with world-space error bounds for spawning rays.

@@ -50,29 +50,54 @@ fn uv_differential(si: Interaction, dp: vec3<f32>) -> vec4<f32> {
         let dv = -dn.y / (sqrt(around) * PI);
         return vec4<f32>(du, dv, du, dv);
     }
-    let tri = triangles[si.slot];
-    let e1 = (inst.world_from_object * vec4<f32>(tri.v1.xyz - tri.v0.xyz, 0.0)).xyz;
-    let e2 = (inst.world_from_object * vec4<f32>(tri.v2.xyz - tri.v0.xyz, 0.0)).xyz;
-    let basis = dual_basis(e1, e2);
+    let edges = hit_edges(si);
+    let basis = dual_basis(edges.e1, edges.e2);
     if !basis.ok {
         return vec4<f32>(0.0);
     }
+    return edges.d1 * dot(basis.g1, dp) + edges.d2 * dot(basis.g2, dp);
+}
+
+// `TraceScene::hit_edges`: a triangle hit's edges placed in the world, and the uv pairs'
+// differences along them.
+struct HitEdges {
+    e1: vec3<f32>,
+    e2: vec3<f32>,
+    d1: vec4<f32>,
+    d2: vec4<f32>,
+}
+
+fn hit_edges(si: Interaction) -> HitEdges {
+    let m = instances[si.instance].world_from_object;
+    let tri = triangles[si.slot];
     let v = pool_triangle(si.instance, si.prim);
     let uv0 = pool_uv(v.x);
-    return (pool_uv(v.y) - uv0) * dot(basis.g1, dp) + (pool_uv(v.z) - uv0) * dot(basis.g2, dp);
+    return HitEdges(
+        (m * vec4<f32>(tri.v1.xyz - tri.v0.xyz, 0.0)).xyz,
+        (m * vec4<f32>(tri.v2.xyz - tri.v0.xyz, 0.0)).xyz,
+        pool_uv(v.y) - uv0,
+        pool_uv(v.z) - uv0,
+    );
 }
 
 // `TraceScene::surface_gradient`: the world gradient along the surface of a function whose
-// gradient in uv set 0 (or 1, where `second`) is g.
+// gradient in uv set 0 (or 1, where `second`) is g: `plane_gradient` on a triangle, the change
+// along each world axis on a sphere.
 fn surface_gradient(si: Interaction, second: bool, g: vec2<f32>) -> vec3<f32> {
-    var out = vec3<f32>(0.0);
-    for (var axis = 0u; axis < 3u; axis++) {
-        var dp = vec3<f32>(0.0);
-        dp[axis] = 1.0;
-        let duv = uv_differential(si, dp);
-        out[axis] = dot(g, select(duv.xy, duv.zw, second));
+    if instances[si.instance].is_sphere != 0u {
+        var out = vec3<f32>(0.0);
+        for (var axis = 0u; axis < 3u; axis++) {
+            var dp = vec3<f32>(0.0);
+            dp[axis] = 1.0;
+            let duv = uv_differential(si, dp);
+            out[axis] = dot(g, select(duv.xy, duv.zw, second));
+        }
+        return out;
     }
-    return out;
+    let edges = hit_edges(si);
+    let d1 = select(edges.d1.xy, edges.d1.zw, second);
+    let d2 = select(edges.d2.xy, edges.d2.zw, second);
+    return plane_gradient(edges.e1, edges.e2, dot(g, d1), dot(g, d2));
 }
 
 // `Material::at` through `TraceScene::material_at`: the hit's material with its textures read
