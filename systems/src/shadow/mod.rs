@@ -133,6 +133,17 @@ pub struct CasterCutout<'a> {
 
 type DepthRenderer<'a> = dyn FnMut(ShadowView, &[Caster]) -> Option<DepthMap> + Send + 'a;
 
+/// The cut-out of a caster with material `material`, if its material has one.
+fn caster_cutout<'a>(
+    material: Option<&MeshMaterial>,
+    materials: &'a Assets<Material>,
+    textures: &'a Assets<Texture>,
+) -> Option<CasterCutout<'a>> {
+    let handle = material?.0;
+    let material = materials.get(handle);
+    material.has_cutout().then_some(CasterCutout { material, material_id: handle.index(), textures })
+}
+
 /// A shadow caster of the frame: its entity, its caster record, its world bounds.
 struct CasterEntry<'a> {
     entity: Entity,
@@ -260,7 +271,7 @@ fn render_shadow_maps_on_gpu(
     };
     // Cut-out casters read the engine's material table and texture pool (the raster and trace
     // passes' too): brought up to date here only when a caster has a cut-out.
-    let cutouts = inputs.casters.iter().any(|c| c.4.is_some_and(|m| inputs.materials.get(m.0).has_cutout()));
+    let cutouts = inputs.casters.iter().any(|c| caster_cutout(c.4, &inputs.materials, &inputs.textures).is_some());
     let mut texture_bytes = 0;
     if cutouts {
         match pool.sync(&device, &inputs.textures) {
@@ -325,10 +336,7 @@ fn make_shadow_maps(inputs: &mut ShadowInputs, depth: &mut DepthRenderer) {
     let mut list: Vec<_> = casters
         .iter()
         .map(|(entity, m, g, b, material)| {
-            let cutout = material
-                .map(|h| (h.0.index(), materials.get(h.0)))
-                .filter(|(_, m)| m.has_cutout())
-                .map(|(material_id, material)| CasterCutout { material, material_id, textures });
+            let cutout = caster_cutout(material, materials, textures);
             let caster =
                 Caster { mesh: meshes.get(m.0), mesh_id: m.0.index(), world_from_local: origin.relative(g), cutout };
             CasterEntry { entity, caster, bounds: origin.aabb(b) }
