@@ -92,6 +92,7 @@ fn conductor_albedo_matches_the_published_formula() {
             eta: Vec3::splat(n as f32),
             k: Vec3::splat(k as f32),
             ggx: Ggx { alpha_x: ax as f32, alpha_y: ay as f32 },
+            tint: Vec3::ONE,
         });
         for theta in ANGLES {
             let reference = |wo: DVec3, wi: DVec3| {
@@ -112,7 +113,8 @@ fn rough_dielectric_albedo_matches_the_published_formula_and_transmission_is_rec
     let ior = 1.5;
     for alpha in [0.2, 0.5] {
         let mf = reference::Microfacet { ax: alpha, ay: alpha };
-        let d = Dielectric { ior: ior as f32, ggx: Ggx { alpha_x: alpha as f32, alpha_y: alpha as f32 } };
+        let d =
+            Dielectric { ior: ior as f32, ggx: Ggx { alpha_x: alpha as f32, alpha_y: alpha as f32 }, tint: Vec3::ONE };
         let s = Surface::Dielectric(d);
         for inside in [false, true] {
             for theta in [0.0, 30.0, 60.0, 80.0] {
@@ -230,9 +232,12 @@ fn rough_models_approach_the_smooth_ones_continuously_as_alpha_goes_to_zero() {
             eta: Vec3::splat(0.143),
             k: Vec3::splat(3.983),
             ggx: Ggx { alpha_x: alpha, alpha_y: alpha },
+            tint: Vec3::ONE,
         })
     };
-    let glass = |alpha: f32| Surface::Dielectric(Dielectric { ior: 1.5, ggx: Ggx { alpha_x: alpha, alpha_y: alpha } });
+    let glass = |alpha: f32| {
+        Surface::Dielectric(Dielectric { ior: 1.5, ggx: Ggx { alpha_x: alpha, alpha_y: alpha }, tint: Vec3::ONE })
+    };
     for (name, model) in [("conductor", &conductor as &dyn Fn(f32) -> Surface), ("glass", &glass)] {
         for theta in [0.0, 45.0, 75.0] {
             let wo = incident(theta, false).as_vec3();

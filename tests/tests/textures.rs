@@ -142,11 +142,11 @@ fn a_grey_emission_texture_rasterizes_as_its_constant() {
     candela_tests::emission_textures::a_grey_emission_texture_rasterizes_as_its_constant(&candela_tests::On::Cpu);
 }
 
-/// Every scalar parameter from a texture in the CPU rasterizer and tracer
+/// Every scalar parameter and tint from a texture in the CPU rasterizer and tracer
 /// (`textured_parameters.rs` says how).
 #[test]
-fn every_scalar_parameter_reads_its_texture() {
-    candela_tests::textured_parameters::every_scalar_parameter_reads_its_texture(&candela_tests::On::Cpu);
+fn every_scalar_and_tint_parameter_reads_its_texture() {
+    candela_tests::textured_parameters::every_scalar_and_tint_parameter_reads_its_texture(&candela_tests::On::Cpu);
 }
 
 /// Solid textures in the CPU rasterizer and tracer (`solid_textures.rs` says how).

@@ -31,11 +31,11 @@ struct TextureRef {
     linear: vec4<f32>,
 }
 
-// One material, 512 bytes (`material::gpu`). Parameters by surface:
+// One material, 528 bytes (`material::gpu`). Parameters by surface:
 //   Diffuse:     a.rgb albedo
 //   BlinnPhong:  a.rgb diffuse, a.w shininess, b.rgb specular
-//   Conductor:   a.rgb η, a.w αx, b.rgb k, b.w αy
-//   Dielectric:  a.x ior, a.y αx, a.z αy
+//   Conductor:   a.rgb η, a.w αx, b.rgb k, b.w αy, tint.rgb on the reflection
+//   Dielectric:  a.x ior, a.y αx, a.z αy, tint.rgb on the transmission
 //   Pbr:         a.rgb base colour, a.w metallic, b.x perceptual roughness
 struct Material {
     surface: u32,
@@ -49,21 +49,26 @@ struct Material {
     emission: vec4<f32>,
     a: vec4<f32>,
     b: vec4<f32>,
+    // rgb a Conductor's or Dielectric's tint (its base colour); white for the others.
+    tint: vec4<f32>,
     // x the alpha cut-out's cutoff (negative: none), y its alpha factor (`Material::cutout`).
     cutout: vec4<f32>,
     // A texture per slot (`TextureSlot::ALL`): the base colour (a.rgb of Diffuse, BlinnPhong,
-    // Pbr), BlinnPhong's specular (b.rgb), the emission, roughness (Pbr's b.x; a Conductor's or
+    // Pbr; tint.rgb of Conductor, Dielectric), BlinnPhong's specular (b.rgb), the emission, roughness (Pbr's b.x; a Conductor's or
     // Dielectric's α scaled by t²), Pbr's metallic (a.w), BlinnPhong's shininess (a.w):
     // `material_at` in texture.wgsl multiplies them in; the normal map; the occlusion map; the
     // bump map's height.
     textures: array<TextureRef, 9>,
 }
 
-// `Material::tinted`: the base colour times a vertex colour's RGB.
+// `Material::tinted`: the base colour (a Conductor's or Dielectric's tint) times a vertex
+// colour's RGB.
 fn tinted(m: Material, color: vec4<f32>) -> Material {
     var out = m;
     if m.surface == SURFACE_DIFFUSE || m.surface == SURFACE_BLINN_PHONG || m.surface == SURFACE_PBR {
         out.a = vec4<f32>(m.a.rgb * color.rgb, m.a.w);
+    } else if m.surface == SURFACE_CONDUCTOR || m.surface == SURFACE_DIELECTRIC {
+        out.tint = vec4<f32>(m.tint.rgb * color.rgb, m.tint.w);
     }
     return out;
 }
@@ -187,6 +192,11 @@ fn blinn_phong_specular_world(m: Material, n: vec3<f32>, wo: vec3<f32>, wi: vec3
     return m.b.rgb * normalisation * pow_nonnegative(max(dot(n, h.v), 0.0), shininess);
 }
 
+// `Conductor::reflectance`: the tinted Fresnel reflectance.
+fn conductor_reflectance(m: Material, cos_i: f32) -> vec3<f32> {
+    return fresnel_conductor(cos_i, m.a.rgb, m.b.rgb) * m.tint.rgb;
+}
+
 fn conductor_eval(m: Material, wo: vec3<f32>, wi: vec3<f32>) -> vec3<f32> {
     let g = Ggx(m.a.w, m.b.w);
     if ggx_is_smooth(g) || wo.z <= 0.0 || wi.z <= 0.0 {
@@ -196,7 +206,7 @@ fn conductor_eval(m: Material, wo: vec3<f32>, wi: vec3<f32>) -> vec3<f32> {
     if !h.ok {
         return vec3<f32>(0.0);
     }
-    let f = fresnel_conductor(dot(wo, h.v), m.a.rgb, m.b.rgb);
+    let f = conductor_reflectance(m, dot(wo, h.v));
     return f * (ggx_d(g, h.v) * ggx_g1(g, wo, h.v) * ggx_g1(g, wi, h.v) / (4.0 * wo.z * wi.z));
 }
 
@@ -251,7 +261,7 @@ fn dielectric_eval(m: Material, wo: vec3<f32>, wi: vec3<f32>) -> vec3<f32> {
     let s = dot(wi, wm) + dot(wo, wm) / hv.etap;
     let denom = s * s * wi.z * wo.z;
     let ft = d * (1.0 - f) * gg * abs(dot(wi, wm) * dot(wo, wm) / denom);
-    return vec3<f32>(ft / (hv.etap * hv.etap));
+    return m.tint.rgb * (ft / (hv.etap * hv.etap));
 }
 
 fn pbr_ggx(m: Material) -> Ggx {

@@ -4,8 +4,12 @@
 //! |---|---|---|
 //! | `eta`, `k` | RGB | complex index of refraction η + ik per channel |
 //! | `alpha` or `roughness` | number, or `alpha_x`/`alpha_y` | GGX α (α = roughness²); 0 is a mirror |
+//! | `tint` | colour (default 1) | multiplies the reflection (Mitsuba's `specular_reflectance`) |
 //!
 //! RON: `Conductor(eta: (0.143, 0.374, 1.442), k: (3.983, 2.385, 1.603), alpha: 0.2)`.
+//!
+//! The tint is not physics (a metal's colour is its η and k); it is the artist's knob Mitsuba and
+//! pbrt-v3 give, and where a texture or vertex colour paints a metal (the base-colour slot).
 
 use glam::{Vec2, Vec3};
 
@@ -18,15 +22,22 @@ pub struct Conductor {
     pub eta: Vec3,
     pub k: Vec3,
     pub ggx: Ggx,
+    /// Multiplies the Fresnel reflectance: 1 is the bare metal.
+    pub tint: Vec3,
 }
 
 impl Conductor {
+    /// The tinted Fresnel reflectance at a micro-normal making `cos_i` with wo.
+    fn reflectance(&self, cos_i: f32) -> Vec3 {
+        fresnel_conductor(cos_i, self.eta, self.k) * self.tint
+    }
+
     pub fn eval(&self, wo: Vec3, wi: Vec3) -> Vec3 {
         if self.ggx.is_smooth() || wo.z <= 0.0 || wi.z <= 0.0 {
             return Vec3::ZERO;
         }
         let Some(h) = (wo + wi).try_normalize() else { return Vec3::ZERO };
-        let f = fresnel_conductor(wo.dot(h), self.eta, self.k);
+        let f = self.reflectance(wo.dot(h));
         f * (self.ggx.d(h) * self.ggx.g1(wo, h) * self.ggx.g1(wi, h) / (4.0 * wo.z * wi.z))
     }
 
@@ -44,13 +55,7 @@ impl Conductor {
         }
         if self.ggx.is_smooth() {
             let wi = Vec3::new(-wo.x, -wo.y, wo.z);
-            return Some(BsdfSample {
-                wi,
-                weight: fresnel_conductor(wo.z, self.eta, self.k),
-                pdf: 1.0,
-                delta: true,
-                eta: 1.0,
-            });
+            return Some(BsdfSample { wi, weight: self.reflectance(wo.z), pdf: 1.0, delta: true, eta: 1.0 });
         }
         let h = self.ggx.sample_visible(wo, u)?;
         let wi = reflect(wo, h);
@@ -59,7 +64,7 @@ impl Conductor {
         }
         let pdf = self.ggx.visible_pdf(wo, h) / (4.0 * wo.dot(h));
         // f·cos/pdf with visible-normal sampling collapses to F·G1(wi).
-        let weight = fresnel_conductor(wo.dot(h), self.eta, self.k) * self.ggx.g1(wi, h);
+        let weight = self.reflectance(wo.dot(h)) * self.ggx.g1(wi, h);
         (pdf > 0.0).then_some(BsdfSample { wi, weight, pdf, delta: false, eta: 1.0 })
     }
 }

@@ -5,9 +5,13 @@
 //! |---|---|---|
 //! | `ior` | number > 0 | η_inside / η_outside (outside is the side the normal points to) |
 //! | `alpha` or `roughness` | number | GGX α (α = roughness²); 0 is smooth |
+//! | `tint` | colour (default 1) | multiplies the transmission (Mitsuba's `specular_transmittance`) |
 //!
 //! RON: `Dielectric(ior: 1.5)`. Transmitted radiance is scaled by 1/η² of each crossing
-//! (radiance, not importance, is transported).
+//! (radiance, not importance, is transported). The tint colours light at each crossing, not by
+//! the distance it travels inside (that is a medium's absorption, which Candela does not have);
+//! the reflection stays untinted, as on real coloured glass. R or T is still chosen with
+//! probability F, so the tint lands in the sample's weight.
 
 use glam::{Vec2, Vec3};
 
@@ -19,6 +23,8 @@ use super::microfacet::{Ggx, reflect};
 pub struct Dielectric {
     pub ior: f32,
     pub ggx: Ggx,
+    /// Multiplies the transmission: 1 is clear glass.
+    pub tint: Vec3,
 }
 
 /// Refracts `w` through the micro-normal `n` (same side as `w`); `eta` = η_t/η_i of the crossing.
@@ -89,7 +95,7 @@ impl Dielectric {
         } else {
             let denom = (wi.dot(wm) + wo.dot(wm) / etap).powi(2) * wi.z * wo.z;
             let ft = d * (1.0 - f) * g * (wi.dot(wm) * wo.dot(wm) / denom).abs();
-            Vec3::splat(ft / (etap * etap))
+            self.tint * (ft / (etap * etap))
         }
     }
 
@@ -119,7 +125,7 @@ impl Dielectric {
             } else {
                 let s = 1.0 / eta_crossing;
                 let wi = Vec3::new(-wo.x * s, -wo.y * s, cos_t);
-                BsdfSample { wi, weight: Vec3::splat(s * s), pdf: 1.0 - f, delta: true, eta: eta_crossing }
+                BsdfSample { wi, weight: self.tint * (s * s), pdf: 1.0 - f, delta: true, eta: eta_crossing }
             });
         }
         let up = if wo.z < 0.0 { -wo } else { wo };

@@ -1,4 +1,4 @@
-//! Materials as the GPU reads them: the 512-byte `Material` record of `bsdf.wgsl` (80 bytes of
+//! Materials as the GPU reads them: the 528-byte `Material` record of `bsdf.wgsl` (96 bytes of
 //! parameters, then a `TextureRef` for each slot of `TextureSlot::ALL`), written field by field in little-endian order (a hand-checked layout: bytemuck's derives emit `unsafe impl`,
 //! which this crate forbids). `gpu_layout` tests check the sizes against naga's own layout of
 //! the WGSL struct.
@@ -29,7 +29,7 @@ pub const SURFACE_TAGS: [(&str, u32); 6] = [
 pub const SHADING_TAGS: [(&str, u32); 3] = [("SHADING_FLAT", 0), ("SHADING_GOURAUD", 1), ("SHADING_PHONG", 2)];
 
 /// Bytes per material record.
-pub const GPU_MATERIAL_SIZE: usize = 80 + TextureSlot::ALL.len() * GPU_TEXTURE_REF_SIZE;
+pub const GPU_MATERIAL_SIZE: usize = 96 + TextureSlot::ALL.len() * GPU_TEXTURE_REF_SIZE;
 
 impl Material {
     /// Appends this material's `Material` record (see `bsdf.wgsl` for the fields by surface);
@@ -67,6 +67,14 @@ impl Material {
         out.f32s(&rgb(self.emission, occlusion));
         out.f32s(&a);
         out.f32s(&b);
+        // A conductor's tint on its reflection, a dielectric's on its transmission (white for the
+        // others: `tinted` and `material_at` leave it so).
+        let tint = match self.surface {
+            Surface::Conductor(c) => c.tint,
+            Surface::Dielectric(d) => d.tint,
+            _ => Vec3::ONE,
+        };
+        out.f32s(&rgb(tint, 0.0));
         // The cut-out: cutoff (−1: none) and alpha factor.
         let cutout = self.cutout.map_or([-1.0, 1.0], |c| [c.cutoff, c.alpha]);
         out.f32s(&[cutout[0], cutout[1], 0.0, 0.0]);

@@ -123,7 +123,7 @@ fn conductor_sample(m: Material, wo: vec3<f32>, u: vec2<f32>) -> BsdfSample {
     let g = Ggx(m.a.w, m.b.w);
     if ggx_is_smooth(g) {
         let wi = vec3<f32>(-wo.x, -wo.y, wo.z);
-        return BsdfSample(true, wi, fresnel_conductor(wo.z, m.a.rgb, m.b.rgb), 1.0, true, 1.0);
+        return BsdfSample(true, wi, conductor_reflectance(m, wo.z), 1.0, true, 1.0);
     }
     let h = ggx_sample_visible(g, wo, u);
     if !h.ok {
@@ -134,7 +134,7 @@ fn conductor_sample(m: Material, wo: vec3<f32>, u: vec2<f32>) -> BsdfSample {
         return no_sample();
     }
     let pdf = ggx_visible_pdf(g, wo, h.v) / (4.0 * dot(wo, h.v));
-    let weight = fresnel_conductor(dot(wo, h.v), m.a.rgb, m.b.rgb) * ggx_g1(g, wi, h.v);
+    let weight = conductor_reflectance(m, dot(wo, h.v)) * ggx_g1(g, wi, h.v);
     if pdf <= 0.0 {
         return no_sample();
     }
@@ -191,7 +191,7 @@ fn dielectric_sample(m: Material, wo: vec3<f32>, u1: f32, u: vec2<f32>) -> BsdfS
         }
         let s = 1.0 / crossing.z;
         let wi = vec3<f32>(-wo.x * s, -wo.y * s, crossing.y);
-        return BsdfSample(true, wi, vec3<f32>(s * s), 1.0 - f, true, crossing.z);
+        return BsdfSample(true, wi, m.tint.rgb * (s * s), 1.0 - f, true, crossing.z);
     }
     let g = Ggx(m.a.y, m.a.z);
     let up = select(wo, -wo, wo.z < 0.0);

@@ -37,13 +37,19 @@ fn rough_models() -> Vec<(String, Surface)> {
     for (ax, ay) in [(0.05, 0.05), (0.2, 0.2), (0.7, 0.7), (0.05, 0.2), (0.7, 0.2)] {
         m.push((
             format!("conductor α=({ax},{ay})"),
-            Surface::Conductor(Conductor { eta: GOLD_ETA, k: GOLD_K, ggx: ggx(ax, ay) }),
+            Surface::Conductor(Conductor { eta: GOLD_ETA, k: GOLD_K, ggx: ggx(ax, ay), tint: Vec3::ONE }),
         ));
     }
     for a in [0.05, 0.2, 0.7] {
-        m.push((format!("rough glass α={a}"), Surface::Dielectric(Dielectric { ior: 1.5, ggx: ggx(a, a) })));
+        m.push((
+            format!("rough glass α={a}"),
+            Surface::Dielectric(Dielectric { ior: 1.5, ggx: ggx(a, a), tint: Vec3::ONE }),
+        ));
     }
-    m.push(("rough glass anisotropic".to_string(), Surface::Dielectric(Dielectric { ior: 1.5, ggx: ggx(0.1, 0.4) })));
+    m.push((
+        "rough glass anisotropic".to_string(),
+        Surface::Dielectric(Dielectric { ior: 1.5, ggx: ggx(0.1, 0.4), tint: Vec3::ONE }),
+    ));
     m
 }
 
@@ -137,9 +143,12 @@ fn no_nan_at_grazing_angles_or_vanishing_roughness() {
     for a in [1e-3f32, 1e-5, 0.0] {
         models.push((
             format!("conductor α={a}"),
-            Surface::Conductor(Conductor { eta: GOLD_ETA, k: GOLD_K, ggx: ggx(a, a) }),
+            Surface::Conductor(Conductor { eta: GOLD_ETA, k: GOLD_K, ggx: ggx(a, a), tint: Vec3::ONE }),
         ));
-        models.push((format!("glass α={a}"), Surface::Dielectric(Dielectric { ior: 1.5, ggx: ggx(a, a) })));
+        models.push((
+            format!("glass α={a}"),
+            Surface::Dielectric(Dielectric { ior: 1.5, ggx: ggx(a, a), tint: Vec3::ONE }),
+        ));
     }
     let directions = [
         Vec3::Z,
@@ -167,7 +176,7 @@ fn no_nan_at_grazing_angles_or_vanishing_roughness() {
 
 #[test]
 fn smooth_dielectric_chooses_reflection_with_probability_fresnel_and_conserves_energy() {
-    let glass = Dielectric { ior: 1.5, ggx: ggx(0.0, 0.0) };
+    let glass = Dielectric { ior: 1.5, ggx: ggx(0.0, 0.0), tint: Vec3::ONE };
     for (theta, inside) in [(0.0f32, false), (60.0, false), (30.0, true), (60.0, true)] {
         let wo = incident(theta, 0.0, inside);
         let (f, _, _) = fresnel::fresnel_dielectric(wo.z, 1.5);
@@ -187,6 +196,52 @@ fn smooth_dielectric_chooses_reflection_with_probability_fresnel_and_conserves_e
             }
         }
         assert!((reflected as f32 / n as f32 - f).abs() < 1e-3, "θ={theta} inside={inside}: {reflected} vs F={f}");
+    }
+}
+
+/// A tint multiplies the lobe it names and nothing else: a conductor's reflection, a
+/// dielectric's transmission (its reflection stays clear); the pdf and the sampled directions
+/// do not move, so sampling stays as good as the untinted χ² tests show, and the weights carry
+/// the colour. Rough and smooth, from outside and inside.
+#[test]
+fn a_tint_colours_its_lobe_and_leaves_sampling_alone() {
+    let tint = Vec3::new(0.9, 0.5, 0.1);
+    let tinted = |s: Surface| match s {
+        Surface::Conductor(c) => Surface::Conductor(Conductor { tint, ..c }),
+        Surface::Dielectric(d) => Surface::Dielectric(Dielectric { tint, ..d }),
+        other => other,
+    };
+    let mut models = Vec::new();
+    for a in [0.0, 0.3] {
+        models.push(Surface::Conductor(Conductor { eta: GOLD_ETA, k: GOLD_K, ggx: ggx(a, a), tint: Vec3::ONE }));
+        models.push(Surface::Dielectric(Dielectric { ior: 1.5, ggx: ggx(a, a), tint: Vec3::ONE }));
+    }
+    // Round-off only: the tinted value is the untinted one times the tint, computed in another
+    // order (f32 products of a few factors, relative 1e-6).
+    let close = |a: Vec3, b: Vec3| (a - b).abs().max_element() <= 1e-6 * b.abs().max_element().max(1e-6);
+    for clear in models {
+        let coloured = tinted(clear);
+        let lobe_tint = |wo: Vec3, wi: Vec3| match clear {
+            Surface::Dielectric(_) if wo.z * wi.z < 0.0 => tint,
+            Surface::Dielectric(_) => Vec3::ONE,
+            _ => tint,
+        };
+        for i in 0..2000u64 {
+            let r = |d| unit_float(hash_key(7, i, 0, d));
+            let wo = incident(89.0 * r(0), 6.283 * r(1), clear.transmits() && r(2) < 0.5);
+            let wi = incident(179.0 * r(3), 6.283 * r(4), false);
+            assert!(close(coloured.eval_local(wo, wi), clear.eval_local(wo, wi) * lobe_tint(wo, wi)), "{clear:?}");
+            assert_eq!(coloured.pdf_local(wo, wi), clear.pdf_local(wo, wi));
+            let (u1, u) = (r(5), Vec2::new(r(6), r(7)));
+            match (clear.sample_local(wo, u1, u), coloured.sample_local(wo, u1, u)) {
+                (None, None) => {}
+                (Some(a), Some(b)) => {
+                    assert!(a.wi == b.wi && a.pdf == b.pdf && a.delta == b.delta && a.eta == b.eta);
+                    assert!(close(b.weight, a.weight * lobe_tint(wo, a.wi)), "{clear:?}: {} vs {}", b.weight, a.weight);
+                }
+                (a, b) => panic!("{clear:?}: sampled {a:?} clear, {b:?} tinted"),
+            }
+        }
     }
 }
 
@@ -212,15 +267,19 @@ fn chi2_rejects_a_one_percent_change_of_shape() {
     let cases = [
         (
             "conductor α=0.2 at 45°",
-            Surface::Conductor(Conductor { eta: GOLD_ETA, k: GOLD_K, ggx: ggx(0.2, 0.2) }),
+            Surface::Conductor(Conductor { eta: GOLD_ETA, k: GOLD_K, ggx: ggx(0.2, 0.2), tint: Vec3::ONE }),
             45.0,
         ),
         (
             "conductor α=0.2 at 85° (grazing visible normals)",
-            Surface::Conductor(Conductor { eta: GOLD_ETA, k: GOLD_K, ggx: ggx(0.2, 0.2) }),
+            Surface::Conductor(Conductor { eta: GOLD_ETA, k: GOLD_K, ggx: ggx(0.2, 0.2), tint: Vec3::ONE }),
             85.0,
         ),
-        ("rough glass α=0.2 at 30°", Surface::Dielectric(Dielectric { ior: 1.5, ggx: ggx(0.2, 0.2) }), 30.0),
+        (
+            "rough glass α=0.2 at 30°",
+            Surface::Dielectric(Dielectric { ior: 1.5, ggx: ggx(0.2, 0.2), tint: Vec3::ONE }),
+            30.0,
+        ),
         (
             "blinn-phong n=32 at 30°",
             Surface::BlinnPhong(BlinnPhong { diffuse: Vec3::splat(0.1), specular: Vec3::splat(0.8), shininess: 32.0 }),

@@ -1,5 +1,6 @@
 //! A material's textures: each colour parameter (the base colour — `Diffuse` albedo,
-//! `BlinnPhong` kd, `Pbr` base colour —, `BlinnPhong` ks, and emission) and each scalar one
+//! `BlinnPhong` kd, `Pbr` base colour, a `Conductor`'s or `Dielectric`'s tint —, `BlinnPhong`
+//! ks, and emission) and each scalar one
 //! (roughness, metallic, shininess) is a constant or a texture times that constant (glTF's
 //! factor × texture; a scalar reads one channel of its texture, as glTF packs roughness in G and
 //! metallic in B). A renderer resolves them at a shading point into a constant material
@@ -17,7 +18,8 @@ use crate::texture::{Texture, TextureFilter, TextureRef, UvSet};
 /// Which parameter a texture feeds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum TextureSlot {
-    /// `Diffuse` albedo, `BlinnPhong` diffuse, `Pbr` base colour (RGB).
+    /// `Diffuse` albedo, `BlinnPhong` diffuse, `Pbr` base colour, a `Conductor`'s or
+    /// `Dielectric`'s tint (RGB).
     Base,
     /// `BlinnPhong` specular (RGB).
     Specular,
@@ -260,15 +262,18 @@ impl Material {
         Cow::Owned(if white { out } else { out.tinted(at.color) })
     }
 
-    /// This material under a vertex colour: the base colour times its RGB (glTF's `COLOR_0`;
-    /// alpha is a later cut-out's). WGSL twin `tinted` in bsdf.wgsl.
+    /// This material under a vertex colour: the base colour (a conductor's or dielectric's
+    /// tint) times its RGB (glTF's `COLOR_0`; alpha is a later cut-out's). WGSL twin `tinted` in
+    /// bsdf.wgsl.
     pub fn tinted(mut self, color: Vec4) -> Material {
         let c = color.truncate();
         match &mut self.surface {
             Surface::Diffuse(d) => d.albedo *= c,
             Surface::BlinnPhong(b) => b.diffuse *= c,
             Surface::Pbr(p) => p.base_color *= c,
-            Surface::Black | Surface::Conductor(_) | Surface::Dielectric(_) => {}
+            Surface::Conductor(m) => m.tint *= c,
+            Surface::Dielectric(d) => d.tint *= c,
+            Surface::Black => {}
         }
         self
     }
@@ -283,6 +288,8 @@ impl Material {
             (TextureSlot::Base, Surface::Diffuse(d)) => d.albedo *= c,
             (TextureSlot::Base, Surface::BlinnPhong(b)) => b.diffuse *= c,
             (TextureSlot::Base, Surface::Pbr(p)) => p.base_color *= c,
+            (TextureSlot::Base, Surface::Conductor(m)) => m.tint *= c,
+            (TextureSlot::Base, Surface::Dielectric(d)) => d.tint *= c,
             (TextureSlot::Specular, Surface::BlinnPhong(b)) => b.specular *= c,
             (TextureSlot::Shininess, Surface::BlinnPhong(b)) => b.shininess *= x,
             (TextureSlot::Roughness, Surface::Pbr(p)) => p.roughness *= x,
@@ -308,7 +315,7 @@ mod tests {
 
     use super::*;
     use crate::material::microfacet::Ggx;
-    use crate::material::{BlinnPhong, Conductor, Diffuse, Pbr, ShadingFrequency};
+    use crate::material::{BlinnPhong, Conductor, Dielectric, Diffuse, Pbr, ShadingFrequency};
     use crate::texture::ColorSpace;
 
     /// Each slot multiplies exactly its colour: base into Diffuse albedo, BlinnPhong diffuse and
@@ -348,8 +355,15 @@ mod tests {
             unreachable!()
         };
         assert!(close(p.base_color, texel) && p.metallic == 0.3 && p.roughness == 0.7);
-        let gold = Conductor { eta: Vec3::ONE, k: Vec3::ONE, ggx: Ggx { alpha_x: 0.1, alpha_y: 0.1 } };
-        assert_eq!(with(Surface::Conductor(gold), true, false).surface, Surface::Conductor(gold));
+        let ggx = Ggx { alpha_x: 0.1, alpha_y: 0.1 };
+        let gold = Conductor { eta: Vec3::ONE, k: Vec3::ONE, ggx, tint: Vec3::splat(0.5) };
+        let Surface::Conductor(c) = with(Surface::Conductor(gold), true, false).surface else { unreachable!() };
+        assert!(close(c.tint, 0.5 * texel) && c.eta == gold.eta && c.ggx == ggx);
+        let glass = Dielectric { ior: 1.5, ggx, tint: Vec3::ONE };
+        let Surface::Dielectric(d) = with(Surface::Dielectric(glass), true, false).surface else { unreachable!() };
+        assert!(close(d.tint, texel) && d.ior == 1.5 && d.ggx == ggx);
+        // A specular map has nothing to tint on a metal.
+        assert_eq!(with(Surface::Conductor(gold), false, true).surface, Surface::Conductor(gold));
     }
 
     /// A bilinear height ramp h = 16u − ½ (texel i holds i, its centre at (i + ½)/16) read

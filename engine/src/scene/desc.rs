@@ -381,6 +381,10 @@ pub enum MaterialDesc {
         alpha_x: Option<f32>,
         #[serde(default)]
         alpha_y: Option<f32>,
+        /// Multiplies the reflection (Mitsuba's `specular_reflectance`; default 1): a constant or
+        /// a texture (the base-colour slot, where vertex colours also multiply in).
+        #[serde(default)]
+        tint: Option<ColorDesc>,
         /// A tangent-space normal map (linear), `factor` its x and y scale (glTF's
         /// `normalTexture.scale`, default 1).
         #[serde(default)]
@@ -404,6 +408,10 @@ pub enum MaterialDesc {
         alpha: Option<f32>,
         #[serde(default)]
         roughness: Option<ScalarDesc>,
+        /// Multiplies the transmission (Mitsuba's `specular_transmittance`; default 1), at each
+        /// crossing: a constant or a texture (the base-colour slot, as the conductor's tint).
+        #[serde(default)]
+        tint: Option<ColorDesc>,
         /// A tangent-space normal map (linear), `factor` its x and y scale (glTF's
         /// `normalTexture.scale`, default 1).
         #[serde(default)]

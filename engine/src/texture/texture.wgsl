@@ -450,6 +450,8 @@ fn material_at(m: Material, uv: vec4<f32>, duv_dx: vec4<f32>, duv_dy: vec4<f32>,
             heights[i - SLOT_HEIGHT] = x;
         } else if s == SLOT_BASE && (kind == SURFACE_DIFFUSE || kind == SURFACE_BLINN_PHONG || kind == SURFACE_PBR) {
             out.a = vec4<f32>(out.a.rgb * c, out.a.w);
+        } else if s == SLOT_BASE && (kind == SURFACE_CONDUCTOR || kind == SURFACE_DIELECTRIC) {
+            out.tint = vec4<f32>(out.tint.rgb * c, out.tint.w);
         } else if s == SLOT_SPECULAR && kind == SURFACE_BLINN_PHONG {
             out.b = vec4<f32>(out.b.rgb * c, out.b.w);
         } else if (s == SLOT_SHININESS && kind == SURFACE_BLINN_PHONG) || (s == SLOT_METALLIC && kind == SURFACE_PBR) {

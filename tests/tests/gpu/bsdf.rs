@@ -41,10 +41,15 @@ pub fn random_material(r: &mut Random) -> Material {
             eta: rgb(r) * 3.0 + Vec3::splat(0.05),
             k: rgb(r) * 5.0,
             ggx: Ggx { alpha_x: alpha(r), alpha_y: alpha(r) },
+            tint: rgb(r),
         }),
         3 => {
             let a = alpha(r);
-            Surface::Dielectric(Dielectric { ior: r.range(1.01, 2.5), ggx: Ggx { alpha_x: a, alpha_y: a } })
+            Surface::Dielectric(Dielectric {
+                ior: r.range(1.01, 2.5),
+                ggx: Ggx { alpha_x: a, alpha_y: a },
+                tint: rgb(r),
+            })
         }
         _ => Surface::Pbr(Pbr { base_color: rgb(r), metallic: r.unit(), roughness: r.unit() }),
     };

@@ -164,9 +164,15 @@ fn the_wgsl_bsdf_sampling_matches_the_rust_one() {
 #[test]
 fn gpu_samples_of_the_rough_conductor_and_dielectric_pass_chi2() {
     let ggx = |a: f32| Ggx { alpha_x: a, alpha_y: a };
-    let conductor =
-        |a| Surface::Conductor(Conductor { eta: Vec3::new(0.2, 0.9, 1.1), k: Vec3::new(3.9, 2.4, 2.2), ggx: ggx(a) });
-    let dielectric = |a| Surface::Dielectric(Dielectric { ior: 1.5, ggx: ggx(a) });
+    let conductor = |a| {
+        Surface::Conductor(Conductor {
+            eta: Vec3::new(0.2, 0.9, 1.1),
+            k: Vec3::new(3.9, 2.4, 2.2),
+            ggx: ggx(a),
+            tint: Vec3::ONE,
+        })
+    };
+    let dielectric = |a| Surface::Dielectric(Dielectric { ior: 1.5, ggx: ggx(a), tint: Vec3::ONE });
     let up = Vec3::new(0.6f32.sin(), 0.0, 0.6f32.cos());
     let cases = [
         (conductor(0.3), conductor(0.303), up),

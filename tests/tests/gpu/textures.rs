@@ -230,14 +230,15 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     let q = 5u * i;
     let m = tinted(material_at(materials[i], queries[q], queries[q + 1u], queries[q + 2u], queries[q + 4u].xyz), queries[q + 3u]);
-    out[6u * i] = m.emission;
-    out[6u * i + 1u] = m.a;
-    out[6u * i + 2u] = m.b;
-    out[6u * i + 3u] = mapped_direction(m);
-    out[6u * i + 4u] = bump_gradient(m);
+    out[7u * i] = m.emission;
+    out[7u * i + 1u] = m.a;
+    out[7u * i + 2u] = m.b;
+    out[7u * i + 3u] = m.tint;
+    out[7u * i + 4u] = mapped_direction(m);
+    out[7u * i + 5u] = bump_gradient(m);
     // The cut-out reads the material as it is, before `material_at` resolves its textures.
     let alpha = alpha_at(materials[i], queries[q], queries[q + 3u]);
-    out[6u * i + 5u] = vec4<f32>(alpha, select(0.0, 1.0, is_cut(materials[i], queries[q], queries[q + 3u])), 0.0, 0.0);
+    out[7u * i + 6u] = vec4<f32>(alpha, select(0.0, 1.0, is_cut(materials[i], queries[q], queries[q + 3u])), 0.0, 0.0);
 }
 "#;
 
@@ -310,8 +311,8 @@ fn the_wgsl_material_resolver_matches_the_rust_one() {
         }
         let mut resolved = GpuBytes::new();
         m.at(&pool, &at).write_gpu(&mut resolved, &layout);
-        // The record's emission, a and b: bytes 16..64; then the normal map's direction.
-        cpu.extend(f32s(&resolved.0[16..64]));
+        // The record's emission, a, b and tint: bytes 16..80; then the normal map's direction.
+        cpu.extend(f32s(&resolved.0[16..80]));
         cpu.extend(m.normal_at(&pool, &at).map_or([0.0; 4], |d| d.extend(1.0).to_array()));
         let bump = m.height_gradient(&pool, &at).map(|(set, g)| [g.x, g.y, set as u32 as f32, 1.0]);
         cpu_bump.extend(differences(bump.unwrap_or([0.0; 4]), per_texel));
@@ -327,17 +328,17 @@ fn the_wgsl_material_resolver_matches_the_rust_one() {
             &source,
             &[&words.0, &empty, &empty, &empty, &records.0, &queries.0],
             M as u32,
-            (M * 96) as u64,
+            (M * 112) as u64,
         ));
-        let (parameters, bumps): (Vec<_>, Vec<_>) = out.chunks(24).map(|c| (&c[..16], &c[16..20])).unzip();
+        let (parameters, bumps): (Vec<_>, Vec<_>) = out.chunks(28).map(|c| (&c[..20], &c[20..24])).unzip();
         // Alpha: a point lookup's alpha times two factors, within the parameters' bound; the
         // verdict the same wherever alpha is further than that bound from the cutoff.
         let mut worst_alpha = 0.0f32;
-        for (i, (c, &(alpha, cut, cutout))) in out.chunks(24).zip(&cuts).enumerate() {
+        for (i, (c, &(alpha, cut, cutout))) in out.chunks(28).zip(&cuts).enumerate() {
             let bound = 1e-4 * alpha.abs() + 1e-5;
-            worst_alpha = worst_alpha.max((c[20] - alpha).abs() / bound);
+            worst_alpha = worst_alpha.max((c[24] - alpha).abs() / bound);
             let decided = cutout.is_some_and(|k| (alpha - k.cutoff).abs() > bound);
-            assert!(!decided || (c[21] == 1.0) == cut, "material {i}: alpha {alpha} (gpu {}), cut {cut}", c[20]);
+            assert!(!decided || (c[25] == 1.0) == cut, "material {i}: alpha {alpha} (gpu {}), cut {cut}", c[24]);
         }
         assert!(worst_alpha <= 1.0, "alpha: {:.0}% of the bound", 100.0 * worst_alpha);
         let parameters: Vec<f32> = parameters.concat();
@@ -357,7 +358,7 @@ fn the_wgsl_material_resolver_matches_the_rust_one() {
             bump_e * 100.0,
             worst_alpha * 100.0,
         );
-        assert!(e <= 1.0, "parameter {at} (material {}): cpu {} gpu {}", at / 16, cpu[at], parameters[at]);
+        assert!(e <= 1.0, "parameter {at} (material {}): cpu {} gpu {}", at / 20, cpu[at], parameters[at]);
         assert!(
             bump_e <= 1.0,
             "bump gradient of material {}: cpu {} gpu {}",
@@ -512,12 +513,14 @@ fn textured_emission_rasterizes_as_on_the_cpu() {
     });
 }
 
-/// Every scalar parameter from a texture in the wgpu rasterizer and tracer
+/// Every scalar parameter and tint from a texture in the wgpu rasterizer and tracer
 /// (`textured_parameters.rs` says how).
 #[test]
-fn every_scalar_parameter_reads_its_texture() {
+fn every_scalar_and_tint_parameter_reads_its_texture() {
     on_every_adapter("textured parameters", |gpu| {
-        candela_tests::textured_parameters::every_scalar_parameter_reads_its_texture(&candela_tests::On::Wgpu(gpu));
+        candela_tests::textured_parameters::every_scalar_and_tint_parameter_reads_its_texture(
+            &candela_tests::On::Wgpu(gpu),
+        );
     });
 }
 

@@ -73,6 +73,12 @@ impl At<'_> {
         }
     }
 
+    /// A conductor's or dielectric's tint: white unless given, and then a colour parameter in
+    /// the base-colour slot.
+    fn tint(&self, desc: &Option<ColorDesc>, textures: &mut Textures) -> Result<Vec3, SceneError> {
+        desc.as_ref().map_or(Ok(Vec3::ONE), |d| self.color("tint", d, TextureSlot::Base, textures))
+    }
+
     /// A scalar parameter: its constant (a texture's factor, one number), checked by `check`,
     /// and for a texture the reference (linear: a data texture).
     fn scalar(
@@ -313,7 +319,19 @@ fn material_of(
             (normal, bump, occlusion, cutout),
             textures,
         )?,
-        MaterialDesc::Conductor { eta, k, alpha, roughness, alpha_x, alpha_y, normal, bump, occlusion, two_sided } => {
+        MaterialDesc::Conductor {
+            eta,
+            k,
+            alpha,
+            roughness,
+            alpha_x,
+            alpha_y,
+            tint,
+            normal,
+            bump,
+            occlusion,
+            two_sided,
+        } => {
             let ggx = match (alpha, roughness, alpha_x, alpha_y) {
                 (None, None, None, None) => Ggx { alpha_x: 0.0, alpha_y: 0.0 },
                 (Some(a), None, None, None) => iso(at.unit("alpha", *a)?),
@@ -329,6 +347,7 @@ fn material_of(
                 eta: at.non_negative_rgb("eta", *eta)?,
                 k: at.non_negative_rgb("k", *k)?,
                 ggx,
+                tint: at.tint(tint, textures)?,
             });
             mapped(
                 Material::reflective(surface, *two_sided, ShadingFrequency::Phong),
@@ -336,7 +355,7 @@ fn material_of(
                 textures,
             )?
         }
-        MaterialDesc::Dielectric { ior, alpha, roughness, normal, bump, occlusion } => {
+        MaterialDesc::Dielectric { ior, alpha, roughness, tint, normal, bump, occlusion } => {
             let ggx = match (alpha, roughness) {
                 (None, None) => iso(0.0),
                 (Some(a), None) => iso(at.unit("alpha", *a)?),
@@ -345,7 +364,8 @@ fn material_of(
                 }
                 _ => return Err(at.err("alpha", "give `alpha` or `roughness`, not both")),
             };
-            let surface = Surface::Dielectric(Dielectric { ior: at.positive("ior", *ior)?, ggx });
+            let surface =
+                Surface::Dielectric(Dielectric { ior: at.positive("ior", *ior)?, ggx, tint: at.tint(tint, textures)? });
             mapped(
                 Material::reflective(surface, true, ShadingFrequency::Phong),
                 (normal, bump, occlusion, &None),

@@ -49,7 +49,11 @@ pub fn radiance(
             if f < 1.0 {
                 let s = 1.0 / eta;
                 let refracted = frame.to_world(Vec3::new(-wo_local.x * s, -wo_local.y * s, cos_t));
-                l += (1.0 - f) * s * s * radiance(scene, spawn(&si, refracted), sampler, options, footprint, depth + 1);
+                l += (1.0 - f)
+                    * s
+                    * s
+                    * d.tint
+                    * radiance(scene, spawn(&si, refracted), sampler, options, footprint, depth + 1);
             }
         }
         Surface::Conductor(c) if c.ggx.is_smooth() => {
