@@ -13,6 +13,7 @@ pub mod assets;
 pub mod backend;
 pub mod components;
 pub mod frame;
+pub mod gltf;
 pub mod gpu_bytes;
 pub mod image;
 pub mod light;

@@ -168,6 +168,13 @@ fn emitter(
             let corners = placed_winding(tri, mirrored);
             let vertices = corners.map(|i| m.transform_point3(mesh.positions()[i as usize]));
             let radiance = means.map_or(material.emission, |means| means[index]);
+            // A textured triangle whose mean is black (glTF's emissive maps are mostly black)
+            // lights nothing: the rasterizer would integrate zero and the tracers would select
+            // it with probability zero, so it is no light at all (a BSDF ray that hits it still
+            // reads its emission, with MIS weight 1 as for any unsampled emitter).
+            if radiance == Vec3::ZERO {
+                return None;
+            }
             let triangle = EmissiveTriangle::new(vertices, radiance, material.two_sided)?;
             let uvs = means.map(|_| corners.map(|i| mesh.uv_pair(i as usize)));
             Some(EmitterTriangle { index: index as u32, triangle, uvs })

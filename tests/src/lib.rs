@@ -5,6 +5,8 @@ pub mod closed_form;
 pub mod cutouts;
 pub mod emission_textures;
 pub mod flat_textures;
+pub mod gltf;
+pub mod gltf_files;
 pub mod gpu;
 pub mod hard;
 pub mod normal_maps;

@@ -119,8 +119,14 @@ impl Engine {
         self
     }
 
-    /// Loads, validates and spawns a RON scene. On error the world is unchanged.
+    /// Loads, validates and spawns a RON scene, or a glTF file (`.gltf`, `.glb`) with a camera
+    /// and lights where it has none (`gltf::spawn_gltf_file`). On error the world is unchanged.
     pub fn load_scene_file(&mut self, path: &Path) -> Result<Vec<Entity>, SceneError> {
+        if crate::gltf::is_gltf_path(path) {
+            let entities = crate::gltf::spawn_gltf_file(&mut self.world, path)?;
+            self.refresh_plan();
+            return Ok(entities);
+        }
         let scene = load_scene_file(path)?;
         self.spawn_scene(&scene)
     }
@@ -213,7 +219,9 @@ impl Engine {
     pub fn cameras(&mut self) -> Vec<Entity> {
         let mut cameras: Vec<Entity> =
             self.world.query::<(Entity, &Camera)>().iter(&self.world).map(|(e, _)| e).collect();
-        cameras.sort();
+        // Spawn order (a scene's file order): bevy's `Ord` for `Entity` compares bit patterns
+        // that store the index inverted, so it is the index itself that orders them.
+        cameras.sort_by_key(|e| e.index_u32());
         cameras
     }
 

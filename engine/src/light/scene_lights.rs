@@ -43,7 +43,7 @@ pub struct Emitter {
     pub two_sided: bool,
     /// Marked `light: Area(shadows: true)`: the shadow pass gives it cube maps.
     pub shadows: bool,
-    /// The triangles with non-zero area, each with its index in the mesh.
+    /// The triangles with non-zero area and radiance, each with its index in the mesh.
     pub triangles: Vec<EmitterTriangle>,
     /// The mesh is an exact sphere, which the tracer samples as a sphere, not as triangles.
     pub sphere: Option<EmitterSphere>,

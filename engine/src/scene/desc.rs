@@ -64,6 +64,10 @@ pub struct EntityDesc {
     /// Name of a material in `materials`; required with `mesh`.
     #[serde(default)]
     pub material: Option<String>,
+    /// A glTF file's scene spawned under this entity (moved, animated and lit with it): its
+    /// nodes become child entities named "entity/node".
+    #[serde(default)]
+    pub gltf: Option<GltfDesc>,
     /// Constant spin about a local axis. Default: none.
     #[serde(default)]
     pub spin: Option<SpinDesc>,
@@ -77,6 +81,16 @@ pub struct EntityDesc {
 
 fn yes() -> bool {
     true
+}
+
+/// `Gltf(file: "truck.glb", scene: "Scene")`: a `.gltf` or `.glb` relative to the scene file,
+/// and the name of the glTF scene to spawn (default: the file's default scene).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, rename = "Gltf")]
+pub struct GltfDesc {
+    pub file: String,
+    #[serde(default)]
+    pub scene: Option<String>,
 }
 
 #[derive(Debug, Clone, Default, Deserialize)]

@@ -5,9 +5,24 @@ use std::path::PathBuf;
 /// and column, semantic errors the entity (or material) and field.
 #[derive(Debug, Clone, PartialEq)]
 pub enum SceneError {
-    Io { path: PathBuf, message: String },
-    Parse { path: PathBuf, line: usize, col: usize, message: String },
-    Invalid { path: PathBuf, location: String, field: String, message: String },
+    Io {
+        path: PathBuf,
+        message: String,
+    },
+    Parse {
+        path: PathBuf,
+        line: usize,
+        col: usize,
+        message: String,
+    },
+    Invalid {
+        path: PathBuf,
+        location: String,
+        field: String,
+        message: String,
+    },
+    /// A glTF file (rendered directly or placed by the scene) that cannot be imported.
+    Gltf(crate::gltf::GltfError),
 }
 
 impl SceneError {
@@ -29,6 +44,7 @@ impl fmt::Display for SceneError {
             SceneError::Invalid { path, location, field, message } => {
                 write!(f, "{}: {location}, field `{field}`: {message}", path.display())
             }
+            SceneError::Gltf(e) => e.fmt(f),
         }
     }
 }

@@ -10,7 +10,7 @@ use std::path::Path;
 
 pub use error::SceneError;
 pub use spawn::{SceneSettings, spawn};
-pub use validate::{MAX_RESOLUTION, MeshSource, ValidEntity, ValidLight, ValidScene, validate};
+pub use validate::{GltfSource, MAX_RESOLUTION, MeshSource, ValidEntity, ValidLight, ValidScene, validate};
 
 /// Parses RON text (with `implicit_some`) into the scene description. `path` only names the
 /// source in errors.

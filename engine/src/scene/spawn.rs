@@ -57,6 +57,13 @@ pub fn spawn(world: &mut World, scene: &ValidScene) -> Result<Vec<Entity>, Scene
         };
         loaded.insert(source, mesh);
     }
+    // glTF scenes are read in full before the world is touched too.
+    let mut imports = Vec::new();
+    for (i, e) in scene.entities.iter().enumerate() {
+        if let Some(g) = &e.gltf {
+            imports.push((i, crate::gltf::import_gltf(&g.path, g.scene.as_deref()).map_err(SceneError::Gltf)?));
+        }
+    }
     // A texture read through uv set 1 needs a mesh that has one.
     for e in &scene.entities {
         let (Some(source), Some(m)) = (&e.mesh, e.material) else { continue };
@@ -194,6 +201,10 @@ pub fn spawn(world: &mut World, scene: &ValidScene) -> Result<Vec<Entity>, Scene
         if let Some(p) = e.parent {
             world.entity_mut(entities[i]).insert(ChildOf(entities[p]));
         }
+    }
+    for (i, import) in imports {
+        let name = &scene.entities[i].name;
+        crate::gltf::spawn_gltf(world, import, Some(entities[i]), &format!("{name}/"));
     }
     Ok(entities)
 }

@@ -59,6 +59,8 @@ pub struct ValidEntity {
     pub mesh: Option<MeshSource>,
     /// Index into `ValidScene::materials`.
     pub material: Option<usize>,
+    /// A glTF scene spawned under the entity.
+    pub gltf: Option<GltfSource>,
     pub spin: Option<Spin>,
     pub casts_shadows: bool,
     pub frustum_culling: bool,
@@ -71,6 +73,13 @@ pub enum ValidLight {
     Directional(DirectionalLight),
     Environment(EnvironmentLight),
     Area(AreaLight),
+}
+
+/// A glTF file (checked to exist) and the scene of it to spawn.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct GltfSource {
+    pub path: PathBuf,
+    pub scene: Option<String>,
 }
 
 /// Where a mesh comes from; equal sources share one asset.
@@ -237,6 +246,7 @@ pub fn validate(path: &Path, desc: &SceneDesc) -> Result<ValidScene, SceneError>
             shadow,
             mesh: e.mesh.as_ref().map(|m| mesh(&at, m, scene_dir)).transpose()?,
             material,
+            gltf: e.gltf.as_ref().map(|g| gltf_source(&at, g, scene_dir)).transpose()?,
             spin: e.spin.as_ref().map(|s| spin(&at, s, transform.rotation)).transpose()?,
             casts_shadows: e.casts_shadows,
             frustum_culling: e.frustum_culling,
@@ -244,6 +254,17 @@ pub fn validate(path: &Path, desc: &SceneDesc) -> Result<ValidScene, SceneError>
     }
     check_hierarchy_is_acyclic(path, &entities)?;
     Ok(ValidScene { path: path.to_owned(), time_step, ambient, backend: desc.settings.backend, materials, entities })
+}
+
+fn gltf_source(at: &At, g: &GltfDesc, scene_dir: &Path) -> Result<GltfSource, SceneError> {
+    let path = scene_dir.join(&g.file);
+    if !crate::gltf::is_gltf_path(&path) {
+        return Err(at.err("gltf.file", format!("'{}' is not a .gltf or .glb file", g.file)));
+    }
+    if !path.is_file() {
+        return Err(at.err("gltf.file", format!("file '{}' not found (looked for {})", g.file, path.display())));
+    }
+    Ok(GltfSource { path, scene: g.scene.clone() })
 }
 
 fn known<'a>(names: impl Iterator<Item = &'a str>) -> String {

@@ -1,0 +1,173 @@
+//! glTF import (`engine::gltf`), the test bodies shared by the backends: every sample model
+//! (`../shared/assets/gltf`, see its SOURCES.md, and the meshes' GLBs) loads and renders raster
+//! and traced with finite, non-black pixels; BoxTextured's top face shows its texture's texels
+//! at known uvs; a glTF point light gives the irradiance its units convention states.
+
+use std::path::{Path, PathBuf};
+
+use candela_engine::components::Integrator;
+use candela_engine::frame::TraceOptions;
+use candela_engine::image::Film;
+use candela_engine::material::{Diffuse, Material, Surface, set_texture_filter};
+use candela_engine::texture::TextureFilter;
+use serde_json::json;
+
+use crate::gltf_files::{quad, write_gltf};
+use crate::{On, engine, raster_frame, set_first_camera, shared_asset, temp_dir, write_scene};
+
+/// Every sample model: the Khronos folders' `.gltf` and `.glb` variants, the two non-Khronos
+/// scenes, and the meshes' GLBs; `None` when the shared assets are absent (`shared_asset`).
+pub fn sample_models(test: &str) -> Option<Vec<PathBuf>> {
+    let gltf = shared_asset(test, "gltf")?;
+    let meshes = shared_asset(test, "meshes")?;
+    let mut models = Vec::new();
+    let files = |dir: PathBuf, ext: &str| -> Vec<PathBuf> {
+        let mut found: Vec<PathBuf> = std::fs::read_dir(&dir)
+            .map(|d| d.flatten().map(|e| e.path()).filter(|p| p.extension().is_some_and(|e| e == ext)).collect())
+            .unwrap_or_default();
+        found.sort();
+        found
+    };
+    let mut folders: Vec<PathBuf> =
+        std::fs::read_dir(&gltf).unwrap().flatten().map(|e| e.path()).filter(|p| p.is_dir()).collect();
+    folders.sort();
+    for folder in folders {
+        if folder.ends_with("non-khronos") {
+            let mut scenes: Vec<PathBuf> = std::fs::read_dir(&folder).unwrap().flatten().map(|e| e.path()).collect();
+            scenes.sort();
+            for s in scenes {
+                models.extend(files(s.join("glTF"), "gltf"));
+            }
+            continue;
+        }
+        models.extend(files(folder.join("glTF"), "gltf"));
+        models.extend(files(folder.join("glTF-Binary"), "glb"));
+    }
+    models.extend(files(meshes, "glb"));
+    Some(models)
+}
+
+/// Finite everywhere and not black everywhere.
+fn assert_finite_and_lit(film: &Film, what: &str) {
+    let pixels = film.pixels();
+    assert!(pixels.iter().all(|p| p.is_finite()), "{what}: a pixel is not finite");
+    let brightest = pixels.iter().map(|p| p.max_element()).fold(0.0f32, f32::max);
+    assert!(brightest > 0.0, "{what}: every pixel is black");
+}
+
+/// Each model at 48×36 through its first camera (its own, or the framing one): the raster
+/// frame, and one direct-lighting traced sample per pixel.
+pub fn every_sample_model_renders_raster_and_traced(on: &On) {
+    let Some(models) = sample_models("every_sample_model_renders") else { return };
+    assert!(models.len() >= 30, "found only {} models", models.len());
+    let direct = TraceOptions { spp: 1, integrator: Integrator::Direct, ..TraceOptions::default() };
+    for path in models {
+        let what = path.display().to_string();
+        let mut e = on.place(engine(&path));
+        set_first_camera(&mut e, |c| (c.width, c.height) = (48, 36));
+        assert_finite_and_lit(&raster_frame(on, &mut e), &format!("{what} (raster)"));
+        assert_finite_and_lit(&on.trace(&mut e, 48, 36, direct).mean(), &format!("{what} (trace)"));
+    }
+}
+
+/// sRGB code → linear (IEC 61966-2-1), the oracle's own decoding.
+fn srgb(code: u8) -> f32 {
+    let c = code as f32 / 255.0;
+    if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
+}
+
+/// BoxTextured placed by a scene, its top face seen straight down by an orthographic camera
+/// that spans it exactly, lit straight down with irradiance π, its material made a white
+/// Lambertian keeping the texture and its filter made Nearest: each pixel's radiance is then
+/// the linear texel at the pixel centre's uv. The uv there comes from the file read by hand:
+/// the mesh's +z face (vertices 0–3) has u = 5.5 − x, v = y + 0.5, and the root node's matrix
+/// turns local +y to world −z and local +z to world +y, so on the top face u = 5.5 − X and
+/// v = 0.5 − Z (u taken mod 1: the sampler repeats). Pixels whose uv is within a tenth of a
+/// texel of a texel edge are left out (rounding may put them either side).
+pub fn box_textured_shows_the_texels_at_known_uvs(on: &On) {
+    let test = "box_textured_shows_the_texels_at_known_uvs";
+    let Some(model) = shared_asset(test, "gltf/BoxTextured/glTF/BoxTextured.gltf") else { return };
+    let png = image::open(model.with_file_name("CesiumLogoFlat.png")).unwrap().into_rgba8();
+    const SIDE: u32 = 80;
+    let dir = temp_dir("box-textured");
+    let ron = format!(
+        r#"Scene(
+    materials: {{}},
+    entities: [
+        (name: "camera", transform: LookAt(eye: (0, 2, 0), target: (0, 0, 0), up: (0, 0, -1)),
+         camera: (projection: Orthographic(height: 1, near: 0.1, far: 10), width: {SIDE}, height: {SIDE}, tonemap: None)),
+        (name: "box", gltf: (file: {model:?})),
+        (name: "sun", transform: LookAt(eye: (0, 5, 0), target: (0, 0, 0), up: (0, 0, -1)),
+         light: Directional(irradiance: 3.14159265, shadows: false)),
+    ],
+)"#
+    );
+    let mut e = on.place(engine(&write_scene(&dir, "box", &ron)));
+    {
+        let mut materials = e.world_mut().resource_mut::<candela_engine::assets::Assets<Material>>();
+        assert_eq!(materials.len(), 1, "BoxTextured has one material");
+        let h = materials.handle_at(0).unwrap();
+        materials.get_mut(h).surface = Surface::Diffuse(Diffuse { albedo: glam::Vec3::ONE });
+        set_texture_filter(&mut materials, TextureFilter::Nearest);
+    }
+    let film = raster_frame(on, &mut e);
+    let (mut probed, mut worst) = (0, 0.0f32);
+    for py in 0..SIDE {
+        for px in 0..SIDE {
+            let x = -0.5 + (px as f32 + 0.5) / SIDE as f32;
+            let z = -0.5 + (py as f32 + 0.5) / SIDE as f32;
+            let (u, v) = ((5.5 - x).rem_euclid(1.0) * 256.0, (0.5 - z) * 256.0);
+            let near_edge = |t: f32| (t - t.round()).abs() < 0.1;
+            if near_edge(u) || near_edge(v) {
+                continue;
+            }
+            let texel = png.get_pixel(u as u32, v as u32).0;
+            let expected = glam::Vec3::new(srgb(texel[0]), srgb(texel[1]), srgb(texel[2]));
+            let got = film.get(px, py);
+            // Round-off: the irradiance π/π and a cosine within 1e-7 of 1; 1e-5 relative.
+            let error = (got - expected).abs().max_element() / expected.max_element().max(1e-3);
+            worst = worst.max(error);
+            assert!(error <= 1e-5, "pixel ({px}, {py}) at uv texel ({u}, {v}): {got} against the texel's {expected}");
+            probed += 1;
+        }
+    }
+    println!("BoxTextured: {probed} pixels probed, worst relative error {worst:.2e}");
+    assert!(probed > SIDE * SIDE / 2, "only {probed} pixels probed");
+}
+
+/// A glTF file holding one point light of I = 8 cd at d = 2 m above the origin, placed by a
+/// scene over a white Lambertian floor seen straight down: under the light the floor's
+/// radiance is ρ/π · I/d² (the convention 1 cd ↦ 1 W·sr⁻¹, `engine::gltf::node`).
+pub fn a_point_light_of_i_candela_gives_i_over_d_squared(on: &On) {
+    let dir = temp_dir("gltf-point-light");
+    let (mut doc, bin) = quad();
+    doc["extensionsUsed"] = json!(["KHR_lights_punctual"]);
+    doc["extensions"] =
+        json!({ "KHR_lights_punctual": { "lights": [{ "type": "point", "intensity": 8.0, "color": [1, 1, 1] }] } });
+    doc["nodes"] =
+        json!([{ "name": "lamp", "translation": [0, 2, 0], "extensions": { "KHR_lights_punctual": { "light": 0 } } }]);
+    let light = write_gltf(&dir, "lamp", doc, &bin);
+    let ron = format!(
+        r#"Scene(
+    materials: {{ "white": Diffuse(albedo: 1) }},
+    entities: [
+        (name: "camera", transform: LookAt(eye: (0, 1, 0), target: (0, 0, 0), up: (0, 0, -1)),
+         camera: (projection: Orthographic(height: 0.01, near: 0.1, far: 10), width: 3, height: 3, tonemap: None)),
+        (name: "floor", transform: Trs(rotation: Euler((-90, 0, 0)), scale: 3), mesh: Quad, material: "white"),
+        (name: "lights", gltf: (file: {light:?})),
+    ],
+)"#
+    );
+    let mut e = on.place(engine(&write_scene(&dir, "floor", &ron)));
+    let film = raster_frame(on, &mut e);
+    let expected = 8.0 / (4.0 * std::f32::consts::PI);
+    let got = film.get(1, 1);
+    // The centre pixel is within 0.0017 m of the point below the light: cos and 1/r² differ
+    // from 1 by under 1e-6 there; 1e-5 relative for that and round-off.
+    assert!((got - glam::Vec3::splat(expected)).abs().max_element() <= 1e-5 * expected, "{got} against {expected}");
+}
+
+/// The path of a sample model, for the tests about one model.
+pub fn model(test: &str, relative: &str) -> Option<PathBuf> {
+    shared_asset(test, &Path::new("gltf").join(relative).to_string_lossy())
+}

@@ -1,0 +1,282 @@
+//! glTF import on the CPU: the shared bodies (`candela_tests::gltf`), what the sample models'
+//! READMEs promise about their structure, and bad files, each refused with an error naming the
+//! file and the element at fault, never a panic.
+
+use std::path::PathBuf;
+
+use candela_engine::assets::Assets;
+use candela_engine::components::{Camera, Mesh3d, Projection};
+use candela_engine::gltf::{GltfReports, import_gltf};
+use candela_engine::material::Material;
+use candela_engine::mesh::Mesh;
+use candela_engine::texture::UvSet;
+use candela_tests::gltf::model;
+use candela_tests::gltf_files::{Bin, glb_bytes, quad, write_gltf};
+use candela_tests::{On, engine, temp_dir};
+use serde_json::{Value, json};
+
+#[test]
+fn every_sample_model_renders_raster_and_traced() {
+    candela_tests::gltf::every_sample_model_renders_raster_and_traced(&On::Cpu);
+}
+
+#[test]
+fn box_textured_shows_the_texels_at_known_uvs() {
+    candela_tests::gltf::box_textured_shows_the_texels_at_known_uvs(&On::Cpu);
+}
+
+#[test]
+fn a_point_light_of_i_candela_gives_i_over_d_squared() {
+    candela_tests::gltf::a_point_light_of_i_candela_gives_i_over_d_squared(&On::Cpu);
+}
+
+/// Cameras.gltf has a perspective and an orthographic camera; both become cameras, in node
+/// order, and no framing camera is added.
+#[test]
+fn cameras_gives_two_cameras() {
+    let Some(path) = model("cameras_gives_two_cameras", "Cameras/glTF/Cameras.gltf") else { return };
+    let mut e = engine(&path);
+    let cameras: Vec<Projection> =
+        e.cameras().iter().map(|&c| e.world().get::<Camera>(c).unwrap().projection).collect();
+    assert!(matches!(cameras[..], [Projection::Perspective { .. }, Projection::Orthographic { .. }]), "{cameras:?}");
+}
+
+/// CesiumMilkTruck's two wheel nodes draw one mesh: one asset, two entities pointing at it.
+#[test]
+fn the_milk_truck_instances_its_wheels() {
+    let Some(path) = model("the_milk_truck_instances_its_wheels", "CesiumMilkTruck/glTF/CesiumMilkTruck.gltf") else {
+        return;
+    };
+    let mut e = engine(&path);
+    let world = e.world_mut();
+    let handles: Vec<_> = world.query::<&Mesh3d>().iter(world).map(|m| m.0).collect();
+    // The truck's mesh has three primitives (three entities), the wheels' one (two entities).
+    assert_eq!(handles.len(), 5, "{handles:?}");
+    assert_eq!(world.resource::<Assets<Mesh>>().len(), 4, "one asset per primitive of each mesh");
+    let shared = handles.iter().filter(|h| handles.iter().filter(|g| g == h).count() == 2).count();
+    assert_eq!(shared, 2, "the two wheel entities share one mesh asset");
+}
+
+/// MultiUVTest's emissive texture reads TEXCOORD_1: the material reads uv set 1, and the mesh
+/// has a second set that differs from the first.
+#[test]
+fn multi_uv_test_reads_its_second_uv_set() {
+    let Some(path) = model("multi_uv_test_reads_its_second_uv_set", "MultiUVTest/glTF/MultiUVTest.gltf") else {
+        return;
+    };
+    let e = engine(&path);
+    let materials = e.world().resource::<Assets<Material>>();
+    let reads_uv1 = materials.iter().any(|(_, m)| m.textures.slots().iter().flatten().any(|t| t.uv_set == UvSet::Uv1));
+    assert!(reads_uv1, "no texture reads uv set 1");
+    let meshes = e.world().resource::<Assets<Mesh>>();
+    let (_, mesh) = meshes.iter().next().unwrap();
+    assert!(
+        mesh.uvs1().is_some_and(|uv1| uv1 != mesh.uvs()),
+        "the mesh's second uv set is missing or equal to the first"
+    );
+}
+
+/// The import report counts what the file has and names what it skipped.
+#[test]
+fn the_report_counts_and_names_what_was_skipped() {
+    let Some(path) = model("the_report_counts", "AlphaBlendModeTest/glTF/AlphaBlendModeTest.gltf") else { return };
+    let e = engine(&path);
+    let reports = e.world().resource::<GltfReports>();
+    let r = &reports.0[0];
+    assert!(r.nodes > 0 && r.meshes > 0 && r.materials > 0 && r.textures > 0, "{r}");
+    assert!(r.skipped.iter().any(|s| s.contains("BLEND")), "BLEND materials are reported: {r}");
+}
+
+/// Writes the quad document as `name.gltf` after `change`, and imports it.
+fn import_changed(name: &str, change: impl FnOnce(&mut Value, &mut Bin)) -> Result<PathBuf, String> {
+    let dir = temp_dir("gltf-bad");
+    let (mut doc, mut bin) = quad();
+    change(&mut doc, &mut bin);
+    let path = write_gltf(&dir, name, doc, &bin);
+    import_gltf(&path, None).map(|_| path).map_err(|e| e.to_string())
+}
+
+fn refused(name: &str, change: impl FnOnce(&mut Value, &mut Bin), expected: &[&str]) {
+    let message = import_changed(name, change).expect_err(name);
+    assert!(message.contains(&format!("{name}.gltf")), "{name}: the message names no file: {message}");
+    for part in expected {
+        assert!(message.contains(part), "{name}: {message:?} does not say {part:?}");
+    }
+}
+
+#[test]
+fn the_quad_itself_imports() {
+    import_changed("quad", |_, _| {}).unwrap();
+}
+
+/// The Khronos validator's classes of broken file, each refused naming the element.
+#[test]
+fn every_bad_file_gets_an_error_naming_its_element() {
+    refused("accessor-past-view", |d, _| d["accessors"][0]["count"] = json!(5), &["accessor 0", "run past"]);
+    refused(
+        "view-past-buffer",
+        |d, b| {
+            b.views[0]["byteLength"] = json!(4096);
+            d["accessors"][0]["count"] = json!(4);
+        },
+        &["buffer view 0", "past the end of buffer 0"],
+    );
+    refused(
+        "index-past-vertices",
+        |_, b| {
+            let at = b.views[3]["byteOffset"].as_u64().unwrap() as usize;
+            b.bytes[at + 4..at + 6].copy_from_slice(&7u16.to_le_bytes());
+        },
+        &["accessor 3", "index 2 is 7", "vertex count 4"],
+    );
+    refused(
+        "nan-position",
+        |_, b| b.bytes[4..8].copy_from_slice(&f32::NAN.to_le_bytes()),
+        &["mesh 0 'quad' primitive 0", "non-finite"],
+    );
+    refused(
+        "node-loop",
+        |d, _| {
+            d["nodes"] = json!([{ "name": "a", "children": [1] }, { "name": "b", "children": [0] }]);
+            d["scenes"][0]["nodes"] = json!([0]);
+        },
+        &["node 0 'a'", "reached twice"],
+    );
+    refused(
+        "missing-image-file",
+        |d, _| {
+            d["images"] = json!([{ "uri": "none.png" }]);
+            d["textures"] = json!([{ "source": 0 }]);
+            d["materials"][0]["emissiveTexture"] = json!({ "index": 0, "texCoord": 1 });
+            d["materials"][0]["emissiveFactor"] = json!([1, 1, 1]);
+        },
+        &["image 0", "none.png"],
+    );
+    refused(
+        "required-extension",
+        |d, _| {
+            d["extensionsUsed"] = json!(["KHR_draco_mesh_compression"]);
+            d["extensionsRequired"] = json!(["KHR_draco_mesh_compression"]);
+        },
+        &["extensionsRequired[0] 'KHR_draco_mesh_compression'", "does not support"],
+    );
+    refused(
+        "sheared-matrix",
+        |d, _| {
+            d["nodes"][0]["matrix"] = json!([1, 0, 0, 0, 0.5, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]);
+        },
+        &["node 0 'quad'", "shear"],
+    );
+    refused("bad-index-reference", |d, _| d["nodes"][0]["mesh"] = json!(9), &["nodes[0].mesh", "past the end"]);
+}
+
+/// A buffer whose file is gone is refused naming the buffer and the file.
+#[test]
+fn a_missing_buffer_file_is_refused() {
+    let dir = temp_dir("gltf-missing-bin");
+    let (doc, bin) = quad();
+    let path = write_gltf(&dir, "lonely", doc, &bin);
+    std::fs::remove_file(dir.join("lonely.bin")).unwrap();
+    let message = import_gltf(&path, None).unwrap_err().to_string();
+    assert!(message.contains("lonely.gltf: buffer 0: cannot read") && message.contains("lonely.bin"), "{message}");
+}
+
+/// A material reading TEXCOORD_1 on a mesh with one uv set is refused naming both.
+#[test]
+fn a_texture_on_a_uv_set_the_mesh_lacks_is_refused() {
+    let dir = temp_dir("gltf-uv1");
+    let (mut doc, bin) = quad();
+    let png = dir.join("grey.png");
+    candela_engine::image::write_rgb8_png(&[128, 128, 128], 1, 1, &png).unwrap();
+    doc["images"] = json!([{ "uri": "grey.png" }]);
+    doc["textures"] = json!([{ "source": 0 }]);
+    doc["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"] = json!({ "index": 0, "texCoord": 1 });
+    let path = write_gltf(&dir, "uv1", doc, &bin);
+    let message = import_gltf(&path, None).unwrap_err().to_string();
+    assert!(
+        message.contains("material 0 'white'")
+            && message.contains("uv set 1")
+            && message.contains("mesh 0 'quad' primitive 0"),
+        "{message}"
+    );
+}
+
+/// JSON syntax errors carry the line and column.
+#[test]
+fn a_json_syntax_error_names_its_line_and_column() {
+    let dir = temp_dir("gltf-json");
+    let path = dir.join("broken.gltf");
+    std::fs::write(&path, "{\n  \"asset\": { \"version\": \"2.0\" },\n  \"nodes\": [ { \"name\": \"a\" }, ]\n}\n")
+        .unwrap();
+    let message = import_gltf(&path, None).unwrap_err().to_string();
+    assert!(message.contains("broken.gltf") && message.contains("JSON line 3, column"), "{message}");
+}
+
+/// A GLB whose chunk runs past the file, and one whose header lies about its length.
+#[test]
+fn glb_containers_are_checked_against_the_file() {
+    let dir = temp_dir("gltf-glb");
+    let (doc, bin) = quad();
+    let good = glb_bytes(doc, &bin);
+    let write = |name: &str, bytes: &[u8]| {
+        let path = dir.join(name);
+        std::fs::write(&path, bytes).unwrap();
+        path
+    };
+    import_gltf(&write("good.glb", &good), None).unwrap();
+    let mut long_chunk = good.clone();
+    long_chunk[12..16].copy_from_slice(&(good.len() as u32).to_le_bytes());
+    let message = import_gltf(&write("chunk.glb", &long_chunk), None).unwrap_err().to_string();
+    assert!(message.contains("chunk.glb: GLB chunk 0"), "{message}");
+    let truncated = &good[..good.len() - 8];
+    let message = import_gltf(&write("short.glb", truncated), None).unwrap_err().to_string();
+    assert!(message.contains("short.glb: GLB header") && message.contains("declares"), "{message}");
+}
+
+/// An accessor without a buffer view reads as zeros, and a sparse accessor's substitutions land
+/// on the elements it names: the quad's positions given as zeros plus four sparse values.
+#[test]
+fn viewless_and_sparse_accessors_read_correctly() {
+    let dir = temp_dir("gltf-sparse");
+    let (mut doc, mut bin) = quad();
+    let indices = bin.u16s(&[0, 1, 2, 3]);
+    let values = bin.f32s(&[-0.5, -0.5, 0.0, 0.5, -0.5, 0.0, 0.5, 0.5, 0.0, -0.5, 0.5, 0.0]);
+    doc["accessors"][0] = json!({
+        "componentType": 5126, "count": 4, "type": "VEC3", "min": [-0.5, -0.5, 0.0], "max": [0.5, 0.5, 0.0],
+        "sparse": { "count": 4, "indices": { "bufferView": indices, "componentType": 5123 }, "values": { "bufferView": values } }
+    });
+    let path = write_gltf(&dir, "sparse", doc, &bin);
+    let import = import_gltf(&path, None).unwrap();
+    let (mesh, _) = &import.meshes[0].as_ref().unwrap()[0];
+    assert_eq!(mesh.positions()[2], glam::Vec3::new(0.5, 0.5, 0.0));
+    assert_eq!(mesh.positions()[3], glam::Vec3::new(-0.5, 0.5, 0.0));
+}
+
+/// Without normals a primitive is drawn flat: each triangle's vertices are its own.
+#[test]
+fn a_primitive_without_normals_is_flat() {
+    let dir = temp_dir("gltf-flat");
+    let (mut doc, bin) = quad();
+    doc["meshes"][0]["primitives"][0]["attributes"].as_object_mut().unwrap().remove("NORMAL");
+    let path = write_gltf(&dir, "flat", doc, &bin);
+    let import = import_gltf(&path, None).unwrap();
+    let (mesh, _) = &import.meshes[0].as_ref().unwrap()[0];
+    assert_eq!(mesh.positions().len(), 6, "two triangles, three vertices each");
+    assert!(mesh.normals().iter().all(|n| *n == glam::Vec3::Z));
+}
+
+/// A scene placing a glTF file that is broken reports the glTF's error.
+#[test]
+fn a_scene_placing_a_broken_gltf_names_the_gltf_element() {
+    let dir = temp_dir("gltf-in-scene");
+    let (mut doc, bin) = quad();
+    doc["accessors"][0]["count"] = json!(5);
+    let gltf = write_gltf(&dir, "broken", doc, &bin);
+    let scene = candela_tests::write_scene(
+        &dir,
+        "scene",
+        &format!("Scene(materials: {{}}, entities: [(name: \"thing\", gltf: (file: {:?}))])", gltf),
+    );
+    let message = candela_systems::engine_for_scene_file(&scene).unwrap_err().to_string();
+    assert!(message.contains("broken.gltf: accessor 0"), "{message}");
+}
