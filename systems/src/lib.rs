@@ -56,10 +56,16 @@ pub fn default_engine() -> Engine {
     engine
 }
 
-/// A fully wired engine with the scene file spawned.
+/// A fully wired engine with the scene file spawned. What a glTF import skipped is said on
+/// stderr, a line each (`candela info` lists it with the counts).
 pub fn engine_for_scene_file(path: &Path) -> Result<Engine, SceneError> {
     let mut engine = default_engine();
     engine.load_scene_file(path)?;
+    if let Some(reports) = engine.world().get_resource::<candela_engine::gltf::GltfReports>() {
+        for line in reports.0.iter().flat_map(|r| r.skipped.iter().map(move |s| (r, s))) {
+            eprintln!("candela: {}: {}", line.0.path.display(), line.1);
+        }
+    }
     Ok(engine)
 }
 

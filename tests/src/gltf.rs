@@ -70,6 +70,17 @@ pub fn every_sample_model_renders_raster_and_traced(on: &On) {
     }
 }
 
+/// The relative error a raster film carries beyond round-off (1e-5, each test's own): none on the
+/// CPU; on wgpu, where a target cannot be `Rgba32Float` (llvmpipe GL renders into
+/// `Rgba16Float`, `raster::gpu::pipeline::Target`), one f16 step, 2⁻¹⁰ relative (conversion may
+/// truncate; measured 6.1e-4 there).
+fn film_precision(on: &On) -> f32 {
+    match on {
+        On::Cpu => 0.0,
+        On::Wgpu(_) => 1.0 / 1024.0,
+    }
+}
+
 /// sRGB code → linear (IEC 61966-2-1), the oracle's own decoding.
 fn srgb(code: u8) -> f32 {
     let c = code as f32 / 255.0;
@@ -124,10 +135,11 @@ pub fn box_textured_shows_the_texels_at_known_uvs(on: &On) {
             let texel = png.get_pixel(u as u32, v as u32).0;
             let expected = glam::Vec3::new(srgb(texel[0]), srgb(texel[1]), srgb(texel[2]));
             let got = film.get(px, py);
-            // Round-off: the irradiance π/π and a cosine within 1e-7 of 1; 1e-5 relative.
+            // Round-off: the irradiance π/π and a cosine within 1e-7 of 1; 1e-5 relative, and
+            // the film's own precision.
             let error = (got - expected).abs().max_element() / expected.max_element().max(1e-3);
             worst = worst.max(error);
-            assert!(error <= 1e-5, "pixel ({px}, {py}) at uv texel ({u}, {v}): {got} against the texel's {expected}");
+            assert!(error <= 1e-5 + film_precision(on), "pixel ({px}, {py}) at uv texel ({u}, {v}): {got} against the texel's {expected}");
             probed += 1;
         }
     }
@@ -163,11 +175,65 @@ pub fn a_point_light_of_i_candela_gives_i_over_d_squared(on: &On) {
     let expected = 8.0 / (4.0 * std::f32::consts::PI);
     let got = film.get(1, 1);
     // The centre pixel is within 0.0017 m of the point below the light: cos and 1/r² differ
-    // from 1 by under 1e-6 there; 1e-5 relative for that and round-off.
-    assert!((got - glam::Vec3::splat(expected)).abs().max_element() <= 1e-5 * expected, "{got} against {expected}");
+    // from 1 by under 1e-6 there; 1e-5 relative for that and round-off, and the film's own
+    // precision.
+    let bound = (1e-5 + film_precision(on)) * expected;
+    assert!((got - glam::Vec3::splat(expected)).abs().max_element() <= bound, "{got} against {expected}");
 }
 
 /// The path of a sample model, for the tests about one model.
 pub fn model(test: &str, relative: &str) -> Option<PathBuf> {
     shared_asset(test, &Path::new("gltf").join(relative).to_string_lossy())
+}
+
+/// BoxTextured lit by the default rig through its framing camera: the raster frame against the
+/// traced direct-lighting frame (256 spp), mean FLIP ≤ 0.15 (the bound; measured
+/// 0.026 on the CPU: texture filtering by uv gradients against ray footprints, shadow-map
+/// edges, and the traced noise).
+pub fn box_textured_rasters_as_it_traces(on: &On) {
+    let Some(path) = model("box_textured_rasters_as_it_traces", "BoxTextured/glTF/BoxTextured.gltf") else { return };
+    let mut e = on.place(engine(&path));
+    set_first_camera(&mut e, |c| (c.width, c.height) = (160, 120));
+    let raster = raster_frame(on, &mut e);
+    let direct = TraceOptions { spp: 256, integrator: Integrator::Direct, ..TraceOptions::default() };
+    let traced = on.trace(&mut e, 160, 120, direct).mean();
+    let flip = candela_engine::image::compare(&traced, &raster).flip_mean;
+    println!("BoxTextured raster against traced direct: mean FLIP {flip:.4}");
+    assert!(flip <= 0.15, "mean FLIP {flip}");
+}
+
+/// shadows-directional.gltf (non-Khronos; it requires `KHR_lights_punctual`): its sun lights
+/// the ground, and its objects shadow it — the raster frame is lit, and turning the sun's
+/// shadows off brightens at least 1% of the frame's pixels by a tenth or more (measured 2.7% on
+/// the CPU: the shadows of three objects on a 96×54 frame), never darkening one beyond f16 precision; the traced direct frame is lit too.
+pub fn the_directional_shadow_scene_lights_and_shadows_its_ground(on: &On) {
+    let test = "the_directional_shadow_scene_lights_and_shadows_its_ground";
+    let Some(path) = model(test, "non-khronos/ShadowsDirectional/glTF/shadows-directional.gltf") else { return };
+    let mut e = on.place(engine(&path));
+    set_first_camera(&mut e, |c| (c.width, c.height) = (96, 54));
+    let shadowed = raster_frame(on, &mut e);
+    assert_finite_and_lit(&shadowed, test);
+    {
+        let world = e.world_mut();
+        let mut lights = world.query::<&mut candela_engine::components::DirectionalLight>();
+        let mut count = 0;
+        for mut l in lights.iter_mut(world) {
+            l.shadows = false;
+            count += 1;
+        }
+        assert_eq!(count, 1, "the scene has one sun");
+    }
+    let unshadowed = raster_frame(on, &mut e);
+    let (mut brighter, mut darker) = (0, 0);
+    for (s, u) in shadowed.pixels().iter().zip(unshadowed.pixels()) {
+        let (s, u) = (crate::luminance(*s), crate::luminance(*u));
+        brighter += (u > 1.1 * s + 1e-4) as usize;
+        darker += (s > u * (1.0 + 2.0 * film_precision(on)) + 1e-6) as usize;
+    }
+    let n = shadowed.pixels().len();
+    println!("shadows-directional: {brighter} of {n} pixels shadowed, {darker} brighter in shadow");
+    assert!(brighter * 100 >= n, "only {brighter} of {n} pixels are shadowed");
+    assert_eq!(darker, 0, "a pixel is brighter with shadows on");
+    let direct = TraceOptions { spp: 4, integrator: Integrator::Direct, ..TraceOptions::default() };
+    assert_finite_and_lit(&on.trace(&mut e, 96, 54, direct).mean(), test);
 }

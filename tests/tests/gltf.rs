@@ -30,6 +30,16 @@ fn a_point_light_of_i_candela_gives_i_over_d_squared() {
     candela_tests::gltf::a_point_light_of_i_candela_gives_i_over_d_squared(&On::Cpu);
 }
 
+#[test]
+fn box_textured_rasters_as_it_traces() {
+    candela_tests::gltf::box_textured_rasters_as_it_traces(&On::Cpu);
+}
+
+#[test]
+fn the_directional_shadow_scene_lights_and_shadows_its_ground() {
+    candela_tests::gltf::the_directional_shadow_scene_lights_and_shadows_its_ground(&On::Cpu);
+}
+
 /// Cameras.gltf has a perspective and an orthographic camera; both become cameras, in node
 /// order, and no framing camera is added.
 #[test]

@@ -8,6 +8,8 @@ mod bsdf;
 mod failures;
 #[path = "gpu/frames.rs"]
 mod frames;
+#[path = "gpu/gltf.rs"]
+mod gltf;
 #[path = "gpu/light_kernels.rs"]
 mod light_kernels;
 #[path = "gpu/parity.rs"]

@@ -1,4 +1,5 @@
-//! `candela info SCENE`: the entities by kind, the numerical warnings, the memory estimate, the
+//! `candela info SCENE|FILE.glb`: the entities by kind, each glTF file's import report (counts
+//! of what was read, and what was skipped and why), the numerical warnings, the memory estimate, the
 //! GPU adapters found, the backend and the frame plan (each pass, where it runs or why it is
 //! skipped).
 
@@ -38,6 +39,11 @@ pub fn run(scene: &Path, backend: Option<BackendChoice>) -> Result<(), Error> {
     let textures = world.resource::<Assets<candela_engine::texture::Texture>>().len();
     println!("  textures            {textures} ({} textured mesh(es))", features.textured_meshes);
     println!("  animated            {animated}");
+    if let Some(reports) = world.get_resource::<candela_engine::gltf::GltfReports>() {
+        for report in &reports.0 {
+            print!("glTF import: {report}");
+        }
+    }
     println!("numerical warnings:");
     let warnings = candela_systems::transform::placement_warnings(engine.world_mut()).map_err(Error::Invalid)?;
     if warnings.is_empty() {
