@@ -139,7 +139,10 @@ pub fn box_textured_shows_the_texels_at_known_uvs(on: &On) {
             // the film's own precision.
             let error = (got - expected).abs().max_element() / expected.max_element().max(1e-3);
             worst = worst.max(error);
-            assert!(error <= 1e-5 + film_precision(on), "pixel ({px}, {py}) at uv texel ({u}, {v}): {got} against the texel's {expected}");
+            assert!(
+                error <= 1e-5 + film_precision(on),
+                "pixel ({px}, {py}) at uv texel ({u}, {v}): {got} against the texel's {expected}"
+            );
             probed += 1;
         }
     }

@@ -290,3 +290,96 @@ fn a_scene_placing_a_broken_gltf_names_the_gltf_element() {
     let message = candela_systems::engine_for_scene_file(&scene).unwrap_err().to_string();
     assert!(message.contains("broken.gltf: accessor 0"), "{message}");
 }
+
+/// The quad with `material` (JSON) as its one material and `extensions` used, imported.
+fn import_material(name: &str, material: Value, extensions: &[&str]) -> candela_engine::gltf::GltfImport {
+    let dir = temp_dir("gltf-extension");
+    let (mut doc, bin) = quad();
+    let png = dir.join("grey.png");
+    candela_engine::image::write_rgb8_png(&[128, 128, 128], 1, 1, &png).unwrap();
+    doc["images"] = json!([{ "uri": "grey.png" }]);
+    doc["textures"] = json!([{ "source": 0 }]);
+    doc["materials"] = json!([material]);
+    doc["extensionsUsed"] = json!(extensions);
+    import_gltf(&write_gltf(&dir, name, doc, &bin), None).unwrap()
+}
+
+/// `KHR_materials_transmission` with `ior` and `volume` is Candela's dielectric with that index
+/// and the base colour as its tint; without a volume (thin-walled) it is index-matched, and the
+/// report says so; a metal does not transmit.
+#[test]
+fn transmission_with_ior_and_volume_is_the_dielectric() {
+    use candela_engine::material::Surface;
+    let glass = |volume: bool, metallic: f32| {
+        let mut m = json!({
+            "name": "glass",
+            "pbrMetallicRoughness": { "baseColorFactor": [0.9, 0.8, 0.7, 1], "metallicFactor": metallic, "roughnessFactor": 0.5 },
+            "extensions": { "KHR_materials_transmission": { "transmissionFactor": 1.0 }, "KHR_materials_ior": { "ior": 1.33 } }
+        });
+        if volume {
+            m["extensions"]["KHR_materials_volume"] = json!({ "thicknessFactor": 0.2 });
+        }
+        m
+    };
+    let exts = ["KHR_materials_transmission", "KHR_materials_ior", "KHR_materials_volume"];
+    let thick = import_material("thick", glass(true, 0.0), &exts);
+    let Surface::Dielectric(d) = thick.materials[0].material.surface else {
+        panic!("{:?}", thick.materials[0].material)
+    };
+    assert_eq!((d.ior, d.ggx.alpha_x, d.tint), (1.33, 0.25, glam::Vec3::new(0.9, 0.8, 0.7)));
+    let thin = import_material("thin", glass(false, 0.0), &exts);
+    let Surface::Dielectric(d) = thin.materials[0].material.surface else { panic!() };
+    assert_eq!(d.ior, 1.0);
+    assert!(thin.report.skipped.iter().any(|s| s.contains("thin-walled")), "{}", thin.report);
+    let metal = import_material("metal", glass(true, 1.0), &exts);
+    assert!(matches!(metal.materials[0].material.surface, Surface::Pbr(_)));
+}
+
+/// `KHR_materials_unlit` emits its base colour and reflects nothing; `KHR_materials_emissive_strength`
+/// multiplies the emissive factor.
+#[test]
+fn unlit_and_emissive_strength_read_as_stated() {
+    use candela_engine::material::{Surface, TextureSlot};
+    let unlit = import_material(
+        "unlit",
+        json!({ "pbrMetallicRoughness": { "baseColorFactor": [0.2, 0.4, 0.6, 1], "baseColorTexture": { "index": 0 } },
+                "extensions": { "KHR_materials_unlit": {} } }),
+        &["KHR_materials_unlit"],
+    );
+    let m = &unlit.materials[0];
+    assert_eq!((m.material.surface, m.material.emission), (Surface::Black, glam::Vec3::new(0.2, 0.4, 0.6)));
+    assert!(m.textures.iter().any(|(slot, _)| *slot == TextureSlot::Emission), "the base texture feeds the emission");
+    let strong = import_material(
+        "strong",
+        json!({ "emissiveFactor": [1, 0.5, 0.25], "extensions": { "KHR_materials_emissive_strength": { "emissiveStrength": 4.0 } } }),
+        &["KHR_materials_emissive_strength"],
+    );
+    assert_eq!(strong.materials[0].material.emission, glam::Vec3::new(4.0, 2.0, 1.0));
+}
+
+/// `KHR_texture_transform` on the normal and occlusion textures (which the `gltf` crate leaves
+/// untyped) is read like on the others, `texCoord` override included.
+#[test]
+fn texture_transforms_apply_to_every_texture() {
+    use candela_engine::material::TextureSlot;
+    let transform = json!({ "KHR_texture_transform": { "offset": [0.5, 0.25], "rotation": 0.5, "scale": [2, 3] } });
+    let import = import_material(
+        "transforms",
+        json!({
+            "pbrMetallicRoughness": { "baseColorTexture": { "index": 0, "extensions": transform } },
+            "normalTexture": { "index": 0, "scale": 0.5, "extensions": transform },
+            "occlusionTexture": { "index": 0, "strength": 0.75, "extensions": transform }
+        }),
+        &["KHR_texture_transform"],
+    );
+    let m = &import.materials[0];
+    for slot in [TextureSlot::Base, TextureSlot::Normal, TextureSlot::Occlusion] {
+        let (_, t) = m.textures.iter().find(|(s, _)| *s == slot).unwrap_or_else(|| panic!("{slot:?} missing"));
+        assert_eq!(
+            (t.transform.offset, t.transform.rotation, t.transform.scale),
+            (glam::Vec2::new(0.5, 0.25), 0.5, glam::Vec2::new(2.0, 3.0)),
+            "{slot:?}"
+        );
+    }
+    assert_eq!((m.material.textures.normal_scale, m.material.textures.occlusion_strength), (0.5, 0.75));
+}

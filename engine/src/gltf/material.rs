@@ -3,7 +3,9 @@
 //! its scale and occlusion with its strength as linear data), each reference with its own uv
 //! set and `KHR_texture_transform`; `KHR_materials_emissive_strength`; double-sided; alpha MASK
 //! as a cut-out; `KHR_materials_unlit` as an emitter of its base colour that reflects nothing
-//! (an unlit surface shows its colour whatever the light, which is what emission is).
+//! (an unlit surface shows its colour whatever the light, which is what emission is);
+//! `KHR_materials_transmission` with `ior` and `volume` as a dielectric (`transmissive` says
+//! how).
 //!
 //! **Samplers.** A Candela texture reference has one filter for magnification and
 //! minification alike: glTF's `minFilter` decides it (minification is where filters differ):
@@ -24,7 +26,8 @@ use super::accessor::Buffers;
 use super::error::{GltfError, element};
 use super::file::uri_bytes;
 use super::report::GltfReport;
-use crate::material::{Cutout, Material, Pbr, ShadingFrequency, Surface, TextureSlot};
+use crate::material::microfacet::Ggx;
+use crate::material::{Cutout, Dielectric, Material, Pbr, ShadingFrequency, Surface, TextureSlot};
 use crate::texture::{
     Channel, ColorSpace, Sampler, Texture, TextureFilter, UvSet, UvTransform, Wrap, WrapMode, texture_from_image,
 };
@@ -206,6 +209,59 @@ fn sampler(s: &gltf::texture::Sampler) -> Sampler {
     Sampler { filter, wrap: Wrap { u: wrap(s.wrap_s()), v: wrap(s.wrap_t()) }, ..Sampler::default() }
 }
 
+/// `KHR_materials_transmission` on a non-metal, as a dielectric (`None` otherwise): the
+/// interface of `KHR_materials_ior` (1.5 by default) with `KHR_materials_volume`'s thickness,
+/// else — thin-walled, where glTF lets light through unbent — index-matched (η = 1: straight
+/// through, and so without the reflection glTF keeps); GGX α = roughness²; the base colour
+/// (its texture in the base slot, and vertex colours) tints the transmission. Candela's
+/// dielectric transmits everything it does not reflect: a transmission factor below 1, a
+/// transmission texture and the volume's attenuation are reported and drawn as full, clear
+/// transmission.
+fn transmissive(
+    m: &gltf::Material,
+    metallic: f32,
+    roughness: f32,
+    name: &str,
+    report: &mut GltfReport,
+) -> Result<Option<Material>, String> {
+    let Some(t) = m.transmission() else { return Ok(None) };
+    let factor = t.transmission_factor();
+    if !(0.0..=1.0).contains(&factor) {
+        return Err(format!("KHR_materials_transmission's transmissionFactor is {factor}; it must be in [0, 1]"));
+    }
+    if factor == 0.0 || metallic == 1.0 {
+        return Ok(None);
+    }
+    if factor < 1.0 || t.transmission_texture().is_some() {
+        report.skip(format!("{name}: transmission {factor} (or its texture) drawn as full transmission"));
+    }
+    let volume = m.volume().filter(|v| v.thickness_factor() > 0.0);
+    if volume.as_ref().is_some_and(|v| v.attenuation_distance().is_finite()) {
+        report.skip(format!("{name}: KHR_materials_volume attenuation ignored (no participating media)"));
+    }
+    let ior = match volume {
+        Some(_) => m.ior().unwrap_or(1.5),
+        None => {
+            report.skip(format!("{name}: thin-walled transmission drawn as index-matched glass (no reflection)"));
+            1.0
+        }
+    };
+    if !(ior.is_finite() && ior >= 1.0) {
+        return Err(format!("KHR_materials_ior is {ior}; it must be finite and ≥ 1"));
+    }
+    if m.alpha_mode() != AlphaMode::Opaque {
+        report.skip(format!("{name}: alpha {:?} on a transmissive material drawn opaque", m.alpha_mode()));
+    }
+    let base = m.pbr_metallic_roughness().base_color_factor();
+    let alpha = roughness * roughness;
+    let surface = Surface::Dielectric(Dielectric {
+        ior,
+        ggx: Ggx { alpha_x: alpha, alpha_y: alpha },
+        tint: Vec3::new(base[0], base[1], base[2]),
+    });
+    Ok(Some(Material::reflective(surface, true, ShadingFrequency::Phong)))
+}
+
 /// Material `m`.
 pub(super) fn material(
     images: &mut Images,
@@ -249,6 +305,8 @@ pub(super) fn material(
             ));
         }
         return Ok(GltfMaterial { name, material: unlit, textures });
+    } else if let Some(glass) = transmissive(m, metallic, roughness, &name, report).map_err(err)? {
+        glass
     } else {
         let surface = Surface::Pbr(Pbr { base_color: Vec3::new(base[0], base[1], base[2]), metallic, roughness });
         Material::reflective(surface, m.double_sided(), ShadingFrequency::Phong)
@@ -260,7 +318,9 @@ pub(super) fn material(
         let r = Reference::info(t);
         let roughness = images.reference(&name, "metallicRoughnessTexture", r, ColorSpace::Linear, Channel::G)?;
         textures.push((TextureSlot::Roughness, roughness));
-        textures.push((TextureSlot::Metallic, TextureUse { channel: Channel::B, ..roughness }));
+        if matches!(material.surface, Surface::Pbr(_)) {
+            textures.push((TextureSlot::Metallic, TextureUse { channel: Channel::B, ..roughness }));
+        }
     }
     if let Some(t) = m.normal_texture() {
         let scale = t.scale();
@@ -291,6 +351,8 @@ pub(super) fn material(
     }
     match m.alpha_mode() {
         AlphaMode::Opaque => {}
+        // Reported by `transmissive`.
+        _ if !matches!(material.surface, Surface::Pbr(_)) => {}
         AlphaMode::Mask if material.is_emissive() => {
             report.skip(format!(
                 "{name}: alpha MASK on an emissive material drawn opaque (light samples would fall in its cuts)"
