@@ -1,7 +1,8 @@
-//! The `simulate` pass: animations advanced to the frame's time, t = frame × time_step.
+//! The `simulate` pass: animations (spins, keyframes) advanced to the frame's time,
+//! t = frame × time_step.
 
 use bevy_ecs::prelude::*;
-use candela_engine::components::{Spin, Transform};
+use candela_engine::components::{Keyframes, Spin, Transform};
 use candela_engine::frame::{FrameReport, PassId, PassInfo, PassTimer, SceneFeatures, SimulationClock};
 use candela_engine::scene::SceneSettings;
 use candela_engine::{Engine, Plugin};
@@ -22,7 +23,8 @@ fn simulate_needed(world: &World) -> Result<(), String> {
 fn advance_animations(
     clock: Res<SimulationClock>,
     settings: Res<SceneSettings>,
-    mut spinning: Query<(&Spin, &mut Transform)>,
+    mut spinning: Query<(&Spin, &mut Transform), Without<Keyframes>>,
+    mut keyframed: Query<(&Keyframes, &mut Transform)>,
     mut report: ResMut<FrameReport>,
 ) {
     let timer = PassTimer::start();
@@ -31,6 +33,14 @@ fn advance_animations(
     let mut animated = 0;
     for (spin, mut transform) in &mut spinning {
         transform.rotation = spin.rotation_at(seconds);
+        animated += 1;
+    }
+    for (keys, mut transform) in &mut keyframed {
+        let placed = keys.at(seconds);
+        // Written only when it moves, so change detection sees still entities as still.
+        if *transform != placed {
+            *transform = placed;
+        }
         animated += 1;
     }
     report.ran(PassId::Simulate, timer.ms(), &[("animated", animated)]);

@@ -383,3 +383,79 @@ fn texture_transforms_apply_to_every_texture() {
     }
     assert_eq!((m.material.textures.normal_scale, m.material.textures.occlusion_strength), (0.5, 0.75));
 }
+
+/// An animation moves its node as its keys say, frame by frame at t = frame × time step:
+/// translation linear, rotation step, scale a cubic spline (its tangents those of a straight
+/// line, which the Hermite basis reproduces exactly).
+#[test]
+fn animations_play_their_keys() {
+    use candela_engine::components::Transform;
+    let dir = temp_dir("gltf-animation");
+    let (mut doc, mut bin) = quad();
+    let times = bin.f32s(&[0.0, 1.0]);
+    let moves = bin.f32s(&[0.0, 0.0, 0.0, 2.0, 0.0, 0.0]);
+    let half_turn = std::f32::consts::FRAC_1_SQRT_2;
+    let turns = bin.f32s(&[0.0, 0.0, 0.0, 1.0, 0.0, half_turn, 0.0, half_turn]);
+    // Cubic: (in-tangent, value, out-tangent) per key, growing at 1 per second from 1.
+    let grows = bin.f32s(&[1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 2.0, 2.0, 2.0, 1.0, 1.0, 1.0]);
+    let accessor = |view: usize, count: usize, ty: &str| json!({ "bufferView": view, "componentType": 5126, "count": count, "type": ty });
+    let base = doc["accessors"].as_array().unwrap().len();
+    for a in [
+        accessor(times, 2, "SCALAR"),
+        accessor(moves, 2, "VEC3"),
+        accessor(turns, 2, "VEC4"),
+        accessor(grows, 6, "VEC3"),
+    ] {
+        doc["accessors"].as_array_mut().unwrap().push(a);
+    }
+    doc["accessors"][base]["min"] = json!([0.0]);
+    doc["accessors"][base]["max"] = json!([1.0]);
+    doc["animations"] = json!([{
+        "name": "clip",
+        "samplers": [
+            { "input": base, "output": base + 1, "interpolation": "LINEAR" },
+            { "input": base, "output": base + 2, "interpolation": "STEP" },
+            { "input": base, "output": base + 3, "interpolation": "CUBICSPLINE" }
+        ],
+        "channels": [
+            { "sampler": 0, "target": { "node": 0, "path": "translation" } },
+            { "sampler": 1, "target": { "node": 0, "path": "rotation" } },
+            { "sampler": 2, "target": { "node": 0, "path": "scale" } }
+        ]
+    }]);
+    let path = write_gltf(&dir, "animated", doc, &bin);
+    let mut e = engine(&path);
+    let quad = e.entity_by_name("quad").unwrap();
+    let mut at_frame = |frame: u64| {
+        while e.run_frame().index < frame {}
+        *e.world().get::<Transform>(quad).unwrap()
+    };
+    let t = at_frame(30);
+    // Frame 30 at 1/60 s: t = ½.
+    assert!((t.translation.x - 1.0).abs() < 1e-6, "{t:?}");
+    assert_eq!(t.rotation, glam::Quat::IDENTITY, "step: the first key until t = 1");
+    assert!(t.scale.abs_diff_eq(glam::Vec3::splat(1.5), 1e-6), "{t:?}");
+    let t = at_frame(75);
+    assert!(
+        (t.translation.x - 2.0).abs() < 1e-6 && t.scale.abs_diff_eq(glam::Vec3::splat(2.0), 1e-6),
+        "held after the last key: {t:?}"
+    );
+    assert!(t.rotation.abs_diff_eq(glam::Quat::from_rotation_y(std::f32::consts::FRAC_PI_2), 1e-6));
+}
+
+/// CesiumMilkTruck's animation turns its wheels: a wheel's rotation changes between frames.
+#[test]
+fn the_milk_truck_turns_its_wheels() {
+    use candela_engine::components::{Keyframes, Transform};
+    let Some(path) = model("the_milk_truck_turns_its_wheels", "CesiumMilkTruck/glTF/CesiumMilkTruck.gltf") else {
+        return;
+    };
+    let mut e = engine(&path);
+    let world = e.world_mut();
+    let wheel = world.query::<(bevy_ecs::entity::Entity, &Keyframes)>().iter(world).next().expect("an animated node").0;
+    e.run_frame();
+    let first = e.world().get::<Transform>(wheel).unwrap().rotation;
+    e.run_frame();
+    let second = e.world().get::<Transform>(wheel).unwrap().rotation;
+    assert!(first.angle_between(second) > 1e-3, "{first} then {second}");
+}

@@ -2,6 +2,7 @@
 
 mod animation;
 mod camera;
+mod keyframes;
 mod light;
 mod markers;
 mod mesh;
@@ -14,6 +15,7 @@ mod visibility;
 
 pub use animation::Spin;
 pub use camera::{AntiAliasing, Camera, CameraFilm, Fov, Projection, Tonemap};
+pub use keyframes::{Animatable, Interpolation, Keyframes, Track};
 pub use light::{DirectionalLight, PointLight, SpotLight};
 pub use markers::{NoFrustumCulling, NotShadowCaster};
 pub use mesh::{Mesh3d, MeshMaterial, WorldAabb};

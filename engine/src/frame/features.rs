@@ -3,8 +3,8 @@ use bevy_ecs::world::World;
 
 use crate::assets::Assets;
 use crate::components::{
-    AreaLight, Camera, DirectionalLight, EnvironmentLight, Mesh3d, MeshMaterial, PointLight, Reference, Spin,
-    SpotLight, Transform,
+    AreaLight, Camera, DirectionalLight, EnvironmentLight, Keyframes, Mesh3d, MeshMaterial, PointLight, Reference,
+    Spin, SpotLight, Transform,
 };
 use crate::material::Material;
 use crate::scene::SceneSettings;
@@ -44,7 +44,7 @@ impl SceneFeatures {
         let spots: Vec<bool> = world.query::<&SpotLight>().iter(world).map(|l| l.shadows).collect();
         let dirs: Vec<bool> = world.query::<&DirectionalLight>().iter(world).map(|l| l.shadows).collect();
         let areas: Vec<bool> = world.query::<&AreaLight>().iter(world).map(|l| l.shadows).collect();
-        let animated = world.query::<&Spin>().iter(world).count();
+        let animated = world.query::<&Spin>().iter(world).count() + world.query::<&Keyframes>().iter(world).count();
         let environment_lights = world.query::<&EnvironmentLight>().iter(world).count();
         let references = world.query::<&Reference>().iter(world).count();
         let (emissive_meshes, textured_meshes) = match world.get_resource::<Assets<Material>>() {

@@ -6,9 +6,11 @@
 //!
 //! Where each glTF concept lands is said in the submodules: `file` (the container and its
 //! checks), `accessor` (vertex data), `primitive` (meshes), `material` (materials, textures,
-//! samplers), `node` (hierarchy, cameras, lights and their units), `extensions` (what is read).
+//! samplers), `node` (hierarchy, cameras, lights and their units), `animation` (keyframes),
+//! `extensions` (what is read).
 
 mod accessor;
+mod animation;
 mod error;
 mod extensions;
 mod file;
@@ -109,8 +111,9 @@ pub fn import_gltf(path: &Path, scene: Option<&str>) -> Result<GltfImport, GltfE
     report.cameras = nodes.iter().filter(|n| n.camera.is_some()).count();
     report.lights = nodes.iter().filter(|n| n.light.is_some()).count();
     report.animations = document.animations().len();
-    if report.animations > 0 {
-        report.skip(format!("{} animation(s) not played (glTF animations are not imported yet)", report.animations));
+    let mut nodes = nodes;
+    for (node, keys) in animation::keyframes(&buffers, document, &nodes, &mut report)? {
+        nodes[node].keyframes = Some(keys);
     }
     Ok(GltfImport { path: path.to_owned(), meshes, materials, textures, nodes, report })
 }

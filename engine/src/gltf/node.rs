@@ -28,7 +28,8 @@ use gltf::khr_lights_punctual::Kind;
 use super::error::{GltfError, element};
 use super::report::GltfReport;
 use crate::components::{
-    AntiAliasing, Camera, DirectionalLight, Fov, PointLight, Projection, ShadowSettings, SpotLight, Tonemap, Transform,
+    AntiAliasing, Camera, DirectionalLight, Fov, Keyframes, PointLight, Projection, ShadowSettings, SpotLight, Tonemap,
+    Transform,
 };
 use crate::scene::{MAX_RESOLUTION, ValidLight};
 
@@ -49,6 +50,8 @@ pub struct GltfNode {
     pub mesh: Option<usize>,
     pub camera: Option<Camera>,
     pub light: Option<(ValidLight, Option<ShadowSettings>)>,
+    /// The node's animation, if one moves it.
+    pub keyframes: Option<Keyframes>,
 }
 
 /// The nodes of scene `wanted` (by name; else the file's default scene, else its first, else
@@ -129,7 +132,16 @@ fn node(path: &Path, n: &gltf::Node, parent: Option<usize>, report: &mut GltfRep
     let camera = n.camera().map(|c| camera(path, &c)).transpose()?;
     let light = n.light().map(|l| light(path, &l, report)).transpose()?;
     let name = n.name().map_or_else(|| format!("node {}", n.index()), str::to_owned);
-    Ok(GltfNode { name, index: n.index(), parent, transform, mesh: n.mesh().map(|m| m.index()), camera, light })
+    Ok(GltfNode {
+        name,
+        index: n.index(),
+        parent,
+        transform,
+        mesh: n.mesh().map(|m| m.index()),
+        camera,
+        light,
+        keyframes: None,
+    })
 }
 
 /// An image `DEFAULT_WIDTH` wide with `aspect` (width over height).

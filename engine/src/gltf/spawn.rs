@@ -95,6 +95,9 @@ pub fn spawn_gltf(world: &mut World, import: GltfImport, parent: Option<Entity>,
         if let Some((_, Some(shadow))) = node.light {
             entity.insert(shadow);
         }
+        if let Some(keys) = &node.keyframes {
+            entity.insert(keys.clone());
+        }
         let id = entity.id();
         match node.mesh.and_then(|m| meshes[m].as_deref()) {
             Some([(mesh, material)]) => {

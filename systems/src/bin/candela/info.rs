@@ -7,7 +7,7 @@ use std::path::Path;
 
 use candela_engine::assets::Assets;
 use candela_engine::backend::{AdapterSummary, BackendChoice, gpu};
-use candela_engine::components::{Camera, DirectionalLight, Mesh3d, Name, PointLight, Spin, SpotLight};
+use candela_engine::components::{Camera, DirectionalLight, Keyframes, Mesh3d, Name, PointLight, Spin, SpotLight};
 use candela_engine::mesh::Mesh;
 use candela_systems::Error;
 
@@ -23,7 +23,7 @@ pub fn run(scene: &Path, backend: Option<BackendChoice>) -> Result<(), Error> {
     let points = world.query::<&PointLight>().iter(world).count();
     let spots = world.query::<&SpotLight>().iter(world).count();
     let dirs = world.query::<&DirectionalLight>().iter(world).count();
-    let animated = world.query::<&Spin>().iter(world).count();
+    let animated = world.query::<&Spin>().iter(world).count() + world.query::<&Keyframes>().iter(world).count();
     let materials = world.resource::<Assets<candela_engine::material::Material>>().len();
     println!("{}", scene.display());
     println!("  entities            {entities}");
