@@ -152,13 +152,23 @@ pub fn box_textured_shows_the_texels_at_known_uvs(on: &On) {
 
 /// A glTF file holding one point light of I = 8 cd at d = 2 m above the origin, placed by a
 /// scene over a white Lambertian floor seen straight down: under the light the floor's
-/// radiance is ρ/π · I/d² (the convention 1 cd ↦ 1 W·sr⁻¹, `engine::gltf::node`).
+/// radiance is ρ/π · I/d² (the convention 1 cd ↦ 1 W·sr⁻¹, `engine::gltf::node`); with a
+/// `range` of 4 m, 15/16 of that (the window 1 − (d/range)⁴).
 pub fn a_point_light_of_i_candela_gives_i_over_d_squared(on: &On) {
+    for (range, window) in [(None, 1.0), (Some(4.0), 15.0 / 16.0)] {
+        point_light_radiance(on, range, window);
+    }
+}
+
+fn point_light_radiance(on: &On, range: Option<f32>, window: f32) {
     let dir = temp_dir("gltf-point-light");
     let (mut doc, bin) = quad();
     doc["extensionsUsed"] = json!(["KHR_lights_punctual"]);
-    doc["extensions"] =
-        json!({ "KHR_lights_punctual": { "lights": [{ "type": "point", "intensity": 8.0, "color": [1, 1, 1] }] } });
+    let mut light = json!({ "type": "point", "intensity": 8.0, "color": [1, 1, 1] });
+    if let Some(r) = range {
+        light["range"] = json!(r);
+    }
+    doc["extensions"] = json!({ "KHR_lights_punctual": { "lights": [light] } });
     doc["nodes"] =
         json!([{ "name": "lamp", "translation": [0, 2, 0], "extensions": { "KHR_lights_punctual": { "light": 0 } } }]);
     let light = write_gltf(&dir, "lamp", doc, &bin);
@@ -175,13 +185,16 @@ pub fn a_point_light_of_i_candela_gives_i_over_d_squared(on: &On) {
     );
     let mut e = on.place(engine(&write_scene(&dir, "floor", &ron)));
     let film = raster_frame(on, &mut e);
-    let expected = 8.0 / (4.0 * std::f32::consts::PI);
+    let expected = window * 8.0 / (4.0 * std::f32::consts::PI);
     let got = film.get(1, 1);
     // The centre pixel is within 0.0017 m of the point below the light: cos and 1/r² differ
     // from 1 by under 1e-6 there; 1e-5 relative for that and round-off, and the film's own
     // precision.
     let bound = (1e-5 + film_precision(on)) * expected;
-    assert!((got - glam::Vec3::splat(expected)).abs().max_element() <= bound, "{got} against {expected}");
+    assert!(
+        (got - glam::Vec3::splat(expected)).abs().max_element() <= bound,
+        "range {range:?}: {got} against {expected}"
+    );
 }
 
 /// The path of a sample model, for the tests about one model.

@@ -8,6 +8,9 @@ pub struct PointLight {
     pub intensity: Vec3,
     /// Whether the light casts shadows (shadow maps arrive with the shadow pass).
     pub shadows: bool,
+    /// Distance (m) past which the light reaches nothing, windowed smoothly
+    /// (`light::range_window`, glTF's `range`); ∞ for none.
+    pub range: f32,
 }
 
 /// A spot light at the entity's position pointing along its local −Z.
@@ -20,6 +23,8 @@ pub struct SpotLight {
     /// Half-angle (radians) beyond which nothing shines; smooth falloff in between.
     pub outer_angle: f32,
     pub shadows: bool,
+    /// As `PointLight::range`.
+    pub range: f32,
 }
 
 /// A light infinitely far away shining along the entity's local −Z.

@@ -16,8 +16,8 @@
 //! black). So a point light of I cd at distance d gives I/d² W·m⁻² (`tests/src/gltf.rs`). Spot
 //! cones use Candela's smoothstep falloff between the inner and outer angles (glTF's is a
 //! squared linear ramp in cosine; both are 1 inside and 0 outside). Every imported light casts
-//! shadows with the default settings (glTF has no shadow flag). `range` is not windowed yet: the
-//! report says so.
+//! shadows with the default settings (glTF has no shadow flag). `range` windows the light as
+//! the extension recommends (`light::range_window`).
 
 use std::path::Path;
 
@@ -130,7 +130,7 @@ fn node(path: &Path, n: &gltf::Node, parent: Option<usize>, report: &mut GltfRep
         report.skip(format!("{what}: morph weights ignored"));
     }
     let camera = n.camera().map(|c| camera(path, &c)).transpose()?;
-    let light = n.light().map(|l| light(path, &l, report)).transpose()?;
+    let light = n.light().map(|l| light(path, &l)).transpose()?;
     let name = n.name().map_or_else(|| format!("node {}", n.index()), str::to_owned);
     Ok(GltfNode {
         name,
@@ -198,23 +198,21 @@ fn camera(path: &Path, c: &gltf::Camera) -> Result<Camera, GltfError> {
     })
 }
 
-fn light(
-    path: &Path,
-    l: &gltf::khr_lights_punctual::Light,
-    report: &mut GltfReport,
-) -> Result<(ValidLight, Option<ShadowSettings>), GltfError> {
+fn light(path: &Path, l: &gltf::khr_lights_punctual::Light) -> Result<(ValidLight, Option<ShadowSettings>), GltfError> {
     let what = element("light", l.index(), l.name());
     let err = |message: String| GltfError::new(path, &what, message);
     let (color, intensity) = (Vec3::from_array(l.color()), l.intensity());
     if !(color.is_finite() && color.min_element() >= 0.0 && intensity.is_finite() && intensity >= 0.0) {
         return Err(err(format!("color {color} and intensity {intensity} must be finite and ≥ 0")));
     }
-    if let Some(range) = l.range() {
-        report.skip(format!("{what}: range {range} ignored (lights are not windowed yet)"));
-    }
+    let range = match l.range() {
+        None => f32::INFINITY,
+        Some(r) if r.is_finite() && r > 0.0 => r,
+        Some(r) => return Err(err(format!("range is {r}; it must be finite and > 0"))),
+    };
     let radiometric = color * intensity;
     let light = match l.kind() {
-        Kind::Point => ValidLight::Point(PointLight { intensity: radiometric, shadows: true }),
+        Kind::Point => ValidLight::Point(PointLight { intensity: radiometric, shadows: true, range }),
         Kind::Directional => ValidLight::Directional(DirectionalLight { irradiance: radiometric, shadows: true }),
         Kind::Spot { inner_cone_angle, outer_cone_angle } => {
             let quarter = std::f32::consts::FRAC_PI_2;
@@ -231,6 +229,7 @@ fn light(
                 inner_angle: inner_cone_angle,
                 outer_angle: outer_cone_angle,
                 shadows: true,
+                range,
             })
         }
     };

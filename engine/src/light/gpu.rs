@@ -16,14 +16,20 @@ pub const NO_SHADOW: u32 = u32::MAX;
 
 /// Appends a `Punctual` record; `shadow` indexes the light's maps (or `NO_SHADOW`).
 pub fn write_punctual(out: &mut GpuBytes, light: &PunctualLight, shadow: u32) {
-    let (kind, position, direction, power, cos_inner, cos_outer) = match *light {
-        PunctualLight::Point { position, intensity } => (0, position, glam::Vec3::ZERO, intensity, 0.0, 0.0),
-        PunctualLight::Spot { position, direction, intensity, cos_inner, cos_outer } => {
-            (1, position, direction, intensity, cos_inner, cos_outer)
+    let (kind, position, direction, power, cos_inner, cos_outer, range) = match *light {
+        PunctualLight::Point { position, intensity, range } => {
+            (0, position, glam::Vec3::ZERO, intensity, 0.0, 0.0, range)
         }
-        PunctualLight::Directional { direction, irradiance } => (2, glam::Vec3::ZERO, direction, irradiance, 0.0, 0.0),
+        PunctualLight::Spot { position, direction, intensity, cos_inner, cos_outer, range } => {
+            (1, position, direction, intensity, cos_inner, cos_outer, range)
+        }
+        PunctualLight::Directional { direction, irradiance } => {
+            (2, glam::Vec3::ZERO, direction, irradiance, 0.0, 0.0, f32::INFINITY)
+        }
     };
-    out.u32s(&[kind, shadow, 0, 0]);
+    // An infinite range is written 0 (WGSL may assume no infinities).
+    let range = if range.is_finite() { range } else { 0.0 };
+    out.u32s(&[kind, shadow, range.to_bits(), 0]);
     out.f32s(&[position.x, position.y, position.z, cos_inner]);
     out.f32s(&[direction.x, direction.y, direction.z, cos_outer]);
     out.f32s(&[power.x, power.y, power.z, 0.0]);

@@ -13,8 +13,9 @@ struct Punctual {
     kind: u32,
     // Index of the light's maps in the shadow tables, or NO_SHADOW.
     shadow: u32,
-    pad0: u32,
-    pad1: u32,
+    // The range as f32 bits (`PointLight::range`); 0 for none.
+    range: u32,
+    pad: u32,
     // xyz position; w = cos of the spot's inner angle.
     position: vec4<f32>,
     // xyz the unit direction the light shines (spot) or travels (directional); w = cos outer.
@@ -54,6 +55,15 @@ fn smoothstep_edges(edge0: f32, edge1: f32, x: f32) -> f32 {
     return t * t * (3.0 - 2.0 * t);
 }
 
+// `light::range_window`; range 0 stands for none.
+fn range_window(distance: f32, range: f32) -> f32 {
+    if range <= 0.0 {
+        return 1.0;
+    }
+    let r = distance / range;
+    return clamp(1.0 - r * r * r * r, 0.0, 1.0);
+}
+
 // `PunctualLight::incident`: not ok where the light sends nothing.
 fn punctual_incident(l: Punctual, p: vec3<f32>) -> Incident {
     if l.kind == LIGHT_DIRECTIONAL {
@@ -65,12 +75,12 @@ fn punctual_incident(l: Punctual, p: vec3<f32>) -> Incident {
         return Incident(false, vec3<f32>(0.0), vec3<f32>(0.0));
     }
     let wi = d / distance;
-    var falloff = 1.0;
+    var falloff = range_window(distance, bitcast<f32>(l.range));
     if l.kind == LIGHT_SPOT {
-        falloff = smoothstep_edges(l.direction.w, l.position.w, dot(-wi, l.direction.xyz));
-        if falloff <= 0.0 {
-            return Incident(false, vec3<f32>(0.0), vec3<f32>(0.0));
-        }
+        falloff *= smoothstep_edges(l.direction.w, l.position.w, dot(-wi, l.direction.xyz));
+    }
+    if falloff <= 0.0 {
+        return Incident(false, vec3<f32>(0.0), vec3<f32>(0.0));
     }
     return Incident(true, wi, l.power.rgb * falloff / (distance * distance));
 }

@@ -10,5 +10,5 @@ mod scene_lights;
 
 pub use area::{EmissiveTriangle, polygon_projected_solid_angle};
 pub use emission::{MAX_SUBDIVISIONS, mean_emission};
-pub use punctual::{Incident, PunctualLight};
+pub use punctual::{Incident, PunctualLight, range_window};
 pub use scene_lights::{Emitter, EmitterSphere, EmitterTriangle, PunctualEntry, SceneLights};

@@ -221,6 +221,10 @@ pub enum LightDesc {
         /// Shadow-map settings (only with `shadows: true`). Default: see `ShadowDesc`.
         #[serde(default)]
         shadow: Option<ShadowDesc>,
+        /// Metres past which the light reaches nothing, windowed smoothly (glTF's `range`).
+        /// Default: none.
+        #[serde(default)]
+        range: Option<f32>,
     },
     /// Radiant intensity on the axis (local −Z); cone half-angles in degrees, inner ≤ outer < 90.
     Spot {
@@ -231,6 +235,9 @@ pub enum LightDesc {
         shadows: bool,
         #[serde(default)]
         shadow: Option<ShadowDesc>,
+        /// As `Point`'s.
+        #[serde(default)]
+        range: Option<f32>,
     },
     /// Irradiance, W·m⁻², shining along local −Z.
     Directional {

@@ -1,6 +1,7 @@
 //! `candela bench`: fixed workloads whose numbers compare with other renderers run the same way
 //! on the same machine. Speed is measured here, never asserted in tests.
 
+mod load;
 mod raster;
 mod ray_export;
 mod rays;
@@ -9,6 +10,7 @@ mod trace;
 
 use std::path::Path;
 
+pub use load::{LoadBench, LoadBenchResult, run_load_bench};
 pub use raster::{BenchCamera, RasterBench, RasterBenchResult, bench_camera, run_raster_bench};
 pub use rays::{RaysBench, RaysBenchResult, run_rays_bench};
 pub use shadow::{ShadowBench, ShadowBenchResult, ShadowBenchRow, filter_label, run_shadow_bench};

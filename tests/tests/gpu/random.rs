@@ -47,14 +47,19 @@ pub fn point(r: &mut Random) -> Vec3 {
 pub fn random_punctual(r: &mut Random, i: usize) -> PunctualLight {
     let power = Vec3::new(r.range(0.0, 10.0), r.range(0.0, 10.0), r.range(0.0, 10.0));
     let inner = r.range(1.0, 60.0).to_radians();
+    // Every other positional light has a range, 3 to 8 m (the test cube's diagonal is 6.9, so
+    // the window's whole span is exercised); drawn from i, not from `r`, so the other draws,
+    // and the cases the twin tests measured their bounds on, stay as they were.
+    let range = if (i / 3) % 2 == 0 { 3.0 + 5.0 * ((i * 7919) % 1000) as f32 / 1000.0 } else { f32::INFINITY };
     match i % 3 {
-        0 => PunctualLight::Point { position: point(r), intensity: power },
+        0 => PunctualLight::Point { position: point(r), intensity: power, range },
         1 => PunctualLight::Spot {
             position: point(r),
             direction: r.unit_vector(),
             intensity: power,
             cos_inner: inner.cos(),
             cos_outer: (inner + r.range(0.0, 0.3)).cos(),
+            range,
         },
         _ => PunctualLight::Directional { direction: r.unit_vector(), irradiance: power },
     }

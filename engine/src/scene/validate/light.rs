@@ -10,11 +10,15 @@ use crate::scene::desc::*;
 
 pub(super) fn light(at: &At, l: &LightDesc) -> Result<(ValidLight, Option<ShadowSettings>), SceneError> {
     Ok(match *l {
-        LightDesc::Point { intensity, shadows, ref shadow } => (
-            ValidLight::Point(PointLight { intensity: at.non_negative_rgb("light.intensity", intensity)?, shadows }),
+        LightDesc::Point { intensity, shadows, ref shadow, range } => (
+            ValidLight::Point(PointLight {
+                intensity: at.non_negative_rgb("light.intensity", intensity)?,
+                shadows,
+                range: light_range(at, range)?,
+            }),
             shadow_settings(at, shadows, shadow.as_ref(), LightKind::Positional)?,
         ),
-        LightDesc::Spot { intensity, inner_angle, outer_angle, shadows, ref shadow } => {
+        LightDesc::Spot { intensity, inner_angle, outer_angle, shadows, ref shadow, range } => {
             let inner = at.finite("light.inner_angle", inner_angle)?;
             let outer = at.finite("light.outer_angle", outer_angle)?;
             if !(0.0..90.0).contains(&outer) || outer <= 0.0 {
@@ -30,6 +34,7 @@ pub(super) fn light(at: &At, l: &LightDesc) -> Result<(ValidLight, Option<Shadow
                 inner_angle: inner.to_radians(),
                 outer_angle: outer.to_radians(),
                 shadows,
+                range: light_range(at, range)?,
             });
             (light, shadow_settings(at, shadows, shadow.as_ref(), LightKind::Positional)?)
         }
@@ -48,6 +53,11 @@ pub(super) fn light(at: &At, l: &LightDesc) -> Result<(ValidLight, Option<Shadow
             (ValidLight::Area(AreaLight { shadows }), shadow_settings(at, shadows, shadow.as_ref(), LightKind::Area)?)
         }
     })
+}
+
+/// A range in metres (> 0), ∞ when not given.
+fn light_range(at: &At, range: Option<f32>) -> Result<f32, SceneError> {
+    range.map_or(Ok(f32::INFINITY), |r| at.positive("light.range", r))
 }
 
 #[derive(Clone, Copy, PartialEq, Eq)]

@@ -1,4 +1,4 @@
-//! `candela bench raster|rays|shadows|trace`: the fixed benchmark workloads, as text or JSON.
+//! `candela bench load|raster|rays|shadows|trace`: the fixed benchmark workloads, as text or JSON.
 
 use std::path::PathBuf;
 
@@ -7,8 +7,8 @@ use candela_engine::components::{ShadowFilter, ShadowSettings};
 use candela_engine::scene::MAX_RESOLUTION;
 use candela_systems::Error;
 use candela_systems::bench::{
-    RasterBench, RaysBench, ShadowBench, ShadowBenchResult, TraceBench, run_raster_bench, run_rays_bench,
-    run_shadow_bench, run_trace_bench,
+    LoadBench, RasterBench, RaysBench, ShadowBench, ShadowBenchResult, TraceBench, run_load_bench, run_raster_bench,
+    run_rays_bench, run_shadow_bench, run_trace_bench,
 };
 use candela_systems::names::SHADOW_FILTERS;
 use clap::Subcommand;
@@ -17,6 +17,16 @@ use crate::options::{BackendArg, from_table};
 
 #[derive(Subcommand, Debug)]
 pub enum BenchCommand {
+    /// Load time (file to a world ready to render) and peak memory of a glTF file, a scene, or
+    /// a PLY/OBJ mesh.
+    Load {
+        file: PathBuf,
+        /// Loads this many times and reports the median and the fastest.
+        #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..=1000))]
+        runs: u32,
+        #[arg(long)]
+        json: bool,
+    },
     /// Rasterize a mesh with the fixed benchmark camera and light, or a scene (`.ron`) as it
     /// describes itself (see `candela_systems::bench`).
     Raster {
@@ -107,6 +117,17 @@ pub enum BenchCommand {
 
 pub fn run(command: BenchCommand) -> Result<(), Error> {
     match command {
+    BenchCommand::Load { file, runs, json } => run_load_bench(&LoadBench { file, runs: runs as usize }).map(|r| {
+        if json {
+            println!("{}", serde_json::to_string(&r).expect("serialises"));
+        } else {
+            let peak = r.peak_mib.map_or("unknown".into(), |m| format!("{m:.1} MiB"));
+            println!(
+                "{}: {} triangles, load {:.1} ms median ({:.1} fastest of {}), peak memory {peak}",
+                r.file, r.triangles, r.ms_median, r.ms_min, r.runs
+            );
+        }
+    }),
     BenchCommand::Raster { mesh, untextured, res, msaa, threads, backend, frames, json } => {
         let backend = backend.map_or(BackendChoice::Cpu, BackendChoice::from);
         let msaa = msaa.parse().expect("clap checked");

@@ -110,7 +110,7 @@ fn sample_light(l: TraceLight, p: vec3<f32>, u: vec2<f32>) -> LightSample {
             return LightSample(true, wi, distance, l.d.rgb, 1.0 / (2.0 * PI * cone.one_minus_cos), false, vec4<f32>(0.0));
         }
         case LIGHT_PUNCTUAL: {
-            let punctual = Punctual(bitcast<u32>(l.a.x), NO_SHADOW, 0u, 0u, l.b, l.c, l.d);
+            let punctual = Punctual(bitcast<u32>(l.a.x), NO_SHADOW, bitcast<u32>(l.a.z), 0u, l.b, l.c, l.d);
             let incident = punctual_incident(punctual, p);
             if !incident.ok {
                 return no_light_sample();
