@@ -92,7 +92,7 @@ pub fn bench_camera(bounds: &Aabb, fov_y: f32) -> BenchCamera {
 }
 
 pub fn run_raster_bench(config: &RasterBench) -> Result<RasterBenchResult, Error> {
-    if config.mesh.extension().is_some_and(|e| e == "ron") {
+    if config.mesh.extension().is_some_and(|e| e == "ron") || candela_engine::gltf::is_gltf_path(&config.mesh) {
         return run_scene_raster_bench(config);
     }
     let mesh = load_mesh_file(&config.mesh)?;

@@ -27,7 +27,8 @@ pub enum BenchCommand {
         #[arg(long)]
         json: bool,
     },
-    /// Rasterize a mesh with the fixed benchmark camera and light, or a scene (`.ron`) as it
+    /// Rasterize a mesh with the fixed benchmark camera and light, or a scene (`.ron`, or a glTF
+    /// file) as it
     /// describes itself (see `candela_systems::bench`).
     Raster {
         mesh: PathBuf,
