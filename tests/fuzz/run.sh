@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # Runs one fuzz target under AFL++ for a number of executions (default 1,000,000), then lists
-# what it found. Usage: tests/fuzz/run.sh scene|ply|obj [EXECUTIONS]
+# what it found. Usage: tests/fuzz/run.sh scene|ply|obj|gltf [EXECUTIONS]
 # Needs cargo-afl once: `cargo install cargo-afl` (it builds AFL++ for the installed rustc).
 # Findings land in tests/fuzz/out/<target>/default/{crashes,hangs}; each one found becomes a
 # file in tests/fuzz/regressions/<target>/, which `tests/tests/fuzz_regressions.rs` replays
 # in CI.
 set -euo pipefail
-target=${1:?usage: run.sh scene|ply|obj [executions]}
+target=${1:?usage: run.sh scene|ply|obj|gltf [executions]}
 executions=${2:-1000000}
 here=$(cd "$(dirname "$0")" && pwd)
 repo=$(cd "$here/../.." && pwd)
@@ -17,7 +17,7 @@ corpus="$here/out/$target.seeds"
 rm -rf "$corpus" && mkdir -p "$corpus"
 case "$target" in
   scene) cp "$repo"/scenes/*.ron "$repo"/scenes/hard/*.ron "$corpus"/ ;;
-  ply | obj) cp "$here/seeds/$target"/* "$corpus"/ ;;
+  ply | obj | gltf) cp "$here/seeds/$target"/* "$corpus"/ ;;
   *) echo "unknown target $target" >&2; exit 2 ;;
 esac
 if [ -d "$here/regressions/$target" ]; then cp "$here/regressions/$target"/* "$corpus"/ 2>/dev/null || true; fi

@@ -18,6 +18,8 @@ const FOLDERS: &[(&str, &str, usize)] = &[
     ("tests/fuzz/regressions/obj", "obj", 67),
     ("tests/fuzz/seeds/obj", "obj", 2),
     ("tests/fuzz/seeds/ply", "ply", 4),
+    ("tests/fuzz/seeds/gltf", "gltf", 2),
+    ("tests/fuzz/seeds/gltf", "glb", 1),
     ("scenes", "ron", 9),
     ("scenes/hard", "ron", 16),
     ("tests/scenes/bad", "ron", 31),
@@ -77,6 +79,21 @@ fn meshes_the_fuzzer_found_load_or_fail_cleanly() {
         replay(&present, format, |file, bytes| {
             if let Err(e) = candela_engine::mesh::read_mesh(file, bytes) {
                 // Errors name the file.
+                assert!(e.to_string().contains(&*file.file_name().unwrap().to_string_lossy()), "{e}");
+            }
+        });
+    }
+}
+
+#[test]
+fn gltf_files_the_fuzzer_found_import_or_fail_cleanly() {
+    for ext in ["gltf", "glb"] {
+        let folders: Vec<&str> = ["tests/fuzz/regressions/gltf", "tests/fuzz/seeds/gltf"]
+            .into_iter()
+            .filter(|f| FOLDERS.iter().any(|(g, e, _)| g == f && *e == ext))
+            .collect();
+        replay(&folders, ext, |file, bytes| {
+            if let Err(e) = candela_engine::gltf::import_gltf_bytes(file, bytes, None) {
                 assert!(e.to_string().contains(&*file.file_name().unwrap().to_string_lossy()), "{e}");
             }
         });

@@ -26,9 +26,15 @@ const GLB_MAGIC: &[u8; 4] = b"glTF";
 const CHUNK_JSON: u32 = 0x4E4F_534A;
 const CHUNK_BIN: u32 = 0x004E_4942;
 
+/// Reads the file at `path`.
 pub(super) fn read(path: &Path) -> Result<GltfFile, GltfError> {
     let bytes = std::fs::read(path).map_err(|e| GltfError::new(path, "file", format!("cannot read it: {e}")))?;
-    let (json, bin) = if bytes.starts_with(GLB_MAGIC) { split_glb(path, &bytes)? } else { (&bytes[..], None) };
+    parse(path, &bytes)
+}
+
+/// The file's `bytes` (external buffers and images are found beside `path`).
+pub(super) fn parse(path: &Path, bytes: &[u8]) -> Result<GltfFile, GltfError> {
+    let (json, bin) = if bytes.starts_with(GLB_MAGIC) { split_glb(path, bytes)? } else { (bytes, None) };
     let root: gltf::json::Root = gltf::json::deserialize::from_slice(json).map_err(|e| {
         let part = if bytes.starts_with(GLB_MAGIC) { "GLB JSON chunk, " } else { "" };
         GltfError::new(path, format!("{part}JSON line {}, column {}", e.line(), e.column()), e.to_string())

@@ -52,7 +52,16 @@ pub struct GltfImport {
 
 /// Reads scene `scene` (by name; `None`: the file's default scene) of the glTF file at `path`.
 pub fn import_gltf(path: &Path, scene: Option<&str>) -> Result<GltfImport, GltfError> {
-    let file = file::read(path)?;
+    import(path, file::read(path)?, scene)
+}
+
+/// `import_gltf` of a file's `bytes` already in memory (the fuzz target's entry); external
+/// buffers and images are looked for beside `path`.
+pub fn import_gltf_bytes(path: &Path, bytes: &[u8], scene: Option<&str>) -> Result<GltfImport, GltfError> {
+    import(path, file::parse(path, bytes)?, scene)
+}
+
+fn import(path: &Path, file: file::GltfFile, scene: Option<&str>) -> Result<GltfImport, GltfError> {
     let document = &file.document;
     let mut report = GltfReport { path: path.to_owned(), ..GltfReport::default() };
     let required: Vec<&str> = document.extensions_required().collect();
