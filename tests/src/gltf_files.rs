@@ -99,3 +99,99 @@ pub fn glb_bytes(mut doc: Value, bin: &Bin) -> Vec<u8> {
     out.extend(&data);
     out
 }
+
+/// Writes the meshes, `Pbr` materials, camera and punctual lights of `engine`'s world as a glTF
+/// file `dir/name.gltf` (each entity a root node with its placement, each light's colour its
+/// power over the largest component): the round trip's second half. Panics on what it does not
+/// write (another surface model, a hierarchy), so a round trip cannot pass by leaving things
+/// out.
+pub fn world_as_gltf(engine: &mut candela_engine::Engine, dir: &Path, name: &str) -> PathBuf {
+    use candela_engine::assets::Assets;
+    use candela_engine::components::{
+        Camera, DirectionalLight, Fov, Mesh3d, MeshMaterial, PointLight, Projection, SpotLight, Transform,
+    };
+    use candela_engine::material::{Material, Surface};
+    use candela_engine::mesh::Mesh;
+
+    let world = engine.world_mut();
+    let mut bin = Bin::default();
+    let (mut nodes, mut meshes, mut materials, mut accessors) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let (mut lights, mut cameras) = (Vec::new(), Vec::new());
+    // The entity's own placement, its values as they are (a root's is its world placement).
+    let trs = |t: &Transform| {
+        json!({ "translation": t.translation.as_vec3().to_array(), "rotation": t.rotation.to_array(), "scale": t.scale.to_array() })
+    };
+    let mut entities: Vec<_> = world.query::<(bevy_ecs::entity::Entity, &Transform)>().iter(world).map(|(e, t)| (e, *t)).collect();
+    entities.sort_by_key(|(e, _)| e.index_u32());
+    for (entity, transform) in entities {
+        let e = world.entity(entity);
+        assert!(e.get::<candela_engine::components::ChildOf>().is_none(), "the round trip writes root entities only");
+        let mut node = trs(&transform);
+        if let (Some(mesh), Some(material)) = (e.get::<Mesh3d>(), e.get::<MeshMaterial>()) {
+            let mesh = world.resource::<Assets<Mesh>>().get(mesh.0);
+            let material = world.resource::<Assets<Material>>().get(material.0);
+            let Surface::Pbr(p) = material.surface else { panic!("the round trip writes Pbr materials only") };
+            let positions: Vec<f32> = mesh.positions().iter().flat_map(|p| p.to_array()).collect();
+            let normals: Vec<f32> = mesh.normals().iter().flat_map(|p| p.to_array()).collect();
+            let uvs: Vec<f32> = mesh.uvs().iter().flat_map(|p| p.to_array()).collect();
+            let indices: Vec<u32> = mesh.triangles().iter().flatten().copied().collect();
+            let aabb = mesh.aabb();
+            let base = accessors.len();
+            let n = mesh.positions().len();
+            accessors.push(json!({ "bufferView": bin.f32s(&positions), "componentType": 5126, "count": n, "type": "VEC3",
+                                   "min": aabb.min.to_array(), "max": aabb.max.to_array() }));
+            accessors.push(json!({ "bufferView": bin.f32s(&normals), "componentType": 5126, "count": n, "type": "VEC3" }));
+            accessors.push(json!({ "bufferView": bin.f32s(&uvs), "componentType": 5126, "count": n, "type": "VEC2" }));
+            let index_bytes: Vec<u8> = indices.iter().flat_map(|i| i.to_le_bytes()).collect();
+            accessors.push(json!({ "bufferView": bin.view(&index_bytes), "componentType": 5125, "count": indices.len(), "type": "SCALAR" }));
+            materials.push(json!({
+                "pbrMetallicRoughness": { "baseColorFactor": [p.base_color.x, p.base_color.y, p.base_color.z, 1.0],
+                                          "metallicFactor": p.metallic, "roughnessFactor": p.roughness },
+                "doubleSided": material.two_sided
+            }));
+            meshes.push(json!({ "primitives": [{ "attributes": { "POSITION": base, "NORMAL": base + 1, "TEXCOORD_0": base + 2 },
+                                                 "indices": base + 3, "material": materials.len() - 1 }] }));
+            node["mesh"] = json!(meshes.len() - 1);
+        }
+        if let Some(c) = e.get::<Camera>() {
+            let Projection::Perspective { fov: Fov::Vertical(yfov), near, far } = c.projection else {
+                panic!("the round trip writes vertical-fov perspective cameras only")
+            };
+            cameras.push(json!({ "type": "perspective", "perspective": { "yfov": yfov, "aspectRatio": c.aspect(), "znear": near, "zfar": far } }));
+            node["camera"] = json!(cameras.len() - 1);
+        }
+        let light = |kind: &str, power: glam::Vec3| {
+            let peak = power.max_element();
+            json!({ "type": kind, "intensity": peak, "color": (power / peak).to_array() })
+        };
+        let punctual = if let Some(l) = e.get::<PointLight>() {
+            Some(light("point", l.intensity))
+        } else if let Some(l) = e.get::<SpotLight>() {
+            let mut spot = light("spot", l.intensity);
+            spot["spot"] = json!({ "innerConeAngle": l.inner_angle, "outerConeAngle": l.outer_angle });
+            Some(spot)
+        } else {
+            e.get::<DirectionalLight>().map(|l| light("directional", l.irradiance))
+        };
+        if let Some(l) = punctual {
+            lights.push(l);
+            node["extensions"] = json!({ "KHR_lights_punctual": { "light": lights.len() - 1 } });
+        }
+        if node.get("mesh").is_some() || node.get("camera").is_some() || node.get("extensions").is_some() {
+            nodes.push(node);
+        }
+    }
+    let doc = json!({
+        "asset": { "version": "2.0" },
+        "extensionsUsed": ["KHR_lights_punctual"],
+        "extensions": { "KHR_lights_punctual": { "lights": lights } },
+        "scene": 0,
+        "scenes": [{ "nodes": (0..nodes.len()).collect::<Vec<_>>() }],
+        "nodes": nodes,
+        "meshes": meshes,
+        "materials": materials,
+        "accessors": accessors,
+        "cameras": cameras,
+    });
+    write_gltf(dir, name, doc, &bin)
+}

@@ -459,3 +459,50 @@ fn the_milk_truck_turns_its_wheels() {
     let second = e.world().get::<Transform>(wheel).unwrap().rotation;
     assert!(first.angle_between(second) > 1e-3, "{first} then {second}");
 }
+
+/// The round trip: a RON scene, and the same scene written as glTF by the test
+/// (`gltf_files::world_as_gltf`) and rendered directly, give the same raster and traced frames
+/// to the bit. Every value in it is exact in f32 (the glTF side stores f32), every light's
+/// colour ratios too (glTF splits a power into a colour times an intensity), and the ball is an
+/// icosphere, traced as its triangles either way (a RON `Sphere` would be traced exactly).
+#[test]
+fn a_scene_and_the_same_scene_as_gltf_give_the_same_frames() {
+    use candela_engine::components::Integrator;
+    use candela_engine::frame::TraceOptions;
+    let dir = temp_dir("gltf-round-trip");
+    let ron = r#"Scene(
+    materials: {
+        "floor": Pbr(base_color: (0.75, 0.5, 0.25), metallic: 0, roughness: 0.75),
+        "metal": Pbr(base_color: (0.875, 0.75, 0.5), metallic: 1, roughness: 0.25),
+        "paint": Pbr(base_color: (0.25, 0.375, 0.75), metallic: 0, roughness: 0.5),
+    },
+    entities: [
+        (name: "camera", transform: LookAt(eye: (0, 2, 5), target: (0, 0.5, 0)),
+         camera: (projection: Perspective(fov: Vertical(45), near: 0.125, far: 64), width: 96, height: 64, tonemap: None)),
+        (name: "floor", transform: Trs(rotation: Euler((-90, 0, 0)), scale: 4), mesh: Quad, material: "floor"),
+        (name: "box", transform: Trs(translation: (1, 0.5, 0), rotation: Euler((0, 30, 0)), scale: 0.5), mesh: Cube, material: "metal"),
+        (name: "ball", transform: Trs(translation: (-1, 0.75, 0.5)), mesh: Icosphere(radius: 0.75, levels: 3), material: "paint"),
+        (name: "lamp", transform: Trs(translation: (-2, 3, 2)), light: Point(intensity: (24, 18, 12), shadows: true)),
+        (name: "spot", transform: LookAt(eye: (2, 4, 1), target: (1, 0, 0)), light: Spot(intensity: 48, inner_angle: 15, outer_angle: 25, shadows: true)),
+        (name: "sun", transform: LookAt(eye: (0, 0, 0), target: (0.5, -1, -0.5)), light: Directional(irradiance: (0.5, 0.625, 1), shadows: true)),
+    ],
+)"#;
+    let mut from_ron = engine(&candela_tests::write_scene(&dir, "scene", ron));
+    let gltf = candela_tests::gltf_files::world_as_gltf(&mut from_ron, &dir, "scene");
+    let mut from_gltf = engine(&gltf);
+    for e in [&mut from_ron, &mut from_gltf] {
+        candela_tests::set_first_camera(e, |c| (c.width, c.height) = (96, 64));
+    }
+    let raster = |e: &mut candela_engine::Engine| candela_tests::raster_frame(&On::Cpu, e);
+    let (a, b) = (raster(&mut from_ron), raster(&mut from_gltf));
+    assert!(a.pixels().iter().any(|p| p.max_element() > 0.0), "the frame is lit");
+    let differing = |a: &candela_engine::image::Film, b: &candela_engine::image::Film| {
+        let d: Vec<usize> = (0..a.pixels().len()).filter(|&i| a.pixels()[i] != b.pixels()[i]).collect();
+        let worst = d.iter().map(|&i| (a.pixels()[i] - b.pixels()[i]).abs().max_element()).fold(0.0f32, f32::max);
+        (d.len(), d.first().copied(), worst)
+    };
+    assert!(a.pixels() == b.pixels(), "raster frames differ: {:?}", differing(&a, &b));
+    let direct = TraceOptions { spp: 4, integrator: Integrator::Direct, ..TraceOptions::default() };
+    let (a, b) = (On::Cpu.trace(&mut from_ron, 96, 64, direct).mean(), On::Cpu.trace(&mut from_gltf, 96, 64, direct).mean());
+    assert!(a.pixels() == b.pixels(), "traced frames differ: {:?}", differing(&a, &b));
+}

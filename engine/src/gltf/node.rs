@@ -120,7 +120,10 @@ fn node(path: &Path, n: &gltf::Node, parent: Option<usize>, report: &mut GltfRep
                     "its TRS is not finite or its rotation is zero: {translation:?} {rotation:?} {scale:?}"
                 )));
             }
-            Transform { translation: t.as_dvec3(), rotation: q.normalize(), scale: s }
+            // A unit quaternion as written keeps its bits (renormalising moves the last one);
+            // others are normalised (glTF asks for unit rotations; exporters round).
+            let rotation = if (q.length_squared() - 1.0).abs() <= 1e-6 { q } else { q.normalize() };
+            Transform { translation: t.as_dvec3(), rotation, scale: s }
         }
     };
     if n.skin().is_some() {

@@ -118,7 +118,11 @@ impl Mesh {
             Some(normals) => {
                 // A zero, NaN or infinite normal cannot shade: such vertices take the smooth normal
                 // of the triangles around them instead, as if the file had given none.
-                let mut normals: Vec<Vec3> = normals.into_iter().map(|v| v.normalize_or_zero()).collect();
+                // A normal already unit (to 1e-6, f32's rounding of a normalised vector) keeps its
+                // bits: normalising is not idempotent in floating point, and a mesh written out
+                // and read back must come back the same.
+                let unit = |v: Vec3| if (v.length_squared() - 1.0).abs() <= 1e-6 { v } else { v.normalize_or_zero() };
+                let mut normals: Vec<Vec3> = normals.into_iter().map(unit).collect();
                 repairs.normals_replaced = normals.iter().filter(|n| **n == Vec3::ZERO).count() as u64;
                 if repairs.normals_replaced > 0 {
                     let smooth = smooth_normals(&positions, &triangles);
