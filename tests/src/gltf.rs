@@ -231,6 +231,15 @@ pub fn the_directional_shadow_scene_lights_and_shadows_its_ground(on: &On) {
     assert_finite_and_lit(&shadowed, test);
     {
         let world = e.world_mut();
+        // The file animates its objects: they are held where the first frame put them, so the
+        // two frames differ by the shadows alone.
+        let animated: Vec<_> = world
+            .query_filtered::<bevy_ecs::entity::Entity, bevy_ecs::query::With<candela_engine::components::Keyframes>>()
+            .iter(world)
+            .collect();
+        for entity in animated {
+            world.entity_mut(entity).remove::<candela_engine::components::Keyframes>();
+        }
         let mut lights = world.query::<&mut candela_engine::components::DirectionalLight>();
         let mut count = 0;
         for mut l in lights.iter_mut(world) {
@@ -252,4 +261,91 @@ pub fn the_directional_shadow_scene_lights_and_shadows_its_ground(on: &On) {
     assert_eq!(darker, 0, "a pixel is brighter with shadows on");
     let direct = TraceOptions { spp: 4, integrator: Integrator::Direct, ..TraceOptions::default() };
     assert_finite_and_lit(&on.trace(&mut e, 96, 54, direct).mean(), test);
+}
+
+/// The blend test's scene: glTF quads facing +z — `layers` of (z, colour, alpha, mode) — under
+/// a RON camera looking straight down −z (orthographic) and a sun shining down −z without
+/// shadow maps, so every layer is lit alike.
+fn blend_scene(dir: &Path, name: &str, layers: &[(f32, [f32; 3], f32, &str)]) -> PathBuf {
+    let (mut doc, bin) = quad();
+    let materials: Vec<serde_json::Value> = layers
+        .iter()
+        .map(|(_, c, a, mode)| {
+            json!({ "alphaMode": mode, "pbrMetallicRoughness": { "baseColorFactor": [c[0], c[1], c[2], *a], "metallicFactor": 0, "roughnessFactor": 1 } })
+        })
+        .collect();
+    // One mesh per layer (a primitive's material is the mesh's), all the same quad.
+    let primitive = doc["meshes"][0]["primitives"][0].clone();
+    let meshes: Vec<serde_json::Value> = (0..layers.len())
+        .map(|i| {
+            let mut p = primitive.clone();
+            p["material"] = json!(i);
+            json!({ "primitives": [p] })
+        })
+        .collect();
+    let nodes: Vec<serde_json::Value> = layers
+        .iter()
+        .enumerate()
+        .map(|(i, (z, ..))| json!({ "name": format!("layer {i}"), "mesh": i, "translation": [0, 0, z] }))
+        .collect();
+    doc["materials"] = json!(materials);
+    doc["meshes"] = json!(meshes);
+    doc["scenes"][0]["nodes"] = json!((0..layers.len()).collect::<Vec<_>>());
+    doc["nodes"] = json!(nodes);
+    let gltf = write_gltf(dir, name, doc, &bin);
+    let ron = format!(
+        r#"Scene(
+    materials: {{}},
+    entities: [
+        (name: "camera", transform: LookAt(eye: (0, 0, 2), target: (0, 0, 0)),
+         camera: (projection: Orthographic(height: 0.5, near: 0.1, far: 10), width: 8, height: 8, tonemap: None)),
+        (name: "layers", gltf: (file: {gltf:?})),
+        (name: "sun", transform: LookAt(eye: (0, 0, 1), target: (0, 0, 0)), light: Directional(irradiance: 3)),
+    ],
+)"#
+    );
+    write_scene(dir, name, &ron)
+}
+
+/// Alpha BLEND (`material::cutout`). Raster: a blended layer is composited over what lies
+/// behind, back to front whatever the file's order: with layers B (opaque), F (α = ¼) and G
+/// (α = ½) the frame is ½G + ½(¼F + ¾B) of the frames of each drawn opaque alone, to f32
+/// rounding (1e-6 relative, and the film's precision). Traced (direct lighting, 256 spp on the
+/// 8×8 frame that the quads fill): each layer is kept with probability α by camera and shadow
+/// rays alike, so with the sun straight behind the camera a blended F over B has the mean
+/// ¼F + (¾)²B (B lit only where the shadow ray passes F), within 5σ of the per-sample spread.
+pub fn blended_surfaces_composite_over_what_is_behind(on: &On) {
+    let dir = temp_dir("gltf-blend");
+    let (b, f, g) = ((0.0, [1.0, 0.2, 0.2], 1.0), (0.25, [0.2, 0.2, 1.0], 0.25), (0.5, [0.2, 1.0, 0.2], 0.5));
+    let layer = |l: (f32, [f32; 3], f32), mode| (l.0, l.1, l.2, mode);
+    let raster = |name: &str, layers: &[(f32, [f32; 3], f32, &str)]| {
+        let mut e = on.place(engine(&blend_scene(&dir, name, layers)));
+        raster_frame(on, &mut e).get(4, 4)
+    };
+    let alone = |l: (f32, [f32; 3], f32), name: &str| raster(name, &[layer(l, "OPAQUE")]);
+    let (rb, rf, rg) = (alone(b, "b"), alone(f, "f"), alone(g, "g"));
+    let expected = rg * 0.5 + (rf * 0.25 + rb * 0.75) * 0.5;
+    for (name, order) in [("in-order", [0, 1, 2]), ("reversed", [2, 1, 0]), ("mixed", [1, 2, 0])] {
+        let all = [layer(b, "OPAQUE"), layer(f, "BLEND"), layer(g, "BLEND")];
+        let got = raster(name, &order.map(|i| all[i]));
+        let bound = (1e-6 + film_precision(on)) * expected.max_element();
+        assert!((got - expected).abs().max_element() <= bound, "{name}: {got} against {expected}");
+    }
+    let direct = TraceOptions { spp: 256, integrator: Integrator::Direct, ..TraceOptions::default() };
+    let traced = |name: &str, layers: &[(f32, [f32; 3], f32, &str)]| {
+        let mut e = on.place(engine(&blend_scene(&dir, name, layers)));
+        on.trace(&mut e, 8, 8, direct).mean().mean()
+    };
+    let (tb, tf) = (traced("tb", &[layer(b, "OPAQUE")]), traced("tf", &[layer(f, "OPAQUE")]));
+    let got = traced("tfb", &[layer(b, "OPAQUE"), layer(f, "BLEND")]);
+    let a = f.2;
+    let expected = tf * a + tb * (1.0 - a) * (1.0 - a);
+    // A sample is F (probability a), B ((1 − a)²) or black: its variance, over 64·256 samples.
+    let second = tf * tf * a + tb * tb * (1.0 - a) * (1.0 - a);
+    let sigma = ((second - expected * expected) / (64.0 * 256.0)).max(glam::Vec3::ZERO).powf(0.5);
+    println!("blend traced: {got} against {expected} (σ {sigma})");
+    assert!(((got - expected).abs() - 5.0 * sigma).max_element() <= 1e-6, "{got} against {expected} ± 5·{sigma}");
+    // The negative control: the blend drawn opaque, or the shadow rays passing it always, miss.
+    assert!((tf - expected).abs().max_element() > 10.0 * sigma.max_element());
+    assert!(((tf * a + tb * (1.0 - a)) - expected).abs().max_element() > 10.0 * sigma.max_element());
 }

@@ -118,10 +118,9 @@ pub fn world_as_gltf(engine: &mut candela_engine::Engine, dir: &Path, name: &str
     let (mut nodes, mut meshes, mut materials, mut accessors) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let (mut lights, mut cameras) = (Vec::new(), Vec::new());
     // The entity's own placement, its values as they are (a root's is its world placement).
-    let trs = |t: &Transform| {
-        json!({ "translation": t.translation.as_vec3().to_array(), "rotation": t.rotation.to_array(), "scale": t.scale.to_array() })
-    };
-    let mut entities: Vec<_> = world.query::<(bevy_ecs::entity::Entity, &Transform)>().iter(world).map(|(e, t)| (e, *t)).collect();
+    let trs = |t: &Transform| json!({ "translation": t.translation.as_vec3().to_array(), "rotation": t.rotation.to_array(), "scale": t.scale.to_array() });
+    let mut entities: Vec<_> =
+        world.query::<(bevy_ecs::entity::Entity, &Transform)>().iter(world).map(|(e, t)| (e, *t)).collect();
     entities.sort_by_key(|(e, _)| e.index_u32());
     for (entity, transform) in entities {
         let e = world.entity(entity);
@@ -138,9 +137,11 @@ pub fn world_as_gltf(engine: &mut candela_engine::Engine, dir: &Path, name: &str
             let aabb = mesh.aabb();
             let base = accessors.len();
             let n = mesh.positions().len();
-            accessors.push(json!({ "bufferView": bin.f32s(&positions), "componentType": 5126, "count": n, "type": "VEC3",
+            accessors
+                .push(json!({ "bufferView": bin.f32s(&positions), "componentType": 5126, "count": n, "type": "VEC3",
                                    "min": aabb.min.to_array(), "max": aabb.max.to_array() }));
-            accessors.push(json!({ "bufferView": bin.f32s(&normals), "componentType": 5126, "count": n, "type": "VEC3" }));
+            accessors
+                .push(json!({ "bufferView": bin.f32s(&normals), "componentType": 5126, "count": n, "type": "VEC3" }));
             accessors.push(json!({ "bufferView": bin.f32s(&uvs), "componentType": 5126, "count": n, "type": "VEC2" }));
             let index_bytes: Vec<u8> = indices.iter().flat_map(|i| i.to_le_bytes()).collect();
             accessors.push(json!({ "bufferView": bin.view(&index_bytes), "componentType": 5125, "count": indices.len(), "type": "SCALAR" }));
@@ -149,8 +150,10 @@ pub fn world_as_gltf(engine: &mut candela_engine::Engine, dir: &Path, name: &str
                                           "metallicFactor": p.metallic, "roughnessFactor": p.roughness },
                 "doubleSided": material.two_sided
             }));
-            meshes.push(json!({ "primitives": [{ "attributes": { "POSITION": base, "NORMAL": base + 1, "TEXCOORD_0": base + 2 },
-                                                 "indices": base + 3, "material": materials.len() - 1 }] }));
+            meshes.push(
+                json!({ "primitives": [{ "attributes": { "POSITION": base, "NORMAL": base + 1, "TEXCOORD_0": base + 2 },
+                                                 "indices": base + 3, "material": materials.len() - 1 }] }),
+            );
             node["mesh"] = json!(meshes.len() - 1);
         }
         if let Some(c) = e.get::<Camera>() {

@@ -18,6 +18,7 @@ const FOLDERS: &[(&str, &str, usize)] = &[
     ("tests/fuzz/regressions/obj", "obj", 67),
     ("tests/fuzz/seeds/obj", "obj", 2),
     ("tests/fuzz/seeds/ply", "ply", 4),
+    ("tests/fuzz/regressions/gltf", "gltf", 35),
     ("tests/fuzz/seeds/gltf", "gltf", 2),
     ("tests/fuzz/seeds/gltf", "glb", 1),
     ("scenes", "ron", 9),

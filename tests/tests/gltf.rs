@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use candela_engine::assets::Assets;
 use candela_engine::components::{Camera, Mesh3d, Projection};
-use candela_engine::gltf::{GltfReports, import_gltf};
+use candela_engine::gltf::import_gltf;
 use candela_engine::material::Material;
 use candela_engine::mesh::Mesh;
 use candela_engine::texture::UvSet;
@@ -38,6 +38,11 @@ fn box_textured_rasters_as_it_traces() {
 #[test]
 fn the_directional_shadow_scene_lights_and_shadows_its_ground() {
     candela_tests::gltf::the_directional_shadow_scene_lights_and_shadows_its_ground(&On::Cpu);
+}
+
+#[test]
+fn blended_surfaces_composite_over_what_is_behind() {
+    candela_tests::gltf::blended_surfaces_composite_over_what_is_behind(&On::Cpu);
 }
 
 /// Cameras.gltf has a perspective and an orthographic camera; both become cameras, in node
@@ -86,15 +91,26 @@ fn multi_uv_test_reads_its_second_uv_set() {
     );
 }
 
-/// The import report counts what the file has and names what it skipped.
+/// AlphaBlendModeTest's three modes: its opaque materials neither cut nor blend, its masks cut
+/// at their cutoffs (0.25, 0.75, and 0.5 by default), its blended one blends; the import report
+/// counts what the file has and skips nothing.
 #[test]
-fn the_report_counts_and_names_what_was_skipped() {
-    let Some(path) = model("the_report_counts", "AlphaBlendModeTest/glTF/AlphaBlendModeTest.gltf") else { return };
-    let e = engine(&path);
-    let reports = e.world().resource::<GltfReports>();
-    let r = &reports.0[0];
-    assert!(r.nodes > 0 && r.meshes > 0 && r.materials > 0 && r.textures > 0, "{r}");
-    assert!(r.skipped.iter().any(|s| s.contains("BLEND")), "BLEND materials are reported: {r}");
+fn alpha_blend_mode_test_reads_its_three_modes() {
+    let Some(path) = model("alpha_blend_mode_test", "AlphaBlendModeTest/glTF/AlphaBlendModeTest.gltf") else { return };
+    let import = import_gltf(&path, None).unwrap();
+    let r = &import.report;
+    assert!(r.nodes > 0 && r.meshes > 0 && r.materials == 6 && r.textures > 0 && r.skipped.is_empty(), "{r}");
+    let cutout = |name: &str| {
+        let m =
+            import.materials.iter().find(|m| m.name.contains(&format!("'{name}'"))).unwrap_or_else(|| panic!("{name}"));
+        m.material.cutout.map(|c| (c.cutoff, c.blend))
+    };
+    assert_eq!(cutout("MatOpaque"), None);
+    assert_eq!(cutout("MatBed"), None);
+    assert_eq!(cutout("MatCutoff25"), Some((0.25, false)));
+    assert_eq!(cutout("MatCutoff75"), Some((0.75, false)));
+    assert_eq!(cutout("MatCutoffDefault"), Some((0.5, false)));
+    assert_eq!(cutout("MatBlend"), Some((0.5, true)));
 }
 
 /// Writes the quad document as `name.gltf` after `change`, and imports it.
@@ -503,6 +519,7 @@ fn a_scene_and_the_same_scene_as_gltf_give_the_same_frames() {
     };
     assert!(a.pixels() == b.pixels(), "raster frames differ: {:?}", differing(&a, &b));
     let direct = TraceOptions { spp: 4, integrator: Integrator::Direct, ..TraceOptions::default() };
-    let (a, b) = (On::Cpu.trace(&mut from_ron, 96, 64, direct).mean(), On::Cpu.trace(&mut from_gltf, 96, 64, direct).mean());
+    let (a, b) =
+        (On::Cpu.trace(&mut from_ron, 96, 64, direct).mean(), On::Cpu.trace(&mut from_gltf, 96, 64, direct).mean());
     assert!(a.pixels() == b.pixels(), "traced frames differ: {:?}", differing(&a, &b));
 }

@@ -146,8 +146,11 @@ impl Buffers<'_> {
             Some(view) => {
                 let bytes = self.view(&view)?;
                 let stride = view.stride().unwrap_or(n * size);
+                // Checked against the view before anything is sized by the count (the fuzz
+                // target found the allocation coming first).
+                let elements = self.strided(&what, bytes, a.offset(), stride, n * size, count)?;
                 let mut values = Vec::with_capacity(count * n);
-                for e in self.strided(&what, bytes, a.offset(), stride, n * size, count)? {
+                for e in elements {
                     values.extend(e.chunks_exact(size).map(|c| decode(c, t)));
                 }
                 values

@@ -95,6 +95,7 @@ fn split_glb<'a>(path: &Path, bytes: &'a [u8]) -> Result<(&'a [u8], Option<&'a [
 /// with required extensions judged against Candela's own list (`extensions::SUPPORTED`),
 /// which differs from the crate's.
 fn validate(path: &Path, root: &gltf::json::Root) -> Result<(), GltfError> {
+    check_what_validation_trusts(path, root)?;
     let mut errors: Vec<(String, JsonError)> = Vec::new();
     root.validate(root, gltf::json::Path::new, &mut |at, error| errors.push((at().to_string(), error)));
     errors.retain(|(at, error)| !(at.starts_with("extensionsRequired") && *error == JsonError::Unsupported));
@@ -140,6 +141,40 @@ fn validate(path: &Path, root: &gltf::json::Root) -> Result<(), GltfError> {
                 format!("extensionsRequired[{i}] '{name}'"),
                 "the file requires an extension Candela does not support",
             ));
+        }
+    }
+    Ok(())
+}
+
+/// What `gltf-json`'s validation reads unchecked or leaves out (found by the fuzz target: both
+/// were panics): a primitive's attribute accessors, which its validation hook indexes before
+/// checking, and animation channel targets, which it does not validate at all (an unknown
+/// `path` or a node past the end would panic when read).
+fn check_what_validation_trusts(path: &Path, root: &gltf::json::Root) -> Result<(), GltfError> {
+    use gltf::json::validation::Checked;
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, primitive) in mesh.primitives.iter().enumerate() {
+            for (semantic, accessor) in &primitive.attributes {
+                if accessor.value() >= root.accessors.len() {
+                    let name = match semantic {
+                        Checked::Valid(s) => s.to_string(),
+                        Checked::Invalid => "an unknown attribute".into(),
+                    };
+                    let at = format!("meshes[{m}].primitives[{p}].attributes.{name}");
+                    return Err(GltfError::new(path, at, "refers to an accessor past the end of its array"));
+                }
+            }
+        }
+    }
+    for (a, animation) in root.animations.iter().enumerate() {
+        for (c, channel) in animation.channels.iter().enumerate() {
+            let at = |field: &str| format!("animations[{a}].channels[{c}].target.{field}");
+            if channel.target.node.value() >= root.nodes.len() {
+                return Err(GltfError::new(path, at("node"), "refers to a node past the end of its array"));
+            }
+            if matches!(channel.target.path, Checked::Invalid) {
+                return Err(GltfError::new(path, at("path"), "is not translation, rotation, scale or weights"));
+            }
         }
     }
     Ok(())

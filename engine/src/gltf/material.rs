@@ -14,7 +14,8 @@
 //! `magFilter` of `NEAREST` → Nearest (pixel art), else Trilinear (glTF leaves the choice to the
 //! renderer). Wraps map one to one: `REPEAT`, `CLAMP_TO_EDGE` → Clamp, `MIRRORED_REPEAT`.
 //!
-//! Alpha BLEND is drawn opaque (blending is not implemented yet: the import report says so).
+//! Alpha BLEND is blended: composited back to front by the rasterizers, kept with probability
+//! alpha by the tracers, cut at ½ by the shadow maps (`material::cutout`).
 
 use std::collections::HashMap;
 
@@ -360,9 +361,15 @@ pub(super) fn material(
         }
         AlphaMode::Mask => {
             let cutoff = unit("alphaCutoff", m.alpha_cutoff().unwrap_or(0.5))?;
-            material.cutout = Some(Cutout { cutoff, alpha: base[3] });
+            material.cutout = Some(Cutout { cutoff, alpha: base[3], blend: false });
         }
-        AlphaMode::Blend => report.skip(format!("{name}: alpha BLEND drawn opaque (blending is not implemented yet)")),
+        AlphaMode::Blend if material.is_emissive() => {
+            report.skip(format!(
+                "{name}: alpha BLEND on an emissive material drawn opaque (light samples would fall in its gaps)"
+            ));
+        }
+        // Shadow maps cut a blended surface at ½ (`material::cutout`).
+        AlphaMode::Blend => material.cutout = Some(Cutout { cutoff: 0.5, alpha: base[3], blend: true }),
     }
     Ok(GltfMaterial { name, material, textures })
 }

@@ -75,9 +75,9 @@ impl Material {
             _ => Vec3::ONE,
         };
         out.f32s(&rgb(tint, 0.0));
-        // The cut-out: cutoff (−1: none) and alpha factor.
-        let cutout = self.cutout.map_or([-1.0, 1.0], |c| [c.cutoff, c.alpha]);
-        out.f32s(&[cutout[0], cutout[1], 0.0, 0.0]);
+        // The cut-out: cutoff (−1: none), alpha factor, and 1 for a blended surface.
+        let cutout = self.cutout.map_or([-1.0, 1.0, 0.0], |c| [c.cutoff, c.alpha, c.blend as u32 as f32]);
+        out.f32s(&[cutout[0], cutout[1], cutout[2], 0.0]);
         for slot in self.textures.slots() {
             write_texture_ref(out, slot.as_ref(), textures);
         }

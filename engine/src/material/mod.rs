@@ -21,7 +21,7 @@ use glam::{Vec2, Vec3};
 
 pub use blinn_phong::BlinnPhong;
 pub use conductor::Conductor;
-pub use cutout::Cutout;
+pub use cutout::{Cutout, blend_threshold};
 pub use dielectric::Dielectric;
 pub use diffuse::Diffuse;
 pub use pbr::Pbr;

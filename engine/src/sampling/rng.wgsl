@@ -62,3 +62,13 @@ fn hash_key(seed: vec2<u32>, pixel: u32, sample: u32, dimension: u32) -> vec2<u3
 fn unit_float(bits: vec2<u32>) -> f32 {
     return f32(bits.y >> 8u) * (1.0 / 16777216.0);
 }
+
+// `material::blend_threshold`: a ray's uniform threshold for a blended surface's alpha, hashed
+// from the ray's bits in the instance's frame and the primitive (here because it needs only the
+// hash).
+fn blend_threshold(origin: vec3<f32>, dir: vec3<f32>, prim: u32) -> f32 {
+    let seed = vec2<u32>(bitcast<u32>(origin.x), bitcast<u32>(origin.y));
+    let sample = vec2<u32>(bitcast<u32>(dir.x), bitcast<u32>(dir.y));
+    let dimension = bitcast<u32>(dir.z) ^ (prim * 0x9E3779B1u);
+    return unit_float(hash_key_wide(seed, bitcast<u32>(origin.z), sample, dimension));
+}

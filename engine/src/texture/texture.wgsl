@@ -544,3 +544,13 @@ fn alpha_at(m: Material, uvs: vec4<f32>, color: vec4<f32>) -> f32 {
 fn is_cut(m: Material, uvs: vec4<f32>, color: vec4<f32>) -> bool {
     return m.cutout.x >= 0.0 && alpha_at(m, uvs, color) < m.cutout.x;
 }
+
+// `Material::is_cut_by`: for a ray whose threshold is u (`blend_threshold`), a blended surface
+// (cutout.z = 1) is absent where its alpha ≤ u, a masked one where `is_cut`.
+fn is_cut_by(m: Material, uvs: vec4<f32>, color: vec4<f32>, u: f32) -> bool {
+    if m.cutout.x < 0.0 {
+        return false;
+    }
+    let alpha = alpha_at(m, uvs, color);
+    return select(alpha < m.cutout.x, alpha <= u, m.cutout.z != 0.0);
+}

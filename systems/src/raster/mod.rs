@@ -136,14 +136,21 @@ type Drawables<'w, 's> = Query<
     (&'static Mesh3d, &'static MeshMaterial, &'static GlobalTransform, Option<&'static PreviousTransform>),
 >;
 
-/// What one camera draws, in render space, and each draw's mesh asset.
+/// What one camera draws, in render space, and each draw's mesh asset: the opaque draws in
+/// their order, then the blended ones (`Material::blends`) back to front by the distance from
+/// the eye to the centre of their bounds (along the view direction for an orthographic view),
+/// each composited over what is drawn before it. The order is per draw, not per triangle: a
+/// blended mesh's triangles go in mesh order (its own overlaps may composite in the wrong order),
+/// and blended meshes that interpenetrate, or whose centres' order is not their order along a
+/// pixel's ray (a large mesh around a small one), composite wrongly where that order breaks.
 fn camera_draws<'a>(
     visible: &VisibleEntities,
     drawables: &'a Drawables,
-    meshes: &'a Assets<Mesh>,
+    (meshes, materials): (&'a Assets<Mesh>, &Assets<Material>),
     origin: &RenderOrigin,
+    eye: Eye,
 ) -> (Vec<Draw<'a>>, Vec<Handle<Mesh>>) {
-    visible
+    let mut draws: Vec<(Draw, Handle<Mesh>, Option<f32>)> = visible
         .entities
         .iter()
         .filter_map(|&e| drawables.get(e).ok())
@@ -154,11 +161,24 @@ fn camera_draws<'a>(
                 world_from_local: origin.relative(g),
                 prev_world_from_local: origin.relative_affine(&prev.map_or(g.0, |p| p.0)),
             };
-            (draw, mesh.0)
+            let centre = draw.world_from_local.transform_point3(draw.mesh.aabb().center());
+            let depth = materials.get(material.0).blends().then(|| match eye {
+                Eye::Point(e) => centre.distance(e),
+                Eye::Direction(towards) => -centre.dot(towards),
+            });
+            (draw, mesh.0, depth)
         })
         // A zero scale leaves nothing to draw (and no inverse transpose for normals).
-        .filter(|(d, _)| !flattens(&d.world_from_local))
-        .unzip()
+        .filter(|(d, _, _)| !flattens(&d.world_from_local))
+        .collect();
+    // Stable: opaque draws keep their order; blended ones go last, farthest first.
+    draws.sort_by(|a, b| match (a.2, b.2) {
+        (None, None) => std::cmp::Ordering::Equal,
+        (None, Some(_)) => std::cmp::Ordering::Less,
+        (Some(_), None) => std::cmp::Ordering::Greater,
+        (Some(x), Some(y)) => y.total_cmp(&x),
+    });
+    draws.into_iter().map(|(d, h, _)| (d, h)).unzip()
 }
 
 /// The camera's view this frame: jittered with motion vectors under TAA.
@@ -202,6 +222,7 @@ pub struct RasterInputs<'w, 's> {
     commands: Commands<'w, 's>,
     lights: LightSources<'w>,
     meshes: Res<'w, Assets<Mesh>>,
+    materials: Res<'w, Assets<Material>>,
     origin: Res<'w, RenderOrigin>,
     report: ResMut<'w, FrameReport>,
 }
@@ -234,14 +255,14 @@ pub trait Rasterizer {
 /// both backends. A failure is recorded in the report (naming the pass) and leaves that
 /// camera's last film and the later cameras undrawn.
 fn draw_views(inputs: &mut RasterInputs, rasterizer: &mut dyn Rasterizer, timer: PassTimer) {
-    let RasterInputs { cameras, drawables, commands, lights, meshes, origin, report } = inputs;
+    let RasterInputs { cameras, drawables, commands, lights, meshes, materials, origin, report } = inputs;
     let (mut views, mut triangles) = (0, 0);
     // Lights are gathered once; only their shadow maps differ between cameras.
     let mut lighting = lights.collect();
     for (entity, camera, global, visible, mut film, history) in cameras.iter_mut() {
         lights.with_shadows(&mut lighting, entity);
-        let (draws, handles) = camera_draws(visible, drawables, meshes, origin);
         let view = camera_view(camera, global, history, origin);
+        let (draws, handles) = camera_draws(visible, drawables, (meshes, materials), origin, view.eye);
         match rasterizer.draw(&view, &draws, &handles, &lighting) {
             Ok(drawn) => {
                 if drawn.samples != camera.msaa {

@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use candela_engine::assets::Assets;
 use candela_engine::frame::BvhBuild;
-use candela_engine::material::{Material, SurfaceUv};
+use candela_engine::material::{Material, SurfaceUv, blend_threshold};
 use candela_engine::math::Aabb;
 use candela_engine::math::{bumped_normal, dual_basis, mapped_normal, plane_gradient};
 use candela_engine::mesh::{AnalyticSphere, Mesh, uv_pair};
@@ -299,7 +299,8 @@ impl TraceScene {
                 let t = intersect_sphere(&local, s.center, s.radius, t_min, t_max)?;
                 let cut = cutout && {
                     let uv = sphere_uv((local.origin + local.dir * t - s.center) / s.radius);
-                    material.is_cut(&self.textures, Vec4::new(uv.x, uv.y, uv.x, uv.y), Vec4::ONE)
+                    let u = blend_threshold(local.origin, local.dir, 0);
+                    material.is_cut_by(&self.textures, Vec4::new(uv.x, uv.y, uv.x, uv.y), Vec4::ONE, u)
                 };
                 if !cut {
                     return Some(SlotHit { t, slot: 0, b: [0.0; 3] });
@@ -335,7 +336,8 @@ impl TraceScene {
                     };
                     let slot = first + PACKET_LANES * k + lane;
                     // The any-hit test: a hit where the surface is cut is no hit.
-                    let hit = hit.filter(|h| !cutout || !self.cuts(mesh, mesh.bvh.order[slot] as usize, h.b, material));
+                    let hit = hit
+                        .filter(|h| !cutout || !self.cuts(mesh, mesh.bvh.order[slot] as usize, h.b, material, &local));
                     if let Some(h) = hit {
                         t_max = h.t;
                         best = Some(SlotHit { t: h.t, slot, b: h.b });
@@ -357,10 +359,10 @@ impl TraceScene {
     }
 
     /// Whether `material`'s cut-out removes the surface of triangle `prim` of `mesh` at
-    /// barycentrics `b`.
-    fn cuts(&self, mesh: &TraceMesh, prim: usize, b: [f32; 3], material: &Material) -> bool {
+    /// barycentrics `b` for the ray `local` (in the mesh's frame: its threshold for blending).
+    fn cuts(&self, mesh: &TraceMesh, prim: usize, b: [f32; 3], material: &Material, local: &Ray) -> bool {
         let (uv, color) = mesh.uv_and_color(prim, b);
-        material.is_cut(&self.textures, uv, color)
+        material.is_cut_by(&self.textures, uv, color, blend_threshold(local.origin, local.dir, prim as u32))
     }
 
     /// The hit's material, its textures (if any) read at the hit's footprint; a normal map

@@ -40,3 +40,10 @@ fn the_directional_shadow_scene_lights_and_shadows_its_ground() {
         candela_tests::gltf::the_directional_shadow_scene_lights_and_shadows_its_ground(&On::Wgpu(gpu));
     });
 }
+
+#[test]
+fn blended_surfaces_composite_over_what_is_behind() {
+    on_every_adapter("glTF blending", |gpu| {
+        candela_tests::gltf::blended_surfaces_composite_over_what_is_behind(&On::Wgpu(gpu));
+    });
+}

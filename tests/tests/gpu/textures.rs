@@ -271,7 +271,7 @@ fn the_wgsl_material_resolver_matches_the_rust_one() {
         m.textures.normal_scale = r.range(0.0, 2.0);
         m.textures.bump_scale = r.range(0.1, 2.0) * if r.unit() < 0.5 { -1.0 } else { 1.0 };
         if r.unit() < 0.5 {
-            m.cutout = Some(Cutout { cutoff: r.unit(), alpha: r.unit() });
+            m.cutout = Some(Cutout { cutoff: r.unit(), alpha: r.unit(), blend: false });
         }
         let mut per_texel = Vec2::ZERO;
         for slot in TextureSlot::ALL {

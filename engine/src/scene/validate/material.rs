@@ -129,7 +129,7 @@ impl At<'_> {
         let Some(d) = desc else { return Ok(None) };
         let cutoff = self.unit("cutout.cutoff", d.cutoff.unwrap_or(0.5))?;
         let alpha = self.unit("cutout.alpha", d.alpha.unwrap_or(1.0))?;
-        Ok(Some(Cutout { cutoff, alpha }))
+        Ok(Some(Cutout { cutoff, alpha, blend: false }))
     }
 
     /// An occlusion map: adds it, and returns its strength (the factor, one number in [0, 1];

@@ -123,7 +123,10 @@ impl TileContext<'_> {
         let dz1 = (tri.z[1] - tri.z[0]) * inv_area;
         let dz2 = (tri.z[2] - tri.z[0]) * inv_area;
         let material = &self.materials[tri.material as usize];
-        let cutout = material.has_cutout();
+        // A blended surface is composited, not cut (`material::cutout`): it tests depth without
+        // writing it, and lays its colour over each visible sample's by its alpha.
+        let blends = material.blends();
+        let cutout = material.has_cutout() && !blends;
         let half = SUBPIXEL / 2;
         let step = edges.dx.map(|dx| dx * SUBPIXEL);
         let mut row = edges.biased_at(x0 as i64 * SUBPIXEL + half, y0 as i64 * SUBPIXEL + half);
@@ -152,7 +155,9 @@ impl TileContext<'_> {
                     let (e1, e2) = ((e[1] - edges.bias[1]) as f32, (e[2] - edges.bias[2]) as f32);
                     let z = tri.z[0] + dz1 * e1 + dz2 * e2;
                     if z > scratch.depth[base + s] {
-                        scratch.depth[base + s] = z;
+                        if !blends {
+                            scratch.depth[base + s] = z;
+                        }
                         visible |= 1 << s;
                         shade_at.get_or_insert(e);
                     }
@@ -162,7 +167,8 @@ impl TileContext<'_> {
                     // visible sample, so attributes are never extrapolated outside the triangle.
                     let at = if centre.iter().all(|&e| e >= 0) { centre } else { first_visible };
                     let color = self.shade(chunk, tri, material, at, &edges);
-                    if let Some(motion) = &self.view.motion {
+                    let alpha = if blends { self.alpha(chunk, tri, material, at, &edges) } else { 1.0 };
+                    if let Some(motion) = self.view.motion.as_ref().filter(|_| !blends) {
                         // The nearest surface shaded in the pixel owns its motion vector.
                         let (e1, e2) = ((at[1] - edges.bias[1]) as f32, (at[2] - edges.bias[2]) as f32);
                         let z = tri.z[0] + dz1 * e1 + dz2 * e2;
@@ -174,7 +180,7 @@ impl TileContext<'_> {
                     }
                     for (s, slot) in scratch.color[base..base + SAMPLES].iter_mut().enumerate() {
                         if visible & (1 << s) != 0 {
-                            *slot = color;
+                            *slot = if blends { color * alpha + *slot * (1.0 - alpha) } else { color };
                         }
                     }
                     stats.fragments += 1;
@@ -202,11 +208,22 @@ impl TileContext<'_> {
 
     /// Whether `material`'s cut-out removes the triangle at biased edge values `e`.
     fn is_cut(&self, chunk: &Chunk, tri: &Tri, material: &Material, e: [i64; 3], edges: &Edges) -> bool {
+        let (uv, tint) = self.uv_and_tint(chunk, tri, e, edges);
+        material.is_cut(self.textures, uv, tint)
+    }
+
+    /// `material`'s alpha at biased edge values `e` (for blending).
+    fn alpha(&self, chunk: &Chunk, tri: &Tri, material: &Material, e: [i64; 3], edges: &Edges) -> f32 {
+        let (uv, tint) = self.uv_and_tint(chunk, tri, e, edges);
+        material.alpha_at(self.textures, uv, tint)
+    }
+
+    fn uv_and_tint(&self, chunk: &Chunk, tri: &Tri, e: [i64; 3], edges: &Edges) -> (Vec4, Vec4) {
         let b = perspective_barycentrics(tri, e, edges);
         let vs = tri.v.map(|i| chunk.vertex(self.vertices, i));
         let uv = vs[0].uv * b[0] + vs[1].uv * b[1] + vs[2].uv * b[2];
         let tint = vs[0].tint * b[0] + vs[1].tint * b[1] + vs[2].tint * b[2];
-        material.is_cut(self.textures, uv, tint)
+        (uv, tint)
     }
 
     /// Perspective-correct interpolation at biased edge values `e`, then lighting.

@@ -100,6 +100,14 @@ pub struct Surfaces<'a> {
     pub texture_pool: &'a TexturePool,
 }
 
+/// The pipelines one view draws with: the opaque one, the blending one if a draw blends, and
+/// which draws do.
+struct Pipelines<'a> {
+    opaque: &'a wgpu::RenderPipeline,
+    blending: Option<&'a wgpu::RenderPipeline>,
+    blended: &'a [bool],
+}
+
 impl GpuRaster {
     pub fn new(gpu: Arc<GpuContext>) -> Result<GpuRaster, GpuError> {
         let layouts = gpu.shared(|| Layouts::new(&gpu))?;
@@ -213,13 +221,21 @@ impl GpuRaster {
             textures: draws.iter().any(|d| materials[d.material as usize].is_textured()),
             cutouts: draws.iter().any(|d| materials[d.material as usize].has_cutout()),
             split_texture_pool: surfaces.texture_pool.split,
+            blending: false,
         };
-        let pipeline = self.layouts.pipeline(&gpu, target, features)?;
+        let blended: Vec<bool> = draws.iter().map(|d| materials[d.material as usize].blends()).collect();
+        let opaque = self.layouts.pipeline(&gpu, target, features)?;
+        let blending = blended
+            .iter()
+            .any(|&b| b)
+            .then(|| self.layouts.pipeline(&gpu, target, Features { blending: true, ..features }))
+            .transpose()?;
+        let pipelines = Pipelines { opaque: &opaque, blending: blending.as_ref(), blended: &blended };
         let sources = shadow_sources(lights);
         let shadows = gpu.scoped("raster", || self.shadow_buffers(sources, uploads))??;
         let result = gpu.scoped("raster", || {
             let inputs = (lights, shadows.as_ref(), surfaces);
-            self.encode(view, (draws, &pool_group, meshes), inputs, (target, output_scale), &pipeline, uploads)
+            self.encode(view, (draws, &pool_group, meshes), inputs, (target, output_scale), &pipelines, uploads)
         });
         let (readbacks, motion_readback) = result??;
         let pixels = readbacks.finish(&gpu)?;
@@ -262,7 +278,7 @@ impl GpuRaster {
         (draws, pool_group, meshes): (&[Draw], &wgpu::BindGroup, &[MeshSlice]),
         (lights, shadows, surfaces): (&Lighting, &ShadowBuffers, &Surfaces),
         (target, output_scale): (Target, f32),
-        pipeline: &wgpu::RenderPipeline,
+        pipelines: &Pipelines,
         uploads: &mut Uploads,
     ) -> Result<(Readback, Option<Readback>), GpuError> {
         let device = &self.gpu.device;
@@ -329,12 +345,18 @@ impl GpuRaster {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            pass.set_pipeline(pipeline);
+            pass.set_pipeline(pipelines.opaque);
             pass.set_bind_group(0, &view_group, &[]);
             pass.set_bind_group(1, pool_group, &[]);
+            // The draws come opaque first, then blended back to front (`camera_draws`).
+            let mut blending = false;
             for (d, slice) in meshes.iter().enumerate() {
                 if slice.triangles == 0 {
                     continue;
+                }
+                if let (true, false, Some(p)) = (pipelines.blended[d], blending, pipelines.blending) {
+                    pass.set_pipeline(p);
+                    blending = true;
                 }
                 pass.set_bind_group(2, &draw_group, &[(d as u64 * stride) as u32]);
                 pass.draw(slice.vertex_range(), 0..1);

@@ -66,6 +66,9 @@ pub struct Features {
     pub cutouts: bool,
     /// The texture pool takes more than one binding.
     pub split_texture_pool: bool,
+    /// The pipeline for blended draws (`Material::blends`): colour composited by the fragment's
+    /// alpha over what is there, depth tested but not written, no motion written.
+    pub blending: bool,
 }
 
 /// Bind group layouts: 0 the view (uniforms, materials, lights, shadows, the texture pool's
@@ -172,13 +175,12 @@ impl Layouts {
             ("TEXTURE_POOL_SPLIT", flag(features.split_texture_pool)),
         ];
         let options = wgpu::PipelineCompilationOptions { constants: &constants, ..Default::default() };
-        let color =
-            Some(wgpu::ColorTargetState { format: target.format(), blend: None, write_mask: wgpu::ColorWrites::ALL });
-        let motion_target = Some(wgpu::ColorTargetState {
-            format: target.motion_format(),
-            blend: None,
-            write_mask: wgpu::ColorWrites::ALL,
-        });
+        let blend = features.blending.then_some(wgpu::BlendState::ALPHA_BLENDING);
+        let color = Some(wgpu::ColorTargetState { format: target.format(), blend, write_mask: wgpu::ColorWrites::ALL });
+        // The nearest opaque surface owns a pixel's motion: a blended one writes none.
+        let motion_writes = if features.blending { wgpu::ColorWrites::empty() } else { wgpu::ColorWrites::ALL };
+        let motion_target =
+            Some(wgpu::ColorTargetState { format: target.motion_format(), blend: None, write_mask: motion_writes });
         let targets = [color, motion_target];
         let targets = if motion { &targets[..] } else { &targets[..1] };
         gpu.scoped("raster", || {
@@ -203,7 +205,7 @@ impl Layouts {
                 depth_stencil: Some(wgpu::DepthStencilState {
                     format: DEPTH_FORMAT,
                     // Reversed Z: nearer is greater, cleared to 0 (the far plane).
-                    depth_write_enabled: Some(true),
+                    depth_write_enabled: Some(!features.blending),
                     depth_compare: Some(wgpu::CompareFunction::Greater),
                     stencil: Default::default(),
                     bias: Default::default(),

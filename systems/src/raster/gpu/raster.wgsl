@@ -261,9 +261,15 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> FragmentOut {
         discard;
     }
     // The alpha test (`material::cutout`), at the pixel centre, before the depth write (a
-    // discarding shader's fragments write depth only if kept).
-    if CUTOUTS && is_cut(m, in.uv, in.tint) {
+    // discarding shader's fragments write depth only if kept). A blended surface is composited
+    // instead, by its alpha, in the blending pipeline.
+    let blends = CUTOUTS && m.cutout.z != 0.0;
+    if CUTOUTS && !blends && is_cut(m, in.uv, in.tint) {
         discard;
+    }
+    var alpha = 1.0;
+    if blends {
+        alpha = alpha_at(m, in.uv, in.tint);
     }
     let ng = in.geometric_normal;
     var color: vec3<f32>;
@@ -319,7 +325,7 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> FragmentOut {
         color = radiance(m, p, n, g);
     }
     var out: FragmentOut;
-    out.color = vec4<f32>(color * view.ambient.w, 1.0);
+    out.color = vec4<f32>(color * view.ambient.w, alpha);
     let motion = to_pixels(view.unjittered_clip_from_world * vec4<f32>(in.world, 1.0))
         - to_pixels(view.prev_clip_from_world * vec4<f32>(in.prev_world, 1.0));
     out.motion = motion;

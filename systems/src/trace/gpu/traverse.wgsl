@@ -108,11 +108,11 @@ fn local_ray(index: u32, ray: Ray) -> Ray {
 }
 
 // `TraceScene::cuts`: whether instance `index`'s cut-out removes its triangle `prim` at
-// barycentrics b (the any-hit test).
-fn cuts_triangle(index: u32, prim: u32, b: vec3<f32>) -> bool {
+// barycentrics b for the ray `local` in its frame (the any-hit test).
+fn cuts_triangle(index: u32, prim: u32, b: vec3<f32>, local: Ray) -> bool {
     let v = pool_triangle(index, prim);
     let at = pool_uv_and_color(v, b);
-    return is_cut(materials[instances[index].material], at.uv, at.color);
+    return is_cut_by(materials[instances[index].material], at.uv, at.color, blend_threshold(local.origin, local.dir, prim));
 }
 
 // The closest hit in one instance before t_max (with `any_hit`, the first found); `instance`
@@ -130,7 +130,8 @@ fn hit_in_instance(index: u32, ray: Ray, t_max_in: f32, any_hit: bool) -> Hit {
                 return no_hit();
             }
             let n = (local.origin + local.dir * t - sphere.xyz) / sphere.w;
-            if !cutout || !is_cut(materials[instances[index].material], sphere_uv(n).xyxy, vec4<f32>(1.0)) {
+            let u = blend_threshold(local.origin, local.dir, 0u);
+            if !cutout || !is_cut_by(materials[instances[index].material], sphere_uv(n).xyxy, vec4<f32>(1.0), u) {
                 return Hit(true, t, index, 0u, vec3<f32>(0.0));
             }
             t_min = t;
@@ -159,7 +160,7 @@ fn hit_in_instance(index: u32, ray: Ray, t_max_in: f32, any_hit: bool) -> Hit {
             for (var i = 0u; i < count; i++) {
                 let slot = n.offset + i;
                 let h = intersect_triangle(local, sh, triangles[slot].v0.xyz, triangles[slot].v1.xyz, triangles[slot].v2.xyz, t_max);
-                if h.ok && !(cutout && cuts_triangle(index, bitcast<u32>(triangles[slot].v0.w), h.b)) {
+                if h.ok && !(cutout && cuts_triangle(index, bitcast<u32>(triangles[slot].v0.w), h.b, local)) {
                     t_max = h.t;
                     best = Hit(true, h.t, index, slot, h.b);
                     if any_hit {
