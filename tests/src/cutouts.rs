@@ -27,7 +27,7 @@ const CELLS: u32 = 4;
 fn checker(dir: &Path) -> String {
     let texels: Vec<u8> = (0..CELLS * CELLS)
         .flat_map(|i| {
-            let kept = (i % CELLS + i / CELLS) % 2 == 0;
+            let kept = (i % CELLS + i / CELLS).is_multiple_of(2);
             [128, 128, 128, if kept { 255 } else { 0 }]
         })
         .collect();
@@ -99,7 +99,7 @@ fn cell_of(x: u32, y: u32) -> Option<bool> {
     let inside = |c: f32| {
         (0.0..CELLS as f32).contains(&c) && (c - c.floor()) * per_cell >= 1.0 && (c.ceil() - c) * per_cell >= 1.0
     };
-    (inside(u) && inside(v)).then(|| (u as u32 + v as u32) % 2 == 0)
+    (inside(u) && inside(v)).then(|| (u as u32 + v as u32).is_multiple_of(2))
 }
 
 pub fn rays_and_shadows_pass_through_the_cut(on: &On) {

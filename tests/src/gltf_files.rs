@@ -16,7 +16,7 @@ pub struct Bin {
 impl Bin {
     /// Appends `data` as a new buffer view; its index.
     pub fn view(&mut self, data: &[u8]) -> usize {
-        while self.bytes.len() % 4 != 0 {
+        while !self.bytes.len().is_multiple_of(4) {
             self.bytes.push(0);
         }
         self.views.push(json!({ "buffer": 0, "byteOffset": self.bytes.len(), "byteLength": data.len() }));
@@ -81,11 +81,11 @@ pub fn glb_bytes(mut doc: Value, bin: &Bin) -> Vec<u8> {
     doc["bufferViews"] = Value::Array(bin.views.clone());
     doc["buffers"] = json!([{ "byteLength": bin.bytes.len() }]);
     let mut json = serde_json::to_vec(&doc).expect("json");
-    while json.len() % 4 != 0 {
+    while !json.len().is_multiple_of(4) {
         json.push(b' ');
     }
     let mut data = bin.bytes.clone();
-    while data.len() % 4 != 0 {
+    while !data.len().is_multiple_of(4) {
         data.push(0);
     }
     let total = 12 + 8 + json.len() + 8 + data.len();

@@ -72,7 +72,7 @@ pub(super) fn keyframes(
                     let values: Vec<Quat> =
                         values.chunks_exact(4).map(|q| Quat::from_xyzw(q[0], q[1], q[2], q[3])).collect();
                     counted(values.len())?;
-                    std::mem::replace(&mut entry.rotation, Some(Track { times, values, interpolation })).is_some()
+                    entry.rotation.replace(Track { times, values, interpolation }).is_some()
                 }
                 Property::MorphTargetWeights => {
                     report.skip(format!("{what}: morph-target weights not played"));

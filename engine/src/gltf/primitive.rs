@@ -16,7 +16,9 @@ use crate::mesh::Mesh;
 /// triangle i is (vᵢ, vᵢ₊₁₊ᵢ﹪₂, vᵢ₊₂₋ᵢ﹪₂), a fan's (vᵢ₊₁, vᵢ₊₂, v₀)), or why not.
 fn triangles(mode: Mode, v: &[u32]) -> Result<Vec<[u32; 3]>, String> {
     match mode {
-        Mode::Triangles if v.len() % 3 != 0 => Err(format!("{} indices is not a whole number of triangles", v.len())),
+        Mode::Triangles if !v.len().is_multiple_of(3) => {
+            Err(format!("{} indices is not a whole number of triangles", v.len()))
+        }
         Mode::Triangles => Ok(v.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect()),
         Mode::TriangleStrip => {
             Ok((0..v.len().saturating_sub(2)).map(|i| [v[i], v[i + 1 + i % 2], v[i + 2 - i % 2]]).collect())

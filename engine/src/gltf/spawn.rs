@@ -16,6 +16,9 @@ use crate::mesh::Mesh;
 use crate::scene::ValidLight;
 use crate::texture::{Texture, TextureRef, TextureSource};
 
+/// A primitive's mesh and material assets.
+type Primitive = (Handle<Mesh>, Handle<Material>);
+
 /// The reports of every glTF file spawned into the world, in spawn order (`candela info`).
 #[derive(Resource, Debug, Default)]
 pub struct GltfReports(pub Vec<GltfReport>);
@@ -54,7 +57,7 @@ pub fn spawn_gltf(world: &mut World, import: GltfImport, parent: Option<Entity>,
             })
             .collect()
     };
-    let meshes: Vec<Option<Vec<(Handle<Mesh>, Handle<Material>)>>> = {
+    let meshes: Vec<Option<Vec<Primitive>>> = {
         let mut assets = world.resource_mut::<Assets<Mesh>>();
         import
             .meshes

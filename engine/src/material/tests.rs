@@ -228,8 +228,8 @@ fn a_tint_colours_its_lobe_and_leaves_sampling_alone() {
         };
         for i in 0..2000u64 {
             let r = |d| unit_float(hash_key(7, i, 0, d));
-            let wo = incident(89.0 * r(0), 6.283 * r(1), clear.transmits() && r(2) < 0.5);
-            let wi = incident(179.0 * r(3), 6.283 * r(4), false);
+            let wo = incident(89.0 * r(0), std::f32::consts::TAU * r(1), clear.transmits() && r(2) < 0.5);
+            let wi = incident(179.0 * r(3), std::f32::consts::TAU * r(4), false);
             assert!(close(coloured.eval_local(wo, wi), clear.eval_local(wo, wi) * lobe_tint(wo, wi)), "{clear:?}");
             assert_eq!(coloured.pdf_local(wo, wi), clear.pdf_local(wo, wi));
             let (u1, u) = (r(5), Vec2::new(r(6), r(7)));

@@ -50,7 +50,7 @@ pub fn random_punctual(r: &mut Random, i: usize) -> PunctualLight {
     // Every other positional light has a range, 3 to 8 m (the test cube's diagonal is 6.9, so
     // the window's whole span is exercised); drawn from i, not from `r`, so the other draws,
     // and the cases the twin tests measured their bounds on, stay as they were.
-    let range = if (i / 3) % 2 == 0 { 3.0 + 5.0 * ((i * 7919) % 1000) as f32 / 1000.0 } else { f32::INFINITY };
+    let range = if (i / 3).is_multiple_of(2) { 3.0 + 5.0 * ((i * 7919) % 1000) as f32 / 1000.0 } else { f32::INFINITY };
     match i % 3 {
         0 => PunctualLight::Point { position: point(r), intensity: power, range },
         1 => PunctualLight::Spot {
