@@ -523,3 +523,32 @@ fn a_scene_and_the_same_scene_as_gltf_give_the_same_frames() {
         (On::Cpu.trace(&mut from_ron, 96, 64, direct).mean(), On::Cpu.trace(&mut from_gltf, 96, 64, direct).mean());
     assert!(a.pixels() == b.pixels(), "traced frames differ: {:?}", differing(&a, &b));
 }
+
+/// BoxVertexColors' colours: the mesh's vertex colours are the file's `COLOR_0` (24 float RGBA
+/// values, read here straight from the JSON and the buffer, not through the importer), and
+/// they tint the raster frame (its pixels are not all grey).
+#[test]
+fn box_vertex_colors_reads_its_colours() {
+    let Some(path) = model("box_vertex_colors", "BoxVertexColors/glTF/BoxVertexColors.gltf") else { return };
+    let doc: Value = serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
+    let accessor =
+        &doc["accessors"][doc["meshes"][0]["primitives"][0]["attributes"]["COLOR_0"].as_u64().unwrap() as usize];
+    let view = &doc["bufferViews"][accessor["bufferView"].as_u64().unwrap() as usize];
+    let bin = std::fs::read(path.with_file_name(doc["buffers"][0]["uri"].as_str().unwrap())).unwrap();
+    let start = (view["byteOffset"].as_u64().unwrap() + accessor["byteOffset"].as_u64().unwrap_or(0)) as usize;
+    let count = accessor["count"].as_u64().unwrap() as usize;
+    let expected: Vec<glam::Vec4> = (0..count)
+        .map(|i| {
+            let f = |c: usize| f32::from_le_bytes(bin[start + 16 * i + 4 * c..][..4].try_into().unwrap());
+            glam::Vec4::new(f(0), f(1), f(2), f(3))
+        })
+        .collect();
+    let import = import_gltf(&path, None).unwrap();
+    let (mesh, _) = &import.meshes[0].as_ref().unwrap()[0];
+    assert_eq!(mesh.colors(), Some(&expected[..]));
+    let mut e = engine(&path);
+    candela_tests::set_first_camera(&mut e, |c| (c.width, c.height) = (48, 36));
+    let film = candela_tests::raster_frame(&On::Cpu, &mut e);
+    let coloured = film.pixels().iter().filter(|p| p.max_element() > 1.5 * p.min_element() + 1e-3).count();
+    assert!(coloured > 100, "only {coloured} pixels are coloured");
+}
