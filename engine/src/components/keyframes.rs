@@ -123,14 +123,6 @@ impl Keyframes {
         }
         t
     }
-
-    /// When the last key of any track is.
-    pub fn duration(&self) -> f32 {
-        let end = |times: Option<&Vec<f32>>| times.and_then(|t| t.last().copied()).unwrap_or(0.0);
-        end(self.translation.as_ref().map(|t| &t.times))
-            .max(end(self.rotation.as_ref().map(|t| &t.times)))
-            .max(end(self.scale.as_ref().map(|t| &t.times)))
-    }
 }
 
 #[cfg(test)]

@@ -27,26 +27,6 @@ pub(super) struct Buffers<'a> {
     pub buffers: &'a [Vec<u8>],
 }
 
-/// Components per element of a vertex attribute or index accessor (matrices are refused: no
-/// attribute Candela reads has them).
-fn components(d: Dimensions) -> Option<usize> {
-    match d {
-        Dimensions::Scalar => Some(1),
-        Dimensions::Vec2 => Some(2),
-        Dimensions::Vec3 => Some(3),
-        Dimensions::Vec4 => Some(4),
-        Dimensions::Mat2 | Dimensions::Mat3 | Dimensions::Mat4 => None,
-    }
-}
-
-fn size_of(t: DataType) -> usize {
-    match t {
-        DataType::I8 | DataType::U8 => 1,
-        DataType::I16 | DataType::U16 => 2,
-        DataType::U32 | DataType::F32 => 4,
-    }
-}
-
 /// One component as f32: floats as stored, integers as their value, normalized integers as
 /// glTF maps them (unsigned c/(2ⁿ − 1), signed max(c/(2ⁿ⁻¹ − 1), −1)).
 fn float(bytes: &[u8], t: DataType, normalized: bool) -> f32 {
@@ -135,9 +115,12 @@ impl Buffers<'_> {
         decode: impl Fn(&[u8], DataType) -> T,
     ) -> Result<(Vec<T>, usize), GltfError> {
         let what = element("accessor", a.index(), a.name());
-        let n = components(a.dimensions())
-            .ok_or_else(|| self.err(&what, format!("is a {:?}: matrices are not vertex data", a.dimensions())))?;
-        let (t, size) = (a.data_type(), size_of(a.data_type()));
+        // Matrices are refused: no attribute Candela reads has them (and their columns are
+        // padded, which the element size below does not follow).
+        if matches!(a.dimensions(), Dimensions::Mat2 | Dimensions::Mat3 | Dimensions::Mat4) {
+            return Err(self.err(&what, format!("is a {:?}: matrices are not vertex data", a.dimensions())));
+        }
+        let (n, t, size) = (a.dimensions().multiplicity(), a.data_type(), a.data_type().size());
         let count = a.count();
         if count == 0 {
             return Err(self.err(&what, "has count 0 (glTF requires at least 1)"));
@@ -173,7 +156,7 @@ impl Buffers<'_> {
             };
             let sparse_what = format!("{what}, sparse indices");
             let index_bytes = self.view(&indices.view())?;
-            let index_size = size_of(index_type);
+            let index_size = index_type.size();
             let targets: Vec<u32> = self
                 .strided(&sparse_what, index_bytes, indices.offset(), index_size, index_size, k)?
                 .map(|b| unsigned(b, index_type))

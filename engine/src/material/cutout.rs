@@ -143,9 +143,11 @@ mod tests {
         };
         for alpha in [0.0, 0.25, 0.5, 0.9, 1.0] {
             let fraction = kept(true, alpha, &|u| u);
+            // Derived: the binomial's σ is √(α(1 − α)/n) ≤ 0.0016 at n = 10⁵; 0.005 is 3.2σ.
             assert!((fraction - alpha).abs() <= 0.005, "alpha {alpha}: kept {fraction}");
             if alpha == 0.5 {
-                // u² ≤ ½ ⇔ u ≤ 0.707: kept by 0.707 of the rays.
+                // u² ≤ ½ ⇔ u ≤ 0.707: kept by 0.707 of the rays, 0.207 from α; 0.1 is half that
+                // (derived), 60σ of the binomial.
                 assert!((kept(true, alpha, &|u| u * u) - alpha).abs() > 0.1, "the biased threshold is not told apart");
             }
             assert_eq!(kept(false, alpha, &|u| u), if alpha >= 0.5 { 1.0 } else { 0.0 }, "a mask at alpha {alpha}");

@@ -7,7 +7,7 @@ use std::path::Path;
 
 use candela_engine::assets::Assets;
 use candela_engine::backend::{AdapterSummary, BackendChoice, gpu};
-use candela_engine::components::{Camera, DirectionalLight, Keyframes, Mesh3d, Name, PointLight, Spin, SpotLight};
+use candela_engine::components::{Camera, DirectionalLight, Mesh3d, Name, PointLight, SpotLight};
 use candela_engine::mesh::Mesh;
 use candela_systems::Error;
 
@@ -23,7 +23,6 @@ pub fn run(scene: &Path, backend: Option<BackendChoice>) -> Result<(), Error> {
     let points = world.query::<&PointLight>().iter(world).count();
     let spots = world.query::<&SpotLight>().iter(world).count();
     let dirs = world.query::<&DirectionalLight>().iter(world).count();
-    let animated = world.query::<&Spin>().iter(world).count() + world.query::<&Keyframes>().iter(world).count();
     let materials = world.resource::<Assets<candela_engine::material::Material>>().len();
     println!("{}", scene.display());
     println!("  entities            {entities}");
@@ -38,7 +37,7 @@ pub fn run(scene: &Path, backend: Option<BackendChoice>) -> Result<(), Error> {
     println!("  casting shadows     {} light(s)", features.shadow_casting_lights);
     let textures = world.resource::<Assets<candela_engine::texture::Texture>>().len();
     println!("  textures            {textures} ({} textured mesh(es))", features.textured_meshes);
-    println!("  animated            {animated}");
+    println!("  animated            {}", features.animated);
     if let Some(reports) = world.get_resource::<candela_engine::gltf::GltfReports>() {
         for report in &reports.0 {
             print!("glTF import: {report}");
