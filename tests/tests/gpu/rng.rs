@@ -50,3 +50,43 @@ fn the_wgsl_generator_gives_the_same_bits_as_the_rust_one() {
         assert_eq!(mismatches, 0, "the WGSL generator must give the CPU's bits");
     });
 }
+
+const BLEND_KERNEL: &str = r#"
+@group(0) @binding(0) var<storage, read> rays: array<vec4<f32>>;
+@group(0) @binding(1) var<storage, read_write> out: array<f32>;
+
+@compute @workgroup_size(64)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let i = id.x;
+    if i >= arrayLength(&out) {
+        return;
+    }
+    let o = rays[2u * i];
+    let d = rays[2u * i + 1u];
+    out[i] = blend_threshold(o.xyz, d.xyz, bitcast<u32>(o.w));
+}
+"#;
+
+/// `blend_threshold` (the tracers' threshold for blended alpha) in WGSL against Rust: the same
+/// bits for 16384 random rays and primitives.
+#[test]
+fn the_wgsl_blend_threshold_gives_the_same_bits_as_the_rust_one() {
+    use candela_engine::material::blend_threshold;
+    const N: usize = 16_384;
+    let mut r = Random::new(41);
+    let (mut rays, mut expected) = (GpuBytes::new(), Vec::with_capacity(N));
+    for _ in 0..N {
+        let o = glam::Vec3::new(r.range(-5.0, 5.0), r.range(-5.0, 5.0), r.range(-5.0, 5.0));
+        let d = r.unit_vector();
+        let prim = r.next_u64() as u32 % 100_000;
+        rays.f32s(&[o.x, o.y, o.z, f32::from_bits(prim)]).f32s(&[d.x, d.y, d.z, 0.0]);
+        expected.push(blend_threshold(o, d, prim).to_bits());
+    }
+    let source = [RNG_WGSL, BLEND_KERNEL].join("\n");
+    on_every_adapter("blend threshold", |gpu| {
+        let bytes = run_compute(gpu, &source, &[&rays.0], N as u32, (N * 4) as u64);
+        let words: Vec<u32> = bytes.chunks_exact(4).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect();
+        let mismatches = expected.iter().zip(&words).filter(|(e, w)| e != w).count();
+        assert_eq!(mismatches, 0, "the WGSL threshold must give the CPU's bits");
+    });
+}
