@@ -5,7 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
-use candela_engine::components::Integrator;
+use candela_engine::components::{Integrator, NotShadowCaster};
 use candela_engine::frame::TraceOptions;
 use candela_engine::image::Film;
 use candela_engine::material::{Diffuse, Material, Surface, set_texture_filter};
@@ -220,35 +220,53 @@ pub fn box_textured_rasters_as_it_traces(on: &On) {
     assert!(flip <= 0.15, "mean FLIP {flip}");
 }
 
-/// shadows-directional.gltf (non-Khronos; it requires `KHR_lights_punctual`): its sun lights
-/// the ground, and its objects shadow it — the raster frame is lit, and turning the sun's
-/// shadows off brightens at least 1% of the frame's pixels by a tenth or more (measured 2.7% on
-/// the CPU: the shadows of three objects on a 96×54 frame), never darkening one beyond f16 precision; the traced direct frame is lit too.
-pub fn the_directional_shadow_scene_lights_and_shadows_its_ground(on: &On) {
-    let test = "the_directional_shadow_scene_lights_and_shadows_its_ground";
-    let Some(path) = model(test, "non-khronos/ShadowsDirectional/glTF/shadows-directional.gltf") else { return };
-    let mut e = on.place(engine(&path));
+/// The two non-Khronos scenes (they require `KHR_lights_punctual`): each one's light — a sun in
+/// shadows-directional.gltf, a spot in shadows-spot.gltf — lights the ground, and its objects
+/// shadow it: the raster frame is lit, and turning the light's shadows off brightens at least
+/// `shadowed_permille` of the frame's pixels by a tenth or more, never darkening one beyond the
+/// film's precision. Measured on the CPU at 96×54: 27‰ under the sun (three objects' shadows),
+/// 3.9‰ under the spot (whose disc holds the sphere's shadow alone); the bounds are about half.
+/// The spot sits inside its own gizmo, a closed cone of alpha BLEND: it lights the ground
+/// because blended surfaces cast no shadows (`gltf::spawn`), and the tracer follows the same
+/// rule — the traced direct frame's mean is within 15% of the raster frame's (measured 0.994
+/// and 1.033; with shadow rays that see the gizmo, as before the rule, the spot's was 0.573).
+pub fn the_shadow_scenes_light_and_shadow_their_ground(on: &On) {
+    let test = "the_shadow_scenes_light_and_shadow_their_ground";
+    for (file, shadowed_permille) in
+        [("ShadowsDirectional/glTF/shadows-directional.gltf", 13), ("ShadowsSpot/glTF/shadows-spot.gltf", 2)]
+    {
+        let Some(path) = model(test, &format!("non-khronos/{file}")) else { return };
+        light_and_shadow_ground(on, &path, shadowed_permille);
+    }
+}
+
+fn light_and_shadow_ground(on: &On, path: &Path, shadowed_permille: usize) {
+    use candela_engine::components::{DirectionalLight, Keyframes, PointLight, SpotLight};
+    let what = path.file_name().unwrap().to_string_lossy().into_owned();
+    let mut e = on.place(engine(path));
     set_first_camera(&mut e, |c| (c.width, c.height) = (96, 54));
     let shadowed = raster_frame(on, &mut e);
-    assert_finite_and_lit(&shadowed, test);
+    assert_finite_and_lit(&shadowed, &what);
     {
         let world = e.world_mut();
-        // The file animates its objects: they are held where the first frame put them, so the
+        // The files animate their objects: they are held where the first frame put them, so the
         // two frames differ by the shadows alone.
-        let animated: Vec<_> = world
-            .query_filtered::<bevy_ecs::entity::Entity, bevy_ecs::query::With<candela_engine::components::Keyframes>>()
-            .iter(world)
-            .collect();
+        let animated: Vec<_> =
+            world.query_filtered::<bevy_ecs::entity::Entity, bevy_ecs::query::With<Keyframes>>().iter(world).collect();
         for entity in animated {
-            world.entity_mut(entity).remove::<candela_engine::components::Keyframes>();
+            world.entity_mut(entity).remove::<Keyframes>();
         }
-        let mut lights = world.query::<&mut candela_engine::components::DirectionalLight>();
         let mut count = 0;
-        for mut l in lights.iter_mut(world) {
-            l.shadows = false;
-            count += 1;
+        for mut l in world.query::<&mut DirectionalLight>().iter_mut(world) {
+            (l.shadows, count) = (false, count + 1);
         }
-        assert_eq!(count, 1, "the scene has one sun");
+        for mut l in world.query::<&mut SpotLight>().iter_mut(world) {
+            (l.shadows, count) = (false, count + 1);
+        }
+        for mut l in world.query::<&mut PointLight>().iter_mut(world) {
+            (l.shadows, count) = (false, count + 1);
+        }
+        assert_eq!(count, 1, "{what} has one light");
     }
     let unshadowed = raster_frame(on, &mut e);
     let (mut brighter, mut darker) = (0, 0);
@@ -258,11 +276,16 @@ pub fn the_directional_shadow_scene_lights_and_shadows_its_ground(on: &On) {
         darker += (s > u * (1.0 + 2.0 * film_precision(on)) + 1e-6) as usize;
     }
     let n = shadowed.pixels().len();
-    println!("shadows-directional: {brighter} of {n} pixels shadowed, {darker} brighter in shadow");
-    assert!(brighter * 100 >= n, "only {brighter} of {n} pixels are shadowed");
-    assert_eq!(darker, 0, "a pixel is brighter with shadows on");
-    let direct = TraceOptions { spp: 4, integrator: Integrator::Direct, ..TraceOptions::default() };
-    assert_finite_and_lit(&on.trace(&mut e, 96, 54, direct).mean(), test);
+    println!("{what}: {brighter} of {n} pixels shadowed, {darker} brighter in shadow");
+    assert!(brighter * 1000 >= n * shadowed_permille, "{what}: only {brighter} of {n} pixels are shadowed");
+    assert_eq!(darker, 0, "{what}: a pixel is brighter with shadows on");
+    let direct = TraceOptions { spp: 16, integrator: Integrator::Direct, ..TraceOptions::default() };
+    let traced = on.trace(&mut e, 96, 54, direct).mean();
+    assert_finite_and_lit(&traced, &what);
+    let mean = |f: &Film| f.pixels().iter().map(|p| crate::luminance(*p) as f64).sum::<f64>() / n as f64;
+    let ratio = mean(&traced) / mean(&shadowed);
+    println!("{what}: traced direct mean / raster mean = {ratio:.3}");
+    assert!((ratio - 1.0).abs() <= 0.15, "{what}: the traced mean is {ratio} of the raster one");
 }
 
 /// The blend test's scene: glTF quads facing +z — `layers` of (z, colour, alpha, mode) — under
@@ -313,9 +336,11 @@ fn blend_scene(dir: &Path, name: &str, layers: &[(f32, [f32; 3], f32, &str)]) ->
 /// behind, back to front whatever the file's order: with layers B (opaque), F (α = ¼) and G
 /// (α = ½) the frame is ½G + ½(¼F + ¾B) of the frames of each drawn opaque alone, to f32
 /// rounding (1e-6 relative, and the film's precision). Traced (direct lighting, 256 spp on the
-/// 8×8 frame that the quads fill): each layer is kept with probability α by camera and shadow
-/// rays alike, so with the sun straight behind the camera a blended F over B has the mean
-/// ¼F + (¾)²B (B lit only where the shadow ray passes F), within 5σ of the per-sample spread.
+/// 8×8 frame that the quads fill): each layer is kept with probability α by camera rays, and
+/// shadow rays pass it (blended surfaces cast no shadows), so with the sun straight behind the
+/// camera a blended F over B has the mean ¼F + ¾B; made to cast shadows, shadow rays keep it
+/// with probability α too, and the mean is ¼F + (¾)²B (B lit only where the shadow ray passes
+/// F); each within 5σ of the per-sample spread.
 pub fn blended_surfaces_composite_over_what_is_behind(on: &On) {
     let dir = temp_dir("gltf-blend");
     let (b, f, g) = ((0.0, [1.0, 0.2, 0.2], 1.0), (0.25, [0.2, 0.2, 1.0], 0.25), (0.5, [0.2, 1.0, 0.2], 0.5));
@@ -334,22 +359,38 @@ pub fn blended_surfaces_composite_over_what_is_behind(on: &On) {
         assert!((got - expected).abs().max_element() <= bound, "{name}: {got} against {expected}");
     }
     let direct = TraceOptions { spp: 256, integrator: Integrator::Direct, ..TraceOptions::default() };
-    let traced = |name: &str, layers: &[(f32, [f32; 3], f32, &str)]| {
+    // `casting`: the blended layers made to cast shadows again (glTF's import makes them
+    // `NotShadowCaster`), so that shadow rays pass them with probability 1 − α.
+    let traced = |name: &str, layers: &[(f32, [f32; 3], f32, &str)], casting: bool| {
         let mut e = on.place(engine(&blend_scene(&dir, name, layers)));
+        if casting {
+            let world = e.world_mut();
+            let veils: Vec<_> = world
+                .query_filtered::<bevy_ecs::entity::Entity, bevy_ecs::query::With<NotShadowCaster>>()
+                .iter(world)
+                .collect();
+            assert!(!veils.is_empty(), "the blended layer casts no shadow");
+            for entity in veils {
+                world.entity_mut(entity).remove::<NotShadowCaster>();
+            }
+        }
         on.trace(&mut e, 8, 8, direct).mean().mean()
     };
-    let (tb, tf) = (traced("tb", &[layer(b, "OPAQUE")]), traced("tf", &[layer(f, "OPAQUE")]));
-    let got = traced("tfb", &[layer(b, "OPAQUE"), layer(f, "BLEND")]);
+    let (tb, tf) = (traced("tb", &[layer(b, "OPAQUE")], false), traced("tf", &[layer(f, "OPAQUE")], false));
     let a = f.2;
-    let expected = tf * a + tb * (1.0 - a) * (1.0 - a);
-    // A sample is F (probability a), B ((1 − a)²) or black: its variance, over 64·256 samples.
-    let second = tf * tf * a + tb * tb * (1.0 - a) * (1.0 - a);
-    let sigma = ((second - expected * expected) / (64.0 * 256.0)).max(glam::Vec3::ZERO).powf(0.5);
-    println!("blend traced: {got} against {expected} (σ {sigma}); F {tf}, B {tb}");
-    assert!(((got - expected).abs() - 5.0 * sigma).max_element() <= 1e-6, "{got} against {expected} ± 5·{sigma}");
-    // The negative controls: the blend drawn opaque, or the shadow rays passing it always, are
-    // 10σ or more away (derived from the frames: ¾F − (¾)²B and ¼·¾B; measured 118σ and 54σ
-    // here), so a tracer making either mistake fails the 5σ test above.
-    assert!((tf - expected).abs().max_element() > 10.0 * sigma.max_element());
-    assert!(((tf * a + tb * (1.0 - a)) - expected).abs().max_element() > 10.0 * sigma.max_element());
+    // A sample is F (probability a) or B (1 − a) without the veil's shadow; with it, F, B lit
+    // ((1 − a)²) or black. The means and the variances over 64·256 samples.
+    let unshadowed = (tf * a + tb * (1.0 - a), tf * tf * a + tb * tb * (1.0 - a));
+    let shadowed = (tf * a + tb * (1.0 - a) * (1.0 - a), tf * tf * a + tb * tb * (1.0 - a) * (1.0 - a));
+    for (casting, (expected, second), other) in [(false, unshadowed, shadowed.0), (true, shadowed, unshadowed.0)] {
+        let got = traced(&format!("tfb-{casting}"), &[layer(b, "OPAQUE"), layer(f, "BLEND")], casting);
+        let sigma = ((second - expected * expected) / (64.0 * 256.0)).max(glam::Vec3::ZERO).powf(0.5);
+        println!("blend traced (casting {casting}): {got} against {expected} (σ {sigma}); F {tf}, B {tb}");
+        assert!(((got - expected).abs() - 5.0 * sigma).max_element() <= 1e-6, "{got} against {expected} ± 5·{sigma}");
+        // The negative controls: the blend drawn opaque, or shadowing as the other case does,
+        // are 10σ or more away (derived from the frames: ¾F − ¾B or ¾F − (¾)²B, and ¼·¾B;
+        // measured 54σ or more here), so a tracer making either mistake fails the 5σ test.
+        assert!((tf - expected).abs().max_element() > 10.0 * sigma.max_element());
+        assert!((other - expected).abs().max_element() > 10.0 * sigma.max_element());
+    }
 }

@@ -36,8 +36,8 @@ fn box_textured_rasters_as_it_traces() {
 }
 
 #[test]
-fn the_directional_shadow_scene_lights_and_shadows_its_ground() {
-    candela_tests::gltf::the_directional_shadow_scene_lights_and_shadows_its_ground(&On::Cpu);
+fn the_shadow_scenes_light_and_shadow_their_ground() {
+    candela_tests::gltf::the_shadow_scenes_light_and_shadow_their_ground(&On::Cpu);
 }
 
 #[test]

@@ -58,6 +58,9 @@ pub struct GltfMaterial {
     pub name: String,
     pub material: Material,
     pub textures: Vec<(TextureSlot, TextureUse)>,
+    /// False for alpha BLEND, drawn blended or not: its primitives cast no shadows
+    /// (`gltf::spawn`).
+    pub casts_shadows: bool,
 }
 
 impl GltfMaterial {
@@ -74,6 +77,7 @@ pub(super) fn default_material() -> GltfMaterial {
         name: "the default material".into(),
         material: Material::reflective(surface, false, ShadingFrequency::Phong),
         textures: Vec::new(),
+        casts_shadows: true,
     }
 }
 
@@ -305,7 +309,8 @@ pub(super) fn material(
                 m.alpha_mode()
             ));
         }
-        return Ok(GltfMaterial { name, material: unlit, textures });
+        let casts_shadows = m.alpha_mode() != AlphaMode::Blend;
+        return Ok(GltfMaterial { name, material: unlit, textures, casts_shadows });
     } else if let Some(glass) = transmissive(m, metallic, roughness, &name, report).map_err(err)? {
         glass
     } else {
@@ -371,5 +376,5 @@ pub(super) fn material(
         // Shadow maps cut a blended surface at ½ (`material::cutout`).
         AlphaMode::Blend => material.cutout = Some(Cutout { cutoff: 0.5, alpha: base[3], blend: true }),
     }
-    Ok(GltfMaterial { name, material, textures })
+    Ok(GltfMaterial { name, material, textures, casts_shadows: m.alpha_mode() != AlphaMode::Blend })
 }

@@ -2,7 +2,10 @@
 //! when given; a mesh of one primitive on its node, a mesh of several as one child entity per
 //! primitive ("node/primitive j"). A mesh drawn by several nodes is one set of mesh assets,
 //! instanced: every node's entity points at the same handles. Textures and materials become
-//! assets once per import.
+//! assets once per import. A primitive whose material is alpha BLEND casts no shadow
+//! (`NotShadowCaster`: shadow maps and traced shadow rays pass it), as in Bevy's glTF renderer:
+//! a blended surface is a veil or a gizmo — ShadowsSpot's light sits inside its own closed,
+//! blended (and emissive, so drawn opaque) cone.
 
 use bevy_ecs::entity::Entity;
 use bevy_ecs::resource::Resource;
@@ -10,14 +13,14 @@ use bevy_ecs::world::World;
 
 use super::{GltfImport, GltfReport};
 use crate::assets::{AssetSource, Assets, Handle};
-use crate::components::{ChildOf, Mesh3d, MeshMaterial, Name, Transform};
+use crate::components::{ChildOf, Mesh3d, MeshMaterial, Name, NotShadowCaster, Transform};
 use crate::material::Material;
 use crate::mesh::Mesh;
 use crate::scene::ValidLight;
 use crate::texture::{Texture, TextureRef, TextureSource};
 
-/// A primitive's mesh and material assets.
-type Primitive = (Handle<Mesh>, Handle<Material>);
+/// A primitive's mesh and material assets, and whether it casts shadows.
+type Primitive = (Handle<Mesh>, Handle<Material>, bool);
 
 /// The reports of every glTF file spawned into the world, in spawn order (`candela info`).
 #[derive(Resource, Debug, Default)]
@@ -57,6 +60,7 @@ pub fn spawn_gltf(world: &mut World, import: GltfImport, parent: Option<Entity>,
             })
             .collect()
     };
+    let casts_shadows: Vec<bool> = import.materials.iter().map(|m| m.casts_shadows).collect();
     let meshes: Vec<Option<Vec<Primitive>>> = {
         let mut assets = world.resource_mut::<Assets<Mesh>>();
         import
@@ -67,7 +71,7 @@ pub fn spawn_gltf(world: &mut World, import: GltfImport, parent: Option<Entity>,
                 let primitives = primitives?;
                 let handles = primitives.into_iter().enumerate().map(|(j, (mesh, material))| {
                     let source = AssetSource::Description(format!("{file}: mesh {i} primitive {j}"));
-                    (assets.add_from(mesh, source), materials[material])
+                    (assets.add_from(mesh, source), materials[material], casts_shadows[material])
                 });
                 Some(handles.collect())
             })
@@ -103,18 +107,25 @@ pub fn spawn_gltf(world: &mut World, import: GltfImport, parent: Option<Entity>,
         }
         let id = entity.id();
         match node.mesh.and_then(|m| meshes[m].as_deref()) {
-            Some([(mesh, material)]) => {
-                world.entity_mut(id).insert((Mesh3d(*mesh), MeshMaterial(*material)));
+            Some([(mesh, material, casts_shadows)]) => {
+                let mut drawn = world.entity_mut(id);
+                drawn.insert((Mesh3d(*mesh), MeshMaterial(*material)));
+                if !casts_shadows {
+                    drawn.insert(NotShadowCaster);
+                }
             }
             Some(primitives) => {
-                for (j, &(mesh, material)) in primitives.iter().enumerate() {
-                    world.spawn((
+                for (j, &(mesh, material, casts_shadows)) in primitives.iter().enumerate() {
+                    let mut drawn = world.spawn((
                         Name::new(format!("{name}/primitive {j}")),
                         Transform::IDENTITY,
                         Mesh3d(mesh),
                         MeshMaterial(material),
                         ChildOf(id),
                     ));
+                    if !casts_shadows {
+                        drawn.insert(NotShadowCaster);
+                    }
                 }
             }
             None => {}

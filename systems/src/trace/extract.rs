@@ -9,7 +9,7 @@ use std::sync::Arc;
 use bevy_ecs::prelude::*;
 use candela_engine::assets::{Assets, Handle};
 use candela_engine::backend::Backend;
-use candela_engine::components::{GlobalTransform, Mesh3d, MeshMaterial, RenderOrigin};
+use candela_engine::components::{GlobalTransform, Mesh3d, MeshMaterial, NotShadowCaster, RenderOrigin};
 use candela_engine::frame::{BvhBuild, FrameReport, PassId, PassTimer};
 use candela_engine::light::{Emitter, EmitterSphere, SceneLights};
 use candela_engine::material::Material;
@@ -35,6 +35,8 @@ pub struct Drawable {
     pub mesh: Handle<Mesh>,
     pub material: Handle<Material>,
     pub world_from_local: Mat4,
+    /// False with `NotShadowCaster`: shadow rays pass it.
+    pub casts_shadows: bool,
 }
 
 /// What a traced scene is extracted from: the mesh entities in spawn order (their indices are
@@ -67,7 +69,8 @@ impl TraceScene {
                     built
                 }
             };
-            instances.push(Instance::new(trace_mesh, d.world_from_local, d.material.index() as u32));
+            let instance = Instance::new(trace_mesh, d.world_from_local, d.material.index() as u32);
+            instances.push(Instance { casts_shadows: d.casts_shadows, ..instance });
         }
         let (tlas, bounds) = top_level(&instances);
         let materials: Vec<Material> = inputs.materials.iter().map(|(_, m)| *m).collect();
@@ -117,19 +120,27 @@ pub struct PreparedScene {
     pub version: u64,
 }
 
-/// Mesh entities whose mesh, material or placement changed since the prepare pass last ran.
-type ChangedDrawables<'w, 's> =
-    Query<'w, 's, (), (With<Mesh3d>, Or<(Changed<Mesh3d>, Changed<MeshMaterial>, Changed<GlobalTransform>)>)>;
+/// Mesh entities whose mesh, material, placement or shadow casting changed since the prepare
+/// pass last ran.
+type ChangedDrawables<'w, 's> = Query<
+    'w,
+    's,
+    (),
+    (
+        With<Mesh3d>,
+        Or<(Changed<Mesh3d>, Changed<MeshMaterial>, Changed<GlobalTransform>, Added<NotShadowCaster>)>,
+    ),
+>;
 
 /// Re-extracts the traced scene when anything it is made of changed, found by change detection:
 /// a mesh entity's mesh, material or transform (propagation writes only transforms that
-/// changed), a mesh entity removed, the lights, the materials, the BVH method, or the render
+/// changed), a mesh entity removed or made to cast shadows again, the lights, the materials, the BVH method, or the render
 /// origin (the scene is extracted in render space; a moving camera moves every instance).
 #[allow(clippy::too_many_arguments)] // A system's parameters are its dependency list.
 pub(super) fn prepare_trace_scene(
-    drawables: Query<(Entity, &Mesh3d, &MeshMaterial, &GlobalTransform)>,
+    drawables: Query<(Entity, &Mesh3d, &MeshMaterial, &GlobalTransform, Has<NotShadowCaster>)>,
     changed: ChangedDrawables,
-    mut removed: RemovedComponents<Mesh3d>,
+    (mut removed, mut casting_again): (RemovedComponents<Mesh3d>, RemovedComponents<NotShadowCaster>),
     lights: Res<SceneLights>,
     method: Res<BvhBuild>,
     meshes: Res<Assets<Mesh>>,
@@ -142,7 +153,7 @@ pub(super) fn prepare_trace_scene(
     mut report: ResMut<FrameReport>,
 ) {
     let timer = PassTimer::start();
-    let removed_any = removed.read().count() > 0;
+    let removed_any = removed.read().count() > 0 || casting_again.read().count() > 0;
     let stale = prepared.version == 0
         || removed_any
         || !changed.is_empty()
@@ -158,11 +169,12 @@ pub(super) fn prepare_trace_scene(
     // Spawn order, so instance indices (and with them every random key) are stable.
     let mut placed: Vec<Drawable> = drawables
         .iter()
-        .map(|(entity, mesh, material, global)| Drawable {
+        .map(|(entity, mesh, material, global, not_caster)| Drawable {
             entity,
             mesh: mesh.0,
             material: material.0,
             world_from_local: origin.relative(global),
+            casts_shadows: !not_caster,
         })
         // A flattened placement has no inverse to carry rays into (and nothing to hit).
         .filter(|d| !flattens(&d.world_from_local))

@@ -128,6 +128,8 @@ pub struct Instance {
     pub material: u32,
     /// The mesh's bounds in world space.
     pub world_bounds: Aabb,
+    /// False for a `NotShadowCaster`: `occluded` (the shadow rays) passes it.
+    pub casts_shadows: bool,
 }
 
 impl Instance {
@@ -139,6 +141,7 @@ impl Instance {
             world_bounds: mesh.local_bounds().transformed(&world_from_object),
             mesh,
             material,
+            casts_shadows: true,
         }
     }
 }
@@ -250,16 +253,18 @@ impl TraceScene {
         intersect_aabb(origin.into(), inv_dir.into(), b.min.into(), b.max.into(), t_max)
     }
 
-    /// Whether anything blocks the ray before t_max (any hit; stops at the first).
+    /// Whether anything that casts shadows blocks the ray before t_max (any hit; stops at the
+    /// first): the shadow rays' test.
     pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
         if self.instances.len() == 1 {
-            return self.hit_in_instance(0, ray, t_max, true).is_some();
+            return self.instances[0].casts_shadows && self.hit_in_instance(0, ray, t_max, true).is_some();
         }
         let mut blocked = false;
         let inv_dir = safe_recip(ray.dir);
         self.tlas.traverse_farthest_first(ray.origin, inv_dir, t_max, |_, leaf, t| {
             let blocks = |&i: &u32| {
-                self.enters_instance(i, ray.origin, inv_dir, t).is_some()
+                self.instances[i as usize].casts_shadows
+                    && self.enters_instance(i, ray.origin, inv_dir, t).is_some()
                     && self.hit_in_instance(i, ray, t, true).is_some()
             };
             if leaf.iter().any(blocks) {

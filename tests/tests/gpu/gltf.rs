@@ -35,9 +35,9 @@ fn box_textured_rasters_as_it_traces() {
 }
 
 #[test]
-fn the_directional_shadow_scene_lights_and_shadows_its_ground() {
+fn the_shadow_scenes_light_and_shadow_their_ground() {
     on_every_adapter("shadows-directional", |gpu| {
-        candela_tests::gltf::the_directional_shadow_scene_lights_and_shadows_its_ground(&On::Wgpu(gpu));
+        candela_tests::gltf::the_shadow_scenes_light_and_shadow_their_ground(&On::Wgpu(gpu));
     });
 }
 

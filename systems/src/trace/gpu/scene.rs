@@ -103,7 +103,7 @@ impl GpuScene {
             o.f32s(&sphere);
             o.f32s(&xyz0(inst.world_bounds.min)).f32s(&xyz0(inst.world_bounds.max));
             let first_triangle = slices.get(&(Arc::as_ptr(mesh) as usize)).map_or(0, |s| s.first_triangle);
-            o.u32s(&[first_triangle, 0, 0, 0]);
+            o.u32s(&[first_triangle, inst.casts_shadows as u32, 0, 0]);
         }
         out.geometry_nodes = node_count;
         if !scene.tlas.nodes.is_empty() {

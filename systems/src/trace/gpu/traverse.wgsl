@@ -43,7 +43,8 @@ struct Instance {
     sphere: vec4<f32>,
     bounds_lo: vec4<f32>,
     bounds_hi: vec4<f32>,
-    // x: where the mesh's triangles start in the vertex pool (`pool_indices`).
+    // x: where the mesh's triangles start in the vertex pool (`pool_indices`); y: 1 when it
+    // casts shadows (shadow rays, the any-hit walks, pass it otherwise: `NotShadowCaster`).
     pool: vec4<u32>,
 }
 
@@ -177,7 +178,8 @@ fn hit_in_instance(index: u32, ray: Ray, t_max_in: f32, any_hit: bool) -> Hit {
     return best;
 }
 
-// The walk over the instances' boxes; `any_hit` stops at the first hit.
+// The walk over the instances' boxes; `any_hit` (the shadow rays' walk) passes instances that
+// cast no shadows and stops at the first hit.
 fn walk_scene(ray: Ray, t_max_in: f32, any_hit: bool) -> Hit {
     if params.instances == 0u {
         return no_hit();
@@ -198,6 +200,9 @@ fn walk_scene(ray: Ray, t_max_in: f32, any_hit: bool) -> Hit {
         } else {
             for (var i = 0u; i < count; i++) {
                 let index = lookup[n.offset + i];
+                if any_hit && instances[index].pool.y == 0u {
+                    continue;
+                }
                 if intersect_aabb(ray.origin, inv_dir, instances[index].bounds_lo.xyz, instances[index].bounds_hi.xyz, t_max) < 0.0 {
                     continue;
                 }
