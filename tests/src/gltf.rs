@@ -122,12 +122,42 @@ pub fn box_textured_shows_the_texels_at_known_uvs(on: &On) {
         set_texture_filter(&mut materials, TextureFilter::Nearest);
     }
     let film = raster_frame(on, &mut e);
-    let (mut probed, mut worst) = (0, 0.0f32);
-    for py in 0..SIDE {
-        for px in 0..SIDE {
-            let x = -0.5 + (px as f32 + 0.5) / SIDE as f32;
-            let z = -0.5 + (py as f32 + 0.5) / SIDE as f32;
-            let (u, v) = ((5.5 - x).rem_euclid(1.0) * 256.0, (0.5 - z) * 256.0);
+    let uv_at = |px: u32, py: u32| {
+        let x = -0.5 + (px as f32 + 0.5) / SIDE as f32;
+        let z = -0.5 + (py as f32 + 0.5) / SIDE as f32;
+        Some(((5.5 - x).rem_euclid(1.0), 0.5 - z))
+    };
+    let TexelProbe { probed, mismatched, worst } = texels_at_uvs(on, &film, &png, uv_at);
+    println!("BoxTextured: {probed} pixels probed, worst relative error {worst:.2e}");
+    assert_eq!(mismatched, 0, "{mismatched} of {probed} pixels show another texel; worst relative error {worst}");
+    assert!(probed > SIDE * SIDE / 2, "only {probed} pixels probed");
+}
+
+/// What `texels_at_uvs` found.
+pub(crate) struct TexelProbe {
+    pub probed: u32,
+    /// Pixels not showing their texel.
+    pub mismatched: u32,
+    /// The worst relative error.
+    pub worst: f32,
+}
+
+/// Compares each pixel of `film` for which `uv_at` gives a uv with `png`'s texel there (uv
+/// (0, 0) the image's top-left corner, as glTF has it), decoded from sRGB by the test's own
+/// code — the frame of a white Lambertian under irradiance π seen straight on, with Nearest
+/// filtering. Pixels whose uv is within a tenth of a texel of a texel edge are left out
+/// (rounding may put them either side).
+pub(crate) fn texels_at_uvs(
+    on: &On,
+    film: &Film,
+    png: &image::RgbaImage,
+    uv_at: impl Fn(u32, u32) -> Option<(f32, f32)>,
+) -> TexelProbe {
+    let (mut probed, mut mismatched, mut worst) = (0, 0, 0.0f32);
+    for py in 0..film.height() {
+        for px in 0..film.width() {
+            let Some((u, v)) = uv_at(px, py) else { continue };
+            let (u, v) = (u * png.width() as f32, v * png.height() as f32);
             let near_edge = |t: f32| (t - t.round()).abs() < 0.1;
             if near_edge(u) || near_edge(v) {
                 continue;
@@ -139,15 +169,11 @@ pub fn box_textured_shows_the_texels_at_known_uvs(on: &On) {
             // the film's own precision.
             let error = (got - expected).abs().max_element() / expected.max_element().max(1e-3);
             worst = worst.max(error);
-            assert!(
-                error <= 1e-5 + film_precision(on),
-                "pixel ({px}, {py}) at uv texel ({u}, {v}): {got} against the texel's {expected}"
-            );
+            mismatched += (error > 1e-5 + film_precision(on)) as u32;
             probed += 1;
         }
     }
-    println!("BoxTextured: {probed} pixels probed, worst relative error {worst:.2e}");
-    assert!(probed > SIDE * SIDE / 2, "only {probed} pixels probed");
+    TexelProbe { probed, mismatched, worst }
 }
 
 /// A glTF file holding one point light of I = 8 cd at d = 2 m above the origin, placed by a

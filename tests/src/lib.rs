@@ -7,6 +7,7 @@ pub mod emission_textures;
 pub mod flat_textures;
 pub mod gltf;
 pub mod gltf_files;
+pub mod gltf_samples;
 pub mod gpu;
 pub mod hard;
 pub mod normal_maps;

@@ -552,3 +552,27 @@ fn box_vertex_colors_reads_its_colours() {
     let coloured = film.pixels().iter().filter(|p| p.max_element() > 1.5 * p.min_element() + 1e-3).count();
     assert!(coloured > 100, "only {coloured} pixels are coloured");
 }
+
+// The sample models' README checks (`candela_tests::gltf_samples`), on the CPU: they test what
+// the import reads (samplers, uvs, rotations, normal maps and tangents); the wgpu passes' wrap
+// modes, texture reads and normal mapping are the CPU's twins, tested as such elsewhere.
+
+#[test]
+fn texture_settings_test_shows_its_sample_passes() {
+    candela_tests::gltf_samples::texture_settings_test_shows_its_sample_passes(&On::Cpu);
+}
+
+#[test]
+fn texture_coordinate_test_has_its_uv_origin_top_left() {
+    candela_tests::gltf_samples::texture_coordinate_test_has_its_uv_origin_top_left(&On::Cpu);
+}
+
+#[test]
+fn orientation_test_arrows_point_at_their_targets() {
+    candela_tests::gltf_samples::orientation_test_arrows_point_at_their_targets(&On::Cpu);
+}
+
+#[test]
+fn normal_tangent_tests_match_their_geometry() {
+    candela_tests::gltf_samples::normal_tangent_tests_match_their_geometry(&On::Cpu);
+}

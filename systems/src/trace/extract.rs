@@ -126,10 +126,7 @@ type ChangedDrawables<'w, 's> = Query<
     'w,
     's,
     (),
-    (
-        With<Mesh3d>,
-        Or<(Changed<Mesh3d>, Changed<MeshMaterial>, Changed<GlobalTransform>, Added<NotShadowCaster>)>,
-    ),
+    (With<Mesh3d>, Or<(Changed<Mesh3d>, Changed<MeshMaterial>, Changed<GlobalTransform>, Added<NotShadowCaster>)>),
 >;
 
 /// Re-extracts the traced scene when anything it is made of changed, found by change detection:
