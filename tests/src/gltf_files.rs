@@ -198,3 +198,95 @@ pub fn world_as_gltf(engine: &mut candela_engine::Engine, dir: &Path, name: &str
     });
     write_gltf(dir, name, doc, &bin)
 }
+
+/// A broken file: the quad with one thing broken by `change`, what our error must say, and the
+/// error the Khronos validator reports for it (`gltf_validator`).
+#[derive(Debug)]
+pub struct Broken {
+    pub name: &'static str,
+    pub change: fn(&mut Value, &mut Bin),
+    /// Parts of our error message, besides the file's name.
+    pub ours: &'static [&'static str],
+    /// The validator's issue code; `None` where the file is valid glTF that Candela cannot
+    /// read (an extension it lacks, required).
+    pub validator: Option<&'static str>,
+}
+
+/// The Khronos validator's classes of broken file, one of each.
+pub fn broken_files() -> Vec<Broken> {
+    vec![
+        Broken {
+            name: "accessor-past-view",
+            change: |d, _| d["accessors"][0]["count"] = json!(5),
+            ours: &["accessor 0", "run past"],
+            validator: Some("ACCESSOR_TOO_LONG"),
+        },
+        Broken {
+            name: "view-past-buffer",
+            change: |d, b| {
+                b.views[0]["byteLength"] = json!(4096);
+                d["accessors"][0]["count"] = json!(4);
+            },
+            ours: &["buffer view 0", "past the end of buffer 0"],
+            validator: Some("BUFFER_VIEW_TOO_LONG"),
+        },
+        Broken {
+            name: "index-past-vertices",
+            change: |_, b| {
+                let at = b.views[3]["byteOffset"].as_u64().unwrap() as usize;
+                b.bytes[at + 4..at + 6].copy_from_slice(&7u16.to_le_bytes());
+            },
+            ours: &["accessor 3", "index 2 is 7", "vertex count 4"],
+            validator: Some("ACCESSOR_INDEX_OOB"),
+        },
+        Broken {
+            name: "nan-position",
+            change: |_, b| b.bytes[4..8].copy_from_slice(&f32::NAN.to_le_bytes()),
+            ours: &["mesh 0 'quad' primitive 0", "non-finite"],
+            validator: Some("ACCESSOR_INVALID_FLOAT"),
+        },
+        Broken {
+            name: "node-loop",
+            change: |d, _| {
+                d["nodes"] = json!([{ "name": "a", "children": [1] }, { "name": "b", "children": [0] }]);
+                d["scenes"][0]["nodes"] = json!([0]);
+            },
+            ours: &["node 0 'a'", "reached twice"],
+            validator: Some("NODE_LOOP"),
+        },
+        Broken {
+            name: "missing-image-file",
+            change: |d, _| {
+                d["images"] = json!([{ "uri": "none.png" }]);
+                d["textures"] = json!([{ "source": 0 }]);
+                d["materials"][0]["emissiveTexture"] = json!({ "index": 0 });
+                d["materials"][0]["emissiveFactor"] = json!([1, 1, 1]);
+            },
+            ours: &["image 0", "none.png"],
+            validator: Some("IO_ERROR"),
+        },
+        Broken {
+            name: "required-extension",
+            change: |d, _| {
+                d["extensionsUsed"] = json!(["KHR_draco_mesh_compression"]);
+                d["extensionsRequired"] = json!(["KHR_draco_mesh_compression"]);
+            },
+            ours: &["extensionsRequired[0] 'KHR_draco_mesh_compression'", "does not support"],
+            validator: None,
+        },
+        Broken {
+            name: "sheared-matrix",
+            change: |d, _| {
+                d["nodes"][0]["matrix"] = json!([1, 0, 0, 0, 0.5, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]);
+            },
+            ours: &["node 0 'quad'", "shear"],
+            validator: Some("NODE_MATRIX_NON_TRS"),
+        },
+        Broken {
+            name: "bad-index-reference",
+            change: |d, _| d["nodes"][0]["mesh"] = json!(9),
+            ours: &["nodes[0].mesh", "past the end"],
+            validator: Some("UNRESOLVED_REFERENCE"),
+        },
+    ]
+}

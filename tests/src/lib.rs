@@ -8,6 +8,7 @@ pub mod flat_textures;
 pub mod gltf;
 pub mod gltf_files;
 pub mod gltf_samples;
+pub mod gltf_validator;
 pub mod gpu;
 pub mod hard;
 pub mod normal_maps;

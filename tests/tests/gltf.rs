@@ -11,7 +11,8 @@ use candela_engine::material::Material;
 use candela_engine::mesh::Mesh;
 use candela_engine::texture::UvSet;
 use candela_tests::gltf::model;
-use candela_tests::gltf_files::{Bin, glb_bytes, quad, write_gltf};
+use candela_tests::gltf_files::{Bin, broken_files, glb_bytes, quad, write_gltf};
+use candela_tests::gltf_validator::{assert_valid, validate};
 use candela_tests::{On, engine, temp_dir};
 use serde_json::{Value, json};
 
@@ -135,65 +136,48 @@ fn the_quad_itself_imports() {
     import_changed("quad", |_, _| {}).unwrap();
 }
 
-/// The Khronos validator's classes of broken file, each refused naming the element.
+/// The Khronos validator's classes of broken file (`gltf_files::broken_files`), each refused
+/// naming the element.
 #[test]
 fn every_bad_file_gets_an_error_naming_its_element() {
-    refused("accessor-past-view", |d, _| d["accessors"][0]["count"] = json!(5), &["accessor 0", "run past"]);
-    refused(
-        "view-past-buffer",
-        |d, b| {
-            b.views[0]["byteLength"] = json!(4096);
-            d["accessors"][0]["count"] = json!(4);
-        },
-        &["buffer view 0", "past the end of buffer 0"],
-    );
-    refused(
-        "index-past-vertices",
-        |_, b| {
-            let at = b.views[3]["byteOffset"].as_u64().unwrap() as usize;
-            b.bytes[at + 4..at + 6].copy_from_slice(&7u16.to_le_bytes());
-        },
-        &["accessor 3", "index 2 is 7", "vertex count 4"],
-    );
-    refused(
-        "nan-position",
-        |_, b| b.bytes[4..8].copy_from_slice(&f32::NAN.to_le_bytes()),
-        &["mesh 0 'quad' primitive 0", "non-finite"],
-    );
-    refused(
-        "node-loop",
-        |d, _| {
-            d["nodes"] = json!([{ "name": "a", "children": [1] }, { "name": "b", "children": [0] }]);
-            d["scenes"][0]["nodes"] = json!([0]);
-        },
-        &["node 0 'a'", "reached twice"],
-    );
-    refused(
-        "missing-image-file",
-        |d, _| {
-            d["images"] = json!([{ "uri": "none.png" }]);
-            d["textures"] = json!([{ "source": 0 }]);
-            d["materials"][0]["emissiveTexture"] = json!({ "index": 0, "texCoord": 1 });
-            d["materials"][0]["emissiveFactor"] = json!([1, 1, 1]);
-        },
-        &["image 0", "none.png"],
-    );
-    refused(
-        "required-extension",
-        |d, _| {
-            d["extensionsUsed"] = json!(["KHR_draco_mesh_compression"]);
-            d["extensionsRequired"] = json!(["KHR_draco_mesh_compression"]);
-        },
-        &["extensionsRequired[0] 'KHR_draco_mesh_compression'", "does not support"],
-    );
-    refused(
-        "sheared-matrix",
-        |d, _| {
-            d["nodes"][0]["matrix"] = json!([1, 0, 0, 0, 0.5, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]);
-        },
-        &["node 0 'quad'", "shear"],
-    );
-    refused("bad-index-reference", |d, _| d["nodes"][0]["mesh"] = json!(9), &["nodes[0].mesh", "past the end"]);
+    for b in broken_files() {
+        refused(b.name, b.change, b.ours);
+    }
+}
+
+/// The Khronos validator as the oracle of what is valid: it finds no error in the quad (as
+/// `.gltf` and as `.glb`) or in any sample model, and in each broken file the error of its
+/// class — but for the file requiring an extension Candela lacks, which is valid glTF.
+#[test]
+fn the_khronos_validator_agrees_on_every_file() {
+    let test = "the_khronos_validator_agrees_on_every_file";
+    let dir = temp_dir("gltf-validator");
+    let (doc, bin) = quad();
+    let glb = dir.join("quad.glb");
+    std::fs::write(&glb, glb_bytes(doc.clone(), &bin)).unwrap();
+    let mut files = vec![write_gltf(&dir, "quad", doc, &bin), glb];
+    let broken = broken_files();
+    for b in &broken {
+        let (mut doc, mut bin) = quad();
+        (b.change)(&mut doc, &mut bin);
+        files.push(write_gltf(&dir, b.name, doc, &bin));
+    }
+    let Some(verdicts) = validate(test, &files) else { return };
+    for v in &verdicts[..2] {
+        assert_eq!(v.errors, 0, "{}: {:?}", v.file.display(), v.codes);
+    }
+    for (b, v) in broken.iter().zip(&verdicts[2..]) {
+        println!("{}: the validator says {:?}", b.name, v.codes);
+        match b.validator {
+            Some(code) => {
+                assert!(v.codes.iter().any(|c| c == code), "{}: the validator says {:?}, not {code}", b.name, v.codes)
+            }
+            None => assert_eq!(v.errors, 0, "{}: {:?}", b.name, v.codes),
+        }
+    }
+    if let Some(models) = candela_tests::gltf::sample_models(test) {
+        assert_valid(test, &models);
+    }
 }
 
 /// A buffer whose file is gone is refused naming the buffer and the file.
@@ -505,6 +489,8 @@ fn a_scene_and_the_same_scene_as_gltf_give_the_same_frames() {
 )"#;
     let mut from_ron = engine(&candela_tests::write_scene(&dir, "scene", ron));
     let gltf = candela_tests::gltf_files::world_as_gltf(&mut from_ron, &dir, "scene");
+    // What the test writes is valid glTF, by the Khronos validator.
+    assert_valid("a_scene_and_the_same_scene_as_gltf_give_the_same_frames", std::slice::from_ref(&gltf));
     let mut from_gltf = engine(&gltf);
     for e in [&mut from_ron, &mut from_gltf] {
         candela_tests::set_first_camera(e, |c| (c.width, c.height) = (96, 64));
