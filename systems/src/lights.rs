@@ -11,8 +11,10 @@ use candela_engine::components::{
     SpotLight,
 };
 use candela_engine::frame::{FrameReport, PassId, PassTimer};
+use candela_engine::image::luminance;
 use candela_engine::light::{
-    EmissiveTriangle, Emitter, EmitterSphere, EmitterTriangle, PunctualEntry, PunctualLight, SceneLights, mean_emission,
+    EmissiveTriangle, Emitter, EmitterSphere, EmitterTriangle, Environment, PlacedEnvironment, PunctualEntry,
+    PunctualLight, SceneLights, mean_emission,
 };
 use candela_engine::material::{Material, TextureSlot};
 use candela_engine::math::{flattens, mirrors, placed_winding};
@@ -37,7 +39,7 @@ pub struct LightQueries<'w, 's> {
     dirs: Query<'w, 's, (Entity, &'static DirectionalLight, &'static GlobalTransform)>,
     emitters: Query<'w, 's, (Entity, &'static Mesh3d, &'static MeshMaterial, &'static GlobalTransform)>,
     areas: Query<'w, 's, &'static AreaLight>,
-    environments: Query<'w, 's, &'static EnvironmentLight>,
+    environments: Query<'w, 's, (Entity, &'static EnvironmentLight, &'static GlobalTransform)>,
     meshes: Res<'w, Assets<Mesh>>,
     materials: Res<'w, Assets<Material>>,
     textures: Res<'w, Assets<Texture>>,
@@ -70,11 +72,19 @@ pub fn extract_lights(
 ) {
     let timer = PassTimer::start();
     let changed = lights.set_if_neq(queries.extract(&mut means));
-    let counts = [
+    let mut counts = vec![
         ("punctual_lights", lights.punctual.len() as u64),
         ("emitters", lights.emitters.len() as u64),
         ("lights_changed", changed as u64),
     ];
+    if let Some(Environment::Map(placed)) = &lights.environment {
+        // The map's power: the luminance of ∫ Le dω over the sphere (W·m⁻², as mW·m⁻²: the
+        // counts are integers), and its size.
+        let power = 4.0 * std::f64::consts::PI * luminance(placed.map.mean_radiance()) as f64;
+        let texture = placed.map.texture();
+        counts.push(("environment_power_mw_per_m2", (power * 1e3).round() as u64));
+        counts.push(("environment_texels", texture.width() as u64 * texture.height() as u64));
+    }
     report.ran(PassId::Propagate, timer.ms(), &counts);
 }
 
@@ -136,9 +146,28 @@ impl LightQueries<'_, '_> {
                 ))
             })
             .collect();
-        let environment = self.environments.iter().map(|e| e.radiance).reduce(|a, b| a + b);
+        let environment = environment(&self.environments);
         SceneLights { punctual, emitters, environment, ambient: self.settings.ambient }
     }
+}
+
+/// The scene's environment: its first map in spawn order, placed by its entity's rotation (the
+/// scene loader refuses a map beside any other environment); else the sum of the constants.
+fn environment(environments: &Query<(Entity, &EnvironmentLight, &GlobalTransform)>) -> Option<Environment> {
+    let mut lights: Vec<_> = environments.iter().collect();
+    lights.sort_by_key(|(e, ..)| e.index_u32());
+    if let Some((_, light, placed)) = lights.iter().find(|(_, l, _)| l.map.is_some()) {
+        let map = light.map.clone().expect("found by its map");
+        let world_from_map = glam::Quat::from_mat3(&orthonormal(placed.linear())) * light.map_rotation;
+        return Some(Environment::Map(PlacedEnvironment { map, world_from_map }));
+    }
+    lights.iter().map(|(_, l, _)| l.radiance).reduce(|a, b| a + b).map(Environment::Constant)
+}
+
+/// The rotation part of a placement's linear map (its columns normalised: a scaled entity
+/// turns the map all the same).
+fn orthonormal(m: glam::Mat3) -> glam::Mat3 {
+    glam::Mat3::from_cols(m.x_axis.normalize(), m.y_axis.normalize(), m.z_axis.normalize())
 }
 
 /// The mean radiance of each triangle of `mesh` under `material`'s textured emission.

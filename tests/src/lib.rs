@@ -4,6 +4,8 @@
 pub mod closed_form;
 pub mod cutouts;
 pub mod emission_textures;
+pub mod environment;
+pub mod environment_maps;
 pub mod flat_textures;
 pub mod gltf;
 pub mod gltf_files;

@@ -52,6 +52,12 @@ const CASES: &[(&str, &[&str])] = &[
     ("solid_with_a_transform.ron", &["material 'marble', field `albedo`", "object-space point", "`transform`"]),
     ("texture_file_and_solid.ron", &["material 'board', field `albedo`", "`file` or `solid`, not both"]),
     ("unknown_texture_filter.ron", &["unknown_texture_filter.ron:2:", "`Box`", "`Nearest`"]),
+    ("environment_radiance_and_map.ron", &["entity 'sky', field `light`", "`radiance` or a `map`, not both"]),
+    ("missing_environment_map.ron", &["entity 'sky', field `light.map`", "does_not_exist.exr", "does not exist"]),
+    ("corrupt_environment_map.ron", &["entity 'sky', field `light.map`", "corrupt.jpg"]),
+    ("two_environments_with_a_map.ron", &["entity 'studio', field `light`", "'sky' is an environment already"]),
+    ("environment_intensity_without_map.ron", &["entity 'sky', field `light`", "apply to an environment map only"]),
+    ("negative_environment_intensity.ron", &["entity 'sky', field `light.intensity`", "at least 0", "-1"]),
 ];
 
 #[test]

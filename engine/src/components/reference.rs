@@ -1,5 +1,7 @@
 use bevy_ecs::component::Component;
-use glam::Vec3;
+use glam::{Quat, Vec3};
+
+use crate::light::EnvironmentMap;
 
 /// Asks for a path-traced reference of this camera's view every frame (the `trace` pass).
 #[derive(Component, Clone, Copy, Debug, PartialEq)]
@@ -23,8 +25,24 @@ pub enum Integrator {
     Direct,
 }
 
-/// Constant radiance arriving from every direction not blocked by the scene (W·sr⁻¹·m⁻²).
-#[derive(Component, Clone, Copy, Debug, PartialEq)]
+/// Light arriving from every direction not blocked by the scene: a constant radiance
+/// (W·sr⁻¹·m⁻²), or an equirectangular map oriented by the entity's rotation
+/// (`light::environment`).
+#[derive(Component, Clone, Debug)]
 pub struct EnvironmentLight {
+    /// The constant radiance; zero with a map.
     pub radiance: Vec3,
+    pub map: Option<std::sync::Arc<EnvironmentMap>>,
+    /// The map's frame in the entity's (the scene's `rotation` about +y).
+    pub map_rotation: Quat,
+}
+
+impl EnvironmentLight {
+    pub fn constant(radiance: Vec3) -> EnvironmentLight {
+        EnvironmentLight { radiance, map: None, map_rotation: Quat::IDENTITY }
+    }
+
+    pub fn map(map: EnvironmentMap, map_rotation: Quat) -> EnvironmentLight {
+        EnvironmentLight { radiance: Vec3::ZERO, map: Some(std::sync::Arc::new(map)), map_rotation }
+    }
 }

@@ -87,17 +87,17 @@ pub fn spawn_gltf(world: &mut World, import: GltfImport, parent: Option<Entity>,
         if let Some(camera) = &node.camera {
             entity.insert(camera.clone());
         }
-        match node.light {
+        match &node.light {
             Some((ValidLight::Point(l), _)) => {
-                entity.insert(l);
+                entity.insert(*l);
             }
             Some((ValidLight::Spot(l), _)) => {
-                entity.insert(l);
+                entity.insert(*l);
             }
             Some((ValidLight::Directional(l), _)) => {
-                entity.insert(l);
+                entity.insert(*l);
             }
-            Some((ValidLight::Environment(_) | ValidLight::Area(_), _)) | None => {}
+            Some((ValidLight::Environment(_) | ValidLight::EnvironmentMap(_) | ValidLight::Area(_), _)) | None => {}
         }
         if let Some((_, Some(shadow))) = node.light {
             entity.insert(shadow);

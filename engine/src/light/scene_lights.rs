@@ -7,7 +7,7 @@ use bevy_ecs::entity::Entity;
 use bevy_ecs::resource::Resource;
 use glam::{Mat4, Vec3, Vec4};
 
-use super::{EmissiveTriangle, PunctualLight};
+use super::{EmissiveTriangle, PlacedEnvironment, PunctualLight};
 
 /// Every light of the frame. Punctual lights are in query order, point lights first, then spot,
 /// then directional lights; emitters in query order too (the tracer re-orders them by its
@@ -17,10 +17,37 @@ use super::{EmissiveTriangle, PunctualLight};
 pub struct SceneLights {
     pub punctual: Vec<PunctualEntry>,
     pub emitters: Vec<Emitter>,
-    /// The sum of every `EnvironmentLight`'s constant radiance; `None` without one.
-    pub environment: Option<Vec3>,
+    /// The environment: the sum of every constant `EnvironmentLight`, or the map; `None`
+    /// without one.
+    pub environment: Option<Environment>,
     /// The scene's ambient radiance (raster only: a traced reference has none).
     pub ambient: Vec3,
+}
+
+/// The light from the world.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Environment {
+    Constant(Vec3),
+    Map(PlacedEnvironment),
+}
+
+impl Environment {
+    /// Le arriving from the world direction `d` (unit).
+    pub fn radiance(&self, d: Vec3) -> Vec3 {
+        match self {
+            Environment::Constant(radiance) => *radiance,
+            Environment::Map(map) => map.radiance(d),
+        }
+    }
+
+    /// The constant environment of the same power (∫ Le dω / 4π): what the rasterizer's
+    /// ambient term takes from it.
+    pub fn mean_radiance(&self) -> Vec3 {
+        match self {
+            Environment::Constant(radiance) => *radiance,
+            Environment::Map(map) => map.map.mean_radiance(),
+        }
+    }
 }
 
 /// A point, spot or directional light.

@@ -4,10 +4,12 @@
 
 mod alias;
 pub mod chi2;
+mod distribution2d;
 mod rng;
 mod sampler;
 pub mod warp;
 
 pub use alias::AliasTable;
+pub use distribution2d::Distribution2D;
 pub use rng::{RNG_WGSL, hash_key, unit_float};
 pub use sampler::{PixelSampler, SAMPLER_WGSL, SamplerKind};

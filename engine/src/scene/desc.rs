@@ -247,8 +247,23 @@ pub enum LightDesc {
         #[serde(default)]
         shadow: Option<ShadowDesc>,
     },
-    /// Constant radiance from every direction (W·sr⁻¹·m⁻²); the transform is ignored.
-    Environment { radiance: Rgb },
+    /// Light from every direction: a constant `radiance` (W·sr⁻¹·m⁻²; the transform is
+    /// ignored), or an equirectangular `map` (.exr or .hdr, linear radiance, +y up; relative to
+    /// the scene file) scaled by `intensity` (default 1), turned by the entity's rotation and
+    /// then by `rotation` degrees about its +y (default 0); its directions drawn by `sampling`
+    /// (`Luminance` by default, `Uniform`, or `Compensated`: `light::environment`).
+    Environment {
+        #[serde(default)]
+        radiance: Option<Rgb>,
+        #[serde(default)]
+        map: Option<String>,
+        #[serde(default)]
+        intensity: Option<f32>,
+        #[serde(default)]
+        rotation: Option<f32>,
+        #[serde(default)]
+        sampling: Option<crate::light::EnvironmentSampling>,
+    },
     /// The entity's emissive mesh as an area light with raster shadows (from a cube map at its
     /// centroid, filtered with PCSS of the light's size by default).
     Area {

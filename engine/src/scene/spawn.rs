@@ -12,10 +12,11 @@ use super::SceneError;
 use super::validate::{MeshSource, TextureFile, ValidLight, ValidScene, ValidSource};
 use crate::assets::{AssetSource, Assets, Handle};
 use crate::backend::BackendChoice;
-use crate::components::{ChildOf, Mesh3d, MeshMaterial, Name, NoFrustumCulling, NotShadowCaster};
+use crate::components::{ChildOf, EnvironmentLight, Mesh3d, MeshMaterial, Name, NoFrustumCulling, NotShadowCaster};
+use crate::light::EnvironmentMap;
 use crate::material::Material;
 use crate::mesh::{self, Mesh};
-use crate::texture::{Texture, TextureRef, TextureSource, UvSet, load_texture};
+use crate::texture::{ColorSpace, Texture, TextureRef, TextureSource, UvSet, load_texture};
 
 /// Scene-wide settings from the file.
 #[derive(Resource, Clone, Debug, PartialEq)]
@@ -98,6 +99,20 @@ pub fn spawn(world: &mut World, scene: &ValidScene) -> Result<Vec<Entity>, Scene
         }
     }
 
+    // Environment maps, per entity, before the world is touched (their distributions built).
+    let mut environment_maps: Vec<Option<EnvironmentLight>> = Vec::with_capacity(scene.entities.len());
+    for e in &scene.entities {
+        let Some(ValidLight::EnvironmentMap(file)) = &e.light else {
+            environment_maps.push(None);
+            continue;
+        };
+        let texture = load_texture(&file.path, ColorSpace::Linear).map_err(|err| {
+            SceneError::invalid(&scene.path, format!("entity '{}'", e.name), "light.map", err.to_string())
+        })?;
+        let map = EnvironmentMap::new(texture, file.intensity, file.sampling);
+        environment_maps.push(Some(EnvironmentLight::map(map, file.rotation)));
+    }
+
     world.init_resource::<Assets<Mesh>>();
     world.init_resource::<Assets<Material>>();
     world.init_resource::<Assets<Texture>>();
@@ -151,7 +166,7 @@ pub fn spawn(world: &mut World, scene: &ValidScene) -> Result<Vec<Entity>, Scene
     world.insert_resource(SceneSettings { time_step: scene.time_step, ambient: scene.ambient, backend: scene.backend });
 
     let mut entities = Vec::with_capacity(scene.entities.len());
-    for e in &scene.entities {
+    for (i, e) in scene.entities.iter().enumerate() {
         let mut entity = world.spawn((Name::new(e.name.clone()), e.transform));
         if let Some(camera) = &e.camera {
             entity.insert(camera.clone());
@@ -159,21 +174,24 @@ pub fn spawn(world: &mut World, scene: &ValidScene) -> Result<Vec<Entity>, Scene
         if let Some(reference) = e.reference {
             entity.insert(reference);
         }
-        match e.light {
+        match &e.light {
             Some(ValidLight::Point(l)) => {
-                entity.insert(l);
+                entity.insert(*l);
             }
             Some(ValidLight::Spot(l)) => {
-                entity.insert(l);
+                entity.insert(*l);
             }
             Some(ValidLight::Directional(l)) => {
-                entity.insert(l);
+                entity.insert(*l);
             }
             Some(ValidLight::Environment(l)) => {
-                entity.insert(l);
+                entity.insert(l.clone());
+            }
+            Some(ValidLight::EnvironmentMap(_)) => {
+                entity.insert(environment_maps[i].take().expect("loaded above"));
             }
             Some(ValidLight::Area(l)) => {
-                entity.insert(l);
+                entity.insert(*l);
             }
             None => {}
         }

@@ -94,8 +94,9 @@ impl LightSources<'_> {
             .map(|e| AreaEmitter { triangles: e.emissive_triangles().collect(), shadow: None })
             .collect();
         // A constant environment lights an unoccluded surface like ambient light of the same
-        // radiance: exact for the diffuse part of convex objects (the white furnace).
-        let environment = lights.environment.unwrap_or(glam::Vec3::ZERO);
+        // radiance: exact for the diffuse part of convex objects (the white furnace). A map
+        // lights it by its mean radiance, for now (image-based lighting is not built yet).
+        let environment = lights.environment.as_ref().map_or(glam::Vec3::ZERO, |e| e.mean_radiance());
         Lighting { punctual, area, ambient: lights.ambient + environment }
     }
 

@@ -11,7 +11,7 @@ use candela_engine::assets::{Assets, Handle};
 use candela_engine::backend::Backend;
 use candela_engine::components::{GlobalTransform, Mesh3d, MeshMaterial, NotShadowCaster, RenderOrigin};
 use candela_engine::frame::{BvhBuild, FrameReport, PassId, PassTimer};
-use candela_engine::light::{Emitter, EmitterSphere, SceneLights};
+use candela_engine::light::{Emitter, EmitterSphere, Environment, SceneLights};
 use candela_engine::material::Material;
 use candela_engine::math::flattens;
 use candela_engine::mesh::Mesh;
@@ -104,8 +104,10 @@ impl TraceScene {
             }
         }
         lights.extend(inputs.lights.punctual.iter().map(|p| Light::Punctual(p.light)));
-        if let Some(radiance) = inputs.lights.environment {
-            lights.push(Light::Environment { radiance });
+        match &inputs.lights.environment {
+            Some(Environment::Constant(radiance)) => lights.push(Light::Environment { radiance: *radiance }),
+            Some(Environment::Map(map)) => lights.push(Light::EnvironmentMap(map.clone())),
+            None => {}
         }
         let lights = LightSet::new(lights, emitters, bounds);
         TraceScene { instances, tlas, materials, textures: inputs.textures.clone(), lights, bounds }

@@ -1,13 +1,14 @@
 //! Light sampling for next-event estimation. One alias table over every light, weighted by
 //! power (pbrt's `PowerLightSampler`), then per light: emissive triangles uniformly on area
 //! (converted to solid angle), emissive spheres by the cone they subtend, delta lights
-//! directly, a constant environment uniformly over the sphere.
+//! directly, a constant environment uniformly over the sphere, an environment map by its
+//! luminance (`light::environment`).
 
 use std::collections::HashMap;
 use std::f32::consts::PI;
 
 use candela_engine::image::luminance;
-use candela_engine::light::{EmissiveTriangle, PunctualLight};
+use candela_engine::light::{EmissiveTriangle, PlacedEnvironment, PunctualLight};
 use candela_engine::math::{Aabb, ShadingFrame};
 use candela_engine::sampling::AliasTable;
 use candela_engine::sampling::warp::{UNIFORM_SPHERE_PDF, square_to_triangle, square_to_uniform_sphere};
@@ -15,7 +16,7 @@ use glam::{Vec2, Vec3, Vec4};
 
 use super::intersect::{Ray, intersect_sphere};
 
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Light {
     /// The shared emitter description (raster lights with the same one), with its area cached.
     /// With textured emission, `emitter.radiance` is the triangle's mean (what selection weighs
@@ -34,6 +35,7 @@ pub enum Light {
     Environment {
         radiance: Vec3,
     },
+    EnvironmentMap(PlacedEnvironment),
 }
 
 /// Where a textured emitter's radiance comes from: its material (the scene's index) and the uv
@@ -67,6 +69,11 @@ impl Light {
     /// (its WGSL twin, `sample_light`, takes the light's record: neither reads a table).
     pub fn sample(&self, p: Vec3, u: Vec2) -> Option<LightSample> {
         let sample = match *self {
+            Light::EnvironmentMap(ref map) => {
+                let (wi, pdf) = map.sample(u)?;
+                let radiance = map.radiance(wi);
+                LightSample { wi, distance: f32::INFINITY, radiance, pdf, delta: false, emission: None }
+            }
             Light::Triangle {
                 emitter: EmissiveTriangle { vertices: v, normal, radiance, two_sided },
                 area,
@@ -164,10 +171,16 @@ impl LightSet {
                         luminance(irradiance) * PI * radius * radius
                     }
                     Light::Environment { radiance } => luminance(radiance) * 4.0 * PI * PI * radius * radius,
+                    Light::EnvironmentMap(ref map) => {
+                        luminance(map.map.mean_radiance()) * 4.0 * PI * PI * radius * radius
+                    }
                 }) as f64
             })
             .collect();
-        let environment = lights.iter().position(|l| matches!(l, Light::Environment { .. })).map(|i| i as u32);
+        let environment = lights
+            .iter()
+            .position(|l| matches!(l, Light::Environment { .. } | Light::EnvironmentMap(_)))
+            .map(|i| i as u32);
         LightSet { table: AliasTable::new(&power), lights, emitters, environment }
     }
 
@@ -190,9 +203,11 @@ impl LightSet {
         self.environment
     }
 
-    pub fn environment_radiance(&self) -> Option<Vec3> {
-        self.environment.map(|i| match self.lights[i as usize] {
-            Light::Environment { radiance } => radiance,
+    /// Le arriving from the direction `d` (unit), if there is an environment.
+    pub fn environment_radiance(&self, d: Vec3) -> Option<Vec3> {
+        self.environment.map(|i| match &self.lights[i as usize] {
+            Light::Environment { radiance } => *radiance,
+            Light::EnvironmentMap(map) => map.radiance(d.normalize()),
             _ => unreachable!("environment index points at the environment"),
         })
     }
@@ -219,9 +234,15 @@ impl LightSet {
     }
 
     /// Density of sampling direction `wi` from the environment (0 without one).
-    pub fn pdf_environment(&self) -> f32 {
+    pub fn pdf_environment(&self, wi: Vec3) -> f32 {
         match (self.table.as_ref(), self.environment) {
-            (Some(t), Some(i)) => t.pmf(i as usize) * UNIFORM_SPHERE_PDF,
+            (Some(t), Some(i)) => {
+                t.pmf(i as usize)
+                    * match &self.lights[i as usize] {
+                        Light::EnvironmentMap(map) => map.pdf(wi.normalize()),
+                        _ => UNIFORM_SPHERE_PDF,
+                    }
+            }
             _ => 0.0,
         }
     }

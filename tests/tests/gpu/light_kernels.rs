@@ -150,10 +150,10 @@ fn the_wgsl_light_sampler_matches_the_rust_one() {
         write_light(&mut lights, &light, (1.0, 0, 1.0));
         let sample = light.sample(p, u);
         // The density of the point Rust drew, asked of both at the same point.
-        let (q, n) = match (sample, light) {
+        let (q, n) = match (sample, &light) {
             (Some(s), Light::Sphere { center, .. }) => {
                 let q = p + s.wi * s.distance;
-                (q, (q - center).normalize())
+                (q, (q - *center).normalize())
             }
             (Some(s), Light::Triangle { emitter, .. }) if s.distance.is_finite() => {
                 (p + s.wi * s.distance, emitter.normal)

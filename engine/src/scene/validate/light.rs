@@ -1,6 +1,8 @@
 //! Lights and their shadow settings.
 
-use super::{At, ValidLight};
+use std::path::Path;
+
+use super::{At, EnvironmentMapFile, ValidLight};
 use crate::components::{
     AreaLight, CascadeSettings, DirectionalLight, EnvironmentLight, PointLight, ShadowBias, ShadowFilter,
     ShadowSettings, SpotLight,
@@ -8,7 +10,11 @@ use crate::components::{
 use crate::scene::SceneError;
 use crate::scene::desc::*;
 
-pub(super) fn light(at: &At, l: &LightDesc) -> Result<(ValidLight, Option<ShadowSettings>), SceneError> {
+pub(super) fn light(
+    at: &At,
+    l: &LightDesc,
+    scene_dir: &Path,
+) -> Result<(ValidLight, Option<ShadowSettings>), SceneError> {
     Ok(match *l {
         LightDesc::Point { intensity, shadows, ref shadow, range } => (
             ValidLight::Point(PointLight {
@@ -38,10 +44,10 @@ pub(super) fn light(at: &At, l: &LightDesc) -> Result<(ValidLight, Option<Shadow
             });
             (light, shadow_settings(at, shadows, shadow.as_ref(), LightKind::Positional)?)
         }
-        LightDesc::Environment { radiance } => (
-            ValidLight::Environment(EnvironmentLight { radiance: at.non_negative_rgb("light.radiance", radiance)? }),
-            None,
-        ),
+        LightDesc::Environment { radiance, ref map, intensity, rotation, sampling } => {
+            let map_fields = EnvironmentMapFields { intensity, rotation, sampling };
+            (environment(at, radiance, map.as_deref(), map_fields, scene_dir)?, None)
+        }
         LightDesc::Directional { irradiance, shadows, ref shadow } => (
             ValidLight::Directional(DirectionalLight {
                 irradiance: at.non_negative_rgb("light.irradiance", irradiance)?,
@@ -53,6 +59,45 @@ pub(super) fn light(at: &At, l: &LightDesc) -> Result<(ValidLight, Option<Shadow
             (ValidLight::Area(AreaLight { shadows }), shadow_settings(at, shadows, shadow.as_ref(), LightKind::Area)?)
         }
     })
+}
+
+/// The fields of `LightDesc::Environment` that only a map takes.
+struct EnvironmentMapFields {
+    intensity: Option<f32>,
+    rotation: Option<f32>,
+    sampling: Option<crate::light::EnvironmentSampling>,
+}
+
+/// A constant environment, or a map: one of the two, the map's fields only with a map.
+fn environment(
+    at: &At,
+    radiance: Option<Rgb>,
+    map: Option<&str>,
+    fields: EnvironmentMapFields,
+    scene_dir: &Path,
+) -> Result<ValidLight, SceneError> {
+    let EnvironmentMapFields { intensity, rotation, sampling } = fields;
+    match (radiance, map) {
+        (Some(radiance), None) => {
+            if intensity.is_some() || rotation.is_some() || sampling.is_some() {
+                return Err(at.err("light", "intensity, rotation and sampling apply to an environment map only"));
+            }
+            Ok(ValidLight::Environment(EnvironmentLight::constant(at.non_negative_rgb("light.radiance", radiance)?)))
+        }
+        (None, Some(file)) => {
+            let path = scene_dir.join(file);
+            if !path.is_file() {
+                return Err(at.err("light.map", format!("{} does not exist", path.display())));
+            }
+            let intensity = intensity.map_or(Ok(1.0), |i| at.non_negative("light.intensity", i))?;
+            let degrees = rotation.map_or(Ok(0.0), |r| at.finite("light.rotation", r))?;
+            let rotation = glam::Quat::from_rotation_y(degrees.to_radians());
+            let sampling = sampling.unwrap_or_default();
+            Ok(ValidLight::EnvironmentMap(EnvironmentMapFile { path, intensity, rotation, sampling }))
+        }
+        (Some(_), Some(_)) => Err(at.err("light", "an environment has a `radiance` or a `map`, not both")),
+        (None, None) => Err(at.err("light", "an environment needs a `radiance` (constant) or a `map` (a file)")),
+    }
 }
 
 /// A range in metres (> 0), ∞ when not given.

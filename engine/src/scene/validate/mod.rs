@@ -66,13 +66,24 @@ pub struct ValidEntity {
     pub frustum_culling: bool,
 }
 
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub enum ValidLight {
     Point(PointLight),
     Spot(SpotLight),
     Directional(DirectionalLight),
     Environment(EnvironmentLight),
+    /// An environment map, loaded when the scene is spawned.
+    EnvironmentMap(EnvironmentMapFile),
     Area(AreaLight),
+}
+
+/// An environment map's file (checked to exist), its radiance scale and its turn about +y.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnvironmentMapFile {
+    pub path: PathBuf,
+    pub intensity: f32,
+    pub rotation: glam::Quat,
+    pub sampling: crate::light::EnvironmentSampling,
 }
 
 /// A glTF file (checked to exist) and the scene of it to spawn.
@@ -121,6 +132,10 @@ impl At<'_> {
         } else {
             Err(self.err(field, format!("must be greater than 0, got {v}")))
         }
+    }
+
+    fn non_negative(&self, field: &str, v: f32) -> Result<f32, SceneError> {
+        if self.finite(field, v)? >= 0.0 { Ok(v) } else { Err(self.err(field, format!("must be at least 0, got {v}"))) }
     }
 
     fn unit(&self, field: &str, v: f32) -> Result<f32, SceneError> {
@@ -190,6 +205,8 @@ pub fn validate(path: &Path, desc: &SceneDesc) -> Result<ValidScene, SceneError>
 
     let scene_dir = path.parent().unwrap_or(Path::new("."));
     let mut entities = Vec::with_capacity(desc.entities.len());
+    // The first environment's entity, and whether it is a map.
+    let mut first_environment: Option<(String, bool)> = None;
     for e in &desc.entities {
         let at = At { path, location: format!("entity '{}'", e.name) };
         let parent = match &e.parent {
@@ -226,7 +243,23 @@ pub fn validate(path: &Path, desc: &SceneDesc) -> Result<ValidScene, SceneError>
         }
         let (light, shadow) = match &e.light {
             Some(l) => {
-                let (light, shadow) = light(&at, l)?;
+                let (light, shadow) = light(&at, l, scene_dir)?;
+                if let ValidLight::Environment(_) | ValidLight::EnvironmentMap(_) = light {
+                    let map = matches!(light, ValidLight::EnvironmentMap(_));
+                    match &first_environment {
+                        Some((first, first_map)) if map || *first_map => {
+                            return Err(at.err(
+                                "light",
+                                format!(
+                                    "entity '{first}' is an environment already: a scene has one environment \
+                                     map, or constant environments (which add), not both"
+                                ),
+                            ));
+                        }
+                        Some(_) => {}
+                        None => first_environment = Some((e.name.clone(), map)),
+                    }
+                }
                 if matches!(light, ValidLight::Area(_))
                     && !material.is_some_and(|m| materials[m].1.material.is_emissive())
                 {

@@ -49,8 +49,12 @@ pub struct GpuScene {
 impl GpuScene {
     /// Flattens `scene`, whose meshes lie in the vertex pool at `slices` (by the mesh's
     /// address; spheres need none); an error names what the GPU walk could not hold (a tree
-    /// deeper than its stack, which the builder's cap rules out).
+    /// deeper than its stack, which the builder's cap rules out) or trace (an environment map:
+    /// its WGSL twin is not written yet).
     pub fn new(scene: &TraceScene, slices: &HashMap<usize, MeshSlice>) -> Result<GpuScene, String> {
+        if scene.lights.lights.iter().any(|l| matches!(l, Light::EnvironmentMap(_))) {
+            return Err("an environment map (traced on the CPU only, for now)".into());
+        }
         let mut out = GpuScene { environment: NONE, ..GpuScene::default() };
         let (mut node_count, mut slot_count) = (0u32, 0u32);
         let mut roots: HashMap<*const TraceMesh, u32> = HashMap::new();
@@ -179,24 +183,26 @@ fn write_leaf_triangles(out: &mut GpuBytes, mesh: &TraceMesh) -> u32 {
 /// (`write_emissive_triangle`, `write_punctual`), so both passes read lights one way, then a
 /// textured emitter's corner uvs.
 pub fn write_light(out: &mut GpuBytes, light: &Light, (keep, alias, pmf): (f32, u32, f32)) {
-    let (kind, area, texture) = match *light {
-        Light::Triangle { area, texture, .. } => (0, area, texture),
+    let (kind, area, texture) = match light {
+        Light::Triangle { area, texture, .. } => (0, *area, *texture),
         Light::Sphere { .. } => (1, 0.0, None),
         Light::Punctual(_) => (2, 0.0, None),
         Light::Environment { .. } => (3, 0.0, None),
+        Light::EnvironmentMap(_) => unreachable!("refused by GpuScene::new"),
     };
     out.u32s(&[kind, texture.map_or(NONE, |t| t.material), alias, 0]);
     out.f32s(&[keep, pmf, area, 0.0]);
     let start = out.len();
-    match *light {
-        Light::Triangle { emitter, .. } => write_emissive_triangle(out, &emitter),
+    match light {
+        Light::Triangle { emitter, .. } => write_emissive_triangle(out, emitter),
         Light::Sphere { center, radius, radiance } => {
-            out.f32s(&[center.x, center.y, center.z, radius]).f32s(&[0.0; 8]).f32s(&xyz0(radiance));
+            out.f32s(&[center.x, center.y, center.z, *radius]).f32s(&[0.0; 8]).f32s(&xyz0(*radiance));
         }
-        Light::Punctual(p) => write_punctual(out, &p, NO_SHADOW),
+        Light::Punctual(p) => write_punctual(out, p, NO_SHADOW),
         Light::Environment { radiance } => {
-            out.f32s(&[0.0; 12]).f32s(&xyz0(radiance));
+            out.f32s(&[0.0; 12]).f32s(&xyz0(*radiance));
         }
+        Light::EnvironmentMap(_) => unreachable!("refused by GpuScene::new"),
     }
     debug_assert!(out.len() <= start + 80, "a light's slots overflow their 80 bytes");
     out.0.resize(start + 80, 0);

@@ -34,8 +34,8 @@ pub fn radiance(
     let mut segments = 1u32;
     loop {
         let Some(hit) = scene.intersect(&ray, f32::INFINITY) else {
-            if let Some(env) = scene.lights.environment_radiance() {
-                let w = if prev_delta { 1.0 } else { power_heuristic(prev_pdf, scene.lights.pdf_environment()) };
+            if let Some(env) = scene.lights.environment_radiance(ray.dir) {
+                let w = if prev_delta { 1.0 } else { power_heuristic(prev_pdf, scene.lights.pdf_environment(ray.dir)) };
                 l += beta * env * w;
             }
             break;

@@ -28,7 +28,7 @@ pub fn radiance(
     depth: u32,
 ) -> Vec3 {
     let Some(hit) = scene.intersect(&ray, f32::INFINITY) else {
-        return scene.lights.environment_radiance().unwrap_or(Vec3::ZERO);
+        return scene.lights.environment_radiance(ray.dir).unwrap_or(Vec3::ZERO);
     };
     let mut si = scene.interaction(&ray, &hit);
     let material = scene.material_at(&mut si, footprint);
