@@ -37,6 +37,17 @@ pub static SHADOW_FILTER: WgslModule =
 /// Texture filters and `material_at` (`texture/texture.wgsl`; the shader declares the pool).
 pub static TEXTURE: WgslModule =
     WgslModule { name: "texture", source: crate::texture::gpu::TEXTURE_WGSL, needs: &[&BSDF] };
+/// A piecewise-constant 2D distribution (`sampling/distribution2d.wgsl`; the shader defines
+/// `distribution_value`).
+pub static DISTRIBUTION2D: WgslModule =
+    WgslModule { name: "distribution2d", source: crate::sampling::DISTRIBUTION2D_WGSL, needs: &[] };
+/// An environment map (`light/environment.wgsl`; the shader declares `environment_word` and
+/// the texture pool).
+pub static ENVIRONMENT: WgslModule = WgslModule {
+    name: "environment",
+    source: crate::light::ENVIRONMENT_WGSL,
+    needs: &[&PRELUDE, &TEXTURE, &DISTRIBUTION2D],
+};
 /// Display mapping (`image/tonemap.wgsl`).
 pub static TONEMAP: WgslModule = WgslModule { name: "tonemap", source: crate::image::TONEMAP_WGSL, needs: &[&PRELUDE] };
 

@@ -6,9 +6,16 @@
 #[cfg(test)]
 pub fn validate(source: &str) -> naga::Module {
     let module = naga::front::wgsl::parse_str(source).unwrap_or_else(|e| panic!("{}", e.emit_to_string(source)));
-    naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::empty())
+    let info = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::empty())
         .validate(&module)
         .unwrap_or_else(|e| panic!("{}", e.emit_to_string(source)));
+    // What the Vulkan backend will do with it: naga's SPIR-V writer has failed (panicked) on
+    // valid modules, which only a Vulkan adapter would otherwise show.
+    let constants = naga::back::PipelineConstants::default();
+    let (overridden, info) = naga::back::pipeline_constants::process_overrides(&module, &info, None, &constants)
+        .unwrap_or_else(|e| panic!("overrides: {e}"));
+    naga::back::spv::write_vec(&overridden, &info, &naga::back::spv::Options::default(), None)
+        .unwrap_or_else(|e| panic!("SPIR-V: {e}"));
     module
 }
 

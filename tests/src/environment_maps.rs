@@ -35,6 +35,12 @@ impl Panorama {
         })
     }
 
+    /// As a linear float texture.
+    pub fn texture(&self) -> candela_engine::texture::Texture {
+        let texels = self.pixels.iter().map(|p| p.extend(1.0)).collect();
+        candela_engine::texture::Texture::from_rgba_f32(self.width, self.height, texels).expect("finite texels")
+    }
+
     /// Written as a 32-bit float RGB OpenEXR.
     pub fn write_exr(&self, path: &Path) {
         let data: Vec<f32> = self.pixels.iter().flat_map(|p| p.to_array()).collect();

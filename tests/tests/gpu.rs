@@ -4,6 +4,8 @@
 
 #[path = "gpu/bsdf.rs"]
 mod bsdf;
+#[path = "gpu/environment.rs"]
+mod environment;
 #[path = "gpu/failures.rs"]
 mod failures;
 #[path = "gpu/frames.rs"]

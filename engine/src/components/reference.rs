@@ -1,7 +1,9 @@
 use bevy_ecs::component::Component;
 use glam::{Quat, Vec3};
 
+use crate::assets::Handle;
 use crate::light::EnvironmentMap;
+use crate::texture::Texture;
 
 /// Asks for a path-traced reference of this camera's view every frame (the `trace` pass).
 #[derive(Component, Clone, Copy, Debug, PartialEq)]
@@ -33,16 +35,24 @@ pub struct EnvironmentLight {
     /// The constant radiance; zero with a map.
     pub radiance: Vec3,
     pub map: Option<std::sync::Arc<EnvironmentMap>>,
+    /// The map's image as a texture asset: in the GPU's texture pool with every other texture.
+    pub texture: Option<Handle<Texture>>,
     /// The map's frame in the entity's (the scene's `rotation` about +y).
     pub map_rotation: Quat,
 }
 
 impl EnvironmentLight {
     pub fn constant(radiance: Vec3) -> EnvironmentLight {
-        EnvironmentLight { radiance, map: None, map_rotation: Quat::IDENTITY }
+        EnvironmentLight { radiance, map: None, texture: None, map_rotation: Quat::IDENTITY }
     }
 
-    pub fn map(map: EnvironmentMap, map_rotation: Quat) -> EnvironmentLight {
-        EnvironmentLight { radiance: Vec3::ZERO, map: Some(std::sync::Arc::new(map)), map_rotation }
+    /// `map`, its image the asset `texture`.
+    pub fn map(map: EnvironmentMap, texture: Handle<Texture>, map_rotation: Quat) -> EnvironmentLight {
+        EnvironmentLight {
+            radiance: Vec3::ZERO,
+            map: Some(std::sync::Arc::new(map)),
+            texture: Some(texture),
+            map_rotation,
+        }
     }
 }

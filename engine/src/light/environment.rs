@@ -22,8 +22,13 @@
 use std::f32::consts::PI;
 use std::sync::Arc;
 
+/// The WGSL twin (`environment.wgsl`); the shader declares `environment_word`.
+pub const ENVIRONMENT_WGSL: &str = include_str!("environment.wgsl");
+
 use glam::{Quat, Vec2, Vec3};
 
+use crate::assets::Handle;
+use crate::gpu_bytes::GpuBytes;
 use crate::image::luminance;
 use crate::sampling::Distribution2D;
 use crate::texture::{Texture, Wrap, WrapMode, bilinear};
@@ -138,6 +143,27 @@ impl EnvironmentMap {
     pub fn distribution(&self) -> Option<&Distribution2D> {
         self.distribution.as_ref()
     }
+
+    /// The table `environment.wgsl` reads (its layout is written there): the header, turned by
+    /// `world_from_map`, naming the image's level-0 record `texture_first` in the texture pool,
+    /// then the distribution's tables.
+    pub fn gpu_table(&self, world_from_map: Quat, texture_first: u32) -> GpuBytes {
+        const HEADER_WORDS: u32 = 20;
+        let mut out = GpuBytes::new();
+        let (w, h) = (self.texture.width(), self.texture.height());
+        let tables = self.distribution.as_ref().map(Distribution2D::tables);
+        let (marginal, conditional, pdf) = tables.unwrap_or((&[], &[], &[]));
+        let marginal_at = HEADER_WORDS;
+        let conditional_at = marginal_at + marginal.len() as u32;
+        let pdf_at = conditional_at + conditional.len() as u32;
+        out.u32s(&[w, h, texture_first, tables.is_some() as u32, marginal_at, conditional_at, pdf_at]);
+        out.f32s(&[self.intensity]);
+        out.f32s(&glam::Mat3::from_quat(world_from_map).to_cols_array());
+        out.u32s(&[0; 3]);
+        debug_assert_eq!(out.len(), HEADER_WORDS as usize * 4);
+        out.f32s(marginal).f32s(conditional).f32s(pdf);
+        out
+    }
 }
 
 fn texel_luminance(texture: &Texture, x: usize, y: usize) -> f32 {
@@ -167,13 +193,15 @@ pub fn uv_to_direction(uv: Vec2) -> (Vec3, f32) {
 pub struct PlacedEnvironment {
     pub map: Arc<EnvironmentMap>,
     pub world_from_map: Quat,
+    /// The map's image as a texture asset (the GPU reads it from the texture pool).
+    pub texture: Option<Handle<Texture>>,
 }
 
 impl PartialEq for PlacedEnvironment {
     /// The same map (one load is one `Arc`), placed alike: the frame's lights are compared every
     /// frame, and comparing the maps' texels would cost what loading them did.
     fn eq(&self, other: &PlacedEnvironment) -> bool {
-        Arc::ptr_eq(&self.map, &other.map) && self.world_from_map == other.world_from_map
+        Arc::ptr_eq(&self.map, &other.map) && self.world_from_map == other.world_from_map && self.texture == other.texture
     }
 }
 

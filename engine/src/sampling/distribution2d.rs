@@ -10,6 +10,9 @@
 
 use glam::Vec2;
 
+/// The WGSL twin (`distribution2d.wgsl`); the shader defines `distribution_value`.
+pub const DISTRIBUTION2D_WGSL: &str = include_str!("distribution2d.wgsl");
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Distribution2D {
     width: usize,

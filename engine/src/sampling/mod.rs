@@ -10,6 +10,6 @@ mod sampler;
 pub mod warp;
 
 pub use alias::AliasTable;
-pub use distribution2d::Distribution2D;
+pub use distribution2d::{DISTRIBUTION2D_WGSL, Distribution2D};
 pub use rng::{RNG_WGSL, hash_key, unit_float};
 pub use sampler::{PixelSampler, SAMPLER_WGSL, SamplerKind};

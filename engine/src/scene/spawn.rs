@@ -9,7 +9,7 @@ use bevy_ecs::world::World;
 use glam::Vec3;
 
 use super::SceneError;
-use super::validate::{MeshSource, TextureFile, ValidLight, ValidScene, ValidSource};
+use super::validate::{EnvironmentMapFile, MeshSource, TextureFile, ValidLight, ValidScene, ValidSource};
 use crate::assets::{AssetSource, Assets, Handle};
 use crate::backend::BackendChoice;
 use crate::components::{ChildOf, EnvironmentLight, Mesh3d, MeshMaterial, Name, NoFrustumCulling, NotShadowCaster};
@@ -100,7 +100,7 @@ pub fn spawn(world: &mut World, scene: &ValidScene) -> Result<Vec<Entity>, Scene
     }
 
     // Environment maps, per entity, before the world is touched (their distributions built).
-    let mut environment_maps: Vec<Option<EnvironmentLight>> = Vec::with_capacity(scene.entities.len());
+    let mut environment_maps: Vec<Option<(EnvironmentMap, &EnvironmentMapFile)>> = Vec::new();
     for e in &scene.entities {
         let Some(ValidLight::EnvironmentMap(file)) = &e.light else {
             environment_maps.push(None);
@@ -109,8 +109,7 @@ pub fn spawn(world: &mut World, scene: &ValidScene) -> Result<Vec<Entity>, Scene
         let texture = load_texture(&file.path, ColorSpace::Linear).map_err(|err| {
             SceneError::invalid(&scene.path, format!("entity '{}'", e.name), "light.map", err.to_string())
         })?;
-        let map = EnvironmentMap::new(texture, file.intensity, file.sampling);
-        environment_maps.push(Some(EnvironmentLight::map(map, file.rotation)));
+        environment_maps.push(Some((EnvironmentMap::new(texture, file.intensity, file.sampling), file)));
     }
 
     world.init_resource::<Assets<Mesh>>();
@@ -188,7 +187,12 @@ pub fn spawn(world: &mut World, scene: &ValidScene) -> Result<Vec<Entity>, Scene
                 entity.insert(l.clone());
             }
             Some(ValidLight::EnvironmentMap(_)) => {
-                entity.insert(environment_maps[i].take().expect("loaded above"));
+                let (map, file) = environment_maps[i].take().expect("loaded above");
+                let texture = entity.world_scope(|world| {
+                    let source = AssetSource::File(file.path.clone());
+                    world.resource_mut::<Assets<Texture>>().add_from(map.texture().clone(), source)
+                });
+                entity.insert(EnvironmentLight::map(map, texture, file.rotation));
             }
             Some(ValidLight::Area(l)) => {
                 entity.insert(*l);

@@ -223,7 +223,7 @@ fn trace_cameras_on_gpu(
         &prepared,
         &origin,
         |film, camera, options, samples| {
-            tracer.upload(&prepared.scene, &mut meshes, &mut uploads).map_err(|e| e.to_string())?;
+            tracer.upload(&prepared.scene, (&mut meshes, layout), &mut uploads).map_err(|e| e.to_string())?;
             let tables = (material_table, texture_pool);
             tracer.trace_into(film, camera, options, &control, tables, samples).map_err(|e| e.to_string())
         },

@@ -8,6 +8,8 @@ const LIGHT_TRIANGLE: u32 = 0u;
 const LIGHT_SPHERE: u32 = 1u;
 const LIGHT_PUNCTUAL: u32 = 2u;
 const LIGHT_ENVIRONMENT: u32 = 3u;
+// Drawn by `light_table.wgsl` from the environment table (`environment.wgsl`), not here.
+const LIGHT_ENVIRONMENT_MAP: u32 = 4u;
 const UNIFORM_SPHERE_PDF: f32 = 0.0795774715459477;
 
 // 160 bytes (`trace::gpu::scene::write_light`). The slots by kind:
@@ -16,7 +18,7 @@ const UNIFORM_SPHERE_PDF: f32 = 0.0795774715459477;
 //   sphere:      a centre and radius, d radiance
 //   punctual:    a `Punctual`: a its kind (bits), b position and cos inner, c direction and
 //                cos outer, d power
-//   environment: d radiance
+//   environment: d radiance (a map: its mean radiance)
 // uvs: a textured emitter triangle's corner uv sets (`mesh::uv_pair`), in a, b, c's order.
 struct TraceLight {
     // kind, a textured emitter's material (else NONE), alias bin, unused

@@ -17,7 +17,15 @@ fn sample_lights(p: vec3<f32>, u_light: f32, u: vec2<f32>) -> LightSample {
         index = lights[bin].header.z;
     }
     let l = lights[index];
-    var s = sample_light(l, p, u);
+    var s = no_light_sample();
+    if l.header.x == LIGHT_ENVIRONMENT_MAP {
+        let e = environment_map_sample(u);
+        if e.ok {
+            s = LightSample(true, e.wi, T_FAR, environment_map_radiance(e.wi), e.pdf, false, vec4<f32>(0.0));
+        }
+    } else {
+        s = sample_light(l, p, u);
+    }
     s.pdf *= l.table.y;
     if s.ok && l.header.y != NONE {
         s.radiance = emission_at(materials[l.header.y], s.uv);
@@ -40,10 +48,23 @@ fn pdf_emitter(instance: u32, prim: u32, p: vec3<f32>, q: vec3<f32>, n: vec3<f32
     return l.table.y * light_pdf_point(l, p, q, n);
 }
 
-// `LightSet::pdf_environment`.
-fn pdf_environment() -> f32 {
+// `LightSet::pdf_environment`: the density of drawing the unit direction wi.
+fn pdf_environment(wi: vec3<f32>) -> f32 {
     if params.environment == NONE {
         return 0.0;
     }
-    return lights[params.environment].table.y * UNIFORM_SPHERE_PDF;
+    let l = lights[params.environment];
+    if l.header.x == LIGHT_ENVIRONMENT_MAP {
+        return l.table.y * environment_map_pdf(wi);
+    }
+    return l.table.y * UNIFORM_SPHERE_PDF;
+}
+
+// `LightSet::environment_radiance`: Le from the unit direction wi.
+fn environment_radiance(wi: vec3<f32>) -> vec3<f32> {
+    let l = lights[params.environment];
+    if l.header.x == LIGHT_ENVIRONMENT_MAP {
+        return environment_map_radiance(wi);
+    }
+    return l.d.rgb;
 }

@@ -23,7 +23,7 @@ use candela_engine::image::TraceFilm;
 use candela_engine::material::gpu::GPU_MATERIAL_SIZE;
 use candela_engine::mesh::gpu::{GpuMeshes, MeshData, MeshKey, MeshSlice, MeshUploads, VertexPool};
 use candela_engine::sampling::SamplerKind;
-use candela_engine::texture::gpu::{TexturePool, pool_bytes};
+use candela_engine::texture::gpu::{TextureLayout, TexturePool, pool_bytes};
 use glam::DVec3;
 
 pub use self::scene::GpuScene;
@@ -57,10 +57,10 @@ const TILE: u32 = 8;
 
 /// The whole shader: the engine's twins, then the tracer's files.
 pub fn trace_shader_source() -> String {
-    use candela_engine::wgsl::{BSDF, LIGHTS, SAMPLER, SCATTER, TEXTURE, assemble};
+    use candela_engine::wgsl::{BSDF, ENVIRONMENT, LIGHTS, SAMPLER, SCATTER, TEXTURE, assemble};
     let pool = candela_engine::texture::gpu::pool_declarations(0, [8, 12, 13, 14]);
     let sources: Vec<&str> = std::iter::once(pool.as_str()).chain(TRACE_SOURCES).collect();
-    assemble(&[&BSDF, &SCATTER, &SAMPLER, &LIGHTS, &TEXTURE], &sources)
+    assemble(&[&BSDF, &SCATTER, &SAMPLER, &LIGHTS, &TEXTURE, &ENVIRONMENT], &sources)
 }
 
 /// The binding-free light sampler (`sample_light`, `light_pdf_point`) with what it needs, for
@@ -124,9 +124,10 @@ impl Pipelines {
 struct Uploaded {
     /// The scene these buffers hold (compared by address: a re-extracted scene is a new Arc).
     source: Arc<TraceScene>,
-    /// nodes, triangles, instances, lookup, lights: bindings 1–4 and 6 (5, the materials, 8,
-    /// the texture pool, and 9–11, the vertex pool, are the engine's shared tables).
-    buffers: [wgpu::Buffer; 5],
+    /// nodes, triangles, instances, lookup, lights, environment: bindings 1–4, 6 and 15 (5,
+    /// the materials, 8 and 12–14, the texture pool, and 9–11, the vertex pool, are the engine's
+    /// shared tables).
+    buffers: [wgpu::Buffer; 6],
     /// Where each mesh (by address) lies in the vertex pool, as the instances say, and the
     /// pool to bind.
     slices: HashMap<usize, MeshSlice>,
@@ -185,7 +186,7 @@ impl GpuTracer {
     pub fn upload(
         &mut self,
         scene: &Arc<TraceScene>,
-        meshes: &mut GpuMeshes,
+        (meshes, textures): (&mut GpuMeshes, &TextureLayout),
         uploads: &mut TraceUploads,
     ) -> Result<(), GpuError> {
         let gpu = self.gpu.clone();
@@ -219,7 +220,7 @@ impl GpuTracer {
             current.pool = pool;
             return Ok(());
         }
-        let flat = GpuScene::new(scene, &slices).map_err(|what| GpuError::Unsupported {
+        let flat = GpuScene::new(scene, &slices, textures).map_err(|what| GpuError::Unsupported {
             adapter: gpu.summary.to_string(),
             what: format!("trace: {what}"),
         })?;
@@ -229,6 +230,7 @@ impl GpuTracer {
             ("instances", &flat.instances, scene::GPU_INSTANCE_SIZE),
             ("lookups", &flat.lookup, 4),
             ("lights", &flat.lights, scene::GPU_LIGHT_SIZE),
+            ("environment table", &flat.environment_table, 4),
         ];
         for (what, bytes, _) in &parts {
             gpu.check_buffer(&format!("the traced scene's {what}"), bytes.len() as u64)?;
@@ -240,7 +242,7 @@ impl GpuTracer {
                 let geometry = flat.geometry_nodes as usize * scene::GPU_NODE_SIZE;
                 gpu.queue.write_buffer(nodes, geometry as u64, &flat.nodes.0[geometry..]);
                 let fresh = |i: usize| gpu.storage_with(parts[i].0, &parts[i].1.0, parts[i].2);
-                [nodes.clone(), triangles.clone(), fresh(2), fresh(3), fresh(4)]
+                [nodes.clone(), triangles.clone(), fresh(2), fresh(3), fresh(4), fresh(5)]
             }
             None => parts.map(|(what, bytes, element)| gpu.storage_with(what, &bytes.0, element)),
         })?;
@@ -330,7 +332,7 @@ impl GpuTracer {
             let sums = buffer("trace sums", U::STORAGE | U::COPY_SRC | U::COPY_DST);
             let staging = buffer("trace readback", U::MAP_READ | U::COPY_DST);
             let params = gpu.buffer_with("trace params", U::UNIFORM, &[0; PARAMS_SIZE]);
-            let [nodes, triangles, instances, lookup, lights] = &scene.buffers;
+            let [nodes, triangles, instances, lookup, lights, environment] = &scene.buffers;
             let layout = pipeline.get_bind_group_layout(0);
             let pool = &scene.pool;
             let group = gpu.bind_buffers(
@@ -352,6 +354,7 @@ impl GpuTracer {
                     &texture_pool.parts[1],
                     &texture_pool.parts[2],
                     &texture_pool.parts[3],
+                    environment,
                 ],
             );
             (sums, staging, params, group)
@@ -465,8 +468,8 @@ impl GpuTracer {
                 (12, &parts[1]),
                 (13, &parts[2]),
                 (14, &parts[3]),
-                (15, &input),
-                (16, &hits),
+                (16, &input),
+                (17, &hits),
             ];
             let entries: Vec<wgpu::BindGroupEntry> = bindings
                 .iter()

@@ -54,6 +54,12 @@ struct Params {
 @group(0) @binding(9) var<storage, read> pool_indices: array<u32>;
 @group(0) @binding(10) var<storage, read> pool_frames: array<vec4<f32>>;
 @group(0) @binding(11) var<storage, read> pool_uvs: array<vec4<f32>>;
+// The environment map's record and tables (`environment.wgsl`; four zero words without one).
+@group(0) @binding(15) var<storage, read> environment_table: array<u32>;
+
+fn environment_word(i: u32) -> u32 {
+    return environment_table[i];
+}
 
 // The pool's vertices of triangle `prim` of an instance's mesh.
 fn pool_triangle(instance: u32, prim: u32) -> vec3<u32> {
@@ -226,11 +232,12 @@ fn path_radiance(first: Ray, sampler: ptr<function, PixelSampler>, max_depth: i3
         let hit = scene_intersect(ray, T_FAR);
         if !hit.ok {
             if params.environment != NONE {
+                let dir = normalize(ray.dir);
                 var w = 1.0;
                 if !prev_delta {
-                    w = power_heuristic(prev_pdf, pdf_environment());
+                    w = power_heuristic(prev_pdf, pdf_environment(dir));
                 }
-                l += beta * lights[params.environment].d.rgb * w;
+                l += beta * environment_radiance(dir) * w;
             }
             break;
         }
@@ -366,9 +373,9 @@ fn trace_sample(@builtin(global_invocation_id) id: vec3<u32>) {
 // --- Ray queries for tests and benchmarks: closest hit and occlusion of given rays ---
 
 // Per ray: origin and t_max, then direction.
-@group(0) @binding(15) var<storage, read> probe_rays: array<vec4<f32>>;
+@group(0) @binding(16) var<storage, read> probe_rays: array<vec4<f32>>;
 // Per ray: the bits of t (of −1: no hit), instance, triangle index, occluded before t_max (1/0).
-@group(0) @binding(16) var<storage, read_write> probe_hits: array<vec4<u32>>;
+@group(0) @binding(17) var<storage, read_write> probe_hits: array<vec4<u32>>;
 
 @compute @workgroup_size(64)
 fn probe(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {

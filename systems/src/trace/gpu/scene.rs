@@ -14,6 +14,7 @@ use std::sync::Arc;
 use candela_engine::gpu_bytes::GpuBytes;
 use candela_engine::light::gpu::{NO_SHADOW, write_emissive_triangle, write_punctual};
 use candela_engine::mesh::gpu::MeshSlice;
+use candela_engine::texture::gpu::TextureLayout;
 use glam::{Vec3, Vec4};
 
 use super::super::bvh::{Bvh, MAX_DEPTH, PADDING};
@@ -40,6 +41,8 @@ pub struct GpuScene {
     pub instances: GpuBytes,
     pub lookup: GpuBytes,
     pub lights: GpuBytes,
+    /// The environment map's table (`EnvironmentMap::gpu_table`); four zero words without one.
+    pub environment_table: GpuBytes,
     pub tlas_root: u32,
     pub instance_count: u32,
     pub light_count: u32,
@@ -49,12 +52,13 @@ pub struct GpuScene {
 impl GpuScene {
     /// Flattens `scene`, whose meshes lie in the vertex pool at `slices` (by the mesh's
     /// address; spheres need none); an error names what the GPU walk could not hold (a tree
-    /// deeper than its stack, which the builder's cap rules out) or trace (an environment map:
-    /// its WGSL twin is not written yet).
-    pub fn new(scene: &TraceScene, slices: &HashMap<usize, MeshSlice>) -> Result<GpuScene, String> {
-        if scene.lights.lights.iter().any(|l| matches!(l, Light::EnvironmentMap(_))) {
-            return Err("an environment map (traced on the CPU only, for now)".into());
-        }
+    /// deeper than its stack, which the builder's cap rules out). An environment map's image is
+    /// read from the texture pool laid out as `textures`.
+    pub fn new(
+        scene: &TraceScene,
+        slices: &HashMap<usize, MeshSlice>,
+        textures: &TextureLayout,
+    ) -> Result<GpuScene, String> {
         let mut out = GpuScene { environment: NONE, ..GpuScene::default() };
         let (mut node_count, mut slot_count) = (0u32, 0u32);
         let mut roots: HashMap<*const TraceMesh, u32> = HashMap::new();
@@ -124,6 +128,19 @@ impl GpuScene {
             out.light_count = scene.lights.lights.len() as u32;
         }
         out.environment = scene.lights.environment_index().unwrap_or(NONE);
+        out.environment_table = match out.environment {
+            NONE => GpuBytes::new(),
+            index => match &scene.lights.lights[index as usize] {
+                Light::EnvironmentMap(placed) => {
+                    let texture = placed.texture.ok_or("an environment map that is not a texture asset")?;
+                    placed.map.gpu_table(placed.world_from_map, textures.of(texture).0)
+                }
+                _ => GpuBytes::new(),
+            },
+        };
+        if out.environment_table.is_empty() {
+            out.environment_table.u32s(&[0; 4]);
+        }
         Ok(out)
     }
 
@@ -134,7 +151,10 @@ impl GpuScene {
 
     /// Bytes to upload in all.
     pub fn bytes(&self) -> usize {
-        [&self.nodes, &self.triangles, &self.instances, &self.lookup, &self.lights].iter().map(|b| b.len()).sum()
+        [&self.nodes, &self.triangles, &self.instances, &self.lookup, &self.lights, &self.environment_table]
+            .iter()
+            .map(|b| b.len())
+            .sum()
     }
 }
 
@@ -188,7 +208,7 @@ pub fn write_light(out: &mut GpuBytes, light: &Light, (keep, alias, pmf): (f32, 
         Light::Sphere { .. } => (1, 0.0, None),
         Light::Punctual(_) => (2, 0.0, None),
         Light::Environment { .. } => (3, 0.0, None),
-        Light::EnvironmentMap(_) => unreachable!("refused by GpuScene::new"),
+        Light::EnvironmentMap(_) => (4, 0.0, None),
     };
     out.u32s(&[kind, texture.map_or(NONE, |t| t.material), alias, 0]);
     out.f32s(&[keep, pmf, area, 0.0]);
@@ -202,7 +222,9 @@ pub fn write_light(out: &mut GpuBytes, light: &Light, (keep, alias, pmf): (f32, 
         Light::Environment { radiance } => {
             out.f32s(&[0.0; 12]).f32s(&xyz0(*radiance));
         }
-        Light::EnvironmentMap(_) => unreachable!("refused by GpuScene::new"),
+        Light::EnvironmentMap(placed) => {
+            out.f32s(&[0.0; 12]).f32s(&xyz0(placed.map.mean_radiance()));
+        }
     }
     debug_assert!(out.len() <= start + 80, "a light's slots overflow their 80 bytes");
     out.0.resize(start + 80, 0);
