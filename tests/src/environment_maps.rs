@@ -100,3 +100,17 @@ pub fn sky_and_sun(
         }
     })
 }
+
+/// A studio: dim walls of `ambient` and `lights` soft sources — (unit direction, angular
+/// radius, radiance) — each a disc fading out over its outer third.
+pub fn studio(width: u32, height: u32, ambient: Vec3, lights: &[(Vec3, f32, Vec3)]) -> Panorama {
+    Panorama::from_direction(width, height, |d| {
+        let mut radiance = ambient;
+        for &(direction, radius, light) in lights {
+            let angle = d.dot(direction).clamp(-1.0, 1.0).acos();
+            let fade = ((radius - angle) / (radius / 3.0)).clamp(0.0, 1.0);
+            radiance += light * fade;
+        }
+        radiance
+    })
+}

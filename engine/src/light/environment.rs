@@ -201,7 +201,9 @@ impl PartialEq for PlacedEnvironment {
     /// The same map (one load is one `Arc`), placed alike: the frame's lights are compared every
     /// frame, and comparing the maps' texels would cost what loading them did.
     fn eq(&self, other: &PlacedEnvironment) -> bool {
-        Arc::ptr_eq(&self.map, &other.map) && self.world_from_map == other.world_from_map && self.texture == other.texture
+        Arc::ptr_eq(&self.map, &other.map)
+            && self.world_from_map == other.world_from_map
+            && self.texture == other.texture
     }
 }
 

@@ -50,7 +50,12 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) g
 /// the texture pool's four parts (the map alone) and the environment table.
 fn placed_map(sun: f32) -> (PlacedEnvironment, GpuBytes, GpuBytes) {
     let sun_direction = Vec3::new(0.4, 0.5, -0.7).normalize();
-    let panorama = sky_and_sun(64, 32, (Vec3::new(0.2, 0.3, 0.5), Vec3::splat(0.1)), (Vec3::splat(sun), sun_direction, 4f32.to_radians()));
+    let panorama = sky_and_sun(
+        64,
+        32,
+        (Vec3::new(0.2, 0.3, 0.5), Vec3::splat(0.1)),
+        (Vec3::splat(sun), sun_direction, 4f32.to_radians()),
+    );
     let mut textures = Assets::<Texture>::default();
     let handle = textures.add(panorama.texture());
     let (pool, layout) = pool_bytes(&textures);
@@ -69,7 +74,13 @@ fn run(gpu: &candela_engine::backend::GpuContext, pool: &GpuBytes, table: &GpuBy
     let constants = [("TEXTURE_PART_SHIFT", shift as f64), ("TEXTURE_POOL_SPLIT", 0.0)];
     let n = queries.len() / 16;
     let empty = [0u8; 16];
-    f32s(&run_compute_with(gpu, (&source, &constants), &[&pool.0, &empty, &empty, &empty, &table.0, &queries.0], n as u32, (n * 48) as u64))
+    f32s(&run_compute_with(
+        gpu,
+        (&source, &constants),
+        &[&pool.0, &empty, &empty, &empty, &table.0, &queries.0],
+        n as u32,
+        (n * 48) as u64,
+    ))
 }
 
 /// |gpu − cpu| ≤ relative·|cpu| + absolute.
@@ -89,7 +100,8 @@ fn the_wgsl_environment_map_matches_the_rust_one() {
     let (placed, pool, table) = placed_map(1e3);
     let mut r = Random::new(41);
     let mut queries = GpuBytes::new();
-    let cases: Vec<(Vec2, Vec2)> = (0..N).map(|_| (Vec2::new(r.unit(), r.unit()), Vec2::new(r.unit(), r.unit()))).collect();
+    let cases: Vec<(Vec2, Vec2)> =
+        (0..N).map(|_| (Vec2::new(r.unit(), r.unit()), Vec2::new(r.unit(), r.unit()))).collect();
     for (u, uv) in &cases {
         queries.f32s(&[u.x, u.y, uv.x, uv.y]);
     }
@@ -101,7 +113,8 @@ fn the_wgsl_environment_map_matches_the_rust_one() {
             match placed.sample(*u) {
                 None => assert_eq!(o[3], -1.0, "draw {i}: the GPU drew where Rust did not"),
                 Some((wi, pdf)) => {
-                    let same = (Vec3::new(o[0], o[1], o[2]) - wi).abs().max_element() <= 1e-3 && close(pdf, o[3], 1e-3, 0.0);
+                    let same =
+                        (Vec3::new(o[0], o[1], o[2]) - wi).abs().max_element() <= 1e-3 && close(pdf, o[3], 1e-3, 0.0);
                     drawn_elsewhere += !same as usize;
                 }
             }
@@ -116,8 +129,14 @@ fn the_wgsl_environment_map_matches_the_rust_one() {
             assert!(within, "direction {i} {d}: Le {le} against {:?}", &o[4..7]);
             pdf_elsewhere += !close(placed.pdf(d), o[7], 1e-3, 0.0) as usize;
         }
-        println!("environment map on {}: {drawn_elsewhere} draws and {pdf_elsewhere} pdfs of {N} in another cell", gpu.summary);
-        assert!(drawn_elsewhere * 500 <= N && pdf_elsewhere * 500 <= N, "{drawn_elsewhere} draws, {pdf_elsewhere} pdfs differ");
+        println!(
+            "environment map on {}: {drawn_elsewhere} draws and {pdf_elsewhere} pdfs of {N} in another cell",
+            gpu.summary
+        );
+        assert!(
+            drawn_elsewhere * 500 <= N && pdf_elsewhere * 500 <= N,
+            "{drawn_elsewhere} draws, {pdf_elsewhere} pdfs differ"
+        );
     });
 }
 

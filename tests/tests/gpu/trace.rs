@@ -47,6 +47,7 @@ fn equality_scenes() -> Vec<PathBuf> {
         scene("furnace.ron"),
         scene("textured.ron"),
         scene("materials_textured.ron"),
+        scene("env_spheres.ron"),
     ];
     scenes.extend(hard);
     scenes
@@ -173,7 +174,9 @@ fn the_same_sample_streams_give_the_same_paths() {
 
 fn tracer_for(gpu: &Arc<candela_engine::backend::GpuContext>, scene: TraceScene) -> GpuTracer {
     let mut tracer = GpuTracer::new(gpu.clone()).expect("the trace pipelines build");
-    tracer.upload(&Arc::new(scene), (&mut Default::default(), &Default::default()), &mut Default::default()).expect("the scene uploads");
+    tracer
+        .upload(&Arc::new(scene), (&mut Default::default(), &Default::default()), &mut Default::default())
+        .expect("the scene uploads");
     tracer
 }
 
