@@ -264,6 +264,7 @@ mod tests {
             let placed = PlacedEnvironment {
                 map: Arc::new(map(1.0, sampling)),
                 world_from_map: Quat::from_rotation_x(0.7) * Quat::from_rotation_y(-1.2),
+                texture: None,
             };
             let r = sphere_test(&Chi2Config::default(), |_, u| placed.sample(u).map(|(d, _)| d), |d| placed.pdf(d));
             assert!(r.passes(1e-3), "{sampling:?}: {r:?}");
