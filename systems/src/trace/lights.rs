@@ -66,7 +66,8 @@ pub struct LightSample {
 
 impl Light {
     /// A point or direction on this light as seen from `p`, by the unit-square sample `u`
-    /// (its WGSL twin, `sample_light`, takes the light's record: neither reads a table).
+    /// (its WGSL twin, `sample_light`, takes the light's record: neither reads a table; an
+    /// environment map's twin, which reads the map's, is in `light_table.wgsl`).
     pub fn sample(&self, p: Vec3, u: Vec2) -> Option<LightSample> {
         let sample = match *self {
             Light::EnvironmentMap(ref map) => {
@@ -203,7 +204,7 @@ impl LightSet {
         self.environment
     }
 
-    /// Le arriving from the direction `d` (unit), if there is an environment.
+    /// Le arriving from the direction `d` (normalised here), if there is an environment.
     pub fn environment_radiance(&self, d: Vec3) -> Option<Vec3> {
         self.environment.map(|i| match &self.lights[i as usize] {
             Light::Environment { radiance } => *radiance,
@@ -233,7 +234,7 @@ impl LightSet {
         table.pmf(index as usize) * self.lights[index as usize].pdf_point(p, q, n)
     }
 
-    /// Density of sampling direction `wi` from the environment (0 without one).
+    /// Density of sampling direction `wi` (normalised here) from the environment (0 without one).
     pub fn pdf_environment(&self, wi: Vec3) -> f32 {
         match (self.table.as_ref(), self.environment) {
             (Some(t), Some(i)) => {

@@ -1,7 +1,7 @@
 // Sampling one light for next-event estimation: the WGSL twin of `trace/lights.rs`' `Light`.
 // Emissive triangles uniformly by area, spheres by the cone they subtend, delta lights
 // directly, a constant environment uniformly over the sphere. Reads no binding (the scene's
-// table over the lights is `light_table.wgsl`'s). Needs `lights.wgsl` (punctual arrival),
+// table over the lights is `light_table.wgsl`'s, which also draws an environment map). Needs `lights.wgsl` (punctual arrival),
 // `warp.wgsl` and `geometry.wgsl` (the sphere's intersection).
 
 const LIGHT_TRIANGLE: u32 = 0u;
