@@ -84,6 +84,10 @@ fn info_prints_entities_and_the_same_plan_the_engine_reports() {
     assert!(plan.contains("simulate   skipped: nothing is animated"));
     assert!(plan.contains("shadow     runs"), "the area light casts shadows");
     assert!(stdout.contains("numerical warnings:\n  none\n"), "{stdout}");
+    assert!(stdout.contains("environment         none"), "{stdout}");
+    // A map's environment: its size and mean radiance.
+    let out = candela(&["info", "scenes/env_spheres.ron"]);
+    assert!(text(&out.stdout).contains("environment         map 256×128, mean radiance ["), "{}", text(&out.stdout));
 }
 
 /// On a headless machine (no `XDG_RUNTIME_DIR`) listing the GPU adapters prints no driver

@@ -1,5 +1,6 @@
-//! `candela info SCENE|FILE.glb`: the entities by kind, each glTF file's import report (counts
-//! of what was read, and what was skipped and why), the numerical warnings, the memory estimate, the
+//! `candela info SCENE|FILE.glb`: the entities by kind (and the environment), each glTF file's
+//! import report (counts of what was read, and what was skipped and why), the numerical
+//! warnings, the memory estimate, the
 //! GPU adapters found, the backend and the frame plan (each pass, where it runs or why it is
 //! skipped).
 
@@ -7,9 +8,23 @@ use std::path::Path;
 
 use candela_engine::assets::Assets;
 use candela_engine::backend::{AdapterSummary, BackendChoice, gpu};
-use candela_engine::components::{Camera, DirectionalLight, Mesh3d, Name, PointLight, SpotLight};
+use candela_engine::components::{Camera, DirectionalLight, EnvironmentLight, Mesh3d, Name, PointLight, SpotLight};
 use candela_engine::mesh::Mesh;
 use candela_systems::Error;
+
+/// The scene's environment lights: none, constants (their radiance), or a map (its size, its
+/// mean radiance and its sampling).
+fn environment(world: &mut bevy_ecs::world::World) -> String {
+    let lights: Vec<EnvironmentLight> = world.query::<&EnvironmentLight>().iter(world).cloned().collect();
+    match lights.iter().find_map(|l| l.map.as_ref()) {
+        Some(map) => {
+            let (t, mean) = (map.texture(), map.mean_radiance());
+            format!("map {}×{}, mean radiance {mean:.4}", t.width(), t.height())
+        }
+        None if lights.is_empty() => "none".into(),
+        None => format!("constant {:.4}", lights.iter().map(|l| l.radiance).sum::<glam::Vec3>()),
+    }
+}
 
 pub fn run(scene: &Path, backend: Option<BackendChoice>) -> Result<(), Error> {
     let mut engine = candela_systems::engine_for_scene_file(scene)?;
@@ -34,6 +49,7 @@ pub fn run(scene: &Path, backend: Option<BackendChoice>) -> Result<(), Error> {
     println!("  directional lights  {dirs}");
     let features = world.resource::<candela_engine::SceneFeatures>().clone();
     println!("  area lights         {} emissive mesh(es)", features.emissive_meshes);
+    println!("  environment         {}", environment(world));
     println!("  casting shadows     {} light(s)", features.shadow_casting_lights);
     let textures = world.resource::<Assets<candela_engine::texture::Texture>>().len();
     println!("  textures            {textures} ({} textured mesh(es))", features.textured_meshes);
