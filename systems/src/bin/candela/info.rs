@@ -1,8 +1,7 @@
 //! `candela info SCENE|FILE.glb`: the entities by kind (and the environment), each glTF file's
 //! import report (counts of what was read, and what was skipped and why), the numerical
-//! warnings, the memory estimate, the
-//! GPU adapters found, the backend and the frame plan (each pass, where it runs or why it is
-//! skipped).
+//! warnings, the memory estimate, the GPU adapters found, the backend and the frame plan (each
+//! pass, where it runs or why it is skipped).
 
 use std::path::Path;
 
