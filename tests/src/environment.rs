@@ -110,34 +110,61 @@ pub fn a_white_map_returns_the_albedo(on: &On) {
 /// facing +x sees half of each: (A + B)/2. Direct lighting, 256 spp, within 5σ of the frame
 /// mean; the negative control — the other plane's value — is rejected by 10σ or more.
 pub fn a_two_hemisphere_map_gives_the_closed_form_irradiance(on: &On) {
-    let (a, b) = (Vec3::new(1.0, 0.5, 0.25), Vec3::new(0.125, 0.25, 1.0));
+    let (a, b) = HEMISPHERES;
+    for (name, normal, expected, other) in [("up", Vec3::Y, a, (a + b) * 0.5), ("sideways", Vec3::X, (a + b) * 0.5, a)]
+    {
+        hemisphere_plane(on, (name, normal), "", direct(256), (expected, other));
+    }
+}
+
+/// The Whitted integrator samples lights alone, without MIS: under `sampling: Compensated`,
+/// which leaves what is darker than the map's mean to BSDF sampling, it draws the map by
+/// luminance instead (`sample_light_without_mis`), so the plane facing +x — half of what it
+/// sees is the darker lower hemisphere, which compensated sampling never draws — still gets
+/// (A + B)/2, within 5σ (256 spp); the control as above. (Drawing from the compensated
+/// distribution gave A/2, the lower hemisphere lost.) CPU only: Whitted runs there.
+pub fn whitted_lights_by_a_compensated_map_without_bias(on: &On) {
+    let (a, b) = HEMISPHERES;
+    let whitted = TraceOptions { spp: 256, integrator: Integrator::Whitted, ..TraceOptions::default() };
+    hemisphere_plane(on, ("whitted", Vec3::X), ", sampling: Compensated", whitted, ((a + b) * 0.5, a));
+}
+
+/// The two hemispheres' radiances, A above the horizon and B below.
+const HEMISPHERES: (Vec3, Vec3) = (Vec3::new(1.0, 0.5, 0.25), Vec3::new(0.125, 0.25, 1.0));
+
+/// A white Lambertian quad facing `normal` under the hemispheres map (Environment `fields`),
+/// seen straight on from 3 m, traced with `options`: its frame mean within 5σ of `expected`,
+/// and `other` 10σ or more away.
+fn hemisphere_plane(
+    on: &On,
+    (name, normal): (&str, Vec3),
+    fields: &str,
+    options: TraceOptions,
+    (expected, other): (Vec3, Vec3),
+) {
+    let (a, b) = HEMISPHERES;
     // 128 rows: the bilinear filter blends the hemispheres within half a row of the horizon,
     // where a plane facing up sees them at cos θ < π/256, so the blend moves its irradiance by
     // a fraction of order (π/256)² ≈ 1.5·10⁻⁴, under the 5σ bound (at 32 rows it was 16× that,
     // 10⁻³: about 1σ).
     let map = hemispheres(256, 128, a, b);
-    for (name, normal, expected, other) in [("up", Vec3::Y, a, (a + b) * 0.5), ("sideways", Vec3::X, (a + b) * 0.5, a)]
-    {
-        // A quad facing `normal`, seen straight on from 3 m; the camera frames its middle.
-        let eye = normal * 3.0;
-        let up = if normal == Vec3::Y { Vec3::NEG_Z } else { Vec3::Y };
-        let ron_camera = camera(eye, Vec3::ZERO, up, 0.5, 16);
-        let facing = if normal == Vec3::Y {
-            "Trs(rotation: AxisAngle(axis: (1, 0, 0), degrees: -90))"
-        } else {
-            "Trs(rotation: AxisAngle(axis: (0, 1, 0), degrees: 90))"
-        };
-        let entities = format!(
-            r#"{ron_camera}
+    let up = if normal == Vec3::Y { Vec3::NEG_Z } else { Vec3::Y };
+    let ron_camera = camera(normal * 3.0, Vec3::ZERO, up, 0.5, 16);
+    let facing = if normal == Vec3::Y {
+        "Trs(rotation: AxisAngle(axis: (1, 0, 0), degrees: -90))"
+    } else {
+        "Trs(rotation: AxisAngle(axis: (0, 1, 0), degrees: 90))"
+    };
+    let entities = format!(
+        r#"{ron_camera}
         (name: "plane", transform: {facing}, mesh: Quad, material: "white"),"#
-        );
-        let path = scene_with_map(name, &map, ("Identity", ""), r#""white": Diffuse(albedo: 1)"#, &entities);
-        let mut e = on.place(engine(&path));
-        let (got, sigma) = frame_mean(&on.trace(&mut e, 16, 16, direct(256)));
-        println!("hemispheres, plane {name}: {got} against {expected} (σ {sigma})");
-        assert!(((got - expected).abs() - 5.0 * sigma).max_element() <= 1e-6, "{name}: {got} against {expected}");
-        assert!((got - other).abs().max_element() >= 10.0 * sigma.max_element(), "{name}: the control is not rejected");
-    }
+    );
+    let path = scene_with_map(name, &map, ("Identity", fields), r#""white": Diffuse(albedo: 1)"#, &entities);
+    let mut e = on.place(engine(&path));
+    let (got, sigma) = frame_mean(&on.trace(&mut e, 16, 16, options));
+    println!("hemispheres, plane {name}: {got} against {expected} (σ {sigma})");
+    assert!(((got - expected).abs() - 5.0 * sigma).max_element() <= 1e-6, "{name}: {got} against {expected}");
+    assert!((got - other).abs().max_element() >= 10.0 * sigma.max_element(), "{name}: the control is not rejected");
 }
 
 /// The colour the first camera's centre pixel sees of the background, looking along `dir`.

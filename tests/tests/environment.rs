@@ -21,3 +21,8 @@ fn an_asymmetric_map_shows_its_orientation() {
 fn importance_sampling_a_sun_beats_uniform_sampling() {
     candela_tests::environment::importance_sampling_a_sun_beats_uniform_sampling(&On::Cpu);
 }
+
+#[test]
+fn whitted_lights_by_a_compensated_map_without_bias() {
+    candela_tests::environment::whitted_lights_by_a_compensated_map_without_bias(&On::Cpu);
+}

@@ -17,7 +17,8 @@
 //! against); `Compensated` subtracts the sphere's mean luminance first (pbrt-v4's and
 //! Mitsuba's MIS compensation, Karlík et al. 2019), leaving what is darker than the mean to
 //! BSDF sampling — unbiased only where the integrator weighs both by MIS (the path and direct
-//! integrators do).
+//! integrators do); an estimator that samples lights alone (Whitted) draws by luminance from
+//! the map's second distribution (`sample_without_mis`).
 
 use std::f32::consts::PI;
 use std::sync::Arc;
@@ -51,6 +52,9 @@ pub struct EnvironmentMap {
     /// Radiance scale.
     intensity: f32,
     distribution: Option<Distribution2D>,
+    /// With `Compensated` sampling, the luminance distribution, for estimators without MIS
+    /// (`sample_without_mis`); `None` otherwise, where `distribution` serves them too.
+    without_mis: Option<Distribution2D>,
     /// ∫ Le dω / 4π: the constant environment of the same power.
     mean: Vec3,
 }
@@ -100,8 +104,11 @@ impl EnvironmentMap {
             / (4.0 * std::f64::consts::PI))
             .as_vec3()
             * intensity;
-        let distribution = if intensity > 0.0 { Distribution2D::new(&weights, w, h) } else { None };
-        EnvironmentMap { texture, intensity, distribution, mean }
+        let lit = intensity > 0.0;
+        let distribution = if lit { Distribution2D::new(&weights, w, h) } else { None };
+        let compensated = sampling == EnvironmentSampling::Compensated;
+        let without_mis = if lit && compensated { Distribution2D::new(&weight(0.0), w, h) } else { None };
+        EnvironmentMap { texture, intensity, distribution, without_mis, mean }
     }
 
     pub fn texture(&self) -> &Texture {
@@ -117,7 +124,7 @@ impl EnvironmentMap {
         self.mean
     }
 
-    /// Le along the map-frame direction `d` (unit), towards which light arrives from.
+    /// Le arriving from the map-frame direction `d` (unit).
     pub fn radiance(&self, d: Vec3) -> Vec3 {
         bilinear(&self.texture, 0, WRAP, direction_to_uv(d)).truncate() * self.intensity
     }
@@ -125,9 +132,13 @@ impl EnvironmentMap {
     /// A map-frame direction drawn with density ∝ Le sin θ per cell, with its solid-angle
     /// density; `None` for a black map, or a draw at a pole.
     pub fn sample(&self, u: Vec2) -> Option<(Vec3, f32)> {
-        let (uv, pdf_uv) = self.distribution.as_ref()?.sample(u);
-        let (d, sin_theta) = uv_to_direction(uv);
-        (sin_theta > 0.0 && pdf_uv > 0.0).then(|| (d, pdf_uv / (2.0 * PI * PI * sin_theta)))
+        draw(self.distribution.as_ref()?, u)
+    }
+
+    /// `sample` for an estimator that samples lights alone, without MIS: by luminance under
+    /// `Compensated` sampling too, so no direction with light has pdf 0.
+    pub fn sample_without_mis(&self, u: Vec2) -> Option<(Vec3, f32)> {
+        draw(self.without_mis.as_ref().or(self.distribution.as_ref())?, u)
     }
 
     /// The solid-angle density with which `sample` draws the map-frame direction `d`.
@@ -164,6 +175,13 @@ impl EnvironmentMap {
         out.f32s(marginal).f32s(conditional).f32s(pdf);
         out
     }
+}
+
+/// A map-frame direction drawn from `distribution` over the image, with its solid-angle density.
+fn draw(distribution: &Distribution2D, u: Vec2) -> Option<(Vec3, f32)> {
+    let (uv, pdf_uv) = distribution.sample(u);
+    let (d, sin_theta) = uv_to_direction(uv);
+    (sin_theta > 0.0 && pdf_uv > 0.0).then(|| (d, pdf_uv / (2.0 * PI * PI * sin_theta)))
 }
 
 fn texel_luminance(texture: &Texture, x: usize, y: usize) -> f32 {
@@ -216,6 +234,11 @@ impl PlacedEnvironment {
     /// A world direction and its density (`EnvironmentMap::sample`).
     pub fn sample(&self, u: Vec2) -> Option<(Vec3, f32)> {
         self.map.sample(u).map(|(d, pdf)| (self.world_from_map * d, pdf))
+    }
+
+    /// `EnvironmentMap::sample_without_mis`, in the world.
+    pub fn sample_without_mis(&self, u: Vec2) -> Option<(Vec3, f32)> {
+        self.map.sample_without_mis(u).map(|(d, pdf)| (self.world_from_map * d, pdf))
     }
 
     pub fn pdf(&self, d: Vec3) -> f32 {

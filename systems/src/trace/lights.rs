@@ -70,11 +70,7 @@ impl Light {
     /// environment map's twin, which reads the map's, is in `light_table.wgsl`).
     pub fn sample(&self, p: Vec3, u: Vec2) -> Option<LightSample> {
         let sample = match *self {
-            Light::EnvironmentMap(ref map) => {
-                let (wi, pdf) = map.sample(u)?;
-                let radiance = map.radiance(wi);
-                LightSample { wi, distance: f32::INFINITY, radiance, pdf, delta: false, emission: None }
-            }
+            Light::EnvironmentMap(ref map) => environment_sample(map, map.sample(u)?),
             Light::Triangle {
                 emitter: EmissiveTriangle { vertices: v, normal, radiance, two_sided },
                 area,
@@ -225,6 +221,15 @@ impl LightSet {
         self.lights[index].sample(p, u)
     }
 
+    /// `sample_light` for an estimator that samples lights alone, without MIS (Whitted): an
+    /// environment map drawn by luminance even under `Compensated` sampling.
+    pub fn sample_light_without_mis(&self, index: usize, p: Vec3, u: Vec2) -> Option<LightSample> {
+        match &self.lights[index] {
+            Light::EnvironmentMap(map) => Some(environment_sample(map, map.sample_without_mis(u)?)),
+            light => light.sample(p, u),
+        }
+    }
+
     /// Solid-angle density with which `sample` would pick the emitter point `q` (normal `n`)
     /// of (instance, prim) from `p`; 0 if that emitter is not sampled.
     pub fn pdf_emitter(&self, instance: u32, prim: u32, p: Vec3, q: Vec3, n: Vec3) -> f32 {
@@ -247,6 +252,11 @@ impl LightSet {
             _ => 0.0,
         }
     }
+}
+
+/// The light from the direction `wi` drawn from `map` with density `pdf`.
+fn environment_sample(map: &PlacedEnvironment, (wi, pdf): (Vec3, f32)) -> LightSample {
+    LightSample { wi, distance: f32::INFINITY, radiance: map.radiance(wi), pdf, delta: false, emission: None }
 }
 
 /// cos θ_max of the cone a sphere subtends from p, or None from inside — and from the sphere's

@@ -64,7 +64,7 @@ pub fn radiance(
         }
         _ => {
             for index in 0..scene.lights.lights.len() {
-                let Some(ls) = scene.lights.sample_light(index, si.p, sampler.next_2d()) else { continue };
+                let Some(ls) = scene.lights.sample_light_without_mis(index, si.p, sampler.next_2d()) else { continue };
                 let wi_local = frame.to_local(ls.wi);
                 let f = material.surface.eval_local(wo_local, wi_local) * wi_local.z.abs();
                 if f == Vec3::ZERO || ls.wi.dot(ng) * wi_local.z <= 0.0 {
