@@ -21,6 +21,9 @@ use crate::{On, engine, temp_dir};
 
 /// Pixels across; the halves meet at the middle column, and `BAND` columns either side of it
 /// are left out (a pixel's samples and footprint may reach across).
+/// A pass's frame of a scene file.
+type FrameOf<'a> = &'a dyn Fn(&Path) -> Film;
+
 const SIDE: u32 = 32;
 const BAND: u32 = 3;
 
@@ -137,7 +140,7 @@ pub fn every_scalar_and_tint_parameter_reads_its_texture(on: &On) {
             on.trace(&mut e, SIDE, SIDE, direct).mean()
         };
         let rastered = |p: &Path| raster(on, p);
-        let mut passes: Vec<(&str, &dyn Fn(&Path) -> Film)> = vec![("trace", &traced)];
+        let mut passes: Vec<(&str, FrameOf)> = vec![("trace", &traced)];
         if !case.lit_through {
             passes.push(("raster", &rastered));
         }

@@ -21,7 +21,8 @@ use super::normal_map::above_horizon;
 pub fn dual_basis(e1: Vec3, e2: Vec3) -> Option<[Vec3; 2]> {
     let (a, b, c) = (e1.dot(e1), e1.dot(e2), e2.dot(e2));
     let det = a * c - b * b;
-    if !(det > 0.0) {
+    // NaN (from infinite edges) counts as degenerate too.
+    if det.is_nan() || det <= 0.0 {
         return None;
     }
     Some([(e1 * c - e2 * b) / det, (e2 * a - e1 * b) / det])

@@ -229,6 +229,10 @@ type ShadowedLights<'w, 's> = Query<
     ),
 >;
 
+/// A shadow caster as the pass queries it: entity, mesh, placement, bounds and material.
+type CasterItem =
+    (Entity, &'static Mesh3d, &'static GlobalTransform, &'static WorldAabb, Option<&'static MeshMaterial>);
+
 /// What the shadow pass reads and writes, on either backend.
 #[derive(bevy_ecs::system::SystemParam)]
 #[allow(missing_debug_implementations)] // Queries and resources have no useful Debug.
@@ -236,12 +240,7 @@ struct ShadowInputs<'w, 's> {
     lights: Res<'w, SceneLights>,
     shadowed: ShadowedLights<'w, 's>,
     cameras: Query<'w, 's, (Entity, &'static Camera, &'static GlobalTransform)>,
-    casters: Query<
-        'w,
-        's,
-        (Entity, &'static Mesh3d, &'static GlobalTransform, &'static WorldAabb, Option<&'static MeshMaterial>),
-        Without<NotShadowCaster>,
-    >,
+    casters: Query<'w, 's, CasterItem, Without<NotShadowCaster>>,
     scene_meshes: Query<'w, 's, &'static WorldAabb, With<Mesh3d>>,
     meshes: Res<'w, Assets<Mesh>>,
     materials: Res<'w, Assets<Material>>,

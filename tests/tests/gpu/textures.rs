@@ -621,10 +621,10 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
 "#;
 
 /// `plane_gradient` then `bumped_normal` in WGSL against `math`'s on random normals, geometric
-/// normals up to 60° from them, edge pairs (a triangle's or a pixel's steps, of lengths 0.1 to
-/// 1) and height changes along them of up to 1, so slopes from none to past the horizon: within
-/// 1e-5 per component (the normal rule's bound: a 2×2 solve, then unit vectors from a few
-/// products and square roots; measured 13% of it on llvmpipe GL, 1.2% on lavapipe).
+/// normals up to 60° from them, edge pairs (a triangle's or a pixel's steps, 0.1 to 1 long) and
+/// height changes along them of up to 1, so slopes from none to past the horizon: within 1e-5
+/// per component (the normal rule's bound: a 2×2 solve, then unit vectors from a few products
+/// and square roots; measured 13% of it on llvmpipe GL, 1.2% on lavapipe).
 #[test]
 fn the_wgsl_bump_rule_matches_the_rust_one() {
     const M: usize = 8192;
