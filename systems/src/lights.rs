@@ -159,7 +159,8 @@ fn environment(environments: &Query<(Entity, &EnvironmentLight, &GlobalTransform
     if let Some((_, light, placed)) = lights.iter().find(|(_, l, _)| l.map.is_some()) {
         let map = light.map.clone().expect("found by its map");
         let world_from_map = glam::Quat::from_mat3(&orthonormal(placed.linear())) * light.map_rotation;
-        return Some(Environment::Map(PlacedEnvironment { map, world_from_map, texture: light.texture }));
+        let image_based = light.image_based;
+        return Some(Environment::Map(PlacedEnvironment { map, world_from_map, texture: light.texture, image_based }));
     }
     lights.iter().map(|(_, l, _)| l.radiance).reduce(|a, b| a + b).map(Environment::Constant)
 }

@@ -13,6 +13,7 @@ pub mod gltf_samples;
 pub mod gltf_validator;
 pub mod gpu;
 pub mod hard;
+pub mod image_based;
 pub mod normal_maps;
 pub mod occlusion_maps;
 pub mod reference;

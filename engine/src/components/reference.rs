@@ -3,6 +3,7 @@ use glam::{Quat, Vec3};
 
 use crate::assets::Handle;
 use crate::light::EnvironmentMap;
+use crate::light::image_based::ImageBasedSettings;
 use crate::texture::Texture;
 
 /// Asks for a path-traced reference of this camera's view every frame (the `trace` pass).
@@ -39,11 +40,19 @@ pub struct EnvironmentLight {
     pub texture: Option<Handle<Texture>>,
     /// The map's frame in the entity's (the scene's `rotation` about +y).
     pub map_rotation: Quat,
+    /// How the rasterizers prepare the map (ignored for a constant).
+    pub image_based: ImageBasedSettings,
 }
 
 impl EnvironmentLight {
     pub fn constant(radiance: Vec3) -> EnvironmentLight {
-        EnvironmentLight { radiance, map: None, texture: None, map_rotation: Quat::IDENTITY }
+        EnvironmentLight {
+            radiance,
+            map: None,
+            texture: None,
+            map_rotation: Quat::IDENTITY,
+            image_based: ImageBasedSettings::default(),
+        }
     }
 
     /// `map`, its image the asset `texture`.
@@ -53,6 +62,7 @@ impl EnvironmentLight {
             map: Some(std::sync::Arc::new(map)),
             texture: Some(texture),
             map_rotation,
+            image_based: ImageBasedSettings::default(),
         }
     }
 }

@@ -35,7 +35,7 @@ use crate::sampling::Distribution2D;
 use crate::texture::{Texture, Wrap, WrapMode, bilinear};
 
 /// The map's lookups: u wraps around the horizon, v stops at the poles.
-const WRAP: Wrap = Wrap { u: WrapMode::Repeat, v: WrapMode::Clamp };
+pub const MAP_WRAP: Wrap = Wrap { u: WrapMode::Repeat, v: WrapMode::Clamp };
 
 /// How an environment map's directions are drawn (module doc).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
@@ -126,7 +126,7 @@ impl EnvironmentMap {
 
     /// Le arriving from the map-frame direction `d` (unit).
     pub fn radiance(&self, d: Vec3) -> Vec3 {
-        bilinear(&self.texture, 0, WRAP, direction_to_uv(d)).truncate() * self.intensity
+        bilinear(&self.texture, 0, MAP_WRAP, direction_to_uv(d)).truncate() * self.intensity
     }
 
     /// A map-frame direction drawn with density ∝ Le sin θ per cell, with its solid-angle
@@ -213,6 +213,8 @@ pub struct PlacedEnvironment {
     pub world_from_map: Quat,
     /// The map's image as a texture asset (the GPU reads it from the texture pool).
     pub texture: Option<Handle<Texture>>,
+    /// How the rasterizers prepare it.
+    pub image_based: super::image_based::ImageBasedSettings,
 }
 
 impl PartialEq for PlacedEnvironment {
@@ -222,6 +224,7 @@ impl PartialEq for PlacedEnvironment {
         Arc::ptr_eq(&self.map, &other.map)
             && self.world_from_map == other.world_from_map
             && self.texture == other.texture
+            && self.image_based == other.image_based
     }
 }
 
@@ -288,6 +291,7 @@ mod tests {
                 map: Arc::new(map(1.0, sampling)),
                 world_from_map: Quat::from_rotation_x(0.7) * Quat::from_rotation_y(-1.2),
                 texture: None,
+                image_based: Default::default(),
             };
             let r = sphere_test(&Chi2Config::default(), |_, u| placed.sample(u).map(|(d, _)| d), |d| placed.pdf(d));
             assert!(r.passes(1e-3), "{sampling:?}: {r:?}");

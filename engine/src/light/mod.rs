@@ -6,13 +6,15 @@ mod area;
 mod emission;
 mod environment;
 pub mod gpu;
+pub mod image_based;
 mod punctual;
 mod scene_lights;
 
 pub use area::{EmissiveTriangle, polygon_projected_solid_angle};
 pub use emission::{MAX_SUBDIVISIONS, mean_emission};
 pub use environment::{
-    ENVIRONMENT_WGSL, EnvironmentMap, EnvironmentSampling, PlacedEnvironment, direction_to_uv, uv_to_direction,
+    ENVIRONMENT_WGSL, EnvironmentMap, EnvironmentSampling, MAP_WRAP, PlacedEnvironment, direction_to_uv,
+    uv_to_direction,
 };
 pub use punctual::{Incident, PunctualLight, range_window};
 pub use scene_lights::{Emitter, EmitterSphere, EmitterTriangle, Environment, PunctualEntry, SceneLights};

@@ -36,7 +36,8 @@ impl Pbr {
         Ggx { alpha_x: a, alpha_y: a }
     }
 
-    fn f0(&self) -> Vec3 {
+    /// Schlick's F0: 0.04 for the dielectric base, the base colour for metal, mixed.
+    pub fn f0(&self) -> Vec3 {
         Vec3::splat(0.04).lerp(self.base_color, self.metallic)
     }
 

@@ -251,7 +251,8 @@ pub enum LightDesc {
     /// ignored), or an equirectangular `map` (.exr or .hdr, linear radiance, +y up; relative to
     /// the scene file) scaled by `intensity` (default 1), turned by the entity's rotation and
     /// then by `rotation` degrees about its +y (default 0); its directions drawn by `sampling`
-    /// (`Luminance` by default, `Uniform`, or `Compensated`: `light::environment`).
+    /// (`Luminance` by default, `Uniform`, or `Compensated`: `light::environment`); prepared
+    /// for the rasterizers by `image_based` (`light::image_based::ImageBasedSettings`).
     Environment {
         #[serde(default)]
         radiance: Option<Rgb>,
@@ -263,6 +264,8 @@ pub enum LightDesc {
         rotation: Option<f32>,
         #[serde(default)]
         sampling: Option<crate::light::EnvironmentSampling>,
+        #[serde(default)]
+        image_based: Option<crate::light::image_based::ImageBasedSettings>,
     },
     /// The entity's emissive mesh as an area light with raster shadows (from a cube map at its
     /// centroid, filtered with PCSS of the light's size by default).

@@ -192,7 +192,10 @@ pub fn spawn(world: &mut World, scene: &ValidScene) -> Result<Vec<Entity>, Scene
                     let source = AssetSource::File(file.path.clone());
                     world.resource_mut::<Assets<Texture>>().add_from(map.texture().clone(), source)
                 });
-                entity.insert(EnvironmentLight::map(map, texture, file.rotation));
+                entity.insert(EnvironmentLight {
+                    image_based: file.image_based,
+                    ..EnvironmentLight::map(map, texture, file.rotation)
+                });
             }
             Some(ValidLight::Area(l)) => {
                 entity.insert(*l);

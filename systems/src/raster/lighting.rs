@@ -11,6 +11,8 @@ use candela_engine::material::Surface;
 use candela_engine::shadow::LightShadow;
 use glam::Vec3;
 
+use super::image_based::ImageBasedSource;
+
 /// The WGSL twin of this file's kernels; needs `BSDF` and `LIGHTS` before it.
 pub const LIGHTING_WGSL: &str = include_str!("lighting.wgsl");
 
@@ -34,6 +36,8 @@ pub struct Lighting {
     pub punctual: Vec<PunctualSource>,
     pub area: Vec<AreaEmitter>,
     pub ambient: Vec3,
+    /// The environment map, lit by (`image_based`).
+    pub image_based: Option<ImageBasedSource>,
 }
 
 /// Radiance `light` reflects from `p` (unit shading normal `n`) towards `wo`, before its

@@ -5,6 +5,7 @@
 
 pub mod cpu;
 pub mod gpu;
+pub mod image_based;
 pub mod lighting;
 mod view;
 
@@ -18,7 +19,7 @@ use candela_engine::components::{
     Projection, RenderOrigin, TaaHistory, VisibleEntities,
 };
 use candela_engine::frame::{FramePlan, FrameReport, PassId, PassInfo, PassTimer, RenderMode, SceneFeatures};
-use candela_engine::light::SceneLights;
+use candela_engine::light::{Environment, SceneLights};
 use candela_engine::material::Material;
 use candela_engine::material::gpu::GpuMaterials;
 use candela_engine::math::{flattens, jitter, jittered};
@@ -33,6 +34,7 @@ use std::sync::Arc;
 
 use self::cpu::{RasterStats, rasterize};
 use self::gpu::{GpuRaster, Surfaces, Uploads};
+use self::image_based::{PreparedImageBased, prepare_image_based_light};
 pub use self::lighting::{AreaEmitter, Lighting, PunctualSource, area_reflected, punctual_reflected};
 pub use self::view::{Draw, Eye, MotionView, View};
 
@@ -41,8 +43,16 @@ pub struct RasterPlugin;
 
 impl Plugin for RasterPlugin {
     fn build(&self, engine: &mut Engine) {
-        engine.add_pass(PassInfo::cpu_and_wgpu(PassId::Raster, raster_needed), draw_raster_frames);
-        engine.add_pass_on(PassId::Raster, BackendKind::Wgpu, draw_raster_frames_on_gpu);
+        engine.world_mut().init_resource::<PreparedImageBased>();
+        engine.add_pass(
+            PassInfo::cpu_and_wgpu(PassId::Raster, raster_needed),
+            (prepare_image_based_light, draw_raster_frames).chain(),
+        );
+        engine.add_pass_on(
+            PassId::Raster,
+            BackendKind::Wgpu,
+            (prepare_image_based_light, draw_raster_frames_on_gpu).chain(),
+        );
     }
 }
 
@@ -79,12 +89,13 @@ pub struct LightSources<'w> {
     lights: Res<'w, SceneLights>,
     shadows: Res<'w, ShadowMaps>,
     plan: Res<'w, FramePlan>,
+    image_based: Res<'w, PreparedImageBased>,
 }
 
 impl LightSources<'_> {
     /// The frame's lights for shading: punctual lights, every triangle of every emissive mesh
-    /// (lights shine into the view from outside it, so this ignores culling) and the ambient
-    /// term, in `SceneLights`' order.
+    /// (lights shine into the view from outside it, so this ignores culling), the ambient term
+    /// and the environment map prepared for image-based lighting, in `SceneLights`' order.
     pub fn collect(&self) -> Lighting {
         let lights = &self.lights;
         let punctual = lights.punctual.iter().map(|p| PunctualSource { light: p.light, shadow: None }).collect();
@@ -95,9 +106,13 @@ impl LightSources<'_> {
             .collect();
         // A constant environment lights an unoccluded surface like ambient light of the same
         // radiance: exact for the diffuse part of convex objects (the white furnace). A map
-        // lights it by its mean radiance, for now (image-based lighting is not built yet).
-        let environment = lights.environment.as_ref().map_or(glam::Vec3::ZERO, |e| e.mean_radiance());
-        Lighting { punctual, area, ambient: lights.ambient + environment }
+        // lights it by image-based lighting instead.
+        let image_based = self.image_based.for_lights(lights);
+        let constant = match &lights.environment {
+            Some(Environment::Constant(radiance)) => *radiance,
+            _ => glam::Vec3::ZERO,
+        };
+        Lighting { punctual, area, ambient: lights.ambient + constant, image_based }
     }
 
     /// Gives `lighting` the shadow maps `camera` sees this frame (cascades are per camera), or
@@ -402,6 +417,10 @@ fn draw_raster_frames_on_gpu(
 ) {
     let timer = PassTimer::start();
     let Some(gpu) = backend.gpu() else { return };
+    if matches!(inputs.lights.lights.environment, Some(Environment::Map(_))) {
+        let why = "not built on wgpu yet: the map lights as ambient light of its mean radiance, the background black";
+        inputs.report.skip_part(PassId::Raster, "image-based lighting", why);
+    }
     let raster = match DeviceState::for_device(&mut state, gpu, GpuRaster::new) {
         Ok(raster) => raster,
         Err(e) => return inputs.report.failed(PassId::Raster, &e.to_string()),

@@ -36,6 +36,22 @@ pub struct View {
     pub motion: Option<MotionView>,
 }
 
+impl View {
+    /// The unit direction of the camera ray through film position `pixel` (pixels, y down),
+    /// with `world_from_clip` this view's inverse projection: from the eye through the point the
+    /// pixel shows on the near plane (reversed Z: depth 1), or the view direction for an
+    /// orthographic view.
+    pub fn ray_direction(&self, world_from_clip: &Mat4, pixel: Vec2) -> Vec3 {
+        match self.eye {
+            Eye::Direction(towards) => -towards,
+            Eye::Point(eye) => {
+                let ndc = Vec2::new(2.0 * pixel.x / self.width as f32 - 1.0, 1.0 - 2.0 * pixel.y / self.height as f32);
+                (world_from_clip.project_point3(ndc.extend(1.0)) - eye).normalize_or_zero()
+            }
+        }
+    }
+}
+
 /// The unjittered projections of this frame and the last, between which motion is measured.
 #[derive(Clone, Copy, Debug)]
 pub struct MotionView {

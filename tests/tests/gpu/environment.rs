@@ -62,7 +62,7 @@ fn placed_map(sun: f32) -> (PlacedEnvironment, GpuBytes, GpuBytes) {
     let map = Arc::new(EnvironmentMap::new(panorama.texture(), 1.5, EnvironmentSampling::Luminance));
     let world_from_map = Quat::from_rotation_y(0.8) * Quat::from_rotation_x(-0.3);
     let table = map.gpu_table(world_from_map, layout.of(handle).0);
-    (PlacedEnvironment { map, world_from_map, texture: Some(handle) }, pool, table)
+    (PlacedEnvironment { map, world_from_map, texture: Some(handle), image_based: Default::default() }, pool, table)
 }
 
 /// Runs the kernel on `queries` (u for a draw in xy, a direction's uv in zw).

@@ -7,6 +7,7 @@ use crate::components::{
     AreaLight, CascadeSettings, DirectionalLight, EnvironmentLight, PointLight, ShadowBias, ShadowFilter,
     ShadowSettings, SpotLight,
 };
+use crate::light::image_based::ImageBasedSettings;
 use crate::scene::SceneError;
 use crate::scene::desc::*;
 
@@ -44,8 +45,8 @@ pub(super) fn light(
             });
             (light, shadow_settings(at, shadows, shadow.as_ref(), LightKind::Positional)?)
         }
-        LightDesc::Environment { radiance, ref map, intensity, rotation, sampling } => {
-            let map_fields = EnvironmentMapFields { intensity, rotation, sampling };
+        LightDesc::Environment { radiance, ref map, intensity, rotation, sampling, image_based } => {
+            let map_fields = EnvironmentMapFields { intensity, rotation, sampling, image_based };
             (environment(at, radiance, map.as_deref(), map_fields, scene_dir)?, None)
         }
         LightDesc::Directional { irradiance, shadows, ref shadow } => (
@@ -66,6 +67,7 @@ struct EnvironmentMapFields {
     intensity: Option<f32>,
     rotation: Option<f32>,
     sampling: Option<crate::light::EnvironmentSampling>,
+    image_based: Option<ImageBasedSettings>,
 }
 
 /// A constant environment, or a map: one of the two, the map's fields only with a map.
@@ -76,11 +78,13 @@ fn environment(
     fields: EnvironmentMapFields,
     scene_dir: &Path,
 ) -> Result<ValidLight, SceneError> {
-    let EnvironmentMapFields { intensity, rotation, sampling } = fields;
+    let EnvironmentMapFields { intensity, rotation, sampling, image_based } = fields;
     match (radiance, map) {
         (Some(radiance), None) => {
-            if intensity.is_some() || rotation.is_some() || sampling.is_some() {
-                return Err(at.err("light", "intensity, rotation and sampling apply to an environment map only"));
+            if intensity.is_some() || rotation.is_some() || sampling.is_some() || image_based.is_some() {
+                return Err(
+                    at.err("light", "intensity, rotation, sampling and image_based apply to an environment map only")
+                );
             }
             Ok(ValidLight::Environment(EnvironmentLight::constant(at.non_negative_rgb("light.radiance", radiance)?)))
         }
@@ -93,7 +97,17 @@ fn environment(
             let degrees = rotation.map_or(Ok(0.0), |r| at.finite("light.rotation", r))?;
             let rotation = glam::Quat::from_rotation_y(degrees.to_radians());
             let sampling = sampling.unwrap_or_default();
-            Ok(ValidLight::EnvironmentMap(EnvironmentMapFile { path, intensity, rotation, sampling }))
+            let image_based = image_based.unwrap_or_default();
+            let in_range = |field: &str, value: u32, range: std::ops::RangeInclusive<u32>| {
+                if range.contains(&value) {
+                    Ok(())
+                } else {
+                    Err(at.err(field, format!("{value} is outside {}…{}", range.start(), range.end())))
+                }
+            };
+            in_range("light.image_based.resolution", image_based.resolution, ImageBasedSettings::RESOLUTIONS)?;
+            in_range("light.image_based.samples", image_based.samples, ImageBasedSettings::SAMPLES)?;
+            Ok(ValidLight::EnvironmentMap(EnvironmentMapFile { path, intensity, rotation, sampling, image_based }))
         }
         (Some(_), Some(_)) => Err(at.err("light", "an environment has a `radiance` or a `map`, not both")),
         (None, None) => Err(at.err("light", "an environment needs a `radiance` (constant) or a `map` (a file)")),

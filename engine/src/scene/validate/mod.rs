@@ -84,6 +84,7 @@ pub struct EnvironmentMapFile {
     pub intensity: f32,
     pub rotation: glam::Quat,
     pub sampling: crate::light::EnvironmentSampling,
+    pub image_based: crate::light::image_based::ImageBasedSettings,
 }
 
 /// A glTF file (checked to exist) and the scene of it to spawn.

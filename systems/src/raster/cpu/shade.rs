@@ -5,6 +5,7 @@
 use candela_engine::material::Material;
 use glam::Vec3;
 
+use crate::raster::image_based::IblPoint;
 use crate::raster::{Eye, Lighting, PunctualSource, area_reflected, punctual_reflected};
 
 /// A surface point to shade, in world space.
@@ -15,6 +16,25 @@ pub struct SurfacePoint {
     pub normal: Vec3,
     /// Unit normal of the surface's plane (the triangle's), for shadow lookups.
     pub geometric_normal: Vec3,
+    /// The surface's normal curvature across the triangle (`triangle_curvature`), for refraction
+    /// of the environment map.
+    pub curvature: f32,
+}
+
+/// The mean normal curvature of a triangle along its edges, (nⱼ − nᵢ)·(pⱼ − pᵢ)/|pⱼ − pᵢ|²:
+/// exactly 1/R on a sphere of radius R with exact vertex normals, 0 on a flat one, negative
+/// where it is concave. Degenerate edges are left out.
+pub fn triangle_curvature(positions: [Vec3; 3], normals: [Vec3; 3]) -> f32 {
+    let (mut sum, mut edges) = (0.0, 0.0);
+    for (i, j) in [(0, 1), (1, 2), (2, 0)] {
+        let d = positions[j] - positions[i];
+        let length2 = d.length_squared();
+        if length2 > 0.0 {
+            sum += (normals[j] - normals[i]).dot(d) / length2;
+            edges += 1.0;
+        }
+    }
+    if edges > 0.0 { sum / edges } else { 0.0 }
 }
 
 impl Lighting {
@@ -32,6 +52,10 @@ impl Lighting {
         };
         let surface = &material.surface;
         let mut radiance = material.emission + self.ambient * surface.ambient_albedo() * material.occlusion;
+        if let Some(image_based) = &self.image_based {
+            let at = IblPoint { n, wo, curvature: s.curvature, occlusion: material.occlusion };
+            radiance += image_based.reflected(surface, at);
+        }
         for PunctualSource { light, shadow } in &self.punctual {
             let reflected = punctual_reflected(surface, p, n, wo, light);
             if reflected != Vec3::ZERO {

@@ -9,7 +9,7 @@ use candela_engine::texture::Texture;
 use glam::{Vec3, Vec4};
 
 use super::assemble::{Chunk, Tri};
-use super::shade::SurfacePoint;
+use super::shade::{SurfacePoint, triangle_curvature};
 use super::vertex::VertexOut;
 use super::{TILE, View};
 use crate::raster::Lighting;
@@ -56,6 +56,21 @@ impl TileContext<'_> {
         let n = TILE * TILE * samples;
         scratch.color.clear();
         scratch.color.resize(n, Vec3::ZERO);
+        if let Some(image_based) = &self.lighting.image_based {
+            // What no surface covers shows the environment map, per sample.
+            let world_from_clip = self.view.clip_from_world.inverse();
+            for y in 0..size[1] as usize {
+                for x in 0..size[0] as usize {
+                    let centre =
+                        glam::Vec2::new((origin[0] as usize + x) as f32, (origin[1] as usize + y) as f32) + 0.5;
+                    let base = (y * TILE + x) * samples;
+                    for (s, o) in self.sample_offsets.iter().enumerate() {
+                        let at = centre + glam::Vec2::new(o[0] as f32, o[1] as f32) / SUBPIXEL as f32;
+                        scratch.color[base + s] = image_based.background(self.view.ray_direction(&world_from_clip, at));
+                    }
+                }
+            }
+        }
         scratch.depth.clear();
         scratch.depth.resize(n, 0.0); // Reversed Z: 0 is the far plane.
         scratch.motion.clear();
@@ -273,7 +288,9 @@ impl TileContext<'_> {
         } else {
             material.at(self.textures, &SurfaceUv { color: tint, ..SurfaceUv::default() })
         };
-        self.lighting.radiance(&here, SurfacePoint { position: p, normal: n, geometric_normal }, self.view.eye)
+        let curvature = triangle_curvature(vs.map(|v| v.world), vs.map(|v| v.normal));
+        let at = SurfacePoint { position: p, normal: n, geometric_normal, curvature };
+        self.lighting.radiance(&here, at, self.view.eye)
     }
 }
 

@@ -111,7 +111,8 @@ pub fn transform_vertices(
                 // Per-vertex lighting knows no face: the vertex normal stands in for the plane.
                 // Textures are read where lighting is computed, at the vertex (a point lookup).
                 let color = if gouraud {
-                    let at = SurfacePoint { position: world, normal, geometric_normal: normal };
+                    // A lone vertex has no curvature to refract by: a dielectric refracts as a thin slab.
+                    let at = SurfacePoint { position: world, normal, geometric_normal: normal, curvature: 0.0 };
                     let point =
                         SurfaceUv { uv: mesh.uv_pair(i), color: mesh.color(i), object: local, ..SurfaceUv::default() };
                     let here = material.at(textures, &point);

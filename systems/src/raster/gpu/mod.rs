@@ -406,7 +406,8 @@ impl GpuRaster {
         let mut uniform = GpuBytes::new();
         uniform.mat4(&view.clip_from_world).mat4(&previous).mat4(&unjittered);
         uniform.f32s(&[eye.x, eye.y, eye.z, eye_w]);
-        let a = lights.ambient;
+        // No image-based lighting here yet: a map lights as ambient light of its mean radiance.
+        let a = lights.ambient + lights.image_based.as_ref().map_or(Vec3::ZERO, |i| i.mean_radiance());
         uniform.f32s(&[a.x, a.y, a.z, output_scale]);
         uniform.u32s(&[lights.punctual.len() as u32, lights.area.len() as u32, view.width, view.height]);
         debug_assert_eq!(uniform.len(), VIEW_UNIFORM_SIZE);
