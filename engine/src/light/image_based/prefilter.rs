@@ -60,3 +60,67 @@ pub fn prefiltered_level(source: &Texture, rho: f32, width: u32, samples: u32) -
         .collect();
     Texture::from_rgba_f32(width, height, texels).expect("a prefiltered level's size and values are valid")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A dim map with one soft disc source (radius 20°, radiance 12) towards `source`.
+    fn studio_map(source: Vec3) -> Texture {
+        let (w, h) = (128u32, 64u32);
+        let texels = (0..w * h)
+            .map(|i| {
+                let uv = Vec2::new(((i % w) as f32 + 0.5) / w as f32, ((i / w) as f32 + 0.5) / h as f32);
+                let angle = uv_to_direction(uv).0.dot(source).clamp(-1.0, 1.0).acos();
+                let fade = ((20f32.to_radians() - angle) / (20f32.to_radians() / 3.0)).clamp(0.0, 1.0);
+                Vec3::splat(0.05 + 12.0 * fade).extend(1.0)
+            })
+            .collect();
+        Texture::from_rgba_f32(w, h, texels).unwrap()
+    }
+
+    /// The n = v = r lobe average by brute force over the map's texels: Σ L D(h) (r·l) dω / Σ D(h) (r·l) dω.
+    fn brute_force(map: &Texture, r: Vec3, rho: f32) -> f32 {
+        let a = rho * rho;
+        let ggx = Ggx { alpha_x: a, alpha_y: a };
+        let frame = ShadingFrame::from_normal(r);
+        let (w, h) = (map.width(), map.height());
+        let (mut num, mut den) = (0.0f64, 0.0f64);
+        for y in 0..h {
+            for x in 0..w {
+                let (l, sin_theta) =
+                    uv_to_direction(Vec2::new((x as f32 + 0.5) / w as f32, (y as f32 + 0.5) / h as f32));
+                let cos = r.dot(l);
+                if cos > 0.0 {
+                    let weight = (ggx.d(frame.to_local((r + l).normalize())) * cos * sin_theta) as f64;
+                    num += map.texel(0, x, y).x as f64 * weight;
+                    den += weight;
+                }
+            }
+        }
+        (num / den) as f32
+    }
+
+    /// A prefiltered level against the brute-force lobe average, at directions on, beside and away
+    /// from the source. Bound 3% relative (1024 samples; measured ≤ 1.9%, the mip pyramid's box
+    /// filter blurring the source's edge). Control: the level of another roughness fails it.
+    #[test]
+    fn a_prefiltered_level_is_the_lobe_average_of_the_map() {
+        let source = Vec3::new(-0.6, 0.6, 0.5).normalize();
+        let map = studio_map(source);
+        let directions = [source, Vec3::new(0.0, 0.3, 1.0).normalize(), Vec3::new(-0.3, 0.2, 0.9).normalize()];
+        for rho in [0.4f32, 0.6] {
+            let level = prefiltered_level(&map, rho, 64, 1024);
+            let wrong = prefiltered_level(&map, rho / 2.0, 64, 1024);
+            let mut control_fails = false;
+            for r in directions {
+                let expected = brute_force(&map, r, rho);
+                let at = |t: &Texture| crate::texture::bilinear(t, 0, MAP_WRAP, direction_to_uv(r)).x;
+                let got = at(&level);
+                assert!((got / expected - 1.0).abs() < 0.03, "ρ {rho}, r {r}: {got} vs {expected}");
+                control_fails |= (at(&wrong) / expected - 1.0).abs() >= 0.03;
+            }
+            assert!(control_fails, "ρ {rho}: the level of half the roughness must fail somewhere");
+        }
+    }
+}

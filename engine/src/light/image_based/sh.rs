@@ -97,7 +97,7 @@ mod tests {
     }
 
     #[test]
-    fn two_hemispheres_give_the_closed_form_irradiance_within_the_truncation_error() {
+    fn two_hemispheres_give_the_closed_form_irradiance() {
         // Upper hemisphere radiance 1, lower 0: E(n) = π(1 + cos θ)/2 for a plane at angle θ to
         // +y. A step's radiance has band 0 and odd bands only, and the cosine kernel's odd
         // weights above band 1 vanish, so bands 0–1 hold this irradiance exactly: what is left is
