@@ -41,12 +41,15 @@ pub static TEXTURE: WgslModule =
 /// `distribution_value`).
 pub static DISTRIBUTION2D: WgslModule =
     WgslModule { name: "distribution2d", source: crate::sampling::DISTRIBUTION2D_WGSL, needs: &[] };
+/// An equirectangular map's frame (`light/environment_frame.wgsl`).
+pub static ENVIRONMENT_FRAME: WgslModule =
+    WgslModule { name: "environment frame", source: crate::light::ENVIRONMENT_FRAME_WGSL, needs: &[&PRELUDE] };
 /// An environment map (`light/environment.wgsl`; the shader declares `environment_word` and
 /// the texture pool).
 pub static ENVIRONMENT: WgslModule = WgslModule {
     name: "environment",
     source: crate::light::ENVIRONMENT_WGSL,
-    needs: &[&PRELUDE, &TEXTURE, &DISTRIBUTION2D],
+    needs: &[&PRELUDE, &TEXTURE, &DISTRIBUTION2D, &ENVIRONMENT_FRAME],
 };
 /// Display mapping (`image/tonemap.wgsl`).
 pub static TONEMAP: WgslModule = WgslModule { name: "tonemap", source: crate::image::TONEMAP_WGSL, needs: &[&PRELUDE] };

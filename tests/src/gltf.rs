@@ -70,17 +70,6 @@ pub fn every_sample_model_renders_raster_and_traced(on: &On) {
     }
 }
 
-/// The relative error a raster film carries beyond round-off (1e-5, each test's own): none on the
-/// CPU; on wgpu, where a target cannot be `Rgba32Float` (llvmpipe GL renders into
-/// `Rgba16Float`, `raster::gpu::pipeline::Target`), one f16 step, 2⁻¹⁰ relative (conversion may
-/// truncate; measured 6.1e-4 there).
-fn film_precision(on: &On) -> f32 {
-    match on {
-        On::Cpu => 0.0,
-        On::Wgpu(_) => 1.0 / 1024.0,
-    }
-}
-
 /// sRGB code → linear (IEC 61966-2-1), the oracle's own decoding.
 fn srgb(code: u8) -> f32 {
     let c = code as f32 / 255.0;
@@ -169,7 +158,7 @@ pub(crate) fn texels_at_uvs(
             // the film's own precision.
             let error = (got - expected).abs().max_element() / expected.max_element().max(1e-3);
             worst = worst.max(error);
-            mismatched += (error > 1e-5 + film_precision(on)) as u32;
+            mismatched += (error > 1e-5 + on.film_precision()) as u32;
             probed += 1;
         }
     }
@@ -216,7 +205,7 @@ fn point_light_radiance(on: &On, range: Option<f32>, window: f32) {
     // The centre pixel is within 0.0017 m of the point below the light: cos and 1/r² differ
     // from 1 by under 1e-6 there; 1e-5 relative for that and round-off, and the film's own
     // precision.
-    let bound = (1e-5 + film_precision(on)) * expected;
+    let bound = (1e-5 + on.film_precision()) * expected;
     assert!(
         (got - glam::Vec3::splat(expected)).abs().max_element() <= bound,
         "range {range:?}: {got} against {expected}"
@@ -299,7 +288,7 @@ fn light_and_shadow_ground(on: &On, path: &Path, shadowed_permille: usize) {
     for (s, u) in shadowed.pixels().iter().zip(unshadowed.pixels()) {
         let (s, u) = (crate::luminance(*s), crate::luminance(*u));
         brighter += (u > 1.1 * s + 1e-4) as usize;
-        darker += (s > u * (1.0 + 2.0 * film_precision(on)) + 1e-6) as usize;
+        darker += (s > u * (1.0 + 2.0 * on.film_precision()) + 1e-6) as usize;
     }
     let n = shadowed.pixels().len();
     println!("{what}: {brighter} of {n} pixels shadowed, {darker} brighter in shadow");
@@ -381,7 +370,7 @@ pub fn blended_surfaces_composite_over_what_is_behind(on: &On) {
     for (name, order) in [("in-order", [0, 1, 2]), ("reversed", [2, 1, 0]), ("mixed", [1, 2, 0])] {
         let all = [layer(b, "OPAQUE"), layer(f, "BLEND"), layer(g, "BLEND")];
         let got = raster(name, &order.map(|i| all[i]));
-        let bound = (1e-6 + film_precision(on)) * expected.max_element();
+        let bound = (1e-6 + on.film_precision()) * expected.max_element();
         assert!((got - expected).abs().max_element() <= bound, "{name}: {got} against {expected}");
     }
     let direct = TraceOptions { spp: 256, integrator: Integrator::Direct, ..TraceOptions::default() };

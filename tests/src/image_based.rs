@@ -5,10 +5,22 @@
 use candela_engine::components::{Camera, Integrator};
 use candela_engine::frame::TraceOptions;
 use candela_engine::image::{Film, compare_with_flip};
-use glam::{Vec2, Vec3};
+use glam::{DVec3, Vec2, Vec3};
 
 use crate::environment_maps::constant;
+use crate::reference::{Microfacet, quadrature};
 use crate::{On, Pinhole, engine, raster_and_traced, raster_frame, scene, temp_dir, write_scene};
+
+/// #16's reference: the albedo of the GGX lobe at view cosine `mu` and α by quadrature of the
+/// published formulas (Walter et al. 2007, separable Smith), with Fresnel weight `fresnel(wo·h)`.
+pub fn reference_albedo(mu: f64, alpha: f64, fresnel: impl Fn(f64) -> f64) -> f64 {
+    let mf = Microfacet { ax: alpha, ay: alpha };
+    let wo = DVec3::new((1.0 - mu * mu).sqrt(), 0.0, mu);
+    quadrature(false, |wi| {
+        let h = (wo + wi).normalize();
+        fresnel(wo.dot(h)) * mf.d(h) * mf.g1(wo, h) * mf.g1(wi, h) / (4.0 * wo.z * wi.z)
+    })
+}
 
 /// A unit sphere of `material` seen from 4 m at 32², under a white map (radiance 1 in every
 /// texel), with `image_based` settings (RON fields, possibly empty).
@@ -51,14 +63,15 @@ fn centre_mean(film: &Film) -> Vec3 {
 /// show 1; without it the conductor shows its single-scattering albedo, the tracer's (`albedo`,
 /// #16's quadrature at normal incidence). The background is the map: 1.
 ///
-/// Bounds, each near its measured error: the SH projection of a constant (quadrature, measured
+/// Bounds, each near its measured error (plus the film's precision on wgpu): the SH projection of a constant (quadrature, measured
 /// 3e-4) for the diffuse ball; 1e-5 for the index-matched glass (F = 0: the map is read straight
 /// through, bilinear on equal texels); the conductor's split-sum error, which on a constant map
 /// is the DFG table's alone — its Monte Carlo integration and bilinear interpolation (measured
 /// in `dfg_table_matches_the_published_albedo`) — and the centre pixels' spread of view angles
 /// (0–45°, where the albedo changes by under 1%) against the normal-incidence albedo: 1%
 /// (measured 6.1e-3 without compensation, 1e-7 with).
-pub fn white_furnaces_give_one(on: &On, single_scattering_albedo: f32) {
+pub fn white_furnaces_give_one(on: &On) {
+    let single_scattering_albedo = reference_albedo(1.0, 0.5, |_| 1.0) as f32;
     let cases = [
         ("Diffuse(albedo: 1)", "", 1.0, 2e-3),
         ("Dielectric(ior: 1)", "", 1.0, 1e-5),
@@ -69,8 +82,13 @@ pub fn white_furnaces_give_one(on: &On, single_scattering_albedo: f32) {
         let film = white_furnace(on, material, settings);
         let centre = centre_mean(&film);
         eprintln!("raster furnace {material}{settings}: centre {centre} (expected {expected})");
+        let bound = bound + on.film_precision() * expected;
         assert!((centre - Vec3::splat(expected)).abs().max_element() <= bound, "{material}{settings}: {centre}");
-        assert!((film.get(0, 0) - Vec3::ONE).abs().max_element() < 1e-6, "the background is the map");
+        let background = film.get(0, 0);
+        assert!(
+            (background - Vec3::ONE).abs().max_element() < 1e-6 + on.film_precision(),
+            "the background: {background}"
+        );
     }
 }
 

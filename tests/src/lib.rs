@@ -119,6 +119,17 @@ pub enum On<'a> {
 }
 
 impl On<'_> {
+    /// The relative error a raster film carries beyond round-off: none on the CPU; on wgpu,
+    /// where a target cannot be `Rgba32Float` (llvmpipe GL renders into `Rgba16Float`,
+    /// `raster::gpu::pipeline::Target`), one f16 step, 2⁻¹⁰ relative (conversion may truncate;
+    /// measured 6.1e-4 there).
+    pub fn film_precision(&self) -> f32 {
+        match self {
+            On::Cpu => 0.0,
+            On::Wgpu(_) => 1.0 / 1024.0,
+        }
+    }
+
     pub fn backend(&self) -> BackendKind {
         match self {
             On::Cpu => BackendKind::Cpu,

@@ -12,6 +12,8 @@ mod failures;
 mod frames;
 #[path = "gpu/gltf.rs"]
 mod gltf;
+#[path = "gpu/image_based.rs"]
+mod image_based;
 #[path = "gpu/light_kernels.rs"]
 mod light_kernels;
 #[path = "gpu/parity.rs"]

@@ -5,20 +5,9 @@
 use candela_engine::light::image_based::{DFG_SIZE, dfg, dfg_integral};
 use candela_engine::material::microfacet::{Ggx, reflect};
 use candela_engine::sampling::hammersley;
-use candela_tests::reference::{Microfacet, quadrature};
+use candela_tests::image_based::reference_albedo;
 use candela_tests::{On, image_based};
-use glam::{DVec3, Vec3};
-
-/// #16's reference: the albedo of the GGX lobe at view cosine `mu` and α by quadrature of the
-/// published formulas (Walter et al. 2007, separable Smith), with Fresnel weight `fresnel(wo·h)`.
-fn reference_albedo(mu: f64, alpha: f64, fresnel: impl Fn(f64) -> f64) -> f64 {
-    let mf = Microfacet { ax: alpha, ay: alpha };
-    let wo = DVec3::new((1.0 - mu * mu).sqrt(), 0.0, mu);
-    quadrature(false, |wi| {
-        let h = (wo + wi).normalize();
-        fresnel(wo.dot(h)) * mf.d(h) * mf.g1(wo, h) * mf.g1(wi, h) / (4.0 * wo.z * wi.z)
-    })
-}
+use glam::Vec3;
 
 /// The table's integrals, A + B (F0 = 1) and B (Schlick's (1 − wo·h)⁵ part), at the table's own
 /// nodes and between them, against the reference. Bounds near the measured: at the nodes 2e-3
@@ -64,12 +53,7 @@ fn dfg_table_matches_the_published_albedo() {
 
 #[test]
 fn white_furnaces_give_one_in_raster() {
-    image_based::white_furnaces_give_one(&On::Cpu, single_scattering_albedo());
-}
-
-/// The α = 0.5, F = 1 conductor's albedo at normal incidence (#16's quadrature).
-fn single_scattering_albedo() -> f32 {
-    reference_albedo(1.0, 0.5, |_| 1.0) as f32
+    image_based::white_furnaces_give_one(&On::Cpu);
 }
 
 #[test]

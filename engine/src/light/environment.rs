@@ -26,6 +26,9 @@ use std::sync::Arc;
 /// The WGSL twin (`environment.wgsl`); the shader declares `environment_word`.
 pub const ENVIRONMENT_WGSL: &str = include_str!("environment.wgsl");
 
+/// The WGSL twin of `direction_to_uv` and `uv_to_direction` (`environment_frame.wgsl`).
+pub const ENVIRONMENT_FRAME_WGSL: &str = include_str!("environment_frame.wgsl");
+
 use glam::{Quat, Vec2, Vec3};
 
 use crate::assets::Handle;

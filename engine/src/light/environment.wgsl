@@ -30,21 +30,6 @@ fn environment_distribution() -> Distribution2D {
     return Distribution2D(environment_word(0u), environment_word(1u), environment_word(4u), environment_word(5u), environment_word(6u));
 }
 
-// `direction_to_uv`.
-fn environment_direction_to_uv(d: vec3<f32>) -> vec2<f32> {
-    let phi = atan2(d.x, -d.z);
-    let theta = atan2(length(d.xz), d.y);
-    return vec2<f32>(0.5 + phi / (2.0 * PI), theta / PI);
-}
-
-// `uv_to_direction`: the direction (xyz) and its sin θ (w).
-fn environment_uv_to_direction(uv: vec2<f32>) -> vec4<f32> {
-    let phi = (uv.x - 0.5) * 2.0 * PI;
-    let theta = uv.y * PI;
-    let s = sin(theta);
-    return vec4<f32>(s * sin(phi), cos(theta), -s * cos(phi), s);
-}
-
 // `PlacedEnvironment::radiance`: Le from the world direction d (unit).
 fn environment_map_radiance(d: vec3<f32>) -> vec3<f32> {
     let local = transpose(environment_world_from_map()) * d;

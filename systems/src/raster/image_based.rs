@@ -26,13 +26,16 @@ use std::sync::Arc;
 use bevy_ecs::prelude::*;
 use candela_engine::assets::{Assets, Handle};
 use candela_engine::frame::{FrameReport, PassId, PassTimer};
-use candela_engine::light::image_based::{ImageBasedLight, ImageBasedSettings, dfg, dfg_table};
+use candela_engine::light::image_based::{ImageBasedLight, ImageBasedSettings, LEVELS, dfg, dfg_table};
 use candela_engine::light::{Environment, SceneLights};
 use candela_engine::material::Surface;
 use candela_engine::material::fresnel::{fresnel_conductor, fresnel_dielectric};
 use candela_engine::material::microfacet::Ggx;
 use candela_engine::texture::Texture;
 use glam::{Quat, Vec3};
+
+/// The WGSL twin (`image_based.wgsl`).
+pub const IMAGE_BASED_WGSL: &str = include_str!("image_based.wgsl");
 
 /// An environment map as the raster pass lights with it.
 #[derive(Clone, Debug)]
@@ -41,6 +44,9 @@ pub struct ImageBasedSource {
     /// Turns world directions into the map's frame.
     pub map_from_world: Quat,
     mean_radiance: Vec3,
+    /// The texture assets the GPU reads it from: the ladder's rungs (the map's own image first)
+    /// and the DFG table; `None` for a map that is no asset.
+    pub textures: Option<([Handle<Texture>; LEVELS], Handle<Texture>)>,
 }
 
 /// A shading point as image-based lighting needs it, in world space.
@@ -57,8 +63,8 @@ pub struct IblPoint {
 }
 
 impl ImageBasedSource {
-    /// The map's mean radiance: what the wgpu rasterizer, which has no image-based lighting
-    /// yet, lights with as ambient light.
+    /// The map's mean radiance: what the wgpu rasterizer lights with, as ambient light, where
+    /// the map is no texture asset.
     pub fn mean_radiance(&self) -> Vec3 {
         self.mean_radiance
     }
@@ -82,36 +88,44 @@ impl ImageBasedSource {
         }
         let r = 2.0 * mu * n - wo;
         let diffuse = surface.ambient_albedo() / PI * self.light.irradiance(self.map_from_world * n) * occlusion;
-        let multiscatter = self.light.settings().multiscatter;
-        // The split sum for a GGX lobe of perceptual roughness ρ and Schlick F0.
-        let lobe = |f0: Vec3, rho: f32| {
-            let ab = dfg(mu, rho);
-            let mut scale = f0 * ab.x + Vec3::splat(ab.y);
-            if multiscatter && ab.x + ab.y > 0.0 {
-                scale *= Vec3::ONE + f0 * (1.0 / (ab.x + ab.y) - 1.0);
+        // Each model gives the weight and roughness of its reflection, and of its transmission
+        // (along a direction) if it has one; the map is read once for each, after the match
+        // (so the WGSL twin, which llvmpipe inlines call by call, reads it at two sites only).
+        let (reflection, rho, transmission) = match surface {
+            Surface::Black | Surface::Diffuse(_) => (Vec3::ZERO, 0.0, None),
+            Surface::Conductor(c) if c.ggx.is_smooth() => (fresnel_conductor(mu, c.eta, c.k) * c.tint, 0.0, None),
+            Surface::Conductor(c) => {
+                let rho = perceptual(&c.ggx);
+                (c.tint * self.split_sum(fresnel_conductor(1.0, c.eta, c.k), mu, rho, occlusion), rho, None)
             }
-            scale * self.prefiltered(r, rho) * specular_occlusion(mu, occlusion, rho * rho)
-        };
-        let specular = match surface {
-            Surface::Black | Surface::Diffuse(_) => Vec3::ZERO,
-            Surface::Conductor(c) if c.ggx.is_smooth() => {
-                fresnel_conductor(mu, c.eta, c.k) * c.tint * self.prefiltered(r, 0.0)
-            }
-            Surface::Conductor(c) => c.tint * lobe(fresnel_conductor(1.0, c.eta, c.k), perceptual(&c.ggx)),
-            Surface::Pbr(p) => lobe(p.f0(), p.roughness),
-            Surface::BlinnPhong(b) => {
-                let alpha = (2.0 / (b.shininess + 2.0)).sqrt();
-                b.specular * self.prefiltered(r, alpha.sqrt())
-            }
+            Surface::Pbr(p) => (self.split_sum(p.f0(), mu, p.roughness, occlusion), p.roughness, None),
+            Surface::BlinnPhong(b) => (b.specular, (2.0 / (b.shininess + 2.0)).sqrt().sqrt(), None),
             Surface::Dielectric(d) => {
                 let rho = if d.is_specular() { 0.0 } else { perceptual(&d.ggx) };
                 let fresnel = fresnel_dielectric(mu, d.ior).0;
-                let transmitted = refracted_through(n, wo, d.ior, curvature);
-                let through = (1.0 - fresnel) * (1.0 - fresnel) * d.tint * self.prefiltered(transmitted, rho);
-                fresnel * self.prefiltered(r, rho) + through
+                let through = (1.0 - fresnel) * (1.0 - fresnel) * d.tint;
+                (Vec3::splat(fresnel), rho, Some((through, refracted_through(n, wo, d.ior, curvature))))
             }
         };
+        let mut specular = reflection * self.prefiltered(r, rho);
+        if let Some((weight, direction)) = transmission {
+            specular += weight * self.prefiltered(direction, rho);
+        }
         diffuse + specular
+    }
+}
+
+impl ImageBasedSource {
+    /// The split sum's scale for a GGX lobe of perceptual roughness `rho` and Schlick `f0` at view
+    /// cosine `mu` — F0·A + B, with Filament's compensation behind `multiscatter` — darkened by
+    /// the specular occlusion of `occlusion`.
+    fn split_sum(&self, f0: Vec3, mu: f32, rho: f32, occlusion: f32) -> Vec3 {
+        let ab = dfg(mu, rho);
+        let mut scale = f0 * ab.x + Vec3::splat(ab.y);
+        if self.light.settings().multiscatter && ab.x + ab.y > 0.0 {
+            scale *= Vec3::ONE + f0 * (1.0 / (ab.x + ab.y) - 1.0);
+        }
+        scale * specular_occlusion(mu, occlusion, rho * rho)
     }
 }
 
@@ -173,12 +187,13 @@ impl PreparedImageBased {
         let Some(Environment::Map(placed)) = &lights.environment else { return None };
         let light = self.light.clone()?;
         let mean_radiance = placed.map.mean_radiance();
-        Some(ImageBasedSource { light, map_from_world: placed.world_from_map.inverse(), mean_radiance })
-    }
-
-    /// The texture assets of the prefiltered levels (rungs 1…) and of the DFG table.
-    pub fn textures(&self) -> Option<(&[Handle<Texture>], Handle<Texture>)> {
-        Some((&self.levels, self.dfg?))
+        let textures = match (placed.texture, self.dfg) {
+            (Some(map), Some(dfg)) if self.levels.len() == LEVELS - 1 => {
+                Some((std::array::from_fn(|k| if k == 0 { map } else { self.levels[k - 1] }), dfg))
+            }
+            _ => None,
+        };
+        Some(ImageBasedSource { light, map_from_world: placed.world_from_map.inverse(), mean_radiance, textures })
     }
 }
 

@@ -417,8 +417,10 @@ fn draw_raster_frames_on_gpu(
 ) {
     let timer = PassTimer::start();
     let Some(gpu) = backend.gpu() else { return };
-    if matches!(inputs.lights.lights.environment, Some(Environment::Map(_))) {
-        let why = "not built on wgpu yet: the map lights as ambient light of its mean radiance, the background black";
+    if let Some(Environment::Map(placed)) = &inputs.lights.lights.environment
+        && placed.texture.is_none()
+    {
+        let why = "the map is no texture asset: it lights as ambient light of its mean radiance, the background black";
         inputs.report.skip_part(PassId::Raster, "image-based lighting", why);
     }
     let raster = match DeviceState::for_device(&mut state, gpu, GpuRaster::new) {
@@ -434,7 +436,7 @@ fn draw_raster_frames_on_gpu(
     let materials_uploaded = table.sync(gpu, &materials, layout);
     let all: Vec<Material> = materials.iter().map(|(_, m)| *m).collect();
     let material_table = table.buffer().expect("synced");
-    let surfaces = Surfaces { materials: &all, material_table, texture_pool };
+    let surfaces = Surfaces { materials: &all, material_table, texture_pool, texture_layout: layout };
     let mut rasterizer = GpuRasterizer {
         raster,
         gpu,

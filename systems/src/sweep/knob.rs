@@ -12,12 +12,15 @@
 //! | `taa_frames` | raster | frames TAA accumulates before the image is measured, ≥ 1 (default 16) |
 //! | `shadow_res` | raster | 256…8192 |
 //! | `shadow_filter` | raster | `hard`, `pcf` (16 taps, 1.5 texels), `pcss` (16 taps) |
+//! | `ibl_res` | raster | the first prefiltered level's width, 16…4096 (`ImageBasedSettings`; default 128) |
+//! | `ibl_samples` | raster | GGX samples per prefiltered texel, 1…4096 (default 64) |
 //! | `texture_filter` | either | `nearest`, `bilinear`, `trilinear`, `anisotropic`, `ewa` (every texture of the scene) |
 //! | `backend` | either | `cpu`, `wgpu`, `auto` (the tracer runs on the CPU on every backend) |
 
 use candela_engine::backend::BackendChoice;
 use candela_engine::components::{AntiAliasing, Integrator, ShadowFilter, ShadowSettings};
 use candela_engine::frame::BvhBuild;
+use candela_engine::light::image_based::ImageBasedSettings;
 use candela_engine::sampling::SamplerKind;
 use candela_engine::texture::TextureFilter;
 
@@ -45,6 +48,8 @@ pub enum KnobValue {
     TaaFrames(u32),
     ShadowRes(u32),
     ShadowFilter(ShadowFilter),
+    IblRes(u32),
+    IblSamples(u32),
     TextureFilter(TextureFilter),
     Backend(BackendChoice),
 }
@@ -74,6 +79,14 @@ pub const KNOBS: &[(&str, Renderer, ValidValues)] = &[
         format!("{}…{}", ShadowSettings::RESOLUTIONS.start(), ShadowSettings::RESOLUTIONS.end())
     }),
     ("shadow_filter", Renderer::Raster, || names(&SHADOW_FILTERS).join(", ")),
+    ("ibl_res", Renderer::Raster, || {
+        let r = ImageBasedSettings::RESOLUTIONS;
+        format!("{}…{}", r.start(), r.end())
+    }),
+    ("ibl_samples", Renderer::Raster, || {
+        let r = ImageBasedSettings::SAMPLES;
+        format!("{}…{}", r.start(), r.end())
+    }),
     ("texture_filter", Renderer::Either, || names(&TEXTURE_FILTERS).join(", ")),
     ("backend", Renderer::Either, || "cpu, wgpu, auto".into()),
 ];
@@ -127,6 +140,18 @@ fn parse(spec: &str) -> Result<Knob, String> {
                     .ok_or_else(|| bad(v))?,
             ),
             "shadow_filter" => KnobValue::ShadowFilter(named(&SHADOW_FILTERS, v).ok_or_else(|| bad(v))?),
+            "ibl_res" => KnobValue::IblRes(
+                u32::try_from(int(v)?)
+                    .ok()
+                    .filter(|r| ImageBasedSettings::RESOLUTIONS.contains(r))
+                    .ok_or_else(|| bad(v))?,
+            ),
+            "ibl_samples" => KnobValue::IblSamples(
+                u32::try_from(int(v)?)
+                    .ok()
+                    .filter(|n| ImageBasedSettings::SAMPLES.contains(n))
+                    .ok_or_else(|| bad(v))?,
+            ),
             "texture_filter" => KnobValue::TextureFilter(named(&TEXTURE_FILTERS, v).ok_or_else(|| bad(v))?),
             "backend" => KnobValue::Backend(BackendChoice::from_name(v).ok_or_else(|| bad(v))?),
             _ => return Err(bad(v)),

@@ -13,8 +13,9 @@ mod summary;
 use std::path::{Path, PathBuf};
 
 use bevy_ecs::world::World;
+use candela_engine::Engine;
 use candela_engine::assets::Assets;
-use candela_engine::components::{AntiAliasing, Camera, Integrator, Tonemap};
+use candela_engine::components::{AntiAliasing, Camera, EnvironmentLight, Integrator, Tonemap};
 use candela_engine::image::{Film, Metrics, compare_displayed, read_image, write_exr};
 use candela_engine::material::Material;
 use candela_engine::texture::TextureFilter;
@@ -167,6 +168,38 @@ struct Rendered {
     tonemap: Tonemap,
 }
 
+/// The `ibl_res` and `ibl_samples` knobs, set on every environment map: an error naming the
+/// scene if it has none. (The map is prepared in the warm-up frame, so the time measured is a
+/// frame's; the preparation's own cost is `candela bench`'s.)
+fn set_image_based(engine: &mut Engine, config: &SweepConfig, setting: &[(String, KnobValue)]) -> Result<()> {
+    let (mut resolution, mut samples) = (None, None);
+    for (_, v) in setting {
+        match *v {
+            KnobValue::IblRes(r) => resolution = Some(r),
+            KnobValue::IblSamples(n) => samples = Some(n),
+            _ => {}
+        }
+    }
+    if resolution.is_none() && samples.is_none() {
+        return Ok(());
+    }
+    let world = engine.world_mut();
+    let mut query = world.query::<&mut EnvironmentLight>();
+    let mut maps = 0;
+    for mut light in query.iter_mut(world) {
+        if light.map.is_some() {
+            let s = &mut light.image_based;
+            s.resolution = resolution.unwrap_or(s.resolution);
+            s.samples = samples.unwrap_or(s.samples);
+            maps += 1;
+        }
+    }
+    if maps == 0 {
+        return Err(Error::Invalid(format!("{}: image-based knobs, but no environment map", config.scene.display())));
+    }
+    Ok(())
+}
+
 fn render_setting(config: &SweepConfig, renderer: Renderer, setting: &[(String, KnobValue)]) -> Result<Rendered> {
     let crate::SceneCamera { mut engine, camera } = load(config)?;
     for (_, v) in setting {
@@ -244,6 +277,7 @@ fn render_setting(config: &SweepConfig, renderer: Renderer, setting: &[(String, 
         }
         lights.apply(engine.world_mut(), Some((resolution, filter)));
     }
+    set_image_based(&mut engine, config, setting)?;
     let taa = matches!(engine.world().get::<Camera>(camera).expect("camera").aa, AntiAliasing::Taa { .. });
     engine.world_mut().insert_resource(RenderMode::default());
     // Time every frame's shadow maps, as in a scene whose lights or casters move.

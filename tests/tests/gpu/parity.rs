@@ -85,12 +85,6 @@ fn raster_scenes() -> Vec<String> {
     scenes
 }
 
-/// Scenes the wgpu rasterizer does not yet draw as the CPU's does: under an environment map the
-/// CPU lights by image-based lighting, which has no WGSL twin yet (the wgpu pass says so in its
-/// report and lights the map as ambient light of its mean radiance). The tracers' equality test
-/// still covers them.
-const NOT_YET_ON_WGPU: &[&str] = &["scenes/env_spheres.ron", "scenes/env_studio.ron"];
-
 /// (scene, mean FLIP bound, 99th-percentile bound); measured (the larger adapter) in comments.
 #[rustfmt::skip]
 const BOUNDS: &[(&str, f32, f32)] = &[
@@ -98,6 +92,8 @@ const BOUNDS: &[(&str, f32, f32)] = &[
     ("scenes/bunny.ron", 0.008, 0.1),                         // 0.00263, 0.0337
     ("scenes/cornell_box.ron", 0.0053, 0.029),                // 0.00175, 0.0096
     ("scenes/cornell_spheres.ron", 0.0063, 0.031),            // 0.00210, 0.0102
+    ("scenes/env_spheres.ron", 0.0053, 0.033),                // 0.00175, 0.0110 (image-based lighting)
+    ("scenes/env_studio.ron", 0.0043, 0.037),                 // 0.00143, 0.0121
     ("scenes/furnace.ron", 1e-4, 1e-3),                       // 0, 0
     ("scenes/lights.ron", 0.009, 0.068),                      // 0.00300, 0.0226
     ("scenes/materials_textured.ron", 0.0031, 0.034),         // 0.00104, 0.0113
@@ -126,7 +122,7 @@ const BOUNDS: &[(&str, f32, f32)] = &[
 #[test]
 fn raster_scenes_match_the_cpu() {
     on_every_adapter("raster parity", |gpu| {
-        for scene in raster_scenes().into_iter().filter(|s| !NOT_YET_ON_WGPU.contains(&s.as_str())) {
+        for scene in raster_scenes() {
             let start = std::time::Instant::now();
             let error = flip_of(&scene, gpu);
             let (f, p99) = (error.mean, quantile(&error, 0.99));

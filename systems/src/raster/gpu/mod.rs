@@ -24,10 +24,11 @@ use candela_engine::material::{Material, ShadingFrequency};
 use candela_engine::mesh::gpu::{MeshSlice, PoolBindGroup, VertexPool};
 use candela_engine::shadow::LightShadow;
 use candela_engine::shadow::gpu::{DepthWords, GPU_SHADOW_LIGHT_SIZE, GPU_SHADOW_MAP_SIZE, ShadowTables};
-use candela_engine::texture::gpu::TexturePool;
+use candela_engine::texture::gpu::{TextureLayout, TexturePool};
 use glam::{Mat3, Vec2, Vec3};
 
 use self::pipeline::{DEPTH_FORMAT, Features, Layouts, Target};
+use super::image_based::ImageBasedSource;
 use super::{Draw, DrawnView, Eye, Lighting, View};
 
 /// Bytes of the WGSL `Draw` uniform (two mat4, a mat3x3 of three 16-byte columns, two u32,
@@ -35,6 +36,8 @@ use super::{Draw, DrawnView, Eye, Lighting, View};
 const DRAW_UNIFORM_SIZE: u64 = 192;
 /// Bytes of the WGSL `View` uniform: three mat4 and three vec4.
 const VIEW_UNIFORM_SIZE: usize = 240;
+/// Bytes of the WGSL `ImageBased` uniform (`image_based.wgsl`).
+const IMAGE_BASED_SIZE: usize = 256;
 
 /// Upload counts of one frame, for the report.
 #[derive(Debug, Default, Clone, Copy)]
@@ -98,6 +101,8 @@ pub struct Surfaces<'a> {
     pub materials: &'a [Material],
     pub material_table: &'a wgpu::Buffer,
     pub texture_pool: &'a TexturePool,
+    /// Where each texture asset's records start in the pool.
+    pub texture_layout: &'a TextureLayout,
 }
 
 /// The pipelines one view draws with: the opaque one, the blending one if a draw blends, and
@@ -222,6 +227,7 @@ impl GpuRaster {
             cutouts: draws.iter().any(|d| materials[d.material as usize].has_cutout()),
             split_texture_pool: surfaces.texture_pool.split,
             blending: false,
+            image_based: lights.image_based.as_ref().is_some_and(|i| i.textures.is_some()),
         };
         let blended: Vec<bool> = draws.iter().map(|d| materials[d.material as usize].blends()).collect();
         let opaque = self.layouts.pipeline(&gpu, target, features)?;
@@ -244,6 +250,9 @@ impl GpuRaster {
         let mut film = Film::new(view.width, view.height);
         for (p, rgba) in film.pixels_mut().iter_mut().zip(pixels.chunks_exact(4)) {
             *p = Vec3::new(rgba[0], rgba[1], rgba[2]) * scale;
+        }
+        if let Some(image_based) = lights.image_based.as_ref().filter(|_| features.image_based) {
+            composite_background(&mut film, &pixels, view, image_based);
         }
         let motion = motion.map(|m| {
             m.chunks_exact(2)
@@ -406,12 +415,16 @@ impl GpuRaster {
         let mut uniform = GpuBytes::new();
         uniform.mat4(&view.clip_from_world).mat4(&previous).mat4(&unjittered);
         uniform.f32s(&[eye.x, eye.y, eye.z, eye_w]);
-        // No image-based lighting here yet: a map lights as ambient light of its mean radiance.
-        let a = lights.ambient + lights.image_based.as_ref().map_or(Vec3::ZERO, |i| i.mean_radiance());
+        // A map that is no texture asset lights as ambient light of its mean radiance.
+        let fallback = lights.image_based.as_ref().filter(|i| i.textures.is_none()).map(|i| i.mean_radiance());
+        let a = lights.ambient + fallback.unwrap_or(Vec3::ZERO);
         uniform.f32s(&[a.x, a.y, a.z, output_scale]);
         uniform.u32s(&[lights.punctual.len() as u32, lights.area.len() as u32, view.width, view.height]);
         debug_assert_eq!(uniform.len(), VIEW_UNIFORM_SIZE);
         let uniform = self.gpu.buffer_with("view", wgpu::BufferUsages::UNIFORM, &uniform.0);
+        let image_based = image_based_record(lights.image_based.as_ref(), surfaces.texture_layout);
+        uploads.bytes += image_based.len() as u64;
+        let image_based = self.gpu.buffer_with("image-based light", wgpu::BufferUsages::UNIFORM, &image_based.0);
         let buffers = [
             self.storage("punctual lights", &punctual, GPU_PUNCTUAL_SIZE, uploads),
             self.storage("emitters", &emitters, GPU_EMITTER_SIZE, uploads),
@@ -422,7 +435,54 @@ impl GpuRaster {
             .chain(&buffers)
             .chain(&shadows.buffers)
             .chain(&surfaces.texture_pool.parts)
+            .chain([&image_based])
             .collect();
         self.gpu.bind_buffers("view", &self.layouts.view, &bound)
+    }
+}
+
+/// The `ImageBased` record of `image_based.wgsl` (its layout is written there): all zero, and
+/// so off, without a map the GPU can read.
+fn image_based_record(source: Option<&ImageBasedSource>, layout: &TextureLayout) -> GpuBytes {
+    let mut out = GpuBytes::new();
+    match source.and_then(|s| s.textures.as_ref().map(|t| (s, t))) {
+        None => {
+            out.0.resize(IMAGE_BASED_SIZE, 0);
+        }
+        Some((source, (rungs, dfg))) => {
+            let light = &source.light;
+            out.u32s(&[1, layout.of(*dfg).0, light.settings().multiscatter as u32, 0]);
+            let mut words = [0u32; 8];
+            for (w, rung) in words.iter_mut().zip(rungs) {
+                *w = layout.of(*rung).0;
+            }
+            out.u32s(&words);
+            let m = Mat3::from_quat(source.map_from_world);
+            for c in [m.x_axis, m.y_axis, m.z_axis] {
+                out.f32s(&[c.x, c.y, c.z, 0.0]);
+            }
+            out.f32s(&[light.intensity(), 0.0, 0.0, 0.0]);
+            for c in light.irradiance_coefficients().0 {
+                out.f32s(&[c.x, c.y, c.z, 0.0]);
+            }
+        }
+    }
+    debug_assert_eq!(out.len(), IMAGE_BASED_SIZE);
+    out
+}
+
+/// The map behind what the GPU drew: the film's alpha is the drawn coverage after the resolve
+/// (cleared to 0, opaque fragments write 1, blending composites alpha "over"), so each pixel
+/// gains (1 − coverage) times the map along the ray through its centre — the CPU's per-sample
+/// background, to within the map's change across one pixel.
+fn composite_background(film: &mut Film, rgba: &[f32], view: &View, image_based: &ImageBasedSource) {
+    let world_from_clip = view.clip_from_world.inverse();
+    let width = view.width as usize;
+    for (i, (p, texel)) in film.pixels_mut().iter_mut().zip(rgba.chunks_exact(4)).enumerate() {
+        let uncovered = (1.0 - texel[3]).clamp(0.0, 1.0);
+        if uncovered > 0.0 {
+            let centre = Vec2::new((i % width) as f32 + 0.5, (i / width) as f32 + 0.5);
+            *p += image_based.background(view.ray_direction(&world_from_clip, centre)) * uncovered;
+        }
     }
 }

@@ -69,10 +69,12 @@ pub struct Features {
     /// The pipeline for blended draws (`Material::blends`): colour composited by the fragment's
     /// alpha over what is there, depth tested but not written, no motion written.
     pub blending: bool,
+    /// An environment map lights the view (`raster::image_based`).
+    pub image_based: bool,
 }
 
 /// Bind group layouts: 0 the view (uniforms, materials, lights, shadows, the texture pool's
-/// parts), 1 the vertex pool, 2 a draw.
+/// parts, the image-based light), 1 the vertex pool, 2 a draw.
 #[derive(Debug)]
 pub struct Layouts {
     pub view: wgpu::BindGroupLayout,
@@ -122,6 +124,7 @@ impl Layouts {
                     storage(10),
                     storage(11),
                     storage(12),
+                    uniform(13, false),
                 ],
             });
             let mesh = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -171,6 +174,7 @@ impl Layouts {
             ("MOTION", flag(features.motion)),
             ("TEXTURES", flag(features.textures)),
             ("CUTOUTS", flag(features.cutouts)),
+            ("IMAGE_BASED", flag(features.image_based)),
             ("TEXTURE_PART_SHIFT", candela_engine::texture::gpu::part_shift(gpu) as f64),
             ("TEXTURE_POOL_SPLIT", flag(features.split_texture_pool)),
         ];

@@ -21,6 +21,8 @@ override MOTION: bool = true;
 override TEXTURES: bool = true;
 // Whether any drawn material has an alpha cut-out.
 override CUTOUTS: bool = true;
+// Whether an environment map lights the view (image-based lighting, `image_based.wgsl`).
+override IMAGE_BASED: bool = true;
 
 struct View {
     clip_from_world: mat4x4<f32>,
@@ -54,6 +56,7 @@ struct Draw {
 @group(0) @binding(6) var<storage, read> shadow_maps: array<ShadowMap>;
 @group(0) @binding(7) var<storage, read> shadow_depths: array<u32>;
 @group(0) @binding(8) var<storage, read> shadow_pattern: array<vec2<f32>>;
+@group(0) @binding(13) var<uniform> ibl: ImageBased;
 // Bindings 9–12: the texture pool's parts (`texture::gpu::pool_declarations`).
 
 // One mesh: positions as packed xyz triples, frames (per vertex the normal, then the tangent and
@@ -94,10 +97,14 @@ fn towards_eye(p: vec3<f32>) -> vec3<f32> {
     return normalize_or_zero(view.eye.xyz - p);
 }
 
-// `Lighting::radiance`: outgoing radiance at p (unit shading normal n, plane normal ng).
-fn radiance(m: Material, p: vec3<f32>, n: vec3<f32>, ng: vec3<f32>) -> vec3<f32> {
+// `Lighting::radiance`: outgoing radiance at p (unit shading normal n, plane normal ng, the
+// surface's curvature for refraction of the map).
+fn radiance(m: Material, p: vec3<f32>, n: vec3<f32>, ng: vec3<f32>, curvature: f32) -> vec3<f32> {
     let wo = towards_eye(p);
     var l = m.emission.rgb + view.ambient.rgb * ambient_albedo(m) * m.emission.w;
+    if IMAGE_BASED && ibl.info.x != 0u {
+        l += ibl_reflected(ibl, m, n, wo, curvature, m.emission.w);
+    }
     for (var i = 0u; i < view.counts.x; i++) {
         let light = punctual[i];
         let reflected = punctual_reflected(m, p, n, wo, light);
@@ -150,6 +157,24 @@ struct VertexOut {
     // The position in the mesh's frame, and the centroid's, for solid textures.
     @location(12) object: vec3<f32>,
     @location(13) @interpolate(flat) centroid_object: vec3<f32>,
+    // The triangle's curvature (`shade::triangle_curvature`).
+    @location(14) @interpolate(flat) curvature: f32,
+}
+
+// `shade::triangle_curvature`: the mean normal curvature along the edges.
+fn triangle_curvature(p: array<vec3<f32>, 3>, n: array<vec3<f32>, 3>) -> f32 {
+    var sum = 0.0;
+    var edges = 0.0;
+    for (var i = 0u; i < 3u; i++) {
+        let j = (i + 1u) % 3u;
+        let d = p[j] - p[i];
+        let length2 = dot(d, d);
+        if length2 > 0.0 {
+            sum += dot(n[j] - n[i], d) / length2;
+            edges += 1.0;
+        }
+    }
+    return select(0.0, sum / edges, edges > 0.0);
 }
 
 fn placed(i: u32) -> vec3<f32> {
@@ -176,7 +201,12 @@ fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
     let b = corners[1];
     let c = corners[2];
     let world = corners[corner];
-    let normal = normalize_or_zero(draw.normal_matrix * mesh_normal(id));
+    let normals = array<vec3<f32>, 3>(
+        normalize_or_zero(draw.normal_matrix * mesh_normal(ids[0])),
+        normalize_or_zero(draw.normal_matrix * mesh_normal(ids[1])),
+        normalize_or_zero(draw.normal_matrix * mesh_normal(ids[2])),
+    );
+    let normal = normals[corner];
     var out: VertexOut;
     out.clip = view.clip_from_world * vec4<f32>(world, 1.0);
     out.world = world;
@@ -188,6 +218,7 @@ fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
     let plane = normalize_or_zero(cross(b - a, c - a));
     out.geometric_normal = plane;
     out.centroid = (a + b + c) / 3.0;
+    out.curvature = triangle_curvature(corners, normals);
     out.uv = mesh_uv(id);
     // Tangents run along the surface; a mirroring placement turns the bitangent around, which
     // the sign turns back (`raster::cpu::vertex::world_tangent`).
@@ -226,7 +257,8 @@ fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
             here = material_at(m, uv, vec4<f32>(0.0), vec4<f32>(0.0), object);
         }
         here = tinted(here, tint);
-        let lit = radiance(here, at, n, n);
+        // A lone vertex has no curvature to refract by (a thin slab), nor has a flat triangle.
+        let lit = radiance(here, at, n, n, 0.0);
         out.color = lit;
         out.flat_color = lit;
     }
@@ -292,7 +324,9 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> FragmentOut {
         var dy = duv_dy;
         var tint = in.tint;
         var object = in.object;
+        var curvature = in.curvature;
         if m.shading == SHADING_FLAT {
+            curvature = 0.0;
             // A two-sided flat triangle seen from behind: lit at its centroid, facing the eye.
             p = in.centroid;
             n = -ng;
@@ -322,7 +356,7 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> FragmentOut {
             }
         }
         m = tinted(m, tint);
-        color = radiance(m, p, n, g);
+        color = radiance(m, p, n, g, curvature);
     }
     var out: FragmentOut;
     out.color = vec4<f32>(color * view.ambient.w, alpha);

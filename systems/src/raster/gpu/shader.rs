@@ -1,10 +1,11 @@
-//! The raster shader as one WGSL module: the engine's shared BRDF, light, shadow-filter and
-//! texture-filter modules, the pass's per-light kernels (`raster/lighting.wgsl`), then
-//! `raster.wgsl`.
+//! The raster shader as one WGSL module: the engine's shared BRDF, light, shadow-filter,
+//! texture-filter and map-frame modules, the pass's per-light kernels (`raster/lighting.wgsl`)
+//! and image-based lighting (`raster/image_based.wgsl`), then `raster.wgsl`.
 
 use candela_engine::texture::gpu::pool_declarations;
-use candela_engine::wgsl::{BSDF, LIGHTS, SHADOW_FILTER, TEXTURE, assemble};
+use candela_engine::wgsl::{BSDF, ENVIRONMENT_FRAME, LIGHTS, SHADOW_FILTER, TEXTURE, assemble};
 
+use crate::raster::image_based::IMAGE_BASED_WGSL;
 use crate::raster::lighting::LIGHTING_WGSL;
 
 pub const RASTER_WGSL: &str = include_str!("raster.wgsl");
@@ -12,7 +13,10 @@ pub const RASTER_WGSL: &str = include_str!("raster.wgsl");
 /// The whole raster module's source.
 pub fn raster_source() -> String {
     let pool = pool_declarations(0, [9, 10, 11, 12]);
-    assemble(&[&BSDF, &LIGHTS, &SHADOW_FILTER, &TEXTURE], &[&pool, LIGHTING_WGSL, RASTER_WGSL])
+    assemble(
+        &[&BSDF, &LIGHTS, &SHADOW_FILTER, &TEXTURE, &ENVIRONMENT_FRAME],
+        &[&pool, LIGHTING_WGSL, IMAGE_BASED_WGSL, RASTER_WGSL],
+    )
 }
 
 /// The per-light kernels with what they need, then `kernel`: for tests that run them against
@@ -53,6 +57,7 @@ mod tests {
             ("ShadowMap", GPU_SHADOW_MAP_SIZE),
             ("Draw", super::super::DRAW_UNIFORM_SIZE as usize),
             ("View", super::super::VIEW_UNIFORM_SIZE),
+            ("ImageBased", super::super::IMAGE_BASED_SIZE),
         ] {
             assert_eq!(size_of(name), host, "{name}");
         }
