@@ -58,6 +58,10 @@ const CASES: &[(&str, &[&str])] = &[
     ("two_environments_with_a_map.ron", &["entity 'studio', field `light`", "'sky' is an environment already"]),
     ("environment_intensity_without_map.ron", &["entity 'sky', field `light`", "apply to an environment map only"]),
     ("negative_environment_intensity.ron", &["entity 'sky', field `light.intensity`", "at least 0", "-1"]),
+    (
+        "image_based_resolution_too_small.ron",
+        &["entity 'sky', field `light.image_based.resolution`", "8 is outside 16…4096"],
+    ),
 ];
 
 #[test]

@@ -180,6 +180,11 @@ mod tests {
         let e = parse_knob("msaa=3").unwrap_err().to_string();
         assert!(e.contains("invalid value '3'") && e.contains("1, 2, 4, 8, 16"), "{e}");
         assert!(parse_knob("spp").unwrap_err().to_string().contains("NAME=V1,V2"));
+        let k = parse_knob("ibl_samples=16,64").unwrap();
+        assert_eq!(k.values.iter().map(|v| v.1).collect::<Vec<_>>(), [16, 64].map(KnobValue::IblSamples));
+        assert_eq!(k.renderer(), Renderer::Raster);
+        let e = parse_knob("ibl_res=8").unwrap_err().to_string();
+        assert!(e.contains("16…4096"), "{e}");
         assert!(parse_knob("integrator=").unwrap_err().to_string().contains("no values"));
     }
 
