@@ -98,15 +98,28 @@ impl LightQueries<'_, '_> {
                 light: PunctualLight::from_point(l, &placed(g)),
                 outer_angle: 0.0,
                 shadows: l.shadows,
+                environment_sun: false,
             });
         }
         for (entity, l, g) in &self.spots {
             let light = PunctualLight::from_spot(l, &placed(g));
-            punctual.push(PunctualEntry { entity, light, outer_angle: l.outer_angle, shadows: l.shadows });
+            punctual.push(PunctualEntry {
+                entity,
+                light,
+                outer_angle: l.outer_angle,
+                shadows: l.shadows,
+                environment_sun: false,
+            });
         }
         for (entity, l, g) in &self.dirs {
             let light = PunctualLight::from_directional(l, &placed(g));
-            punctual.push(PunctualEntry { entity, light, outer_angle: 0.0, shadows: l.shadows });
+            punctual.push(PunctualEntry {
+                entity,
+                light,
+                outer_angle: 0.0,
+                shadows: l.shadows,
+                environment_sun: false,
+            });
         }
         let emitters = self
             .emitters
@@ -147,6 +160,7 @@ impl LightQueries<'_, '_> {
             })
             .collect();
         let environment = environment(&self.environments);
+        punctual.extend(environment_sun(&self.environments, environment.as_ref()));
         SceneLights { punctual, emitters, environment, ambient: self.settings.ambient }
     }
 }
@@ -163,6 +177,20 @@ fn environment(environments: &Query<(Entity, &EnvironmentLight, &GlobalTransform
         return Some(Environment::Map(PlacedEnvironment { map, world_from_map, texture: light.texture, image_based }));
     }
     lights.iter().map(|(_, l, _)| l.radiance).reduce(|a, b| a + b).map(Environment::Constant)
+}
+
+/// The map's sun as a shadowed directional light in the world (`image_based::sun`), placed by
+/// the map's entity, when the map has a clear one and its settings take it out.
+fn environment_sun(
+    environments: &Query<(Entity, &EnvironmentLight, &GlobalTransform)>,
+    environment: Option<&Environment>,
+) -> Option<PunctualEntry> {
+    let Some(Environment::Map(placed)) = environment else { return None };
+    let sun = placed.map.sun().filter(|_| placed.image_based.sun)?;
+    let entity = environments.iter().find(|(_, l, _)| l.map.as_ref().is_some_and(|m| Arc::ptr_eq(m, &placed.map)))?.0;
+    let light =
+        PunctualLight::Directional { direction: -(placed.world_from_map * sun.direction), irradiance: sun.irradiance };
+    Some(PunctualEntry { entity, light, outer_angle: 0.0, shadows: true, environment_sun: true })
 }
 
 /// The rotation part of a placement's linear map (its columns normalised: a scaled entity

@@ -175,7 +175,7 @@ pub fn relative_error(a: Vec3, b: Vec3) -> f32 {
 /// Raster against traced on both environment scenes at 128², 64 spp, sphere by sphere.
 ///
 /// The issue's bar is FLIP ≤ 0.12 and the image mean within 5% on each. Measured (CPU, this
-/// seed): `env_spheres` FLIP 0.1105, mean 14.5% low; `env_studio` FLIP 0.1269, mean 7.3% low.
+/// seed): `env_spheres` FLIP 0.1034, mean 14.6% low; `env_studio` FLIP 0.1269, mean 7.3% low.
 /// Bounds sit just above those (regressions fail; the gap to the bar is docs/environment.md's:
 /// the mirror misses the sun's sub-pixel reflection that the traced pixel averages, the 64-sample
 /// prefilter loses 8–11% of a rough lobe's peak, and no raster sees the other spheres).
@@ -213,4 +213,67 @@ pub fn image_based_lighting_answers_to_the_tracer(on: &On) {
         eprintln!("{name}, map turned 90° in raster: FLIP {flip:.4}, mean off by {:.2}%", 100.0 * mean_error);
         assert!(flip > flip_bound && mean_error > mean_bound, "the control must fail: FLIP {flip}, mean {mean_error}");
     }
+}
+
+/// A ball over a white floor under the shipped sky (its sun 35° up), seen straight down by an
+/// orthographic camera spanning 4 m (x across, z down the frame), with `image_based` settings:
+/// (raster, traced) means over a disc of 0.2 m at the ball's sun shadow, and over one in the open.
+fn sun_shadow(on: &On, image_based: &str) -> ((Vec3, Vec3), (Vec3, Vec3)) {
+    let dir = temp_dir("image_based_sun");
+    std::fs::create_dir_all(dir.join("maps")).expect("maps");
+    std::fs::copy(crate::repo_root().join("scenes/maps/sky.exr"), dir.join("maps/sky.exr")).expect("copy the sky");
+    let ron = format!(
+        r#"Scene(
+    materials: {{ "white": Diffuse(albedo: 0.8) }},
+    entities: [
+        (name: "camera", transform: LookAt(eye: (0, 5, 0), target: (0, 0, 0), up: (0, 0, -1)),
+         camera: (projection: Orthographic(height: 4, near: 0.1, far: 20), width: 64, height: 64, tonemap: None)),
+        (name: "floor", transform: Trs(translation: (0, -0.05, 0), scale: (12, 0.1, 12)), mesh: Cube, material: "white"),
+        (name: "ball", transform: Trs(translation: (0, 0.7, 0)), mesh: Sphere(radius: 0.4), material: "white"),
+        (name: "sky", light: Environment(map: "maps/sky.exr"{image_based})),
+    ],
+)"#
+    );
+    let mut e = on.place(engine(&write_scene(&dir, "sun_shadow", &ron)));
+    let options = TraceOptions { spp: 256, integrator: Integrator::Path, ..TraceOptions::default() };
+    let (raster, traced, report) = raster_and_traced(&mut e, options);
+    assert!(report.errors.is_empty(), "{:?}", report.errors);
+    // The sun of `generate_environment_maps`: (0.6 cos 35°, sin 35°, 0.8 cos 35°).
+    let elevation = 35f32.to_radians();
+    let sun = Vec3::new(0.6 * elevation.cos(), elevation.sin(), 0.8 * elevation.cos());
+    let shadow = Vec2::new(-sun.x, -sun.z) / sun.y * 0.7;
+    let disc = |centre: Vec2| {
+        let (mut r, mut t, mut n) = (Vec3::ZERO, Vec3::ZERO, 0.0);
+        for y in 0..64 {
+            for x in 0..64 {
+                let at = (Vec2::new(x as f32 + 0.5, y as f32 + 0.5) / 64.0 - 0.5) * 4.0;
+                if at.distance(centre) < 0.2 {
+                    r += raster.get(x, y);
+                    t += traced.get(x, y);
+                    n += 1.0;
+                }
+            }
+        }
+        (r / n, t / n)
+    };
+    (disc(shadow), disc(Vec2::new(1.2, 1.2)))
+}
+
+/// The sky's sun, taken out into a shadowed directional light, shadows the floor in raster as
+/// the tracer does: the shadow's luminance over the open floor's, raster against traced, within
+/// 0.04 (measured: raster 0.210, traced 0.221; the raster's sky light is not occluded by the
+/// ball, its sun's penumbra is PCF's). The open floor within 3% of the traced (measured 0.9%).
+/// Control: with `sun: false` the raster floor is unshadowed (ratio 1.000), far outside.
+pub fn the_suns_shadow_falls_in_raster_as_traced(on: &On) {
+    let ratio = |(shadow, open): ((Vec3, Vec3), (Vec3, Vec3))| {
+        let l = crate::luminance;
+        (l(shadow.0) / l(open.0), l(shadow.1) / l(open.1), l(open.0) / l(open.1))
+    };
+    let (raster, traced, open) = ratio(sun_shadow(on, ""));
+    eprintln!("sun shadow: shadow/open raster {raster:.3}, traced {traced:.3}; open floor raster/traced {open:.3}");
+    assert!((raster - traced).abs() < 0.04, "raster {raster} vs traced {traced}");
+    assert!((open - 1.0).abs() < 0.03, "the open floor: raster/traced {open}");
+    let (unshadowed, traced, _) = ratio(sun_shadow(on, ", image_based: (sun: false)"));
+    eprintln!("without the sun taken out: shadow/open raster {unshadowed:.3}, traced {traced:.3}");
+    assert!((unshadowed - traced).abs() > 0.3, "the control must fail: {unshadowed} vs {traced}");
 }

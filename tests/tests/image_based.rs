@@ -60,3 +60,8 @@ fn white_furnaces_give_one_in_raster() {
 fn image_based_lighting_answers_to_the_tracer() {
     image_based::image_based_lighting_answers_to_the_tracer(&On::Cpu);
 }
+
+#[test]
+fn the_suns_shadow_falls_in_raster_as_traced() {
+    image_based::the_suns_shadow_falls_in_raster_as_traced(&On::Cpu);
+}

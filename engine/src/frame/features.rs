@@ -20,7 +20,7 @@ pub struct SceneFeatures {
     pub point_lights: usize,
     pub spot_lights: usize,
     pub directional_lights: usize,
-    /// Lights (area lights included) with `shadows: true`.
+    /// Lights (area lights included) with `shadows: true`, and environment maps' suns.
     pub shadow_casting_lights: usize,
     /// Mesh entities with an emissive material (area lights).
     pub emissive_meshes: usize,
@@ -46,6 +46,12 @@ impl SceneFeatures {
         let areas: Vec<bool> = world.query::<&AreaLight>().iter(world).map(|l| l.shadows).collect();
         let animated = world.query::<&Spin>().iter(world).count() + world.query::<&Keyframes>().iter(world).count();
         let environment_lights = world.query::<&EnvironmentLight>().iter(world).count();
+        // A map's sun is a shadowed directional light in raster (`light::image_based::sun`).
+        let suns = world
+            .query::<&EnvironmentLight>()
+            .iter(world)
+            .filter(|l| l.image_based.sun && l.map.as_ref().is_some_and(|m| m.sun().is_some()))
+            .count();
         let references = world.query::<&Reference>().iter(world).count();
         let (emissive_meshes, textured_meshes) = match world.get_resource::<Assets<Material>>() {
             Some(_) => {
@@ -64,7 +70,8 @@ impl SceneFeatures {
             point_lights: points.len(),
             spot_lights: spots.len(),
             directional_lights: dirs.len(),
-            shadow_casting_lights: points.iter().chain(&spots).chain(&dirs).chain(&areas).filter(|&&s| s).count(),
+            shadow_casting_lights: points.iter().chain(&spots).chain(&dirs).chain(&areas).filter(|&&s| s).count()
+                + suns,
             emissive_meshes,
             textured_meshes,
             animated,

@@ -60,6 +60,8 @@ pub struct EnvironmentMap {
     without_mis: Option<Distribution2D>,
     /// ∫ Le dω / 4π: the constant environment of the same power.
     mean: Vec3,
+    /// Its sun, if it has a clear one (`image_based::sun`), for the rasterizers.
+    sun: Option<super::image_based::ExtractedSun>,
 }
 
 impl EnvironmentMap {
@@ -111,7 +113,8 @@ impl EnvironmentMap {
         let distribution = if lit { Distribution2D::new(&weights, w, h) } else { None };
         let compensated = sampling == EnvironmentSampling::Compensated;
         let without_mis = if lit && compensated { Distribution2D::new(&weight(0.0), w, h) } else { None };
-        EnvironmentMap { texture, intensity, distribution, without_mis, mean }
+        let sun = super::image_based::extract_sun(&texture, intensity);
+        EnvironmentMap { texture, intensity, distribution, without_mis, mean, sun }
     }
 
     pub fn texture(&self) -> &Texture {
@@ -120,6 +123,11 @@ impl EnvironmentMap {
 
     pub fn intensity(&self) -> f32 {
         self.intensity
+    }
+
+    /// The map's sun, in its frame, if it has a clear one (`image_based::sun`).
+    pub fn sun(&self) -> Option<&super::image_based::ExtractedSun> {
+        self.sun.as_ref()
     }
 
     /// The constant environment of the same power: ∫ Le dω / 4π.

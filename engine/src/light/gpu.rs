@@ -14,8 +14,9 @@ pub const GPU_EMITTER_SIZE: usize = 16;
 /// `NO_SHADOW` in `lights.wgsl`: a light without shadow maps.
 pub const NO_SHADOW: u32 = u32::MAX;
 
-/// Appends a `Punctual` record; `shadow` indexes the light's maps (or `NO_SHADOW`).
-pub fn write_punctual(out: &mut GpuBytes, light: &PunctualLight, shadow: u32) {
+/// Appends a `Punctual` record; `shadow` indexes the light's maps (or `NO_SHADOW`);
+/// `diffuse_only` marks an environment map's sun (`raster::PunctualSource::diffuse_only`).
+pub fn write_punctual(out: &mut GpuBytes, light: &PunctualLight, shadow: u32, diffuse_only: bool) {
     let (kind, position, direction, power, cos_inner, cos_outer, range) = match *light {
         PunctualLight::Point { position, intensity, range } => {
             (0, position, glam::Vec3::ZERO, intensity, 0.0, 0.0, range)
@@ -29,7 +30,7 @@ pub fn write_punctual(out: &mut GpuBytes, light: &PunctualLight, shadow: u32) {
     };
     // An infinite range is written 0 (WGSL may assume no infinities).
     let range = if range.is_finite() { range } else { 0.0 };
-    out.u32s(&[kind, shadow, range.to_bits(), 0]);
+    out.u32s(&[kind, shadow, range.to_bits(), diffuse_only as u32]);
     out.f32s(&[position.x, position.y, position.z, cos_inner]);
     out.f32s(&[direction.x, direction.y, direction.z, cos_outer]);
     out.f32s(&[power.x, power.y, power.z, 0.0]);

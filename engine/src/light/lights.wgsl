@@ -15,7 +15,8 @@ struct Punctual {
     shadow: u32,
     // The range as f32 bits (`PointLight::range`); 0 for none.
     range: u32,
-    pad: u32,
+    // 1: the Lambertian part alone (an environment map's sun, `PunctualSource::diffuse_only`).
+    diffuse_only: u32,
     // xyz position; w = cos of the spot's inner angle.
     position: vec4<f32>,
     // xyz the unit direction the light shines (spot) or travels (directional); w = cos outer.

@@ -59,6 +59,9 @@ pub struct PunctualEntry {
     /// 0 otherwise.
     pub outer_angle: f32,
     pub shadows: bool,
+    /// An environment map's sun (`image_based::sun`): the rasterizers light the diffuse part
+    /// with it, shadowed; the tracer, which samples the map, skips it.
+    pub environment_sun: bool,
 }
 
 /// An emissive mesh entity: every triangle that emits, and the mesh's placement.

@@ -21,6 +21,9 @@ pub const LIGHTING_WGSL: &str = include_str!("lighting.wgsl");
 pub struct PunctualSource {
     pub light: PunctualLight,
     pub shadow: Option<Arc<LightShadow>>,
+    /// An environment map's sun: it lights the Lambertian part alone (its glint stays in the
+    /// prefiltered map, `image_based`).
+    pub diffuse_only: bool,
 }
 
 /// One emissive mesh as an area light.
@@ -41,14 +44,23 @@ pub struct Lighting {
 }
 
 /// Radiance `light` reflects from `p` (unit shading normal `n`) towards `wo`, before its
-/// shadow: zero where it sends nothing to `p` or arrives from below the surface.
-pub fn punctual_reflected(surface: &Surface, p: Vec3, n: Vec3, wo: Vec3, light: &PunctualLight) -> Vec3 {
+/// shadow: zero where it sends nothing to `p` or arrives from below the surface. With
+/// `diffuse_only`, by the Lambertian part of the BRDF alone (an environment map's sun).
+pub fn punctual_reflected(
+    surface: &Surface,
+    p: Vec3,
+    n: Vec3,
+    wo: Vec3,
+    light: &PunctualLight,
+    diffuse_only: bool,
+) -> Vec3 {
     let Some(incident) = light.incident(p) else { return Vec3::ZERO };
     let cos = n.dot(incident.wi);
-    if cos <= 0.0 {
+    if cos <= 0.0 || n.dot(wo) <= 0.0 && diffuse_only {
         return Vec3::ZERO;
     }
-    surface.eval(n, wo, incident.wi) * incident.irradiance * cos
+    let f = if diffuse_only { surface.diffuse_brdf() } else { surface.eval(n, wo, incident.wi) };
+    f * incident.irradiance * cos
 }
 
 /// Radiance the emissive `triangle` reflects from `p` towards `wo`, unoccluded. The Lambertian

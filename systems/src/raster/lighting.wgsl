@@ -4,15 +4,20 @@
 // tables with them. Needs `bsdf.wgsl` and `lights.wgsl` before it.
 
 // `punctual_reflected`: radiance light `l` reflects from p (unit shading normal n) towards wo,
-// before its shadow; zero where it sends nothing to p or arrives from below the surface.
+// before its shadow; zero where it sends nothing to p or arrives from below the surface. A
+// light marked `diffuse_only` (an environment map's sun) lights the Lambertian part alone.
 fn punctual_reflected(m: Material, p: vec3<f32>, n: vec3<f32>, wo: vec3<f32>, l: Punctual) -> vec3<f32> {
     let incident = punctual_incident(l, p);
     if !incident.ok {
         return vec3<f32>(0.0);
     }
     let cos_i = dot(n, incident.wi);
-    if cos_i <= 0.0 {
+    let diffuse_only = l.diffuse_only != 0u;
+    if cos_i <= 0.0 || (diffuse_only && dot(n, wo) <= 0.0) {
         return vec3<f32>(0.0);
+    }
+    if diffuse_only {
+        return diffuse_brdf(m) * incident.irradiance * cos_i;
     }
     return surface_eval(m, n, wo, incident.wi) * incident.irradiance * cos_i;
 }

@@ -98,7 +98,11 @@ impl LightSources<'_> {
     /// and the environment map prepared for image-based lighting, in `SceneLights`' order.
     pub fn collect(&self) -> Lighting {
         let lights = &self.lights;
-        let punctual = lights.punctual.iter().map(|p| PunctualSource { light: p.light, shadow: None }).collect();
+        let punctual = lights
+            .punctual
+            .iter()
+            .map(|p| PunctualSource { light: p.light, shadow: None, diffuse_only: p.environment_sun })
+            .collect();
         let area = lights
             .emitters
             .iter()

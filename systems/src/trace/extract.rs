@@ -103,7 +103,8 @@ impl TraceScene {
                 }
             }
         }
-        lights.extend(inputs.lights.punctual.iter().map(|p| Light::Punctual(p.light)));
+        // A map's sun is the rasterizers' stand-in for what the tracer samples in the map itself.
+        lights.extend(inputs.lights.punctual.iter().filter(|p| !p.environment_sun).map(|p| Light::Punctual(p.light)));
         match &inputs.lights.environment {
             Some(Environment::Constant(radiance)) => lights.push(Light::Environment { radiance: *radiance }),
             Some(Environment::Map(map)) => lights.push(Light::EnvironmentMap(map.clone())),

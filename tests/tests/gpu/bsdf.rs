@@ -193,7 +193,7 @@ fn the_wgsl_lights_match_the_rust_ones() {
         let light = random_punctual(&mut r, i);
         let (p, n) = (point(&mut r), r.unit_vector());
         let emitter = random_triangle(&mut r, i % 2 == 0);
-        write_punctual(&mut lights, &light, u32::MAX);
+        write_punctual(&mut lights, &light, u32::MAX, false);
         write_emissive_triangle(&mut triangles, &emitter);
         queries.f32s(&[p.x, p.y, p.z, 0.0, n.x, n.y, n.z, 0.0]);
         let incident = light.incident(p);

@@ -53,12 +53,17 @@ fn the_wgsl_raster_light_kernels_match_the_rust_ones() {
         let (p, n) = (point(&mut r), r.unit_vector());
         let wo = above(&mut r, n);
         m.write_gpu(&mut inputs[0], &Default::default());
-        write_punctual(&mut inputs[1], &light, u32::MAX);
+        // Every fourth light an environment map's sun, which lights the Lambertian part alone.
+        let diffuse_only = i % 4 == 3;
+        write_punctual(&mut inputs[1], &light, u32::MAX, diffuse_only);
         write_emissive_triangle(&mut inputs[2], &triangle);
         for v in [p, n, wo] {
             inputs[3].f32s(&[v.x, v.y, v.z, 0.0]);
         }
-        for v in [punctual_reflected(&m.surface, p, n, wo, &light), area_reflected(&m.surface, p, n, wo, &triangle)] {
+        for v in [
+            punctual_reflected(&m.surface, p, n, wo, &light, diffuse_only),
+            area_reflected(&m.surface, p, n, wo, &triangle),
+        ] {
             cpu.extend([v.x, v.y, v.z, 0.0]);
         }
         // The area term is f·L·Ω: the solid angle Ω carries atan2's absolute error (2e-6 sr

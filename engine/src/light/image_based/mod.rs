@@ -11,12 +11,14 @@
 mod dfg;
 mod prefilter;
 mod sh;
+mod sun;
 
 use glam::Vec3;
 
 pub use dfg::{DFG_SIZE, dfg, dfg_integral, dfg_table};
 pub use prefilter::prefiltered_level;
 pub use sh::SphericalHarmonics9;
+pub use sun::{ExtractedSun, SUN_RADIUS, SUN_SHARE, SUN_THRESHOLD, extract_sun};
 
 use crate::light::{EnvironmentMap, MAP_WRAP, direction_to_uv};
 use crate::texture::{Texture, bilinear};
@@ -28,7 +30,7 @@ pub const LEVELS: usize = 6;
 const MIN_WIDTH: u32 = 32;
 
 /// How an environment map is prepared for the rasterizers (RON: an `Environment`'s
-/// `image_based: (resolution: 128, samples: 64, multiscatter: false)`). Resolution and samples
+/// `image_based: (resolution: 128, samples: 64, multiscatter: false, sun: true)`). Resolution and samples
 /// are the sweep's `ibl_res` and `ibl_samples` knobs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -41,11 +43,13 @@ pub struct ImageBasedSettings {
     /// off by default, because the tracer's GGX is single-scattering and the raster answers to
     /// it; on, a rough F0 = 1 metal keeps all its energy, as a multiple-scattering one would.
     pub multiscatter: bool,
+    /// Take a clear sun out of the map into a shadowed directional light (`sun`'s rule).
+    pub sun: bool,
 }
 
 impl Default for ImageBasedSettings {
     fn default() -> Self {
-        ImageBasedSettings { resolution: 128, samples: 64, multiscatter: false }
+        ImageBasedSettings { resolution: 128, samples: 64, multiscatter: false, sun: true }
     }
 }
 
@@ -75,7 +79,11 @@ impl ImageBasedLight {
                 prefiltered_level(&source, k as f32 / (LEVELS - 1) as f32, width, settings.samples)
             })
             .collect();
-        let irradiance = SphericalHarmonics9::irradiance_of(&source, map.intensity(), |_| false);
+        // A sun taken out lights the diffuse part as a directional light: the irradiance leaves
+        // its texels out.
+        let sun = map.sun().filter(|_| settings.sun).map_or(&[][..], |s| &s.texels[..]);
+        let irradiance =
+            SphericalHarmonics9::irradiance_of(&source, map.intensity(), |i| sun.binary_search(&i).is_ok());
         ImageBasedLight { settings, irradiance, source, prefiltered, intensity: map.intensity() }
     }
 

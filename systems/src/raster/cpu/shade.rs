@@ -56,8 +56,8 @@ impl Lighting {
             let at = IblPoint { n, wo, curvature: s.curvature, occlusion: material.occlusion };
             radiance += image_based.reflected(surface, at);
         }
-        for PunctualSource { light, shadow } in &self.punctual {
-            let reflected = punctual_reflected(surface, p, n, wo, light);
+        for PunctualSource { light, shadow, diffuse_only } in &self.punctual {
+            let reflected = punctual_reflected(surface, p, n, wo, light, *diffuse_only);
             if reflected != Vec3::ZERO {
                 radiance += reflected * shadow.as_ref().map_or(1.0, |sh| sh.visibility(p, s.geometric_normal));
             }

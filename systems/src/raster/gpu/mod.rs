@@ -393,7 +393,7 @@ impl GpuRaster {
         let shadow_index = |s: &Option<Arc<LightShadow>>| shadow_record(&shadows.sources, s);
         let mut punctual = GpuBytes::new();
         for source in &lights.punctual {
-            write_punctual(&mut punctual, &source.light, shadow_index(&source.shadow));
+            write_punctual(&mut punctual, &source.light, shadow_index(&source.shadow), source.diffuse_only);
         }
         let (mut emitters, mut triangles) = (GpuBytes::new(), GpuBytes::new());
         let mut first = 0u32;

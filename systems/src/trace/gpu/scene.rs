@@ -218,7 +218,7 @@ pub fn write_light(out: &mut GpuBytes, light: &Light, (keep, alias, pmf): (f32, 
         Light::Sphere { center, radius, radiance } => {
             out.f32s(&[center.x, center.y, center.z, *radius]).f32s(&[0.0; 8]).f32s(&xyz0(*radiance));
         }
-        Light::Punctual(p) => write_punctual(out, p, NO_SHADOW),
+        Light::Punctual(p) => write_punctual(out, p, NO_SHADOW, false),
         Light::Environment { radiance } => {
             out.f32s(&[0.0; 12]).f32s(&xyz0(*radiance));
         }
