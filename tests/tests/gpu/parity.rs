@@ -27,6 +27,20 @@ fn frame_of(e: &mut candela_engine::Engine) -> Film {
     e.frame(camera).expect("a film").clone()
 }
 
+/// Takes the cameras' `Reference`s away: a scene that asks for a traced reference would trace
+/// it every frame beside the raster one, which this test does not compare (on a software
+/// adapter, minutes of the CI run for `furnace.ron` and the environment scenes).
+fn without_references(e: &mut candela_engine::Engine) {
+    use candela_engine::components::Reference;
+    let world = e.world_mut();
+    let cameras: Vec<_> =
+        world.query_filtered::<bevy_ecs::entity::Entity, bevy_ecs::query::With<Reference>>().iter(world).collect();
+    for camera in cameras {
+        world.entity_mut(camera).remove::<Reference>();
+    }
+    e.refresh_plan();
+}
+
 /// `many_instances.ron` at a size a software adapter draws in seconds: the thirty-two
 /// instances keep sharing one mesh, a 4-level icosphere (5120 triangles) instead of 7 levels.
 fn coarse_instances(e: &mut candela_engine::Engine) {
@@ -50,6 +64,7 @@ fn flip_of(scene: &str, gpu: &std::sync::Arc<candela_engine::backend::GpuContext
         if shrink {
             coarse_instances(&mut e);
         }
+        without_references(&mut e);
         e
     };
     let mut cpu = load();
