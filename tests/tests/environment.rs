@@ -26,3 +26,13 @@ fn importance_sampling_a_sun_beats_uniform_sampling() {
 fn whitted_lights_by_a_compensated_map_without_bias() {
     candela_tests::environment::whitted_lights_by_a_compensated_map_without_bias(&On::Cpu);
 }
+
+#[test]
+fn a_two_hemisphere_cube_map_gives_the_closed_form_irradiance() {
+    candela_tests::environment::a_two_hemisphere_cube_map_gives_the_closed_form_irradiance(&On::Cpu);
+}
+
+#[test]
+fn a_cube_map_shows_its_orientation() {
+    candela_tests::environment::a_cube_map_shows_its_orientation(&On::Cpu);
+}

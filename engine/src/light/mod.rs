@@ -3,6 +3,7 @@
 //! raster pass, the shadow pass and the tracer.
 
 mod area;
+pub mod cube_map;
 mod emission;
 mod environment;
 pub mod gpu;

@@ -248,8 +248,9 @@ pub enum LightDesc {
         shadow: Option<ShadowDesc>,
     },
     /// Light from every direction: a constant `radiance` (W·sr⁻¹·m⁻²; the transform is
-    /// ignored), or an equirectangular `map` (.exr or .hdr, linear radiance, +y up; relative to
-    /// the scene file) scaled by `intensity` (default 1), turned by the entity's rotation and
+    /// ignored), an equirectangular `map` (.exr or .hdr, linear radiance, +y up; relative to
+    /// the scene file) or a `cube` map's six faces (`light::cube_map`'s convention; read into
+    /// an equirectangular map at load), scaled by `intensity` (default 1), turned by the entity's rotation and
     /// then by `rotation` degrees about its +y (default 0); its directions drawn by `sampling`
     /// (`Luminance` by default, `Uniform`, or `Compensated`: `light::environment`); prepared
     /// for the rasterizers by `image_based` (`light::image_based::ImageBasedSettings`).
@@ -258,6 +259,8 @@ pub enum LightDesc {
         radiance: Option<Rgb>,
         #[serde(default)]
         map: Option<String>,
+        #[serde(default)]
+        cube: Option<CubeFacesDesc>,
         #[serde(default)]
         intensity: Option<f32>,
         #[serde(default)]
@@ -275,6 +278,26 @@ pub enum LightDesc {
         #[serde(default)]
         shadow: Option<ShadowDesc>,
     },
+}
+
+/// A cube map's faces, image files relative to the scene, each named by the axis it faces
+/// (`light::cube_map::CUBE_FACES`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, rename = "Cube")]
+pub struct CubeFacesDesc {
+    pub px: String,
+    pub nx: String,
+    pub py: String,
+    pub ny: String,
+    pub pz: String,
+    pub nz: String,
+}
+
+impl CubeFacesDesc {
+    /// The files in `CUBE_FACES`' order.
+    pub fn files(&self) -> [&str; 6] {
+        [&self.px, &self.nx, &self.py, &self.ny, &self.pz, &self.nz]
+    }
 }
 
 /// Shadow-map settings; every field has a default (`components::ShadowSettings`).

@@ -9,11 +9,12 @@ use bevy_ecs::world::World;
 use glam::Vec3;
 
 use super::SceneError;
-use super::validate::{EnvironmentMapFile, MeshSource, TextureFile, ValidLight, ValidScene, ValidSource};
+use super::validate::{EnvironmentMapFile, MapFiles, MeshSource, TextureFile, ValidLight, ValidScene, ValidSource};
 use crate::assets::{AssetSource, Assets, Handle};
 use crate::backend::BackendChoice;
 use crate::components::{ChildOf, EnvironmentLight, Mesh3d, MeshMaterial, Name, NoFrustumCulling, NotShadowCaster};
 use crate::light::EnvironmentMap;
+use crate::light::cube_map::{CUBE_FACES, CubeMap};
 use crate::material::Material;
 use crate::mesh::{self, Mesh};
 use crate::texture::{ColorSpace, Texture, TextureRef, TextureSource, UvSet, load_texture};
@@ -106,8 +107,8 @@ pub fn spawn(world: &mut World, scene: &ValidScene) -> Result<Vec<Entity>, Scene
             environment_maps.push(None);
             continue;
         };
-        let texture = load_texture(&file.path, ColorSpace::Linear).map_err(|err| {
-            SceneError::invalid(&scene.path, format!("entity '{}'", e.name), "light.map", err.to_string())
+        let texture = load_environment(&file.source).map_err(|(field, message)| {
+            SceneError::invalid(&scene.path, format!("entity '{}'", e.name), &field, message)
         })?;
         environment_maps.push(Some((EnvironmentMap::new(texture, file.intensity, file.sampling), file)));
     }
@@ -189,7 +190,10 @@ pub fn spawn(world: &mut World, scene: &ValidScene) -> Result<Vec<Entity>, Scene
             Some(ValidLight::EnvironmentMap(_)) => {
                 let (map, file) = environment_maps[i].take().expect("loaded above");
                 let texture = entity.world_scope(|world| {
-                    let source = AssetSource::File(file.path.clone());
+                    let source = match &file.source {
+                        MapFiles::Equirectangular(path) => AssetSource::File(path.clone()),
+                        MapFiles::Cube(paths) => AssetSource::Description(format!("cube map {}", paths[0].display())),
+                    };
                     world.resource_mut::<Assets<Texture>>().add_from(map.texture().clone(), source)
                 });
                 entity.insert(EnvironmentLight {
@@ -250,4 +254,24 @@ fn mesh_source(source: &MeshSource) -> AssetSource {
             format!("Icosphere(radius: {}, levels: {levels})", f(*radius_bits))
         }
     })
+}
+
+/// An environment map's image: the file's, or a cube map's faces read into one
+/// (`light::cube_map`). The error names the field at fault (`light.map`, `light.cube.nx`).
+fn load_environment(source: &MapFiles) -> Result<Texture, (String, String)> {
+    match source {
+        MapFiles::Equirectangular(path) => {
+            load_texture(path, ColorSpace::Linear).map_err(|err| ("light.map".to_owned(), err.to_string()))
+        }
+        MapFiles::Cube(paths) => {
+            let mut faces = Vec::with_capacity(6);
+            for (name, path) in CUBE_FACES.iter().zip(paths) {
+                let face = load_texture(path, ColorSpace::Linear);
+                faces.push(face.map_err(|err| (format!("light.cube.{name}"), err.to_string()))?);
+            }
+            let faces: [Texture; 6] = faces.try_into().expect("six faces");
+            let cube = CubeMap::new(faces).map_err(|err| ("light.cube".to_owned(), err.to_string()))?;
+            cube.to_equirectangular().map_err(|err| ("light.cube".to_owned(), err.to_string()))
+        }
+    }
 }

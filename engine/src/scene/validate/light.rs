@@ -2,11 +2,12 @@
 
 use std::path::Path;
 
-use super::{At, EnvironmentMapFile, ValidLight};
+use super::{At, EnvironmentMapFile, MapFiles, ValidLight};
 use crate::components::{
     AreaLight, CascadeSettings, DirectionalLight, EnvironmentLight, PointLight, ShadowBias, ShadowFilter,
     ShadowSettings, SpotLight,
 };
+use crate::light::cube_map::CUBE_FACES;
 use crate::light::image_based::ImageBasedSettings;
 use crate::scene::SceneError;
 use crate::scene::desc::*;
@@ -45,9 +46,9 @@ pub(super) fn light(
             });
             (light, shadow_settings(at, shadows, shadow.as_ref(), LightKind::Positional)?)
         }
-        LightDesc::Environment { radiance, ref map, intensity, rotation, sampling, image_based } => {
+        LightDesc::Environment { radiance, ref map, ref cube, intensity, rotation, sampling, image_based } => {
             let map_fields = EnvironmentMapFields { intensity, rotation, sampling, image_based };
-            (environment(at, radiance, map.as_deref(), map_fields, scene_dir)?, None)
+            (environment(at, radiance, (map.as_deref(), cube.as_ref()), map_fields, scene_dir)?, None)
         }
         LightDesc::Directional { irradiance, shadows, ref shadow } => (
             ValidLight::Directional(DirectionalLight {
@@ -70,48 +71,61 @@ struct EnvironmentMapFields {
     image_based: Option<ImageBasedSettings>,
 }
 
-/// A constant environment, or a map: one of the two, the map's fields only with a map.
+/// A constant environment, a map or a cube map: one of the three, the maps' fields only with
+/// a map.
 fn environment(
     at: &At,
     radiance: Option<Rgb>,
-    map: Option<&str>,
+    (map, cube): (Option<&str>, Option<&CubeFacesDesc>),
     fields: EnvironmentMapFields,
     scene_dir: &Path,
 ) -> Result<ValidLight, SceneError> {
     let EnvironmentMapFields { intensity, rotation, sampling, image_based } = fields;
-    match (radiance, map) {
-        (Some(radiance), None) => {
+    let existing = |field: &str, file: &str| {
+        let path = scene_dir.join(file);
+        if path.is_file() { Ok(path) } else { Err(at.err(field, format!("{} does not exist", path.display()))) }
+    };
+    let source = match (radiance, map, cube) {
+        (Some(radiance), None, None) => {
             if intensity.is_some() || rotation.is_some() || sampling.is_some() || image_based.is_some() {
                 return Err(
                     at.err("light", "intensity, rotation, sampling and image_based apply to an environment map only")
                 );
             }
-            Ok(ValidLight::Environment(EnvironmentLight::constant(at.non_negative_rgb("light.radiance", radiance)?)))
+            let radiance = at.non_negative_rgb("light.radiance", radiance)?;
+            return Ok(ValidLight::Environment(EnvironmentLight::constant(radiance)));
         }
-        (None, Some(file)) => {
-            let path = scene_dir.join(file);
-            if !path.is_file() {
-                return Err(at.err("light.map", format!("{} does not exist", path.display())));
+        (None, Some(file), None) => MapFiles::Equirectangular(existing("light.map", file)?),
+        (None, None, Some(faces)) => {
+            let mut paths = Vec::with_capacity(6);
+            for (name, file) in CUBE_FACES.iter().zip(faces.files()) {
+                paths.push(existing(&format!("light.cube.{name}"), file)?);
             }
-            let intensity = intensity.map_or(Ok(1.0), |i| at.non_negative("light.intensity", i))?;
-            let degrees = rotation.map_or(Ok(0.0), |r| at.finite("light.rotation", r))?;
-            let rotation = glam::Quat::from_rotation_y(degrees.to_radians());
-            let sampling = sampling.unwrap_or_default();
-            let image_based = image_based.unwrap_or_default();
-            let in_range = |field: &str, value: u32, range: std::ops::RangeInclusive<u32>| {
-                if range.contains(&value) {
-                    Ok(())
-                } else {
-                    Err(at.err(field, format!("{value} is outside {}…{}", range.start(), range.end())))
-                }
-            };
-            in_range("light.image_based.resolution", image_based.resolution, ImageBasedSettings::RESOLUTIONS)?;
-            in_range("light.image_based.samples", image_based.samples, ImageBasedSettings::SAMPLES)?;
-            Ok(ValidLight::EnvironmentMap(EnvironmentMapFile { path, intensity, rotation, sampling, image_based }))
+            MapFiles::Cube(paths.try_into().expect("six faces"))
         }
-        (Some(_), Some(_)) => Err(at.err("light", "an environment has a `radiance` or a `map`, not both")),
-        (None, None) => Err(at.err("light", "an environment needs a `radiance` (constant) or a `map` (a file)")),
-    }
+        (None, None, None) => {
+            return Err(at.err(
+                "light",
+                "an environment needs a `radiance` (constant), a `map` (a file) or a `cube` (six files)",
+            ));
+        }
+        _ => return Err(at.err("light", "an environment has one of `radiance`, `map` and `cube`")),
+    };
+    let intensity = intensity.map_or(Ok(1.0), |i| at.non_negative("light.intensity", i))?;
+    let degrees = rotation.map_or(Ok(0.0), |r| at.finite("light.rotation", r))?;
+    let rotation = glam::Quat::from_rotation_y(degrees.to_radians());
+    let sampling = sampling.unwrap_or_default();
+    let image_based = image_based.unwrap_or_default();
+    let in_range = |field: &str, value: u32, range: std::ops::RangeInclusive<u32>| {
+        if range.contains(&value) {
+            Ok(())
+        } else {
+            Err(at.err(field, format!("{value} is outside {}…{}", range.start(), range.end())))
+        }
+    };
+    in_range("light.image_based.resolution", image_based.resolution, ImageBasedSettings::RESOLUTIONS)?;
+    in_range("light.image_based.samples", image_based.samples, ImageBasedSettings::SAMPLES)?;
+    Ok(ValidLight::EnvironmentMap(EnvironmentMapFile { source, intensity, rotation, sampling, image_based }))
 }
 
 /// A range in metres (> 0), ∞ when not given.

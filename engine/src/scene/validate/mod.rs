@@ -77,14 +77,21 @@ pub enum ValidLight {
     Area(AreaLight),
 }
 
-/// An environment map's file (checked to exist), its radiance scale and its turn about +y.
+/// An environment map's files (checked to exist), its radiance scale and its turn about +y.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EnvironmentMapFile {
-    pub path: PathBuf,
+    pub source: MapFiles,
     pub intensity: f32,
     pub rotation: glam::Quat,
     pub sampling: crate::light::EnvironmentSampling,
     pub image_based: crate::light::image_based::ImageBasedSettings,
+}
+
+/// An environment map's image, or a cube map's six (in `light::cube_map::CUBE_FACES`' order).
+#[derive(Debug, Clone, PartialEq)]
+pub enum MapFiles {
+    Equirectangular(PathBuf),
+    Cube([PathBuf; 6]),
 }
 
 /// A glTF file (checked to exist) and the scene of it to spawn.
