@@ -63,6 +63,17 @@ pub struct IblPoint {
 }
 
 impl ImageBasedSource {
+    /// `light`, prepared from a map whose mean radiance is `mean_radiance`, placed so that
+    /// `map_from_world` turns world directions into its frame; `textures` its assets, if any.
+    pub fn new(
+        light: Arc<ImageBasedLight>,
+        map_from_world: Quat,
+        mean_radiance: Vec3,
+        textures: Option<([Handle<Texture>; LEVELS], Handle<Texture>)>,
+    ) -> ImageBasedSource {
+        ImageBasedSource { light, map_from_world, mean_radiance, textures }
+    }
+
     /// The map's mean radiance: what the wgpu rasterizer lights with, as ambient light, where
     /// the map is no texture asset.
     pub fn mean_radiance(&self) -> Vec3 {
@@ -107,7 +118,7 @@ impl ImageBasedSource {
                 (Vec3::splat(fresnel), rho, Some((through, refracted_through(n, wo, d.ior, curvature))))
             }
         };
-        let mut specular = reflection * self.prefiltered(r, rho);
+        let mut specular = reflection * self.prefiltered(dominant_direction(n, r, rho), rho);
         if let Some((weight, direction)) = transmission {
             specular += weight * self.prefiltered(direction, rho);
         }
@@ -127,6 +138,17 @@ impl ImageBasedSource {
         }
         scale * specular_occlusion(mu, occlusion, rho * rho)
     }
+}
+
+/// Where a GGX lobe of perceptual roughness `rho` reflecting about the unit normal `n` points
+/// most: from the mirror direction `r` toward `n` as the lobe widens (its off-specular peak),
+/// by Lagarde and de Rousiers' fit (2014, "Moving Frostbite to PBR", §4.9.3) — the prefiltered
+/// ladder is averaged about its lookup direction, and r alone reads it too near the horizon
+/// at grazing views. ρ = 0 gives r.
+pub fn dominant_direction(n: Vec3, r: Vec3, rho: f32) -> Vec3 {
+    let alpha = rho * rho;
+    let smoothness = (1.0 - alpha).clamp(0.0, 1.0);
+    n.lerp(r, smoothness * (smoothness.sqrt() + alpha)).normalize()
 }
 
 /// ρ = √α of an isotropic-equivalent lobe (the geometric mean of an anisotropic one's α).
@@ -193,7 +215,7 @@ impl PreparedImageBased {
             }
             _ => None,
         };
-        Some(ImageBasedSource { light, map_from_world: placed.world_from_map.inverse(), mean_radiance, textures })
+        Some(ImageBasedSource::new(light, placed.world_from_map.inverse(), mean_radiance, textures))
     }
 }
 

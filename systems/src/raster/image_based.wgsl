@@ -107,6 +107,13 @@ fn ibl_refracted_through(n: vec3<f32>, wo: vec3<f32>, ior: f32, curvature: f32) 
     return select(t.xyz, out.xyz, out.w != 0.0);
 }
 
+// `dominant_direction`: where the GGX lobe of roughness rho points most.
+fn ibl_dominant_direction(n: vec3<f32>, r: vec3<f32>, rho: f32) -> vec3<f32> {
+    let alpha = rho * rho;
+    let smoothness = clamp(1.0 - alpha, 0.0, 1.0);
+    return normalize(mix(n, r, smoothness * (sqrt(smoothness) + alpha)));
+}
+
 // `perceptual`: ρ of an isotropic-equivalent lobe.
 fn ibl_perceptual(ax: f32, ay: f32) -> f32 {
     return sqrt(sqrt(ax * ay));
@@ -165,7 +172,7 @@ fn ibl_reflected(ibl: ImageBased, m: Material, n: vec3<f32>, wo: vec3<f32>, curv
         }
         default: {}
     }
-    var specular = reflection * ibl_prefiltered(ibl, r, rho);
+    var specular = reflection * ibl_prefiltered(ibl, ibl_dominant_direction(n, r, rho), rho);
     if any(through != vec3<f32>(0.0)) {
         specular += through * ibl_prefiltered(ibl, direction, rho);
     }

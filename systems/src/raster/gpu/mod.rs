@@ -443,7 +443,7 @@ impl GpuRaster {
 
 /// The `ImageBased` record of `image_based.wgsl` (its layout is written there): all zero, and
 /// so off, without a map the GPU can read.
-fn image_based_record(source: Option<&ImageBasedSource>, layout: &TextureLayout) -> GpuBytes {
+pub fn image_based_record(source: Option<&ImageBasedSource>, layout: &TextureLayout) -> GpuBytes {
     let mut out = GpuBytes::new();
     match source.and_then(|s| s.textures.as_ref().map(|t| (s, t))) {
         None => {

@@ -19,6 +19,13 @@ pub fn raster_source() -> String {
     )
 }
 
+/// Image-based lighting with what it needs (the texture pool at bindings 0–3 of group 0), then
+/// `kernel`: for tests that run `ibl_reflected` against `ImageBasedSource::reflected`.
+pub fn image_based_source(kernel: &str) -> String {
+    let pool = pool_declarations(0, [0, 1, 2, 3]);
+    assemble(&[&BSDF, &TEXTURE, &ENVIRONMENT_FRAME], &[&pool, IMAGE_BASED_WGSL, kernel])
+}
+
 /// The per-light kernels with what they need, then `kernel`: for tests that run them against
 /// `punctual_reflected` and `area_reflected`.
 pub fn lighting_source(kernel: &str) -> String {
@@ -67,6 +74,12 @@ mod tests {
     #[test]
     fn the_light_kernels_need_no_binding() {
         crate::wgsl::validate(&lighting_source(""));
+    }
+
+    /// Image-based lighting validates with the texture pool alone.
+    #[test]
+    fn image_based_lighting_needs_only_the_pool() {
+        crate::wgsl::validate(&image_based_source(""));
     }
 
     /// The raster module parses and validates with naga, with no adapter.
