@@ -13,6 +13,7 @@ pub mod lights;
 pub mod memory;
 pub mod names;
 pub mod output;
+pub mod plot_font;
 pub mod post;
 pub mod raster;
 pub mod rasterize;

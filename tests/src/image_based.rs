@@ -175,14 +175,15 @@ pub fn relative_error(a: Vec3, b: Vec3) -> f32 {
 /// Raster against traced on both environment scenes at 128², 64 spp, sphere by sphere.
 ///
 /// The bar is FLIP ≤ 0.12 and the image mean within 5% on each. Measured (CPU, this
-/// seed): `env_spheres` FLIP 0.1034, mean 14.6% low; `env_studio` FLIP 0.1269, mean 7.3% low.
+/// seed): `env_spheres` FLIP 0.0970, mean 12.7% low; `env_studio` FLIP 0.1227, mean 6.4% low.
 /// Bounds sit just above those (regressions fail; the gap to the bar is docs/environment.md's:
-/// the mirror misses the sun's sub-pixel reflection that the traced pixel averages, the 64-sample
-/// prefilter loses 8–11% of a rough lobe's peak, and no raster sees the other spheres).
+/// the mirror misses the sun's sub-pixel reflection that the traced pixel averages, the glass
+/// its internal reflections and the sun it focuses, the split sum a rough lobe's tail, and no
+/// raster sees the other spheres).
 /// Negative control: the same raster with the map turned 90° about +y (a wrong orientation
 /// between the rasterizer and the tracer) must fail both bounds.
 pub fn image_based_lighting_answers_to_the_tracer(on: &On) {
-    for (name, flip_bound, mean_bound) in [("env_spheres.ron", 0.12, 0.17), ("env_studio.ron", 0.135, 0.09)] {
+    for (name, flip_bound, mean_bound) in [("env_spheres.ron", 0.11, 0.15), ("env_studio.ron", 0.13, 0.08)] {
         let path = scene(name);
         let (raster, traced, exposure, tonemap) = raster_and_reference(on, &path);
         let (flip, mean_error, spheres) = compare_figures(&raster, &traced, exposure, tonemap);

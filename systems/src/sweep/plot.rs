@@ -1,9 +1,8 @@
 //! Error against time, log-log, as PNG and SVG (plotters): one series per setting of every knob
 //! but the first (which varies along each line), and the Pareto front drawn over them.
-//! Labels use DejaVu Sans, embedded (assets/fonts), so plotting needs no system fonts.
+//! Labels use the embedded DejaVu Sans (`plot_font`).
 
 use std::path::Path;
-use std::sync::Once;
 
 use candela_engine::image::write_rgb8_png;
 use plotters::coord::Shift;
@@ -12,18 +11,9 @@ use plotters::prelude::*;
 use super::SweepPoint;
 use super::summary::pareto_front;
 use crate::error::Error;
+use crate::plot_font::register_plot_font;
 
 const SIZE: (u32, u32) = (960, 640);
-static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
-
-fn register_font() {
-    static ONCE: Once = Once::new();
-    ONCE.call_once(|| {
-        // The bytes are a valid TrueType font, embedded at build time.
-        plotters::style::register_font("sans-serif", FontStyle::Normal, FONT)
-            .unwrap_or_else(|_| panic!("the embedded DejaVu Sans font parses"));
-    });
-}
 
 /// A tick label without float noise: 3 significant digits, trailing zeros dropped.
 fn short(v: f64) -> String {
@@ -33,7 +23,7 @@ fn short(v: f64) -> String {
 }
 
 pub fn plots(points: &[SweepPoint], scene: &Path, out: &Path) -> Result<(), Error> {
-    register_font();
+    register_plot_font();
     let title = format!("{}: error against time", scene.file_name().map(|n| n.to_string_lossy()).unwrap_or_default());
     let svg = out.join("sweep.svg");
     draw(SVGBackend::new(&svg, SIZE).into_drawing_area(), points, &title).map_err(Error::Plot)?;
