@@ -175,15 +175,16 @@ pub fn relative_error(a: Vec3, b: Vec3) -> f32 {
 /// Raster against traced on both environment scenes at 128², 64 spp, sphere by sphere.
 ///
 /// The bar is FLIP ≤ 0.12 and the image mean within 5% on each. Measured (CPU, this
-/// seed): `env_spheres` FLIP 0.0970, mean 12.7% low; `env_studio` FLIP 0.1227, mean 6.4% low.
+/// seed): `env_spheres` FLIP 0.0966, mean 5.6% low; `env_studio` FLIP 0.1227, mean 6.4% low.
 /// Bounds sit just above those (regressions fail; the gap to the bar is docs/environment.md's:
-/// the mirror misses the sun's sub-pixel reflection that the traced pixel averages, the glass
-/// its internal reflections and the sun it focuses, the split sum a rough lobe's tail, and no
-/// raster sees the other spheres).
+/// the glass drops its internal reflections, the split sum misses part of a rough lobe, and no
+/// raster sees the other spheres). The sky's mirror, whose sun is a sub-pixel glint, is held
+/// to its traced mean within 5% (measured 0.6%); its control keeps the sun in the map, read at
+/// each pixel's centre (`sun: false`), and must be over 20% off (measured 51%).
 /// Negative control: the same raster with the map turned 90° about +y (a wrong orientation
 /// between the rasterizer and the tracer) must fail both bounds.
 pub fn image_based_lighting_answers_to_the_tracer(on: &On) {
-    for (name, flip_bound, mean_bound) in [("env_spheres.ron", 0.11, 0.15), ("env_studio.ron", 0.13, 0.08)] {
+    for (name, flip_bound, mean_bound) in [("env_spheres.ron", 0.105, 0.07), ("env_studio.ron", 0.13, 0.08)] {
         let path = scene(name);
         let (raster, traced, exposure, tonemap) = raster_and_reference(on, &path);
         let (flip, mean_error, spheres) = compare_figures(&raster, &traced, exposure, tonemap);
@@ -198,18 +199,35 @@ pub fn image_based_lighting_answers_to_the_tracer(on: &On) {
                 100.0 * (crate::luminance(s.raster) / crate::luminance(s.traced) - 1.0)
             );
         }
+        if name == "env_spheres.ron" {
+            let mirror = spheres.iter().find(|s| s.name == "mirror").expect("the mirror ball");
+            let off = relative_error(mirror.raster, mirror.traced);
+            assert!(off <= 0.05, "the sky's mirror is {:.1}% off its traced mean", 100.0 * off);
+        }
         assert!(flip <= flip_bound, "{name}: FLIP {flip}");
         assert!(mean_error <= mean_bound, "{name}: the mean is off by {:.2}%", 100.0 * mean_error);
 
-        // The control: the raster of a copy whose map is turned, against the same reference.
-        let ron = std::fs::read_to_string(&path).expect("scene").replace(".exr\")", ".exr\", rotation: 90)");
-        let dir = temp_dir("image_based_control");
-        let maps = dir.join("maps");
-        std::fs::create_dir_all(&maps).expect("maps");
-        for map in ["sky.exr", "studio.exr"] {
-            std::fs::copy(path.parent().expect("scenes").join("maps").join(map), maps.join(map)).expect("copy map");
+        // The controls: the raster of a copy whose map is turned, against the same reference;
+        // and for the sky, one that keeps the sun in the mirror rung, read at the pixel centre.
+        let copy = |fields: &str| {
+            let ron = std::fs::read_to_string(&path).expect("scene").replace(".exr\")", &format!(".exr\"{fields})"));
+            let dir = temp_dir("image_based_control");
+            let maps = dir.join("maps");
+            std::fs::create_dir_all(&maps).expect("maps");
+            for map in ["sky.exr", "studio.exr"] {
+                std::fs::copy(path.parent().expect("scenes").join("maps").join(map), maps.join(map)).expect("copy map");
+            }
+            write_scene(&dir, name.trim_end_matches(".ron"), &ron)
+        };
+        if name == "env_spheres.ron" {
+            let kept = raster_frame(on, &mut on.place(engine(&copy(", image_based: (sun: false)"))));
+            let (.., spheres) = compare_figures(&kept, &traced, exposure, tonemap);
+            let mirror = spheres.iter().find(|s| s.name == "mirror").expect("the mirror ball");
+            let off = relative_error(mirror.raster, mirror.traced);
+            eprintln!("{name}, the sun kept in the map: the mirror {:.1}% off", 100.0 * off);
+            assert!(off > 0.2, "the control must fail: the mirror {:.1}% off", 100.0 * off);
         }
-        let (turned, ..) = raster_and_reference(on, &write_scene(&dir, name.trim_end_matches(".ron"), &ron));
+        let turned = raster_frame(on, &mut on.place(engine(&copy(", rotation: 90"))));
         let (flip, mean_error, _) = compare_figures(&turned, &traced, exposure, tonemap);
         eprintln!("{name}, map turned 90° in raster: FLIP {flip:.4}, mean off by {:.2}%", 100.0 * mean_error);
         assert!(flip > flip_bound && mean_error > mean_bound, "the control must fail: FLIP {flip}, mean {mean_error}");

@@ -18,7 +18,13 @@
 //!   concave, through a thin slab that leaves the direction unchanged; a rough one reads both
 //!   at its roughness;
 //! - Blinn-Phong: its specular colour times the radiance prefiltered at the GGX roughness of the
-//!   same lobe width (α = √(2/(n + 2))), an approximation with no Fresnel, like the model.
+//!   same lobe width (α = √(2/(n + 2))), an approximation with no Fresnel, like the model;
+//! - a sun taken out of the map's mirror rung comes back in that rung's share of each lookup as
+//!   its glint (`SunDisc::glint`): the sun's disc averaged over the directions a pixel's lookup
+//!   sweeps — the shading normal moved across the pixel by the surface's curvature, reflected
+//!   or refracted as the lookup is — so a sub-pixel sun in a mirror keeps its energy. The view
+//!   direction's own change across the pixel (|dp|/distance; a seventh of the normal's on the
+//!   shipped scenes) is left out.
 
 use std::f32::consts::PI;
 use std::sync::Arc;
@@ -26,7 +32,7 @@ use std::sync::Arc;
 use bevy_ecs::prelude::*;
 use candela_engine::assets::{Assets, Handle};
 use candela_engine::frame::{FrameReport, PassId, PassTimer};
-use candela_engine::light::image_based::{ImageBasedLight, ImageBasedSettings, LEVELS, dfg, dfg_table};
+use candela_engine::light::image_based::{ImageBasedLight, ImageBasedSettings, LEVELS, dfg, dfg_table, mirror_share};
 use candela_engine::light::{Environment, SceneLights};
 use candela_engine::material::Surface;
 use candela_engine::material::fresnel::{fresnel_conductor, fresnel_dielectric};
@@ -60,6 +66,9 @@ pub struct IblPoint {
     pub curvature: f32,
     /// The occlusion map's value (1: none).
     pub occlusion: f32,
+    /// The world position's change per pixel step along x and along y (the rasterizers'
+    /// analytic derivatives): the pixel's footprint for a sun's glint.
+    pub dp: (Vec3, Vec3),
 }
 
 impl ImageBasedSource {
@@ -82,7 +91,7 @@ impl ImageBasedSource {
 
     /// The map's radiance along world direction `d` (unit): the background.
     pub fn background(&self, d: Vec3) -> Vec3 {
-        self.light.prefiltered(self.map_from_world * d, 0.0)
+        self.light.background(self.map_from_world * d)
     }
 
     fn prefiltered(&self, d: Vec3, rho: f32) -> Vec3 {
@@ -92,7 +101,7 @@ impl ImageBasedSource {
     /// Radiance the environment reflects (and a dielectric transmits) from the point towards
     /// the eye (module doc).
     pub fn reflected(&self, surface: &Surface, at: IblPoint) -> Vec3 {
-        let IblPoint { n, wo, curvature, occlusion } = at;
+        let IblPoint { n, wo, curvature, occlusion, dp } = at;
         let mu = n.dot(wo);
         if mu <= 0.0 {
             return Vec3::ZERO;
@@ -102,28 +111,67 @@ impl ImageBasedSource {
         // Each model gives the weight and roughness of its reflection, and of its transmission
         // (along a direction) if it has one; the map is read once for each, after the match
         // (so the WGSL twin, which llvmpipe inlines call by call, reads it at two sites only).
-        let (reflection, rho, transmission) = match surface {
-            Surface::Black | Surface::Diffuse(_) => (Vec3::ZERO, 0.0, None),
-            Surface::Conductor(c) if c.ggx.is_smooth() => (fresnel_conductor(mu, c.eta, c.k) * c.tint, 0.0, None),
+        let (reflection, rho, transmission, ior) = match surface {
+            Surface::Black | Surface::Diffuse(_) => (Vec3::ZERO, 0.0, None, 1.0),
+            Surface::Conductor(c) if c.ggx.is_smooth() => {
+                (fresnel_conductor(mu, c.eta, c.k) * c.tint, 0.0, None, 1.0)
+            }
             Surface::Conductor(c) => {
                 let rho = perceptual(&c.ggx);
-                (c.tint * self.split_sum(fresnel_conductor(1.0, c.eta, c.k), mu, rho, occlusion), rho, None)
+                (c.tint * self.split_sum(fresnel_conductor(1.0, c.eta, c.k), mu, rho, occlusion), rho, None, 1.0)
             }
-            Surface::Pbr(p) => (self.split_sum(p.f0(), mu, p.roughness, occlusion), p.roughness, None),
-            Surface::BlinnPhong(b) => (b.specular, (2.0 / (b.shininess + 2.0)).sqrt().sqrt(), None),
+            Surface::Pbr(p) => (self.split_sum(p.f0(), mu, p.roughness, occlusion), p.roughness, None, 1.0),
+            Surface::BlinnPhong(b) => (b.specular, (2.0 / (b.shininess + 2.0)).sqrt().sqrt(), None, 1.0),
             Surface::Dielectric(d) => {
                 let rho = if d.is_specular() { 0.0 } else { perceptual(&d.ggx) };
                 let fresnel = fresnel_dielectric(mu, d.ior).0;
                 let through = (1.0 - fresnel) * (1.0 - fresnel) * d.tint;
-                (Vec3::splat(fresnel), rho, Some((through, refracted_through(n, wo, d.ior, curvature))))
+                (Vec3::splat(fresnel), rho, Some((through, refracted_through(n, wo, d.ior, curvature))), d.ior)
             }
         };
         let mut specular = reflection * self.prefiltered(dominant_direction(n, r, rho), rho);
         if let Some((weight, direction)) = transmission {
             specular += weight * self.prefiltered(direction, rho);
         }
+        // The sun taken out of the mirror rung, in that rung's share, along both lookups.
+        let share = mirror_share(rho);
+        if let Some(sun) = self.light.sun().filter(|_| share > 0.0 && reflection != Vec3::ZERO) {
+            let footprint = reflection_footprint(n, wo, curvature, dp);
+            let mut glint = reflection * sun.glint(self.map_from_world * r, footprint);
+            if let Some((weight, direction)) = transmission {
+                let footprint = refraction_footprint(n, wo, ior, curvature, dp);
+                glint += weight * sun.glint(self.map_from_world * direction, footprint);
+            }
+            specular += glint * share;
+        }
         diffuse + specular
     }
+}
+
+/// The normal one pixel step `step` (world) away on a surface of curvature `curvature`: n
+/// moved by κ times the step's tangential part (exact to first order on a sphere).
+fn moved_normal(n: Vec3, curvature: f32, step: Vec3) -> Vec3 {
+    (n + (step - n * n.dot(step)) * curvature).normalize()
+}
+
+/// The solid angle of the parallelogram that unit directions `d`, `dx`, `dy` span (small).
+fn swept(d: Vec3, dx: Vec3, dy: Vec3) -> f32 {
+    (dx - d).cross(dy - d).length()
+}
+
+/// The solid angle a pixel's reflected directions sweep: r for the normal at the pixel's centre
+/// and one step along x and along y.
+fn reflection_footprint(n: Vec3, wo: Vec3, curvature: f32, dp: (Vec3, Vec3)) -> f32 {
+    let reflect = |n: Vec3| 2.0 * n.dot(wo) * n - wo;
+    let (nx, ny) = (moved_normal(n, curvature, dp.0), moved_normal(n, curvature, dp.1));
+    swept(reflect(n), reflect(nx), reflect(ny))
+}
+
+/// The same for the directions refracted through a ball of the surface's curvature.
+fn refraction_footprint(n: Vec3, wo: Vec3, ior: f32, curvature: f32, dp: (Vec3, Vec3)) -> f32 {
+    let through = |n: Vec3| refracted_through(n, wo, ior, curvature);
+    let (nx, ny) = (moved_normal(n, curvature, dp.0), moved_normal(n, curvature, dp.1));
+    swept(through(n), through(nx), through(ny))
 }
 
 impl ImageBasedSource {
@@ -200,6 +248,8 @@ pub struct PreparedImageBased {
     light: Option<Arc<ImageBasedLight>>,
     /// The prefiltered levels' texture assets, reused when the map or settings change.
     levels: Vec<Handle<Texture>>,
+    /// The mirror rung's asset where the sun is taken out of it (`ImageBasedLight::sunless_map`).
+    sunless: Option<Handle<Texture>>,
     dfg: Option<Handle<Texture>>,
 }
 
@@ -211,7 +261,8 @@ impl PreparedImageBased {
         let mean_radiance = placed.map.mean_radiance();
         let textures = match (placed.texture, self.dfg) {
             (Some(map), Some(dfg)) if self.levels.len() == LEVELS - 1 => {
-                Some((std::array::from_fn(|k| if k == 0 { map } else { self.levels[k - 1] }), dfg))
+                let mirror = if light.sunless_map().is_some() { self.sunless } else { Some(map) };
+                mirror.map(|m| (std::array::from_fn(|k| if k == 0 { m } else { self.levels[k - 1] }), dfg))
             }
             _ => None,
         };
@@ -247,6 +298,12 @@ pub fn prepare_image_based_light(
                 let h = textures.add(level.clone());
                 prepared.levels.push(h);
             }
+        }
+    }
+    if let Some(sunless) = light.sunless_map() {
+        match prepared.sunless {
+            Some(h) => *textures.get_mut(h) = sunless.clone(),
+            None => prepared.sunless = Some(textures.add(sunless.clone())),
         }
     }
     let texels = light.prefiltered_texels();

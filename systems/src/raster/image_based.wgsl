@@ -5,19 +5,24 @@
 // records, filtered by `texture.wgsl`'s bilinear twin of the CPU's. Needs `bsdf.wgsl`,
 // `texture.wgsl` and `environment_frame.wgsl` before it.
 
-// 256 bytes:
+// 288 bytes:
 //   info: x 1 when a map lights the view, y the DFG table's level-0 record word, z 1 with
 //         Filament's multiple-scattering compensation
 //   rungs: the ladder's level-0 record words, rungs 0–3 then 4–5 (rung 0 is the map itself)
 //   map_from_world: turns world directions into the map's frame (columns)
 //   intensity: x the map's radiance scale
 //   sh: the irradiance's nine coefficients (rgb), in `sh::basis`' order
+//   sun: the sun taken out of rung 0 (`SunDisc`): its map-frame direction (xyz) and solid angle
+//        (w; 0: none)
+//   sun_radiance: its mean radiance (rgb, the intensity included)
 struct ImageBased {
     info: vec4<u32>,
     rungs: array<vec4<u32>, 2>,
     map_from_world: mat3x3<f32>,
     intensity: vec4<f32>,
     sh: array<vec4<f32>, 9>,
+    sun: vec4<f32>,
+    sun_radiance: vec4<f32>,
 }
 
 // `image_based::LEVELS`, `DFG_SIZE`, and the map's wrap (`MAP_WRAP`: u repeats, v clamps).
@@ -129,11 +134,78 @@ fn ibl_split_sum(ibl: ImageBased, f0: vec3<f32>, mu: f32, rho: f32, occlusion: f
     return scale * ibl_specular_occlusion(mu, occlusion, rho * rho);
 }
 
+// `mirror_share`: rung 0's share of a lookup at roughness rho.
+fn ibl_mirror_share(rho: f32) -> f32 {
+    return max(1.0 - max(rho, 0.0) * f32(IBL_LEVELS - 1u), 0.0);
+}
+
+// `disc_coverage`: the share of a flat disc of area a_area that one of area b_area, its centre
+// `distance` away, covers.
+fn ibl_disc_coverage(distance: f32, a_area: f32, b_area: f32) -> f32 {
+    let ra = sqrt(a_area / PI);
+    let rb = sqrt(b_area / PI);
+    let d = distance;
+    if d >= ra + rb {
+        return 0.0;
+    }
+    if d + ra <= rb {
+        return 1.0;
+    }
+    if d + rb <= ra {
+        return b_area / a_area;
+    }
+    let ra2 = ra * ra;
+    let rb2 = rb * rb;
+    let d2 = d * d;
+    let alpha = acos(clamp((d2 + ra2 - rb2) / (2.0 * d * ra), -1.0, 1.0));
+    let beta = acos(clamp((d2 + rb2 - ra2) / (2.0 * d * rb), -1.0, 1.0));
+    let kite = sqrt(max((-d + ra + rb) * (d + ra - rb) * (d - ra + rb) * (d + ra + rb), 0.0));
+    return clamp((ra2 * alpha + rb2 * beta - 0.5 * kite) / a_area, 0.0, 1.0);
+}
+
+// `SunDisc::glint`: the sun averaged over a footprint of solid angle `footprint` around the
+// map-frame unit direction d. (The angle by atan2 of the cross and dot products, as glam's
+// `angle_between` is not: acos of a dot near 1 loses the sun's scale.)
+fn ibl_sun_glint(ibl: ImageBased, d: vec3<f32>, footprint: f32) -> vec3<f32> {
+    let s = ibl.sun.xyz;
+    let angle = atan2(length(cross(d, s)), dot(d, s));
+    return ibl.sun_radiance.rgb * ibl_disc_coverage(angle, footprint, ibl.sun.w);
+}
+
+// `moved_normal`: the normal one pixel step away on a surface of this curvature.
+fn ibl_moved_normal(n: vec3<f32>, curvature: f32, step: vec3<f32>) -> vec3<f32> {
+    return normalize(n + (step - n * dot(n, step)) * curvature);
+}
+
+// `swept`: the solid angle unit directions d, dx, dy span.
+fn ibl_swept(d: vec3<f32>, dx: vec3<f32>, dy: vec3<f32>) -> f32 {
+    return length(cross(dx - d, dy - d));
+}
+
+fn ibl_reflect(n: vec3<f32>, wo: vec3<f32>) -> vec3<f32> {
+    return 2.0 * dot(n, wo) * n - wo;
+}
+
+// `reflection_footprint`.
+fn ibl_reflection_footprint(n: vec3<f32>, wo: vec3<f32>, curvature: f32, dpx: vec3<f32>, dpy: vec3<f32>) -> f32 {
+    let nx = ibl_moved_normal(n, curvature, dpx);
+    let ny = ibl_moved_normal(n, curvature, dpy);
+    return ibl_swept(ibl_reflect(n, wo), ibl_reflect(nx, wo), ibl_reflect(ny, wo));
+}
+
+// `refraction_footprint`.
+fn ibl_refraction_footprint(n: vec3<f32>, wo: vec3<f32>, ior: f32, curvature: f32, dpx: vec3<f32>, dpy: vec3<f32>) -> f32 {
+    let nx = ibl_moved_normal(n, curvature, dpx);
+    let ny = ibl_moved_normal(n, curvature, dpy);
+    let d = ibl_refracted_through(n, wo, ior, curvature);
+    return ibl_swept(d, ibl_refracted_through(nx, wo, ior, curvature), ibl_refracted_through(ny, wo, ior, curvature));
+}
+
 // `ImageBasedSource::reflected`: what the map reflects (and a dielectric transmits) from a
 // point with unit shading normal n towards wo. Each model sets its reflection's weight and
 // roughness, and its transmission's; the map is read at two call sites only (llvmpipe inlines
 // every call, and each lookup costs pipeline compilation time).
-fn ibl_reflected(ibl: ImageBased, m: Material, n: vec3<f32>, wo: vec3<f32>, curvature: f32, occlusion: f32) -> vec3<f32> {
+fn ibl_reflected(ibl: ImageBased, m: Material, n: vec3<f32>, wo: vec3<f32>, curvature: f32, occlusion: f32, dpx: vec3<f32>, dpy: vec3<f32>) -> vec3<f32> {
     let mu = dot(n, wo);
     if mu <= 0.0 {
         return vec3<f32>(0.0);
@@ -144,6 +216,7 @@ fn ibl_reflected(ibl: ImageBased, m: Material, n: vec3<f32>, wo: vec3<f32>, curv
     var rho = 0.0;
     var through = vec3<f32>(0.0);
     var direction = r;
+    var ior = 1.0;
     switch m.surface {
         case SURFACE_CONDUCTOR: {
             if ggx_is_smooth(Ggx(m.a.w, m.b.w)) {
@@ -162,7 +235,7 @@ fn ibl_reflected(ibl: ImageBased, m: Material, n: vec3<f32>, wo: vec3<f32>, curv
             rho = sqrt(sqrt(2.0 / (m.a.w + 2.0)));
         }
         case SURFACE_DIELECTRIC: {
-            let ior = m.a.x;
+            ior = m.a.x;
             let specular_only = ggx_is_smooth(Ggx(m.a.y, m.a.z)) || ior == 1.0;
             rho = select(ibl_perceptual(m.a.y, m.a.z), 0.0, specular_only);
             let fresnel = fresnel_dielectric(mu, ior);
@@ -175,6 +248,17 @@ fn ibl_reflected(ibl: ImageBased, m: Material, n: vec3<f32>, wo: vec3<f32>, curv
     var specular = reflection * ibl_prefiltered(ibl, ibl_dominant_direction(n, r, rho), rho);
     if any(through != vec3<f32>(0.0)) {
         specular += through * ibl_prefiltered(ibl, direction, rho);
+    }
+    // The sun taken out of the mirror rung, in that rung's share, along both lookups.
+    let share = ibl_mirror_share(rho);
+    if ibl.sun.w > 0.0 && share > 0.0 && any(reflection != vec3<f32>(0.0)) {
+        let footprint = ibl_reflection_footprint(n, wo, curvature, dpx, dpy);
+        var glint = reflection * ibl_sun_glint(ibl, ibl.map_from_world * r, footprint);
+        if any(through != vec3<f32>(0.0)) {
+            let refracted = ibl_refraction_footprint(n, wo, ior, curvature, dpx, dpy);
+            glint += through * ibl_sun_glint(ibl, ibl.map_from_world * direction, refracted);
+        }
+        specular += glint * share;
     }
     return diffuse + specular;
 }

@@ -42,9 +42,11 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     if i >= arrayLength(&materials) {
         return;
     }
-    let a = queries[2u * i];
-    let b = queries[2u * i + 1u];
-    out[i] = vec4<f32>(ibl_reflected(ibl_record[0], materials[i], a.xyz, b.xyz, a.w, b.w), 0.0);
+    let a = queries[4u * i];
+    let b = queries[4u * i + 1u];
+    let dpx = queries[4u * i + 2u].xyz;
+    let dpy = queries[4u * i + 3u].xyz;
+    out[i] = vec4<f32>(ibl_reflected(ibl_record[0], materials[i], a.xyz, b.xyz, a.w, b.w, dpx, dpy), 0.0);
 }
 "#;
 
@@ -52,10 +54,11 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
 /// 64×32, turned), prepared at a small ladder (resolution 32, 16 samples: the twins read the
 /// same prefiltered texels whatever their count), lights 16k random points — every material
 /// kind, normals anywhere, a quarter of the views within 0.1° of the horizon, curvatures
-/// convex, concave and flat, occlusion on half — and the GPU's radiance matches the CPU's to
+/// convex, concave and flat, occlusion on half, pixel footprints of every size around the
+/// sun's glint — and the GPU's radiance matches the CPU's to
 /// relative 2·10⁻⁴ plus 10⁻⁵ of the sun's radiance: the map-frame uv through atan2 differs by
 /// ULPs, which across the sun's edge move the bilinear value by the sun's gradient (measured:
-/// 24% of this bound at worst, 2.7·10⁻³ on 9.27, on both software adapters; a wrong rung or a
+/// 35% of this bound at worst, 3.9·10⁻³ on 6.33, on both software adapters; a wrong rung or a
 /// dropped term is off by tens of percent).
 #[test]
 fn the_wgsl_image_based_lighting_matches_the_rust_one() {
@@ -70,9 +73,12 @@ fn the_wgsl_image_based_lighting_matches_the_rust_one() {
     let settings = ImageBasedSettings { resolution: 32, samples: 16, ..ImageBasedSettings::default() };
     let light = Arc::new(ImageBasedLight::new(&map, settings));
     let mut textures = Assets::<Texture>::default();
-    let map_handle = textures.add(panorama.texture());
     let levels: Vec<_> = light.prefiltered_levels().iter().map(|t| textures.add(t.clone())).collect();
-    let rungs = std::array::from_fn(|k| if k == 0 { map_handle } else { levels[k - 1] });
+    // The mirror rung as the raster pass prepares it: the map without its sun, which comes
+    // back as the glint.
+    let sunless = light.sunless_map().expect("the sky's sun is taken out");
+    let mirror = textures.add(sunless.clone());
+    let rungs = std::array::from_fn(|k| if k == 0 { mirror } else { levels[k - 1] });
     let dfg = textures.add(dfg_table().clone());
     let (pool, layout) = pool_bytes(&textures);
     let map_from_world = (Quat::from_rotation_y(0.8) * Quat::from_rotation_x(-0.3)).inverse();
@@ -90,9 +96,13 @@ fn the_wgsl_image_based_lighting_matches_the_rust_one() {
             _ => 0.0,
         };
         let occlusion = if i % 2 == 0 { 1.0 } else { r.unit() };
+        // Pixel steps of 10⁻⁴ to 10⁻¹ m: footprints from inside the sun to far around it.
+        let mut step = || r.unit_vector() * 10f32.powf(r.range(-4.0, -1.0));
+        let dp = (step(), step());
         m.write_gpu(&mut materials, &Default::default());
         queries.f32s(&[n.x, n.y, n.z, curvature, wo.x, wo.y, wo.z, occlusion]);
-        let v = source.reflected(&m.surface, IblPoint { n, wo, curvature, occlusion });
+        queries.f32s(&[dp.0.x, dp.0.y, dp.0.z, 0.0, dp.1.x, dp.1.y, dp.1.z, 0.0]);
+        let v = source.reflected(&m.surface, IblPoint { n, wo, curvature, occlusion, dp });
         cpu.extend([v.x, v.y, v.z, 0.0]);
     }
     let record = image_based_record(Some(&source), &layout);

@@ -19,6 +19,9 @@ pub struct SurfacePoint {
     /// The surface's normal curvature across the triangle (`triangle_curvature`), for refraction
     /// of the environment map.
     pub curvature: f32,
+    /// The position's change per pixel step along x and y (zero where no image-based light
+    /// needs it): the footprint of a sun's glint.
+    pub dp: (Vec3, Vec3),
 }
 
 /// The mean normal curvature of a triangle along its edges, (nⱼ − nᵢ)·(pⱼ − pᵢ)/|pⱼ − pᵢ|²:
@@ -53,7 +56,7 @@ impl Lighting {
         let surface = &material.surface;
         let mut radiance = material.emission + self.ambient * surface.ambient_albedo() * material.occlusion;
         if let Some(image_based) = &self.image_based {
-            let at = IblPoint { n, wo, curvature: s.curvature, occlusion: material.occlusion };
+            let at = IblPoint { n, wo, curvature: s.curvature, occlusion: material.occlusion, dp: s.dp };
             radiance += image_based.reflected(surface, at);
         }
         for PunctualSource { light, shadow, diffuse_only } in &self.punctual {

@@ -289,7 +289,14 @@ impl TileContext<'_> {
             material.at(self.textures, &SurfaceUv { color: tint, ..SurfaceUv::default() })
         };
         let curvature = triangle_curvature(vs.map(|v| v.world), vs.map(|v| v.normal));
-        let at = SurfacePoint { position: p, normal: n, geometric_normal, curvature };
+        // The position's derivatives, for a sun's glint in the image-based light's mirror rung.
+        let dp = if self.lighting.image_based.is_some() {
+            let (_, dx, dy) = perspective_derivatives(tri, &vs.map(|v| v.world.extend(0.0)), e, edges);
+            (dx.truncate(), dy.truncate())
+        } else {
+            (Vec3::ZERO, Vec3::ZERO)
+        };
+        let at = SurfacePoint { position: p, normal: n, geometric_normal, curvature, dp };
         self.lighting.radiance(&here, at, self.view.eye)
     }
 }
@@ -299,16 +306,23 @@ impl TileContext<'_> {
 /// since each Eᵢ is affine in screen space (∂Eᵢ/∂x = dxᵢ per subpixel step),
 /// ∂uv/∂x = (∂P/∂x − uv ∂q/∂x)/q; the same in y. The triangle's area cancels.
 fn surface_uv(tri: &Tri, uvs: &[Vec4; 3], e: [i64; 3], edges: &Edges) -> SurfaceUv {
+    let (uv, duv_dx, duv_dy) = perspective_derivatives(tri, uvs, e, edges);
+    SurfaceUv { uv, duv_dx, duv_dy, ..SurfaceUv::default() }
+}
+
+/// A vertex attribute interpolated with perspective at biased edge values `e`, and its exact
+/// derivatives per pixel step along x and y (`surface_uv`'s derivation, for any attribute).
+fn perspective_derivatives(tri: &Tri, values: &[Vec4; 3], e: [i64; 3], edges: &Edges) -> (Vec4, Vec4, Vec4) {
     let a: [f32; 3] = std::array::from_fn(|i| (e[i] - edges.bias[i]) as f32 * tri.inv_w[i]);
     let q = a[0] + a[1] + a[2];
-    let uv = (uvs[0] * a[0] + uvs[1] * a[1] + uvs[2] * a[2]) / q;
+    let value = (values[0] * a[0] + values[1] * a[1] + values[2] * a[2]) / q;
     let derivative = |per_step: [i64; 3]| {
         let da: [f32; 3] = std::array::from_fn(|i| (per_step[i] * SUBPIXEL) as f32 * tri.inv_w[i]);
         let dq = da[0] + da[1] + da[2];
-        let dp = uvs[0] * da[0] + uvs[1] * da[1] + uvs[2] * da[2];
-        (dp - uv * dq) / q
+        let dp = values[0] * da[0] + values[1] * da[1] + values[2] * da[2];
+        (dp - value * dq) / q
     };
-    SurfaceUv { uv, duv_dx: derivative(edges.dx), duv_dy: derivative(edges.dy), ..SurfaceUv::default() }
+    (value, derivative(edges.dx), derivative(edges.dy))
 }
 
 /// Screen-space barycentrics λᵢ = Eᵢ/area are affine in screen space; attributes are affine in

@@ -37,7 +37,7 @@ const DRAW_UNIFORM_SIZE: u64 = 192;
 /// Bytes of the WGSL `View` uniform: three mat4 and three vec4.
 const VIEW_UNIFORM_SIZE: usize = 240;
 /// Bytes of the WGSL `ImageBased` uniform (`image_based.wgsl`).
-const IMAGE_BASED_SIZE: usize = 256;
+const IMAGE_BASED_SIZE: usize = 288;
 
 /// Upload counts of one frame, for the report.
 #[derive(Debug, Default, Clone, Copy)]
@@ -465,6 +465,10 @@ pub fn image_based_record(source: Option<&ImageBasedSource>, layout: &TextureLay
             for c in light.irradiance_coefficients().0 {
                 out.f32s(&[c.x, c.y, c.z, 0.0]);
             }
+            let (d, solid_angle, l) = light.sun().map_or((Vec3::ZERO, 0.0, Vec3::ZERO), |s| {
+                (s.direction, s.solid_angle, s.radiance)
+            });
+            out.f32s(&[d.x, d.y, d.z, solid_angle, l.x, l.y, l.z, 0.0]);
         }
     }
     debug_assert_eq!(out.len(), IMAGE_BASED_SIZE);

@@ -98,12 +98,13 @@ fn towards_eye(p: vec3<f32>) -> vec3<f32> {
 }
 
 // `Lighting::radiance`: outgoing radiance at p (unit shading normal n, plane normal ng, the
-// surface's curvature for refraction of the map).
-fn radiance(m: Material, p: vec3<f32>, n: vec3<f32>, ng: vec3<f32>, curvature: f32) -> vec3<f32> {
+// surface's curvature for refraction of the map, the position's change per pixel step along x
+// and y for a sun's glint).
+fn radiance(m: Material, p: vec3<f32>, n: vec3<f32>, ng: vec3<f32>, curvature: f32, dpx: vec3<f32>, dpy: vec3<f32>) -> vec3<f32> {
     let wo = towards_eye(p);
     var l = m.emission.rgb + view.ambient.rgb * ambient_albedo(m) * m.emission.w;
     if IMAGE_BASED && ibl.info.x != 0u {
-        l += ibl_reflected(ibl, m, n, wo, curvature, m.emission.w);
+        l += ibl_reflected(ibl, m, n, wo, curvature, m.emission.w, dpx, dpy);
     }
     for (var i = 0u; i < view.counts.x; i++) {
         let light = punctual[i];
@@ -258,7 +259,7 @@ fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
         }
         here = tinted(here, tint);
         // A lone vertex has no curvature to refract by (a thin slab), nor has a flat triangle.
-        let lit = radiance(here, at, n, n, 0.0);
+        let lit = radiance(here, at, n, n, 0.0, vec3<f32>(0.0), vec3<f32>(0.0));
         out.color = lit;
         out.flat_color = lit;
     }
@@ -356,7 +357,7 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> FragmentOut {
             }
         }
         m = tinted(m, tint);
-        color = radiance(m, p, n, g, curvature);
+        color = radiance(m, p, n, g, curvature, dworld_dx, dworld_dy);
     }
     var out: FragmentOut;
     out.color = vec4<f32>(color * view.ambient.w, alpha);
