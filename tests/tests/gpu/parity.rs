@@ -107,8 +107,8 @@ const BOUNDS: &[(&str, f32, f32)] = &[
     ("scenes/bunny.ron", 0.008, 0.1),                         // 0.00263, 0.0337
     ("scenes/cornell_box.ron", 0.0053, 0.029),                // 0.00175, 0.0096
     ("scenes/cornell_spheres.ron", 0.0063, 0.031),            // 0.00210, 0.0102
-    ("scenes/env_spheres.ron", 0.0054, 0.033),                // 0.00179, 0.0110 (image-based lighting, the sun)
-    ("scenes/env_studio.ron", 0.0043, 0.037),                 // 0.00143, 0.0121
+    ("scenes/env_spheres.ron", 0.0054, 0.033),                // 0.00171, 0.0110 (image-based lighting, the sun and its glint)
+    ("scenes/env_studio.ron", 0.0043, 0.037),                 // 0.00146, 0.0119
     ("scenes/furnace.ron", 1e-4, 1e-3),                       // 0, 0
     ("scenes/lights.ron", 0.009, 0.068),                      // 0.00300, 0.0226
     ("scenes/materials_textured.ron", 0.0031, 0.034),         // 0.00104, 0.0113

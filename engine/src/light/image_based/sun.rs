@@ -11,8 +11,10 @@
 //! their irradiance at normal incidence, Σ L·dω (RGB).
 //!
 //! What it carries in raster is the sun's diffuse light, shadowed; the rasterizers' irradiance
-//! (spherical harmonics) leaves the sun's texels out, and the specular reflection of it stays in
-//! the prefiltered map (unshadowed: a sun's glint in a shadowed metal is a stated error).
+//! (spherical harmonics) leaves the sun's texels out; its specular reflection stays in the
+//! prefiltered rungs and, for the mirror rung, comes back as a footprint-averaged glint
+//! (`image_based::SunDisc`), both unshadowed (a sun's glint in a shadowed metal is a stated
+//! error).
 
 use std::f32::consts::PI;
 
