@@ -176,10 +176,15 @@ pub fn a_cube_map_shows_its_orientation(on: &On) {
         for (sr, su) in [(1.0, 1.0), (-1.0, 1.0), (1.0, -1.0), (-1.0, -1.0)] {
             let dir = (axis + right * (0.5 * sr) + up * (0.3 * su)).normalize();
             let seen = background_seen(on, &upright, dir);
-            assert!((seen - octant(dir)).abs().max_element() <= 1e-6, "looking along {dir}: {seen}, not {}", octant(dir));
+            assert!(
+                (seen - octant(dir)).abs().max_element() <= 1e-6,
+                "looking along {dir}: {seen}, not {}",
+                octant(dir)
+            );
         }
     }
-    let turned = scene_with_source("octants-turned", &MapSource::Cube(&faces), ("Identity", ", rotation: 90"), "", &ron_camera);
+    let turned =
+        scene_with_source("octants-turned", &MapSource::Cube(&faces), ("Identity", ", rotation: 90"), "", &ron_camera);
     let seen = background_seen(on, &turned, Vec3::new(1.0, 1.0, -1.0).normalize());
     assert!((seen - Vec3::ONE).abs().max_element() <= 1e-6, "turned: {seen}, not the (1, 1, 1) octant's white");
 }

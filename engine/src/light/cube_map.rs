@@ -127,7 +127,8 @@ impl CubeMap {
         let texels: Vec<Vec4> = (0..width * height)
             .into_par_iter()
             .map(|i| {
-                let uv = Vec2::new(((i % width) as f32 + 0.5) / width as f32, ((i / width) as f32 + 0.5) / height as f32);
+                let uv =
+                    Vec2::new(((i % width) as f32 + 0.5) / width as f32, ((i / width) as f32 + 0.5) / height as f32);
                 self.radiance(uv_to_direction(uv).0).truncate().extend(1.0)
             })
             .collect();
@@ -184,7 +185,8 @@ mod tests {
     /// hardest case.
     fn random_texels(d: Vec3) -> Vec3 {
         let q = (d * 1e4).round();
-        let h = (q.x as i32 as u32).wrapping_mul(0x9e37_79b9) ^ (q.y as i32 as u32).wrapping_mul(0x85eb_ca6b)
+        let h = (q.x as i32 as u32).wrapping_mul(0x9e37_79b9)
+            ^ (q.y as i32 as u32).wrapping_mul(0x85eb_ca6b)
             ^ (q.z as i32 as u32).wrapping_mul(0xc2b2_ae35);
         let h = h ^ (h >> 15);
         Vec3::splat((h.wrapping_mul(0x2c1b_3c6d) >> 8) as f32 / (1u32 << 24) as f32)

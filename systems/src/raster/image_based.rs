@@ -113,9 +113,7 @@ impl ImageBasedSource {
         // (so the WGSL twin, which llvmpipe inlines call by call, reads it at two sites only).
         let (reflection, rho, transmission, ior) = match surface {
             Surface::Black | Surface::Diffuse(_) => (Vec3::ZERO, 0.0, None, 1.0),
-            Surface::Conductor(c) if c.ggx.is_smooth() => {
-                (fresnel_conductor(mu, c.eta, c.k) * c.tint, 0.0, None, 1.0)
-            }
+            Surface::Conductor(c) if c.ggx.is_smooth() => (fresnel_conductor(mu, c.eta, c.k) * c.tint, 0.0, None, 1.0),
             Surface::Conductor(c) => {
                 let rho = perceptual(&c.ggx);
                 (c.tint * self.split_sum(fresnel_conductor(1.0, c.eta, c.k), mu, rho, occlusion), rho, None, 1.0)

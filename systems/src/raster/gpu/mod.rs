@@ -465,9 +465,8 @@ pub fn image_based_record(source: Option<&ImageBasedSource>, layout: &TextureLay
             for c in light.irradiance_coefficients().0 {
                 out.f32s(&[c.x, c.y, c.z, 0.0]);
             }
-            let (d, solid_angle, l) = light.sun().map_or((Vec3::ZERO, 0.0, Vec3::ZERO), |s| {
-                (s.direction, s.solid_angle, s.radiance)
-            });
+            let (d, solid_angle, l) =
+                light.sun().map_or((Vec3::ZERO, 0.0, Vec3::ZERO), |s| (s.direction, s.solid_angle, s.radiance));
             out.f32s(&[d.x, d.y, d.z, solid_angle, l.x, l.y, l.z, 0.0]);
         }
     }
