@@ -186,7 +186,7 @@ fn environment_sun(
     environment: Option<&Environment>,
 ) -> Option<PunctualEntry> {
     let Some(Environment::Map(placed)) = environment else { return None };
-    let sun = placed.map.sun().filter(|_| placed.image_based.sun)?;
+    let sun = placed.image_based.sun_of(&placed.map)?;
     let entity = environments.iter().find(|(_, l, _)| l.map.as_ref().is_some_and(|m| Arc::ptr_eq(m, &placed.map)))?.0;
     let light =
         PunctualLight::Directional { direction: -(placed.world_from_map * sun.direction), irradiance: sun.irradiance };

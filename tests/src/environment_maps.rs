@@ -115,6 +115,20 @@ pub fn studio(width: u32, height: u32, ambient: Vec3, lights: &[(Vec3, f32, Vec3
     })
 }
 
+/// Each cube face's (axis, right, up) by the documented convention, written out here rather
+/// than taken from the engine (`light::cube_map::FACE_FRAMES`), so the tests that build faces
+/// with it check the engine's table: each face seen from the cube's centre, looking along its
+/// axis, is unmirrored — +x has +z to its right, −x has −z, +z has −x, −z has +x, all four +y
+/// up; +y has +x to its right and +z up, −y has +x to its right and −z up.
+pub const CUBE_FACE_FRAMES: [(Vec3, Vec3, Vec3); 6] = [
+    (Vec3::X, Vec3::Z, Vec3::Y),
+    (Vec3::NEG_X, Vec3::NEG_Z, Vec3::Y),
+    (Vec3::Y, Vec3::X, Vec3::Z),
+    (Vec3::NEG_Y, Vec3::X, Vec3::NEG_Z),
+    (Vec3::Z, Vec3::NEG_X, Vec3::Y),
+    (Vec3::NEG_Z, Vec3::X, Vec3::Y),
+];
+
 /// A cube map's six square faces, in the order +x, −x, +y, −y, +z, −z (`light::cube_map`).
 #[derive(Clone, Debug)]
 pub struct CubeFaces {
@@ -122,21 +136,9 @@ pub struct CubeFaces {
 }
 
 impl CubeFaces {
-    /// Each face's pixel from the unit direction through its centre, by the documented
-    /// convention written out here rather than taken from the engine: each face seen from the
-    /// cube's centre, looking along its axis, is unmirrored — +x has +z to its right, −x has −z,
-    /// +z has −x, −z has +x, all four +y up; +y has +x to its right and +z up, −y has +x to its
-    /// right and −z up.
+    /// Each face's pixel from the unit direction through its centre, by `CUBE_FACE_FRAMES`.
     pub fn from_direction(size: u32, f: impl Fn(Vec3) -> Vec3) -> CubeFaces {
-        const RIGHT_UP: [(Vec3, Vec3, Vec3); 6] = [
-            (Vec3::X, Vec3::Z, Vec3::Y),
-            (Vec3::NEG_X, Vec3::NEG_Z, Vec3::Y),
-            (Vec3::Y, Vec3::X, Vec3::Z),
-            (Vec3::NEG_Y, Vec3::X, Vec3::NEG_Z),
-            (Vec3::Z, Vec3::NEG_X, Vec3::Y),
-            (Vec3::NEG_Z, Vec3::X, Vec3::Y),
-        ];
-        let faces = RIGHT_UP.map(|(axis, right, up)| {
+        let faces = CUBE_FACE_FRAMES.map(|(axis, right, up)| {
             // u rightward from the left edge, v downward from the top: the face's point
             // (2u − 1, 1 − 2v) on the plane one unit along its axis.
             Panorama::from_uv(size, size, |u, v| f((axis + right * (2.0 * u - 1.0) + up * (1.0 - 2.0 * v)).normalize()))

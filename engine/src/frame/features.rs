@@ -50,7 +50,7 @@ impl SceneFeatures {
         let suns = world
             .query::<&EnvironmentLight>()
             .iter(world)
-            .filter(|l| l.image_based.sun && l.map.as_ref().is_some_and(|m| m.sun().is_some()))
+            .filter(|l| l.map.as_ref().is_some_and(|m| l.image_based.sun_of(m).is_some()))
             .count();
         let references = world.query::<&Reference>().iter(world).count();
         let (emissive_meshes, textured_meshes) = match world.get_resource::<Assets<Material>>() {

@@ -21,7 +21,7 @@
 use glam::{Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 
-use super::environment::uv_to_direction;
+use super::environment::texel_direction;
 use crate::texture::{Texture, TextureError};
 
 /// The faces' names, in the order `CubeMap::new` takes them (the axis each faces: +x, −x, +y,
@@ -126,11 +126,7 @@ impl CubeMap {
         let height = width / 2;
         let texels: Vec<Vec4> = (0..width * height)
             .into_par_iter()
-            .map(|i| {
-                let uv =
-                    Vec2::new(((i % width) as f32 + 0.5) / width as f32, ((i / width) as f32 + 0.5) / height as f32);
-                self.radiance(uv_to_direction(uv).0).truncate().extend(1.0)
-            })
+            .map(|i| self.radiance(texel_direction(width, height, i % width, i / width).0).truncate().extend(1.0))
             .collect();
         Ok(Texture::from_rgba_f32(width, height, texels)?)
     }

@@ -217,6 +217,12 @@ pub fn uv_to_direction(uv: Vec2) -> (Vec3, f32) {
     (Vec3::new(sin_theta * sin_phi, cos_theta, -sin_theta * cos_phi), sin_theta)
 }
 
+/// The unit direction through the centre of texel (x, y) of a `width` × `height` map, and its
+/// sin θ (the texel's solid angle is (2π/width)·(π/height)·sin θ).
+pub fn texel_direction(width: u32, height: u32, x: u32, y: u32) -> (Vec3, f32) {
+    uv_to_direction(Vec2::new((x as f32 + 0.5) / width as f32, (y as f32 + 0.5) / height as f32))
+}
+
 /// An environment map placed in the world: `world_from_map` turns its frame into the world's.
 #[derive(Clone, Debug)]
 pub struct PlacedEnvironment {

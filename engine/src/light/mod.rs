@@ -15,7 +15,7 @@ pub use area::{EmissiveTriangle, polygon_projected_solid_angle};
 pub use emission::{MAX_SUBDIVISIONS, mean_emission};
 pub use environment::{
     ENVIRONMENT_FRAME_WGSL, ENVIRONMENT_WGSL, EnvironmentMap, EnvironmentSampling, MAP_WRAP, PlacedEnvironment,
-    direction_to_uv, uv_to_direction,
+    direction_to_uv, texel_direction, uv_to_direction,
 };
 pub use punctual::{Incident, PunctualLight, range_window};
 pub use scene_lights::{Emitter, EmitterSphere, EmitterTriangle, Environment, PunctualEntry, SceneLights};

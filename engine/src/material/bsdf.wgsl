@@ -139,6 +139,11 @@ fn fresnel_conductor(cos_i: f32, eta: vec3<f32>, k: vec3<f32>) -> vec3<f32> {
 
 // --- GGX (`material/microfacet.rs`) ---
 
+// `reflect`: w mirrored about the unit vector h.
+fn reflect_about(w: vec3<f32>, h: vec3<f32>) -> vec3<f32> {
+    return 2.0 * dot(w, h) * h - w;
+}
+
 struct Ggx {
     ax: f32,
     ay: f32,

@@ -17,10 +17,6 @@ fn no_sample() -> BsdfSample {
     return BsdfSample(false, vec3<f32>(0.0), vec3<f32>(0.0), 0.0, false, 1.0);
 }
 
-fn reflect_about(w: vec3<f32>, h: vec3<f32>) -> vec3<f32> {
-    return 2.0 * dot(w, h) * h - w;
-}
-
 // `Ggx::sample_visible` (Heitz 2018); not ok where the sample falls below the stretched horizon.
 fn ggx_sample_visible(g: Ggx, w: vec3<f32>, u: vec2<f32>) -> Unit {
     let wh = normalize(vec3<f32>(g.ax * w.x, g.ay * w.y, w.z));

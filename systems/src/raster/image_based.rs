@@ -36,7 +36,7 @@ use candela_engine::light::image_based::{ImageBasedLight, ImageBasedSettings, LE
 use candela_engine::light::{Environment, SceneLights};
 use candela_engine::material::Surface;
 use candela_engine::material::fresnel::{fresnel_conductor, fresnel_dielectric};
-use candela_engine::material::microfacet::Ggx;
+use candela_engine::material::microfacet::{Ggx, reflect};
 use candela_engine::texture::Texture;
 use glam::{Quat, Vec3};
 
@@ -106,7 +106,7 @@ impl ImageBasedSource {
         if mu <= 0.0 {
             return Vec3::ZERO;
         }
-        let r = 2.0 * mu * n - wo;
+        let r = reflect(wo, n);
         let diffuse = surface.ambient_albedo() / PI * self.light.irradiance(self.map_from_world * n) * occlusion;
         // Each model gives the weight and roughness of its reflection, and of its transmission
         // (along a direction) if it has one; the map is read once for each, after the match
@@ -134,10 +134,11 @@ impl ImageBasedSource {
         // The sun taken out of the mirror rung, in that rung's share, along both lookups.
         let share = mirror_share(rho);
         if let Some(sun) = self.light.sun().filter(|_| share > 0.0 && reflection != Vec3::ZERO) {
-            let footprint = reflection_footprint(n, wo, curvature, dp);
+            let moved = (moved_normal(n, curvature, dp.0), moved_normal(n, curvature, dp.1));
+            let footprint = reflection_footprint(r, wo, moved);
             let mut glint = reflection * sun.glint(self.map_from_world * r, footprint);
             if let Some((weight, direction)) = transmission {
-                let footprint = refraction_footprint(n, wo, ior, curvature, dp);
+                let footprint = refraction_footprint(direction, wo, ior, curvature, moved);
                 glint += weight * sun.glint(self.map_from_world * direction, footprint);
             }
             specular += glint * share;
@@ -157,19 +158,16 @@ fn swept(d: Vec3, dx: Vec3, dy: Vec3) -> f32 {
     (dx - d).cross(dy - d).length()
 }
 
-/// The solid angle a pixel's reflected directions sweep: r for the normal at the pixel's centre
-/// and one step along x and along y.
-fn reflection_footprint(n: Vec3, wo: Vec3, curvature: f32, dp: (Vec3, Vec3)) -> f32 {
-    let reflect = |n: Vec3| 2.0 * n.dot(wo) * n - wo;
-    let (nx, ny) = (moved_normal(n, curvature, dp.0), moved_normal(n, curvature, dp.1));
-    swept(reflect(n), reflect(nx), reflect(ny))
+/// The solid angle a pixel's reflected directions sweep: `r` about the normal at the pixel's
+/// centre, and the reflections about the normals `moved` one step along x and along y.
+fn reflection_footprint(r: Vec3, wo: Vec3, moved: (Vec3, Vec3)) -> f32 {
+    swept(r, reflect(wo, moved.0), reflect(wo, moved.1))
 }
 
-/// The same for the directions refracted through a ball of the surface's curvature.
-fn refraction_footprint(n: Vec3, wo: Vec3, ior: f32, curvature: f32, dp: (Vec3, Vec3)) -> f32 {
-    let through = |n: Vec3| refracted_through(n, wo, ior, curvature);
-    let (nx, ny) = (moved_normal(n, curvature, dp.0), moved_normal(n, curvature, dp.1));
-    swept(through(n), through(nx), through(ny))
+/// The same for the directions refracted through a ball of the surface's curvature: `t` at the
+/// pixel's centre.
+fn refraction_footprint(t: Vec3, wo: Vec3, ior: f32, curvature: f32, moved: (Vec3, Vec3)) -> f32 {
+    swept(t, refracted_through(moved.0, wo, ior, curvature), refracted_through(moved.1, wo, ior, curvature))
 }
 
 impl ImageBasedSource {

@@ -182,23 +182,15 @@ fn ibl_swept(d: vec3<f32>, dx: vec3<f32>, dy: vec3<f32>) -> f32 {
     return length(cross(dx - d, dy - d));
 }
 
-fn ibl_reflect(n: vec3<f32>, wo: vec3<f32>) -> vec3<f32> {
-    return 2.0 * dot(n, wo) * n - wo;
+// `reflection_footprint`: r, the reflection about the pixel centre's normal, and about the
+// normals nx, ny one step away.
+fn ibl_reflection_footprint(r: vec3<f32>, wo: vec3<f32>, nx: vec3<f32>, ny: vec3<f32>) -> f32 {
+    return ibl_swept(r, reflect_about(wo, nx), reflect_about(wo, ny));
 }
 
-// `reflection_footprint`.
-fn ibl_reflection_footprint(n: vec3<f32>, wo: vec3<f32>, curvature: f32, dpx: vec3<f32>, dpy: vec3<f32>) -> f32 {
-    let nx = ibl_moved_normal(n, curvature, dpx);
-    let ny = ibl_moved_normal(n, curvature, dpy);
-    return ibl_swept(ibl_reflect(n, wo), ibl_reflect(nx, wo), ibl_reflect(ny, wo));
-}
-
-// `refraction_footprint`.
-fn ibl_refraction_footprint(n: vec3<f32>, wo: vec3<f32>, ior: f32, curvature: f32, dpx: vec3<f32>, dpy: vec3<f32>) -> f32 {
-    let nx = ibl_moved_normal(n, curvature, dpx);
-    let ny = ibl_moved_normal(n, curvature, dpy);
-    let d = ibl_refracted_through(n, wo, ior, curvature);
-    return ibl_swept(d, ibl_refracted_through(nx, wo, ior, curvature), ibl_refracted_through(ny, wo, ior, curvature));
+// `refraction_footprint`: t, the direction refracted at the pixel's centre, and through nx, ny.
+fn ibl_refraction_footprint(t: vec3<f32>, wo: vec3<f32>, ior: f32, curvature: f32, nx: vec3<f32>, ny: vec3<f32>) -> f32 {
+    return ibl_swept(t, ibl_refracted_through(nx, wo, ior, curvature), ibl_refracted_through(ny, wo, ior, curvature));
 }
 
 // `ImageBasedSource::reflected`: what the map reflects (and a dielectric transmits) from a
@@ -210,7 +202,7 @@ fn ibl_reflected(ibl: ImageBased, m: Material, n: vec3<f32>, wo: vec3<f32>, curv
     if mu <= 0.0 {
         return vec3<f32>(0.0);
     }
-    let r = 2.0 * mu * n - wo;
+    let r = reflect_about(wo, n);
     let diffuse = ambient_albedo(m) * FRAC_1_PI * ibl_irradiance(ibl, ibl.map_from_world * n) * occlusion;
     var reflection = vec3<f32>(0.0);
     var rho = 0.0;
@@ -252,10 +244,12 @@ fn ibl_reflected(ibl: ImageBased, m: Material, n: vec3<f32>, wo: vec3<f32>, curv
     // The sun taken out of the mirror rung, in that rung's share, along both lookups.
     let share = ibl_mirror_share(rho);
     if ibl.sun.w > 0.0 && share > 0.0 && any(reflection != vec3<f32>(0.0)) {
-        let footprint = ibl_reflection_footprint(n, wo, curvature, dpx, dpy);
+        let nx = ibl_moved_normal(n, curvature, dpx);
+        let ny = ibl_moved_normal(n, curvature, dpy);
+        let footprint = ibl_reflection_footprint(r, wo, nx, ny);
         var glint = reflection * ibl_sun_glint(ibl, ibl.map_from_world * r, footprint);
         if any(through != vec3<f32>(0.0)) {
-            let refracted = ibl_refraction_footprint(n, wo, ior, curvature, dpx, dpy);
+            let refracted = ibl_refraction_footprint(direction, wo, ior, curvature, nx, ny);
             glint += through * ibl_sun_glint(ibl, ibl.map_from_world * direction, refracted);
         }
         specular += glint * share;

@@ -69,7 +69,7 @@ fn the_wgsl_image_based_lighting_matches_the_rust_one() {
         (Vec3::new(0.2, 0.3, 0.5), Vec3::splat(0.1)),
         (Vec3::splat(sun), Vec3::new(0.4, 0.5, -0.7).normalize(), 3f32.to_radians()),
     );
-    let map = EnvironmentMap::new(panorama.texture(), 1.5, EnvironmentSampling::Luminance);
+    let map = Arc::new(EnvironmentMap::new(panorama.texture(), 1.5, EnvironmentSampling::Luminance));
     let settings = ImageBasedSettings { resolution: 32, samples: 16, ..ImageBasedSettings::default() };
     let light = Arc::new(ImageBasedLight::new(&map, settings));
     let mut textures = Assets::<Texture>::default();

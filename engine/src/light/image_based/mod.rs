@@ -20,6 +20,7 @@ mod sh;
 mod sun;
 
 use std::f32::consts::PI;
+use std::sync::Arc;
 
 use glam::Vec3;
 
@@ -64,6 +65,13 @@ impl Default for ImageBasedSettings {
 impl ImageBasedSettings {
     pub const RESOLUTIONS: std::ops::RangeInclusive<u32> = 16..=4096;
     pub const SAMPLES: std::ops::RangeInclusive<u32> = 1..=4096;
+
+    /// The sun these settings take out of `map`: its clear sun, if it has one and `sun` is on.
+    /// (The one rule for the rasterizers' directional light, the harmonics, the mirror rung and
+    /// the report's shadowed lights.)
+    pub fn sun_of<'m>(&self, map: &'m EnvironmentMap) -> Option<&'m ExtractedSun> {
+        map.sun().filter(|_| self.sun)
+    }
 }
 
 /// An environment map prepared for image-based lighting, in the map's frame.
@@ -71,35 +79,34 @@ impl ImageBasedSettings {
 pub struct ImageBasedLight {
     settings: ImageBasedSettings,
     irradiance: SphericalHarmonics9,
-    /// The map's image: the background.
-    source: Texture,
+    /// The map itself: the background, and the ladder's mirror rung unless the sun is out.
+    map: Arc<EnvironmentMap>,
     /// Level 0 of the ladder where the sun is taken out: the map with the sun's texels black.
     sunless: Option<Texture>,
     /// The sun taken out, as a disc for the mirror rung's glint.
     sun: Option<SunDisc>,
     /// Rungs 1 … LEVELS − 1.
     prefiltered: Vec<Texture>,
-    intensity: f32,
 }
 
 impl ImageBasedLight {
-    pub fn new(map: &EnvironmentMap, settings: ImageBasedSettings) -> ImageBasedLight {
-        let source = map.texture().clone();
+    pub fn new(map: &Arc<EnvironmentMap>, settings: ImageBasedSettings) -> ImageBasedLight {
+        let source = map.texture();
         let prefiltered = (1..LEVELS)
             .map(|k| {
                 let width = (settings.resolution >> (k - 1)).max(MIN_WIDTH.min(settings.resolution));
-                prefiltered_level(&source, k as f32 / (LEVELS - 1) as f32, width, settings.samples)
+                prefiltered_level(source, k as f32 / (LEVELS - 1) as f32, width, settings.samples)
             })
             .collect();
         // A sun taken out lights the diffuse part as a directional light: the irradiance leaves
         // its texels out, and the mirror rung too, which draws it as a disc instead.
-        let extracted = map.sun().filter(|_| settings.sun);
+        let extracted = settings.sun_of(map);
         let texels = extracted.map_or(&[][..], |s| &s.texels[..]);
         let irradiance =
-            SphericalHarmonics9::irradiance_of(&source, map.intensity(), |i| texels.binary_search(&i).is_ok());
-        let sunless = extracted.map(|s| without_texels(&source, &s.texels));
+            SphericalHarmonics9::irradiance_of(source, map.intensity(), |i| texels.binary_search(&i).is_ok());
+        let sunless = extracted.map(|s| without_texels(source, &s.texels));
         let sun = extracted.map(SunDisc::of);
-        ImageBasedLight { settings, irradiance, source, sunless, sun, prefiltered, intensity: map.intensity() }
+        ImageBasedLight { settings, irradiance, map: map.clone(), sunless, sun, prefiltered }
     }
 
     pub fn settings(&self) -> ImageBasedSettings {
@@ -127,7 +134,7 @@ impl ImageBasedLight {
     }
 
     pub fn intensity(&self) -> f32 {
-        self.intensity
+        self.map.intensity()
     }
 
     /// Texels in the prefiltered levels (their own mip pyramids not counted).
@@ -142,7 +149,7 @@ impl ImageBasedLight {
 
     /// The map's radiance along map-frame direction `d`, its sun included: the background.
     pub fn background(&self, d: Vec3) -> Vec3 {
-        bilinear(&self.source, 0, MAP_WRAP, direction_to_uv(d)).truncate() * self.intensity
+        self.map.radiance(d)
     }
 
     /// Radiance along map-frame direction `d` prefiltered by roughness `rho` ∈ [0, 1]; without
@@ -154,12 +161,15 @@ impl ImageBasedLight {
         let t = x - below as f32;
         let uv = direction_to_uv(d);
         let rung = |k: usize| {
-            let texture = if k == 0 { self.sunless.as_ref().unwrap_or(&self.source) } else { &self.prefiltered[k - 1] };
+            let texture = match k {
+                0 => self.sunless.as_ref().unwrap_or(self.map.texture()),
+                _ => &self.prefiltered[k - 1],
+            };
             bilinear(texture, 0, MAP_WRAP, uv).truncate()
         };
         let low = rung(below);
         let value = if t == 0.0 { low } else { low * (1.0 - t) + rung(below + 1) * t };
-        value * self.intensity
+        value * self.map.intensity()
     }
 }
 
@@ -236,9 +246,8 @@ mod tests {
 
     /// The glint keeps the sun's energy: summed over footprint centres on a fine grid around
     /// the sun, coverage × the grid cell's area gives the sun's solid angle for footprints
-    /// from a tenth of the sun to a hundred times it (to 1%: the grid's 0.02° cells against
-    /// the discs' edges); a sum that forgot the footprint's own area (coverage × footprint /
-    /// sun) — the negative control — is off by the ratio.
+    /// from a tenth of the sun to a hundred times it; a sum that forgot the footprint's own
+    /// area (coverage × footprint / sun) — the negative control — is off by the ratio.
     #[test]
     fn the_glint_keeps_the_suns_energy_over_any_footprint() {
         let sun = 0.002f32; // sr: a disc of 1.45° radius.
@@ -256,9 +265,14 @@ mod tests {
                 }
             }
             let kept = sum as f32 / sun;
-            assert!((kept - 1.0).abs() < 0.01, "footprint {ratio}× the sun keeps {kept} of its energy");
+            eprintln!("footprint {ratio}× the sun: kept {kept}, forgetting the footprint {}", kept * ratio);
+            // The grid sum's error against the discs' edges: measured 6.4e-6 at worst (100×),
+            // about a third of this bound.
+            assert!((kept - 1.0).abs() < 2e-5, "footprint {ratio}× the sun keeps {kept} of its energy");
+            // Derived: forgetting the footprint is off by |ratio − 1|, at least 0.9 here (0.1×);
+            // at 1× the two sums are the same.
             let forgot = kept * ratio;
-            assert!(ratio == 1.0 || (forgot - 1.0).abs() > 0.05, "the control passes at {ratio}×");
+            assert!(ratio == 1.0 || (forgot - 1.0).abs() > 0.5, "the control passes at {ratio}×");
         }
         assert_eq!(disc_coverage(0.0, 0.0, sun), 1.0);
         assert_eq!(disc_coverage(0.1, 0.0, sun), 0.0);

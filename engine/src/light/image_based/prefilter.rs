@@ -14,7 +14,7 @@ use std::f32::consts::PI;
 use glam::{Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 
-use crate::light::{MAP_WRAP, direction_to_uv, uv_to_direction};
+use crate::light::{MAP_WRAP, direction_to_uv, texel_direction};
 use crate::material::microfacet::{Ggx, reflect};
 use crate::math::ShadingFrame;
 use crate::sampling::hammersley;
@@ -42,8 +42,7 @@ pub fn prefiltered_level(source: &Texture, rho: f32, width: u32, samples: u32) -
     let texels: Vec<Vec4> = (0..width * height)
         .into_par_iter()
         .map(|i| {
-            let uv = Vec2::new(((i % width) as f32 + 0.5) / width as f32, ((i / width) as f32 + 0.5) / height as f32);
-            let r = uv_to_direction(uv).0;
+            let r = texel_direction(width, height, i % width, i / width).0;
             let frame = ShadingFrame::from_normal(r);
             let (mut sum, mut weight) = (Vec3::ZERO, 0.0f32);
             for &(l, cos, solid_angle) in &lobe {
@@ -70,8 +69,7 @@ mod tests {
         let (w, h) = (128u32, 64u32);
         let texels = (0..w * h)
             .map(|i| {
-                let uv = Vec2::new(((i % w) as f32 + 0.5) / w as f32, ((i / w) as f32 + 0.5) / h as f32);
-                let angle = uv_to_direction(uv).0.dot(source).clamp(-1.0, 1.0).acos();
+                let angle = texel_direction(w, h, i % w, i / w).0.dot(source).clamp(-1.0, 1.0).acos();
                 let fade = ((20f32.to_radians() - angle) / (20f32.to_radians() / 3.0)).clamp(0.0, 1.0);
                 Vec3::splat(0.05 + 12.0 * fade).extend(1.0)
             })
@@ -88,8 +86,7 @@ mod tests {
         let (mut num, mut den) = (0.0f64, 0.0f64);
         for y in 0..h {
             for x in 0..w {
-                let (l, sin_theta) =
-                    uv_to_direction(Vec2::new((x as f32 + 0.5) / w as f32, (y as f32 + 0.5) / h as f32));
+                let (l, sin_theta) = texel_direction(w, h, x, y);
                 let cos = r.dot(l);
                 if cos > 0.0 {
                     let weight = (ggx.d(frame.to_local((r + l).normalize())) * cos * sin_theta) as f64;
@@ -117,6 +114,8 @@ mod tests {
                 let expected = brute_force(&map, r, rho);
                 let at = |t: &Texture| crate::texture::bilinear(t, 0, MAP_WRAP, direction_to_uv(r)).x;
                 let got = at(&level);
+                // Measured ≤ 1.9% (the mip pyramid's box filter blurring the source's edge); the
+                // bound is 1.6× that. The half-roughness control misses by more than it.
                 assert!((got / expected - 1.0).abs() < 0.03, "ρ {rho}, r {r}: {got} vs {expected}");
                 control_fails |= (at(&wrong) / expected - 1.0).abs() >= 0.03;
             }

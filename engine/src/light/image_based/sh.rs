@@ -10,7 +10,7 @@ use std::f32::consts::PI;
 
 use glam::Vec3;
 
-use crate::light::uv_to_direction;
+use crate::light::texel_direction;
 use crate::texture::Texture;
 
 /// Nine RGB coefficients, in the basis order of `basis`.
@@ -50,8 +50,7 @@ impl SphericalHarmonics9 {
                 if excluded(y * w + x) {
                     continue;
                 }
-                let uv = glam::Vec2::new((x as f32 + 0.5) / w as f32, (y as f32 + 0.5) / h as f32);
-                let (d, sin_theta) = uv_to_direction(uv);
+                let (d, sin_theta) = texel_direction(w as u32, h as u32, x as u32, y as u32);
                 let radiance = texture.texel(0, x as u32, y as u32).truncate() * (sin_theta * cell);
                 for (s, b) in sum.iter_mut().zip(basis(d)) {
                     *s += (radiance * b).as_dvec3();
@@ -78,10 +77,7 @@ mod tests {
     fn map(w: u32, h: u32, f: impl Fn(Vec3) -> Vec3) -> Texture {
         let texels = (0..h)
             .flat_map(|y| (0..w).map(move |x| (x, y)))
-            .map(|(x, y)| {
-                let uv = glam::Vec2::new((x as f32 + 0.5) / w as f32, (y as f32 + 0.5) / h as f32);
-                f(uv_to_direction(uv).0).extend(1.0)
-            })
+            .map(|(x, y)| f(texel_direction(w, h, x, y).0).extend(1.0))
             .collect::<Vec<Vec4>>();
         Texture::from_rgba_f32(w, h, texels).unwrap()
     }

@@ -18,10 +18,10 @@
 
 use std::f32::consts::PI;
 
-use glam::{Vec2, Vec3};
+use glam::Vec3;
 
 use crate::image::luminance;
-use crate::light::uv_to_direction;
+use crate::light::texel_direction;
 use crate::texture::Texture;
 
 /// The cap on the sun's angular radius around its brightest texel.
@@ -49,13 +49,11 @@ pub fn extract_sun(texture: &Texture, intensity: f32) -> Option<ExtractedSun> {
     let (w, h) = (texture.width() as usize, texture.height() as usize);
     let cell = (2.0 * PI / w as f32) * (PI / h as f32);
     let texel = |i: usize| texture.texel(0, (i % w) as u32, (i / w) as u32).truncate() * intensity;
-    let direction =
-        |i: usize| uv_to_direction(Vec2::new(((i % w) as f32 + 0.5) / w as f32, ((i / w) as f32 + 0.5) / h as f32));
+    let direction = |i: usize| texel_direction(w as u32, h as u32, (i % w) as u32, (i / w) as u32);
     let lum: Vec<f32> = (0..w * h).map(|i| luminance(texel(i)).max(0.0)).collect();
     let brightest = (0..w * h).max_by(|&a, &b| lum[a].total_cmp(&lum[b]))?;
     let mut sorted = lum.clone();
-    sorted.sort_by(f32::total_cmp);
-    let median = sorted[sorted.len() / 2];
+    let median = *sorted.select_nth_unstable_by(lum.len() / 2, f32::total_cmp).1;
     let centre = direction(brightest).0;
     let cos_cap = SUN_RADIUS.cos();
     let mut total = 0.0f64;
@@ -93,8 +91,7 @@ mod tests {
         let (w, h) = (256u32, 128u32);
         let texels = (0..w * h)
             .map(|i| {
-                let uv = Vec2::new(((i % w) as f32 + 0.5) / w as f32, ((i / w) as f32 + 0.5) / h as f32);
-                let inside = uv_to_direction(uv).0.dot(towards) >= radius.cos();
+                let inside = texel_direction(w, h, i % w, i / w).0.dot(towards) >= radius.cos();
                 Vec4::new(0.3, 0.3, 0.3, 1.0) + Vec4::new(sun, sun, sun, 0.0) * inside as u8 as f32
             })
             .collect();
@@ -106,13 +103,17 @@ mod tests {
         let towards = Vec3::new(0.5, 0.6, 0.62).normalize();
         let radius = 2f32.to_radians();
         let sun = extract_sun(&sky(towards, radius, 5e3), 1.0).expect("a clear sun");
-        // The texels' mean direction, within a texel (1.4°) of the disc's centre.
-        assert!(sun.direction.angle_between(towards) < 1.4f32.to_radians(), "{}", sun.direction);
-        // Its irradiance is the disc's 5000·Ω plus the sky's 0.3·Ω, Ω = 2π(1 − cos r); the texel
-        // sum approximates the disc's edge (measured 3% off at 2°, 256 × 128).
+        // Its irradiance is the disc's 5000·Ω plus the sky's 0.3·Ω, Ω = 2π(1 − cos r).
         let omega = 2.0 * PI * (1.0 - radius.cos());
         let expected = 5000.3 * omega;
-        assert!((sun.irradiance.x / expected - 1.0).abs() < 0.06, "{} vs {expected}", sun.irradiance.x);
+        let off = sun.direction.angle_between(towards).to_degrees();
+        eprintln!("sun: {off}° off its disc's centre, irradiance {} of the disc's", sun.irradiance.x / expected);
+        // Derived: the texels' mean direction is within a texel (1.4° at 256 × 128) of the
+        // disc's centre (measured 0.095°).
+        assert!(off < 1.4, "{}", sun.direction);
+        // The texel sum approximates the disc's edge: measured 0.42% off at 2°, 256 × 128; the
+        // bound is about 3× that.
+        assert!((sun.irradiance.x / expected - 1.0).abs() < 0.015, "{} vs {expected}", sun.irradiance.x);
         // A studio's soft box: 15° across, 40 times its walls: no sun (too wide, not bright enough).
         assert_eq!(extract_sun(&sky(towards, 15f32.to_radians(), 12.0), 1.0), None);
         // A dim disc carrying a small share of the power: no clear sun.

@@ -199,13 +199,7 @@ impl Assembly<'_> {
             let normal = (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero();
             let centroid = (p[0] + p[1] + p[2]) / 3.0;
             let normal = if front { normal } else { -normal };
-            let at = SurfacePoint {
-                position: centroid,
-                normal,
-                geometric_normal: normal,
-                curvature: 0.0,
-                dp: (Vec3::ZERO, Vec3::ZERO),
-            };
+            let at = SurfacePoint::flat(centroid, normal);
             // One colour per triangle: textures are read once too, at the centroid (a point
             // lookup), where the lighting is.
             let uv = (original.uv[0] + original.uv[1] + original.uv[2]) / 3.0;

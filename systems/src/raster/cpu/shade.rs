@@ -24,6 +24,14 @@ pub struct SurfacePoint {
     pub dp: (Vec3, Vec3),
 }
 
+impl SurfacePoint {
+    /// A point lit with `normal` as its plane's too, with no curvature and no footprint: a
+    /// vertex (Gouraud) or a triangle's centroid (flat shading).
+    pub fn flat(position: Vec3, normal: Vec3) -> SurfacePoint {
+        SurfacePoint { position, normal, geometric_normal: normal, curvature: 0.0, dp: (Vec3::ZERO, Vec3::ZERO) }
+    }
+}
+
 /// The mean normal curvature of a triangle along its edges, (nⱼ − nᵢ)·(pⱼ − pᵢ)/|pⱼ − pᵢ|²:
 /// exactly 1/R on a sphere of radius R with exact vertex normals, 0 on a flat one, negative
 /// where it is concave. Degenerate edges are left out.

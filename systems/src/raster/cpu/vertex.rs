@@ -112,13 +112,7 @@ pub fn transform_vertices(
                 // Textures are read where lighting is computed, at the vertex (a point lookup).
                 let color = if gouraud {
                     // A lone vertex has no curvature to refract by: a dielectric refracts as a thin slab.
-                    let at = SurfacePoint {
-                        position: world,
-                        normal,
-                        geometric_normal: normal,
-                        curvature: 0.0,
-                        dp: (Vec3::ZERO, Vec3::ZERO),
-                    };
+                    let at = SurfacePoint::flat(world, normal);
                     let point =
                         SurfaceUv { uv: mesh.uv_pair(i), color: mesh.color(i), object: local, ..SurfaceUv::default() };
                     let here = material.at(textures, &point);
